@@ -1,0 +1,62 @@
+# fsapio — every developer and CI command. `make help` lists them.
+# Needs only cargo and python3: the first target that needs Python creates .venv and
+# installs the pinned tools of requirements-dev.txt into it.
+
+SHELL := /bin/bash
+.SHELLFLAGS := -eu -o pipefail -c
+.DEFAULT_GOAL := help
+
+VENV ?= .venv
+VENV_ABS := $(abspath $(VENV))
+PY := $(VENV_ABS)/bin/python
+STAMP := $(VENV_ABS)/.requirements-installed
+# Build with the venv's interpreter so cargo and maturin share one pyo3 configuration.
+export PYO3_PYTHON := $(PY)
+CARGO ?= cargo
+# Sources whose change requires rebuilding the extension.
+NATIVE_SOURCES := $(shell find crates -name '*.rs' -o -name Cargo.toml) Cargo.toml Cargo.lock pyproject.toml
+
+.PHONY: help venv build test test-rust test-python lint fmt bench clean
+
+help: ## List the targets
+	@grep -hE '^[a-zA-Z_-]+:.*## ' $(MAKEFILE_LIST) | awk -F ':.*## ' '{printf "  make %-12s %s\n", $$1, $$2}'
+
+$(STAMP): requirements-dev.txt
+	python3 -m venv $(VENV_ABS)
+	$(PY) -m pip install --quiet --disable-pip-version-check -r requirements-dev.txt
+	touch $@
+
+venv: $(STAMP) ## Create .venv with the pinned development tools
+
+$(VENV_ABS)/.native-built: $(STAMP) $(NATIVE_SOURCES)
+	VIRTUAL_ENV=$(VENV_ABS) PATH=$(VENV_ABS)/bin:$$PATH $(VENV_ABS)/bin/maturin develop --release --locked --quiet
+	touch $@
+
+build: $(VENV_ABS)/.native-built ## Build the Rust extension (release) into .venv
+
+test-rust: $(STAMP) ## Rust unit, property and doc tests (release profile, shared with the wheel)
+	$(CARGO) test --workspace --release --locked
+
+test-python: build ## Python tests
+	$(PY) -m pytest
+
+test: build test-rust test-python ## Build everything and run every Rust and Python test
+
+lint: $(STAMP) ## rustfmt, clippy (-D warnings), ruff
+	$(CARGO) fmt --all --check
+	$(CARGO) clippy --workspace --all-targets --locked -- -D warnings
+	$(VENV_ABS)/bin/ruff check python tests benchmarks
+	$(VENV_ABS)/bin/ruff format --check python tests benchmarks
+
+fmt: $(STAMP) ## Format Rust and Python sources in place
+	$(CARGO) fmt --all
+	$(VENV_ABS)/bin/ruff format python tests benchmarks
+	$(VENV_ABS)/bin/ruff check --fix python tests benchmarks
+
+bench: build ## Benchmarks: criterion (Rust) and fsapio vs NumPy (Python); ratios printed
+	$(CARGO) bench -p fsapio-core --locked --bench safety -- --warm-up-time 1 --measurement-time 3
+	$(PY) benchmarks/bench_safety.py
+
+clean: ## Remove build products and the virtual environment
+	$(CARGO) clean
+	rm -rf $(VENV_ABS) .pytest_cache .hypothesis .ruff_cache

@@ -1,0 +1,77 @@
+//! Typed errors. Each variant carries the offending value and the name of the
+//! argument it came from, so that the Python layer can raise a message a user can
+//! act on ("positions has shape (5, 2); expected (N, 3)").
+
+use thiserror::Error;
+
+/// Result alias for the crate.
+pub type Result<T> = std::result::Result<T, FsapioError>;
+
+/// Everything that can go wrong in fsapio-core.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum FsapioError {
+    /// An array argument has the wrong shape.
+    #[error("{name} has shape {found}; expected {expected}")]
+    Shape {
+        /// Argument name.
+        name: &'static str,
+        /// Shape found, e.g. "(5, 2)".
+        found: String,
+        /// Shape expected, e.g. "(N, 3)".
+        expected: String,
+    },
+    /// An array argument holds NaN or ±inf.
+    #[error("{name} contains a non-finite value ({value}) at row {row}, column {column}")]
+    NonFinite {
+        /// Argument name.
+        name: &'static str,
+        /// Row of the first bad entry.
+        row: usize,
+        /// Column of the first bad entry.
+        column: usize,
+        /// The bad value.
+        value: f64,
+    },
+    /// A scalar parameter is outside its allowed range.
+    #[error("{name} must be {requirement}; got {value}")]
+    OutOfRange {
+        /// Argument name.
+        name: &'static str,
+        /// The value given.
+        value: f64,
+        /// What it must be, e.g. "finite and > 0".
+        requirement: &'static str,
+    },
+    /// Any other invalid argument, with a free-text explanation.
+    #[error("{name}: {problem}")]
+    Invalid {
+        /// Argument name.
+        name: &'static str,
+        /// What is wrong.
+        problem: String,
+    },
+    /// The eigensolver did not converge (never seen on finite input).
+    #[error("the eigendecomposition of the indicator covariance failed: {0}")]
+    Eigen(String),
+    /// A serialised safety model could not be read.
+    #[error("invalid safety model JSON: {0}")]
+    ModelJson(String),
+}
+
+/// Checks that a scalar is finite and strictly positive.
+pub(crate) fn require_positive(name: &'static str, value: f64) -> Result<()> {
+    if value.is_finite() && value > 0.0 {
+        Ok(())
+    } else {
+        Err(FsapioError::OutOfRange { name, value, requirement: "finite and > 0" })
+    }
+}
+
+/// Checks that a scalar is finite and non-negative.
+pub(crate) fn require_non_negative(name: &'static str, value: f64) -> Result<()> {
+    if value.is_finite() && value >= 0.0 {
+        Ok(())
+    } else {
+        Err(FsapioError::OutOfRange { name, value, requirement: "finite and >= 0" })
+    }
+}

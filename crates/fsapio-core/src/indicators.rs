@@ -1,0 +1,282 @@
+//! The eight per-drone safety indicators of SPEC.md §1 (one snapshot).
+//!
+//! With `N_i = { j ≠ i : d_ij ≤ R }`, `d_ij = |p_i − p_j|` in metres and
+//! `d̂ = max(d, MIN_DISTANCE)` (the distance floor):
+//!
+//! | # | name | formula | unit |
+//! |---|------|---------|------|
+//! | 1 | `approach_rate` | `max_j (v_i − v_j)·(p_j − p_i)/d_ij` | m/s |
+//! | 2 | `potential_energy` | `Σ_j (1/d̂ − 1/R)^τ` | m^−τ |
+//! | 3 | `repulsive_force` | `|Σ_{d<d0} k_r (1/d̂ − 1/d0)(1/d̂²) (p_i − p_j)/d|` | k_r·m⁻³ |
+//! | 4 | `max_repulsive_force` | `max_{d<d0} k_r (1/d̂ − 1/d0)/d̂²` | k_r·m⁻³ |
+//! | 5 | `degree` | `|N_i|` | – |
+//! | 6 | `weighted_degree` | `s_i = Σ_j 1/d̂` | m⁻¹ |
+//! | 7 | `strength` | `s_i / N` | m⁻¹ |
+//! | 8 | `clustering` | Barrat, `w = 1/d̂` ([`crate::clustering`]) | – |
+//!
+//! Every indicator is 0 for a drone with no neighbour. Larger means more dangerous.
+//!
+//! # Departures from the paper (SPEC.md §1)
+//! * approach rate: the signed closing speed (> 0 closing, < 0 opening), not the
+//!   paper's "acute angle" form, which makes receding drones look like approaching ones;
+//! * repulsion: the sum is cut at d0 (beyond d0 the Khatib term changes sign);
+//! * clustering: Barrat's normaliser `s_i (k_i − 1)` and numerator `w_ij + w_ih`.
+//!
+//! # Degenerate geometry
+//! Distances below [`MIN_DISTANCE`] are floored in every `1/d`. The unit direction of
+//! two coincident drones is taken as the zero vector: they add to the scalar
+//! indicators (at the floor) but not to the direction of the repulsion sum nor to the
+//! approach rate. The power in the potential energy is applied to
+//! `max(0, 1/d̂ − 1/R)` so that a radius below the floor cannot produce NaN.
+//!
+//! # The neighbour cap
+//! With `max_neighbors = k`, N_i is the k nearest members (see
+//! [`crate::neighbors`]); then `degree ≤ k`, the sums (2, 3, 6, 7) and maxima (1, 4)
+//! run over the kept neighbours only — they under-estimate the uncapped values in a
+//! dense swarm, by design — and clustering counts a triangle (i, j, h) when h is in
+//! both i's and j's capped lists.
+
+use crate::clustering::barrat_clustering;
+use crate::error::{require_non_negative, require_positive, FsapioError, Result};
+use crate::math::Vector;
+use crate::matrix::RowMajor;
+use crate::neighbors::NeighborLists;
+use rayon::prelude::*;
+
+/// The indicator names in column order (a public contract: `fsapio.INDICATOR_NAMES`).
+pub const INDICATOR_NAMES: [&str; 8] = [
+    "approach_rate",
+    "potential_energy",
+    "repulsive_force",
+    "max_repulsive_force",
+    "degree",
+    "weighted_degree",
+    "strength",
+    "clustering",
+];
+
+/// The distance floor d̂ = max(d, 0.1 m) used in every 1/d.
+pub const MIN_DISTANCE: f64 = 0.1;
+
+/// Above this many drones the per-drone work runs in parallel (rayon). The result
+/// is identical either way: each drone's row is computed independently.
+const PARALLEL_MIN: usize = 1024;
+
+/// Parameters of the indicators, with the paper's values as defaults.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct IndicatorParams {
+    /// Perception radius R in m (default 300).
+    pub perception_radius: f64,
+    /// Exponent τ of the local potential energy (default 2).
+    pub tau: f64,
+    /// Repulsion coefficient k_r (default 15).
+    pub k_r: f64,
+    /// Repulsion range d0 in m (default 200).
+    pub d0: f64,
+    /// Keep only the nearest `max_neighbors` neighbours (default: no cap).
+    pub max_neighbors: Option<usize>,
+}
+
+impl Default for IndicatorParams {
+    fn default() -> Self {
+        Self { perception_radius: 300.0, tau: 2.0, k_r: 15.0, d0: 200.0, max_neighbors: None }
+    }
+}
+
+impl IndicatorParams {
+    /// Checks every parameter: R, τ, d0 finite and > 0; k_r finite and ≥ 0; cap ≥ 1.
+    pub fn validate(&self) -> Result<()> {
+        require_positive("perception_radius", self.perception_radius)?;
+        require_positive("tau", self.tau)?;
+        require_non_negative("k_r", self.k_r)?;
+        require_positive("d0", self.d0)?;
+        if self.max_neighbors == Some(0) {
+            return Err(FsapioError::Invalid {
+                name: "max_neighbors",
+                problem: "must be at least 1 (or None for no cap)".into(),
+            });
+        }
+        Ok(())
+    }
+}
+
+/// The indicators of one snapshot: one column per name, plus formation-level values.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Indicators {
+    /// Closing speed to the fastest-approaching neighbour, m/s.
+    pub approach_rate: Vec<f64>,
+    /// Local potential energy E_i.
+    pub potential_energy: Vec<f64>,
+    /// Magnitude of the summed repulsion within d0.
+    pub repulsive_force: Vec<f64>,
+    /// Largest single repulsion term within d0.
+    pub max_repulsive_force: Vec<f64>,
+    /// Number of neighbours k_i (as a float, for the indicator matrix).
+    pub degree: Vec<f64>,
+    /// s_i = Σ 1/d̂, m⁻¹.
+    pub weighted_degree: Vec<f64>,
+    /// s_i / N (the paper's "average strength"), m⁻¹.
+    pub strength: Vec<f64>,
+    /// Barrat weighted clustering.
+    pub clustering: Vec<f64>,
+    /// `max_i E_i` (0 for an empty swarm). Not a PCA column: constant across drones.
+    pub max_potential_energy: f64,
+    /// `mean_i c_i` (0 for an empty swarm). Not a PCA column: constant across drones.
+    pub mean_clustering: f64,
+}
+
+impl Indicators {
+    /// Number of drones.
+    pub fn len(&self) -> usize {
+        self.approach_rate.len()
+    }
+
+    /// True for an empty swarm.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// The column of indicator `k` (in [`INDICATOR_NAMES`] order).
+    pub fn column(&self, k: usize) -> &[f64] {
+        match k {
+            0 => &self.approach_rate,
+            1 => &self.potential_energy,
+            2 => &self.repulsive_force,
+            3 => &self.max_repulsive_force,
+            4 => &self.degree,
+            5 => &self.weighted_degree,
+            6 => &self.strength,
+            7 => &self.clustering,
+            _ => panic!("indicator column {k} out of range 0..8"),
+        }
+    }
+
+    /// The N×8 indicator matrix, rows = drones, columns in [`INDICATOR_NAMES`] order.
+    pub fn matrix(&self) -> RowMajor {
+        let n = self.len();
+        let mut data = Vec::with_capacity(n * INDICATOR_NAMES.len());
+        for i in 0..n {
+            data.extend((0..INDICATOR_NAMES.len()).map(|k| self.column(k)[i]));
+        }
+        RowMajor { data, rows: n, cols: INDICATOR_NAMES.len() }
+    }
+
+    fn from_rows(rows: Vec<[f64; 8]>) -> Self {
+        let column = |k: usize| rows.iter().map(|r| r[k]).collect::<Vec<_>>();
+        let mut out = Self {
+            approach_rate: column(0),
+            potential_energy: column(1),
+            repulsive_force: column(2),
+            max_repulsive_force: column(3),
+            degree: column(4),
+            weighted_degree: column(5),
+            strength: column(6),
+            clustering: column(7),
+            max_potential_energy: 0.0,
+            mean_clustering: 0.0,
+        };
+        out.max_potential_energy = out.potential_energy.iter().copied().fold(0.0, f64::max);
+        if !rows.is_empty() {
+            out.mean_clustering = out.clustering.iter().sum::<f64>() / rows.len() as f64;
+        }
+        out
+    }
+}
+
+/// Fails at the first non-finite coordinate of `vectors`.
+pub(crate) fn require_finite_vectors(name: &'static str, vectors: &[Vector]) -> Result<()> {
+    for (row, v) in vectors.iter().enumerate() {
+        if let Some(column) = v.iter().position(|x| !x.is_finite()) {
+            return Err(FsapioError::NonFinite { name, row, column, value: v[column] });
+        }
+    }
+    Ok(())
+}
+
+/// Computes the indicators of every drone. `positions` (m) and `velocities` (m/s)
+/// must have the same length and be finite.
+pub fn compute_indicators(
+    positions: &[Vector],
+    velocities: &[Vector],
+    params: &IndicatorParams,
+) -> Result<Indicators> {
+    params.validate()?;
+    if velocities.len() != positions.len() {
+        return Err(FsapioError::Shape {
+            name: "velocities",
+            found: format!("({}, 3)", velocities.len()),
+            expected: format!("({}, 3) to match positions", positions.len()),
+        });
+    }
+    require_finite_vectors("positions", positions)?;
+    require_finite_vectors("velocities", velocities)?;
+    let lists = NeighborLists::build(positions, params.perception_radius, params.max_neighbors);
+    Ok(indicators_from_neighbors(positions, velocities, &lists, params))
+}
+
+/// The indicators from precomputed neighbour lists (inputs already validated).
+pub fn indicators_from_neighbors(
+    positions: &[Vector],
+    velocities: &[Vector],
+    lists: &NeighborLists,
+    params: &IndicatorParams,
+) -> Indicators {
+    let n = positions.len();
+    let row = |i: usize| drone_row(positions, velocities, lists, params, i);
+    let rows: Vec<[f64; 8]> =
+        if n >= PARALLEL_MIN { (0..n).into_par_iter().map(row).collect() } else { (0..n).map(row).collect() };
+    Indicators::from_rows(rows)
+}
+
+/// The edge weight w = 1/d̂ from a squared distance.
+fn weight(distance_squared: f64) -> f64 {
+    1.0 / distance_squared.sqrt().max(MIN_DISTANCE)
+}
+
+fn drone_row(
+    positions: &[Vector],
+    velocities: &[Vector],
+    lists: &NeighborLists,
+    params: &IndicatorParams,
+    i: usize,
+) -> [f64; 8] {
+    let neighbours = lists.of(i);
+    if neighbours.is_empty() {
+        return [0.0; 8];
+    }
+    let n = positions.len() as f64;
+    let inverse_radius = 1.0 / params.perception_radius;
+    let inverse_d0 = 1.0 / params.d0;
+    let mut approach_rate = f64::NEG_INFINITY;
+    let mut potential_energy = 0.0;
+    let mut repulsion = Vector::zeros();
+    let mut max_repulsion: f64 = 0.0;
+    let mut weighted_degree = 0.0;
+    for nb in neighbours {
+        let j = nb.index;
+        let d = nb.distance_squared.sqrt();
+        let floored = d.max(MIN_DISTANCE);
+        let inverse = 1.0 / floored;
+        // Unit vector from j to i; zero for coincident drones.
+        let away = if d > 0.0 { (positions[i] - positions[j]) / d } else { Vector::zeros() };
+        approach_rate = approach_rate.max((velocities[i] - velocities[j]).dot(&-away));
+        potential_energy += (inverse - inverse_radius).max(0.0).powf(params.tau);
+        if d < params.d0 {
+            let magnitude = params.k_r * (inverse - inverse_d0) * inverse * inverse;
+            repulsion += away * magnitude;
+            max_repulsion = max_repulsion.max(magnitude);
+        }
+        weighted_degree += inverse;
+    }
+    let clustering = barrat_clustering(lists, i, weighted_degree, weight);
+    [
+        approach_rate,
+        potential_energy,
+        repulsion.norm(),
+        max_repulsion,
+        neighbours.len() as f64,
+        weighted_degree,
+        weighted_degree / n,
+        clustering,
+    ]
+}

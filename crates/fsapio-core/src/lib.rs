@@ -1,0 +1,46 @@
+//! # fsapio-core
+//!
+//! The numerical core of **fsapio**, a reference implementation of FSA-PIO:
+//! safety-assessment-driven collision avoidance for drone formations.
+//!
+//! The method (see `SPEC.md` in the project docs):
+//! 1. every drone's collision risk is measured by eight [`indicators`];
+//! 2. principal component analysis folds them into one safety score in [0, 1]
+//!    ([`pca`], [`safety_model`]);
+//! 3. the score puts each drone in a [`Zone`] (safe, alert, high-risk).
+//!
+//! Units: metres, seconds, m/s. This crate has no Python in it; the bindings live in
+//! `fsapio-py`.
+//!
+//! # Example
+//! ```
+//! use fsapio_core::{compute_indicators, IndicatorParams, SafetyModel, Vector};
+//! let positions = [Vector::new(0.0, 0.0, 0.0), Vector::new(50.0, 0.0, 0.0), Vector::new(0.0, 80.0, 0.0)];
+//! let velocities = [Vector::new(10.0, 0.0, 0.0), Vector::new(-10.0, 0.0, 0.0), Vector::zeros()];
+//! let ind = compute_indicators(&positions, &velocities, &IndicatorParams::default()).unwrap();
+//! assert_eq!(ind.degree, vec![2.0, 2.0, 2.0]);
+//! assert_eq!(ind.approach_rate[0], 20.0); // drones 0 and 1 close at 20 m/s
+//! let model = SafetyModel::fit(ind.matrix().view(), 0.9).unwrap();
+//! let scores = model.score(ind.matrix().view()).unwrap();
+//! assert!(scores.iter().all(|s| (0.0..=1.0).contains(s)));
+//! ```
+#![warn(missing_docs)]
+
+pub mod clustering;
+pub mod error;
+pub mod indicators;
+pub mod math;
+pub mod matrix;
+pub mod neighbors;
+pub mod pca;
+pub mod safety_model;
+pub mod zones;
+
+pub use error::{FsapioError, Result};
+pub use indicators::{compute_indicators, IndicatorParams, Indicators, INDICATOR_NAMES, MIN_DISTANCE};
+pub use math::{Real, Vector};
+pub use matrix::{RowMajor, RowMajorView};
+pub use neighbors::{Neighbor, NeighborLists};
+pub use pca::pca_score;
+pub use safety_model::SafetyModel;
+pub use zones::{Zone, ZoneThresholds};

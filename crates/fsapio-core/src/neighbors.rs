@@ -1,0 +1,273 @@
+//! Neighbour search: `N_i = { j ≠ i : |p_i − p_j| ≤ R }`, optionally capped to the
+//! `max_neighbors` nearest.
+//!
+//! # Algorithm
+//! A uniform grid whose cell edge is R(1 + 10⁻⁶): drones are sorted by cell and
+//! every drone scans the 27 cells around its own, so a query costs O(k) for k
+//! drones in reach and the whole search O(N log N + N k) instead of O(N²). The
+//! 10⁻⁶ margin makes a pair at exactly R always land in adjacent cells despite
+//! rounding in `p / cell`. Small swarms (N ≤ 64) and formations whose coordinates
+//! exceed 10⁹ cells (where that guarantee fails) use the brute-force scan; both
+//! paths apply the same test and give identical lists.
+//!
+//! # The membership test
+//! `j ∈ N_i` iff `d²_ij ≤ R²` and `d²_ij` is finite (a pair whose squared distance
+//! overflows f64 is never a neighbour). The test is symmetric, so without a cap
+//! `j ∈ N_i ⇔ i ∈ N_j`.
+//!
+//! # The cap
+//! With `max_neighbors = Some(k)` each drone keeps the k nearest members of N_i,
+//! ordered by `(d², index)` so ties go to the lower index. The capped relation is
+//! no longer symmetric (i may keep j while j drops i), like the topological
+//! interaction of ORCA and SwarmLab.
+
+use crate::math::Vector;
+use rayon::prelude::*;
+use std::collections::HashMap;
+
+/// Below this many drones the brute-force scan is used.
+const BRUTE_FORCE_MAX: usize = 64;
+/// Above this many drones the per-drone queries run in parallel.
+const PARALLEL_MIN: usize = 2048;
+/// Relative enlargement of the grid cell over R (see the module docs).
+const CELL_MARGIN: f64 = 1e-6;
+/// Largest |coordinate| / cell for which the grid is exact.
+const GRID_MAX_CELLS: f64 = 1e9;
+
+/// One neighbour j of a drone i.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Neighbor {
+    /// Index j of the neighbour.
+    pub index: usize,
+    /// Squared distance d²_ij in m².
+    pub distance_squared: f64,
+}
+
+/// Neighbour lists of every drone in compressed-row form; each drone's list is
+/// sorted by neighbour index.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct NeighborLists {
+    offsets: Vec<usize>,
+    entries: Vec<Neighbor>,
+}
+
+impl NeighborLists {
+    /// Builds the lists with the grid (or brute force for small or far-flung swarms).
+    ///
+    /// `radius` must be finite and > 0 (checked by callers); `max_neighbors`, if
+    /// given, must be ≥ 1.
+    pub fn build(positions: &[Vector], radius: f64, max_neighbors: Option<usize>) -> Self {
+        let n = positions.len();
+        let cell = radius * (1.0 + CELL_MARGIN);
+        let extent = positions.iter().map(|p| p.amax()).fold(0.0, f64::max);
+        if n <= BRUTE_FORCE_MAX || !(extent / cell < GRID_MAX_CELLS) {
+            return Self::brute_force(positions, radius, max_neighbors);
+        }
+        let grid = Grid::new(positions, cell);
+        let query = |i: usize| {
+            let mut list = Vec::new();
+            grid.for_each_candidate(&positions[i], |j| {
+                push_if_neighbor(&mut list, positions, i, j, radius);
+            });
+            finish(list, max_neighbors)
+        };
+        let lists: Vec<Vec<Neighbor>> = if n >= PARALLEL_MIN {
+            (0..n).into_par_iter().map(query).collect()
+        } else {
+            (0..n).map(query).collect()
+        };
+        Self::from_lists(lists)
+    }
+
+    /// The O(N²) reference: every pair is tested. Same lists as [`Self::build`].
+    pub fn brute_force(positions: &[Vector], radius: f64, max_neighbors: Option<usize>) -> Self {
+        let lists = (0..positions.len())
+            .map(|i| {
+                let mut list = Vec::new();
+                for j in 0..positions.len() {
+                    push_if_neighbor(&mut list, positions, i, j, radius);
+                }
+                finish(list, max_neighbors)
+            })
+            .collect();
+        Self::from_lists(lists)
+    }
+
+    fn from_lists(lists: Vec<Vec<Neighbor>>) -> Self {
+        let mut offsets = Vec::with_capacity(lists.len() + 1);
+        offsets.push(0);
+        let mut entries = Vec::with_capacity(lists.iter().map(Vec::len).sum());
+        for list in lists {
+            entries.extend_from_slice(&list);
+            offsets.push(entries.len());
+        }
+        Self { offsets, entries }
+    }
+
+    /// Number of drones.
+    pub fn len(&self) -> usize {
+        self.offsets.len().saturating_sub(1)
+    }
+
+    /// True when there are no drones.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// The neighbours of drone `i`, sorted by index.
+    pub fn of(&self, i: usize) -> &[Neighbor] {
+        &self.entries[self.offsets[i]..self.offsets[i + 1]]
+    }
+
+    /// True when `j` is in drone `i`'s (possibly capped) list. O(log k).
+    pub fn contains(&self, i: usize, j: usize) -> bool {
+        self.of(i).binary_search_by_key(&j, |nb| nb.index).is_ok()
+    }
+}
+
+fn push_if_neighbor(list: &mut Vec<Neighbor>, positions: &[Vector], i: usize, j: usize, radius: f64) {
+    if i == j {
+        return;
+    }
+    let d2 = (positions[j] - positions[i]).norm_squared();
+    if d2.is_finite() && d2 <= radius * radius {
+        list.push(Neighbor { index: j, distance_squared: d2 });
+    }
+}
+
+/// Applies the cap (nearest first, ties to the lower index) and sorts by index.
+fn finish(mut list: Vec<Neighbor>, max_neighbors: Option<usize>) -> Vec<Neighbor> {
+    if let Some(k) = max_neighbors {
+        if list.len() > k {
+            let by_distance = |a: &Neighbor, b: &Neighbor| {
+                a.distance_squared.total_cmp(&b.distance_squared).then(a.index.cmp(&b.index))
+            };
+            list.select_nth_unstable_by(k - 1, by_distance);
+            list.truncate(k);
+        }
+    }
+    list.sort_unstable_by_key(|nb| nb.index);
+    list
+}
+
+type CellKey = [i64; 3];
+
+/// Drones bucketed by grid cell.
+struct Grid {
+    inverse_cell: f64,
+    order: Vec<usize>,
+    cells: HashMap<CellKey, (usize, usize)>,
+}
+
+impl Grid {
+    fn new(positions: &[Vector], cell: f64) -> Self {
+        let inverse_cell = 1.0 / cell;
+        let mut keyed: Vec<(CellKey, usize)> =
+            positions.iter().enumerate().map(|(i, p)| (cell_of(p, inverse_cell), i)).collect();
+        keyed.sort_unstable();
+        let mut cells = HashMap::with_capacity(keyed.len());
+        let mut start = 0;
+        while start < keyed.len() {
+            let key = keyed[start].0;
+            let mut end = start + 1;
+            while end < keyed.len() && keyed[end].0 == key {
+                end += 1;
+            }
+            cells.insert(key, (start, end));
+            start = end;
+        }
+        let order = keyed.into_iter().map(|(_, i)| i).collect();
+        Self { inverse_cell, order, cells }
+    }
+
+    fn for_each_candidate(&self, p: &Vector, mut visit: impl FnMut(usize)) {
+        let [cx, cy, cz] = cell_of(p, self.inverse_cell);
+        for dx in -1..=1i64 {
+            for dy in -1..=1i64 {
+                for dz in -1..=1i64 {
+                    let key = [cx + dx, cy + dy, cz + dz];
+                    if let Some(&(start, end)) = self.cells.get(&key) {
+                        self.order[start..end].iter().for_each(|&j| visit(j));
+                    }
+                }
+            }
+        }
+    }
+}
+
+fn cell_of(p: &Vector, inverse_cell: f64) -> CellKey {
+    // Coordinates are below GRID_MAX_CELLS cells here, so the casts are exact floors.
+    [
+        (p.x * inverse_cell).floor() as i64,
+        (p.y * inverse_cell).floor() as i64,
+        (p.z * inverse_cell).floor() as i64,
+    ]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{RngExt, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    fn random_swarm(n: usize, side: f64, seed: u64) -> Vec<Vector> {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        (0..n)
+            .map(|_| {
+                Vector::new(
+                    rng.random_range(-side..side),
+                    rng.random_range(-side..side),
+                    rng.random_range(-side..side),
+                )
+            })
+            .collect()
+    }
+
+    #[test]
+    fn grid_equals_brute_force_on_random_swarms() {
+        for (n, side, seed) in [(100, 500.0, 1), (500, 2000.0, 2), (3000, 3000.0, 3)] {
+            let p = random_swarm(n, side, seed);
+            for cap in [None, Some(1), Some(5)] {
+                assert_eq!(
+                    NeighborLists::build(&p, 300.0, cap),
+                    NeighborLists::brute_force(&p, 300.0, cap),
+                    "n={n} cap={cap:?}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn a_drone_exactly_at_the_radius_is_a_neighbour() {
+        // 100 drones on a line spaced exactly R apart (integers: exact in floating point).
+        let p: Vec<Vector> = (0..100).map(|i| Vector::new(300.0 * i as f64, 0.0, 0.0)).collect();
+        let lists = NeighborLists::build(&p, 300.0, None);
+        assert_eq!(lists, NeighborLists::brute_force(&p, 300.0, None));
+        assert_eq!(lists.of(0).len(), 1);
+        assert_eq!(lists.of(50).iter().map(|nb| nb.index).collect::<Vec<_>>(), vec![49, 51]);
+    }
+
+    #[test]
+    fn the_cap_keeps_the_nearest_and_breaks_ties_by_index() {
+        // Drone 0 at the origin; 1 and 2 tie at 10 m, 3 at 5 m, 4 at 20 m.
+        let p = [
+            Vector::zeros(),
+            Vector::new(10.0, 0.0, 0.0),
+            Vector::new(-10.0, 0.0, 0.0),
+            Vector::new(0.0, 5.0, 0.0),
+            Vector::new(0.0, 0.0, 20.0),
+        ];
+        let lists = NeighborLists::build(&p, 300.0, Some(2));
+        assert_eq!(lists.of(0).iter().map(|nb| nb.index).collect::<Vec<_>>(), vec![1, 3]);
+    }
+
+    #[test]
+    fn far_flung_coordinates_fall_back_to_brute_force() {
+        let mut p = random_swarm(200, 500.0, 7);
+        p.push(Vector::new(1e300, 0.0, 0.0));
+        p.push(Vector::new(-1e300, 0.0, 0.0));
+        let lists = NeighborLists::build(&p, 300.0, None);
+        assert_eq!(lists, NeighborLists::brute_force(&p, 300.0, None));
+        assert!(lists.of(200).is_empty() && lists.of(201).is_empty());
+    }
+}

@@ -1,0 +1,24 @@
+//! `fsapio._fsapio`: the private native module behind the `fsapio` Python package.
+//!
+//! This crate is thin on purpose: convert and validate the arguments, release the
+//! GIL, call `fsapio-core`, convert back. One file per core module it exposes.
+
+use pyo3::prelude::*;
+
+mod arrays;
+mod errors;
+mod indicators;
+mod pca;
+mod safety_model;
+mod zones;
+
+#[pymodule]
+fn _fsapio(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    errors::register(m)?;
+    indicators::register(m)?;
+    pca::register(m)?;
+    safety_model::register(m)?;
+    zones::register(m)?;
+    Ok(())
+}

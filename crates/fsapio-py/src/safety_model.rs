@@ -1,0 +1,104 @@
+//! Binding of `fsapio_core::safety_model`: the native `SafetyModel` class, wrapped by
+//! `fsapio.SafetyModel` in Python.
+
+use crate::arrays::{matrix, view};
+use crate::errors::run_released;
+use numpy::ndarray::Array2;
+use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArrayDyn};
+use pyo3::prelude::*;
+
+/// A frozen PCA frame (see `fsapio.SafetyModel`).
+#[pyclass(name = "SafetyModel", module = "fsapio._fsapio", frozen, from_py_object)]
+#[derive(Clone)]
+pub(crate) struct PySafetyModel {
+    pub(crate) inner: fsapio_core::SafetyModel,
+}
+
+#[pymethods]
+impl PySafetyModel {
+    #[staticmethod]
+    #[pyo3(signature = (matrix, variance_threshold))]
+    fn fit(py: Python<'_>, matrix: PyReadonlyArrayDyn<'_, f64>, variance_threshold: f64) -> PyResult<Self> {
+        let (data, rows, cols) = self::matrix("matrix", &matrix)?;
+        let inner = run_released(
+            py,
+            || format!("SafetyModel.fit(matrix of shape ({rows}, {cols}))"),
+            || fsapio_core::SafetyModel::fit(view(&data, rows, cols), variance_threshold),
+        )?;
+        Ok(Self { inner })
+    }
+
+    fn score<'py>(
+        &self,
+        py: Python<'py>,
+        matrix: PyReadonlyArrayDyn<'py, f64>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let (data, rows, cols) = self::matrix("matrix", &matrix)?;
+        let scores = run_released(
+            py,
+            || format!("SafetyModel.score(matrix of shape ({rows}, {cols}))"),
+            || self.inner.score(view(&data, rows, cols)),
+        )?;
+        Ok(PyArray1::from_vec(py, scores))
+    }
+
+    fn to_json(&self) -> String {
+        self.inner.to_json()
+    }
+
+    #[staticmethod]
+    fn from_json(json: &str) -> PyResult<Self> {
+        fsapio_core::SafetyModel::from_json(json).map(|inner| Self { inner }).map_err(crate::errors::to_py)
+    }
+
+    #[getter]
+    fn n_features(&self) -> usize {
+        self.inner.n_features
+    }
+
+    #[getter]
+    fn n_components(&self) -> usize {
+        self.inner.n_components()
+    }
+
+    #[getter]
+    fn variance_threshold(&self) -> f64 {
+        self.inner.variance_threshold
+    }
+
+    #[getter]
+    fn means<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_slice(py, &self.inner.means)
+    }
+
+    #[getter]
+    fn stds<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_slice(py, &self.inner.stds)
+    }
+
+    #[getter]
+    fn explained_variance_ratio<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_slice(py, &self.inner.explained_variance_ratio)
+    }
+
+    /// (M, n_components): eigenvectors as columns.
+    #[getter]
+    fn loadings<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+        let (m, c) = (self.inner.n_features, self.inner.n_components());
+        Array2::from_shape_fn((m, c), |(r, k)| self.inner.loadings[k][r]).into_pyarray(py)
+    }
+
+    #[getter]
+    fn score_min(&self) -> f64 {
+        self.inner.score_min
+    }
+
+    #[getter]
+    fn score_max(&self) -> f64 {
+        self.inner.score_max
+    }
+}
+
+pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<PySafetyModel>()
+}

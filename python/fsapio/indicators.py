@@ -1,0 +1,123 @@
+"""The eight per-drone safety indicators (SPEC.md §1)."""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from fsapio import _fsapio
+from fsapio._arrays import as_float, as_float_array
+
+#: Indicator names in column order: the columns of :meth:`Indicators.matrix`.
+INDICATOR_NAMES: tuple[str, ...] = tuple(_fsapio.INDICATOR_NAMES)
+
+
+class Indicators:
+    """The indicators of one snapshot of N drones.
+
+    Each name in :data:`INDICATOR_NAMES` is an attribute holding an (N,) float64 array
+    (also reachable as ``ind["name"]``); larger means more dangerous.
+    ``max_potential_energy`` and ``mean_clustering`` are the formation-level values
+    (constant across drones, hence not PCA columns).
+    """
+
+    __slots__ = ("_columns", "max_potential_energy", "mean_clustering")
+
+    def __init__(
+        self,
+        columns: dict[str, NDArray[np.float64]],
+        max_potential_energy: float,
+        mean_clustering: float,
+    ) -> None:
+        self._columns = {name: columns[name] for name in INDICATOR_NAMES}
+        self.max_potential_energy = float(max_potential_energy)
+        self.mean_clustering = float(mean_clustering)
+
+    @property
+    def names(self) -> tuple[str, ...]:
+        """The column names, :data:`INDICATOR_NAMES`."""
+        return INDICATOR_NAMES
+
+    def __getattr__(self, name: str) -> NDArray[np.float64]:
+        columns = object.__getattribute__(self, "_columns")
+        if name in columns:
+            return columns[name]
+        raise AttributeError(f"'Indicators' object has no attribute {name!r}")
+
+    def __getitem__(self, name: str) -> NDArray[np.float64]:
+        if name not in self._columns:
+            raise KeyError(f"unknown indicator {name!r}; the names are {INDICATOR_NAMES}")
+        return self._columns[name]
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(INDICATOR_NAMES)
+
+    def __len__(self) -> int:
+        return len(self._columns[INDICATOR_NAMES[0]])
+
+    def __dir__(self) -> list[str]:
+        return sorted(set(super().__dir__()) | set(INDICATOR_NAMES))
+
+    def __repr__(self) -> str:
+        return f"Indicators(N={len(self)}, names={INDICATOR_NAMES})"
+
+    def matrix(self) -> NDArray[np.float64]:
+        """The (N, 8) indicator matrix, columns in :data:`INDICATOR_NAMES` order."""
+        return np.column_stack([self._columns[name] for name in INDICATOR_NAMES]).reshape(
+            len(self), len(INDICATOR_NAMES)
+        )
+
+
+def indicators(
+    positions: ArrayLike,
+    velocities: ArrayLike,
+    *,
+    perception_radius: float = 300.0,
+    tau: float = 2.0,
+    k_r: float = 15.0,
+    d0: float = 200.0,
+    max_neighbors: int | None = None,
+) -> Indicators:
+    """The safety indicators of every drone in one snapshot.
+
+    Parameters
+    ----------
+    positions, velocities:
+        (N, 3) arrays in m and m/s (anything convertible to float64); finite.
+    perception_radius:
+        R in m: drone j is a neighbour of i when ``|p_i − p_j| ≤ R``. > 0.
+    tau:
+        Exponent of the local potential energy ``Σ (1/d − 1/R)^τ``. > 0.
+    k_r:
+        Repulsion coefficient. ≥ 0.
+    d0:
+        Repulsion range in m: the repulsion terms use neighbours with ``d < d0``. > 0.
+    max_neighbors:
+        Keep only the nearest ``max_neighbors`` neighbours of each drone (ties to the
+        lower index), as in ORCA's and SwarmLab's topological interaction. Sums and
+        maxima then run over the kept neighbours only and ``degree ≤ max_neighbors``;
+        clustering counts triangles within the capped lists. ``None``: no cap.
+
+    Distances below 0.1 m are floored in every ``1/d``; a drone with no neighbour has
+    every indicator 0. Neighbour search uses a uniform grid (cell = R), so the cost is
+    O(N k), not O(N²). The GIL is released during the computation.
+    """
+    if max_neighbors is not None:
+        if isinstance(max_neighbors, bool) or not isinstance(max_neighbors, (int, np.integer)):
+            raise TypeError(
+                f"max_neighbors must be an int or None; got {type(max_neighbors).__name__}"
+            )
+        if max_neighbors < 1:
+            raise ValueError(f"max_neighbors must be at least 1 (or None); got {max_neighbors}")
+    columns, max_potential_energy, mean_clustering = _fsapio.indicators(
+        as_float_array(positions, "positions"),
+        as_float_array(velocities, "velocities"),
+        perception_radius=as_float(perception_radius, "perception_radius"),
+        tau=as_float(tau, "tau"),
+        k_r=as_float(k_r, "k_r"),
+        d0=as_float(d0, "d0"),
+        max_neighbors=None if max_neighbors is None else int(max_neighbors),
+    )
+    return Indicators(columns, max_potential_energy, mean_clustering)

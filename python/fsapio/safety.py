@@ -1,0 +1,143 @@
+"""The composite safety score (PCA, SPEC.md §2) and the safety zones."""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from fsapio import _fsapio
+from fsapio._arrays import as_float, as_float_array
+
+#: Zone codes returned by :func:`zones`.
+SAFE, ALERT, HIGH_RISK = 0, 1, 2
+
+
+def pca_score(matrix: ArrayLike, variance_threshold: float = 0.9) -> NDArray[np.float64]:
+    """The per-snapshot safety score of each row of a (K, M) indicator matrix.
+
+    SPEC.md §2 steps 1–6 on ``matrix`` itself: standardise (ddof = 1; constant columns
+    to 0), eigen-decompose the covariance, keep the smallest number of components whose
+    explained variance reaches ``variance_threshold``, orient them so that a higher
+    score means more danger, project all M columns, weight by the explained variance,
+    and min–max the result to [0, 1].
+
+    With two or more distinct rows one row always scores 0 and one 1; use
+    :class:`SafetyModel` to score snapshots in a common, frozen frame. K = 1 scores
+    ``[0.0]`` and K = 0 gives an empty array.
+    """
+    return _fsapio.pca_score(
+        as_float_array(matrix, "matrix"),
+        as_float(variance_threshold, "variance_threshold"),
+    )
+
+
+class SafetyModel:
+    """A frozen PCA frame: fitted once on pooled indicator rows, then used to score new
+    rows on a common scale (SPEC.md §2, "why both").
+
+    ``score = clip((raw − score_min) / (score_max − score_min), 0, 1)`` where ``raw``
+    is the γ-weighted projection in the fitted frame and ``score_min`` / ``score_max``
+    are the extreme raw scores of the fitted rows.
+    """
+
+    __slots__ = ("_native",)
+
+    def __init__(self, native: _fsapio.SafetyModel) -> None:
+        if not isinstance(native, _fsapio.SafetyModel):
+            raise TypeError("use SafetyModel.fit(matrix) or SafetyModel.from_json(text)")
+        self._native = native
+
+    @classmethod
+    def fit(cls, matrix: ArrayLike, variance_threshold: float = 0.9) -> SafetyModel:
+        """Fits the frame on a (K, M) matrix with K ≥ 2 finite rows."""
+        return cls(
+            _fsapio.SafetyModel.fit(
+                as_float_array(matrix, "matrix"),
+                as_float(variance_threshold, "variance_threshold"),
+            )
+        )
+
+    def score(self, matrix: ArrayLike) -> NDArray[np.float64]:
+        """Scores the rows of a (K, M) matrix in the frozen frame, clipped to [0, 1]."""
+        return self._native.score(as_float_array(matrix, "matrix"))
+
+    def to_json(self) -> str:
+        """The frame as JSON; :meth:`from_json` reads it back exactly."""
+        return self._native.to_json()
+
+    @classmethod
+    def from_json(cls, text: str) -> SafetyModel:
+        """Reads a frame written by :meth:`to_json` (checked for consistency)."""
+        if not isinstance(text, str):
+            raise TypeError(f"text must be a str; got {type(text).__name__}")
+        return cls(_fsapio.SafetyModel.from_json(text))
+
+    @property
+    def n_features(self) -> int:
+        """Number of indicator columns M."""
+        return self._native.n_features
+
+    @property
+    def n_components(self) -> int:
+        """Number of kept components M'."""
+        return self._native.n_components
+
+    @property
+    def variance_threshold(self) -> float:
+        """The explained-variance threshold μ of the fit."""
+        return self._native.variance_threshold
+
+    @property
+    def means(self) -> NDArray[np.float64]:
+        """(M,) column means of the fitted rows."""
+        return self._native.means
+
+    @property
+    def stds(self) -> NDArray[np.float64]:
+        """(M,) column sample standard deviations (ddof = 1) of the fitted rows."""
+        return self._native.stds
+
+    @property
+    def explained_variance_ratio(self) -> NDArray[np.float64]:
+        """(M,) explained-variance ratios γ of all components, descending."""
+        return self._native.explained_variance_ratio
+
+    @property
+    def loadings(self) -> NDArray[np.float64]:
+        """(M, n_components): the kept, oriented eigenvectors as columns."""
+        return self._native.loadings
+
+    @property
+    def score_min(self) -> float:
+        """Smallest raw score over the fitted rows."""
+        return self._native.score_min
+
+    @property
+    def score_max(self) -> float:
+        """Largest raw score over the fitted rows."""
+        return self._native.score_max
+
+    def __eq__(self, other: object) -> bool:
+        return isinstance(other, SafetyModel) and self.to_json() == other.to_json()
+
+    def __hash__(self) -> int:
+        return hash(self.to_json())
+
+    def __reduce__(self) -> tuple[object, tuple[str]]:
+        return (SafetyModel.from_json, (self.to_json(),))
+
+    def __repr__(self) -> str:
+        return (
+            f"SafetyModel(n_features={self.n_features}, n_components={self.n_components}, "
+            f"variance_threshold={self.variance_threshold})"
+        )
+
+
+def zones(scores: ArrayLike, theta1: float = 0.3, theta2: float = 0.7) -> NDArray[np.int8]:
+    """Zone codes of 1-D safety scores: 0 safe (score ≤ θ1), 1 alert, 2 high-risk
+    (score ≥ θ2). Requires 0 ≤ θ1 < θ2 ≤ 1; a NaN score is a ``ValueError``."""
+    return _fsapio.zones(
+        as_float_array(scores, "scores"),
+        as_float(theta1, "theta1"),
+        as_float(theta2, "theta2"),
+    )
