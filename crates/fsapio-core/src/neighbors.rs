@@ -60,7 +60,8 @@ impl NeighborLists {
         let n = positions.len();
         let cell = radius * (1.0 + CELL_MARGIN);
         let extent = positions.iter().map(|p| p.amax()).fold(0.0, f64::max);
-        if n <= BRUTE_FORCE_MAX || !(extent / cell < GRID_MAX_CELLS) {
+        let cells = extent / cell;
+        if n <= BRUTE_FORCE_MAX || cells.is_nan() || cells >= GRID_MAX_CELLS {
             return Self::brute_force(positions, radius, max_neighbors);
         }
         let grid = Grid::new(positions, cell);

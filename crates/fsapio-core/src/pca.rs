@@ -133,12 +133,16 @@ impl PrincipalComponents {
     }
 }
 
-/// Orients an eigenvector: component sum ≥ 0, or largest component > 0 on a tie.
+/// Orients an eigenvector: component sum ≥ 0; when the sum is 0 within 1e-9, the
+/// largest-magnitude component is made positive, magnitudes within 1e-9 of the largest
+/// counting as tied and the lowest index winning. (Without that tie rule a vector
+/// (a, −a) — every two-column fit — would be oriented by round-off, and scores would
+/// change with the row order.)
 fn orient(mut v: Vec<f64>) -> Vec<f64> {
     let sum: f64 = v.iter().sum();
     let flip = if sum.abs() <= ORIENTATION_TOLERANCE {
-        let largest = v.iter().copied().fold(0.0, |best: f64, x| if x.abs() > best.abs() { x } else { best });
-        largest < 0.0
+        let largest = v.iter().fold(0.0, |m: f64, x| m.max(x.abs()));
+        v.iter().find(|x| x.abs() >= largest - ORIENTATION_TOLERANCE).is_some_and(|x| *x < 0.0)
     } else {
         sum < 0.0
     };
@@ -187,6 +191,9 @@ mod tests {
         assert_eq!(orient(vec![-1.0, 0.5]), vec![1.0, -0.5]);
         assert_eq!(orient(vec![0.5, -0.5]), vec![0.5, -0.5]);
         assert_eq!(orient(vec![0.4, -0.6, 0.2]), vec![-0.4, 0.6, -0.2]);
+        // A (a, −a) tie within round-off goes to the first component.
+        let h = std::f64::consts::FRAC_1_SQRT_2;
+        assert_eq!(orient(vec![-h, h + 1e-16]), vec![h, -(h + 1e-16)]);
     }
 
     #[test]

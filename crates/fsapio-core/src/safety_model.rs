@@ -61,6 +61,12 @@ impl SafetyModel {
         y.require_finite("matrix")?;
         let (k, m) = (y.rows(), y.cols());
         let stats = Standardisation::fit(y);
+        if let Some(j) = (0..m).find(|&j| !(stats.means[j].is_finite() && stats.stds[j].is_finite())) {
+            return Err(FsapioError::Invalid {
+                name: "matrix",
+                problem: format!("column {j} is too large to standardise (its mean or spread overflows f64)"),
+            });
+        }
         let mut standardised = vec![0.0; k * m];
         for i in 0..k {
             stats.apply(y.row(i), &mut standardised[i * m..(i + 1) * m]);
