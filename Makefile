@@ -16,7 +16,7 @@ CARGO ?= cargo
 # Sources whose change requires rebuilding the extension.
 NATIVE_SOURCES := $(shell find crates -name '*.rs' -o -name Cargo.toml) Cargo.toml Cargo.lock pyproject.toml
 
-.PHONY: help venv build test test-rust test-python lint fmt bench clean
+.PHONY: help venv build run test test-rust test-python lint fmt bench clean
 
 help: ## List the targets
 	@grep -hE '^[a-zA-Z_-]+:.*## ' $(MAKEFILE_LIST) | awk -F ':.*## ' '{printf "  make %-12s %s\n", $$1, $$2}'
@@ -34,6 +34,9 @@ $(VENV_ABS)/.native-built: $(STAMP) $(NATIVE_SOURCES)
 
 build: $(VENV_ABS)/.native-built ## Build the Rust extension (release) into .venv
 
+run: build ## The main job: the paper scenario under fsa-apf and apf, metrics side by side
+	$(PY) examples/paper.py
+
 test-rust: $(STAMP) ## Rust unit, property and doc tests (release profile, shared with the wheel)
 	$(CARGO) test --workspace --release --locked
 
@@ -45,13 +48,13 @@ test: build test-rust test-python ## Build everything and run every Rust and Pyt
 lint: $(STAMP) ## rustfmt, clippy (-D warnings), ruff
 	$(CARGO) fmt --all --check
 	$(CARGO) clippy --workspace --all-targets --locked -- -D warnings
-	$(VENV_ABS)/bin/ruff check python tests benchmarks
-	$(VENV_ABS)/bin/ruff format --check python tests benchmarks
+	$(VENV_ABS)/bin/ruff check python tests benchmarks examples
+	$(VENV_ABS)/bin/ruff format --check python tests benchmarks examples
 
 fmt: $(STAMP) ## Format Rust and Python sources in place
 	$(CARGO) fmt --all
-	$(VENV_ABS)/bin/ruff format python tests benchmarks
-	$(VENV_ABS)/bin/ruff check --fix python tests benchmarks
+	$(VENV_ABS)/bin/ruff format python tests benchmarks examples
+	$(VENV_ABS)/bin/ruff check --fix python tests benchmarks examples
 
 bench: build ## Benchmarks: criterion (Rust) and fsapio vs NumPy (Python); ratios printed
 	$(CARGO) bench -p fsapio-core --locked --bench safety -- --warm-up-time 1 --measurement-time 3

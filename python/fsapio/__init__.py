@@ -11,14 +11,21 @@ Units throughout: metres, seconds, m/s.
 from fsapio._fsapio import InternalError, __version__
 from fsapio.indicators import INDICATOR_NAMES, Indicators, indicators
 from fsapio.safety import SafetyModel, pca_score, zones
+from fsapio.scenario import Cylinder, Scenario
+from fsapio.simulation import CONTROLLER_NAMES, SimResult, simulate
 
 __all__ = [
+    "CONTROLLER_NAMES",
     "INDICATOR_NAMES",
+    "Cylinder",
     "Indicators",
     "InternalError",
     "SafetyModel",
+    "Scenario",
+    "SimResult",
     "__version__",
     "indicators",
     "pca_score",
+    "simulate",
     "zones",
 ]

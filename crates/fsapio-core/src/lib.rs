@@ -26,14 +26,22 @@
 //! ```
 #![warn(missing_docs)]
 
+pub mod apf;
 pub mod clustering;
+pub mod controller;
 pub mod error;
+pub mod guidance;
 pub mod indicators;
 pub mod math;
 pub mod matrix;
+pub mod metrics;
 pub mod neighbors;
+pub mod obstacles;
 pub mod pca;
 pub mod safety_model;
+pub mod scenario;
+pub mod simulator;
+pub mod swarm_metrics;
 pub mod zones;
 
 pub use error::{FsapioError, Result};
@@ -41,6 +49,10 @@ pub use indicators::{compute_indicators, IndicatorParams, Indicators, INDICATOR_
 pub use math::{Real, Vector};
 pub use matrix::{RowMajor, RowMajorView};
 pub use neighbors::{Neighbor, NeighborLists};
+pub use obstacles::{
+    obstacle_indicators, Cylinder, Obstacle, ObstacleField, ObstacleShape, Proximity,
+    OBSTACLE_INDICATOR_NAMES,
+};
 pub use pca::pca_score;
 pub use safety_model::SafetyModel;
 pub use zones::{Zone, ZoneThresholds};

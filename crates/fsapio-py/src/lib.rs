@@ -10,6 +10,8 @@ mod errors;
 mod indicators;
 mod pca;
 mod safety_model;
+mod scenario;
+mod simulator;
 mod zones;
 
 #[pymodule]
@@ -19,6 +21,8 @@ fn _fsapio(m: &Bound<'_, PyModule>) -> PyResult<()> {
     indicators::register(m)?;
     pca::register(m)?;
     safety_model::register(m)?;
+    scenario::register(m)?;
+    simulator::register(m)?;
     zones::register(m)?;
     Ok(())
 }

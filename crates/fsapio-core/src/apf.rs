@@ -1,0 +1,217 @@
+//! The artificial potential field (SPEC.md §3), non-dimensionalised so that the
+//! paper's gains (k_a = 5, k_r = 15, d0 = 200 m) are the defaults and produce the
+//! intended behaviour.
+//!
+//! # The units trap and how it is solved
+//! Taken literally in SI units, the paper's repulsion `k_r (1/d − 1/d0)/d²` is
+//! ~1e-4 m/s² at 50 m while `k_a |x − x_g|` saturates a_max at once, so nothing avoids
+//! anything. fsapio measures distances in the potential in units of their own range
+//! and reads the gains as accelerations (m/s²):
+//!
+//! * repulsion, with `ρ = d / d0` (d the clearance to an obstacle surface, or the
+//!   centre distance to a neighbour, floored at 0.1 m):
+//!   `F_rep = k_r (1/ρ − 1)(1/ρ²) ∇d` for ρ < 1, the negative gradient of
+//!   `U_rep = ½ k_r d0 (1/ρ − 1)²`. With k_r = 15: 60 m/s² at ρ = 0.5, 6 m/s² at
+//!   ρ = 0.8, 0 at ρ ≥ 1 — it overrides attraction inside ≈ 0.75 d0;
+//! * attraction to the target x_g (the drone's formation slot, see
+//!   [`crate::guidance`]), with `e = x − x_g` and the attraction length L:
+//!   `F_att = −k_a e / L` for |e| ≤ L and `−k_a e/|e|` beyond (conical), the negative
+//!   gradient of `½ (k_a/L)|e|²` (resp. `k_a(|e| − L/2)`): never more than k_a m/s²;
+//! * velocity damping toward the target's velocity: `−k_v (v − v_g)`;
+//! * inter-drone repulsion uses its own range `d0_drone` (default 40 m): a single
+//!   200 m range would fight a formation spaced at tens of metres (SPEC.md §3).
+//!
+//! Total: `a = F_att + Σ_obstacles F_rep + Σ_neighbours F_rep + F_damp + F_swirl`,
+//! then clipped to a_max by the simulator.
+//!
+//! # Local minima
+//! A drone whose goal lies exactly behind a cylinder sees attraction and repulsion
+//! cancel on the axis (the classic APF local minimum). fsapio adds a small tangential
+//! "swirl" to each obstacle's repulsion, `k_swirl |F_rep| (ẑ × n̂)` signed so that it
+//! turns the drone around the side its target lies on (+ on exact symmetry): a
+//! documented remedy that is not the gradient of any potential. Set `swirl = 0` for
+//! the pure field; the simulator reports drones that stall far from their targets
+//! (metric `stalled`).
+//!
+//! Adaptive gains (FSA, SPEC.md §3): `k_r^i = k_r (1 + α s_i)`,
+//! `k_a^i = k_a (1 − β s_i)` for the safety score s_i ∈ [0, 1] (the paper's
+//! `k_a (1 − β)` ignores the score, contradicting its own Table 1).
+
+use crate::indicators::MIN_DISTANCE;
+use crate::math::Vector;
+use crate::neighbors::Neighbor;
+use crate::obstacles::ObstacleField;
+
+/// APF gains and ranges; defaults are the paper's Table 2 plus documented choices.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ApfParams {
+    /// Attraction gain k_a, m/s² (paper: 5).
+    pub k_a: f64,
+    /// Repulsion gain k_r, m/s² (paper: 15).
+    pub k_r: f64,
+    /// Obstacle repulsion range d0, m (paper: 200).
+    pub d0: f64,
+    /// Inter-drone repulsion range, m (fsapio: 40).
+    pub d0_drone: f64,
+    /// Attraction length L, m: the field is linear within L of the target, conical beyond (fsapio: 50).
+    pub attraction_length: f64,
+    /// Velocity damping k_v, 1/s (fsapio: 0.9; the spring k_a/L = 0.1 s⁻² is critically
+    /// damped at 0.63, so this is slightly over-damped: no overshoot into neighbours).
+    pub k_v: f64,
+    /// Tangential swirl around obstacles, as a fraction of the repulsion (fsapio: 0.5).
+    pub swirl: f64,
+    /// Score sensitivity of the repulsion gain α (paper: 0.75).
+    pub alpha: f64,
+    /// Score sensitivity of the attraction gain β (paper: 0.75).
+    pub beta: f64,
+}
+
+impl Default for ApfParams {
+    fn default() -> Self {
+        Self {
+            k_a: 5.0,
+            k_r: 15.0,
+            d0: 200.0,
+            d0_drone: 40.0,
+            attraction_length: 50.0,
+            k_v: 0.9,
+            swirl: 0.5,
+            alpha: 0.75,
+            beta: 0.75,
+        }
+    }
+}
+
+/// The gains applied to one drone.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Gains {
+    /// Attraction gain, m/s².
+    pub k_a: f64,
+    /// Repulsion gain, m/s².
+    pub k_r: f64,
+}
+
+impl ApfParams {
+    /// The fixed gains of plain APF.
+    pub fn fixed_gains(&self) -> Gains {
+        Gains { k_a: self.k_a, k_r: self.k_r }
+    }
+
+    /// The adaptive gains for safety score `s` ∈ [0, 1].
+    pub fn adaptive_gains(&self, s: f64) -> Gains {
+        Gains { k_a: self.k_a * (1.0 - self.beta * s), k_r: self.k_r * (1.0 + self.alpha * s) }
+    }
+}
+
+/// Magnitude of the repulsion at distance `d` for range `d0` and gain `k_r`:
+/// `k_r (1/ρ − 1)/ρ²`, ρ = max(d, 0.1 m)/d0; 0 for d ≥ d0.
+pub fn repulsion_magnitude(d: f64, d0: f64, k_r: f64) -> f64 {
+    if d >= d0 {
+        return 0.0;
+    }
+    let rho = d.max(MIN_DISTANCE) / d0;
+    k_r * (1.0 / rho - 1.0) / (rho * rho)
+}
+
+/// The repulsive potential `½ k_r d0 (1/ρ − 1)²` (ρ < 1; 0 beyond), whose negative
+/// gradient is [`repulsion_magnitude`] along ∇d. In (m/s²)·m.
+pub fn repulsion_potential(d: f64, d0: f64, k_r: f64) -> f64 {
+    if d >= d0 {
+        return 0.0;
+    }
+    let rho = d.max(MIN_DISTANCE) / d0;
+    0.5 * k_r * d0 * (1.0 / rho - 1.0).powi(2)
+}
+
+/// Conical-quadratic attraction toward the target: `−k_a e/L` within L, `−k_a ê` beyond.
+pub fn attraction(offset_from_target: &Vector, k_a: f64, length: f64) -> Vector {
+    let distance = offset_from_target.norm();
+    if distance <= length {
+        -offset_from_target * (k_a / length)
+    } else {
+        -offset_from_target * (k_a / distance)
+    }
+}
+
+/// The attraction potential matching [`attraction`].
+pub fn attraction_potential(offset_from_target: &Vector, k_a: f64, length: f64) -> f64 {
+    let distance = offset_from_target.norm();
+    if distance <= length {
+        0.5 * k_a / length * distance * distance
+    } else {
+        k_a * (distance - 0.5 * length)
+    }
+}
+
+/// Everything the field of drone i depends on.
+#[derive(Debug, Clone, Copy)]
+pub struct DroneState<'a> {
+    /// Index i.
+    pub index: usize,
+    /// All positions, m.
+    pub positions: &'a [Vector],
+    /// Drone i's velocity, m/s.
+    pub velocity: Vector,
+    /// Drone i's target (slot) position, m.
+    pub target: Vector,
+    /// The target's velocity, m/s.
+    pub target_velocity: Vector,
+}
+
+/// The APF acceleration of one drone (before the a_max clip), m/s².
+pub fn apf_acceleration(
+    state: &DroneState<'_>,
+    neighbours: &[Neighbor],
+    obstacles: &ObstacleField,
+    params: &ApfParams,
+    gains: Gains,
+) -> Vector {
+    let p = state.positions[state.index];
+    let offset = p - state.target;
+    let mut a = attraction(&offset, gains.k_a, params.attraction_length);
+    a -= (state.velocity - state.target_velocity) * params.k_v;
+    let to_target = state.target - p;
+    obstacles.for_each_within(&p, params.d0, |_, proximity| {
+        let magnitude = repulsion_magnitude(proximity.clearance, params.d0, gains.k_r);
+        a += proximity.outward * magnitude;
+        if params.swirl > 0.0 {
+            let tangent = Vector::z().cross(&proximity.outward);
+            let side = if tangent.dot(&to_target) >= 0.0 { 1.0 } else { -1.0 };
+            a += tangent * (side * params.swirl * magnitude);
+        }
+    });
+    let d0 = params.d0_drone;
+    for nb in neighbours {
+        if nb.distance_squared >= d0 * d0 {
+            continue;
+        }
+        let d = nb.distance_squared.sqrt();
+        if d > 0.0 {
+            let away = (p - state.positions[nb.index]) / d;
+            a += away * repulsion_magnitude(d, d0, gains.k_r);
+        }
+    }
+    a
+}
+
+/// The total potential of drone i (attraction + obstacle and neighbour repulsion; no
+/// damping or swirl), whose negative gradient in p_i is the conservative part of
+/// [`apf_acceleration`]. Used to test the field by finite differences.
+pub fn apf_potential(
+    state: &DroneState<'_>,
+    obstacles: &ObstacleField,
+    params: &ApfParams,
+    gains: Gains,
+) -> f64 {
+    let p = state.positions[state.index];
+    let mut u = attraction_potential(&(p - state.target), gains.k_a, params.attraction_length);
+    for obstacle in obstacles.obstacles() {
+        u += repulsion_potential(obstacle.proximity(&p).clearance, params.d0, gains.k_r);
+    }
+    for (j, q) in state.positions.iter().enumerate() {
+        if j != state.index {
+            u += repulsion_potential((p - q).norm(), params.d0_drone, gains.k_r);
+        }
+    }
+    u
+}

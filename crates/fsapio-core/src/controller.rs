@@ -1,0 +1,148 @@
+//! The controller interface every method plugs into, and the APF controllers.
+//!
+//! A [`Controller`] maps the state of one step to an acceleration command for every
+//! drone; the simulator clips it to a_max and integrates. Controllers see the
+//! neighbour lists, obstacles, targets and the safety scores and zones the simulator
+//! computed with the scenario's frozen [`crate::SafetyModel`], and get a seeded random
+//! stream, so optimiser-based controllers (PSO, PIO, FSA-PIO) and user-written ones
+//! need no change to the simulator.
+
+use crate::apf::{apf_acceleration, ApfParams, DroneState, Gains};
+use crate::error::{FsapioError, Result};
+use crate::math::Vector;
+use crate::neighbors::NeighborLists;
+use crate::obstacles::ObstacleField;
+use crate::zones::Zone;
+use rand_chacha::ChaCha8Rng;
+use rayon::prelude::*;
+
+/// Above this many drones a controller's per-drone work runs in parallel.
+pub const PARALLEL_MIN: usize = 1024;
+
+/// What a controller sees at one step.
+#[derive(Debug, Clone, Copy)]
+pub struct StepContext<'a> {
+    /// Simulation time, s.
+    pub time: f64,
+    /// Time step Δt, s.
+    pub dt: f64,
+    /// Positions, m.
+    pub positions: &'a [Vector],
+    /// Velocities, m/s.
+    pub velocities: &'a [Vector],
+    /// Target (slot) positions, m.
+    pub targets: &'a [Vector],
+    /// Target velocities, m/s.
+    pub target_velocities: &'a [Vector],
+    /// Neighbours within the perception radius.
+    pub neighbors: &'a NeighborLists,
+    /// The obstacles.
+    pub obstacles: &'a ObstacleField,
+    /// Safety scores in [0, 1] (frozen frame).
+    pub scores: &'a [f64],
+    /// Zones of the scores.
+    pub zones: &'a [Zone],
+}
+
+impl StepContext<'_> {
+    /// Drone i's state for the potential field.
+    pub fn drone(&self, index: usize) -> DroneState<'_> {
+        DroneState {
+            index,
+            positions: self.positions,
+            velocity: self.velocities[index],
+            target: self.targets[index],
+            target_velocity: self.target_velocities[index],
+        }
+    }
+}
+
+/// A collision-avoidance method.
+pub trait Controller: Send + Sync {
+    /// The registered name ("apf", "fsa-apf", …).
+    fn name(&self) -> &str;
+    /// Writes the commanded acceleration (m/s², before the a_max clip) of every drone
+    /// into `out` (length N). `rng` is this run's controller stream.
+    fn accelerations(&self, ctx: &StepContext<'_>, rng: &mut ChaCha8Rng, out: &mut [Vector]);
+}
+
+/// Runs `per_drone` for every drone, in parallel above [`PARALLEL_MIN`] drones.
+pub fn for_each_drone(out: &mut [Vector], per_drone: impl Fn(usize) -> Vector + Sync + Send) {
+    if out.len() >= PARALLEL_MIN {
+        out.par_iter_mut().enumerate().for_each(|(i, a)| *a = per_drone(i));
+    } else {
+        out.iter_mut().enumerate().for_each(|(i, a)| *a = per_drone(i));
+    }
+}
+
+/// Plain APF with fixed gains: the score is computed (for the metrics) but not used.
+#[derive(Debug, Clone, Default)]
+pub struct Apf {
+    /// Field parameters.
+    pub params: ApfParams,
+}
+
+impl Controller for Apf {
+    fn name(&self) -> &str {
+        "apf"
+    }
+
+    fn accelerations(&self, ctx: &StepContext<'_>, _rng: &mut ChaCha8Rng, out: &mut [Vector]) {
+        let gains = self.params.fixed_gains();
+        for_each_drone(out, |i| {
+            apf_acceleration(&ctx.drone(i), ctx.neighbors.of(i), ctx.obstacles, &self.params, gains)
+        });
+    }
+}
+
+/// FSA-APF: safety score → zone → adaptive gains (no optimiser).
+///
+/// `k_r^i = k_r (1 + α s)`, `k_a^i = k_a (1 − β s)` with s the drone's score, except in
+/// the high-risk zone where s = 1 is used: repulsion maximised, attraction
+/// suppressed (the paper's Table 1). Safe and alert drones use their own score.
+#[derive(Debug, Clone, Default)]
+pub struct FsaApf {
+    /// Field parameters.
+    pub params: ApfParams,
+}
+
+impl FsaApf {
+    /// The gains for a drone with score `s` in zone `zone`.
+    pub fn gains(&self, s: f64, zone: Zone) -> Gains {
+        match zone {
+            Zone::HighRisk => self.params.adaptive_gains(1.0),
+            Zone::Safe | Zone::Alert => self.params.adaptive_gains(s),
+        }
+    }
+}
+
+impl Controller for FsaApf {
+    fn name(&self) -> &str {
+        "fsa-apf"
+    }
+
+    fn accelerations(&self, ctx: &StepContext<'_>, _rng: &mut ChaCha8Rng, out: &mut [Vector]) {
+        for_each_drone(out, |i| {
+            let gains = self.gains(ctx.scores[i], ctx.zones[i]);
+            apf_acceleration(&ctx.drone(i), ctx.neighbors.of(i), ctx.obstacles, &self.params, gains)
+        });
+    }
+}
+
+/// The names [`controller_by_name`] knows.
+pub const CONTROLLER_NAMES: [&str; 2] = ["apf", "fsa-apf"];
+
+/// A registered controller with the given APF parameters.
+pub fn controller_by_name(name: &str, params: ApfParams) -> Result<Box<dyn Controller>> {
+    match name {
+        "apf" => Ok(Box::new(Apf { params })),
+        "fsa-apf" => Ok(Box::new(FsaApf { params })),
+        _ => Err(FsapioError::Invalid {
+            name: "controller",
+            problem: format!(
+                "unknown controller {name:?}; the controllers are {}",
+                CONTROLLER_NAMES.join(", ")
+            ),
+        }),
+    }
+}

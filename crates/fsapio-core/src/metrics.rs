@@ -1,0 +1,309 @@
+//! Per-run metrics (SPEC.md §6), accumulated step by step.
+//!
+//! | metric | definition |
+//! |--------|-----------|
+//! | `collisions` | entries (rising edges) of a pair into collision: drone–drone separation < 2 r_body, or drone–obstacle clearance < r_body |
+//! | `conflicts` | entries of a pair into conflict: separation < `conflict_distance`, or clearance < `obstacle_conflict_distance` |
+//! | `drone_conflicts`, `obstacle_conflicts` | the two parts of `conflicts` |
+//! | `min_separation` | smallest drone–drone distance over the run, m (pairs beyond R are not seen: R if none ever came within R) |
+//! | `min_obstacle_clearance` | smallest drone–obstacle clearance, m (R if none came within R, or no obstacles) |
+//! | `arrival_time` | first time every drone is within `arrival_tolerance` of its final target, s (the run's duration if never; see `arrived_fraction`) |
+//! | `arrived_fraction` | fraction of drones within `arrival_tolerance` of their final targets at the end |
+//! | `path_length` | mean over drones of the flown distance, m |
+//! | `formation_error` | mean over steps and drones of the distance to the slot, m |
+//! | `approach_rate` … `clustering`, `safety_score` | time averages (over steps and drones) of the Table 3 columns |
+//! | `zone_safe`, `zone_alert`, `zone_high_risk` | fraction of drone-steps in each zone |
+//! | `order`, `safety`, `union`, `algebraic_connectivity` | SwarmLab's swarm metrics ([`crate::swarm_metrics`]), time averages over sampled steps |
+//! | `stalled` | drones stalled at the end of the run: slower than 0.5 m/s while more than 4 × `arrival_tolerance` from their target for the last 5 s or more (stuck in an APF local minimum — reported, not hidden; a drone that stalls and escapes is not counted) |
+//!
+//! The first step observed is the initial state. The swarm metrics are sampled every
+//! `swarm_metrics_every` steps; `algebraic_connectivity` (dense O(N³)) only for
+//! N ≤ 2 000, and is absent from the result for larger swarms.
+
+use crate::indicators::Indicators;
+use crate::math::Vector;
+use crate::neighbors::NeighborLists;
+use crate::obstacles::ObstacleField;
+use crate::swarm_metrics;
+use crate::zones::Zone;
+use std::collections::BTreeMap;
+
+/// Thresholds of the metrics, m (defaults documented in [`Default`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MetricThresholds {
+    /// Drone body radius r_body (default 1 m): collisions at 2 r_body (drone–drone) and r_body (obstacle).
+    pub body_radius: f64,
+    /// Drone–drone conflict distance (default 15 m).
+    pub conflict_distance: f64,
+    /// Drone–obstacle conflict clearance (default 10 m).
+    pub obstacle_conflict_distance: f64,
+    /// Arrival tolerance (default 10 m).
+    pub arrival_tolerance: f64,
+}
+
+impl Default for MetricThresholds {
+    fn default() -> Self {
+        Self {
+            body_radius: 1.0,
+            conflict_distance: 15.0,
+            obstacle_conflict_distance: 10.0,
+            arrival_tolerance: 10.0,
+        }
+    }
+}
+
+/// Sample the swarm metrics every this many steps.
+const SWARM_METRICS_EVERY: usize = 10;
+/// Largest N for which the algebraic connectivity is computed.
+const CONNECTIVITY_MAX_N: usize = 2000;
+/// Stall detection: speed below this (m/s) ...
+const STALL_SPEED: f64 = 0.5;
+/// ... for this long (s).
+const STALL_TIME: f64 = 5.0;
+
+/// One step as the metrics see it.
+#[derive(Debug, Clone, Copy)]
+pub struct StepObservation<'a> {
+    /// Time, s.
+    pub time: f64,
+    /// Positions, m.
+    pub positions: &'a [Vector],
+    /// Velocities, m/s.
+    pub velocities: &'a [Vector],
+    /// Current targets, m.
+    pub targets: &'a [Vector],
+    /// Neighbours within R.
+    pub neighbors: &'a NeighborLists,
+    /// Obstacles.
+    pub obstacles: &'a ObstacleField,
+    /// Indicators of the step.
+    pub indicators: &'a Indicators,
+    /// Scores of the step.
+    pub scores: &'a [f64],
+    /// Zones of the step.
+    pub zones: &'a [Zone],
+}
+
+/// Accumulates the metrics of one run.
+#[derive(Debug, Clone)]
+pub struct MetricsAccumulator {
+    thresholds: MetricThresholds,
+    perception_radius: f64,
+    final_targets: Vec<Vector>,
+    steps: usize,
+    previous_positions: Vec<Vector>,
+    path_length: Vec<f64>,
+    collision_pairs: Vec<(usize, usize)>,
+    conflict_pairs: Vec<(usize, usize)>,
+    collisions: usize,
+    drone_conflicts: usize,
+    obstacle_conflicts: usize,
+    min_separation: f64,
+    min_clearance: f64,
+    arrival_time: Option<f64>,
+    last_time: f64,
+    sums: BTreeMap<&'static str, f64>,
+    swarm_samples: usize,
+    stall_started: Vec<Option<f64>>,
+}
+
+/// Pair key: drone–drone (i, j) with i < j; drone–obstacle (i, N + k).
+fn pair(i: usize, j: usize) -> (usize, usize) {
+    (i.min(j), i.max(j))
+}
+
+/// The pairs of `current` that were not in `previous` (a rising edge each);
+/// `previous` (sorted) becomes `current`.
+fn entered(previous: &mut Vec<(usize, usize)>, mut current: Vec<(usize, usize)>) -> Vec<(usize, usize)> {
+    current.sort_unstable();
+    current.dedup();
+    let new = current.iter().copied().filter(|p| previous.binary_search(p).is_err()).collect();
+    *previous = current;
+    new
+}
+
+impl MetricsAccumulator {
+    /// A fresh accumulator for `final_targets.len()` drones.
+    pub fn new(thresholds: MetricThresholds, perception_radius: f64, final_targets: Vec<Vector>) -> Self {
+        let n = final_targets.len();
+        Self {
+            thresholds,
+            perception_radius,
+            final_targets,
+            steps: 0,
+            previous_positions: Vec::new(),
+            path_length: vec![0.0; n],
+            collision_pairs: Vec::new(),
+            conflict_pairs: Vec::new(),
+            collisions: 0,
+            drone_conflicts: 0,
+            obstacle_conflicts: 0,
+            min_separation: perception_radius,
+            min_clearance: perception_radius,
+            arrival_time: None,
+            last_time: 0.0,
+            sums: BTreeMap::new(),
+            swarm_samples: 0,
+            stall_started: vec![None; n],
+        }
+    }
+
+    fn add(&mut self, key: &'static str, value: f64) {
+        *self.sums.entry(key).or_insert(0.0) += value;
+    }
+
+    /// Takes one step into account.
+    pub fn observe(&mut self, step: &StepObservation<'_>) {
+        let n = step.positions.len();
+        let t = self.thresholds;
+        let mut collision_now = Vec::new();
+        let mut conflict_now = Vec::new();
+        for i in 0..n {
+            for nb in step.neighbors.of(i) {
+                let d = nb.distance_squared.sqrt();
+                self.min_separation = self.min_separation.min(d);
+                if d < 2.0 * t.body_radius {
+                    collision_now.push(pair(i, nb.index));
+                }
+                if d < t.conflict_distance {
+                    conflict_now.push(pair(i, nb.index));
+                }
+            }
+            let range = self.perception_radius.max(t.obstacle_conflict_distance);
+            let mut min_clearance = self.min_clearance;
+            step.obstacles.for_each_within(&step.positions[i], range, |k, proximity| {
+                min_clearance = min_clearance.min(proximity.clearance);
+                if proximity.clearance < t.body_radius {
+                    collision_now.push((i, n + k));
+                }
+                if proximity.clearance < t.obstacle_conflict_distance {
+                    conflict_now.push((i, n + k));
+                }
+            });
+            self.min_clearance = min_clearance;
+        }
+        self.collisions += entered(&mut self.collision_pairs, collision_now).len();
+        let new_conflicts = entered(&mut self.conflict_pairs, conflict_now);
+        let drone_pairs = new_conflicts.iter().filter(|p| p.1 < n).count();
+        self.drone_conflicts += drone_pairs;
+        self.obstacle_conflicts += new_conflicts.len() - drone_pairs;
+
+        if !self.previous_positions.is_empty() {
+            for (length, (p, q)) in
+                self.path_length.iter_mut().zip(step.positions.iter().zip(&self.previous_positions))
+            {
+                *length += (p - q).norm();
+            }
+        }
+        self.previous_positions.clear();
+        self.previous_positions.extend_from_slice(step.positions);
+
+        self.last_time = step.time;
+        for i in 0..n {
+            let far = (step.positions[i] - step.targets[i]).norm() > 4.0 * t.arrival_tolerance;
+            if step.velocities[i].norm() < STALL_SPEED && far {
+                self.stall_started[i].get_or_insert(step.time);
+            } else {
+                self.stall_started[i] = None;
+            }
+        }
+        if self.arrival_time.is_none() && self.all_arrived(step.positions) {
+            self.arrival_time = Some(step.time);
+        }
+
+        let per_drone = 1.0 / n.max(1) as f64;
+        let formation_error: f64 =
+            step.positions.iter().zip(step.targets).map(|(p, g)| (p - g).norm()).sum::<f64>() * per_drone;
+        self.add("formation_error", formation_error);
+        let ind = step.indicators;
+        for (name, column) in [
+            ("approach_rate", &ind.approach_rate),
+            ("potential_energy", &ind.potential_energy),
+            ("max_repulsive_force", &ind.max_repulsive_force),
+            ("weighted_degree", &ind.weighted_degree),
+            ("strength", &ind.strength),
+            ("clustering", &ind.clustering),
+        ] {
+            self.add(name, column.iter().sum::<f64>() * per_drone);
+        }
+        self.add("safety_score", step.scores.iter().sum::<f64>() * per_drone);
+        for (name, zone) in
+            [("zone_safe", Zone::Safe), ("zone_alert", Zone::Alert), ("zone_high_risk", Zone::HighRisk)]
+        {
+            self.add(name, step.zones.iter().filter(|z| **z == zone).count() as f64 * per_drone);
+        }
+        if self.steps % SWARM_METRICS_EVERY == 0 {
+            self.swarm_samples += 1;
+            self.add("order", swarm_metrics::order(step.velocities));
+            self.add("safety", swarm_metrics::safety(step.positions, 2.0 * t.body_radius));
+            self.add("union", swarm_metrics::union(step.neighbors));
+            if n <= CONNECTIVITY_MAX_N {
+                self.add("algebraic_connectivity", swarm_metrics::algebraic_connectivity(step.neighbors));
+            }
+        }
+        self.steps += 1;
+    }
+
+    fn all_arrived(&self, positions: &[Vector]) -> bool {
+        positions
+            .iter()
+            .zip(&self.final_targets)
+            .all(|(p, g)| (p - g).norm() <= self.thresholds.arrival_tolerance)
+    }
+
+    /// The metrics, by name (see the module docs). Every value is finite.
+    pub fn finish(&self) -> BTreeMap<String, f64> {
+        let n = self.final_targets.len();
+        let mut out = BTreeMap::new();
+        let steps = self.steps.max(1) as f64;
+        let swarm = self.swarm_samples.max(1) as f64;
+        for (name, sum) in &self.sums {
+            let per = if ["order", "safety", "union", "algebraic_connectivity"].contains(name) {
+                swarm
+            } else {
+                steps
+            };
+            out.insert(name.to_string(), sum / per);
+        }
+        let arrived = if self.previous_positions.is_empty() {
+            0
+        } else {
+            self.previous_positions
+                .iter()
+                .zip(&self.final_targets)
+                .filter(|(p, g)| (*p - *g).norm() <= self.thresholds.arrival_tolerance)
+                .count()
+        };
+        let count = |x: usize| x as f64;
+        out.insert("collisions".into(), count(self.collisions));
+        out.insert("conflicts".into(), count(self.drone_conflicts + self.obstacle_conflicts));
+        out.insert("drone_conflicts".into(), count(self.drone_conflicts));
+        out.insert("obstacle_conflicts".into(), count(self.obstacle_conflicts));
+        out.insert("min_separation".into(), self.min_separation);
+        out.insert("min_obstacle_clearance".into(), self.min_clearance);
+        out.insert("arrival_time".into(), self.arrival_time.unwrap_or(self.last_time));
+        out.insert("arrived_fraction".into(), count(arrived) / count(n.max(1)));
+        out.insert("path_length".into(), self.path_length.iter().sum::<f64>() / count(n.max(1)));
+        let stalled = self
+            .stall_started
+            .iter()
+            .flatten()
+            .filter(|since| self.last_time - **since >= STALL_TIME)
+            .count();
+        out.insert("stalled".into(), count(stalled));
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::entered;
+
+    #[test]
+    fn a_conflict_entered_twice_counts_twice() {
+        let mut previous = Vec::new();
+        let steps = [vec![(0, 1)], vec![(0, 1)], vec![], vec![(0, 1), (0, 1)], vec![(2, 3)]];
+        let counts: Vec<usize> = steps.into_iter().map(|now| entered(&mut previous, now).len()).collect();
+        assert_eq!(counts, vec![1, 0, 0, 1, 1]);
+    }
+}

@@ -1,0 +1,317 @@
+//! The simulation engine: assess → control → clip → integrate, step after step.
+//!
+//! Per step (Δt):
+//! 1. neighbour lists within R (grid: O(N k)), the indicators (plus the obstacle
+//!    columns when the world has obstacles), the safety score in the frozen frame
+//!    and the zones;
+//! 2. the controller's accelerations, clipped `a ← a·min(1, a_max/|a|)`;
+//! 3. double integrator `v ← clip(v + a Δt, v_max)`, `p ← p + v Δt`;
+//! 4. the targets advance with their leaders; metrics observe the new state.
+//!
+//! # The frozen frame
+//! Unless given one, a simulation calibrates its [`SafetyModel`] with
+//! [`calibrate`]: a plain-APF run of the same scenario whose indicator rows (every
+//! drone, every [`CALIBRATION_EVERY`]-th step) are pooled and fitted. It is
+//! deterministic (APF uses no randomness) and, because the frame does not depend on
+//! the controller under test, scores of different controllers are comparable:
+//! `compare` calibrates once per scenario and passes the frame to every run.
+
+use crate::controller::{Apf, Controller, StepContext};
+use crate::error::Result;
+use crate::guidance::Guidance;
+use crate::indicators::{indicators_from_neighbors, Indicators};
+use crate::math::Vector;
+use crate::matrix::RowMajorView;
+use crate::metrics::{MetricsAccumulator, StepObservation};
+use crate::neighbors::NeighborLists;
+use crate::obstacles::{obstacle_indicators, ObstacleField};
+use crate::safety_model::SafetyModel;
+use crate::scenario::Scenario;
+use crate::zones::{Zone, ZoneThresholds};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use std::collections::BTreeMap;
+
+/// Calibration samples every this many steps.
+pub const CALIBRATION_EVERY: usize = 10;
+
+/// Clips a vector's norm: `x·min(1, limit/|x|)`.
+pub fn clip_norm(x: Vector, limit: f64) -> Vector {
+    let norm = x.norm();
+    if norm > limit {
+        x * (limit / norm)
+    } else {
+        x
+    }
+}
+
+/// What a run recorded (every `record_every`-th step, the initial state included).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Recording {
+    /// Times, s (T).
+    pub times: Vec<f64>,
+    /// Positions, row-major (T, N, 3), m.
+    pub positions: Vec<f64>,
+    /// Velocities, row-major (T, N, 3), m/s.
+    pub velocities: Vec<f64>,
+    /// Scores (T, N).
+    pub scores: Vec<f64>,
+    /// Zone codes (T, N).
+    pub zones: Vec<i8>,
+    /// Indicator rows (T, N, M).
+    pub indicators: Vec<f64>,
+    /// M, the number of indicator columns.
+    pub n_indicators: usize,
+}
+
+/// A run's recording and metrics.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SimOutput {
+    /// The recorded arrays.
+    pub recording: Recording,
+    /// The metrics by name.
+    pub metrics: BTreeMap<String, f64>,
+    /// The frame the scores were computed in.
+    pub safety_model: SafetyModel,
+}
+
+/// A running simulation.
+pub struct Simulation<'c> {
+    scenario: Scenario,
+    controller: &'c dyn Controller,
+    model: SafetyModel,
+    field: ObstacleField,
+    guidance: Guidance,
+    thresholds: ZoneThresholds,
+    rng: ChaCha8Rng,
+    step_index: usize,
+    time: f64,
+    positions: Vec<Vector>,
+    velocities: Vec<Vector>,
+    targets: Vec<Vector>,
+    target_velocities: Vec<Vector>,
+    accelerations: Vec<Vector>,
+    neighbors: NeighborLists,
+    indicators: Indicators,
+    rows: Vec<f64>,
+    scores: Vec<f64>,
+    zones: Vec<Zone>,
+    metrics: MetricsAccumulator,
+}
+
+impl<'c> Simulation<'c> {
+    /// Starts a simulation of a validated copy of `scenario` under `controller`;
+    /// `model` is the frozen frame (calibrated with [`calibrate`] when `None`); `seed`
+    /// seeds the controller's random stream.
+    pub fn new(
+        scenario: &Scenario,
+        controller: &'c dyn Controller,
+        model: Option<SafetyModel>,
+        seed: u64,
+    ) -> Result<Self> {
+        scenario.validate()?;
+        let model = match model {
+            Some(model) => model,
+            None => calibrate(scenario)?,
+        };
+        let n = scenario.positions.len();
+        let field = ObstacleField::new(scenario.obstacle_list()?);
+        let guidance = Guidance::new(scenario.groups.clone());
+        let mut targets = vec![Vector::zeros(); n];
+        let mut target_velocities = vec![Vector::zeros(); n];
+        guidance.targets_at(0.0, &mut targets, &mut target_velocities);
+        let metrics = MetricsAccumulator::new(
+            scenario.metrics,
+            scenario.safety.indicators.perception_radius,
+            guidance.final_targets(n),
+        );
+        let mut sim = Self {
+            thresholds: ZoneThresholds::new(scenario.safety.theta1, scenario.safety.theta2)?,
+            scenario: scenario.clone(),
+            controller,
+            model,
+            field,
+            guidance,
+            rng: ChaCha8Rng::seed_from_u64(seed),
+            step_index: 0,
+            time: 0.0,
+            positions: scenario.positions.clone(),
+            velocities: scenario.velocities.clone(),
+            targets,
+            target_velocities,
+            accelerations: vec![Vector::zeros(); n],
+            neighbors: NeighborLists::default(),
+            indicators: Indicators::default(),
+            rows: Vec::new(),
+            scores: Vec::new(),
+            zones: Vec::new(),
+            metrics,
+        };
+        sim.assess();
+        sim.observe();
+        Ok(sim)
+    }
+
+    /// Neighbour lists, indicators, scores and zones of the current state.
+    fn assess(&mut self) {
+        let params = &self.scenario.safety.indicators;
+        self.neighbors =
+            NeighborLists::build(&self.positions, params.perception_radius, params.max_neighbors);
+        self.indicators =
+            indicators_from_neighbors(&self.positions, &self.velocities, &self.neighbors, params);
+        self.rows = indicator_rows(&self.indicators, &self.positions, &self.field, params);
+        let m = self.model.n_features;
+        let mut scratch = vec![0.0; m];
+        self.scores =
+            self.rows.chunks_exact(m).map(|row| self.model.score_row_with(row, &mut scratch)).collect();
+        self.zones = self.scores.iter().map(|&s| self.thresholds.classify(s)).collect();
+    }
+
+    fn observe(&mut self) {
+        self.metrics.observe(&StepObservation {
+            time: self.time,
+            positions: &self.positions,
+            velocities: &self.velocities,
+            targets: &self.targets,
+            neighbors: &self.neighbors,
+            obstacles: &self.field,
+            indicators: &self.indicators,
+            scores: &self.scores,
+            zones: &self.zones,
+        });
+    }
+
+    /// Advances one time step Δt.
+    pub fn step(&mut self) {
+        let sim = self.scenario.sim;
+        let ctx = StepContext {
+            time: self.time,
+            dt: sim.dt,
+            positions: &self.positions,
+            velocities: &self.velocities,
+            targets: &self.targets,
+            target_velocities: &self.target_velocities,
+            neighbors: &self.neighbors,
+            obstacles: &self.field,
+            scores: &self.scores,
+            zones: &self.zones,
+        };
+        self.controller.accelerations(&ctx, &mut self.rng, &mut self.accelerations);
+        for ((p, v), a) in self.positions.iter_mut().zip(&mut self.velocities).zip(&self.accelerations) {
+            let a = clip_norm(*a, sim.a_max);
+            *v = clip_norm(*v + a * sim.dt, sim.v_max);
+            *p += *v * sim.dt;
+        }
+        self.step_index += 1;
+        self.time = self.step_index as f64 * sim.dt;
+        self.guidance.targets_at(self.time, &mut self.targets, &mut self.target_velocities);
+        self.assess();
+        self.observe();
+    }
+
+    /// Number of steps of the scenario's duration.
+    pub fn total_steps(&self) -> usize {
+        (self.scenario.sim.duration / self.scenario.sim.dt).round() as usize
+    }
+
+    /// Positions, m.
+    pub fn positions(&self) -> &[Vector] {
+        &self.positions
+    }
+
+    /// Velocities, m/s.
+    pub fn velocities(&self) -> &[Vector] {
+        &self.velocities
+    }
+
+    /// Current scores.
+    pub fn scores(&self) -> &[f64] {
+        &self.scores
+    }
+
+    /// Current indicator rows (N × M, row-major).
+    pub fn indicator_rows(&self) -> &[f64] {
+        &self.rows
+    }
+
+    /// Time, s.
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    fn record(&self, recording: &mut Recording) {
+        recording.times.push(self.time);
+        recording.positions.extend(self.positions.iter().flat_map(|p| [p.x, p.y, p.z]));
+        recording.velocities.extend(self.velocities.iter().flat_map(|v| [v.x, v.y, v.z]));
+        recording.scores.extend_from_slice(&self.scores);
+        recording.zones.extend(self.zones.iter().map(|z| z.code()));
+        recording.indicators.extend_from_slice(&self.rows);
+    }
+
+    /// Runs to the scenario's duration, recording every `record_every`-th step (≥ 1).
+    pub fn run(mut self, record_every: usize) -> SimOutput {
+        let every = record_every.max(1);
+        let mut recording = Recording { n_indicators: self.model.n_features, ..Recording::default() };
+        self.record(&mut recording);
+        for _ in 0..self.total_steps() {
+            self.step();
+            if self.step_index % every == 0 {
+                self.record(&mut recording);
+            }
+        }
+        SimOutput { recording, metrics: self.metrics.finish(), safety_model: self.model }
+    }
+}
+
+/// The indicator rows (N × M): the eight drone–drone indicators, then the two
+/// obstacle columns when the world has obstacles.
+pub fn indicator_rows(
+    indicators: &Indicators,
+    positions: &[Vector],
+    field: &ObstacleField,
+    params: &crate::IndicatorParams,
+) -> Vec<f64> {
+    let mut rows = indicators.matrix().data;
+    if field.is_empty() {
+        return rows;
+    }
+    let (energy, force) = obstacle_indicators(positions, field, params);
+    let base = crate::INDICATOR_NAMES.len();
+    let mut out = Vec::with_capacity(positions.len() * (base + 2));
+    for (i, row) in rows.chunks_exact(base).enumerate() {
+        out.extend_from_slice(row);
+        out.push(energy[i]);
+        out.push(force[i]);
+    }
+    rows = out;
+    rows
+}
+
+/// Fits the scenario's frozen frame on a plain-APF run of it (see the module docs).
+pub fn calibrate(scenario: &Scenario) -> Result<SafetyModel> {
+    scenario.validate()?;
+    let n = scenario.positions.len();
+    let m = crate::INDICATOR_NAMES.len() + if scenario.obstacles.is_empty() { 0 } else { 2 };
+    // A placeholder frame: APF ignores scores, so any frame gives the same trajectory.
+    let placeholder = SafetyModel::fit(RowMajorView::new(&vec![0.0; 2 * m], 2, m)?, 0.9)?;
+    let apf = Apf { params: scenario.apf };
+    let mut sim = Simulation::new(scenario, &apf, Some(placeholder), 0)?;
+    let mut pooled = sim.rows.clone();
+    for _ in 0..sim.total_steps() {
+        sim.step();
+        if sim.step_index % CALIBRATION_EVERY == 0 {
+            pooled.extend_from_slice(&sim.rows);
+        }
+    }
+    SafetyModel::fit(
+        RowMajorView::new(&pooled, pooled.len() / m.max(1), m)?,
+        scenario.safety.variance_threshold,
+    )
+    .map_err(|e| match e {
+        crate::FsapioError::Invalid { .. } if n < 2 => crate::FsapioError::Invalid {
+            name: "scenario",
+            problem: "the safety frame needs at least 2 drones".into(),
+        },
+        other => other,
+    })
+}

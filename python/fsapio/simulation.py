@@ -1,0 +1,90 @@
+"""Running a scenario: :func:`simulate` and its :class:`SimResult`."""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import NDArray
+
+from fsapio import _fsapio
+from fsapio.safety import SafetyModel
+from fsapio.scenario import Scenario
+
+#: The controllers :func:`simulate` knows.
+CONTROLLER_NAMES: tuple[str, ...] = tuple(_fsapio.CONTROLLER_NAMES)
+
+
+class SimResult:
+    """A run: recorded arrays (every ``record_every``-th step, the initial state
+    included) and the run's metrics.
+
+    ``times`` (T,) s; ``positions``, ``velocities`` (T, N, 3); ``scores`` (T, N) in
+    [0, 1]; ``zones`` (T, N) int8; ``indicators`` (T, N, M) with M = 8, or 10 with the
+    two obstacle columns when the scenario has obstacles; ``metrics`` a dict of floats;
+    ``safety_model`` the frozen frame the scores were computed in.
+    """
+
+    def __init__(
+        self,
+        arrays: dict[str, NDArray[np.generic]],
+        metrics: dict[str, float],
+        safety_model: SafetyModel,
+        scenario: str,
+        controller: str,
+        seed: int,
+    ) -> None:
+        self.times: NDArray[np.float64] = arrays["times"]
+        self.positions: NDArray[np.float64] = arrays["positions"]
+        self.velocities: NDArray[np.float64] = arrays["velocities"]
+        self.scores: NDArray[np.float64] = arrays["scores"]
+        self.zones: NDArray[np.int8] = arrays["zones"]
+        self.indicators: NDArray[np.float64] = arrays["indicators"]
+        self.metrics = dict(metrics)
+        self.safety_model = safety_model
+        self.scenario = scenario
+        self.controller = controller
+        self.seed = seed
+
+    def __repr__(self) -> str:
+        t, n = self.scores.shape
+        return (
+            f"SimResult(scenario={self.scenario!r}, controller={self.controller!r}, "
+            f"seed={self.seed}, steps={t}, drones={n})"
+        )
+
+
+def simulate(
+    scenario: Scenario,
+    controller: str = "fsa-apf",
+    seed: int = 0,
+    record_every: int = 1,
+    safety_model: SafetyModel | None = None,
+) -> SimResult:
+    """Simulates ``scenario`` under ``controller`` (one of :data:`CONTROLLER_NAMES`).
+
+    ``seed`` seeds the controller's random stream (the scenario's own perturbations are
+    fixed when the scenario is built). ``safety_model`` is the frozen frame for the
+    scores; by default it is calibrated on a plain-APF run of the same scenario, so
+    that runs of different controllers on one scenario are scored alike. The GIL is
+    released while Rust simulates.
+    """
+    if not isinstance(scenario, Scenario):
+        raise TypeError(f"scenario must be a fsapio.Scenario; got {type(scenario).__name__}")
+    if not isinstance(controller, str) or controller not in CONTROLLER_NAMES:
+        raise ValueError(
+            f"unknown controller {controller!r}; the controllers are {', '.join(CONTROLLER_NAMES)}"
+        )
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+        raise ValueError(f"seed must be a non-negative int; got {seed!r}")
+    if isinstance(record_every, bool) or not isinstance(record_every, (int, np.integer)):
+        raise TypeError(f"record_every must be an int; got {type(record_every).__name__}")
+    if record_every < 1:
+        raise ValueError(f"record_every must be at least 1; got {record_every}")
+    native_model = None
+    if safety_model is not None:
+        if not isinstance(safety_model, SafetyModel):
+            raise TypeError("safety_model must be a fsapio.SafetyModel")
+        native_model = safety_model._native
+    arrays, metrics, model = _fsapio.simulate(
+        scenario._native, controller, int(seed), int(record_every), native_model
+    )
+    return SimResult(arrays, metrics, SafetyModel(model), scenario.name, controller, int(seed))

@@ -1,0 +1,113 @@
+"""fsapio.simulate and fsapio.Scenario: shapes, limits, determinism, errors."""
+
+import fsapio
+import numpy as np
+import pytest
+
+
+@pytest.fixture(scope="module")
+def paper_run():
+    return fsapio.simulate(fsapio.Scenario.paper(seed=1), controller="fsa-apf", record_every=1)
+
+
+def test_result_arrays_have_the_documented_shapes(paper_run):
+    r = paper_run
+    t, n = r.scores.shape
+    assert n == 8 and t == 4001
+    assert r.times.shape == (t,) and r.times[0] == 0.0
+    assert r.positions.shape == r.velocities.shape == (t, n, 3)
+    assert r.zones.dtype == np.int8 and r.zones.shape == (t, n)
+    assert r.indicators.shape == (t, n, 10)  # 8 + the two obstacle columns
+    assert np.all((r.scores >= 0) & (r.scores <= 1))
+    np.testing.assert_array_equal(r.zones, np.stack([fsapio.zones(s) for s in r.scores]))
+
+
+def test_speed_and_acceleration_limits_hold_in_every_step(paper_run):
+    speed = np.linalg.norm(paper_run.velocities, axis=2)
+    assert speed.max() <= 15.0 * (1 + 1e-12)
+    acceleration = np.linalg.norm(np.diff(paper_run.velocities, axis=0), axis=2) / 0.05
+    assert acceleration.max() <= 10.0 * (1 + 1e-9)
+
+
+def test_metrics_are_finite_and_the_drones_make_progress(paper_run):
+    m = paper_run.metrics
+    assert all(np.isfinite(v) for v in m.values())
+    assert m["collisions"] == 0
+    assert 0.0 <= m["arrived_fraction"] <= 1.0
+    flown = np.linalg.norm(np.diff(paper_run.positions, axis=0), axis=2).sum(axis=0).mean()
+    assert abs(m["path_length"] - flown) < 1e-6 * flown
+    assert flown > 1500.0
+    assert abs(m["zone_safe"] + m["zone_alert"] + m["zone_high_risk"] - 1) < 1e-12
+
+
+def test_recorded_scores_equal_the_frozen_frame_applied_to_recorded_indicators(paper_run):
+    t = 1234
+    rescored = paper_run.safety_model.score(paper_run.indicators[t])
+    np.testing.assert_array_equal(rescored, paper_run.scores[t])
+
+
+def test_same_seed_gives_identical_arrays():
+    s = fsapio.Scenario.crossing(n=3, seed=2)
+    a = fsapio.simulate(s, controller="apf", seed=4, record_every=5)
+    b = fsapio.simulate(s, controller="apf", seed=4, record_every=5)
+    for name in ("times", "positions", "velocities", "scores", "zones", "indicators"):
+        assert getattr(a, name).tobytes() == getattr(b, name).tobytes(), name
+    assert a.metrics == b.metrics
+
+
+def test_record_every_thins_exactly():
+    s = fsapio.Scenario.antipodal(n=6, radius=100.0)
+    full = fsapio.simulate(s, controller="apf", record_every=1)
+    thin = fsapio.simulate(s, controller="apf", record_every=7)
+    np.testing.assert_array_equal(thin.positions, full.positions[::7])
+    assert thin.metrics == full.metrics
+
+
+def test_from_goals_single_drone_reaches_the_goal():
+    s = fsapio.Scenario.from_goals([[0, 0, 50]], [[0, 0, 0]], [[800, 0, 50]])
+    r = fsapio.simulate(s, controller="apf", record_every=20)
+    assert r.metrics["arrived_fraction"] == 1.0
+    assert np.linalg.norm(r.positions[-1, 0] - [800, 0, 50]) < 10
+
+
+@pytest.mark.parametrize(
+    ("call", "error", "message"),
+    [
+        (
+            lambda: fsapio.simulate(fsapio.Scenario.paper(), controller="orca2"),
+            ValueError,
+            "unknown controller 'orca2'",
+        ),
+        (
+            lambda: fsapio.simulate(fsapio.Scenario.paper(), record_every=0),
+            ValueError,
+            "record_every must be at least 1",
+        ),
+        (lambda: fsapio.simulate("paper"), TypeError, "scenario must be a fsapio.Scenario"),
+        (
+            lambda: fsapio.Scenario.from_goals([[0, 0, 50]], [[0, 0, 0]], [[1, 2, 3], [4, 5, 6]]),
+            ValueError,
+            "goals has shape (2, 3); expected (1, 3)",
+        ),
+        (
+            lambda: fsapio.Scenario.from_goals(
+                [[0, 0, 50]], [[0, 0, 0]], [[900, 0, 50]], [fsapio.Cylinder(0, 0, 20, 100)]
+            ),
+            ValueError,
+            "drone 0 starts inside obstacle 0",
+        ),
+        (
+            lambda: fsapio.Scenario.from_goals(
+                np.zeros((0, 3)), np.zeros((0, 3)), np.zeros((0, 3))
+            ),
+            ValueError,
+            "no drones",
+        ),
+        (lambda: fsapio.Cylinder(0, 0, -5, 100), ValueError, "radius must be > 0"),
+        (lambda: fsapio.Scenario.antipodal(n=0), ValueError, "n must be at least 1"),
+    ],
+)
+def test_bad_input_is_a_clear_error(call, error, message):
+    with pytest.raises(error, match=None) as info:
+        call()
+    assert message in str(info.value)
