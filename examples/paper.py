@@ -41,7 +41,8 @@ SHOWN = (
 def main() -> None:
     scenario = fsapio.Scenario.paper(seed=0)
     frame = fsapio.simulate(fsapio.Scenario.paper(seed=0, perturbation=0.0), "apf").safety_model
-    print(f"{scenario}: {scenario.parameters()['sim']}")
+    parameters = scenario.parameters()
+    print(f"{scenario}: " + ", ".join(f"{k} = {v}" for k, v in parameters.items() if "sim." in k))
     results = {}
     for controller in CONTROLLERS:
         start = time.perf_counter()

@@ -9,9 +9,10 @@ from __future__ import annotations
 import json
 import re
 
-import fsapio
 import numpy as np
 import pytest
+
+import fsapio
 
 NAN, INF = float("nan"), float("inf")
 

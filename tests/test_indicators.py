@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import fsapio
 import igraph
 import numpy as np
 import pytest
@@ -20,6 +19,8 @@ from reference import (
     squared_distances,
     vectorised_indicators,
 )
+
+import fsapio
 
 SIZES = [3, 4, 6, 9, 17, 40, 90, 200]
 LOOP_REFERENCE_MAX_N = 60  # above this the (separately verified) vectorised reference is used

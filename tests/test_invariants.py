@@ -9,13 +9,14 @@ so that round-off in a rotated or translated copy cannot move a neighbour across
 
 from __future__ import annotations
 
-import fsapio
 import hypothesis.extra.numpy as hnp
 import numpy as np
 from formations import as_dict, assert_indicators_close
 from hypothesis import assume, given
 from hypothesis import strategies as st
 from reference import INDICATOR_NAMES, reference_indicators, squared_distances
+
+import fsapio
 
 GRID, SPACING, JITTER = 8, 40.0, 15.0
 RADIUS_MARGIN = 1e-3  # relative distance to R a pair must keep in symmetry tests

@@ -4,11 +4,12 @@ from __future__ import annotations
 
 import json
 
-import fsapio
 import numpy as np
 import pytest
 from formations import correlated_matrix, random_formation
 from reference import reference_fit, reference_model_score
+
+import fsapio
 
 
 def fitted(seed=0, k=60, m=6, threshold=0.9):

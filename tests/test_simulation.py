@@ -1,8 +1,9 @@
 """fsapio.simulate and fsapio.Scenario: shapes, limits, determinism, errors."""
 
-import fsapio
 import numpy as np
 import pytest
+
+import fsapio
 
 
 @pytest.fixture(scope="module")
@@ -55,6 +56,19 @@ def test_same_seed_gives_identical_arrays():
     assert a.metrics == b.metrics
 
 
+def test_save_and_load_reproduce_the_run(tmp_path):
+    r = fsapio.simulate(fsapio.Scenario.paper(seed=3), "fsa-apf", seed=2, record_every=10)
+    path = r.save(tmp_path / "run.npz")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["run.npz"]  # no temporary left
+    q = fsapio.load(path)
+    for name in ("times", "positions", "velocities", "scores", "zones", "indicators"):
+        assert getattr(q, name).tobytes() == getattr(r, name).tobytes(), name
+    assert q.metrics == r.metrics and q.scenario == r.scenario
+    assert (q.controller, q.seed, q.record_every) == ("fsa-apf", 2, 10)
+    again = fsapio.simulate(q.scenario, q.controller, q.seed, q.record_every)
+    assert again.positions.tobytes() == r.positions.tobytes()
+
+
 def test_record_every_thins_exactly():
     s = fsapio.Scenario.antipodal(n=6, radius=100.0)
     full = fsapio.simulate(s, controller="apf", record_every=1)
@@ -63,8 +77,8 @@ def test_record_every_thins_exactly():
     assert thin.metrics == full.metrics
 
 
-def test_from_goals_single_drone_reaches_the_goal():
-    s = fsapio.Scenario.from_goals([[0, 0, 50]], [[0, 0, 0]], [[800, 0, 50]])
+def test_a_single_drone_with_a_goal_reaches_it():
+    s = fsapio.Scenario([[0, 0, 50]], [[0, 0, 0]], goals=[[800, 0, 50]])
     r = fsapio.simulate(s, controller="apf", record_every=20)
     assert r.metrics["arrived_fraction"] == 1.0
     assert np.linalg.norm(r.positions[-1, 0] - [800, 0, 50]) < 10
@@ -85,21 +99,22 @@ def test_from_goals_single_drone_reaches_the_goal():
         ),
         (lambda: fsapio.simulate("paper"), TypeError, "scenario must be a fsapio.Scenario"),
         (
-            lambda: fsapio.Scenario.from_goals([[0, 0, 50]], [[0, 0, 0]], [[1, 2, 3], [4, 5, 6]]),
+            lambda: fsapio.Scenario([[0, 0, 50]], [[0, 0, 0]], goals=[[1, 2, 3], [4, 5, 6]]),
             ValueError,
-            "goals has shape (2, 3); expected (1, 3)",
+            "goals has shape (2, 3); expected (1, 3) to match positions",
         ),
         (
-            lambda: fsapio.Scenario.from_goals(
-                [[0, 0, 50]], [[0, 0, 0]], [[900, 0, 50]], [fsapio.Cylinder(0, 0, 20, 100)]
+            lambda: fsapio.Scenario(
+                [[0, 0, 50]],
+                [[0, 0, 0]],
+                goals=[[900, 0, 50]],
+                obstacles=[fsapio.Cylinder(0, 0, 20, 100)],
             ),
             ValueError,
             "drone 0 starts inside obstacle 0",
         ),
         (
-            lambda: fsapio.Scenario.from_goals(
-                np.zeros((0, 3)), np.zeros((0, 3)), np.zeros((0, 3))
-            ),
+            lambda: fsapio.Scenario(np.zeros((0, 3)), np.zeros((0, 3)), goals=np.zeros((0, 3))),
             ValueError,
             "no drones",
         ),

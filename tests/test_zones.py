@@ -2,9 +2,10 @@
 
 from __future__ import annotations
 
-import fsapio
 import numpy as np
 import pytest
+
+import fsapio
 
 SAFE, ALERT, HIGH_RISK = 0, 1, 2
 

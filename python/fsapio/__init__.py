@@ -9,15 +9,19 @@ Units throughout: metres, seconds, m/s.
 """
 
 from fsapio._fsapio import InternalError, __version__
-from fsapio.indicators import INDICATOR_NAMES, Indicators, indicators
+from fsapio.indicators import INDICATOR_NAMES, OBSTACLE_INDICATOR_NAMES, Indicators, indicators
+from fsapio.obstacles import Cylinder
 from fsapio.safety import SafetyModel, pca_score, zones
-from fsapio.scenario import Cylinder, Scenario
-from fsapio.simulation import CONTROLLER_NAMES, SimResult, simulate
+from fsapio.scenario import PARAMETER_NAMES, Formation, Scenario
+from fsapio.simulation import CONTROLLER_NAMES, SimResult, load, simulate
 
 __all__ = [
     "CONTROLLER_NAMES",
     "INDICATOR_NAMES",
+    "OBSTACLE_INDICATOR_NAMES",
+    "PARAMETER_NAMES",
     "Cylinder",
+    "Formation",
     "Indicators",
     "InternalError",
     "SafetyModel",
@@ -25,6 +29,7 @@ __all__ = [
     "SimResult",
     "__version__",
     "indicators",
+    "load",
     "pca_score",
     "simulate",
     "zones",

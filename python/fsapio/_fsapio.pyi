@@ -1,5 +1,5 @@
-"""Type stubs of the native module ``fsapio._fsapio`` (checked by mypy.stubtest in
-``make lint``). Users call the wrappers in :mod:`fsapio`, which convert and document."""
+"""Type stubs of the native module ``fsapio._fsapio``. Users call the wrappers in
+:mod:`fsapio`, which convert, validate and document."""
 
 import numpy as np
 from numpy.typing import NDArray
@@ -18,6 +18,7 @@ def indicators(
     k_r: float,
     d0: float,
     max_neighbors: int | None,
+    obstacles: list[tuple[float, float, float, float]],
 ) -> tuple[dict[str, NDArray[np.float64]], float, float]: ...
 def pca_score(matrix: NDArray[np.float64], variance_threshold: float) -> NDArray[np.float64]: ...
 def zones(scores: NDArray[np.float64], theta1: float, theta2: float) -> NDArray[np.int8]: ...
@@ -47,3 +48,54 @@ class SafetyModel:
     def score_min(self) -> float: ...
     @property
     def score_max(self) -> float: ...
+
+OBSTACLE_INDICATOR_NAMES: list[str]
+CONTROLLER_NAMES: list[str]
+
+_Group = tuple[list[float], list[float], float, list[int], list[list[float]]]
+_Cylinder = tuple[float, float, float, float]
+
+class Scenario:
+    @staticmethod
+    def paper(seed: int, perturbation: float) -> Scenario: ...
+    @staticmethod
+    def antipodal(n: int, radius: float, seed: int, noise: float) -> Scenario: ...
+    @staticmethod
+    def crossing(n: int, seed: int, perturbation: float) -> Scenario: ...
+    @staticmethod
+    def forest(n: int, n_obstacles: int, seed: int) -> Scenario: ...
+    @staticmethod
+    def corridor(n: int, gap: float, seed: int, perturbation: float) -> Scenario: ...
+    @staticmethod
+    def build(
+        name: str,
+        positions: NDArray[np.float64],
+        velocities: NDArray[np.float64],
+        groups: list[_Group],
+        obstacles: list[_Cylinder],
+        parameters: list[tuple[str, float]],
+    ) -> Scenario: ...
+    def with_parameters(self, parameters: list[tuple[str, float]]) -> Scenario: ...
+    def parameters(self) -> list[tuple[str, float]]: ...
+    @property
+    def groups(self) -> list[_Group]: ...
+    @property
+    def name(self) -> str: ...
+    @property
+    def n_drones(self) -> int: ...
+    @property
+    def positions(self) -> NDArray[np.float64]: ...
+    @property
+    def velocities(self) -> NDArray[np.float64]: ...
+    @property
+    def obstacles(self) -> list[_Cylinder]: ...
+    @property
+    def goals(self) -> NDArray[np.float64]: ...
+
+def simulate(
+    scenario: Scenario,
+    controller: str,
+    seed: int,
+    record_every: int,
+    safety_model: SafetyModel | None = None,
+) -> tuple[dict[str, NDArray[np.generic]], dict[str, float], SafetyModel]: ...

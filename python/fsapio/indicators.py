@@ -2,23 +2,27 @@
 
 from __future__ import annotations
 
-from collections.abc import Iterator
+from collections.abc import Iterator, Sequence
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from fsapio import _fsapio
 from fsapio._arrays import as_float, as_float_array
+from fsapio.obstacles import Cylinder, cylinder_tuples
 
 #: Indicator names in column order: the columns of :meth:`Indicators.matrix`.
 INDICATOR_NAMES: tuple[str, ...] = tuple(_fsapio.INDICATOR_NAMES)
+#: The two extra columns computed when obstacles are given (SPEC.md §1, Obstacles).
+OBSTACLE_INDICATOR_NAMES: tuple[str, ...] = tuple(_fsapio.OBSTACLE_INDICATOR_NAMES)
 
 
 class Indicators:
     """The indicators of one snapshot of N drones.
 
     Each name in :data:`INDICATOR_NAMES` is an attribute holding an (N,) float64 array
-    (also reachable as ``ind["name"]``); larger means more dangerous.
+    (also reachable as ``ind["name"]``); larger means more dangerous. When obstacles
+    were given, :data:`OBSTACLE_INDICATOR_NAMES` follow as two more columns.
     ``max_potential_energy`` and ``mean_clustering`` are the formation-level values
     (constant across drones, hence not PCA columns).
     """
@@ -31,14 +35,15 @@ class Indicators:
         max_potential_energy: float,
         mean_clustering: float,
     ) -> None:
-        self._columns = {name: columns[name] for name in INDICATOR_NAMES}
+        names = INDICATOR_NAMES + tuple(n for n in OBSTACLE_INDICATOR_NAMES if n in columns)
+        self._columns = {name: columns[name] for name in names}
         self.max_potential_energy = float(max_potential_energy)
         self.mean_clustering = float(mean_clustering)
 
     @property
     def names(self) -> tuple[str, ...]:
-        """The column names, :data:`INDICATOR_NAMES`."""
-        return INDICATOR_NAMES
+        """The column names: :data:`INDICATOR_NAMES`, then the obstacle columns if any."""
+        return tuple(self._columns)
 
     def __getattr__(self, name: str) -> NDArray[np.float64]:
         columns = object.__getattribute__(self, "_columns")
@@ -48,25 +53,26 @@ class Indicators:
 
     def __getitem__(self, name: str) -> NDArray[np.float64]:
         if name not in self._columns:
-            raise KeyError(f"unknown indicator {name!r}; the names are {INDICATOR_NAMES}")
+            raise KeyError(f"unknown indicator {name!r}; the names are {self.names}")
         return self._columns[name]
 
     def __iter__(self) -> Iterator[str]:
-        return iter(INDICATOR_NAMES)
+        return iter(self._columns)
 
     def __len__(self) -> int:
         return len(self._columns[INDICATOR_NAMES[0]])
 
     def __dir__(self) -> list[str]:
-        return sorted(set(super().__dir__()) | set(INDICATOR_NAMES))
+        return sorted(set(super().__dir__()) | set(self._columns))
 
     def __repr__(self) -> str:
-        return f"Indicators(N={len(self)}, names={INDICATOR_NAMES})"
+        return f"Indicators(N={len(self)}, names={self.names})"
 
     def matrix(self) -> NDArray[np.float64]:
-        """The (N, 8) indicator matrix, columns in :data:`INDICATOR_NAMES` order."""
-        return np.column_stack([self._columns[name] for name in INDICATOR_NAMES]).reshape(
-            len(self), len(INDICATOR_NAMES)
+        """The (N, M) indicator matrix, columns in :attr:`names` order (M = 8, or 10
+        with obstacles)."""
+        return np.column_stack([self._columns[name] for name in self.names]).reshape(
+            len(self), len(self.names)
         )
 
 
@@ -79,6 +85,7 @@ def indicators(
     k_r: float = 15.0,
     d0: float = 200.0,
     max_neighbors: int | None = None,
+    obstacles: Sequence[Cylinder] = (),
 ) -> Indicators:
     """The safety indicators of every drone in one snapshot.
 
@@ -99,6 +106,12 @@ def indicators(
         lower index), as in ORCA's and SwarmLab's topological interaction. Sums and
         maxima then run over the kept neighbours only and ``degree ≤ max_neighbors``;
         clustering counts triangles within the capped lists. ``None``: no cap.
+    obstacles:
+        :class:`fsapio.Cylinder` obstacles. When given, two columns are appended:
+        ``obstacle_potential_energy = Σ_{c ≤ R} (1/ĉ − 1/R)^τ`` and
+        ``obstacle_repulsive_force = |Σ_{c < d0} k_r (1/ĉ − 1/d0)/ĉ² n̂|`` over the
+        clearances c to the cylinder surfaces (parry3d; ĉ floored at 0.1 m, n̂ the
+        outward normal).
 
     Distances below 0.1 m are floored in every ``1/d``; a drone with no neighbour has
     every indicator 0. Neighbour search uses a uniform grid (cell = R), so the cost is
@@ -119,5 +132,6 @@ def indicators(
         k_r=as_float(k_r, "k_r"),
         d0=as_float(d0, "d0"),
         max_neighbors=None if max_neighbors is None else int(max_neighbors),
+        obstacles=cylinder_tuples(obstacles),
     )
     return Indicators(columns, max_potential_energy, mean_clustering)

@@ -1,18 +1,26 @@
 """Scenarios: drones, routes, cylinders and every parameter of a run (SPEC.md §6).
 
 The built-in geometries are documented in ``fsapio-core``'s ``scenario.rs`` and in the
-README. All lengths are metres, speeds m/s.
+README. All lengths are metres, speeds m/s, times s. Parameters are named by dotted
+names (:data:`PARAMETER_NAMES`: ``"sim.dt"``, ``"apf.k_r"``, ``"safety.theta2"``, …).
 """
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from fsapio import _fsapio
 from fsapio._arrays import as_float, as_float_array
+from fsapio.obstacles import Cylinder, cylinder_tuples
+
+#: Every parameter's dotted name.
+PARAMETER_NAMES: tuple[str, ...] = tuple(
+    name for name, _ in _fsapio.Scenario.antipodal(2, 10.0, 0, 0.0).parameters()
+)
 
 
 def _as_count(value: object, name: str) -> int:
@@ -23,60 +31,152 @@ def _as_count(value: object, name: str) -> int:
     return int(value)
 
 
-class Cylinder:
-    """A vertical cylinder standing on the ground: centre (x, y) in m, ``radius`` and
-    ``height`` in m (it spans 0 ≤ z ≤ height)."""
+def _vector3(value: ArrayLike, name: str) -> list[float]:
+    array = as_float_array(value, name)
+    if array.shape != (3,):
+        raise ValueError(f"{name} has shape {array.shape}; expected (3,)")
+    return array.tolist()
 
-    __slots__ = ("center_x", "center_y", "height", "radius")
 
-    def __init__(self, center_x: float, center_y: float, radius: float, height: float) -> None:
-        self.center_x = as_float(center_x, "center_x")
-        self.center_y = as_float(center_y, "center_y")
-        self.radius = as_float(radius, "radius")
-        self.height = as_float(height, "height")
-        for name in ("center_x", "center_y", "radius", "height"):
-            if not np.isfinite(getattr(self, name)):
-                raise ValueError(f"{name} must be finite; got {getattr(self, name)}")
-        if self.radius <= 0:
-            raise ValueError(f"radius must be > 0; got {self.radius}")
-        if self.height <= 0:
-            raise ValueError(f"height must be > 0; got {self.height}")
+def _parameter_pairs(parameters: Mapping[str, Any] | None) -> list[tuple[str, float]]:
+    pairs = []
+    for key, value in (parameters or {}).items():
+        if not isinstance(key, str):
+            raise TypeError(f"parameter names must be str; got {key!r}")
+        if key == "safety.max_neighbors" and value is None:
+            value = 0
+        pairs.append((key, as_float(value, key)))
+    return pairs
 
-    def as_tuple(self) -> tuple[float, float, float, float]:
-        """``(center_x, center_y, radius, height)``."""
-        return (self.center_x, self.center_y, self.radius, self.height)
 
-    def __repr__(self) -> str:
-        return (
-            f"Cylinder(center_x={self.center_x}, center_y={self.center_y}, "
-            f"radius={self.radius}, height={self.height})"
-        )
+class Formation:
+    """A group flying in formation behind a virtual leader.
 
-    def __eq__(self, other: object) -> bool:
-        return isinstance(other, Cylinder) and self.as_tuple() == other.as_tuple()
+    The leader flies from ``start`` to ``goal`` (m) at ``cruise_speed`` (m/s) and stops;
+    member k's target is ``leader + Rot_z(heading) slots[k]``, with the (K, 3) ``slots``
+    given in the leader's frame (x forward, y left, z up).
+    """
 
-    def __hash__(self) -> int:
-        return hash(self.as_tuple())
+    __slots__ = ("cruise_speed", "goal", "slots", "start")
+
+    def __init__(
+        self, slots: ArrayLike, start: ArrayLike, goal: ArrayLike, cruise_speed: float = 10.0
+    ) -> None:
+        self.slots = as_float_array(slots, "slots")
+        if self.slots.ndim != 2 or self.slots.shape[1] != 3 or len(self.slots) == 0:
+            raise ValueError(f"slots has shape {self.slots.shape}; expected (K, 3) with K >= 1")
+        self.start = np.array(_vector3(start, "start"))
+        self.goal = np.array(_vector3(goal, "goal"))
+        self.cruise_speed = as_float(cruise_speed, "cruise_speed")
+
+    def initial_positions(self) -> NDArray[np.float64]:
+        """(K, 3) slot positions at t = 0."""
+        route = self.goal - self.start
+        heading = np.arctan2(route[1], route[0]) if np.hypot(route[0], route[1]) > 0 else 0.0
+        c, s = np.cos(heading), np.sin(heading)
+        rotation = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+        return self.start + self.slots @ rotation.T
+
+    def initial_velocities(self) -> NDArray[np.float64]:
+        """(K, 3): every member flying along the route at cruise speed."""
+        route = self.goal - self.start
+        length = np.linalg.norm(route)
+        direction = route / length if length > 0 else np.zeros(3)
+        return np.tile(direction * self.cruise_speed, (len(self.slots), 1))
 
 
 class Scenario:
-    """A scenario; build one with a named constructor or from arrays."""
+    """A scenario: drones, their targets, obstacles and parameters.
+
+    Build one with a named constructor (:meth:`paper`, :meth:`antipodal`,
+    :meth:`crossing`, :meth:`forest`, :meth:`corridor`) or from arrays::
+
+        Scenario(positions, velocities, goals=goals, obstacles=[Cylinder(...)])
+        Scenario(formations=[Formation(slots, start, goal)], parameters={"apf.k_r": 20})
+
+    With ``goals`` each drone has its own target, which moves from the drone's start to
+    its goal at ``cruise_speed``. With ``formations`` the drones are the formations'
+    members in order; ``positions`` and ``velocities`` then default to the slots at
+    t = 0 flying at cruise speed. ``parameters`` maps dotted names to values
+    (:data:`PARAMETER_NAMES`); everything not given keeps the paper's value.
+    """
 
     __slots__ = ("_native",)
 
-    def __init__(self, native: _fsapio.Scenario) -> None:
-        if not isinstance(native, _fsapio.Scenario):
-            raise TypeError(
-                "use Scenario.paper(), Scenario.antipodal(), … or Scenario.from_goals()"
-            )
-        self._native = native
+    def __init__(
+        self,
+        positions: ArrayLike | None = None,
+        velocities: ArrayLike | None = None,
+        *,
+        goals: ArrayLike | None = None,
+        formations: Sequence[Formation] | None = None,
+        obstacles: Sequence[Cylinder] = (),
+        cruise_speed: float = 10.0,
+        parameters: Mapping[str, Any] | None = None,
+        name: str = "custom",
+    ) -> None:
+        if (goals is None) == (formations is None):
+            raise ValueError("give exactly one of goals (one per drone) or formations")
+        groups = []
+        if formations is not None:
+            first = 0
+            for k, formation in enumerate(formations):
+                if not isinstance(formation, Formation):
+                    raise TypeError(f"formations[{k}] must be a fsapio.Formation")
+                count = len(formation.slots)
+                groups.append(
+                    (
+                        formation.start.tolist(),
+                        formation.goal.tolist(),
+                        formation.cruise_speed,
+                        list(range(first, first + count)),
+                        formation.slots.tolist(),
+                    )
+                )
+                first += count
+            if positions is None:
+                positions = np.concatenate([f.initial_positions() for f in formations])
+            if velocities is None:
+                velocities = np.concatenate([f.initial_velocities() for f in formations])
+        else:
+            if positions is None:
+                raise ValueError("positions are required with goals")
+            p = as_float_array(positions, "positions")
+            g = as_float_array(goals, "goals")
+            if g.shape != p.shape:
+                raise ValueError(
+                    f"goals has shape {g.shape}; expected {p.shape} to match positions"
+                )
+            speed = as_float(cruise_speed, "cruise_speed")
+            groups = [
+                (start.tolist(), goal.tolist(), speed, [i], [[0.0, 0.0, 0.0]])
+                for i, (start, goal) in enumerate(zip(p, g, strict=True))
+            ]
+            if velocities is None:
+                velocities = np.zeros_like(p)
+        if not isinstance(name, str):
+            raise TypeError(f"name must be a str; got {type(name).__name__}")
+        self._native = _fsapio.Scenario.build(
+            name,
+            as_float_array(positions, "positions"),
+            as_float_array(velocities, "velocities"),
+            groups,
+            cylinder_tuples(obstacles),
+            _parameter_pairs(parameters),
+        )
+
+    @classmethod
+    def _wrap(cls, native: _fsapio.Scenario) -> Scenario:
+        scenario = cls.__new__(cls)
+        scenario._native = native
+        return scenario
 
     @classmethod
     def paper(cls, seed: int = 0, perturbation: float = 1.0) -> Scenario:
         """The paper's scenario: a V formation of 5 through two gates and a splitting
         cylinder, with 3 drones of cross traffic (8 drones). ``perturbation`` scales the
         Monte-Carlo shifts drawn from ``seed`` (0: the nominal geometry)."""
-        return cls(
+        return cls._wrap(
             _fsapio.Scenario.paper(_as_count(seed, "seed"), as_float(perturbation, "perturbation"))
         )
 
@@ -86,7 +186,7 @@ class Scenario:
     ) -> Scenario:
         """``n`` drones on a circle of ``radius`` m swap to the opposite points; starts
         jittered by up to ±0.5 m × ``noise`` (0: exactly symmetric)."""
-        return cls(
+        return cls._wrap(
             _fsapio.Scenario.antipodal(
                 _as_count(n, "n"),
                 as_float(radius, "radius"),
@@ -98,7 +198,7 @@ class Scenario:
     @classmethod
     def crossing(cls, n: int = 5, seed: int = 0, perturbation: float = 1.0) -> Scenario:
         """Two V formations of ``n`` drones meeting head-on."""
-        return cls(
+        return cls._wrap(
             _fsapio.Scenario.crossing(
                 _as_count(n, "n"), _as_count(seed, "seed"), as_float(perturbation, "perturbation")
             )
@@ -107,7 +207,7 @@ class Scenario:
     @classmethod
     def forest(cls, n: int = 10, n_obstacles: int = 40, seed: int = 0) -> Scenario:
         """``n`` drones abreast through ``n_obstacles`` random cylinders."""
-        return cls(
+        return cls._wrap(
             _fsapio.Scenario.forest(
                 _as_count(n, "n"), _as_count(n_obstacles, "n_obstacles"), _as_count(seed, "seed")
             )
@@ -118,7 +218,7 @@ class Scenario:
         cls, n: int = 5, gap: float = 200.0, seed: int = 0, perturbation: float = 1.0
     ) -> Scenario:
         """A V formation of ``n`` through a corridor ``gap`` m wide."""
-        return cls(
+        return cls._wrap(
             _fsapio.Scenario.corridor(
                 _as_count(n, "n"),
                 as_float(gap, "gap"),
@@ -127,29 +227,60 @@ class Scenario:
             )
         )
 
+    def with_parameters(self, parameters: Mapping[str, Any]) -> Scenario:
+        """A copy with the given parameters (dotted names) changed; validated."""
+        return Scenario._wrap(self._native.with_parameters(_parameter_pairs(parameters)))
+
+    def parameters(self) -> dict[str, float | int | None]:
+        """Every parameter by dotted name (``safety.max_neighbors``: an int or None)."""
+        out: dict[str, float | int | None] = dict(self._native.parameters())
+        cap = int(out["safety.max_neighbors"] or 0)
+        out["safety.max_neighbors"] = cap if cap > 0 else None
+        return out
+
+    def to_dict(self) -> dict[str, Any]:
+        """Everything that defines the scenario, as plain Python data (JSON-ready);
+        :meth:`from_dict` rebuilds it exactly."""
+        return {
+            "name": self.name,
+            "positions": self.positions.tolist(),
+            "velocities": self.velocities.tolist(),
+            "groups": [
+                {
+                    "start": list(s),
+                    "goal": list(g),
+                    "cruise_speed": c,
+                    "members": list(m),
+                    "slots": [list(x) for x in slots],
+                }
+                for s, g, c, m, slots in self._native.groups
+            ],
+            "obstacles": [list(c) for c in self._native.obstacles],
+            "parameters": self.parameters(),
+        }
+
     @classmethod
-    def from_goals(
-        cls,
-        positions: ArrayLike,
-        velocities: ArrayLike,
-        goals: ArrayLike,
-        obstacles: Sequence[Cylinder] = (),
-        cruise_speed: float = 10.0,
-    ) -> Scenario:
-        """Drones with individual goals: each drone's target moves from its start to its
-        goal at ``cruise_speed`` m/s. Default parameters (the paper's)."""
-        cylinders = []
-        for k, obstacle in enumerate(obstacles):
-            if not isinstance(obstacle, Cylinder):
-                raise TypeError(f"obstacles[{k}] must be a Cylinder; got {type(obstacle).__name__}")
-            cylinders.append(obstacle.as_tuple())
-        return cls(
-            _fsapio.Scenario.from_goals(
-                as_float_array(positions, "positions"),
-                as_float_array(velocities, "velocities"),
-                as_float_array(goals, "goals"),
-                cylinders,
-                as_float(cruise_speed, "cruise_speed"),
+    def from_dict(cls, data: Mapping[str, Any]) -> Scenario:
+        """The scenario written by :meth:`to_dict`."""
+        groups = [
+            (
+                list(g["start"]),
+                list(g["goal"]),
+                float(g["cruise_speed"]),
+                list(g["members"]),
+                [list(x) for x in g["slots"]],
+            )
+            for g in data["groups"]
+        ]
+        parameters = {k: v for k, v in data["parameters"].items() if k != "guidance.cruise_speed"}
+        return cls._wrap(
+            _fsapio.Scenario.build(
+                str(data["name"]),
+                as_float_array(np.reshape(data["positions"], (-1, 3)), "positions"),
+                as_float_array(np.reshape(data["velocities"], (-1, 3)), "velocities"),
+                groups,
+                [tuple(c) for c in data["obstacles"]],
+                _parameter_pairs(parameters),
             )
         )
 
@@ -183,9 +314,10 @@ class Scenario:
         """The cylinders."""
         return [Cylinder(*c) for c in self._native.obstacles]
 
-    def parameters(self) -> dict[str, dict[str, float | int | None]]:
-        """Every scalar parameter, by section (sim, safety, apf, metrics)."""
-        return self._native.parameters()
+    def __eq__(self, other: object) -> bool:
+        return isinstance(other, Scenario) and self.to_dict() == other.to_dict()
+
+    __hash__ = None  # type: ignore[assignment]
 
     def __repr__(self) -> str:
         return (

@@ -1,6 +1,11 @@
-"""Running a scenario: :func:`simulate` and its :class:`SimResult`."""
+"""Running a scenario: :func:`simulate`, its :class:`SimResult`, and :func:`load`."""
 
 from __future__ import annotations
+
+import json
+import os
+import tempfile
+from pathlib import Path
 
 import numpy as np
 from numpy.typing import NDArray
@@ -12,6 +17,9 @@ from fsapio.scenario import Scenario
 #: The controllers :func:`simulate` knows.
 CONTROLLER_NAMES: tuple[str, ...] = tuple(_fsapio.CONTROLLER_NAMES)
 
+_ARRAYS = ("times", "positions", "velocities", "scores", "zones", "indicators")
+_FORMAT = "fsapio.SimResult/1"
+
 
 class SimResult:
     """A run: recorded arrays (every ``record_every``-th step, the initial state
@@ -20,7 +28,8 @@ class SimResult:
     ``times`` (T,) s; ``positions``, ``velocities`` (T, N, 3); ``scores`` (T, N) in
     [0, 1]; ``zones`` (T, N) int8; ``indicators`` (T, N, M) with M = 8, or 10 with the
     two obstacle columns when the scenario has obstacles; ``metrics`` a dict of floats;
-    ``safety_model`` the frozen frame the scores were computed in.
+    ``safety_model`` the frozen frame the scores were computed in; ``scenario``,
+    ``controller``, ``seed`` and ``record_every`` what reproduces the run.
     """
 
     def __init__(
@@ -28,9 +37,10 @@ class SimResult:
         arrays: dict[str, NDArray[np.generic]],
         metrics: dict[str, float],
         safety_model: SafetyModel,
-        scenario: str,
+        scenario: Scenario,
         controller: str,
         seed: int,
+        record_every: int,
     ) -> None:
         self.times: NDArray[np.float64] = arrays["times"]
         self.positions: NDArray[np.float64] = arrays["positions"]
@@ -43,13 +53,64 @@ class SimResult:
         self.scenario = scenario
         self.controller = controller
         self.seed = seed
+        self.record_every = record_every
+
+    def save(self, path: str | os.PathLike[str]) -> Path:
+        """Writes the run to an ``.npz`` file: the arrays, and as JSON the metrics,
+        the scenario (:meth:`Scenario.to_dict`), controller, seed, ``record_every``, the
+        safety frame and the fsapio version. The file is written under a temporary
+        name and renamed, so an interrupted save never leaves a truncated file."""
+        path = Path(path)
+        metadata = {
+            "format": _FORMAT,
+            "fsapio_version": _fsapio.__version__,
+            "scenario": self.scenario.to_dict(),
+            "controller": self.controller,
+            "seed": self.seed,
+            "record_every": self.record_every,
+            "metrics": self.metrics,
+            "safety_model": self.safety_model.to_json(),
+        }
+        arrays = {name: getattr(self, name) for name in _ARRAYS}
+        descriptor, temporary = tempfile.mkstemp(dir=path.parent or ".", suffix=".npz.part")
+        try:
+            with os.fdopen(descriptor, "wb") as handle:
+                np.savez_compressed(handle, metadata=np.array(json.dumps(metadata)), **arrays)
+            os.replace(temporary, path)
+        except BaseException:
+            Path(temporary).unlink(missing_ok=True)
+            raise
+        return path
 
     def __repr__(self) -> str:
         t, n = self.scores.shape
         return (
-            f"SimResult(scenario={self.scenario!r}, controller={self.controller!r}, "
+            f"SimResult(scenario={self.scenario.name!r}, controller={self.controller!r}, "
             f"seed={self.seed}, steps={t}, drones={n})"
         )
+
+
+def load(path: str | os.PathLike[str]) -> SimResult:
+    """Reads a run written by :meth:`SimResult.save`."""
+    with np.load(path, allow_pickle=False) as data:
+        if "metadata" not in data.files:
+            raise ValueError(f"{path}: not a fsapio result (no metadata)")
+        metadata = json.loads(str(data["metadata"]))
+        if metadata.get("format") != _FORMAT:
+            raise ValueError(f"{path}: unknown format {metadata.get('format')!r}")
+        missing = [name for name in _ARRAYS if name not in data.files]
+        if missing:
+            raise ValueError(f"{path}: missing arrays {missing}")
+        arrays = {name: data[name] for name in _ARRAYS}
+    return SimResult(
+        arrays,
+        metadata["metrics"],
+        SafetyModel.from_json(metadata["safety_model"]),
+        Scenario.from_dict(metadata["scenario"]),
+        metadata["controller"],
+        int(metadata["seed"]),
+        int(metadata["record_every"]),
+    )
 
 
 def simulate(
@@ -87,4 +148,6 @@ def simulate(
     arrays, metrics, model = _fsapio.simulate(
         scenario._native, controller, int(seed), int(record_every), native_model
     )
-    return SimResult(arrays, metrics, SafetyModel(model), scenario.name, controller, int(seed))
+    return SimResult(
+        arrays, metrics, SafetyModel(model), scenario, controller, int(seed), int(record_every)
+    )

@@ -37,6 +37,7 @@ pub mod matrix;
 pub mod metrics;
 pub mod neighbors;
 pub mod obstacles;
+pub mod parameters;
 pub mod pca;
 pub mod safety_model;
 pub mod scenario;

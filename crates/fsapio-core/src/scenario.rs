@@ -9,12 +9,19 @@
 //!   east at 10 m/s through (a) a gate of two cylinders (r = 30 m) whose 300 m gap is
 //!   narrower than the 2·d0 of obstacle repulsion, so the field squeezes the wings
 //!   together; (b) a cylinder on the route at x = 1 000 m that splits the formation;
-//!   (c) a second gate at x = 1 400 m with a 240 m gap; and (d) a cross-traffic group
-//!   of 3 drones in trail flying north across the route at x = 1 200 m, timed to
-//!   meet the formation there — spatial congestion, local conflicts and path
-//!   intersections, the situations the paper names. 8 drones in all. Monte-Carlo:
-//!   the seed shifts every cylinder by up to ±20 m in x and y, every start by up to
-//!   ±5 m, and the cross-traffic timing by up to ±50 m along its route.
+//!   (c) a second gate at x = 1 400 m with a 240 m gap; and (d) oncoming traffic: 3
+//!   drones in trail flying west along y = 15 m from x = 2 800 m to 1 150 m, which
+//!   meet the formation head-on inside gate (c) at about t = 140 s — spatial
+//!   congestion, local conflicts and path intersections, the situations the paper
+//!   names. 8 drones in all. Monte-Carlo: the seed shifts every cylinder by up to
+//!   ±20 m in x and y, every start by up to ±5 m, and the oncoming group's start by
+//!   up to ±50 m along its route.
+//!
+//!   Why this geometry: a first design (cross traffic flying north across the route
+//!   at x = 1 200 m) gave plain APF zero conflicts — its 40 m inter-drone repulsion
+//!   keeps perpendicular traffic 20 m or more apart — so it tested nothing. The
+//!   head-on meeting in a gap was chosen with only `apf` and `fsa-apf` run on it,
+//!   before any optimiser-based controller existed, and is now fixed.
 //! * [`Scenario::antipodal`] — N drones on a horizontal circle fly to the opposite
 //!   point (the classic ORCA benchmark); starts jittered by up to ±0.5 m × `noise`.
 //! * [`Scenario::crossing`] — two V formations of n meet head-on (lateral offset 10 m).
@@ -256,10 +263,10 @@ impl Scenario {
             members: (0..5).collect(),
             slots: v_slots.iter().map(|&(x, y)| Vector::new(x, y, 0.0)).collect(),
         };
-        let cross_start = -1200.0 + jitter(50.0);
+        let cross_start = 2800.0 + jitter(50.0);
         let cross = Group {
-            start: Vector::new(1200.0, cross_start, altitude),
-            goal: Vector::new(1200.0, cross_start + 1800.0, altitude),
+            start: Vector::new(cross_start, 15.0, altitude),
+            goal: Vector::new(1150.0, 15.0, altitude),
             cruise_speed: 10.0,
             members: (5..8).collect(),
             slots: (0..3).map(|k| Vector::new(-30.0 * k as f64, 0.0, 0.0)).collect(),

@@ -10,7 +10,6 @@ use fsapio_core::Vector;
 use numpy::{PyArray2, PyReadonlyArrayDyn};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
 
 /// A scenario (see `fsapio.Scenario`).
 #[pyclass(name = "Scenario", module = "fsapio._fsapio", frozen, from_py_object)]
@@ -62,42 +61,68 @@ impl PyScenario {
         checked(Scenario::corridor(n, gap, seed, perturbation))
     }
 
-    /// Individual goals: each drone's carrot flies from its start to its goal.
+    /// A scenario from its parts: `groups` are (start, goal, cruise_speed, members,
+    /// slots) tuples; `parameters` are (dotted name, value) pairs applied in order.
     #[staticmethod]
-    fn from_goals(
+    #[allow(clippy::type_complexity)]
+    fn build(
+        name: &str,
         positions: PyReadonlyArrayDyn<'_, f64>,
         velocities: PyReadonlyArrayDyn<'_, f64>,
-        goals: PyReadonlyArrayDyn<'_, f64>,
+        groups: Vec<([f64; 3], [f64; 3], f64, Vec<usize>, Vec<[f64; 3]>)>,
         obstacles: Vec<(f64, f64, f64, f64)>,
-        cruise_speed: f64,
+        parameters: Vec<(String, f64)>,
     ) -> PyResult<Self> {
         let p = vectors("positions", &positions)?;
         let v = vectors("velocities", &velocities)?;
-        let g = vectors("goals", &goals)?;
-        if g.len() != p.len() {
-            return Err(PyValueError::new_err(format!(
-                "goals has shape ({}, 3); expected ({}, 3) to match positions",
-                g.len(),
-                p.len()
-            )));
-        }
-        let groups = p
-            .iter()
-            .zip(&g)
-            .enumerate()
-            .map(|(i, (start, goal))| Group {
-                start: *start,
-                goal: *goal,
+        let groups = groups
+            .into_iter()
+            .map(|(start, goal, cruise_speed, members, slots)| Group {
+                start: Vector::from(start),
+                goal: Vector::from(goal),
                 cruise_speed,
-                members: vec![i],
-                slots: vec![Vector::zeros()],
+                members,
+                slots: slots.into_iter().map(Vector::from).collect(),
             })
             .collect();
         let obstacles = obstacles
             .into_iter()
             .map(|(center_x, center_y, radius, height)| Cylinder { center_x, center_y, radius, height })
             .collect();
-        checked(Scenario::new("custom", p, v, groups, obstacles))
+        let mut scenario = Scenario::new(name, p, v, groups, obstacles);
+        for (key, value) in parameters {
+            scenario.set_parameter(&key, value).map_err(to_py)?;
+        }
+        checked(scenario)
+    }
+
+    /// A copy with parameters changed by dotted name, validated.
+    fn with_parameters(&self, parameters: Vec<(String, f64)>) -> PyResult<Self> {
+        let mut scenario = self.inner.clone();
+        for (key, value) in parameters {
+            scenario.set_parameter(&key, value).map_err(to_py)?;
+        }
+        checked(scenario)
+    }
+
+    /// The groups as (start, goal, cruise_speed, members, slots) tuples.
+    #[getter]
+    #[allow(clippy::type_complexity)]
+    fn groups(&self) -> Vec<([f64; 3], [f64; 3], f64, Vec<usize>, Vec<[f64; 3]>)> {
+        self.inner
+            .groups
+            .iter()
+            .map(|g| {
+                let slots = g.slots.iter().map(|s| [s.x, s.y, s.z]).collect();
+                (
+                    [g.start.x, g.start.y, g.start.z],
+                    [g.goal.x, g.goal.y, g.goal.z],
+                    g.cruise_speed,
+                    g.members.clone(),
+                    slots,
+                )
+            })
+            .collect()
     }
 
     #[getter]
@@ -133,51 +158,9 @@ impl PyScenario {
         rows(py, &guidance.final_targets(self.inner.positions.len()))
     }
 
-    /// The scalar parameters by section.
-    fn parameters<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let s = &self.inner;
-        let out = PyDict::new(py);
-        let sim = PyDict::new(py);
-        sim.set_item("dt", s.sim.dt)?;
-        sim.set_item("duration", s.sim.duration)?;
-        sim.set_item("v_max", s.sim.v_max)?;
-        sim.set_item("a_max", s.sim.a_max)?;
-        out.set_item("sim", sim)?;
-        let safety = PyDict::new(py);
-        let ind = s.safety.indicators;
-        safety.set_item("perception_radius", ind.perception_radius)?;
-        safety.set_item("tau", ind.tau)?;
-        safety.set_item("k_r", ind.k_r)?;
-        safety.set_item("d0", ind.d0)?;
-        safety.set_item("max_neighbors", ind.max_neighbors)?;
-        safety.set_item("theta1", s.safety.theta1)?;
-        safety.set_item("theta2", s.safety.theta2)?;
-        safety.set_item("variance_threshold", s.safety.variance_threshold)?;
-        out.set_item("safety", safety)?;
-        let apf = PyDict::new(py);
-        let a = s.apf;
-        for (k, v) in [
-            ("k_a", a.k_a),
-            ("k_r", a.k_r),
-            ("d0", a.d0),
-            ("d0_drone", a.d0_drone),
-            ("attraction_length", a.attraction_length),
-            ("k_v", a.k_v),
-            ("swirl", a.swirl),
-            ("alpha", a.alpha),
-            ("beta", a.beta),
-        ] {
-            apf.set_item(k, v)?;
-        }
-        out.set_item("apf", apf)?;
-        let metrics = PyDict::new(py);
-        let m = s.metrics;
-        metrics.set_item("body_radius", m.body_radius)?;
-        metrics.set_item("conflict_distance", m.conflict_distance)?;
-        metrics.set_item("obstacle_conflict_distance", m.obstacle_conflict_distance)?;
-        metrics.set_item("arrival_tolerance", m.arrival_tolerance)?;
-        out.set_item("metrics", metrics)?;
-        Ok(out)
+    /// Every parameter as (dotted name, value) pairs (`safety.max_neighbors` 0: no cap).
+    fn parameters(&self) -> Vec<(String, f64)> {
+        self.inner.parameters().into_iter().map(|(k, v)| (k.to_string(), v)).collect()
     }
 }
 

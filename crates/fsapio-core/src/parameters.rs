@@ -1,0 +1,158 @@
+//! Every scalar parameter of a scenario by dotted name (`"apf.k_r"`,
+//! `"sim.dt"`, `"safety.theta2"`, …): the one table that Python keyword arguments,
+//! scenario files and sweeps go through, so an unknown name is an error everywhere.
+//!
+//! `safety.max_neighbors` is a count; 0 means "no cap".
+
+use crate::error::{FsapioError, Result};
+use crate::scenario::Scenario;
+
+/// The dotted names, in a stable order (sections sim, safety, apf, metrics).
+pub const PARAMETER_NAMES: [&str; 26] = [
+    "sim.dt",
+    "sim.duration",
+    "sim.v_max",
+    "sim.a_max",
+    "safety.perception_radius",
+    "safety.tau",
+    "safety.k_r",
+    "safety.d0",
+    "safety.max_neighbors",
+    "safety.theta1",
+    "safety.theta2",
+    "safety.variance_threshold",
+    "apf.k_a",
+    "apf.k_r",
+    "apf.d0",
+    "apf.d0_drone",
+    "apf.attraction_length",
+    "apf.k_v",
+    "apf.swirl",
+    "apf.alpha",
+    "apf.beta",
+    "metrics.body_radius",
+    "metrics.conflict_distance",
+    "metrics.obstacle_conflict_distance",
+    "metrics.arrival_tolerance",
+    "guidance.cruise_speed",
+];
+
+fn slot<'a>(scenario: &'a mut Scenario, name: &str) -> Option<&'a mut f64> {
+    let s = scenario;
+    Some(match name {
+        "sim.dt" => &mut s.sim.dt,
+        "sim.duration" => &mut s.sim.duration,
+        "sim.v_max" => &mut s.sim.v_max,
+        "sim.a_max" => &mut s.sim.a_max,
+        "safety.perception_radius" => &mut s.safety.indicators.perception_radius,
+        "safety.tau" => &mut s.safety.indicators.tau,
+        "safety.k_r" => &mut s.safety.indicators.k_r,
+        "safety.d0" => &mut s.safety.indicators.d0,
+        "safety.theta1" => &mut s.safety.theta1,
+        "safety.theta2" => &mut s.safety.theta2,
+        "safety.variance_threshold" => &mut s.safety.variance_threshold,
+        "apf.k_a" => &mut s.apf.k_a,
+        "apf.k_r" => &mut s.apf.k_r,
+        "apf.d0" => &mut s.apf.d0,
+        "apf.d0_drone" => &mut s.apf.d0_drone,
+        "apf.attraction_length" => &mut s.apf.attraction_length,
+        "apf.k_v" => &mut s.apf.k_v,
+        "apf.swirl" => &mut s.apf.swirl,
+        "apf.alpha" => &mut s.apf.alpha,
+        "apf.beta" => &mut s.apf.beta,
+        "metrics.body_radius" => &mut s.metrics.body_radius,
+        "metrics.conflict_distance" => &mut s.metrics.conflict_distance,
+        "metrics.obstacle_conflict_distance" => &mut s.metrics.obstacle_conflict_distance,
+        "metrics.arrival_tolerance" => &mut s.metrics.arrival_tolerance,
+        _ => return None,
+    })
+}
+
+fn unknown(name: &str) -> FsapioError {
+    let section = name.split('.').next().unwrap_or("");
+    let same_section: Vec<&str> =
+        PARAMETER_NAMES.iter().copied().filter(|n| n.starts_with(&format!("{section}."))).collect();
+    let known = if same_section.is_empty() { PARAMETER_NAMES.to_vec() } else { same_section };
+    FsapioError::Invalid {
+        name: "parameter",
+        problem: format!("unknown parameter {name:?}; known: {}", known.join(", ")),
+    }
+}
+
+impl Scenario {
+    /// The value of a parameter by dotted name (`guidance.cruise_speed`: the first group's).
+    pub fn parameter(&self, name: &str) -> Result<f64> {
+        match name {
+            "safety.max_neighbors" => Ok(self.safety.indicators.max_neighbors.map_or(0.0, |k| k as f64)),
+            "guidance.cruise_speed" => Ok(self.groups.first().map_or(0.0, |g| g.cruise_speed)),
+            _ => {
+                let mut copy = self.clone();
+                slot(&mut copy, name).map(|v| *v).ok_or_else(|| unknown(name))
+            }
+        }
+    }
+
+    /// Sets a parameter by dotted name (the scenario is not re-validated here: call
+    /// [`Scenario::validate`]). `guidance.cruise_speed` sets every group's cruise
+    /// speed and scales the initial velocities with it.
+    pub fn set_parameter(&mut self, name: &str, value: f64) -> Result<()> {
+        match name {
+            "safety.max_neighbors" => {
+                if !(value >= 0.0 && value.fract() == 0.0 && value < 1e9) {
+                    return Err(FsapioError::OutOfRange {
+                        name: "safety.max_neighbors",
+                        value,
+                        requirement: "a whole number ≥ 0 (0: no cap)",
+                    });
+                }
+                self.safety.indicators.max_neighbors = if value == 0.0 { None } else { Some(value as usize) };
+            }
+            "guidance.cruise_speed" => {
+                crate::error::require_positive("guidance.cruise_speed", value)?;
+                for group in &mut self.groups {
+                    let ratio = value / group.cruise_speed;
+                    for &i in &group.members {
+                        self.velocities[i] *= ratio;
+                    }
+                    group.cruise_speed = value;
+                }
+            }
+            _ => *slot(self, name).ok_or_else(|| unknown(name))? = value,
+        }
+        Ok(())
+    }
+
+    /// Every parameter with its value, in [`PARAMETER_NAMES`] order.
+    pub fn parameters(&self) -> Vec<(&'static str, f64)> {
+        PARAMETER_NAMES.iter().map(|&n| (n, self.parameter(n).expect("a known name"))).collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_name_reads_and_writes_back() {
+        let mut s = Scenario::paper(0, 0.0);
+        for (name, value) in s.parameters() {
+            s.set_parameter(name, value).unwrap();
+            assert_eq!(s.parameter(name).unwrap(), value, "{name}");
+        }
+        assert_eq!(s, Scenario::paper(0, 0.0));
+        s.set_parameter("apf.k_r", 20.0).unwrap();
+        assert_eq!(s.apf.k_r, 20.0);
+        s.set_parameter("safety.max_neighbors", 7.0).unwrap();
+        assert_eq!(s.safety.indicators.max_neighbors, Some(7));
+    }
+
+    #[test]
+    fn an_unknown_name_lists_the_known_ones_of_its_section() {
+        let err = Scenario::paper(0, 0.0).set_parameter("apf.kr", 1.0).unwrap_err().to_string();
+        assert!(
+            err.contains("unknown parameter \"apf.kr\"")
+                && err.contains("apf.k_r")
+                && !err.contains("sim.dt")
+        );
+    }
+}
