@@ -18,7 +18,7 @@
 //!
 //! The first step observed is the initial state. The swarm metrics are sampled every
 //! `swarm_metrics_every` steps; `algebraic_connectivity` (dense O(N³)) only for
-//! N ≤ 2 000, and is absent from the result for larger swarms.
+//! N ≤ 500, and is absent from the result for larger swarms.
 
 use crate::indicators::Indicators;
 use crate::math::Vector;
@@ -55,7 +55,7 @@ impl Default for MetricThresholds {
 /// Sample the swarm metrics every this many steps.
 const SWARM_METRICS_EVERY: usize = 10;
 /// Largest N for which the algebraic connectivity is computed.
-const CONNECTIVITY_MAX_N: usize = 2000;
+const CONNECTIVITY_MAX_N: usize = 500;
 /// Stall detection: speed below this (m/s) ...
 const STALL_SPEED: f64 = 0.5;
 /// ... for this long (s).

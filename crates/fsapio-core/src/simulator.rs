@@ -76,6 +76,7 @@ pub struct SimOutput {
 }
 
 /// A running simulation.
+#[derive(Clone)]
 pub struct Simulation<'c> {
     scenario: Scenario,
     controller: &'c dyn Controller,

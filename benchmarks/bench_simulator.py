@@ -1,0 +1,79 @@
+"""Simulator throughput from Python, in agent-steps per second.
+
+* the whole paper scenario (200 s at Δt = 0.05 s, 8 drones) under each controller,
+  with and without the calibration run of the frozen frame;
+* short antipodal runs (1 s = 20 steps) at N = 100, 1 000, 10 000 drones at constant
+  density (30 m between neighbours on the circle), frame given, record_every = 20.
+
+Run: .venv/bin/python benchmarks/bench_simulator.py   (best of --repeats runs)
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import os
+import platform
+import time
+
+import numpy as np
+
+import fsapio
+
+
+def best_of(repeats: int, call) -> float:
+    times = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        call()
+        times.append(time.perf_counter() - start)
+    return min(times)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--quick", action="store_true", help="antipodal up to N = 1 000 only")
+    args = parser.parse_args()
+    print(f"machine : {platform.platform()} ({platform.machine()}), {os.cpu_count()} CPUs")
+    print(
+        f"python  : {platform.python_version()}, numpy {np.__version__}, "
+        f"fsapio {fsapio.__version__}"
+    )
+
+    paper = fsapio.Scenario.paper(seed=0)
+    steps = round(paper.parameters()["sim.duration"] / paper.parameters()["sim.dt"])
+    frame = fsapio.simulate(paper, "apf", record_every=steps).safety_model
+    print(f"\npaper scenario: {paper.n_drones} drones x {steps} steps")
+    print(
+        f"{'controller':10s} {'with calibration s':>20s} {'frame given s':>15s} "
+        f"{'agent-steps/s':>15s}"
+    )
+    for controller in fsapio.CONTROLLER_NAMES:
+        full = best_of(args.repeats, lambda c=controller: fsapio.simulate(paper, c))
+        given = best_of(
+            args.repeats, lambda c=controller: fsapio.simulate(paper, c, safety_model=frame)
+        )
+        print(f"{controller:10s} {full:20.4f} {given:15.4f} {paper.n_drones * steps / given:15.3g}")
+
+    sizes = (100, 1000) if args.quick else (100, 1000, 10000)
+    print("\nantipodal, 20 steps, frame given")
+    print(f"{'N':>7s} {'controller':10s} {'ms/step':>10s} {'agent-steps/s':>15s}")
+    for n in sizes:
+        scenario = fsapio.Scenario.antipodal(n=n, radius=30.0 * n / (2 * math.pi), noise=4.0)
+        scenario = scenario.with_parameters({"sim.duration": 1.0})
+        start_rows = fsapio.indicators(scenario.positions, scenario.velocities).matrix()
+        model = fsapio.SafetyModel.fit(start_rows)
+        for controller in fsapio.CONTROLLER_NAMES:
+            seconds = best_of(
+                args.repeats,
+                lambda s=scenario, c=controller, m=model: fsapio.simulate(
+                    s, c, record_every=20, safety_model=m
+                ),
+            )
+            per_step = seconds / 20
+            print(f"{n:7d} {controller:10s} {1e3 * per_step:10.3f} {n / per_step:15.3g}")
+
+
+if __name__ == "__main__":
+    main()
