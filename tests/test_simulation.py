@@ -47,6 +47,14 @@ def test_recorded_scores_equal_the_frozen_frame_applied_to_recorded_indicators(p
     np.testing.assert_array_equal(rescored, paper_run.scores[t])
 
 
+def test_a_scenario_can_be_named():
+    a = fsapio.simulate("antipodal", controller="apf", record_every=100)
+    b = fsapio.simulate(fsapio.Scenario.antipodal(), controller="apf", record_every=100)
+    assert a.metrics == b.metrics
+    with pytest.raises(TypeError, match=r"scenario must be a fsapio\.Scenario or a built-in"):
+        fsapio.simulate(3)
+
+
 def test_same_seed_gives_identical_arrays():
     s = fsapio.Scenario.crossing(n=3, seed=2)
     a = fsapio.simulate(s, controller="apf", seed=4, record_every=5)
@@ -97,7 +105,7 @@ def test_a_single_drone_with_a_goal_reaches_it():
             ValueError,
             "record_every must be at least 1",
         ),
-        (lambda: fsapio.simulate("paper"), TypeError, "scenario must be a fsapio.Scenario"),
+        (lambda: fsapio.simulate("papers"), ValueError, "unknown scenario 'papers'"),
         (
             lambda: fsapio.Scenario([[0, 0, 50]], [[0, 0, 0]], goals=[[1, 2, 3], [4, 5, 6]]),
             ValueError,

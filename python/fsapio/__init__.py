@@ -12,7 +12,7 @@ from fsapio._fsapio import InternalError, __version__
 from fsapio.indicators import INDICATOR_NAMES, OBSTACLE_INDICATOR_NAMES, Indicators, indicators
 from fsapio.obstacles import Cylinder
 from fsapio.safety import SafetyModel, pca_score, zones
-from fsapio.scenario import PARAMETER_NAMES, Formation, Scenario
+from fsapio.scenario import PARAMETER_NAMES, SCENARIO_NAMES, Formation, Scenario
 from fsapio.simulation import CONTROLLER_NAMES, SimResult, load, simulate
 
 __all__ = [
@@ -20,6 +20,7 @@ __all__ = [
     "INDICATOR_NAMES",
     "OBSTACLE_INDICATOR_NAMES",
     "PARAMETER_NAMES",
+    "SCENARIO_NAMES",
     "Cylinder",
     "Formation",
     "Indicators",

@@ -23,6 +23,10 @@ PARAMETER_NAMES: tuple[str, ...] = tuple(
 )
 
 
+#: The built-in scenarios, by :meth:`Scenario.named` name.
+SCENARIO_NAMES: tuple[str, ...] = ("paper", "antipodal", "crossing", "forest", "corridor")
+
+
 def _as_count(value: object, name: str) -> int:
     if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
         raise TypeError(f"{name} must be an int; got {type(value).__name__}")
@@ -226,6 +230,16 @@ class Scenario:
                 as_float(perturbation, "perturbation"),
             )
         )
+
+    @classmethod
+    def named(cls, name: str, **options: Any) -> Scenario:
+        """A built-in scenario by name (:data:`SCENARIO_NAMES`), with its constructor's
+        keyword options, e.g. ``Scenario.named("antipodal", n=20)``."""
+        if not isinstance(name, str) or name not in SCENARIO_NAMES:
+            raise ValueError(
+                f"unknown scenario {name!r}; the built-in scenarios are {', '.join(SCENARIO_NAMES)}"
+            )
+        return getattr(cls, name)(**options)
 
     def with_parameters(self, parameters: Mapping[str, Any]) -> Scenario:
         """A copy with the given parameters (dotted names) changed; validated."""

@@ -114,13 +114,14 @@ def load(path: str | os.PathLike[str]) -> SimResult:
 
 
 def simulate(
-    scenario: Scenario,
+    scenario: Scenario | str,
     controller: str = "fsa-apf",
     seed: int = 0,
     record_every: int = 1,
     safety_model: SafetyModel | None = None,
 ) -> SimResult:
-    """Simulates ``scenario`` under ``controller`` (one of :data:`CONTROLLER_NAMES`).
+    """Simulates ``scenario`` (a :class:`Scenario`, or a built-in name with its default
+    options) under ``controller`` (one of :data:`CONTROLLER_NAMES`).
 
     ``seed`` seeds the controller's random stream (the scenario's own perturbations are
     fixed when the scenario is built). ``safety_model`` is the frozen frame for the
@@ -128,8 +129,12 @@ def simulate(
     that runs of different controllers on one scenario are scored alike. The GIL is
     released while Rust simulates.
     """
+    if isinstance(scenario, str):
+        scenario = Scenario.named(scenario)
     if not isinstance(scenario, Scenario):
-        raise TypeError(f"scenario must be a fsapio.Scenario; got {type(scenario).__name__}")
+        raise TypeError(
+            f"scenario must be a fsapio.Scenario or a built-in name; got {type(scenario).__name__}"
+        )
     if not isinstance(controller, str) or controller not in CONTROLLER_NAMES:
         raise ValueError(
             f"unknown controller {controller!r}; the controllers are {', '.join(CONTROLLER_NAMES)}"
