@@ -9,6 +9,7 @@ Units throughout: metres, seconds, m/s.
 """
 
 from fsapio._fsapio import InternalError, __version__
+from fsapio.comparison import TABLE3_METRICS, Comparison, compare
 from fsapio.indicators import INDICATOR_NAMES, OBSTACLE_INDICATOR_NAMES, Indicators, indicators
 from fsapio.obstacles import Cylinder
 from fsapio.safety import SafetyModel, pca_score, zones
@@ -21,6 +22,8 @@ __all__ = [
     "OBSTACLE_INDICATOR_NAMES",
     "PARAMETER_NAMES",
     "SCENARIO_NAMES",
+    "TABLE3_METRICS",
+    "Comparison",
     "Cylinder",
     "Formation",
     "Indicators",
@@ -29,6 +32,7 @@ __all__ = [
     "Scenario",
     "SimResult",
     "__version__",
+    "compare",
     "indicators",
     "load",
     "pca_score",

@@ -9,9 +9,13 @@
 
 use crate::apf::{apf_acceleration, ApfParams, DroneState, Gains};
 use crate::error::{FsapioError, Result};
+use crate::indicators::IndicatorParams;
 use crate::math::Vector;
+use crate::metrics::MetricThresholds;
 use crate::neighbors::NeighborLists;
 use crate::obstacles::ObstacleField;
+use crate::safety_model::SafetyModel;
+use crate::scenario::SimParams;
 use crate::zones::Zone;
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
@@ -42,6 +46,14 @@ pub struct StepContext<'a> {
     pub scores: &'a [f64],
     /// Zones of the scores.
     pub zones: &'a [Zone],
+    /// The frozen frame the scores come from (for look-ahead costs).
+    pub model: &'a SafetyModel,
+    /// The indicator parameters of the scenario.
+    pub indicator_params: &'a IndicatorParams,
+    /// Time step and dynamic limits.
+    pub limits: &'a SimParams,
+    /// Metric thresholds (conflict distances, for the optimisers' trigger).
+    pub metric_thresholds: &'a MetricThresholds,
 }
 
 impl StepContext<'_> {

@@ -222,7 +222,7 @@ pub fn indicators_from_neighbors(
     params: &IndicatorParams,
 ) -> Indicators {
     let n = positions.len();
-    let row = |i: usize| drone_row(positions, velocities, lists, params, i);
+    let row = |i: usize| drone_row(positions, velocities, lists, params, i, positions.len());
     let rows: Vec<[f64; 8]> =
         if n >= PARALLEL_MIN { (0..n).into_par_iter().map(row).collect() } else { (0..n).map(row).collect() };
     Indicators::from_rows(rows)
@@ -233,18 +233,22 @@ fn weight(distance_squared: f64) -> f64 {
     1.0 / distance_squared.sqrt().max(MIN_DISTANCE)
 }
 
-fn drone_row(
+/// The eight indicators of drone `i` (one row of [`Indicators::matrix`]); `n_total` is
+/// the swarm size N used by `strength` (it may exceed `positions.len()` when the
+/// positions are a local neighbourhood, as in the look-ahead of the optimisers).
+pub fn drone_row(
     positions: &[Vector],
     velocities: &[Vector],
     lists: &NeighborLists,
     params: &IndicatorParams,
     i: usize,
+    n_total: usize,
 ) -> [f64; 8] {
     let neighbours = lists.of(i);
     if neighbours.is_empty() {
         return [0.0; 8];
     }
-    let n = positions.len() as f64;
+    let n = n_total as f64;
     let inverse_radius = 1.0 / params.perception_radius;
     let inverse_d0 = 1.0 / params.d0;
     let mut approach_rate = f64::NEG_INFINITY;

@@ -28,10 +28,12 @@
 
 pub mod apf;
 pub mod clustering;
+pub mod comparison;
 pub mod controller;
 pub mod error;
 pub mod guidance;
 pub mod indicators;
+pub mod lookahead;
 pub mod math;
 pub mod matrix;
 pub mod metrics;

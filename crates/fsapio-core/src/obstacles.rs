@@ -301,7 +301,8 @@ pub fn obstacle_indicators(
 }
 
 /// (obstacle_potential_energy, obstacle_repulsive_force) of one drone at `p`.
-fn obstacle_row(p: &Vector, field: &ObstacleField, params: &IndicatorParams) -> (f64, f64) {
+/// The two obstacle indicator values of one position (see [`obstacle_indicators`]).
+pub fn obstacle_row(p: &Vector, field: &ObstacleField, params: &IndicatorParams) -> (f64, f64) {
     let inverse_radius = 1.0 / params.perception_radius;
     let inverse_d0 = 1.0 / params.d0;
     let mut potential_energy = 0.0;

@@ -182,12 +182,11 @@ impl<'c> Simulation<'c> {
         });
     }
 
-    /// Advances one time step Δt.
-    pub fn step(&mut self) {
-        let sim = self.scenario.sim;
-        let ctx = StepContext {
+    /// What the controller sees at the current state.
+    pub fn context(&self) -> StepContext<'_> {
+        StepContext {
             time: self.time,
-            dt: sim.dt,
+            dt: self.scenario.sim.dt,
             positions: &self.positions,
             velocities: &self.velocities,
             targets: &self.targets,
@@ -196,8 +195,21 @@ impl<'c> Simulation<'c> {
             obstacles: &self.field,
             scores: &self.scores,
             zones: &self.zones,
-        };
-        self.controller.accelerations(&ctx, &mut self.rng, &mut self.accelerations);
+            model: &self.model,
+            indicator_params: &self.scenario.safety.indicators,
+            limits: &self.scenario.sim,
+            metric_thresholds: &self.scenario.metrics,
+        }
+    }
+
+    /// Advances one time step Δt.
+    pub fn step(&mut self) {
+        let sim = self.scenario.sim;
+        let mut accelerations = std::mem::take(&mut self.accelerations);
+        let mut rng = self.rng.clone();
+        self.controller.accelerations(&self.context(), &mut rng, &mut accelerations);
+        self.rng = rng;
+        self.accelerations = accelerations;
         for ((p, v), a) in self.positions.iter_mut().zip(&mut self.velocities).zip(&self.accelerations) {
             let a = clip_norm(*a, sim.a_max);
             *v = clip_norm(*v + a * sim.dt, sim.v_max);

@@ -6,6 +6,7 @@
 use pyo3::prelude::*;
 
 mod arrays;
+mod comparison;
 mod errors;
 mod indicators;
 mod pca;
@@ -18,6 +19,7 @@ mod zones;
 fn _fsapio(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     errors::register(m)?;
+    comparison::register(m)?;
     indicators::register(m)?;
     pca::register(m)?;
     safety_model::register(m)?;

@@ -1,0 +1,38 @@
+//! Monte-Carlo batches: many (scenario, controller, seed) runs in parallel, all scored
+//! in one frozen frame so that their safety columns are comparable.
+//!
+//! Runs are independent and each has its own seeded random stream, so the metrics of
+//! a run do not depend on the number of threads or on the order of the batch.
+//! Aggregation (means, confidence intervals, tables) lives in the Python layer.
+
+use crate::controller::controller_by_name;
+use crate::error::Result;
+use crate::safety_model::SafetyModel;
+use crate::scenario::Scenario;
+use crate::simulator::Simulation;
+use rayon::prelude::*;
+use std::collections::BTreeMap;
+
+/// One run of a batch.
+#[derive(Debug, Clone)]
+pub struct Job {
+    /// The (already perturbed) scenario.
+    pub scenario: Scenario,
+    /// The controller's registered name.
+    pub controller: String,
+    /// The controller's random seed.
+    pub seed: u64,
+}
+
+/// Runs every job (in parallel over jobs, rayon) in the frame `model`; returns the
+/// metrics of each, in job order. The first failing job's error is returned.
+pub fn run_batch(jobs: &[Job], model: &SafetyModel) -> Result<Vec<BTreeMap<String, f64>>> {
+    jobs.par_iter()
+        .map(|job| {
+            let controller = controller_by_name(&job.controller, job.scenario.apf)?;
+            let sim = Simulation::new(&job.scenario, controller.as_ref(), Some(model.clone()), job.seed)?;
+            let steps = sim.total_steps();
+            Ok(sim.run(steps.max(1)).metrics)
+        })
+        .collect()
+}

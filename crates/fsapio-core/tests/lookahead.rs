@@ -1,0 +1,72 @@
+//! The optimisers' look-ahead cost.
+
+use fsapio_core::controller::Apf;
+use fsapio_core::guidance::Group;
+use fsapio_core::lookahead::LookAhead;
+use fsapio_core::scenario::Scenario;
+use fsapio_core::simulator::Simulation;
+use fsapio_core::Vector;
+
+#[test]
+fn a_zero_horizon_reproduces_the_current_indicator_row() {
+    let scenario = Scenario::paper(2, 1.0);
+    let apf = Apf { params: scenario.apf };
+    let mut sim = Simulation::new(&scenario, &apf, None, 0).unwrap();
+    for _ in 0..1500 {
+        sim.step();
+    }
+    let m = sim.indicator_rows().len() / scenario.positions.len();
+    let ctx = sim.context();
+    for i in 0..scenario.positions.len() {
+        let mut look = LookAhead::new(&ctx, i, 0.0);
+        let row = look.predicted_row(&Vector::new(3.0, -2.0, 1.0)).to_vec();
+        let expected = &sim.indicator_rows()[i * m..(i + 1) * m];
+        for (k, (a, b)) in row.iter().zip(expected).enumerate() {
+            assert!((a - b).abs() <= 1e-12 * (1.0 + b.abs()), "drone {i} column {k}: {a} vs {b}");
+        }
+        assert_eq!(look.cost(&Vector::zeros()), sim.scores()[i]);
+    }
+}
+
+#[test]
+fn accelerating_toward_an_oncoming_drone_costs_more_than_braking() {
+    // Two drones head-on along x (5 m lateral offset), each with its own goal behind the
+    // other; the frame is calibrated on the APF run of this very scenario.
+    let (a, b) = (Vector::new(-600.0, 0.0, 60.0), Vector::new(600.0, 5.0, 60.0));
+    let groups = vec![
+        Group {
+            start: a,
+            goal: Vector::new(600.0, 0.0, 60.0),
+            cruise_speed: 10.0,
+            members: vec![0],
+            slots: vec![Vector::zeros()],
+        },
+        Group {
+            start: b,
+            goal: Vector::new(-600.0, 5.0, 60.0),
+            cruise_speed: 10.0,
+            members: vec![1],
+            slots: vec![Vector::zeros()],
+        },
+    ];
+    let scenario = Scenario::new(
+        "head-on",
+        vec![a, b],
+        vec![Vector::new(10.0, 0.0, 0.0), Vector::new(-10.0, 0.0, 0.0)],
+        groups,
+        vec![],
+    );
+    let apf = Apf { params: scenario.apf };
+    let mut sim = Simulation::new(&scenario, &apf, None, 0).unwrap();
+    while (sim.positions()[1] - sim.positions()[0]).norm() > 150.0 {
+        sim.step();
+    }
+    let ctx = sim.context();
+    let mut look = LookAhead::new(&ctx, 0, 1.0);
+    let toward = (ctx.positions[1] - ctx.positions[0]).normalize() * 10.0;
+    let (closer, braking) = (look.cost(&toward), look.cost(&-toward));
+    assert!(closer > braking, "{closer} vs {braking}");
+    let (p, v) = look.predicted_state(&Vector::new(100.0, 0.0, 0.0));
+    assert!(v.norm() <= 15.0 + 1e-12);
+    assert!((p - ctx.positions[0]).norm() <= 15.0 + 1e-9);
+}
