@@ -14,7 +14,7 @@ from fsapio.indicators import INDICATOR_NAMES, OBSTACLE_INDICATOR_NAMES, Indicat
 from fsapio.obstacles import Cylinder
 from fsapio.safety import SafetyModel, pca_score, zones
 from fsapio.scenario import PARAMETER_NAMES, SCENARIO_NAMES, Formation, Scenario
-from fsapio.simulation import CONTROLLER_NAMES, SimResult, load, simulate
+from fsapio.simulation import CONTROLLER_NAMES, SimResult, evaluate, load, simulate
 
 __all__ = [
     "CONTROLLER_NAMES",
@@ -33,6 +33,7 @@ __all__ = [
     "SimResult",
     "__version__",
     "compare",
+    "evaluate",
     "indicators",
     "load",
     "pca_score",

@@ -24,7 +24,7 @@ import numpy as np
 from fsapio import _fsapio
 from fsapio.safety import SafetyModel
 from fsapio.scenario import SCENARIO_NAMES, Scenario
-from fsapio.simulation import CONTROLLER_NAMES, simulate
+from fsapio.simulation import CONTROLLER_NAMES, calibrated_frame, simulate
 
 #: The columns of :meth:`Comparison.to_markdown`: the paper's Table 3, then the rest.
 TABLE3_METRICS: tuple[tuple[str, str], ...] = (
@@ -226,13 +226,21 @@ def compare(
             f"scenario must be a fsapio.Scenario or a built-in name; got {type(scenario).__name__}"
         )
     if safety_model is None:
-        steps = round(nominal.parameters()["sim.duration"] / nominal.parameters()["sim.dt"])
-        safety_model = simulate(nominal, "apf", record_every=max(steps, 1)).safety_model
+        safety_model = calibrated_frame(nominal)
+    native = [c for c in controllers if c != "orca"]
     jobs = [
         (instance._native, controller, seed + k)
-        for controller in controllers
+        for controller in native
         for k, instance in enumerate(instances)
     ]
     metrics = _fsapio.run_batch_metrics(jobs, safety_model._native)
-    per_run = {c: metrics[i * runs : (i + 1) * runs] for i, c in enumerate(controllers)}
+    per_run = {c: metrics[i * runs : (i + 1) * runs] for i, c in enumerate(native)}
+    if "orca" in controllers:  # driven from Python, run by run
+        per_run["orca"] = [
+            simulate(
+                instance, "orca", seed=seed + k, record_every=10**9, safety_model=safety_model
+            ).metrics
+            for k, instance in enumerate(instances)
+        ]
+    per_run = {c: per_run[c] for c in controllers}
     return Comparison(name, int(runs), int(seed), per_run)

@@ -8,14 +8,16 @@ import tempfile
 from pathlib import Path
 
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 
 from fsapio import _fsapio
+from fsapio._arrays import as_float_array
+from fsapio.orca import simulate_orca
 from fsapio.safety import SafetyModel
 from fsapio.scenario import Scenario
 
-#: The controllers :func:`simulate` knows.
-CONTROLLER_NAMES: tuple[str, ...] = tuple(_fsapio.CONTROLLER_NAMES)
+#: The controllers :func:`simulate` knows ("orca" needs the optional pyrvo package).
+CONTROLLER_NAMES: tuple[str, ...] = (*_fsapio.CONTROLLER_NAMES, "orca")
 
 _ARRAYS = ("times", "positions", "velocities", "scores", "zones", "indicators")
 _FORMAT = "fsapio.SimResult/1"
@@ -113,6 +115,38 @@ def load(path: str | os.PathLike[str]) -> SimResult:
     )
 
 
+def calibrated_frame(scenario: Scenario) -> SafetyModel:
+    """The scenario's default frozen frame: fitted on a plain-APF run of it."""
+    steps = round(scenario.parameters()["sim.duration"] / scenario.parameters()["sim.dt"])
+    return simulate(scenario, "apf", record_every=max(steps, 1)).safety_model
+
+
+def evaluate(
+    scenario: Scenario,
+    times: ArrayLike,
+    positions: ArrayLike,
+    velocities: ArrayLike,
+    safety_model: SafetyModel | None = None,
+) -> SimResult:
+    """Scores a trajectory fsapio did not fly (an outside method, a recorded flight):
+    ``times`` (T,) strictly increasing, ``positions`` and ``velocities`` (T, N, 3) for
+    the N drones of ``scenario``, which supplies the obstacles, targets, thresholds
+    and parameters. Returns a :class:`SimResult` (controller "external") with the
+    indicators, scores and zones of every step and the metrics of SPEC.md §6, in
+    ``safety_model`` (default: the scenario's calibrated frame)."""
+    if not isinstance(scenario, Scenario):
+        raise TypeError(f"scenario must be a fsapio.Scenario; got {type(scenario).__name__}")
+    model = calibrated_frame(scenario) if safety_model is None else safety_model
+    arrays, metrics = _fsapio.evaluate(
+        scenario._native,
+        model._native,
+        as_float_array(times, "times"),
+        as_float_array(positions, "positions"),
+        as_float_array(velocities, "velocities"),
+    )
+    return SimResult(arrays, metrics, model, scenario, "external", 0, 1)
+
+
 def simulate(
     scenario: Scenario | str,
     controller: str = "fsa-apf",
@@ -145,11 +179,17 @@ def simulate(
         raise TypeError(f"record_every must be an int; got {type(record_every).__name__}")
     if record_every < 1:
         raise ValueError(f"record_every must be at least 1; got {record_every}")
-    native_model = None
-    if safety_model is not None:
-        if not isinstance(safety_model, SafetyModel):
-            raise TypeError("safety_model must be a fsapio.SafetyModel")
-        native_model = safety_model._native
+    if safety_model is not None and not isinstance(safety_model, SafetyModel):
+        raise TypeError("safety_model must be a fsapio.SafetyModel")
+    if controller == "orca":
+        times, positions, velocities = simulate_orca(scenario)
+        result = evaluate(scenario, times, positions, velocities, safety_model)
+        every = int(record_every)
+        thinned = {name: getattr(result, name)[::every] for name in _ARRAYS}
+        return SimResult(
+            thinned, result.metrics, result.safety_model, scenario, "orca", int(seed), every
+        )
+    native_model = None if safety_model is None else safety_model._native
     arrays, metrics, model = _fsapio.simulate(
         scenario._native, controller, int(seed), int(record_every), native_model
     )

@@ -29,9 +29,12 @@
 //! cancel on the axis (the classic APF local minimum). fsapio adds a small tangential
 //! "swirl" to each obstacle's repulsion, `k_swirl |F_rep| (ẑ × n̂)` signed so that it
 //! turns the drone around the side its target lies on (+ on exact symmetry): a
-//! documented remedy that is not the gradient of any potential. Set `swirl = 0` for
-//! the pure field; the simulator reports drones that stall far from their targets
-//! (metric `stalled`).
+//! documented remedy that is not the gradient of any potential. Drone pairs get the
+//! same swirl with a fixed handedness (`k_swirl |F_rep| (ẑ × n̂)`, so two drones turn
+//! the same way around each other), which breaks the symmetric head-on deadlock of
+//! the antipodal circle (without it, 10 drones on a circle stall at the centre). Set
+//! `swirl = 0` for the pure field; the simulator reports drones that stall far from
+//! their targets (metric `stalled`).
 //!
 //! Adaptive gains (FSA, SPEC.md §3): `k_r^i = k_r (1 + α s_i)`,
 //! `k_a^i = k_a (1 − β s_i)` for the safety score s_i ∈ [0, 1] (the paper's
@@ -188,7 +191,14 @@ pub fn apf_acceleration(
         let d = nb.distance_squared.sqrt();
         if d > 0.0 {
             let away = (p - state.positions[nb.index]) / d;
-            a += away * repulsion_magnitude(d, d0, gains.k_r);
+            let magnitude = repulsion_magnitude(d, d0, gains.k_r);
+            a += away * magnitude;
+            if params.swirl > 0.0 {
+                // Fixed handedness for drone pairs: both turn the same way around each
+                // other (ẑ × n̂ for i, and its opposite for j), which breaks the
+                // symmetric head-on deadlock.
+                a += Vector::z().cross(&away) * (params.swirl * magnitude);
+            }
         }
     }
     a

@@ -31,6 +31,7 @@ pub mod clustering;
 pub mod comparison;
 pub mod controller;
 pub mod error;
+pub mod evaluation;
 pub mod guidance;
 pub mod indicators;
 pub mod lookahead;

@@ -158,6 +158,19 @@ impl PyScenario {
         rows(py, &guidance.final_targets(self.inner.positions.len()))
     }
 
+    /// Every drone's target position and velocity at time t (s): two (N, 3) arrays.
+    fn targets_at<'py>(
+        &self,
+        py: Python<'py>,
+        time: f64,
+    ) -> (Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<f64>>) {
+        let n = self.inner.positions.len();
+        let guidance = fsapio_core::guidance::Guidance::new(self.inner.groups.clone());
+        let (mut targets, mut velocities) = (vec![Vector::zeros(); n], vec![Vector::zeros(); n]);
+        guidance.targets_at(time, &mut targets, &mut velocities);
+        (rows(py, &targets), rows(py, &velocities))
+    }
+
     /// Every parameter as (dotted name, value) pairs (`safety.max_neighbors` 0: no cap).
     fn parameters(&self) -> Vec<(String, f64)> {
         self.inner.parameters().into_iter().map(|(k, v)| (k.to_string(), v)).collect()

@@ -1,0 +1,103 @@
+//! Scoring trajectories that fsapio did not fly: the indicators, safety scores, zones
+//! and the full metrics of SPEC.md §6 for recorded positions and velocities — for an
+//! outside method (ORCA) or a real flight log — in a given frozen frame.
+
+use crate::error::{FsapioError, Result};
+use crate::guidance::Guidance;
+use crate::indicators::{indicators_from_neighbors, require_finite_vectors};
+use crate::math::Vector;
+use crate::metrics::{MetricsAccumulator, StepObservation};
+use crate::neighbors::NeighborLists;
+use crate::obstacles::ObstacleField;
+use crate::safety_model::SafetyModel;
+use crate::scenario::Scenario;
+use crate::simulator::{indicator_rows, Recording};
+use crate::zones::ZoneThresholds;
+use std::collections::BTreeMap;
+
+/// Evaluates a trajectory of T steps: `positions[t]` and `velocities[t]` hold the N
+/// drones at `times[t]` (strictly increasing). The scenario supplies the obstacles,
+/// the targets (for formation error and arrival), the thresholds and parameters. The
+/// recording holds every step.
+pub fn evaluate_trajectory(
+    scenario: &Scenario,
+    model: &SafetyModel,
+    times: &[f64],
+    positions: &[Vec<Vector>],
+    velocities: &[Vec<Vector>],
+) -> Result<(Recording, BTreeMap<String, f64>)> {
+    scenario.validate()?;
+    let n = scenario.positions.len();
+    if positions.len() != times.len() || velocities.len() != times.len() {
+        return Err(FsapioError::Invalid {
+            name: "positions",
+            problem: format!(
+                "{} position and {} velocity snapshots for {} times",
+                positions.len(),
+                velocities.len(),
+                times.len()
+            ),
+        });
+    }
+    if let Some(t) = times.iter().position(|t| !t.is_finite()) {
+        return Err(FsapioError::NonFinite { name: "times", row: t, column: 0, value: times[t] });
+    }
+    if let Some(t) = times.windows(2).position(|w| w[1] <= w[0]) {
+        return Err(FsapioError::Invalid {
+            name: "times",
+            problem: format!("must increase strictly; step {} does not", t + 1),
+        });
+    }
+    let field = ObstacleField::new(scenario.obstacle_list()?);
+    let m = crate::INDICATOR_NAMES.len() + if field.is_empty() { 0 } else { 2 };
+    if model.n_features != m {
+        return Err(FsapioError::Invalid {
+            name: "safety_model",
+            problem: format!("has {} features; this scenario's indicator rows have {m}", model.n_features),
+        });
+    }
+    let thresholds = ZoneThresholds::new(scenario.safety.theta1, scenario.safety.theta2)?;
+    let guidance = Guidance::new(scenario.groups.clone());
+    let params = scenario.safety.indicators;
+    let mut metrics =
+        MetricsAccumulator::new(scenario.metrics, params.perception_radius, guidance.final_targets(n));
+    let mut recording = Recording { n_indicators: m, ..Recording::default() };
+    let mut targets = vec![Vector::zeros(); n];
+    let mut target_velocities = vec![Vector::zeros(); n];
+    let mut scratch = vec![0.0; m];
+    for (t, ((&time, p), v)) in times.iter().zip(positions).zip(velocities).enumerate() {
+        if p.len() != n || v.len() != n {
+            return Err(FsapioError::Invalid {
+                name: "positions",
+                problem: format!("step {t} has {} drones; the scenario has {n}", p.len().min(v.len())),
+            });
+        }
+        require_finite_vectors("positions", p)?;
+        require_finite_vectors("velocities", v)?;
+        guidance.targets_at(time, &mut targets, &mut target_velocities);
+        let lists = NeighborLists::build(p, params.perception_radius, params.max_neighbors);
+        let indicators = indicators_from_neighbors(p, v, &lists, &params);
+        let rows = indicator_rows(&indicators, p, &field, &params);
+        let scores: Vec<f64> =
+            rows.chunks_exact(m).map(|row| model.score_row_with(row, &mut scratch)).collect();
+        let zones: Vec<_> = scores.iter().map(|&s| thresholds.classify(s)).collect();
+        metrics.observe(&StepObservation {
+            time,
+            positions: p,
+            velocities: v,
+            targets: &targets,
+            neighbors: &lists,
+            obstacles: &field,
+            indicators: &indicators,
+            scores: &scores,
+            zones: &zones,
+        });
+        recording.times.push(time);
+        recording.positions.extend(p.iter().flat_map(|q| [q.x, q.y, q.z]));
+        recording.velocities.extend(v.iter().flat_map(|q| [q.x, q.y, q.z]));
+        recording.scores.extend_from_slice(&scores);
+        recording.zones.extend(zones.iter().map(|z| z.code()));
+        recording.indicators.extend_from_slice(&rows);
+    }
+    Ok((recording, metrics.finish()))
+}

@@ -1,0 +1,118 @@
+"""ORCA (RVO2, through the optional ``pyrvo`` package) as an outside reference.
+
+``fsapio.simulate(scenario, controller="orca")`` flies a planar scenario with ORCA and
+scores its trajectory with the same indicators, frozen frame and metrics as every
+fsapio controller (:func:`fsapio.evaluate`); the metrics cover every step. Install
+with ``pip install fsapio[orca]``.
+
+Choices (documented, settable through :func:`simulate_orca`):
+
+* planar only: every drone, route and slot at one altitude and no vertical velocity;
+  otherwise a ``ValueError`` (ORCA is 2-D);
+* preferred velocity toward the drone's current target (its formation slot or carrot):
+  ``v_pref = clip(v_target + (x_target − p)/τ, v_max)`` with τ = 2 s;
+* agent radius = half the conflict distance (7.5 m), so ORCA is asked for exactly the
+  separation the conflict metric checks; neighbour distance = the perception radius
+  R, max neighbours 10, time horizons 5 s;
+* cylinders become 16-sided polygons circumscribing the circle;
+* ORCA has no acceleration limit: a_max is not enforced (its velocities can jump);
+* ORCA is deterministic: the seed is not used.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from fsapio.scenario import Scenario
+
+PREFERRED_VELOCITY_TIME = 2.0
+
+
+def _import_pyrvo():
+    try:
+        import pyrvo
+    except ImportError as error:
+        raise ModuleNotFoundError(
+            "controller 'orca' needs the optional pyrvo package: pip install fsapio[orca]"
+        ) from error
+    return pyrvo
+
+
+def require_planar(scenario: Scenario) -> float:
+    """The common altitude of a planar scenario; a ``ValueError`` otherwise."""
+    z = np.concatenate([scenario.positions[:, 2], scenario.goals[:, 2]])
+    for start, goal, _, _, slots in scenario._native.groups:
+        z = np.concatenate([z, [start[2], goal[2]], np.asarray(slots)[:, 2] + start[2]])
+    if np.ptp(z) > 1e-9 or np.any(np.abs(scenario.velocities[:, 2]) > 1e-12):
+        raise ValueError(
+            f"controller 'orca' is 2-D: scenario {scenario.name!r} is not planar "
+            "(drones, routes or slots at different altitudes, or vertical velocities)"
+        )
+    return float(z[0])
+
+
+def simulate_orca(
+    scenario: Scenario,
+    radius: float | None = None,
+    max_neighbors: int = 10,
+    time_horizon: float = 5.0,
+    time_horizon_obstacles: float = 5.0,
+    polygon_sides: int = 16,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Flies ``scenario`` with ORCA; returns times (T,), positions and velocities
+    (T, N, 3) of every step (T = steps + 1, the initial state included)."""
+    pyrvo = _import_pyrvo()
+    altitude = require_planar(scenario)
+    p = scenario.parameters()
+    dt, v_max = p["sim.dt"], p["sim.v_max"]
+    steps = round(p["sim.duration"] / dt)
+    radius = p["metrics.conflict_distance"] / 2 if radius is None else float(radius)
+    sim = pyrvo.RVOSimulator(
+        dt,
+        p["safety.perception_radius"],
+        max_neighbors,
+        time_horizon,
+        time_horizon_obstacles,
+        radius,
+        v_max,
+    )
+    for position, velocity in zip(scenario.positions, scenario.velocities, strict=True):
+        agent = sim.add_agent((float(position[0]), float(position[1])))
+        sim.set_agent_velocity(agent, (float(velocity[0]), float(velocity[1])))
+    scale = 1.0 / math.cos(math.pi / polygon_sides)
+    for cylinder in scenario.obstacles:
+        if cylinder.height < altitude:
+            continue
+        angles = 2 * math.pi * np.arange(polygon_sides) / polygon_sides
+        sim.add_obstacle(
+            [
+                (
+                    cylinder.center_x + scale * cylinder.radius * math.cos(a),
+                    cylinder.center_y + scale * cylinder.radius * math.sin(a),
+                )
+                for a in angles
+            ]
+        )
+    sim.process_obstacles()
+    n = scenario.n_drones
+    positions = np.empty((steps + 1, n, 3))
+    velocities = np.empty((steps + 1, n, 3))
+    positions[0], velocities[0] = scenario.positions, scenario.velocities
+    for step in range(1, steps + 1):
+        targets, target_velocities = scenario._native.targets_at((step - 1) * dt)
+        current = positions[step - 1]
+        preferred = target_velocities + (targets - current) / PREFERRED_VELOCITY_TIME
+        speed = np.linalg.norm(preferred[:, :2], axis=1, keepdims=True)
+        preferred[:, :2] *= np.minimum(1.0, v_max / np.maximum(speed, 1e-300))
+        for i in range(n):
+            sim.set_agent_pref_velocity(i, (float(preferred[i, 0]), float(preferred[i, 1])))
+        sim.do_step()
+        for i in range(n):
+            x, y = sim.get_agent_position(i).to_tuple()
+            vx, vy = sim.get_agent_velocity(i).to_tuple()
+            positions[step, i] = (x, y, altitude)
+            velocities[step, i] = (vx, vy, 0.0)
+    times = dt * np.arange(steps + 1)
+    return times, positions, velocities
