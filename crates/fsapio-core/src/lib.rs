@@ -7,7 +7,9 @@
 //! 1. every drone's collision risk is measured by eight [`indicators`];
 //! 2. principal component analysis folds them into one safety score in [0, 1]
 //!    ([`pca`], [`safety_model`]);
-//! 3. the score puts each drone in a [`Zone`] (safe, alert, high-risk).
+//! 3. the score puts each drone in a [`Zone`] (safe, alert, high-risk);
+//! 4. high-risk drones refine their direction with pigeon-inspired optimisation
+//!    ([`pio`]; [`pso`] is the baseline; [`optimizer`] holds what they share).
 //!
 //! Units: metres, seconds, m/s. This crate has no Python in it; the bindings live in
 //! `fsapio-py`.
@@ -37,8 +39,11 @@ pub mod matrix;
 pub mod metrics;
 pub mod neighbors;
 pub mod obstacles;
+pub mod optimizer;
 pub mod parameters;
 pub mod pca;
+pub mod pio;
+pub mod pso;
 pub mod safety_model;
 pub mod scenario;
 pub mod simulator;
@@ -54,6 +59,9 @@ pub use obstacles::{
     obstacle_indicators, Cylinder, Obstacle, ObstacleField, ObstacleShape, Proximity,
     OBSTACLE_INDICATOR_NAMES,
 };
+pub use optimizer::{Bounds, OptimizeError, OptimizeResult, Projection};
 pub use pca::pca_score;
+pub use pio::{landmark_populations, pio_evaluations, pio_minimize, PioParams, PioVariant};
+pub use pso::{pso_evaluations, pso_minimize, PsoParams};
 pub use safety_model::SafetyModel;
 pub use zones::{Zone, ZoneThresholds};
