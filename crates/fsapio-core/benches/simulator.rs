@@ -30,7 +30,7 @@ fn step(c: &mut Criterion) {
             group.sample_size(10);
         }
         for name in ["apf", "fsa-apf"] {
-            let controller = controller_by_name(name, scenario.apf).unwrap();
+            let controller = controller_by_name(name, &scenario).unwrap();
             let start = Simulation::new(&scenario, controller.as_ref(), Some(model.clone()), 0).unwrap();
             // Always the first step from the initial state: a long-running simulation
             // would converge on the circle's centre and measure a much denser swarm.
@@ -49,7 +49,7 @@ fn paper(c: &mut Criterion) {
     let steps = (scenario.sim.duration / scenario.sim.dt).round() as u64;
     group.throughput(Throughput::Elements(steps * scenario.positions.len() as u64));
     for name in ["apf", "fsa-apf"] {
-        let controller = controller_by_name(name, scenario.apf).unwrap();
+        let controller = controller_by_name(name, &scenario).unwrap();
         group.bench_function(name, |b| {
             b.iter(|| black_box(Simulation::new(&scenario, controller.as_ref(), None, 0).unwrap().run(1)))
         });

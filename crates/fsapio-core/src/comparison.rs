@@ -29,7 +29,7 @@ pub struct Job {
 pub fn run_batch(jobs: &[Job], model: &SafetyModel) -> Result<Vec<BTreeMap<String, f64>>> {
     jobs.par_iter()
         .map(|job| {
-            let controller = controller_by_name(&job.controller, job.scenario.apf)?;
+            let controller = controller_by_name(&job.controller, &job.scenario)?;
             let sim = Simulation::new(&job.scenario, controller.as_ref(), Some(model.clone()), job.seed)?;
             let steps = sim.total_steps();
             Ok(sim.run(steps.max(1)).metrics)

@@ -14,8 +14,9 @@ use crate::math::Vector;
 use crate::metrics::MetricThresholds;
 use crate::neighbors::NeighborLists;
 use crate::obstacles::ObstacleField;
+use crate::optimised::OptimisedApf;
 use crate::safety_model::SafetyModel;
-use crate::scenario::SimParams;
+use crate::scenario::{Scenario, SimParams};
 use crate::zones::Zone;
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
@@ -142,10 +143,14 @@ impl Controller for FsaApf {
 }
 
 /// The names [`controller_by_name`] knows.
-pub const CONTROLLER_NAMES: [&str; 2] = ["apf", "fsa-apf"];
+pub const CONTROLLER_NAMES: [&str; 6] = ["apf", "fsa-apf", "pso", "pio", "fsa-pso", "fsa-pio"];
 
-/// A registered controller with the given APF parameters.
-pub fn controller_by_name(name: &str, params: ApfParams) -> Result<Box<dyn Controller>> {
+/// A registered controller with the APF and optimiser parameters of `scenario`.
+pub fn controller_by_name(name: &str, scenario: &Scenario) -> Result<Box<dyn Controller>> {
+    let params = scenario.apf;
+    if let Some(optimised) = OptimisedApf::named(name, params, &scenario.optimiser) {
+        return Ok(Box::new(optimised));
+    }
     match name {
         "apf" => Ok(Box::new(Apf { params })),
         "fsa-apf" => Ok(Box::new(FsaApf { params })),

@@ -29,6 +29,7 @@
 #![warn(missing_docs)]
 
 pub mod apf;
+pub mod calibration;
 pub mod clustering;
 pub mod comparison;
 pub mod controller;
@@ -42,6 +43,7 @@ pub mod matrix;
 pub mod metrics;
 pub mod neighbors;
 pub mod obstacles;
+pub mod optimised;
 pub mod optimizer;
 pub mod parameters;
 pub mod pca;

@@ -8,7 +8,7 @@ use crate::error::{FsapioError, Result};
 use crate::scenario::Scenario;
 
 /// The dotted names, in a stable order (sections sim, safety, apf, metrics).
-pub const PARAMETER_NAMES: [&str; 26] = [
+pub const PARAMETER_NAMES: [&str; 33] = [
     "sim.dt",
     "sim.duration",
     "sim.v_max",
@@ -35,6 +35,13 @@ pub const PARAMETER_NAMES: [&str; 26] = [
     "metrics.obstacle_conflict_distance",
     "metrics.arrival_tolerance",
     "guidance.cruise_speed",
+    "optimiser.population",
+    "optimiser.map_compass_iters",
+    "optimiser.landmark_iters",
+    "optimiser.map_compass_factor",
+    "optimiser.init_spread",
+    "optimiser.horizon",
+    "optimiser.trigger_horizon",
 ];
 
 fn slot<'a>(scenario: &'a mut Scenario, name: &str) -> Option<&'a mut f64> {
@@ -64,6 +71,10 @@ fn slot<'a>(scenario: &'a mut Scenario, name: &str) -> Option<&'a mut f64> {
         "metrics.conflict_distance" => &mut s.metrics.conflict_distance,
         "metrics.obstacle_conflict_distance" => &mut s.metrics.obstacle_conflict_distance,
         "metrics.arrival_tolerance" => &mut s.metrics.arrival_tolerance,
+        "optimiser.map_compass_factor" => &mut s.optimiser.map_compass_factor,
+        "optimiser.init_spread" => &mut s.optimiser.init_spread,
+        "optimiser.horizon" => &mut s.optimiser.horizon,
+        "optimiser.trigger_horizon" => &mut s.optimiser.trigger_horizon,
         _ => return None,
     })
 }
@@ -85,6 +96,9 @@ impl Scenario {
         match name {
             "safety.max_neighbors" => Ok(self.safety.indicators.max_neighbors.map_or(0.0, |k| k as f64)),
             "guidance.cruise_speed" => Ok(self.groups.first().map_or(0.0, |g| g.cruise_speed)),
+            "optimiser.population" => Ok(self.optimiser.population as f64),
+            "optimiser.map_compass_iters" => Ok(self.optimiser.map_compass_iters as f64),
+            "optimiser.landmark_iters" => Ok(self.optimiser.landmark_iters as f64),
             _ => {
                 let mut copy = self.clone();
                 slot(&mut copy, name).map(|v| *v).ok_or_else(|| unknown(name))
@@ -106,6 +120,20 @@ impl Scenario {
                     });
                 }
                 self.safety.indicators.max_neighbors = if value == 0.0 { None } else { Some(value as usize) };
+            }
+            "optimiser.population" | "optimiser.map_compass_iters" | "optimiser.landmark_iters" => {
+                if !(value >= 0.0 && value.fract() == 0.0 && value < 1e7) {
+                    return Err(FsapioError::Invalid {
+                        name: "parameter",
+                        problem: format!("{name} must be a whole number >= 0; got {value}"),
+                    });
+                }
+                let count = value as usize;
+                match name {
+                    "optimiser.population" => self.optimiser.population = count,
+                    "optimiser.map_compass_iters" => self.optimiser.map_compass_iters = count,
+                    _ => self.optimiser.landmark_iters = count,
+                }
             }
             "guidance.cruise_speed" => {
                 crate::error::require_positive("guidance.cruise_speed", value)?;

@@ -36,6 +36,7 @@ use crate::indicators::{require_finite_vectors, IndicatorParams};
 use crate::math::Vector;
 use crate::metrics::MetricThresholds;
 use crate::obstacles::{Cylinder, Obstacle, ObstacleField};
+use crate::optimised::OptimiserParams;
 use crate::zones::ZoneThresholds;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -99,6 +100,8 @@ pub struct Scenario {
     pub apf: ApfParams,
     /// Metric thresholds.
     pub metrics: MetricThresholds,
+    /// Optimiser-based controllers (PIO, PSO).
+    pub optimiser: OptimiserParams,
 }
 
 fn invalid(name: &'static str, problem: String) -> FsapioError {
@@ -124,6 +127,7 @@ impl Scenario {
             safety: SafetyParams::default(),
             apf: ApfParams::default(),
             metrics: MetricThresholds::default(),
+            optimiser: OptimiserParams::default(),
         }
     }
 
@@ -188,6 +192,25 @@ impl Scenario {
             ("obstacle_conflict_distance", m.obstacle_conflict_distance),
             ("arrival_tolerance", m.arrival_tolerance),
         ] {
+            crate::error::require_positive(name, value)?;
+        }
+        let o = &self.optimiser;
+        for (name, value) in [("population", o.population), ("map_compass_iters", o.map_compass_iters)] {
+            if value == 0 {
+                return Err(FsapioError::OutOfRange { name, value: 0.0, requirement: "at least 1" });
+            }
+        }
+        if o.population < 3 {
+            return Err(FsapioError::OutOfRange {
+                name: "population",
+                value: o.population as f64,
+                requirement: "at least 3 (improved PIO keeps 3 pigeons in its landmark phase)",
+            });
+        }
+        for (name, value) in [("map_compass_factor", o.map_compass_factor), ("init_spread", o.init_spread)] {
+            crate::error::require_non_negative(name, value)?;
+        }
+        for (name, value) in [("horizon", o.horizon), ("trigger_horizon", o.trigger_horizon)] {
             crate::error::require_positive(name, value)?;
         }
         let mut owner = vec![None; n];

@@ -10,18 +10,14 @@
 //!
 //! # The frozen frame
 //! Unless given one, a simulation calibrates its [`SafetyModel`] with
-//! [`calibrate`]: a plain-APF run of the same scenario whose indicator rows (every
-//! drone, every [`CALIBRATION_EVERY`]-th step) are pooled and fitted. It is
-//! deterministic (APF uses no randomness) and, because the frame does not depend on
-//! the controller under test, scores of different controllers are comparable:
-//! `compare` calibrates once per scenario and passes the frame to every run.
+//! [`calibrate`] (see [`crate::calibration`]).
 
-use crate::controller::{Apf, Controller, StepContext};
+use crate::calibration::calibrate;
+use crate::controller::{Controller, StepContext};
 use crate::error::Result;
 use crate::guidance::Guidance;
 use crate::indicators::{indicators_from_neighbors, Indicators};
 use crate::math::Vector;
-use crate::matrix::RowMajorView;
 use crate::metrics::{MetricsAccumulator, StepObservation};
 use crate::neighbors::NeighborLists;
 use crate::obstacles::{obstacle_indicators, ObstacleField};
@@ -31,9 +27,6 @@ use crate::zones::{Zone, ZoneThresholds};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use std::collections::BTreeMap;
-
-/// Calibration samples every this many steps.
-pub const CALIBRATION_EVERY: usize = 10;
 
 /// Clips a vector's norm: `x·min(1, limit/|x|)`.
 pub fn clip_norm(x: Vector, limit: f64) -> Vector {
@@ -85,7 +78,7 @@ pub struct Simulation<'c> {
     guidance: Guidance,
     thresholds: ZoneThresholds,
     rng: ChaCha8Rng,
-    step_index: usize,
+    pub(crate) step_index: usize,
     time: f64,
     positions: Vec<Vector>,
     velocities: Vec<Vector>,
@@ -94,7 +87,7 @@ pub struct Simulation<'c> {
     accelerations: Vec<Vector>,
     neighbors: NeighborLists,
     indicators: Indicators,
-    rows: Vec<f64>,
+    pub(crate) rows: Vec<f64>,
     scores: Vec<f64>,
     zones: Vec<Zone>,
     metrics: MetricsAccumulator,
@@ -298,33 +291,4 @@ pub fn indicator_rows(
     }
     rows = out;
     rows
-}
-
-/// Fits the scenario's frozen frame on a plain-APF run of it (see the module docs).
-pub fn calibrate(scenario: &Scenario) -> Result<SafetyModel> {
-    scenario.validate()?;
-    let n = scenario.positions.len();
-    let m = crate::INDICATOR_NAMES.len() + if scenario.obstacles.is_empty() { 0 } else { 2 };
-    // A placeholder frame: APF ignores scores, so any frame gives the same trajectory.
-    let placeholder = SafetyModel::fit(RowMajorView::new(&vec![0.0; 2 * m], 2, m)?, 0.9)?;
-    let apf = Apf { params: scenario.apf };
-    let mut sim = Simulation::new(scenario, &apf, Some(placeholder), 0)?;
-    let mut pooled = sim.rows.clone();
-    for _ in 0..sim.total_steps() {
-        sim.step();
-        if sim.step_index % CALIBRATION_EVERY == 0 {
-            pooled.extend_from_slice(&sim.rows);
-        }
-    }
-    SafetyModel::fit(
-        RowMajorView::new(&pooled, pooled.len() / m.max(1), m)?,
-        scenario.safety.variance_threshold,
-    )
-    .map_err(|e| match e {
-        crate::FsapioError::Invalid { .. } if n < 2 => crate::FsapioError::Invalid {
-            name: "scenario",
-            problem: "the safety frame needs at least 2 drones".into(),
-        },
-        other => other,
-    })
 }

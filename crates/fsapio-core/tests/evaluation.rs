@@ -16,7 +16,7 @@ fn snapshots(flat: &[f64], n: usize) -> Vec<Vec<Vector>> {
 fn a_simulated_run_evaluates_to_its_own_metrics_and_scores() {
     let scenario = Scenario::paper(5, 1.0);
     let n = scenario.positions.len();
-    let controller = controller_by_name("fsa-apf", scenario.apf).unwrap();
+    let controller = controller_by_name("fsa-apf", &scenario).unwrap();
     let out = Simulation::new(&scenario, controller.as_ref(), None, 1).unwrap().run(1);
     let rec = &out.recording;
     let (again, metrics) = evaluate_trajectory(
@@ -35,7 +35,7 @@ fn a_simulated_run_evaluates_to_its_own_metrics_and_scores() {
 #[test]
 fn bad_trajectories_are_rejected() {
     let scenario = Scenario::paper(0, 0.0);
-    let model = fsapio_core::simulator::calibrate(&scenario).unwrap();
+    let model = fsapio_core::calibration::calibrate(&scenario).unwrap();
     let p = vec![scenario.positions.clone(); 2];
     let err = evaluate_trajectory(&scenario, &model, &[0.0, 0.0], &p, &p).unwrap_err().to_string();
     assert!(err.contains("times: must increase strictly"), "{err}");

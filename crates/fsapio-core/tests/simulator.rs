@@ -2,10 +2,11 @@
 //! their goals and get around cylinders, limits hold, runs are reproducible.
 
 use fsapio_core::apf::{apf_acceleration, apf_potential, ApfParams, DroneState};
+use fsapio_core::calibration::calibrate;
 use fsapio_core::controller::{controller_by_name, Apf};
 use fsapio_core::guidance::Group;
 use fsapio_core::scenario::Scenario;
-use fsapio_core::simulator::{calibrate, Simulation};
+use fsapio_core::simulator::Simulation;
 use fsapio_core::{Cylinder, NeighborLists, Obstacle, ObstacleField, Vector};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -150,7 +151,7 @@ fn without_the_swirl_the_local_minimum_is_detected_not_hidden() {
 
 #[test]
 fn fsa_apf_has_no_collision_on_twenty_paper_seeds() {
-    let controller = controller_by_name("fsa-apf", ApfParams::default()).unwrap();
+    let controller = controller_by_name("fsa-apf", &Scenario::paper(0, 0.0)).unwrap();
     let frame = calibrate(&Scenario::paper(0, 0.0)).unwrap();
     for seed in 0..20 {
         let scenario = Scenario::paper(seed, 1.0);
@@ -164,7 +165,7 @@ fn fsa_apf_has_no_collision_on_twenty_paper_seeds() {
 #[test]
 fn the_same_seed_gives_the_same_run() {
     let scenario = Scenario::crossing(4, 7, 1.0);
-    let controller = controller_by_name("fsa-apf", scenario.apf).unwrap();
+    let controller = controller_by_name("fsa-apf", &scenario).unwrap();
     let a = Simulation::new(&scenario, controller.as_ref(), None, 5).unwrap().run(7);
     let b = Simulation::new(&scenario, controller.as_ref(), None, 5).unwrap().run(7);
     assert_eq!(a, b);
@@ -180,6 +181,6 @@ fn bad_scenarios_are_rejected_with_the_field_named() {
     assert!(scenario.validate().unwrap_err().to_string().contains("drone 0 starts inside obstacle 0"));
     let empty = Scenario::new("empty", vec![], vec![], vec![], vec![]);
     assert!(empty.validate().unwrap_err().to_string().contains("no drones"));
-    let unknown = controller_by_name("orca2", ApfParams::default()).err().unwrap();
+    let unknown = controller_by_name("orca2", &Scenario::paper(0, 0.0)).err().unwrap();
     assert!(unknown.to_string().contains("unknown controller"));
 }

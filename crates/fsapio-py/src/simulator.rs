@@ -32,7 +32,7 @@ fn simulate<'py>(
         py,
         || format!("simulate({:?}, controller={controller_name:?}, seed={seed})", scenario.name),
         || {
-            let controller = controller_by_name(&controller_name, scenario.apf)?;
+            let controller = controller_by_name(&controller_name, &scenario)?;
             let sim = Simulation::new(&scenario, controller.as_ref(), model, seed)?;
             Ok(sim.run(record_every))
         },

@@ -1,0 +1,44 @@
+//! How a scenario's frozen safety frame is calibrated (SPEC.md §2, "why both").
+//!
+//! The frame is fitted on the pooled indicator rows (every drone, every
+//! [`CALIBRATION_EVERY`]-th step) of a plain-APF run of the scenario: the loadings
+//! carry the covariance structure of the indicators in the situations this scenario
+//! produces, and the score's 0 and 1 are the least and most dangerous rows of that
+//! run. It is deterministic (APF uses no randomness) and independent of the
+//! controller under test, so the scores of different controllers are comparable;
+//! `compare` fits it once on the nominal geometry and passes it to every run.
+//!
+//! Consequence, measured and reported: a controller that is safer than APF rarely
+//! reaches the high-risk zone (θ2 = 0.7 of APF's worst moment), so FSA-PIO's
+//! optimiser seldom fires. An alternative tried — anchoring 0 at a drone alone in
+//! open sky and 1 at a drone one second (v_max·1 s) from a conflict — left the
+//! high-risk zone empty as well: the indicators grow like 1/d² and 1/d³, so such a
+//! reference lies tens of standard deviations from the pooled rows.
+
+use crate::controller::Apf;
+use crate::error::Result;
+use crate::matrix::RowMajorView;
+use crate::safety_model::SafetyModel;
+use crate::scenario::Scenario;
+use crate::simulator::Simulation;
+
+/// Calibration samples every this many steps.
+pub const CALIBRATION_EVERY: usize = 10;
+
+/// Fits the scenario's frozen frame (see the module docs).
+pub fn calibrate(scenario: &Scenario) -> Result<SafetyModel> {
+    scenario.validate()?;
+    let m = crate::INDICATOR_NAMES.len() + if scenario.obstacles.is_empty() { 0 } else { 2 };
+    // A placeholder frame: APF ignores scores, so any frame gives the same trajectory.
+    let placeholder = SafetyModel::fit(RowMajorView::new(&vec![0.0; 2 * m], 2, m)?, 0.9)?;
+    let apf = Apf { params: scenario.apf };
+    let mut sim = Simulation::new(scenario, &apf, Some(placeholder), 0)?;
+    let mut pooled = sim.rows.clone();
+    for _ in 0..sim.total_steps() {
+        sim.step();
+        if sim.step_index % CALIBRATION_EVERY == 0 {
+            pooled.extend_from_slice(&sim.rows);
+        }
+    }
+    SafetyModel::fit(RowMajorView::new(&pooled, pooled.len() / m, m)?, scenario.safety.variance_threshold)
+}

@@ -1,0 +1,243 @@
+//! The optimiser-based controllers (SPEC.md §4–5): APF plus a pigeon-inspired or
+//! particle-swarm refinement of the acceleration direction.
+//!
+//! For a drone that is *triggered*, the controller takes the APF command a^APF, lets
+//! the optimiser search the unit direction u (on the unit sphere, pigeon 0 =
+//! a^APF/|a^APF|) minimising the look-ahead cost
+//! `f(u) = f_i(|a^APF| u)` ([`crate::lookahead`]: the drone's frozen-frame score after
+//! H = 1 s), and fuses: `a = |a^APF| u_best` if `f(u_best) < f(a^APF)`, else a^APF
+//! (the simulator then clips to a_max). Untriggered drones fly the APF command.
+//!
+//! | name | gains | trigger | optimiser |
+//! |------|-------|---------|-----------|
+//! | `fsa-pio` | adaptive (score → zone) | zone = high-risk | improved PIO |
+//! | `fsa-pso` | adaptive | zone = high-risk | PSO (ablation) |
+//! | `pio` | fixed | conflict near | canonical PIO |
+//! | `pso` | fixed | conflict near | PSO |
+//!
+//! **Conflict near** (the baselines' trigger, which has no safety score): with
+//! constant velocities over the next `trigger_horizon` T_c (3 s), some neighbour's
+//! closest approach falls below the conflict distance, or some obstacle clearance,
+//! reduced by the drone's closing speed toward it times T_c, falls below the obstacle
+//! conflict distance.
+//!
+//! **Budget.** PSO gets the evaluation budget of the improved PIO run it replaces
+//! (population 20; iterations chosen so that its evaluations do not exceed
+//! improved PIO's 2 269), so no method wins by evaluating more.
+//!
+//! **Random streams.** Each step draws one 64-bit seed from the run's controller
+//! stream; drone i's optimiser seed is a SplitMix64 hash of (step seed, i), so results
+//! do not depend on which thread handles which drone.
+
+use crate::apf::{apf_acceleration, ApfParams, Gains};
+use crate::controller::{for_each_drone, Controller, FsaApf, StepContext};
+use crate::lookahead::LookAhead;
+use crate::math::Vector;
+use crate::optimizer::Projection;
+use crate::pio::{pio_evaluations, pio_minimize, PioParams, PioVariant};
+use crate::pso::{pso_minimize, PsoParams};
+use crate::zones::Zone;
+use rand::RngExt;
+use rand_chacha::ChaCha8Rng;
+use std::convert::Infallible;
+
+/// Parameters of the optimiser-based controllers, with the paper's Table 2 values.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct OptimiserParams {
+    /// Pigeons / particles N_p (paper: 20).
+    pub population: usize,
+    /// Map-and-compass iterations N_c1 (paper: 100).
+    pub map_compass_iters: usize,
+    /// Landmark iterations N_c2 (paper: 80).
+    pub landmark_iters: usize,
+    /// Map-and-compass factor r (paper: 0.02).
+    pub map_compass_factor: f64,
+    /// Spread σ of the initial pigeons around the APF direction (fsapio: 0.3).
+    pub init_spread: f64,
+    /// Look-ahead horizon H of the cost, s (fsapio: 1).
+    pub horizon: f64,
+    /// Trigger horizon T_c of the baselines, s (fsapio: 3).
+    pub trigger_horizon: f64,
+}
+
+impl Default for OptimiserParams {
+    fn default() -> Self {
+        Self {
+            population: 20,
+            map_compass_iters: 100,
+            landmark_iters: 80,
+            map_compass_factor: 0.02,
+            init_spread: 0.3,
+            horizon: 1.0,
+            trigger_horizon: 3.0,
+        }
+    }
+}
+
+impl OptimiserParams {
+    /// PIO parameters of the given variant, searching unit directions.
+    pub fn pio(&self, variant: PioVariant) -> PioParams {
+        PioParams {
+            population: self.population,
+            map_compass_iters: self.map_compass_iters,
+            landmark_iters: self.landmark_iters,
+            map_compass_factor: self.map_compass_factor,
+            init_spread: self.init_spread,
+            variant,
+            projection: Projection::UnitSphere,
+            ..PioParams::default()
+        }
+    }
+
+    /// PSO parameters with (at most) improved PIO's evaluation budget.
+    pub fn pso(&self) -> PsoParams {
+        let budget = pio_evaluations(&self.pio(PioVariant::Improved));
+        let population = self.population.max(1);
+        PsoParams {
+            population,
+            iters: budget.saturating_sub(population) / population,
+            init_spread: self.init_spread,
+            projection: Projection::UnitSphere,
+        }
+    }
+}
+
+/// Which drones get the optimiser.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Trigger {
+    /// Drones in the high-risk zone (FSA hierarchy).
+    HighRisk,
+    /// Drones with a conflict near (baselines without a score).
+    ConflictNear,
+}
+
+/// The optimiser used on triggered drones.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Optimiser {
+    /// Pigeon-inspired optimisation.
+    Pio(PioParams),
+    /// Particle swarm optimisation.
+    Pso(PsoParams),
+}
+
+/// APF (fixed or adaptive gains) + an optimiser on triggered drones + fusion.
+#[derive(Debug, Clone)]
+pub struct OptimisedApf {
+    name: &'static str,
+    apf: ApfParams,
+    adaptive: bool,
+    trigger: Trigger,
+    optimiser: Optimiser,
+    horizon: f64,
+    trigger_horizon: f64,
+}
+
+impl OptimisedApf {
+    /// The registered controller `name` ("fsa-pio", "fsa-pso", "pio", "pso").
+    pub fn named(name: &str, apf: ApfParams, params: &OptimiserParams) -> Option<Self> {
+        let (name, adaptive, trigger, optimiser) = match name {
+            "fsa-pio" => {
+                ("fsa-pio", true, Trigger::HighRisk, Optimiser::Pio(params.pio(PioVariant::Improved)))
+            }
+            "fsa-pso" => ("fsa-pso", true, Trigger::HighRisk, Optimiser::Pso(params.pso())),
+            "pio" => ("pio", false, Trigger::ConflictNear, Optimiser::Pio(params.pio(PioVariant::Canonical))),
+            "pso" => ("pso", false, Trigger::ConflictNear, Optimiser::Pso(params.pso())),
+            _ => return None,
+        };
+        Some(Self {
+            name,
+            apf,
+            adaptive,
+            trigger,
+            optimiser,
+            horizon: params.horizon,
+            trigger_horizon: params.trigger_horizon,
+        })
+    }
+
+    fn gains(&self, ctx: &StepContext<'_>, i: usize) -> Gains {
+        if self.adaptive {
+            FsaApf { params: self.apf }.gains(ctx.scores[i], ctx.zones[i])
+        } else {
+            self.apf.fixed_gains()
+        }
+    }
+
+    fn triggered(&self, ctx: &StepContext<'_>, i: usize) -> bool {
+        match self.trigger {
+            Trigger::HighRisk => ctx.zones[i] == Zone::HighRisk,
+            Trigger::ConflictNear => conflict_near(ctx, i, self.trigger_horizon),
+        }
+    }
+
+    /// The fused command of one triggered drone.
+    pub fn refine(&self, ctx: &StepContext<'_>, i: usize, a_apf: Vector, seed: u64) -> Vector {
+        let magnitude = a_apf.norm();
+        if magnitude == 0.0 {
+            return a_apf;
+        }
+        let mut look = LookAhead::new(ctx, i, self.horizon);
+        let f_apf = look.cost(&a_apf);
+        let u0 = a_apf / magnitude;
+        let cost = |u: &[f64]| Ok::<f64, Infallible>(look.cost(&(Vector::new(u[0], u[1], u[2]) * magnitude)));
+        let result = match &self.optimiser {
+            Optimiser::Pio(params) => pio_minimize(cost, u0.as_slice(), params, None, seed),
+            Optimiser::Pso(params) => pso_minimize(cost, u0.as_slice(), params, None, seed),
+        };
+        match result {
+            Ok(best) if best.fun < f_apf => Vector::new(best.x[0], best.x[1], best.x[2]) * magnitude,
+            _ => a_apf,
+        }
+    }
+}
+
+/// SplitMix64 of (step seed, drone index): drone i's optimiser seed.
+pub fn drone_seed(step_seed: u64, i: usize) -> u64 {
+    let mut z = step_seed ^ (i as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+/// The baselines' trigger (see the module docs).
+pub fn conflict_near(ctx: &StepContext<'_>, i: usize, horizon: f64) -> bool {
+    let p = ctx.positions[i];
+    let v = ctx.velocities[i];
+    let limit = ctx.metric_thresholds.conflict_distance;
+    let drone = ctx.neighbors.of(i).iter().any(|nb| {
+        let dp = ctx.positions[nb.index] - p;
+        let dv = ctx.velocities[nb.index] - v;
+        let speed2 = dv.norm_squared();
+        let t = if speed2 > 0.0 { (-dp.dot(&dv) / speed2).clamp(0.0, horizon) } else { 0.0 };
+        (dp + dv * t).norm() < limit
+    });
+    if drone {
+        return true;
+    }
+    let obstacle_limit = ctx.metric_thresholds.obstacle_conflict_distance;
+    let mut near = false;
+    ctx.obstacles.for_each_within(&p, obstacle_limit + ctx.limits.v_max * horizon, |_, proximity| {
+        let closing = (-v.dot(&proximity.outward)).max(0.0);
+        near |= proximity.clearance - closing * horizon < obstacle_limit;
+    });
+    near
+}
+
+impl Controller for OptimisedApf {
+    fn name(&self) -> &str {
+        self.name
+    }
+
+    fn accelerations(&self, ctx: &StepContext<'_>, rng: &mut ChaCha8Rng, out: &mut [Vector]) {
+        let step_seed: u64 = rng.random();
+        for_each_drone(out, |i| {
+            let gains = self.gains(ctx, i);
+            let a = apf_acceleration(&ctx.drone(i), ctx.neighbors.of(i), ctx.obstacles, &self.apf, gains);
+            if self.triggered(ctx, i) {
+                self.refine(ctx, i, a, drone_seed(step_seed, i))
+            } else {
+                a
+            }
+        });
+    }
+}

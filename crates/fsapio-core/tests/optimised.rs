@@ -1,0 +1,101 @@
+//! The optimiser-based controllers: fusion never worsens the look-ahead cost, the
+//! baselines' trigger, determinism, and no collision on the paper scenario.
+
+use fsapio_core::apf::apf_acceleration;
+use fsapio_core::calibration::calibrate;
+use fsapio_core::controller::{controller_by_name, Apf};
+use fsapio_core::guidance::Group;
+use fsapio_core::lookahead::LookAhead;
+use fsapio_core::optimised::{conflict_near, OptimisedApf};
+use fsapio_core::scenario::Scenario;
+use fsapio_core::simulator::Simulation;
+use fsapio_core::Vector;
+
+fn head_on() -> Scenario {
+    let (a, b) = (Vector::new(-600.0, 0.0, 60.0), Vector::new(600.0, 5.0, 60.0));
+    let group = |start: Vector, goal: Vector, i: usize| Group {
+        start,
+        goal,
+        cruise_speed: 10.0,
+        members: vec![i],
+        slots: vec![Vector::zeros()],
+    };
+    let groups =
+        vec![group(a, Vector::new(600.0, 0.0, 60.0), 0), group(b, Vector::new(-600.0, 5.0, 60.0), 1)];
+    let velocities = vec![Vector::new(10.0, 0.0, 0.0), Vector::new(-10.0, 0.0, 0.0)];
+    Scenario::new("head-on", vec![a, b], velocities, groups, vec![])
+}
+
+fn advance_until(sim: &mut Simulation<'_>, separation: f64) {
+    while (sim.positions()[1] - sim.positions()[0]).norm() > separation {
+        sim.step();
+    }
+}
+
+#[test]
+fn fusion_never_makes_the_predicted_cost_worse() {
+    let scenario = head_on();
+    let apf = Apf { params: scenario.apf };
+    let mut sim = Simulation::new(&scenario, &apf, None, 0).unwrap();
+    advance_until(&mut sim, 120.0);
+    for name in ["fsa-pio", "fsa-pso", "pio", "pso"] {
+        let controller = OptimisedApf::named(name, scenario.apf, &scenario.optimiser).unwrap();
+        for step in 0..20 {
+            let ctx = sim.context();
+            for i in 0..2 {
+                let a_apf = apf_acceleration(
+                    &ctx.drone(i),
+                    ctx.neighbors.of(i),
+                    ctx.obstacles,
+                    &scenario.apf,
+                    scenario.apf.fixed_gains(),
+                );
+                let fused = controller.refine(&ctx, i, a_apf, 7 + step);
+                let mut look = LookAhead::new(&ctx, i, scenario.optimiser.horizon);
+                assert!(look.cost(&fused) <= look.cost(&a_apf), "{name} drone {i}");
+                assert!((fused.norm() - a_apf.norm()).abs() <= 1e-9 * (1.0 + a_apf.norm()));
+            }
+            sim.step();
+        }
+    }
+}
+
+#[test]
+fn the_baselines_trigger_fires_only_when_a_conflict_is_near() {
+    let scenario = head_on();
+    let apf = Apf { params: scenario.apf };
+    let mut sim = Simulation::new(&scenario, &apf, None, 0).unwrap();
+    advance_until(&mut sim, 290.0);
+    assert!(!conflict_near(&sim.context(), 0, 3.0), "closing at 20 m/s from 290 m: 14 s away");
+    advance_until(&mut sim, 60.0);
+    assert!(conflict_near(&sim.context(), 0, 3.0), "closing from 60 m: within 3 s");
+}
+
+#[test]
+fn optimised_controllers_are_deterministic_and_collision_free_on_the_paper_scenario() {
+    let frame = calibrate(&Scenario::paper(0, 0.0)).unwrap();
+    for name in ["fsa-pio", "pio", "pso", "fsa-pso"] {
+        for seed in 0..3 {
+            let scenario = Scenario::paper(seed, 1.0);
+            let controller = controller_by_name(name, &scenario).unwrap();
+            let run = || {
+                Simulation::new(&scenario, controller.as_ref(), Some(frame.clone()), seed).unwrap().run(200)
+            };
+            let (a, b) = (run(), run());
+            assert_eq!(a, b, "{name} seed {seed}");
+            assert_eq!(a.metrics["collisions"], 0.0, "{name} seed {seed}");
+        }
+    }
+}
+
+#[test]
+fn fsa_pio_has_no_collision_on_twenty_paper_seeds() {
+    let frame = calibrate(&Scenario::paper(0, 0.0)).unwrap();
+    for seed in 0..20 {
+        let scenario = Scenario::paper(seed, 1.0);
+        let controller = controller_by_name("fsa-pio", &scenario).unwrap();
+        let out =
+            Simulation::new(&scenario, controller.as_ref(), Some(frame.clone()), seed).unwrap().run(4000);
+        assert_eq!(out.metrics["collisions"], 0.0, "seed {seed}");
+    }
+}
