@@ -3,7 +3,9 @@
 The method (``SPEC.md``): eight per-drone collision-risk indicators
 (:func:`indicators`) are folded by PCA into one safety score in [0, 1]
 (:func:`pca_score`, :class:`SafetyModel`), which puts each drone in a safe, alert or
-high-risk zone (:func:`zones`).
+high-risk zone (:func:`zones`). High-risk drones refine their direction with
+pigeon-inspired optimisation (:func:`pio_minimize`; :func:`pso_minimize` is the
+baseline), which works on any function of a vector.
 
 Units throughout: metres, seconds, m/s.
 """
@@ -11,6 +13,7 @@ Units throughout: metres, seconds, m/s.
 from fsapio._fsapio import InternalError, __version__
 from fsapio.indicators import INDICATOR_NAMES, OBSTACLE_INDICATOR_NAMES, Indicators, indicators
 from fsapio.obstacles import Cylinder
+from fsapio.optimizers import PIO_VARIANTS, OptimizeResult, pio_minimize, pso_minimize
 from fsapio.safety import SafetyModel, pca_score, zones
 from fsapio.scenario import PARAMETER_NAMES, SCENARIO_NAMES, Formation, Scenario
 from fsapio.simulation import CONTROLLER_NAMES, SimResult, load, simulate
@@ -20,11 +23,13 @@ __all__ = [
     "INDICATOR_NAMES",
     "OBSTACLE_INDICATOR_NAMES",
     "PARAMETER_NAMES",
+    "PIO_VARIANTS",
     "SCENARIO_NAMES",
     "Cylinder",
     "Formation",
     "Indicators",
     "InternalError",
+    "OptimizeResult",
     "SafetyModel",
     "Scenario",
     "SimResult",
@@ -32,6 +37,8 @@ __all__ = [
     "indicators",
     "load",
     "pca_score",
+    "pio_minimize",
+    "pso_minimize",
     "simulate",
     "zones",
 ]

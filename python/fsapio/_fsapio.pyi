@@ -1,6 +1,8 @@
 """Type stubs of the native module ``fsapio._fsapio``. Users call the wrappers in
 :mod:`fsapio`, which convert, validate and document."""
 
+from collections.abc import Callable
+
 import numpy as np
 from numpy.typing import NDArray
 
@@ -22,6 +24,36 @@ def indicators(
 ) -> tuple[dict[str, NDArray[np.float64]], float, float]: ...
 def pca_score(matrix: NDArray[np.float64], variance_threshold: float) -> NDArray[np.float64]: ...
 def zones(scores: NDArray[np.float64], theta1: float, theta2: float) -> NDArray[np.int8]: ...
+
+_Cost = Callable[[NDArray[np.float64]], object]
+_Bounds = tuple[NDArray[np.float64], NDArray[np.float64]]
+_NativeResult = tuple[NDArray[np.float64], float, int, NDArray[np.float64], int]
+
+def pio_minimize(
+    fun: _Cost,
+    x0: NDArray[np.float64],
+    *,
+    population: int,
+    map_compass_iters: int,
+    landmark_iters: int,
+    map_compass_factor: float,
+    variant: str,
+    bounds: _Bounds | None,
+    seed: int,
+    init_spread: float,
+    unit_sphere: bool,
+) -> _NativeResult: ...
+def pso_minimize(
+    fun: _Cost,
+    x0: NDArray[np.float64],
+    *,
+    population: int,
+    iters: int,
+    bounds: _Bounds | None,
+    seed: int,
+    init_spread: float,
+    unit_sphere: bool,
+) -> _NativeResult: ...
 
 class SafetyModel:
     @staticmethod

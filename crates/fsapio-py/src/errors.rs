@@ -8,6 +8,7 @@
 use fsapio_core::FsapioError;
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
+use std::any::Any;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
 pyo3::create_exception!(
@@ -35,13 +36,25 @@ where
 {
     match py.detach(|| catch_unwind(AssertUnwindSafe(work))) {
         Ok(result) => result.map_err(to_py),
-        Err(panic) => {
-            let what = panic
-                .downcast_ref::<&str>()
-                .map(|s| s.to_string())
-                .or_else(|| panic.downcast_ref::<String>().cloned())
-                .unwrap_or_else(|| "unknown panic".into());
-            Err(InternalError::new_err(format!("internal error in fsapio ({what}) during {}", call())))
-        }
+        Err(panic) => Err(internal_error(panic.as_ref(), call)),
     }
+}
+
+/// Runs `work` with the GIL held (it calls back into Python, e.g. a cost function),
+/// turning a panic into [`InternalError`] that names `call`; Python errors pass
+/// through unchanged.
+pub(crate) fn run_attached<T, F>(call: impl FnOnce() -> String, work: F) -> PyResult<T>
+where
+    F: FnOnce() -> PyResult<T>,
+{
+    catch_unwind(AssertUnwindSafe(work)).unwrap_or_else(|panic| Err(internal_error(panic.as_ref(), call)))
+}
+
+fn internal_error(panic: &(dyn Any + Send), call: impl FnOnce() -> String) -> PyErr {
+    let what = panic
+        .downcast_ref::<&str>()
+        .map(|s| s.to_string())
+        .or_else(|| panic.downcast_ref::<String>().cloned())
+        .unwrap_or_else(|| "unknown panic".into());
+    InternalError::new_err(format!("internal error in fsapio ({what}) during {}", call()))
 }

@@ -8,6 +8,7 @@ use pyo3::prelude::*;
 mod arrays;
 mod errors;
 mod indicators;
+mod optimizers;
 mod pca;
 mod safety_model;
 mod scenario;
@@ -19,6 +20,7 @@ fn _fsapio(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     errors::register(m)?;
     indicators::register(m)?;
+    optimizers::register(m)?;
     pca::register(m)?;
     safety_model::register(m)?;
     scenario::register(m)?;

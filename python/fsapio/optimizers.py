@@ -1,0 +1,219 @@
+"""Seeded derivative-free optimisers on any function of a vector (SPEC.md §4):
+pigeon-inspired optimisation (improved and canonical) and the PSO baseline.
+
+Both evaluate ``fun`` on a 1-D float64 array and minimise it. An exception raised by
+``fun`` stops the run and propagates unchanged; a NaN or ±inf return value is a
+``ValueError`` naming the point; the best point ever evaluated is returned. The same
+seed gives the same result, bit for bit.
+"""
+
+from __future__ import annotations
+
+import operator
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from fsapio import _fsapio
+from fsapio._arrays import as_float, as_float_array
+
+#: The PIO variants :func:`pio_minimize` accepts.
+PIO_VARIANTS = ("improved", "canonical")
+
+_U64_MAX = 2**64 - 1
+
+
+@dataclass(frozen=True, eq=False)
+class OptimizeResult:
+    """What :func:`pio_minimize` and :func:`pso_minimize` return."""
+
+    #: (n,) the best point ever evaluated.
+    x: NDArray[np.float64]
+    #: Its cost.
+    fun: float
+    #: Number of evaluations of ``fun``.
+    nfev: int
+    #: (nit,) the best cost so far after each iteration.
+    history: NDArray[np.float64]
+    #: Number of iterations (the evaluation of the initial swarm not counted).
+    nit: int
+
+    def __repr__(self) -> str:
+        return f"OptimizeResult(fun={self.fun!r}, x={self.x!r}, nfev={self.nfev}, nit={self.nit})"
+
+
+def pio_minimize(
+    fun: Callable[[NDArray[np.float64]], float],
+    x0: ArrayLike,
+    *,
+    population: int = 20,
+    map_compass_iters: int = 100,
+    landmark_iters: int = 80,
+    map_compass_factor: float = 0.02,
+    variant: str = "improved",
+    bounds: Sequence[tuple[float, float]] | ArrayLike | None = None,
+    seed: int = 0,
+    init_spread: float = 0.3,
+    unit_sphere: bool = False,
+) -> OptimizeResult:
+    """Minimises ``fun`` from ``x0`` by pigeon-inspired optimisation.
+
+    Pigeon 0 starts at ``x0``, the others at ``x0 + init_spread·ξ`` (ξ standard
+    normal); velocities 0. Map and compass, ``t = 1 … map_compass_iters``::
+
+        V ← V·exp(−r·t) + rand·(x_best − x),   x ← P(x + V)     (r = map_compass_factor)
+
+    then ``landmark_iters`` landmark iterations: sort by cost, keep
+    ``N ← max(n_min, ceil(N/2))`` pigeons, weight them by ``T = 1/(f − min(0, f_min) + ε)``
+    (ε = 1e-12) and move each toward a weighted centre, ``x ← P(x + rand·(c − x))``.
+    ``variant="improved"`` (SPEC.md): ring centres over the three neighbours
+    ``k−1, k, k+1`` in sorted order, ``n_min = 3`` (so ``population >= 3``);
+    ``"canonical"`` (basic PIO): one global centre, ``n_min = 1``. ``rand`` is one
+    uniform [0, 1) number per pigeon per iteration. ``P`` normalises to ``|x| = 1``
+    when ``unit_sphere`` (the zero vector becomes (1, 0, …)), then clips to ``bounds``
+    (a sequence of ``(low, high)`` pairs, one per component, like SciPy's); ``x0`` is
+    clipped too.
+
+    With the defaults a run evaluates ``fun`` 20 + 100·20 + 249 = 2 269 times (improved)
+    or 2 116 times (canonical).
+    """
+    population = _as_count(population, "population", minimum=1)
+    map_compass_iters = _as_count(map_compass_iters, "map_compass_iters")
+    landmark_iters = _as_count(landmark_iters, "landmark_iters")
+    if not isinstance(variant, str) or variant not in PIO_VARIANTS:
+        raise ValueError(f"variant must be 'improved' or 'canonical'; got {variant!r}")
+    _require_callable(fun)
+    start = _as_start(x0)
+    return _result(
+        _fsapio.pio_minimize(
+            fun,
+            start,
+            population=population,
+            map_compass_iters=map_compass_iters,
+            landmark_iters=landmark_iters,
+            map_compass_factor=as_float(map_compass_factor, "map_compass_factor"),
+            variant=variant,
+            bounds=_as_bounds(bounds, start.size),
+            seed=_as_seed(seed),
+            init_spread=as_float(init_spread, "init_spread"),
+            unit_sphere=_as_bool(unit_sphere, "unit_sphere"),
+        )
+    )
+
+
+def pso_minimize(
+    fun: Callable[[NDArray[np.float64]], float],
+    x0: ArrayLike,
+    *,
+    population: int = 20,
+    iters: int = 180,
+    bounds: Sequence[tuple[float, float]] | ArrayLike | None = None,
+    seed: int = 0,
+    init_spread: float = 0.3,
+    unit_sphere: bool = False,
+) -> OptimizeResult:
+    """Minimises ``fun`` from ``x0`` by global-best PSO with Clerc–Kennedy constriction.
+
+    Initialised like :func:`pio_minimize` (particle 0 at ``x0``, velocities 0); each
+    iteration, per component, with r1, r2 uniform [0, 1)::
+
+        v ← 0.7298·v + 1.49618·r1·(p − x) + 1.49618·r2·(g − x),   x ← P(x + v)
+
+    (p the particle's best, g the swarm's best). ``P``, ``bounds`` and ``unit_sphere``
+    are as for :func:`pio_minimize`; the velocity is not changed by the clip. A run
+    evaluates ``fun`` ``population·(1 + iters)`` times (3 620 with the defaults).
+    """
+    population = _as_count(population, "population", minimum=1)
+    iters = _as_count(iters, "iters")
+    _require_callable(fun)
+    start = _as_start(x0)
+    return _result(
+        _fsapio.pso_minimize(
+            fun,
+            start,
+            population=population,
+            iters=iters,
+            bounds=_as_bounds(bounds, start.size),
+            seed=_as_seed(seed),
+            init_spread=as_float(init_spread, "init_spread"),
+            unit_sphere=_as_bool(unit_sphere, "unit_sphere"),
+        )
+    )
+
+
+def _result(
+    native: tuple[NDArray[np.float64], float, int, NDArray[np.float64], int],
+) -> OptimizeResult:
+    x, fun, nfev, history, nit = native
+    return OptimizeResult(x=x, fun=fun, nfev=nfev, history=history, nit=nit)
+
+
+def _require_callable(fun: object) -> None:
+    if not callable(fun):
+        raise TypeError(f"fun must be callable; got {type(fun).__name__}")
+
+
+def _as_int(value: object, name: str) -> int:
+    if isinstance(value, (bool, np.bool_)):
+        raise TypeError(f"{name} must be an integer; got bool")
+    try:
+        return operator.index(value)  # type: ignore[arg-type]
+    except TypeError:
+        raise TypeError(f"{name} must be an integer; got {type(value).__name__}") from None
+
+
+def _as_count(value: object, name: str, minimum: int = 0) -> int:
+    count = _as_int(value, name)
+    if count < minimum:
+        raise ValueError(f"{name} must be >= {minimum}; got {count}")
+    return count
+
+
+def _as_seed(value: object) -> int:
+    seed = _as_int(value, "seed")
+    if not 0 <= seed <= _U64_MAX:
+        raise ValueError(f"seed must be in [0, 2**64 - 1]; got {seed}")
+    return seed
+
+
+def _as_bool(value: object, name: str) -> bool:
+    if not isinstance(value, (bool, np.bool_)):
+        raise TypeError(f"{name} must be a bool; got {type(value).__name__}")
+    return bool(value)
+
+
+def _as_start(x0: ArrayLike) -> NDArray[np.float64]:
+    start = as_float_array(x0, "x0")
+    if np.ndim(x0) != 1:  # np.ascontiguousarray makes a scalar 1-D: ask the input
+        raise ValueError(f"x0 has shape {np.shape(x0)}; expected (n,)")
+    if start.size == 0:
+        raise ValueError("x0 must have at least one component; got an empty array")
+    bad = np.flatnonzero(~np.isfinite(start))
+    if bad.size:
+        raise ValueError(f"x0 contains a non-finite value ({start[bad[0]]}) at index {bad[0]}")
+    return start
+
+
+def _as_bounds(
+    bounds: Sequence[tuple[float, float]] | ArrayLike | None, n: int
+) -> tuple[NDArray[np.float64], NDArray[np.float64]] | None:
+    if bounds is None:
+        return None
+    pairs = as_float_array(bounds, "bounds")
+    if np.shape(bounds) != (n, 2):
+        raise ValueError(
+            f"bounds has shape {np.shape(bounds)}; expected ({n}, 2), "
+            "one (low, high) pair per component of x0"
+        )
+    bad = np.argwhere(~np.isfinite(pairs))
+    if bad.size:
+        row, column = bad[0]
+        given = np.asarray(bounds, dtype=object)[row, column]
+        shown = "None" if given is None else repr(float(pairs[row, column]))
+        raise ValueError(
+            f"bounds must be finite; pair {row} has {('low', 'high')[column]} = {shown} "
+            "(for no bound on a component, give a wide finite pair)"
+        )
+    return np.ascontiguousarray(pairs[:, 0]), np.ascontiguousarray(pairs[:, 1])
