@@ -11,7 +11,10 @@
 //!
 //! so with [`Projection::UnitSphere`] and no bounds every evaluated point has |x| = 1
 //! (the SPEC.md §4 decision variable is a unit acceleration direction). With both, the
-//! clip comes last, so bounds always hold and the sphere only approximately.
+//! clip comes last, so bounds always hold and the sphere only approximately. x0 is
+//! constrained like any candidate; a swarm started far outside the box clips onto one
+//! corner and never moves, so start inside it. Velocities are never altered by the
+//! projection or the clip.
 //!
 //! The cost is any `FnMut(&[f64]) -> Result<f64, E>`: the first `Err` stops the run at
 //! once and comes back unchanged as [`OptimizeError::Cost`] (this is how a Python
