@@ -34,7 +34,7 @@ $(VENV_ABS)/.native-built: $(STAMP) $(NATIVE_SOURCES)
 
 build: $(VENV_ABS)/.native-built ## Build the Rust extension (release) into .venv
 
-run: build ## The main job: the paper scenario under fsa-apf and apf, metrics side by side
+run: build ## The main job: the paper scenario under every controller, metrics side by side
 	$(PY) examples/paper.py
 
 test-rust: $(STAMP) ## Rust unit, property and doc tests (release profile, shared with the wheel)

@@ -1,6 +1,6 @@
-"""The main job (`make run`): the paper's scenario under fsa-apf and apf, metrics side by side.
+"""The main job (`make run`): the paper scenario under every fsapio controller, side by side.
 
-Both runs are scored in one frozen safety frame (calibrated on a plain-APF run of the
+All runs are scored in one frozen safety frame (calibrated on a plain-APF run of the
 nominal geometry), so their safety columns are comparable.
 """
 
@@ -8,7 +8,7 @@ import time
 
 import fsapio
 
-CONTROLLERS = ("apf", "fsa-apf")
+CONTROLLERS = ("apf", "pso", "pio", "fsa-pio", "fsa-apf")
 SHOWN = (
     "collisions",
     "conflicts",
