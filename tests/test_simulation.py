@@ -134,3 +134,20 @@ def test_bad_input_is_a_clear_error(call, error, message):
     with pytest.raises(error, match=None) as info:
         call()
     assert message in str(info.value)
+
+
+def test_per_snapshot_zoning_changes_the_control_but_not_the_recorded_frame():
+    frame = fsapio.simulate(fsapio.Scenario.paper(perturbation=0.0), "apf").safety_model
+    s = fsapio.Scenario.paper(seed=1)
+    snap = s.with_parameters({"safety.per_snapshot": True})
+    assert snap.parameters()["safety.per_snapshot"] is True
+    assert s.parameters()["safety.per_snapshot"] is False
+    frozen = fsapio.simulate(s, "fsa-apf", safety_model=frame)
+    per_snapshot = fsapio.simulate(snap, "fsa-apf", safety_model=frame)
+    assert frozen.positions.tobytes() != per_snapshot.positions.tobytes()
+    t = 2000  # recorded scores stay in the frozen frame
+    np.testing.assert_array_equal(
+        per_snapshot.safety_model.score(per_snapshot.indicators[t]), per_snapshot.scores[t]
+    )
+    with pytest.raises(ValueError, match=r"safety\.per_snapshot must be 0"):
+        s.with_parameters({"safety.per_snapshot": 0.5})

@@ -49,6 +49,8 @@ def _parameter_pairs(parameters: Mapping[str, Any] | None) -> list[tuple[str, fl
             raise TypeError(f"parameter names must be str; got {key!r}")
         if key == "safety.max_neighbors" and value is None:
             value = 0
+        if key == "safety.per_snapshot" and isinstance(value, (bool, np.bool_)):
+            value = float(value)
         pairs.append((key, as_float(value, key)))
     return pairs
 
@@ -245,11 +247,13 @@ class Scenario:
         """A copy with the given parameters (dotted names) changed; validated."""
         return Scenario._wrap(self._native.with_parameters(_parameter_pairs(parameters)))
 
-    def parameters(self) -> dict[str, float | int | None]:
-        """Every parameter by dotted name (``safety.max_neighbors``: an int or None)."""
-        out: dict[str, float | int | None] = dict(self._native.parameters())
+    def parameters(self) -> dict[str, float | int | bool | None]:
+        """Every parameter by dotted name (``safety.max_neighbors``: an int or None;
+        ``safety.per_snapshot``: a bool)."""
+        out: dict[str, float | int | bool | None] = dict(self._native.parameters())
         cap = int(out["safety.max_neighbors"] or 0)
         out["safety.max_neighbors"] = cap if cap > 0 else None
+        out["safety.per_snapshot"] = bool(out["safety.per_snapshot"])
         return out
 
     def to_dict(self) -> dict[str, Any]:

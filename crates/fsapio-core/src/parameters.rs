@@ -8,7 +8,7 @@ use crate::error::{FsapioError, Result};
 use crate::scenario::Scenario;
 
 /// The dotted names, in a stable order (sections sim, safety, apf, metrics).
-pub const PARAMETER_NAMES: [&str; 33] = [
+pub const PARAMETER_NAMES: [&str; 34] = [
     "sim.dt",
     "sim.duration",
     "sim.v_max",
@@ -21,6 +21,7 @@ pub const PARAMETER_NAMES: [&str; 33] = [
     "safety.theta1",
     "safety.theta2",
     "safety.variance_threshold",
+    "safety.per_snapshot",
     "apf.k_a",
     "apf.k_r",
     "apf.d0",
@@ -96,6 +97,7 @@ impl Scenario {
         match name {
             "safety.max_neighbors" => Ok(self.safety.indicators.max_neighbors.map_or(0.0, |k| k as f64)),
             "guidance.cruise_speed" => Ok(self.groups.first().map_or(0.0, |g| g.cruise_speed)),
+            "safety.per_snapshot" => Ok(if self.safety.per_snapshot { 1.0 } else { 0.0 }),
             "optimiser.population" => Ok(self.optimiser.population as f64),
             "optimiser.map_compass_iters" => Ok(self.optimiser.map_compass_iters as f64),
             "optimiser.landmark_iters" => Ok(self.optimiser.landmark_iters as f64),
@@ -120,6 +122,16 @@ impl Scenario {
                     });
                 }
                 self.safety.indicators.max_neighbors = if value == 0.0 { None } else { Some(value as usize) };
+            }
+            "safety.per_snapshot" => {
+                if value != 0.0 && value != 1.0 {
+                    return Err(FsapioError::OutOfRange {
+                        name: "safety.per_snapshot",
+                        value,
+                        requirement: "0 (frozen frame) or 1 (per-snapshot)",
+                    });
+                }
+                self.safety.per_snapshot = value == 1.0;
             }
             "optimiser.population" | "optimiser.map_compass_iters" | "optimiser.landmark_iters" => {
                 if !(value >= 0.0 && value.fract() == 0.0 && value < 1e7) {

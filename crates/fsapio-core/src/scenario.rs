@@ -71,11 +71,19 @@ pub struct SafetyParams {
     pub theta2: f64,
     /// PCA variance threshold μ (0.9).
     pub variance_threshold: f64,
+    /// Controllers act on per-snapshot scores instead of the frozen frame (default false).
+    pub per_snapshot: bool,
 }
 
 impl Default for SafetyParams {
     fn default() -> Self {
-        Self { indicators: IndicatorParams::default(), theta1: 0.3, theta2: 0.7, variance_threshold: 0.9 }
+        Self {
+            indicators: IndicatorParams::default(),
+            theta1: 0.3,
+            theta2: 0.7,
+            variance_threshold: 0.9,
+            per_snapshot: false,
+        }
     }
 }
 

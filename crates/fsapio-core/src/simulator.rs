@@ -10,7 +10,10 @@
 //!
 //! # The frozen frame
 //! Unless given one, a simulation calibrates its [`SafetyModel`] with
-//! [`calibrate`] (see [`crate::calibration`]).
+//! [`calibrate`] (see [`crate::calibration`]). Recorded scores, zones and metrics
+//! always use that frame. With `safety.per_snapshot` the *controller* instead sees
+//! the paper's per-snapshot scores ([`pca_score`] over the current N drones, which
+//! always puts one drone at 0 and one at 1); SPEC.md §2 asks for both to be measured.
 
 use crate::calibration::calibrate;
 use crate::controller::{Controller, StepContext};
@@ -18,9 +21,11 @@ use crate::error::Result;
 use crate::guidance::Guidance;
 use crate::indicators::{indicators_from_neighbors, Indicators};
 use crate::math::Vector;
+use crate::matrix::RowMajorView;
 use crate::metrics::{MetricsAccumulator, StepObservation};
 use crate::neighbors::NeighborLists;
 use crate::obstacles::{obstacle_indicators, ObstacleField};
+use crate::pca::pca_score;
 use crate::safety_model::SafetyModel;
 use crate::scenario::Scenario;
 use crate::zones::{Zone, ZoneThresholds};
@@ -90,6 +95,10 @@ pub struct Simulation<'c> {
     pub(crate) rows: Vec<f64>,
     scores: Vec<f64>,
     zones: Vec<Zone>,
+    /// Scores and zones the controller acts on: the frozen-frame ones, or the
+    /// per-snapshot ones when `safety.per_snapshot` is set (then empty = same).
+    control_scores: Vec<f64>,
+    control_zones: Vec<Zone>,
     metrics: MetricsAccumulator,
 }
 
@@ -139,6 +148,8 @@ impl<'c> Simulation<'c> {
             rows: Vec::new(),
             scores: Vec::new(),
             zones: Vec::new(),
+            control_scores: Vec::new(),
+            control_zones: Vec::new(),
             metrics,
         };
         sim.assess();
@@ -159,6 +170,12 @@ impl<'c> Simulation<'c> {
         self.scores =
             self.rows.chunks_exact(m).map(|row| self.model.score_row_with(row, &mut scratch)).collect();
         self.zones = self.scores.iter().map(|&s| self.thresholds.classify(s)).collect();
+        if self.scenario.safety.per_snapshot {
+            let view = RowMajorView::new(&self.rows, self.positions.len(), m).expect("N rows of M");
+            self.control_scores = pca_score(view, self.scenario.safety.variance_threshold)
+                .unwrap_or_else(|_| vec![0.0; self.positions.len()]);
+            self.control_zones = self.control_scores.iter().map(|&s| self.thresholds.classify(s)).collect();
+        }
     }
 
     fn observe(&mut self) {
@@ -186,8 +203,8 @@ impl<'c> Simulation<'c> {
             target_velocities: &self.target_velocities,
             neighbors: &self.neighbors,
             obstacles: &self.field,
-            scores: &self.scores,
-            zones: &self.zones,
+            scores: if self.scenario.safety.per_snapshot { &self.control_scores } else { &self.scores },
+            zones: if self.scenario.safety.per_snapshot { &self.control_zones } else { &self.zones },
             model: &self.model,
             indicator_params: &self.scenario.safety.indicators,
             limits: &self.scenario.sim,

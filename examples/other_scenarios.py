@@ -1,0 +1,83 @@
+"""compare() on the other built-in scenarios, ORCA included where the scenario is planar,
+and the two ORCA reference cases of the issue (the symmetric 10-agent circle and a
+1 000-agent circle). Run: .venv/bin/python examples/other_scenarios.py [--runs 10]
+"""
+
+import argparse
+import math
+
+import numpy as np
+
+import fsapio
+
+SHOWN = (
+    "conflicts",
+    "collisions",
+    "min_separation",
+    "arrived_fraction",
+    "arrival_time",
+    "formation_error",
+    "safety_score",
+)
+
+
+def table(comparison: fsapio.Comparison) -> str:
+    lines = ["| controller | " + " | ".join(SHOWN) + " |", "|---|" + "---|" * len(SHOWN)]
+    for c in comparison.controllers:
+        cells = [f"{comparison.mean(c, m):.3g} ± {comparison.ci95(c, m):.2g}" for m in SHOWN]
+        lines.append(f"| {c} | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
+def overlaps(result: fsapio.SimResult, radius: float) -> tuple[int, float]:
+    """Pairs (over all recorded steps) closer than two radii, and the deepest overlap as a
+    fraction of two radii."""
+    pairs, deepest = 0, 0.0
+    for p in result.positions:
+        d = np.linalg.norm(p[:, None, :2] - p[None, :, :2], axis=2)
+        iu = np.triu_indices(len(p), 1)
+        close = d[iu] < 2 * radius
+        pairs += int(close.sum())
+        if close.any():
+            deepest = max(deepest, float(1 - d[iu][close].min() / (2 * radius)))
+    return pairs, deepest
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--runs", type=int, default=10)
+    args = parser.parse_args()
+    planar = ("apf", "pso", "pio", "fsa-pio", "orca")
+    for name, options in (
+        ("antipodal", {"n": 10, "noise": 1.0}),
+        ("crossing", {}),
+        ("forest", {}),
+        ("corridor", {}),
+    ):
+        c = fsapio.compare(name, planar, runs=args.runs, **options)
+        print(f"\n### {name} {options or ''} ({args.runs} runs)\n\n{table(c)}")
+
+    print("\n### ORCA's reference cases\n")
+    symmetric = fsapio.Scenario.antipodal(n=10, radius=200.0)
+    for controller in ("orca", "fsa-pio", "apf"):
+        m = fsapio.simulate(symmetric, controller, record_every=100).metrics
+        print(
+            f"symmetric 10-agent circle, {controller}: {m['arrived_fraction'] * 10:.0f} of 10 "
+            f"arrive, min separation {m['min_separation']:.1f} m"
+        )
+    n = 1000
+    big = fsapio.Scenario.antipodal(n=n, radius=30.0 * n / (2 * math.pi), noise=1.0)
+    for controller in ("orca", "fsa-pio"):
+        r = fsapio.simulate(big, controller, record_every=100)
+        pairs, deepest = overlaps(r, radius=7.5)
+        m = r.metrics
+        print(
+            f"{n}-agent circle, {controller}: collisions {m['collisions']:.0f}, conflicts "
+            f"{m['conflicts']:.0f}, min separation {m['min_separation']:.2f} m, arrived "
+            f"{m['arrived_fraction']:.2%}; sampled pairs closer than 15 m: {pairs}, deepest "
+            f"{deepest:.1%}"
+        )
+
+
+if __name__ == "__main__":
+    main()
