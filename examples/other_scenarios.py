@@ -69,12 +69,13 @@ def main() -> None:
     big = fsapio.Scenario.antipodal(n=n, radius=30.0 * n / (2 * math.pi), noise=1.0)
     for controller in ("orca", "fsa-pio"):
         r = fsapio.simulate(big, controller, record_every=100)
-        pairs, deepest = overlaps(r, radius=7.5)
+        pairs, deepest = overlaps(r, radius=8.25)
         m = r.metrics
         print(
             f"{n}-agent circle, {controller}: collisions {m['collisions']:.0f}, conflicts "
             f"{m['conflicts']:.0f}, min separation {m['min_separation']:.2f} m, arrived "
-            f"{m['arrived_fraction']:.2%}; sampled pairs closer than 15 m: {pairs}, deepest "
+            f"{m['arrived_fraction']:.2%}; sampled pairs closer than two ORCA radii (16.5 m): "
+            f"{pairs}, deepest "
             f"{deepest:.1%}"
         )
 

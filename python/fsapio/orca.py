@@ -11,9 +11,11 @@ Choices (documented, settable through :func:`simulate_orca`):
   otherwise a ``ValueError`` (ORCA is 2-D);
 * preferred velocity toward the drone's current target (its formation slot or carrot):
   ``v_pref = clip(v_target + (x_target − p)/τ, v_max)`` with τ = 2 s;
-* agent radius = half the conflict distance (7.5 m), so ORCA is asked for exactly the
-  separation the conflict metric checks; neighbour distance = the perception radius
-  R, max neighbours 10, time horizons 5 s;
+* agent radius = 0.55 × the conflict distance (8.25 m): ORCA keeps pairs at least two
+  radii apart, i.e. 10% beyond the separation the conflict metric checks (with
+  exactly half, agents held at contact — ORCA's deadlock on the circle — dip below
+  15 m by rounding and count thousands of conflicts); neighbour distance = the
+  perception radius R, max neighbours 10, time horizons 5 s;
 * cylinders become 16-sided polygons circumscribing the circle;
 * ORCA has no acceleration limit: a_max is not enforced (its velocities can jump);
 * ORCA is deterministic: the seed is not used.
@@ -68,7 +70,7 @@ def simulate_orca(
     p = scenario.parameters()
     dt, v_max = p["sim.dt"], p["sim.v_max"]
     steps = round(p["sim.duration"] / dt)
-    radius = p["metrics.conflict_distance"] / 2 if radius is None else float(radius)
+    radius = 0.55 * p["metrics.conflict_distance"] if radius is None else float(radius)
     sim = pyrvo.RVOSimulator(
         dt,
         p["safety.perception_radius"],

@@ -421,7 +421,10 @@ impl Scenario {
             });
         }
         let velocities = vec![Vector::new(10.0, 0.0, 0.0); n];
-        Self::new("forest", positions, velocities, groups, obstacles)
+        let mut scenario = Self::new("forest", positions, velocities, groups, obstacles);
+        // The carrots reach the goals at 200 s; 60 s more to arrive behind them.
+        scenario.sim.duration = 260.0;
+        scenario
     }
 
     /// A V formation of `n` drones flies through a corridor `gap` m wide between two
