@@ -5,7 +5,9 @@ The method (``SPEC.md``): eight per-drone collision-risk indicators
 (:func:`pca_score`, :class:`SafetyModel`), which puts each drone in a safe, alert or
 high-risk zone (:func:`zones`). High-risk drones refine their direction with
 pigeon-inspired optimisation (:func:`pio_minimize`; :func:`pso_minimize` is the
-baseline), which works on any function of a vector.
+baseline), which works on any function of a vector; :func:`optimise_direction` runs
+the controllers' PIO refinement of one drone's direction on a snapshot, with the
+look-ahead cost :func:`lookahead_cost`.
 
 Units throughout: metres, seconds, m/s.
 """
@@ -13,6 +15,7 @@ Units throughout: metres, seconds, m/s.
 from fsapio._fsapio import InternalError, __version__
 from fsapio.comparison import TABLE3_METRICS, Comparison, compare
 from fsapio.indicators import INDICATOR_NAMES, OBSTACLE_INDICATOR_NAMES, Indicators, indicators
+from fsapio.lookahead import Refinement, lookahead_cost, optimise_direction
 from fsapio.obstacles import Cylinder
 from fsapio.optimizers import PIO_VARIANTS, OptimizeResult, pio_minimize, pso_minimize
 from fsapio.safety import SafetyModel, pca_score, zones
@@ -33,6 +36,7 @@ __all__ = [
     "Indicators",
     "InternalError",
     "OptimizeResult",
+    "Refinement",
     "SafetyModel",
     "Scenario",
     "SimResult",
@@ -41,6 +45,8 @@ __all__ = [
     "evaluate",
     "indicators",
     "load",
+    "lookahead_cost",
+    "optimise_direction",
     "pca_score",
     "pio_minimize",
     "pso_minimize",

@@ -54,6 +54,40 @@ def pso_minimize(
     init_spread: float,
     unit_sphere: bool,
 ) -> _NativeResult: ...
+def lookahead_cost(
+    positions: NDArray[np.float64],
+    velocities: NDArray[np.float64],
+    index: int,
+    acceleration: NDArray[np.float64],
+    safety_model: SafetyModel,
+    *,
+    perception_radius: float,
+    tau: float,
+    k_r: float,
+    d0: float,
+    horizon: float,
+    v_max: float,
+    a_max: float,
+    obstacles: list[tuple[float, float, float, float]],
+) -> float: ...
+def optimise_direction(
+    positions: NDArray[np.float64],
+    velocities: NDArray[np.float64],
+    index: int,
+    acceleration: NDArray[np.float64],
+    safety_model: SafetyModel,
+    *,
+    perception_radius: float,
+    tau: float,
+    k_r: float,
+    d0: float,
+    horizon: float,
+    v_max: float,
+    a_max: float,
+    variant: str,
+    seed: int,
+    obstacles: list[tuple[float, float, float, float]],
+) -> tuple[NDArray[np.float64], NDArray[np.float64], float, float, int]: ...
 
 class SafetyModel:
     @staticmethod

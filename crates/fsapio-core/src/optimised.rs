@@ -33,7 +33,7 @@ use crate::apf::{apf_acceleration, ApfParams, Gains};
 use crate::controller::{for_each_drone, Controller, FsaApf, StepContext};
 use crate::lookahead::LookAhead;
 use crate::math::Vector;
-use crate::optimizer::Projection;
+use crate::optimizer::{OptimizeError, Projection};
 use crate::pio::{pio_evaluations, pio_minimize, PioParams, PioVariant};
 use crate::pso::{pso_minimize, PsoParams};
 use crate::zones::Zone;
@@ -170,25 +170,76 @@ impl OptimisedApf {
         }
     }
 
-    /// The fused command of one triggered drone.
+    /// The fused command of one triggered drone: [`optimise_direction`]'s acceleration,
+    /// or a^APF itself if the optimiser fails (see there).
     pub fn refine(&self, ctx: &StepContext<'_>, i: usize, a_apf: Vector, seed: u64) -> Vector {
-        let magnitude = a_apf.norm();
-        if magnitude == 0.0 {
-            return a_apf;
-        }
-        let mut look = LookAhead::new(ctx, i, self.horizon);
-        let f_apf = look.cost(&a_apf);
-        let u0 = a_apf / magnitude;
-        let cost = |u: &[f64]| Ok::<f64, Infallible>(look.cost(&(Vector::new(u[0], u[1], u[2]) * magnitude)));
-        let result = match &self.optimiser {
-            Optimiser::Pio(params) => pio_minimize(cost, u0.as_slice(), params, None, seed),
-            Optimiser::Pso(params) => pso_minimize(cost, u0.as_slice(), params, None, seed),
-        };
-        match result {
-            Ok(best) if best.fun < f_apf => Vector::new(best.x[0], best.x[1], best.x[2]) * magnitude,
-            _ => a_apf,
-        }
+        optimise_direction(ctx, i, a_apf, &self.optimiser, self.horizon, seed)
+            .map_or(a_apf, |refinement| refinement.acceleration)
     }
+}
+
+/// What one optimiser run on a drone's direction found ([`optimise_direction`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Refinement {
+    /// The fused command: `|a^APF| u_best` if `best_cost < apf_cost`, else a^APF (not
+    /// clipped to a_max: the simulator clips every command).
+    pub acceleration: Vector,
+    /// u_best, the best unit direction the optimiser evaluated (the zero vector when
+    /// a^APF = 0: there is no direction to search and the optimiser does not run).
+    pub direction: Vector,
+    /// `f_i(|a^APF| u_best)` (= `apf_cost` when a^APF = 0).
+    pub best_cost: f64,
+    /// `f_i(a^APF)`, the look-ahead cost of the APF command.
+    pub apf_cost: f64,
+    /// Cost evaluations made by the optimiser (2 269 for improved PIO with the
+    /// defaults; 0 when a^APF = 0). The evaluation of `apf_cost` is not counted.
+    pub nfev: usize,
+}
+
+impl Refinement {
+    /// True when the optimiser's direction replaced the APF command.
+    pub fn improved(&self) -> bool {
+        self.best_cost < self.apf_cost
+    }
+}
+
+/// One refinement of drone `i`'s direction, as every optimiser-based controller does it
+/// for a triggered drone (module docs): the look-ahead cost `f(u) = f_i(|a^APF| u)` over
+/// `horizon` seconds ([`LookAhead`]), minimised over the unit sphere by `optimiser` from
+/// `u_0 = a^APF/|a^APF|` with `seed`, then the fusion. [`OptimisedApf::refine`] is this
+/// function; `fsapio.optimise_direction` calls it on one snapshot.
+///
+/// The error is the optimiser's: bad parameters, or a NaN cost (the score is clipped
+/// to [0, 1], so only when an indicator overflows, e.g. from velocities near f64::MAX).
+pub fn optimise_direction(
+    ctx: &StepContext<'_>,
+    i: usize,
+    a_apf: Vector,
+    optimiser: &Optimiser,
+    horizon: f64,
+    seed: u64,
+) -> Result<Refinement, OptimizeError<Infallible>> {
+    let mut look = LookAhead::new(ctx, i, horizon);
+    let apf_cost = look.cost(&a_apf);
+    let magnitude = a_apf.norm();
+    if magnitude == 0.0 {
+        return Ok(Refinement {
+            acceleration: a_apf,
+            direction: Vector::zeros(),
+            best_cost: apf_cost,
+            apf_cost,
+            nfev: 0,
+        });
+    }
+    let u0 = a_apf / magnitude;
+    let cost = |u: &[f64]| Ok::<f64, Infallible>(look.cost(&(Vector::new(u[0], u[1], u[2]) * magnitude)));
+    let best = match optimiser {
+        Optimiser::Pio(params) => pio_minimize(cost, u0.as_slice(), params, None, seed),
+        Optimiser::Pso(params) => pso_minimize(cost, u0.as_slice(), params, None, seed),
+    }?;
+    let direction = Vector::new(best.x[0], best.x[1], best.x[2]);
+    let acceleration = if best.fun < apf_cost { direction * magnitude } else { a_apf };
+    Ok(Refinement { acceleration, direction, best_cost: best.fun, apf_cost, nfev: best.nfev })
 }
 
 /// SplitMix64 of (step seed, drone index): drone i's optimiser seed.

@@ -70,3 +70,50 @@ fn accelerating_toward_an_oncoming_drone_costs_more_than_braking() {
     assert!(v.norm() <= 15.0 + 1e-12);
     assert!((p - ctx.positions[0]).norm() <= 15.0 + 1e-9);
 }
+
+#[test]
+fn a_snapshot_sees_what_the_simulator_sees_and_refines_as_the_controller_does() {
+    use fsapio_core::apf::apf_acceleration;
+    use fsapio_core::calibration::calibrate;
+    use fsapio_core::lookahead::Snapshot;
+    use fsapio_core::optimised::{optimise_direction, OptimisedApf, Optimiser};
+    use fsapio_core::{ObstacleField, PioVariant};
+
+    let scenario = Scenario::paper(2, 1.0);
+    let model = calibrate(&scenario).unwrap();
+    let apf = Apf { params: scenario.apf };
+    let mut sim = Simulation::new(&scenario, &apf, Some(model.clone()), 0).unwrap();
+    for _ in 0..1500 {
+        sim.step();
+    }
+    let snapshot = Snapshot::new(
+        sim.positions().to_vec(),
+        sim.velocities().to_vec(),
+        ObstacleField::new(scenario.obstacle_list().unwrap()),
+        model,
+        scenario.safety.indicators,
+        scenario.sim,
+    )
+    .unwrap();
+    assert_eq!(snapshot.scores(), sim.scores());
+    let (ctx, own) = (sim.context(), snapshot.context());
+    assert_eq!(own.neighbors, ctx.neighbors);
+    let controller = OptimisedApf::named("fsa-pio", scenario.apf, &scenario.optimiser).unwrap();
+    let optimiser = Optimiser::Pio(scenario.optimiser.pio(PioVariant::Improved));
+    let horizon = scenario.optimiser.horizon;
+    for i in 0..scenario.positions.len() {
+        let a = apf_acceleration(
+            &ctx.drone(i),
+            ctx.neighbors.of(i),
+            ctx.obstacles,
+            &scenario.apf,
+            scenario.apf.fixed_gains(),
+        );
+        let seed = 100 + i as u64;
+        let in_sim = optimise_direction(&ctx, i, a, &optimiser, horizon, seed).unwrap();
+        assert_eq!(snapshot.optimise_direction(i, a, &optimiser, horizon, seed).unwrap(), in_sim);
+        assert_eq!(controller.refine(&ctx, i, a, seed), in_sim.acceleration);
+        assert_eq!(snapshot.lookahead_cost(i, a, horizon).unwrap(), in_sim.apf_cost);
+        assert!(in_sim.best_cost <= in_sim.apf_cost && in_sim.nfev == 2269);
+    }
+}

@@ -9,6 +9,7 @@ mod arrays;
 mod comparison;
 mod errors;
 mod indicators;
+mod lookahead;
 mod optimizers;
 mod pca;
 mod safety_model;
@@ -22,6 +23,7 @@ fn _fsapio(m: &Bound<'_, PyModule>) -> PyResult<()> {
     errors::register(m)?;
     comparison::register(m)?;
     indicators::register(m)?;
+    lookahead::register(m)?;
     optimizers::register(m)?;
     pca::register(m)?;
     safety_model::register(m)?;

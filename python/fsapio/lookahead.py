@@ -1,0 +1,177 @@
+"""The optimisers' look-ahead cost and one PIO refinement of a drone's direction, on one
+snapshot of a swarm (SPEC.md §4), outside any simulation.
+
+:func:`lookahead_cost` is the cost ``f_i(a)`` the optimiser-based controllers minimise;
+:func:`optimise_direction` is the refinement they apply to a triggered drone, the very
+Rust function the simulator calls (``fsapio_core::optimised::optimise_direction``).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from fsapio import _fsapio
+from fsapio._arrays import as_float, as_float_array
+from fsapio.obstacles import Cylinder, cylinder_tuples
+from fsapio.optimizers import PIO_VARIANTS, _as_int, _as_seed
+from fsapio.safety import SafetyModel
+
+
+@dataclass(frozen=True, eq=False)
+class Refinement:
+    """What :func:`optimise_direction` returns."""
+
+    #: (3,) the fused command: ``|a| u_best`` if ``best_cost < apf_cost``, else ``a``
+    #: (not clipped to ``a_max``; the simulator clips every command).
+    acceleration: NDArray[np.float64]
+    #: (3,) the best unit direction evaluated (zeros when ``a = 0``: nothing to search).
+    u_best: NDArray[np.float64]
+    #: ``f_i(|a| u_best)``.
+    best_cost: float
+    #: ``f_i(a)``, the cost of the APF command itself.
+    apf_cost: float
+    #: Cost evaluations made by PIO (2 269 improved, 2 116 canonical; 0 when ``a = 0``).
+    #: The evaluation of ``apf_cost`` is not counted.
+    nfev: int
+
+    @property
+    def improved(self) -> bool:
+        """True when PIO's direction replaced the APF command."""
+        return self.best_cost < self.apf_cost
+
+    def __repr__(self) -> str:
+        return (
+            f"Refinement(acceleration={self.acceleration!r}, best_cost={self.best_cost!r}, "
+            f"apf_cost={self.apf_cost!r}, nfev={self.nfev})"
+        )
+
+
+def lookahead_cost(
+    positions: ArrayLike,
+    velocities: ArrayLike,
+    index: int,
+    acceleration: ArrayLike,
+    safety_model: SafetyModel,
+    *,
+    perception_radius: float = 300.0,
+    tau: float = 2.0,
+    k_r: float = 15.0,
+    d0: float = 200.0,
+    horizon: float = 1.0,
+    v_max: float = 15.0,
+    a_max: float = 10.0,
+    obstacles: Sequence[Cylinder] = (),
+) -> float:
+    """The look-ahead cost ``f_i(a)``: drone ``index``'s score in ``safety_model`` at the
+    state it reaches by applying ``acceleration`` for ``horizon`` seconds.
+
+    ``a ← a·min(1, a_max/|a|)``, ``v' = clip(v + a·H, v_max)``, ``p' = p + ½(v + v')·H``;
+    every neighbour (within ``perception_radius`` now) moves at constant velocity,
+    ``p_j' = p_j + v_j·H``; the indicator row of the drone is computed over that
+    predicted neighbourhood (those within R of p'), plus the two obstacle columns at p'
+    when ``obstacles`` are given, and scored in the frozen frame (clipped to [0, 1]).
+    At ``horizon = 0`` it is the drone's current score.
+
+    ``positions`` and ``velocities`` are (N, 3) and finite, ``acceleration`` (3,);
+    ``safety_model`` must have 8 features without obstacles and 10 with them. The GIL is
+    released during the computation.
+    """
+    args = _common(positions, velocities, index, acceleration, safety_model)
+    return _fsapio.lookahead_cost(
+        *args,
+        **_keywords(perception_radius, tau, k_r, d0, horizon, v_max, a_max, obstacles),
+    )
+
+
+def optimise_direction(
+    positions: ArrayLike,
+    velocities: ArrayLike,
+    index: int,
+    acceleration: ArrayLike,
+    safety_model: SafetyModel,
+    *,
+    perception_radius: float = 300.0,
+    tau: float = 2.0,
+    k_r: float = 15.0,
+    d0: float = 200.0,
+    horizon: float = 1.0,
+    v_max: float = 15.0,
+    a_max: float = 10.0,
+    variant: str = "improved",
+    seed: int = 0,
+    obstacles: Sequence[Cylinder] = (),
+) -> Refinement:
+    """One PIO refinement of drone ``index``'s direction, exactly as the optimiser-based
+    controllers refine a triggered drone's APF command ``acceleration``.
+
+    PIO (``variant`` "improved" as in ``fsa-pio``, or "canonical" as in ``pio``; the
+    paper's population 20, 100 map-and-compass iterations with r = 0.02, 80 landmark
+    iterations) searches the unit direction u, starting from ``acceleration/|acceleration|``
+    and seeded by ``seed``, minimising ``f(u) = lookahead_cost(|acceleration|·u)`` (see
+    :func:`lookahead_cost` for the cost and the other arguments). Fusion: the result's
+    ``acceleration`` is ``|acceleration|·u_best`` if that lowers the cost below the APF
+    command's, else ``acceleration`` unchanged. A zero ``acceleration`` has no direction
+    to refine: PIO does not run (``nfev = 0``). The same seed gives the same result; the
+    GIL is released during the run.
+    """
+    if not isinstance(variant, str) or variant not in PIO_VARIANTS:
+        raise ValueError(f"variant must be 'improved' or 'canonical'; got {variant!r}")
+    args = _common(positions, velocities, index, acceleration, safety_model)
+    fused, u_best, best_cost, apf_cost, nfev = _fsapio.optimise_direction(
+        *args,
+        **_keywords(perception_radius, tau, k_r, d0, horizon, v_max, a_max, obstacles),
+        variant=variant,
+        seed=_as_seed(seed),
+    )
+    return Refinement(
+        acceleration=fused, u_best=u_best, best_cost=best_cost, apf_cost=apf_cost, nfev=nfev
+    )
+
+
+def _common(
+    positions: ArrayLike,
+    velocities: ArrayLike,
+    index: object,
+    acceleration: ArrayLike,
+    safety_model: object,
+) -> tuple[NDArray[np.float64], NDArray[np.float64], int, NDArray[np.float64], object]:
+    if not isinstance(safety_model, SafetyModel):
+        raise TypeError(
+            f"safety_model must be a fsapio.SafetyModel; got {type(safety_model).__name__}"
+        )
+    drone = _as_int(index, "index")
+    if drone < 0:
+        raise ValueError(f"index must be a non-negative drone index; got {drone}")
+    return (
+        as_float_array(positions, "positions"),
+        as_float_array(velocities, "velocities"),
+        drone,
+        as_float_array(acceleration, "acceleration"),
+        safety_model._native,
+    )
+
+
+def _keywords(
+    perception_radius: float,
+    tau: float,
+    k_r: float,
+    d0: float,
+    horizon: float,
+    v_max: float,
+    a_max: float,
+    obstacles: Sequence[Cylinder],
+) -> dict[str, object]:
+    return {
+        "perception_radius": as_float(perception_radius, "perception_radius"),
+        "tau": as_float(tau, "tau"),
+        "k_r": as_float(k_r, "k_r"),
+        "d0": as_float(d0, "d0"),
+        "horizon": as_float(horizon, "horizon"),
+        "v_max": as_float(v_max, "v_max"),
+        "a_max": as_float(a_max, "a_max"),
+        "obstacles": cylinder_tuples(obstacles),
+    }
