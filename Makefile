@@ -57,9 +57,10 @@ fmt: $(STAMP) ## Format Rust and Python sources in place
 	$(VENV_ABS)/bin/ruff check --fix python tests benchmarks examples
 
 bench: build ## Benchmarks: criterion (Rust) and fsapio vs NumPy (Python); ratios printed
-	$(CARGO) bench -p fsapio-core --locked --bench safety --bench simulator -- --warm-up-time 1 --measurement-time 3
+	$(CARGO) bench -p fsapio-core --locked --bench safety --bench simulator --bench pio -- --warm-up-time 1 --measurement-time 3
 	$(PY) benchmarks/bench_safety.py
 	$(PY) benchmarks/bench_simulator.py
+	$(PY) benchmarks/bench_pio.py
 
 clean: ## Remove build products and the virtual environment
 	$(CARGO) clean
