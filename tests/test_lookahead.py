@@ -5,7 +5,6 @@ the drone's current score, the GIL is released, and every error path."""
 from __future__ import annotations
 
 import threading
-import time
 
 import numpy as np
 import pytest
@@ -146,23 +145,27 @@ def test_the_cost_responds_to_the_horizon_and_the_limits(swarm):
 
 
 def test_the_gil_is_released(swarm):
+    # Another Python thread must make progress while the call runs in Rust. No timing
+    # is asserted: the main thread only counts loop turns while the worker is inside
+    # the call, which stays ~0 if the GIL is held for the whole call.
     positions, velocities, model = cluster(101, seed=8)
     a = toward_nearest(positions, 0)
+    inside = threading.Event()
+    done = threading.Event()
 
     def call():
+        inside.set()
         fsapio.optimise_direction(positions, velocities, 0, a, model)
+        done.set()
 
-    start = time.perf_counter()
-    call()
-    duration = time.perf_counter() - start
     worker = threading.Thread(target=call)
     worker.start()
-    last, longest = time.perf_counter(), 0.0
-    while worker.is_alive():
-        now = time.perf_counter()
-        longest, last = max(longest, now - last), now
+    inside.wait()
+    turns = 0
+    while not done.is_set():
+        turns += 1
     worker.join()
-    assert longest < 0.5 * duration, (longest, duration)
+    assert turns > 50, turns
 
 
 def test_refinement_repr(swarm):

@@ -13,12 +13,23 @@
 //! With a neighbour cap the relation may be asymmetric; "h ∈ N_j" then means h is in
 //! j's capped list.
 
-use crate::neighbors::NeighborLists;
+use crate::neighbors::{Neighbor, NeighborLists};
 
 /// The clustering coefficient of drone `i`. `weight(d²)` maps a squared distance to
 /// the edge weight (1/d with the distance floor); `strength` is s_i.
 pub fn barrat_clustering(lists: &NeighborLists, i: usize, strength: f64, weight: impl Fn(f64) -> f64) -> f64 {
-    let own = lists.of(i);
+    barrat_clustering_of(lists.of(i), |j| lists.of(j), strength, weight)
+}
+
+/// [`barrat_clustering`] from drone i's own list and a way to get any neighbour j's
+/// list (both sorted by index). Only the members of j's list that are also in i's are
+/// read, so j's list may leave i out.
+pub fn barrat_clustering_of<'l>(
+    own: &[Neighbor],
+    list_of: impl Fn(usize) -> &'l [Neighbor],
+    strength: f64,
+    weight: impl Fn(f64) -> f64,
+) -> f64 {
     let k = own.len();
     if k < 2 || strength <= 0.0 {
         return 0.0;
@@ -27,7 +38,7 @@ pub fn barrat_clustering(lists: &NeighborLists, i: usize, strength: f64, weight:
     for nb_j in own {
         let w_ij = weight(nb_j.distance_squared);
         // Both lists are sorted by index: walk them together to find h ∈ N_i ∩ N_j.
-        let theirs = lists.of(nb_j.index);
+        let theirs = list_of(nb_j.index);
         let (mut a, mut b) = (0, 0);
         while a < own.len() && b < theirs.len() {
             let (h_own, h_theirs) = (own[a].index, theirs[b].index);

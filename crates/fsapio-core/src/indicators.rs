@@ -229,7 +229,7 @@ pub fn indicators_from_neighbors(
 }
 
 /// The edge weight w = 1/d̂ from a squared distance.
-fn weight(distance_squared: f64) -> f64 {
+pub fn weight(distance_squared: f64) -> f64 {
     1.0 / distance_squared.sqrt().max(MIN_DISTANCE)
 }
 
@@ -248,39 +248,87 @@ pub fn drone_row(
     if neighbours.is_empty() {
         return [0.0; 8];
     }
-    let n = n_total as f64;
-    let inverse_radius = 1.0 / params.perception_radius;
-    let inverse_d0 = 1.0 / params.d0;
-    let mut approach_rate = f64::NEG_INFINITY;
-    let mut potential_energy = 0.0;
-    let mut repulsion = Vector::zeros();
-    let mut max_repulsion: f64 = 0.0;
-    let mut weighted_degree = 0.0;
+    let mut row = DroneRow::new(params);
     for nb in neighbours {
-        let j = nb.index;
-        let d = nb.distance_squared.sqrt();
-        let floored = d.max(MIN_DISTANCE);
-        let inverse = 1.0 / floored;
-        // Unit vector from j to i; zero for coincident drones.
-        let away = if d > 0.0 { (positions[i] - positions[j]) / d } else { Vector::zeros() };
-        approach_rate = approach_rate.max((velocities[i] - velocities[j]).dot(&-away));
-        potential_energy += (inverse - inverse_radius).max(0.0).powf(params.tau);
-        if d < params.d0 {
-            let magnitude = params.k_r * (inverse - inverse_d0) * inverse * inverse;
-            repulsion += away * magnitude;
-            max_repulsion = max_repulsion.max(magnitude);
-        }
-        weighted_degree += inverse;
+        row.add(
+            positions[i] - positions[nb.index],
+            velocities[i] - velocities[nb.index],
+            nb.distance_squared,
+        );
     }
-    let clustering = barrat_clustering(lists, i, weighted_degree, weight);
-    [
-        approach_rate,
-        potential_energy,
-        repulsion.norm(),
-        max_repulsion,
-        neighbours.len() as f64,
-        weighted_degree,
-        weighted_degree / n,
-        clustering,
-    ]
+    let clustering = barrat_clustering(lists, i, row.weighted_degree, weight);
+    row.finish(clustering, n_total)
+}
+
+/// The per-neighbour sums and maxima of one drone's row (every indicator but the
+/// clustering), accumulated neighbour by neighbour so that the look-ahead of the
+/// optimisers shares the arithmetic of [`drone_row`].
+#[derive(Debug, Clone)]
+pub struct DroneRow {
+    tau: f64,
+    k_r: f64,
+    d0: f64,
+    inverse_radius: f64,
+    inverse_d0: f64,
+    approach_rate: f64,
+    potential_energy: f64,
+    repulsion: Vector,
+    max_repulsion: f64,
+    degree: usize,
+    /// s_i = Σ 1/d̂ so far, m⁻¹.
+    pub weighted_degree: f64,
+}
+
+impl DroneRow {
+    /// An empty row for the given parameters.
+    pub fn new(params: &IndicatorParams) -> Self {
+        Self {
+            tau: params.tau,
+            k_r: params.k_r,
+            d0: params.d0,
+            inverse_radius: 1.0 / params.perception_radius,
+            inverse_d0: 1.0 / params.d0,
+            approach_rate: f64::NEG_INFINITY,
+            potential_energy: 0.0,
+            repulsion: Vector::zeros(),
+            max_repulsion: 0.0,
+            degree: 0,
+            weighted_degree: 0.0,
+        }
+    }
+
+    /// Adds neighbour j: `offset = p_i − p_j`, `relative_velocity = v_i − v_j`,
+    /// `distance_squared = |p_i − p_j|²`.
+    pub fn add(&mut self, offset: Vector, relative_velocity: Vector, distance_squared: f64) {
+        let d = distance_squared.sqrt();
+        let inverse = 1.0 / d.max(MIN_DISTANCE);
+        // Unit vector from j to i; zero for coincident drones.
+        let away = if d > 0.0 { offset / d } else { Vector::zeros() };
+        self.approach_rate = self.approach_rate.max(relative_velocity.dot(&-away));
+        self.potential_energy += (inverse - self.inverse_radius).max(0.0).powf(self.tau);
+        if d < self.d0 {
+            let magnitude = self.k_r * (inverse - self.inverse_d0) * inverse * inverse;
+            self.repulsion += away * magnitude;
+            self.max_repulsion = self.max_repulsion.max(magnitude);
+        }
+        self.weighted_degree += inverse;
+        self.degree += 1;
+    }
+
+    /// The eight indicators, given the clustering and the swarm size N.
+    pub fn finish(&self, clustering: f64, n_total: usize) -> [f64; 8] {
+        if self.degree == 0 {
+            return [0.0; 8];
+        }
+        [
+            self.approach_rate,
+            self.potential_energy,
+            self.repulsion.norm(),
+            self.max_repulsion,
+            self.degree as f64,
+            self.weighted_degree,
+            self.weighted_degree / n_total as f64,
+            clustering,
+        ]
+    }
 }

@@ -24,14 +24,16 @@
 //! `fsapio.optimise_direction` (and the benchmarks) evaluate this cost and one
 //! optimiser run on a single drone.
 
+use crate::clustering::barrat_clustering_of;
 use crate::controller::StepContext;
 use crate::error::{require_non_negative, require_positive, FsapioError, Result};
 use crate::indicators::{
-    drone_row, indicators_from_neighbors, require_finite_vectors, IndicatorParams, INDICATOR_NAMES,
+    drone_row, indicators_from_neighbors, require_finite_vectors, weight, DroneRow, IndicatorParams,
+    INDICATOR_NAMES,
 };
 use crate::math::Vector;
 use crate::metrics::MetricThresholds;
-use crate::neighbors::NeighborLists;
+use crate::neighbors::{Neighbor, NeighborLists};
 use crate::obstacles::{obstacle_row, ObstacleField, OBSTACLE_INDICATOR_NAMES};
 use crate::optimised::{optimise_direction, Optimiser, Refinement};
 use crate::safety_model::SafetyModel;
@@ -50,6 +52,11 @@ pub struct LookAhead<'a> {
     velocities: Vec<Vector>,
     row: Vec<f64>,
     scratch: Vec<f64>,
+    /// Without a neighbour cap: the predicted neighbours' lists among themselves
+    /// (local indices, sorted), which do not depend on drone i's acceleration, and a
+    /// buffer for i's own list. With a cap every evaluation rebuilds all lists.
+    fixed_lists: Option<NeighborLists>,
+    own: Vec<Neighbor>,
 }
 
 impl<'a> LookAhead<'a> {
@@ -63,7 +70,26 @@ impl<'a> LookAhead<'a> {
             velocities.push(ctx.velocities[j]);
         }
         let m = ctx.model.n_features;
-        Self { ctx, index, horizon, positions, velocities, row: vec![0.0; m], scratch: vec![0.0; m] }
+        let params = ctx.indicator_params;
+        // Local index 0 is drone i; far away while the neighbours' lists are built so
+        // that no list contains it (barrat_clustering_of never reads it there anyway).
+        let fixed_lists = params.max_neighbors.is_none().then(|| {
+            let mut others = positions.clone();
+            others[0] = Vector::repeat(f64::MAX);
+            NeighborLists::brute_force(&others, params.perception_radius, None)
+        });
+        let own = Vec::with_capacity(positions.len());
+        Self {
+            ctx,
+            index,
+            horizon,
+            positions,
+            velocities,
+            row: vec![0.0; m],
+            scratch: vec![0.0; m],
+            fixed_lists,
+            own,
+        }
     }
 
     /// Drone i's predicted position and velocity under acceleration `a` (m/s²).
@@ -83,9 +109,36 @@ impl<'a> LookAhead<'a> {
         self.positions[0] = p;
         self.velocities[0] = v;
         let params = self.ctx.indicator_params;
-        let lists =
-            NeighborLists::brute_force(&self.positions, params.perception_radius, params.max_neighbors);
-        let base = drone_row(&self.positions, &self.velocities, &lists, params, 0, self.ctx.positions.len());
+        let n_total = self.ctx.positions.len();
+        let base = match &self.fixed_lists {
+            Some(fixed) => {
+                // Only drone i moves with the decision: rescan its own list (the test
+                // and order of NeighborLists::brute_force), then the row as drone_row.
+                let r2 = params.perception_radius * params.perception_radius;
+                self.own.clear();
+                for (j, q) in self.positions.iter().enumerate().skip(1) {
+                    let d2 = (q - p).norm_squared();
+                    if d2.is_finite() && d2 <= r2 {
+                        self.own.push(Neighbor { index: j, distance_squared: d2 });
+                    }
+                }
+                let mut row = DroneRow::new(params);
+                for nb in &self.own {
+                    row.add(p - self.positions[nb.index], v - self.velocities[nb.index], nb.distance_squared);
+                }
+                let clustering =
+                    barrat_clustering_of(&self.own, |j| fixed.of(j), row.weighted_degree, weight);
+                row.finish(clustering, n_total)
+            }
+            None => {
+                let lists = NeighborLists::brute_force(
+                    &self.positions,
+                    params.perception_radius,
+                    params.max_neighbors,
+                );
+                drone_row(&self.positions, &self.velocities, &lists, params, 0, n_total)
+            }
+        };
         self.row[..base.len()].copy_from_slice(&base);
         if self.row.len() > base.len() {
             let (energy, force) = obstacle_row(&p, self.ctx.obstacles, params);
