@@ -46,13 +46,20 @@ def overlaps(result: fsapio.SimResult, radius: float) -> tuple[int, float]:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--runs", type=int, default=10)
+    parser.add_argument(
+        "--only-reference-cases", action="store_true", help="only ORCA's two reference cases"
+    )
     args = parser.parse_args()
     planar = ("apf", "pso", "pio", "fsa-pio", "orca")
     for name, options in (
-        ("antipodal", {"n": 10, "noise": 1.0}),
-        ("crossing", {}),
-        ("forest", {}),
-        ("corridor", {}),
+        ()
+        if args.only_reference_cases
+        else (
+            ("antipodal", {"n": 10, "noise": 1.0}),
+            ("crossing", {}),
+            ("forest", {}),
+            ("corridor", {}),
+        )
     ):
         c = fsapio.compare(name, planar, runs=args.runs, **options)
         print(f"\n### {name} {options or ''} ({args.runs} runs)\n\n{table(c)}")
@@ -66,7 +73,7 @@ def main() -> None:
             f"arrive, min separation {m['min_separation']:.1f} m"
         )
     n = 1000
-    big = fsapio.Scenario.antipodal(n=n, radius=30.0 * n / (2 * math.pi), noise=1.0)
+    big = fsapio.Scenario.antipodal(n=n, radius=20.0 * n / (2 * math.pi), noise=1.0)
     for controller in ("orca", "fsa-pio"):
         r = fsapio.simulate(big, controller, record_every=100)
         pairs, deepest = overlaps(r, radius=8.25)
