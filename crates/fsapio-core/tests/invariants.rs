@@ -8,8 +8,8 @@
 //! * `pca_score` is in [0, 1], permutes with the rows, ignores a positive affine
 //!   change of any column, agrees with `SafetyModel::fit(..).score(..)` and with a
 //!   transcription of SPEC.md §2 on nalgebra's eigensolver.
-//! * The grid `NeighborLists::build` equals `brute_force` and the definition, also with
-//!   drones exactly at distance R, coincident drones, and caps with ties.
+//!
+//! The neighbour-search properties are in `neighbor_invariants.rs`.
 //!
 //! Floating-point boundary effects are kept out by construction, so that tolerances
 //! can be tight (1e-9 relative): random formations are rejected when a pair is closer
@@ -22,13 +22,12 @@
 //! a balanced repulsion) carries the rounding of its terms.
 
 use fsapio_core::{
-    compute_indicators, pca_score, IndicatorParams, Indicators, NeighborLists, RowMajor, RowMajorView,
-    SafetyModel, Vector, INDICATOR_NAMES,
+    compute_indicators, pca_score, IndicatorParams, Indicators, RowMajor, RowMajorView, SafetyModel, Vector,
+    INDICATOR_NAMES,
 };
 use nalgebra::Rotation3;
 use proptest::collection::vec;
 use proptest::prelude::*;
-use proptest::sample::Index;
 
 /// Relative tolerance of the indicator comparisons.
 const RTOL: f64 = 1e-9;
@@ -514,98 +513,5 @@ proptest! {
         for (k, &i) in perm.iter().enumerate() {
             prop_assert!((after[k] - before[i]).abs() <= 1e-9, "drone {}: {} vs {}", k, after[k], before[i]);
         }
-    }
-}
-
-// ------------------------------------------------------------------ neighbour search
-
-/// The definition: `j ≠ i` with `d² ≤ R²`, the `cap` nearest by (d², index), by index.
-fn naive_lists(p: &[Vector], radius: f64, cap: Option<usize>) -> Vec<Vec<usize>> {
-    (0..p.len())
-        .map(|i| {
-            let d2 = |j: usize| (p[j] - p[i]).norm_squared();
-            let mut list: Vec<usize> = (0..p.len()).filter(|&j| j != i && d2(j) <= radius * radius).collect();
-            if let Some(k) = cap {
-                list.sort_by(|&a, &b| d2(a).total_cmp(&d2(b)).then(a.cmp(&b)));
-                list.truncate(k);
-                list.sort_unstable();
-            }
-            list
-        })
-        .collect()
-}
-
-fn check_neighbours(p: &[Vector], radius: f64, cap: Option<usize>) -> Result<(), TestCaseError> {
-    let grid = NeighborLists::build(p, radius, cap);
-    let brute = NeighborLists::brute_force(p, radius, cap);
-    prop_assert_eq!(&grid, &brute);
-    prop_assert_eq!(grid.len(), p.len());
-    for (i, want) in naive_lists(p, radius, cap).iter().enumerate() {
-        let got: Vec<usize> = grid.of(i).iter().map(|nb| nb.index).collect();
-        prop_assert_eq!(&got, want, "drone {}", i);
-        for nb in grid.of(i) {
-            prop_assert_eq!(nb.distance_squared, (p[nb.index] - p[i]).norm_squared());
-        }
-    }
-    Ok(())
-}
-
-fn cap() -> impl Strategy<Value = Option<usize>> {
-    prop_oneof![Just(None), (1usize..10).prop_map(Some)]
-}
-
-/// More than 64 drones (the grid's threshold) on an integer lattice, where distances
-/// are exact: many lie on cell boundaries (multiples of R), several pairs sit exactly
-/// R apart along an axis, and some drones coincide (d = 0; ties for the cap).
-fn lattice_swarm() -> impl Strategy<Value = (Vec<Vector>, f64)> {
-    (65usize..300, 20i64..400, 1i64..6).prop_flat_map(|(n, radius, cells)| {
-        let half = radius * cells;
-        let coordinate = prop_oneof![
-            3 => -half..=half,
-            1 => (-cells..=cells).prop_map(move |c| c * radius),
-        ];
-        let lattice_point = (coordinate.clone(), coordinate.clone(), coordinate)
-            .prop_map(|(x, y, z)| Vector::new(x as f64, y as f64, z as f64));
-        let at_radius = vec((any::<Index>(), 0usize..3, any::<bool>()), 1..20);
-        let coincident = vec(any::<Index>(), 0..5);
-        (vec(lattice_point, n), at_radius, coincident).prop_map(move |(mut p, at_radius, coincident)| {
-            let r = radius as f64;
-            for (index, axis, negative) in at_radius {
-                let mut q = p[index.index(p.len())];
-                q[axis] += if negative { -r } else { r };
-                p.push(q);
-            }
-            for index in coincident {
-                p.push(p[index.index(p.len())]);
-            }
-            (p, r)
-        })
-    })
-}
-
-proptest! {
-    #![proptest_config(ProptestConfig::with_cases(cases(512)))]
-
-    #[test]
-    fn grid_equals_brute_force_on_lattice_swarms((p, radius) in lattice_swarm(), cap in cap()) {
-        check_neighbours(&p, radius, cap)?;
-        // The construction put at least one pair exactly R apart.
-        let lists = NeighborLists::build(&p, radius, None);
-        let at_radius =
-            (0..p.len()).any(|i| lists.of(i).iter().any(|nb| nb.distance_squared == radius * radius));
-        prop_assert!(at_radius);
-    }
-
-    #[test]
-    fn grid_equals_brute_force_on_random_swarms(
-        n in 65usize..500,
-        side in 100.0..3000.0f64,
-        centre in point(1e4),
-        radius in 50.0..400.0f64,
-        cap in cap(),
-        seed_points in vec(point(1.0), 500),
-    ) {
-        let p: Vec<Vector> = seed_points[..n].iter().map(|u| centre + u * side).collect();
-        check_neighbours(&p, radius, cap)?;
     }
 }
