@@ -12,6 +12,7 @@ look-ahead cost :func:`lookahead_cost`.
 Units throughout: metres, seconds, m/s.
 """
 
+from fsapio._config_error import ConfigError
 from fsapio._fsapio import InternalError, __version__
 from fsapio.comparison import TABLE3_METRICS, Comparison, compare
 from fsapio.indicators import INDICATOR_NAMES, OBSTACLE_INDICATOR_NAMES, Indicators, indicators
@@ -31,6 +32,7 @@ __all__ = [
     "SCENARIO_NAMES",
     "TABLE3_METRICS",
     "Comparison",
+    "ConfigError",
     "Cylinder",
     "Formation",
     "Indicators",

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import json
 import os
-import tempfile
 from pathlib import Path
 
 import numpy as np
@@ -12,6 +11,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from fsapio import _fsapio
 from fsapio._arrays import as_float_array
+from fsapio._atomic import atomic_open
 from fsapio.orca import simulate_orca
 from fsapio.safety import SafetyModel
 from fsapio.scenario import Scenario
@@ -74,14 +74,8 @@ class SimResult:
             "safety_model": self.safety_model.to_json(),
         }
         arrays = {name: getattr(self, name) for name in _ARRAYS}
-        descriptor, temporary = tempfile.mkstemp(dir=path.parent or ".", suffix=".npz.part")
-        try:
-            with os.fdopen(descriptor, "wb") as handle:
-                np.savez_compressed(handle, metadata=np.array(json.dumps(metadata)), **arrays)
-            os.replace(temporary, path)
-        except BaseException:
-            Path(temporary).unlink(missing_ok=True)
-            raise
+        with atomic_open(path, "wb") as handle:
+            np.savez_compressed(handle, metadata=np.array(json.dumps(metadata)), **arrays)
         return path
 
     def __repr__(self) -> str:
