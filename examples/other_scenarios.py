@@ -5,6 +5,7 @@ and the two ORCA reference cases of the issue (the symmetric 10-agent circle and
 
 import argparse
 import math
+import time
 
 import numpy as np
 
@@ -73,9 +74,16 @@ def main() -> None:
             f"arrive, min separation {m['min_separation']:.1f} m"
         )
     n = 1000
-    big = fsapio.Scenario.antipodal(n=n, radius=20.0 * n / (2 * math.pi), noise=1.0)
-    for controller in ("orca", "fsa-pio"):
-        r = fsapio.simulate(big, controller, record_every=100)
+    # ORCA's topological cap (10 nearest) for both, so that neither sees 1 000 neighbours
+    # when the circle converges on its centre; one frozen frame (calibrated once) for both.
+    big = fsapio.Scenario.antipodal(
+        n=n, radius=20.0 * n / (2 * math.pi), noise=1.0
+    ).with_parameters({"safety.max_neighbors": 10})
+    frame = fsapio.simulation.calibrated_frame(big)
+    for controller in ("orca", "apf", "fsa-apf", "fsa-pio"):
+        started = time.perf_counter()
+        r = fsapio.simulate(big, controller, record_every=100, safety_model=frame)
+        print(f"({controller}: {time.perf_counter() - started:.0f} s)", flush=True)
         pairs, deepest = overlaps(r, radius=8.25)
         m = r.metrics
         print(

@@ -9,11 +9,12 @@ baseline), which works on any function of a vector; :func:`optimise_direction` r
 the controllers' PIO refinement of one drone's direction on a snapshot, with the
 look-ahead cost :func:`lookahead_cost`.
 
-Units throughout: metres, seconds, m/s.
+Units throughout: metres, seconds, m/s. Coordinates and velocity components must be
+finite and within ±:data:`COORDINATE_LIMIT` (1e9), so that no metric overflows.
 """
 
 from fsapio._config_error import ConfigError
-from fsapio._fsapio import InternalError, __version__
+from fsapio._fsapio import COORDINATE_LIMIT, InternalError, __version__
 from fsapio.comparison import TABLE3_METRICS, Comparison, compare
 from fsapio.indicators import INDICATOR_NAMES, OBSTACLE_INDICATOR_NAMES, Indicators, indicators
 from fsapio.lookahead import Refinement, lookahead_cost, optimise_direction
@@ -24,6 +25,7 @@ from fsapio.scenario import PARAMETER_NAMES, SCENARIO_NAMES, Formation, Scenario
 from fsapio.simulation import CONTROLLER_NAMES, SimResult, evaluate, load, simulate
 
 __all__ = [
+    "COORDINATE_LIMIT",
     "CONTROLLER_NAMES",
     "INDICATOR_NAMES",
     "OBSTACLE_INDICATOR_NAMES",

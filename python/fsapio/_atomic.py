@@ -1,7 +1,8 @@
 """Files that survive interruption: write to a temporary name beside the target, then
 rename.
 
-``os.replace`` is atomic on POSIX and Windows when source and target are on the same
+The final file gets the permissions a plain ``open()`` would give it (0666 less the
+umask), not ``mkstemp``'s private 0600. ``os.replace`` is atomic on POSIX and Windows when source and target are on the same
 file system, which a sibling temporary file guarantees. Ctrl-C, a kill or an exception
 mid-write therefore leaves either the old file or no file under the final name — never a
 truncated one. The temporary file is removed when the write fails.
@@ -32,6 +33,10 @@ def atomic_path(path: str | os.PathLike[str], suffix: str | None = None) -> Iter
     )
     os.close(fd)
     tmp_path = Path(tmp)
+    # mkstemp creates the file 0600; give it the permissions open() would have given.
+    umask = os.umask(0)
+    os.umask(umask)
+    os.chmod(tmp_path, 0o666 & ~umask)
     try:
         yield tmp_path
         os.replace(tmp_path, target)

@@ -7,6 +7,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 __version__: str
+COORDINATE_LIMIT: float
 INDICATOR_NAMES: list[str]
 
 class InternalError(RuntimeError): ...

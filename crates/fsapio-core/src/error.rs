@@ -7,6 +7,17 @@ use thiserror::Error;
 /// Result alias for the crate.
 pub type Result<T> = std::result::Result<T, FsapioError>;
 
+/// A number as an error message shows it: whole numbers below 1e15 without a
+/// fraction (`0`, `-3`), everything else in Rust's shortest round-trip form (`1e-300`,
+/// `0.1`, `NaN`) — never hundreds of digits.
+fn shown(value: &f64) -> String {
+    if value.fract() == 0.0 && value.abs() < 1e15 {
+        format!("{value:.0}")
+    } else {
+        format!("{value:?}")
+    }
+}
+
 /// Everything that can go wrong in fsapio-core.
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum FsapioError {
@@ -32,8 +43,23 @@ pub enum FsapioError {
         /// The bad value.
         value: f64,
     },
+    /// A coordinate (m) or velocity component (m/s) beyond [`crate::COORDINATE_LIMIT`]:
+    /// finite, but so large that squared distances would overflow f64.
+    #[error("{name} has {value:e} at row {row}, column {column}, beyond the limit ±{limit:e} (m, m/s)")]
+    TooLarge {
+        /// Argument name.
+        name: &'static str,
+        /// Row of the first bad entry.
+        row: usize,
+        /// Column of the first bad entry.
+        column: usize,
+        /// The bad value.
+        value: f64,
+        /// The limit it exceeds.
+        limit: f64,
+    },
     /// A scalar parameter is outside its allowed range.
-    #[error("{name} must be {requirement}; got {value}")]
+    #[error("{name} must be {requirement}; got {}", shown(.value))]
     OutOfRange {
         /// Argument name.
         name: &'static str,

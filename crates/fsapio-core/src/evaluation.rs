@@ -4,7 +4,7 @@
 
 use crate::error::{FsapioError, Result};
 use crate::guidance::Guidance;
-use crate::indicators::{indicators_from_neighbors, require_finite_vectors};
+use crate::indicators::{indicators_from_neighbors, require_bounded_vectors};
 use crate::math::Vector;
 use crate::metrics::{MetricsAccumulator, StepObservation};
 use crate::neighbors::NeighborLists;
@@ -72,8 +72,8 @@ pub fn evaluate_trajectory(
                 problem: format!("step {t} has {} drones; the scenario has {n}", p.len().min(v.len())),
             });
         }
-        require_finite_vectors("positions", p)?;
-        require_finite_vectors("velocities", v)?;
+        require_bounded_vectors("positions", p)?;
+        require_bounded_vectors("velocities", v)?;
         guidance.targets_at(time, &mut targets, &mut target_velocities);
         let lists = NeighborLists::build(p, params.perception_radius, params.max_neighbors);
         let indicators = indicators_from_neighbors(p, v, &lists, &params);

@@ -183,18 +183,35 @@ impl Indicators {
     }
 }
 
-/// Fails at the first non-finite coordinate of `vectors`.
-pub(crate) fn require_finite_vectors(name: &'static str, vectors: &[Vector]) -> Result<()> {
+/// The largest magnitude accepted for a coordinate (m) or a velocity component (m/s):
+/// 1e9 (six times the Earth–Moon distance). Far beyond any flight, and far enough below
+/// f64's range that every squared distance, potential and metric of a swarm stays finite.
+/// Larger finite values are refused ([`FsapioError::TooLarge`]) rather than turned into
+/// an infinite metric. Departure from the paper: it states no such bound.
+pub const COORDINATE_LIMIT: f64 = 1e9;
+
+/// Fails at the first coordinate of `vectors` that is non-finite or beyond
+/// ±[`COORDINATE_LIMIT`].
+pub(crate) fn require_bounded_vectors(name: &'static str, vectors: &[Vector]) -> Result<()> {
     for (row, v) in vectors.iter().enumerate() {
         if let Some(column) = v.iter().position(|x| !x.is_finite()) {
             return Err(FsapioError::NonFinite { name, row, column, value: v[column] });
+        }
+        if let Some(column) = v.iter().position(|x| x.abs() > COORDINATE_LIMIT) {
+            return Err(FsapioError::TooLarge {
+                name,
+                row,
+                column,
+                value: v[column],
+                limit: COORDINATE_LIMIT,
+            });
         }
     }
     Ok(())
 }
 
 /// Computes the indicators of every drone. `positions` (m) and `velocities` (m/s)
-/// must have the same length and be finite.
+/// must have the same length, be finite and within ±[`COORDINATE_LIMIT`].
 pub fn compute_indicators(
     positions: &[Vector],
     velocities: &[Vector],
@@ -208,8 +225,8 @@ pub fn compute_indicators(
             expected: format!("({}, 3) to match positions", positions.len()),
         });
     }
-    require_finite_vectors("positions", positions)?;
-    require_finite_vectors("velocities", velocities)?;
+    require_bounded_vectors("positions", positions)?;
+    require_bounded_vectors("velocities", velocities)?;
     let lists = NeighborLists::build(positions, params.perception_radius, params.max_neighbors);
     Ok(indicators_from_neighbors(positions, velocities, &lists, params))
 }

@@ -56,7 +56,9 @@ pub mod swarm_metrics;
 pub mod zones;
 
 pub use error::{FsapioError, Result};
-pub use indicators::{compute_indicators, IndicatorParams, Indicators, INDICATOR_NAMES, MIN_DISTANCE};
+pub use indicators::{
+    compute_indicators, IndicatorParams, Indicators, COORDINATE_LIMIT, INDICATOR_NAMES, MIN_DISTANCE,
+};
 pub use math::{Real, Vector};
 pub use matrix::{RowMajor, RowMajorView};
 pub use neighbors::{Neighbor, NeighborLists};

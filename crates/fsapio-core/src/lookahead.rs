@@ -28,7 +28,7 @@ use crate::clustering::barrat_clustering_of;
 use crate::controller::StepContext;
 use crate::error::{require_non_negative, require_positive, FsapioError, Result};
 use crate::indicators::{
-    drone_row, indicators_from_neighbors, require_finite_vectors, weight, DroneRow, IndicatorParams,
+    drone_row, indicators_from_neighbors, require_bounded_vectors, weight, DroneRow, IndicatorParams,
     INDICATOR_NAMES,
 };
 use crate::math::Vector;
@@ -202,8 +202,8 @@ impl Snapshot {
                 expected: format!("({}, 3) to match positions", positions.len()),
             });
         }
-        require_finite_vectors("positions", &positions)?;
-        require_finite_vectors("velocities", &velocities)?;
+        require_bounded_vectors("positions", &positions)?;
+        require_bounded_vectors("velocities", &velocities)?;
         let expected =
             INDICATOR_NAMES.len() + if field.is_empty() { 0 } else { OBSTACLE_INDICATOR_NAMES.len() };
         if model.n_features != expected {
@@ -286,7 +286,7 @@ impl Snapshot {
                 problem: format!("must be in [0, {}) for {} drones; got {index}", self.len(), self.len()),
             });
         }
-        require_finite_vectors("acceleration", std::slice::from_ref(acceleration))?;
+        require_bounded_vectors("acceleration", std::slice::from_ref(acceleration))?;
         require_non_negative("horizon", horizon)
     }
 

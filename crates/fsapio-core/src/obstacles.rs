@@ -44,7 +44,7 @@
 //! the clearance in place of the drone–drone distance, and are 0 with no obstacle near.
 
 use crate::error::{require_positive, FsapioError, Result};
-use crate::indicators::{IndicatorParams, MIN_DISTANCE};
+use crate::indicators::{IndicatorParams, COORDINATE_LIMIT, MIN_DISTANCE};
 use crate::math::Vector;
 use parry3d_f64::bounding_volume::{Aabb, BoundingVolume};
 use parry3d_f64::math::{Pose, Rotation, Vector as ParryVector};
@@ -105,11 +105,12 @@ pub struct Obstacle {
     pose: Pose,
 }
 
+/// A cylinder's coordinates and sizes must be finite and within ±[`COORDINATE_LIMIT`] m.
 fn require_finite(name: &'static str, value: f64) -> Result<()> {
-    if value.is_finite() {
+    if value.is_finite() && value.abs() <= COORDINATE_LIMIT {
         Ok(())
     } else {
-        Err(FsapioError::OutOfRange { name, value, requirement: "finite" })
+        Err(FsapioError::OutOfRange { name, value, requirement: "finite and within ±1e9 m" })
     }
 }
 

@@ -80,6 +80,26 @@ fn slot<'a>(scenario: &'a mut Scenario, name: &str) -> Option<&'a mut f64> {
     })
 }
 
+/// `error` with its argument name replaced by the dotted parameter name
+/// `section.name` when there is one (`"theta2"` in section `"safety"` becomes
+/// `"safety.theta2"`), so that a scenario's validation names what the user sets.
+pub(crate) fn qualified(section: &str, error: FsapioError) -> FsapioError {
+    let dotted = |name: &'static str| {
+        PARAMETER_NAMES
+            .iter()
+            .copied()
+            .find(|full| full.strip_prefix(section).and_then(|rest| rest.strip_prefix('.')) == Some(name))
+            .unwrap_or(name)
+    };
+    match error {
+        FsapioError::OutOfRange { name, value, requirement } => {
+            FsapioError::OutOfRange { name: dotted(name), value, requirement }
+        }
+        FsapioError::Invalid { name, problem } => FsapioError::Invalid { name: dotted(name), problem },
+        other => other,
+    }
+}
+
 fn unknown(name: &str) -> FsapioError {
     let section = name.split('.').next().unwrap_or("");
     let same_section: Vec<&str> =
@@ -184,6 +204,33 @@ mod tests {
         assert_eq!(s.apf.k_r, 20.0);
         s.set_parameter("safety.max_neighbors", 7.0).unwrap();
         assert_eq!(s.safety.indicators.max_neighbors, Some(7));
+    }
+
+    #[test]
+    fn validation_names_the_dotted_parameter() {
+        for (name, value, expected) in [
+            ("apf.alpha", -1e-300, "apf.alpha must be finite and >= 0; got -1e-300"),
+            ("safety.tau", 0.0, "safety.tau must be finite and > 0; got 0"),
+            ("sim.dt", f64::NAN, "sim.dt must be finite and > 0; got NaN"),
+            ("metrics.body_radius", -2.5, "metrics.body_radius must be finite and > 0; got -2.5"),
+        ] {
+            let mut scenario = Scenario::paper(0, 0.0);
+            scenario.set_parameter(name, value).unwrap();
+            assert_eq!(scenario.validate().unwrap_err().to_string(), expected);
+        }
+        let mut scenario = Scenario::paper(0, 0.0);
+        scenario.set_parameter("safety.theta1", 0.9).unwrap();
+        assert!(scenario.validate().unwrap_err().to_string().starts_with("safety.theta1: "));
+    }
+
+    #[test]
+    fn coordinates_beyond_the_limit_are_refused_by_name() {
+        let mut scenario = Scenario::paper(0, 0.0);
+        scenario.velocities[2].y = 2e9;
+        assert_eq!(
+            scenario.validate().unwrap_err().to_string(),
+            "velocities has 2e9 at row 2, column 1, beyond the limit ±1e9 (m, m/s)"
+        );
     }
 
     #[test]

@@ -32,11 +32,12 @@
 use crate::apf::ApfParams;
 use crate::error::{FsapioError, Result};
 use crate::guidance::Group;
-use crate::indicators::{require_finite_vectors, IndicatorParams};
+use crate::indicators::{require_bounded_vectors, IndicatorParams};
 use crate::math::Vector;
 use crate::metrics::MetricThresholds;
 use crate::obstacles::{Cylinder, Obstacle, ObstacleField};
 use crate::optimised::OptimiserParams;
+use crate::parameters::qualified;
 use crate::zones::ZoneThresholds;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -160,78 +161,86 @@ impl Scenario {
                 expected: format!("({n}, 3) to match positions"),
             });
         }
-        require_finite_vectors("positions", &self.positions)?;
-        require_finite_vectors("velocities", &self.velocities)?;
+        require_bounded_vectors("positions", &self.positions)?;
+        require_bounded_vectors("velocities", &self.velocities)?;
         let s = &self.sim;
-        for (name, value) in [("dt", s.dt), ("duration", s.duration), ("v_max", s.v_max), ("a_max", s.a_max)]
+        for (name, value) in
+            [("sim.dt", s.dt), ("sim.duration", s.duration), ("sim.v_max", s.v_max), ("sim.a_max", s.a_max)]
         {
             crate::error::require_positive(name, value)?;
         }
-        self.safety.indicators.validate()?;
-        ZoneThresholds::new(self.safety.theta1, self.safety.theta2)?;
-        crate::pca::require_variance_threshold(self.safety.variance_threshold)?;
+        let safety = |e| qualified("safety", e);
+        self.safety.indicators.validate().map_err(safety)?;
+        ZoneThresholds::new(self.safety.theta1, self.safety.theta2).map_err(safety)?;
+        crate::pca::require_variance_threshold(self.safety.variance_threshold).map_err(safety)?;
         let a = &self.apf;
         for (name, value) in
-            [("d0", a.d0), ("d0_drone", a.d0_drone), ("attraction_length", a.attraction_length)]
+            [("apf.d0", a.d0), ("apf.d0_drone", a.d0_drone), ("apf.attraction_length", a.attraction_length)]
         {
             crate::error::require_positive(name, value)?;
         }
         for (name, value) in [
-            ("k_a", a.k_a),
-            ("k_r", a.k_r),
-            ("k_v", a.k_v),
-            ("swirl", a.swirl),
-            ("alpha", a.alpha),
-            ("beta", a.beta),
+            ("apf.k_a", a.k_a),
+            ("apf.k_r", a.k_r),
+            ("apf.k_v", a.k_v),
+            ("apf.swirl", a.swirl),
+            ("apf.alpha", a.alpha),
+            ("apf.beta", a.beta),
         ] {
             crate::error::require_non_negative(name, value)?;
         }
         if a.beta > 1.0 {
             return Err(FsapioError::OutOfRange {
-                name: "beta",
+                name: "apf.beta",
                 value: a.beta,
                 requirement: "in [0, 1] (k_a (1 − β s) must stay ≥ 0)",
             });
         }
         let m = &self.metrics;
         for (name, value) in [
-            ("body_radius", m.body_radius),
-            ("conflict_distance", m.conflict_distance),
-            ("obstacle_conflict_distance", m.obstacle_conflict_distance),
-            ("arrival_tolerance", m.arrival_tolerance),
+            ("metrics.body_radius", m.body_radius),
+            ("metrics.conflict_distance", m.conflict_distance),
+            ("metrics.obstacle_conflict_distance", m.obstacle_conflict_distance),
+            ("metrics.arrival_tolerance", m.arrival_tolerance),
         ] {
             crate::error::require_positive(name, value)?;
         }
         let o = &self.optimiser;
-        for (name, value) in [("population", o.population), ("map_compass_iters", o.map_compass_iters)] {
+        for (name, value) in
+            [("optimiser.population", o.population), ("optimiser.map_compass_iters", o.map_compass_iters)]
+        {
             if value == 0 {
                 return Err(FsapioError::OutOfRange { name, value: 0.0, requirement: "at least 1" });
             }
         }
         if o.population < 3 {
             return Err(FsapioError::OutOfRange {
-                name: "population",
+                name: "optimiser.population",
                 value: o.population as f64,
                 requirement: "at least 3 (improved PIO keeps 3 pigeons in its landmark phase)",
             });
         }
-        for (name, value) in [("map_compass_factor", o.map_compass_factor), ("init_spread", o.init_spread)] {
+        for (name, value) in
+            [("optimiser.map_compass_factor", o.map_compass_factor), ("optimiser.init_spread", o.init_spread)]
+        {
             crate::error::require_non_negative(name, value)?;
         }
-        for (name, value) in [("horizon", o.horizon), ("trigger_horizon", o.trigger_horizon)] {
+        for (name, value) in
+            [("optimiser.horizon", o.horizon), ("optimiser.trigger_horizon", o.trigger_horizon)]
+        {
             crate::error::require_positive(name, value)?;
         }
         let mut owner = vec![None; n];
         for (g, group) in self.groups.iter().enumerate() {
-            crate::error::require_positive("cruise_speed", group.cruise_speed)?;
+            crate::error::require_positive("guidance.cruise_speed", group.cruise_speed)?;
             if group.slots.len() != group.members.len() {
                 return Err(invalid(
                     "groups",
                     format!("group {g} has {} members but {} slots", group.members.len(), group.slots.len()),
                 ));
             }
-            require_finite_vectors("slots", &group.slots)?;
-            require_finite_vectors("route", &[group.start, group.goal])?;
+            require_bounded_vectors("slots", &group.slots)?;
+            require_bounded_vectors("route", &[group.start, group.goal])?;
             for &i in &group.members {
                 match owner.get(i) {
                     None => {
