@@ -25,8 +25,8 @@ from fsapio.scenario import PARAMETER_NAMES, SCENARIO_NAMES, Formation, Scenario
 from fsapio.simulation import CONTROLLER_NAMES, SimResult, evaluate, load, simulate
 
 __all__ = [
-    "COORDINATE_LIMIT",
     "CONTROLLER_NAMES",
+    "COORDINATE_LIMIT",
     "INDICATOR_NAMES",
     "OBSTACLE_INDICATOR_NAMES",
     "PARAMETER_NAMES",

@@ -2,10 +2,11 @@
 rename.
 
 The final file gets the permissions a plain ``open()`` would give it (0666 less the
-umask), not ``mkstemp``'s private 0600. ``os.replace`` is atomic on POSIX and Windows when source and target are on the same
-file system, which a sibling temporary file guarantees. Ctrl-C, a kill or an exception
-mid-write therefore leaves either the old file or no file under the final name — never a
-truncated one. The temporary file is removed when the write fails.
+umask), not ``mkstemp``'s private 0600. ``os.replace`` is atomic on POSIX and Windows
+when source and target are on the same file system, which a sibling temporary file
+guarantees. Ctrl-C, a kill or an exception mid-write therefore leaves either the old
+file or no file under the final name — never a truncated one. The temporary file is
+removed when the write fails.
 """
 
 from __future__ import annotations
