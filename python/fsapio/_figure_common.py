@@ -1,0 +1,57 @@
+"""What the figures and the animation share: zone colours, how many drones and steps
+are drawn, titles, argument checks."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from fsapio.simulation import SimResult
+
+#: Above this many drones, an evenly spaced subset of trajectories / score curves is drawn.
+MAX_DRAWN_DRONES = 200
+#: Curves are drawn through at most this many evenly spaced recorded steps.
+MAX_DRAWN_STEPS = 2000
+#: The file formats of the save functions.
+FORMATS = ("png", "svg")
+#: Resolution of saved PNG figures, dots per inch.
+FIGURE_DPI = 100
+#: Safe, alert, high-risk (zone codes 0, 1, 2).
+ZONE_COLORS = ("#2ca02c", "#ff9f1c", "#d62728")
+ZONE_LABELS = ("safe", "alert", "high-risk")
+
+
+def check_result(result: object) -> SimResult:
+    """``result`` if it is a :class:`fsapio.SimResult`, else a ``TypeError``."""
+    if not isinstance(result, SimResult):
+        raise TypeError(f"result must be a fsapio.SimResult; got {type(result).__name__}")
+    return result
+
+
+def title(result: SimResult, what: str) -> str:
+    """``"<what> — <scenario>, <controller>, seed <seed>"``."""
+    return f"{what} — {result.scenario.name}, {result.controller}, seed {result.seed}"
+
+
+def drawn_drones(n: int) -> np.ndarray:
+    """Indices of the drones drawn: all up to :data:`MAX_DRAWN_DRONES`, else evenly spaced."""
+    if n <= MAX_DRAWN_DRONES:
+        return np.arange(n)
+    return np.unique(np.linspace(0, n - 1, MAX_DRAWN_DRONES).round().astype(int))
+
+
+def drawn_steps(t_count: int, limit: int | None = None) -> np.ndarray:
+    """Indices of the recorded steps drawn: at most ``limit`` (default
+    :data:`MAX_DRAWN_STEPS`), evenly spaced, first and last included."""
+    limit = MAX_DRAWN_STEPS if limit is None else limit
+    if t_count <= limit:
+        return np.arange(t_count)
+    return np.unique(np.linspace(0, t_count - 1, limit).round().astype(int))
+
+
+def drone_colors(count: int) -> np.ndarray:
+    """(count, 4) RGBA: tab10 up to 10 drones, a continuous map beyond."""
+    from matplotlib import colormaps
+
+    if count <= 10:
+        return colormaps["tab10"](np.arange(count))
+    return colormaps["turbo"](np.linspace(0, 1, count))
