@@ -4,6 +4,7 @@ are drawn, titles, argument checks."""
 from __future__ import annotations
 
 import numpy as np
+from matplotlib.axes import Axes
 
 from fsapio.simulation import SimResult
 
@@ -15,6 +16,10 @@ MAX_DRAWN_STEPS = 2000
 FORMATS = ("png", "svg")
 #: Resolution of saved PNG figures, dots per inch.
 FIGURE_DPI = 100
+#: Size of the run figures but the top view, inches.
+FIGSIZE = (9.0, 4.5)
+#: Markers and threshold lines of collisions and conflicts.
+COLLISION_COLOR, CONFLICT_COLOR = "#d62728", "#ff7f0e"
 #: Safe, alert, high-risk (zone codes 0, 1, 2).
 ZONE_COLORS = ("#2ca02c", "#ff9f1c", "#d62728")
 ZONE_LABELS = ("safe", "alert", "high-risk")
@@ -55,3 +60,28 @@ def drone_colors(count: int) -> np.ndarray:
     if count <= 10:
         return colormaps["tab10"](np.arange(count))
     return colormaps["turbo"](np.linspace(0, 1, count))
+
+
+def axes_for(ax: Axes | None, projection: str | None = None) -> Axes:
+    """``ax`` checked (a ``TypeError`` if it is not an Axes, or not 3-D when
+    ``projection="3d"``), or a new pyplot figure's Axes when ``ax`` is None."""
+    if ax is None:
+        import matplotlib.pyplot as plt  # only when the user asks for a new figure
+
+        return plt.figure(figsize=FIGSIZE, layout="constrained").add_subplot(projection=projection)
+    if not isinstance(ax, Axes):
+        raise TypeError(f"ax must be a matplotlib Axes or None; got {type(ax).__name__}")
+    if projection == "3d" and getattr(ax, "name", "") != "3d":
+        raise TypeError("ax must be a 3-D Axes (projection='3d')")
+    return ax
+
+
+def subset_note(n: int) -> str:
+    """For a title: empty when every drone is drawn, else "(k of n drones drawn)"."""
+    shown = len(drawn_drones(n))
+    return "" if shown == n else f" ({shown} of {n} drones drawn)"
+
+
+def threshold(result: SimResult, name: str) -> float:
+    """The scenario parameter ``name`` (a dotted name) as a float."""
+    return float(result.scenario.parameters()[name])
