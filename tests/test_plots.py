@@ -84,6 +84,11 @@ def test_conflict_and_collision_entries_match_the_metrics(crowded):
         + crowded.positions[conflicts.step[drone], conflicts.other[drone]]
     )
     np.testing.assert_allclose(conflicts.position[drone], pair_mid)
+    both = proximity.find_conflicts_and_collisions(crowded)
+    for one, alone in zip(both, (conflicts, collisions), strict=True):
+        np.testing.assert_array_equal(one.step, alone.step)
+        np.testing.assert_array_equal(one.other, alone.other)
+        np.testing.assert_array_equal(one.with_obstacle, alone.with_obstacle)
 
 
 def test_no_conflicts_found_when_the_metrics_count_none(run):

@@ -37,11 +37,13 @@ def title(result: SimResult, what: str) -> str:
     return f"{what} — {result.scenario.name}, {result.controller}, seed {result.seed}"
 
 
-def drawn_drones(n: int) -> np.ndarray:
-    """Indices of the drones drawn: all up to :data:`MAX_DRAWN_DRONES`, else evenly spaced."""
-    if n <= MAX_DRAWN_DRONES:
+def drawn_drones(n: int, limit: int | None = None) -> np.ndarray:
+    """Indices of the drones drawn: all up to ``limit`` (default
+    :data:`MAX_DRAWN_DRONES`), else that many evenly spaced."""
+    limit = MAX_DRAWN_DRONES if limit is None else limit
+    if n <= limit:
         return np.arange(n)
-    return np.unique(np.linspace(0, n - 1, MAX_DRAWN_DRONES).round().astype(int))
+    return np.unique(np.linspace(0, n - 1, limit).round().astype(int))
 
 
 def drawn_steps(t_count: int, limit: int | None = None) -> np.ndarray:

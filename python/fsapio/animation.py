@@ -28,6 +28,8 @@ from fsapio.simulation import SimResult
 
 #: Suffixes :func:`animate` writes: GIF (pillow) and MP4 (needs ffmpeg on PATH).
 ANIMATION_SUFFIXES = (".gif", ".mp4")
+#: Above this many drones, an evenly spaced subset of them is animated.
+MAX_ANIMATED_DRONES = 2000
 #: Resolution of the animation's frames, dots per inch (frames are 8 in wide: 640 px).
 ANIMATION_DPI = 80
 
@@ -128,7 +130,8 @@ def animate(
     drones as dots coloured by zone (safe, alert, high-risk) over their faint
     trajectories and the cylinders (to scale), the time in the title. At most
     ``max_frames`` evenly spaced recorded steps are shown (first and last included),
-    at ``fps`` frames per second; at most ``MAX_DRAWN_DRONES`` faint trajectories.
+    at ``fps`` frames per second; at most :data:`MAX_ANIMATED_DRONES` drones (evenly
+    chosen) and ``MAX_DRAWN_DRONES`` faint trajectories.
 
     ``path`` ending in ``.gif`` is written with pillow; ``.mp4`` needs ``ffmpeg`` on
     PATH (a ``ValueError`` says so otherwise). The file appears only once complete.
@@ -145,8 +148,9 @@ def animate(
     if suffix == ".mp4" and shutil.which("ffmpeg") is None:
         raise ValueError(f"{path.name}: writing .mp4 needs ffmpeg on PATH; write a .gif instead")
 
-    positions, zones, times = result.positions, np.asarray(result.zones), result.times
-    n = positions.shape[1]
+    every = drawn_drones(result.positions.shape[1], MAX_ANIMATED_DRONES)
+    positions, zones = result.positions[:, every], np.asarray(result.zones)[:, every]
+    times, n = result.times, len(every)
     low, high = _extent(result)
     span = high - low
     height = float(np.clip(6.2 * span[1] / span[0] + 1.3, 2.6, 8.0))
@@ -164,7 +168,7 @@ def animate(
         )
     faint = np.swapaxes(positions[np.ix_(drawn_steps(len(times)), drawn_drones(n))][..., :2], 0, 1)
     ax.add_collection(LineCollection(faint, colors="0.75", linewidths=0.6, zorder=2))
-    goals = result.scenario.goals
+    goals = result.scenario.goals[every]
     ax.scatter(
         *goals[:, :2].T, s=40, marker="*", color="gold", edgecolor="black", linewidth=0.4, zorder=3
     )
@@ -203,13 +207,15 @@ def animate(
     ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize="small")
     heading = ax.set_title("")
     frames = drawn_steps(len(times), max_frames)
+    total = result.positions.shape[1]
+    note = "" if n == total else f" ({n} of {total} drones)"
 
     def show(step: int) -> None:
         dots.set_offsets(positions[step, :, :2])
         dots.set_facecolor(palette[zones[step]])
         counts = np.bincount(zones[step].astype(np.intp), minlength=3)
         heading.set_text(
-            f"{title(result, 'Flight')}\nt = {times[step]:.1f} s — "
+            f"{title(result, 'Flight')}{note}\nt = {times[step]:.1f} s — "
             + ", ".join(f"{k} {label}" for k, label in zip(counts, ZONE_LABELS, strict=True))
         )
 

@@ -22,7 +22,7 @@ number of close pairs, never with N².
 from __future__ import annotations
 
 from dataclasses import dataclass
-from itertools import product
+from itertools import pairwise, product
 
 import numpy as np
 from numpy.typing import NDArray
@@ -34,6 +34,8 @@ BRUTE_FORCE_MAX_DRONES = 64
 
 # Elements per chunk of work (about 32 MB of float64 intermediates).
 _CHUNK_ELEMENTS = 4_000_000
+# Candidate pairs expanded at once by the grid.
+_BATCH_CANDIDATES = 2_000_000
 
 # The drone's own (x, y) column and the four neighbouring columns with a
 # lexicographically positive offset: each unordered pair of adjacent columns once.
@@ -75,25 +77,28 @@ def _brute_force_pairs(positions: NDArray, distance: float):
     return out
 
 
-def _grid_pairs(positions: NDArray, distance: float):
-    """(step, i, j, separation) of every pair closer than ``distance``: a uniform grid of
-    cell ``distance`` keyed by (step, cell), candidates from adjacent cells only.
+def _grid_batches(positions: NDArray, distance: float | NDArray):
+    """Yields (step, i, j, separation) batches of every pair closer than ``distance``
+    (a number, or one per step): a uniform grid of cell ``distance`` keyed by
+    (step, cell), candidates from adjacent cells only, expanded at most
+    :data:`_BATCH_CANDIDATES` at a time.
 
     Keys are ordered (step, x cell, y cell, z cell), so the three cells stacked along z
     in one (x, y) column are one contiguous key range: five ranges (the drone's own
     column upward, and four neighbouring columns) cover each adjacent pair once."""
     t_count, n, _ = positions.shape
-    out = []
+    per_step = np.broadcast_to(np.asarray(distance, dtype=float), (t_count,))
     chunk = _steps_per_chunk(n, 16)
     for start in range(0, t_count, chunk):
         block = positions[start : start + chunk]
         steps = block.shape[0]
         points = block.reshape(-1, 3)
-        cells = np.floor(points / distance)
+        cell_size = np.repeat(per_step[start : start + chunk], n)
+        cells = np.floor(points / cell_size[:, None])
         cells -= cells.min(axis=0) - 1  # every cell index ≥ 1: offsets of ±1 never wrap
         dims = cells.max(axis=0) + 2
         if float(np.prod(dims)) * steps > 2.0**62:  # keys would overflow int64
-            out.extend(_brute_force_pairs_chunked(block, distance, start))
+            yield from _brute_force_pairs_chunked(block, per_step[start : start + chunk], start)
             continue
         cells = cells.astype(np.int64)
         dims = dims.astype(np.int64)
@@ -102,37 +107,89 @@ def _grid_pairs(positions: NDArray, distance: float):
         order = np.argsort(key, kind="stable")
         sorted_key = key[order]
         sorted_points = points[order]
-        rank = np.arange(len(key))
+        limit = cell_size[order]
         for dx, dy in _HALF_COLUMNS:
             shift = (dx * dims[1] + dy) * dims[2]
             own_column = (dx, dy) == (0, 0)
             low = np.searchsorted(sorted_key, sorted_key + shift - (0 if own_column else 1))
             high = np.searchsorted(sorted_key, sorted_key + shift + 1, "right")
             counts = high - low
-            total = int(counts.sum())
-            if total == 0:
+            cumulative = np.cumsum(counts)
+            if cumulative[-1] == 0:
                 continue
-            a = np.repeat(rank, counts)
-            b = np.repeat(low - np.cumsum(counts) + counts, counts) + np.arange(total)
-            if own_column:  # the own cell: each pair once; the cell above: all
-                keep = b > a
-                a, b = a[keep], b[keep]
-            sep = np.linalg.norm(sorted_points[a] - sorted_points[b], axis=-1)
-            close = sep < distance
-            a, b, sep = order[a[close]], order[b[close]], sep[close]
-            i, j = a % n, b % n
-            out.append((a // n + start, np.minimum(i, j), np.maximum(i, j), sep))
-    return out
+            cuts = np.searchsorted(
+                cumulative, np.arange(_BATCH_CANDIDATES, cumulative[-1], _BATCH_CANDIDATES)
+            )
+            edges = np.unique(np.concatenate([[0], cuts, [len(counts)]]))
+            for first, last in pairwise(edges):
+                c = counts[first:last]
+                total = int(c.sum())
+                if total == 0:
+                    continue
+                a = np.repeat(np.arange(first, last), c)
+                b = np.repeat(low[first:last] - np.cumsum(c) + c, c) + np.arange(total)
+                if own_column:  # the own cell: each pair once; the cell above: all
+                    keep = b > a
+                    a, b = a[keep], b[keep]
+                sep = np.linalg.norm(sorted_points[a] - sorted_points[b], axis=-1)
+                close = sep < limit[a]
+                a, b, sep = order[a[close]], order[b[close]], sep[close]
+                i, j = a % n, b % n
+                yield a // n + start, np.minimum(i, j), np.maximum(i, j), sep
 
 
-def _brute_force_pairs_chunked(block: NDArray, distance: float, start: int):
-    """Fallback for coordinates too spread for int64 grid keys: row chunks, O(N) memory
-    per row."""
+def _mean_spacing(positions: NDArray) -> NDArray:
+    """(T,) spacing s at which the drones' bounding box holds N cells of side s (each
+    side at least s): about the nearest-neighbour distance of a uniform swarm, whether
+    it fills a volume, a plane or a line."""
+    n = positions.shape[1]
+    extent = np.ptp(positions, axis=1)  # (T, 3)
+    longest = np.maximum(extent.max(axis=1), 1e-9)
+    low, high = np.log(longest / n), np.log(longest)  # count(low) ≥ n ≥ count(high)
+    for _ in range(40):
+        middle = 0.5 * (low + high)
+        side = np.exp(middle)[:, None]
+        count = np.prod(np.maximum(extent, side) / side, axis=1)
+        low, high = np.where(count > n, middle, low), np.where(count > n, high, middle)
+    return np.exp(high)
+
+
+def _cell_load(positions: NDArray, cell_size: NDArray) -> NDArray:
+    """(T,) mean over drones of how many drones share its cell (cell ``cell_size``)."""
+    t_count, n, _ = positions.shape
+    load = np.zeros(t_count)
+    chunk = _steps_per_chunk(n, 4)
+    for start in range(0, t_count, chunk):
+        block = positions[start : start + chunk]
+        cells = np.floor(block / cell_size[start : start + chunk, None, None])
+        cells -= cells.min(axis=1, keepdims=True)
+        dims = cells.reshape(-1, 3).max(axis=0) + 1
+        if float(np.prod(dims)) * len(block) > 2.0**62:
+            continue  # too spread to crowd
+        cells = cells.astype(np.int64)
+        dims = dims.astype(np.int64)
+        step_of = np.repeat(np.arange(len(block), dtype=np.int64), n)
+        flat = cells.reshape(-1, 3)
+        key = np.sort(
+            ((step_of * dims[0] + flat[:, 0]) * dims[1] + flat[:, 1]) * dims[2] + flat[:, 2]
+        )
+        first = np.flatnonzero(np.diff(key, prepend=-1))
+        counts = np.diff(np.append(first, len(key))).astype(float)
+        step_of_cell = key[first] // (dims[0] * dims[1] * dims[2])
+        load[start : start + len(block)] = (
+            np.bincount(step_of_cell, weights=counts**2, minlength=len(block)) / n
+        )
+    return load
+
+
+def _brute_force_pairs_chunked(block: NDArray, distance: NDArray, start: int):
+    """Fallback for coordinates too spread for int64 grid keys: one row at a time, O(N)
+    memory."""
     out = []
     for s, frame in enumerate(block):
         for i in range(len(frame) - 1):
             sep = np.linalg.norm(frame[i + 1 :] - frame[i], axis=-1)
-            (j,) = np.nonzero(sep < distance)
+            (j,) = np.nonzero(sep < distance[s])
             out.append((np.full(len(j), start + s), np.full(len(j), i), j + i + 1, sep[j]))
     return out
 
@@ -152,7 +209,7 @@ def close_pairs(positions: NDArray[np.float64], distance: float):
     parts = (
         _brute_force_pairs(positions, distance)
         if n <= BRUTE_FORCE_MAX_DRONES
-        else _grid_pairs(positions, distance)
+        else list(_grid_batches(positions, float(distance)))
     )
     if not parts:
         return empty, empty, empty, np.empty(0)
@@ -163,8 +220,9 @@ def close_pairs(positions: NDArray[np.float64], distance: float):
 
 def min_separation_per_step(positions: NDArray[np.float64], start_distance: float = 15.0):
     """(T,) smallest drone–drone separation at each step, m (inf with fewer than two
-    drones). Exact: steps whose closest pair is beyond the grid cell are redone with
-    the cell doubled, so the cost follows the swarm's density, not N²."""
+    drones). Exact; above :data:`BRUTE_FORCE_MAX_DRONES` drones a grid with a cell per
+    step sized from the swarm's spread, so time and memory follow the density, not
+    N². ``start_distance`` (m) caps the first cell at 64 times itself."""
     positions = np.asarray(positions, dtype=float)
     t_count, n = positions.shape[:2]
     best = np.full(t_count, np.inf)
@@ -178,16 +236,25 @@ def min_separation_per_step(positions: NDArray[np.float64], start_distance: floa
             sep = np.linalg.norm(block[:, first] - block[:, second], axis=-1)
             best[start : start + chunk] = sep.min(axis=1)
         return best
+    # Cells of 2 s / N^(1/3) (s the mean spacing: the expected closest pair of N
+    # uniform drones is about that far apart), halved where drones crowd into few cells (a
+    # swarm converging on a point), then doubled for the steps whose nearest pair is
+    # beyond the cell: each grid pass is exact for the steps it resolves.
+    cell = np.minimum(2.0 * _mean_spacing(positions) / np.cbrt(n), float(start_distance) * 64.0)
+    for _ in range(40):
+        crowded = _cell_load(positions, cell) > 32.0
+        if not crowded.any():
+            break
+        cell[crowded] *= 0.5
     pending = np.arange(t_count)
-    distance = float(start_distance)
     while len(pending):
-        step, _, _, sep = close_pairs(positions[pending], distance)
         found = np.full(len(pending), np.inf)
-        np.minimum.at(found, step, sep)
+        for step, _, _, sep in _grid_batches(positions[pending], cell[pending]):
+            np.minimum.at(found, step, sep)
         resolved = np.isfinite(found)
         best[pending[resolved]] = found[resolved]
         pending = pending[~resolved]
-        distance *= 2.0
+        cell[pending] *= 2.0
     return best
 
 
@@ -237,42 +304,48 @@ def _rising_edges(step: NDArray, pair_key: NDArray) -> NDArray[np.bool_]:
     return new
 
 
-def _entries(result, drone_threshold: float, obstacle_threshold: float) -> ProximityEvents:
-    positions = np.asarray(result.positions, dtype=float)
-    t_count, n = positions.shape[:2]
-    obstacles = result.scenario.obstacles
-
-    step, i, j, sep = close_pairs(positions, drone_threshold)
+def _drone_entries(pairs, n: int, threshold: float):
+    """Rising edges among the close pairs ``(step, i, j, sep)`` below ``threshold``."""
+    step, i, j, sep = pairs
+    below = sep < threshold
+    step, i, j, sep = step[below], i[below], j[below], sep[below]
     key = i * n + j
     order = np.lexsort((step, key))
     step, i, j, sep, key = step[order], i[order], j[order], sep[order], key[order]
     new = _rising_edges(step, key)
-    drone_rows = (step[new], i[new], j[new], sep[new])
+    return step[new], i[new], j[new], sep[new]
 
-    o_steps, o_drones, o_cyl, o_clear = [], [], [], []
+
+def _obstacle_entries(positions: NDArray, obstacles: list[Cylinder], thresholds: list[float]):
+    """Per threshold, the rising edges (step, drone, cylinder, clearance) of clearance <
+    threshold; the clearances are computed once, in chunks of steps."""
+    t_count, n = positions.shape[:2]
+    found: list[list[list[NDArray]]] = [[[], [], [], []] for _ in thresholds]
     if obstacles and n:
         chunk = _steps_per_chunk(n, len(obstacles))
-        previous = np.zeros((n, len(obstacles)), dtype=bool)
+        previous = [np.zeros((n, len(obstacles)), dtype=bool) for _ in thresholds]
         for start in range(0, t_count, chunk):
             clearance = cylinder_clearance(positions[start : start + chunk], obstacles)
-            inside = clearance < obstacle_threshold
-            before = np.concatenate([previous[None], inside[:-1]])
-            s, d, c = np.nonzero(inside & ~before)
-            o_steps.append(s + start)
-            o_drones.append(d)
-            o_cyl.append(c)
-            o_clear.append(clearance[s, d, c])
-            previous = inside[-1]
-    if o_steps:
-        obstacle_rows = tuple(np.concatenate(x) for x in (o_steps, o_drones, o_cyl, o_clear))
-    else:
-        obstacle_rows = (np.empty(0, np.int64),) * 3 + (np.empty(0),)
+            for k, threshold in enumerate(thresholds):
+                inside = clearance < threshold
+                before = np.concatenate([previous[k][None], inside[:-1]])
+                s, d, c = np.nonzero(inside & ~before)
+                for column, values in zip(
+                    found[k], (s + start, d, c, clearance[s, d, c]), strict=True
+                ):
+                    column.append(values)
+                previous[k] = inside[-1]
+    empty = (np.empty(0, np.int64),) * 3 + (np.empty(0),)
+    return [tuple(np.concatenate(c) for c in f) if f[0] else empty for f in found]
 
+
+def _events(result, drone_rows, obstacle_rows) -> ProximityEvents:
+    positions = result.positions
     steps = np.concatenate([drone_rows[0], obstacle_rows[0]]).astype(np.int64)
     drone = np.concatenate([drone_rows[1], obstacle_rows[1]]).astype(np.int64)
     other = np.concatenate([drone_rows[2], obstacle_rows[2]]).astype(np.int64)
     with_obstacle = np.arange(len(steps)) >= len(drone_rows[0])
-    distance = np.concatenate([drone_rows[3], obstacle_rows[3]])
+    distance = np.concatenate([drone_rows[3], obstacle_rows[3]]).astype(float)
     at = positions[steps, drone] if len(steps) else np.empty((0, 3))
     mate = np.where(with_obstacle, drone, other)
     position = 0.5 * (at + positions[steps, mate]) if len(steps) else at
@@ -288,24 +361,55 @@ def _entries(result, drone_threshold: float, obstacle_threshold: float) -> Proxi
     )
 
 
+def _entries(result, thresholds: list[tuple[float, float]]) -> list[ProximityEvents]:
+    """One :class:`ProximityEvents` per (drone–drone, drone–cylinder) threshold pair,
+    from one search for close pairs and one pass of clearances."""
+    positions = np.asarray(result.positions, dtype=float)
+    n = positions.shape[1]
+    pairs = close_pairs(positions, max(d for d, _ in thresholds))
+    obstacle_rows = _obstacle_entries(
+        positions, result.scenario.obstacles, [o for _, o in thresholds]
+    )
+    return [
+        _events(result, _drone_entries(pairs, n, d), rows)
+        for (d, _), rows in zip(thresholds, obstacle_rows, strict=True)
+    ]
+
+
 def _threshold(result, name: str) -> float:
     return float(result.scenario.parameters()[name])
+
+
+def _conflict_thresholds(result) -> tuple[float, float]:
+    return (
+        _threshold(result, "metrics.conflict_distance"),
+        _threshold(result, "metrics.obstacle_conflict_distance"),
+    )
+
+
+def _collision_thresholds(result) -> tuple[float, float]:
+    body = _threshold(result, "metrics.body_radius")
+    return 2.0 * body, body
 
 
 def find_conflicts(result) -> ProximityEvents:
     """The conflict entries of ``result`` (a :class:`fsapio.SimResult`): separation <
     ``metrics.conflict_distance`` or clearance < ``metrics.obstacle_conflict_distance``.
     With ``record_every = 1`` there are ``result.metrics["conflicts"]`` of them."""
-    return _entries(
-        result,
-        _threshold(result, "metrics.conflict_distance"),
-        _threshold(result, "metrics.obstacle_conflict_distance"),
-    )
+    return _entries(result, [_conflict_thresholds(result)])[0]
 
 
 def find_collisions(result) -> ProximityEvents:
     """The collision entries of ``result``: separation < 2 ``metrics.body_radius`` or
     clearance < ``metrics.body_radius``; ``result.metrics["collisions"]`` of them with
     ``record_every = 1``."""
-    body = _threshold(result, "metrics.body_radius")
-    return _entries(result, 2.0 * body, body)
+    return _entries(result, [_collision_thresholds(result)])[0]
+
+
+def find_conflicts_and_collisions(result) -> tuple[ProximityEvents, ProximityEvents]:
+    """:func:`find_conflicts` and :func:`find_collisions` from one search (what the top
+    view draws)."""
+    conflicts, collisions = _entries(
+        result, [_conflict_thresholds(result), _collision_thresholds(result)]
+    )
+    return conflicts, collisions

@@ -20,7 +20,7 @@ from fsapio._figure_common import (
     subset_note,
     title,
 )
-from fsapio.proximity import find_collisions, find_conflicts
+from fsapio.proximity import find_conflicts_and_collisions
 from fsapio.simulation import SimResult
 
 
@@ -74,7 +74,7 @@ def plot_top_view(result: SimResult, ax: Axes | None = None) -> Axes:
         zorder=3,
         label="goal",
     )
-    conflicts, collisions = find_conflicts(result), find_collisions(result)
+    conflicts, collisions = find_conflicts_and_collisions(result)
     ax.scatter(
         *conflicts.position[:, :2].T,
         s=60,
