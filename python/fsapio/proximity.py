@@ -34,6 +34,8 @@ BRUTE_FORCE_MAX_DRONES = 64
 
 # Elements per chunk of work (about 32 MB of float64 intermediates).
 _CHUNK_ELEMENTS = 4_000_000
+# Steps whose separations seed the grid cells of a long run.
+_SEEDING_STEPS = 32
 # Candidate pairs expanded at once by the grid.
 _BATCH_CANDIDATES = 2_000_000
 
@@ -236,11 +238,16 @@ def min_separation_per_step(positions: NDArray[np.float64], start_distance: floa
             sep = np.linalg.norm(block[:, first] - block[:, second], axis=-1)
             best[start : start + chunk] = sep.min(axis=1)
         return best
-    # Cells of 2 s / N^(1/3) (s the mean spacing: the expected closest pair of N
-    # uniform drones is about that far apart), halved where drones crowd into few cells (a
+    # Cells of 1.25 times the separation interpolated from a sample of steps (short
+    # runs: 2 s / N^(1/3), s the mean spacing, about the closest pair of N uniform
+    # drones), halved where drones crowd into few cells (a
     # swarm converging on a point), then doubled for the steps whose nearest pair is
     # beyond the cell: each grid pass is exact for the steps it resolves.
     cell = np.minimum(2.0 * _mean_spacing(positions) / np.cbrt(n), float(start_distance) * 64.0)
+    if t_count > 4 * _SEEDING_STEPS:  # separations change smoothly: seed from a sample
+        sample = np.unique(np.linspace(0, t_count - 1, _SEEDING_STEPS).round().astype(int))
+        seeded = min_separation_per_step(positions[sample], start_distance)
+        cell = np.maximum(1.25 * np.interp(np.arange(t_count), sample, seeded), 1e-6)
     for _ in range(40):
         crowded = _cell_load(positions, cell) > 32.0
         if not crowded.any():
