@@ -8,7 +8,7 @@ from matplotlib.axes import Axes
 
 from fsapio.simulation import SimResult
 
-#: Above this many drones, an evenly spaced subset of trajectories / score curves is drawn.
+#: Above this many drones, a fixed-seed random subset of trajectories / score curves is drawn.
 MAX_DRAWN_DRONES = 200
 #: Curves are drawn through at most this many evenly spaced recorded steps.
 MAX_DRAWN_STEPS = 2000
@@ -39,11 +39,12 @@ def title(result: SimResult, what: str) -> str:
 
 def drawn_drones(n: int, limit: int | None = None) -> np.ndarray:
     """Indices of the drones drawn: all up to ``limit`` (default
-    :data:`MAX_DRAWN_DRONES`), else that many evenly spaced."""
+    :data:`MAX_DRAWN_DRONES`), else that many chosen at random with a fixed seed (an
+    index stride would alias with a lattice formation), in increasing order."""
     limit = MAX_DRAWN_DRONES if limit is None else limit
     if n <= limit:
         return np.arange(n)
-    return np.unique(np.linspace(0, n - 1, limit).round().astype(int))
+    return np.sort(np.random.default_rng(0).choice(n, size=limit, replace=False))
 
 
 def drawn_steps(t_count: int, limit: int | None = None) -> np.ndarray:

@@ -28,7 +28,7 @@ from fsapio.simulation import SimResult
 
 #: Suffixes :func:`animate` writes: GIF (pillow) and MP4 (needs ffmpeg on PATH).
 ANIMATION_SUFFIXES = (".gif", ".mp4")
-#: Above this many drones, an evenly spaced subset of them is animated.
+#: Above this many drones, a fixed-seed random subset of them is animated.
 MAX_ANIMATED_DRONES = 2000
 #: Resolution of the animation's frames, dots per inch (frames are 8 in wide: 640 px).
 ANIMATION_DPI = 80
@@ -130,8 +130,8 @@ def animate(
     drones as dots coloured by zone (safe, alert, high-risk) over their faint
     trajectories and the cylinders (to scale), the time in the title. At most
     ``max_frames`` evenly spaced recorded steps are shown (first and last included),
-    at ``fps`` frames per second; at most :data:`MAX_ANIMATED_DRONES` drones (evenly
-    chosen) and ``MAX_DRAWN_DRONES`` faint trajectories.
+    at ``fps`` frames per second; at most :data:`MAX_ANIMATED_DRONES` drones (a fixed-seed random
+    subset) and ``MAX_DRAWN_DRONES`` faint trajectories.
 
     ``path`` ending in ``.gif`` is written with pillow; ``.mp4`` needs ``ffmpeg`` on
     PATH (a ``ValueError`` says so otherwise). The file appears only once complete.

@@ -10,7 +10,7 @@ left open), write each file atomically and return the paths: :func:`save_run_fig
 :mod:`fsapio.spatial_figures`, :mod:`fsapio.time_figures` and
 :mod:`fsapio.comparison_figure`; this module gathers them and writes the files.
 
-Large swarms: at most :data:`MAX_DRAWN_DRONES` trajectories (evenly chosen indices) and
+Large swarms: at most :data:`MAX_DRAWN_DRONES` trajectories (a fixed-seed random subset) and
 :data:`MAX_DRAWN_STEPS` points per curve are drawn; separations and conflict points are
 computed from every recorded step of every drone (:mod:`fsapio.proximity`). Units:
 metres, seconds.

@@ -23,6 +23,9 @@ from fsapio._figure_common import (
 from fsapio.proximity import find_conflicts_and_collisions
 from fsapio.simulation import SimResult
 
+# Up to this many conflict (or collision) markers are drawn full size.
+_FEW_EVENTS = 100
+
 
 # ---------------------------------------------------------------- spatial views
 def plot_top_view(result: SimResult, ax: Axes | None = None) -> Axes:
@@ -75,26 +78,21 @@ def plot_top_view(result: SimResult, ax: Axes | None = None) -> Axes:
         label="goal",
     )
     conflicts, collisions = find_conflicts_and_collisions(result)
-    ax.scatter(
-        *conflicts.position[:, :2].T,
-        s=60,
-        marker="X",
-        color=CONFLICT_COLOR,
-        edgecolor="black",
-        linewidth=0.5,
-        zorder=4,
-        label=f"conflict entry ({len(conflicts)})",
-    )
-    ax.scatter(
-        *collisions.position[:, :2].T,
-        s=110,
-        marker="X",
-        color=COLLISION_COLOR,
-        edgecolor="black",
-        linewidth=0.8,
-        zorder=5,
-        label=f"collision entry ({len(collisions)})",
-    )
+    for events, size, color, zorder, what in (
+        (conflicts, 60.0, CONFLICT_COLOR, 4, "conflict"),
+        (collisions, 110.0, COLLISION_COLOR, 5, "collision"),
+    ):
+        crowd = len(events) > _FEW_EVENTS  # many markers: smaller, no edges
+        ax.scatter(
+            *events.position[:, :2].T,
+            s=size * np.sqrt(_FEW_EVENTS / len(events)) if crowd else size,
+            marker="X",
+            color=color,
+            edgecolor="none" if crowd else "black",
+            linewidth=0.6,
+            zorder=zorder,
+            label=f"{what} entry ({len(events)})",
+        )
     ax.set_aspect("equal", adjustable="datalim")
     ax.autoscale_view()
     ax.set_xlabel("x (m)")
