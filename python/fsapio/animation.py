@@ -30,7 +30,7 @@ from fsapio.simulation import SimResult
 ANIMATION_SUFFIXES = (".gif", ".mp4")
 #: Above this many drones, a fixed-seed random subset of them is animated.
 MAX_ANIMATED_DRONES = 2000
-#: Resolution of the animation's frames, dots per inch (frames are 8 in wide: 640 px).
+#: Resolution of the animation's frames, dots per inch (frames are 10 in wide: 800 px).
 ANIMATION_DPI = 80
 
 
@@ -153,8 +153,8 @@ def animate(
     times, n = result.times, len(every)
     low, high = _extent(result)
     span = high - low
-    height = float(np.clip(6.2 * span[1] / span[0] + 1.3, 2.6, 8.0))
-    figure = Figure(figsize=(8.0, height), dpi=ANIMATION_DPI, layout="constrained")
+    height = float(np.clip(7.8 * span[1] / span[0] + 1.3, 2.6, 8.0))
+    figure = Figure(figsize=(10.0, height), dpi=ANIMATION_DPI, layout="constrained")
     ax = figure.add_subplot()
     for cyl in result.scenario.obstacles:
         ax.add_patch(

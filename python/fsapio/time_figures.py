@@ -162,6 +162,7 @@ def plot_separation(result: SimResult, ax: Axes | None = None) -> Axes:
     if positions.shape[0] * positions.shape[1] > 20_000_000:  # a big swarm: sample steps
         steps = drawn_steps(len(times))
     floor = 0.1
+    clearance = np.full(len(steps), np.inf)
     separation = min_separation_per_step(positions[steps], start_distance=conflict)
     if positions.shape[1] >= 2:
         ax.plot(
@@ -212,7 +213,10 @@ def plot_separation(result: SimResult, ax: Axes | None = None) -> Axes:
     if len(times) > 1:
         ax.set_xlim(times[0], times[-1])
     ax.set_xlabel("time (s)")
-    ax.set_ylabel("distance (m, log scale)")
+    floored = np.any(separation < floor) or (
+        bool(result.scenario.obstacles) and np.any(clearance < floor)
+    )
+    ax.set_ylabel("distance (m, log scale" + ("; < 0.1 m drawn at 0.1)" if floored else ")"))
     ax.set_title(title(result, "Separation"))
     ax.grid(True, which="both", alpha=0.25)
     ax.legend(loc="center left", bbox_to_anchor=(1.01, 0.5), fontsize="small")
