@@ -36,8 +36,9 @@ def plot_comparison(
 ) -> Figure:
     """One small panel per metric (default: the Table 3 columns, :data:`TABLE3_METRICS`),
     each with one bar per controller: the mean over the runs with its 95% confidence
-    interval as an error bar. Panels have their own scales (the metrics differ by
-    orders of magnitude). Draws on ``figure`` when given, else a new pyplot figure."""
+    interval as an error bar (the numbers are in :meth:`Comparison.to_markdown`).
+    Panels have their own scales (the metrics differ by orders of magnitude). Draws
+    on ``figure`` when given, else a new pyplot figure."""
     if not isinstance(comparison, Comparison):
         raise TypeError(f"comparison must be a fsapio.Comparison; got {type(comparison).__name__}")
     names = _comparison_metrics(comparison, metrics)
@@ -67,10 +68,14 @@ def plot_comparison(
             linewidth=0.5,
             error_kw={"linewidth": 1},
         )
-        if all(m >= 0 for m in means):  # a CI reaching below 0 is cut at 0
-            ax.set_ylim(bottom=0.0, top=None if any(means) or any(errors) else 1.0)
+        if not any(means) and not any(errors):
+            ax.set_ylim(0.0, 1.0)
+            ax.text(0.5, 0.5, "0 for every controller", transform=ax.transAxes,
+                    ha="center", va="center", color="0.35")  # fmt: skip
+        elif all(m >= 0 for m in means):  # a CI reaching below 0 is cut at 0
+            ax.set_ylim(bottom=0.0)
         ax.set_title(labels.get(name, name), fontsize="medium")
-        ax.set_xticks(x, controllers, rotation=30 if len(controllers) > 3 else 0, fontsize="small")
+        ax.set_xticks(x, controllers, rotation=30 if len(controllers) > 4 else 0, fontsize="small")
         ax.tick_params(axis="y", labelsize="small")
         ax.grid(True, axis="y", alpha=0.3)
         ax.margins(x=0.15)
