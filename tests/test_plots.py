@@ -3,6 +3,7 @@ short real runs of the paper scenario."""
 
 from __future__ import annotations
 
+import gc
 import xml.etree.ElementTree as ET
 
 import matplotlib
@@ -206,6 +207,18 @@ def test_save_run_figures_writes_five_pngs_of_the_documented_size(run, tmp_path)
         assert png_size(path) == (9 * dpi, round(4.5 * dpi))
     assert plt.get_fignums() == open_before  # nothing left open
     assert sorted(p.name for p in (tmp_path / "figs").iterdir()) == sorted(p.name for p in paths)
+
+
+def test_saving_in_a_loop_keeps_no_figure_alive(run, tmp_path):
+    def live_figures() -> int:
+        gc.collect()
+        return sum(isinstance(o, Figure) for o in gc.get_objects())
+
+    plots.save_score_figures(run, tmp_path)
+    before = live_figures()
+    for _ in range(3):
+        plots.save_score_figures(run, tmp_path)
+    assert live_figures() == before
 
 
 def test_save_run_figures_as_svg(run, tmp_path):

@@ -16,8 +16,10 @@ MAX_DRAWN_STEPS = 2000
 FORMATS = ("png", "svg")
 #: Resolution of saved PNG figures, dots per inch.
 FIGURE_DPI = 100
-#: Size of the run figures but the top view, inches.
+#: Size of the run figures but the top view and the 3-D view, inches.
 FIGSIZE = (9.0, 4.5)
+#: Size of the 3-D view, inches.
+VIEW_3D_FIGSIZE = (9.0, 6.0)
 #: Markers and threshold lines of collisions and conflicts.
 COLLISION_COLOR, CONFLICT_COLOR = "#d62728", "#ff7f0e"
 #: Safe, alert, high-risk (zone codes 0, 1, 2).
@@ -65,13 +67,18 @@ def drone_colors(count: int) -> np.ndarray:
     return colormaps["turbo"](np.linspace(0, 1, count))
 
 
-def axes_for(ax: Axes | None, projection: str | None = None) -> Axes:
+def axes_for(
+    ax: Axes | None,
+    projection: str | None = None,
+    figsize: tuple[float, float] = FIGSIZE,
+) -> Axes:
     """``ax`` checked (a ``TypeError`` if it is not an Axes, or not 3-D when
-    ``projection="3d"``), or a new pyplot figure's Axes when ``ax`` is None."""
+    ``projection="3d"``), or the Axes of a new pyplot figure of ``figsize`` (in) when
+    ``ax`` is None."""
     if ax is None:
         import matplotlib.pyplot as plt  # only when the user asks for a new figure
 
-        return plt.figure(figsize=FIGSIZE, layout="constrained").add_subplot(projection=projection)
+        return plt.figure(figsize=figsize, layout="constrained").add_subplot(projection=projection)
     if not isinstance(ax, Axes):
         raise TypeError(f"ax must be a matplotlib Axes or None; got {type(ax).__name__}")
     if projection == "3d" and getattr(ax, "name", "") != "3d":

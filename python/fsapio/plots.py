@@ -32,6 +32,7 @@ from fsapio._figure_common import (
     FORMATS,
     MAX_DRAWN_DRONES,
     MAX_DRAWN_STEPS,
+    VIEW_3D_FIGSIZE,
     ZONE_COLORS,
     ZONE_LABELS,
     check_result,
@@ -105,9 +106,7 @@ def _save_figures(result: object, out_dir: object, fmt: object, stems: Sequence[
     paths = []
     for stem in stems:
         draw, projection = _RUN_FIGURES[stem]
-        size = top_view_size(result) if stem == "top_view" else FIGSIZE
-        if stem == "view_3d":
-            size = (9.0, 6.0)
+        size = {"top_view": top_view_size(result), "view_3d": VIEW_3D_FIGSIZE}.get(stem, FIGSIZE)
         figure = Figure(figsize=size, layout="constrained")
         draw(result, figure.add_subplot(projection=projection))
         paths.append(_save(figure, directory / f"{stem}.{fmt}", fmt))

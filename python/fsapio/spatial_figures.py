@@ -12,6 +12,7 @@ from matplotlib.ticker import MaxNLocator
 from fsapio._figure_common import (
     COLLISION_COLOR,
     CONFLICT_COLOR,
+    VIEW_3D_FIGSIZE,
     axes_for,
     check_result,
     drawn_drones,
@@ -34,7 +35,7 @@ def plot_top_view(result: SimResult, ax: Axes | None = None) -> Axes:
     points where a pair entered conflict (orange ×) or collision (red ✖) — the
     pair's midpoint, or the drone for a cylinder (:func:`fsapio.proximity.find_conflicts`)."""
     result = check_result(result)
-    ax = axes_for(ax)
+    ax = axes_for(ax, figsize=top_view_size(result))
     positions = result.positions
     drones, steps = drawn_drones(positions.shape[1]), drawn_steps(len(positions))
     for k, cyl in enumerate(result.scenario.obstacles):
@@ -130,7 +131,7 @@ def plot_3d(result: SimResult, ax: Axes | None = None) -> Axes:
     from mpl_toolkits.mplot3d.art3d import Line3DCollection
 
     result = check_result(result)
-    ax = axes_for(ax, projection="3d")
+    ax = axes_for(ax, projection="3d", figsize=VIEW_3D_FIGSIZE)
     positions = result.positions
     drones, steps = drawn_drones(positions.shape[1]), drawn_steps(len(positions))
     for k, cyl in enumerate(result.scenario.obstacles):
