@@ -91,7 +91,8 @@ def main() -> None:
             f"{m['conflicts']:.0f}, min separation {m['min_separation']:.2f} m, arrived "
             f"{m['arrived_fraction']:.2%}; sampled pairs closer than two ORCA radii (16.5 m): "
             f"{pairs}, deepest "
-            f"{deepest:.1%}"
+            f"{deepest:.1%}; zones safe/alert/high-risk {m['zone_safe']:.2%}/"
+            f"{m['zone_alert']:.2%}/{m['zone_high_risk']:.2%}"
         )
 
 
