@@ -16,7 +16,7 @@ CARGO ?= cargo
 # Sources whose change requires rebuilding the extension.
 NATIVE_SOURCES := $(shell find crates -name '*.rs' -o -name Cargo.toml) Cargo.toml Cargo.lock pyproject.toml
 
-.PHONY: help venv build run test test-rust test-python lint fmt bench clean
+.PHONY: help venv build run test test-rust test-python lint fmt bench fuzz soak clean
 
 help: ## List the targets
 	@grep -hE '^[a-zA-Z_-]+:.*## ' $(MAKEFILE_LIST) | awk -F ':.*## ' '{printf "  make %-12s %s\n", $$1, $$2}'
@@ -61,6 +61,23 @@ bench: build ## Benchmarks: criterion (Rust) and fsapio vs NumPy (Python); ratio
 	$(PY) benchmarks/bench_safety.py
 	$(PY) benchmarks/bench_simulator.py
 	$(PY) benchmarks/bench_pio.py
+
+# cargo-fuzz needs nightly-only flags; the stock stable toolchain accepts them with
+# RUSTC_BOOTSTRAP=1 (the fuzz crate only). cargo-fuzz is installed into .tools once.
+FUZZ_SECONDS ?= 60
+CARGO_FUZZ := $(abspath .tools)/bin/cargo-fuzz
+$(CARGO_FUZZ):
+	$(CARGO) install cargo-fuzz --locked --version 0.13.2 --root $(abspath .tools)
+
+fuzz: $(CARGO_FUZZ) ## Fuzz every target of fuzz/ for FUZZ_SECONDS each (seeds: fuzz/seeds/)
+	for target in $$(cd fuzz && $(CARGO_FUZZ) list --fuzz-dir .); do \
+		mkdir -p fuzz/corpus/$$target; \
+		RUSTC_BOOTSTRAP=1 $(CARGO_FUZZ) run --fuzz-dir fuzz -O $$target \
+			fuzz/corpus/$$target fuzz/seeds/$$target -- -max_total_time=$(FUZZ_SECONDS); \
+	done
+
+soak: build ## Soak test: 1 000 drones × 100 000 steps, memory must stay flat (~15 min)
+	$(PY) tests/soak/run_soak.py
 
 clean: ## Remove build products and the virtual environment
 	$(CARGO) clean

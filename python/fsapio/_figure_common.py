@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 from matplotlib.axes import Axes
+from matplotlib.patches import Circle
 
 from fsapio.simulation import SimResult
 
@@ -95,3 +96,19 @@ def subset_note(n: int) -> str:
 def threshold(result: SimResult, name: str) -> float:
     """The scenario parameter ``name`` (a dotted name) as a float."""
     return float(result.scenario.parameters()[name])
+
+
+def draw_cylinders(ax: Axes, obstacles, label: str | None = None) -> None:
+    """The cylinders seen from above, to scale: grey discs of their radius (m). The first
+    carries ``label`` for the legend."""
+    for k, cyl in enumerate(obstacles):
+        ax.add_patch(
+            Circle(
+                (cyl.center_x, cyl.center_y),
+                cyl.radius,
+                facecolor="0.6",
+                edgecolor="0.25",
+                zorder=1,
+                label=label if k == 0 else None,
+            )
+        )

@@ -13,13 +13,13 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.collections import LineCollection
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
-from matplotlib.patches import Circle
 
 from fsapio._atomic import atomic_path
 from fsapio._figure_common import (
     ZONE_COLORS,
     ZONE_LABELS,
     check_result,
+    draw_cylinders,
     drawn_drones,
     drawn_steps,
     title,
@@ -156,16 +156,7 @@ def animate(
     height = float(np.clip(7.8 * span[1] / span[0] + 1.3, 2.6, 8.0))
     figure = Figure(figsize=(10.0, height), dpi=ANIMATION_DPI, layout="constrained")
     ax = figure.add_subplot()
-    for cyl in result.scenario.obstacles:
-        ax.add_patch(
-            Circle(
-                (cyl.center_x, cyl.center_y),
-                cyl.radius,
-                facecolor="0.6",
-                edgecolor="0.25",
-                zorder=1,
-            )
-        )
+    draw_cylinders(ax, result.scenario.obstacles)
     faint = np.swapaxes(positions[np.ix_(drawn_steps(len(times)), drawn_drones(n))][..., :2], 0, 1)
     ax.add_collection(LineCollection(faint, colors="0.75", linewidths=0.6, zorder=2))
     goals = result.scenario.goals[every]

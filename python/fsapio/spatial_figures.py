@@ -6,7 +6,6 @@ from __future__ import annotations
 import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.collections import LineCollection
-from matplotlib.patches import Circle
 from matplotlib.ticker import MaxNLocator
 
 from fsapio._figure_common import (
@@ -15,6 +14,7 @@ from fsapio._figure_common import (
     VIEW_3D_FIGSIZE,
     axes_for,
     check_result,
+    draw_cylinders,
     drawn_drones,
     drawn_steps,
     drone_colors,
@@ -38,17 +38,7 @@ def plot_top_view(result: SimResult, ax: Axes | None = None) -> Axes:
     ax = axes_for(ax, figsize=top_view_size(result))
     positions = result.positions
     drones, steps = drawn_drones(positions.shape[1]), drawn_steps(len(positions))
-    for k, cyl in enumerate(result.scenario.obstacles):
-        ax.add_patch(
-            Circle(
-                (cyl.center_x, cyl.center_y),
-                cyl.radius,
-                facecolor="0.6",
-                edgecolor="0.25",
-                zorder=1,
-                label="cylinder (to scale)" if k == 0 else None,
-            )
-        )
+    draw_cylinders(ax, result.scenario.obstacles, label="cylinder (to scale)")
     segments = np.swapaxes(positions[np.ix_(steps, drones)][..., :2], 0, 1)
     lines = LineCollection(
         segments,
