@@ -1,0 +1,138 @@
+//! Scenario files: exact round trips of every built-in scenario, and one precise
+//! message (key and problem) per kind of bad file.
+
+use fsapio_core::scenario::Scenario;
+use fsapio_core::ScenarioFileError;
+
+fn built_ins() -> Vec<Scenario> {
+    vec![
+        Scenario::paper(0, 1.0),
+        Scenario::paper(7, 1.0),
+        Scenario::paper(0, 0.0),
+        Scenario::antipodal(10, 200.0, 3, 1.0),
+        Scenario::crossing(5, 2, 1.0),
+        Scenario::forest(10, 40, 1),
+        Scenario::corridor(5, 200.0, 0, 1.0),
+    ]
+}
+
+#[test]
+fn every_built_in_scenario_round_trips_exactly() {
+    for scenario in built_ins() {
+        let text = scenario.to_toml();
+        let back = Scenario::from_toml(&text).unwrap_or_else(|e| panic!("{}: {e}\n{text}", scenario.name));
+        assert_eq!(back, scenario, "{}", scenario.name);
+        assert_eq!(back.to_toml(), text);
+    }
+}
+
+#[test]
+fn changed_parameters_and_odd_floats_round_trip() {
+    let mut s = Scenario::paper(3, 1.0);
+    for (name, value) in [
+        ("apf.k_r", 0.1 + 0.2),
+        ("sim.duration", 1e-7 + 20.0),
+        ("safety.max_neighbors", 6.0),
+        ("safety.per_snapshot", 1.0),
+        ("optimiser.population", 7.0),
+        ("metrics.conflict_distance", 1.0 / 3.0),
+    ] {
+        s.set_parameter(name, value).unwrap();
+    }
+    s.positions[0].x = -0.0;
+    s.velocities[1].y = 5e-324;
+    s.name = "quote \" and \\ back".into();
+    let back = Scenario::from_toml(&s.to_toml()).unwrap();
+    assert_eq!(back, s);
+    assert!(back.positions[0].x.is_sign_negative());
+}
+
+#[test]
+fn groups_that_are_not_trailing_own_goals_are_written_as_formations() {
+    let mut s = Scenario::forest(3, 0, 0);
+    s.groups.reverse();
+    let text = s.to_toml();
+    assert_eq!(text.matches("[[formations]]").count(), 3);
+    assert_eq!(Scenario::from_toml(&text).unwrap(), s);
+}
+
+const MINIMAL: &str = r#"
+name = "mini"
+[[drones]]
+position = [0.0, 0.0, 60.0]
+goal = [500.0, 0.0, 60.0]
+[[formations]]
+start = [0.0, 100.0, 60.0]
+goal = [500.0, 100.0, 60.0]
+slots = [[0, 0, 0], [-30, 30, 0]]
+[[obstacles]]
+center = [250, -200]
+radius = 20
+height = 200
+"#;
+
+#[test]
+fn a_hand_written_file_gets_defaults_and_formation_drones() {
+    let s = Scenario::from_toml(MINIMAL).unwrap();
+    assert_eq!(s.name, "mini");
+    assert_eq!(s.positions.len(), 3);
+    assert_eq!(s.positions[2].x, -30.0);
+    assert_eq!(s.positions[2].y, 130.0);
+    assert_eq!(s.velocities[1].x, 10.0);
+    assert_eq!(s.groups.len(), 2);
+    assert_eq!(s.groups[0].members, vec![1, 2]);
+    assert_eq!(s.groups[1].members, vec![0]);
+    assert_eq!(s.sim, Scenario::paper(0, 0.0).sim);
+}
+
+fn error(text: &str) -> String {
+    Scenario::from_toml(text).map_or_else(|e: ScenarioFileError| e.to_string(), |_| "accepted".into())
+}
+
+fn with(extra: &str) -> String {
+    format!("{MINIMAL}\n{extra}")
+}
+
+#[test]
+fn each_bad_file_gets_one_line_naming_the_key() {
+    let drone = "[[drones]]\nposition = [0.0, 0.0, 60.0]\ngoal = [1.0, 0.0, 60.0]\n";
+    let cases: Vec<(String, &str)> = vec![
+        (format!("colour = 1\n{MINIMAL}"), "colour: unknown key; expected one of format, name, drones, formations, obstacles, sim, safety, apf, metrics, optimiser"),
+        (with("[sim]\ndt = \"fast\""), "sim.dt: expected a number; got a string"),
+        (with("[sim]\ndt = -0.1"), "sim.dt: must be finite and > 0; got -0.1"),
+        (with("[sim]\ndt = nan"), "sim.dt: must be finite; got NaN"),
+        (with("[sim]\nstep = 1.0"), "sim.step: unknown key; expected one of dt, duration, v_max, a_max"),
+        (with("[safety]\ntheta1 = 0.8"), "safety.theta1: must be below safety.theta2; got theta1 = 0.8, theta2 = 0.7"),
+        (with("[safety]\ntheta2 = 1.5"), "safety.theta2: must be in [0, 1]; got 1.5"),
+        (with("[safety]\nmax_neighbors = 2.5"), "safety.max_neighbors: expected an integer; got a float"),
+        (with("[safety]\nper_snapshot = 1"), "safety.per_snapshot: expected a boolean; got an integer"),
+        (with("[apf]\nbeta = 2.0"), "apf.beta: must be in [0, 1] (k_a (1 − β s) must stay ≥ 0); got 2"),
+        (with("[optimiser]\npopulation = 2"), "optimiser.population: must be at least 3 (improved PIO keeps 3 pigeons in its landmark phase); got 2"),
+        (with("[[obstacles]]\ncenter = [0, 0]\nradius = -5\nheight = 10"), "obstacles[1].radius: must be > 0; got -5"),
+        (with("[[obstacles]]\ncenter = [0, 0, 0]\nradius = 5\nheight = 10"), "obstacles[1].center: expected an array of 2 numbers; got 3 elements"),
+        (with("[[obstacles]]\ncenter = [3, 0]\nradius = 5\nheight = 100"), "drones[0].position: drone 0 starts inside obstacles[1] (clearance -2.000 m ≤ body radius 1 m)"),
+        (with("[[drones]]\nposition = [0.5, 0.0, 60.0]\ngoal = [1, 1, 1]"), "drones[1].position: drone 1 starts 0.5 m from drone 0, closer than 2 body radii (2 m)"),
+        (with("[[drones]]\nposition = [0.0, 60.0]"), "drones[1].position: expected an array of 3 numbers; got 2 elements"),
+        (with("[[drones]]\nposition = [0.0, 9.0, 60.0]"), "drones[1]: has no goal and is in no formation (give it a goal, or list it in a formation's members)"),
+        (with("[[drones]]\nposition = [0.0, 9.0, 60.0]\nspeed = 3"), "drones[1].speed: unknown key; expected one of position, velocity, goal, cruise_speed"),
+        (with("[[formations]]\nstart = [0, -300, 60]\ngoal = [9, -300, 60]\nslots = [[0, 0, 0]]\nmembers = [7]"), "formations[1].members[0]: drone 7 does not exist; [[drones]] defines 1 (0 to 0)"),
+        (with("[[formations]]\nstart = [0, -300, 60]\ngoal = [9, -300, 60]\nslots = [[0, 0, 0]]\nmembers = [0]"), "formations[1].members[0]: drone 0 has its own goal; give it a goal or a formation, not both"),
+        (with("[[formations]]\nstart = [0, -300, 60]\ngoal = [9, -300, 60]\nslots = [[0, 0, 0]]\nmembers = [0, 1]"), "formations[1].members: has 2 drones but slots has 1; give one slot per member"),
+        (with("[[formations]]\nstart = [0, -300, 60]\ngoal = [9, -300, 60]\nslots = [[0, 0, 0]]\ncruise_speed = 0"), "formations[1].cruise_speed: must be > 0; got 0"),
+        (format!("name = \"a\"\nname = \"b\"\n{drone}"), "invalid TOML at line 2, column 1: duplicate key"),
+        ("format = 2\n".into(), "format: unsupported version 2; this fsapio reads version 1"),
+        ("name = \"x\"\n".into(), "the scenario has no drones (add [[drones]] or [[formations]])"),
+        ("name = 3\n".into(), "name: expected a string; got an integer"),
+        ("drones = 3\n".into(), "drones: expected an array of tables ([[drones]]); got an integer"),
+        ("[[drones]\n".into(), "invalid TOML at line 1, column 10: unclosed array table, expected `]`"),
+    ];
+    let mut failures = Vec::new();
+    for (text, expected) in &cases {
+        let got = error(text);
+        if got != *expected {
+            failures.push(format!("expected {expected:?}\n     got {got:?}"));
+        }
+        assert!(!got.contains('\n'), "{got:?}");
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
