@@ -7,6 +7,7 @@ names (:data:`PARAMETER_NAMES`: ``"sim.dt"``, ``"apf.k_r"``, ``"safety.theta2"``
 
 from __future__ import annotations
 
+import os
 from collections.abc import Mapping, Sequence
 from typing import Any
 
@@ -242,6 +243,19 @@ class Scenario:
                 f"unknown scenario {name!r}; the built-in scenarios are {', '.join(SCENARIO_NAMES)}"
             )
         return getattr(cls, name)(**options)
+
+    @classmethod
+    def load(cls, path: str | os.PathLike[str]) -> Scenario:
+        """Reads a scenario file (TOML; :func:`fsapio.scenario_file.load_scenario`)."""
+        from fsapio.scenario_file import load_scenario
+
+        return load_scenario(path)
+
+    def to_toml(self) -> str:
+        """The scenario as a scenario file (:func:`fsapio.scenario_file.dumps_scenario`)."""
+        from fsapio.scenario_file import dumps_scenario
+
+        return dumps_scenario(self)
 
     def with_parameters(self, parameters: Mapping[str, Any]) -> Scenario:
         """A copy with the given parameters (dotted names) changed; validated."""

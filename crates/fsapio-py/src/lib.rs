@@ -14,6 +14,7 @@ mod optimizers;
 mod pca;
 mod safety_model;
 mod scenario;
+mod scenario_file;
 mod simulator;
 mod zones;
 
@@ -28,6 +29,7 @@ fn _fsapio(m: &Bound<'_, PyModule>) -> PyResult<()> {
     pca::register(m)?;
     safety_model::register(m)?;
     scenario::register(m)?;
+    scenario_file::register(m)?;
     simulator::register(m)?;
     zones::register(m)?;
     Ok(())

@@ -1,0 +1,7 @@
+"""``python -m fsapio``: the command line (:mod:`fsapio.cli`)."""
+
+import sys
+
+from fsapio.cli import main
+
+sys.exit(main())

@@ -1,0 +1,101 @@
+"""The ``fsapio`` command line: ``run``, ``compare``, ``score``, ``scenarios``, ``show``.
+
+Each command lives in its own module of this package, which exposes
+``register(subparsers)``; the parser it adds sets ``func=handler`` with
+``handler(args) -> int`` (the exit status). A new command is one more module name in
+:data:`COMMAND_MODULES`.
+
+Exit status: 0 on success; 2 for a bad argument, a bad value or a bad input file (one
+line ``fsapio: error: ...`` on standard error, no traceback); 130 after Ctrl-C (the files
+already written stay: every file is written under a temporary name and renamed); 1 for
+an unexpected internal error (``FSAPIO_DEBUG=1`` shows its traceback).
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import os
+import sys
+from collections.abc import Sequence
+
+from fsapio._config_error import ConfigError
+from fsapio._fsapio import __version__
+
+#: The modules of :mod:`fsapio.cli` that add a command, in ``--help`` order.
+COMMAND_MODULES: tuple[str, ...] = ("run", "compare", "score", "scenarios")
+
+
+class UsageError(Exception):
+    """A bad command line (raised instead of argparse's print-usage-and-exit)."""
+
+
+class Parser(argparse.ArgumentParser):
+    """An ``ArgumentParser`` whose errors become :class:`UsageError` (one line, exit 2)."""
+
+    def error(self, message: str) -> None:  # type: ignore[override]
+        command = self.prog.removeprefix("fsapio").strip()
+        hint = f"fsapio {command} --help" if command else "fsapio --help"
+        raise UsageError(f"{message} (see {hint})")
+
+
+def build_parser() -> Parser:
+    """The parser of every command."""
+    parser = Parser(
+        prog="fsapio",
+        description="Safety-assessment-driven collision avoidance for drone formations "
+        "(FSA-PIO): simulate scenarios, compare controllers, score recorded flights.",
+        epilog="SCENARIO is a built-in name (fsapio scenarios) or a scenario file "
+        "(TOML, docs/scenario-format.md). Exit status: 0 ok, 2 bad input, 130 interrupted.",
+    )
+    parser.add_argument("--version", action="version", version=f"fsapio {__version__}")
+    subparsers = parser.add_subparsers(title="commands", metavar="COMMAND", parser_class=Parser)
+    for name in COMMAND_MODULES:
+        importlib.import_module(f"fsapio.cli.{name}").register(subparsers)
+    return parser
+
+
+def _fail(message: str, status: int) -> int:
+    print(f"fsapio: {message}", file=sys.stderr)
+    return status
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Runs the command line (``argv`` without the program name; default
+    ``sys.argv[1:]``) and returns the exit status."""
+    parser = build_parser()
+    try:
+        args = parser.parse_args(argv)
+    except UsageError as error:
+        return _fail(f"error: {error}", 2)
+    except SystemExit as done:  # --help, --version
+        return int(done.code or 0)
+    if not hasattr(args, "func"):
+        parser.print_help(sys.stderr)
+        return 2
+    try:
+        return int(args.func(args))
+    except KeyboardInterrupt:
+        return _fail("interrupted; the files already written are kept", 130)
+    except UsageError as error:
+        return _fail(f"error: {error}", 2)
+    except BrokenPipeError:  # e.g. `fsapio show paper | head`
+        return 0
+    except (ConfigError, ValueError, TypeError, OSError) as error:
+        if os.environ.get("FSAPIO_DEBUG"):
+            raise
+        return _fail(f"error: {_one_line(error)}", 2)
+    except Exception as error:
+        if os.environ.get("FSAPIO_DEBUG"):
+            raise
+        return _fail(
+            f"internal error: {type(error).__name__}: {_one_line(error)} "
+            "(please report it; FSAPIO_DEBUG=1 shows the traceback)",
+            1,
+        )
+
+
+def _one_line(error: BaseException) -> str:
+    if isinstance(error, OSError) and error.filename is not None and error.strerror:
+        return f"{error.filename}: {error.strerror}"
+    return " ".join(str(error).split()) or type(error).__name__

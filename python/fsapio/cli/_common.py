@@ -1,0 +1,116 @@
+"""What the commands share: SCENARIO resolution, argument types, output files."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import re
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+from fsapio._atomic import atomic_open
+from fsapio.scenario import SCENARIO_NAMES, Scenario
+
+
+def non_negative_int(text: str) -> int:
+    """argparse type: a whole number ≥ 0."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number >= 0; got {text!r}") from None
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"must be >= 0; got {value}")
+    return value
+
+
+def positive_int(text: str) -> int:
+    """argparse type: a whole number ≥ 1."""
+    value = non_negative_int(text)
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be >= 1; got {value}")
+    return value
+
+
+def positive_float(text: str) -> float:
+    """argparse type: a finite number > 0."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number; got {text!r}") from None
+    if not (math.isfinite(value) and value > 0):
+        raise argparse.ArgumentTypeError(f"must be finite and > 0; got {text}")
+    return value
+
+
+def add_scenario_argument(parser: argparse.ArgumentParser) -> None:
+    """The positional SCENARIO."""
+    parser.add_argument(
+        "scenario",
+        metavar="SCENARIO",
+        help=f"a built-in scenario ({', '.join(SCENARIO_NAMES)}) or a scenario file (.toml)",
+    )
+
+
+def resolve_scenario(spec: str, seed: int) -> tuple[Scenario, bool]:
+    """``(scenario, built_in)``: a built-in name is built with ``seed`` (its Monte-Carlo
+    instance); anything else is read as a scenario file (whose geometry is fixed)."""
+    if spec in SCENARIO_NAMES:
+        return Scenario.named(spec, seed=seed), True
+    path = Path(spec)
+    if not path.exists() and path.suffix.lower() != ".toml":
+        raise ValueError(
+            f"unknown scenario {spec!r}: neither a built-in ({', '.join(SCENARIO_NAMES)}) "
+            "nor an existing file"
+        )
+    from fsapio.scenario_file import load_scenario
+
+    return load_scenario(path), False
+
+
+def slug(text: str) -> str:
+    """``text`` made safe as a file name (letters, digits, ``.``, ``_``, ``-``)."""
+    return re.sub(r"[^A-Za-z0-9._-]+", "_", text).strip("._") or "scenario"
+
+
+def json_ready(value: Any) -> Any:
+    """Non-finite floats become ``null`` (JSON has no NaN or infinity)."""
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    if isinstance(value, Mapping):
+        return {k: json_ready(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [json_ready(v) for v in value]
+    return value
+
+
+def write_json(path: Path, data: Any) -> Path:
+    """Writes ``data`` as indented JSON, atomically (floats round-trip exactly)."""
+    with atomic_open(path) as handle:
+        handle.write(json.dumps(json_ready(data), indent=2, allow_nan=False) + "\n")
+    return path
+
+
+def write_text(path: Path, text: str) -> Path:
+    """Writes ``text`` atomically."""
+    with atomic_open(path) as handle:
+        handle.write(text)
+    return path
+
+
+def format_value(value: float) -> str:
+    """A metric for the terminal: 4 significant digits, integers as integers."""
+    if not math.isfinite(value):
+        return str(value)
+    if value == int(value) and abs(value) < 1e12:
+        return str(int(value))
+    return f"{value:.4g}"
+
+
+def plots_module() -> Any:
+    """:mod:`fsapio.plots`, imported only when figures are written (matplotlib is slow
+    to import)."""
+    import fsapio.plots
+
+    return fsapio.plots

@@ -1,0 +1,250 @@
+"""``fsapio score``: the safety assessment applied to recorded flights.
+
+Reads a flight log (:mod:`fsapio.flight_log`: the CSV layout of ``fsapio run``),
+computes the eight indicators, the safety score and the zone of every drone at every
+timestamp with :func:`fsapio.evaluate`, on a minimal scenario built from the log: the
+log's drones, no obstacles, each drone's last position as its goal, the paper's
+parameters with ``safety.perception_radius``, ``safety.theta1`` and ``safety.theta2``
+from the options.
+
+The frozen frame: ``--model MODEL.json`` (a :class:`fsapio.SafetyModel`, e.g. the
+``safety_model.json`` of ``fsapio run`` on a scenario without obstacles: 8 features);
+otherwise it is fitted on the log itself, on the indicator rows of every drone at every
+timestamp (variance threshold 0.9), and written to ``safety_model.json`` so that other
+logs can be scored in the same frame.
+
+A drone absent at some timestamps is scored only where present (the indicators of a
+timestamp are computed among the drones present at it). Writes into ``--out`` (default
+``out/<log name>-scores``): ``scores.csv`` (``t,id,score,zone`` and the 8 indicators,
+one row per drone present per timestamp), ``safety_model.json``, ``metrics.json``
+(only when every drone is present at every timestamp: the metrics of SPEC.md §6 over
+the log; arrival and formation error then refer to the last positions) and the
+timeline figures of :func:`fsapio.plots.save_score_figures`.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import itertools
+import sys
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from fsapio._atomic import atomic_open
+from fsapio._config_error import ConfigError
+from fsapio.cli._common import plots_module, positive_float, slug, write_json, write_text
+from fsapio.cli.run import ZONE_NAMES
+from fsapio.flight_log import FlightLog, read_flight_log
+from fsapio.indicators import INDICATOR_NAMES
+from fsapio.safety import SafetyModel
+from fsapio.scenario import Scenario
+from fsapio.simulation import SimResult, evaluate
+
+
+def unit_interval(text: str) -> float:
+    """argparse type: a number in [0, 1]."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number; got {text!r}") from None
+    if not 0.0 <= value <= 1.0:
+        raise argparse.ArgumentTypeError(f"must be in [0, 1]; got {text}")
+    return value
+
+
+def register(subparsers: Any) -> None:
+    """Adds ``score``."""
+    parser = subparsers.add_parser(
+        "score",
+        help="score the safety of recorded trajectories (a flight log CSV)",
+        description="Compute the indicators, safety scores and zones of every drone at "
+        "every timestamp of a flight log (CSV with a header: t,id,x,y,z required; "
+        "vx,vy,vz optional, else derived by finite differences).",
+        epilog="Files written: scores.csv, safety_model.json, metrics.json (complete logs), "
+        "figures scores, zones, separation.",
+    )
+    parser.add_argument("log", metavar="LOG.csv", type=Path, help="the flight log")
+    parser.add_argument(
+        "--perception-radius",
+        type=positive_float,
+        default=300.0,
+        metavar="R",
+        help="perception radius R of the indicators, m (default 300)",
+    )
+    parser.add_argument(
+        "--model",
+        type=Path,
+        metavar="MODEL.json",
+        help="score in this frozen frame (default: fit one on the log)",
+    )
+    parser.add_argument("--theta1", type=unit_interval, default=0.3, help="default 0.3")
+    parser.add_argument("--theta2", type=unit_interval, default=0.7, help="default 0.7")
+    parser.add_argument("--out", type=Path, metavar="DIR", help="default out/<log name>-scores")
+    parser.add_argument(
+        "--format", choices=("png", "svg"), default="png", help="figure format (default png)"
+    )
+    parser.add_argument("--no-figures", action="store_true", help="data files only")
+    parser.add_argument("--quiet", action="store_true", help="no summary")
+    parser.set_defaults(func=handle)
+
+
+def load_model(path: Path) -> SafetyModel:
+    """A SafetyModel JSON; any problem is a ConfigError naming the file."""
+    try:
+        text = path.read_text(encoding="utf-8")
+    except OSError as error:
+        raise ConfigError(str(path), None, error.strerror or str(error)) from None
+    try:
+        model = SafetyModel.from_json(text)
+    except ValueError as error:
+        raise ConfigError(str(path), None, " ".join(str(error).split())) from None
+    if model.n_features != len(INDICATOR_NAMES):
+        raise ConfigError(
+            str(path),
+            "n_features",
+            f"the model has {model.n_features} features; a flight log without obstacles "
+            f"has {len(INDICATOR_NAMES)} (fit the model on a scenario without obstacles)",
+        )
+    return model
+
+
+def log_scenario(
+    log: FlightLog, columns: np.ndarray, rows: np.ndarray, parameters: dict[str, float]
+) -> Scenario:
+    """The minimal scenario of drones ``columns`` over timestamps ``rows``."""
+    positions = log.positions[rows][:, columns]
+    span = float(log.times[rows[-1]] - log.times[rows[0]])
+    return Scenario(
+        positions[0],
+        log.velocities[rows[0]][:, columns],
+        goals=positions[-1],
+        parameters={**parameters, "sim.duration": span if span > 0 else 1.0},
+        name=Path(log.source).stem,
+    )
+
+
+def segments(present: np.ndarray) -> list[np.ndarray]:
+    """Runs of consecutive timestamps with the same drones present (indices)."""
+    change = np.flatnonzero((present[1:] != present[:-1]).any(axis=1)) + 1
+    bounds = [0, *change.tolist(), len(present)]
+    return [np.arange(a, b) for a, b in itertools.pairwise(bounds)]
+
+
+def score_log(
+    log: FlightLog, parameters: dict[str, float], model: SafetyModel | None
+) -> tuple[SimResult, SafetyModel]:
+    """Scores every drone present at every timestamp; absent entries are NaN (score,
+    indicators, positions) and -1 (zone). Returns the result and the frame used."""
+    t, n = log.present.shape
+    m = len(INDICATOR_NAMES)
+    parts = []
+    placeholder = model or SafetyModel.fit(np.vstack([np.zeros(m), np.eye(m)]))
+    for rows in segments(log.present):
+        columns = np.flatnonzero(log.present[rows[0]])
+        scenario = log_scenario(log, columns, rows, parameters)
+        positions = log.positions[rows][:, columns]
+        velocities = log.velocities[rows][:, columns]
+        first = evaluate(scenario, log.times[rows], positions, velocities, placeholder)
+        parts.append((rows, columns, scenario, positions, velocities, first))
+    if model is None:
+        pooled = np.concatenate([p[-1].indicators.reshape(-1, m) for p in parts])
+        model = SafetyModel.fit(pooled, parameters.get("safety.variance_threshold", 0.9))
+        parts = [(*p[:5], evaluate(p[2], log.times[p[0]], p[3], p[4], model)) for p in parts]
+    if len(parts) == 1 and log.complete:
+        return parts[0][-1], model
+    arrays = {
+        "times": log.times,
+        "positions": log.positions,
+        "velocities": log.velocities,
+        "scores": np.full((t, n), np.nan),
+        "zones": np.full((t, n), -1, dtype=np.int8),
+        "indicators": np.full((t, n, m), np.nan),
+    }
+    for rows, columns, _, _, _, result in parts:
+        grid = np.ix_(rows, columns)
+        arrays["scores"][grid] = result.scores
+        arrays["zones"][grid] = result.zones
+        arrays["indicators"][grid] = result.indicators
+    first_seen = log.present.argmax(axis=0)
+    last_seen = t - 1 - log.present[::-1].argmax(axis=0)
+    everyone = Scenario(
+        log.positions[first_seen, np.arange(n)],
+        log.velocities[first_seen, np.arange(n)],
+        goals=log.positions[last_seen, np.arange(n)],
+        parameters=parameters,
+        name=Path(log.source).stem,
+    )
+    return SimResult(arrays, {}, model, everyone, "external", 0, 1), model
+
+
+def write_scores_csv(log: FlightLog, result: SimResult, path: Path) -> Path:
+    """``t,id,score,zone`` + the 8 indicators, one row per drone present per timestamp."""
+    with atomic_open(path) as handle:
+        writer = csv.writer(handle, lineterminator="\n")
+        writer.writerow(["t", "id", "score", "zone", *INDICATOR_NAMES])
+        for k, time in enumerate(log.times.tolist()):
+            for i in np.flatnonzero(log.present[k]).tolist():
+                writer.writerow(
+                    [
+                        time,
+                        log.ids[i],
+                        float(result.scores[k, i]),
+                        ZONE_NAMES[int(result.zones[k, i])],
+                        *result.indicators[k, i, : len(INDICATOR_NAMES)].tolist(),
+                    ]
+                )
+    return path
+
+
+def handle(args: argparse.Namespace) -> int:
+    """Runs ``fsapio score``."""
+    if args.theta1 >= args.theta2:
+        raise ValueError(f"--theta1 ({args.theta1}) must be below --theta2 ({args.theta2})")
+    log = read_flight_log(args.log)
+    if log.skipped_rows:
+        print(
+            f"fsapio: warning: {args.log}: skipped {log.skipped_rows} rows with an empty, "
+            "NaN or infinite number",
+            file=sys.stderr,
+        )
+    model = load_model(args.model) if args.model is not None else None
+    parameters = {
+        "safety.perception_radius": args.perception_radius,
+        "safety.theta1": args.theta1,
+        "safety.theta2": args.theta2,
+    }
+    result, model = score_log(log, parameters, model)
+    out = args.out or Path("out") / f"{slug(args.log.stem)}-scores"
+    out.mkdir(parents=True, exist_ok=True)
+    written = [
+        write_scores_csv(log, result, out / "scores.csv"),
+        write_text(out / "safety_model.json", model.to_json() + "\n"),
+    ]
+    if log.complete:
+        written.append(
+            write_json(out / "metrics.json", {"log": str(args.log), **{"metrics": result.metrics}})
+        )
+    if not args.no_figures:
+        written += plots_module().save_score_figures(result, out, fmt=args.format)
+    if not args.quiet:
+        scored = int(log.present.sum())
+        zones = result.zones[log.present]
+        shares = ", ".join(
+            f"{name} {np.mean(zones == code):.1%}" for code, name in enumerate(ZONE_NAMES)
+        )
+        print(
+            f"{args.log}: {len(log.ids)} drones, {len(log.times)} timestamps, "
+            f"{scored} drone-steps scored"
+            + (" (velocities derived from positions)" if log.derived_velocities else "")
+        )
+        if log.duplicate_rows:
+            print(f"  {log.duplicate_rows} duplicate rows dropped")
+        if not log.complete:
+            print(f"  {log.present.size - scored} drone-steps absent (not scored)")
+        print(f"  zones: {shares}")
+        print(f"  frame: {'--model ' + str(args.model) if args.model else 'fitted on the log'}")
+        print(f"wrote {len(written)} files to {out}/: {', '.join(p.name for p in written)}")
+    return 0
