@@ -119,7 +119,7 @@ def log_scenario(
     span = float(log.times[rows[-1]] - log.times[rows[0]])
     return Scenario(
         positions[0],
-        log.velocities[rows[0]][:, columns],
+        log.velocities[rows[0]][columns],
         goals=positions[-1],
         parameters={**parameters, "sim.duration": span if span > 0 else 1.0},
         name=Path(log.source).stem,
