@@ -13,6 +13,9 @@ from typing import Any
 from fsapio._atomic import atomic_open
 from fsapio.scenario import SCENARIO_NAMES, Scenario
 
+#: The figure formats of ``--format``.
+FIGURE_FORMATS: tuple[str, ...] = ("png", "svg")
+
 
 def non_negative_int(text: str) -> int:
     """argparse type: a whole number ≥ 0."""
@@ -42,6 +45,35 @@ def positive_float(text: str) -> float:
     if not (math.isfinite(value) and value > 0):
         raise argparse.ArgumentTypeError(f"must be finite and > 0; got {text}")
     return value
+
+
+def controller_name(text: str) -> str:
+    """argparse type: one of :data:`fsapio.CONTROLLER_NAMES`."""
+    from fsapio.simulation import CONTROLLER_NAMES
+
+    if text not in CONTROLLER_NAMES:
+        raise argparse.ArgumentTypeError(
+            f"unknown controller {text!r}; the controllers are {', '.join(CONTROLLER_NAMES)}"
+        )
+    return text
+
+
+def figure_format(text: str) -> str:
+    """argparse type: ``png`` or ``svg``."""
+    if text not in FIGURE_FORMATS:
+        raise argparse.ArgumentTypeError(f"expected png or svg; got {text!r}")
+    return text
+
+
+def add_format_argument(parser: argparse.ArgumentParser) -> None:
+    """``--format png|svg``."""
+    parser.add_argument(
+        "--format",
+        type=figure_format,
+        default="png",
+        metavar="png|svg",
+        help="figure format (default png)",
+    )
 
 
 def add_scenario_argument(parser: argparse.ArgumentParser) -> None:

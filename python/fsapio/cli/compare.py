@@ -17,6 +17,7 @@ from typing import Any
 
 from fsapio._progress import progress
 from fsapio.cli._common import (
+    add_format_argument,
     add_scenario_argument,
     non_negative_int,
     plots_module,
@@ -71,9 +72,7 @@ def register(subparsers: Any) -> None:
     parser.add_argument(
         "--out", type=Path, metavar="DIR", help="default out/<scenario>-compare-seed<S>"
     )
-    parser.add_argument(
-        "--format", choices=("png", "svg"), default="png", help="chart format (default png)"
-    )
+    add_format_argument(parser)
     parser.add_argument("--no-figures", action="store_true", help="tables only")
     parser.add_argument("--quiet", action="store_true", help="no progress bar, no table")
     parser.set_defaults(func=handle)

@@ -32,7 +32,9 @@ from typing import Any
 from fsapio._atomic import atomic_open
 from fsapio._progress import progress
 from fsapio.cli._common import (
+    add_format_argument,
     add_scenario_argument,
+    controller_name,
     format_value,
     non_negative_int,
     plots_module,
@@ -80,7 +82,7 @@ def register(subparsers: Any) -> None:
     parser.add_argument(
         "--controller",
         default=DEFAULT_CONTROLLER,
-        choices=CONTROLLER_NAMES,
+        type=controller_name,
         metavar="NAME",
         help=f"one of {', '.join(CONTROLLER_NAMES)} (default {DEFAULT_CONTROLLER})",
     )
@@ -101,9 +103,7 @@ def register(subparsers: Any) -> None:
         help="output directory (default out/<scenario>-<controller>-seed<S>)",
     )
     parser.add_argument("--animate", action="store_true", help="also write an animation")
-    parser.add_argument(
-        "--format", choices=("png", "svg"), default="png", help="figure format (default png)"
-    )
+    add_format_argument(parser)
     parser.add_argument(
         "--no-figures", action="store_true", help="write the data files only (faster)"
     )

@@ -35,7 +35,14 @@ import numpy as np
 
 from fsapio._atomic import atomic_open
 from fsapio._config_error import ConfigError
-from fsapio.cli._common import plots_module, positive_float, slug, write_json, write_text
+from fsapio.cli._common import (
+    add_format_argument,
+    plots_module,
+    positive_float,
+    slug,
+    write_json,
+    write_text,
+)
 from fsapio.cli.run import ZONE_NAMES
 from fsapio.flight_log import FlightLog, read_flight_log
 from fsapio.indicators import INDICATOR_NAMES
@@ -83,9 +90,7 @@ def register(subparsers: Any) -> None:
     parser.add_argument("--theta1", type=unit_interval, default=0.3, help="default 0.3")
     parser.add_argument("--theta2", type=unit_interval, default=0.7, help="default 0.7")
     parser.add_argument("--out", type=Path, metavar="DIR", help="default out/<log name>-scores")
-    parser.add_argument(
-        "--format", choices=("png", "svg"), default="png", help="figure format (default png)"
-    )
+    add_format_argument(parser)
     parser.add_argument("--no-figures", action="store_true", help="data files only")
     parser.add_argument("--quiet", action="store_true", help="no summary")
     parser.set_defaults(func=handle)
