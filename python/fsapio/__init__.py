@@ -12,6 +12,7 @@ look-ahead cost :func:`lookahead_cost`.
 Units throughout: metres, seconds, m/s.
 """
 
+from fsapio import scenario_file
 from fsapio._config_error import ConfigError
 from fsapio._fsapio import InternalError, __version__
 from fsapio.comparison import TABLE3_METRICS, Comparison, compare
@@ -52,6 +53,7 @@ __all__ = [
     "pca_score",
     "pio_minimize",
     "pso_minimize",
+    "scenario_file",
     "simulate",
     "zones",
 ]
