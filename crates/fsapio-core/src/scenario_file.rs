@@ -553,7 +553,11 @@ fn syntax_error(text: &str, error: &toml::de::Error) -> ScenarioFileError {
     let message = error.message().trim().replace('\n', " ");
     let problem = match error.span() {
         Some(span) => {
-            let before = &text[..span.start.min(text.len())];
+            let mut start = span.start.min(text.len());
+            while !text.is_char_boundary(start) {
+                start -= 1;
+            }
+            let before = &text[..start];
             let line = before.matches('\n').count() + 1;
             let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
             format!("invalid TOML at line {line}, column {column}: {message}")

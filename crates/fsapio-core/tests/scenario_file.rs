@@ -136,3 +136,53 @@ fn each_bad_file_gets_one_line_naming_the_key() {
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
+
+mod properties {
+    //! Fuzz-style properties: any f64 bits round-trip through the file, and no input
+    //! text — arbitrary, or a valid file with one byte changed — makes the reader panic.
+
+    use super::*;
+    use proptest::prelude::*;
+
+    fn finite() -> impl Strategy<Value = f64> {
+        any::<f64>().prop_filter("finite", |x| x.is_finite())
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 64, ..ProptestConfig::default() })]
+
+        #[test]
+        fn any_finite_coordinates_round_trip_bit_for_bit(
+            x in finite(), y in finite(), z in finite(), vx in finite(), goal in finite(),
+            k_r in 0.0..1e300f64,
+        ) {
+            let mut s = Scenario::forest(2, 0, 0);
+            s.positions[0] = fsapio_core::Vector::new(x, y, z);
+            s.groups[0].start = s.positions[0];
+            s.groups[0].goal.x = goal;
+            s.velocities[1].x = vx;
+            s.apf.k_r = k_r;
+            let back = Scenario::from_toml(&s.to_toml());
+            prop_assert!(back.is_ok(), "{:?}", back);
+            let back = back.unwrap();
+            prop_assert_eq!(back.positions[0].x.to_bits(), x.to_bits());
+            prop_assert_eq!(back, s);
+        }
+
+        #[test]
+        fn arbitrary_text_never_panics(text in ".{0,200}") {
+            let _ = Scenario::from_toml(&text);
+        }
+
+        #[test]
+        fn a_changed_byte_of_a_valid_file_never_panics(at in 0usize..4000, byte in any::<u8>()) {
+            let mut bytes = Scenario::paper(0, 1.0).to_toml().into_bytes();
+            let at = at % bytes.len();
+            bytes[at] = byte;
+            let text = String::from_utf8_lossy(&bytes);
+            if let Err(e) = Scenario::from_toml(&text) {
+                prop_assert!(!e.to_string().contains('\n'));
+            }
+        }
+    }
+}
