@@ -12,6 +12,7 @@ from matplotlib.ticker import MaxNLocator
 from fsapio._figure_common import (
     COLLISION_COLOR,
     CONFLICT_COLOR,
+    VIEW_3D_FIGSIZE,
     axes_for,
     check_result,
     drawn_drones,
@@ -20,8 +21,11 @@ from fsapio._figure_common import (
     subset_note,
     title,
 )
-from fsapio.proximity import find_collisions, find_conflicts
+from fsapio.proximity import find_conflicts_and_collisions
 from fsapio.simulation import SimResult
+
+# Up to this many conflict (or collision) markers are drawn full size.
+_FEW_EVENTS = 100
 
 
 # ---------------------------------------------------------------- spatial views
@@ -31,7 +35,7 @@ def plot_top_view(result: SimResult, ax: Axes | None = None) -> Axes:
     points where a pair entered conflict (orange ×) or collision (red ✖) — the
     pair's midpoint, or the drone for a cylinder (:func:`fsapio.proximity.find_conflicts`)."""
     result = check_result(result)
-    ax = axes_for(ax)
+    ax = axes_for(ax, figsize=top_view_size(result))
     positions = result.positions
     drones, steps = drawn_drones(positions.shape[1]), drawn_steps(len(positions))
     for k, cyl in enumerate(result.scenario.obstacles):
@@ -74,27 +78,22 @@ def plot_top_view(result: SimResult, ax: Axes | None = None) -> Axes:
         zorder=3,
         label="goal",
     )
-    conflicts, collisions = find_conflicts(result), find_collisions(result)
-    ax.scatter(
-        *conflicts.position[:, :2].T,
-        s=60,
-        marker="X",
-        color=CONFLICT_COLOR,
-        edgecolor="black",
-        linewidth=0.5,
-        zorder=4,
-        label=f"conflict entry ({len(conflicts)})",
-    )
-    ax.scatter(
-        *collisions.position[:, :2].T,
-        s=110,
-        marker="X",
-        color=COLLISION_COLOR,
-        edgecolor="black",
-        linewidth=0.8,
-        zorder=5,
-        label=f"collision entry ({len(collisions)})",
-    )
+    conflicts, collisions = find_conflicts_and_collisions(result)
+    for events, size, color, zorder, what in (
+        (conflicts, 60.0, CONFLICT_COLOR, 4, "conflict"),
+        (collisions, 110.0, COLLISION_COLOR, 5, "collision"),
+    ):
+        crowd = len(events) > _FEW_EVENTS  # many markers: smaller, no edges
+        ax.scatter(
+            *events.position[:, :2].T,
+            s=size * np.sqrt(_FEW_EVENTS / len(events)) if crowd else size,
+            marker="X",
+            color=color,
+            edgecolor="none" if crowd else "black",
+            linewidth=0.6,
+            zorder=zorder,
+            label=f"{what} entry ({len(events)})",
+        )
     ax.set_aspect("equal", adjustable="datalim")
     ax.autoscale_view()
     ax.set_xlabel("x (m)")
@@ -132,7 +131,7 @@ def plot_3d(result: SimResult, ax: Axes | None = None) -> Axes:
     from mpl_toolkits.mplot3d.art3d import Line3DCollection
 
     result = check_result(result)
-    ax = axes_for(ax, projection="3d")
+    ax = axes_for(ax, projection="3d", figsize=VIEW_3D_FIGSIZE)
     positions = result.positions
     drones, steps = drawn_drones(positions.shape[1]), drawn_steps(len(positions))
     for k, cyl in enumerate(result.scenario.obstacles):
