@@ -194,11 +194,20 @@ def test_compare_a_scenario_file(tmp_path: Path) -> None:
 
 def test_score_on_runs_csv_gives_the_scores_the_run_recorded(tmp_path: Path) -> None:
     run = tmp_path / "run"
-    ok("run", "crossing", "--duration", "20", "--out", run, "--no-figures", "--quiet")
+    ok("run", "paper", "--duration", "20", "--out", run, "--no-figures", "--quiet")
     recorded = fsapio.load(run / "trajectory.npz")
     out = tmp_path / "scores"
-    stdout = ok("score", run / "trajectory.csv", "--model", run / "safety_model.json", "--out", out)
-    assert "10 drones" in stdout
+    stdout = ok(
+        "score",
+        run / "trajectory.csv",
+        "--scenario",
+        run / "scenario.toml",
+        "--model",
+        run / "safety_model.json",
+        "--out",
+        out,
+    )
+    assert "8 drones" in stdout
     rows = read_csv(out / "scores.csv")
     t, n = recorded.scores.shape
     assert len(rows) == t * n
@@ -207,11 +216,20 @@ def test_score_on_runs_csv_gives_the_scores_the_run_recorded(tmp_path: Path) -> 
     zones = [r["zone"] for r in rows]
     names = np.array(["safe", "alert", "high-risk"])
     assert zones == names[recorded.zones.ravel()].tolist()
-    indicators = np.array([[float(r[name]) for name in fsapio.INDICATOR_NAMES] for r in rows])
+    columns = [*fsapio.INDICATOR_NAMES, *fsapio.OBSTACLE_INDICATOR_NAMES]
+    indicators = np.array([[float(r[name]) for name in columns] for r in rows])
     np.testing.assert_array_equal(indicators.reshape(t, n, -1), recorded.indicators)
     metrics = json.loads((out / "metrics.json").read_text())["metrics"]
     assert metrics["min_separation"] == recorded.metrics["min_separation"]
     assert png_size(out / "scores.png") == (900, 450)
+    # without the cylinders the model's 10 features do not fit the log's 8
+    done = fsapio_cli("score", run / "trajectory.csv", "--model", run / "safety_model.json")
+    assert (done.returncode, done.stderr) == (
+        2,
+        f"fsapio: error: {run / 'safety_model.json'}: n_features: the model has 10 features; "
+        "the indicator rows of this log have 8 (give --scenario with the cylinders the model "
+        "was fitted with)\n",
+    )
 
 
 def test_score_without_velocities_fits_its_own_frame(tmp_path: Path) -> None:
@@ -324,7 +342,7 @@ BAD_ARGUMENTS = [
         "compare --help)",
     ),
     (["score", "missing.csv"], "missing.csv: No such file or directory"),
-    (["score", "log.csv", "--theta1", "0.8"], "--theta1 (0.8) must be below --theta2 (0.7)"),
+    (["score", "log.csv", "--theta1", "0.8"], "theta1 (0.8) must be below theta2 (0.7)"),
     (
         ["score", "log.csv", "--perception-radius", "-3"],
         "argument --perception-radius: must be finite and > 0; got -3 (see fsapio score --help)",

@@ -3,19 +3,22 @@
 Reads a flight log (:mod:`fsapio.flight_log`: the CSV layout of ``fsapio run``),
 computes the eight indicators, the safety score and the zone of every drone at every
 timestamp with :func:`fsapio.evaluate`, on a minimal scenario built from the log: the
-log's drones, no obstacles, each drone's last position as its goal, the paper's
-parameters with ``safety.perception_radius``, ``safety.theta1`` and ``safety.theta2``
-from the options.
+log's drones, each drone's last position as its goal, no obstacles and the paper's
+parameters — or, with ``--scenario SCENARIO``, that scenario's cylinders (two more
+indicator columns) and parameters — with ``safety.perception_radius``,
+``safety.theta1`` and ``safety.theta2`` from the options when given.
 
 The frozen frame: ``--model MODEL.json`` (a :class:`fsapio.SafetyModel`, e.g. the
-``safety_model.json`` of ``fsapio run`` on a scenario without obstacles: 8 features);
+``safety_model.json`` of ``fsapio run``; 8 features, or 10 with ``--scenario`` of a
+scenario with cylinders: ``fsapio score DIR/trajectory.csv --scenario DIR/scenario.toml
+--model DIR/safety_model.json`` reproduces the scores of the run in ``DIR``);
 otherwise it is fitted on the log itself, on the indicator rows of every drone at every
 timestamp (variance threshold 0.9), and written to ``safety_model.json`` so that other
 logs can be scored in the same frame.
 
 A drone absent at some timestamps is scored only where present (the indicators of a
 timestamp are computed among the drones present at it). Writes into ``--out`` (default
-``out/<log name>-scores``): ``scores.csv`` (``t,id,score,zone`` and the 8 indicators,
+``out/<log name>-scores``): ``scores.csv`` (``t,id,score,zone`` and the indicators,
 one row per drone present per timestamp), ``safety_model.json``, ``metrics.json``
 (only when every drone is present at every timestamp: the metrics of SPEC.md §6 over
 the log; arrival and formation error then refer to the last positions) and the
@@ -39,13 +42,15 @@ from fsapio.cli._common import (
     add_format_argument,
     plots_module,
     positive_float,
+    resolve_scenario,
     slug,
     write_json,
     write_text,
 )
 from fsapio.cli.run import ZONE_NAMES
 from fsapio.flight_log import FlightLog, read_flight_log
-from fsapio.indicators import INDICATOR_NAMES
+from fsapio.indicators import INDICATOR_NAMES, OBSTACLE_INDICATOR_NAMES
+from fsapio.obstacles import Cylinder
 from fsapio.safety import SafetyModel
 from fsapio.scenario import Scenario
 from fsapio.simulation import SimResult, evaluate
@@ -75,11 +80,15 @@ def register(subparsers: Any) -> None:
     )
     parser.add_argument("log", metavar="LOG.csv", type=Path, help="the flight log")
     parser.add_argument(
+        "--scenario",
+        metavar="SCENARIO",
+        help="take the cylinders and parameters from this scenario (built-in or file)",
+    )
+    parser.add_argument(
         "--perception-radius",
         type=positive_float,
-        default=300.0,
         metavar="R",
-        help="perception radius R of the indicators, m (default 300)",
+        help="perception radius R of the indicators, m (default 300, or the scenario's)",
     )
     parser.add_argument(
         "--model",
@@ -87,8 +96,12 @@ def register(subparsers: Any) -> None:
         metavar="MODEL.json",
         help="score in this frozen frame (default: fit one on the log)",
     )
-    parser.add_argument("--theta1", type=unit_interval, default=0.3, help="default 0.3")
-    parser.add_argument("--theta2", type=unit_interval, default=0.7, help="default 0.7")
+    parser.add_argument(
+        "--theta1", type=unit_interval, help="safe zone threshold (default 0.3, or the scenario's)"
+    )
+    parser.add_argument(
+        "--theta2", type=unit_interval, help="high-risk threshold (default 0.7, or the scenario's)"
+    )
     parser.add_argument("--out", type=Path, metavar="DIR", help="default out/<log name>-scores")
     add_format_argument(parser)
     parser.add_argument("--no-figures", action="store_true", help="data files only")
@@ -96,7 +109,7 @@ def register(subparsers: Any) -> None:
     parser.set_defaults(func=handle)
 
 
-def load_model(path: Path) -> SafetyModel:
+def load_model(path: Path, n_features: int) -> SafetyModel:
     """A SafetyModel JSON; any problem is a ConfigError naming the file."""
     try:
         text = path.read_text(encoding="utf-8")
@@ -106,18 +119,27 @@ def load_model(path: Path) -> SafetyModel:
         model = SafetyModel.from_json(text)
     except ValueError as error:
         raise ConfigError(str(path), None, " ".join(str(error).split())) from None
-    if model.n_features != len(INDICATOR_NAMES):
+    if model.n_features != n_features:
+        hint = (
+            "give --scenario with the cylinders the model was fitted with"
+            if n_features == len(INDICATOR_NAMES)
+            else "fit the model on a scenario with obstacles"
+        )
         raise ConfigError(
             str(path),
             "n_features",
-            f"the model has {model.n_features} features; a flight log without obstacles "
-            f"has {len(INDICATOR_NAMES)} (fit the model on a scenario without obstacles)",
+            f"the model has {model.n_features} features; the indicator rows of this log "
+            f"have {n_features} ({hint})",
         )
     return model
 
 
 def log_scenario(
-    log: FlightLog, columns: np.ndarray, rows: np.ndarray, parameters: dict[str, float]
+    log: FlightLog,
+    columns: np.ndarray,
+    rows: np.ndarray,
+    parameters: dict[str, Any],
+    obstacles: list[Cylinder],
 ) -> Scenario:
     """The minimal scenario of drones ``columns`` over timestamps ``rows``."""
     positions = log.positions[rows][:, columns]
@@ -126,6 +148,7 @@ def log_scenario(
         positions[0],
         log.velocities[rows[0]][columns],
         goals=positions[-1],
+        obstacles=obstacles,
         parameters={**parameters, "sim.duration": span if span > 0 else 1.0},
         name=Path(log.source).stem,
     )
@@ -139,17 +162,22 @@ def segments(present: np.ndarray) -> list[np.ndarray]:
 
 
 def score_log(
-    log: FlightLog, parameters: dict[str, float], model: SafetyModel | None
+    log: FlightLog,
+    parameters: dict[str, Any],
+    model: SafetyModel | None,
+    obstacles: list[Cylinder] | None = None,
 ) -> tuple[SimResult, SafetyModel]:
-    """Scores every drone present at every timestamp; absent entries are NaN (score,
-    indicators, positions) and -1 (zone). Returns the result and the frame used."""
+    """Scores every drone present at every timestamp among ``obstacles`` (default
+    none); absent entries are NaN (score, indicators, positions) and -1 (zone). Returns
+    the result and the frame used."""
+    obstacles = list(obstacles or [])
     t, n = log.present.shape
-    m = len(INDICATOR_NAMES)
+    m = len(INDICATOR_NAMES) + (len(OBSTACLE_INDICATOR_NAMES) if obstacles else 0)
     parts = []
     placeholder = model or SafetyModel.fit(np.vstack([np.zeros(m), np.eye(m)]))
     for rows in segments(log.present):
         columns = np.flatnonzero(log.present[rows[0]])
-        scenario = log_scenario(log, columns, rows, parameters)
+        scenario = log_scenario(log, columns, rows, parameters, obstacles)
         positions = log.positions[rows][:, columns]
         velocities = log.velocities[rows][:, columns]
         first = evaluate(scenario, log.times[rows], positions, velocities, placeholder)
@@ -179,6 +207,7 @@ def score_log(
         log.positions[first_seen, np.arange(n)],
         log.velocities[first_seen, np.arange(n)],
         goals=log.positions[last_seen, np.arange(n)],
+        obstacles=obstacles,
         parameters=parameters,
         name=Path(log.source).stem,
     )
@@ -186,10 +215,14 @@ def score_log(
 
 
 def write_scores_csv(log: FlightLog, result: SimResult, path: Path) -> Path:
-    """``t,id,score,zone`` + the 8 indicators, one row per drone present per timestamp."""
+    """``t,id,score,zone`` + the indicators (8, or 10 with obstacles), one row per drone
+    present per timestamp."""
+    names = list(INDICATOR_NAMES)
+    if result.indicators.shape[2] > len(names):
+        names += OBSTACLE_INDICATOR_NAMES
     with atomic_open(path) as handle:
         writer = csv.writer(handle, lineterminator="\n")
-        writer.writerow(["t", "id", "score", "zone", *INDICATOR_NAMES])
+        writer.writerow(["t", "id", "score", "zone", *names])
         for k, time in enumerate(log.times.tolist()):
             for i in np.flatnonzero(log.present[k]).tolist():
                 writer.writerow(
@@ -198,7 +231,7 @@ def write_scores_csv(log: FlightLog, result: SimResult, path: Path) -> Path:
                         log.ids[i],
                         float(result.scores[k, i]),
                         ZONE_NAMES[int(result.zones[k, i])],
-                        *result.indicators[k, i, : len(INDICATOR_NAMES)].tolist(),
+                        *result.indicators[k, i].tolist(),
                     ]
                 )
     return path
@@ -206,8 +239,24 @@ def write_scores_csv(log: FlightLog, result: SimResult, path: Path) -> Path:
 
 def handle(args: argparse.Namespace) -> int:
     """Runs ``fsapio score``."""
-    if args.theta1 >= args.theta2:
-        raise ValueError(f"--theta1 ({args.theta1}) must be below --theta2 ({args.theta2})")
+    parameters: dict[str, Any] = {}
+    obstacles: list[Cylinder] = []
+    if args.scenario is not None:
+        scenario, _ = resolve_scenario(args.scenario, 0)
+        parameters = scenario.parameters()
+        del parameters["guidance.cruise_speed"]  # per group; the log's goals have their own
+        obstacles = scenario.obstacles
+    for option, name in (
+        ("perception_radius", "safety.perception_radius"),
+        ("theta1", "safety.theta1"),
+        ("theta2", "safety.theta2"),
+    ):
+        if getattr(args, option) is not None:
+            parameters[name] = getattr(args, option)
+    theta1 = parameters.get("safety.theta1", 0.3)
+    theta2 = parameters.get("safety.theta2", 0.7)
+    if theta1 >= theta2:
+        raise ValueError(f"theta1 ({theta1}) must be below theta2 ({theta2})")
     log = read_flight_log(args.log)
     if log.skipped_rows:
         print(
@@ -215,13 +264,9 @@ def handle(args: argparse.Namespace) -> int:
             "NaN or infinite number",
             file=sys.stderr,
         )
-    model = load_model(args.model) if args.model is not None else None
-    parameters = {
-        "safety.perception_radius": args.perception_radius,
-        "safety.theta1": args.theta1,
-        "safety.theta2": args.theta2,
-    }
-    result, model = score_log(log, parameters, model)
+    n_features = len(INDICATOR_NAMES) + (len(OBSTACLE_INDICATOR_NAMES) if obstacles else 0)
+    model = load_model(args.model, n_features) if args.model is not None else None
+    result, model = score_log(log, parameters, model, obstacles)
     out = args.out or Path("out") / f"{slug(args.log.stem)}-scores"
     out.mkdir(parents=True, exist_ok=True)
     written = [
