@@ -79,9 +79,11 @@ def main(argv: Sequence[str] | None = None) -> int:
         return _fail("interrupted; the files already written are kept", 130)
     except UsageError as error:
         return _fail(f"error: {error}", 2)
-    except BrokenPipeError:  # e.g. `fsapio show paper | head`
+    except BrokenPipeError:  # e.g. `fsapio show forest | head`: the reader left
+        # Point stdout at /dev/null so that the interpreter's final flush stays quiet.
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return 0
-    except (ConfigError, ValueError, TypeError, OSError) as error:
+    except (ConfigError, ValueError, TypeError, OSError, ModuleNotFoundError) as error:
         if os.environ.get("FSAPIO_DEBUG"):
             raise
         return _fail(f"error: {_one_line(error)}", 2)
