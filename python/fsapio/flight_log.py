@@ -22,9 +22,10 @@ a :class:`~fsapio.ConfigError`. Faults handled, and how:
   computed among the drones present at it;
 * a duplicate ``(t, id)`` row identical to an earlier one is dropped (counted); one
   that differs is a ConfigError (which to trust cannot be decided);
-* a row with an empty, NaN or infinite number is skipped (counted, and ``fsapio
-  score`` prints the count on standard error); a cell that is not a number at all is a
-  ConfigError naming the line and column.
+* a row with an empty, NaN or infinite number, or an empty ``id``, is skipped
+  (counted, and ``fsapio score`` prints the count on standard error); a cell that is
+  not a number at all is a ConfigError naming the line and column; blank lines are
+  ignored.
 """
 
 from __future__ import annotations
