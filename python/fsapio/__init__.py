@@ -13,6 +13,7 @@ Units throughout: metres, seconds, m/s. Coordinates and velocity components must
 finite and within ±:data:`COORDINATE_LIMIT` (1e9), so that no metric overflows.
 """
 
+from fsapio import scenario_file
 from fsapio._config_error import ConfigError
 from fsapio._fsapio import COORDINATE_LIMIT, InternalError, __version__
 from fsapio.comparison import TABLE3_METRICS, Comparison, compare
@@ -54,6 +55,7 @@ __all__ = [
     "pca_score",
     "pio_minimize",
     "pso_minimize",
+    "scenario_file",
     "simulate",
     "zones",
 ]
