@@ -46,6 +46,7 @@
 
 use crate::error::FsapioError;
 use crate::guidance::Group;
+use crate::indicators::COORDINATE_LIMIT;
 use crate::math::Vector;
 use crate::obstacles::{Cylinder, ObstacleField};
 use crate::parameters::PARAMETER_NAMES;
@@ -188,7 +189,18 @@ fn numbers(key: &str, value: &Value, length: usize) -> FileResult<Vec<f64>> {
     if items.len() != length {
         return Err(at(key, format!("expected an array of {length} numbers; got {} elements", items.len())));
     }
-    items.iter().enumerate().map(|(k, item)| number(&format!("{key}[{k}]"), item)).collect()
+    items
+        .iter()
+        .enumerate()
+        .map(|(k, item)| {
+            let key = format!("{key}[{k}]");
+            let x = number(&key, item)?;
+            if x.abs() > COORDINATE_LIMIT {
+                return Err(at(key, format!("must be within ±{COORDINATE_LIMIT:e} (m, m/s); got {x:e}")));
+            }
+            Ok(x)
+        })
+        .collect()
 }
 
 fn vector3(key: &str, value: &Value) -> FileResult<Vector> {

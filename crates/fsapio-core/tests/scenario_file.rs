@@ -113,6 +113,7 @@ fn each_bad_file_gets_one_line_naming_the_key() {
         (with("[[obstacles]]\ncenter = [3, 0]\nradius = 5\nheight = 100"), "drones[0].position: drone 0 starts inside obstacles[1] (clearance -2.000 m ≤ body radius 1 m)"),
         (with("[[drones]]\nposition = [0.5, 0.0, 60.0]\ngoal = [1, 1, 1]"), "drones[1].position: drone 1 starts 0.5 m from drone 0, closer than 2 body radii (2 m)"),
         (with("[[drones]]\nposition = [0.0, 60.0]"), "drones[1].position: expected an array of 3 numbers; got 2 elements"),
+        (with("[[drones]]\nposition = [0.0, 9.0, 60.0]\nvelocity = [2e9, 0, 0]\ngoal = [1, 1, 1]"), "drones[1].velocity[0]: must be within ±1e9 (m, m/s); got 2e9"),
         (with("[[drones]]\nposition = [0.0, 9.0, 60.0]"), "drones[1]: has no goal and is in no formation (give it a goal, or list it in a formation's members)"),
         (with("[[drones]]\nposition = [0.0, 9.0, 60.0]\nspeed = 3"), "drones[1].speed: unknown key; expected one of position, velocity, goal, cruise_speed"),
         (with("[[formations]]\nstart = [0, -300, 60]\ngoal = [9, -300, 60]\nslots = [[0, 0, 0]]\nmembers = [7]"), "formations[1].members[0]: drone 7 does not exist; [[drones]] defines 1 (0 to 0)"),
@@ -144,8 +145,15 @@ mod properties {
     use super::*;
     use proptest::prelude::*;
 
+    /// Any f64 bit pattern a coordinate may take: finite and within the coordinate limit
+    /// (subnormals, -0.0 and the limit itself included).
     fn finite() -> impl Strategy<Value = f64> {
-        any::<f64>().prop_filter("finite", |x| x.is_finite())
+        prop_oneof![
+            any::<f64>().prop_filter("a coordinate", |x| x.abs() <= fsapio_core::COORDINATE_LIMIT),
+            Just(fsapio_core::COORDINATE_LIMIT),
+            Just(-0.0),
+            -1e9..1e9f64,
+        ]
     }
 
     proptest! {
