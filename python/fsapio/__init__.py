@@ -7,7 +7,8 @@ high-risk zone (:func:`zones`). High-risk drones refine their direction with
 pigeon-inspired optimisation (:func:`pio_minimize`; :func:`pso_minimize` is the
 baseline), which works on any function of a vector; :func:`optimise_direction` runs
 the controllers' PIO refinement of one drone's direction on a snapshot, with the
-look-ahead cost :func:`lookahead_cost`.
+look-ahead cost :func:`lookahead_cost`. :func:`sweep` runs parameter sweeps and
+Monte-Carlo studies, locally or on a Dask cluster.
 
 Units throughout: metres, seconds, m/s.
 """
@@ -22,6 +23,9 @@ from fsapio.optimizers import PIO_VARIANTS, OptimizeResult, pio_minimize, pso_mi
 from fsapio.safety import SafetyModel, pca_score, zones
 from fsapio.scenario import PARAMETER_NAMES, SCENARIO_NAMES, Formation, Scenario
 from fsapio.simulation import CONTROLLER_NAMES, SimResult, evaluate, load, simulate
+from fsapio.sweep_runner import SweepResult, sweep
+from fsapio.sweep_spec import SweepSpec, load_sweep
+from fsapio.sweep_store import SweepError
 
 __all__ = [
     "CONTROLLER_NAMES",
@@ -42,16 +46,21 @@ __all__ = [
     "SafetyModel",
     "Scenario",
     "SimResult",
+    "SweepError",
+    "SweepResult",
+    "SweepSpec",
     "__version__",
     "compare",
     "evaluate",
     "indicators",
     "load",
+    "load_sweep",
     "lookahead_cost",
     "optimise_direction",
     "pca_score",
     "pio_minimize",
     "pso_minimize",
     "simulate",
+    "sweep",
     "zones",
 ]
