@@ -166,7 +166,7 @@ def _run_dask(
         by_key[future.key] = task
         futures.append(future)
     try:
-        for future in as_completed(futures):
+        for future in as_completed(futures, loop=client.loop):
             task = by_key[future.key]
             try:
                 row = future.result()
@@ -211,10 +211,14 @@ class _Collector:
             self.flush()
 
     def flush(self) -> None:
-        if self.buffer:
-            self.store.write_part(self.buffer)  # the buffer is kept if this raises
-            self.written += len(self.buffer)
-            self.buffer = []
+        rows, self.buffer = self.buffer, []
+        if rows:
+            try:
+                self.store.write_part(rows)
+            except BaseException:  # e.g. Ctrl-C mid-write: keep them for the next flush
+                self.buffer = rows + self.buffer
+                raise
+            self.written += len(rows)
         self.last_flush = time.monotonic()
 
 

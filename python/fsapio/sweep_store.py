@@ -12,7 +12,9 @@ Layout of ``DIR``::
 Every file is written under a temporary name, flushed to disk and renamed
 (:mod:`fsapio._atomic`): a kill leaves either a whole part or none, never a corrupt
 one. A row is written once: a session skips the run ids already present in
-``parts/``, and within a session every run is collected once. The parts are the
+``parts/``, within a session every run is collected once, and a part's name is a hash
+of its run ids (rewriting a batch after an interrupt replaces it); readers also keep
+only the first copy of a run id. The parts are the
 record; ``results.*`` is a convenience copy. ``DIR/.lock`` (``flock``) keeps two
 sweeps from writing into one directory at the same time.
 """
@@ -21,9 +23,9 @@ from __future__ import annotations
 
 import contextlib
 import csv
+import hashlib
 import json
 import os
-import time
 from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
@@ -70,8 +72,6 @@ class ResultStore:
         self.meta = meta
         self.format = fmt
         self.columns: list[tuple[str, str]] = [tuple(c) for c in meta["columns"]]
-        self._session = f"{time.strftime('%Y%m%dT%H%M%S')}-{os.getpid()}"
-        self._sequence = 0
         self._lock: Any = None
 
     # ------------------------------------------------------------------ opening
@@ -135,11 +135,13 @@ class ResultStore:
 
     # ----------------------------------------------------------------- writing
     def write_part(self, rows: Sequence[Mapping[str, Any]]) -> Path | None:
-        """Writes ``rows`` as one new part file (atomically); returns its path."""
+        """Writes ``rows`` as one part file (atomically) and returns its path. The name
+        is a hash of the rows' run ids, so writing the same rows twice (a flush retried
+        after an interrupt) replaces the part instead of duplicating its rows."""
         if not rows:
             return None
-        self._sequence += 1
-        path = self.out / _PARTS / f"part-{self._session}-{self._sequence:05d}.{self.format}"
+        digest = hashlib.sha256("\n".join(r["run_id"] for r in rows).encode()).hexdigest()
+        path = self.out / _PARTS / f"part-{digest[:20]}.{self.format}"
         write_rows(path, rows, self.columns, self.format)
         return path
 

@@ -3,19 +3,23 @@
 ::
 
     fsapio sweep SWEEP.toml [--scheduler tcp://HOST:8786] [--workers N] [--out DIR]
-                 [--format parquet|csv] [--quiet]
+                 [--format parquet|csv] [--flush-seconds S] [--quiet]
     fsapio sweep --summary DIR
 
 Exit status: 0 every run written; 1 some runs failed (listed in DIR/failures.json;
 rerun to retry them); 2 a bad sweep file, an out directory holding another sweep, or
-an unreachable scheduler (nothing written); 130 interrupted (rerun to resume).
+an unreachable scheduler (nothing written); 130 interrupted by Ctrl-C or SIGTERM (the
+finished runs are saved; rerun to resume).
 """
 
 from __future__ import annotations
 
 import argparse
+import signal
 import sys
+import threading
 from collections.abc import Sequence
+from typing import Any
 
 from fsapio._config_error import ConfigError
 
@@ -53,12 +57,32 @@ def _add_arguments(parser: argparse.ArgumentParser) -> None:
         metavar="S",
         help="seconds to wait for the scheduler (default 5)",
     )
+    parser.add_argument(
+        "--flush-seconds",
+        type=float,
+        default=10.0,
+        metavar="S",
+        help="write finished rows to disk at least every S seconds (default 10; 0: every run)",
+    )
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
 
 
 def _fail(message: str) -> int:
     print(f"fsapio: error: {message}", file=sys.stderr)
     return 2
+
+
+def _raise_interrupt(signum: int, frame: object) -> None:
+    raise KeyboardInterrupt
+
+
+def _terminate_as_interrupt() -> Any:
+    """SIGTERM (a batch system's time limit, ``kill``) stops the sweep like Ctrl-C: the
+    finished rows are flushed first. Returns the previous handler (None off the main
+    thread, where handlers cannot be set)."""
+    if threading.current_thread() is not threading.main_thread():
+        return None
+    return signal.signal(signal.SIGTERM, _raise_interrupt)
 
 
 def handler(args: argparse.Namespace) -> int:
@@ -83,6 +107,7 @@ def handler(args: argparse.Namespace) -> int:
         return _fail("--workers is for local sweeps; a Dask cluster's size is set where it runs")
     if args.workers is not None and args.workers < 1:
         return _fail(f"--workers must be >= 1; got {args.workers}")
+    previous = _terminate_as_interrupt()
     try:
         result = sweep(
             args.spec,
@@ -92,6 +117,7 @@ def handler(args: argparse.Namespace) -> int:
             format=args.format,
             quiet=args.quiet,
             connect_timeout=args.connect_timeout,
+            flush_seconds=args.flush_seconds,
         )
     except SweepError as err:
         return _fail(str(err))
@@ -102,6 +128,9 @@ def handler(args: argparse.Namespace) -> int:
             file=sys.stderr,
         )
         return 130
+    finally:
+        if previous is not None:
+            signal.signal(signal.SIGTERM, previous)
     print(
         f"fsapio: sweep: {len(result.rows)} of {result.total} runs in {result.out} "
         f"({result.skipped} already there, {result.ran} run now, "
