@@ -476,3 +476,9 @@ def test_parts_are_deduplicated_on_read(tmp_path: Path, reference: dict) -> None
     spec = load_sweep(path)
     assert len(read_parts(out, spec.columns())) == 8
     assert fsapio.sweep(path, out=out, summary=False).skipped == 8
+
+
+def test_the_shipped_example_is_valid() -> None:
+    spec = load_sweep(Path(__file__).resolve().parents[1] / "examples" / "sweep.toml")
+    assert len(spec) == 3 * 3 * 3 * 10
+    assert spec.swept == ("apf.k_r", "safety.theta2")
