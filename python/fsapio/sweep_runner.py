@@ -292,6 +292,8 @@ def sweep(
         isinstance(workers, bool) or int(workers) != workers or workers < 1
     ):
         raise ValueError(f"workers must be a positive int; got {workers!r}")
+    if workers is not None and client is not None:
+        raise ValueError("workers is for local sweeps; a Dask cluster's size is set where it runs")
     if batch_size < 1 or flush_seconds < 0:
         raise ValueError("batch_size must be >= 1 and flush_seconds >= 0")
     owned = None
