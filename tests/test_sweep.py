@@ -97,6 +97,34 @@ def free_port() -> int:
         return s.getsockname()[1]
 
 
+FROM_FILE = """\
+scenario = "mine.toml"
+controllers = ["apf", "fsa-apf"]
+seeds = [0, 5]
+metrics = ["conflicts", "min_separation"]
+
+[grid]
+apf.k_r = [10.0, 20.0]
+"""
+
+
+@pytest.fixture
+def scenario_files(monkeypatch: pytest.MonkeyPatch) -> None:
+    """A stand-in for fsapio.scenario_file (written on another branch): every file is
+    the paper scenario of seed 3, flown for 20 s (its text does not matter)."""
+    import types
+
+    stub = types.ModuleType("fsapio.scenario_file")
+
+    def load_scenario(path: Path) -> fsapio.Scenario:
+        assert Path(path).is_file()
+        extra = float(Path(path).read_text() or 0)
+        return fsapio.Scenario.paper(seed=3).with_parameters({"sim.duration": 20.0 + extra})
+
+    stub.load_scenario = load_scenario  # type: ignore[attr-defined]
+    monkeypatch.setitem(sys.modules, "fsapio.scenario_file", stub)
+
+
 @pytest.fixture(scope="module")
 def reference(tmp_path_factory: pytest.TempPathFactory) -> dict[str, list[dict]]:
     """The local, uninterrupted rows of SMALL and MEDIUM."""
@@ -265,6 +293,49 @@ def test_out_dir_of_another_sweep_is_refused(
     assert sorted(p.name for p in (out / "parts").iterdir()) == before
 
 
+def test_a_scenario_file_is_read_once_and_its_content_identifies_the_runs(
+    tmp_path: Path, scenario_files: None
+) -> None:
+    write(tmp_path / "mine.toml", "")
+    path = write(tmp_path / "sweep.toml", FROM_FILE)
+    spec = load_sweep(path)
+    assert spec.scenario_ref()[0] == "data"
+    result = fsapio.sweep(path, out=tmp_path / "out", summary=False)
+    assert result.complete and not result.failures
+    frame = fsapio.simulation.calibrated_frame(
+        fsapio.Scenario.paper(seed=3).with_parameters({"sim.duration": 20.0, "apf.k_r": 20.0})
+    )
+    expected = fsapio.simulate(
+        fsapio.Scenario.paper(seed=3).with_parameters({"sim.duration": 20.0, "apf.k_r": 20.0}),
+        "fsa-apf",
+        5,
+        record_every=10**9,
+        safety_model=frame,
+    ).metrics
+    last = result.rows[-1]
+    assert (last["apf.k_r"], last["controller"], last["seed"]) == (20.0, "fsa-apf", 5)
+    assert last["min_separation"] == expected["min_separation"]
+    write(tmp_path / "mine.toml", "5")  # another scenario: other run ids, another sweep
+    changed = load_sweep(path)
+    assert changed.digest() != spec.digest()
+    assert not {r.run_id for r in changed.runs()} & {r.run_id for r in spec.runs()}
+    assert main([str(path), "--out", str(tmp_path / "out")]) == 2
+
+
+def test_scenario_options_are_refused_with_a_scenario_file(
+    tmp_path: Path, scenario_files: None, capsys: pytest.CaptureFixture[str]
+) -> None:
+    write(tmp_path / "mine.toml", "")
+    path = write(
+        tmp_path / "sweep.toml", FROM_FILE.replace("apf.k_r = [10.0, 20.0]", "swarm.n = [3]")
+    )
+    assert main([str(path)]) == 2
+    assert capsys.readouterr().err == (
+        f"fsapio: error: {path}: grid.swarm.n: scenario options apply to built-in scenarios "
+        "only; set it in the scenario file\n"
+    )
+
+
 # ------------------------------------------------------------------ local sweeps
 def test_local_sweep_resumes_and_csv_equals_parquet(tmp_path: Path, reference: dict) -> None:
     path = write(tmp_path / "sweep.toml", SMALL)
@@ -382,9 +453,22 @@ def test_local_cluster_rows_equal_a_local_run(
         out = tmp_path / "out"
         status = main([str(path), "--scheduler", cluster.scheduler_address, "--out", str(out)])
         assert status == 0
-    _, rows = load_results(out)
-    assert comparable(rows) == comparable(reference["small"])
-    assert len({r["worker"] for r in rows}) == 2  # both worker processes took runs
+        _, rows = load_results(out)
+        assert comparable(rows) == comparable(reference["small"])
+        assert len({r["worker"] for r in rows}) == 2  # both worker processes took runs
+        # A scenario file is read here and shipped to the workers (they lack the stub).
+        import types
+
+        stub = types.ModuleType("fsapio.scenario_file")
+        stub.load_scenario = lambda path: fsapio.Scenario.paper(seed=3).with_parameters(  # type: ignore[attr-defined]
+            {"sim.duration": 20.0}
+        )
+        monkeypatch.setitem(sys.modules, "fsapio.scenario_file", stub)
+        write(tmp_path / "mine.toml", "")
+        from_file = write(tmp_path / "from_file.toml", FROM_FILE)
+        on_cluster = fsapio.sweep(from_file, client=cluster.scheduler_address, out=tmp_path / "f1")
+        here = fsapio.sweep(from_file, out=tmp_path / "f2", summary=False)
+        assert comparable(on_cluster.rows) == comparable(here.rows) and len(here.rows) == 8
 
 
 def test_killed_worker_loses_nothing_on_a_separate_process_cluster(
