@@ -566,3 +566,28 @@ def test_the_shipped_example_is_valid() -> None:
     spec = load_sweep(Path(__file__).resolve().parents[1] / "examples" / "sweep.toml")
     assert len(spec) == 3 * 3 * 3 * 10
     assert spec.swept == ("apf.k_r", "safety.theta2")
+
+
+def test_frame_run_is_simulate_default_and_register_adds_the_command(tmp_path: Path) -> None:
+    import argparse
+
+    spec = SMALL.replace("seeds = 2", 'seeds = [4]\nframe = "run"')
+    result = fsapio.sweep(write(tmp_path / "s.toml", spec), out=tmp_path / "out", summary=False)
+    row = result.rows[-1]
+    scenario = fsapio.Scenario.paper(seed=4).with_parameters(
+        {"sim.duration": 20.0, "apf.k_r": 20.0}
+    )
+    expected = fsapio.simulate(scenario, "fsa-apf", 4, record_every=10**9).metrics
+    assert {m: row[m] for m in ("conflicts", "safety_score")} == {
+        m: expected[m] for m in ("conflicts", "safety_score")
+    }
+    parser = argparse.ArgumentParser(prog="fsapio")
+    fsapio.cli.sweep.register(parser.add_subparsers(dest="command"))
+    args = parser.parse_args(["sweep", "s.toml", "--scheduler", "tcp://h:1", "--format", "csv"])
+    assert args.func is fsapio.cli.sweep.handler
+    assert (args.spec, args.scheduler, args.format, args.out) == (
+        "s.toml",
+        "tcp://h:1",
+        "csv",
+        None,
+    )
