@@ -291,6 +291,15 @@ def test_out_dir_of_another_sweep_is_refused(
         "directory to start over\n"
     )
     assert sorted(p.name for p in (out / "parts").iterdir()) == before
+    elsewhere = tmp_path / "elsewhere"
+    elsewhere.mkdir()
+    (elsewhere / "thesis.tex").write_text("")
+    assert main([str(first), "--out", str(elsewhere)]) == 2
+    assert capsys.readouterr().err == (
+        f"fsapio: error: {elsewhere}: exists and is not a sweep's output directory (no "
+        "sweep.json); give another --out\n"
+    )
+    assert sorted(p.name for p in elsewhere.iterdir()) == ["thesis.tex"]
 
 
 def test_a_scenario_file_is_read_once_and_its_content_identifies_the_runs(

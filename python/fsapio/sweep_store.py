@@ -64,6 +64,20 @@ def _parse(kind: str, text: str) -> Any:
     return text
 
 
+def _fresh(out: Path) -> bool:
+    """An empty directory, or one a sweep created and was stopped in before it wrote
+    ``sweep.json`` (a lock file and an empty ``parts``)."""
+    if not out.is_dir():
+        return False
+    for entry in out.iterdir():
+        if entry.name == ".lock":
+            continue
+        if entry.name == _PARTS and entry.is_dir() and not any(entry.iterdir()):
+            continue
+        return False
+    return True
+
+
 class ResultStore:
     """The output directory of one sweep, opened for writing (see the module docs)."""
 
@@ -87,7 +101,7 @@ class ResultStore:
             _require_pyarrow()
         out = Path(out)
         existing = read_meta(out, missing_ok=True)
-        if existing is None and out.exists() and (not out.is_dir() or any(out.iterdir())):
+        if existing is None and out.exists() and not _fresh(out):
             raise SweepError(
                 f"{out}: exists and is not a sweep's output directory (no {_META}); "
                 "give another --out"
@@ -99,8 +113,9 @@ class ResultStore:
                 "--out, or delete the directory to start over"
             )
         store = cls(out, existing or meta, fmt)
-        (out / _PARTS).mkdir(parents=True, exist_ok=True)
+        out.mkdir(parents=True, exist_ok=True)
         store._acquire_lock()
+        (out / _PARTS).mkdir(exist_ok=True)
         if existing is None:
             with atomic_open(out / _META) as handle:
                 json.dump(meta, handle, indent=2, sort_keys=True)
