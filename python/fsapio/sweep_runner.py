@@ -24,6 +24,7 @@ and so tried again by the next session.
 from __future__ import annotations
 
 import collections
+import itertools
 import json
 import os
 import socket
@@ -145,14 +146,19 @@ def _run_dask(
     tasks: list[dict[str, Any]],
     retries: int,
     collect: Callable,
+    window: int = 4096,
 ) -> None:
+    """Submits the runs to ``client``'s cluster, at most ``window`` in flight (the
+    scheduler holds a bounded graph however large the sweep), and collects each row
+    as it finishes."""
     from distributed import as_completed
 
     session = uuid.uuid4().hex[:8]
     shipped = client.scatter(ref, broadcast=False) if ref[0] == "data" else ref
-    by_key = {}
-    futures = []
-    for task in tasks:
+    queue = iter(tasks)
+    in_flight: dict[Any, dict[str, Any]] = {}
+
+    def submit(task: dict[str, Any]) -> Any:
         # Explicit, readable keys unique to this session (pure=False semantics: two
         # sessions never share a result); retries cover a worker that died mid-run.
         future = client.submit(
@@ -163,11 +169,13 @@ def _run_dask(
             pure=False,
             retries=retries,
         )
-        by_key[future.key] = task
-        futures.append(future)
+        in_flight[future] = task
+        return future
+
+    finished = as_completed([submit(t) for t in itertools.islice(queue, window)], loop=client.loop)
     try:
-        for future in as_completed(futures, loop=client.loop):
-            task = by_key[future.key]
+        for future in finished:
+            task = in_flight.pop(future)
             try:
                 row = future.result()
             except Exception as err:  # retries exhausted (e.g. KilledWorker)
@@ -175,10 +183,13 @@ def _run_dask(
                     **{k: task[k] for k in ("run_id", "point", "controller", "seed")},
                     "error": f"{type(err).__name__}: {err}",
                 }
-            collect(row)
             future.release()
+            collect(row)
+            following = next(queue, None)
+            if following is not None:
+                finished.add(submit(following))
     except BaseException:
-        client.cancel(futures)
+        client.cancel(list(in_flight))
         raise
 
 
