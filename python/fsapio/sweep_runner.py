@@ -327,6 +327,7 @@ def sweep(
             done = store.done_ids()
             todo = [run for run in runs if run.run_id not in done]
             ref = spec.scenario_ref()
+            identity = spec.scenario_identity()
             tasks = [
                 {
                     "run_id": run.run_id,
@@ -337,7 +338,7 @@ def sweep(
                     "metrics": list(spec.metrics),
                     "frame": spec.frame,
                     "nominal_seed": spec.seeds[0],
-                    "scenario": spec.scenario_identity(),
+                    "scenario": identity,
                 }
                 for run in todo
             ]

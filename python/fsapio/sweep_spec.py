@@ -33,7 +33,7 @@ import json
 import sys
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
-from functools import lru_cache
+from functools import cached_property, lru_cache
 from pathlib import Path
 from typing import Any
 
@@ -182,6 +182,10 @@ class SweepSpec:
 
     def scenario_identity(self) -> str:
         """The scenario's name, or a hash of a scenario file's content."""
+        return self._scenario_identity
+
+    @cached_property
+    def _scenario_identity(self) -> str:
         if self.scenario_data is None:
             return self.scenario
         return "file:" + _digest(self.scenario_data)
