@@ -504,10 +504,14 @@ def test_killed_worker_loses_nothing_on_a_separate_process_cluster(
         worker = ["distributed.cli.dask_worker", "--scheduler-file", str(scheduler_file)]
         worker += ["--host", "127.0.0.1", "--nthreads", "1", "--no-nanny", "--no-dashboard"]
         workers = [start(worker) for _ in range(2)]
+        address = None
         deadline = time.monotonic() + 30
-        while not scheduler_file.is_file() and time.monotonic() < deadline:
-            time.sleep(0.05)
-        address = json.loads(scheduler_file.read_text())["address"]
+        while address is None and time.monotonic() < deadline:
+            try:  # the scheduler may still be writing its file
+                address = json.loads(scheduler_file.read_text())["address"]
+            except (FileNotFoundError, json.JSONDecodeError, KeyError):
+                time.sleep(0.05)
+        assert address is not None, "the scheduler did not start"
         with distributed.Client(address, timeout="20s") as watcher:
             watcher.wait_for_workers(2, timeout=30)
             pids = watcher.run(os.getpid)  # {worker address: pid}
@@ -547,7 +551,7 @@ def test_killed_worker_loses_nothing_on_a_separate_process_cluster(
             _, err = sweep.communicate(timeout=120)
         assert sweep.returncode == 0, err
         ids = part_run_ids(out)
-        assert len(ids) == len(set(ids)) == 32
+        assert len(ids) == len(set(ids)) == 32, err
         assert comparable(load_results(out)[1]) == comparable(reference["medium"])
     finally:
         for process in reversed(started):
