@@ -157,15 +157,18 @@ def _run_dask(
     shipped = client.scatter(ref, broadcast=False) if ref[0] == "data" else ref
     queue = iter(tasks)
     in_flight: dict[Any, dict[str, Any]] = {}
+    attempts: dict[str, int] = {}
 
     def submit(task: dict[str, Any]) -> Any:
-        # Explicit, readable keys unique to this session (pure=False semantics: two
-        # sessions never share a result); retries cover a worker that died mid-run.
+        # Explicit, readable keys unique to this session and attempt (pure=False
+        # semantics: two sessions never share a result); retries= covers a task that
+        # erred on a worker, the scheduler reruns a task whose worker died.
+        attempt = attempts.get(task["run_id"], 0)
         future = client.submit(
             execute_run,
             shipped,
             task,
-            key=f"fsapio-run-{task['run_id']}-{session}",
+            key=f"fsapio-run-{task['run_id']}-{session}-{attempt}",
             pure=False,
             retries=retries,
         )
@@ -178,7 +181,15 @@ def _run_dask(
             task = in_flight.pop(future)
             try:
                 row = future.result()
-            except Exception as err:  # retries exhausted (e.g. KilledWorker)
+            except Exception as err:
+                # The simulation's own errors come back as rows; this is the cluster
+                # failing the task (KilledWorker after repeated deaths, a result lost
+                # with its worker, a cancelled future): submit it again, twice at most.
+                attempts[task["run_id"]] = attempts.get(task["run_id"], 0) + 1
+                if attempts[task["run_id"]] <= retries:
+                    future.release()
+                    finished.add(submit(task))
+                    continue
                 row = {
                     **{k: task[k] for k in ("run_id", "point", "controller", "seed")},
                     "error": f"{type(err).__name__}: {err}",
