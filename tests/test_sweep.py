@@ -475,7 +475,7 @@ def test_local_cluster_rows_equal_a_local_run(
         monkeypatch.setitem(sys.modules, "fsapio.scenario_file", stub)
         write(tmp_path / "mine.toml", "")
         from_file = write(tmp_path / "from_file.toml", FROM_FILE)
-        on_cluster = fsapio.sweep(from_file, client=cluster.scheduler_address, out=tmp_path / "f1")
+        on_cluster = fsapio.sweep(from_file, client=cluster, out=tmp_path / "f1")  # the object
         here = fsapio.sweep(from_file, out=tmp_path / "f2", summary=False)
         assert comparable(on_cluster.rows) == comparable(here.rows) and len(here.rows) == 8
 

@@ -302,7 +302,8 @@ def sweep(
 
     ``spec``: a sweep file's path, its content as a mapping, or a :class:`SweepSpec`.
     ``client``: ``None`` (this machine, ``workers`` threads, default one per core), a
-    scheduler address or a :class:`distributed.Client` (not closed here).
+    scheduler address, a :class:`distributed.Client` (not closed here) or a cluster
+    object (``LocalCluster``, dask-jobqueue's ``SLURMCluster``, …).
     ``format``: ``"parquet"`` or ``"csv"`` for new parts. Rerunning with the same
     ``out`` resumes; an ``out`` holding another sweep is a :class:`SweepError`, as is
     an unreachable scheduler (after ``connect_timeout`` s, before anything is
@@ -319,6 +320,8 @@ def sweep(
     if batch_size < 1 or flush_seconds < 0:
         raise ValueError("batch_size must be >= 1 and flush_seconds >= 0")
     owned = None
+    if not isinstance(client, str) and hasattr(client, "scheduler_address"):
+        client = client.scheduler_address  # a cluster object (LocalCluster, SLURMCluster)
     if isinstance(client, str):
         client = owned = _connect(client, connect_timeout)
     try:
