@@ -37,7 +37,6 @@ from pathlib import Path
 from typing import Any
 
 from fsapio import __version__
-from fsapio._progress import progress
 from fsapio.safety import SafetyModel
 from fsapio.sweep_spec import SweepSpec, build_scenario, load_sweep
 from fsapio.sweep_store import ResultStore, SweepError, load_results, write_failures, write_rows
@@ -308,6 +307,8 @@ def sweep(
     ``out`` resumes; an ``out`` holding another sweep is a :class:`SweepError`, as is
     an unreachable scheduler (after ``connect_timeout`` s, before anything is
     written). ``summary``: write ``out/summary`` at the end."""
+    from fsapio._progress import progress  # tqdm: imported when a sweep runs
+
     started = time.perf_counter()
     spec = _as_spec(spec)
     out = Path(out) if out is not None else default_out(spec)
