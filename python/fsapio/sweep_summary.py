@@ -67,6 +67,13 @@ def summarize(meta: Mapping[str, Any], rows: Sequence[Mapping[str, Any]]) -> lis
     return records
 
 
+def _value(value: object) -> str:
+    """A swept value for a legend: ``true``/``false``, or the number in ``g`` form."""
+    if isinstance(value, bool):
+        return str(value).lower()
+    return f"{value:g}"
+
+
 def _cell(mean: float, ci: float) -> str:
     return f"{mean:.4g}" if math.isnan(ci) else f"{mean:.4g} ± {ci:.2g}"
 
@@ -146,7 +153,7 @@ def _plot(
             mean = np.array([r["stats"][metric][0] for r in members])
             ci = np.nan_to_num(np.array([r["stats"][metric][1] for r in members]))
             text = ", ".join(
-                [label[0], *[f"{k} = {v:g}" for k, v in zip(others, label[1:], strict=True)]]
+                [label[0], *[f"{k} = {_value(v)}" for k, v in zip(others, label[1:], strict=True)]]
             )
             (line,) = axes.plot(x, mean, marker="o", label=text)
             axes.fill_between(x, mean - ci, mean + ci, color=line.get_color(), alpha=0.2)
