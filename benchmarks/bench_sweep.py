@@ -9,7 +9,8 @@ are the sweeps' own: expansion, submission, the runs, streaming the rows to disk
 run: the paper scenario (200 s, Δt = 0.05 s, 8 drones) under ``--controller`` with
 seeds 0..39, all scored in the point's frame (fitted once per process).
 
-Run: .venv/bin/python benchmarks/bench_sweep.py [--controller pio] [--runs 40]
+Run: .venv/bin/python benchmarks/bench_sweep.py [--controller fsa-pio] [--runs 40]
+(`pio` runs are ≈1 s each, `fsa-pio` ≈0.03 s: the latter shows the per-run overhead).
 """
 
 from __future__ import annotations
@@ -34,7 +35,7 @@ def timed(spec: dict, out: Path, **kwargs) -> float:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--controller", default="pio", choices=fsapio.CONTROLLER_NAMES)
+    parser.add_argument("--controller", default="fsa-pio", choices=fsapio.CONTROLLER_NAMES)
     parser.add_argument("--runs", type=int, default=40, help="seeds (= runs); default 40")
     parser.add_argument("--duration", type=float, default=None, help="sim.duration, s")
     args = parser.parse_args()
