@@ -480,6 +480,50 @@ def test_local_cluster_rows_equal_a_local_run(
         assert comparable(on_cluster.rows) == comparable(here.rows) and len(here.rows) == 8
 
 
+def test_a_run_the_cluster_fails_is_submitted_again(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, reference: dict
+) -> None:
+    """A future cancelled under the sweep (what a lost result or KilledWorker looks like
+    from the client) is resubmitted under a new key: the sweep still has every row."""
+    import threading
+
+    monkeypatch.setenv("PYTHONPATH", _ENV["PYTHONPATH"])
+    path = write(tmp_path / "sweep.toml", MEDIUM)
+    with (
+        distributed.LocalCluster(
+            n_workers=2, processes=True, threads_per_worker=1, dashboard_address=None
+        ) as cluster,
+        distributed.Client(cluster, set_as_default=False) as client,
+    ):
+        submitted: list[str] = []
+        real_submit = client.submit
+
+        def recording_submit(*args, **kwargs):  # type: ignore[no-untyped-def]
+            submitted.append(kwargs["key"])
+            return real_submit(*args, **kwargs)
+
+        monkeypatch.setattr(client, "submit", recording_submit)
+        cancelled: list[str] = []
+
+        def cancel_one() -> None:
+            deadline = time.monotonic() + 60
+            while not cancelled and time.monotonic() < deadline:
+                if len(submitted) >= 32:
+                    key = submitted[20]
+                    distributed.Future(key, client=client).cancel()
+                    cancelled.append(key)
+                time.sleep(0.01)
+
+        canceller = threading.Thread(target=cancel_one)
+        canceller.start()
+        result = fsapio.sweep(path, client=client, out=tmp_path / "out", summary=False)
+        canceller.join()
+    assert cancelled and cancelled[0].endswith("-0")
+    assert cancelled[0][:-1] + "1" in submitted  # the same run, attempt 1
+    assert not result.failures
+    assert comparable(result.rows) == comparable(reference["medium"])
+
+
 def test_killed_worker_loses_nothing_on_a_separate_process_cluster(
     tmp_path: Path, reference: dict
 ) -> None:
