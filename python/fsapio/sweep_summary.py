@@ -6,8 +6,9 @@ to ``DIR/summary/summary.csv`` (long form: one row per point, controller and met
 and ``summary.md`` (one row per point and controller, ``mean ± ci95`` cells), and one
 line plot per chosen metric (``plot`` in the sweep file) and swept name:
 ``summary/plots/METRIC-vs-NAME.png``, the mean against the swept value with its CI
-band, one line per controller (and per value of the other swept names). Without swept
-names a plot shows each controller's mean and CI. Every file is written atomically.
+band, one line per controller, one panel per combination of the other swept names'
+values. Without swept names a plot shows each controller's mean and CI. Every file is
+written atomically.
 """
 
 from __future__ import annotations
@@ -128,40 +129,66 @@ def _plot(
     spec: Mapping[str, Any],
     records: Sequence[Mapping[str, Any]],
 ) -> None:
+    """One figure: ``metric`` against ``swept``, a line and CI band per controller,
+    one panel per combination of the other swept values (small multiples, shared y)."""
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
-    figure = Figure(figsize=(6.4, 4.0), layout="constrained")
-    FigureCanvasAgg(figure)
-    axes = figure.add_subplot()
+    colours = {c: f"C{k % 10}" for k, c in enumerate(spec["controllers"])}
+    title = f"{metric} (mean, 95% CI) — {spec['scenario']}"
     if swept is None:
+        figure = Figure(figsize=(6.4, 4.0), layout="constrained")
+        FigureCanvasAgg(figure)
+        axes = figure.add_subplot()
         x = np.arange(len(records))
         means = np.array([r["stats"][metric][0] for r in records])
         cis = np.nan_to_num(np.array([r["stats"][metric][1] for r in records]))
-        axes.errorbar(x, means, yerr=cis, fmt="o", capsize=4)
+        for k, record in enumerate(records):
+            axes.errorbar(
+                x[k], means[k], yerr=cis[k], fmt="o", capsize=4, color=colours[record["controller"]]
+            )
         axes.set_xticks(x, [r["controller"] for r in records])
         axes.set_xlabel("controller")
+        axes.set_ylabel(metric)
+        axes.grid(alpha=0.3)
+        figure.suptitle(title)
     else:
         others = [k for k in spec["swept"] if k != swept]
-        lines: dict[tuple, list[Mapping[str, Any]]] = {}
+        panels: dict[tuple, list[Mapping[str, Any]]] = {}
         for record in records:
-            label = (record["controller"], *[record["values"][k] for k in others])
-            lines.setdefault(label, []).append(record)
-        for label, members in lines.items():
-            members = sorted(members, key=lambda r: r["values"][swept])
-            x = np.array([r["values"][swept] for r in members], dtype=float)
-            mean = np.array([r["stats"][metric][0] for r in members])
-            ci = np.nan_to_num(np.array([r["stats"][metric][1] for r in members]))
-            text = ", ".join(
-                [label[0], *[f"{k} = {_value(v)}" for k, v in zip(others, label[1:], strict=True)]]
-            )
-            (line,) = axes.plot(x, mean, marker="o", label=text)
-            axes.fill_between(x, mean - ci, mean + ci, color=line.get_color(), alpha=0.2)
-        axes.set_xlabel(swept)
-        axes.legend(fontsize="small")
-    axes.set_ylabel(metric)
-    axes.set_title(f"{metric} (mean, 95% CI) — {spec['scenario']}")
-    axes.grid(alpha=0.3)
+            panels.setdefault(tuple(record["values"][k] for k in others), []).append(record)
+        columns = min(3, len(panels))
+        rows = math.ceil(len(panels) / columns)
+        figure = Figure(figsize=(1.0 + 4.4 * columns, 0.8 + 3.2 * rows), layout="constrained")
+        FigureCanvasAgg(figure)
+        grid = figure.subplots(rows, columns, sharey=True, squeeze=False)
+        for axes in grid.flat[len(panels) :]:
+            axes.set_visible(False)
+        for axes, (key, members) in zip(grid.flat, panels.items(), strict=False):
+            for controller in spec["controllers"]:
+                line = sorted(
+                    (r for r in members if r["controller"] == controller),
+                    key=lambda r: r["values"][swept],
+                )
+                if not line:
+                    continue
+                x = np.array([r["values"][swept] for r in line], dtype=float)
+                mean = np.array([r["stats"][metric][0] for r in line])
+                ci = np.nan_to_num(np.array([r["stats"][metric][1] for r in line]))
+                colour = colours[controller]
+                axes.plot(x, mean, marker="o", color=colour, label=controller)
+                axes.fill_between(x, mean - ci, mean + ci, color=colour, alpha=0.2)
+            if others:
+                axes.set_title(
+                    ", ".join(f"{k} = {_value(v)}" for k, v in zip(others, key, strict=True)),
+                    fontsize="medium",
+                )
+            axes.set_xlabel(swept)
+            axes.grid(alpha=0.3)
+        for axes in grid[:, 0]:
+            axes.set_ylabel(metric)
+        grid.flat[0].legend(fontsize="small")
+        figure.suptitle(title)
     with atomic_path(path) as tmp:
         figure.savefig(tmp, format="png", dpi=100)
 
