@@ -25,13 +25,6 @@ from fsapio.sweep_store import load_results, read_parts
 distributed = pytest.importorskip("distributed")
 pytest.importorskip("pyarrow")
 
-pytestmark = [
-    # distributed's own teardown (closing comms of a cluster being shut down, a killed
-    # worker's sockets) emits these; they are not about fsapio's code.
-    pytest.mark.filterwarnings("ignore::ResourceWarning"),
-    pytest.mark.filterwarnings("ignore::pytest.PytestUnraisableExceptionWarning"),
-    pytest.mark.filterwarnings("ignore:.*[Cc]ouldn't detect a suitable IP address.*"),
-]
 
 # Worker processes (LocalCluster's, the CLI's) must import this very fsapio package.
 _PACKAGE_ROOT = str(Path(fsapio.__file__).resolve().parents[1])
