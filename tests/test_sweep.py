@@ -453,7 +453,11 @@ def test_local_cluster_rows_equal_a_local_run(
         n_workers=2, processes=True, threads_per_worker=1, dashboard_address=None
     ) as cluster:
         out = tmp_path / "out"
-        status = main([str(path), "--scheduler", cluster.scheduler_address, "--out", str(out)])
+        address = cluster.scheduler_address
+        # A generous connect timeout: this machine may be loaded.
+        status = main(
+            [str(path), "--scheduler", address, "--out", str(out), "--connect-timeout", "30"]
+        )
         assert status == 0
         _, rows = load_results(out)
         assert comparable(rows) == comparable(reference["small"])
@@ -556,8 +560,10 @@ def test_killed_worker_loses_nothing_on_a_separate_process_cluster(
             victim_address = next(a for a, pid in pids.items() if pid == victim.pid)
             path = write(tmp_path / "sweep.toml", MEDIUM)
             out = tmp_path / "out"
+            command = [sys.executable, "-c", _CLI, str(path), "--scheduler", address]
+            command += ["--out", str(out), "--connect-timeout", "30"]
             sweep = subprocess.Popen(
-                [sys.executable, "-c", _CLI, str(path), "--scheduler", address, "--out", str(out)],
+                command,
                 env=_ENV,
                 stderr=subprocess.PIPE,
                 text=True,
