@@ -588,14 +588,14 @@ def test_killed_worker_loses_nothing_on_a_separate_process_cluster(
                 time.sleep(0.02)
             else:
                 pytest.fail("the victim never ran one of the sweep's runs")
-            assert sweep.poll() is None  # mid-sweep
+            assert sweep.poll() is None, sweep.communicate()[1]  # mid-sweep
             victim.kill()
-            victim.wait(timeout=10)
+            victim.wait(timeout=60)  # a loaded machine can be slow to reap it
             _, err = sweep.communicate(timeout=120)
         assert sweep.returncode == 0, err
         ids = part_run_ids(out)
         assert len(ids) == len(set(ids)) == 32, err
-        assert comparable(load_results(out)[1]) == comparable(reference["medium"])
+        assert comparable(load_results(out)[1]) == comparable(reference["medium"]), err
     finally:
         for process in reversed(started):
             if process.poll() is None:
