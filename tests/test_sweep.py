@@ -603,8 +603,9 @@ def test_killed_worker_loses_nothing_on_a_separate_process_cluster(
         for process in started:
             try:
                 process.wait(timeout=10)
-            except subprocess.TimeoutExpired:
+            except subprocess.TimeoutExpired:  # a slow graceful shutdown on a loaded machine
                 process.kill()
+                process.wait()
 
 
 def test_parts_are_deduplicated_on_read(tmp_path: Path, reference: dict) -> None:
