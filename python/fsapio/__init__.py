@@ -7,7 +7,8 @@ high-risk zone (:func:`zones`). High-risk drones refine their direction with
 pigeon-inspired optimisation (:func:`pio_minimize`; :func:`pso_minimize` is the
 baseline), which works on any function of a vector; :func:`optimise_direction` runs
 the controllers' PIO refinement of one drone's direction on a snapshot, with the
-look-ahead cost :func:`lookahead_cost`.
+look-ahead cost :func:`lookahead_cost`. :func:`sweep` runs parameter sweeps and
+Monte-Carlo studies, locally or on a Dask cluster.
 
 Units throughout: metres, seconds, m/s. Coordinates and velocity components must be
 finite and within ±:data:`COORDINATE_LIMIT` (1e9), so that no metric overflows.
@@ -24,6 +25,9 @@ from fsapio.optimizers import PIO_VARIANTS, OptimizeResult, pio_minimize, pso_mi
 from fsapio.safety import SafetyModel, pca_score, zones
 from fsapio.scenario import PARAMETER_NAMES, SCENARIO_NAMES, Formation, Scenario
 from fsapio.simulation import CONTROLLER_NAMES, SimResult, evaluate, load, simulate
+from fsapio.sweep_runner import SweepResult, sweep
+from fsapio.sweep_spec import SweepSpec, load_sweep
+from fsapio.sweep_store import SweepError
 
 __all__ = [
     "CONTROLLER_NAMES",
@@ -45,11 +49,15 @@ __all__ = [
     "SafetyModel",
     "Scenario",
     "SimResult",
+    "SweepError",
+    "SweepResult",
+    "SweepSpec",
     "__version__",
     "compare",
     "evaluate",
     "indicators",
     "load",
+    "load_sweep",
     "lookahead_cost",
     "optimise_direction",
     "pca_score",
@@ -57,5 +65,6 @@ __all__ = [
     "pso_minimize",
     "scenario_file",
     "simulate",
+    "sweep",
     "zones",
 ]

@@ -23,7 +23,7 @@ from fsapio._config_error import ConfigError
 from fsapio._fsapio import __version__
 
 #: The modules of :mod:`fsapio.cli` that add a command, in ``--help`` order.
-COMMAND_MODULES: tuple[str, ...] = ("run", "compare", "score", "scenarios")
+COMMAND_MODULES: tuple[str, ...] = ("run", "compare", "score", "scenarios", "sweep")
 
 
 class UsageError(Exception):
