@@ -34,8 +34,9 @@ $(VENV_ABS)/.native-built: $(STAMP) $(NATIVE_SOURCES)
 
 build: $(VENV_ABS)/.native-built ## Build the Rust extension (release) into .venv
 
-run: build ## The main job: the paper scenario under every controller, metrics side by side
+run: build ## The main job: the paper scenario — every controller side by side, then fsa-pio's files and figures in out/paper/
 	$(PY) examples/paper.py
+	$(VENV_ABS)/bin/fsapio run paper --controller fsa-pio --out out/paper
 
 test-rust: $(STAMP) ## Rust unit, property and doc tests (release profile, shared with the wheel)
 	$(CARGO) test --workspace --release --locked
