@@ -95,7 +95,7 @@ INDICATOR_CASES = {
 for _name, _values in {
     "perception_radius": (0.0, -1.0, NAN),
     "tau": (0.0, -2.0, NAN),
-    "d0": (0.0, -200.0, NAN),
+    "d0": (0.0, -200.0, NAN, 0.1, 0.05, 3.5e-310),
     "k_r": (-1e-9, -15.0, NAN, INF),
 }.items():
     for _value in _values:

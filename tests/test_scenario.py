@@ -73,12 +73,18 @@ def test_to_dict_round_trips_exactly():
         (
             lambda: fsapio.Scenario.paper().with_parameters({"safety.theta1": 0.8}),
             ValueError,
-            "theta1: must be below theta2",
+            "safety.theta1: must be below safety.theta2; got theta1 = 0.8, theta2 = 0.7",
         ),
         (
             lambda: fsapio.Scenario.paper().with_parameters({"apf.beta": 1.5}),
             ValueError,
             "beta must be in [0, 1]",
+        ),
+        (
+            # at or below the 0.1 m distance floor the repulsion would turn attraction
+            lambda: fsapio.Scenario.paper().with_parameters({"apf.d0_drone": 0.05}),
+            ValueError,
+            "apf.d0_drone must be finite and > 0.1 m (the distance floor); got 0.05",
         ),
         (lambda: fsapio.Scenario(), ValueError, "exactly one of goals"),
         (

@@ -196,7 +196,7 @@ BAD_FILES = [
     ),
     (
         SMALL.replace("apf.k_r = [10.0, 20.0]", "safety.theta1 = [0.2, 0.8]"),
-        "grid.safety.theta1[1]: must be below theta2; got theta1 = 0.8, theta2 = 0.7",
+        "grid.safety.theta1[1]: must be below safety.theta2; got theta1 = 0.8, theta2 = 0.7",
     ),
     (
         SMALL.replace("apf.k_r = [10.0, 20.0]", "apf.k_r = 15.0"),

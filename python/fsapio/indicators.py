@@ -100,7 +100,9 @@ def indicators(
     k_r:
         Repulsion coefficient. ≥ 0.
     d0:
-        Repulsion range in m: the repulsion terms use neighbours with ``d < d0``. > 0.
+        Repulsion range in m: the repulsion terms use neighbours with ``d < d0``.
+        Must exceed the 0.1 m distance floor (below it the Khatib factor
+        ``1/d̂ − 1/d0`` would turn repulsion into attraction).
     max_neighbors:
         Keep only the nearest ``max_neighbors`` neighbours of each drone (ties to the
         lower index), as in ORCA's and SwarmLab's topological interaction. Sums and

@@ -93,6 +93,17 @@ pub(crate) fn require_positive(name: &'static str, value: f64) -> Result<()> {
     }
 }
 
+/// Checks that a repulsion range is finite and above the 0.1 m distance floor
+/// ([`crate::MIN_DISTANCE`]): with d0 ≤ d̂ the Khatib factor `1/d̂ − 1/d0` is ≤ 0 (repulsion
+/// turned attraction), and for a subnormal d0 `1/d0` overflows (found by `make fuzz`).
+pub(crate) fn require_repulsion_range(name: &'static str, value: f64) -> Result<()> {
+    if value.is_finite() && value > crate::indicators::MIN_DISTANCE {
+        Ok(())
+    } else {
+        Err(FsapioError::OutOfRange { name, value, requirement: "finite and > 0.1 m (the distance floor)" })
+    }
+}
+
 /// Checks that a scalar is finite and non-negative.
 pub(crate) fn require_non_negative(name: &'static str, value: f64) -> Result<()> {
     if value.is_finite() && value >= 0.0 {

@@ -84,12 +84,18 @@ impl Default for IndicatorParams {
 }
 
 impl IndicatorParams {
-    /// Checks every parameter: R, τ, d0 finite and > 0; k_r finite and ≥ 0; cap ≥ 1.
+    /// Checks every parameter: R, τ finite and > 0; d0 finite and > [`MIN_DISTANCE`];
+    /// k_r finite and ≥ 0; cap ≥ 1.
+    ///
+    /// d0 must exceed the 0.1 m distance floor: with d0 ≤ d̂ the Khatib factor
+    /// `1/d̂ − 1/d0` of a pair inside the range is ≤ 0 (repulsion turned attraction), and
+    /// for a subnormal d0 `1/d0` overflows (found by fuzzing,
+    /// `fuzz/seeds/indicators/regression_subnormal_d0`).
     pub fn validate(&self) -> Result<()> {
         require_positive("perception_radius", self.perception_radius)?;
         require_positive("tau", self.tau)?;
         require_non_negative("k_r", self.k_r)?;
-        require_positive("d0", self.d0)?;
+        crate::error::require_repulsion_range("d0", self.d0)?;
         if self.max_neighbors == Some(0) {
             return Err(FsapioError::Invalid {
                 name: "max_neighbors",

@@ -171,14 +171,20 @@ impl Scenario {
         }
         let safety = |e| qualified("safety", e);
         self.safety.indicators.validate().map_err(safety)?;
-        ZoneThresholds::new(self.safety.theta1, self.safety.theta2).map_err(safety)?;
+        let (theta1, theta2) = (self.safety.theta1, self.safety.theta2);
+        ZoneThresholds::new(theta1, theta2).map_err(|e| match e {
+            // both names dotted, so a user who set only safety.theta2 sees it named
+            FsapioError::Invalid { name: "theta1", .. } => FsapioError::Invalid {
+                name: "safety.theta1",
+                problem: format!("must be below safety.theta2; got theta1 = {theta1}, theta2 = {theta2}"),
+            },
+            other => safety(other),
+        })?;
         crate::pca::require_variance_threshold(self.safety.variance_threshold).map_err(safety)?;
         let a = &self.apf;
-        for (name, value) in
-            [("apf.d0", a.d0), ("apf.d0_drone", a.d0_drone), ("apf.attraction_length", a.attraction_length)]
-        {
-            crate::error::require_positive(name, value)?;
-        }
+        crate::error::require_repulsion_range("apf.d0", a.d0)?;
+        crate::error::require_repulsion_range("apf.d0_drone", a.d0_drone)?;
+        crate::error::require_positive("apf.attraction_length", a.attraction_length)?;
         for (name, value) in [
             ("apf.k_a", a.k_a),
             ("apf.k_r", a.k_r),

@@ -515,3 +515,21 @@ proptest! {
         }
     }
 }
+
+/// Found by `make fuzz` (fuzz/seeds/indicators/regression_subnormal_d0): a subnormal d0
+/// made `1/d0` infinite and the repulsion of a coincident pair NaN. d0 must now exceed
+/// the distance floor.
+#[test]
+fn a_repulsion_range_at_or_below_the_distance_floor_is_refused() {
+    use fsapio_core::{compute_indicators, IndicatorParams, Vector, MIN_DISTANCE};
+    let positions = [Vector::zeros(), Vector::zeros()];
+    let velocities = [Vector::zeros(), Vector::zeros()];
+    for d0 in [3.4766779039175e-310, 0.05, MIN_DISTANCE] {
+        let params = IndicatorParams { k_r: 8.3e-308, d0, ..IndicatorParams::default() };
+        let error = compute_indicators(&positions, &velocities, &params).unwrap_err().to_string();
+        assert!(error.starts_with("d0 must be finite and > 0.1 m"), "{error}");
+    }
+    let params = IndicatorParams { d0: 0.1000001, ..IndicatorParams::default() };
+    let rows = compute_indicators(&positions, &velocities, &params).unwrap().matrix();
+    assert!(rows.data.iter().all(|x| x.is_finite()));
+}
