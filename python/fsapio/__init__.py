@@ -21,14 +21,26 @@ from fsapio.obstacles import Cylinder
 from fsapio.optimizers import PIO_VARIANTS, OptimizeResult, pio_minimize, pso_minimize
 from fsapio.safety import SafetyModel, pca_score, zones
 from fsapio.scenario import PARAMETER_NAMES, SCENARIO_NAMES, Formation, Scenario
-from fsapio.simulation import CONTROLLER_NAMES, SimResult, evaluate, load, simulate
+from fsapio.simulation import (
+    CONTROLLER_NAMES,
+    DEFAULT_MAX_RECORDING_BYTES,
+    RECORDED_ARRAYS,
+    SimResult,
+    evaluate,
+    load,
+    recording_bytes,
+    simulate,
+)
+from fsapio.stepping import Simulation
 
 __all__ = [
     "CONTROLLER_NAMES",
+    "DEFAULT_MAX_RECORDING_BYTES",
     "INDICATOR_NAMES",
     "OBSTACLE_INDICATOR_NAMES",
     "PARAMETER_NAMES",
     "PIO_VARIANTS",
+    "RECORDED_ARRAYS",
     "SCENARIO_NAMES",
     "TABLE3_METRICS",
     "Comparison",
@@ -42,6 +54,7 @@ __all__ = [
     "SafetyModel",
     "Scenario",
     "SimResult",
+    "Simulation",
     "__version__",
     "compare",
     "evaluate",
@@ -52,6 +65,7 @@ __all__ = [
     "pca_score",
     "pio_minimize",
     "pso_minimize",
+    "recording_bytes",
     "simulate",
     "zones",
 ]

@@ -49,6 +49,7 @@ pub mod parameters;
 pub mod pca;
 pub mod pio;
 pub mod pso;
+pub mod recording;
 pub mod safety_model;
 pub mod scenario;
 pub mod simulator;

@@ -17,21 +17,24 @@
 
 use crate::calibration::calibrate;
 use crate::controller::{Controller, StepContext};
-use crate::error::Result;
+use crate::error::{FsapioError, Result};
 use crate::guidance::Guidance;
-use crate::indicators::{indicators_from_neighbors, Indicators};
+use crate::indicators::{indicators_from_neighbors, require_finite_vectors, Indicators};
 use crate::math::Vector;
 use crate::matrix::RowMajorView;
 use crate::metrics::{MetricsAccumulator, StepObservation};
 use crate::neighbors::NeighborLists;
 use crate::obstacles::{obstacle_indicators, ObstacleField};
 use crate::pca::pca_score;
+use crate::recording::RecordOptions;
+pub use crate::recording::Recording;
 use crate::safety_model::SafetyModel;
 use crate::scenario::Scenario;
 use crate::zones::{Zone, ZoneThresholds};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use std::collections::BTreeMap;
+use std::sync::Arc;
 
 /// Clips a vector's norm: `x·min(1, limit/|x|)`.
 pub fn clip_norm(x: Vector, limit: f64) -> Vector {
@@ -41,25 +44,6 @@ pub fn clip_norm(x: Vector, limit: f64) -> Vector {
     } else {
         x
     }
-}
-
-/// What a run recorded (every `record_every`-th step, the initial state included).
-#[derive(Debug, Clone, PartialEq, Default)]
-pub struct Recording {
-    /// Times, s (T).
-    pub times: Vec<f64>,
-    /// Positions, row-major (T, N, 3), m.
-    pub positions: Vec<f64>,
-    /// Velocities, row-major (T, N, 3), m/s.
-    pub velocities: Vec<f64>,
-    /// Scores (T, N).
-    pub scores: Vec<f64>,
-    /// Zone codes (T, N).
-    pub zones: Vec<i8>,
-    /// Indicator rows (T, N, M).
-    pub indicators: Vec<f64>,
-    /// M, the number of indicator columns.
-    pub n_indicators: usize,
 }
 
 /// A run's recording and metrics.
@@ -73,11 +57,28 @@ pub struct SimOutput {
     pub safety_model: SafetyModel,
 }
 
+/// The controller a simulation runs: borrowed, or shared (for a simulation that must
+/// own everything it uses, like the Python `Simulation`).
+#[derive(Clone)]
+enum ControllerHandle<'c> {
+    Borrowed(&'c dyn Controller),
+    Shared(Arc<dyn Controller>),
+}
+
+impl ControllerHandle<'_> {
+    fn get(&self) -> &dyn Controller {
+        match self {
+            Self::Borrowed(controller) => *controller,
+            Self::Shared(controller) => controller.as_ref(),
+        }
+    }
+}
+
 /// A running simulation.
 #[derive(Clone)]
 pub struct Simulation<'c> {
     scenario: Scenario,
-    controller: &'c dyn Controller,
+    controller: ControllerHandle<'c>,
     model: SafetyModel,
     field: ObstacleField,
     guidance: Guidance,
@@ -90,6 +91,8 @@ pub struct Simulation<'c> {
     targets: Vec<Vector>,
     target_velocities: Vec<Vector>,
     accelerations: Vec<Vector>,
+    /// Accelerations given with [`Simulation::set_accelerations`] for the next step.
+    external_accelerations: Option<Vec<Vector>>,
     neighbors: NeighborLists,
     indicators: Indicators,
     pub(crate) rows: Vec<f64>,
@@ -109,6 +112,25 @@ impl<'c> Simulation<'c> {
     pub fn new(
         scenario: &Scenario,
         controller: &'c dyn Controller,
+        model: Option<SafetyModel>,
+        seed: u64,
+    ) -> Result<Self> {
+        Self::start(scenario, ControllerHandle::Borrowed(controller), model, seed)
+    }
+
+    /// [`Self::new`] with a shared controller: the simulation borrows nothing.
+    pub fn new_shared(
+        scenario: &Scenario,
+        controller: Arc<dyn Controller>,
+        model: Option<SafetyModel>,
+        seed: u64,
+    ) -> Result<Simulation<'static>> {
+        Simulation::start(scenario, ControllerHandle::Shared(controller), model, seed)
+    }
+
+    fn start(
+        scenario: &Scenario,
+        controller: ControllerHandle<'c>,
         model: Option<SafetyModel>,
         seed: u64,
     ) -> Result<Self> {
@@ -143,6 +165,7 @@ impl<'c> Simulation<'c> {
             targets,
             target_velocities,
             accelerations: vec![Vector::zeros(); n],
+            external_accelerations: None,
             neighbors: NeighborLists::default(),
             indicators: Indicators::default(),
             rows: Vec::new(),
@@ -212,14 +235,35 @@ impl<'c> Simulation<'c> {
         }
     }
 
+    /// Replaces the controller's output for the next [`Self::step`] only: that step
+    /// integrates `accelerations` (m/s², one per drone, finite) after the same a_max
+    /// clip, and the controller is not called (its random stream does not advance).
+    /// A second call before the step replaces the first.
+    pub fn set_accelerations(&mut self, accelerations: &[Vector]) -> Result<()> {
+        if accelerations.len() != self.positions.len() {
+            return Err(FsapioError::Shape {
+                name: "accelerations",
+                found: format!("({}, 3)", accelerations.len()),
+                expected: format!("({}, 3), one row per drone", self.positions.len()),
+            });
+        }
+        require_finite_vectors("accelerations", accelerations)?;
+        self.external_accelerations = Some(accelerations.to_vec());
+        Ok(())
+    }
+
     /// Advances one time step Δt.
     pub fn step(&mut self) {
         let sim = self.scenario.sim;
-        let mut accelerations = std::mem::take(&mut self.accelerations);
-        let mut rng = self.rng.clone();
-        self.controller.accelerations(&self.context(), &mut rng, &mut accelerations);
-        self.rng = rng;
-        self.accelerations = accelerations;
+        if let Some(external) = self.external_accelerations.take() {
+            self.accelerations.copy_from_slice(&external);
+        } else {
+            let mut accelerations = std::mem::take(&mut self.accelerations);
+            let mut rng = self.rng.clone();
+            self.controller.get().accelerations(&self.context(), &mut rng, &mut accelerations);
+            self.rng = rng;
+            self.accelerations = accelerations;
+        }
         for ((p, v), a) in self.positions.iter_mut().zip(&mut self.velocities).zip(&self.accelerations) {
             let a = clip_norm(*a, sim.a_max);
             *v = clip_norm(*v + a * sim.dt, sim.v_max);
@@ -247,9 +291,40 @@ impl<'c> Simulation<'c> {
         &self.velocities
     }
 
-    /// Current scores.
+    /// Current scores (frozen frame).
     pub fn scores(&self) -> &[f64] {
         &self.scores
+    }
+
+    /// Current zones (frozen frame).
+    pub fn zones(&self) -> &[Zone] {
+        &self.zones
+    }
+
+    /// The accelerations integrated by the last step (before the a_max clip; zeros
+    /// before the first step).
+    pub fn accelerations(&self) -> &[Vector] {
+        &self.accelerations
+    }
+
+    /// Steps taken.
+    pub fn step_index(&self) -> usize {
+        self.step_index
+    }
+
+    /// The frozen frame the scores are computed in.
+    pub fn safety_model(&self) -> &SafetyModel {
+        &self.model
+    }
+
+    /// The scenario (validated copy).
+    pub fn scenario(&self) -> &Scenario {
+        &self.scenario
+    }
+
+    /// The metrics of the steps observed so far (the initial state included).
+    pub fn metrics(&self) -> BTreeMap<String, f64> {
+        self.metrics.finish()
     }
 
     /// Current indicator rows (N × M, row-major).
@@ -263,26 +338,51 @@ impl<'c> Simulation<'c> {
     }
 
     fn record(&self, recording: &mut Recording) {
+        let arrays = recording.arrays;
         recording.times.push(self.time);
-        recording.positions.extend(self.positions.iter().flat_map(|p| [p.x, p.y, p.z]));
-        recording.velocities.extend(self.velocities.iter().flat_map(|v| [v.x, v.y, v.z]));
-        recording.scores.extend_from_slice(&self.scores);
-        recording.zones.extend(self.zones.iter().map(|z| z.code()));
-        recording.indicators.extend_from_slice(&self.rows);
+        if arrays.positions {
+            recording.positions.extend(self.positions.iter().flat_map(|p| [p.x, p.y, p.z]));
+        }
+        if arrays.velocities {
+            recording.velocities.extend(self.velocities.iter().flat_map(|v| [v.x, v.y, v.z]));
+        }
+        if arrays.scores {
+            recording.scores.extend_from_slice(&self.scores);
+        }
+        if arrays.zones {
+            recording.zones.extend(self.zones.iter().map(|z| z.code()));
+        }
+        if arrays.indicators {
+            recording.indicators.extend_from_slice(&self.rows);
+        }
     }
 
-    /// Runs to the scenario's duration, recording every `record_every`-th step (≥ 1).
-    pub fn run(mut self, record_every: usize) -> SimOutput {
-        let every = record_every.max(1);
-        let mut recording = Recording { n_indicators: self.model.n_features, ..Recording::default() };
-        self.record(&mut recording);
-        for _ in 0..self.total_steps() {
+    /// Runs to the scenario's duration, recording every `record_every`-th step (≥ 1)
+    /// and every array, whatever its size (see [`Self::run_recorded`]).
+    pub fn run(self, record_every: usize) -> SimOutput {
+        let options = RecordOptions { max_bytes: u64::MAX, ..RecordOptions::every(record_every) };
+        self.run_recorded(options).expect("an unlimited budget")
+    }
+
+    /// Runs to the scenario's duration (from the current step on), recording as
+    /// `options` says; fails before the first step when the recording would exceed
+    /// `options.max_bytes` (see [`crate::recording`]). The buffers are reserved once.
+    pub fn run_recorded(mut self, options: RecordOptions) -> Result<SimOutput> {
+        let every = options.every.max(1);
+        let steps = self.total_steps();
+        let (n, m) = (self.positions.len(), self.model.n_features);
+        options.check_budget(steps, n, m)?;
+        let mut recording = Recording::with_capacity(options.arrays, options.snapshots(steps), n, m);
+        if self.step_index % every == 0 {
+            self.record(&mut recording);
+        }
+        while self.step_index < steps {
             self.step();
             if self.step_index % every == 0 {
                 self.record(&mut recording);
             }
         }
-        SimOutput { recording, metrics: self.metrics.finish(), safety_model: self.model }
+        Ok(SimOutput { recording, metrics: self.metrics.finish(), safety_model: self.model })
     }
 }
 

@@ -1,21 +1,25 @@
 //! Binding of `fsapio_core::simulator`.
 
-use crate::errors::run_released;
+use crate::errors::{run_released, to_py};
 use crate::safety_model::PySafetyModel;
 use crate::scenario::PyScenario;
 use fsapio_core::controller::controller_by_name;
 use fsapio_core::evaluation::evaluate_trajectory;
-use fsapio_core::simulator::{Recording, Simulation};
+use fsapio_core::recording::{RecordOptions, RecordedArrays, Recording};
+use fsapio_core::simulator::Simulation;
 use fsapio_core::Vector;
 use numpy::ndarray::{Array1, Array2, Array3};
 use numpy::IntoPyArray;
-use numpy::{PyReadonlyArrayDyn, PyUntypedArrayMethods};
+use numpy::{PyArray1, PyArray2, PyReadonlyArrayDyn, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-/// Runs a scenario; returns a dict of arrays, the metrics dict and the safety model.
+/// Runs a scenario; returns a dict of arrays (the recorded ones), the metrics dict and
+/// the safety model. `record` names the arrays to keep; the recording budget is
+/// checked before anything runs (calibration included).
 #[pyfunction]
-#[pyo3(signature = (scenario, controller, seed, record_every, safety_model=None))]
+#[pyo3(signature = (scenario, controller, seed, record_every, safety_model=None, record=None, max_recording_bytes=None))]
+#[allow(clippy::too_many_arguments)]
 fn simulate<'py>(
     py: Python<'py>,
     scenario: &PyScenario,
@@ -23,26 +27,71 @@ fn simulate<'py>(
     seed: u64,
     record_every: usize,
     safety_model: Option<PySafetyModel>,
+    record: Option<Vec<String>>,
+    max_recording_bytes: Option<u64>,
 ) -> PyResult<(Bound<'py, PyDict>, Bound<'py, PyDict>, PySafetyModel)> {
     let scenario = scenario.inner.clone();
     let controller_name = controller.to_string();
     let model = safety_model.map(|m| m.inner);
     let n = scenario.positions.len();
+    let options = record_options(record_every, record.as_deref(), max_recording_bytes)?;
+    let (steps, m) = recording_shape(&scenario);
+    options.check_budget(steps, n, m).map_err(to_py)?;
     let output = run_released(
         py,
         || format!("simulate({:?}, controller={controller_name:?}, seed={seed})", scenario.name),
         || {
             let controller = controller_by_name(&controller_name, &scenario)?;
             let sim = Simulation::new(&scenario, controller.as_ref(), model, seed)?;
-            Ok(sim.run(record_every))
+            sim.run_recorded(options)
         },
     )?;
     let arrays = recording_arrays(py, output.recording, n)?;
-    let metrics = PyDict::new(py);
-    for (k, v) in output.metrics {
-        metrics.set_item(k, v)?;
-    }
+    let metrics = metrics_dict(py, &output.metrics)?;
     Ok((arrays, metrics, PySafetyModel { inner: output.safety_model }))
+}
+
+/// The record options from the Python arguments (`None`: every array, default budget).
+fn record_options(
+    record_every: usize,
+    record: Option<&[String]>,
+    max_recording_bytes: Option<u64>,
+) -> PyResult<RecordOptions> {
+    let arrays = match record {
+        Some(names) => RecordedArrays::from_names(names.iter().map(String::as_str)).map_err(to_py)?,
+        None => RecordedArrays::ALL,
+    };
+    Ok(RecordOptions {
+        every: record_every,
+        arrays,
+        max_bytes: max_recording_bytes.unwrap_or(fsapio_core::recording::DEFAULT_MAX_RECORDING_BYTES),
+    })
+}
+
+/// The number of steps and of indicator columns of a scenario's run.
+fn recording_shape(scenario: &fsapio_core::scenario::Scenario) -> (usize, usize) {
+    let m = fsapio_core::INDICATOR_NAMES.len() + if scenario.obstacles.is_empty() { 0 } else { 2 };
+    ((scenario.sim.duration / scenario.sim.dt).round() as usize, m)
+}
+
+/// The exact size in bytes of a run's recording (see `fsapio_core::recording`).
+#[pyfunction]
+#[pyo3(signature = (scenario, record_every, record=None))]
+fn recording_bytes(scenario: &PyScenario, record_every: usize, record: Option<Vec<String>>) -> PyResult<u64> {
+    let options = record_options(record_every, record.as_deref(), None)?;
+    let (steps, m) = recording_shape(&scenario.inner);
+    Ok(options.estimate_bytes(steps, scenario.inner.positions.len(), m))
+}
+
+fn metrics_dict<'py>(
+    py: Python<'py>,
+    metrics: &std::collections::BTreeMap<String, f64>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let out = PyDict::new(py);
+    for (k, v) in metrics {
+        out.set_item(k, v)?;
+    }
+    Ok(out)
 }
 
 /// The recorded arrays as a dict of numpy arrays.
@@ -53,28 +102,153 @@ pub(crate) fn recording_arrays<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let t = rec.times.len();
     let m = rec.n_indicators;
+    let kept = rec.arrays;
     let arrays = PyDict::new(py);
     let shape_err = |e: numpy::ndarray::ShapeError| pyo3::exceptions::PyRuntimeError::new_err(e.to_string());
     arrays.set_item("times", Array1::from(rec.times).into_pyarray(py))?;
-    arrays.set_item(
-        "positions",
-        Array3::from_shape_vec((t, n, 3), rec.positions).map_err(shape_err)?.into_pyarray(py),
-    )?;
-    arrays.set_item(
-        "velocities",
-        Array3::from_shape_vec((t, n, 3), rec.velocities).map_err(shape_err)?.into_pyarray(py),
-    )?;
-    arrays.set_item(
-        "scores",
-        Array2::from_shape_vec((t, n), rec.scores).map_err(shape_err)?.into_pyarray(py),
-    )?;
-    arrays
-        .set_item("zones", Array2::from_shape_vec((t, n), rec.zones).map_err(shape_err)?.into_pyarray(py))?;
-    arrays.set_item(
-        "indicators",
-        Array3::from_shape_vec((t, n, m), rec.indicators).map_err(shape_err)?.into_pyarray(py),
-    )?;
+    if kept.positions {
+        let positions = Array3::from_shape_vec((t, n, 3), rec.positions).map_err(shape_err)?;
+        arrays.set_item("positions", positions.into_pyarray(py))?;
+    }
+    if kept.velocities {
+        let velocities = Array3::from_shape_vec((t, n, 3), rec.velocities).map_err(shape_err)?;
+        arrays.set_item("velocities", velocities.into_pyarray(py))?;
+    }
+    if kept.scores {
+        arrays.set_item(
+            "scores",
+            Array2::from_shape_vec((t, n), rec.scores).map_err(shape_err)?.into_pyarray(py),
+        )?;
+    }
+    if kept.zones {
+        arrays.set_item(
+            "zones",
+            Array2::from_shape_vec((t, n), rec.zones).map_err(shape_err)?.into_pyarray(py),
+        )?;
+    }
+    if kept.indicators {
+        let indicators = Array3::from_shape_vec((t, n, m), rec.indicators).map_err(shape_err)?;
+        arrays.set_item("indicators", indicators.into_pyarray(py))?;
+    }
     Ok(arrays)
+}
+
+/// A running simulation (see `fsapio.Simulation`): it owns its controller and state.
+#[pyclass(name = "Simulation", module = "fsapio._fsapio")]
+pub(crate) struct PySimulation {
+    inner: Simulation<'static>,
+}
+
+/// N vectors as a fresh (N, 3) array.
+fn vector_rows<'py>(py: Python<'py>, vectors: &[Vector]) -> Bound<'py, PyArray2<f64>> {
+    let data: Vec<f64> = vectors.iter().flat_map(|v| [v.x, v.y, v.z]).collect();
+    Array2::from_shape_vec((vectors.len(), 3), data).expect("N rows of 3").into_pyarray(py)
+}
+
+#[pymethods]
+impl PySimulation {
+    #[new]
+    #[pyo3(signature = (scenario, controller, seed, safety_model=None))]
+    fn new(
+        py: Python<'_>,
+        scenario: &PyScenario,
+        controller: &str,
+        seed: u64,
+        safety_model: Option<PySafetyModel>,
+    ) -> PyResult<Self> {
+        let scenario = scenario.inner.clone();
+        let controller_name = controller.to_string();
+        let model = safety_model.map(|m| m.inner);
+        let inner = run_released(
+            py,
+            || format!("Simulation({:?}, controller={controller_name:?}, seed={seed})", scenario.name),
+            || {
+                let controller = controller_by_name(&controller_name, &scenario)?;
+                Simulation::new_shared(&scenario, controller.into(), model, seed)
+            },
+        )?;
+        Ok(Self { inner })
+    }
+
+    /// Advances `n` steps with the GIL released.
+    fn step(&mut self, py: Python<'_>, n: usize) -> PyResult<()> {
+        let sim = &mut self.inner;
+        let at = sim.step_index();
+        run_released(
+            py,
+            || format!("Simulation.step(n={n}) at step {at}"),
+            || {
+                for _ in 0..n {
+                    sim.step();
+                }
+                Ok(())
+            },
+        )
+    }
+
+    fn set_accelerations(&mut self, accelerations: PyReadonlyArrayDyn<'_, f64>) -> PyResult<()> {
+        let a = crate::arrays::vectors("accelerations", &accelerations)?;
+        self.inner.set_accelerations(&a).map_err(to_py)
+    }
+
+    fn metrics<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        metrics_dict(py, &self.inner.metrics())
+    }
+
+    #[getter]
+    fn time(&self) -> f64 {
+        self.inner.time()
+    }
+
+    #[getter]
+    fn step_index(&self) -> usize {
+        self.inner.step_index()
+    }
+
+    #[getter]
+    fn total_steps(&self) -> usize {
+        self.inner.total_steps()
+    }
+
+    #[getter]
+    fn positions<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+        vector_rows(py, self.inner.positions())
+    }
+
+    #[getter]
+    fn velocities<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+        vector_rows(py, self.inner.velocities())
+    }
+
+    #[getter]
+    fn accelerations<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+        vector_rows(py, self.inner.accelerations())
+    }
+
+    #[getter]
+    fn scores<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_slice(py, self.inner.scores())
+    }
+
+    #[getter]
+    fn zones<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<i8>> {
+        let codes: Vec<i8> = self.inner.zones().iter().map(|z| z.code()).collect();
+        codes.into_pyarray(py)
+    }
+
+    #[getter]
+    fn indicators<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+        let rows = self.inner.indicator_rows();
+        let m = self.inner.safety_model().n_features;
+        Array2::from_shape_vec((rows.len() / m.max(1), m), rows.to_vec())
+            .expect("N rows of M")
+            .into_pyarray(py)
+    }
+
+    #[getter]
+    fn safety_model(&self) -> PySafetyModel {
+        PySafetyModel { inner: self.inner.safety_model().clone() }
+    }
 }
 
 /// Scores recorded trajectories (T, N, 3) in a frame: arrays dict and metrics dict.
@@ -98,11 +272,7 @@ fn evaluate<'py>(
         || format!("evaluate({} steps)", times.len()),
         || evaluate_trajectory(&scenario, &model, &times, &p, &v),
     )?;
-    let out = PyDict::new(py);
-    for (k, value) in metrics {
-        out.set_item(k, value)?;
-    }
-    Ok((recording_arrays(py, recording, n)?, out))
+    Ok((recording_arrays(py, recording, n)?, metrics_dict(py, &metrics)?))
 }
 
 /// A (T, N, 3) array as T snapshots of N vectors.
@@ -123,6 +293,10 @@ fn snapshots(name: &str, array: &PyReadonlyArrayDyn<'_, f64>, t: usize) -> PyRes
 
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("CONTROLLER_NAMES", fsapio_core::controller::CONTROLLER_NAMES.to_vec())?;
+    m.add("DEFAULT_MAX_RECORDING_BYTES", fsapio_core::recording::DEFAULT_MAX_RECORDING_BYTES)?;
+    m.add("RECORDED_ARRAYS", RecordedArrays::NAMES.to_vec())?;
+    m.add_class::<PySimulation>()?;
     m.add_function(wrap_pyfunction!(simulate, m)?)?;
+    m.add_function(wrap_pyfunction!(recording_bytes, m)?)?;
     m.add_function(wrap_pyfunction!(evaluate, m)?)
 }

@@ -1,0 +1,148 @@
+"""Stepping a simulation from Python: :class:`Simulation`, for users who couple fsapio
+to other code (reinforcement learning, their own controllers)."""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from fsapio import _fsapio
+from fsapio._arrays import as_float_array
+from fsapio.safety import SafetyModel
+from fsapio.scenario import Scenario
+
+
+class Simulation:
+    """A simulation advanced step by step; the same engine as :func:`fsapio.simulate`.
+
+    ``Simulation(scenario, controller="fsa-apf", seed=0, safety_model=None)`` starts at
+    the scenario's initial state (time 0) with the same frozen frame, controller and
+    random stream that :func:`fsapio.simulate` would use, so ``step()`` called k times
+    reaches exactly (bit for bit) the state ``simulate`` records at step k.
+    ``controller`` is one of :data:`fsapio.CONTROLLER_NAMES` except ``"orca"``.
+
+    The state properties (:attr:`positions`, :attr:`velocities`, :attr:`accelerations`,
+    :attr:`scores`, :attr:`zones`, :attr:`indicators`) return fresh numpy arrays:
+    copies, which later steps do not change and whose changes do not reach the
+    simulation. Use :meth:`set_accelerations` to act on it.
+    """
+
+    __slots__ = ("_native", "controller", "scenario", "seed")
+
+    def __init__(
+        self,
+        scenario: Scenario | str,
+        controller: str = "fsa-apf",
+        seed: int = 0,
+        safety_model: SafetyModel | None = None,
+    ) -> None:
+        if isinstance(scenario, str):
+            scenario = Scenario.named(scenario)
+        if not isinstance(scenario, Scenario):
+            raise TypeError(
+                "scenario must be a fsapio.Scenario or a built-in name; "
+                f"got {type(scenario).__name__}"
+            )
+        if not isinstance(controller, str) or controller not in _fsapio.CONTROLLER_NAMES:
+            raise ValueError(
+                f"unknown controller {controller!r} for Simulation; the controllers are "
+                f"{', '.join(_fsapio.CONTROLLER_NAMES)}"
+            )
+        if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+            raise ValueError(f"seed must be a non-negative int; got {seed!r}")
+        if safety_model is not None and not isinstance(safety_model, SafetyModel):
+            raise TypeError("safety_model must be a fsapio.SafetyModel")
+        native_model = None if safety_model is None else safety_model._native
+        self._native = _fsapio.Simulation(scenario._native, controller, int(seed), native_model)
+        self.scenario = scenario
+        self.controller = controller
+        self.seed = int(seed)
+
+    def step(self, n: int = 1) -> None:
+        """Advances ``n`` ≥ 0 time steps of ``sim.dt`` (the GIL is released meanwhile).
+        Steps beyond the scenario's duration are allowed: the simulation goes on."""
+        if isinstance(n, bool) or not isinstance(n, (int, np.integer)):
+            raise TypeError(f"n must be an int; got {type(n).__name__}")
+        if n < 0:
+            raise ValueError(f"n must be >= 0; got {n}")
+        self._native.step(int(n))
+
+    def set_accelerations(self, accelerations: ArrayLike) -> None:
+        """Replaces the controller's output for the **next step only** with
+        ``accelerations`` ((N, 3), m/s², finite). That step then applies the same limits
+        as every step — ``a ← a·min(1, a_max/|a|)``, ``v ← clip(v + aΔt, v_max)`` — and
+        does not call the controller (its random stream does not advance); the step
+        after it uses the controller again. A second call before the step replaces the
+        first. Call it before every :meth:`step` to drive the drones yourself."""
+        a = as_float_array(accelerations, "accelerations")
+        if a.ndim != 2 or a.shape[1] != 3 or a.shape[0] != self.n_drones:
+            shape = "(" + ", ".join(str(d) for d in a.shape) + ("," if a.ndim == 1 else "") + ")"
+            raise ValueError(f"accelerations has shape {shape}; expected ({self.n_drones}, 3)")
+        self._native.set_accelerations(a)
+
+    def metrics(self) -> dict[str, float]:
+        """The metrics of the steps taken so far (the initial state included), as
+        :func:`fsapio.simulate` reports them for a whole run."""
+        return dict(self._native.metrics())
+
+    @property
+    def n_drones(self) -> int:
+        """N."""
+        return self.scenario.n_drones
+
+    @property
+    def time(self) -> float:
+        """Simulation time, s (``step_index · dt``)."""
+        return float(self._native.time)
+
+    @property
+    def step_index(self) -> int:
+        """Steps taken."""
+        return int(self._native.step_index)
+
+    @property
+    def total_steps(self) -> int:
+        """Steps of the scenario's duration (what :func:`fsapio.simulate` runs)."""
+        return int(self._native.total_steps)
+
+    @property
+    def positions(self) -> NDArray[np.float64]:
+        """(N, 3) positions, m (a copy)."""
+        return self._native.positions
+
+    @property
+    def velocities(self) -> NDArray[np.float64]:
+        """(N, 3) velocities, m/s (a copy)."""
+        return self._native.velocities
+
+    @property
+    def accelerations(self) -> NDArray[np.float64]:
+        """(N, 3) accelerations the last step integrated, before the a_max clip
+        (zeros before the first step; a copy)."""
+        return self._native.accelerations
+
+    @property
+    def scores(self) -> NDArray[np.float64]:
+        """(N,) safety scores of the current state in the frozen frame (a copy)."""
+        return self._native.scores
+
+    @property
+    def zones(self) -> NDArray[np.int8]:
+        """(N,) zone codes of the current state: 0 safe, 1 alert, 2 high-risk (a copy)."""
+        return self._native.zones
+
+    @property
+    def indicators(self) -> NDArray[np.float64]:
+        """(N, M) indicator rows of the current state (a copy)."""
+        return self._native.indicators
+
+    @property
+    def safety_model(self) -> SafetyModel:
+        """The frozen frame the scores are computed in."""
+        return SafetyModel(self._native.safety_model)
+
+    def __repr__(self) -> str:
+        return (
+            f"Simulation(scenario={self.scenario.name!r}, controller={self.controller!r}, "
+            f"seed={self.seed}, step={self.step_index}, time={self.time:g})"
+        )
