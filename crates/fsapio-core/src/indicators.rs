@@ -305,7 +305,9 @@ impl DroneRow {
         // Unit vector from j to i; zero for coincident drones.
         let away = if d > 0.0 { offset / d } else { Vector::zeros() };
         self.approach_rate = self.approach_rate.max(relative_velocity.dot(&-away));
-        self.potential_energy += (inverse - self.inverse_radius).max(0.0).powf(self.tau);
+        let excess = (inverse - self.inverse_radius).max(0.0);
+        // τ = 2 (the paper's) as a product: pow() costs ~10% of a step.
+        self.potential_energy += if self.tau == 2.0 { excess * excess } else { excess.powf(self.tau) };
         if d < self.d0 {
             let magnitude = self.k_r * (inverse - self.inverse_d0) * inverse * inverse;
             self.repulsion += away * magnitude;

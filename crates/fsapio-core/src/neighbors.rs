@@ -23,7 +23,6 @@
 
 use crate::math::Vector;
 use rayon::prelude::*;
-use std::collections::HashMap;
 
 /// Below this many drones the brute-force scan is used.
 const BRUTE_FORCE_MAX: usize = 64;
@@ -65,19 +64,43 @@ impl NeighborLists {
             return Self::brute_force(positions, radius, max_neighbors);
         }
         let grid = Grid::new(positions, cell);
-        let query = |i: usize| {
-            let mut list = Vec::new();
-            grid.for_each_candidate(&positions[i], |j| {
-                push_if_neighbor(&mut list, positions, i, j, radius);
-            });
-            finish(list, max_neighbors)
-        };
-        let lists: Vec<Vec<Neighbor>> = if n >= PARALLEL_MIN {
-            (0..n).into_par_iter().map(query).collect()
+        let lists = if n >= PARALLEL_MIN {
+            // Chunks of cells in parallel; each drone's list depends on nothing else, so
+            // the result is the same for any number of threads.
+            let chunk = grid.cells.len().div_ceil(4 * rayon::current_num_threads()).max(1);
+            let parts: Vec<Segments> = grid
+                .cells
+                .par_chunks(chunk)
+                .map(|cells| grid.query_cells(cells, positions, radius, max_neighbors))
+                .collect();
+            Self::from_segments(n, &parts)
         } else {
-            (0..n).map(query).collect()
+            let all = grid.query_cells(&grid.cells, positions, radius, max_neighbors);
+            Self::from_segments(n, std::slice::from_ref(&all))
         };
-        Self::from_lists(lists)
+        lists
+    }
+
+    /// Assembles per-drone segments (in any order) into index order.
+    fn from_segments(n: usize, parts: &[Segments]) -> Self {
+        let mut counts = vec![0usize; n + 1];
+        for part in parts {
+            for &(drone, _, len) in &part.segments {
+                counts[drone + 1] = len;
+            }
+        }
+        for i in 0..n {
+            counts[i + 1] += counts[i];
+        }
+        let offsets = counts;
+        let mut entries = vec![Neighbor { index: 0, distance_squared: 0.0 }; offsets[n]];
+        for part in parts {
+            for &(drone, start, len) in &part.segments {
+                entries[offsets[drone]..offsets[drone] + len]
+                    .copy_from_slice(&part.entries[start..start + len]);
+            }
+        }
+        Self { offsets, entries }
     }
 
     /// The O(N²) reference: every pair is tested. Same lists as [`Self::build`].
@@ -138,6 +161,12 @@ fn push_if_neighbor(list: &mut Vec<Neighbor>, positions: &[Vector], i: usize, j:
 
 /// Applies the cap (nearest first, ties to the lower index) and sorts by index.
 fn finish(mut list: Vec<Neighbor>, max_neighbors: Option<usize>) -> Vec<Neighbor> {
+    finish_in_place(&mut list, max_neighbors);
+    list
+}
+
+/// [`finish`] on a reused buffer.
+fn finish_in_place(list: &mut Vec<Neighbor>, max_neighbors: Option<usize>) {
     if let Some(k) = max_neighbors {
         if list.len() > k {
             let by_distance = |a: &Neighbor, b: &Neighbor| {
@@ -148,16 +177,21 @@ fn finish(mut list: Vec<Neighbor>, max_neighbors: Option<usize>) -> Vec<Neighbor
         }
     }
     list.sort_unstable_by_key(|nb| nb.index);
-    list
 }
 
 type CellKey = [i64; 3];
 
-/// Drones bucketed by grid cell.
+/// Neighbour lists of some drones: `(drone, start, len)` into `entries`.
+struct Segments {
+    entries: Vec<Neighbor>,
+    segments: Vec<(usize, usize, usize)>,
+}
+
+/// Drones bucketed by grid cell: `order` holds the drone indices sorted by cell key,
+/// `cells` each occupied cell's key and range in `order`, sorted by key.
 struct Grid {
-    inverse_cell: f64,
     order: Vec<usize>,
-    cells: HashMap<CellKey, (usize, usize)>,
+    cells: Vec<(CellKey, usize, usize)>,
 }
 
 impl Grid {
@@ -166,7 +200,7 @@ impl Grid {
         let mut keyed: Vec<(CellKey, usize)> =
             positions.iter().enumerate().map(|(i, p)| (cell_of(p, inverse_cell), i)).collect();
         keyed.sort_unstable();
-        let mut cells = HashMap::with_capacity(keyed.len());
+        let mut cells = Vec::new();
         let mut start = 0;
         while start < keyed.len() {
             let key = keyed[start].0;
@@ -174,25 +208,55 @@ impl Grid {
             while end < keyed.len() && keyed[end].0 == key {
                 end += 1;
             }
-            cells.insert(key, (start, end));
+            cells.push((key, start, end));
             start = end;
         }
         let order = keyed.into_iter().map(|(_, i)| i).collect();
-        Self { inverse_cell, order, cells }
+        Self { order, cells }
     }
 
-    fn for_each_candidate(&self, p: &Vector, mut visit: impl FnMut(usize)) {
-        let [cx, cy, cz] = cell_of(p, self.inverse_cell);
-        for dx in -1..=1i64 {
-            for dy in -1..=1i64 {
-                for dz in -1..=1i64 {
-                    let key = [cx + dx, cy + dy, cz + dz];
-                    if let Some(&(start, end)) = self.cells.get(&key) {
-                        self.order[start..end].iter().for_each(|&j| visit(j));
+    /// The range in `order` of the cell `key`, if occupied (binary search).
+    fn range_of(&self, key: CellKey) -> Option<(usize, usize)> {
+        self.cells
+            .binary_search_by(|(k, _, _)| k.cmp(&key))
+            .ok()
+            .map(|at| (self.cells[at].1, self.cells[at].2))
+    }
+
+    /// The lists of every drone in `cells`: the 27 cells around each cell are looked
+    /// up once for all its drones.
+    fn query_cells(
+        &self,
+        cells: &[(CellKey, usize, usize)],
+        positions: &[Vector],
+        radius: f64,
+        max_neighbors: Option<usize>,
+    ) -> Segments {
+        let mut out = Segments { entries: Vec::new(), segments: Vec::new() };
+        let mut around: Vec<(usize, usize)> = Vec::with_capacity(27);
+        let mut list = Vec::new();
+        for &([cx, cy, cz], start, end) in cells {
+            around.clear();
+            for dx in -1..=1i64 {
+                for dy in -1..=1i64 {
+                    for dz in -1..=1i64 {
+                        around.extend(self.range_of([cx + dx, cy + dy, cz + dz]));
                     }
                 }
             }
+            for &i in &self.order[start..end] {
+                list.clear();
+                for &(a, b) in &around {
+                    for &j in &self.order[a..b] {
+                        push_if_neighbor(&mut list, positions, i, j, radius);
+                    }
+                }
+                finish_in_place(&mut list, max_neighbors);
+                out.segments.push((i, out.entries.len(), list.len()));
+                out.entries.extend_from_slice(&list);
+            }
         }
+        out
     }
 }
 

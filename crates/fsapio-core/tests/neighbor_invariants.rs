@@ -110,3 +110,48 @@ proptest! {
         check_neighbours(&p, radius, cap)?;
     }
 }
+
+/// A planar swarm of `n` drones on an integer lattice (exact distances) with `extra`
+/// drones placed exactly R from another along x or y and some coincident pairs.
+fn planar_lattice(n: usize, radius: i64, seed: u64) -> Vec<Vector> {
+    use rand::{RngExt, SeedableRng};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    let side = radius * (n as f64).sqrt() as i64 / 2;
+    let mut p: Vec<Vector> = (0..n)
+        .map(|_| Vector::new(rng.random_range(0..side) as f64, rng.random_range(0..side) as f64, 60.0))
+        .collect();
+    for k in 0..n / 20 {
+        let q = p[rng.random_range(0..p.len())];
+        let step = if k % 2 == 0 {
+            Vector::new(radius as f64, 0.0, 0.0)
+        } else {
+            Vector::new(0.0, radius as f64, 0.0)
+        };
+        p.push(q + step);
+        p.push(q);
+    }
+    p
+}
+
+/// Above the parallel threshold (2 048 drones), with drones at exactly R, coincident
+/// drones and caps with ties: the grid equals the definition.
+#[test]
+fn grid_equals_the_definition_on_big_planar_swarms() {
+    for (n, radius, seed) in [(3000, 60, 1), (5000, 300, 2)] {
+        let p = planar_lattice(n, radius, seed);
+        for cap in [None, Some(1), Some(10)] {
+            check_neighbours(&p, radius as f64, cap).unwrap();
+        }
+    }
+}
+
+/// The lists do not depend on the number of threads.
+#[test]
+fn one_and_two_threads_give_identical_lists() {
+    let p = planar_lattice(20_000, 60, 3);
+    let build = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        pool.install(|| NeighborLists::build(&p, 60.0, Some(10)))
+    };
+    assert_eq!(build(1), build(2));
+}

@@ -184,3 +184,25 @@ fn bad_scenarios_are_rejected_with_the_field_named() {
     let unknown = controller_by_name("orca2", &Scenario::paper(0, 0.0)).err().unwrap();
     assert!(unknown.to_string().contains("unknown controller"));
 }
+
+/// Serial and parallel steps are bit-identical: a 3 000-drone fsa-apf run (above every
+/// parallel threshold) in a rayon pool of 1 thread and of 2.
+#[test]
+fn one_and_two_threads_give_identical_runs() {
+    let n = 3000;
+    let mut scenario = Scenario::antipodal(n, 30.0 * n as f64 / std::f64::consts::TAU, 1, 4.0);
+    scenario.safety.indicators.max_neighbors = Some(10);
+    scenario.sim.duration = 0.5;
+    let run = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        pool.install(|| {
+            let controller = controller_by_name("fsa-apf", &scenario).unwrap();
+            let frame = calibrate(&scenario).unwrap();
+            Simulation::new(&scenario, controller.as_ref(), Some(frame), 0).unwrap().run(1)
+        })
+    };
+    let (one, two) = (run(1), run(2));
+    assert_eq!(one.recording.positions, two.recording.positions);
+    assert_eq!(one.recording.indicators, two.recording.indicators);
+    assert_eq!(one, two);
+}
