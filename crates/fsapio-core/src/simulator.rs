@@ -16,7 +16,7 @@
 //! always puts one drone at 0 and one at 1); SPEC.md §2 asks for both to be measured.
 
 use crate::calibration::calibrate;
-use crate::controller::{Controller, StepContext};
+use crate::controller::{Controller, StepContext, PARALLEL_MIN};
 use crate::error::{FsapioError, Result};
 use crate::guidance::Guidance;
 use crate::indicators::{indicators_from_neighbors, require_finite_vectors, Indicators};
@@ -33,6 +33,7 @@ use crate::scenario::Scenario;
 use crate::zones::{Zone, ZoneThresholds};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
+use rayon::prelude::*;
 use std::collections::BTreeMap;
 use std::sync::Arc;
 
@@ -189,10 +190,27 @@ impl<'c> Simulation<'c> {
             indicators_from_neighbors(&self.positions, &self.velocities, &self.neighbors, params);
         self.rows = indicator_rows(&self.indicators, &self.positions, &self.field, params);
         let m = self.model.n_features;
-        let mut scratch = vec![0.0; m];
-        self.scores =
-            self.rows.chunks_exact(m).map(|row| self.model.score_row_with(row, &mut scratch)).collect();
-        self.zones = self.scores.iter().map(|&s| self.thresholds.classify(s)).collect();
+        let n = self.positions.len();
+        self.scores.resize(n, 0.0);
+        self.zones.resize(n, Zone::Safe);
+        let (model, thresholds) = (&self.model, &self.thresholds);
+        let score = |scratch: &mut Vec<f64>, (row, (s, z)): (&[f64], (&mut f64, &mut Zone))| {
+            *s = model.score_row_with(row, scratch);
+            *z = thresholds.classify(*s);
+        };
+        // Each row is scored on its own: the same result serially or in parallel.
+        if n >= PARALLEL_MIN {
+            self.rows
+                .par_chunks_exact(m)
+                .zip(self.scores.par_iter_mut().zip(self.zones.par_iter_mut()))
+                .for_each_init(|| vec![0.0; m], score);
+        } else {
+            let mut scratch = vec![0.0; m];
+            self.rows
+                .chunks_exact(m)
+                .zip(self.scores.iter_mut().zip(self.zones.iter_mut()))
+                .for_each(|item| score(&mut scratch, item));
+        }
         if self.scenario.safety.per_snapshot {
             let view = RowMajorView::new(&self.rows, self.positions.len(), m).expect("N rows of M");
             self.control_scores = pca_score(view, self.scenario.safety.variance_threshold)
