@@ -56,11 +56,12 @@ fmt: $(STAMP) ## Format Rust and Python sources in place
 	$(VENV_ABS)/bin/ruff format python tests benchmarks examples
 	$(VENV_ABS)/bin/ruff check --fix python tests benchmarks examples
 
-bench: build ## Benchmarks: criterion (Rust) and fsapio vs NumPy (Python); ratios printed
+bench: build ## Benchmarks: criterion (Rust), fsapio vs NumPy and vs ORCA (Python); ratios printed, benchmarks/RESULTS.md
 	$(CARGO) bench -p fsapio-core --locked --bench safety --bench simulator --bench pio -- --warm-up-time 1 --measurement-time 3
 	$(PY) benchmarks/bench_safety.py
 	$(PY) benchmarks/bench_simulator.py
 	$(PY) benchmarks/bench_pio.py
+	$(PY) benchmarks/bench_swarm.py --out benchmarks/RESULTS.md
 
 clean: ## Remove build products and the virtual environment
 	$(CARGO) clean

@@ -1,0 +1,272 @@
+"""Big swarms: fsapio `apf` / `fsa-apf` steps against ORCA (pyrvo `do_step`), scaling
+from N = 1 000 to 100 000, 1 vs 2 threads, and the engine's memory per drone.
+
+Geometries (the same in `crates/fsapio-core/examples/swarm_step.rs`), both planar and
+both capped to the 10 nearest neighbours (ORCA's maxNeighbors = 10):
+
+* circle: the antipodal circle, 30 m between neighbours on the circle, R = 300 m;
+* crossing: uniform random in a square at 25 m spacing (one drone per 625 m²), each
+  bound for its mirror image through the centre, R = 60 m (≈ 18 drones within R).
+
+ORCA gets the same agents, neighbour distance R, maxNeighbors 10, radius 8.25 m
+(`fsapio.orca`), time horizon 5 s; only `do_step` is timed (its per-agent Python calls
+are timed apart). fsapio is timed through `fsapio.Simulation.step(k)` (the frame is
+fitted on the initial snapshot), in a subprocess per thread count
+(``RAYON_NUM_THREADS``). Each figure is the best of ``--repeats`` runs of a few steps
+from the initial state.
+
+Run: .venv/bin/python benchmarks/bench_swarm.py [--sizes 1000 10000 100000] [--out FILE]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import resource
+import subprocess
+import sys
+import time
+
+import numpy as np
+
+import fsapio
+
+ORCA_RADIUS = 8.25
+MAX_NEIGHBORS = 10
+
+
+def swarm(kind: str, n: int) -> fsapio.Scenario:
+    """The benchmark scenario ``kind`` ("circle" or "crossing") with ``n`` drones."""
+    if kind == "circle":
+        scenario = fsapio.Scenario.antipodal(n=n, radius=30.0 * n / (2 * np.pi), seed=1, noise=4.0)
+        radius = 300.0
+    elif kind == "crossing":
+        side = 25.0 * np.sqrt(n)
+        rng = np.random.default_rng(1)
+        positions = np.column_stack([rng.uniform(0, side, (n, 2)), np.full(n, 60.0)])
+        goals = 2 * np.array([side / 2, side / 2, 60.0]) - positions
+        scenario = fsapio.Scenario(positions, goals=goals, name="crossing")
+        radius = 60.0
+    else:
+        raise ValueError(kind)
+    return scenario.with_parameters(
+        {"safety.max_neighbors": MAX_NEIGHBORS, "safety.perception_radius": radius}
+    )
+
+
+def steps_for(n: int) -> int:
+    return max(2, min(20, 200_000 // n))
+
+
+def best_of(repeats: int, call) -> float:
+    best = float("inf")
+    for _ in range(repeats):
+        start = time.perf_counter()
+        call()
+        best = min(best, time.perf_counter() - start)
+    return best
+
+
+def fsapio_worker(kind: str, n: int, controllers: list[str], repeats: int) -> dict:
+    """Seconds per step of each controller (run in a subprocess with its thread count)."""
+    scenario = swarm(kind, n)
+    p = scenario.parameters()
+    ind = fsapio.indicators(
+        scenario.positions,
+        scenario.velocities,
+        perception_radius=p["safety.perception_radius"],
+        max_neighbors=MAX_NEIGHBORS,
+    )
+    frame = fsapio.SafetyModel.fit(ind.matrix())
+    steps = steps_for(n)
+    out = {}
+    for controller in controllers:
+        times = []
+        for _ in range(repeats):
+            sim = fsapio.Simulation(scenario, controller, safety_model=frame)
+            start = time.perf_counter()
+            sim.step(steps)
+            times.append((time.perf_counter() - start) / steps)
+        out[controller] = min(times)
+    return out
+
+
+def memory_worker(n: int) -> dict:
+    """Peak RSS growth from building and stepping an N-drone Simulation, bytes (the
+    frame is fitted on 1 000 drones first, so the baseline peak stays small)."""
+    scenario = swarm("circle", n)
+    sample = slice(0, min(n, 1000))
+    ind = fsapio.indicators(
+        scenario.positions[sample], scenario.velocities[sample], max_neighbors=MAX_NEIGHBORS
+    )
+    frame = fsapio.SafetyModel.fit(ind.matrix())
+    before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
+    sim = fsapio.Simulation(scenario, "fsa-apf", safety_model=frame)
+    sim.step(3)
+    after = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
+    return {"bytes": after - before}
+
+
+def run_worker(args: list[str], threads: int) -> dict:
+    env = dict(os.environ, RAYON_NUM_THREADS=str(threads))
+    command = [sys.executable, __file__, "--worker", *args]
+    done = subprocess.run(command, env=env, capture_output=True, text=True, check=True)
+    return json.loads(done.stdout.strip().splitlines()[-1])
+
+
+def orca_step(kind: str, n: int, repeats: int) -> tuple[float, float]:
+    """ORCA: seconds per ``do_step`` and per step of its per-agent Python calls."""
+    import pyrvo
+
+    scenario = swarm(kind, n)
+    p = scenario.parameters()
+    sim = pyrvo.RVOSimulator(
+        p["sim.dt"], p["safety.perception_radius"], MAX_NEIGHBORS, 5.0, 5.0, ORCA_RADIUS,
+        p["sim.v_max"],
+    )  # fmt: skip
+    for x, y, _ in scenario.positions:
+        sim.add_agent((float(x), float(y)))
+    goals = scenario.goals
+    steps = steps_for(n)
+    best_step, best_calls = float("inf"), float("inf")
+    for _ in range(repeats):
+        for i, (x, y, _) in enumerate(scenario.positions):
+            sim.set_agent_position(i, (float(x), float(y)))
+            sim.set_agent_velocity(i, (0.0, 0.0))
+        step_time = calls_time = 0.0
+        for _ in range(steps):
+            start = time.perf_counter()
+            positions = np.array([sim.get_agent_position(i).to_tuple() for i in range(n)])
+            preferred = goals[:, :2] - positions
+            speed = np.linalg.norm(preferred, axis=1, keepdims=True)
+            preferred *= np.minimum(1.0, 10.0 / np.maximum(speed, 1e-300))
+            for i in range(n):
+                sim.set_agent_pref_velocity(i, (float(preferred[i, 0]), float(preferred[i, 1])))
+            middle = time.perf_counter()
+            sim.do_step()
+            step_time += time.perf_counter() - middle
+            calls_time += middle - start
+        best_step = min(best_step, step_time / steps)
+        best_calls = min(best_calls, calls_time / steps)
+    return best_step, best_calls
+
+
+def step_overhead(repeats: int) -> tuple[float, float, float]:
+    """The paper scenario (8 drones) and the 1 000-drone circle: seconds per step
+    through ``step(1)`` called once per step and through one ``step(k)`` call, and
+    the difference (the Python call's overhead) in seconds."""
+    paper = fsapio.Scenario.paper(seed=0)
+    frame = fsapio.simulate(paper, "apf", record_every=10**9).safety_model
+    k = 2000
+
+    def one_by_one() -> None:
+        sim = fsapio.Simulation(paper, "fsa-apf", safety_model=frame)
+        for _ in range(k):
+            sim.step()
+
+    def at_once() -> None:
+        fsapio.Simulation(paper, "fsa-apf", safety_model=frame).step(k)
+
+    single = best_of(repeats, one_by_one) / k
+    batch = best_of(repeats, at_once) / k
+    return single, batch, single - batch
+
+
+def machine() -> str:
+    cpu = platform.processor() or platform.machine()
+    try:
+        with open("/proc/cpuinfo") as info:
+            cpu = next(line.split(":", 1)[1].strip() for line in info if "model name" in line)
+    except (OSError, StopIteration):
+        pass
+    return f"{platform.platform()}, {cpu}, {os.cpu_count()} CPUs"
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--sizes", type=int, nargs="+", default=[1000, 10000, 100000])
+    parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--out", help="also write the tables as Markdown to this file")
+    parser.add_argument("--worker", nargs="+", help=argparse.SUPPRESS)
+    args = parser.parse_args()
+    if args.worker:
+        if args.worker[0] == "memory":
+            print(json.dumps(memory_worker(int(args.worker[1]))))
+        else:
+            kind, n, *controllers = args.worker
+            print(json.dumps(fsapio_worker(kind, int(n), controllers, args.repeats)))
+        return
+
+    lines = [
+        "# Big-swarm benchmark (`make bench`; written by benchmarks/bench_swarm.py)",
+        "",
+        f"command: `{' '.join(['.venv/bin/python', 'benchmarks/bench_swarm.py', *sys.argv[1:]])}`",
+        "",
+        f"machine: {machine()}",
+        f"python {platform.python_version()}, numpy {np.__version__}, fsapio {fsapio.__version__}",
+        "",
+        "Shared machine: timings vary by up to 2x between runs; compare within a row.",
+        "",
+        "| scenario | N | steps | ORCA do_step ms | ORCA Python calls ms | apf 1 thr ms "
+        "| fsa-apf 1 thr ms | fsa-apf 2 thr ms | fsa-apf 2 thr agent-steps/s "
+        "| fsa-apf/ORCA 1 thr | fsa-apf/ORCA 2 thr | 2 thr / 1 thr | apf/ORCA 1 thr |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    print("\n".join(lines), flush=True)
+    per_agent = {}
+    for kind in ("circle", "crossing"):
+        for n in args.sizes:
+            orca, calls = orca_step(kind, n, args.repeats)
+            job = [kind, str(n), "apf", "fsa-apf"]
+            one = run_worker([*job, "--repeats", str(args.repeats)], 1)
+            two = run_worker([kind, str(n), "fsa-apf", "--repeats", str(args.repeats)], 2)
+            per_agent[kind, n] = (one["fsa-apf"] / n, two["fsa-apf"] / n)
+            row = (
+                f"| {kind} | {n} | {steps_for(n)} | {orca * 1e3:.2f} | {calls * 1e3:.2f} "
+                f"| {one['apf'] * 1e3:.2f} | {one['fsa-apf'] * 1e3:.2f} "
+                f"| {two['fsa-apf'] * 1e3:.2f} "
+                f"| {n / two['fsa-apf']:.3g} | {orca / one['fsa-apf']:.2f}x "
+                f"| {orca / two['fsa-apf']:.2f}x | {one['fsa-apf'] / two['fsa-apf']:.2f}x "
+                f"| {orca / one['apf']:.2f}x |"
+            )
+            lines.append(row)
+            print(row, flush=True)
+    lines += ["", "Scaling of fsa-apf, µs per agent-step (flat = linear):", ""]
+    lines += [
+        "| scenario | N | 1 thread | 2 threads | 1 thread vs smallest N |",
+        "|---|---|---|---|---|",
+    ]
+    for kind in ("circle", "crossing"):
+        base = per_agent[kind, args.sizes[0]][0]
+        for n in args.sizes:
+            one, two = per_agent[kind, n]
+            lines.append(
+                f"| {kind} | {n} | {one * 1e6:.3f} | {two * 1e6:.3f} | {one / base:.2f}x |"
+            )
+    n_memory = max(args.sizes)
+    memory = run_worker(["memory", str(n_memory)], 2)["bytes"]
+    lines += [
+        "",
+        f"Engine memory (peak RSS growth of building and stepping an fsa-apf Simulation of "
+        f"the {n_memory}-drone circle, no recording): {memory / 2**20:.1f} MiB, "
+        f"{memory / n_memory:.0f} bytes per drone.",
+    ]
+    single, batch, overhead = step_overhead(args.repeats)
+    lines += [
+        "",
+        f"Python step() overhead (paper scenario, 8 drones, fsa-apf): {single * 1e6:.1f} µs per "
+        f"step via step() once per step, {batch * 1e6:.1f} µs per step via one step(2000): "
+        f"{overhead * 1e6:.1f} µs per call, {overhead / batch:.2f}x of an 8-drone step, "
+        f"{overhead / (per_agent['circle', args.sizes[0]][0] * args.sizes[0]):.4f}x of a "
+        f"{args.sizes[0]}-drone circle step.",
+    ]
+    print("\n".join(lines[-(2 * len(args.sizes) + 8) :]))
+    if args.out:
+        with open(args.out, "w") as handle:
+            handle.write("\n".join(lines) + "\n")
+
+
+if __name__ == "__main__":
+    main()
