@@ -93,10 +93,10 @@ INDICATOR_CASES = {
     ),
 }
 for _name, _values in {
-    "perception_radius": (0.0, -1.0, NAN),
-    "tau": (0.0, -2.0, NAN),
-    "d0": (0.0, -200.0, NAN, 0.1, 0.05, 3.5e-310),
-    "k_r": (-1e-9, -15.0, NAN, INF),
+    "perception_radius": (0.0, -1.0, NAN, 2e9),
+    "tau": (0.0, -2.0, NAN, 1e300),
+    "d0": (0.0, -200.0, NAN, 0.1, 0.05, 3.5e-310, 1e300),
+    "k_r": (-1e-9, -15.0, NAN, INF, 1e300),
 }.items():
     for _value in _values:
         INDICATOR_CASES[f"{_name}={_value}"] = (

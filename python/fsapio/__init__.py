@@ -11,7 +11,8 @@ look-ahead cost :func:`lookahead_cost`. :func:`sweep` runs parameter sweeps and
 Monte-Carlo studies, locally or on a Dask cluster.
 
 Units throughout: metres, seconds, m/s. Coordinates and velocity components must be
-finite and within ±:data:`COORDINATE_LIMIT` (1e9), so that no metric overflows.
+finite and within ±:data:`COORDINATE_LIMIT` (1e9), and so must every gain and range
+(``k_r``, ``d0``, ``perception_radius``, every scenario parameter), so that no metric overflows.
 """
 
 from fsapio import scenario_file
@@ -24,7 +25,17 @@ from fsapio.obstacles import Cylinder
 from fsapio.optimizers import PIO_VARIANTS, OptimizeResult, pio_minimize, pso_minimize
 from fsapio.safety import SafetyModel, pca_score, zones
 from fsapio.scenario import PARAMETER_NAMES, SCENARIO_NAMES, Formation, Scenario
-from fsapio.simulation import CONTROLLER_NAMES, SimResult, evaluate, load, simulate
+from fsapio.simulation import (
+    CONTROLLER_NAMES,
+    DEFAULT_MAX_RECORDING_BYTES,
+    RECORDED_ARRAYS,
+    SimResult,
+    evaluate,
+    load,
+    recording_bytes,
+    simulate,
+)
+from fsapio.stepping import Simulation
 from fsapio.sweep_runner import SweepResult, sweep
 from fsapio.sweep_spec import SweepSpec, load_sweep
 from fsapio.sweep_store import SweepError
@@ -32,10 +43,12 @@ from fsapio.sweep_store import SweepError
 __all__ = [
     "CONTROLLER_NAMES",
     "COORDINATE_LIMIT",
+    "DEFAULT_MAX_RECORDING_BYTES",
     "INDICATOR_NAMES",
     "OBSTACLE_INDICATOR_NAMES",
     "PARAMETER_NAMES",
     "PIO_VARIANTS",
+    "RECORDED_ARRAYS",
     "SCENARIO_NAMES",
     "TABLE3_METRICS",
     "Comparison",
@@ -49,6 +62,7 @@ __all__ = [
     "SafetyModel",
     "Scenario",
     "SimResult",
+    "Simulation",
     "SweepError",
     "SweepResult",
     "SweepSpec",
@@ -63,6 +77,7 @@ __all__ = [
     "pca_score",
     "pio_minimize",
     "pso_minimize",
+    "recording_bytes",
     "scenario_file",
     "simulate",
     "sweep",

@@ -10,7 +10,7 @@ pub type Result<T> = std::result::Result<T, FsapioError>;
 /// A number as an error message shows it: whole numbers below 1e15 without a
 /// fraction (`0`, `-3`), everything else in Rust's shortest round-trip form (`1e-300`,
 /// `0.1`, `NaN`) — never hundreds of digits.
-fn shown(value: &f64) -> String {
+pub(crate) fn shown(value: &f64) -> String {
     if value.fract() == 0.0 && value.abs() < 1e15 {
         format!("{value:.0}")
     } else {
@@ -101,6 +101,22 @@ pub(crate) fn require_repulsion_range(name: &'static str, value: f64) -> Result<
         Ok(())
     } else {
         Err(FsapioError::OutOfRange { name, value, requirement: "finite and > 0.1 m (the distance floor)" })
+    }
+}
+
+/// Checks that a parameter's magnitude is at most [`crate::COORDINATE_LIMIT`] (1e9): a
+/// larger gain or range overflows the repulsion `k_r (1/ρ − 1)/ρ²` at the 0.1 m floor to
+/// ±inf and the a_max clip of an infinite command to NaN (found by Hypothesis:
+/// `apf.d0_drone = 1e300`, `k_r = 1e300`).
+pub(crate) fn require_within_limit(name: &'static str, value: f64) -> Result<()> {
+    if value.abs() <= crate::indicators::COORDINATE_LIMIT || value.is_nan() {
+        Ok(())
+    } else {
+        Err(FsapioError::OutOfRange {
+            name,
+            value,
+            requirement: "at most 1e9 in magnitude (fsapio.COORDINATE_LIMIT)",
+        })
     }
 }
 

@@ -85,13 +85,21 @@ impl Default for IndicatorParams {
 
 impl IndicatorParams {
     /// Checks every parameter: R, τ finite and > 0; d0 finite and > [`MIN_DISTANCE`];
-    /// k_r finite and ≥ 0; cap ≥ 1.
+    /// k_r finite and ≥ 0; R, τ, k_r, d0 at most [`COORDINATE_LIMIT`]; cap ≥ 1.
     ///
     /// d0 must exceed the 0.1 m distance floor: with d0 ≤ d̂ the Khatib factor
     /// `1/d̂ − 1/d0` of a pair inside the range is ≤ 0 (repulsion turned attraction), and
     /// for a subnormal d0 `1/d0` overflows (found by fuzzing,
     /// `fuzz/seeds/indicators/regression_subnormal_d0`).
     pub fn validate(&self) -> Result<()> {
+        for (name, value) in [
+            ("perception_radius", self.perception_radius),
+            ("tau", self.tau),
+            ("k_r", self.k_r),
+            ("d0", self.d0),
+        ] {
+            crate::error::require_within_limit(name, value)?;
+        }
         require_positive("perception_radius", self.perception_radius)?;
         require_positive("tau", self.tau)?;
         require_non_negative("k_r", self.k_r)?;
@@ -328,7 +336,9 @@ impl DroneRow {
         // Unit vector from j to i; zero for coincident drones.
         let away = if d > 0.0 { offset / d } else { Vector::zeros() };
         self.approach_rate = self.approach_rate.max(relative_velocity.dot(&-away));
-        self.potential_energy += (inverse - self.inverse_radius).max(0.0).powf(self.tau);
+        let excess = (inverse - self.inverse_radius).max(0.0);
+        // τ = 2 (the paper's) as a product: pow() costs ~10% of a step.
+        self.potential_energy += if self.tau == 2.0 { excess * excess } else { excess.powf(self.tau) };
         if d < self.d0 {
             let magnitude = self.k_r * (inverse - self.inverse_d0) * inverse * inverse;
             self.repulsion += away * magnitude;

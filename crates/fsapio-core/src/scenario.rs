@@ -148,7 +148,8 @@ impl Scenario {
             .collect()
     }
 
-    /// Checks every field; the message names the offending one.
+    /// Checks every field; the message names the offending one. Every parameter must be
+    /// at most [`crate::COORDINATE_LIMIT`] (1e9) in magnitude.
     pub fn validate(&self) -> Result<()> {
         let n = self.positions.len();
         if n == 0 {
@@ -163,6 +164,9 @@ impl Scenario {
         }
         require_bounded_vectors("positions", &self.positions)?;
         require_bounded_vectors("velocities", &self.velocities)?;
+        for (name, value) in self.parameters() {
+            crate::error::require_within_limit(name, value)?;
+        }
         let s = &self.sim;
         for (name, value) in
             [("sim.dt", s.dt), ("sim.duration", s.duration), ("sim.v_max", s.v_max), ("sim.a_max", s.a_max)]

@@ -95,7 +95,9 @@ fn at(key: impl Into<String>, problem: impl Into<String>) -> ScenarioFileError {
 /// The message of a core error without the argument name it starts with.
 fn problem_of(error: &FsapioError) -> String {
     match error {
-        FsapioError::OutOfRange { value, requirement, .. } => format!("must be {requirement}; got {value}"),
+        FsapioError::OutOfRange { value, requirement, .. } => {
+            format!("must be {requirement}; got {}", crate::error::shown(value))
+        }
         FsapioError::Invalid { problem, .. } => problem.clone(),
         other => other.to_string(),
     }

@@ -162,7 +162,7 @@ mod properties {
         #[test]
         fn any_finite_coordinates_round_trip_bit_for_bit(
             x in finite(), y in finite(), z in finite(), vx in finite(), goal in finite(),
-            k_r in 0.0..1e300f64,
+            k_r in 0.0..=fsapio_core::COORDINATE_LIMIT,
         ) {
             let mut s = Scenario::forest(2, 0, 0);
             s.positions[0] = fsapio_core::Vector::new(x, y, z);
