@@ -87,3 +87,43 @@ def test_compare_is_independent_of_controller_order_and_of_the_number_of_runs():
     # Run k is seeded with seed + k whatever the batch: the first three of five are the
     # three of a three-run batch.
     assert longer.per_run["apf"][:3] == forward.per_run["apf"]
+
+
+def _cli(*arguments: str) -> None:
+    subprocess.run(
+        [sys.executable, "-m", "fsapio", *arguments, "--quiet"],
+        check=True,
+        capture_output=True,
+        text=True,
+    )
+
+
+def test_the_cli_run_flies_exactly_the_python_api_run(tmp_path):
+    """``fsapio run crossing --controller pio --seed 4`` writes the trajectory and metrics
+    of ``fsapio.simulate(Scenario.named("crossing", seed=4), "pio", seed=4)``, bit for
+    bit (an optimiser-driven controller, so the controller's random stream is covered)."""
+    _cli("run", "crossing", "--controller", "pio", "--seed", "4", "--out", str(tmp_path))
+    api = fsapio.simulate(fsapio.Scenario.named("crossing", seed=4), "pio", seed=4)
+    cli = fsapio.load(tmp_path / "trajectory.npz")
+    for name in ("positions", "velocities", "scores", "indicators", "zones"):
+        np.testing.assert_array_equal(getattr(cli, name), getattr(api, name), err_msg=name)
+    written = json.loads((tmp_path / "metrics.json").read_text())
+    assert written["seed"] == 4 and written["controller"] == "pio"
+    # JSON keeps every float's shortest repr, so equality here is bit-for-bit
+    for metric, value in api.metrics.items():
+        expected = None if isinstance(value, float) and not np.isfinite(value) else value
+        assert written["metrics"][metric] == expected, metric
+    # the controller's seed matters on this scenario, so the equality above is not vacuous
+    other = fsapio.simulate(fsapio.Scenario.named("crossing", seed=4), "pio", seed=5)
+    assert not np.array_equal(other.positions, api.positions)
+
+
+def test_the_cli_compare_table_is_the_python_api_comparison(tmp_path):
+    """``fsapio compare`` (which runs in chunks, with a progress bar) gives the numbers of
+    one ``fsapio.compare`` call with the same seed."""
+    _cli(
+        "compare", "crossing", "--controllers", "apf,pso", "--runs", "3", "--seed", "2",
+        "--out", str(tmp_path), "--no-figures",
+    )  # fmt: skip
+    api = fsapio.compare("crossing", controllers=("apf", "pso"), runs=3, seed=2)
+    assert json.loads((tmp_path / "table.json").read_text()) == json.loads(api.to_json())
