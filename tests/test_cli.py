@@ -246,6 +246,18 @@ def test_score_without_velocities_fits_its_own_frame(tmp_path: Path) -> None:
     assert len(read_csv(tmp_path / "s" / "scores.csv")) == 120
 
 
+def test_score_the_shipped_flight_log(tmp_path: Path) -> None:
+    """examples/flight-logs/crossing.csv (1 Hz, positions only, drone 3 lost for 5 s)."""
+    log = ROOT / "examples" / "flight-logs" / "crossing.csv"
+    stdout = ok("score", log, "--out", tmp_path / "s", "--no-figures")
+    assert "10 drones, 241 timestamps, 2404 drone-steps scored" in stdout
+    assert "6 drone-steps absent" in stdout
+    rows = read_csv(tmp_path / "s" / "scores.csv")
+    assert len(rows) == 2404
+    assert not any(r["id"] == "3" and 10 <= float(r["t"]) <= 15 for r in rows)
+    assert all(0.0 <= float(r["score"]) <= 1.0 for r in rows)
+
+
 def write_bad_scenario(directory: Path, name: str, body: str) -> Path:
     path = directory / name
     path.write_text(body, encoding="utf-8")
