@@ -92,7 +92,7 @@ def test_indicators_are_finite_or_refused(swarm, radius, cap):
     else:
         note(str(error))
         valid_input = within_limit(positions) and within_limit(velocities)
-        valid_radius = np.isfinite(radius) and radius > 0
+        valid_radius = np.isfinite(radius) and 0 < radius <= fsapio.COORDINATE_LIMIT
         valid_cap = cap is None or cap > 0
         # Input that is valid everywhere is never refused.
         assert not (valid_input and valid_radius and valid_cap), error
