@@ -7,6 +7,8 @@ not re-fitted: this tests the pipeline, not the calibration). Two checks:
 * the whole paper run: the NumPy trajectories, indicators, scores and zones follow
   fsapio's for all 4 000 steps (measured: max |Δp| ≈ 2e-11 m, rounding growing slowly
   through the run — no chaotic divergence);
+* the cylinder geometry (clearance, outward direction) through the obstacle indicator
+  columns, against fsapio's parry3d queries on points around and inside the cylinders;
 * one step from fsapio's recorded states: the NumPy step from state k lands on fsapio's
   state k + 1 to ~1e-13 m (measured 2.3e-13 m at positions of up to ~3 000 m, i.e. a few
   ulps). The same check run on a deliberately changed pipeline (swirl sign flipped,
@@ -18,9 +20,10 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from numpy_pipeline import NumpyPipeline
+from numpy_pipeline import NumpyPipeline, cylinder_proximity
 
 import fsapio
+from fsapio.proximity import cylinder_clearance
 
 WHOLE_RUN_ATOL = 1e-9  # m, m/s; measured 2.2e-11 m
 ONE_STEP_ATOL = 1e-11  # m; measured 2.3e-13 m
@@ -91,3 +94,34 @@ def test_a_changed_pipeline_is_detected(paper_run, cls, parameters):
     scenario, result = paper_run
     errors = one_step_errors(cls(scenario, result.safety_model, parameters), result)
     assert errors.max() > DETECTED
+
+
+def test_cylinder_geometry_matches_fsapio_obstacle_columns(paper_run):
+    """The pipeline's clearances and outward directions, through the two obstacle
+    columns, against fsapio's (parry3d) on points around, above, below the top edge of
+    and inside the paper's cylinders; the drone–drone rows in small blocks too."""
+    scenario, result = paper_run
+    rng = np.random.default_rng(7)
+    centres = np.array([[c.center_x, c.center_y] for c in scenario.obstacles])
+    near = centres[rng.integers(len(centres), size=300)] + rng.uniform(-250, 250, (300, 2))
+    inside = centres[rng.integers(len(centres), size=20)] + rng.uniform(-20, 20, (20, 2))
+    xy = np.vstack([near, inside])
+    z = np.concatenate([rng.uniform(0.0, 400.0, 300), rng.uniform(5.0, 195.0, 20)])
+    p = np.column_stack([xy, z])
+    v = rng.uniform(-10.0, 10.0, p.shape)
+    pipeline = NumpyPipeline(scenario, result.safety_model, chunk_rows=7)
+    ours = pipeline.indicator_rows(p, v)
+    theirs = fsapio.indicators(p, v, obstacles=scenario.obstacles).matrix()
+    assert theirs.shape == ours.shape == (320, 10)
+    scale = np.abs(theirs).max(axis=0)
+    np.testing.assert_allclose(ours / scale, theirs / scale, rtol=0, atol=1e-12)
+    clearance, outward = cylinder_proximity(p, pipeline.cylinders)
+    np.testing.assert_allclose(clearance, cylinder_clearance(p, scenario.obstacles), atol=1e-9)
+    assert (clearance < 0).sum() >= 20
+    np.testing.assert_allclose(np.linalg.norm(outward, axis=-1), 1.0, atol=1e-12)
+
+
+def test_blocked_drone_repulsion_is_the_same(paper_run):
+    scenario, result = paper_run
+    errors = one_step_errors(NumpyPipeline(scenario, result.safety_model, chunk_rows=3), result)
+    assert errors.max() < ONE_STEP_ATOL
