@@ -57,13 +57,8 @@ fmt: $(STAMP) ## Format Rust and Python sources in place
 	$(VENV_ABS)/bin/ruff format python tests benchmarks examples
 	$(VENV_ABS)/bin/ruff check --fix python tests benchmarks examples
 
-bench: build ## Benchmarks: criterion (Rust), fsapio vs NumPy and vs ORCA (Python); ratios printed, benchmarks/RESULTS.md and RESULTS_pipeline.md
-	$(CARGO) bench -p fsapio-core --locked --bench safety --bench simulator --bench pio -- --warm-up-time 1 --measurement-time 3
-	$(PY) benchmarks/bench_safety.py
-	$(PY) benchmarks/bench_simulator.py
-	$(PY) benchmarks/bench_pio.py
-	$(PY) benchmarks/bench_swarm.py --out benchmarks/RESULTS.md
-	$(PY) benchmarks/bench_pipeline.py --out benchmarks/RESULTS_pipeline.md
+bench: build ## Every benchmark side by side (criterion; fsapio vs NumPy, vs ORCA, vs Dask); ratios printed, all written to benchmarks/RESULTS.md
+	$(PY) benchmarks/results.py --cargo $(CARGO) --out benchmarks/RESULTS.md
 
 # cargo-fuzz needs nightly-only flags; the stock stable toolchain accepts them with
 # RUSTC_BOOTSTRAP=1 (the fuzz crate only). cargo-fuzz is installed into .tools once.
