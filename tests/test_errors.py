@@ -94,7 +94,7 @@ INDICATOR_CASES = {
 }
 for _name, _values in {
     "perception_radius": (0.0, -1.0, NAN, 2e9),
-    "tau": (0.0, -2.0, NAN, 1e300),
+    "tau": (0.0, -2.0, NAN, 1e300, 2688.0, 100.5),
     "d0": (0.0, -200.0, NAN, 0.1, 0.05, 3.5e-310, 1e300),
     "k_r": (-1e-9, -15.0, NAN, INF, 1e300),
 }.items():

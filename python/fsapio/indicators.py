@@ -96,7 +96,8 @@ def indicators(
     perception_radius:
         R in m: drone j is a neighbour of i when ``|p_i − p_j| ≤ R``. > 0.
     tau:
-        Exponent of the local potential energy ``Σ (1/d − 1/R)^τ``. > 0.
+        Exponent of the local potential energy ``Σ (1/d − 1/R)^τ``. In (0, 100]: each term is
+        at most ``10^τ`` at the 0.1 m distance floor, and must stay finite.
     k_r:
         Repulsion coefficient. ≥ 0.
     d0:

@@ -62,6 +62,13 @@ pub const MIN_DISTANCE: f64 = 0.1;
 /// is identical either way: each drone's row is computed independently.
 const PARALLEL_MIN: usize = 1024;
 
+/// The largest exponent τ of the potential energy accepted: each term `(1/d̂ − 1/R)^τ`
+/// is at most `10^τ` (at the 0.1 m floor), so τ ≤ 100 keeps every potential — and its
+/// square in the PCA's variances — finite. Larger τ overflowed to inf (found by
+/// `make fuzz`, τ = 2688, `fuzz/seeds/indicators/regression_large_tau`). The paper
+/// uses τ = 2 and states no bound.
+pub const MAX_TAU: f64 = 100.0;
+
 /// Parameters of the indicators, with the paper's values as defaults.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct IndicatorParams {
@@ -84,8 +91,9 @@ impl Default for IndicatorParams {
 }
 
 impl IndicatorParams {
-    /// Checks every parameter: R, τ finite and > 0; d0 finite and > [`MIN_DISTANCE`];
-    /// k_r finite and ≥ 0; R, τ, k_r, d0 at most [`COORDINATE_LIMIT`]; cap ≥ 1.
+    /// Checks every parameter: R, τ finite and > 0; τ ≤ [`MAX_TAU`]; d0 finite and >
+    /// [`MIN_DISTANCE`]; k_r finite and ≥ 0; R, k_r, d0 at most [`COORDINATE_LIMIT`];
+    /// cap ≥ 1.
     ///
     /// d0 must exceed the 0.1 m distance floor: with d0 ≤ d̂ the Khatib factor
     /// `1/d̂ − 1/d0` of a pair inside the range is ≤ 0 (repulsion turned attraction), and
@@ -102,6 +110,13 @@ impl IndicatorParams {
         }
         require_positive("perception_radius", self.perception_radius)?;
         require_positive("tau", self.tau)?;
+        if self.tau > MAX_TAU {
+            return Err(FsapioError::OutOfRange {
+                name: "tau",
+                value: self.tau,
+                requirement: "at most 100 (10^τ, the potential at the 0.1 m floor, must stay finite)",
+            });
+        }
         require_non_negative("k_r", self.k_r)?;
         crate::error::require_repulsion_range("d0", self.d0)?;
         if self.max_neighbors == Some(0) {

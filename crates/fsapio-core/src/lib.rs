@@ -59,7 +59,7 @@ pub mod zones;
 
 pub use error::{FsapioError, Result};
 pub use indicators::{
-    compute_indicators, IndicatorParams, Indicators, COORDINATE_LIMIT, INDICATOR_NAMES, MIN_DISTANCE,
+    compute_indicators, IndicatorParams, Indicators, COORDINATE_LIMIT, INDICATOR_NAMES, MAX_TAU, MIN_DISTANCE,
 };
 pub use math::{Real, Vector};
 pub use matrix::{RowMajor, RowMajorView};

@@ -533,3 +533,19 @@ fn a_repulsion_range_at_or_below_the_distance_floor_is_refused() {
     let rows = compute_indicators(&positions, &velocities, &params).unwrap().matrix();
     assert!(rows.data.iter().all(|x| x.is_finite()));
 }
+
+/// Found by `make fuzz` (fuzz/seeds/indicators/regression_large_tau): with τ = 2688 the
+/// potential `(1/d̂ − 1/R)^τ` of five coincident drones overflowed to inf. τ is now
+/// bounded by MAX_TAU = 100.
+#[test]
+fn a_potential_exponent_above_max_tau_is_refused_and_max_tau_stays_finite() {
+    use fsapio_core::{compute_indicators, IndicatorParams, Vector, MAX_TAU};
+    let positions = vec![Vector::repeat(-0.77); 5];
+    let velocities = vec![Vector::repeat(-0.77); 5];
+    let params = IndicatorParams { tau: 2688.0, ..IndicatorParams::default() };
+    let error = compute_indicators(&positions, &velocities, &params).unwrap_err().to_string();
+    assert!(error.starts_with("tau must be at most 100"), "{error}");
+    let params = IndicatorParams { tau: MAX_TAU, ..IndicatorParams::default() };
+    let rows = compute_indicators(&positions, &velocities, &params).unwrap().matrix();
+    assert!(rows.data.iter().all(|x| x.is_finite()));
+}
