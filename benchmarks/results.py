@@ -66,6 +66,11 @@ def benchmarks(cargo: str, swarm_table: Path) -> list[tuple[str, str, list[str]]
             [*py, str(HERE / "bench_swarm.py"), "--out", str(swarm_table)],
         ),
         (
+            "compare",
+            "A 40-run compare of the paper scenario: 1 vs 2 threads",
+            [*py, str(HERE / "bench_compare.py")],
+        ),
+        (
             "sweep",
             "A 40-run sweep of the paper scenario (pio, ≈1 s a run): Dask workers vs local",
             [*py, str(HERE / "bench_sweep.py"), "--controller", "pio"],
