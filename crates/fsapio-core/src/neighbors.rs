@@ -188,9 +188,12 @@ struct Segments {
 }
 
 /// Drones bucketed by grid cell: `order` holds the drone indices sorted by cell key,
-/// `cells` each occupied cell's key and range in `order`, sorted by key.
+/// `sorted` their positions in that order (so a cell's candidates are read from
+/// contiguous memory, not gathered from random drone indices), `cells` each occupied
+/// cell's key and range in `order`, sorted by key.
 struct Grid {
     order: Vec<usize>,
+    sorted: Vec<Vector>,
     cells: Vec<(CellKey, usize, usize)>,
 }
 
@@ -199,7 +202,12 @@ impl Grid {
         let inverse_cell = 1.0 / cell;
         let mut keyed: Vec<(CellKey, usize)> =
             positions.iter().enumerate().map(|(i, p)| (cell_of(p, inverse_cell), i)).collect();
-        keyed.sort_unstable();
+        // The (key, index) pairs are distinct, so every sort gives the same order.
+        if keyed.len() >= PARALLEL_MIN {
+            keyed.par_sort_unstable();
+        } else {
+            keyed.sort_unstable();
+        }
         let mut cells = Vec::new();
         let mut start = 0;
         while start < keyed.len() {
@@ -211,20 +219,28 @@ impl Grid {
             cells.push((key, start, end));
             start = end;
         }
-        let order = keyed.into_iter().map(|(_, i)| i).collect();
-        Self { order, cells }
+        let order: Vec<usize> = keyed.into_iter().map(|(_, i)| i).collect();
+        let sorted = order.iter().map(|&i| positions[i]).collect();
+        Self { order, sorted, cells }
     }
 
-    /// The range in `order` of the cell `key`, if occupied (binary search).
-    fn range_of(&self, key: CellKey) -> Option<(usize, usize)> {
-        self.cells
-            .binary_search_by(|(k, _, _)| k.cmp(&key))
-            .ok()
-            .map(|at| (self.cells[at].1, self.cells[at].2))
+    /// The range in `order` of the cells `[x, y, z − 1..=z + 1]`, if any is occupied.
+    /// Keys sort lexicographically, so these three cells — and their drones — are
+    /// contiguous: one binary search covers them (9 per cell instead of 27; a planar
+    /// swarm leaves two of every three empty).
+    fn column_range(&self, [x, y, z]: CellKey) -> Option<(usize, usize)> {
+        let first = self.cells.partition_point(|(k, _, _)| *k < [x, y, z - 1]);
+        let last = [x, y, z + 1];
+        let mut end = first;
+        while end < self.cells.len() && self.cells[end].0 <= last {
+            end += 1;
+        }
+        (end > first).then(|| (self.cells[first].1, self.cells[end - 1].2))
     }
 
     /// The lists of every drone in `cells`: the 27 cells around each cell are looked
-    /// up once for all its drones.
+    /// up once for all its drones. Candidates come in cell order, not index order;
+    /// [`finish_in_place`] orders them, so the lists do not depend on it.
     fn query_cells(
         &self,
         cells: &[(CellKey, usize, usize)],
@@ -233,22 +249,26 @@ impl Grid {
         max_neighbors: Option<usize>,
     ) -> Segments {
         let mut out = Segments { entries: Vec::new(), segments: Vec::new() };
-        let mut around: Vec<(usize, usize)> = Vec::with_capacity(27);
+        let mut around: Vec<(usize, usize)> = Vec::with_capacity(9);
         let mut list = Vec::new();
+        let radius_squared = radius * radius;
         for &([cx, cy, cz], start, end) in cells {
             around.clear();
             for dx in -1..=1i64 {
                 for dy in -1..=1i64 {
-                    for dz in -1..=1i64 {
-                        around.extend(self.range_of([cx + dx, cy + dy, cz + dz]));
-                    }
+                    around.extend(self.column_range([cx + dx, cy + dy, cz]));
                 }
             }
             for &i in &self.order[start..end] {
                 list.clear();
+                let p = positions[i];
                 for &(a, b) in &around {
-                    for &j in &self.order[a..b] {
-                        push_if_neighbor(&mut list, positions, i, j, radius);
+                    for (&j, q) in self.order[a..b].iter().zip(&self.sorted[a..b]) {
+                        // The test of `push_if_neighbor`, on the same values.
+                        let d2 = (q - p).norm_squared();
+                        if j != i && d2.is_finite() && d2 <= radius_squared {
+                            list.push(Neighbor { index: j, distance_squared: d2 });
+                        }
                     }
                 }
                 finish_in_place(&mut list, max_neighbors);
