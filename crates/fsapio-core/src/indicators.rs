@@ -175,23 +175,39 @@ impl Indicators {
         RowMajor { data, rows: n, cols: INDICATOR_NAMES.len() }
     }
 
-    fn from_rows(rows: Vec<[f64; 8]>) -> Self {
-        let column = |k: usize| rows.iter().map(|r| r[k]).collect::<Vec<_>>();
+    /// The columns from rows computed in `order` (`rows[m]` is drone `order[m]`'s).
+    /// The columns are filled in parallel for big swarms (one column per task); the
+    /// formation-level values are then reduced in index order, as before.
+    fn from_ordered_rows(order: &[usize], rows: &[[f64; 8]]) -> Self {
+        let n = rows.len();
+        let mut columns: [Vec<f64>; 8] = std::array::from_fn(|_| vec![0.0; n]);
+        let fill = |(k, column): (usize, &mut Vec<f64>)| {
+            for (&i, row) in order.iter().zip(rows) {
+                column[i] = row[k];
+            }
+        };
+        if n >= PARALLEL_MIN {
+            columns.par_iter_mut().enumerate().for_each(fill);
+        } else {
+            columns.iter_mut().enumerate().for_each(fill);
+        }
+        let [approach_rate, potential_energy, repulsive_force, max_repulsive_force, degree, weighted_degree, strength, clustering] =
+            columns;
         let mut out = Self {
-            approach_rate: column(0),
-            potential_energy: column(1),
-            repulsive_force: column(2),
-            max_repulsive_force: column(3),
-            degree: column(4),
-            weighted_degree: column(5),
-            strength: column(6),
-            clustering: column(7),
+            approach_rate,
+            potential_energy,
+            repulsive_force,
+            max_repulsive_force,
+            degree,
+            weighted_degree,
+            strength,
+            clustering,
             max_potential_energy: 0.0,
             mean_clustering: 0.0,
         };
         out.max_potential_energy = out.potential_energy.iter().copied().fold(0.0, f64::max);
-        if !rows.is_empty() {
-            out.mean_clustering = out.clustering.iter().sum::<f64>() / rows.len() as f64;
+        if n > 0 {
+            out.mean_clustering = out.clustering.iter().sum::<f64>() / n as f64;
         }
         out
     }
@@ -253,10 +269,13 @@ pub fn indicators_from_neighbors(
     params: &IndicatorParams,
 ) -> Indicators {
     let n = positions.len();
-    let row = |i: usize| drone_row(positions, velocities, lists, params, i, positions.len());
+    let row = |&i: &usize| drone_row(positions, velocities, lists, params, i, positions.len());
+    // Each row depends only on its drone, so any visiting order gives the same rows;
+    // the lists' locality order keeps the neighbours' positions and lists in cache.
+    let order = lists.locality_order();
     let rows: Vec<[f64; 8]> =
-        if n >= PARALLEL_MIN { (0..n).into_par_iter().map(row).collect() } else { (0..n).map(row).collect() };
-    Indicators::from_rows(rows)
+        if n >= PARALLEL_MIN { order.par_iter().map(row).collect() } else { order.iter().map(row).collect() };
+    Indicators::from_ordered_rows(order, &rows)
 }
 
 /// The edge weight w = 1/d̂ from a squared distance.

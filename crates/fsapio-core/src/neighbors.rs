@@ -42,12 +42,29 @@ pub struct Neighbor {
     pub distance_squared: f64,
 }
 
-/// Neighbour lists of every drone in compressed-row form; each drone's list is
-/// sorted by neighbour index.
-#[derive(Debug, Clone, PartialEq, Default)]
+/// Neighbour lists of every drone; each drone's list is sorted by neighbour index.
+///
+/// # Layout
+/// The lists are stored back to back in the order they were built — cell by cell for
+/// the grid — and `spans[i]` locates drone i's. Spatially close drones thus have
+/// their lists close in memory, and [`Self::locality_order`] gives that order: a
+/// per-drone pass that follows it (the indicators' clustering reads the lists of
+/// every neighbour) finds its data in cache, where index order jumps across the whole
+/// array for a swarm whose indices are not spatially sorted (profile: the uncached
+/// reads made a 100 000-drone crossing step cost ~1.5× a 1 000-drone one per drone).
+/// Two lists compare equal when every drone has the same neighbours, whatever the
+/// layout.
+#[derive(Debug, Clone, Default)]
 pub struct NeighborLists {
-    offsets: Vec<usize>,
+    spans: Vec<(usize, usize)>,
     entries: Vec<Neighbor>,
+    order: Vec<usize>,
+}
+
+impl PartialEq for NeighborLists {
+    fn eq(&self, other: &Self) -> bool {
+        self.len() == other.len() && (0..self.len()).all(|i| self.of(i) == other.of(i))
+    }
 }
 
 impl NeighborLists {
@@ -81,26 +98,21 @@ impl NeighborLists {
         lists
     }
 
-    /// Assembles per-drone segments (in any order) into index order.
+    /// Concatenates per-drone segments in the order built (see the type's layout).
     fn from_segments(n: usize, parts: &[Segments]) -> Self {
-        let mut counts = vec![0usize; n + 1];
+        let total = parts.iter().map(|part| part.entries.len()).sum();
+        let mut entries = Vec::with_capacity(total);
+        let mut spans = vec![(0, 0); n];
+        let mut order = Vec::with_capacity(n);
         for part in parts {
-            for &(drone, _, len) in &part.segments {
-                counts[drone + 1] = len;
-            }
-        }
-        for i in 0..n {
-            counts[i + 1] += counts[i];
-        }
-        let offsets = counts;
-        let mut entries = vec![Neighbor { index: 0, distance_squared: 0.0 }; offsets[n]];
-        for part in parts {
+            let base = entries.len();
+            entries.extend_from_slice(&part.entries);
             for &(drone, start, len) in &part.segments {
-                entries[offsets[drone]..offsets[drone] + len]
-                    .copy_from_slice(&part.entries[start..start + len]);
+                spans[drone] = (base + start, base + start + len);
+                order.push(drone);
             }
         }
-        Self { offsets, entries }
+        Self { spans, entries, order }
     }
 
     /// The O(N²) reference: every pair is tested. Same lists as [`Self::build`].
@@ -118,19 +130,19 @@ impl NeighborLists {
     }
 
     fn from_lists(lists: Vec<Vec<Neighbor>>) -> Self {
-        let mut offsets = Vec::with_capacity(lists.len() + 1);
-        offsets.push(0);
+        let mut spans = Vec::with_capacity(lists.len());
         let mut entries = Vec::with_capacity(lists.iter().map(Vec::len).sum());
-        for list in lists {
-            entries.extend_from_slice(&list);
-            offsets.push(entries.len());
+        for list in &lists {
+            let start = entries.len();
+            entries.extend_from_slice(list);
+            spans.push((start, entries.len()));
         }
-        Self { offsets, entries }
+        Self { spans, entries, order: (0..lists.len()).collect() }
     }
 
     /// Number of drones.
     pub fn len(&self) -> usize {
-        self.offsets.len().saturating_sub(1)
+        self.spans.len()
     }
 
     /// True when there are no drones.
@@ -140,7 +152,15 @@ impl NeighborLists {
 
     /// The neighbours of drone `i`, sorted by index.
     pub fn of(&self, i: usize) -> &[Neighbor] {
-        &self.entries[self.offsets[i]..self.offsets[i + 1]]
+        let (start, end) = self.spans[i];
+        &self.entries[start..end]
+    }
+
+    /// Every drone once, in the order the lists are stored: cell by cell for the grid
+    /// (spatially close drones close together), index order for brute force. Per-drone
+    /// work whose results do not depend on the visiting order should follow it.
+    pub fn locality_order(&self) -> &[usize] {
+        &self.order
     }
 
     /// True when `j` is in drone `i`'s (possibly capped) list. O(log k).
