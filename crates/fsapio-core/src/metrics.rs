@@ -26,7 +26,12 @@ use crate::neighbors::NeighborLists;
 use crate::obstacles::ObstacleField;
 use crate::swarm_metrics;
 use crate::zones::Zone;
+use rayon::prelude::*;
 use std::collections::BTreeMap;
+use std::ops::Range;
+
+/// Above this many drones the per-step scans run in parallel.
+const PARALLEL_MIN: usize = crate::controller::PARALLEL_MIN;
 
 /// Thresholds of the metrics, m (defaults documented in [`Default`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -115,11 +120,81 @@ fn pair(i: usize, j: usize) -> (usize, usize) {
 /// The pairs of `current` that were not in `previous` (a rising edge each);
 /// `previous` (sorted) becomes `current`.
 fn entered(previous: &mut Vec<(usize, usize)>, mut current: Vec<(usize, usize)>) -> Vec<(usize, usize)> {
-    current.sort_unstable();
+    // A set: any sort gives the same sorted, deduplicated vector.
+    if current.len() >= PARALLEL_MIN {
+        current.par_sort_unstable();
+    } else {
+        current.sort_unstable();
+    }
     current.dedup();
-    let new = current.iter().copied().filter(|p| previous.binary_search(p).is_err()).collect();
+    let new = if current.len() >= PARALLEL_MIN {
+        current.par_iter().copied().filter(|p| previous.binary_search(p).is_err()).collect()
+    } else {
+        current.iter().copied().filter(|p| previous.binary_search(p).is_err()).collect()
+    };
     *previous = current;
     new
+}
+
+/// A step's drone–drone and drone–obstacle pairs below the collision and conflict
+/// distances (unsorted, possibly repeated) and the step's smallest separation and
+/// clearance, over some drones.
+struct PairScan {
+    min_separation: f64,
+    min_clearance: f64,
+    collisions: Vec<(usize, usize)>,
+    conflicts: Vec<(usize, usize)>,
+}
+
+impl PairScan {
+    fn of(step: &StepObservation<'_>, drones: Range<usize>, t: &MetricThresholds, radius: f64) -> Self {
+        let n = step.positions.len();
+        let mut scan = Self {
+            min_separation: f64::INFINITY,
+            min_clearance: f64::INFINITY,
+            collisions: Vec::new(),
+            conflicts: Vec::new(),
+        };
+        let range = radius.max(t.obstacle_conflict_distance);
+        for i in drones {
+            for nb in step.neighbors.of(i) {
+                let d = nb.distance_squared.sqrt();
+                scan.min_separation = scan.min_separation.min(d);
+                if d < 2.0 * t.body_radius {
+                    scan.collisions.push(pair(i, nb.index));
+                }
+                if d < t.conflict_distance {
+                    scan.conflicts.push(pair(i, nb.index));
+                }
+            }
+            step.obstacles.for_each_within(&step.positions[i], range, |k, proximity| {
+                scan.min_clearance = scan.min_clearance.min(proximity.clearance);
+                if proximity.clearance < t.body_radius {
+                    scan.collisions.push((i, n + k));
+                }
+                if proximity.clearance < t.obstacle_conflict_distance {
+                    scan.conflicts.push((i, n + k));
+                }
+            });
+        }
+        scan
+    }
+
+    fn concatenate(parts: Vec<Self>) -> Self {
+        let mut all = Self {
+            min_separation: f64::INFINITY,
+            min_clearance: f64::INFINITY,
+            collisions: Vec::with_capacity(parts.iter().map(|p| p.collisions.len()).sum()),
+            conflicts: Vec::with_capacity(parts.iter().map(|p| p.conflicts.len()).sum()),
+        };
+        for part in parts {
+            all.min_separation = all.min_separation.min(part.min_separation);
+            all.min_clearance = all.min_clearance.min(part.min_clearance);
+            all.collisions.extend_from_slice(&part.collisions);
+            all.conflicts.extend_from_slice(&part.conflicts);
+        }
+        all
+    }
 }
 
 impl MetricsAccumulator {
@@ -153,67 +228,77 @@ impl MetricsAccumulator {
     }
 
     /// Takes one step into account.
+    ///
+    /// Big swarms (N ≥ [`PARALLEL_MIN`]) scan the pairs and the per-drone terms in
+    /// parallel; every result is the same as the serial pass: the pair sets are
+    /// sorted and deduplicated, minima do not depend on the order, and every sum runs
+    /// serially in index order over the same terms.
     pub fn observe(&mut self, step: &StepObservation<'_>) {
         let n = step.positions.len();
         let t = self.thresholds;
-        let mut collision_now = Vec::new();
-        let mut conflict_now = Vec::new();
-        for i in 0..n {
-            for nb in step.neighbors.of(i) {
-                let d = nb.distance_squared.sqrt();
-                self.min_separation = self.min_separation.min(d);
-                if d < 2.0 * t.body_radius {
-                    collision_now.push(pair(i, nb.index));
-                }
-                if d < t.conflict_distance {
-                    conflict_now.push(pair(i, nb.index));
-                }
-            }
-            let range = self.perception_radius.max(t.obstacle_conflict_distance);
-            let mut min_clearance = self.min_clearance;
-            step.obstacles.for_each_within(&step.positions[i], range, |k, proximity| {
-                min_clearance = min_clearance.min(proximity.clearance);
-                if proximity.clearance < t.body_radius {
-                    collision_now.push((i, n + k));
-                }
-                if proximity.clearance < t.obstacle_conflict_distance {
-                    conflict_now.push((i, n + k));
-                }
-            });
-            self.min_clearance = min_clearance;
-        }
-        self.collisions += entered(&mut self.collision_pairs, collision_now).len();
-        let new_conflicts = entered(&mut self.conflict_pairs, conflict_now);
+        let scan = if n >= PARALLEL_MIN {
+            let chunk = n.div_ceil(4 * rayon::current_num_threads()).max(1);
+            let parts: Vec<PairScan> = (0..n)
+                .into_par_iter()
+                .step_by(chunk)
+                .map(|start| PairScan::of(step, start..(start + chunk).min(n), &t, self.perception_radius))
+                .collect();
+            PairScan::concatenate(parts)
+        } else {
+            PairScan::of(step, 0..n, &t, self.perception_radius)
+        };
+        self.min_separation = self.min_separation.min(scan.min_separation);
+        self.min_clearance = self.min_clearance.min(scan.min_clearance);
+        self.collisions += entered(&mut self.collision_pairs, scan.collisions).len();
+        let new_conflicts = entered(&mut self.conflict_pairs, scan.conflicts);
         let drone_pairs = new_conflicts.iter().filter(|p| p.1 < n).count();
         self.drone_conflicts += drone_pairs;
         self.obstacle_conflicts += new_conflicts.len() - drone_pairs;
 
+        let parallel = n >= PARALLEL_MIN;
         if !self.previous_positions.is_empty() {
-            for (length, (p, q)) in
-                self.path_length.iter_mut().zip(step.positions.iter().zip(&self.previous_positions))
-            {
-                *length += (p - q).norm();
+            let add = |(length, (p, q)): (&mut f64, (&Vector, &Vector))| *length += (p - q).norm();
+            if parallel {
+                self.path_length
+                    .par_iter_mut()
+                    .zip(step.positions.par_iter().zip(&self.previous_positions))
+                    .for_each(add);
+            } else {
+                self.path_length
+                    .iter_mut()
+                    .zip(step.positions.iter().zip(&self.previous_positions))
+                    .for_each(add);
             }
         }
         self.previous_positions.clear();
         self.previous_positions.extend_from_slice(step.positions);
 
         self.last_time = step.time;
-        for i in 0..n {
+        let stall = |(i, started): (usize, &mut Option<f64>)| {
             let far = (step.positions[i] - step.targets[i]).norm() > 4.0 * t.arrival_tolerance;
             if step.velocities[i].norm() < STALL_SPEED && far {
-                self.stall_started[i].get_or_insert(step.time);
+                started.get_or_insert(step.time);
             } else {
-                self.stall_started[i] = None;
+                *started = None;
             }
+        };
+        if parallel {
+            self.stall_started.par_iter_mut().enumerate().for_each(stall);
+        } else {
+            self.stall_started.iter_mut().enumerate().for_each(stall);
         }
         if self.arrival_time.is_none() && self.all_arrived(step.positions) {
             self.arrival_time = Some(step.time);
         }
 
         let per_drone = 1.0 / n.max(1) as f64;
-        let formation_error: f64 =
-            step.positions.iter().zip(step.targets).map(|(p, g)| (p - g).norm()).sum::<f64>() * per_drone;
+        let formation_error: f64 = if parallel {
+            let distances: Vec<f64> =
+                step.positions.par_iter().zip(step.targets).map(|(p, g)| (p - g).norm()).collect();
+            distances.iter().sum::<f64>() * per_drone
+        } else {
+            step.positions.iter().zip(step.targets).map(|(p, g)| (p - g).norm()).sum::<f64>() * per_drone
+        };
         self.add("formation_error", formation_error);
         let ind = step.indicators;
         for (name, column) in [
