@@ -70,12 +70,17 @@ impl Group {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Guidance {
     groups: Vec<Group>,
+    /// Each group's [`Group::rotation`], computed once: it is constant, and an atan2
+    /// plus a sine and cosine per group and step showed in the profile of a 100 000-drone
+    /// swarm of single-drone groups.
+    rotations: Vec<Rotation3<f64>>,
 }
 
 impl Guidance {
     /// The groups; every drone must be a member of exactly one (checked by the scenario).
     pub fn new(groups: Vec<Group>) -> Self {
-        Self { groups }
+        let rotations = groups.iter().map(Group::rotation).collect();
+        Self { groups, rotations }
     }
 
     /// The groups.
@@ -85,9 +90,8 @@ impl Guidance {
 
     /// Writes every drone's target position and velocity at time t.
     pub fn targets_at(&self, time: f64, targets: &mut [Vector], velocities: &mut [Vector]) {
-        for group in &self.groups {
+        for (group, rotation) in self.groups.iter().zip(&self.rotations) {
             let (leader, leader_velocity) = group.leader_at(time);
-            let rotation = group.rotation();
             for (&i, slot) in group.members.iter().zip(&group.slots) {
                 targets[i] = leader + rotation * slot;
                 velocities[i] = leader_velocity;

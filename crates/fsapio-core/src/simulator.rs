@@ -282,10 +282,20 @@ impl<'c> Simulation<'c> {
             self.rng = rng;
             self.accelerations = accelerations;
         }
-        for ((p, v), a) in self.positions.iter_mut().zip(&mut self.velocities).zip(&self.accelerations) {
+        // Each drone is integrated on its own: the same result serially or in parallel.
+        let integrate = |((p, v), a): ((&mut Vector, &mut Vector), &Vector)| {
             let a = clip_norm(*a, sim.a_max);
             *v = clip_norm(*v + a * sim.dt, sim.v_max);
             *p += *v * sim.dt;
+        };
+        if self.positions.len() >= PARALLEL_MIN {
+            self.positions
+                .par_iter_mut()
+                .zip(&mut self.velocities)
+                .zip(&self.accelerations)
+                .for_each(integrate);
+        } else {
+            self.positions.iter_mut().zip(&mut self.velocities).zip(&self.accelerations).for_each(integrate);
         }
         self.step_index += 1;
         self.time = self.step_index as f64 * sim.dt;
