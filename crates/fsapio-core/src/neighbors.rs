@@ -187,16 +187,25 @@ fn finish(mut list: Vec<Neighbor>, max_neighbors: Option<usize>) -> Vec<Neighbor
 
 /// [`finish`] on a reused buffer.
 fn finish_in_place(list: &mut Vec<Neighbor>, max_neighbors: Option<usize>) {
+    let kept = finish_slice(list, max_neighbors);
+    list.truncate(kept);
+}
+
+/// [`finish`] on a slice: orders the kept neighbours by index at the front and
+/// returns how many are kept.
+fn finish_slice(list: &mut [Neighbor], max_neighbors: Option<usize>) -> usize {
+    let mut kept = list.len();
     if let Some(k) = max_neighbors {
         if list.len() > k {
             let by_distance = |a: &Neighbor, b: &Neighbor| {
                 a.distance_squared.total_cmp(&b.distance_squared).then(a.index.cmp(&b.index))
             };
             list.select_nth_unstable_by(k - 1, by_distance);
-            list.truncate(k);
+            kept = k;
         }
     }
-    list.sort_unstable_by_key(|nb| nb.index);
+    list[..kept].sort_unstable_by_key(|nb| nb.index);
+    kept
 }
 
 type CellKey = [i64; 3];
@@ -260,7 +269,7 @@ impl Grid {
 
     /// The lists of every drone in `cells`: the 27 cells around each cell are looked
     /// up once for all its drones. Candidates come in cell order, not index order;
-    /// [`finish_in_place`] orders them, so the lists do not depend on it.
+    /// [`finish_slice`] orders them, so the lists do not depend on it.
     fn query_cells(
         &self,
         cells: &[(CellKey, usize, usize)],
@@ -279,21 +288,25 @@ impl Grid {
                     around.extend(self.column_range([cx + dx, cy + dy, cz]));
                 }
             }
+            // Every candidate is written and the length advances by the test's outcome:
+            // no branch on it (in a dense swarm about half the candidates pass, so a
+            // branch would mispredict at random).
+            let candidates: usize = around.iter().map(|&(a, b)| b - a).sum();
+            list.resize(candidates, Neighbor { index: 0, distance_squared: 0.0 });
             for &i in &self.order[start..end] {
-                list.clear();
                 let p = positions[i];
+                let mut len = 0;
                 for &(a, b) in &around {
                     for (&j, q) in self.order[a..b].iter().zip(&self.sorted[a..b]) {
                         // The test of `push_if_neighbor`, on the same values.
                         let d2 = (q - p).norm_squared();
-                        if j != i && d2.is_finite() && d2 <= radius_squared {
-                            list.push(Neighbor { index: j, distance_squared: d2 });
-                        }
+                        list[len] = Neighbor { index: j, distance_squared: d2 };
+                        len += usize::from((j != i) & d2.is_finite() & (d2 <= radius_squared));
                     }
                 }
-                finish_in_place(&mut list, max_neighbors);
-                out.segments.push((i, out.entries.len(), list.len()));
-                out.entries.extend_from_slice(&list);
+                let kept = finish_slice(&mut list[..len], max_neighbors);
+                out.segments.push((i, out.entries.len(), kept));
+                out.entries.extend_from_slice(&list[..kept]);
             }
         }
         out
