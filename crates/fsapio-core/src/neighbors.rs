@@ -42,12 +42,29 @@ pub struct Neighbor {
     pub distance_squared: f64,
 }
 
-/// Neighbour lists of every drone in compressed-row form; each drone's list is
-/// sorted by neighbour index.
-#[derive(Debug, Clone, PartialEq, Default)]
+/// Neighbour lists of every drone; each drone's list is sorted by neighbour index.
+///
+/// # Layout
+/// The lists are stored back to back in the order they were built — cell by cell for
+/// the grid — and `spans[i]` locates drone i's. Spatially close drones thus have
+/// their lists close in memory, and [`Self::locality_order`] gives that order: a
+/// per-drone pass that follows it (the indicators' clustering reads the lists of
+/// every neighbour) finds its data in cache, where index order jumps across the whole
+/// array for a swarm whose indices are not spatially sorted (profile: the uncached
+/// reads made a 100 000-drone crossing step cost ~1.5× a 1 000-drone one per drone).
+/// Two lists compare equal when every drone has the same neighbours, whatever the
+/// layout.
+#[derive(Debug, Clone, Default)]
 pub struct NeighborLists {
-    offsets: Vec<usize>,
+    spans: Vec<(usize, usize)>,
     entries: Vec<Neighbor>,
+    order: Vec<usize>,
+}
+
+impl PartialEq for NeighborLists {
+    fn eq(&self, other: &Self) -> bool {
+        self.len() == other.len() && (0..self.len()).all(|i| self.of(i) == other.of(i))
+    }
 }
 
 impl NeighborLists {
@@ -81,26 +98,21 @@ impl NeighborLists {
         lists
     }
 
-    /// Assembles per-drone segments (in any order) into index order.
+    /// Concatenates per-drone segments in the order built (see the type's layout).
     fn from_segments(n: usize, parts: &[Segments]) -> Self {
-        let mut counts = vec![0usize; n + 1];
+        let total = parts.iter().map(|part| part.entries.len()).sum();
+        let mut entries = Vec::with_capacity(total);
+        let mut spans = vec![(0, 0); n];
+        let mut order = Vec::with_capacity(n);
         for part in parts {
-            for &(drone, _, len) in &part.segments {
-                counts[drone + 1] = len;
-            }
-        }
-        for i in 0..n {
-            counts[i + 1] += counts[i];
-        }
-        let offsets = counts;
-        let mut entries = vec![Neighbor { index: 0, distance_squared: 0.0 }; offsets[n]];
-        for part in parts {
+            let base = entries.len();
+            entries.extend_from_slice(&part.entries);
             for &(drone, start, len) in &part.segments {
-                entries[offsets[drone]..offsets[drone] + len]
-                    .copy_from_slice(&part.entries[start..start + len]);
+                spans[drone] = (base + start, base + start + len);
+                order.push(drone);
             }
         }
-        Self { offsets, entries }
+        Self { spans, entries, order }
     }
 
     /// The O(N²) reference: every pair is tested. Same lists as [`Self::build`].
@@ -118,19 +130,19 @@ impl NeighborLists {
     }
 
     fn from_lists(lists: Vec<Vec<Neighbor>>) -> Self {
-        let mut offsets = Vec::with_capacity(lists.len() + 1);
-        offsets.push(0);
+        let mut spans = Vec::with_capacity(lists.len());
         let mut entries = Vec::with_capacity(lists.iter().map(Vec::len).sum());
-        for list in lists {
-            entries.extend_from_slice(&list);
-            offsets.push(entries.len());
+        for list in &lists {
+            let start = entries.len();
+            entries.extend_from_slice(list);
+            spans.push((start, entries.len()));
         }
-        Self { offsets, entries }
+        Self { spans, entries, order: (0..lists.len()).collect() }
     }
 
     /// Number of drones.
     pub fn len(&self) -> usize {
-        self.offsets.len().saturating_sub(1)
+        self.spans.len()
     }
 
     /// True when there are no drones.
@@ -140,7 +152,15 @@ impl NeighborLists {
 
     /// The neighbours of drone `i`, sorted by index.
     pub fn of(&self, i: usize) -> &[Neighbor] {
-        &self.entries[self.offsets[i]..self.offsets[i + 1]]
+        let (start, end) = self.spans[i];
+        &self.entries[start..end]
+    }
+
+    /// Every drone once, in the order the lists are stored: cell by cell for the grid
+    /// (spatially close drones close together), index order for brute force. Per-drone
+    /// work whose results do not depend on the visiting order should follow it.
+    pub fn locality_order(&self) -> &[usize] {
+        &self.order
     }
 
     /// True when `j` is in drone `i`'s (possibly capped) list. O(log k).
@@ -167,16 +187,25 @@ fn finish(mut list: Vec<Neighbor>, max_neighbors: Option<usize>) -> Vec<Neighbor
 
 /// [`finish`] on a reused buffer.
 fn finish_in_place(list: &mut Vec<Neighbor>, max_neighbors: Option<usize>) {
+    let kept = finish_slice(list, max_neighbors);
+    list.truncate(kept);
+}
+
+/// [`finish`] on a slice: orders the kept neighbours by index at the front and
+/// returns how many are kept.
+fn finish_slice(list: &mut [Neighbor], max_neighbors: Option<usize>) -> usize {
+    let mut kept = list.len();
     if let Some(k) = max_neighbors {
         if list.len() > k {
             let by_distance = |a: &Neighbor, b: &Neighbor| {
                 a.distance_squared.total_cmp(&b.distance_squared).then(a.index.cmp(&b.index))
             };
             list.select_nth_unstable_by(k - 1, by_distance);
-            list.truncate(k);
+            kept = k;
         }
     }
-    list.sort_unstable_by_key(|nb| nb.index);
+    list[..kept].sort_unstable_by_key(|nb| nb.index);
+    kept
 }
 
 type CellKey = [i64; 3];
@@ -188,9 +217,12 @@ struct Segments {
 }
 
 /// Drones bucketed by grid cell: `order` holds the drone indices sorted by cell key,
-/// `cells` each occupied cell's key and range in `order`, sorted by key.
+/// `sorted` their positions in that order (so a cell's candidates are read from
+/// contiguous memory, not gathered from random drone indices), `cells` each occupied
+/// cell's key and range in `order`, sorted by key.
 struct Grid {
     order: Vec<usize>,
+    sorted: Vec<Vector>,
     cells: Vec<(CellKey, usize, usize)>,
 }
 
@@ -199,7 +231,12 @@ impl Grid {
         let inverse_cell = 1.0 / cell;
         let mut keyed: Vec<(CellKey, usize)> =
             positions.iter().enumerate().map(|(i, p)| (cell_of(p, inverse_cell), i)).collect();
-        keyed.sort_unstable();
+        // The (key, index) pairs are distinct, so every sort gives the same order.
+        if keyed.len() >= PARALLEL_MIN {
+            keyed.par_sort_unstable();
+        } else {
+            keyed.sort_unstable();
+        }
         let mut cells = Vec::new();
         let mut start = 0;
         while start < keyed.len() {
@@ -211,20 +248,28 @@ impl Grid {
             cells.push((key, start, end));
             start = end;
         }
-        let order = keyed.into_iter().map(|(_, i)| i).collect();
-        Self { order, cells }
+        let order: Vec<usize> = keyed.into_iter().map(|(_, i)| i).collect();
+        let sorted = order.iter().map(|&i| positions[i]).collect();
+        Self { order, sorted, cells }
     }
 
-    /// The range in `order` of the cell `key`, if occupied (binary search).
-    fn range_of(&self, key: CellKey) -> Option<(usize, usize)> {
-        self.cells
-            .binary_search_by(|(k, _, _)| k.cmp(&key))
-            .ok()
-            .map(|at| (self.cells[at].1, self.cells[at].2))
+    /// The range in `order` of the cells `[x, y, z − 1..=z + 1]`, if any is occupied.
+    /// Keys sort lexicographically, so these three cells — and their drones — are
+    /// contiguous: one binary search covers them (9 per cell instead of 27; a planar
+    /// swarm leaves two of every three empty).
+    fn column_range(&self, [x, y, z]: CellKey) -> Option<(usize, usize)> {
+        let first = self.cells.partition_point(|(k, _, _)| *k < [x, y, z - 1]);
+        let last = [x, y, z + 1];
+        let mut end = first;
+        while end < self.cells.len() && self.cells[end].0 <= last {
+            end += 1;
+        }
+        (end > first).then(|| (self.cells[first].1, self.cells[end - 1].2))
     }
 
     /// The lists of every drone in `cells`: the 27 cells around each cell are looked
-    /// up once for all its drones.
+    /// up once for all its drones. Candidates come in cell order, not index order;
+    /// [`finish_slice`] orders them, so the lists do not depend on it.
     fn query_cells(
         &self,
         cells: &[(CellKey, usize, usize)],
@@ -233,27 +278,35 @@ impl Grid {
         max_neighbors: Option<usize>,
     ) -> Segments {
         let mut out = Segments { entries: Vec::new(), segments: Vec::new() };
-        let mut around: Vec<(usize, usize)> = Vec::with_capacity(27);
+        let mut around: Vec<(usize, usize)> = Vec::with_capacity(9);
         let mut list = Vec::new();
+        let radius_squared = radius * radius;
         for &([cx, cy, cz], start, end) in cells {
             around.clear();
             for dx in -1..=1i64 {
                 for dy in -1..=1i64 {
-                    for dz in -1..=1i64 {
-                        around.extend(self.range_of([cx + dx, cy + dy, cz + dz]));
-                    }
+                    around.extend(self.column_range([cx + dx, cy + dy, cz]));
                 }
             }
+            // Every candidate is written and the length advances by the test's outcome:
+            // no branch on it (in a dense swarm about half the candidates pass, so a
+            // branch would mispredict at random).
+            let candidates: usize = around.iter().map(|&(a, b)| b - a).sum();
+            list.resize(candidates, Neighbor { index: 0, distance_squared: 0.0 });
             for &i in &self.order[start..end] {
-                list.clear();
+                let p = positions[i];
+                let mut len = 0;
                 for &(a, b) in &around {
-                    for &j in &self.order[a..b] {
-                        push_if_neighbor(&mut list, positions, i, j, radius);
+                    for (&j, q) in self.order[a..b].iter().zip(&self.sorted[a..b]) {
+                        // The test of `push_if_neighbor`, on the same values.
+                        let d2 = (q - p).norm_squared();
+                        list[len] = Neighbor { index: j, distance_squared: d2 };
+                        len += usize::from((j != i) & d2.is_finite() & (d2 <= radius_squared));
                     }
                 }
-                finish_in_place(&mut list, max_neighbors);
-                out.segments.push((i, out.entries.len(), list.len()));
-                out.entries.extend_from_slice(&list);
+                let kept = finish_slice(&mut list[..len], max_neighbors);
+                out.segments.push((i, out.entries.len(), kept));
+                out.entries.extend_from_slice(&list[..kept]);
             }
         }
         out
