@@ -72,7 +72,7 @@ def benchmarks(cargo: str, swarm_table: Path) -> list[tuple[str, str, list[str]]
         ),
         (
             "sweep",
-            "A 40-run sweep of the paper scenario (pio, ≈1 s a run): Dask workers vs local",
+            "A 40-run sweep of the paper scenario (pio, ≈0.4 s a run): Dask workers vs local",
             [*py, str(HERE / "bench_sweep.py"), "--controller", "pio"],
         ),
     ]
