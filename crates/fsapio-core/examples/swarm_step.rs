@@ -2,7 +2,12 @@
 //!
 //! ```text
 //! cargo run --release --example swarm_step -- circle|crossing N STEPS [apf|fsa-apf]
+//! cargo run --release --example swarm_step -- digest
 //! ```
+//! `digest` prints a hash of the final positions, velocities, scores and metrics of five
+//! workloads (the paper's fsa-pio and pio runs; fsa-apf on a 2 000-drone crossing for 20 steps, a
+//! 1 000-drone circle for 50, a 12 000-drone crossing for 3): a change meant to keep the
+//! results bit-identical must print the same hashes, at any `RAYON_NUM_THREADS`.
 //! `circle`: the planar antipodal circle, 30 m between neighbours, R = 300 m;
 //! `crossing`: a dense random crossing, uniform in a square at 25 m spacing, each drone
 //! bound for its mirror image through the centre, R = 60 m. Both cap the neighbours to
@@ -14,6 +19,7 @@ use fsapio_core::scenario::Scenario;
 use fsapio_core::simulator::{indicator_rows, Simulation};
 use fsapio_core::{compute_indicators, ObstacleField, RowMajorView, SafetyModel, Vector};
 use rand::{RngExt, SeedableRng};
+use std::hash::{DefaultHasher, Hash, Hasher};
 use std::time::Instant;
 
 /// The benchmark geometries (shared with `benches/swarm.rs` and `benchmarks/bench_swarm.py`).
@@ -51,19 +57,67 @@ fn swarm(kind: &str, n: usize) -> Scenario {
     scenario
 }
 
+/// A simulation of `scenario` under `controller`, the frame fitted on the initial state.
+fn simulation<'c>(
+    scenario: &Scenario,
+    controller: &'c dyn fsapio_core::controller::Controller,
+) -> Simulation<'c> {
+    let n = scenario.positions.len();
+    let params = scenario.safety.indicators;
+    let ind = compute_indicators(&scenario.positions, &scenario.velocities, &params).unwrap();
+    let rows = indicator_rows(&ind, &scenario.positions, &ObstacleField::default(), &params);
+    let model = SafetyModel::fit(RowMajorView::new(&rows, n, rows.len() / n).unwrap(), 0.9).unwrap();
+    Simulation::new(scenario, controller, Some(model), 0).unwrap()
+}
+
+/// A hash of every bit of the state and metrics of `sim`.
+fn digest(sim: &Simulation) -> u64 {
+    let mut hasher = DefaultHasher::new();
+    for v in sim.positions().iter().chain(sim.velocities()) {
+        v.iter().for_each(|x| x.to_bits().hash(&mut hasher));
+    }
+    sim.scores().iter().for_each(|x| x.to_bits().hash(&mut hasher));
+    for (name, value) in sim.metrics() {
+        name.hash(&mut hasher);
+        value.to_bits().hash(&mut hasher);
+    }
+    hasher.finish()
+}
+
+fn print_digests() {
+    let paper = Scenario::paper(0, 0.0);
+    for name in ["fsa-pio", "pio"] {
+        let controller = controller_by_name(name, &paper).unwrap();
+        let mut sim = Simulation::new(&paper, controller.as_ref(), None, 0).unwrap();
+        for _ in 0..sim.total_steps() {
+            sim.step();
+        }
+        println!("paper {name}: {:016x}", digest(&sim));
+    }
+    for (kind, n, steps) in [("crossing", 2000, 20), ("circle", 1000, 50), ("crossing", 12_000, 3)] {
+        let scenario = swarm(kind, n);
+        let controller = controller_by_name("fsa-apf", &scenario).unwrap();
+        let mut sim = simulation(&scenario, controller.as_ref());
+        for _ in 0..steps {
+            sim.step();
+        }
+        println!("{kind} {n} x {steps}: {:016x}", digest(&sim));
+    }
+}
+
 fn main() {
     let args: Vec<String> = std::env::args().collect();
+    if args.get(1).map(String::as_str) == Some("digest") {
+        print_digests();
+        return;
+    }
     let kind = args.get(1).map_or("circle", String::as_str);
     let n: usize = args.get(2).map_or(10_000, |s| s.parse().unwrap());
     let steps: usize = args.get(3).map_or(5, |s| s.parse().unwrap());
     let controller = args.get(4).map_or("fsa-apf", String::as_str);
     let scenario = swarm(kind, n);
-    let params = scenario.safety.indicators;
-    let ind = compute_indicators(&scenario.positions, &scenario.velocities, &params).unwrap();
-    let rows = indicator_rows(&ind, &scenario.positions, &ObstacleField::default(), &params);
-    let model = SafetyModel::fit(RowMajorView::new(&rows, n, rows.len() / n).unwrap(), 0.9).unwrap();
     let controller = controller_by_name(controller, &scenario).unwrap();
-    let mut sim = Simulation::new(&scenario, controller.as_ref(), Some(model), 0).unwrap();
+    let mut sim = simulation(&scenario, controller.as_ref());
     let start = Instant::now();
     for _ in 0..steps {
         sim.step();

@@ -12,8 +12,33 @@
 //!
 //! With a neighbour cap the relation may be asymmetric; "h ∈ N_j" then means h is in
 //! j's capped list.
+//!
+//! # Algorithm
+//! The members of N_i are marked in a per-thread array indexed by drone (the mark is
+//! h's position in i's list, so it also finds w_ih, computed once per member); then
+//! every h of every neighbour j's list is looked up in O(1): O(Σ_j k_j) per drone, with
+//! no data-dependent branch. The terms are added in the order of increasing h within
+//! each j — the order of a merge of the two sorted lists — so the sum is the same to the
+//! last bit as the textbook merge, [`barrat_clustering_merge`], kept as the reference
+//! (profile of a 100 000-drone crossing: the merge's unpredictable branches made the
+//! clustering a third of the step).
 
 use crate::neighbors::{Neighbor, NeighborLists};
+use std::cell::RefCell;
+
+/// Per-thread scratch: `marks[h]` = 1 + h's position in the current drone's list (0
+/// for a drone not in it; all zero between calls), `weights[1 + a]` = w of member a
+/// (`weights[0] = 0`). It grows to the largest drone index seen and is then reused, so
+/// a simulation allocates nothing here after its first step.
+#[derive(Default)]
+struct Scratch {
+    marks: Vec<u32>,
+    weights: Vec<f64>,
+}
+
+thread_local! {
+    static SCRATCH: RefCell<Scratch> = RefCell::new(Scratch::default());
+}
 
 /// The clustering coefficient of drone `i`. `weight(d²)` maps a squared distance to
 /// the edge weight (1/d with the distance floor); `strength` is s_i.
@@ -34,10 +59,52 @@ pub fn barrat_clustering_of<'l>(
     if k < 2 || strength <= 0.0 {
         return 0.0;
     }
+    SCRATCH.with(|scratch| {
+        let Scratch { marks, weights } = &mut *scratch.borrow_mut();
+        let largest = own.iter().map(|nb| nb.index).max().unwrap_or(0);
+        if marks.len() <= largest {
+            marks.resize(largest + 1, 0);
+        }
+        weights.clear();
+        weights.push(0.0);
+        for (a, nb) in own.iter().enumerate() {
+            marks[nb.index] = u32::try_from(a + 1).expect("a neighbour list shorter than 2^32");
+            weights.push(weight(nb.distance_squared));
+        }
+        let mut numerator = 0.0;
+        for (a, nb_j) in own.iter().enumerate() {
+            let w_ij = weights[a + 1];
+            for nb_h in list_of(nb_j.index) {
+                let h = nb_h.index;
+                let mark = marks.get(h).copied().unwrap_or(0) as usize;
+                // Adding +0.0 leaves the (non-negative) sum unchanged to the bit, so a
+                // non-member costs a select, not a branch.
+                let term = 0.5 * (w_ij + weights[mark]);
+                numerator += if (mark != 0) & (h != nb_j.index) { term } else { 0.0 };
+            }
+        }
+        for nb in own {
+            marks[nb.index] = 0;
+        }
+        numerator / (strength * (k as f64 - 1.0))
+    })
+}
+
+/// The same coefficient by merging the two sorted lists for every j: the textbook
+/// algorithm, kept as the reference [`barrat_clustering_of`] is tested against.
+pub fn barrat_clustering_merge<'l>(
+    own: &[Neighbor],
+    list_of: impl Fn(usize) -> &'l [Neighbor],
+    strength: f64,
+    weight: impl Fn(f64) -> f64,
+) -> f64 {
+    let k = own.len();
+    if k < 2 || strength <= 0.0 {
+        return 0.0;
+    }
     let mut numerator = 0.0;
     for nb_j in own {
         let w_ij = weight(nb_j.distance_squared);
-        // Both lists are sorted by index: walk them together to find h ∈ N_i ∩ N_j.
         let theirs = list_of(nb_j.index);
         let (mut a, mut b) = (0, 0);
         while a < own.len() && b < theirs.len() {
