@@ -14,8 +14,9 @@
 //! j's capped list.
 //!
 //! # Algorithm
-//! The members of N_i are marked in a per-thread array indexed by drone (the mark is
-//! h's position in i's list, so it also finds w_ih, computed once per member); then
+//! The members of N_i are marked in a per-thread array indexed by drone slot or index
+//! (the mark is h's position in i's list, so it also finds w_ih, computed once per
+//! member); then
 //! every h of every neighbour j's list is looked up in O(1): O(Σ_j k_j) per drone, with
 //! no data-dependent branch. The terms are added in the order of increasing h within
 //! each j — the order of a merge of the two sorted lists — so the sum is the same to the
@@ -41,17 +42,48 @@ thread_local! {
 }
 
 /// The clustering coefficient of drone `i`. `weight(d²)` maps a squared distance to
-/// the edge weight (1/d with the distance floor); `strength` is s_i.
+/// the edge weight (1/d with the distance floor); `strength` is s_i. The members are
+/// marked by slot (see [`NeighborLists`]'s layout), so the marks read while walking
+/// the neighbours' lists are as close together in memory as the lists themselves.
 pub fn barrat_clustering(lists: &NeighborLists, i: usize, strength: f64, weight: impl Fn(f64) -> f64) -> f64 {
-    barrat_clustering_of(lists.of(i), |j| lists.of(j), strength, weight)
+    let (own, own_slots) = lists.stored(lists.slot(i));
+    marked(
+        own,
+        |a| own_slots[a] as usize,
+        |a| {
+            let (theirs, their_slots) = lists.stored(own_slots[a] as usize);
+            theirs.iter().zip(their_slots).map(|(nb, &s)| (nb.index, s as usize))
+        },
+        strength,
+        weight,
+    )
 }
 
 /// [`barrat_clustering`] from drone i's own list and a way to get any neighbour j's
 /// list (both sorted by index). Only the members of j's list that are also in i's are
-/// read, so j's list may leave i out.
+/// read, so j's list may leave i out. The members are marked by index.
 pub fn barrat_clustering_of<'l>(
     own: &[Neighbor],
     list_of: impl Fn(usize) -> &'l [Neighbor],
+    strength: f64,
+    weight: impl Fn(f64) -> f64,
+) -> f64 {
+    marked(
+        own,
+        |a| own[a].index,
+        |a| list_of(own[a].index).iter().map(|nb| (nb.index, nb.index)),
+        strength,
+        weight,
+    )
+}
+
+/// The marked-array algorithm of the module docs. `key(a)` is the mark key (index or
+/// slot) of member a of `own`; `members_of(a)` yields `(index, key)` of every drone in
+/// the list of member a, in index order.
+fn marked<I: Iterator<Item = (usize, usize)>>(
+    own: &[Neighbor],
+    key: impl Fn(usize) -> usize,
+    members_of: impl Fn(usize) -> I,
     strength: f64,
     weight: impl Fn(f64) -> f64,
 ) -> f64 {
@@ -61,30 +93,32 @@ pub fn barrat_clustering_of<'l>(
     }
     SCRATCH.with(|scratch| {
         let Scratch { marks, weights } = &mut *scratch.borrow_mut();
-        let largest = own.iter().map(|nb| nb.index).max().unwrap_or(0);
+        let largest = (0..k).map(&key).max().unwrap_or(0);
         if marks.len() <= largest {
             marks.resize(largest + 1, 0);
         }
         weights.clear();
         weights.push(0.0);
         for (a, nb) in own.iter().enumerate() {
-            marks[nb.index] = u32::try_from(a + 1).expect("a neighbour list shorter than 2^32");
+            marks[key(a)] = u32::try_from(a + 1).expect("a neighbour list shorter than 2^32");
             weights.push(weight(nb.distance_squared));
         }
+        let (marks_read, weights): (&[u32], &[f64]) = (marks, weights);
         let mut numerator = 0.0;
         for (a, nb_j) in own.iter().enumerate() {
             let w_ij = weights[a + 1];
-            for nb_h in list_of(nb_j.index) {
-                let h = nb_h.index;
-                let mark = marks.get(h).copied().unwrap_or(0) as usize;
-                // Adding +0.0 leaves the (non-negative) sum unchanged to the bit, so a
-                // non-member costs a select, not a branch.
-                let term = 0.5 * (w_ij + weights[mark]);
-                numerator += if (mark != 0) & (h != nb_j.index) { term } else { 0.0 };
+            for (h, h_key) in members_of(a) {
+                let mark = marks_read.get(h_key).copied().unwrap_or(0) as usize;
+                // A non-member adds 0.5 (w_ij + 0) × 0 = +0.0, which leaves the
+                // (non-negative) sum unchanged to the bit: a multiply instead of a branch
+                // that would mispredict (about half the members of j's list are not in
+                // i's; a plain `if` or select was compiled to such a branch).
+                let member = f64::from(u8::from((mark != 0) & (h != nb_j.index)));
+                numerator += 0.5 * (w_ij + weights[mark]) * member;
             }
         }
-        for nb in own {
-            marks[nb.index] = 0;
+        for a in 0..k {
+            marks[key(a)] = 0;
         }
         numerator / (strength * (k as f64 - 1.0))
     })

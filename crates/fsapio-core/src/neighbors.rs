@@ -46,19 +46,29 @@ pub struct Neighbor {
 ///
 /// # Layout
 /// The lists are stored back to back in the order they were built — cell by cell for
-/// the grid — and `spans[i]` locates drone i's. Spatially close drones thus have
-/// their lists close in memory, and [`Self::locality_order`] gives that order: a
-/// per-drone pass that follows it (the indicators' clustering reads the lists of
-/// every neighbour) finds its data in cache, where index order jumps across the whole
-/// array for a swarm whose indices are not spatially sorted (profile: the uncached
-/// reads made a 100 000-drone crossing step cost ~1.5× a 1 000-drone one per drone).
-/// Two lists compare equal when every drone has the same neighbours, whatever the
-/// layout.
+/// the grid — and a drone's place in that order is its *slot*. Spatially close drones
+/// thus have their lists close in memory, and [`Self::locality_order`] gives that
+/// order: a per-drone pass that follows it finds its data in cache, where index order
+/// jumps across the whole array for a swarm whose indices are not spatially sorted
+/// (profile: the uncached reads made a 100 000-drone crossing step cost ~1.5× a 1 000-
+/// drone one per drone). Every entry also carries its neighbour's slot, so the
+/// clustering, which reads the list of every neighbour, walks from list to list without
+/// leaving that order. Two lists compare equal when every drone has the same
+/// neighbours, whatever the layout.
+///
+/// Slots and the indices in the candidate buffers are `u32`: a swarm of more than
+/// 2³² drones (terabytes of state) is out of scope.
 #[derive(Debug, Clone, Default)]
 pub struct NeighborLists {
-    spans: Vec<(usize, usize)>,
+    /// `offsets[s]..offsets[s + 1]`: the entries of the drone in slot s.
+    offsets: Vec<usize>,
     entries: Vec<Neighbor>,
+    /// `slots[e]`: the slot of `entries[e].index`.
+    slots: Vec<u32>,
+    /// `order[s]`: the drone in slot s.
     order: Vec<usize>,
+    /// `slot_of[i]`: the slot of drone i.
+    slot_of: Vec<u32>,
 }
 
 impl PartialEq for NeighborLists {
@@ -74,6 +84,7 @@ impl NeighborLists {
     /// given, must be ≥ 1.
     pub fn build(positions: &[Vector], radius: f64, max_neighbors: Option<usize>) -> Self {
         let n = positions.len();
+        slot(n); // every index and slot below fits in u32
         let cell = radius * (1.0 + CELL_MARGIN);
         let extent = positions.iter().map(|p| p.amax()).fold(0.0, f64::max);
         let cells = extent / cell;
@@ -90,59 +101,61 @@ impl NeighborLists {
                 .par_chunks(chunk)
                 .map(|cells| grid.query_cells(cells, positions, radius, max_neighbors))
                 .collect();
-            Self::from_segments(n, &parts)
+            Self::from_segments(grid.order, &parts)
         } else {
             let all = grid.query_cells(&grid.cells, positions, radius, max_neighbors);
-            Self::from_segments(n, std::slice::from_ref(&all))
+            Self::from_segments(grid.order, std::slice::from_ref(&all))
         };
         lists
     }
 
-    /// Concatenates per-drone segments in the order built (see the type's layout).
-    fn from_segments(n: usize, parts: &[Segments]) -> Self {
+    /// Concatenates the segments, built in slot order `order` (see the type's layout).
+    fn from_segments(order: Vec<usize>, parts: &[Segments]) -> Self {
+        let n = order.len();
         let total = parts.iter().map(|part| part.entries.len()).sum();
         let mut entries = Vec::with_capacity(total);
-        let mut spans = vec![(0, 0); n];
-        let mut order = Vec::with_capacity(n);
+        let mut slots = Vec::with_capacity(total);
+        let mut offsets = Vec::with_capacity(n + 1);
+        offsets.push(0);
         for part in parts {
             let base = entries.len();
-            entries.extend_from_slice(&part.entries);
-            for &(drone, start, len) in &part.segments {
-                spans[drone] = (base + start, base + start + len);
-                order.push(drone);
-            }
+            entries.extend(
+                part.entries
+                    .iter()
+                    .map(|c| Neighbor { index: c.index as usize, distance_squared: c.distance_squared }),
+            );
+            slots.extend(part.entries.iter().map(|c| c.slot));
+            offsets.extend(part.ends.iter().map(|&end| base + end));
         }
-        Self { spans, entries, order }
+        debug_assert_eq!(offsets.len(), n + 1);
+        let mut slot_of = vec![0; n];
+        for (s, &i) in order.iter().enumerate() {
+            slot_of[i] = slot(s);
+        }
+        Self { offsets, entries, slots, order, slot_of }
     }
 
     /// The O(N²) reference: every pair is tested. Same lists as [`Self::build`].
     pub fn brute_force(positions: &[Vector], radius: f64, max_neighbors: Option<usize>) -> Self {
-        let lists = (0..positions.len())
-            .map(|i| {
-                let mut list = Vec::new();
-                for j in 0..positions.len() {
-                    push_if_neighbor(&mut list, positions, i, j, radius);
+        slot(positions.len()); // every index below fits in u32
+        let mut part = Segments::default();
+        let mut list = Vec::new();
+        for i in 0..positions.len() {
+            list.clear();
+            for j in 0..positions.len() {
+                let d2 = (positions[j] - positions[i]).norm_squared();
+                if is_neighbor(i, j, d2, radius * radius) {
+                    list.push(Candidate { index: j as u32, slot: j as u32, distance_squared: d2 });
                 }
-                finish(list, max_neighbors)
-            })
-            .collect();
-        Self::from_lists(lists)
-    }
-
-    fn from_lists(lists: Vec<Vec<Neighbor>>) -> Self {
-        let mut spans = Vec::with_capacity(lists.len());
-        let mut entries = Vec::with_capacity(lists.iter().map(Vec::len).sum());
-        for list in &lists {
-            let start = entries.len();
-            entries.extend_from_slice(list);
-            spans.push((start, entries.len()));
+            }
+            part.push(&mut list, max_neighbors);
         }
-        Self { spans, entries, order: (0..lists.len()).collect() }
+        Self::from_segments((0..positions.len()).collect(), std::slice::from_ref(&part))
     }
 
     /// Number of drones.
     pub fn len(&self) -> usize {
-        self.spans.len()
+        self.order.len()
     }
 
     /// True when there are no drones.
@@ -152,8 +165,18 @@ impl NeighborLists {
 
     /// The neighbours of drone `i`, sorted by index.
     pub fn of(&self, i: usize) -> &[Neighbor] {
-        let (start, end) = self.spans[i];
-        &self.entries[start..end]
+        self.stored(self.slot_of[i] as usize).0
+    }
+
+    /// The slot of drone `i` (its place in [`Self::locality_order`]).
+    pub fn slot(&self, i: usize) -> usize {
+        self.slot_of[i] as usize
+    }
+
+    /// The list stored in slot `s` and the slots of its members.
+    pub fn stored(&self, s: usize) -> (&[Neighbor], &[u32]) {
+        let range = self.offsets[s]..self.offsets[s + 1];
+        (&self.entries[range.clone()], &self.slots[range])
     }
 
     /// Every drone once, in the order the lists are stored: cell by cell for the grid
@@ -169,57 +192,64 @@ impl NeighborLists {
     }
 }
 
-fn push_if_neighbor(list: &mut Vec<Neighbor>, positions: &[Vector], i: usize, j: usize, radius: f64) {
-    if i == j {
-        return;
-    }
-    let d2 = (positions[j] - positions[i]).norm_squared();
-    if d2.is_finite() && d2 <= radius * radius {
-        list.push(Neighbor { index: j, distance_squared: d2 });
-    }
+/// `s` as a stored slot (see the type's layout on the `u32` range); builders call it
+/// once with N so that the casts of indices and slots below N are exact.
+fn slot(s: usize) -> u32 {
+    u32::try_from(s).expect("fewer than 2^32 drones")
 }
 
-/// Applies the cap (nearest first, ties to the lower index) and sorts by index.
-fn finish(mut list: Vec<Neighbor>, max_neighbors: Option<usize>) -> Vec<Neighbor> {
-    finish_in_place(&mut list, max_neighbors);
-    list
+/// The membership test of the module docs, on `d2 = |p_j − p_i|²`, without a branch.
+fn is_neighbor(i: usize, j: usize, d2: f64, radius_squared: f64) -> bool {
+    (i != j) & d2.is_finite() & (d2 <= radius_squared)
 }
 
-/// [`finish`] on a reused buffer.
-fn finish_in_place(list: &mut Vec<Neighbor>, max_neighbors: Option<usize>) {
-    let kept = finish_slice(list, max_neighbors);
-    list.truncate(kept);
+/// A neighbour while the lists are built: its index, slot and squared distance.
+#[derive(Debug, Clone, Copy, Default)]
+struct Candidate {
+    index: u32,
+    slot: u32,
+    distance_squared: f64,
 }
 
-/// [`finish`] on a slice: orders the kept neighbours by index at the front and
-/// returns how many are kept.
-fn finish_slice(list: &mut [Neighbor], max_neighbors: Option<usize>) -> usize {
+/// Applies the cap (nearest first, ties to the lower index), orders the kept
+/// neighbours by index at the front and returns how many are kept.
+fn finish_slice(list: &mut [Candidate], max_neighbors: Option<usize>) -> usize {
     let mut kept = list.len();
     if let Some(k) = max_neighbors {
         if list.len() > k {
-            let by_distance = |a: &Neighbor, b: &Neighbor| {
+            let by_distance = |a: &Candidate, b: &Candidate| {
                 a.distance_squared.total_cmp(&b.distance_squared).then(a.index.cmp(&b.index))
             };
             list.select_nth_unstable_by(k - 1, by_distance);
             kept = k;
         }
     }
-    list[..kept].sort_unstable_by_key(|nb| nb.index);
+    list[..kept].sort_unstable_by_key(|c| c.index);
     kept
 }
 
 type CellKey = [i64; 3];
 
-/// Neighbour lists of some drones: `(drone, start, len)` into `entries`.
+/// Consecutive lists of some drones: list m ends at `ends[m]` in `entries`.
+#[derive(Default)]
 struct Segments {
-    entries: Vec<Neighbor>,
-    segments: Vec<(usize, usize, usize)>,
+    entries: Vec<Candidate>,
+    ends: Vec<usize>,
 }
 
-/// Drones bucketed by grid cell: `order` holds the drone indices sorted by cell key,
-/// `sorted` their positions in that order (so a cell's candidates are read from
-/// contiguous memory, not gathered from random drone indices), `cells` each occupied
-/// cell's key and range in `order`, sorted by key.
+impl Segments {
+    /// Appends the next drone's list: `list` capped and ordered (it is reordered).
+    fn push(&mut self, list: &mut [Candidate], max_neighbors: Option<usize>) {
+        let kept = finish_slice(list, max_neighbors);
+        self.entries.extend_from_slice(&list[..kept]);
+        self.ends.push(self.entries.len());
+    }
+}
+
+/// Drones bucketed by grid cell: `order` holds the drone indices sorted by cell key
+/// (the slot order of the lists), `sorted` their positions in that order (so a cell's
+/// candidates are read from contiguous memory, not gathered from random drone
+/// indices), `cells` each occupied cell's key and range in `order`, sorted by key.
 struct Grid {
     order: Vec<usize>,
     sorted: Vec<Vector>,
@@ -269,7 +299,8 @@ impl Grid {
 
     /// The lists of every drone in `cells`: the 27 cells around each cell are looked
     /// up once for all its drones. Candidates come in cell order, not index order;
-    /// [`finish_slice`] orders them, so the lists do not depend on it.
+    /// [`finish_slice`] orders them, so the lists do not depend on it. A candidate's
+    /// place in `order` is its slot.
     fn query_cells(
         &self,
         cells: &[(CellKey, usize, usize)],
@@ -277,7 +308,7 @@ impl Grid {
         radius: f64,
         max_neighbors: Option<usize>,
     ) -> Segments {
-        let mut out = Segments { entries: Vec::new(), segments: Vec::new() };
+        let mut out = Segments::default();
         let mut around: Vec<(usize, usize)> = Vec::with_capacity(9);
         let mut list = Vec::new();
         let radius_squared = radius * radius;
@@ -292,21 +323,18 @@ impl Grid {
             // no branch on it (in a dense swarm about half the candidates pass, so a
             // branch would mispredict at random).
             let candidates: usize = around.iter().map(|&(a, b)| b - a).sum();
-            list.resize(candidates, Neighbor { index: 0, distance_squared: 0.0 });
+            list.resize(candidates, Candidate::default());
             for &i in &self.order[start..end] {
                 let p = positions[i];
                 let mut len = 0;
                 for &(a, b) in &around {
-                    for (&j, q) in self.order[a..b].iter().zip(&self.sorted[a..b]) {
-                        // The test of `push_if_neighbor`, on the same values.
+                    for (s, (&j, q)) in (a..b).zip(self.order[a..b].iter().zip(&self.sorted[a..b])) {
                         let d2 = (q - p).norm_squared();
-                        list[len] = Neighbor { index: j, distance_squared: d2 };
-                        len += usize::from((j != i) & d2.is_finite() & (d2 <= radius_squared));
+                        list[len] = Candidate { index: j as u32, slot: s as u32, distance_squared: d2 };
+                        len += usize::from(is_neighbor(i, j, d2, radius_squared));
                     }
                 }
-                let kept = finish_slice(&mut list[..len], max_neighbors);
-                out.segments.push((i, out.entries.len(), kept));
-                out.entries.extend_from_slice(&list[..kept]);
+                out.push(&mut list[..len], max_neighbors);
             }
         }
         out

@@ -1,5 +1,6 @@
-//! Property tests of the clustering: the marked-array algorithm
-//! (`barrat_clustering_of`, the one the indicators use) equals the textbook merge of
+//! Property tests of the clustering: the marked-array algorithm, by slot
+//! (`barrat_clustering`, the one the indicators use) and by index
+//! (`barrat_clustering_of`, the look-ahead's), equals the textbook merge of
 //! sorted lists (`barrat_clustering_merge`) to the last bit, on random swarms with and
 //! without a neighbour cap (asymmetric lists), coincident drones and tiny swarms; and
 //! it leaves no mark behind (a second pass over the same lists gives the same values).
@@ -50,7 +51,9 @@ proptest! {
                 let s = strength(&lists, i);
                 let merged = barrat_clustering_merge(lists.of(i), |j| lists.of(j), s, weight);
                 let marked = barrat_clustering(&lists, i, s, weight);
+                let by_index = barrat_clustering_of(lists.of(i), |j| lists.of(j), s, weight);
                 prop_assert_eq!(marked.to_bits(), merged.to_bits(), "drone {} pass {}", i, pass);
+                prop_assert_eq!(by_index.to_bits(), merged.to_bits(), "drone {} pass {}", i, pass);
                 prop_assert!((0.0..=1.0 + 1e-12).contains(&marked), "c = {}", marked);
             }
         }
