@@ -99,11 +99,11 @@ impl NeighborLists {
             let parts: Vec<Segments> = grid
                 .cells
                 .par_chunks(chunk)
-                .map(|cells| grid.query_cells(cells, positions, radius, max_neighbors))
+                .map(|cells| grid.query_cells(cells, radius, max_neighbors))
                 .collect();
             Self::from_segments(grid.order, &parts)
         } else {
-            let all = grid.query_cells(&grid.cells, positions, radius, max_neighbors);
+            let all = grid.query_cells(&grid.cells, radius, max_neighbors);
             Self::from_segments(grid.order, std::slice::from_ref(&all))
         };
         lists
@@ -304,7 +304,6 @@ impl Grid {
     fn query_cells(
         &self,
         cells: &[(CellKey, usize, usize)],
-        positions: &[Vector],
         radius: f64,
         max_neighbors: Option<usize>,
     ) -> Segments {
@@ -324,8 +323,7 @@ impl Grid {
             // branch would mispredict at random).
             let candidates: usize = around.iter().map(|&(a, b)| b - a).sum();
             list.resize(candidates, Candidate::default());
-            for &i in &self.order[start..end] {
-                let p = positions[i];
+            for (&i, &p) in self.order[start..end].iter().zip(&self.sorted[start..end]) {
                 let mut len = 0;
                 for &(a, b) in &around {
                     for (s, (&j, q)) in (a..b).zip(self.order[a..b].iter().zip(&self.sorted[a..b])) {
