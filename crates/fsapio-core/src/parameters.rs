@@ -122,7 +122,17 @@ impl Scenario {
             "optimiser.map_compass_iters" => Ok(self.optimiser.map_compass_iters as f64),
             "optimiser.landmark_iters" => Ok(self.optimiser.landmark_iters as f64),
             _ => {
-                let mut copy = self.clone();
+                // `slot` needs a mutable scenario: a copy of the parameter sections only
+                // (cloning the drones and groups made validating a 100 000-drone
+                // scenario cost 34 clones of its groups).
+                let mut copy = Scenario {
+                    name: String::new(),
+                    positions: Vec::new(),
+                    velocities: Vec::new(),
+                    groups: Vec::new(),
+                    obstacles: Vec::new(),
+                    ..*self
+                };
                 slot(&mut copy, name).map(|v| *v).ok_or_else(|| unknown(name))
             }
         }
