@@ -69,11 +69,29 @@ pub struct NeighborLists {
     order: Vec<usize>,
     /// `slot_of[i]`: the slot of drone i.
     slot_of: Vec<u32>,
+    buffers: BuildBuffers,
 }
 
 impl PartialEq for NeighborLists {
     fn eq(&self, other: &Self) -> bool {
         self.len() == other.len() && (0..self.len()).all(|i| self.of(i) == other.of(i))
+    }
+}
+
+/// The build's working memory, kept by [`NeighborLists::rebuild`] so that once the
+/// lists of a simulation have reached their size a step allocates nothing here. Not
+/// part of the lists' value: a clone starts empty.
+#[derive(Debug, Default)]
+struct BuildBuffers {
+    keyed: Vec<(CellKey, usize)>,
+    sorted: Vec<Vector>,
+    cells: Vec<(CellKey, usize, usize)>,
+    parts: Vec<Segments>,
+}
+
+impl Clone for BuildBuffers {
+    fn clone(&self) -> Self {
+        Self::default()
     }
 }
 
@@ -83,63 +101,98 @@ impl NeighborLists {
     /// `radius` must be finite and > 0 (checked by callers); `max_neighbors`, if
     /// given, must be ≥ 1.
     pub fn build(positions: &[Vector], radius: f64, max_neighbors: Option<usize>) -> Self {
+        let mut lists = Self::default();
+        lists.rebuild(positions, radius, max_neighbors);
+        lists
+    }
+
+    /// [`Self::build`] in place, reusing this value's memory (the simulator's lists,
+    /// rebuilt every step). The lists are the same as a fresh build's.
+    pub fn rebuild(&mut self, positions: &[Vector], radius: f64, max_neighbors: Option<usize>) {
         let n = positions.len();
         slot(n); // every index and slot below fits in u32
         let cell = radius * (1.0 + CELL_MARGIN);
         let extent = positions.iter().map(|p| p.amax()).fold(0.0, f64::max);
         let cells = extent / cell;
+        let mut buffers = std::mem::take(&mut self.buffers);
         if n <= BRUTE_FORCE_MAX || cells.is_nan() || cells >= GRID_MAX_CELLS {
-            return Self::brute_force(positions, radius, max_neighbors);
+            self.brute_force_into(positions, radius, max_neighbors, &mut buffers.parts);
+            self.buffers = buffers;
+            return;
         }
-        let grid = Grid::new(positions, cell);
-        let lists = if n >= PARALLEL_MIN {
+        let BuildBuffers { keyed, sorted, cells, parts } = &mut buffers;
+        Grid::sort(positions, cell, keyed, &mut self.order, sorted, cells);
+        let grid = Grid { order: &self.order, sorted, cells };
+        let used = if n >= PARALLEL_MIN {
             // Chunks of cells in parallel; each drone's list depends on nothing else, so
             // the result is the same for any number of threads.
-            let chunk = grid.cells.len().div_ceil(4 * rayon::current_num_threads()).max(1);
-            let parts: Vec<Segments> = grid
-                .cells
+            let chunk = cells.len().div_ceil(4 * rayon::current_num_threads()).max(1);
+            let used = cells.len().div_ceil(chunk);
+            if parts.len() < used {
+                parts.resize_with(used, Segments::default);
+            }
+            cells
                 .par_chunks(chunk)
-                .map(|cells| grid.query_cells(cells, radius, max_neighbors))
-                .collect();
-            Self::from_segments(grid.order, &parts)
+                .zip(&mut parts[..used])
+                .for_each(|(cells, part)| grid.query_cells(cells, radius, max_neighbors, part));
+            used
         } else {
-            let all = grid.query_cells(&grid.cells, radius, max_neighbors);
-            Self::from_segments(grid.order, std::slice::from_ref(&all))
+            if parts.is_empty() {
+                parts.push(Segments::default());
+            }
+            grid.query_cells(cells, radius, max_neighbors, &mut parts[0]);
+            1
         };
-        lists
+        self.concatenate(&parts[..used]);
+        self.buffers = buffers;
     }
 
-    /// Concatenates the segments, built in slot order `order` (see the type's layout).
-    fn from_segments(order: Vec<usize>, parts: &[Segments]) -> Self {
-        let n = order.len();
-        let total = parts.iter().map(|part| part.entries.len()).sum();
-        let mut entries = Vec::with_capacity(total);
-        let mut slots = Vec::with_capacity(total);
-        let mut offsets = Vec::with_capacity(n + 1);
-        offsets.push(0);
+    /// Concatenates the segments, built in the slot order `self.order` (see the
+    /// type's layout).
+    fn concatenate(&mut self, parts: &[Segments]) {
+        let n = self.order.len();
+        self.entries.clear();
+        self.slots.clear();
+        self.offsets.clear();
+        self.offsets.push(0);
         for part in parts {
-            let base = entries.len();
-            entries.extend(
+            let base = self.entries.len();
+            self.entries.extend(
                 part.entries
                     .iter()
                     .map(|c| Neighbor { index: c.index as usize, distance_squared: c.distance_squared }),
             );
-            slots.extend(part.entries.iter().map(|c| c.slot));
-            offsets.extend(part.ends.iter().map(|&end| base + end));
+            self.slots.extend(part.entries.iter().map(|c| c.slot));
+            self.offsets.extend(part.ends.iter().map(|&end| base + end));
         }
-        debug_assert_eq!(offsets.len(), n + 1);
-        let mut slot_of = vec![0; n];
-        for (s, &i) in order.iter().enumerate() {
-            slot_of[i] = slot(s);
+        debug_assert_eq!(self.offsets.len(), n + 1);
+        self.slot_of.resize(n, 0);
+        for (s, &i) in self.order.iter().enumerate() {
+            self.slot_of[i] = slot(s);
         }
-        Self { offsets, entries, slots, order, slot_of }
     }
 
     /// The O(N²) reference: every pair is tested. Same lists as [`Self::build`].
     pub fn brute_force(positions: &[Vector], radius: f64, max_neighbors: Option<usize>) -> Self {
+        let mut lists = Self::default();
+        lists.brute_force_into(positions, radius, max_neighbors, &mut Vec::new());
+        lists
+    }
+
+    fn brute_force_into(
+        &mut self,
+        positions: &[Vector],
+        radius: f64,
+        max_neighbors: Option<usize>,
+        parts: &mut Vec<Segments>,
+    ) {
         slot(positions.len()); // every index below fits in u32
-        let mut part = Segments::default();
-        let mut list = Vec::new();
+        if parts.is_empty() {
+            parts.push(Segments::default());
+        }
+        let part = &mut parts[0];
+        part.clear();
+        let mut list = std::mem::take(&mut part.list);
         for i in 0..positions.len() {
             list.clear();
             for j in 0..positions.len() {
@@ -150,7 +203,10 @@ impl NeighborLists {
             }
             part.push(&mut list, max_neighbors);
         }
-        Self::from_segments((0..positions.len()).collect(), std::slice::from_ref(&part))
+        part.list = list;
+        self.order.clear();
+        self.order.extend(0..positions.len());
+        self.concatenate(&parts[..1]);
     }
 
     /// Number of drones.
@@ -230,14 +286,22 @@ fn finish_slice(list: &mut [Candidate], max_neighbors: Option<usize>) -> usize {
 
 type CellKey = [i64; 3];
 
-/// Consecutive lists of some drones: list m ends at `ends[m]` in `entries`.
-#[derive(Default)]
+/// Consecutive lists of some drones: list m ends at `ends[m]` in `entries`; `list`
+/// and `around` are the query's working memory.
+#[derive(Debug, Default)]
 struct Segments {
     entries: Vec<Candidate>,
     ends: Vec<usize>,
+    list: Vec<Candidate>,
+    around: Vec<(usize, usize)>,
 }
 
 impl Segments {
+    fn clear(&mut self) {
+        self.entries.clear();
+        self.ends.clear();
+    }
+
     /// Appends the next drone's list: `list` capped and ordered (it is reordered).
     fn push(&mut self, list: &mut [Candidate], max_neighbors: Option<usize>) {
         let kept = finish_slice(list, max_neighbors);
@@ -250,24 +314,32 @@ impl Segments {
 /// (the slot order of the lists), `sorted` their positions in that order (so a cell's
 /// candidates are read from contiguous memory, not gathered from random drone
 /// indices), `cells` each occupied cell's key and range in `order`, sorted by key.
-struct Grid {
-    order: Vec<usize>,
-    sorted: Vec<Vector>,
-    cells: Vec<(CellKey, usize, usize)>,
+struct Grid<'b> {
+    order: &'b [usize],
+    sorted: &'b [Vector],
+    cells: &'b [(CellKey, usize, usize)],
 }
 
-impl Grid {
-    fn new(positions: &[Vector], cell: f64) -> Self {
+impl Grid<'_> {
+    /// Fills the grid's arrays for `positions` (the buffers are overwritten).
+    fn sort(
+        positions: &[Vector],
+        cell: f64,
+        keyed: &mut Vec<(CellKey, usize)>,
+        order: &mut Vec<usize>,
+        sorted: &mut Vec<Vector>,
+        cells: &mut Vec<(CellKey, usize, usize)>,
+    ) {
         let inverse_cell = 1.0 / cell;
-        let mut keyed: Vec<(CellKey, usize)> =
-            positions.iter().enumerate().map(|(i, p)| (cell_of(p, inverse_cell), i)).collect();
+        keyed.clear();
+        keyed.extend(positions.iter().enumerate().map(|(i, p)| (cell_of(p, inverse_cell), i)));
         // The (key, index) pairs are distinct, so every sort gives the same order.
         if keyed.len() >= PARALLEL_MIN {
             keyed.par_sort_unstable();
         } else {
             keyed.sort_unstable();
         }
-        let mut cells = Vec::new();
+        cells.clear();
         let mut start = 0;
         while start < keyed.len() {
             let key = keyed[start].0;
@@ -278,9 +350,10 @@ impl Grid {
             cells.push((key, start, end));
             start = end;
         }
-        let order: Vec<usize> = keyed.into_iter().map(|(_, i)| i).collect();
-        let sorted = order.iter().map(|&i| positions[i]).collect();
-        Self { order, sorted, cells }
+        order.clear();
+        order.extend(keyed.iter().map(|&(_, i)| i));
+        sorted.clear();
+        sorted.extend(order.iter().map(|&i| positions[i]));
     }
 
     /// The range in `order` of the cells `[x, y, z − 1..=z + 1]`, if any is occupied.
@@ -306,10 +379,13 @@ impl Grid {
         cells: &[(CellKey, usize, usize)],
         radius: f64,
         max_neighbors: Option<usize>,
-    ) -> Segments {
-        let mut out = Segments::default();
-        let mut around: Vec<(usize, usize)> = Vec::with_capacity(9);
-        let mut list = Vec::new();
+        out: &mut Segments,
+    ) {
+        out.clear();
+        // Locals, not fields of `out`, in the hot loop (the compiler reloads a field's
+        // pointer after every store through `out`).
+        let mut list = std::mem::take(&mut out.list);
+        let mut around = std::mem::take(&mut out.around);
         let radius_squared = radius * radius;
         for &([cx, cy, cz], start, end) in cells {
             around.clear();
@@ -335,7 +411,8 @@ impl Grid {
                 out.push(&mut list[..len], max_neighbors);
             }
         }
-        out
+        out.list = list;
+        out.around = around;
     }
 }
 

@@ -184,8 +184,7 @@ impl<'c> Simulation<'c> {
     /// Neighbour lists, indicators, scores and zones of the current state.
     fn assess(&mut self) {
         let params = &self.scenario.safety.indicators;
-        self.neighbors =
-            NeighborLists::build(&self.positions, params.perception_radius, params.max_neighbors);
+        self.neighbors.rebuild(&self.positions, params.perception_radius, params.max_neighbors);
         self.indicators =
             indicators_from_neighbors(&self.positions, &self.velocities, &self.neighbors, params);
         self.rows = indicator_rows(&self.indicators, &self.positions, &self.field, params);
