@@ -220,6 +220,7 @@ impl NeighborLists {
     }
 
     /// The neighbours of drone `i`, sorted by index.
+    #[inline]
     pub fn of(&self, i: usize) -> &[Neighbor] {
         self.stored(self.slot_of[i] as usize).0
     }
@@ -230,6 +231,7 @@ impl NeighborLists {
     }
 
     /// The list stored in slot `s` and the slots of its members.
+    #[inline]
     pub fn stored(&self, s: usize) -> (&[Neighbor], &[u32]) {
         let range = self.offsets[s]..self.offsets[s + 1];
         (&self.entries[range.clone()], &self.slots[range])
@@ -273,10 +275,13 @@ fn finish_slice(list: &mut [Candidate], max_neighbors: Option<usize>) -> usize {
     let mut kept = list.len();
     if let Some(k) = max_neighbors {
         if list.len() > k {
-            let by_distance = |a: &Candidate, b: &Candidate| {
-                a.distance_squared.total_cmp(&b.distance_squared).then(a.index.cmp(&b.index))
-            };
-            list.select_nth_unstable_by(k - 1, by_distance);
+            // (d², index) as one integer: the bits of a non-negative finite f64 order
+            // like its value (every d² here passed the is_finite test; a sum of squares
+            // is never −0), so this is the order `(d2.total_cmp, index.cmp)` with one
+            // comparison instead of two branches.
+            let by_distance =
+                |c: &Candidate| (u128::from(c.distance_squared.to_bits()) << 32) | u128::from(c.index);
+            list.select_nth_unstable_by_key(k - 1, by_distance);
             kept = k;
         }
     }
