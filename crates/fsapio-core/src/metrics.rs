@@ -147,7 +147,9 @@ struct PairScan {
 }
 
 impl PairScan {
-    fn of(step: &StepObservation<'_>, drones: Range<usize>, t: &MetricThresholds, radius: f64) -> Self {
+    /// The scan of the drones in `slots` of the neighbour lists (their storage order,
+    /// which keeps the lists' reads in cache; the results do not depend on the order).
+    fn of(step: &StepObservation<'_>, slots: Range<usize>, t: &MetricThresholds, radius: f64) -> Self {
         let n = step.positions.len();
         let mut scan = Self {
             min_separation: f64::INFINITY,
@@ -156,8 +158,10 @@ impl PairScan {
             conflicts: Vec::new(),
         };
         let range = radius.max(t.obstacle_conflict_distance);
-        for i in drones {
-            for nb in step.neighbors.of(i) {
+        let order = step.neighbors.locality_order();
+        for s in slots {
+            let i = order[s];
+            for nb in step.neighbors.stored(s).0 {
                 let d = nb.distance_squared.sqrt();
                 scan.min_separation = scan.min_separation.min(d);
                 if d < 2.0 * t.body_radius {
