@@ -46,7 +46,17 @@ thread_local! {
 /// marked by slot (see [`NeighborLists`]'s layout), so the marks read while walking
 /// the neighbours' lists are as close together in memory as the lists themselves.
 pub fn barrat_clustering(lists: &NeighborLists, i: usize, strength: f64, weight: impl Fn(f64) -> f64) -> f64 {
-    let (own, own_slots) = lists.stored(lists.slot(i));
+    barrat_clustering_in_slot(lists, lists.slot(i), strength, weight)
+}
+
+/// [`barrat_clustering`] of the drone stored in slot `s` of `lists`.
+pub fn barrat_clustering_in_slot(
+    lists: &NeighborLists,
+    s: usize,
+    strength: f64,
+    weight: impl Fn(f64) -> f64,
+) -> f64 {
+    let (own, own_slots) = lists.stored(s);
     marked(
         own,
         |a| own_slots[a] as usize,

@@ -36,7 +36,7 @@
 //! dense swarm, by design — and clustering counts a triangle (i, j, h) when h is in
 //! both i's and j's capped lists.
 
-use crate::clustering::barrat_clustering;
+use crate::clustering::{barrat_clustering, barrat_clustering_in_slot};
 use crate::error::{require_non_negative, require_positive, FsapioError, Result};
 use crate::math::Vector;
 use crate::matrix::RowMajor;
@@ -190,13 +190,24 @@ impl Indicators {
         RowMajor { data, rows: n, cols: INDICATOR_NAMES.len() }
     }
 
-    /// The columns from rows computed in `order` (`rows[m]` is drone `order[m]`'s).
-    /// The columns are filled in parallel for big swarms (one column per task); the
-    /// formation-level values are then reduced in index order, as before.
-    fn from_ordered_rows(order: &[usize], rows: &[[f64; 8]]) -> Self {
+    /// Fills the columns from rows computed in slot order (`rows[s]` is drone
+    /// `order[s]`'s), reusing their memory. The columns are filled in parallel for big
+    /// swarms (one column per task); the formation-level values are then reduced in
+    /// index order, as before.
+    fn fill_from_ordered_rows(&mut self, order: &[usize], rows: &[[f64; 8]]) {
         let n = rows.len();
-        let mut columns: [Vec<f64>; 8] = std::array::from_fn(|_| vec![0.0; n]);
-        let fill = |(k, column): (usize, &mut Vec<f64>)| {
+        let mut columns = [
+            &mut self.approach_rate,
+            &mut self.potential_energy,
+            &mut self.repulsive_force,
+            &mut self.max_repulsive_force,
+            &mut self.degree,
+            &mut self.weighted_degree,
+            &mut self.strength,
+            &mut self.clustering,
+        ];
+        let fill = |(k, column): (usize, &mut &mut Vec<f64>)| {
+            column.resize(n, 0.0);
             for (&i, row) in order.iter().zip(rows) {
                 column[i] = row[k];
             }
@@ -206,26 +217,19 @@ impl Indicators {
         } else {
             columns.iter_mut().enumerate().for_each(fill);
         }
-        let [approach_rate, potential_energy, repulsive_force, max_repulsive_force, degree, weighted_degree, strength, clustering] =
-            columns;
-        let mut out = Self {
-            approach_rate,
-            potential_energy,
-            repulsive_force,
-            max_repulsive_force,
-            degree,
-            weighted_degree,
-            strength,
-            clustering,
-            max_potential_energy: 0.0,
-            mean_clustering: 0.0,
-        };
-        out.max_potential_energy = out.potential_energy.iter().copied().fold(0.0, f64::max);
-        if n > 0 {
-            out.mean_clustering = out.clustering.iter().sum::<f64>() / n as f64;
-        }
-        out
+        self.max_potential_energy = self.potential_energy.iter().copied().fold(0.0, f64::max);
+        self.mean_clustering = if n > 0 { self.clustering.iter().sum::<f64>() / n as f64 } else { 0.0 };
     }
+}
+
+/// Working memory of [`indicators_into`], kept between snapshots by the simulator:
+/// every drone's position and velocity in the neighbour lists' slot order (so that the
+/// reads of every neighbour's state stay in cache: 6% of a 100 000-drone crossing
+/// step, measured), and the rows in that order.
+#[derive(Debug, Clone, Default)]
+pub struct IndicatorBuffers {
+    states: Vec<(Vector, Vector)>,
+    rows: Vec<[f64; 8]>,
 }
 
 /// The largest magnitude accepted for a coordinate (m) or a velocity component (m/s):
@@ -283,14 +287,59 @@ pub fn indicators_from_neighbors(
     lists: &NeighborLists,
     params: &IndicatorParams,
 ) -> Indicators {
+    let mut out = Indicators::default();
+    indicators_into(positions, velocities, lists, params, &mut IndicatorBuffers::default(), &mut out);
+    out
+}
+
+/// [`indicators_from_neighbors`] into `out`, reusing its memory and `buffers`'.
+pub fn indicators_into(
+    positions: &[Vector],
+    velocities: &[Vector],
+    lists: &NeighborLists,
+    params: &IndicatorParams,
+    buffers: &mut IndicatorBuffers,
+    out: &mut Indicators,
+) {
     let n = positions.len();
-    let row = |&i: &usize| drone_row(positions, velocities, lists, params, i, positions.len());
     // Each row depends only on its drone, so any visiting order gives the same rows;
-    // the lists' locality order keeps the neighbours' positions and lists in cache.
+    // the lists' slot order keeps the neighbours' states and lists in cache.
     let order = lists.locality_order();
-    let rows: Vec<[f64; 8]> =
-        if n >= PARALLEL_MIN { order.par_iter().map(row).collect() } else { order.iter().map(row).collect() };
-    Indicators::from_ordered_rows(order, &rows)
+    let IndicatorBuffers { states, rows } = buffers;
+    states.clear();
+    states.extend(order.iter().map(|&i| (positions[i], velocities[i])));
+    let states: &[(Vector, Vector)] = states;
+    let row = |s: usize| stored_row(states, lists, params, s, n);
+    rows.clear();
+    if n >= PARALLEL_MIN {
+        (0..n).into_par_iter().map(row).collect_into_vec(rows);
+    } else {
+        rows.extend((0..n).map(row));
+    }
+    out.fill_from_ordered_rows(order, rows);
+}
+
+/// [`drone_row`] of the drone in slot `s`, its neighbours' states read from `states`
+/// (slot order): the same arithmetic on the same values.
+fn stored_row(
+    states: &[(Vector, Vector)],
+    lists: &NeighborLists,
+    params: &IndicatorParams,
+    s: usize,
+    n_total: usize,
+) -> [f64; 8] {
+    let (neighbours, slots) = lists.stored(s);
+    if neighbours.is_empty() {
+        return [0.0; 8];
+    }
+    let (p, v) = states[s];
+    let mut row = DroneRow::new(params);
+    for (nb, &t) in neighbours.iter().zip(slots) {
+        let (q, w) = states[t as usize];
+        row.add(p - q, v - w, nb.distance_squared);
+    }
+    let clustering = barrat_clustering_in_slot(lists, s, row.weighted_degree, weight);
+    row.finish(clustering, n_total)
 }
 
 /// The edge weight w = 1/d̂ from a squared distance.

@@ -19,7 +19,7 @@ use crate::calibration::calibrate;
 use crate::controller::{Controller, StepContext, PARALLEL_MIN};
 use crate::error::{FsapioError, Result};
 use crate::guidance::Guidance;
-use crate::indicators::{indicators_from_neighbors, require_bounded_vectors, Indicators};
+use crate::indicators::{indicators_into, require_bounded_vectors, IndicatorBuffers, Indicators};
 use crate::math::Vector;
 use crate::matrix::RowMajorView;
 use crate::metrics::{MetricsAccumulator, StepObservation};
@@ -96,6 +96,7 @@ pub struct Simulation<'c> {
     external_accelerations: Option<Vec<Vector>>,
     neighbors: NeighborLists,
     indicators: Indicators,
+    indicator_buffers: IndicatorBuffers,
     pub(crate) rows: Vec<f64>,
     scores: Vec<f64>,
     zones: Vec<Zone>,
@@ -169,6 +170,7 @@ impl<'c> Simulation<'c> {
             external_accelerations: None,
             neighbors: NeighborLists::default(),
             indicators: Indicators::default(),
+            indicator_buffers: IndicatorBuffers::default(),
             rows: Vec::new(),
             scores: Vec::new(),
             zones: Vec::new(),
@@ -185,8 +187,14 @@ impl<'c> Simulation<'c> {
     fn assess(&mut self) {
         let params = &self.scenario.safety.indicators;
         self.neighbors.rebuild(&self.positions, params.perception_radius, params.max_neighbors);
-        self.indicators =
-            indicators_from_neighbors(&self.positions, &self.velocities, &self.neighbors, params);
+        indicators_into(
+            &self.positions,
+            &self.velocities,
+            &self.neighbors,
+            params,
+            &mut self.indicator_buffers,
+            &mut self.indicators,
+        );
         self.rows = indicator_rows(&self.indicators, &self.positions, &self.field, params);
         let m = self.model.n_features;
         let n = self.positions.len();
