@@ -20,6 +20,7 @@ use crate::scenario::{Scenario, SimParams};
 use crate::zones::Zone;
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
+use std::cell::Cell;
 
 /// Above this many drones a controller's per-drone work runs in parallel.
 pub const PARALLEL_MIN: usize = 1024;
@@ -79,13 +80,39 @@ pub trait Controller: Send + Sync {
     fn accelerations(&self, ctx: &StepContext<'_>, rng: &mut ChaCha8Rng, out: &mut [Vector]);
 }
 
-/// Runs `per_drone` for every drone, in parallel above [`PARALLEL_MIN`] drones.
-pub fn for_each_drone(out: &mut [Vector], per_drone: impl Fn(usize) -> Vector + Sync + Send) {
+/// Runs `per_drone` for every drone and writes its result to `out[i]`. Above
+/// [`PARALLEL_MIN`] drones the calls run in parallel and visit the drones in `order`
+/// (the neighbour lists' [`NeighborLists::locality_order`], where every drone's list and
+/// its neighbours' data are close in memory: in index order the list reads missed the
+/// cache and were half of the APF's time at 100 000 drones). `per_drone` must depend on
+/// its drone only, so the results are the same in any order and on any number of
+/// threads.
+///
+/// The results are gathered in a per-thread buffer, taken for the call and put back
+/// after it (so a nested call — a thread that steals another simulation's step while it
+/// waits — finds it empty and uses its own), then scattered into `out`: a simulation
+/// allocates nothing here after its first step.
+pub fn for_each_drone(
+    out: &mut [Vector],
+    order: &[usize],
+    per_drone: impl Fn(usize) -> Vector + Sync + Send,
+) {
     if out.len() >= PARALLEL_MIN {
-        out.par_iter_mut().enumerate().for_each(|(i, a)| *a = per_drone(i));
+        debug_assert_eq!(order.len(), out.len());
+        let mut in_order = IN_ORDER.with(Cell::take);
+        order.par_iter().map(|&i| per_drone(i)).collect_into_vec(&mut in_order);
+        for (&i, a) in order.iter().zip(&in_order) {
+            out[i] = *a;
+        }
+        IN_ORDER.with(|buffer| buffer.set(in_order));
     } else {
         out.iter_mut().enumerate().for_each(|(i, a)| *a = per_drone(i));
     }
+}
+
+thread_local! {
+    /// The buffer of [`for_each_drone`].
+    static IN_ORDER: Cell<Vec<Vector>> = const { Cell::new(Vec::new()) };
 }
 
 /// Plain APF with fixed gains: the score is computed (for the metrics) but not used.
@@ -102,7 +129,7 @@ impl Controller for Apf {
 
     fn accelerations(&self, ctx: &StepContext<'_>, _rng: &mut ChaCha8Rng, out: &mut [Vector]) {
         let gains = self.params.fixed_gains();
-        for_each_drone(out, |i| {
+        for_each_drone(out, ctx.neighbors.locality_order(), |i| {
             apf_acceleration(&ctx.drone(i), ctx.neighbors.of(i), ctx.obstacles, &self.params, gains)
         });
     }
@@ -135,7 +162,7 @@ impl Controller for FsaApf {
     }
 
     fn accelerations(&self, ctx: &StepContext<'_>, _rng: &mut ChaCha8Rng, out: &mut [Vector]) {
-        for_each_drone(out, |i| {
+        for_each_drone(out, ctx.neighbors.locality_order(), |i| {
             let gains = self.gains(ctx.scores[i], ctx.zones[i]);
             apf_acceleration(&ctx.drone(i), ctx.neighbors.of(i), ctx.obstacles, &self.params, gains)
         });

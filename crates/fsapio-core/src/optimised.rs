@@ -281,7 +281,7 @@ impl Controller for OptimisedApf {
 
     fn accelerations(&self, ctx: &StepContext<'_>, rng: &mut ChaCha8Rng, out: &mut [Vector]) {
         let step_seed: u64 = rng.random();
-        for_each_drone(out, |i| {
+        for_each_drone(out, ctx.neighbors.locality_order(), |i| {
             let gains = self.gains(ctx, i);
             let a = apf_acceleration(&ctx.drone(i), ctx.neighbors.of(i), ctx.obstacles, &self.apf, gains);
             if self.triggered(ctx, i) {
