@@ -110,6 +110,8 @@ pub struct MetricsAccumulator {
     sums: BTreeMap<&'static str, f64>,
     swarm_samples: usize,
     stall_started: Vec<Option<f64>>,
+    /// Working memory: the step's distances to the targets, summed in index order.
+    distances: Vec<f64>,
 }
 
 /// Pair key: drone–drone (i, j) with i < j; drone–obstacle (i, N + k).
@@ -224,6 +226,7 @@ impl MetricsAccumulator {
             sums: BTreeMap::new(),
             swarm_samples: 0,
             stall_started: vec![None; n],
+            distances: Vec::new(),
         }
     }
 
@@ -297,8 +300,12 @@ impl MetricsAccumulator {
 
         let per_drone = 1.0 / n.max(1) as f64;
         let formation_error: f64 = if parallel {
-            let distances: Vec<f64> =
-                step.positions.par_iter().zip(step.targets).map(|(p, g)| (p - g).norm()).collect();
+            let distances = &mut self.distances;
+            step.positions
+                .par_iter()
+                .zip(step.targets)
+                .map(|(p, g)| (p - g).norm())
+                .collect_into_vec(distances);
             distances.iter().sum::<f64>() * per_drone
         } else {
             step.positions.iter().zip(step.targets).map(|(p, g)| (p - g).norm()).sum::<f64>() * per_drone

@@ -24,7 +24,7 @@ use crate::math::Vector;
 use crate::matrix::RowMajorView;
 use crate::metrics::{MetricsAccumulator, StepObservation};
 use crate::neighbors::NeighborLists;
-use crate::obstacles::{obstacle_indicators, ObstacleField};
+use crate::obstacles::{obstacle_row, ObstacleField, OBSTACLE_INDICATOR_NAMES};
 use crate::pca::pca_score;
 use crate::recording::RecordOptions;
 pub use crate::recording::Recording;
@@ -195,7 +195,7 @@ impl<'c> Simulation<'c> {
             &mut self.indicator_buffers,
             &mut self.indicators,
         );
-        self.rows = indicator_rows(&self.indicators, &self.positions, &self.field, params);
+        indicator_rows_into(&self.indicators, &self.positions, &self.field, params, &mut self.rows);
         let m = self.model.n_features;
         let n = self.positions.len();
         self.scores.resize(n, 0.0);
@@ -429,18 +429,37 @@ pub fn indicator_rows(
     field: &ObstacleField,
     params: &crate::IndicatorParams,
 ) -> Vec<f64> {
-    let mut rows = indicators.matrix().data;
-    if field.is_empty() {
-        return rows;
-    }
-    let (energy, force) = obstacle_indicators(positions, field, params);
-    let base = crate::INDICATOR_NAMES.len();
-    let mut out = Vec::with_capacity(positions.len() * (base + 2));
-    for (i, row) in rows.chunks_exact(base).enumerate() {
-        out.extend_from_slice(row);
-        out.push(energy[i]);
-        out.push(force[i]);
-    }
-    rows = out;
+    let mut rows = Vec::new();
+    indicator_rows_into(indicators, positions, field, params, &mut rows);
     rows
+}
+
+/// [`indicator_rows`] into `rows`, reusing its memory; the rows are filled in parallel
+/// above [`PARALLEL_MIN`] drones (each row on its own: the same values either way).
+pub fn indicator_rows_into(
+    indicators: &Indicators,
+    positions: &[Vector],
+    field: &ObstacleField,
+    params: &crate::IndicatorParams,
+    rows: &mut Vec<f64>,
+) {
+    let base = crate::INDICATOR_NAMES.len();
+    let m = if field.is_empty() { base } else { base + OBSTACLE_INDICATOR_NAMES.len() };
+    let n = positions.len();
+    rows.resize(n * m, 0.0);
+    let fill = |(i, row): (usize, &mut [f64])| {
+        for (k, value) in row[..base].iter_mut().enumerate() {
+            *value = indicators.column(k)[i];
+        }
+        if m > base {
+            let (energy, force) = obstacle_row(&positions[i], field, params);
+            row[base] = energy;
+            row[base + 1] = force;
+        }
+    };
+    if n >= PARALLEL_MIN {
+        rows.par_chunks_exact_mut(m).enumerate().for_each(fill);
+    } else {
+        rows.chunks_exact_mut(m).enumerate().for_each(fill);
+    }
 }
