@@ -291,6 +291,10 @@ fn finish_slice(list: &mut [Candidate], max_neighbors: Option<usize>) -> usize {
 
 type CellKey = [i64; 3];
 
+/// The (x, y) offsets of the nine cell columns around a cell, in key order.
+const COLUMN_OFFSETS: [(i64, i64); 9] =
+    [(-1, -1), (-1, 0), (-1, 1), (0, -1), (0, 0), (0, 1), (1, -1), (1, 0), (1, 1)];
+
 /// Consecutive lists of some drones: list m ends at `ends[m]` in `entries`; `list`
 /// and `around` are the query's working memory.
 #[derive(Debug, Default)]
@@ -363,16 +367,21 @@ impl Grid<'_> {
 
     /// The range in `order` of the cells `[x, y, z − 1..=z + 1]`, if any is occupied.
     /// Keys sort lexicographically, so these three cells — and their drones — are
-    /// contiguous: one binary search covers them (9 per cell instead of 27; a planar
-    /// swarm leaves two of every three empty).
-    fn column_range(&self, [x, y, z]: CellKey) -> Option<(usize, usize)> {
-        let first = self.cells.partition_point(|(k, _, _)| *k < [x, y, z - 1]);
-        let last = [x, y, z + 1];
-        let mut end = first;
+    /// contiguous (9 lookups per cell instead of 27; a planar swarm leaves two of every
+    /// three empty). `cursor` is where the search starts: an index into `cells` at or
+    /// before the first of them, moved forward to it. The caller visits cells in key
+    /// order, so each of its nine cursors only ever moves forward — O(1) amortised per
+    /// lookup instead of a binary search (which was 40% of the query at 100 000 drones).
+    fn column_range(&self, [x, y, z]: CellKey, cursor: &mut usize) -> Option<(usize, usize)> {
+        let (first, last) = ([x, y, z - 1], [x, y, z + 1]);
+        while *cursor < self.cells.len() && self.cells[*cursor].0 < first {
+            *cursor += 1;
+        }
+        let mut end = *cursor;
         while end < self.cells.len() && self.cells[end].0 <= last {
             end += 1;
         }
-        (end > first).then(|| (self.cells[first].1, self.cells[end - 1].2))
+        (end > *cursor).then(|| (self.cells[*cursor].1, self.cells[end - 1].2))
     }
 
     /// The lists of every drone in `cells`: the 27 cells around each cell are looked
@@ -392,12 +401,16 @@ impl Grid<'_> {
         let mut list = std::mem::take(&mut out.list);
         let mut around = std::mem::take(&mut out.around);
         let radius_squared = radius * radius;
+        let mut cursors = [usize::MAX; 9];
         for &([cx, cy, cz], start, end) in cells {
             around.clear();
-            for dx in -1..=1i64 {
-                for dy in -1..=1i64 {
-                    around.extend(self.column_range([cx + dx, cy + dy, cz]));
+            for (cursor, (dx, dy)) in cursors.iter_mut().zip(COLUMN_OFFSETS) {
+                let column = [cx + dx, cy + dy, cz];
+                if *cursor == usize::MAX {
+                    // First cell of this batch: start from a binary search.
+                    *cursor = self.cells.partition_point(|(k, _, _)| *k < [column[0], column[1], cz - 1]);
                 }
+                around.extend(self.column_range(column, cursor));
             }
             // Every candidate is written and the length advances by the test's outcome:
             // no branch on it (in a dense swarm about half the candidates pass, so a
