@@ -129,10 +129,12 @@ pub fn algebraic_connectivity(lists: &NeighborLists) -> f64 {
             0.0
         }
     });
-    match laplacian.self_adjoint_eigen(Side::Lower) {
+    // Eigenvalues only (no eigenvectors: a 500-drone run spent 5× its steps' time in
+    // the full decomposition).
+    match laplacian.self_adjoint_eigenvalues(Side::Lower) {
         // Ascending eigenvalues; λ₁ = 0. Rounding can push λ₂ of a disconnected graph
         // just below 0: clamp.
-        Ok(eigen) => eigen.S().column_vector()[1].max(0.0) / n as f64,
+        Ok(eigenvalues) => eigenvalues[1].max(0.0) / n as f64,
         Err(_) => f64::NAN,
     }
 }
