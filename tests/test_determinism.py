@@ -36,8 +36,8 @@ _DIGESTS = textwrap.dedent(
     p, v = rng.uniform(-2000, 2000, (3000, 3)), rng.normal(0, 5, (3000, 3))
     ind = fsapio.indicators(p, v).matrix()
     out = {"indicators": digest(ind), "pca_score": digest(fsapio.pca_score(ind))}
-    big = fsapio.Scenario.antipodal(n=1200, radius=4000.0, noise=1.0)
-    big = big.with_parameters({"sim.duration": 1.0})
+    big = fsapio.Scenario.antipodal(n=2500, radius=8000.0, noise=1.0)
+    big = big.with_parameters({"sim.duration": 0.5})
     r = fsapio.simulate(big, "fsa-apf", seed=3, record_every=10)
     out["antipodal fsa-apf"] = digest(r.positions, r.velocities, r.scores, r.indicators)
     r = fsapio.simulate(fsapio.Scenario.paper(seed=1), "pio", seed=5, record_every=50)

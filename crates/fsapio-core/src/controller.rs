@@ -22,8 +22,12 @@ use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 use std::cell::Cell;
 
-/// Above this many drones a controller's per-drone work runs in parallel.
-pub const PARALLEL_MIN: usize = 1024;
+/// Above this many drones a controller's per-drone work runs in parallel; the
+/// simulator's per-step passes and the metrics use the same threshold. Measured
+/// (`examples/swarm_step.rs`, fsa-apf, 2 threads, every stage switched together, best of
+/// 3): parallel is 12% slower than serial at 1 000 drones (crossing 1.04 vs 0.93 ms,
+/// circle 0.80 vs 0.70 ms), as fast at 2 000 and 17–27% faster at 4 000.
+pub const PARALLEL_MIN: usize = 2048;
 
 /// What a controller sees at one step.
 #[derive(Debug, Clone, Copy)]

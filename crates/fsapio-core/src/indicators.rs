@@ -59,8 +59,9 @@ pub const INDICATOR_NAMES: [&str; 8] = [
 pub const MIN_DISTANCE: f64 = 0.1;
 
 /// Above this many drones the per-drone work runs in parallel (rayon). The result
-/// is identical either way: each drone's row is computed independently.
-const PARALLEL_MIN: usize = 1024;
+/// is identical either way: each drone's row is computed independently. The
+/// simulator's threshold ([`crate::controller::PARALLEL_MIN`], measured there).
+const PARALLEL_MIN: usize = crate::controller::PARALLEL_MIN;
 
 /// The largest exponent τ of the potential energy accepted: each term `(1/d̂ − 1/R)^τ`
 /// is at most `10^τ` (at the 0.1 m floor), so τ ≤ 100 keeps every potential — and its
