@@ -13,7 +13,9 @@ ORCA gets the same agents, neighbour distance R, maxNeighbors 10, radius 8.25 m
 are timed apart). fsapio is timed through `fsapio.Simulation.step(k)` (the frame is
 fitted on the initial snapshot), in a subprocess per thread count
 (``RAYON_NUM_THREADS``). Each figure is the best of ``--repeats`` runs of a few steps
-from the initial state.
+from the initial state; fsapio's first step is not timed (it sizes the buffers that
+every later step reuses), and ORCA's repeats reuse one simulator reset to the initial
+state, so its best repeat is warm too: both are timed in their steady state.
 
 Run: .venv/bin/python benchmarks/bench_swarm.py [--sizes 1000 10000 100000] [--out FILE]
 """
@@ -57,7 +59,7 @@ def swarm(kind: str, n: int) -> fsapio.Scenario:
 
 
 def steps_for(n: int) -> int:
-    return max(2, min(20, 200_000 // n))
+    return max(3, min(20, 200_000 // n))
 
 
 def best_of(repeats: int, call) -> float:
@@ -86,6 +88,7 @@ def fsapio_worker(kind: str, n: int, controllers: list[str], repeats: int) -> di
         times = []
         for _ in range(repeats):
             sim = fsapio.Simulation(scenario, controller, safety_model=frame)
+            sim.step()  # untimed: the first step sizes the per-thread buffers
             start = time.perf_counter()
             sim.step(steps)
             times.append((time.perf_counter() - start) / steps)

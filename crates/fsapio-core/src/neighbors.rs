@@ -342,7 +342,14 @@ impl Grid<'_> {
     ) {
         let inverse_cell = 1.0 / cell;
         keyed.clear();
-        keyed.extend(positions.iter().enumerate().map(|(i, p)| (cell_of(p, inverse_cell), i)));
+        if order.len() == positions.len() {
+            // Rebuilt lists: start from the previous order, which drones moving less than
+            // a cell per step leave almost sorted (pdqsort then takes little more than a
+            // pass: the sort was 5% of a 100 000-drone step).
+            keyed.extend(order.iter().map(|&i| (cell_of(&positions[i], inverse_cell), i)));
+        } else {
+            keyed.extend(positions.iter().enumerate().map(|(i, p)| (cell_of(p, inverse_cell), i)));
+        }
         // The (key, index) pairs are distinct, so every sort gives the same order.
         if keyed.len() >= PARALLEL_MIN {
             keyed.par_sort_unstable();
