@@ -485,6 +485,33 @@ mod tests {
     }
 
     #[test]
+    fn rebuilding_in_place_equals_a_fresh_build() {
+        // One value rebuilt over swarms that move, change size, and drop below the
+        // brute-force size and back: the lists (and their storage order) are a fresh
+        // build's each time, whatever the previous order and buffers held.
+        let mut lists = NeighborLists::default();
+        for (n, side, seed) in
+            [(3000, 3000.0, 1), (3000, 3000.0, 2), (40, 300.0, 3), (2500, 2000.0, 4), (2500, 2000.0, 4)]
+        {
+            let mut p = random_swarm(n, side, seed);
+            for step in 0..3 {
+                for (k, q) in p.iter_mut().enumerate() {
+                    q.x += (k % 7) as f64 * step as f64;
+                }
+                for cap in [None, Some(4)] {
+                    lists.rebuild(&p, 300.0, cap);
+                    let fresh = NeighborLists::build(&p, 300.0, cap);
+                    assert_eq!(lists, fresh, "n={n} step={step} cap={cap:?}");
+                    assert_eq!(lists.locality_order(), fresh.locality_order());
+                    for s in 0..n {
+                        assert_eq!(lists.stored(s), fresh.stored(s));
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
     fn a_drone_exactly_at_the_radius_is_a_neighbour() {
         // 100 drones on a line spaced exactly R apart (integers: exact in floating point).
         let p: Vec<Vector> = (0..100).map(|i| Vector::new(300.0 * i as f64, 0.0, 0.0)).collect();
