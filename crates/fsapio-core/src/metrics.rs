@@ -110,8 +110,16 @@ pub struct MetricsAccumulator {
     sums: BTreeMap<&'static str, f64>,
     swarm_samples: usize,
     stall_started: Vec<Option<f64>>,
-    /// Working memory: the step's distances to the targets, summed in index order.
+    /// Working memory, reused every step: the distances to the targets (summed in
+    /// index order), the pair scans of the drone chunks, and the step's pair set.
     distances: Vec<f64>,
+    scan_parts: Vec<PairScan>,
+    current_pairs: Vec<(usize, usize)>,
+    /// The same for the sampled swarm metrics: the collision-distance lists and the
+    /// union-find arrays.
+    safety_lists: NeighborLists,
+    union_parent: Vec<usize>,
+    union_size: Vec<usize>,
 }
 
 /// Pair key: drone–drone (i, j) with i < j; drone–obstacle (i, N + k).
@@ -119,9 +127,15 @@ fn pair(i: usize, j: usize) -> (usize, usize) {
     (i.min(j), i.max(j))
 }
 
-/// The pairs of `current` that were not in `previous` (a rising edge each);
-/// `previous` (sorted) becomes `current`.
-fn entered(previous: &mut Vec<(usize, usize)>, mut current: Vec<(usize, usize)>) -> Vec<(usize, usize)> {
+/// The number of pairs of `current` that were not in `previous` (a rising edge each):
+/// `(drone–drone pairs, all pairs)` (a drone–drone pair's second member is below `n`).
+/// `current` is sorted, deduplicated and swapped into `previous`; both buffers are
+/// reused (the caller refills `current`).
+fn entered(
+    previous: &mut Vec<(usize, usize)>,
+    current: &mut Vec<(usize, usize)>,
+    n: usize,
+) -> (usize, usize) {
     // A set: any sort gives the same sorted, deduplicated vector.
     if current.len() >= PARALLEL_MIN {
         current.par_sort_unstable();
@@ -129,18 +143,27 @@ fn entered(previous: &mut Vec<(usize, usize)>, mut current: Vec<(usize, usize)>)
         current.sort_unstable();
     }
     current.dedup();
-    let new = if current.len() >= PARALLEL_MIN {
-        current.par_iter().copied().filter(|p| previous.binary_search(p).is_err()).collect()
-    } else {
-        current.iter().copied().filter(|p| previous.binary_search(p).is_err()).collect()
+    let rising = |p: &(usize, usize)| {
+        if previous.binary_search(p).is_err() {
+            (usize::from(p.1 < n), 1)
+        } else {
+            (0, 0)
+        }
     };
-    *previous = current;
-    new
+    let add = |a: (usize, usize), b: (usize, usize)| (a.0 + b.0, a.1 + b.1);
+    let counts = if current.len() >= PARALLEL_MIN {
+        current.par_iter().map(rising).reduce(|| (0, 0), add)
+    } else {
+        current.iter().map(rising).fold((0, 0), add)
+    };
+    std::mem::swap(previous, current);
+    counts
 }
 
 /// A step's drone–drone and drone–obstacle pairs below the collision and conflict
 /// distances (unsorted, possibly repeated) and the step's smallest separation and
 /// clearance, over some drones.
+#[derive(Debug, Clone, Default)]
 struct PairScan {
     min_separation: f64,
     min_clearance: f64,
@@ -149,57 +172,39 @@ struct PairScan {
 }
 
 impl PairScan {
-    /// The scan of the drones in `slots` of the neighbour lists (their storage order,
-    /// which keeps the lists' reads in cache; the results do not depend on the order).
-    fn of(step: &StepObservation<'_>, slots: Range<usize>, t: &MetricThresholds, radius: f64) -> Self {
+    /// Scans the drones in `slots` of the neighbour lists (their storage order, which
+    /// keeps the lists' reads in cache; the results do not depend on the order),
+    /// replacing what the scan held (its buffers are reused).
+    fn scan(&mut self, step: &StepObservation<'_>, slots: Range<usize>, t: &MetricThresholds, radius: f64) {
         let n = step.positions.len();
-        let mut scan = Self {
-            min_separation: f64::INFINITY,
-            min_clearance: f64::INFINITY,
-            collisions: Vec::new(),
-            conflicts: Vec::new(),
-        };
+        self.min_separation = f64::INFINITY;
+        self.min_clearance = f64::INFINITY;
+        self.collisions.clear();
+        self.conflicts.clear();
         let range = radius.max(t.obstacle_conflict_distance);
         let order = step.neighbors.locality_order();
         for s in slots {
             let i = order[s];
             for nb in step.neighbors.stored(s).0 {
                 let d = nb.distance_squared.sqrt();
-                scan.min_separation = scan.min_separation.min(d);
+                self.min_separation = self.min_separation.min(d);
                 if d < 2.0 * t.body_radius {
-                    scan.collisions.push(pair(i, nb.index));
+                    self.collisions.push(pair(i, nb.index));
                 }
                 if d < t.conflict_distance {
-                    scan.conflicts.push(pair(i, nb.index));
+                    self.conflicts.push(pair(i, nb.index));
                 }
             }
             step.obstacles.for_each_within(&step.positions[i], range, |k, proximity| {
-                scan.min_clearance = scan.min_clearance.min(proximity.clearance);
+                self.min_clearance = self.min_clearance.min(proximity.clearance);
                 if proximity.clearance < t.body_radius {
-                    scan.collisions.push((i, n + k));
+                    self.collisions.push((i, n + k));
                 }
                 if proximity.clearance < t.obstacle_conflict_distance {
-                    scan.conflicts.push((i, n + k));
+                    self.conflicts.push((i, n + k));
                 }
             });
         }
-        scan
-    }
-
-    fn concatenate(parts: Vec<Self>) -> Self {
-        let mut all = Self {
-            min_separation: f64::INFINITY,
-            min_clearance: f64::INFINITY,
-            collisions: Vec::with_capacity(parts.iter().map(|p| p.collisions.len()).sum()),
-            conflicts: Vec::with_capacity(parts.iter().map(|p| p.conflicts.len()).sum()),
-        };
-        for part in parts {
-            all.min_separation = all.min_separation.min(part.min_separation);
-            all.min_clearance = all.min_clearance.min(part.min_clearance);
-            all.collisions.extend_from_slice(&part.collisions);
-            all.conflicts.extend_from_slice(&part.conflicts);
-        }
-        all
     }
 }
 
@@ -227,6 +232,11 @@ impl MetricsAccumulator {
             swarm_samples: 0,
             stall_started: vec![None; n],
             distances: Vec::new(),
+            scan_parts: Vec::new(),
+            current_pairs: Vec::new(),
+            safety_lists: NeighborLists::default(),
+            union_parent: Vec::new(),
+            union_size: Vec::new(),
         }
     }
 
@@ -243,24 +253,32 @@ impl MetricsAccumulator {
     pub fn observe(&mut self, step: &StepObservation<'_>) {
         let n = step.positions.len();
         let t = self.thresholds;
-        let scan = if n >= PARALLEL_MIN {
+        let radius = self.perception_radius;
+        let parts = &mut self.scan_parts;
+        if n >= PARALLEL_MIN {
             let chunk = n.div_ceil(4 * rayon::current_num_threads()).max(1);
-            let parts: Vec<PairScan> = (0..n)
-                .into_par_iter()
-                .step_by(chunk)
-                .map(|start| PairScan::of(step, start..(start + chunk).min(n), &t, self.perception_radius))
-                .collect();
-            PairScan::concatenate(parts)
+            parts.resize_with(n.div_ceil(chunk), PairScan::default);
+            parts
+                .par_iter_mut()
+                .enumerate()
+                .for_each(|(c, part)| part.scan(step, c * chunk..((c + 1) * chunk).min(n), &t, radius));
         } else {
-            PairScan::of(step, 0..n, &t, self.perception_radius)
-        };
-        self.min_separation = self.min_separation.min(scan.min_separation);
-        self.min_clearance = self.min_clearance.min(scan.min_clearance);
-        self.collisions += entered(&mut self.collision_pairs, scan.collisions).len();
-        let new_conflicts = entered(&mut self.conflict_pairs, scan.conflicts);
-        let drone_pairs = new_conflicts.iter().filter(|p| p.1 < n).count();
+            parts.resize_with(1, PairScan::default);
+            parts[0].scan(step, 0..n, &t, radius);
+        }
+        for part in parts.iter() {
+            self.min_separation = self.min_separation.min(part.min_separation);
+            self.min_clearance = self.min_clearance.min(part.min_clearance);
+        }
+        let current = &mut self.current_pairs;
+        current.clear();
+        parts.iter().for_each(|part| current.extend_from_slice(&part.collisions));
+        self.collisions += entered(&mut self.collision_pairs, current, n).1;
+        current.clear();
+        parts.iter().for_each(|part| current.extend_from_slice(&part.conflicts));
+        let (drone_pairs, all_pairs) = entered(&mut self.conflict_pairs, current, n);
         self.drone_conflicts += drone_pairs;
-        self.obstacle_conflicts += new_conflicts.len() - drone_pairs;
+        self.obstacle_conflicts += all_pairs - drone_pairs;
 
         let parallel = n >= PARALLEL_MIN;
         if !self.previous_positions.is_empty() {
@@ -331,8 +349,11 @@ impl MetricsAccumulator {
         if self.steps % SWARM_METRICS_EVERY == 0 {
             self.swarm_samples += 1;
             self.add("order", swarm_metrics::order(step.velocities));
-            self.add("safety", swarm_metrics::safety(step.positions, 2.0 * t.body_radius));
-            self.add("union", swarm_metrics::union(step.neighbors));
+            let safety =
+                swarm_metrics::safety_in(step.positions, 2.0 * t.body_radius, &mut self.safety_lists);
+            self.add("safety", safety);
+            let union = swarm_metrics::union_in(step.neighbors, &mut self.union_parent, &mut self.union_size);
+            self.add("union", union);
             if n <= CONNECTIVITY_MAX_N {
                 self.add("algebraic_connectivity", swarm_metrics::algebraic_connectivity(step.neighbors));
             }

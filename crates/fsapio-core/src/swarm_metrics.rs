@@ -51,11 +51,17 @@ pub fn order(velocities: &[Vector]) -> f64 {
 /// O(N log N + N k). `collision_distance` should be finite and > 0; a non-positive or
 /// NaN one admits no collision and gives 1.
 pub fn safety(positions: &[Vector], collision_distance: f64) -> f64 {
+    safety_in(positions, collision_distance, &mut NeighborLists::default())
+}
+
+/// [`safety`] with the pairs' lists rebuilt in `lists` (a simulation's metrics keep
+/// one between samples, so that sampling allocates nothing).
+pub fn safety_in(positions: &[Vector], collision_distance: f64, lists: &mut NeighborLists) -> f64 {
     let n = positions.len();
     if n < 2 || collision_distance.is_nan() || collision_distance <= 0.0 {
         return 1.0;
     }
-    let lists = NeighborLists::build(positions, collision_distance, None);
+    lists.rebuild(positions, collision_distance, None);
     let limit = collision_distance * collision_distance;
     let colliding: usize = (0..n)
         .map(|i| lists.of(i).iter().filter(|nb| nb.index > i && nb.distance_squared < limit).count())
@@ -68,12 +74,20 @@ pub fn safety(positions: &[Vector], collision_distance: f64) -> f64 {
 /// connected, 0 when every drone is isolated; 1 for N ≤ 1. Union-find with path
 /// halving and union by size: O(N + E α(N)).
 pub fn union(lists: &NeighborLists) -> f64 {
+    union_in(lists, &mut Vec::new(), &mut Vec::new())
+}
+
+/// [`union`] with the union-find arrays in `parent` and `size` (overwritten; kept by a
+/// simulation's metrics between samples).
+pub fn union_in(lists: &NeighborLists, parent: &mut Vec<usize>, size: &mut Vec<usize>) -> f64 {
     let n = lists.len();
     if n <= 1 {
         return 1.0;
     }
-    let mut parent: Vec<usize> = (0..n).collect();
-    let mut size = vec![1usize; n];
+    parent.clear();
+    parent.extend(0..n);
+    size.clear();
+    size.resize(n, 1);
     let mut components = n;
     fn root(parent: &mut [usize], mut i: usize) -> usize {
         while parent[i] != i {
@@ -84,7 +98,7 @@ pub fn union(lists: &NeighborLists) -> f64 {
     }
     for i in 0..n {
         for nb in lists.of(i) {
-            let (mut a, mut b) = (root(&mut parent, i), root(&mut parent, nb.index));
+            let (mut a, mut b) = (root(parent, i), root(parent, nb.index));
             if a != b {
                 if size[a] < size[b] {
                     std::mem::swap(&mut a, &mut b);
