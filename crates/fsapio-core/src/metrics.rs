@@ -419,8 +419,18 @@ mod tests {
     #[test]
     fn a_conflict_entered_twice_counts_twice() {
         let mut previous = Vec::new();
-        let steps = [vec![(0, 1)], vec![(0, 1)], vec![], vec![(0, 1), (0, 1)], vec![(2, 3)]];
-        let counts: Vec<usize> = steps.into_iter().map(|now| entered(&mut previous, now).len()).collect();
-        assert_eq!(counts, vec![1, 0, 0, 1, 1]);
+        // Pairs with a second member ≥ n = 10 are drone–obstacle pairs.
+        let steps =
+            [vec![(0, 1)], vec![(0, 1)], vec![], vec![(0, 1), (0, 1), (4, 12)], vec![(2, 3), (4, 12)]];
+        let counts: Vec<(usize, usize)> = steps
+            .into_iter()
+            .map(|mut now| {
+                let counts = entered(&mut previous, &mut now, 10);
+                // `now` holds the old set: the caller's buffer, refilled next step.
+                counts
+            })
+            .collect();
+        assert_eq!(counts, vec![(1, 1), (0, 0), (0, 0), (1, 2), (1, 1)]);
+        assert_eq!(previous, vec![(2, 3), (4, 12)]);
     }
 }
