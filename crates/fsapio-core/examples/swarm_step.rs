@@ -8,6 +8,7 @@
 //! workloads (the paper's fsa-pio and pio runs; fsa-apf on a 2 000-drone crossing for 20 steps, a
 //! 1 000-drone circle for 50, a 12 000-drone crossing for 3): a change meant to keep the
 //! results bit-identical must print the same hashes, at any `RAYON_NUM_THREADS`.
+//! `benchmarks/ab_swarm_step.sh` times two builds of this example side by side.
 //! `circle`: the planar antipodal circle, 30 m between neighbours, R = 300 m;
 //! `crossing`: a dense random crossing, uniform in a square at 25 m spacing, each drone
 //! bound for its mirror image through the centre, R = 60 m. Both cap the neighbours to
