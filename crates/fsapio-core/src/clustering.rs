@@ -16,9 +16,8 @@
 //! # Algorithm
 //! The members of N_i are marked in a per-thread array indexed by drone slot or index
 //! (the mark is h's position in i's list, so it also finds w_ih, computed once per
-//! member); then
-//! every h of every neighbour j's list is looked up in O(1): O(Σ_j k_j) per drone, with
-//! no data-dependent branch. The terms are added in the order of increasing h within
+//! member); then every h of every neighbour j's list is looked up in O(1): O(Σ_j k_j)
+//! per drone, with no data-dependent branch. The terms are added in the order of increasing h within
 //! each j — the order of a merge of the two sorted lists — so the sum is the same to the
 //! last bit as the textbook merge, [`barrat_clustering_merge`], kept as the reference
 //! (profile of a 100 000-drone crossing: the merge's unpredictable branches made the
@@ -135,7 +134,8 @@ fn marked<I: Iterator<Item = (usize, usize)>>(
 }
 
 /// The same coefficient by merging the two sorted lists for every j: the textbook
-/// algorithm, kept as the reference [`barrat_clustering_of`] is tested against.
+/// algorithm, kept as the reference both marked variants are tested against
+/// (`tests/clustering.rs`, bit for bit).
 pub fn barrat_clustering_merge<'l>(
     own: &[Neighbor],
     list_of: impl Fn(usize) -> &'l [Neighbor],
