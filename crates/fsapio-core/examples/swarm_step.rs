@@ -10,48 +10,26 @@
 //! results bit-identical must print the same hashes, at any `RAYON_NUM_THREADS`.
 //! `benchmarks/ab_swarm_step.sh` times two builds of this example side by side.
 //! `circle`: the planar antipodal circle, 30 m between neighbours, R = 300 m;
-//! `crossing`: a dense random crossing, uniform in a square at 25 m spacing, each drone
-//! bound for its mirror image through the centre, R = 60 m. Both cap the neighbours to
-//! the 10 nearest (ORCA's maxNeighbors); the frame is fitted on the initial state.
+//! `crossing`: [`Scenario::dense_crossing`] (uniform in a square at 25 m spacing, each
+//! drone bound for its mirror image through the centre, R = 60 m). Both cap the
+//! neighbours to the 10 nearest (ORCA's maxNeighbors); the frame is fitted on the
+//! initial state ([`fsapio_core::calibration::snapshot_frame`]).
 
+use fsapio_core::calibration::snapshot_frame;
 use fsapio_core::controller::controller_by_name;
-use fsapio_core::guidance::Group;
 use fsapio_core::scenario::Scenario;
-use fsapio_core::simulator::{indicator_rows, Simulation};
-use fsapio_core::{compute_indicators, ObstacleField, RowMajorView, SafetyModel, Vector};
-use rand::{RngExt, SeedableRng};
+use fsapio_core::simulator::Simulation;
 use std::hash::{DefaultHasher, Hash, Hasher};
 use std::time::Instant;
 
-/// The benchmark geometries (shared with `benches/swarm.rs` and `benchmarks/bench_swarm.py`).
+/// The benchmark geometries (the same as `benchmarks/bench_swarm.py`'s).
 fn swarm(kind: &str, n: usize) -> Scenario {
     let mut scenario = match kind {
         "circle" => {
             let radius = 30.0 * n as f64 / std::f64::consts::TAU;
             Scenario::antipodal(n, radius, 1, 4.0)
         }
-        "crossing" => {
-            let side = 25.0 * (n as f64).sqrt();
-            let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
-            let positions: Vec<Vector> = (0..n)
-                .map(|_| Vector::new(rng.random_range(0.0..side), rng.random_range(0.0..side), 60.0))
-                .collect();
-            let centre = Vector::new(side / 2.0, side / 2.0, 60.0);
-            let groups = positions
-                .iter()
-                .enumerate()
-                .map(|(i, &p)| Group {
-                    start: p,
-                    goal: 2.0 * centre - p,
-                    cruise_speed: 10.0,
-                    members: vec![i],
-                    slots: vec![Vector::zeros()],
-                })
-                .collect();
-            let mut s = Scenario::new("crossing", positions, vec![Vector::zeros(); n], groups, Vec::new());
-            s.safety.indicators.perception_radius = 60.0;
-            s
-        }
+        "crossing" => Scenario::dense_crossing(n, 1),
         _ => panic!("kind is circle or crossing"),
     };
     scenario.safety.indicators.max_neighbors = Some(10);
@@ -63,12 +41,7 @@ fn simulation<'c>(
     scenario: &Scenario,
     controller: &'c dyn fsapio_core::controller::Controller,
 ) -> Simulation<'c> {
-    let n = scenario.positions.len();
-    let params = scenario.safety.indicators;
-    let ind = compute_indicators(&scenario.positions, &scenario.velocities, &params).unwrap();
-    let rows = indicator_rows(&ind, &scenario.positions, &ObstacleField::default(), &params);
-    let model = SafetyModel::fit(RowMajorView::new(&rows, n, rows.len() / n).unwrap(), 0.9).unwrap();
-    Simulation::new(scenario, controller, Some(model), 0).unwrap()
+    Simulation::new(scenario, controller, Some(snapshot_frame(scenario).unwrap()), 0).unwrap()
 }
 
 /// A hash of every bit of the state and metrics of `sim`.

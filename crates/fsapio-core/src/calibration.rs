@@ -42,3 +42,16 @@ pub fn calibrate(scenario: &Scenario) -> Result<SafetyModel> {
     }
     SafetyModel::fit(RowMajorView::new(&pooled, pooled.len() / m, m)?, scenario.safety.variance_threshold)
 }
+
+/// A frame fitted on the scenario's initial snapshot alone (every drone's indicator
+/// row at t = 0), for big swarms where [`calibrate`]'s whole APF run costs more than
+/// the experiment: the benchmarks and `examples/swarm_step.rs` use it.
+pub fn snapshot_frame(scenario: &Scenario) -> Result<SafetyModel> {
+    scenario.validate()?;
+    let params = &scenario.safety.indicators;
+    let indicators = crate::compute_indicators(&scenario.positions, &scenario.velocities, params)?;
+    let field = crate::ObstacleField::new(scenario.obstacle_list()?);
+    let rows = crate::simulator::indicator_rows(&indicators, &scenario.positions, &field, params);
+    let n = scenario.positions.len();
+    SafetyModel::fit(RowMajorView::new(&rows, n, rows.len() / n.max(1))?, scenario.safety.variance_threshold)
+}

@@ -398,6 +398,36 @@ impl Scenario {
         scenario
     }
 
+    /// The benchmarks' dense random crossing: `n` drones uniform in a square at 25 m
+    /// spacing (one per 625 m², side 25√n m) at 60 m altitude, at rest, each bound for
+    /// its mirror image through the centre at 10 m/s, R = 60 m (≈ 18 drones within R)
+    /// and the 10 nearest kept (ORCA's maxNeighbors). `benchmarks/bench_swarm.py` builds
+    /// the same geometry from NumPy's generator.
+    pub fn dense_crossing(n: usize, seed: u64) -> Self {
+        let side = 25.0 * (n as f64).sqrt();
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let positions: Vec<Vector> = (0..n)
+            .map(|_| Vector::new(rng.random_range(0.0..side), rng.random_range(0.0..side), 60.0))
+            .collect();
+        let centre = Vector::new(side / 2.0, side / 2.0, 60.0);
+        let groups = positions
+            .iter()
+            .enumerate()
+            .map(|(i, &p)| Group {
+                start: p,
+                goal: 2.0 * centre - p,
+                cruise_speed: 10.0,
+                members: vec![i],
+                slots: vec![Vector::zeros()],
+            })
+            .collect();
+        let mut scenario =
+            Self::new("dense-crossing", positions, vec![Vector::zeros(); n], groups, Vec::new());
+        scenario.safety.indicators.perception_radius = 60.0;
+        scenario.safety.indicators.max_neighbors = Some(10);
+        scenario
+    }
+
     /// `n` drones abreast (40 m apart) fly 2 000 m east through `n_obstacles` random
     /// cylinders (r ∈ [10, 30] m, at least 60 m apart surface to surface) in
     /// x ∈ [300, 1700] m, |y| ≤ 20 n + 200 m.

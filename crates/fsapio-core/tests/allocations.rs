@@ -1,21 +1,19 @@
 //! The step loop reuses its memory: after the first steps, a simulation step allocates
 //! no memory that grows with the swarm. A counting global allocator (this test binary
 //! only) measures the bytes requested during steps of fsa-apf runs of the dense
-//! crossing at two sizes, both above the parallel threshold.
+//! crossing (`Scenario::dense_crossing`) at two sizes, both above the parallel threshold.
 //!
 //! What may still be allocated, and is allowed here: a small scratch per rayon task
 //! (the scoring's, M floats), and a buffer that grows when the swarm gets denser (more
 //! neighbour entries or conflict pairs than any step before) — amortised, like any
-//! `Vec`. Measured (2 threads): 1.7 KB per step at 4 000 drones; at 16 000, 69 KB per
+//! `Vec`. Measured (2 threads): about 2 KB per step at 4 000 drones; at 16 000, 69 KB per
 //! step on average over steps 11–30, all of it two buffers growing once as the crossing
 //! densifies. Before the buffers were reused a step allocated about 200 bytes per drone.
 
+use fsapio_core::calibration::snapshot_frame;
 use fsapio_core::controller::controller_by_name;
-use fsapio_core::guidance::Group;
 use fsapio_core::scenario::Scenario;
-use fsapio_core::simulator::{indicator_rows, Simulation};
-use fsapio_core::{compute_indicators, ObstacleField, RowMajorView, SafetyModel, Vector};
-use rand::{RngExt, SeedableRng};
+use fsapio_core::simulator::Simulation;
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
@@ -42,40 +40,13 @@ unsafe impl GlobalAlloc for Counting {
 #[global_allocator]
 static ALLOCATOR: Counting = Counting;
 
-/// The dense crossing of `examples/swarm_step.rs` (25 m spacing, R = 60 m, cap 10).
-fn crossing(n: usize) -> Scenario {
-    let side = 25.0 * (n as f64).sqrt();
-    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
-    let positions: Vec<Vector> =
-        (0..n).map(|_| Vector::new(rng.random_range(0.0..side), rng.random_range(0.0..side), 60.0)).collect();
-    let centre = Vector::new(side / 2.0, side / 2.0, 60.0);
-    let groups = positions
-        .iter()
-        .enumerate()
-        .map(|(i, &p)| Group {
-            start: p,
-            goal: 2.0 * centre - p,
-            cruise_speed: 10.0,
-            members: vec![i],
-            slots: vec![Vector::zeros()],
-        })
-        .collect();
-    let mut s = Scenario::new("crossing", positions, vec![Vector::zeros(); n], groups, Vec::new());
-    s.safety.indicators.perception_radius = 60.0;
-    s.safety.indicators.max_neighbors = Some(10);
-    s
-}
-
 /// Bytes requested per step over 20 steps (steps 11–30: after warm-up, and spanning
 /// two of the every-10-steps swarm-metric samples).
 fn bytes_per_step(n: usize) -> usize {
-    let scenario = crossing(n);
+    let scenario = Scenario::dense_crossing(n, 1);
     let controller = controller_by_name("fsa-apf", &scenario).unwrap();
     // The frame fitted on the initial snapshot (calibrating runs the whole scenario).
-    let params = scenario.safety.indicators;
-    let indicators = compute_indicators(&scenario.positions, &scenario.velocities, &params).unwrap();
-    let rows = indicator_rows(&indicators, &scenario.positions, &ObstacleField::default(), &params);
-    let frame = SafetyModel::fit(RowMajorView::new(&rows, n, rows.len() / n).unwrap(), 0.9).unwrap();
+    let frame = snapshot_frame(&scenario).unwrap();
     let mut sim = Simulation::new(&scenario, controller.as_ref(), Some(frame), 0).unwrap();
     for _ in 0..10 {
         sim.step();
