@@ -10,7 +10,7 @@ import sys
 from pathlib import Path
 
 import fsapio
-from fsapio import plots
+from fsapio.figures import plots
 
 
 def main(out_dir: Path) -> None:

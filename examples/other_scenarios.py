@@ -79,7 +79,7 @@ def main() -> None:
     big = fsapio.Scenario.antipodal(
         n=n, radius=20.0 * n / (2 * math.pi), noise=1.0
     ).with_parameters({"safety.max_neighbors": 10})
-    frame = fsapio.simulation.calibrated_frame(big)
+    frame = fsapio.runs.calibrated_frame(big)
     for controller in ("orca", "apf", "fsa-apf", "fsa-pio"):
         started = time.perf_counter()
         r = fsapio.simulate(big, controller, record_every=100, safety_model=frame)

@@ -23,7 +23,7 @@ import pytest
 from numpy_pipeline import NumpyPipeline, cylinder_proximity
 
 import fsapio
-from fsapio.proximity import cylinder_clearance
+from fsapio.figures.proximity import cylinder_clearance
 
 WHOLE_RUN_ATOL = 1e-9  # m, m/s; measured 2.2e-11 m
 ONE_STEP_ATOL = 1e-11  # m; measured 2.3e-13 m

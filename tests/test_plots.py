@@ -1,4 +1,4 @@
-"""The figures (fsapio.plots), the animation and the proximity helpers behind them, on
+"""The figures (fsapio.figures.plots), the animation and the proximity helpers behind them, on
 short real runs of the paper scenario."""
 
 from __future__ import annotations
@@ -17,7 +17,7 @@ from matplotlib.figure import Figure
 from PIL import Image
 
 import fsapio
-from fsapio import plots, proximity
+from fsapio.figures import plots, proximity
 
 SHORT = {"sim.duration": 20.0}
 # Thresholds wide enough that 20 s of the paper scenario has drone and cylinder
@@ -300,7 +300,7 @@ def test_animate_rejects_bad_arguments(run, tmp_path, kwargs, error, match):
 
 
 def test_mp4_without_ffmpeg_is_a_clear_error(run, tmp_path, monkeypatch):
-    monkeypatch.setattr("fsapio.animation.shutil.which", lambda name: None)
+    monkeypatch.setattr("fsapio.figures.animation.shutil.which", lambda name: None)
     with pytest.raises(ValueError, match="needs ffmpeg on PATH"):
         plots.animate(run, tmp_path / "flight.mp4")
     assert list(tmp_path.iterdir()) == []

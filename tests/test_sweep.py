@@ -19,8 +19,8 @@ import pytest
 import fsapio
 from fsapio.cli.sweep import main
 from fsapio.comparison import t_critical
-from fsapio.sweep_spec import SweepSpec, load_sweep
-from fsapio.sweep_store import load_results, read_parts
+from fsapio.sweeps.spec import SweepSpec, load_sweep
+from fsapio.sweeps.store import load_results, read_parts
 
 distributed = pytest.importorskip("distributed")
 pytest.importorskip("pyarrow")
@@ -154,7 +154,7 @@ def test_spec_expands_in_order_with_stable_run_ids(tmp_path: Path) -> None:
 
 
 def test_scenario_options_map_to_constructors(tmp_path: Path) -> None:
-    from fsapio.sweep_spec import build_scenario, forest_area_km2
+    from fsapio.sweeps.spec import build_scenario, forest_area_km2
 
     spec = SweepSpec.from_dict(
         {
@@ -173,7 +173,7 @@ def test_scenario_options_map_to_constructors(tmp_path: Path) -> None:
     assert build_scenario(antipodal.scenario_ref(), antipodal.fixed, 0).n_drones == 6
 
 
-_KNOWN = ", ".join((*fsapio.PARAMETER_NAMES, *fsapio.sweep_spec.SCENARIO_OPTIONS))
+_KNOWN = ", ".join((*fsapio.PARAMETER_NAMES, *fsapio.sweeps.spec.SCENARIO_OPTIONS))
 
 BAD_FILES = [
     (
@@ -304,7 +304,7 @@ def test_a_scenario_file_is_read_once_and_its_content_identifies_the_runs(
     assert spec.scenario_ref()[0] == "data"
     result = fsapio.sweep(path, out=tmp_path / "out", summary=False)
     assert result.complete and not result.failures
-    frame = fsapio.simulation.calibrated_frame(
+    frame = fsapio.runs.calibrated_frame(
         fsapio.Scenario.paper(seed=3).with_parameters({"sim.duration": 20.0, "apf.k_r": 20.0})
     )
     expected = fsapio.simulate(
@@ -396,16 +396,16 @@ def test_summary_is_rebuilt_from_the_results_alone(
 def test_a_failing_run_is_reported_not_written(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    import fsapio.simulation
+    import fsapio.runs
 
-    real = fsapio.simulation.simulate
+    real = fsapio.runs.simulate
 
     def flaky(scenario, controller, seed, *args, **kwargs):  # type: ignore[no-untyped-def]
         if controller == "fsa-apf" and seed == 1:
             raise RuntimeError("boom")
         return real(scenario, controller, seed, *args, **kwargs)
 
-    monkeypatch.setattr(fsapio.simulation, "simulate", flaky)
+    monkeypatch.setattr(fsapio.runs, "simulate", flaky)
     path = write(tmp_path / "sweep.toml", SMALL)
     out = tmp_path / "out"
     assert main([str(path), "--out", str(out), "--quiet"]) == 1
@@ -415,7 +415,7 @@ def test_a_failing_run_is_reported_not_written(
         ("fsa-apf", 1, "RuntimeError: boom")
     ] * 2
     assert len(load_results(out)[1]) == 6
-    monkeypatch.setattr(fsapio.simulation, "simulate", real)
+    monkeypatch.setattr(fsapio.runs, "simulate", real)
     assert main([str(path), "--out", str(out), "--quiet"]) == 0  # the rerun retries them
     assert len(load_results(out)[1]) == 8 and not (out / "failures.json").exists()
 

@@ -23,9 +23,7 @@ from fsapio.indicators import INDICATOR_NAMES, OBSTACLE_INDICATOR_NAMES, Indicat
 from fsapio.lookahead import Refinement, lookahead_cost, optimise_direction
 from fsapio.obstacles import Cylinder
 from fsapio.optimizers import PIO_VARIANTS, OptimizeResult, pio_minimize, pso_minimize
-from fsapio.safety import SafetyModel, pca_score, zones
-from fsapio.scenario import PARAMETER_NAMES, SCENARIO_NAMES, Formation, Scenario
-from fsapio.simulation import (
+from fsapio.runs import (
     CONTROLLER_NAMES,
     DEFAULT_MAX_RECORDING_BYTES,
     RECORDED_ARRAYS,
@@ -35,10 +33,12 @@ from fsapio.simulation import (
     recording_bytes,
     simulate,
 )
-from fsapio.stepping import Simulation
-from fsapio.sweep_runner import SweepResult, sweep
-from fsapio.sweep_spec import SweepSpec, load_sweep
-from fsapio.sweep_store import SweepError
+from fsapio.safety import SafetyModel, pca_score, zones
+from fsapio.scenario import PARAMETER_NAMES, SCENARIO_NAMES, Formation, Scenario
+from fsapio.simulation import Simulation
+from fsapio.sweeps.runner import SweepResult, sweep
+from fsapio.sweeps.spec import SweepSpec, load_sweep
+from fsapio.sweeps.store import SweepError
 
 __all__ = [
     "CONTROLLER_NAMES",

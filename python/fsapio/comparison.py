@@ -22,9 +22,9 @@ from typing import Any
 import numpy as np
 
 from fsapio import _fsapio
+from fsapio.runs import CONTROLLER_NAMES, calibrated_frame, simulate
 from fsapio.safety import SafetyModel
 from fsapio.scenario import SCENARIO_NAMES, Scenario
-from fsapio.simulation import CONTROLLER_NAMES, calibrated_frame, simulate
 
 #: The columns of :meth:`Comparison.to_markdown`: the paper's Table 3, then the rest.
 TABLE3_METRICS: tuple[tuple[str, str], ...] = (

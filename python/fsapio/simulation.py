@@ -1,266 +1,148 @@
-"""Running a scenario: :func:`simulate`, its :class:`SimResult`, and :func:`load`."""
+"""Stepping a simulation from Python: :class:`Simulation`, for users who couple fsapio
+to other code (reinforcement learning, their own controllers)."""
 
 from __future__ import annotations
-
-import json
-import os
-from collections.abc import Iterable
-from pathlib import Path
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from fsapio import _fsapio
 from fsapio._arrays import as_float_array
-from fsapio._atomic import atomic_open
-from fsapio.orca import simulate_orca
 from fsapio.safety import SafetyModel
 from fsapio.scenario import Scenario
 
-#: The controllers :func:`simulate` knows ("orca" needs the optional pyrvo package).
-CONTROLLER_NAMES: tuple[str, ...] = (*_fsapio.CONTROLLER_NAMES, "orca")
 
-_ARRAYS = ("times", "positions", "velocities", "scores", "zones", "indicators")
-_FORMAT = "fsapio.SimResult/1"
+class Simulation:
+    """A simulation advanced step by step; the same engine as :func:`fsapio.simulate`.
 
-#: The per-drone arrays a run can record (``simulate(..., record=...)``); ``times`` is
-#: always recorded.
-RECORDED_ARRAYS: tuple[str, ...] = tuple(_fsapio.RECORDED_ARRAYS)
-#: The default recording budget of :func:`simulate`: 2 GiB.
-DEFAULT_MAX_RECORDING_BYTES: int = int(_fsapio.DEFAULT_MAX_RECORDING_BYTES)
+    ``Simulation(scenario, controller="fsa-apf", seed=0, safety_model=None)`` starts at
+    the scenario's initial state (time 0) with the same frozen frame, controller and
+    random stream that :func:`fsapio.simulate` would use, so ``step()`` called k times
+    reaches exactly (bit for bit) the state ``simulate`` records at step k.
+    ``controller`` is one of :data:`fsapio.CONTROLLER_NAMES` except ``"orca"``.
 
-
-class SimResult:
-    """A run: recorded arrays (every ``record_every``-th step, the initial state
-    included) and the run's metrics.
-
-    ``times`` (T,) s; ``positions``, ``velocities`` (T, N, 3); ``scores`` (T, N) in
-    [0, 1]; ``zones`` (T, N) int8; ``indicators`` (T, N, M) with M = 8, or 10 with the
-    two obstacle columns when the scenario has obstacles; ``metrics`` a dict of floats;
-    ``safety_model`` the frozen frame the scores were computed in; ``scenario``,
-    ``controller``, ``seed`` and ``record_every`` what reproduces the run; ``record``
-    the names of the per-drone arrays recorded — an array left out of the recording
-    (``simulate(..., record=("positions",))``) is ``None``.
+    The state properties (:attr:`positions`, :attr:`velocities`, :attr:`accelerations`,
+    :attr:`scores`, :attr:`zones`, :attr:`indicators`) return fresh numpy arrays:
+    copies, which later steps do not change and whose changes do not reach the
+    simulation. Use :meth:`set_accelerations` to act on it.
     """
+
+    __slots__ = ("_native", "controller", "scenario", "seed")
 
     def __init__(
         self,
-        arrays: dict[str, NDArray[np.generic]],
-        metrics: dict[str, float],
-        safety_model: SafetyModel,
-        scenario: Scenario,
-        controller: str,
-        seed: int,
-        record_every: int,
+        scenario: Scenario | str,
+        controller: str = "fsa-apf",
+        seed: int = 0,
+        safety_model: SafetyModel | None = None,
     ) -> None:
-        self.times: NDArray[np.float64] = arrays["times"]
-        self.positions: NDArray[np.float64] | None = arrays.get("positions")
-        self.velocities: NDArray[np.float64] | None = arrays.get("velocities")
-        self.scores: NDArray[np.float64] | None = arrays.get("scores")
-        self.zones: NDArray[np.int8] | None = arrays.get("zones")
-        self.indicators: NDArray[np.float64] | None = arrays.get("indicators")
-        self.record: tuple[str, ...] = tuple(name for name in RECORDED_ARRAYS if name in arrays)
-        self.metrics = dict(metrics)
-        self.safety_model = safety_model
+        if isinstance(scenario, str):
+            scenario = Scenario.named(scenario)
+        if not isinstance(scenario, Scenario):
+            raise TypeError(
+                "scenario must be a fsapio.Scenario or a built-in name; "
+                f"got {type(scenario).__name__}"
+            )
+        if not isinstance(controller, str) or controller not in _fsapio.CONTROLLER_NAMES:
+            raise ValueError(
+                f"unknown controller {controller!r} for Simulation; the controllers are "
+                f"{', '.join(_fsapio.CONTROLLER_NAMES)}"
+            )
+        if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+            raise ValueError(f"seed must be a non-negative int; got {seed!r}")
+        if safety_model is not None and not isinstance(safety_model, SafetyModel):
+            raise TypeError("safety_model must be a fsapio.SafetyModel")
+        native_model = None if safety_model is None else safety_model._native
+        self._native = _fsapio.Simulation(scenario._native, controller, int(seed), native_model)
         self.scenario = scenario
         self.controller = controller
-        self.seed = seed
-        self.record_every = record_every
+        self.seed = int(seed)
 
-    def save(self, path: str | os.PathLike[str]) -> Path:
-        """Writes the run to an ``.npz`` file: the arrays, and as JSON the metrics,
-        the scenario (:meth:`Scenario.to_dict`), controller, seed, ``record_every``, the
-        safety frame and the fsapio version. The file is written under a temporary
-        name and renamed, so an interrupted save never leaves a truncated file."""
-        path = Path(path)
-        metadata = {
-            "format": _FORMAT,
-            "fsapio_version": _fsapio.__version__,
-            "scenario": self.scenario.to_dict(),
-            "controller": self.controller,
-            "seed": self.seed,
-            "record_every": self.record_every,
-            "record": list(self.record),
-            "metrics": self.metrics,
-            "safety_model": self.safety_model.to_json(),
-        }
-        arrays = {name: getattr(self, name) for name in ("times", *self.record)}
-        with atomic_open(path, "wb") as handle:
-            np.savez_compressed(handle, metadata=np.array(json.dumps(metadata)), **arrays)
-        return path
+    def step(self, n: int = 1) -> None:
+        """Advances ``n`` ≥ 0 time steps of ``sim.dt`` (the GIL is released meanwhile).
+        Steps beyond the scenario's duration are allowed: the simulation goes on."""
+        if isinstance(n, bool) or not isinstance(n, (int, np.integer)):
+            raise TypeError(f"n must be an int; got {type(n).__name__}")
+        if n < 0:
+            raise ValueError(f"n must be >= 0; got {n}")
+        self._native.step(int(n))
+
+    def set_accelerations(self, accelerations: ArrayLike) -> None:
+        """Replaces the controller's output for the **next step only** with
+        ``accelerations`` ((N, 3), m/s², finite). That step then applies the same limits
+        as every step — ``a ← a·min(1, a_max/|a|)``, ``v ← clip(v + aΔt, v_max)`` — and
+        does not call the controller (its random stream does not advance); the step
+        after it uses the controller again. A second call before the step replaces the
+        first. Call it before every :meth:`step` to drive the drones yourself."""
+        a = as_float_array(accelerations, "accelerations")
+        if a.ndim != 2 or a.shape[1] != 3 or a.shape[0] != self.n_drones:
+            shape = "(" + ", ".join(str(d) for d in a.shape) + ("," if a.ndim == 1 else "") + ")"
+            raise ValueError(f"accelerations has shape {shape}; expected ({self.n_drones}, 3)")
+        self._native.set_accelerations(a)
+
+    def metrics(self) -> dict[str, float]:
+        """The metrics of the steps taken so far (the initial state included), as
+        :func:`fsapio.simulate` reports them for a whole run."""
+        return dict(self._native.metrics())
+
+    @property
+    def n_drones(self) -> int:
+        """N."""
+        return self.scenario.n_drones
+
+    @property
+    def time(self) -> float:
+        """Simulation time, s (``step_index · dt``)."""
+        return float(self._native.time)
+
+    @property
+    def step_index(self) -> int:
+        """Steps taken."""
+        return int(self._native.step_index)
+
+    @property
+    def total_steps(self) -> int:
+        """Steps of the scenario's duration (what :func:`fsapio.simulate` runs)."""
+        return int(self._native.total_steps)
+
+    @property
+    def positions(self) -> NDArray[np.float64]:
+        """(N, 3) positions, m (a copy)."""
+        return self._native.positions
+
+    @property
+    def velocities(self) -> NDArray[np.float64]:
+        """(N, 3) velocities, m/s (a copy)."""
+        return self._native.velocities
+
+    @property
+    def accelerations(self) -> NDArray[np.float64]:
+        """(N, 3) accelerations the last step integrated, before the a_max clip
+        (zeros before the first step; a copy)."""
+        return self._native.accelerations
+
+    @property
+    def scores(self) -> NDArray[np.float64]:
+        """(N,) safety scores of the current state in the frozen frame (a copy)."""
+        return self._native.scores
+
+    @property
+    def zones(self) -> NDArray[np.int8]:
+        """(N,) zone codes of the current state: 0 safe, 1 alert, 2 high-risk (a copy)."""
+        return self._native.zones
+
+    @property
+    def indicators(self) -> NDArray[np.float64]:
+        """(N, M) indicator rows of the current state (a copy)."""
+        return self._native.indicators
+
+    @property
+    def safety_model(self) -> SafetyModel:
+        """The frozen frame the scores are computed in."""
+        return SafetyModel(self._native.safety_model)
 
     def __repr__(self) -> str:
-        t, n = len(self.times), self.scenario.n_drones
         return (
-            f"SimResult(scenario={self.scenario.name!r}, controller={self.controller!r}, "
-            f"seed={self.seed}, steps={t}, drones={n})"
+            f"Simulation(scenario={self.scenario.name!r}, controller={self.controller!r}, "
+            f"seed={self.seed}, step={self.step_index}, time={self.time:g})"
         )
-
-
-def load(path: str | os.PathLike[str]) -> SimResult:
-    """Reads a run written by :meth:`SimResult.save`."""
-    with np.load(path, allow_pickle=False) as data:
-        if "metadata" not in data.files:
-            raise ValueError(f"{path}: not a fsapio result (no metadata)")
-        metadata = json.loads(str(data["metadata"]))
-        if metadata.get("format") != _FORMAT:
-            raise ValueError(f"{path}: unknown format {metadata.get('format')!r}")
-        recorded = ("times", *metadata.get("record", RECORDED_ARRAYS))
-        missing = [name for name in recorded if name not in data.files]
-        if missing:
-            raise ValueError(f"{path}: missing arrays {missing}")
-        arrays = {name: data[name] for name in recorded}
-    return SimResult(
-        arrays,
-        metadata["metrics"],
-        SafetyModel.from_json(metadata["safety_model"]),
-        Scenario.from_dict(metadata["scenario"]),
-        metadata["controller"],
-        int(metadata["seed"]),
-        int(metadata["record_every"]),
-    )
-
-
-def calibrated_frame(scenario: Scenario) -> SafetyModel:
-    """The scenario's default frozen frame: fitted on a plain-APF run of it."""
-    steps = round(scenario.parameters()["sim.duration"] / scenario.parameters()["sim.dt"])
-    return simulate(scenario, "apf", record_every=max(steps, 1)).safety_model
-
-
-def evaluate(
-    scenario: Scenario,
-    times: ArrayLike,
-    positions: ArrayLike,
-    velocities: ArrayLike,
-    safety_model: SafetyModel | None = None,
-) -> SimResult:
-    """Scores a trajectory fsapio did not fly (an outside method, a recorded flight):
-    ``times`` (T,) strictly increasing, ``positions`` and ``velocities`` (T, N, 3) for
-    the N drones of ``scenario``, which supplies the obstacles, targets, thresholds
-    and parameters. Returns a :class:`SimResult` (controller "external") with the
-    indicators, scores and zones of every step and the metrics of SPEC.md §6, in
-    ``safety_model`` (default: the scenario's calibrated frame)."""
-    if not isinstance(scenario, Scenario):
-        raise TypeError(f"scenario must be a fsapio.Scenario; got {type(scenario).__name__}")
-    model = calibrated_frame(scenario) if safety_model is None else safety_model
-    arrays, metrics = _fsapio.evaluate(
-        scenario._native,
-        model._native,
-        as_float_array(times, "times"),
-        as_float_array(positions, "positions"),
-        as_float_array(velocities, "velocities"),
-    )
-    return SimResult(arrays, metrics, model, scenario, "external", 0, 1)
-
-
-def _record_names(record: str | Iterable[str]) -> list[str]:
-    """The array names of ``record`` ("all", or names from :data:`RECORDED_ARRAYS`)."""
-    if isinstance(record, str):
-        if record == "all":
-            return list(RECORDED_ARRAYS)
-        record = (record,)
-    try:
-        names = list(record)
-    except TypeError:
-        raise TypeError(
-            f"record must be 'all' or a sequence of array names; got {type(record).__name__}"
-        ) from None
-    for name in names:
-        if name not in RECORDED_ARRAYS:
-            raise ValueError(
-                f"record: unknown array {name!r}; the arrays are {', '.join(RECORDED_ARRAYS)}"
-            )
-    return names
-
-
-def recording_bytes(
-    scenario: Scenario | str, record_every: int = 1, record: str | Iterable[str] = "all"
-) -> int:
-    """The exact size in bytes of the arrays :func:`simulate` would record:
-    ``(⌊steps/record_every⌋ + 1) · (8 + N·(24 p + 24 v + 8 s + 1 z + 8 M i))`` for the
-    arrays kept (M = 8, or 10 with obstacles)."""
-    if isinstance(scenario, str):
-        scenario = Scenario.named(scenario)
-    every = _check_record_every(record_every)
-    return int(_fsapio.recording_bytes(scenario._native, every, _record_names(record)))
-
-
-def _check_record_every(record_every: object) -> int:
-    if isinstance(record_every, bool) or not isinstance(record_every, (int, np.integer)):
-        raise TypeError(f"record_every must be an int; got {type(record_every).__name__}")
-    if record_every < 1:
-        raise ValueError(f"record_every must be at least 1; got {record_every}")
-    return int(record_every)
-
-
-def simulate(
-    scenario: Scenario | str,
-    controller: str = "fsa-apf",
-    seed: int = 0,
-    record_every: int = 1,
-    safety_model: SafetyModel | None = None,
-    *,
-    record: str | Iterable[str] = "all",
-    max_recording_bytes: int = DEFAULT_MAX_RECORDING_BYTES,
-) -> SimResult:
-    """Simulates ``scenario`` (a :class:`Scenario`, or a built-in name with its default
-    options) under ``controller`` (one of :data:`CONTROLLER_NAMES`).
-
-    ``seed`` seeds the controller's random stream (the scenario's own perturbations are
-    fixed when the scenario is built). ``safety_model`` is the frozen frame for the
-    scores; by default it is calibrated on a plain-APF run of the same scenario, so
-    that runs of different controllers on one scenario are scored alike. The GIL is
-    released while Rust simulates.
-
-    Recording: every ``record_every``-th step is recorded (steps 0, k, 2k, …; the
-    metrics always cover every step). ``record`` is ``"all"`` or the names of the
-    per-drone arrays to keep, from :data:`RECORDED_ARRAYS` (``times`` always; the others
-    are ``None`` in the result), e.g. ``record=("positions",)`` for a big swarm. The
-    recording's exact size (:func:`recording_bytes`) is checked against
-    ``max_recording_bytes`` (default :data:`DEFAULT_MAX_RECORDING_BYTES`, 2 GiB)
-    before anything runs: a ``ValueError`` states the estimate and the budget.
-    """
-    if isinstance(scenario, str):
-        scenario = Scenario.named(scenario)
-    if not isinstance(scenario, Scenario):
-        raise TypeError(
-            f"scenario must be a fsapio.Scenario or a built-in name; got {type(scenario).__name__}"
-        )
-    if not isinstance(controller, str) or controller not in CONTROLLER_NAMES:
-        raise ValueError(
-            f"unknown controller {controller!r}; the controllers are {', '.join(CONTROLLER_NAMES)}"
-        )
-    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
-        raise ValueError(f"seed must be a non-negative int; got {seed!r}")
-    every = _check_record_every(record_every)
-    if safety_model is not None and not isinstance(safety_model, SafetyModel):
-        raise TypeError("safety_model must be a fsapio.SafetyModel")
-    names = _record_names(record)
-    if isinstance(max_recording_bytes, bool) or not isinstance(
-        max_recording_bytes, (int, np.integer)
-    ):
-        raise TypeError(
-            f"max_recording_bytes must be an int; got {type(max_recording_bytes).__name__}"
-        )
-    if max_recording_bytes < 0:
-        raise ValueError(f"max_recording_bytes must be >= 0; got {max_recording_bytes}")
-    budget = min(int(max_recording_bytes), 2**64 - 1)
-    if controller == "orca":
-        estimate = recording_bytes(scenario, every, names)
-        if estimate > budget:
-            raise ValueError(
-                f"max_recording_bytes: the recording would take {estimate} bytes but the "
-                f"budget is {budget} bytes; record fewer arrays, raise record_every, "
-                "or raise max_recording_bytes"
-            )
-        times, positions, velocities = simulate_orca(scenario)
-        result = evaluate(scenario, times, positions, velocities, safety_model)
-        thinned = {name: getattr(result, name)[::every] for name in ("times", *names)}
-        return SimResult(
-            thinned, result.metrics, result.safety_model, scenario, "orca", int(seed), every
-        )
-    native_model = None if safety_model is None else safety_model._native
-    arrays, metrics, model = _fsapio.simulate(
-        scenario._native, controller, int(seed), every, native_model, names, budget
-    )
-    return SimResult(arrays, metrics, SafetyModel(model), scenario, controller, int(seed), every)

@@ -43,7 +43,7 @@ def main() -> int:
     ).with_parameters({"safety.max_neighbors": 10})
     dt = scenario.parameters()["sim.dt"]
     scenario = scenario.with_parameters({"sim.duration": steps * dt})
-    frame = fsapio.simulation.calibrated_frame(
+    frame = fsapio.runs.calibrated_frame(
         scenario.with_parameters({"sim.duration": min(steps, 2000) * dt})
     )
     samples: list[tuple[float, float]] = []

@@ -49,7 +49,7 @@ def positive_float(text: str) -> float:
 
 def controller_name(text: str) -> str:
     """argparse type: one of :data:`fsapio.CONTROLLER_NAMES`."""
-    from fsapio.simulation import CONTROLLER_NAMES
+    from fsapio.runs import CONTROLLER_NAMES
 
     if text not in CONTROLLER_NAMES:
         raise argparse.ArgumentTypeError(
@@ -141,8 +141,8 @@ def format_value(value: float) -> str:
 
 
 def plots_module() -> Any:
-    """:mod:`fsapio.plots`, imported only when figures are written (matplotlib is slow
+    """:mod:`fsapio.figures.plots`, imported only when figures are written (matplotlib is slow
     to import)."""
-    import fsapio.plots
+    import fsapio.figures.plots
 
-    return fsapio.plots
+    return fsapio.figures.plots

@@ -27,8 +27,8 @@ from fsapio.cli._common import (
     write_text,
 )
 from fsapio.comparison import _NOMINAL, Comparison, compare
+from fsapio.runs import CONTROLLER_NAMES, calibrated_frame
 from fsapio.scenario import Scenario
-from fsapio.simulation import CONTROLLER_NAMES, calibrated_frame
 
 DEFAULT_CONTROLLERS: tuple[str, ...] = ("apf", "pso", "pio", "fsa-pio")
 

@@ -12,7 +12,7 @@ Writes into ``--out`` (default ``out/<scenario>-<controller>-seed<S>``):
 * ``safety_model.json`` — the frozen frame the scores are in (``fsapio score --model``);
 * ``scenario.toml`` — the scenario as flown (``fsapio run DIR/scenario.toml --seed S``
   reproduces the run);
-* the figures of :func:`fsapio.plots.save_run_figures`, and with ``--animate``
+* the figures of :func:`fsapio.figures.plots.save_run_figures`, and with ``--animate``
   ``animation.mp4`` (``ffmpeg`` on PATH) or ``animation.gif``.
 
 ``--seed`` seeds the controller; for a built-in scenario it also picks the Monte-Carlo
@@ -44,7 +44,7 @@ from fsapio.cli._common import (
     write_json,
     write_text,
 )
-from fsapio.simulation import CONTROLLER_NAMES, SimResult, simulate
+from fsapio.runs import CONTROLLER_NAMES, SimResult, simulate
 
 #: Zone codes as written in the CSV files.
 ZONE_NAMES: tuple[str, ...] = ("safe", "alert", "high-risk")

@@ -22,7 +22,7 @@ timestamp are computed among the drones present at it). Writes into ``--out`` (d
 one row per drone present per timestamp), ``safety_model.json``, ``metrics.json``
 (only when every drone is present at every timestamp: the metrics of SPEC.md §6 over
 the log; arrival and formation error then refer to the last positions) and the
-timeline figures of :func:`fsapio.plots.save_score_figures`.
+timeline figures of :func:`fsapio.figures.plots.save_score_figures`.
 """
 
 from __future__ import annotations
@@ -51,9 +51,9 @@ from fsapio.cli.run import ZONE_NAMES
 from fsapio.flight_log import FlightLog, read_flight_log
 from fsapio.indicators import INDICATOR_NAMES, OBSTACLE_INDICATOR_NAMES
 from fsapio.obstacles import Cylinder
+from fsapio.runs import SimResult, evaluate
 from fsapio.safety import SafetyModel
 from fsapio.scenario import Scenario
-from fsapio.simulation import SimResult, evaluate
 
 
 def unit_interval(text: str) -> float:

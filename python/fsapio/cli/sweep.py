@@ -86,9 +86,9 @@ def _terminate_as_interrupt() -> Any:
 def handler(args: argparse.Namespace) -> int:
     """Runs ``fsapio sweep`` for parsed ``args``; returns the exit status. A
     :class:`fsapio.ConfigError` propagates (the entry point prints it, exit 2)."""
-    from fsapio.sweep_runner import sweep
-    from fsapio.sweep_store import SweepError
-    from fsapio.sweep_summary import write_summary
+    from fsapio.sweeps.runner import sweep
+    from fsapio.sweeps.store import SweepError
+    from fsapio.sweeps.summary import write_summary
 
     if args.summary is not None:
         if args.spec is not None or args.scheduler is not None:

@@ -1,7 +1,7 @@
 """How close the drones came, recomputed from recorded positions: separations, obstacle
 clearances, and the conflict and collision entries the run's metrics count.
 
-The figures (:mod:`fsapio.plots`) need these per recorded step; the run's ``metrics``
+The figures (:mod:`fsapio.figures.plots`) need these per recorded step; the run's ``metrics``
 dict only keeps run-level totals. Definitions follow ``metrics.rs`` (SPEC.md §6):
 
 - separation: Euclidean drone–drone distance, m;

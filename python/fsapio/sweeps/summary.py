@@ -25,7 +25,7 @@ import numpy as np
 
 from fsapio._atomic import atomic_open, atomic_path
 from fsapio.comparison import t_critical
-from fsapio.sweep_store import load_results
+from fsapio.sweeps.store import load_results
 
 
 @cache

@@ -1,5 +1,5 @@
 """Figures of where the drones flew: :func:`plot_top_view` and :func:`plot_3d`
-(re-exported by :mod:`fsapio.plots`). Lengths in m."""
+(re-exported by :mod:`fsapio.figures.plots`). Lengths in m."""
 
 from __future__ import annotations
 
@@ -8,7 +8,7 @@ from matplotlib.axes import Axes
 from matplotlib.collections import LineCollection
 from matplotlib.ticker import MaxNLocator
 
-from fsapio._figure_common import (
+from fsapio.figures._common import (
     COLLISION_COLOR,
     CONFLICT_COLOR,
     VIEW_3D_FIGSIZE,
@@ -21,8 +21,8 @@ from fsapio._figure_common import (
     subset_note,
     title,
 )
-from fsapio.proximity import find_conflicts_and_collisions
-from fsapio.simulation import SimResult
+from fsapio.figures.proximity import find_conflicts_and_collisions
+from fsapio.runs import SimResult
 
 # Up to this many conflict (or collision) markers are drawn full size.
 _FEW_EVENTS = 100
@@ -33,7 +33,8 @@ def plot_top_view(result: SimResult, ax: Axes | None = None) -> Axes:
     """Trajectories seen from above (x, y in m, equal aspect): one line per drone,
     cylinders drawn to scale as grey discs, starts (○) and goals (★) marked, and the
     points where a pair entered conflict (orange ×) or collision (red ✖) — the
-    pair's midpoint, or the drone for a cylinder (:func:`fsapio.proximity.find_conflicts`)."""
+    pair's midpoint, or the drone for a cylinder
+    (:func:`fsapio.figures.proximity.find_conflicts`)."""
     result = check_result(result)
     ax = axes_for(ax, figsize=top_view_size(result))
     positions = result.positions

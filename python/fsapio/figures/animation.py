@@ -1,4 +1,4 @@
-"""An animation of a run seen from above: :func:`animate` (also ``fsapio.plots.animate``)."""
+"""An animation of a run seen from above: :func:`animate` (also ``fsapio.figures.animate``)."""
 
 from __future__ import annotations
 
@@ -15,7 +15,7 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 
 from fsapio._atomic import atomic_path
-from fsapio._figure_common import (
+from fsapio.figures._common import (
     ZONE_COLORS,
     ZONE_LABELS,
     check_result,
@@ -24,7 +24,7 @@ from fsapio._figure_common import (
     drawn_steps,
     title,
 )
-from fsapio.simulation import SimResult
+from fsapio.runs import SimResult
 
 #: Suffixes :func:`animate` writes: GIF (pillow) and MP4 (needs ffmpeg on PATH).
 ANIMATION_SUFFIXES = (".gif", ".mp4")

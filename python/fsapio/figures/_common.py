@@ -7,7 +7,7 @@ import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.patches import Circle
 
-from fsapio.simulation import SimResult
+from fsapio.runs import SimResult
 
 #: Above this many drones, a fixed-seed random subset of trajectories / score curves is drawn.
 MAX_DRAWN_DRONES = 200

@@ -11,9 +11,9 @@ from pathlib import Path
 from typing import Any
 
 from fsapio._config_error import ConfigError
+from fsapio.runs import CONTROLLER_NAMES
 from fsapio.scenario import PARAMETER_NAMES, SCENARIO_NAMES, Scenario
-from fsapio.simulation import CONTROLLER_NAMES
-from fsapio.sweep_spec import SCENARIO_OPTIONS, SweepSpec, build_scenario, metric_names
+from fsapio.sweeps.spec import SCENARIO_OPTIONS, SweepSpec, build_scenario, metric_names
 
 _KEYS = ("scenario", "controllers", "seeds", "metrics", "plot", "frame", "description")
 _TABLES = ("fixed", "grid", "points")

@@ -1,4 +1,4 @@
-"""The comparison chart: :func:`plot_comparison` (re-exported by :mod:`fsapio.plots`)."""
+"""The comparison chart: :func:`plot_comparison` (re-exported by :mod:`fsapio.figures.plots`)."""
 
 from __future__ import annotations
 
@@ -8,10 +8,10 @@ from collections.abc import Sequence
 import numpy as np
 from matplotlib.figure import Figure
 
-from fsapio._figure_common import (
+from fsapio.comparison import TABLE3_METRICS, Comparison
+from fsapio.figures._common import (
     drone_colors,
 )
-from fsapio.comparison import TABLE3_METRICS, Comparison
 
 
 # ---------------------------------------------------------------- comparison

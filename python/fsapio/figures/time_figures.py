@@ -1,5 +1,5 @@
 """Figures of the run over time: :func:`plot_scores`, :func:`plot_zone_timeline`,
-:func:`plot_separation` (re-exported by :mod:`fsapio.plots`). Times in s, lengths in m."""
+:func:`plot_separation` (re-exported by :mod:`fsapio.figures.plots`). Times in s, lengths in m."""
 
 from __future__ import annotations
 
@@ -9,7 +9,7 @@ from matplotlib.collections import LineCollection
 from matplotlib.colors import ListedColormap
 from matplotlib.patches import Patch
 
-from fsapio._figure_common import (
+from fsapio.figures._common import (
     COLLISION_COLOR,
     CONFLICT_COLOR,
     MAX_DRAWN_STEPS,
@@ -24,8 +24,8 @@ from fsapio._figure_common import (
     threshold,
     title,
 )
-from fsapio.proximity import min_clearance_per_step, min_separation_per_step
-from fsapio.simulation import SimResult
+from fsapio.figures.proximity import min_clearance_per_step, min_separation_per_step
+from fsapio.runs import SimResult
 
 
 # ---------------------------------------------------------------- safety over time

@@ -6,13 +6,13 @@ on, for notebooks: :func:`plot_top_view`, :func:`plot_3d`, :func:`plot_scores`,
 Figure. File-level functions build figures without pyplot (no global state, nothing
 left open), write each file atomically and return the paths: :func:`save_run_figures`,
 :func:`save_score_figures`, :func:`save_comparison_figure`; :func:`animate` (from
-:mod:`fsapio.animation`) writes a GIF or MP4. The drawing lives in
-:mod:`fsapio.spatial_figures`, :mod:`fsapio.time_figures` and
-:mod:`fsapio.comparison_figure`; this module gathers them and writes the files.
+:mod:`fsapio.figures.animation`) writes a GIF or MP4. The drawing lives in
+:mod:`fsapio.figures.spatial_figures`, :mod:`fsapio.figures.time_figures` and
+:mod:`fsapio.figures.comparison_figure`; this module gathers them and writes the files.
 
 Large swarms: at most :data:`MAX_DRAWN_DRONES` trajectories (a fixed-seed random subset) and
 :data:`MAX_DRAWN_STEPS` points per curve are drawn; separations and conflict points are
-computed from every recorded step of every drone (:mod:`fsapio.proximity`). Units:
+computed from every recorded step of every drone (:mod:`fsapio.figures.proximity`). Units:
 metres, seconds.
 """
 
@@ -26,7 +26,8 @@ from pathlib import Path
 from matplotlib.figure import Figure
 
 from fsapio._atomic import atomic_path
-from fsapio._figure_common import (
+from fsapio.comparison import Comparison
+from fsapio.figures._common import (
     FIGSIZE,
     FIGURE_DPI,
     FORMATS,
@@ -37,13 +38,12 @@ from fsapio._figure_common import (
     ZONE_LABELS,
     check_result,
 )
-from fsapio.animation import animate
-from fsapio.comparison import Comparison
-from fsapio.comparison_figure import plot_comparison
-from fsapio.proximity import ProximityEvents, find_collisions, find_conflicts
-from fsapio.simulation import SimResult
-from fsapio.spatial_figures import plot_3d, plot_top_view, top_view_size
-from fsapio.time_figures import plot_scores, plot_separation, plot_zone_timeline
+from fsapio.figures.animation import animate
+from fsapio.figures.comparison_figure import plot_comparison
+from fsapio.figures.proximity import ProximityEvents, find_collisions, find_conflicts
+from fsapio.figures.spatial_figures import plot_3d, plot_top_view, top_view_size
+from fsapio.figures.time_figures import plot_scores, plot_separation, plot_zone_timeline
+from fsapio.runs import SimResult
 
 __all__ = [
     "FIGURE_DPI",

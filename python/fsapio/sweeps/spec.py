@@ -92,7 +92,7 @@ def forest_area_km2(n: int) -> float:
 @lru_cache(maxsize=1)
 def metric_names() -> tuple[str, ...]:
     """Every metric a run reports (the keys of ``SimResult.metrics``), sorted."""
-    from fsapio.simulation import simulate
+    from fsapio.runs import simulate
 
     probe = Scenario.antipodal(2, 10.0).with_parameters({"sim.duration": 0.2})
     return tuple(sorted(simulate(probe, "apf", record_every=10**6).metrics))
@@ -144,7 +144,7 @@ class SweepSpec:
     ) -> SweepSpec:
         """Validates the content of a sweep file (as parsed TOML, or the same shape in
         Python); relative scenario paths are resolved against ``base_dir``."""
-        from fsapio._sweep_validation import Validator
+        from fsapio.sweeps.load import Validator
 
         return Validator(str(file), base_dir or Path.cwd()).spec(data)
 

@@ -1,6 +1,6 @@
 """Parameter sweeps and Monte-Carlo studies: :func:`sweep`.
 
-A sweep (:mod:`fsapio.sweep_spec`) expands into runs — one per (grid point,
+A sweep (:mod:`fsapio.sweeps.spec`) expands into runs — one per (grid point,
 controller, seed) — and each run becomes one row: its values, seed, controller, the
 kept metrics, its wall time and the worker that ran it. Runs execute
 
@@ -12,7 +12,7 @@ kept metrics, its wall time and the worker that ran it. Runs execute
   dies, consumed with ``as_completed``. Any cluster dask.distributed reaches works
   (``dask scheduler`` / ``dask worker``, dask-jobqueue on Slurm or PBS, Kubernetes).
 
-Rows stream to ``out`` as they finish (:mod:`fsapio.sweep_store`); running the same
+Rows stream to ``out`` as they finish (:mod:`fsapio.sweeps.store`); running the same
 sweep again with the same ``out`` skips the runs already written. A run whose
 simulation raises is a *failure*: reported, listed in ``failures.json``, not written,
 and so tried again by the next session.
@@ -36,10 +36,10 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from fsapio import __version__
+from fsapio._fsapio import __version__
 from fsapio.safety import SafetyModel
-from fsapio.sweep_spec import SweepSpec, build_scenario, load_sweep
-from fsapio.sweep_store import ResultStore, SweepError, load_results, write_failures, write_rows
+from fsapio.sweeps.spec import SweepSpec, build_scenario, load_sweep
+from fsapio.sweeps.store import ResultStore, SweepError, load_results, write_failures, write_rows
 
 __all__ = ["SweepError", "SweepResult", "load_results", "sweep"]
 
@@ -57,7 +57,7 @@ def _point_frame(
 ) -> SafetyModel:
     """The frozen frame of a grid point: fitted on a plain-APF run of its nominal
     geometry (as :func:`fsapio.compare` does), cached per process (256 points)."""
-    from fsapio.simulation import calibrated_frame
+    from fsapio.runs import calibrated_frame
 
     key = json.dumps([identity, values, seed], sort_keys=True)
     with _frames_lock:
@@ -82,7 +82,7 @@ def execute_run(ref: tuple[str, Any], task: Mapping[str, Any]) -> dict[str, Any]
     """Flies one run (``task``: a row's identity, the values, the kept metrics, the
     frame mode) and returns its row; a run that raises returns ``{"error": ...}``
     instead. This is the function a Dask worker executes."""
-    from fsapio.simulation import simulate
+    from fsapio.runs import simulate
 
     identity = {k: task[k] for k in ("run_id", "point", "controller", "seed")}
     try:
@@ -378,7 +378,7 @@ def sweep(
             owned.close()
     written = []
     if summary:
-        from fsapio.sweep_summary import write_summary
+        from fsapio.sweeps.summary import write_summary
 
         written = write_summary(out)
     return SweepResult(

@@ -1,0 +1,266 @@
+"""Running a scenario: :func:`simulate`, its :class:`SimResult`, and :func:`load`."""
+
+from __future__ import annotations
+
+import json
+import os
+from collections.abc import Iterable
+from pathlib import Path
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from fsapio import _fsapio
+from fsapio._arrays import as_float_array
+from fsapio._atomic import atomic_open
+from fsapio.orca import simulate_orca
+from fsapio.safety import SafetyModel
+from fsapio.scenario import Scenario
+
+#: The controllers :func:`simulate` knows ("orca" needs the optional pyrvo package).
+CONTROLLER_NAMES: tuple[str, ...] = (*_fsapio.CONTROLLER_NAMES, "orca")
+
+_ARRAYS = ("times", "positions", "velocities", "scores", "zones", "indicators")
+_FORMAT = "fsapio.SimResult/1"
+
+#: The per-drone arrays a run can record (``simulate(..., record=...)``); ``times`` is
+#: always recorded.
+RECORDED_ARRAYS: tuple[str, ...] = tuple(_fsapio.RECORDED_ARRAYS)
+#: The default recording budget of :func:`simulate`: 2 GiB.
+DEFAULT_MAX_RECORDING_BYTES: int = int(_fsapio.DEFAULT_MAX_RECORDING_BYTES)
+
+
+class SimResult:
+    """A run: recorded arrays (every ``record_every``-th step, the initial state
+    included) and the run's metrics.
+
+    ``times`` (T,) s; ``positions``, ``velocities`` (T, N, 3); ``scores`` (T, N) in
+    [0, 1]; ``zones`` (T, N) int8; ``indicators`` (T, N, M) with M = 8, or 10 with the
+    two obstacle columns when the scenario has obstacles; ``metrics`` a dict of floats;
+    ``safety_model`` the frozen frame the scores were computed in; ``scenario``,
+    ``controller``, ``seed`` and ``record_every`` what reproduces the run; ``record``
+    the names of the per-drone arrays recorded — an array left out of the recording
+    (``simulate(..., record=("positions",))``) is ``None``.
+    """
+
+    def __init__(
+        self,
+        arrays: dict[str, NDArray[np.generic]],
+        metrics: dict[str, float],
+        safety_model: SafetyModel,
+        scenario: Scenario,
+        controller: str,
+        seed: int,
+        record_every: int,
+    ) -> None:
+        self.times: NDArray[np.float64] = arrays["times"]
+        self.positions: NDArray[np.float64] | None = arrays.get("positions")
+        self.velocities: NDArray[np.float64] | None = arrays.get("velocities")
+        self.scores: NDArray[np.float64] | None = arrays.get("scores")
+        self.zones: NDArray[np.int8] | None = arrays.get("zones")
+        self.indicators: NDArray[np.float64] | None = arrays.get("indicators")
+        self.record: tuple[str, ...] = tuple(name for name in RECORDED_ARRAYS if name in arrays)
+        self.metrics = dict(metrics)
+        self.safety_model = safety_model
+        self.scenario = scenario
+        self.controller = controller
+        self.seed = seed
+        self.record_every = record_every
+
+    def save(self, path: str | os.PathLike[str]) -> Path:
+        """Writes the run to an ``.npz`` file: the arrays, and as JSON the metrics,
+        the scenario (:meth:`Scenario.to_dict`), controller, seed, ``record_every``, the
+        safety frame and the fsapio version. The file is written under a temporary
+        name and renamed, so an interrupted save never leaves a truncated file."""
+        path = Path(path)
+        metadata = {
+            "format": _FORMAT,
+            "fsapio_version": _fsapio.__version__,
+            "scenario": self.scenario.to_dict(),
+            "controller": self.controller,
+            "seed": self.seed,
+            "record_every": self.record_every,
+            "record": list(self.record),
+            "metrics": self.metrics,
+            "safety_model": self.safety_model.to_json(),
+        }
+        arrays = {name: getattr(self, name) for name in ("times", *self.record)}
+        with atomic_open(path, "wb") as handle:
+            np.savez_compressed(handle, metadata=np.array(json.dumps(metadata)), **arrays)
+        return path
+
+    def __repr__(self) -> str:
+        t, n = len(self.times), self.scenario.n_drones
+        return (
+            f"SimResult(scenario={self.scenario.name!r}, controller={self.controller!r}, "
+            f"seed={self.seed}, steps={t}, drones={n})"
+        )
+
+
+def load(path: str | os.PathLike[str]) -> SimResult:
+    """Reads a run written by :meth:`SimResult.save`."""
+    with np.load(path, allow_pickle=False) as data:
+        if "metadata" not in data.files:
+            raise ValueError(f"{path}: not a fsapio result (no metadata)")
+        metadata = json.loads(str(data["metadata"]))
+        if metadata.get("format") != _FORMAT:
+            raise ValueError(f"{path}: unknown format {metadata.get('format')!r}")
+        recorded = ("times", *metadata.get("record", RECORDED_ARRAYS))
+        missing = [name for name in recorded if name not in data.files]
+        if missing:
+            raise ValueError(f"{path}: missing arrays {missing}")
+        arrays = {name: data[name] for name in recorded}
+    return SimResult(
+        arrays,
+        metadata["metrics"],
+        SafetyModel.from_json(metadata["safety_model"]),
+        Scenario.from_dict(metadata["scenario"]),
+        metadata["controller"],
+        int(metadata["seed"]),
+        int(metadata["record_every"]),
+    )
+
+
+def calibrated_frame(scenario: Scenario) -> SafetyModel:
+    """The scenario's default frozen frame: fitted on a plain-APF run of it."""
+    steps = round(scenario.parameters()["sim.duration"] / scenario.parameters()["sim.dt"])
+    return simulate(scenario, "apf", record_every=max(steps, 1)).safety_model
+
+
+def evaluate(
+    scenario: Scenario,
+    times: ArrayLike,
+    positions: ArrayLike,
+    velocities: ArrayLike,
+    safety_model: SafetyModel | None = None,
+) -> SimResult:
+    """Scores a trajectory fsapio did not fly (an outside method, a recorded flight):
+    ``times`` (T,) strictly increasing, ``positions`` and ``velocities`` (T, N, 3) for
+    the N drones of ``scenario``, which supplies the obstacles, targets, thresholds
+    and parameters. Returns a :class:`SimResult` (controller "external") with the
+    indicators, scores and zones of every step and the metrics of SPEC.md §6, in
+    ``safety_model`` (default: the scenario's calibrated frame)."""
+    if not isinstance(scenario, Scenario):
+        raise TypeError(f"scenario must be a fsapio.Scenario; got {type(scenario).__name__}")
+    model = calibrated_frame(scenario) if safety_model is None else safety_model
+    arrays, metrics = _fsapio.evaluate(
+        scenario._native,
+        model._native,
+        as_float_array(times, "times"),
+        as_float_array(positions, "positions"),
+        as_float_array(velocities, "velocities"),
+    )
+    return SimResult(arrays, metrics, model, scenario, "external", 0, 1)
+
+
+def _record_names(record: str | Iterable[str]) -> list[str]:
+    """The array names of ``record`` ("all", or names from :data:`RECORDED_ARRAYS`)."""
+    if isinstance(record, str):
+        if record == "all":
+            return list(RECORDED_ARRAYS)
+        record = (record,)
+    try:
+        names = list(record)
+    except TypeError:
+        raise TypeError(
+            f"record must be 'all' or a sequence of array names; got {type(record).__name__}"
+        ) from None
+    for name in names:
+        if name not in RECORDED_ARRAYS:
+            raise ValueError(
+                f"record: unknown array {name!r}; the arrays are {', '.join(RECORDED_ARRAYS)}"
+            )
+    return names
+
+
+def recording_bytes(
+    scenario: Scenario | str, record_every: int = 1, record: str | Iterable[str] = "all"
+) -> int:
+    """The exact size in bytes of the arrays :func:`simulate` would record:
+    ``(⌊steps/record_every⌋ + 1) · (8 + N·(24 p + 24 v + 8 s + 1 z + 8 M i))`` for the
+    arrays kept (M = 8, or 10 with obstacles)."""
+    if isinstance(scenario, str):
+        scenario = Scenario.named(scenario)
+    every = _check_record_every(record_every)
+    return int(_fsapio.recording_bytes(scenario._native, every, _record_names(record)))
+
+
+def _check_record_every(record_every: object) -> int:
+    if isinstance(record_every, bool) or not isinstance(record_every, (int, np.integer)):
+        raise TypeError(f"record_every must be an int; got {type(record_every).__name__}")
+    if record_every < 1:
+        raise ValueError(f"record_every must be at least 1; got {record_every}")
+    return int(record_every)
+
+
+def simulate(
+    scenario: Scenario | str,
+    controller: str = "fsa-apf",
+    seed: int = 0,
+    record_every: int = 1,
+    safety_model: SafetyModel | None = None,
+    *,
+    record: str | Iterable[str] = "all",
+    max_recording_bytes: int = DEFAULT_MAX_RECORDING_BYTES,
+) -> SimResult:
+    """Simulates ``scenario`` (a :class:`Scenario`, or a built-in name with its default
+    options) under ``controller`` (one of :data:`CONTROLLER_NAMES`).
+
+    ``seed`` seeds the controller's random stream (the scenario's own perturbations are
+    fixed when the scenario is built). ``safety_model`` is the frozen frame for the
+    scores; by default it is calibrated on a plain-APF run of the same scenario, so
+    that runs of different controllers on one scenario are scored alike. The GIL is
+    released while Rust simulates.
+
+    Recording: every ``record_every``-th step is recorded (steps 0, k, 2k, …; the
+    metrics always cover every step). ``record`` is ``"all"`` or the names of the
+    per-drone arrays to keep, from :data:`RECORDED_ARRAYS` (``times`` always; the others
+    are ``None`` in the result), e.g. ``record=("positions",)`` for a big swarm. The
+    recording's exact size (:func:`recording_bytes`) is checked against
+    ``max_recording_bytes`` (default :data:`DEFAULT_MAX_RECORDING_BYTES`, 2 GiB)
+    before anything runs: a ``ValueError`` states the estimate and the budget.
+    """
+    if isinstance(scenario, str):
+        scenario = Scenario.named(scenario)
+    if not isinstance(scenario, Scenario):
+        raise TypeError(
+            f"scenario must be a fsapio.Scenario or a built-in name; got {type(scenario).__name__}"
+        )
+    if not isinstance(controller, str) or controller not in CONTROLLER_NAMES:
+        raise ValueError(
+            f"unknown controller {controller!r}; the controllers are {', '.join(CONTROLLER_NAMES)}"
+        )
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+        raise ValueError(f"seed must be a non-negative int; got {seed!r}")
+    every = _check_record_every(record_every)
+    if safety_model is not None and not isinstance(safety_model, SafetyModel):
+        raise TypeError("safety_model must be a fsapio.SafetyModel")
+    names = _record_names(record)
+    if isinstance(max_recording_bytes, bool) or not isinstance(
+        max_recording_bytes, (int, np.integer)
+    ):
+        raise TypeError(
+            f"max_recording_bytes must be an int; got {type(max_recording_bytes).__name__}"
+        )
+    if max_recording_bytes < 0:
+        raise ValueError(f"max_recording_bytes must be >= 0; got {max_recording_bytes}")
+    budget = min(int(max_recording_bytes), 2**64 - 1)
+    if controller == "orca":
+        estimate = recording_bytes(scenario, every, names)
+        if estimate > budget:
+            raise ValueError(
+                f"max_recording_bytes: the recording would take {estimate} bytes but the "
+                f"budget is {budget} bytes; record fewer arrays, raise record_every, "
+                "or raise max_recording_bytes"
+            )
+        times, positions, velocities = simulate_orca(scenario)
+        result = evaluate(scenario, times, positions, velocities, safety_model)
+        thinned = {name: getattr(result, name)[::every] for name in ("times", *names)}
+        return SimResult(
+            thinned, result.metrics, result.safety_model, scenario, "orca", int(seed), every
+        )
+    native_model = None if safety_model is None else safety_model._native
+    arrays, metrics, model = _fsapio.simulate(
+        scenario._native, controller, int(seed), every, native_model, names, budget
+    )
+    return SimResult(arrays, metrics, SafetyModel(model), scenario, controller, int(seed), every)
