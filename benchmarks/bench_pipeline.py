@@ -48,8 +48,8 @@ import numpy as np
 
 import fsapio
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
-from numpy_pipeline import NumpyPipeline  # after the sys.path entry above
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # the repository root: tests.support
+from tests.support.numpy_pipeline import NumpyPipeline  # after the sys.path entry above
 
 AGREEMENT_ATOL = 1e-6  # m; a NumPy run further than this from fsapio's is an error
 

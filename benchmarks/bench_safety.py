@@ -33,8 +33,8 @@ import numpy as np
 
 import fsapio
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
-from reference import (  # after the sys.path entry above
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # the repository root: tests.support
+from tests.support.reference import (  # after the sys.path entry above
     DISTANCE_FLOOR,
     INDICATOR_NAMES,
     indicator_matrix,

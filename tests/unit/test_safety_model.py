@@ -6,10 +6,10 @@ import json
 
 import numpy as np
 import pytest
-from formations import correlated_matrix, random_formation
-from reference import reference_fit, reference_model_score
 
 import fsapio
+from tests.support.formations import correlated_matrix, random_formation
+from tests.support.reference import reference_fit, reference_model_score
 
 
 def fitted(seed=0, k=60, m=6, threshold=0.9):

@@ -4,11 +4,11 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from formations import correlated_matrix, random_formation
-from reference import components_to_keep, orient, reference_fit, reference_pca_score
 from sklearn.decomposition import PCA
 
 import fsapio
+from tests.support.formations import correlated_matrix, random_formation
+from tests.support.reference import components_to_keep, orient, reference_fit, reference_pca_score
 
 SHAPES = [(6, 3), (12, 3), (40, 5), (9, 8), (100, 8), (500, 8)]
 THRESHOLDS = [0.3, 0.9, 0.99, 1.0]

@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from reference import INDICATOR_NAMES
+
+from tests.support.reference import INDICATOR_NAMES
 
 DEFAULT_RADIUS = 300.0
 DEFAULT_D0 = 200.0

@@ -20,10 +20,10 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from numpy_pipeline import NumpyPipeline, cylinder_proximity
 
 import fsapio
 from fsapio.figures.proximity import cylinder_clearance
+from tests.support.numpy_pipeline import NumpyPipeline, cylinder_proximity
 
 WHOLE_RUN_ATOL = 1e-9  # m, m/s; measured 2.2e-11 m
 ONE_STEP_ATOL = 1e-11  # m; measured 2.3e-13 m

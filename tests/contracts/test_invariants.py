@@ -11,12 +11,12 @@ from __future__ import annotations
 
 import hypothesis.extra.numpy as hnp
 import numpy as np
-from formations import as_dict, assert_indicators_close
 from hypothesis import assume, given
 from hypothesis import strategies as st
-from reference import INDICATOR_NAMES, reference_indicators, squared_distances
 
 import fsapio
+from tests.support.formations import as_dict, assert_indicators_close
+from tests.support.reference import INDICATOR_NAMES, reference_indicators, squared_distances
 
 GRID, SPACING, JITTER = 8, 40.0, 15.0
 RADIUS_MARGIN = 1e-3  # relative distance to R a pair must keep in symmetry tests

@@ -8,13 +8,15 @@ from __future__ import annotations
 import igraph
 import numpy as np
 import pytest
-from formations import (
+from sklearn.decomposition import PCA
+
+from tests.support.formations import (
     assert_indicators_close,
     boundary_formation,
     correlated_matrix,
     random_formation,
 )
-from reference import (
+from tests.support.reference import (
     DISTANCE_FLOOR,
     neighbour_lists,
     orient,
@@ -25,7 +27,6 @@ from reference import (
     standardise,
     vectorised_indicators,
 )
-from sklearn.decomposition import PCA
 
 
 def igraph_barrat(positions, perception_radius=300.0):

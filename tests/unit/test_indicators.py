@@ -5,13 +5,15 @@ from __future__ import annotations
 import igraph
 import numpy as np
 import pytest
-from formations import (
+
+import fsapio
+from tests.support.formations import (
     as_dict,
     assert_indicators_close,
     boundary_formation,
     random_formation,
 )
-from reference import (
+from tests.support.reference import (
     DISTANCE_FLOOR,
     INDICATOR_NAMES,
     neighbour_lists,
@@ -19,8 +21,6 @@ from reference import (
     squared_distances,
     vectorised_indicators,
 )
-
-import fsapio
 
 SIZES = [3, 4, 6, 9, 17, 40, 90, 200]
 LOOP_REFERENCE_MAX_N = 60  # above this the (separately verified) vectorised reference is used

@@ -20,7 +20,7 @@ from PIL import Image
 import fsapio
 from fsapio.cli import main
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 
 
 def fsapio_cli(*args: str | Path, cwd: Path | None = None) -> subprocess.CompletedProcess[str]:

@@ -76,7 +76,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
-from reference import (
+
+from tests.support.reference import (
     DISTANCE_FLOOR,
     INDICATOR_NAMES,
     ReferenceModel,

@@ -1,0 +1,1 @@
+"""Parameter sweeps (fsapio.sweeps): files, runs, stores, summaries, Dask."""
