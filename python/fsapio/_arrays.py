@@ -1,6 +1,9 @@
-"""Conversion of user input to the float64 arrays the native module takes."""
+"""Conversion of user input to the floats, float64 arrays and integers the native module
+takes, with errors naming the argument."""
 
 from __future__ import annotations
+
+import operator
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -22,3 +25,26 @@ def as_float(value: object, name: str) -> float:
     if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
         raise TypeError(f"{name} must be a real number; got {type(value).__name__}")
     return float(value)
+
+
+#: The largest seed the native module takes (a u64).
+U64_MAX = 2**64 - 1
+
+
+def as_int(value: object, name: str) -> int:
+    """``value`` as a Python int (anything with ``__index__`` but a bool); a
+    ``TypeError`` naming ``name`` otherwise."""
+    if isinstance(value, (bool, np.bool_)):
+        raise TypeError(f"{name} must be an integer; got bool")
+    try:
+        return operator.index(value)  # type: ignore[call-overload]
+    except TypeError:
+        raise TypeError(f"{name} must be an integer; got {type(value).__name__}") from None
+
+
+def as_seed(value: object) -> int:
+    """``value`` as a seed in [0, 2⁶⁴ − 1]."""
+    seed = as_int(value, "seed")
+    if not 0 <= seed <= U64_MAX:
+        raise ValueError(f"seed must be in [0, 2**64 - 1]; got {seed}")
+    return seed

@@ -24,7 +24,7 @@ import numpy as np
 from fsapio import _fsapio
 from fsapio.runs import CONTROLLER_NAMES, calibrated_frame, simulate
 from fsapio.safety import SafetyModel
-from fsapio.scenario import SCENARIO_NAMES, Scenario
+from fsapio.scenario import NOMINAL_OPTIONS, SCENARIO_NAMES, Scenario
 
 #: The columns of :meth:`Comparison.to_markdown`: the paper's Table 3, then the rest.
 TABLE3_METRICS: tuple[tuple[str, str], ...] = (
@@ -41,13 +41,6 @@ TABLE3_METRICS: tuple[tuple[str, str], ...] = (
     ("arrival_time", "Arrival time (s)"),
     ("formation_error", "Formation error (m)"),
 )
-
-_NOMINAL = {
-    "paper": {"perturbation": 0.0},
-    "crossing": {"perturbation": 0.0},
-    "corridor": {"perturbation": 0.0},
-    "antipodal": {"noise": 0.0},
-}
 
 
 def _betacf(a: float, b: float, x: float) -> float:
@@ -211,8 +204,8 @@ def compare(
         name = scenario
         instances = [Scenario.named(name, seed=seed + k, **scenario_options) for k in range(runs)]
         nominal = (
-            Scenario.named(name, seed=seed, **{**scenario_options, **_NOMINAL[name]})
-            if name in _NOMINAL
+            Scenario.named(name, seed=seed, **{**scenario_options, **NOMINAL_OPTIONS[name]})
+            if name in NOMINAL_OPTIONS
             else instances[0]
         )
     elif isinstance(scenario, Scenario):

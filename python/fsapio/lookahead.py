@@ -15,9 +15,9 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from fsapio import _fsapio
-from fsapio._arrays import as_float, as_float_array
+from fsapio._arrays import as_float, as_float_array, as_int, as_seed
 from fsapio.obstacles import Cylinder, cylinder_tuples
-from fsapio.optimizers import PIO_VARIANTS, _as_int, _as_seed
+from fsapio.optimizers import PIO_VARIANTS
 from fsapio.safety import SafetyModel
 
 
@@ -125,7 +125,7 @@ def optimise_direction(
         *args,
         **_keywords(perception_radius, tau, k_r, d0, horizon, v_max, a_max, obstacles),
         variant=variant,
-        seed=_as_seed(seed),
+        seed=as_seed(seed),
     )
     return Refinement(
         acceleration=fused, u_best=u_best, best_cost=best_cost, apf_cost=apf_cost, nfev=nfev
@@ -143,7 +143,7 @@ def _common(
         raise TypeError(
             f"safety_model must be a fsapio.SafetyModel; got {type(safety_model).__name__}"
         )
-    drone = _as_int(index, "index")
+    drone = as_int(index, "index")
     if drone < 0:
         raise ValueError(f"index must be a non-negative drone index; got {drone}")
     return (

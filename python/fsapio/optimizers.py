@@ -9,7 +9,6 @@ seed gives the same result, bit for bit.
 
 from __future__ import annotations
 
-import operator
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
@@ -17,12 +16,10 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from fsapio import _fsapio
-from fsapio._arrays import as_float, as_float_array
+from fsapio._arrays import as_float, as_float_array, as_int, as_seed
 
 #: The PIO variants :func:`pio_minimize` accepts.
 PIO_VARIANTS = ("improved", "canonical")
-
-_U64_MAX = 2**64 - 1
 
 
 @dataclass(frozen=True, eq=False)
@@ -96,7 +93,7 @@ def pio_minimize(
             map_compass_factor=as_float(map_compass_factor, "map_compass_factor"),
             variant=variant,
             bounds=_as_bounds(bounds, start.size),
-            seed=_as_seed(seed),
+            seed=as_seed(seed),
             init_spread=as_float(init_spread, "init_spread"),
             unit_sphere=_as_bool(unit_sphere, "unit_sphere"),
         )
@@ -136,7 +133,7 @@ def pso_minimize(
             population=population,
             iters=iters,
             bounds=_as_bounds(bounds, start.size),
-            seed=_as_seed(seed),
+            seed=as_seed(seed),
             init_spread=as_float(init_spread, "init_spread"),
             unit_sphere=_as_bool(unit_sphere, "unit_sphere"),
         )
@@ -155,27 +152,11 @@ def _require_callable(fun: object) -> None:
         raise TypeError(f"fun must be callable; got {type(fun).__name__}")
 
 
-def _as_int(value: object, name: str) -> int:
-    if isinstance(value, (bool, np.bool_)):
-        raise TypeError(f"{name} must be an integer; got bool")
-    try:
-        return operator.index(value)  # type: ignore[arg-type]
-    except TypeError:
-        raise TypeError(f"{name} must be an integer; got {type(value).__name__}") from None
-
-
 def _as_count(value: object, name: str, minimum: int = 0) -> int:
-    count = _as_int(value, name)
+    count = as_int(value, name)
     if count < minimum:
         raise ValueError(f"{name} must be >= {minimum}; got {count}")
     return count
-
-
-def _as_seed(value: object) -> int:
-    seed = _as_int(value, "seed")
-    if not 0 <= seed <= _U64_MAX:
-        raise ValueError(f"seed must be in [0, 2**64 - 1]; got {seed}")
-    return seed
 
 
 def _as_bool(value: object, name: str) -> bool:

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import os
 from collections.abc import Mapping, Sequence
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -16,6 +17,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from fsapio import _fsapio
 from fsapio._arrays import as_float, as_float_array
+from fsapio._config_error import ConfigError
 from fsapio.obstacles import Cylinder, cylinder_tuples
 
 #: Every parameter's dotted name.
@@ -26,6 +28,17 @@ PARAMETER_NAMES: tuple[str, ...] = tuple(
 
 #: The built-in scenarios, by :meth:`Scenario.named` name.
 SCENARIO_NAMES: tuple[str, ...] = ("paper", "antipodal", "crossing", "forest", "corridor")
+
+#: The :meth:`Scenario.named` options that turn a built-in scenario's random
+#: perturbation off: its nominal geometry, on which :func:`fsapio.compare` and the
+#: sweeps fit a frozen safety frame. The forest has none (its cylinders are the
+#: geometry).
+NOMINAL_OPTIONS: dict[str, dict[str, float]] = {
+    "paper": {"perturbation": 0.0},
+    "crossing": {"perturbation": 0.0},
+    "corridor": {"perturbation": 0.0},
+    "antipodal": {"noise": 0.0},
+}
 
 
 def _as_count(value: object, name: str) -> int:
@@ -247,14 +260,10 @@ class Scenario:
     @classmethod
     def load(cls, path: str | os.PathLike[str]) -> Scenario:
         """Reads a scenario file (TOML; :func:`fsapio.scenario_file.load_scenario`)."""
-        from fsapio.scenario_file import load_scenario
-
         return load_scenario(path)
 
     def to_toml(self) -> str:
         """The scenario as a scenario file (:func:`fsapio.scenario_file.dumps_scenario`)."""
-        from fsapio.scenario_file import dumps_scenario
-
         return dumps_scenario(self)
 
     def with_parameters(self, parameters: Mapping[str, Any]) -> Scenario:
@@ -356,3 +365,31 @@ class Scenario:
             f"Scenario({self.name!r}, n_drones={self.n_drones}, "
             f"obstacles={len(self._native.obstacles)})"
         )
+
+
+# ------------------------------------------------------------------ scenario files
+def loads_scenario(text: str, source: str = "<string>") -> Scenario:
+    """The scenario described by the TOML ``text``; ``source`` names it in errors."""
+    if not isinstance(text, str):
+        raise TypeError(f"text must be a str; got {type(text).__name__}")
+    return Scenario._wrap(_fsapio.scenario_from_toml(text, str(source)))
+
+
+def load_scenario(path: str | os.PathLike[str]) -> Scenario:
+    """Reads a scenario file. A file that cannot be read or decoded (UTF-8) is a
+    :class:`ConfigError` too."""
+    try:
+        text = Path(path).read_text(encoding="utf-8")
+    except UnicodeDecodeError as error:
+        raise ConfigError(str(path), None, f"not UTF-8 text ({error.reason})") from None
+    except OSError as error:
+        raise ConfigError(str(path), None, error.strerror or str(error)) from None
+    return loads_scenario(text, str(path))
+
+
+def dumps_scenario(scenario: Scenario) -> str:
+    """``scenario`` as a scenario file (TOML): every parameter with its unit as a
+    comment, every drone, group and cylinder."""
+    if not isinstance(scenario, Scenario):
+        raise TypeError(f"scenario must be a fsapio.Scenario; got {type(scenario).__name__}")
+    return _fsapio.scenario_to_toml(scenario._native)

@@ -6,40 +6,11 @@ Every problem in a file raises :class:`fsapio.ConfigError` naming the file, the 
 (a dotted path with 0-based indices, e.g. ``drones[2].position``) and the problem.
 :func:`dumps_scenario` writes every field, floats shortest-round-trip, so
 ``loads_scenario(dumps_scenario(s)) == s`` exactly.
+
+The functions are defined beside :class:`~fsapio.Scenario` (``Scenario.load`` and
+``Scenario.to_toml`` call them); this module is their documented home.
 """
 
-from __future__ import annotations
+from fsapio.scenario import dumps_scenario, load_scenario, loads_scenario
 
-import os
-from pathlib import Path
-
-from fsapio import _fsapio
-from fsapio._config_error import ConfigError
-from fsapio.scenario import Scenario
-
-
-def loads_scenario(text: str, source: str = "<string>") -> Scenario:
-    """The scenario described by the TOML ``text``; ``source`` names it in errors."""
-    if not isinstance(text, str):
-        raise TypeError(f"text must be a str; got {type(text).__name__}")
-    return Scenario._wrap(_fsapio.scenario_from_toml(text, str(source)))
-
-
-def load_scenario(path: str | os.PathLike[str]) -> Scenario:
-    """Reads a scenario file. A file that cannot be read or decoded (UTF-8) is a
-    :class:`ConfigError` too."""
-    try:
-        text = Path(path).read_text(encoding="utf-8")
-    except UnicodeDecodeError as error:
-        raise ConfigError(str(path), None, f"not UTF-8 text ({error.reason})") from None
-    except OSError as error:
-        raise ConfigError(str(path), None, error.strerror or str(error)) from None
-    return loads_scenario(text, str(path))
-
-
-def dumps_scenario(scenario: Scenario) -> str:
-    """``scenario`` as a scenario file (TOML): every parameter with its unit as a
-    comment, every drone, group and cylinder."""
-    if not isinstance(scenario, Scenario):
-        raise TypeError(f"scenario must be a fsapio.Scenario; got {type(scenario).__name__}")
-    return _fsapio.scenario_to_toml(scenario._native)
+__all__ = ["dumps_scenario", "load_scenario", "loads_scenario"]

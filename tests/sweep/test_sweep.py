@@ -17,6 +17,7 @@ from pathlib import Path
 import pytest
 
 import fsapio
+import fsapio.sweeps.load
 from fsapio.cli.sweep import main
 from fsapio.comparison import t_critical
 from fsapio.sweeps.spec import SweepSpec, load_sweep
@@ -103,19 +104,16 @@ apf.k_r = [10.0, 20.0]
 
 @pytest.fixture
 def scenario_files(monkeypatch: pytest.MonkeyPatch) -> None:
-    """A stand-in for fsapio.scenario_file (written on another branch): every file is
-    the paper scenario of seed 3, flown for 20 s (its text does not matter)."""
-    import types
-
-    stub = types.ModuleType("fsapio.scenario_file")
+    """A stand-in for the scenario-file reader the sweep validation calls: every file
+    is the paper scenario of seed 3, flown for 20 s plus the number the file holds, so
+    a test changes the scenario by writing one number."""
 
     def load_scenario(path: Path) -> fsapio.Scenario:
         assert Path(path).is_file()
         extra = float(Path(path).read_text() or 0)
         return fsapio.Scenario.paper(seed=3).with_parameters({"sim.duration": 20.0 + extra})
 
-    stub.load_scenario = load_scenario  # type: ignore[attr-defined]
-    monkeypatch.setitem(sys.modules, "fsapio.scenario_file", stub)
+    monkeypatch.setattr(fsapio.sweeps.load, "load_scenario", load_scenario)
 
 
 @pytest.fixture(scope="module")
@@ -154,7 +152,7 @@ def test_spec_expands_in_order_with_stable_run_ids(tmp_path: Path) -> None:
 
 
 def test_scenario_options_map_to_constructors(tmp_path: Path) -> None:
-    from fsapio.sweeps.spec import build_scenario, forest_area_km2
+    from fsapio.sweeps.options import build_scenario, forest_area_km2
 
     spec = SweepSpec.from_dict(
         {
@@ -173,7 +171,7 @@ def test_scenario_options_map_to_constructors(tmp_path: Path) -> None:
     assert build_scenario(antipodal.scenario_ref(), antipodal.fixed, 0).n_drones == 6
 
 
-_KNOWN = ", ".join((*fsapio.PARAMETER_NAMES, *fsapio.sweeps.spec.SCENARIO_OPTIONS))
+_KNOWN = ", ".join((*fsapio.PARAMETER_NAMES, *fsapio.sweeps.options.SCENARIO_OPTIONS))
 
 BAD_FILES = [
     (
@@ -462,14 +460,12 @@ def test_local_cluster_rows_equal_a_local_run(
         _, rows = load_results(out)
         assert comparable(rows) == comparable(reference["small"])
         assert len({r["worker"] for r in rows}) == 2  # both worker processes took runs
-        # A scenario file is read here and shipped to the workers (they lack the stub).
-        import types
-
-        stub = types.ModuleType("fsapio.scenario_file")
-        stub.load_scenario = lambda path: fsapio.Scenario.paper(seed=3).with_parameters(  # type: ignore[attr-defined]
-            {"sim.duration": 20.0}
+        # A scenario file is read here and shipped to the workers (they lack the stand-in).
+        monkeypatch.setattr(
+            fsapio.sweeps.load,
+            "load_scenario",
+            lambda path: fsapio.Scenario.paper(seed=3).with_parameters({"sim.duration": 20.0}),
         )
-        monkeypatch.setitem(sys.modules, "fsapio.scenario_file", stub)
         write(tmp_path / "mine.toml", "")
         from_file = write(tmp_path / "from_file.toml", FROM_FILE)
         on_cluster = fsapio.sweep(from_file, client=cluster, out=tmp_path / "f1")  # the object

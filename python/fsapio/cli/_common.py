@@ -11,7 +11,8 @@ from pathlib import Path
 from typing import Any
 
 from fsapio._atomic import atomic_open
-from fsapio.scenario import SCENARIO_NAMES, Scenario
+from fsapio.runs import CONTROLLER_NAMES
+from fsapio.scenario import SCENARIO_NAMES, Scenario, load_scenario
 
 #: The figure formats of ``--format``.
 FIGURE_FORMATS: tuple[str, ...] = ("png", "svg")
@@ -49,8 +50,6 @@ def positive_float(text: str) -> float:
 
 def controller_name(text: str) -> str:
     """argparse type: one of :data:`fsapio.CONTROLLER_NAMES`."""
-    from fsapio.runs import CONTROLLER_NAMES
-
     if text not in CONTROLLER_NAMES:
         raise argparse.ArgumentTypeError(
             f"unknown controller {text!r}; the controllers are {', '.join(CONTROLLER_NAMES)}"
@@ -96,8 +95,6 @@ def resolve_scenario(spec: str, seed: int) -> tuple[Scenario, bool]:
             f"unknown scenario {spec!r}: neither a built-in ({', '.join(SCENARIO_NAMES)}) "
             "nor an existing file"
         )
-    from fsapio.scenario_file import load_scenario
-
     return load_scenario(path), False
 
 

@@ -26,9 +26,9 @@ from fsapio.cli._common import (
     slug,
     write_text,
 )
-from fsapio.comparison import _NOMINAL, Comparison, compare
+from fsapio.comparison import Comparison, compare
 from fsapio.runs import CONTROLLER_NAMES, calibrated_frame
-from fsapio.scenario import Scenario
+from fsapio.scenario import NOMINAL_OPTIONS, Scenario
 
 DEFAULT_CONTROLLERS: tuple[str, ...] = ("apf", "pso", "pio", "fsa-pio")
 
@@ -82,8 +82,8 @@ def run_comparison(
     spec: str, controllers: tuple[str, ...], runs: int, seed: int, quiet: bool
 ) -> Comparison:
     """:func:`fsapio.compare` in chunks of runs, with a progress bar; same numbers."""
-    if spec in _NOMINAL:
-        nominal: Scenario = Scenario.named(spec, seed=seed, **_NOMINAL[spec])
+    if spec in NOMINAL_OPTIONS:
+        nominal: Scenario = Scenario.named(spec, seed=seed, **NOMINAL_OPTIONS[spec])
         target: Scenario | str = spec
     else:
         scenario, built_in = resolve_scenario(spec, seed)

@@ -21,6 +21,11 @@ import threading
 from collections.abc import Sequence
 from typing import Any
 
+from fsapio.cli import main as fsapio_main
+from fsapio.sweeps.runner import sweep
+from fsapio.sweeps.store import SweepError
+from fsapio.sweeps.summary import write_summary
+
 
 def _add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("spec", nargs="?", metavar="SWEEP.toml", help="the sweep file")
@@ -86,10 +91,6 @@ def _terminate_as_interrupt() -> Any:
 def handler(args: argparse.Namespace) -> int:
     """Runs ``fsapio sweep`` for parsed ``args``; returns the exit status. A
     :class:`fsapio.ConfigError` propagates (the entry point prints it, exit 2)."""
-    from fsapio.sweeps.runner import sweep
-    from fsapio.sweeps.store import SweepError
-    from fsapio.sweeps.summary import write_summary
-
     if args.summary is not None:
         if args.spec is not None or args.scheduler is not None:
             return _fail("--summary DIR takes no sweep file and no --scheduler")
@@ -160,8 +161,6 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 def main(argv: Sequence[str] | None = None) -> int:
     """``fsapio sweep ARGS`` (``argv`` without the command name; default
     ``sys.argv[1:]``): the exit status, errors handled as by :func:`fsapio.cli.main`."""
-    from fsapio.cli import main as fsapio_main
-
     return fsapio_main(["sweep", *(sys.argv[1:] if argv is None else argv)])
 
 

@@ -1,24 +1,55 @@
-"""Validation of sweep files (:meth:`fsapio.SweepSpec.from_dict`): every problem is a
-:class:`fsapio.ConfigError` naming the file and the key."""
+"""Reading and validation of sweep files (:func:`fsapio.load_sweep`,
+:meth:`fsapio.SweepSpec.from_dict`): every problem is a :class:`fsapio.ConfigError`
+naming the file and the key. :func:`validate_sweep` returns the checked fields of a
+:class:`~fsapio.SweepSpec`, which builds itself from them."""
 
 from __future__ import annotations
 
 import itertools
 import json
 import math
+import sys
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
 from fsapio._config_error import ConfigError
 from fsapio.runs import CONTROLLER_NAMES
-from fsapio.scenario import PARAMETER_NAMES, SCENARIO_NAMES, Scenario
-from fsapio.sweeps.spec import SCENARIO_OPTIONS, SweepSpec, build_scenario, metric_names
+from fsapio.scenario import PARAMETER_NAMES, SCENARIO_NAMES, Scenario, load_scenario
+from fsapio.sweeps.options import SCENARIO_OPTIONS, build_scenario, metric_names
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover - Python 3.10
+    import tomli as tomllib
 
 _KEYS = ("scenario", "controllers", "seeds", "metrics", "plot", "frame", "description")
 _TABLES = ("fixed", "grid", "points")
 _FRAMES = ("point", "run")
 _DEFAULT_PLOT = ("conflicts", "min_separation", "arrival_time", "safety_score")
+
+
+def read_sweep_file(path: str | Path) -> tuple[dict[str, Any], str, Path]:
+    """A sweep file's parsed TOML, its label for errors and the directory relative
+    scenario paths are resolved against."""
+    path = Path(path)
+    label = str(path)
+    try:
+        with open(path, "rb") as handle:
+            data = tomllib.load(handle)
+    except FileNotFoundError:
+        raise ConfigError(label, None, "no such file") from None
+    except tomllib.TOMLDecodeError as err:
+        raise ConfigError(label, None, f"invalid TOML: {err}") from None
+    except UnicodeDecodeError as err:
+        raise ConfigError(label, None, f"not UTF-8 text: {err}") from None
+    return data, label, path.resolve().parent
+
+
+def validate_sweep(data: Mapping[str, Any], file: str, base_dir: Path) -> dict[str, Any]:
+    """The checked fields of the sweep described by ``data`` (the keyword arguments of
+    :class:`~fsapio.SweepSpec`); relative scenario paths resolved against ``base_dir``."""
+    return Validator(file, base_dir).fields(data)
 
 
 def _flatten(table: Mapping[str, Any], prefix: str = "") -> dict[str, Any]:
@@ -50,7 +81,7 @@ class Validator:
     def error(self, key: str | None, problem: str) -> ConfigError:
         return ConfigError(self.file, key, problem)
 
-    def spec(self, data: Mapping[str, Any]) -> SweepSpec:
+    def fields(self, data: Mapping[str, Any]) -> dict[str, Any]:
         if not isinstance(data, Mapping):
             raise self.error(None, "expected a table of keys")
         for key in data:
@@ -78,22 +109,22 @@ class Validator:
         description = data.get("description", "")
         if not isinstance(description, str):
             raise self.error("description", "expected a string")
-        spec = SweepSpec(
-            scenario=scenario,
-            controllers=controllers,
-            seeds=seeds,
-            fixed=fixed,
-            swept=swept,
-            points=points,
-            metrics=metrics,
-            plot=plot,
-            frame=frame,
-            description=description,
-            file=self.file,
-            scenario_data=scenario_data,
-        )
-        self.check_points(spec, "points" in data)
-        return spec
+        ref = ("builtin", scenario) if scenario_data is None else ("data", scenario_data)
+        self.check_points(ref, fixed, points, seeds[0], "points" in data)
+        return {
+            "scenario": scenario,
+            "controllers": controllers,
+            "seeds": seeds,
+            "fixed": fixed,
+            "swept": swept,
+            "points": points,
+            "metrics": metrics,
+            "plot": plot,
+            "frame": frame,
+            "description": description,
+            "file": self.file,
+            "scenario_data": scenario_data,
+        }
 
     # -------------------------------------------------------------------- scenario
     def scenario(self, value: object) -> tuple[str, dict[str, Any] | None]:
@@ -116,12 +147,6 @@ class Validator:
         resolved = path if path.is_absolute() else self.base_dir / path
         if not resolved.is_file():
             raise self.error("scenario", f"no such scenario file: {resolved}")
-        try:
-            from fsapio.scenario_file import load_scenario  # written separately (issue 6)
-        except ImportError:
-            raise self.error(
-                "scenario", "scenario files need fsapio.scenario_file, missing from this build"
-            ) from None
         return value, load_scenario(resolved).to_dict()
 
     # ------------------------------------------------------------------ simple keys
@@ -326,12 +351,20 @@ class Validator:
             points.append(point)
         return names, tuple(points)
 
-    def check_points(self, spec: SweepSpec, listed: bool) -> None:
-        """Builds every point's scenario once: catches combinations that are invalid
-        together (``safety.theta1`` above ``safety.theta2``, ...)."""
-        for p, point in enumerate(spec.points):
+    def check_points(
+        self,
+        ref: tuple[str, Any],
+        fixed: Mapping[str, Any],
+        points: tuple[dict[str, Any], ...],
+        seed: int,
+        listed: bool,
+    ) -> None:
+        """Builds every point's scenario once (``ref`` as :meth:`SweepSpec.scenario_ref`):
+        catches combinations that are invalid together (``safety.theta1`` above
+        ``safety.theta2``, ...)."""
+        for p, point in enumerate(points):
             try:
-                build_scenario(spec.scenario_ref(), {**spec.fixed, **point}, spec.seeds[0])
+                build_scenario(ref, {**fixed, **point}, seed)
             except (ValueError, TypeError) as err:
                 if listed:
                     raise self.error(f"points[{p}]", str(err)) from None

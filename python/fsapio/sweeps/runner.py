@@ -36,10 +36,13 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from fsapio import runs
 from fsapio._fsapio import __version__
 from fsapio.safety import SafetyModel
-from fsapio.sweeps.spec import SweepSpec, build_scenario, load_sweep
+from fsapio.sweeps.options import build_scenario
+from fsapio.sweeps.spec import SweepSpec, load_sweep
 from fsapio.sweeps.store import ResultStore, SweepError, load_results, write_failures, write_rows
+from fsapio.sweeps.summary import write_summary
 
 __all__ = ["SweepError", "SweepResult", "load_results", "sweep"]
 
@@ -57,8 +60,6 @@ def _point_frame(
 ) -> SafetyModel:
     """The frozen frame of a grid point: fitted on a plain-APF run of its nominal
     geometry (as :func:`fsapio.compare` does), cached per process (256 points)."""
-    from fsapio.runs import calibrated_frame
-
     key = json.dumps([identity, values, seed], sort_keys=True)
     with _frames_lock:
         if key in _frames:
@@ -69,7 +70,7 @@ def _point_frame(
         with _frames_lock:
             if key in _frames:
                 return _frames[key]
-        model = calibrated_frame(build_scenario(ref, values, seed, nominal=True))
+        model = runs.calibrated_frame(build_scenario(ref, values, seed, nominal=True))
         with _frames_lock:
             _frames[key] = model
             _frame_locks.pop(key, None)
@@ -82,8 +83,6 @@ def execute_run(ref: tuple[str, Any], task: Mapping[str, Any]) -> dict[str, Any]
     """Flies one run (``task``: a row's identity, the values, the kept metrics, the
     frame mode) and returns its row; a run that raises returns ``{"error": ...}``
     instead. This is the function a Dask worker executes."""
-    from fsapio.runs import simulate
-
     identity = {k: task[k] for k in ("run_id", "point", "controller", "seed")}
     try:
         scenario = build_scenario(ref, task["values"], task["seed"])
@@ -93,7 +92,7 @@ def execute_run(ref: tuple[str, Any], task: Mapping[str, Any]) -> dict[str, Any]
             else None
         )
         start = time.perf_counter()
-        result = simulate(scenario, task["controller"], task["seed"], _NOT_RECORDED, model)
+        result = runs.simulate(scenario, task["controller"], task["seed"], _NOT_RECORDED, model)
         wall_time = time.perf_counter() - start
         metrics = {name: float(result.metrics[name]) for name in task["metrics"]}
     except Exception as err:
@@ -378,8 +377,6 @@ def sweep(
             owned.close()
     written = []
     if summary:
-        from fsapio.sweeps.summary import write_summary
-
         written = write_summary(out)
     return SweepResult(
         out=out,

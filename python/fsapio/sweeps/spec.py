@@ -22,80 +22,25 @@ one simulation and keeps its metrics. The file (``docs/sweeps.md``)::
 
 Names are dotted: a scenario parameter (:data:`fsapio.PARAMETER_NAMES`, applied with
 :meth:`Scenario.with_parameters`) or a construction option of a built-in scenario
-(:data:`SCENARIO_OPTIONS`). Every problem is a :class:`fsapio.ConfigError` naming the
-file and the key, e.g. ``sweep.toml: grid.apf.k_x: unknown parameter (known: ...)``.
+(:data:`~fsapio.sweeps.options.SCENARIO_OPTIONS`). Every problem is a
+:class:`fsapio.ConfigError` naming the file and the key, e.g.
+``sweep.toml: grid.apf.k_x: unknown parameter (known: ...)``.
 """
 
 from __future__ import annotations
 
 import hashlib
 import json
-import sys
-from collections.abc import Mapping, Sequence
+from collections.abc import Mapping
 from dataclasses import dataclass, field
-from functools import cached_property, lru_cache
+from functools import cached_property
 from pathlib import Path
 from typing import Any
 
-from fsapio._config_error import ConfigError
-from fsapio.scenario import PARAMETER_NAMES, Scenario
-
-if sys.version_info >= (3, 11):
-    import tomllib
-else:  # pragma: no cover - Python 3.10
-    import tomli as tomllib
+from fsapio.sweeps.load import read_sweep_file, validate_sweep
 
 #: Version of the normalised spec (``sweep.json``) and of the run ids derived from it.
 SPEC_FORMAT = "fsapio.sweep/1"
-
-
-@dataclass(frozen=True)
-class _Option:
-    keyword: str | None  # the constructor's keyword; None for a derived option
-    kind: type  # int or float
-    scenarios: tuple[str, ...]
-    minimum: float  # smallest allowed value (inclusive unless strict)
-    strict: bool
-    doc: str
-
-
-#: Construction options of the built-in scenarios, by dotted name: they change the
-#: geometry (so they are given to :meth:`Scenario.named`), not a parameter.
-SCENARIO_OPTIONS: dict[str, _Option] = {
-    "swarm.n": _Option(
-        "n", int, ("antipodal", "crossing", "forest", "corridor"), 1, False, "number of drones"
-    ),
-    "swarm.radius": _Option("radius", float, ("antipodal",), 0, True, "circle radius, m"),
-    "swarm.noise": _Option("noise", float, ("antipodal",), 0, False, "start jitter scale"),
-    "world.perturbation": _Option(
-        "perturbation",
-        float,
-        ("paper", "crossing", "corridor"),
-        0,
-        False,
-        "scale of the Monte-Carlo geometry shifts (0: nominal)",
-    ),
-    "world.gap": _Option("gap", float, ("corridor",), 0, True, "corridor width, m"),
-    "world.n_obstacles": _Option("n_obstacles", int, ("forest",), 0, False, "cylinders"),
-    "world.obstacle_density": _Option(
-        None, float, ("forest",), 0, False, "cylinders per km² of the obstacle field"
-    ),
-}
-
-
-def forest_area_km2(n: int) -> float:
-    """Area of the forest scenario's obstacle field for ``n`` drones, km²: cylinders
-    are drawn in x ∈ [300, 1700] m, |y| ≤ 20 n + 200 m (``scenario.rs``)."""
-    return 1.4 * 2.0 * (20.0 * n + 200.0) / 1000.0
-
-
-@lru_cache(maxsize=1)
-def metric_names() -> tuple[str, ...]:
-    """Every metric a run reports (the keys of ``SimResult.metrics``), sorted."""
-    from fsapio.runs import simulate
-
-    probe = Scenario.antipodal(2, 10.0).with_parameters({"sim.duration": 0.2})
-    return tuple(sorted(simulate(probe, "apf", record_every=10**6).metrics))
 
 
 @dataclass(frozen=True)
@@ -144,9 +89,7 @@ class SweepSpec:
     ) -> SweepSpec:
         """Validates the content of a sweep file (as parsed TOML, or the same shape in
         Python); relative scenario paths are resolved against ``base_dir``."""
-        from fsapio.sweeps.load import Validator
-
-        return Validator(str(file), base_dir or Path.cwd()).spec(data)
+        return cls(**validate_sweep(data, str(file), base_dir or Path.cwd()))
 
     # ------------------------------------------------------------------- expansion
     @property
@@ -250,50 +193,5 @@ def _digest(data: Any) -> str:
 
 def load_sweep(path: str | Path) -> SweepSpec:
     """Reads and validates a sweep file (TOML)."""
-    path = Path(path)
-    label = str(path)
-    try:
-        with open(path, "rb") as handle:
-            data = tomllib.load(handle)
-    except FileNotFoundError:
-        raise ConfigError(label, None, "no such file") from None
-    except tomllib.TOMLDecodeError as err:
-        raise ConfigError(label, None, f"invalid TOML: {err}") from None
-    except UnicodeDecodeError as err:
-        raise ConfigError(label, None, f"not UTF-8 text: {err}") from None
-    return SweepSpec.from_dict(data, label, path.resolve().parent)
-
-
-# ------------------------------------------------------------------------ scenarios
-def build_scenario(
-    ref: tuple[str, Any], values: Mapping[str, Any], seed: int, nominal: bool = False
-) -> Scenario:
-    """The scenario of one run: a built-in one built with ``seed`` and the values'
-    construction options (``nominal``: perturbations off, as :func:`fsapio.compare`
-    fits its frame), or the scenario file's; then the values' parameters applied."""
-    from fsapio.comparison import _NOMINAL
-
-    kind, what = ref
-    parameters = {k: v for k, v in values.items() if k in PARAMETER_NAMES}
-    if kind == "builtin":
-        options: dict[str, Any] = {}
-        for name, value in values.items():
-            option = SCENARIO_OPTIONS.get(name)
-            if option is None:
-                continue
-            if option.keyword is None:  # world.obstacle_density
-                n = int(values.get("swarm.n", 10))
-                options["n_obstacles"] = round(value * forest_area_km2(n))
-            else:
-                options[option.keyword] = value
-        if nominal:
-            options.update(_NOMINAL.get(what, {}))
-        scenario = Scenario.named(what, seed=seed, **options)
-    else:
-        scenario = Scenario.from_dict(what)
-    return scenario.with_parameters(parameters) if parameters else scenario
-
-
-def describe_options() -> list[tuple[str, str, Sequence[str]]]:
-    """(dotted name, meaning, scenarios) of every construction option, for the docs."""
-    return [(name, o.doc, o.scenarios) for name, o in SCENARIO_OPTIONS.items()]
+    data, label, base_dir = read_sweep_file(path)
+    return SweepSpec.from_dict(data, label, base_dir)
