@@ -46,11 +46,12 @@ test-python: build ## Python tests
 
 test: build test-rust test-python ## Build everything and run every Rust and Python test
 
-lint: $(STAMP) ## rustfmt, clippy (-D warnings), ruff
+lint: $(STAMP) ## rustfmt, clippy (-D warnings), ruff, mypy (python/fsapio, [tool.mypy] of pyproject.toml)
 	$(CARGO) fmt --all --check
 	$(CARGO) clippy --workspace --all-targets --locked -- -D warnings
 	$(VENV_ABS)/bin/ruff check python tests benchmarks examples
 	$(VENV_ABS)/bin/ruff format --check python tests benchmarks examples
+	$(VENV_ABS)/bin/mypy
 
 fmt: $(STAMP) ## Format Rust and Python sources in place
 	$(CARGO) fmt --all

@@ -56,8 +56,10 @@ def atomic_open(
     if mode not in ("w", "wb"):
         raise ValueError(f"mode must be 'w' or 'wb'; got {mode!r}")
     with atomic_path(path) as tmp:
-        kwargs = {"encoding": encoding, "newline": ""} if mode == "w" else {}
-        with open(tmp, mode, **kwargs) as handle:
+        text = mode == "w"
+        with open(
+            tmp, mode, encoding=encoding if text else None, newline="" if text else None
+        ) as handle:
             yield handle
             handle.flush()
             os.fsync(handle.fileno())

@@ -165,11 +165,12 @@ def read_flight_log(path: str | os.PathLike[str]) -> FlightLog:
                     source, f"line {line}, column {name!r}", f"not a number: {row[where[name]]!r}"
                 ) from None
         drone = row[where["id"]].strip()
-        if any(v is None for v in values) or not drone:
+        numbers = [v for v in values if v is not None]
+        if len(numbers) != len(values) or not drone:
             skipped += 1
             continue
-        key = (values[0], drone)
-        data = tuple(values[1:])
+        key = (numbers[0], drone)
+        data = tuple(numbers[1:])
         if key in records:
             first_line, first = records[key]
             if first != data:

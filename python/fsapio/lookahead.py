@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import TypedDict
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -132,13 +133,26 @@ def optimise_direction(
     )
 
 
+class _Keywords(TypedDict):
+    """The keyword arguments both native calls take."""
+
+    perception_radius: float
+    tau: float
+    k_r: float
+    d0: float
+    horizon: float
+    v_max: float
+    a_max: float
+    obstacles: list[tuple[float, float, float, float]]
+
+
 def _common(
     positions: ArrayLike,
     velocities: ArrayLike,
     index: object,
     acceleration: ArrayLike,
     safety_model: object,
-) -> tuple[NDArray[np.float64], NDArray[np.float64], int, NDArray[np.float64], object]:
+) -> tuple[NDArray[np.float64], NDArray[np.float64], int, NDArray[np.float64], _fsapio.SafetyModel]:
     if not isinstance(safety_model, SafetyModel):
         raise TypeError(
             f"safety_model must be a fsapio.SafetyModel; got {type(safety_model).__name__}"
@@ -164,7 +178,7 @@ def _keywords(
     v_max: float,
     a_max: float,
     obstacles: Sequence[Cylinder],
-) -> dict[str, object]:
+) -> _Keywords:
     return {
         "perception_radius": as_float(perception_radius, "perception_radius"),
         "tau": as_float(tau, "tau"),

@@ -6,6 +6,7 @@ import json
 import os
 from collections.abc import Iterable
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -45,7 +46,7 @@ class SimResult:
 
     def __init__(
         self,
-        arrays: dict[str, NDArray[np.generic]],
+        arrays: dict[str, NDArray[Any]],
         metrics: dict[str, float],
         safety_model: SafetyModel,
         scenario: Scenario,
@@ -97,6 +98,18 @@ class SimResult:
         )
 
 
+def recorded(result: SimResult, name: str) -> NDArray[Any]:
+    """The per-drone array ``name`` (one of :data:`RECORDED_ARRAYS`) of ``result``; a
+    ``ValueError`` naming it if the run left it out of its recording."""
+    array = getattr(result, name)
+    if array is None:
+        raise ValueError(
+            f"the run did not record {name} (recorded: {', '.join(result.record) or 'nothing'}); "
+            f"simulate it with record including {name!r}"
+        )
+    return array
+
+
 def load(path: str | os.PathLike[str]) -> SimResult:
     """Reads a run written by :meth:`SimResult.save`."""
     with np.load(path, allow_pickle=False) as data:
@@ -143,7 +156,7 @@ def evaluate(
     if not isinstance(scenario, Scenario):
         raise TypeError(f"scenario must be a fsapio.Scenario; got {type(scenario).__name__}")
     model = calibrated_frame(scenario) if safety_model is None else safety_model
-    arrays, metrics = _fsapio.evaluate(
+    arrays, metrics = _fsapio.evaluate(  # type: ignore[attr-defined]
         scenario._native,
         model._native,
         as_float_array(times, "times"),

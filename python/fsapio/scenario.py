@@ -159,7 +159,7 @@ class Scenario:
             if velocities is None:
                 velocities = np.concatenate([f.initial_velocities() for f in formations])
         else:
-            if positions is None:
+            if positions is None or goals is None:  # goals: given, checked above
                 raise ValueError("positions are required with goals")
             p = as_float_array(positions, "positions")
             g = as_float_array(goals, "goals")
@@ -270,10 +270,10 @@ class Scenario:
         """A copy with the given parameters (dotted names) changed; validated."""
         return Scenario._wrap(self._native.with_parameters(_parameter_pairs(parameters)))
 
-    def parameters(self) -> dict[str, float | int | bool | None]:
+    def parameters(self) -> dict[str, Any]:
         """Every parameter by dotted name (``safety.max_neighbors``: an int or None;
         ``safety.per_snapshot``: a bool)."""
-        out: dict[str, float | int | bool | None] = dict(self._native.parameters())
+        out: dict[str, Any] = dict(self._native.parameters())
         cap = int(out["safety.max_neighbors"] or 0)
         out["safety.max_neighbors"] = cap if cap > 0 else None
         out["safety.per_snapshot"] = bool(out["safety.per_snapshot"])

@@ -44,7 +44,7 @@ from fsapio.cli._common import (
     write_json,
     write_text,
 )
-from fsapio.runs import CONTROLLER_NAMES, SimResult, simulate
+from fsapio.runs import CONTROLLER_NAMES, SimResult, recorded, simulate
 
 #: Zone codes as written in the CSV files.
 ZONE_NAMES: tuple[str, ...] = ("safe", "alert", "high-risk")
@@ -116,13 +116,13 @@ def write_trajectory_csv(result: SimResult, path: Path) -> Path:
     with atomic_open(path) as handle:
         writer = csv.writer(handle, lineterminator="\n")
         writer.writerow(["t", "id", "x", "y", "z", "vx", "vy", "vz", "score", "zone"])
-        ids = range(result.positions.shape[1])
+        ids = range(recorded(result, "positions").shape[1])
         for t, p, v, s, z in zip(
             result.times.tolist(),
-            result.positions.tolist(),
-            result.velocities.tolist(),
-            result.scores.tolist(),
-            result.zones.tolist(),
+            recorded(result, "positions").tolist(),
+            recorded(result, "velocities").tolist(),
+            recorded(result, "scores").tolist(),
+            recorded(result, "zones").tolist(),
             strict=True,
         ):
             writer.writerows(
@@ -179,7 +179,7 @@ def handle(args: argparse.Namespace) -> int:
 
 def print_summary(result: SimResult) -> None:
     """The short metrics table."""
-    n = result.scores.shape[1]
+    n = recorded(result, "scores").shape[1]
     print(
         f"{result.scenario.name} · {result.controller} · seed {result.seed} · "
         f"{n} drones · {format_value(float(result.times[-1]))} s"

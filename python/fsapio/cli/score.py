@@ -51,7 +51,7 @@ from fsapio.cli.run import ZONE_NAMES
 from fsapio.flight_log import FlightLog, read_flight_log
 from fsapio.indicators import INDICATOR_NAMES, OBSTACLE_INDICATOR_NAMES
 from fsapio.obstacles import Cylinder
-from fsapio.runs import SimResult, evaluate
+from fsapio.runs import SimResult, evaluate, recorded
 from fsapio.safety import SafetyModel
 from fsapio.scenario import Scenario
 
@@ -183,7 +183,7 @@ def score_log(
         first = evaluate(scenario, log.times[rows], positions, velocities, placeholder)
         parts.append((rows, columns, scenario, positions, velocities, first))
     if model is None:
-        pooled = np.concatenate([p[-1].indicators.reshape(-1, m) for p in parts])
+        pooled = np.concatenate([recorded(p[-1], "indicators").reshape(-1, m) for p in parts])
         model = SafetyModel.fit(pooled, parameters.get("safety.variance_threshold", 0.9))
         parts = [(*p[:5], evaluate(p[2], log.times[p[0]], p[3], p[4], model)) for p in parts]
     if len(parts) == 1 and log.complete:
@@ -218,7 +218,7 @@ def write_scores_csv(log: FlightLog, result: SimResult, path: Path) -> Path:
     """``t,id,score,zone`` + the indicators (8, or 10 with obstacles), one row per drone
     present per timestamp."""
     names = list(INDICATOR_NAMES)
-    if result.indicators.shape[2] > len(names):
+    if recorded(result, "indicators").shape[2] > len(names):
         names += OBSTACLE_INDICATOR_NAMES
     with atomic_open(path) as handle:
         writer = csv.writer(handle, lineterminator="\n")
@@ -229,9 +229,9 @@ def write_scores_csv(log: FlightLog, result: SimResult, path: Path) -> Path:
                     [
                         time,
                         log.ids[i],
-                        float(result.scores[k, i]),
-                        ZONE_NAMES[int(result.zones[k, i])],
-                        *result.indicators[k, i].tolist(),
+                        float(recorded(result, "scores")[k, i]),
+                        ZONE_NAMES[int(recorded(result, "zones")[k, i])],
+                        *recorded(result, "indicators")[k, i].tolist(),
                     ]
                 )
     return path
@@ -281,7 +281,7 @@ def handle(args: argparse.Namespace) -> int:
         written += plots_module().save_score_figures(result, out, fmt=args.format)
     if not args.quiet:
         scored = int(log.present.sum())
-        zones = result.zones[log.present]
+        zones = recorded(result, "zones")[log.present]
         shares = ", ".join(
             f"{name} {np.mean(zones == code):.1%}" for code, name in enumerate(ZONE_NAMES)
         )

@@ -24,7 +24,7 @@ from fsapio.figures._common import (
     drawn_steps,
     title,
 )
-from fsapio.runs import SimResult
+from fsapio.runs import SimResult, recorded
 
 #: Suffixes :func:`animate` writes: GIF (pillow) and MP4 (needs ffmpeg on PATH).
 ANIMATION_SUFFIXES = (".gif", ".mp4")
@@ -41,7 +41,7 @@ def _check_positive(value: object, name: str, integer: bool) -> float:
         raise TypeError(f"{name} must be {kind}; got {type(value).__name__}")
     if not (np.isfinite(value) and value > 0):
         raise ValueError(f"{name} must be > 0; got {value!r}")
-    return value
+    return float(value)
 
 
 def _write_gif(path: Path, frames: Iterable[np.ndarray], fps: float) -> None:
@@ -98,6 +98,7 @@ def _write_mp4(path: Path, frames: Iterable[np.ndarray], fps: float) -> None:
                     str(path),
                 ]
                 process = subprocess.Popen(command, stdin=subprocess.PIPE, stderr=subprocess.PIPE)
+            assert process.stdin is not None  # Popen(stdin=PIPE)
             process.stdin.write(np.ascontiguousarray(frame).tobytes())
     finally:
         if process is not None:
@@ -107,7 +108,7 @@ def _write_mp4(path: Path, frames: Iterable[np.ndarray], fps: float) -> None:
 
 
 def _extent(result: SimResult) -> tuple[np.ndarray, np.ndarray]:
-    points = [result.positions[..., :2].reshape(-1, 2), result.scenario.goals[:, :2]]
+    points = [recorded(result, "positions")[..., :2].reshape(-1, 2), result.scenario.goals[:, :2]]
     points += [
         np.array(
             [
@@ -148,8 +149,11 @@ def animate(
     if suffix == ".mp4" and shutil.which("ffmpeg") is None:
         raise ValueError(f"{path.name}: writing .mp4 needs ffmpeg on PATH; write a .gif instead")
 
-    every = drawn_drones(result.positions.shape[1], MAX_ANIMATED_DRONES)
-    positions, zones = result.positions[:, every], np.asarray(result.zones)[:, every]
+    every = drawn_drones(recorded(result, "positions").shape[1], MAX_ANIMATED_DRONES)
+    positions, zones = (
+        recorded(result, "positions")[:, every],
+        np.asarray(recorded(result, "zones"))[:, every],
+    )
     times, n = result.times, len(every)
     low, high = _extent(result)
     span = high - low
@@ -161,12 +165,20 @@ def animate(
     ax.add_collection(LineCollection(faint, colors="0.75", linewidths=0.6, zorder=2))
     goals = result.scenario.goals[every]
     ax.scatter(
-        *goals[:, :2].T, s=40, marker="*", color="gold", edgecolor="black", linewidth=0.4, zorder=3
+        goals[:, 0],
+        goals[:, 1],
+        s=40,
+        marker="*",
+        color="gold",
+        edgecolor="black",
+        linewidth=0.4,
+        zorder=3,
     )
     size = 40.0 if n <= 50 else max(2.0, 40.0 * np.sqrt(50.0 / n))
     palette = np.array(ZONE_COLORS)
     dots = ax.scatter(
-        *positions[0, :, :2].T,
+        positions[0, :, 0],
+        positions[0, :, 1],
         s=size,
         c=palette[zones[0]],
         edgecolor="black",
@@ -198,7 +210,7 @@ def animate(
     ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize="small")
     heading = ax.set_title("")
     frames = drawn_steps(len(times), max_frames)
-    total = result.positions.shape[1]
+    total = recorded(result, "positions").shape[1]
     note = "" if n == total else f" ({n} of {total} drones)"
 
     def show(step: int) -> None:

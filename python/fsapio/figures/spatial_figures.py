@@ -3,6 +3,8 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.collections import LineCollection
@@ -22,7 +24,7 @@ from fsapio.figures._common import (
     title,
 )
 from fsapio.figures.proximity import find_conflicts_and_collisions
-from fsapio.runs import SimResult
+from fsapio.runs import SimResult, recorded
 
 # Up to this many conflict (or collision) markers are drawn full size.
 _FEW_EVENTS = 100
@@ -37,7 +39,7 @@ def plot_top_view(result: SimResult, ax: Axes | None = None) -> Axes:
     (:func:`fsapio.figures.proximity.find_conflicts`)."""
     result = check_result(result)
     ax = axes_for(ax, figsize=top_view_size(result))
-    positions = result.positions
+    positions = recorded(result, "positions")
     drones, steps = drawn_drones(positions.shape[1]), drawn_steps(len(positions))
     draw_cylinders(ax, result.scenario.obstacles, label="cylinder (to scale)")
     segments = np.swapaxes(positions[np.ix_(steps, drones)][..., :2], 0, 1)
@@ -50,7 +52,8 @@ def plot_top_view(result: SimResult, ax: Axes | None = None) -> Axes:
     )
     ax.add_collection(lines)
     ax.scatter(
-        *positions[0, drones, :2].T,
+        positions[0, drones, 0],
+        positions[0, drones, 1],
         s=22,
         marker="o",
         facecolor="white",
@@ -60,7 +63,8 @@ def plot_top_view(result: SimResult, ax: Axes | None = None) -> Axes:
     )
     goals = result.scenario.goals[drones]
     ax.scatter(
-        *goals[:, :2].T,
+        goals[:, 0],
+        goals[:, 1],
         s=70,
         marker="*",
         color="gold",
@@ -76,7 +80,8 @@ def plot_top_view(result: SimResult, ax: Axes | None = None) -> Axes:
     ):
         crowd = len(events) > _FEW_EVENTS  # many markers: smaller, no edges
         ax.scatter(
-            *events.position[:, :2].T,
+            events.position[:, 0],
+            events.position[:, 1],
             s=size * np.sqrt(_FEW_EVENTS / len(events)) if crowd else size,
             marker="X",
             color=color,
@@ -97,13 +102,13 @@ def plot_top_view(result: SimResult, ax: Axes | None = None) -> Axes:
 
 def top_view_size(result: SimResult) -> tuple[float, float]:
     """Figure size (in) for the top view: 10 in wide, height following the extent."""
-    xy = result.positions[..., :2].reshape(-1, 2)
+    xy = recorded(result, "positions")[..., :2].reshape(-1, 2)
     span = np.ptp(xy, axis=0) if len(xy) else np.ones(2)
     ratio = (span[1] + 1.0) / (span[0] + 1.0)
     return 10.0, float(np.clip(8.5 * ratio + 1.6, 3.6, 9.0))
 
 
-def _cylinder_surface(ax: Axes, cyl, first: bool) -> None:
+def _cylinder_surface(ax: Any, cyl, first: bool) -> None:
     angle = np.linspace(0, 2 * np.pi, 25)
     height = np.array([0.0, cyl.height])
     a, h = np.meshgrid(angle, height)
@@ -122,18 +127,19 @@ def plot_3d(result: SimResult, ax: Axes | None = None) -> Axes:
     from mpl_toolkits.mplot3d.art3d import Line3DCollection
 
     result = check_result(result)
-    ax = axes_for(ax, projection="3d", figsize=VIEW_3D_FIGSIZE)
-    positions = result.positions
+    # An Axes3D; typed Any since mpl_toolkits carries no type information.
+    ax3d: Any = axes_for(ax, projection="3d", figsize=VIEW_3D_FIGSIZE)
+    positions = recorded(result, "positions")
     drones, steps = drawn_drones(positions.shape[1]), drawn_steps(len(positions))
     for k, cyl in enumerate(result.scenario.obstacles):
-        _cylinder_surface(ax, cyl, k == 0)
+        _cylinder_surface(ax3d, cyl, k == 0)
     segments = np.swapaxes(positions[np.ix_(steps, drones)], 0, 1)
-    ax.add_collection3d(
+    ax3d.add_collection3d(
         Line3DCollection(
             segments, colors=drone_colors(len(drones)), linewidths=1.0, label="trajectories"
         )
     )
-    ax.scatter(
+    ax3d.scatter(
         *positions[0, drones].T,
         s=14,
         facecolor="white",
@@ -141,7 +147,7 @@ def plot_3d(result: SimResult, ax: Axes | None = None) -> Axes:
         depthshade=False,
         label="start",
     )
-    ax.scatter(
+    ax3d.scatter(
         *result.scenario.goals[drones].T,
         s=50,
         marker="*",
@@ -171,16 +177,16 @@ def plot_3d(result: SimResult, ax: Axes | None = None) -> Axes:
     centre = 0.5 * (low + high)
     span[1] = max(span[1], 0.4 * span[0])
     span[0] = max(span[0], 0.4 * span[1])
-    ax.set_xlim(centre[0] - span[0] / 2, centre[0] + span[0] / 2)
-    ax.set_ylim(centre[1] - span[1] / 2, centre[1] + span[1] / 2)
-    ax.set_zlim(low[2], low[2] + span[2])
+    ax3d.set_xlim(centre[0] - span[0] / 2, centre[0] + span[0] / 2)
+    ax3d.set_ylim(centre[1] - span[1] / 2, centre[1] + span[1] / 2)
+    ax3d.set_zlim(low[2], low[2] + span[2])
     stretch = max(1.0, 0.3 * max(span[0], span[1]) / span[2])
-    ax.set_box_aspect((span[0], span[1], span[2] * stretch))
-    for axis in (ax.xaxis, ax.yaxis, ax.zaxis):
+    ax3d.set_box_aspect((span[0], span[1], span[2] * stretch))
+    for axis in (ax3d.xaxis, ax3d.yaxis, ax3d.zaxis):
         axis.set_major_locator(MaxNLocator(5))
-    ax.set_xlabel("x (m)")
-    ax.set_ylabel("y (m)")
-    ax.set_zlabel("z (m)" if stretch == 1.0 else f"z (m, ×{stretch:.2g} vertical)")
-    ax.set_title(title(result, "3-D view") + subset_note(positions.shape[1]))
-    ax.legend(loc="upper left", fontsize="small")
-    return ax
+    ax3d.set_xlabel("x (m)")
+    ax3d.set_ylabel("y (m)")
+    ax3d.set_zlabel("z (m)" if stretch == 1.0 else f"z (m, ×{stretch:.2g} vertical)")
+    ax3d.set_title(title(result, "3-D view") + subset_note(positions.shape[1]))
+    ax3d.legend(loc="upper left", fontsize="small")
+    return ax3d

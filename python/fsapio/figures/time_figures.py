@@ -25,7 +25,7 @@ from fsapio.figures._common import (
     title,
 )
 from fsapio.figures.proximity import min_clearance_per_step, min_separation_per_step
-from fsapio.runs import SimResult
+from fsapio.runs import SimResult, recorded
 
 
 # ---------------------------------------------------------------- safety over time
@@ -49,7 +49,7 @@ def plot_scores(result: SimResult, ax: Axes | None = None) -> Axes:
         ax.axhspan(
             low, high, color=color, alpha=0.13, linewidth=0, label=f"{label} zone {rule}".rstrip()
         )
-    times, scores = result.times, result.scores
+    times, scores = result.times, recorded(result, "scores")
     steps = drawn_steps(len(times))
     n = scores.shape[1]
     if n <= 10:
@@ -66,7 +66,7 @@ def plot_scores(result: SimResult, ax: Axes | None = None) -> Axes:
         )
         ax.add_collection(
             LineCollection(
-                segments,
+                list(segments),
                 colors="0.45",
                 linewidths=0.4,
                 alpha=0.35,
@@ -113,7 +113,7 @@ def plot_zone_timeline(result: SimResult, ax: Axes | None = None) -> Axes:
     visible."""
     result = check_result(result)
     ax = axes_for(ax)
-    zones = np.asarray(result.zones, dtype=np.int8)
+    zones = np.asarray(recorded(result, "zones"), dtype=np.int8)
     times = result.times
     raster = _block_max(_block_max(zones, 0, MAX_DRAWN_STEPS), 1, 1000).T
     n = zones.shape[1]
@@ -157,7 +157,7 @@ def plot_separation(result: SimResult, ax: Axes | None = None) -> Axes:
     body = threshold(result, "metrics.body_radius")
     conflict = threshold(result, "metrics.conflict_distance")
     obstacle_conflict = threshold(result, "metrics.obstacle_conflict_distance")
-    positions, times = result.positions, result.times
+    positions, times = recorded(result, "positions"), result.times
     steps = np.arange(len(times))
     if positions.shape[0] * positions.shape[1] > 20_000_000:  # a big swarm: sample steps
         steps = drawn_steps(len(times))

@@ -8,10 +8,11 @@ from __future__ import annotations
 import itertools
 import json
 import math
+import os
 import sys
 from collections.abc import Mapping
 from pathlib import Path
-from typing import Any
+from typing import Any, TypeGuard
 
 from fsapio._config_error import ConfigError
 from fsapio.runs import CONTROLLER_NAMES
@@ -29,7 +30,7 @@ _FRAMES = ("point", "run")
 _DEFAULT_PLOT = ("conflicts", "min_separation", "arrival_time", "safety_score")
 
 
-def read_sweep_file(path: str | Path) -> tuple[dict[str, Any], str, Path]:
+def read_sweep_file(path: str | os.PathLike[str]) -> tuple[dict[str, Any], str, Path]:
     """A sweep file's parsed TOML, its label for errors and the directory relative
     scenario paths are resolved against."""
     path = Path(path)
@@ -64,7 +65,7 @@ def _flatten(table: Mapping[str, Any], prefix: str = "") -> dict[str, Any]:
     return flat
 
 
-def _is_number(value: object) -> bool:
+def _is_number(value: object) -> TypeGuard[int | float]:
     return isinstance(value, (int, float)) and not isinstance(value, bool)
 
 
@@ -270,8 +271,10 @@ class Validator:
         if self._base is None:
             if self.scenario_data is not None:
                 self._base = Scenario.from_dict(self.scenario_data)
-            else:
+            elif self.name is not None:
                 self._base = Scenario.named(self.name)
+            else:  # pragma: no cover - fields() sets one of the two
+                raise AssertionError("a sweep has a built-in name or a scenario file")
         return self._base
 
     def fixed(self, table: object) -> dict[str, Any]:

@@ -31,6 +31,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import os
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from functools import cached_property
@@ -99,7 +100,7 @@ class SweepSpec:
 
     def runs(self) -> list[Run]:
         """Every run, in order: points, then controllers, then seeds."""
-        out = []
+        out: list[Run] = []
         for p, point in enumerate(self.points):
             values = {**self.fixed, **point}
             for controller in self.controllers:
@@ -191,7 +192,7 @@ def _digest(data: Any) -> str:
     return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 
-def load_sweep(path: str | Path) -> SweepSpec:
+def load_sweep(path: str | os.PathLike[str]) -> SweepSpec:
     """Reads and validates a sweep file (TOML)."""
     data, label, base_dir = read_sweep_file(path)
     return SweepSpec.from_dict(data, label, base_dir)
