@@ -2,7 +2,7 @@
 
 * The paper scenario (``fsapio.Scenario.paper()``, 8 drones × 4 000 steps), whole run:
   every controller of ``fsapio.CONTROLLER_NAMES`` (``orca`` only when the optional
-  ``pyrvo`` is installed) and the NumPy pipeline of ``tests/numpy_pipeline.py``, side by
+  ``pyrvo`` is installed) and the NumPy pipeline of ``tests/support/numpy_pipeline.py``, side by
   side. Every run gets the same frozen safety frame (fitted once by fsapio's calibration,
   a plain-APF run; the NumPy pipeline cannot calibrate and is handed the frame), so the
   timed work is the same pipeline; the column "incl. calibration" adds fsapio's
@@ -12,7 +12,7 @@
   ``--steps`` steps (default 20) from the start, frame fitted on the start rows; fsapio's
   ``fsa-apf`` vs the NumPy pipeline, whose drone–drone repulsion runs in blocks of rows
   (``--chunk-rows``) and whose indicators are the dense NxN reference of
-  ``tests/reference.py`` (~130 bytes per pair, O(N³) clustering product).
+  ``tests/support/reference.py`` (~130 bytes per pair, O(N³) clustering product).
 
 What is not the same work: fsapio also computes the run's metrics at every step
 (``metrics.rs``: conflicts, clearances, SwarmLab's swarm metrics every 10 steps, among

@@ -1,7 +1,7 @@
 """fsapio vs NumPy: the safety indicators and the per-snapshot PCA score.
 
 Times ``fsapio.pca_score(fsapio.indicators(p, v).matrix())`` against the vectorised NumPy
-implementation of ``tests/reference.py`` (``vectorised_indicators`` +
+implementation of ``tests/support/reference.py`` (``vectorised_indicators`` +
 ``reference_pca_score``) on the same seeded swarms, checks once per N that both give the
 same indicator matrix and scores, and prints a table with the ratio numpy / fsapio.
 
