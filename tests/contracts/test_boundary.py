@@ -1,4 +1,4 @@
-"""The Python boundary never panics and never returns a silent NaN (issue 8).
+"""The Python boundary never panics and never returns a silent NaN.
 
 Hypothesis drives every public array function with arbitrary arrays — NaN, ±inf, 1e300,
 1e-300, empty, N = 1 and 2, coincident drones, zero velocities, huge perception radii —

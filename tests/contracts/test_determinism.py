@@ -1,4 +1,4 @@
-"""Same seed → bit-identical numbers, whatever the thread count or batch order (issue 8).
+"""Same seed → bit-identical numbers, whatever the thread count or batch order.
 
 The random-stream design these tests pin down is documented in ``docs/determinism.md``.
 Thread counts are changed in subprocesses, because rayon's global pool is sized once per

@@ -1,4 +1,4 @@
-"""Sweeps (issue 7): sweep files and their errors, local runs, resume, summaries, and
+"""Sweeps: sweep files and their errors, local runs, resume, summaries, and
 real Dask clusters — a LocalCluster with two worker processes, and a scheduler and
 workers started as separate processes on loopback, one of which is killed mid-sweep."""
 

@@ -1,4 +1,4 @@
-"""Files survive interruption (issue 8): written under a temporary name, then renamed.
+"""Files survive interruption: written under a temporary name, then renamed.
 
 A killed writer leaves the previous complete file (or none) under the final name, never
 a truncated one. A hard kill (SIGKILL) can leave the hidden temporary sibling

@@ -29,7 +29,7 @@ def test_orca_flies_a_planar_scenario_and_is_scored_like_the_others():
 
 
 def test_orca_deadlocks_on_the_exactly_symmetric_circle():
-    # The known ORCA behaviour (issue 4's orientation figure): 0 of 10 arrive.
+    # The known ORCA behaviour on this geometry: 0 of 10 arrive.
     r = fsapio.simulate(fsapio.Scenario.antipodal(n=10, radius=200.0), "orca", record_every=50)
     assert r.metrics["arrived_fraction"] == 0.0
     fsa = fsapio.simulate(fsapio.Scenario.antipodal(n=10, radius=200.0), "fsa-apf")
