@@ -80,7 +80,8 @@ def test_exports(paper10, tmp_path):
     data = json.loads(paper10.to_json())
     assert data["runs"] == 10 and data["seed"] == 3 and data["scenario"] == "paper"
     assert set(data["controllers"]) == set(CONTROLLERS)
-    assert set(data["controllers"]["apf"]["conflicts"]) == {"mean", "ci95"}
+    assert set(data["controllers"]["apf"]["conflicts"]) == {"mean", "low", "high"}
+    assert data["interval"] == "bca" and data["baseline"] is None
     path = paper10.to_csv(tmp_path / "table.csv")
     with open(path) as handle:
         rows = list(csv.DictReader(handle))

@@ -14,11 +14,11 @@ import sys
 import time
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 import fsapio
 from fsapio.cli.sweep import main
-from fsapio.comparison import t_critical
 from fsapio.sweep_spec import SweepSpec, load_sweep
 from fsapio.sweep_store import load_results, read_parts
 
@@ -375,7 +375,11 @@ def test_summary_is_rebuilt_from_the_results_alone(
     _, rows = load_results(out)
     values = [r["min_separation"] for r in rows if r["point"] == 1 and r["controller"] == "apf"]
     mean = sum(values) / 2
-    half = t_critical(1) * math.sqrt(sum((v - mean) ** 2 for v in values)) / math.sqrt(2)
+    from scipy.stats import bootstrap
+
+    reference = bootstrap(
+        (np.array(values),), np.mean, n_resamples=9999, rng=np.random.default_rng(0)
+    ).confidence_interval
     import csv
 
     with open(summary / "summary.csv", newline="") as handle:
@@ -387,7 +391,12 @@ def test_summary_is_rebuilt_from_the_results_alone(
     )  # fmt: skip
     assert record["apf.k_r"] == "20.0" and record["n"] == "2"
     assert float(record["mean"]) == pytest.approx(mean, rel=1e-12)
-    assert float(record["ci95"]) == pytest.approx(half, rel=1e-9)
+    assert record["interval"] == "bca"
+    bounds = (float(record["low"]), float(record["high"]))
+    if values[0] == values[1]:
+        assert all(math.isnan(b) for b in bounds)
+    else:
+        assert bounds == pytest.approx((reference.low, reference.high), rel=1e-9, nan_ok=True)
     markdown = (summary / "summary.md").read_text()
     assert "| apf.k_r | controller | n | conflicts |" in markdown
     assert main(["--summary", str(tmp_path / "nothing")]) == 2

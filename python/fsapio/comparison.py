@@ -6,7 +6,8 @@ flown as is, and only the controllers' random streams change with k). All runs a
 scored in one frozen safety frame, fitted on a plain-APF run of the nominal geometry
 (perturbation 0; for ``forest``, whose geometry *is* the seed, the first instance), so
 the safety columns of different controllers are comparable. The runs execute in
-parallel in Rust with the GIL released.
+parallel in Rust with the GIL released. The statistics (bootstrap CIs, paired tests
+against a baseline) are those of :mod:`fsapio.statistics`.
 """
 
 from __future__ import annotations
@@ -25,6 +26,15 @@ from fsapio import _fsapio
 from fsapio.safety import SafetyModel
 from fsapio.scenario import SCENARIO_NAMES, Scenario
 from fsapio.simulation import CONTROLLER_NAMES, calibrated_frame, simulate
+from fsapio.statistics import (
+    INTERVAL_METHODS,
+    Interval,
+    PairedTest,
+    format_p,
+    mean_interval,
+    nan_to_none,
+    paired,
+)
 
 #: The columns of :meth:`Comparison.to_markdown`: the paper's Table 3, then the rest.
 TABLE3_METRICS: tuple[tuple[str, str], ...] = (
@@ -50,131 +60,202 @@ _NOMINAL = {
 }
 
 
-def _betacf(a: float, b: float, x: float) -> float:
-    """Continued fraction of the regularised incomplete beta (Numerical Recipes §6.4)."""
-    tiny = 1e-300
-    c, d = 1.0, 1.0 - (a + b) * x / (a + 1.0)
-    d = 1.0 / (d if abs(d) > tiny else tiny)
-    h = d
-    for m in range(1, 300):
-        for numerator in (
-            m * (b - m) * x / ((a + 2 * m - 1) * (a + 2 * m)),
-            -(a + m) * (a + b + m) * x / ((a + 2 * m) * (a + 2 * m + 1)),
-        ):
-            d = 1.0 + numerator * d
-            d = 1.0 / (d if abs(d) > tiny else tiny)
-            c = 1.0 + numerator / c
-            c = c if abs(c) > tiny else tiny
-            h *= d * c
-        if abs(d * c - 1.0) < 1e-15:
-            break
-    return h
-
-
-def _student_t_cdf(t: float, df: float) -> float:
-    x = df / (df + t * t)
-    a, b = df / 2.0, 0.5
-    front = math.exp(
-        math.lgamma(a + b) - math.lgamma(a) - math.lgamma(b) + a * math.log(x) + b * math.log1p(-x)
-    )
-    tail = (
-        front * _betacf(a, b, x) / a
-        if x < (a + 1) / (a + b + 2)
-        else (1.0 - front * _betacf(b, a, 1.0 - x) / b)
-    )
-    return 1.0 - 0.5 * tail if t > 0 else 0.5 * tail
-
-
-def t_critical(df: int, confidence: float = 0.95) -> float:
-    """Two-sided Student-t critical value (bisection on the CDF); e.g. 2.093 for df 19."""
-    target = 0.5 + confidence / 2.0
-    low, high = 0.0, 1e3
-    for _ in range(200):
-        mid = 0.5 * (low + high)
-        low, high = (mid, high) if _student_t_cdf(mid, df) < target else (low, mid)
-    return 0.5 * (low + high)
-
-
 class Comparison:
-    """Per controller, the mean and the 95% confidence half-width (Student t,
-    ``t_{0.975, n−1} · s / √n``) of every metric over the runs; ``per_run`` keeps the
-    raw metrics of every run."""
+    """Per controller, the mean and confidence interval of every metric over the runs
+    (BCa bootstrap by default, ``interval="t"`` for Student t; see
+    :mod:`fsapio.statistics`), and, with a ``baseline`` controller, every other
+    controller paired against it on the shared seeds (mean difference with its CI,
+    Wilcoxon signed-rank p-value). ``per_run`` keeps the raw metrics of every run;
+    run k of every controller used seed ``seed + k``."""
 
     def __init__(
-        self, scenario: str, runs: int, seed: int, per_run: dict[str, list[dict[str, float]]]
+        self,
+        scenario: str,
+        runs: int,
+        seed: int,
+        per_run: dict[str, list[dict[str, float]]],
+        *,
+        interval: str = "bca",
+        baseline: str | None = None,
+        confidence: float = 0.95,
     ) -> None:
+        if interval not in INTERVAL_METHODS:
+            raise ValueError(
+                f"interval must be one of {', '.join(INTERVAL_METHODS)}; got {interval!r}"
+            )
+        if baseline is not None and baseline not in per_run:
+            raise ValueError(
+                f"baseline {baseline!r} is not one of the compared controllers {', '.join(per_run)}"
+            )
         self.scenario = scenario
         self.runs = runs
         self.seed = seed
         self.per_run = per_run
         self.controllers = tuple(per_run)
-        self.summary: dict[str, dict[str, dict[str, float]]] = {}
+        self.interval = interval
+        self.baseline = baseline
+        self.confidence = confidence
+        self.intervals: dict[str, dict[str, Interval]] = {}
+        self.paired: dict[str, dict[str, PairedTest]] = {}
         for controller, runs_metrics in per_run.items():
-            names = sorted(runs_metrics[0])
-            stats = {}
-            for name in names:
-                values = np.array([m[name] for m in runs_metrics], dtype=float)
-                n = len(values)
-                half = (t_critical(n - 1) * values.std(ddof=1) / math.sqrt(n)) if n > 1 else 0.0
-                stats[name] = {"mean": float(values.mean()), "ci95": float(half)}
-            self.summary[controller] = stats
+            self.intervals[controller] = {
+                name: mean_interval(self._values(controller, name), interval, confidence)
+                for name in sorted(runs_metrics[0])
+            }
+        if baseline is not None:
+            for controller in self.controllers:
+                if controller == baseline:
+                    continue
+                self.paired[controller] = {
+                    name: paired(
+                        self._values(controller, name),
+                        self._values(baseline, name),
+                        interval,
+                        confidence,
+                    )
+                    for name in self.intervals[controller]
+                }
+
+    def _values(self, controller: str, metric: str) -> np.ndarray:
+        return np.array([m[metric] for m in self.per_run[controller]], dtype=float)
+
+    @property
+    def summary(self) -> dict[str, dict[str, dict[str, float]]]:
+        """``{controller: {metric: {"mean", "low", "high"}}}`` (NaN bounds for a
+        degenerate sample)."""
+        return {
+            c: {m: {"mean": i.mean, "low": i.low, "high": i.high} for m, i in stats.items()}
+            for c, stats in self.intervals.items()
+        }
 
     def mean(self, controller: str, metric: str) -> float:
-        """The mean of ``metric`` over the runs of ``controller``."""
-        return self.summary[controller][metric]["mean"]
+        """The mean of ``metric`` over the runs of ``controller`` (the metric's units)."""
+        return self.intervals[controller][metric].mean
+
+    def interval_of(self, controller: str, metric: str) -> tuple[float, float]:
+        """The confidence interval ``(low, high)`` of the mean of ``metric`` for
+        ``controller`` (NaN, NaN for a degenerate sample)."""
+        found = self.intervals[controller][metric]
+        return found.low, found.high
 
     def ci95(self, controller: str, metric: str) -> float:
-        """The 95% confidence half-width of ``metric`` for ``controller``."""
-        return self.summary[controller][metric]["ci95"]
+        """The 95% Student-t half-width ``t_{0.975, n−1} · s / √n`` of ``metric`` for
+        ``controller`` whatever :attr:`interval` is (NaN for fewer than 2 runs or no
+        spread)."""
+        found = mean_interval(self._values(controller, metric), "t", 0.95)
+        return 0.5 * (found.high - found.low)
+
+    @property
+    def interval_label(self) -> str:
+        """E.g. ``95% CI, BCa bootstrap``: what the intervals are."""
+        names = {"bca": "BCa bootstrap", "percentile": "percentile bootstrap", "t": "Student t"}
+        return f"{round(100 * self.confidence)}% CI, {names[self.interval]}"
 
     def to_markdown(self) -> str:
         """A table shaped like the paper's Table 3 (then collisions, separation, arrival
-        and formation error): one row per controller, ``mean ± ci95`` cells."""
+        and formation error): one row per controller, ``mean [low, high]`` cells
+        (``n/a`` for a degenerate sample); with a baseline, a second table of the
+        paired differences against it and their Wilcoxon p-values."""
         header = "| Method | " + " | ".join(label for _, label in TABLE3_METRICS) + " |"
         rule = "|---|" + "---|" * len(TABLE3_METRICS)
         rows = [header, rule]
         for controller in self.controllers:
-            cells = [
-                f"{self.mean(controller, m):.4g} ± {self.ci95(controller, m):.2g}"
-                for m, _ in TABLE3_METRICS
-            ]
+            cells = [self.intervals[controller][m].format() for m, _ in TABLE3_METRICS]
             rows.append(f"| {controller} | " + " | ".join(cells) + " |")
-        return "\n".join(rows) + "\n"
+        text = "\n".join(rows) + "\n"
+        if self.baseline is not None and self.paired:
+            rows = [
+                "",
+                f"Paired against {self.baseline} on the {self.runs} shared seeds: mean "
+                f"difference (controller − {self.baseline}) [{self.interval_label}]; "
+                "p = two-sided Wilcoxon signed-rank.",
+                "",
+                header,
+                rule,
+            ]
+            for controller, tests in self.paired.items():
+                cells = [_paired_cell(tests[m]) for m, _ in TABLE3_METRICS]
+                rows.append(f"| {controller} | " + " | ".join(cells) + " |")
+            text += "\n".join(rows) + "\n"
+        return text
 
     def to_dict(self) -> dict[str, Any]:
-        """``{"controllers": {name: {metric: {"mean", "ci95"}}}, "runs", "seed", "scenario"}``."""
+        """``{"controllers": {name: {metric: {"mean", "low", "high"}}}, "interval",
+        "confidence", "baseline", "paired": {name: {metric: {"difference", "low",
+        "high", "p_value", "n"}}}, "runs", "seed", "scenario"}``; NaN is ``None``."""
         return {
-            "controllers": self.summary,
+            "controllers": {
+                c: {m: {k: nan_to_none(v) for k, v in s.items()} for m, s in stats.items()}
+                for c, stats in self.summary.items()
+            },
+            "interval": self.interval,
+            "confidence": self.confidence,
+            "baseline": self.baseline,
+            "paired": {
+                c: {
+                    m: {
+                        "difference": nan_to_none(t.difference),
+                        "low": nan_to_none(t.low),
+                        "high": nan_to_none(t.high),
+                        "p_value": nan_to_none(t.p_value),
+                        "n": t.n,
+                    }
+                    for m, t in tests.items()
+                }
+                for c, tests in self.paired.items()
+            },
             "runs": self.runs,
             "seed": self.seed,
             "scenario": self.scenario,
         }
 
     def to_json(self) -> str:
-        """:meth:`to_dict` as JSON."""
-        return json.dumps(self.to_dict(), indent=2, sort_keys=True)
+        """:meth:`to_dict` as JSON (strict: NaN written as ``null``)."""
+        return json.dumps(self.to_dict(), indent=2, sort_keys=True, allow_nan=False)
 
     def to_csv(self, path: str | os.PathLike[str]) -> Path:
-        """One row per controller and metric: controller, metric, mean, ci95, runs
-        (written to a temporary name and renamed)."""
+        """One row per controller and metric: controller, metric, mean, low, high,
+        interval, runs, then baseline, difference, difference_low, difference_high,
+        p_value (empty baseline and ``nan`` for the baseline itself or without one);
+        written to a temporary name and renamed."""
         path = Path(path)
         temporary = path.with_name(path.name + ".part")
         with open(temporary, "w", newline="") as handle:
             writer = csv.writer(handle)
-            writer.writerow(["controller", "metric", "mean", "ci95", "runs"])
-            for controller, stats in self.summary.items():
-                for metric, value in stats.items():
-                    writer.writerow(
-                        [controller, metric, repr(value["mean"]), repr(value["ci95"]), self.runs]
+            writer.writerow(
+                ["controller", "metric", "mean", "low", "high", "interval", "runs",
+                 "baseline", "difference", "difference_low", "difference_high", "p_value"]
+            )  # fmt: skip
+            for controller, stats in self.intervals.items():
+                for metric, found in stats.items():
+                    test = self.paired.get(controller, {}).get(metric)
+                    pair = (
+                        [test.difference, test.low, test.high, test.p_value]
+                        if test is not None
+                        else [math.nan] * 4
                     )
+                    writer.writerow(
+                        [controller, metric, repr(found.mean), repr(found.low),
+                         repr(found.high), self.interval, self.runs, self.baseline or "",
+                         *map(repr, pair)]
+                    )  # fmt: skip
         os.replace(temporary, path)
         return path
 
     def __repr__(self) -> str:
         return (
             f"Comparison(scenario={self.scenario!r}, controllers={self.controllers}, "
-            f"runs={self.runs}, seed={self.seed})"
+            f"runs={self.runs}, seed={self.seed}, interval={self.interval!r}, "
+            f"baseline={self.baseline!r})"
         )
+
+
+def _paired_cell(test: PairedTest) -> str:
+    if test.low != test.low or test.high != test.high:  # NaN: no spread in the differences
+        cell = f"{test.difference:+.3g} (n/a)"
+    else:
+        cell = f"{test.difference:+.3g} [{test.low:+.3g}, {test.high:+.3g}]"
+    return f"{cell}, p {format_p(test.p_value)}"
 
 
 def compare(
@@ -183,11 +264,17 @@ def compare(
     runs: int = 20,
     seed: int = 0,
     safety_model: SafetyModel | None = None,
+    *,
+    interval: str = "bca",
+    baseline: str | None = None,
     **scenario_options: Any,
 ) -> Comparison:
     """Runs every controller on the same ``runs`` Monte-Carlo instances (see the module
-    docs) and summarises every metric. ``scenario_options`` go to the built-in
-    scenario's constructor (e.g. ``compare("antipodal", n=20)``)."""
+    docs) and summarises every metric: means with ``interval`` CIs (``"bca"``,
+    ``"percentile"`` or ``"t"``, :mod:`fsapio.statistics`) and, with ``baseline`` (one
+    of ``controllers``, e.g. ``"apf"``), paired differences and Wilcoxon p-values
+    against it. ``scenario_options`` go to the built-in scenario's constructor (e.g.
+    ``compare("antipodal", n=20)``)."""
     if isinstance(controllers, str):
         controllers = (controllers,)
     for controller in controllers:
@@ -198,6 +285,12 @@ def compare(
             )
     if len(set(controllers)) != len(controllers) or not controllers:
         raise ValueError(f"controllers must be distinct and non-empty; got {tuple(controllers)}")
+    if interval not in INTERVAL_METHODS:
+        raise ValueError(f"interval must be one of {', '.join(INTERVAL_METHODS)}; got {interval!r}")
+    if baseline is not None and baseline not in controllers:
+        raise ValueError(
+            f"baseline {baseline!r} must be one of the controllers {', '.join(controllers)}"
+        )
     if isinstance(runs, bool) or not isinstance(runs, (int, np.integer)) or runs < 1:
         raise ValueError(f"runs must be a positive int; got {runs!r}")
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
@@ -243,4 +336,4 @@ def compare(
             for k, instance in enumerate(instances)
         ]
     per_run = {c: per_run[c] for c in controllers}
-    return Comparison(name, int(runs), int(seed), per_run)
+    return Comparison(name, int(runs), int(seed), per_run, interval=interval, baseline=baseline)

@@ -35,7 +35,7 @@ def plot_comparison(
     comparison: Comparison, metrics: Sequence[str] | None = None, figure: Figure | None = None
 ) -> Figure:
     """One small panel per metric (default: the Table 3 columns, :data:`TABLE3_METRICS`),
-    each with one bar per controller: the mean over the runs with its 95% confidence
+    each with one bar per controller: the mean over the runs with its confidence
     interval as an error bar (the numbers are in :meth:`Comparison.to_markdown`).
     Panels have their own scales (the metrics differ by orders of magnitude). Draws
     on ``figure`` when given, else a new pyplot figure."""
@@ -57,7 +57,16 @@ def plot_comparison(
     for k, name in enumerate(names):
         ax = figure.add_subplot(rows, columns, k + 1)
         means = [comparison.mean(c, name) for c in controllers]
-        errors = [comparison.ci95(c, name) for c in controllers]
+        bounds = [comparison.interval_of(c, name) for c in controllers]
+        # The interval (a bootstrap one is asymmetric) as error bars; none where the
+        # sample has no interval (fewer than 2 runs, or no spread).
+        errors = np.array(
+            [
+                [max(m - low, 0.0), max(high - m, 0.0)]
+                for m, (low, high) in zip(means, bounds, strict=True)
+            ]
+        ).T
+        errors = np.nan_to_num(errors)
         ax.bar(
             x,
             means,
@@ -68,7 +77,7 @@ def plot_comparison(
             linewidth=0.5,
             error_kw={"linewidth": 1},
         )
-        if not any(means) and not any(errors):
+        if not any(means) and not errors.any():
             ax.set_ylim(0.0, 1.0)
             ax.text(0.5, 0.5, "0 for every controller", transform=ax.transAxes,
                     ha="center", va="center", color="0.35")  # fmt: skip
@@ -80,6 +89,7 @@ def plot_comparison(
         ax.grid(True, axis="y", alpha=0.3)
         ax.margins(x=0.15)
     figure.suptitle(
-        f"{comparison.scenario}: mean ± 95% CI over {comparison.runs} runs (seed {comparison.seed})"
+        f"{comparison.scenario}: mean and {comparison.interval_label} over {comparison.runs} runs "
+        f"(seed {comparison.seed})"
     )
     return figure

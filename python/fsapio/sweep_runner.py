@@ -296,6 +296,8 @@ def sweep(
     flush_seconds: float = 10.0,
     retries: int = 2,
     connect_timeout: float = 5.0,
+    interval: str = "bca",
+    baseline: str | None = None,
 ) -> SweepResult:
     """Runs a sweep and streams its rows to ``out`` (see the module docs).
 
@@ -306,7 +308,9 @@ def sweep(
     ``format``: ``"parquet"`` or ``"csv"`` for new parts. Rerunning with the same
     ``out`` resumes; an ``out`` holding another sweep is a :class:`SweepError`, as is
     an unreachable scheduler (after ``connect_timeout`` s, before anything is
-    written). ``summary``: write ``out/summary`` at the end."""
+    written). ``summary``: write ``out/summary`` at the end, with ``interval`` CIs and,
+    given a ``baseline`` controller, paired tests against it
+    (:func:`fsapio.sweep_summary.write_summary`)."""
     from fsapio._progress import progress  # tqdm: imported when a sweep runs
 
     started = time.perf_counter()
@@ -380,7 +384,7 @@ def sweep(
     if summary:
         from fsapio.sweep_summary import write_summary
 
-        written = write_summary(out)
+        written = write_summary(out, interval, baseline)
     return SweepResult(
         out=out,
         rows=rows,

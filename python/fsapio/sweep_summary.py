@@ -1,9 +1,12 @@
 """A sweep's summary, rebuilt from its output directory alone: :func:`write_summary`.
 
-Per grid point and controller, every kept metric's mean and 95% confidence half-width
-over the seeds (Student t, ``t_{0.975, n−1} · s / √n``; NaN for a single seed), written
-to ``DIR/summary/summary.csv`` (long form: one row per point, controller and metric)
-and ``summary.md`` (one row per point and controller, ``mean ± ci95`` cells), and one
+Per grid point and controller, every kept metric's mean and 95% confidence interval
+over the seeds (BCa bootstrap by default, Student t with ``interval="t"``; no interval
+for a single seed or a sample without spread: :mod:`fsapio.statistics`), and, with a
+``baseline`` controller, every other controller paired with it seed by seed at the
+same point (mean difference with its CI, Wilcoxon signed-rank p-value). Written to
+``DIR/summary/summary.csv`` (long form: one row per point, controller and metric) and
+``summary.md`` (one row per point and controller, ``mean [low, high]`` cells), and one
 line plot per chosen metric (``plot`` in the sweep file) and swept name:
 ``summary/plots/METRIC-vs-NAME.png``, the mean against the swept value with its CI
 band, one line per controller, one panel per combination of the other swept names'
@@ -17,37 +20,34 @@ import csv
 import math
 import os
 from collections.abc import Mapping, Sequence
-from functools import cache
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from fsapio._atomic import atomic_open, atomic_path
-from fsapio.comparison import t_critical
+from fsapio.statistics import INTERVAL_METHODS, PairedTest, format_p, mean_interval, paired
 from fsapio.sweep_store import load_results
 
 
-@cache
-def _t(df: int) -> float:
-    return t_critical(df)
-
-
-def mean_ci95(values: Sequence[float]) -> tuple[float, float]:
-    """The mean and the 95% Student-t half-width (NaN for fewer than 2 values)."""
-    array = np.asarray(values, dtype=float)
-    n = len(array)
-    if n == 0:
-        return math.nan, math.nan
-    if n == 1:
-        return float(array[0]), math.nan
-    return float(array.mean()), float(_t(n - 1) * array.std(ddof=1) / math.sqrt(n))
-
-
-def summarize(meta: Mapping[str, Any], rows: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
+def summarize(
+    meta: Mapping[str, Any],
+    rows: Sequence[Mapping[str, Any]],
+    interval: str = "bca",
+    baseline: str | None = None,
+) -> list[dict[str, Any]]:
     """One record per (point, controller) present in ``rows``, in run order:
-    ``point``, the swept values, ``controller``, ``n`` and ``{metric: (mean, ci95)}``."""
+    ``point``, the swept values, ``controller``, ``n``, ``stats``
+    ``{metric: Interval}`` and, with ``baseline``, ``paired`` ``{metric: PairedTest}``
+    on the seeds both flew at that point (empty for the baseline itself)."""
     spec = meta["spec"]
+    if interval not in INTERVAL_METHODS:
+        raise ValueError(f"interval must be one of {', '.join(INTERVAL_METHODS)}; got {interval!r}")
+    if baseline is not None and baseline not in spec["controllers"]:
+        raise ValueError(
+            f"baseline {baseline!r} is not a controller of this sweep "
+            f"({', '.join(spec['controllers'])})"
+        )
     groups: dict[tuple[int, str], list[Mapping[str, Any]]] = {}
     for row in rows:
         groups.setdefault((row["point"], row["controller"]), []).append(row)
@@ -56,13 +56,27 @@ def summarize(meta: Mapping[str, Any], rows: Sequence[Mapping[str, Any]]) -> lis
     for (point, controller), members in sorted(
         groups.items(), key=lambda g: (g[0][0], order[g[0][1]])
     ):
+        tests: dict[str, PairedTest] = {}
+        if baseline is not None and controller != baseline:
+            reference = {r["seed"]: r for r in groups.get((point, baseline), [])}
+            shared = [r for r in members if r["seed"] in reference]
+            if shared:
+                tests = {
+                    m: paired(
+                        [r[m] for r in shared], [reference[r["seed"]][m] for r in shared], interval
+                    )
+                    for m in spec["metrics"]
+                }
         records.append(
             {
                 "point": point,
                 "values": {name: members[0][name] for name in spec["swept"]},
                 "controller": controller,
                 "n": len(members),
-                "stats": {m: mean_ci95([r[m] for r in members]) for m in spec["metrics"]},
+                "stats": {
+                    m: mean_interval([r[m] for r in members], interval) for m in spec["metrics"]
+                },
+                "paired": tests,
             }
         )
     return records
@@ -75,19 +89,26 @@ def _value(value: object) -> str:
     return f"{value:g}"
 
 
-def _cell(mean: float, ci: float) -> str:
-    return f"{mean:.4g}" if math.isnan(ci) else f"{mean:.4g} ± {ci:.2g}"
+_INTERVAL_NAMES = {"bca": "BCa bootstrap", "percentile": "percentile bootstrap", "t": "Student t"}
+
+
+def _paired_cell(test: PairedTest) -> str:
+    if math.isnan(test.low):
+        return f"{test.difference:+.3g} (n/a), p {format_p(test.p_value)}"
+    return f"{test.difference:+.3g} [{test.low:+.3g}, {test.high:+.3g}], p {format_p(test.p_value)}"
 
 
 def to_markdown(meta: Mapping[str, Any], records: Sequence[Mapping[str, Any]]) -> str:
-    """The summary as a markdown table."""
+    """The summary as a markdown table (``n/a`` where a sample has no interval), and
+    with a baseline a second table of the paired differences."""
     spec = meta["spec"]
     total = meta["total"]
     done = sum(r["n"] for r in records)
+    method = next((s.method for r in records for s in r["stats"].values()), "bca")
     head = [
         f"# Sweep {meta['source']} ({spec['scenario']})",
         "",
-        f"{done} of {total} runs; mean ± 95% CI (Student t) over seeds; "
+        f"{done} of {total} runs; mean [95% CI, {_INTERVAL_NAMES[method]}] over seeds; "
         f"fixed: {', '.join(f'{k} = {v!r}' for k, v in spec['fixed'].items()) or 'nothing'}.",
         "",
     ]
@@ -96,8 +117,24 @@ def to_markdown(meta: Mapping[str, Any], records: Sequence[Mapping[str, Any]]) -
     for record in records:
         cells = [repr(record["values"][k]) for k in spec["swept"]]
         cells += [record["controller"], str(record["n"])]
-        cells += [_cell(*record["stats"][m]) for m in spec["metrics"]]
+        cells += [record["stats"][m].format() for m in spec["metrics"]]
         lines.append("| " + " | ".join(cells) + " |")
+    compared = [r for r in records if r["paired"]]
+    if compared:
+        lines += [
+            "",
+            "Paired against the baseline seed by seed: mean difference (controller − "
+            f"baseline) [95% CI, {_INTERVAL_NAMES[method]}]; p = two-sided Wilcoxon signed-rank.",
+            "",
+            "| " + " | ".join([*spec["swept"], "controller", "n", *spec["metrics"]]) + " |",
+            "|" + "---|" * len(names),
+        ]
+        for record in compared:
+            cells = [repr(record["values"][k]) for k in spec["swept"]]
+            first = next(iter(record["paired"].values()))
+            cells += [record["controller"], str(first.n)]
+            cells += [_paired_cell(record["paired"][m]) for m in spec["metrics"]]
+            lines.append("| " + " | ".join(cells) + " |")
     return "\n".join(head + lines) + "\n"
 
 
@@ -105,10 +142,19 @@ def _write_csv(path: Path, meta: Mapping[str, Any], records: Sequence[Mapping[st
     spec = meta["spec"]
     with atomic_open(path) as handle:
         writer = csv.writer(handle)
-        writer.writerow(["point", *spec["swept"], "controller", "metric", "n", "mean", "ci95"])
+        writer.writerow(
+            ["point", *spec["swept"], "controller", "metric", "n", "mean", "low", "high",
+             "interval", "difference", "difference_low", "difference_high", "p_value"]
+        )  # fmt: skip
         for record in records:
             for metric in spec["metrics"]:
-                mean, ci = record["stats"][metric]
+                found = record["stats"][metric]
+                test = record["paired"].get(metric)
+                pair = (
+                    [test.difference, test.low, test.high, test.p_value]
+                    if test is not None
+                    else [math.nan] * 4
+                )
                 writer.writerow(
                     [
                         record["point"],
@@ -116,8 +162,11 @@ def _write_csv(path: Path, meta: Mapping[str, Any], records: Sequence[Mapping[st
                         record["controller"],
                         metric,
                         record["n"],
-                        repr(mean),
-                        repr(ci),
+                        repr(found.mean),
+                        repr(found.low),
+                        repr(found.high),
+                        found.method,
+                        *map(repr, pair),
                     ]
                 )
 
@@ -141,11 +190,17 @@ def _plot(
         FigureCanvasAgg(figure)
         axes = figure.add_subplot()
         x = np.arange(len(records))
-        means = np.array([r["stats"][metric][0] for r in records])
-        cis = np.nan_to_num(np.array([r["stats"][metric][1] for r in records]))
+        means = np.array([r["stats"][metric].mean for r in records])
+        bounds = np.array([(r["stats"][metric].low, r["stats"][metric].high) for r in records])
+        errors = np.nan_to_num(np.clip(np.abs(bounds - means[:, None]), 0.0, None)).T
         for k, record in enumerate(records):
             axes.errorbar(
-                x[k], means[k], yerr=cis[k], fmt="o", capsize=4, color=colours[record["controller"]]
+                x[k],
+                means[k],
+                yerr=errors[:, k : k + 1],
+                fmt="o",
+                capsize=4,
+                color=colours[record["controller"]],
             )
         axes.set_xticks(x, [r["controller"] for r in records])
         axes.set_xlabel("controller")
@@ -173,11 +228,13 @@ def _plot(
                 if not line:
                     continue
                 x = np.array([r["values"][swept] for r in line], dtype=float)
-                mean = np.array([r["stats"][metric][0] for r in line])
-                ci = np.nan_to_num(np.array([r["stats"][metric][1] for r in line]))
+                mean = np.array([r["stats"][metric].mean for r in line])
+                low = np.array([r["stats"][metric].low for r in line])
+                high = np.array([r["stats"][metric].high for r in line])
                 colour = colours[controller]
                 axes.plot(x, mean, marker="o", color=colour, label=controller)
-                axes.fill_between(x, mean - ci, mean + ci, color=colour, alpha=0.2)
+                defined = ~(np.isnan(low) | np.isnan(high))
+                axes.fill_between(x, low, high, where=defined, color=colour, alpha=0.2)
             if others:
                 axes.set_title(
                     ", ".join(f"{k} = {_value(v)}" for k, v in zip(others, key, strict=True)),
@@ -193,12 +250,15 @@ def _plot(
         figure.savefig(tmp, format="png", dpi=100)
 
 
-def write_summary(out: str | os.PathLike[str]) -> list[Path]:
-    """Writes ``out/summary`` from ``out``'s rows alone (see the module docs); returns
-    the files written."""
+def write_summary(
+    out: str | os.PathLike[str], interval: str = "bca", baseline: str | None = None
+) -> list[Path]:
+    """Writes ``out/summary`` from ``out``'s rows alone (see the module docs), with
+    ``interval`` CIs and, given a ``baseline`` controller, the paired tests against
+    it; returns the files written."""
     out = Path(out)
     meta, rows = load_results(out)
-    records = summarize(meta, rows)
+    records = summarize(meta, rows, interval, baseline)
     spec = meta["spec"]
     directory = out / "summary"
     written = [directory / "summary.md", directory / "summary.csv"]

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import sys
 from pathlib import Path
 from typing import Any
 
@@ -29,6 +30,7 @@ from fsapio.cli._common import (
 from fsapio.comparison import _NOMINAL, Comparison, compare
 from fsapio.scenario import Scenario
 from fsapio.simulation import CONTROLLER_NAMES, calibrated_frame
+from fsapio.statistics import INTERVAL_METHODS
 
 DEFAULT_CONTROLLERS: tuple[str, ...] = ("apf", "pso", "pio", "fsa-pio")
 
@@ -52,7 +54,8 @@ def register(subparsers: Any) -> None:
         "compare",
         help="compare controllers over Monte-Carlo runs (the paper's Table 3)",
         description="Fly every controller on the same Monte-Carlo instances and tabulate "
-        "the mean and 95%% confidence half-width of every metric (fsapio.compare).",
+        "the mean and 95%% confidence interval of every metric (fsapio.compare); with "
+        "--baseline, paired tests against one controller.",
         epilog="Files written: table.md, table.csv, table.json, comparison.png (or .svg).",
     )
     add_scenario_argument(parser)
@@ -72,6 +75,19 @@ def register(subparsers: Any) -> None:
     parser.add_argument(
         "--out", type=Path, metavar="DIR", help="default out/<scenario>-compare-seed<S>"
     )
+    parser.add_argument(
+        "--interval",
+        choices=INTERVAL_METHODS,
+        default="bca",
+        help="confidence interval of the means: BCa bootstrap (default), percentile "
+        "bootstrap or Student t",
+    )
+    parser.add_argument(
+        "--baseline",
+        metavar="CONTROLLER",
+        help="pair every other controller with this one on the shared seeds: mean "
+        "difference with its CI and the Wilcoxon signed-rank p-value",
+    )
     add_format_argument(parser)
     parser.add_argument("--no-figures", action="store_true", help="tables only")
     parser.add_argument("--quiet", action="store_true", help="no progress bar, no table")
@@ -79,7 +95,13 @@ def register(subparsers: Any) -> None:
 
 
 def run_comparison(
-    spec: str, controllers: tuple[str, ...], runs: int, seed: int, quiet: bool
+    spec: str,
+    controllers: tuple[str, ...],
+    runs: int,
+    seed: int,
+    quiet: bool,
+    interval: str = "bca",
+    baseline: str | None = None,
 ) -> Comparison:
     """:func:`fsapio.compare` in chunks of runs, with a progress bar; same numbers."""
     if spec in _NOMINAL:
@@ -101,12 +123,27 @@ def run_comparison(
                 per_run[controller] += part.per_run[controller]
                 bar.update(count)
     name = target if isinstance(target, str) else target.name
-    return Comparison(name, runs, seed, per_run)
+    return Comparison(name, runs, seed, per_run, interval=interval, baseline=baseline)
 
 
 def handle(args: argparse.Namespace) -> int:
     """Runs ``fsapio compare``."""
-    comparison = run_comparison(args.scenario, args.controllers, args.runs, args.seed, args.quiet)
+    if args.baseline is not None and args.baseline not in args.controllers:
+        print(
+            f"fsapio compare: error: --baseline {args.baseline!r} must be one of "
+            f"--controllers {','.join(args.controllers)}",
+            file=sys.stderr,
+        )
+        return 2
+    comparison = run_comparison(
+        args.scenario,
+        args.controllers,
+        args.runs,
+        args.seed,
+        args.quiet,
+        interval=args.interval,
+        baseline=args.baseline,
+    )
     out = args.out or Path("out") / f"{slug(comparison.scenario)}-compare-seed{args.seed}"
     out.mkdir(parents=True, exist_ok=True)
     written = [
@@ -120,7 +157,7 @@ def handle(args: argparse.Namespace) -> int:
     if not args.quiet:
         print(
             f"{comparison.scenario}: {args.runs} runs each, seeds {args.seed}–"
-            f"{args.seed + args.runs - 1}, mean ± 95% half-width\n"
+            f"{args.seed + args.runs - 1}, mean [{comparison.interval_label}]\n"
         )
         print(comparison.to_markdown())
         print(f"wrote {len(written)} files to {out}/: {', '.join(p.name for p in written)}")

@@ -62,6 +62,18 @@ def _add_arguments(parser: argparse.ArgumentParser) -> None:
         metavar="S",
         help="write finished rows to disk at least every S seconds (default 10; 0: every run)",
     )
+    parser.add_argument(
+        "--interval",
+        choices=("bca", "percentile", "t"),
+        default="bca",
+        help="confidence interval of the summary's means (default bca: BCa bootstrap)",
+    )
+    parser.add_argument(
+        "--baseline",
+        metavar="CONTROLLER",
+        help="in the summary, pair every other controller with this one seed by seed "
+        "(mean difference with its CI, Wilcoxon signed-rank p-value)",
+    )
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
 
 
@@ -94,8 +106,8 @@ def handler(args: argparse.Namespace) -> int:
         if args.spec is not None or args.scheduler is not None:
             return _fail("--summary DIR takes no sweep file and no --scheduler")
         try:
-            files = write_summary(args.summary)
-        except SweepError as err:
+            files = write_summary(args.summary, args.interval, args.baseline)
+        except (SweepError, ValueError) as err:
             return _fail(str(err))
         print(f"fsapio: sweep summary: {len(files)} files in {files[0].parent}", file=sys.stderr)
         return 0
@@ -116,6 +128,8 @@ def handler(args: argparse.Namespace) -> int:
             quiet=args.quiet,
             connect_timeout=args.connect_timeout,
             flush_seconds=args.flush_seconds,
+            interval=args.interval,
+            baseline=args.baseline,
         )
     except SweepError as err:
         return _fail(str(err))
