@@ -1,7 +1,10 @@
-"""Recorded trajectories read from CSV: the input of ``fsapio score``.
+"""Recorded trajectories read from CSV or Parquet: the input of ``fsapio score``.
 
 The layout is the one ``fsapio run`` writes (``trajectory.csv``): a header line naming
-the columns, then one row per drone per timestamp. Columns, in any order:
+the columns, then one row per drone per timestamp (UTF-8, with or without a byte-order
+mark; LF or CRLF line ends). A Parquet file (recognised by its ``PAR1`` magic bytes)
+holds the same columns, numeric or text; its errors name data rows (``row 1`` is the
+first) instead of lines. Columns, in any order:
 
 * ``t`` (s), ``id`` (any text; ids that are all integers are ordered numerically,
   otherwise as text), ``x``, ``y``, ``z`` (m) — required;
@@ -26,6 +29,14 @@ a :class:`~fsapio.ConfigError`. Faults handled, and how:
   (counted, and ``fsapio score`` prints the count on standard error); a cell that is
   not a number at all is a ConfigError naming the line and column; blank lines are
   ignored.
+
+The file is read in blocks of :data:`BLOCK_BYTES` (``pyarrow.csv.open_csv``, Parquet
+row batches) and each block is reduced to NumPy arrays at once, so the memory held is
+the result plus one block, not the text. Cells that Arrow's number parser rejects but
+Python's ``float`` accepts (``1_000``, non-ASCII digits), and every error, go to an
+exact line-by-line reader (:func:`read_flight_log_python`, also streamed), which
+decides the result or the message: the two readers give the same arrays and the same
+errors.
 """
 
 from __future__ import annotations
@@ -34,6 +45,7 @@ import csv
 import math
 import os
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -44,6 +56,9 @@ REQUIRED_COLUMNS: tuple[str, ...] = ("t", "id", "x", "y", "z")
 VELOCITY_COLUMNS: tuple[str, ...] = ("vx", "vy", "vz")
 IGNORED_COLUMNS: tuple[str, ...] = ("score", "zone")
 KNOWN_COLUMNS: tuple[str, ...] = REQUIRED_COLUMNS + VELOCITY_COLUMNS + IGNORED_COLUMNS
+
+#: Bytes of CSV text parsed per block (rows per Parquet batch: this divided by 64).
+BLOCK_BYTES = 1 << 23
 
 
 @dataclass(frozen=True)
@@ -96,7 +111,12 @@ def derive_velocities(
     consecutive present timestamps of each drone (see the module docs); NaN where
     absent."""
     velocities = np.full_like(positions, np.nan)
-    for i in range(positions.shape[1]):
+    always = present.all(axis=0)
+    if len(times) > 1 and always.any():
+        # drones present throughout: one call over all of them (the same arithmetic
+        # element by element as the per-drone loop below)
+        velocities[:, always] = np.gradient(positions[:, always], times, axis=0, edge_order=1)
+    for i in np.flatnonzero(~always if len(times) > 1 else np.ones_like(always)):
         mask = present[:, i].astype(np.int8)
         edges = np.flatnonzero(np.diff(np.concatenate([[0], mask, [0]])))
         for start, stop in zip(edges[::2], edges[1::2], strict=True):
@@ -109,99 +129,100 @@ def derive_velocities(
     return velocities
 
 
-def read_flight_log(path: str | os.PathLike[str]) -> FlightLog:
-    """Reads a log (see the module docs for the layout and the faults handled)."""
-    source = str(path)
-    try:
-        handle = open(path, newline="", encoding="utf-8")
-    except OSError as error:
-        raise ConfigError(source, None, error.strerror or str(error)) from None
-    with handle:
-        try:
-            rows = list(csv.reader(handle))
-        except (csv.Error, UnicodeDecodeError) as error:
-            raise ConfigError(source, None, f"not a readable CSV file ({error})") from None
-    if not rows:
-        raise ConfigError(source, None, "empty file; expected a header line naming the columns")
-    header = [name.strip() for name in rows[0]]
+def _check_header(source: str, header: list[str], where: str = "column") -> list[str]:
+    """The velocity columns given; raises the header's ConfigErrors."""
     for name in header:
         if name not in KNOWN_COLUMNS:
             raise ConfigError(
                 source,
-                f"column {name!r}",
+                f"{where} {name!r}",
                 f"unknown column; expected {', '.join(KNOWN_COLUMNS)}",
             )
     if len(set(header)) != len(header):
         twice = next(name for name in header if header.count(name) > 1)
-        raise ConfigError(source, f"column {twice!r}", "appears twice in the header")
+        raise ConfigError(source, f"{where} {twice!r}", "appears twice in the header")
     missing = [name for name in REQUIRED_COLUMNS if name not in header]
     if missing:
         raise ConfigError(
             source,
-            f"column {missing[0]!r}",
+            f"{where} {missing[0]!r}",
             f"missing; the header must name {', '.join(REQUIRED_COLUMNS)}",
         )
     velocity_given = [name for name in VELOCITY_COLUMNS if name in header]
     if velocity_given and len(velocity_given) != 3:
         absent = next(name for name in VELOCITY_COLUMNS if name not in header)
-        raise ConfigError(source, f"column {absent!r}", "missing; give vx, vy, vz or none of them")
-    numeric = ["t", "x", "y", "z", *velocity_given]
-    where = {name: header.index(name) for name in header}
-    records: dict[tuple[float, str], tuple[int, tuple[float, ...]]] = {}
-    skipped = duplicates = 0
-    for line, row in enumerate(rows[1:], start=2):
-        if not row or all(not cell.strip() for cell in row):
-            continue
-        if len(row) != len(header):
-            raise ConfigError(
-                source, f"line {line}", f"has {len(row)} cells; the header names {len(header)}"
-            )
-        values = []
-        for name in numeric:
-            try:
-                values.append(_number(row[where[name]]))
-            except ValueError:
-                raise ConfigError(
-                    source, f"line {line}, column {name!r}", f"not a number: {row[where[name]]!r}"
-                ) from None
-        drone = row[where["id"]].strip()
-        if any(v is None for v in values) or not drone:
-            skipped += 1
-            continue
-        key = (values[0], drone)
-        data = tuple(values[1:])
-        if key in records:
-            first_line, first = records[key]
-            if first != data:
-                raise ConfigError(
-                    source,
-                    f"line {line}",
-                    f"duplicate row for t = {key[0]!r}, id = {drone!r} that differs from "
-                    f"line {first_line}",
-                )
-            duplicates += 1
-            continue
-        records[key] = (line, data)
-    if not records:
+        raise ConfigError(source, f"{where} {absent!r}", "missing; give vx, vy, vz or none of them")
+    return velocity_given
+
+
+def _open_text(path: str | os.PathLike[str], source: str) -> Any:
+    try:
+        return open(path, newline="", encoding="utf-8-sig")
+    except OSError as error:
+        raise ConfigError(source, None, error.strerror or str(error)) from None
+
+
+def _assemble(
+    source: str,
+    t: NDArray[np.float64],
+    drone: NDArray[np.intp],
+    names: list[str],
+    data: NDArray[np.float64],
+    lines: NDArray[np.int64] | None,
+    velocity_given: bool,
+    skipped: int,
+    row_word: str = "line",
+) -> FlightLog:
+    """The log from its usable rows in file order: times ``t``, drone codes ``drone``
+    into ``names``, ``data`` (rows, 3 or 6) and each row's line number (None: row
+    numbers are the 1-based positions)."""
+    if len(t) == 0:
         raise ConfigError(source, None, "no usable rows (every row is empty or has NaN cells)")
-    times = np.array(sorted({t for t, _ in records}), dtype=float)
-    ids = _id_order({drone for _, drone in records})
-    time_index = {t: k for k, t in enumerate(times.tolist())}
-    drone_index = {drone: i for i, drone in enumerate(ids)}
+    times, time_index = np.unique(t, return_inverse=True)
+    ids = _id_order(set(names))
+    rank = np.empty(len(names), dtype=np.intp)
+    position = {name: i for i, name in enumerate(ids)}
+    for code, name in enumerate(names):
+        rank[code] = position[name]
+    drone_index = rank[drone]
+    key = time_index.astype(np.int64) * len(ids) + drone_index
+    order = np.argsort(key, kind="stable")
+    sorted_key = key[order]
+    repeat = np.flatnonzero(sorted_key[1:] == sorted_key[:-1]) + 1
+    duplicates = 0
+    if len(repeat):
+        # the first row of each key (in file order) is kept; a later one must match it
+        first = np.searchsorted(sorted_key, sorted_key[repeat])
+        later, earlier = order[repeat], order[first]
+        differ = np.flatnonzero((data[later] != data[earlier]).any(axis=1))
+        if len(differ):
+            bad = later[differ]
+            k = int(np.argmin(bad))  # the earliest differing row in the file
+            row, base = int(bad[k]), int(earlier[differ[k]])
+            number = (lambda r: int(lines[r])) if lines is not None else (lambda r: r + 1)
+            raise ConfigError(
+                source,
+                f"{row_word} {number(row)}",
+                f"duplicate row for t = {float(t[row])!r}, id = {names[int(drone[row])]!r} "
+                f"that differs from {row_word} {number(base)}",
+            )
+        duplicates = len(repeat)
+        keep = np.ones(len(order), dtype=bool)
+        keep[repeat] = False
+        order = order[keep]
     shape = (len(times), len(ids), 3)
     positions = np.full(shape, np.nan)
     velocities = np.full(shape, np.nan)
     present = np.zeros(shape[:2], dtype=bool)
-    for (t, drone), (_, data) in records.items():
-        k, i = time_index[t], drone_index[drone]
-        positions[k, i] = data[:3]
-        if velocity_given:
-            velocities[k, i] = data[3:6]
-        present[k, i] = True
+    k, i = time_index[order], drone_index[order]
+    positions[k, i] = data[order, :3]
+    if velocity_given:
+        velocities[k, i] = data[order, 3:6]
+    present[k, i] = True
     if not velocity_given:
         velocities = derive_velocities(times, positions, present)
     return FlightLog(
-        times=times,
+        times=times.astype(float),
         ids=tuple(ids),
         positions=positions,
         velocities=velocities,
@@ -210,4 +231,267 @@ def read_flight_log(path: str | os.PathLike[str]) -> FlightLog:
         skipped_rows=skipped,
         duplicate_rows=duplicates,
         source=source,
+    )
+
+
+class _Rows:
+    """Usable rows gathered block by block: compact arrays, drone ids coded."""
+
+    def __init__(self, width: int) -> None:
+        self.width = width
+        self.t: list[NDArray[np.float64]] = []
+        self.data: list[NDArray[np.float64]] = []
+        self.drone: list[NDArray[np.intp]] = []
+        self.lines: list[NDArray[np.int64]] = []
+        self.codes: dict[str, int] = {}
+        self.skipped = 0
+
+    def code(self, names: list[str], used: NDArray[np.intp]) -> NDArray[np.intp]:
+        """Global codes for a block's distinct ``names`` (-1 for those not ``used`` by
+        a usable row: the drones of skipped rows are not drones of the log)."""
+        mapping = np.full(len(names), -1, dtype=np.intp)
+        for k in used.tolist():
+            mapping[k] = self.codes.setdefault(names[k], len(self.codes))
+        return mapping
+
+    def finish(
+        self, source: str, velocity_given: bool, with_lines: bool, row_word: str
+    ) -> FlightLog:
+        def joined(parts: list[NDArray[Any]], dtype: Any, shape: tuple[int, ...]) -> NDArray[Any]:
+            return np.concatenate(parts) if parts else np.empty(shape, dtype=dtype)
+
+        return _assemble(
+            source,
+            joined(self.t, float, (0,)),
+            joined(self.drone, np.intp, (0,)),
+            list(self.codes),
+            joined(self.data, float, (0, self.width)),
+            joined(self.lines, np.int64, (0,)) if with_lines else None,
+            velocity_given,
+            self.skipped,
+            row_word,
+        )
+
+
+def read_flight_log_python(path: str | os.PathLike[str]) -> FlightLog:
+    """Reads a log line by line with :mod:`csv` (see the module docs): the exact
+    reference for every cell Python's ``float`` accepts, and the source of every error
+    message (line and column). Slower than :func:`read_flight_log`, same result."""
+    source = str(path)
+    handle = _open_text(path, source)
+    with handle:
+        try:
+            reader = csv.reader(handle)
+            header_row = next(reader, None)
+            if header_row is None:
+                raise ConfigError(
+                    source, None, "empty file; expected a header line naming the columns"
+                )
+            header = [name.strip() for name in header_row]
+            velocity_given = _check_header(source, header)
+            numeric = ["t", "x", "y", "z", *velocity_given]
+            columns = [header.index(name) for name in numeric]
+            id_column = header.index("id")
+            rows = _Rows(len(numeric) - 1)
+            t: list[float] = []
+            data: list[tuple[float, ...]] = []
+            drones: list[int] = []
+            lines: list[int] = []
+            for line, row in enumerate(reader, start=2):
+                if not row or all(not cell.strip() for cell in row):
+                    continue
+                if len(row) != len(header):
+                    raise ConfigError(
+                        source,
+                        f"line {line}",
+                        f"has {len(row)} cells; the header names {len(header)}",
+                    )
+                values = []
+                for name, column in zip(numeric, columns, strict=True):
+                    try:
+                        values.append(_number(row[column]))
+                    except ValueError:
+                        raise ConfigError(
+                            source,
+                            f"line {line}, column {name!r}",
+                            f"not a number: {row[column]!r}",
+                        ) from None
+                drone = row[id_column].strip()
+                if any(v is None for v in values) or not drone:
+                    rows.skipped += 1
+                    continue
+                t.append(values[0])  # type: ignore[arg-type]
+                data.append(tuple(values[1:]))  # type: ignore[arg-type]
+                drones.append(rows.codes.setdefault(drone, len(rows.codes)))
+                lines.append(line)
+        except (csv.Error, UnicodeDecodeError) as error:
+            raise ConfigError(source, None, f"not a readable CSV file ({error})") from None
+    if t:
+        rows.t.append(np.array(t, dtype=float))
+        rows.data.append(np.array(data, dtype=float).reshape(len(t), rows.width))
+        rows.drone.append(np.array(drones, dtype=np.intp))
+        rows.lines.append(np.array(lines, dtype=np.int64))
+    return rows.finish(source, bool(velocity_given), True, "line")
+
+
+class _Fallback(Exception):
+    """The fast reader met something only the exact reader can settle."""
+
+
+def _is_parquet(path: str | os.PathLike[str]) -> bool:
+    try:
+        with open(path, "rb") as handle:
+            return handle.read(4) == b"PAR1"
+    except OSError:
+        return False
+
+
+def read_flight_log(path: str | os.PathLike[str]) -> FlightLog:
+    """Reads a CSV or Parquet log in blocks (see the module docs for the layout, the
+    faults handled and the memory held)."""
+    source = str(path)
+    if _is_parquet(path):
+        return _read_parquet(path, source)
+    handle = _open_text(path, source)
+    with handle:
+        try:
+            header_row = next(csv.reader(handle), None)
+        except (csv.Error, UnicodeDecodeError) as error:
+            raise ConfigError(source, None, f"not a readable CSV file ({error})") from None
+    if header_row is None:
+        raise ConfigError(source, None, "empty file; expected a header line naming the columns")
+    header = [name.strip() for name in header_row]
+    velocity_given = _check_header(source, header)
+    try:
+        return _read_csv_arrow(path, source, header, velocity_given)
+    except _Fallback:
+        return read_flight_log_python(path)
+
+
+def _block_rows(
+    rows: _Rows,
+    columns: dict[str, Any],
+    numeric: list[str],
+    others: list[str],
+) -> None:
+    """Adds one block's usable rows to ``rows``: ``columns`` Arrow arrays by name
+    (numeric ones float64, ``id`` and ``others`` text)."""
+    import pyarrow.compute as pc
+
+    values = np.column_stack(
+        [columns[name].to_numpy(zero_copy_only=False) for name in numeric]
+    ).astype(float, copy=False)
+    ids = pc.utf8_trim_whitespace(columns["id"].fill_null(""))
+    encoded = pc.dictionary_encode(ids)
+    names = encoded.dictionary.to_pylist()
+    codes = encoded.indices.to_numpy(zero_copy_only=False).astype(np.intp, copy=False)
+    empty_id = np.array([n == "" for n in names] or [False], dtype=bool)[codes]
+    finite = np.isfinite(values).all(axis=1)  # null cells arrive as NaN
+    usable = finite & ~empty_id
+    unusable = ~usable
+    if unusable.any():
+        # blank rows (every cell empty) are ignored, the others counted as skipped
+        blank = np.isnan(values).all(axis=1) & empty_id
+        for name in others:
+            text = pc.utf8_trim_whitespace(columns[name].fill_null(""))
+            blank &= pc.equal(text, "").to_numpy(zero_copy_only=False)
+        rows.skipped += int((unusable & ~blank).sum())
+    mapping = rows.code(names, np.unique(codes[usable]))
+    rows.t.append(values[usable, 0].copy())
+    rows.data.append(values[usable, 1:].copy())
+    rows.drone.append(mapping[codes[usable]])
+
+
+def _read_csv_arrow(
+    path: str | os.PathLike[str], source: str, header: list[str], velocity_given: list[str]
+) -> FlightLog:
+    import pyarrow as pa
+    import pyarrow.csv as pacsv
+
+    numeric = ["t", "x", "y", "z", *velocity_given]
+    others = [name for name in header if name not in numeric and name != "id"]
+    types = {name: pa.float64() for name in numeric}
+    types.update({name: pa.string() for name in ["id", *others]})
+    try:
+        reader = pacsv.open_csv(
+            path,
+            read_options=pacsv.ReadOptions(
+                column_names=header, skip_rows=1, block_size=BLOCK_BYTES, use_threads=True
+            ),
+            parse_options=pacsv.ParseOptions(newlines_in_values=False),
+            convert_options=pacsv.ConvertOptions(
+                column_types=types,
+                null_values=[""],
+                strings_can_be_null=False,
+                quoted_strings_can_be_null=False,
+            ),
+        )
+    except (pa.ArrowInvalid, pa.ArrowNotImplementedError, UnicodeDecodeError):
+        raise _Fallback from None
+    rows = _Rows(len(numeric) - 1)
+    with reader:
+        while True:
+            try:
+                batch = reader.read_next_batch()
+            except StopIteration:
+                break
+            except (pa.ArrowInvalid, pa.ArrowNotImplementedError, UnicodeDecodeError):
+                raise _Fallback from None
+            columns = {name: batch.column(k) for k, name in enumerate(batch.schema.names)}
+            _block_rows(rows, columns, numeric, others)
+    try:
+        return rows.finish(source, bool(velocity_given), False, "line")
+    except ConfigError:
+        # Line numbers of blank lines are not known to Arrow: the exact reader names them.
+        raise _Fallback from None
+
+
+def _read_parquet(path: str | os.PathLike[str], source: str) -> FlightLog:
+    import pyarrow as pa
+    import pyarrow.compute as pc
+    import pyarrow.parquet as pq
+
+    try:
+        file = pq.ParquetFile(path)
+    except (OSError, pa.ArrowException) as error:
+        raise ConfigError(source, None, f"not a readable Parquet file ({error})") from None
+    header = list(file.schema_arrow.names)
+    velocity_given = _check_header(source, header)
+    numeric = ["t", "x", "y", "z", *velocity_given]
+    others = [name for name in header if name not in numeric and name != "id"]
+    rows = _Rows(len(numeric) - 1)
+    seen = 0
+    for batch in file.iter_batches(batch_size=max(BLOCK_BYTES // 64, 1)):
+        columns: dict[str, Any] = {}
+        for k, name in enumerate(batch.schema.names):
+            column = batch.column(k)
+            if name in numeric:
+                column = _parquet_number(source, name, column, seen)
+            else:
+                column = pc.cast(column, pa.string())
+            columns[name] = column
+        _block_rows(rows, columns, numeric, others)
+        seen += batch.num_rows
+    return rows.finish(source, bool(velocity_given), False, "row")
+
+
+def _parquet_number(source: str, name: str, column: Any, seen: int) -> Any:
+    """A Parquet column as float64: numbers cast, text parsed like a CSV cell."""
+    import pyarrow as pa
+    import pyarrow.compute as pc
+
+    if pa.types.is_integer(column.type) or pa.types.is_floating(column.type):
+        return pc.cast(column, pa.float64())
+    if pa.types.is_string(column.type) or pa.types.is_large_string(column.type):
+        parsed = []
+        for offset, cell in enumerate(column.to_pylist()):
+            try:
+                parsed.append(_number(cell or ""))
+            except ValueError:
+                raise ConfigError(
+                    source, f"row {seen + offset + 1}, column {name!r}", f"not a number: {cell!r}"
+                ) from None
+        return pa.array([math.nan if v is None else v for v in parsed], type=pa.float64())
+    raise ConfigError(
+        source, f"column {name!r}", f"expected numbers; the file stores {column.type}"
     )

@@ -1,6 +1,7 @@
 """``fsapio score``: the safety assessment applied to recorded flights.
 
-Reads a flight log (:mod:`fsapio.flight_log`: the CSV layout of ``fsapio run``),
+Reads a flight log (:mod:`fsapio.flight_log`: the CSV layout of ``fsapio run``, or
+the same columns in a Parquet file),
 computes the eight indicators, the safety score and the zone of every drone at every
 timestamp with :func:`fsapio.evaluate`, on a minimal scenario built from the log: the
 log's drones, each drone's last position as its goal, no obstacles and the paper's
@@ -71,7 +72,7 @@ def register(subparsers: Any) -> None:
     """Adds ``score``."""
     parser = subparsers.add_parser(
         "score",
-        help="score the safety of recorded trajectories (a flight log CSV)",
+        help="score the safety of recorded trajectories (a flight log, CSV or Parquet)",
         description="Compute the indicators, safety scores and zones of every drone at "
         "every timestamp of a flight log (CSV with a header: t,id,x,y,z required; "
         "vx,vy,vz optional, else derived by finite differences).",
