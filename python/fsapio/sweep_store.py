@@ -15,7 +15,7 @@ one. A row is written once: a session skips the run ids already present in
 ``parts/``, within a session every run is collected once, and a part's name is a hash
 of its run ids (rewriting a batch after an interrupt replaces it); readers also keep
 only the first copy of a run id. The parts are the
-record; ``results.*`` is a convenience copy. ``DIR/.lock`` (``flock``) keeps two
+record; ``results.*`` is a convenience copy. ``DIR/.lock`` (:mod:`filelock`, any OS) keeps two
 sweeps from writing into one directory at the same time.
 """
 
@@ -125,22 +125,21 @@ class ResultStore:
         return store
 
     def _acquire_lock(self) -> None:
+        """Takes ``DIR/.lock`` without waiting (:class:`filelock.FileLock`: ``flock`` on
+        POSIX, ``msvcrt.locking`` on Windows); a held lock is a :class:`SweepError`."""
+        from filelock import FileLock, Timeout
+
+        lock = FileLock(self.out / ".lock", timeout=0, thread_local=False, is_singleton=False)
         try:
-            import fcntl
-        except ImportError:  # pragma: no cover - Windows: no lock
-            return
-        handle = open(self.out / ".lock", "w")  # held until close()
-        try:
-            fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
-        except OSError:
-            handle.close()
+            lock.acquire()
+        except Timeout:
             raise SweepError(f"{self.out}: another sweep is writing into it right now") from None
-        self._lock = handle
+        self._lock = lock
 
     def close(self) -> None:
         """Releases the directory's lock."""
         if self._lock is not None:
-            self._lock.close()
+            self._lock.release()
             self._lock = None
 
     # ----------------------------------------------------------------- reading
