@@ -16,7 +16,7 @@ CARGO ?= cargo
 # Sources whose change requires rebuilding the extension.
 NATIVE_SOURCES := $(shell find crates -name '*.rs' -o -name Cargo.toml) Cargo.toml Cargo.lock pyproject.toml
 
-.PHONY: help venv build run test test-rust test-python lint fmt bench fuzz soak clean
+.PHONY: help venv build wheel run test test-rust test-python test-wheel lint docs fmt bench fuzz soak clean
 
 help: ## List the targets
 	@grep -hE '^[a-zA-Z_-]+:.*## ' $(MAKEFILE_LIST) | awk -F ':.*## ' '{printf "  make %-12s %s\n", $$1, $$2}'
@@ -34,6 +34,16 @@ $(VENV_ABS)/.native-built: $(STAMP) $(NATIVE_SOURCES)
 
 build: $(VENV_ABS)/.native-built ## Build the Rust extension (release) into .venv
 
+# The wheel reuses the release build of `make build` (same profile, features and
+# interpreter: cargo finds the compiled crates up to date and only links and packs).
+dist/.built: $(VENV_ABS)/.native-built $(shell find python -name '*.py' -o -name '*.pyi' -o -name py.typed) README.md
+	rm -rf dist
+	VIRTUAL_ENV=$(VENV_ABS) PATH=$(VENV_ABS)/bin:$$PATH $(VENV_ABS)/bin/maturin build --release --locked --quiet --out dist
+	$(VENV_ABS)/bin/maturin sdist --out dist
+	touch $@
+
+wheel: dist/.built ## The abi3 wheel and the sdist in dist/ (maturin, release profile; stubs and py.typed inside)
+
 run: build ## The main job: the paper scenario — every controller side by side, then fsa-pio's files and figures in out/paper/
 	$(PY) examples/paper.py
 	$(VENV_ABS)/bin/fsapio run paper --controller fsa-pio --out out/paper
@@ -44,7 +54,10 @@ test-rust: $(STAMP) ## Rust unit, property and doc tests (release profile, share
 test-python: build ## Python tests
 	$(PY) -m pytest
 
-test: build test-rust test-python ## Build everything and run every Rust and Python test
+test-wheel: wheel ## Install the wheel into a fresh venv outside the checkout; run the README tour and `fsapio run paper` there
+	$(PY) tests/wheel/check_wheel.py --dist dist
+
+test: build test-rust test-python test-wheel ## Build everything and run every Rust and Python test, then the installed-wheel check
 
 lint: $(STAMP) ## rustfmt, clippy (-D warnings), ruff
 	$(CARGO) fmt --all --check
