@@ -59,11 +59,14 @@ test-wheel: wheel ## Install the wheel into a fresh venv outside the checkout; r
 
 test: build test-rust test-python test-wheel ## Build everything and run every Rust and Python test, then the installed-wheel check
 
-lint: $(STAMP) ## rustfmt, clippy (-D warnings), ruff
+lint: $(STAMP) docs ## rustfmt, clippy (-D warnings), ruff, the docs built with warnings as errors
 	$(CARGO) fmt --all --check
 	$(CARGO) clippy --workspace --all-targets --locked -- -D warnings
 	$(VENV_ABS)/bin/ruff check python tests benchmarks examples
 	$(VENV_ABS)/bin/ruff format --check python tests benchmarks examples
+
+docs: $(STAMP) ## The documentation site in site/ (mkdocs + mkdocstrings): pages and the API reference from the docstrings; any warning fails
+	NO_MKDOCS_2_WARNING=1 $(VENV_ABS)/bin/mkdocs build --strict --quiet
 
 fmt: $(STAMP) ## Format Rust and Python sources in place
 	$(CARGO) fmt --all
@@ -92,4 +95,4 @@ soak: build ## Soak test: 1 000 drones × 100 000 steps, memory must stay flat (
 
 clean: ## Remove build products and the virtual environment
 	$(CARGO) clean
-	rm -rf $(VENV_ABS) .pytest_cache .hypothesis .ruff_cache
+	rm -rf $(VENV_ABS) .pytest_cache .hypothesis .ruff_cache dist site

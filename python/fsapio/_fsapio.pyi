@@ -7,10 +7,15 @@ import numpy as np
 from numpy.typing import NDArray
 
 __version__: str
+"""The package version (``fsapio-py``'s Cargo version)."""
 COORDINATE_LIMIT: float
+"""The bound on every coordinate (m), velocity component (m/s), gain and range that
+fsapio accepts: 1e9, so that no metric overflows."""
 INDICATOR_NAMES: list[str]
 
-class InternalError(RuntimeError): ...
+class InternalError(RuntimeError):
+    """A broken invariant inside the Rust core (a bug, never bad input: bad input is a
+    ValueError or :class:`fsapio.ConfigError` naming the argument)."""
 
 def indicators(
     positions: NDArray[np.float64],

@@ -36,7 +36,6 @@ from fsapio.statistics import (
     paired,
 )
 
-#: The columns of :meth:`Comparison.to_markdown`: the paper's Table 3, then the rest.
 TABLE3_METRICS: tuple[tuple[str, str], ...] = (
     ("approach_rate", "Approach rate (m/s)"),
     ("potential_energy", "Local potential energy"),
@@ -51,6 +50,8 @@ TABLE3_METRICS: tuple[tuple[str, str], ...] = (
     ("arrival_time", "Arrival time (s)"),
     ("formation_error", "Formation error (m)"),
 )
+"""The columns of :meth:`Comparison.to_markdown`, as ``(metric, label)`` pairs: the
+paper's Table 3, then the rest; the labels carry the units."""
 
 _NOMINAL = {
     "paper": {"perturbation": 0.0},

@@ -11,10 +11,15 @@ from fsapio import _fsapio
 from fsapio._arrays import as_float, as_float_array
 from fsapio.obstacles import Cylinder, cylinder_tuples
 
-#: Indicator names in column order: the columns of :meth:`Indicators.matrix`.
 INDICATOR_NAMES: tuple[str, ...] = tuple(_fsapio.INDICATOR_NAMES)
-#: The two extra columns computed when obstacles are given (SPEC.md §1, Obstacles).
+"""The eight indicator names in column order (the columns of
+:meth:`Indicators.matrix`, SPEC.md §1): ``approach_rate`` (m/s), ``potential_energy``
+(1/m², ``Σ (1/d − 1/R)²``), ``repulsive_force`` and ``max_repulsive_force`` (``k_r``
+times 1/m³), ``degree`` (a count), ``weighted_degree`` and ``strength`` (1/m),
+``clustering`` (dimensionless, 0–1)."""
 OBSTACLE_INDICATOR_NAMES: tuple[str, ...] = tuple(_fsapio.OBSTACLE_INDICATOR_NAMES)
+"""The two extra indicator columns computed when obstacles are given (SPEC.md §1,
+Obstacles), after :data:`INDICATOR_NAMES`."""
 
 
 class Indicators:

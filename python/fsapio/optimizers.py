@@ -19,8 +19,9 @@ from numpy.typing import ArrayLike, NDArray
 from fsapio import _fsapio
 from fsapio._arrays import as_float, as_float_array
 
-#: The PIO variants :func:`pio_minimize` accepts.
 PIO_VARIANTS = ("improved", "canonical")
+"""The PIO variants :func:`pio_minimize` accepts: ``"improved"`` (the paper's) and
+``"canonical"`` (Duan and Qiao's)."""
 
 _U64_MAX = 2**64 - 1
 

@@ -18,14 +18,15 @@ from fsapio import _fsapio
 from fsapio._arrays import as_float, as_float_array
 from fsapio.obstacles import Cylinder, cylinder_tuples
 
-#: Every parameter's dotted name.
 PARAMETER_NAMES: tuple[str, ...] = tuple(
     name for name, _ in _fsapio.Scenario.antipodal(2, 10.0, 0, 0.0).parameters()
 )
+"""Every scenario parameter's dotted name (``"apf.k_r"``, ``"sim.duration"``, …), as
+accepted by :meth:`Scenario.with_parameters`; units in ``docs/scenario-format.md``."""
 
 
-#: The built-in scenarios, by :meth:`Scenario.named` name.
 SCENARIO_NAMES: tuple[str, ...] = ("paper", "antipodal", "crossing", "forest", "corridor")
+"""The built-in scenarios, by :meth:`Scenario.named` name."""
 
 
 def _as_count(value: object, name: str) -> int:

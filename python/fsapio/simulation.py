@@ -17,17 +17,18 @@ from fsapio.orca import simulate_orca
 from fsapio.safety import SafetyModel
 from fsapio.scenario import Scenario
 
-#: The controllers :func:`simulate` knows ("orca" needs the optional pyrvo package).
 CONTROLLER_NAMES: tuple[str, ...] = (*_fsapio.CONTROLLER_NAMES, "orca")
+"""The controllers :func:`simulate` knows (``"orca"`` needs the optional pyrvo
+package: ``pip install fsapio[orca]``)."""
 
 _ARRAYS = ("times", "positions", "velocities", "scores", "zones", "indicators")
 _FORMAT = "fsapio.SimResult/1"
 
-#: The per-drone arrays a run can record (``simulate(..., record=...)``); ``times`` is
-#: always recorded.
 RECORDED_ARRAYS: tuple[str, ...] = tuple(_fsapio.RECORDED_ARRAYS)
-#: The default recording budget of :func:`simulate`: 2 GiB.
+"""The per-drone arrays a run can record (``simulate(..., record=...)``); ``times``
+(s) is always recorded."""
 DEFAULT_MAX_RECORDING_BYTES: int = int(_fsapio.DEFAULT_MAX_RECORDING_BYTES)
+"""The default recording budget of :func:`simulate`, in bytes (2 GiB)."""
 
 
 class SimResult:
