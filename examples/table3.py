@@ -1,8 +1,10 @@
 """The paper's Table 3, reproduced honestly: fsapio.compare on the paper scenario.
 
 Run: .venv/bin/python examples/table3.py [--runs 50] [--scenario paper]
-Prints the markdown table (mean ± 95% half-width over the runs) and the conflict
-ordering; the README's table is this script's output with the defaults.
+Prints the markdown table (mean [95% BCa bootstrap interval] over the runs, then every
+controller paired with apf on the shared seeds: mean difference [interval], Wilcoxon
+signed-rank p) and the conflict ordering; the README's tables are this script's
+output with the defaults.
 """
 
 import argparse
@@ -20,7 +22,9 @@ def main() -> None:
     parser.add_argument("--seed", type=int, default=0)
     args = parser.parse_args()
     start = time.perf_counter()
-    comparison = fsapio.compare(args.scenario, CONTROLLERS, runs=args.runs, seed=args.seed)
+    comparison = fsapio.compare(
+        args.scenario, CONTROLLERS, runs=args.runs, seed=args.seed, baseline="apf"
+    )
     print(comparison.to_markdown())
     order = sorted(CONTROLLERS, key=lambda c: comparison.mean(c, "conflicts"))
     print(
