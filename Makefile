@@ -16,7 +16,7 @@ CARGO ?= cargo
 # Sources whose change requires rebuilding the extension.
 NATIVE_SOURCES := $(shell find crates -name '*.rs' -o -name Cargo.toml) Cargo.toml Cargo.lock pyproject.toml
 
-.PHONY: help venv build run test test-rust test-python lint fmt bench fuzz soak clean
+.PHONY: help venv build wheel run test test-rust test-python test-wheel lint docs fmt bench fuzz soak clean
 
 help: ## List the targets
 	@grep -hE '^[a-zA-Z_-]+:.*## ' $(MAKEFILE_LIST) | awk -F ':.*## ' '{printf "  make %-12s %s\n", $$1, $$2}'
@@ -34,6 +34,16 @@ $(VENV_ABS)/.native-built: $(STAMP) $(NATIVE_SOURCES)
 
 build: $(VENV_ABS)/.native-built ## Build the Rust extension (release) into .venv
 
+# The wheel reuses the release build of `make build` (same profile, features and
+# interpreter: cargo finds the compiled crates up to date and only links and packs).
+dist/.built: $(VENV_ABS)/.native-built $(shell find python -name '*.py' -o -name '*.pyi' -o -name py.typed) README.md
+	rm -rf dist
+	VIRTUAL_ENV=$(VENV_ABS) PATH=$(VENV_ABS)/bin:$$PATH $(VENV_ABS)/bin/maturin build --release --locked --quiet --out dist
+	$(VENV_ABS)/bin/maturin sdist --out dist
+	touch $@
+
+wheel: dist/.built ## The abi3 wheel and the sdist in dist/ (maturin, release profile; stubs and py.typed inside)
+
 run: build ## The main job: the paper scenario — every controller side by side, then fsa-pio's files and figures in out/paper/
 	$(PY) examples/paper.py
 	$(VENV_ABS)/bin/fsapio run paper --controller fsa-pio --out out/paper
@@ -44,14 +54,20 @@ test-rust: $(STAMP) ## Rust unit, property and doc tests (release profile, share
 test-python: build ## Python tests
 	$(PY) -m pytest
 
-test: build test-rust test-python ## Build everything and run every Rust and Python test
+test-wheel: wheel ## Install the wheel into a fresh venv outside the checkout; run the README tour and `fsapio run paper` there
+	$(PY) tests/wheel/check_wheel.py --dist dist
 
-lint: $(STAMP) ## rustfmt, clippy (-D warnings), ruff, mypy (python/fsapio, [tool.mypy] of pyproject.toml)
+test: build test-rust test-python test-wheel ## Build everything and run every Rust and Python test, then the installed-wheel check
+
+lint: $(STAMP) docs ## rustfmt, clippy (-D warnings), ruff, mypy (python/fsapio, [tool.mypy] of pyproject.toml), the docs built with warnings as errors
 	$(CARGO) fmt --all --check
 	$(CARGO) clippy --workspace --all-targets --locked -- -D warnings
 	$(VENV_ABS)/bin/ruff check python tests benchmarks examples
 	$(VENV_ABS)/bin/ruff format --check python tests benchmarks examples
 	$(VENV_ABS)/bin/mypy
+
+docs: $(STAMP) ## The documentation site in site/ (mkdocs + mkdocstrings): pages and the API reference from the docstrings; any warning fails
+	NO_MKDOCS_2_WARNING=1 $(VENV_ABS)/bin/mkdocs build --strict --quiet
 
 fmt: $(STAMP) ## Format Rust and Python sources in place
 	$(CARGO) fmt --all
@@ -80,4 +96,4 @@ soak: build ## Soak test: 1 000 drones × 100 000 steps, memory must stay flat (
 
 clean: ## Remove build products and the virtual environment
 	$(CARGO) clean
-	rm -rf $(VENV_ABS) .pytest_cache .hypothesis .ruff_cache
+	rm -rf $(VENV_ABS) .pytest_cache .hypothesis .ruff_cache dist site

@@ -18,8 +18,9 @@ from numpy.typing import ArrayLike, NDArray
 from fsapio import _fsapio
 from fsapio._arrays import as_float, as_float_array, as_int, as_seed
 
-#: The PIO variants :func:`pio_minimize` accepts.
 PIO_VARIANTS = ("improved", "canonical")
+"""The PIO variants :func:`pio_minimize` accepts: ``"improved"`` (the paper's) and
+``"canonical"`` (Duan and Qiao's)."""
 
 
 @dataclass(frozen=True, eq=False)

@@ -17,7 +17,7 @@ sweep again with the same ``out`` skips the runs already written. A run whose
 simulation raises is a *failure*: reported, listed in ``failures.json``, not written,
 and so tried again by the next session.
 
-(The module is ``sweep_runner``, not ``sweep``, so that it never shadows the function
+(The package is ``fsapio.sweeps``, not ``fsapio.sweep``, so that it never shadows the function
 ``fsapio.sweep``.)
 """
 
@@ -295,6 +295,8 @@ def sweep(
     flush_seconds: float = 10.0,
     retries: int = 2,
     connect_timeout: float = 5.0,
+    interval: str = "bca",
+    baseline: str | None = None,
 ) -> SweepResult:
     """Runs a sweep and streams its rows to ``out`` (see the module docs).
 
@@ -305,7 +307,9 @@ def sweep(
     ``format``: ``"parquet"`` or ``"csv"`` for new parts. Rerunning with the same
     ``out`` resumes; an ``out`` holding another sweep is a :class:`SweepError`, as is
     an unreachable scheduler (after ``connect_timeout`` s, before anything is
-    written). ``summary``: write ``out/summary`` at the end."""
+    written). ``summary``: write ``out/summary`` at the end, with ``interval`` CIs and,
+    given a ``baseline`` controller, paired tests against it
+    (:func:`fsapio.sweeps.summary.write_summary`)."""
     from fsapio._progress import progress  # tqdm: imported when a sweep runs
 
     started = time.perf_counter()
@@ -377,7 +381,7 @@ def sweep(
             owned.close()
     written = []
     if summary:
-        written = write_summary(out)
+        written = write_summary(out, interval, baseline)
     return SweepResult(
         out=out,
         rows=rows,
