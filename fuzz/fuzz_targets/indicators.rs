@@ -27,7 +27,7 @@ fuzz_target!(|data: &[u8]| {
     let (positions, velocities) = (&vectors[..n], &vectors[n..2 * n]);
     if let Ok(indicators) = compute_indicators(positions, velocities, &params) {
         let matrix = indicators.matrix();
-        assert_eq!((matrix.rows, matrix.cols), (n, fsapio_core::INDICATOR_NAMES.len()));
+        assert_eq!((matrix.rows, matrix.cols), (n, fsapio_core::safety::indicators::INDICATOR_NAMES.len()));
         assert!(matrix.data.iter().all(|x| x.is_finite()), "non-finite indicator: {params:?}");
     }
 });

@@ -19,8 +19,8 @@ use std::hint::black_box;
 use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
-use fsapio_core::lookahead::{LookAhead, Snapshot};
-use fsapio_core::optimised::{Optimiser, OptimiserParams};
+use fsapio_core::control::lookahead::{LookAhead, Snapshot};
+use fsapio_core::control::refined::{Optimiser, OptimiserParams};
 use fsapio_core::scenario::SimParams;
 use fsapio_core::{
     compute_indicators, IndicatorParams, ObstacleField, PioVariant, RowMajorView, SafetyModel, Vector,

@@ -4,9 +4,9 @@
 //! Throughput is reported in agent-steps per second.
 
 use criterion::{criterion_group, criterion_main, BatchSize, BenchmarkId, Criterion, Throughput};
-use fsapio_core::controller::controller_by_name;
+use fsapio_core::control::controller::controller_by_name;
 use fsapio_core::scenario::Scenario;
-use fsapio_core::simulator::{indicator_rows, Simulation};
+use fsapio_core::simulation::engine::{indicator_rows, Simulation};
 use fsapio_core::{compute_indicators, ObstacleField, RowMajorView, SafetyModel};
 use std::hint::black_box;
 use std::time::Duration;

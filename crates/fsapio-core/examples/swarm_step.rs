@@ -13,12 +13,12 @@
 //! `crossing`: [`Scenario::dense_crossing`] (uniform in a square at 25 m spacing, each
 //! drone bound for its mirror image through the centre, R = 60 m). Both cap the
 //! neighbours to the 10 nearest (ORCA's maxNeighbors); the frame is fitted on the
-//! initial state ([`fsapio_core::calibration::snapshot_frame`]).
+//! initial state ([`fsapio_core::simulation::calibration::snapshot_frame`]).
 
-use fsapio_core::calibration::snapshot_frame;
-use fsapio_core::controller::controller_by_name;
+use fsapio_core::control::controller::controller_by_name;
 use fsapio_core::scenario::Scenario;
-use fsapio_core::simulator::Simulation;
+use fsapio_core::simulation::calibration::snapshot_frame;
+use fsapio_core::simulation::engine::Simulation;
 use std::hash::{DefaultHasher, Hash, Hasher};
 use std::time::Instant;
 
@@ -39,7 +39,7 @@ fn swarm(kind: &str, n: usize) -> Scenario {
 /// A simulation of `scenario` under `controller`, the frame fitted on the initial state.
 fn simulation<'c>(
     scenario: &Scenario,
-    controller: &'c dyn fsapio_core::controller::Controller,
+    controller: &'c dyn fsapio_core::control::controller::Controller,
 ) -> Simulation<'c> {
     Simulation::new(scenario, controller, Some(snapshot_frame(scenario).unwrap()), 0).unwrap()
 }

@@ -4,12 +4,12 @@
 //! safety-assessment-driven collision avoidance for drone formations.
 //!
 //! The method (see `SPEC.md` in the project docs):
-//! 1. every drone's collision risk is measured by eight [`indicators`];
+//! 1. every drone's collision risk is measured by eight [`safety::indicators`];
 //! 2. principal component analysis folds them into one safety score in [0, 1]
-//!    ([`pca`], [`safety_model`]);
+//!    ([`safety::pca`], [`safety::model`]);
 //! 3. the score puts each drone in a [`Zone`] (safe, alert, high-risk);
 //! 4. high-risk drones refine their direction with pigeon-inspired optimisation
-//!    ([`pio`]; [`pso`] is the baseline; [`optimizer`] holds what they share).
+//!    ([`optimizers::pio`]; [`optimizers::pso`] is the baseline; [`optimizers::search_space`] holds what they share).
 //!
 //! Units: metres, seconds, m/s. This crate has no Python in it; the bindings live in
 //! `fsapio-py`.
@@ -28,50 +28,32 @@
 //! ```
 #![warn(missing_docs)]
 
-pub mod apf;
-pub mod calibration;
-pub mod clustering;
-pub mod comparison;
-pub mod controller;
+pub mod control;
 pub mod error;
-pub mod evaluation;
-pub mod guidance;
-pub mod indicators;
-pub mod lookahead;
 pub mod math;
 pub mod matrix;
 pub mod metrics;
-pub mod neighbors;
-pub mod obstacles;
-pub mod optimised;
-pub mod optimizer;
-pub mod parameters;
-pub mod pca;
-pub mod pio;
-pub mod pso;
-pub mod recording;
-pub mod safety_model;
+pub mod optimizers;
+pub mod safety;
 pub mod scenario;
-pub mod scenario_file;
-pub mod simulator;
-pub mod swarm_metrics;
-pub mod zones;
+pub mod simulation;
+pub mod world;
 
 pub use error::{FsapioError, Result};
-pub use indicators::{
-    compute_indicators, IndicatorParams, Indicators, COORDINATE_LIMIT, INDICATOR_NAMES, MAX_TAU, MIN_DISTANCE,
-};
 pub use math::{Real, Vector};
 pub use matrix::{RowMajor, RowMajorView};
-pub use neighbors::{Neighbor, NeighborLists};
-pub use obstacles::{
+pub use optimizers::pio::{landmark_populations, pio_evaluations, pio_minimize, PioParams, PioVariant};
+pub use optimizers::pso::{pso_evaluations, pso_minimize, PsoParams};
+pub use optimizers::search_space::{Bounds, OptimizeError, OptimizeResult, Projection};
+pub use safety::indicators::{
+    compute_indicators, IndicatorParams, Indicators, COORDINATE_LIMIT, INDICATOR_NAMES, MAX_TAU, MIN_DISTANCE,
+};
+pub use safety::model::SafetyModel;
+pub use safety::pca::pca_score;
+pub use safety::zones::{Zone, ZoneThresholds};
+pub use scenario::file::ScenarioFileError;
+pub use world::neighbors::{Neighbor, NeighborLists};
+pub use world::obstacles::{
     obstacle_indicators, Cylinder, Obstacle, ObstacleField, ObstacleShape, Proximity,
     OBSTACLE_INDICATOR_NAMES,
 };
-pub use optimizer::{Bounds, OptimizeError, OptimizeResult, Projection};
-pub use pca::pca_score;
-pub use pio::{landmark_populations, pio_evaluations, pio_minimize, PioParams, PioVariant};
-pub use pso::{pso_evaluations, pso_minimize, PsoParams};
-pub use safety_model::SafetyModel;
-pub use scenario_file::ScenarioFileError;
-pub use zones::{Zone, ZoneThresholds};

@@ -10,10 +10,10 @@
 //! step on average over steps 11–30, all of it two buffers growing once as the crossing
 //! densifies. Before the buffers were reused a step allocated about 200 bytes per drone.
 
-use fsapio_core::calibration::snapshot_frame;
-use fsapio_core::controller::controller_by_name;
+use fsapio_core::control::controller::controller_by_name;
 use fsapio_core::scenario::Scenario;
-use fsapio_core::simulator::Simulation;
+use fsapio_core::simulation::calibration::snapshot_frame;
+use fsapio_core::simulation::engine::Simulation;
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicUsize, Ordering};
 

@@ -5,8 +5,8 @@
 //! without a neighbour cap (asymmetric lists), coincident drones and tiny swarms; and
 //! it leaves no mark behind (a second pass over the same lists gives the same values).
 
-use fsapio_core::clustering::{barrat_clustering, barrat_clustering_merge, barrat_clustering_of};
-use fsapio_core::indicators::weight;
+use fsapio_core::safety::clustering::{barrat_clustering, barrat_clustering_merge, barrat_clustering_of};
+use fsapio_core::safety::indicators::weight;
 use fsapio_core::{NeighborLists, Vector};
 use proptest::collection::vec;
 use proptest::prelude::*;

@@ -1,9 +1,9 @@
 //! Evaluating a recorded trajectory reproduces what the simulator measured.
 
-use fsapio_core::controller::controller_by_name;
-use fsapio_core::evaluation::evaluate_trajectory;
+use fsapio_core::control::controller::controller_by_name;
 use fsapio_core::scenario::Scenario;
-use fsapio_core::simulator::Simulation;
+use fsapio_core::simulation::engine::Simulation;
+use fsapio_core::simulation::evaluation::evaluate_trajectory;
 use fsapio_core::Vector;
 
 fn snapshots(flat: &[f64], n: usize) -> Vec<Vec<Vector>> {
@@ -35,7 +35,7 @@ fn a_simulated_run_evaluates_to_its_own_metrics_and_scores() {
 #[test]
 fn bad_trajectories_are_rejected() {
     let scenario = Scenario::paper(0, 0.0);
-    let model = fsapio_core::calibration::calibrate(&scenario).unwrap();
+    let model = fsapio_core::simulation::calibration::calibrate(&scenario).unwrap();
     let p = vec![scenario.positions.clone(); 2];
     let err = evaluate_trajectory(&scenario, &model, &[0.0, 0.0], &p, &p).unwrap_err().to_string();
     assert!(err.contains("times: must increase strictly"), "{err}");

@@ -1,10 +1,10 @@
 //! The optimisers' look-ahead cost.
 
-use fsapio_core::controller::Apf;
-use fsapio_core::guidance::Group;
-use fsapio_core::lookahead::LookAhead;
+use fsapio_core::control::controller::Apf;
+use fsapio_core::control::lookahead::LookAhead;
 use fsapio_core::scenario::Scenario;
-use fsapio_core::simulator::Simulation;
+use fsapio_core::simulation::engine::Simulation;
+use fsapio_core::world::guidance::Group;
 use fsapio_core::Vector;
 
 #[test]
@@ -73,10 +73,10 @@ fn accelerating_toward_an_oncoming_drone_costs_more_than_braking() {
 
 #[test]
 fn a_snapshot_sees_what_the_simulator_sees_and_refines_as_the_controller_does() {
-    use fsapio_core::apf::apf_acceleration;
-    use fsapio_core::calibration::calibrate;
-    use fsapio_core::lookahead::Snapshot;
-    use fsapio_core::optimised::{optimise_direction, OptimisedApf, Optimiser};
+    use fsapio_core::control::apf::apf_acceleration;
+    use fsapio_core::control::lookahead::Snapshot;
+    use fsapio_core::control::refined::{optimise_direction, OptimisedApf, Optimiser};
+    use fsapio_core::simulation::calibration::calibrate;
     use fsapio_core::{ObstacleField, PioVariant};
 
     let scenario = Scenario::paper(2, 1.0);

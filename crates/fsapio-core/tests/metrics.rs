@@ -1,6 +1,6 @@
 //! Metrics on hand-built trajectories whose answers are known.
 
-use fsapio_core::metrics::{MetricThresholds, MetricsAccumulator, StepObservation};
+use fsapio_core::metrics::run::{MetricThresholds, MetricsAccumulator, StepObservation};
 use fsapio_core::{compute_indicators, IndicatorParams, NeighborLists, ObstacleField, Vector, Zone};
 
 /// Feeds (time, positions, velocities) steps to an accumulator; targets = final positions.

@@ -1,14 +1,14 @@
 //! The optimiser-based controllers: fusion never worsens the look-ahead cost, the
 //! baselines' trigger, determinism, and no collision on the paper scenario.
 
-use fsapio_core::apf::apf_acceleration;
-use fsapio_core::calibration::calibrate;
-use fsapio_core::controller::{controller_by_name, Apf};
-use fsapio_core::guidance::Group;
-use fsapio_core::lookahead::LookAhead;
-use fsapio_core::optimised::{conflict_near, OptimisedApf};
+use fsapio_core::control::apf::apf_acceleration;
+use fsapio_core::control::controller::{controller_by_name, Apf};
+use fsapio_core::control::lookahead::LookAhead;
+use fsapio_core::control::refined::{conflict_near, OptimisedApf};
 use fsapio_core::scenario::Scenario;
-use fsapio_core::simulator::Simulation;
+use fsapio_core::simulation::calibration::calibrate;
+use fsapio_core::simulation::engine::Simulation;
+use fsapio_core::world::guidance::Group;
 use fsapio_core::Vector;
 
 fn head_on() -> Scenario {

@@ -1,12 +1,12 @@
 //! The simulator end to end: the field is the gradient of its potential, drones reach
 //! their goals and get around cylinders, limits hold, runs are reproducible.
 
-use fsapio_core::apf::{apf_acceleration, apf_potential, ApfParams, DroneState};
-use fsapio_core::calibration::calibrate;
-use fsapio_core::controller::{controller_by_name, Apf};
-use fsapio_core::guidance::Group;
+use fsapio_core::control::apf::{apf_acceleration, apf_potential, ApfParams, DroneState};
+use fsapio_core::control::controller::{controller_by_name, Apf};
 use fsapio_core::scenario::Scenario;
-use fsapio_core::simulator::Simulation;
+use fsapio_core::simulation::calibration::calibrate;
+use fsapio_core::simulation::engine::Simulation;
+use fsapio_core::world::guidance::Group;
 use fsapio_core::{Cylinder, NeighborLists, Obstacle, ObstacleField, Vector};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;

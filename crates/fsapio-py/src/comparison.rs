@@ -1,9 +1,9 @@
-//! Binding of `fsapio_core::comparison`: a batch of runs in parallel, GIL released.
+//! Binding of `fsapio_core::simulation::batch`: a batch of runs in parallel, GIL released.
 
 use crate::errors::run_released;
 use crate::safety_model::PySafetyModel;
 use crate::scenario::PyScenario;
-use fsapio_core::comparison::{run_batch, Job};
+use fsapio_core::simulation::batch::{run_batch, Job};
 use pyo3::prelude::*;
 use std::collections::BTreeMap;
 

@@ -1,4 +1,4 @@
-//! Binding of `fsapio_core::indicators`.
+//! Binding of `fsapio_core::safety::indicators`.
 
 use crate::arrays::vectors;
 use crate::errors::run_released;

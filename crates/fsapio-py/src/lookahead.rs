@@ -1,4 +1,4 @@
-//! Binding of `fsapio_core::lookahead` and `fsapio_core::optimised::optimise_direction`
+//! Binding of `fsapio_core::control::lookahead` and `fsapio_core::control::refined::optimise_direction`
 //! on one snapshot: `lookahead_cost` and `optimise_direction`, wrapped by
 //! `fsapio.lookahead_cost` and `fsapio.optimise_direction`.
 //!
@@ -8,8 +8,8 @@
 use crate::arrays::{shape_text, vectors};
 use crate::errors::run_released;
 use crate::safety_model::PySafetyModel;
-use fsapio_core::lookahead::Snapshot;
-use fsapio_core::optimised::{Optimiser, OptimiserParams};
+use fsapio_core::control::lookahead::Snapshot;
+use fsapio_core::control::refined::{Optimiser, OptimiserParams};
 use fsapio_core::scenario::SimParams;
 use fsapio_core::{IndicatorParams, Obstacle, ObstacleField, PioVariant, Vector};
 use numpy::{PyArray1, PyReadonlyArrayDyn, PyUntypedArrayMethods};
@@ -42,7 +42,10 @@ struct Inputs {
 }
 
 impl Inputs {
-    fn snapshot(self, model: fsapio_core::SafetyModel) -> fsapio_core::Result<(Snapshot, Vector)> {
+    fn snapshot(
+        self,
+        model: fsapio_core::safety::model::SafetyModel,
+    ) -> fsapio_core::Result<(Snapshot, Vector)> {
         let obstacles = self
             .obstacles
             .iter()

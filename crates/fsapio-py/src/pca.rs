@@ -1,4 +1,4 @@
-//! Binding of `fsapio_core::pca`.
+//! Binding of `fsapio_core::safety::pca`.
 
 use crate::arrays::{matrix, view};
 use crate::errors::run_released;

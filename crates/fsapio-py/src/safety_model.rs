@@ -1,4 +1,4 @@
-//! Binding of `fsapio_core::safety_model`: the native `SafetyModel` class, wrapped by
+//! Binding of `fsapio_core::safety::model`: the native `SafetyModel` class, wrapped by
 //! `fsapio.SafetyModel` in Python.
 
 use crate::arrays::{matrix, view};
@@ -11,7 +11,7 @@ use pyo3::prelude::*;
 #[pyclass(name = "SafetyModel", module = "fsapio._fsapio", frozen, from_py_object)]
 #[derive(Clone)]
 pub(crate) struct PySafetyModel {
-    pub(crate) inner: fsapio_core::SafetyModel,
+    pub(crate) inner: fsapio_core::safety::model::SafetyModel,
 }
 
 #[pymethods]
@@ -23,7 +23,7 @@ impl PySafetyModel {
         let inner = run_released(
             py,
             || format!("SafetyModel.fit(matrix of shape ({rows}, {cols}))"),
-            || fsapio_core::SafetyModel::fit(view(&data, rows, cols), variance_threshold),
+            || fsapio_core::safety::model::SafetyModel::fit(view(&data, rows, cols), variance_threshold),
         )?;
         Ok(Self { inner })
     }
@@ -48,7 +48,9 @@ impl PySafetyModel {
 
     #[staticmethod]
     fn from_json(json: &str) -> PyResult<Self> {
-        fsapio_core::SafetyModel::from_json(json).map(|inner| Self { inner }).map_err(crate::errors::to_py)
+        fsapio_core::safety::model::SafetyModel::from_json(json)
+            .map(|inner| Self { inner })
+            .map_err(crate::errors::to_py)
     }
 
     #[getter]

@@ -3,9 +3,9 @@
 
 use crate::arrays::vectors;
 use crate::errors::to_py;
-use fsapio_core::guidance::Group;
-use fsapio_core::obstacles::Cylinder;
 use fsapio_core::scenario::Scenario;
+use fsapio_core::world::guidance::Group;
+use fsapio_core::world::obstacles::Cylinder;
 use fsapio_core::Vector;
 use numpy::{PyArray2, PyReadonlyArrayDyn};
 use pyo3::exceptions::PyValueError;
@@ -154,7 +154,7 @@ impl PyScenario {
     /// Final targets of every drone (where it must arrive), m.
     #[getter]
     fn goals<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
-        let guidance = fsapio_core::guidance::Guidance::new(self.inner.groups.clone());
+        let guidance = fsapio_core::world::guidance::Guidance::new(self.inner.groups.clone());
         rows(py, &guidance.final_targets(self.inner.positions.len()))
     }
 
@@ -165,7 +165,7 @@ impl PyScenario {
         time: f64,
     ) -> (Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<f64>>) {
         let n = self.inner.positions.len();
-        let guidance = fsapio_core::guidance::Guidance::new(self.inner.groups.clone());
+        let guidance = fsapio_core::world::guidance::Guidance::new(self.inner.groups.clone());
         let (mut targets, mut velocities) = (vec![Vector::zeros(); n], vec![Vector::zeros(); n]);
         guidance.targets_at(time, &mut targets, &mut velocities);
         (rows(py, &targets), rows(py, &velocities))

@@ -1,4 +1,4 @@
-//! Binding of `fsapio_core::scenario_file`: scenario files (TOML) read and written in
+//! Binding of `fsapio_core::scenario::file`: scenario files (TOML) read and written in
 //! Rust; a bad file raises `fsapio.ConfigError(source, key, problem)`.
 
 use crate::scenario::PyScenario;

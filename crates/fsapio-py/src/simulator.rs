@@ -1,12 +1,12 @@
-//! Binding of `fsapio_core::simulator`.
+//! Binding of `fsapio_core::simulation::engine`.
 
 use crate::errors::{run_released, to_py};
 use crate::safety_model::PySafetyModel;
 use crate::scenario::PyScenario;
-use fsapio_core::controller::controller_by_name;
-use fsapio_core::evaluation::evaluate_trajectory;
-use fsapio_core::recording::{RecordOptions, RecordedArrays, Recording};
-use fsapio_core::simulator::Simulation;
+use fsapio_core::control::controller::controller_by_name;
+use fsapio_core::simulation::engine::Simulation;
+use fsapio_core::simulation::evaluation::evaluate_trajectory;
+use fsapio_core::simulation::recording::{RecordOptions, RecordedArrays, Recording};
 use fsapio_core::Vector;
 use numpy::ndarray::{Array1, Array2, Array3};
 use numpy::IntoPyArray;
@@ -64,17 +64,19 @@ fn record_options(
     Ok(RecordOptions {
         every: record_every,
         arrays,
-        max_bytes: max_recording_bytes.unwrap_or(fsapio_core::recording::DEFAULT_MAX_RECORDING_BYTES),
+        max_bytes: max_recording_bytes
+            .unwrap_or(fsapio_core::simulation::recording::DEFAULT_MAX_RECORDING_BYTES),
     })
 }
 
 /// The number of steps and of indicator columns of a scenario's run.
 fn recording_shape(scenario: &fsapio_core::scenario::Scenario) -> (usize, usize) {
-    let m = fsapio_core::INDICATOR_NAMES.len() + if scenario.obstacles.is_empty() { 0 } else { 2 };
+    let m = fsapio_core::safety::indicators::INDICATOR_NAMES.len()
+        + if scenario.obstacles.is_empty() { 0 } else { 2 };
     ((scenario.sim.duration / scenario.sim.dt).round() as usize, m)
 }
 
-/// The exact size in bytes of a run's recording (see `fsapio_core::recording`).
+/// The exact size in bytes of a run's recording (see `fsapio_core::simulation::recording`).
 #[pyfunction]
 #[pyo3(signature = (scenario, record_every, record=None))]
 fn recording_bytes(scenario: &PyScenario, record_every: usize, record: Option<Vec<String>>) -> PyResult<u64> {
@@ -292,8 +294,8 @@ fn snapshots(name: &str, array: &PyReadonlyArrayDyn<'_, f64>, t: usize) -> PyRes
 }
 
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add("CONTROLLER_NAMES", fsapio_core::controller::CONTROLLER_NAMES.to_vec())?;
-    m.add("DEFAULT_MAX_RECORDING_BYTES", fsapio_core::recording::DEFAULT_MAX_RECORDING_BYTES)?;
+    m.add("CONTROLLER_NAMES", fsapio_core::control::controller::CONTROLLER_NAMES.to_vec())?;
+    m.add("DEFAULT_MAX_RECORDING_BYTES", fsapio_core::simulation::recording::DEFAULT_MAX_RECORDING_BYTES)?;
     m.add("RECORDED_ARRAYS", RecordedArrays::NAMES.to_vec())?;
     m.add_class::<PySimulation>()?;
     m.add_function(wrap_pyfunction!(simulate, m)?)?;

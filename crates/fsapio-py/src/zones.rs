@@ -1,4 +1,4 @@
-//! Binding of `fsapio_core::zones`.
+//! Binding of `fsapio_core::safety::zones`.
 
 use crate::arrays::vector;
 use crate::errors::run_released;

@@ -3,9 +3,9 @@
 //! the text back gives the same bits.
 
 use super::{INTEGER_PARAMETERS, SCENARIO_FORMAT_VERSION, SECTIONS};
-use crate::guidance::Group;
 use crate::math::Vector;
 use crate::scenario::Scenario;
+use crate::world::guidance::Group;
 use std::fmt::Write as _;
 
 /// A float as TOML, shortest round trip (`0.05`, `200.0`, `1e-7`, `inf`, `nan`).

@@ -11,7 +11,7 @@
 //! (constant acceleration, the speed clip applied at the end of the horizon), with
 //! every neighbour extrapolated at constant velocity (`p_j' = p_j + v_j H`) and the
 //! obstacle columns taken at p'. The indicator row is computed exactly as in
-//! [`crate::indicators`] over the predicted local neighbourhood: the drones in i's
+//! [`crate::safety::indicators`] over the predicted local neighbourhood: the drones in i's
 //! current neighbour list (within R now), of which those within R of p' count.
 //!
 //! Approximations, documented: a drone that enters the perception radius during the
@@ -24,22 +24,22 @@
 //! `fsapio.optimise_direction` (and the benchmarks) evaluate this cost and one
 //! optimiser run on a single drone.
 
-use crate::clustering::barrat_clustering_of;
-use crate::controller::StepContext;
+use crate::control::controller::StepContext;
+use crate::control::refined::{optimise_direction, Optimiser, Refinement};
 use crate::error::{require_non_negative, require_positive, FsapioError, Result};
-use crate::indicators::{
+use crate::math::Vector;
+use crate::metrics::run::MetricThresholds;
+use crate::safety::clustering::barrat_clustering_of;
+use crate::safety::indicators::{
     drone_row, indicators_from_neighbors, require_bounded_vectors, weight, DroneRow, IndicatorParams,
     INDICATOR_NAMES,
 };
-use crate::math::Vector;
-use crate::metrics::MetricThresholds;
-use crate::neighbors::{Neighbor, NeighborLists};
-use crate::obstacles::{obstacle_row, ObstacleField, OBSTACLE_INDICATOR_NAMES};
-use crate::optimised::{optimise_direction, Optimiser, Refinement};
-use crate::safety_model::SafetyModel;
+use crate::safety::model::SafetyModel;
+use crate::safety::zones::{Zone, ZoneThresholds};
 use crate::scenario::SimParams;
-use crate::simulator::{clip_norm, indicator_rows};
-use crate::zones::{Zone, ZoneThresholds};
+use crate::simulation::engine::{clip_norm, indicator_rows};
+use crate::world::neighbors::{Neighbor, NeighborLists};
+use crate::world::obstacles::{obstacle_row, ObstacleField, OBSTACLE_INDICATOR_NAMES};
 
 /// The cost f_i(a) of one drone at one step, ready to be evaluated many times.
 #[derive(Debug, Clone)]
@@ -310,7 +310,7 @@ impl Snapshot {
         self.check(index, &acceleration, horizon)?;
         let ctx = self.context();
         optimise_direction(&ctx, index, acceleration, optimiser, horizon, seed).map_err(|e| match e {
-            crate::optimizer::OptimizeError::Invalid(error) => error,
+            crate::optimizers::search_space::OptimizeError::Invalid(error) => error,
             other => FsapioError::Invalid { name: "look-ahead cost", problem: other.to_string() },
         })
     }

@@ -13,7 +13,7 @@
 //! linked when either lists the other, which only matters for capped lists.
 
 use crate::math::Vector;
-use crate::neighbors::NeighborLists;
+use crate::world::neighbors::NeighborLists;
 use faer::{Mat, Side};
 
 /// Mean pairwise alignment of the headings `u_i = v_i/|v_i|` (velocities in m/s):

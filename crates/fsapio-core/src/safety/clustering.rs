@@ -23,7 +23,7 @@
 //! (profile of a 100 000-drone crossing: the merge's unpredictable branches made the
 //! clustering a third of the step).
 
-use crate::neighbors::{Neighbor, NeighborLists};
+use crate::world::neighbors::{Neighbor, NeighborLists};
 use std::cell::RefCell;
 
 /// Per-thread scratch: `marks[h]` = 1 + h's position in the current drone's list (0

@@ -14,7 +14,7 @@
 //!   `U_rep = ½ k_r d0 (1/ρ − 1)²`. With k_r = 15: 60 m/s² at ρ = 0.5, 6 m/s² at
 //!   ρ = 0.8, 0 at ρ ≥ 1 — it overrides attraction inside ≈ 0.75 d0;
 //! * attraction to the target x_g (the drone's formation slot, see
-//!   [`crate::guidance`]), with `e = x − x_g` and the attraction length L:
+//!   [`crate::world::guidance`]), with `e = x − x_g` and the attraction length L:
 //!   `F_att = −k_a e / L` for |e| ≤ L and `−k_a e/|e|` beyond (conical), the negative
 //!   gradient of `½ (k_a/L)|e|²` (resp. `k_a(|e| − L/2)`): never more than k_a m/s²;
 //! * velocity damping toward the target's velocity: `−k_v (v − v_g)`;
@@ -40,10 +40,10 @@
 //! `k_a^i = k_a (1 − β s_i)` for the safety score s_i ∈ [0, 1] (the paper's
 //! `k_a (1 − β)` ignores the score, contradicting its own Table 1).
 
-use crate::indicators::MIN_DISTANCE;
 use crate::math::Vector;
-use crate::neighbors::Neighbor;
-use crate::obstacles::ObstacleField;
+use crate::safety::indicators::MIN_DISTANCE;
+use crate::world::neighbors::Neighbor;
+use crate::world::obstacles::ObstacleField;
 
 /// APF gains and ranges; defaults are the paper's Table 2 plus documented choices.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -13,25 +13,25 @@
 //! | `formation_error` | mean over steps and drones of the distance to the slot, m |
 //! | `approach_rate` … `clustering`, `safety_score` | time averages (over steps and drones) of the Table 3 columns |
 //! | `zone_safe`, `zone_alert`, `zone_high_risk` | fraction of drone-steps in each zone |
-//! | `order`, `safety`, `union`, `algebraic_connectivity` | SwarmLab's swarm metrics ([`crate::swarm_metrics`]), time averages over sampled steps |
+//! | `order`, `safety`, `union`, `algebraic_connectivity` | SwarmLab's swarm metrics ([`crate::metrics::swarm`]), time averages over sampled steps |
 //! | `stalled` | drones stalled at the end of the run: slower than 0.5 m/s while more than 4 × `arrival_tolerance` from their target for the last 5 s or more (stuck in an APF local minimum — reported, not hidden; a drone that stalls and escapes is not counted) |
 //!
 //! The first step observed is the initial state. The swarm metrics are sampled every
 //! `swarm_metrics_every` steps; `algebraic_connectivity` (dense O(N³)) only for
 //! N ≤ 500, and is absent from the result for larger swarms.
 
-use crate::indicators::Indicators;
 use crate::math::Vector;
-use crate::neighbors::NeighborLists;
-use crate::obstacles::ObstacleField;
-use crate::swarm_metrics;
-use crate::zones::Zone;
+use crate::metrics::swarm as swarm_metrics;
+use crate::safety::indicators::Indicators;
+use crate::safety::zones::Zone;
+use crate::world::neighbors::NeighborLists;
+use crate::world::obstacles::ObstacleField;
 use rayon::prelude::*;
 use std::collections::BTreeMap;
 use std::ops::Range;
 
 /// Above this many drones the per-step scans run in parallel.
-const PARALLEL_MIN: usize = crate::controller::PARALLEL_MIN;
+const PARALLEL_MIN: usize = crate::control::controller::PARALLEL_MIN;
 
 /// Thresholds of the metrics, m (defaults documented in [`Default`]).
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -15,12 +15,12 @@
 //! high-risk zone empty as well: the indicators grow like 1/d² and 1/d³, so such a
 //! reference lies tens of standard deviations from the pooled rows.
 
-use crate::controller::Apf;
+use crate::control::controller::Apf;
 use crate::error::Result;
 use crate::matrix::RowMajorView;
-use crate::safety_model::SafetyModel;
+use crate::safety::model::SafetyModel;
 use crate::scenario::Scenario;
-use crate::simulator::Simulation;
+use crate::simulation::engine::Simulation;
 
 /// Calibration samples every this many steps.
 pub const CALIBRATION_EVERY: usize = 10;
@@ -28,7 +28,8 @@ pub const CALIBRATION_EVERY: usize = 10;
 /// Fits the scenario's frozen frame (see the module docs).
 pub fn calibrate(scenario: &Scenario) -> Result<SafetyModel> {
     scenario.validate()?;
-    let m = crate::INDICATOR_NAMES.len() + if scenario.obstacles.is_empty() { 0 } else { 2 };
+    let m =
+        crate::safety::indicators::INDICATOR_NAMES.len() + if scenario.obstacles.is_empty() { 0 } else { 2 };
     // A placeholder frame: APF ignores scores, so any frame gives the same trajectory.
     let placeholder = SafetyModel::fit(RowMajorView::new(&vec![0.0; 2 * m], 2, m)?, 0.9)?;
     let apf = Apf { params: scenario.apf };
@@ -49,9 +50,10 @@ pub fn calibrate(scenario: &Scenario) -> Result<SafetyModel> {
 pub fn snapshot_frame(scenario: &Scenario) -> Result<SafetyModel> {
     scenario.validate()?;
     let params = &scenario.safety.indicators;
-    let indicators = crate::compute_indicators(&scenario.positions, &scenario.velocities, params)?;
-    let field = crate::ObstacleField::new(scenario.obstacle_list()?);
-    let rows = crate::simulator::indicator_rows(&indicators, &scenario.positions, &field, params);
+    let indicators =
+        crate::safety::indicators::compute_indicators(&scenario.positions, &scenario.velocities, params)?;
+    let field = crate::world::obstacles::ObstacleField::new(scenario.obstacle_list()?);
+    let rows = crate::simulation::engine::indicator_rows(&indicators, &scenario.positions, &field, params);
     let n = scenario.positions.len();
     SafetyModel::fit(RowMajorView::new(&rows, n, rows.len() / n.max(1))?, scenario.safety.variance_threshold)
 }

@@ -1,4 +1,4 @@
-//! What the derivative-free optimisers ([`crate::pio`], [`crate::pso`]) share: the
+//! What the derivative-free optimisers ([`crate::optimizers::pio`], [`crate::optimizers::pso`]) share: the
 //! search space (box [`Bounds`] and a [`Projection`]), the cost wrapper that counts
 //! evaluations and rejects non-finite values, the seeded initial population, and the
 //! result and error types.

@@ -3,21 +3,21 @@
 //! A [`Controller`] maps the state of one step to an acceleration command for every
 //! drone; the simulator clips it to a_max and integrates. Controllers see the
 //! neighbour lists, obstacles, targets and the safety scores and zones the simulator
-//! computed with the scenario's frozen [`crate::SafetyModel`], and get a seeded random
+//! computed with the scenario's frozen [`crate::safety::model::SafetyModel`], and get a seeded random
 //! stream, so optimiser-based controllers (PSO, PIO, FSA-PIO) and user-written ones
 //! need no change to the simulator.
 
-use crate::apf::{apf_acceleration, ApfParams, DroneState, Gains};
+use crate::control::apf::{apf_acceleration, ApfParams, DroneState, Gains};
+use crate::control::refined::OptimisedApf;
 use crate::error::{FsapioError, Result};
-use crate::indicators::IndicatorParams;
 use crate::math::Vector;
-use crate::metrics::MetricThresholds;
-use crate::neighbors::NeighborLists;
-use crate::obstacles::ObstacleField;
-use crate::optimised::OptimisedApf;
-use crate::safety_model::SafetyModel;
+use crate::metrics::run::MetricThresholds;
+use crate::safety::indicators::IndicatorParams;
+use crate::safety::model::SafetyModel;
+use crate::safety::zones::Zone;
 use crate::scenario::{Scenario, SimParams};
-use crate::zones::Zone;
+use crate::world::neighbors::NeighborLists;
+use crate::world::obstacles::ObstacleField;
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 use std::cell::Cell;

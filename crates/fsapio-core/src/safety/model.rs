@@ -14,7 +14,7 @@
 
 use crate::error::{FsapioError, Result};
 use crate::matrix::RowMajorView;
-use crate::pca::{
+use crate::safety::pca::{
     project, require_variance_threshold, standardise_row, PrincipalComponents, Standardisation,
 };
 use serde::{Deserialize, Serialize};

@@ -1,7 +1,7 @@
 //! Global-best particle swarm optimisation with Clerc–Kennedy constriction: the PSO
 //! baseline of SPEC.md §4–5.
 //!
-//! The swarm starts like PIO's ([`crate::pio`]): particle 0 at `P(x0)`, particle i ≥ 1
+//! The swarm starts like PIO's ([`crate::optimizers::pio`]): particle 0 at `P(x0)`, particle i ≥ 1
 //! at `P(x0 + σ ξ_i)` (ξ_i standard normal, σ = [`PsoParams::init_spread`], P = the
 //! projection and the clip to the bounds), velocities 0. Each iteration, every particle
 //! i and component k:
@@ -22,11 +22,11 @@
 //! keeps the cost of a run exactly [`pso_evaluations`] = N_p (1 + iterations) and
 //! every evaluated point inside the box. With the defaults that is 20 · 181 = 3 620
 //! evaluations; to give PSO the budget of a PIO run, choose `iters` from
-//! [`crate::pio::pio_evaluations`].
+//! [`crate::optimizers::pio::pio_evaluations`].
 //!
 //! # Example
 //! ```
-//! use fsapio_core::pso::{pso_evaluations, pso_minimize, PsoParams};
+//! use fsapio_core::optimizers::pso::{pso_evaluations, pso_minimize, PsoParams};
 //! let shifted_sphere = |x: &[f64]| -> Result<f64, std::convert::Infallible> {
 //!     Ok(x.iter().map(|v| (v - 1.0).powi(2)).sum())
 //! };
@@ -37,7 +37,7 @@
 //! ```
 
 use crate::error::{require_non_negative, Result};
-use crate::optimizer::{
+use crate::optimizers::search_space::{
     initial_swarm, validate_population, validate_start, Bounds, Incumbent, Objective, OptimizeError,
     OptimizeResult, Projection, SearchSpace,
 };
@@ -86,7 +86,7 @@ pub fn pso_evaluations(params: &PsoParams) -> usize {
 
 /// Minimises `cost` from `x0` by global-best PSO (module docs), seeded by `seed`:
 /// the same seed and inputs give the same result, bit for bit. Bounds, errors and the
-/// result are as for [`crate::pio::pio_minimize`].
+/// result are as for [`crate::optimizers::pio::pio_minimize`].
 pub fn pso_minimize<F, E>(
     cost: F,
     x0: &[f64],

@@ -4,7 +4,7 @@
 //!
 //! **Initialisation.** Pigeon 0 is `P(x0)`, pigeon i ≥ 1 is `P(x0 + σ ξ_i)` with ξ_i
 //! standard normal and σ = [`PioParams::init_spread`] (P = the projection and the clip
-//! to the bounds, see [`crate::optimizer`]); V = 0. The paper starts every pigeon at
+//! to the bounds, see [`crate::optimizers::search_space`]); V = 0. The paper starts every pigeon at
 //! x0, which makes the swarm a single point.
 //!
 //! **Map and compass**, t = 1 … N_c1 ([`PioParams::map_compass_iters`]):
@@ -67,7 +67,7 @@
 //!
 //! # Example
 //! ```
-//! use fsapio_core::pio::{pio_evaluations, pio_minimize, PioParams};
+//! use fsapio_core::optimizers::pio::{pio_evaluations, pio_minimize, PioParams};
 //! let shifted_sphere = |x: &[f64]| -> Result<f64, std::convert::Infallible> {
 //!     Ok(x.iter().map(|v| (v - 1.0).powi(2)).sum())
 //! };
@@ -79,7 +79,7 @@
 //! ```
 
 use crate::error::{require_non_negative, require_positive, Result};
-use crate::optimizer::{
+use crate::optimizers::search_space::{
     initial_swarm, validate_population, validate_start, Bounds, Incumbent, Objective, OptimizeError,
     OptimizeResult, Projection, SearchSpace,
 };

@@ -5,11 +5,11 @@
 //! a run do not depend on the number of threads or on the order of the batch.
 //! Aggregation (means, confidence intervals, tables) lives in the Python layer.
 
-use crate::controller::controller_by_name;
+use crate::control::controller::controller_by_name;
 use crate::error::Result;
-use crate::safety_model::SafetyModel;
+use crate::safety::model::SafetyModel;
 use crate::scenario::Scenario;
-use crate::simulator::Simulation;
+use crate::simulation::engine::Simulation;
 use rayon::prelude::*;
 use std::collections::BTreeMap;
 

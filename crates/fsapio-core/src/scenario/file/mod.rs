@@ -45,12 +45,12 @@
 //! dotted path with 0-based indices (`drones[2].position`, `formations[0].members[3]`).
 
 use crate::error::FsapioError;
-use crate::guidance::Group;
-use crate::indicators::COORDINATE_LIMIT;
 use crate::math::Vector;
-use crate::obstacles::{Cylinder, ObstacleField};
-use crate::parameters::PARAMETER_NAMES;
+use crate::safety::indicators::COORDINATE_LIMIT;
+use crate::scenario::parameters::PARAMETER_NAMES;
 use crate::scenario::Scenario;
+use crate::world::guidance::Group;
+use crate::world::obstacles::{Cylinder, ObstacleField};
 use thiserror::Error;
 
 mod write;

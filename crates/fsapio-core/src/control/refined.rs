@@ -4,7 +4,7 @@
 //! For a drone that is *triggered*, the controller takes the APF command a^APF, lets
 //! the optimiser search the unit direction u (on the unit sphere, pigeon 0 =
 //! a^APF/|a^APF|) minimising the look-ahead cost
-//! `f(u) = f_i(|a^APF| u)` ([`crate::lookahead`]: the drone's frozen-frame score after
+//! `f(u) = f_i(|a^APF| u)` ([`crate::control::lookahead`]: the drone's frozen-frame score after
 //! H = 1 s), and fuses: `a = |a^APF| u_best` if `f(u_best) < f(a^APF)`, else a^APF
 //! (the simulator then clips to a_max). Untriggered drones fly the APF command.
 //!
@@ -29,14 +29,14 @@
 //! stream; drone i's optimiser seed is a SplitMix64 hash of (step seed, i), so results
 //! do not depend on which thread handles which drone.
 
-use crate::apf::{apf_acceleration, ApfParams, Gains};
-use crate::controller::{for_each_drone, Controller, FsaApf, StepContext};
-use crate::lookahead::LookAhead;
+use crate::control::apf::{apf_acceleration, ApfParams, Gains};
+use crate::control::controller::{for_each_drone, Controller, FsaApf, StepContext};
+use crate::control::lookahead::LookAhead;
 use crate::math::Vector;
-use crate::optimizer::{OptimizeError, Projection};
-use crate::pio::{pio_evaluations, pio_minimize, PioParams, PioVariant};
-use crate::pso::{pso_minimize, PsoParams};
-use crate::zones::Zone;
+use crate::optimizers::pio::{pio_evaluations, pio_minimize, PioParams, PioVariant};
+use crate::optimizers::pso::{pso_minimize, PsoParams};
+use crate::optimizers::search_space::{OptimizeError, Projection};
+use crate::safety::zones::Zone;
 use rand::RngExt;
 use rand_chacha::ChaCha8Rng;
 use std::convert::Infallible;

@@ -29,16 +29,19 @@
 //! * [`Scenario::corridor`] — a V formation through a corridor between two rows of
 //!   cylinders (`gap` m wide), where APF's narrow-passage oscillation shows.
 
-use crate::apf::ApfParams;
+pub mod file;
+pub mod parameters;
+
+use crate::control::apf::ApfParams;
+use crate::control::refined::OptimiserParams;
 use crate::error::{FsapioError, Result};
-use crate::guidance::Group;
-use crate::indicators::{require_bounded_vectors, IndicatorParams};
 use crate::math::Vector;
-use crate::metrics::MetricThresholds;
-use crate::obstacles::{Cylinder, Obstacle, ObstacleField};
-use crate::optimised::OptimiserParams;
-use crate::parameters::qualified;
-use crate::zones::ZoneThresholds;
+use crate::metrics::run::MetricThresholds;
+use crate::safety::indicators::{require_bounded_vectors, IndicatorParams};
+use crate::safety::zones::ZoneThresholds;
+use crate::scenario::parameters::qualified;
+use crate::world::guidance::Group;
+use crate::world::obstacles::{Cylinder, Obstacle, ObstacleField};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -149,7 +152,7 @@ impl Scenario {
     }
 
     /// Checks every field; the message names the offending one. Every parameter must be
-    /// at most [`crate::COORDINATE_LIMIT`] (1e9) in magnitude.
+    /// at most [`crate::safety::indicators::COORDINATE_LIMIT`] (1e9) in magnitude.
     pub fn validate(&self) -> Result<()> {
         let n = self.positions.len();
         if n == 0 {
@@ -184,7 +187,7 @@ impl Scenario {
             },
             other => safety(other),
         })?;
-        crate::pca::require_variance_threshold(self.safety.variance_threshold).map_err(safety)?;
+        crate::safety::pca::require_variance_threshold(self.safety.variance_threshold).map_err(safety)?;
         let a = &self.apf;
         crate::error::require_repulsion_range("apf.d0", a.d0)?;
         crate::error::require_repulsion_range("apf.d0_drone", a.d0_drone)?;

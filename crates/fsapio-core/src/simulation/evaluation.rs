@@ -3,16 +3,16 @@
 //! outside method (ORCA) or a real flight log — in a given frozen frame.
 
 use crate::error::{FsapioError, Result};
-use crate::guidance::Guidance;
-use crate::indicators::{indicators_from_neighbors, require_bounded_vectors};
 use crate::math::Vector;
-use crate::metrics::{MetricsAccumulator, StepObservation};
-use crate::neighbors::NeighborLists;
-use crate::obstacles::ObstacleField;
-use crate::safety_model::SafetyModel;
+use crate::metrics::run::{MetricsAccumulator, StepObservation};
+use crate::safety::indicators::{indicators_from_neighbors, require_bounded_vectors};
+use crate::safety::model::SafetyModel;
+use crate::safety::zones::ZoneThresholds;
 use crate::scenario::Scenario;
-use crate::simulator::{indicator_rows, Recording};
-use crate::zones::ZoneThresholds;
+use crate::simulation::engine::{indicator_rows, Recording};
+use crate::world::guidance::Guidance;
+use crate::world::neighbors::NeighborLists;
+use crate::world::obstacles::ObstacleField;
 use std::collections::BTreeMap;
 
 /// Evaluates a trajectory of T steps: `positions[t]` and `velocities[t]` hold the N
@@ -49,7 +49,7 @@ pub fn evaluate_trajectory(
         });
     }
     let field = ObstacleField::new(scenario.obstacle_list()?);
-    let m = crate::INDICATOR_NAMES.len() + if field.is_empty() { 0 } else { 2 };
+    let m = crate::safety::indicators::INDICATOR_NAMES.len() + if field.is_empty() { 0 } else { 2 };
     if model.n_features != m {
         return Err(FsapioError::Invalid {
             name: "safety_model",

@@ -10,27 +10,27 @@
 //!
 //! # The frozen frame
 //! Unless given one, a simulation calibrates its [`SafetyModel`] with
-//! [`calibrate`] (see [`crate::calibration`]). Recorded scores, zones and metrics
+//! [`calibrate`] (see [`crate::simulation::calibration`]). Recorded scores, zones and metrics
 //! always use that frame. With `safety.per_snapshot` the *controller* instead sees
 //! the paper's per-snapshot scores ([`pca_score`] over the current N drones, which
 //! always puts one drone at 0 and one at 1); SPEC.md §2 asks for both to be measured.
 
-use crate::calibration::calibrate;
-use crate::controller::{Controller, StepContext, PARALLEL_MIN};
+use crate::control::controller::{Controller, StepContext, PARALLEL_MIN};
 use crate::error::{FsapioError, Result};
-use crate::guidance::Guidance;
-use crate::indicators::{indicators_into, require_bounded_vectors, IndicatorBuffers, Indicators};
 use crate::math::Vector;
 use crate::matrix::RowMajorView;
-use crate::metrics::{MetricsAccumulator, StepObservation};
-use crate::neighbors::NeighborLists;
-use crate::obstacles::{obstacle_row, ObstacleField, OBSTACLE_INDICATOR_NAMES};
-use crate::pca::pca_score;
-use crate::recording::RecordOptions;
-pub use crate::recording::Recording;
-use crate::safety_model::SafetyModel;
+use crate::metrics::run::{MetricsAccumulator, StepObservation};
+use crate::safety::indicators::{indicators_into, require_bounded_vectors, IndicatorBuffers, Indicators};
+use crate::safety::model::SafetyModel;
+use crate::safety::pca::pca_score;
+use crate::safety::zones::{Zone, ZoneThresholds};
 use crate::scenario::Scenario;
-use crate::zones::{Zone, ZoneThresholds};
+use crate::simulation::calibration::calibrate;
+use crate::simulation::recording::RecordOptions;
+pub use crate::simulation::recording::Recording;
+use crate::world::guidance::Guidance;
+use crate::world::neighbors::NeighborLists;
+use crate::world::obstacles::{obstacle_row, ObstacleField, OBSTACLE_INDICATOR_NAMES};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
@@ -401,7 +401,7 @@ impl<'c> Simulation<'c> {
 
     /// Runs to the scenario's duration (from the current step on), recording as
     /// `options` says; fails before the first step when the recording would exceed
-    /// `options.max_bytes` (see [`crate::recording`]). The buffers are reserved once.
+    /// `options.max_bytes` (see [`crate::simulation::recording`]). The buffers are reserved once.
     pub fn run_recorded(mut self, options: RecordOptions) -> Result<SimOutput> {
         let every = options.every.max(1);
         let steps = self.total_steps();
@@ -427,7 +427,7 @@ pub fn indicator_rows(
     indicators: &Indicators,
     positions: &[Vector],
     field: &ObstacleField,
-    params: &crate::IndicatorParams,
+    params: &crate::safety::indicators::IndicatorParams,
 ) -> Vec<f64> {
     let mut rows = Vec::new();
     indicator_rows_into(indicators, positions, field, params, &mut rows);
@@ -440,10 +440,10 @@ pub fn indicator_rows_into(
     indicators: &Indicators,
     positions: &[Vector],
     field: &ObstacleField,
-    params: &crate::IndicatorParams,
+    params: &crate::safety::indicators::IndicatorParams,
     rows: &mut Vec<f64>,
 ) {
-    let base = crate::INDICATOR_NAMES.len();
+    let base = crate::safety::indicators::INDICATOR_NAMES.len();
     let m = if field.is_empty() { base } else { base + OBSTACLE_INDICATOR_NAMES.len() };
     let n = positions.len();
     rows.resize(n * m, 0.0);

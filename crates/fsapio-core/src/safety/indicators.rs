@@ -12,7 +12,7 @@
 //! | 5 | `degree` | `|N_i|` | – |
 //! | 6 | `weighted_degree` | `s_i = Σ_j 1/d̂` | m⁻¹ |
 //! | 7 | `strength` | `s_i / N` | m⁻¹ |
-//! | 8 | `clustering` | Barrat, `w = 1/d̂` ([`crate::clustering`]) | – |
+//! | 8 | `clustering` | Barrat, `w = 1/d̂` ([`crate::safety::clustering`]) | – |
 //!
 //! Every indicator is 0 for a drone with no neighbour. Larger means more dangerous.
 //!
@@ -31,16 +31,16 @@
 //!
 //! # The neighbour cap
 //! With `max_neighbors = k`, N_i is the k nearest members (see
-//! [`crate::neighbors`]); then `degree ≤ k`, the sums (2, 3, 6, 7) and maxima (1, 4)
+//! [`crate::world::neighbors`]); then `degree ≤ k`, the sums (2, 3, 6, 7) and maxima (1, 4)
 //! run over the kept neighbours only — they under-estimate the uncapped values in a
 //! dense swarm, by design — and clustering counts a triangle (i, j, h) when h is in
 //! both i's and j's capped lists.
 
-use crate::clustering::{barrat_clustering, barrat_clustering_in_slot};
 use crate::error::{require_non_negative, require_positive, FsapioError, Result};
 use crate::math::Vector;
 use crate::matrix::RowMajor;
-use crate::neighbors::NeighborLists;
+use crate::safety::clustering::{barrat_clustering, barrat_clustering_in_slot};
+use crate::world::neighbors::NeighborLists;
 use rayon::prelude::*;
 
 /// The indicator names in column order (a public contract: `fsapio.INDICATOR_NAMES`).
@@ -60,8 +60,8 @@ pub const MIN_DISTANCE: f64 = 0.1;
 
 /// Above this many drones the per-drone work runs in parallel (rayon). The result
 /// is identical either way: each drone's row is computed independently. The
-/// simulator's threshold ([`crate::controller::PARALLEL_MIN`], measured there).
-const PARALLEL_MIN: usize = crate::controller::PARALLEL_MIN;
+/// simulator's threshold ([`crate::control::controller::PARALLEL_MIN`], measured there).
+const PARALLEL_MIN: usize = crate::control::controller::PARALLEL_MIN;
 
 /// The largest exponent τ of the potential energy accepted: each term `(1/d̂ − 1/R)^τ`
 /// is at most `10^τ` (at the 0.1 m floor), so τ ≤ 100 keeps every potential — and its

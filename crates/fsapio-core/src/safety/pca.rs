@@ -15,12 +15,12 @@
 //! 5. `raw_i = Σ_{k≤M'} γ_k (Y'_i · v_k)`: the projection sums over **all M**
 //!    indicators (the paper's inner sum to M' is a typo).
 //!
-//! Step 6 (min–max to [0, 1]) lives in [`crate::safety_model`], which also keeps the
+//! Step 6 (min–max to [0, 1]) lives in [`crate::safety::model`], which also keeps the
 //! frame for scoring new rows. [`pca_score`] is the paper's per-snapshot mode.
 
 use crate::error::{FsapioError, Result};
 use crate::matrix::RowMajorView;
-use crate::safety_model::SafetyModel;
+use crate::safety::model::SafetyModel;
 use faer::{Mat, Side};
 
 /// Relative tolerance below which a column's std counts as zero.

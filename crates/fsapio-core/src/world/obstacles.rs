@@ -40,12 +40,12 @@
 //! | `obstacle_potential_energy` | `Σ_{clearance ≤ R} (max(0, 1/ĉ − 1/R))^τ` | m^−τ |
 //! | `obstacle_repulsive_force` | `|Σ_{clearance < d0} k_r (1/ĉ − 1/d0)(1/ĉ²) outward|` | k_r·m⁻³ |
 //!
-//! They mirror `potential_energy` and `repulsive_force` of [`crate::indicators`] with
+//! They mirror `potential_energy` and `repulsive_force` of [`crate::safety::indicators`] with
 //! the clearance in place of the drone–drone distance, and are 0 with no obstacle near.
 
 use crate::error::{require_positive, FsapioError, Result};
-use crate::indicators::{IndicatorParams, COORDINATE_LIMIT, MIN_DISTANCE};
 use crate::math::Vector;
+use crate::safety::indicators::{IndicatorParams, COORDINATE_LIMIT, MIN_DISTANCE};
 use parry3d_f64::bounding_volume::{Aabb, BoundingVolume};
 use parry3d_f64::math::{Pose, Rotation, Vector as ParryVector};
 use parry3d_f64::partitioning::{Bvh, BvhBuildStrategy};
@@ -54,7 +54,7 @@ use parry3d_f64::shape::{Shape, SharedShape};
 use rayon::prelude::*;
 use std::f64::consts::FRAC_1_SQRT_2;
 
-/// The obstacle indicator names, in column order after [`crate::INDICATOR_NAMES`].
+/// The obstacle indicator names, in column order after [`crate::safety::indicators::INDICATOR_NAMES`].
 pub const OBSTACLE_INDICATOR_NAMES: [&str; 2] = ["obstacle_potential_energy", "obstacle_repulsive_force"];
 
 /// Below `SURFACE_TOLERANCE · (1 + |p − origin|)` metres from the surface, `outward`

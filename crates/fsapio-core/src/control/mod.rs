@@ -1,0 +1,6 @@
+//! The controllers: APF, the FSA-gated look-ahead and the PIO/PSO-refined direction.
+
+pub mod apf;
+pub mod controller;
+pub mod lookahead;
+pub mod refined;

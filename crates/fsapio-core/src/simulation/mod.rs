@@ -1,0 +1,7 @@
+//! Running scenarios: the stepping engine, recording, calibration, evaluation and batches.
+
+pub mod batch;
+pub mod calibration;
+pub mod engine;
+pub mod evaluation;
+pub mod recording;
