@@ -35,6 +35,7 @@ from fsapio.statistics import (
     nan_to_none,
     paired,
 )
+from fsapio.statistics import t_critical as t_critical  # re-exported: it lived here
 
 TABLE3_METRICS: tuple[tuple[str, str], ...] = (
     ("approach_rate", "Approach rate (m/s)"),
