@@ -19,9 +19,10 @@ use std::hint::black_box;
 use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
-use fsapio_core::control::lookahead::{LookAhead, Snapshot};
+use fsapio_core::control::controller::Limits;
+use fsapio_core::control::lookahead::LookAhead;
 use fsapio_core::control::refined::{Optimiser, OptimiserParams};
-use fsapio_core::scenario::SimParams;
+use fsapio_core::control::snapshot::Snapshot;
 use fsapio_core::{
     compute_indicators, IndicatorParams, ObstacleField, PioVariant, RowMajorView, SafetyModel, Vector,
 };
@@ -66,7 +67,7 @@ fn cluster(k: usize, seed: u64) -> (Snapshot, Vector) {
     let nearest = positions[1..].iter().min_by(|a, b| a.norm().total_cmp(&b.norm())).copied().unwrap();
     let command = nearest.normalize() * COMMAND;
     let snapshot =
-        Snapshot::new(positions, velocities, ObstacleField::default(), model, params, SimParams::default())
+        Snapshot::new(positions, velocities, ObstacleField::default(), model, params, Limits::default())
             .unwrap();
     assert_eq!(snapshot.context().neighbors.of(0).len(), k);
     (snapshot, command)

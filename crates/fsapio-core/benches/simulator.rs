@@ -4,9 +4,11 @@
 //! Throughput is reported in agent-steps per second.
 
 use criterion::{criterion_group, criterion_main, BatchSize, BenchmarkId, Criterion, Throughput};
-use fsapio_core::control::controller::controller_by_name;
+use fsapio_core::control::registry::controller_by_name;
+use fsapio_core::safety::rows::indicator_rows;
 use fsapio_core::scenario::Scenario;
-use fsapio_core::simulation::engine::{indicator_rows, Simulation};
+use fsapio_core::simulation::calibration::calibrate;
+use fsapio_core::simulation::engine::Simulation;
 use fsapio_core::{compute_indicators, ObstacleField, RowMajorView, SafetyModel};
 use std::hint::black_box;
 use std::time::Duration;
@@ -30,8 +32,8 @@ fn step(c: &mut Criterion) {
             group.sample_size(10);
         }
         for name in ["apf", "fsa-apf"] {
-            let controller = controller_by_name(name, &scenario).unwrap();
-            let start = Simulation::new(&scenario, controller.as_ref(), Some(model.clone()), 0).unwrap();
+            let controller = controller_by_name(name, scenario.apf, &scenario.optimiser).unwrap();
+            let start = Simulation::new(&scenario, controller.as_ref(), model.clone(), 0).unwrap();
             // Always the first step from the initial state: a long-running simulation
             // would converge on the circle's centre and measure a much denser swarm.
             group.bench_with_input(BenchmarkId::new(name, n), &n, |b, _| {
@@ -49,9 +51,15 @@ fn paper(c: &mut Criterion) {
     let steps = (scenario.sim.duration / scenario.sim.dt).round() as u64;
     group.throughput(Throughput::Elements(steps * scenario.positions.len() as u64));
     for name in ["apf", "fsa-apf"] {
-        let controller = controller_by_name(name, &scenario).unwrap();
+        let controller = controller_by_name(name, scenario.apf, &scenario.optimiser).unwrap();
         group.bench_function(name, |b| {
-            b.iter(|| black_box(Simulation::new(&scenario, controller.as_ref(), None, 0).unwrap().run(1)))
+            b.iter(|| {
+                black_box(
+                    Simulation::new(&scenario, controller.as_ref(), calibrate(&scenario).unwrap(), 0)
+                        .unwrap()
+                        .run(1),
+                )
+            })
         });
     }
     group.finish();

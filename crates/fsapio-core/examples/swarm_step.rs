@@ -15,8 +15,9 @@
 //! neighbours to the 10 nearest (ORCA's maxNeighbors); the frame is fitted on the
 //! initial state ([`fsapio_core::simulation::calibration::snapshot_frame`]).
 
-use fsapio_core::control::controller::controller_by_name;
+use fsapio_core::control::registry::controller_by_name;
 use fsapio_core::scenario::Scenario;
+use fsapio_core::simulation::calibration::calibrate;
 use fsapio_core::simulation::calibration::snapshot_frame;
 use fsapio_core::simulation::engine::Simulation;
 use std::hash::{DefaultHasher, Hash, Hasher};
@@ -41,7 +42,7 @@ fn simulation<'c>(
     scenario: &Scenario,
     controller: &'c dyn fsapio_core::control::controller::Controller,
 ) -> Simulation<'c> {
-    Simulation::new(scenario, controller, Some(snapshot_frame(scenario).unwrap()), 0).unwrap()
+    Simulation::new(scenario, controller, snapshot_frame(scenario).unwrap(), 0).unwrap()
 }
 
 /// A hash of every bit of the state and metrics of `sim`.
@@ -61,8 +62,8 @@ fn digest(sim: &Simulation) -> u64 {
 fn print_digests() {
     let paper = Scenario::paper(0, 0.0);
     for name in ["fsa-pio", "pio"] {
-        let controller = controller_by_name(name, &paper).unwrap();
-        let mut sim = Simulation::new(&paper, controller.as_ref(), None, 0).unwrap();
+        let controller = controller_by_name(name, paper.apf, &paper.optimiser).unwrap();
+        let mut sim = Simulation::new(&paper, controller.as_ref(), calibrate(&paper).unwrap(), 0).unwrap();
         for _ in 0..sim.total_steps() {
             sim.step();
         }
@@ -70,7 +71,7 @@ fn print_digests() {
     }
     for (kind, n, steps) in [("crossing", 2000, 20), ("circle", 1000, 50), ("crossing", 12_000, 3)] {
         let scenario = swarm(kind, n);
-        let controller = controller_by_name("fsa-apf", &scenario).unwrap();
+        let controller = controller_by_name("fsa-apf", scenario.apf, &scenario.optimiser).unwrap();
         let mut sim = simulation(&scenario, controller.as_ref());
         for _ in 0..steps {
             sim.step();
@@ -90,7 +91,7 @@ fn main() {
     let steps: usize = args.get(3).map_or(5, |s| s.parse().unwrap());
     let controller = args.get(4).map_or("fsa-apf", String::as_str);
     let scenario = swarm(kind, n);
-    let controller = controller_by_name(controller, &scenario).unwrap();
+    let controller = controller_by_name(controller, scenario.apf, &scenario.optimiser).unwrap();
     let mut sim = simulation(&scenario, controller.as_ref());
     let start = Instant::now();
     for _ in 0..steps {

@@ -43,7 +43,7 @@ pub enum FsapioError {
         /// The bad value.
         value: f64,
     },
-    /// A coordinate (m) or velocity component (m/s) beyond [`crate::safety::indicators::COORDINATE_LIMIT`]:
+    /// A coordinate (m) or velocity component (m/s) beyond [`crate::math::COORDINATE_LIMIT`]:
     /// finite, but so large that squared distances would overflow f64.
     #[error("{name} has {value:e} at row {row}, column {column}, beyond the limit ±{limit:e} (m, m/s)")]
     TooLarge {
@@ -94,22 +94,22 @@ pub(crate) fn require_positive(name: &'static str, value: f64) -> Result<()> {
 }
 
 /// Checks that a repulsion range is finite and above the 0.1 m distance floor
-/// ([`crate::safety::indicators::MIN_DISTANCE`]): with d0 ≤ d̂ the Khatib factor `1/d̂ − 1/d0` is ≤ 0 (repulsion
-/// turned attraction), and for a subnormal d0 `1/d0` overflows (found by `make fuzz`).
+/// ([`crate::math::MIN_DISTANCE`]): with d0 ≤ d̂ the Khatib factor `1/d̂ − 1/d0` is ≤ 0 (repulsion
+/// turned attraction), and for a subnormal d0 `1/d0` overflows.
 pub(crate) fn require_repulsion_range(name: &'static str, value: f64) -> Result<()> {
-    if value.is_finite() && value > crate::safety::indicators::MIN_DISTANCE {
+    if value.is_finite() && value > crate::math::MIN_DISTANCE {
         Ok(())
     } else {
         Err(FsapioError::OutOfRange { name, value, requirement: "finite and > 0.1 m (the distance floor)" })
     }
 }
 
-/// Checks that a parameter's magnitude is at most [`crate::safety::indicators::COORDINATE_LIMIT`] (1e9): a
+/// Checks that a parameter's magnitude is at most [`crate::math::COORDINATE_LIMIT`] (1e9): a
 /// larger gain or range overflows the repulsion `k_r (1/ρ − 1)/ρ²` at the 0.1 m floor to
 /// ±inf and the a_max clip of an infinite command to NaN (found by Hypothesis:
 /// `apf.d0_drone = 1e300`, `k_r = 1e300`).
 pub(crate) fn require_within_limit(name: &'static str, value: f64) -> Result<()> {
-    if value.abs() <= crate::safety::indicators::COORDINATE_LIMIT || value.is_nan() {
+    if value.abs() <= crate::math::COORDINATE_LIMIT || value.is_nan() {
         Ok(())
     } else {
         Err(FsapioError::OutOfRange {

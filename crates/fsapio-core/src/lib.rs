@@ -34,26 +34,22 @@ pub mod math;
 pub mod matrix;
 pub mod metrics;
 pub mod optimizers;
+pub mod parallel;
 pub mod safety;
 pub mod scenario;
 pub mod simulation;
 pub mod world;
 
 pub use error::{FsapioError, Result};
-pub use math::{Real, Vector};
+pub use math::{clip_norm, Real, Vector, COORDINATE_LIMIT, MIN_DISTANCE};
 pub use matrix::{RowMajor, RowMajorView};
 pub use optimizers::pio::{landmark_populations, pio_evaluations, pio_minimize, PioParams, PioVariant};
 pub use optimizers::pso::{pso_evaluations, pso_minimize, PsoParams};
 pub use optimizers::search_space::{Bounds, OptimizeError, OptimizeResult, Projection};
-pub use safety::indicators::{
-    compute_indicators, IndicatorParams, Indicators, COORDINATE_LIMIT, INDICATOR_NAMES, MAX_TAU, MIN_DISTANCE,
-};
-pub use safety::model::SafetyModel;
-pub use safety::pca::pca_score;
+pub use safety::indicators::{compute_indicators, IndicatorParams, Indicators, INDICATOR_NAMES, MAX_TAU};
+pub use safety::model::{pca_score, SafetyModel};
+pub use safety::obstacle_indicators::{obstacle_indicators, OBSTACLE_INDICATOR_NAMES};
 pub use safety::zones::{Zone, ZoneThresholds};
 pub use scenario::file::ScenarioFileError;
 pub use world::neighbors::{Neighbor, NeighborLists};
-pub use world::obstacles::{
-    obstacle_indicators, Cylinder, Obstacle, ObstacleField, ObstacleShape, Proximity,
-    OBSTACLE_INDICATOR_NAMES,
-};
+pub use world::obstacles::{Cylinder, Obstacle, ObstacleField, ObstacleShape, Proximity};

@@ -7,3 +7,23 @@ pub type Real = f64;
 
 /// A 3-D vector (position in m, velocity in m/s, acceleration in m/s²).
 pub type Vector = nalgebra::Vector3<Real>;
+
+/// The distance floor d̂ = max(d, 0.1 m) used in every 1/d.
+pub const MIN_DISTANCE: f64 = 0.1;
+
+/// The largest magnitude accepted for a coordinate (m) or a velocity component (m/s):
+/// 1e9 (six times the Earth–Moon distance). Far beyond any flight, and far enough below
+/// f64's range that every squared distance, potential and metric of a swarm stays finite.
+/// Larger finite values are refused ([`crate::error::FsapioError::TooLarge`]) rather than turned into
+/// an infinite metric. Departure from the paper: it states no such bound.
+pub const COORDINATE_LIMIT: f64 = 1e9;
+
+/// Clips a vector's norm: `x·min(1, limit/|x|)`.
+pub fn clip_norm(x: Vector, limit: f64) -> Vector {
+    let norm = x.norm();
+    if norm > limit {
+        x * (limit / norm)
+    } else {
+        x
+    }
+}

@@ -10,7 +10,7 @@
 //! step on average over steps 11–30, all of it two buffers growing once as the crossing
 //! densifies. Before the buffers were reused a step allocated about 200 bytes per drone.
 
-use fsapio_core::control::controller::controller_by_name;
+use fsapio_core::control::registry::controller_by_name;
 use fsapio_core::scenario::Scenario;
 use fsapio_core::simulation::calibration::snapshot_frame;
 use fsapio_core::simulation::engine::Simulation;
@@ -44,10 +44,10 @@ static ALLOCATOR: Counting = Counting;
 /// two of the every-10-steps swarm-metric samples).
 fn bytes_per_step(n: usize) -> usize {
     let scenario = Scenario::dense_crossing(n, 1);
-    let controller = controller_by_name("fsa-apf", &scenario).unwrap();
+    let controller = controller_by_name("fsa-apf", scenario.apf, &scenario.optimiser).unwrap();
     // The frame fitted on the initial snapshot (calibrating runs the whole scenario).
     let frame = snapshot_frame(&scenario).unwrap();
-    let mut sim = Simulation::new(&scenario, controller.as_ref(), Some(frame), 0).unwrap();
+    let mut sim = Simulation::new(&scenario, controller.as_ref(), frame, 0).unwrap();
     for _ in 0..10 {
         sim.step();
     }

@@ -1,6 +1,6 @@
 //! Evaluating a recorded trajectory reproduces what the simulator measured.
 
-use fsapio_core::control::controller::controller_by_name;
+use fsapio_core::control::registry::controller_by_name;
 use fsapio_core::scenario::Scenario;
 use fsapio_core::simulation::engine::Simulation;
 use fsapio_core::simulation::evaluation::evaluate_trajectory;
@@ -16,8 +16,9 @@ fn snapshots(flat: &[f64], n: usize) -> Vec<Vec<Vector>> {
 fn a_simulated_run_evaluates_to_its_own_metrics_and_scores() {
     let scenario = Scenario::paper(5, 1.0);
     let n = scenario.positions.len();
-    let controller = controller_by_name("fsa-apf", &scenario).unwrap();
-    let out = Simulation::new(&scenario, controller.as_ref(), None, 1).unwrap().run(1);
+    let controller = controller_by_name("fsa-apf", scenario.apf, &scenario.optimiser).unwrap();
+    let out =
+        Simulation::new(&scenario, controller.as_ref(), calibrate(&scenario).unwrap(), 1).unwrap().run(1);
     let rec = &out.recording;
     let (again, metrics) = evaluate_trajectory(
         &scenario,

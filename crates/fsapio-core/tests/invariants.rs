@@ -516,9 +516,8 @@ proptest! {
     }
 }
 
-/// Found by `make fuzz` (fuzz/seeds/indicators/regression_subnormal_d0): a subnormal d0
-/// made `1/d0` infinite and the repulsion of a coincident pair NaN. d0 must now exceed
-/// the distance floor.
+/// A subnormal d0 makes `1/d0` infinite and the repulsion of a coincident pair NaN
+/// (fuzz/seeds/indicators/regression_subnormal_d0), so d0 must exceed the distance floor.
 #[test]
 fn a_repulsion_range_at_or_below_the_distance_floor_is_refused() {
     use fsapio_core::{compute_indicators, IndicatorParams, Vector, MIN_DISTANCE};
@@ -534,9 +533,8 @@ fn a_repulsion_range_at_or_below_the_distance_floor_is_refused() {
     assert!(rows.data.iter().all(|x| x.is_finite()));
 }
 
-/// Found by `make fuzz` (fuzz/seeds/indicators/regression_large_tau): with τ = 2688 the
-/// potential `(1/d̂ − 1/R)^τ` of five coincident drones overflowed to inf. τ is now
-/// bounded by MAX_TAU = 100.
+/// With τ = 2688 the potential `(1/d̂ − 1/R)^τ` of five coincident drones overflows to
+/// inf (fuzz/seeds/indicators/regression_large_tau), so τ is bounded by MAX_TAU = 100.
 #[test]
 fn a_potential_exponent_above_max_tau_is_refused_and_max_tau_stays_finite() {
     use fsapio_core::{compute_indicators, IndicatorParams, Vector, MAX_TAU};

@@ -11,7 +11,7 @@ use fsapio_core::Vector;
 fn a_zero_horizon_reproduces_the_current_indicator_row() {
     let scenario = Scenario::paper(2, 1.0);
     let apf = Apf { params: scenario.apf };
-    let mut sim = Simulation::new(&scenario, &apf, None, 0).unwrap();
+    let mut sim = Simulation::new(&scenario, &apf, calibrate(&scenario).unwrap(), 0).unwrap();
     for _ in 0..1500 {
         sim.step();
     }
@@ -57,7 +57,7 @@ fn accelerating_toward_an_oncoming_drone_costs_more_than_braking() {
         vec![],
     );
     let apf = Apf { params: scenario.apf };
-    let mut sim = Simulation::new(&scenario, &apf, None, 0).unwrap();
+    let mut sim = Simulation::new(&scenario, &apf, calibrate(&scenario).unwrap(), 0).unwrap();
     while (sim.positions()[1] - sim.positions()[0]).norm() > 150.0 {
         sim.step();
     }
@@ -74,15 +74,15 @@ fn accelerating_toward_an_oncoming_drone_costs_more_than_braking() {
 #[test]
 fn a_snapshot_sees_what_the_simulator_sees_and_refines_as_the_controller_does() {
     use fsapio_core::control::apf::apf_acceleration;
-    use fsapio_core::control::lookahead::Snapshot;
     use fsapio_core::control::refined::{optimise_direction, OptimisedApf, Optimiser};
+    use fsapio_core::control::snapshot::Snapshot;
     use fsapio_core::simulation::calibration::calibrate;
     use fsapio_core::{ObstacleField, PioVariant};
 
     let scenario = Scenario::paper(2, 1.0);
     let model = calibrate(&scenario).unwrap();
     let apf = Apf { params: scenario.apf };
-    let mut sim = Simulation::new(&scenario, &apf, Some(model.clone()), 0).unwrap();
+    let mut sim = Simulation::new(&scenario, &apf, model.clone(), 0).unwrap();
     for _ in 0..1500 {
         sim.step();
     }

@@ -2,9 +2,10 @@
 //! baselines' trigger, determinism, and no collision on the paper scenario.
 
 use fsapio_core::control::apf::apf_acceleration;
-use fsapio_core::control::controller::{controller_by_name, Apf};
+use fsapio_core::control::controller::Apf;
 use fsapio_core::control::lookahead::LookAhead;
 use fsapio_core::control::refined::{conflict_near, OptimisedApf};
+use fsapio_core::control::registry::controller_by_name;
 use fsapio_core::scenario::Scenario;
 use fsapio_core::simulation::calibration::calibrate;
 use fsapio_core::simulation::engine::Simulation;
@@ -36,7 +37,7 @@ fn advance_until(sim: &mut Simulation<'_>, separation: f64) {
 fn fusion_never_makes_the_predicted_cost_worse() {
     let scenario = head_on();
     let apf = Apf { params: scenario.apf };
-    let mut sim = Simulation::new(&scenario, &apf, None, 0).unwrap();
+    let mut sim = Simulation::new(&scenario, &apf, calibrate(&scenario).unwrap(), 0).unwrap();
     advance_until(&mut sim, 120.0);
     for name in ["fsa-pio", "fsa-pso", "pio", "pso"] {
         let controller = OptimisedApf::named(name, scenario.apf, &scenario.optimiser).unwrap();
@@ -64,7 +65,7 @@ fn fusion_never_makes_the_predicted_cost_worse() {
 fn the_baselines_trigger_fires_only_when_a_conflict_is_near() {
     let scenario = head_on();
     let apf = Apf { params: scenario.apf };
-    let mut sim = Simulation::new(&scenario, &apf, None, 0).unwrap();
+    let mut sim = Simulation::new(&scenario, &apf, calibrate(&scenario).unwrap(), 0).unwrap();
     advance_until(&mut sim, 290.0);
     assert!(!conflict_near(&sim.context(), 0, 3.0), "closing at 20 m/s from 290 m: 14 s away");
     advance_until(&mut sim, 60.0);
@@ -77,10 +78,9 @@ fn optimised_controllers_are_deterministic_and_collision_free_on_the_paper_scena
     for name in ["fsa-pio", "pio", "pso", "fsa-pso"] {
         for seed in 0..3 {
             let scenario = Scenario::paper(seed, 1.0);
-            let controller = controller_by_name(name, &scenario).unwrap();
-            let run = || {
-                Simulation::new(&scenario, controller.as_ref(), Some(frame.clone()), seed).unwrap().run(200)
-            };
+            let controller = controller_by_name(name, scenario.apf, &scenario.optimiser).unwrap();
+            let run =
+                || Simulation::new(&scenario, controller.as_ref(), frame.clone(), seed).unwrap().run(200);
             let (a, b) = (run(), run());
             assert_eq!(a, b, "{name} seed {seed}");
             assert_eq!(a.metrics["collisions"], 0.0, "{name} seed {seed}");
@@ -93,9 +93,8 @@ fn fsa_pio_has_no_collision_on_twenty_paper_seeds() {
     let frame = calibrate(&Scenario::paper(0, 0.0)).unwrap();
     for seed in 0..20 {
         let scenario = Scenario::paper(seed, 1.0);
-        let controller = controller_by_name("fsa-pio", &scenario).unwrap();
-        let out =
-            Simulation::new(&scenario, controller.as_ref(), Some(frame.clone()), seed).unwrap().run(4000);
+        let controller = controller_by_name("fsa-pio", scenario.apf, &scenario.optimiser).unwrap();
+        let out = Simulation::new(&scenario, controller.as_ref(), frame.clone(), seed).unwrap().run(4000);
         assert_eq!(out.metrics["collisions"], 0.0, "seed {seed}");
     }
 }

@@ -149,9 +149,8 @@ mod properties {
     /// (subnormals, -0.0 and the limit itself included).
     fn finite() -> impl Strategy<Value = f64> {
         prop_oneof![
-            any::<f64>().prop_filter("a coordinate", |x| x.abs()
-                <= fsapio_core::safety::indicators::COORDINATE_LIMIT),
-            Just(fsapio_core::safety::indicators::COORDINATE_LIMIT),
+            any::<f64>().prop_filter("a coordinate", |x| x.abs() <= fsapio_core::math::COORDINATE_LIMIT),
+            Just(fsapio_core::math::COORDINATE_LIMIT),
             Just(-0.0),
             -1e9..1e9f64,
         ]
@@ -163,7 +162,7 @@ mod properties {
         #[test]
         fn any_finite_coordinates_round_trip_bit_for_bit(
             x in finite(), y in finite(), z in finite(), vx in finite(), goal in finite(),
-            k_r in 0.0..=fsapio_core::safety::indicators::COORDINATE_LIMIT,
+            k_r in 0.0..=fsapio_core::math::COORDINATE_LIMIT,
         ) {
             let mut s = Scenario::forest(2, 0, 0);
             s.positions[0] = fsapio_core::Vector::new(x, y, z);

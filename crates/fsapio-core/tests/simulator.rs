@@ -2,7 +2,9 @@
 //! their goals and get around cylinders, limits hold, runs are reproducible.
 
 use fsapio_core::control::apf::{apf_acceleration, apf_potential, ApfParams, DroneState};
-use fsapio_core::control::controller::{controller_by_name, Apf};
+use fsapio_core::control::controller::Apf;
+use fsapio_core::control::refined::OptimiserParams;
+use fsapio_core::control::registry::controller_by_name;
 use fsapio_core::scenario::Scenario;
 use fsapio_core::simulation::calibration::calibrate;
 use fsapio_core::simulation::engine::Simulation;
@@ -113,7 +115,7 @@ fn obstacle_repulsion_points_away_from_the_cylinder() {
 fn a_single_drone_reaches_its_goal_and_respects_the_limits() {
     let scenario = single_drone(Vector::new(0.0, 0.0, 60.0), Vector::new(1500.0, 300.0, 80.0), vec![]);
     let apf = Apf { params: scenario.apf };
-    let out = Simulation::new(&scenario, &apf, None, 0).unwrap().run(1);
+    let out = Simulation::new(&scenario, &apf, calibrate(&scenario).unwrap(), 0).unwrap().run(1);
     assert_eq!(out.metrics["arrived_fraction"], 1.0);
     assert!(out.metrics["arrival_time"] < 200.0);
     let rec = &out.recording;
@@ -131,7 +133,7 @@ fn a_drone_behind_a_cylinder_gets_around_it_with_the_swirl() {
     let obstacle = Cylinder { center_x: 600.0, center_y: 0.0, radius: 40.0, height: 200.0 };
     let scenario = single_drone(Vector::new(0.0, 0.0, 60.0), Vector::new(1200.0, 0.0, 60.0), vec![obstacle]);
     let apf = Apf { params: scenario.apf };
-    let out = Simulation::new(&scenario, &apf, None, 0).unwrap().run(10);
+    let out = Simulation::new(&scenario, &apf, calibrate(&scenario).unwrap(), 0).unwrap().run(10);
     assert_eq!(out.metrics["arrived_fraction"], 1.0, "{:?}", out.metrics);
     assert_eq!(out.metrics["collisions"], 0.0);
     assert_eq!(out.metrics["stalled"], 0.0);
@@ -144,19 +146,19 @@ fn without_the_swirl_the_local_minimum_is_detected_not_hidden() {
         single_drone(Vector::new(0.0, 0.0, 60.0), Vector::new(1200.0, 0.0, 60.0), vec![obstacle]);
     scenario.apf.swirl = 0.0;
     let apf = Apf { params: scenario.apf };
-    let out = Simulation::new(&scenario, &apf, None, 0).unwrap().run(10);
+    let out = Simulation::new(&scenario, &apf, calibrate(&scenario).unwrap(), 0).unwrap().run(10);
     assert_eq!(out.metrics["arrived_fraction"], 0.0);
     assert_eq!(out.metrics["stalled"], 1.0, "{:?}", out.metrics);
 }
 
 #[test]
 fn fsa_apf_has_no_collision_on_twenty_paper_seeds() {
-    let controller = controller_by_name("fsa-apf", &Scenario::paper(0, 0.0)).unwrap();
+    let controller =
+        controller_by_name("fsa-apf", ApfParams::default(), &OptimiserParams::default()).unwrap();
     let frame = calibrate(&Scenario::paper(0, 0.0)).unwrap();
     for seed in 0..20 {
         let scenario = Scenario::paper(seed, 1.0);
-        let out =
-            Simulation::new(&scenario, controller.as_ref(), Some(frame.clone()), seed).unwrap().run(100);
+        let out = Simulation::new(&scenario, controller.as_ref(), frame.clone(), seed).unwrap().run(100);
         assert_eq!(out.metrics["collisions"], 0.0, "seed {seed}: {:?}", out.metrics);
         assert!(out.metrics.values().all(|v| v.is_finite()));
     }
@@ -165,9 +167,9 @@ fn fsa_apf_has_no_collision_on_twenty_paper_seeds() {
 #[test]
 fn the_same_seed_gives_the_same_run() {
     let scenario = Scenario::crossing(4, 7, 1.0);
-    let controller = controller_by_name("fsa-apf", &scenario).unwrap();
-    let a = Simulation::new(&scenario, controller.as_ref(), None, 5).unwrap().run(7);
-    let b = Simulation::new(&scenario, controller.as_ref(), None, 5).unwrap().run(7);
+    let controller = controller_by_name("fsa-apf", scenario.apf, &scenario.optimiser).unwrap();
+    let a = Simulation::new(&scenario, controller.as_ref(), calibrate(&scenario).unwrap(), 5).unwrap().run(7);
+    let b = Simulation::new(&scenario, controller.as_ref(), calibrate(&scenario).unwrap(), 5).unwrap().run(7);
     assert_eq!(a, b);
 }
 
@@ -181,7 +183,8 @@ fn bad_scenarios_are_rejected_with_the_field_named() {
     assert!(scenario.validate().unwrap_err().to_string().contains("drone 0 starts inside obstacle 0"));
     let empty = Scenario::new("empty", vec![], vec![], vec![], vec![]);
     assert!(empty.validate().unwrap_err().to_string().contains("no drones"));
-    let unknown = controller_by_name("orca2", &Scenario::paper(0, 0.0)).err().unwrap();
+    let unknown =
+        controller_by_name("orca2", ApfParams::default(), &OptimiserParams::default()).err().unwrap();
     assert!(unknown.to_string().contains("unknown controller"));
 }
 
@@ -196,9 +199,9 @@ fn one_and_two_threads_give_identical_runs() {
     let run = |threads: usize| {
         let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
         pool.install(|| {
-            let controller = controller_by_name("fsa-apf", &scenario).unwrap();
+            let controller = controller_by_name("fsa-apf", scenario.apf, &scenario.optimiser).unwrap();
             let frame = calibrate(&scenario).unwrap();
-            Simulation::new(&scenario, controller.as_ref(), Some(frame), 0).unwrap().run(1)
+            Simulation::new(&scenario, controller.as_ref(), frame, 0).unwrap().run(1)
         })
     };
     let (one, two) = (run(1), run(2));

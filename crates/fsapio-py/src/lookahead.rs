@@ -8,9 +8,9 @@
 use crate::arrays::{shape_text, vectors};
 use crate::errors::run_released;
 use crate::safety_model::PySafetyModel;
-use fsapio_core::control::lookahead::Snapshot;
+use fsapio_core::control::controller::Limits;
 use fsapio_core::control::refined::{Optimiser, OptimiserParams};
-use fsapio_core::scenario::SimParams;
+use fsapio_core::control::snapshot::Snapshot;
 use fsapio_core::{IndicatorParams, Obstacle, ObstacleField, PioVariant, Vector};
 use numpy::{PyArray1, PyReadonlyArrayDyn, PyUntypedArrayMethods};
 use pyo3::exceptions::PyValueError;
@@ -38,7 +38,7 @@ struct Inputs {
     acceleration: Vector,
     obstacles: Vec<(f64, f64, f64, f64)>,
     params: IndicatorParams,
-    limits: SimParams,
+    limits: Limits,
 }
 
 impl Inputs {
@@ -82,7 +82,7 @@ fn inputs(
         acceleration: vector3("acceleration", acceleration)?,
         obstacles,
         params: IndicatorParams { perception_radius, tau, k_r, d0, max_neighbors: None },
-        limits: SimParams { v_max, a_max, ..SimParams::default() },
+        limits: Limits { v_max, a_max },
     })
 }
 

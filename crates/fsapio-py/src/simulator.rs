@@ -3,7 +3,8 @@
 use crate::errors::{run_released, to_py};
 use crate::safety_model::PySafetyModel;
 use crate::scenario::PyScenario;
-use fsapio_core::control::controller::controller_by_name;
+use fsapio_core::control::registry::controller_by_name;
+use fsapio_core::simulation::calibration::calibrate;
 use fsapio_core::simulation::engine::Simulation;
 use fsapio_core::simulation::evaluation::evaluate_trajectory;
 use fsapio_core::simulation::recording::{RecordOptions, RecordedArrays, Recording};
@@ -41,7 +42,11 @@ fn simulate<'py>(
         py,
         || format!("simulate({:?}, controller={controller_name:?}, seed={seed})", scenario.name),
         || {
-            let controller = controller_by_name(&controller_name, &scenario)?;
+            let controller = controller_by_name(&controller_name, scenario.apf, &scenario.optimiser)?;
+            let model = match model {
+                Some(model) => model,
+                None => calibrate(&scenario)?,
+            };
             let sim = Simulation::new(&scenario, controller.as_ref(), model, seed)?;
             sim.run_recorded(options)
         },
@@ -71,8 +76,7 @@ fn record_options(
 
 /// The number of steps and of indicator columns of a scenario's run.
 fn recording_shape(scenario: &fsapio_core::scenario::Scenario) -> (usize, usize) {
-    let m = fsapio_core::safety::indicators::INDICATOR_NAMES.len()
-        + if scenario.obstacles.is_empty() { 0 } else { 2 };
+    let m = fsapio_core::safety::rows::row_width(!scenario.obstacles.is_empty());
     ((scenario.sim.duration / scenario.sim.dt).round() as usize, m)
 }
 
@@ -165,7 +169,11 @@ impl PySimulation {
             py,
             || format!("Simulation({:?}, controller={controller_name:?}, seed={seed})", scenario.name),
             || {
-                let controller = controller_by_name(&controller_name, &scenario)?;
+                let controller = controller_by_name(&controller_name, scenario.apf, &scenario.optimiser)?;
+                let model = match model {
+                    Some(model) => model,
+                    None => calibrate(&scenario)?,
+                };
                 Simulation::new_shared(&scenario, controller.into(), model, seed)
             },
         )?;
@@ -294,7 +302,7 @@ fn snapshots(name: &str, array: &PyReadonlyArrayDyn<'_, f64>, t: usize) -> PyRes
 }
 
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add("CONTROLLER_NAMES", fsapio_core::control::controller::CONTROLLER_NAMES.to_vec())?;
+    m.add("CONTROLLER_NAMES", fsapio_core::control::registry::CONTROLLER_NAMES.to_vec())?;
     m.add("DEFAULT_MAX_RECORDING_BYTES", fsapio_core::simulation::recording::DEFAULT_MAX_RECORDING_BYTES)?;
     m.add("RECORDED_ARRAYS", RecordedArrays::NAMES.to_vec())?;
     m.add_class::<PySimulation>()?;

@@ -40,8 +40,7 @@
 //! `k_a^i = k_a (1 − β s_i)` for the safety score s_i ∈ [0, 1] (the paper's
 //! `k_a (1 − β)` ignores the score, contradicting its own Table 1).
 
-use crate::math::Vector;
-use crate::safety::indicators::MIN_DISTANCE;
+use crate::math::{Vector, MIN_DISTANCE};
 use crate::world::neighbors::Neighbor;
 use crate::world::obstacles::ObstacleField;
 

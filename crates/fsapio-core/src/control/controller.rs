@@ -8,26 +8,31 @@
 //! need no change to the simulator.
 
 use crate::control::apf::{apf_acceleration, ApfParams, DroneState, Gains};
-use crate::control::refined::OptimisedApf;
-use crate::error::{FsapioError, Result};
 use crate::math::Vector;
 use crate::metrics::run::MetricThresholds;
+use crate::parallel::for_each_drone;
 use crate::safety::indicators::IndicatorParams;
 use crate::safety::model::SafetyModel;
 use crate::safety::zones::Zone;
-use crate::scenario::{Scenario, SimParams};
 use crate::world::neighbors::NeighborLists;
 use crate::world::obstacles::ObstacleField;
 use rand_chacha::ChaCha8Rng;
-use rayon::prelude::*;
-use std::cell::Cell;
 
-/// Above this many drones a controller's per-drone work runs in parallel; the
-/// simulator's per-step passes and the metrics use the same threshold. Measured
-/// (`examples/swarm_step.rs`, fsa-apf, 2 threads, every stage switched together, best of
-/// 3): parallel is 12% slower than serial at 1 000 drones (crossing 1.04 vs 0.93 ms,
-/// circle 0.80 vs 0.70 ms), as fast at 2 000 and 17–27% faster at 4 000.
-pub const PARALLEL_MIN: usize = 2048;
+/// The dynamic limits of the drones: the simulator clips every commanded acceleration
+/// to `a_max` and every velocity to `v_max`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Limits {
+    /// Speed limit v_max, m/s (paper: 15).
+    pub v_max: f64,
+    /// Acceleration limit a_max, m/s² (paper: 10).
+    pub a_max: f64,
+}
+
+impl Default for Limits {
+    fn default() -> Self {
+        Self { v_max: 15.0, a_max: 10.0 }
+    }
+}
 
 /// What a controller sees at one step.
 #[derive(Debug, Clone, Copy)]
@@ -56,8 +61,8 @@ pub struct StepContext<'a> {
     pub model: &'a SafetyModel,
     /// The indicator parameters of the scenario.
     pub indicator_params: &'a IndicatorParams,
-    /// Time step and dynamic limits.
-    pub limits: &'a SimParams,
+    /// The dynamic limits the commands are clipped to.
+    pub limits: Limits,
     /// Metric thresholds (conflict distances, for the optimisers' trigger).
     pub metric_thresholds: &'a MetricThresholds,
 }
@@ -82,41 +87,6 @@ pub trait Controller: Send + Sync {
     /// Writes the commanded acceleration (m/s², before the a_max clip) of every drone
     /// into `out` (length N). `rng` is this run's controller stream.
     fn accelerations(&self, ctx: &StepContext<'_>, rng: &mut ChaCha8Rng, out: &mut [Vector]);
-}
-
-/// Runs `per_drone` for every drone and writes its result to `out[i]`. Above
-/// [`PARALLEL_MIN`] drones the calls run in parallel and visit the drones in `order`
-/// (the neighbour lists' [`NeighborLists::locality_order`], where every drone's list and
-/// its neighbours' data are close in memory: in index order the list reads missed the
-/// cache and were half of the APF's time at 100 000 drones). `per_drone` must depend on
-/// its drone only, so the results are the same in any order and on any number of
-/// threads.
-///
-/// The results are gathered in a per-thread buffer, taken for the call and put back
-/// after it (so a nested call — a thread that steals another simulation's step while it
-/// waits — finds it empty and uses its own), then scattered into `out`: a simulation
-/// allocates nothing here after its first step.
-pub fn for_each_drone(
-    out: &mut [Vector],
-    order: &[usize],
-    per_drone: impl Fn(usize) -> Vector + Sync + Send,
-) {
-    if out.len() >= PARALLEL_MIN {
-        debug_assert_eq!(order.len(), out.len());
-        let mut in_order = IN_ORDER.with(Cell::take);
-        order.par_iter().map(|&i| per_drone(i)).collect_into_vec(&mut in_order);
-        for (&i, a) in order.iter().zip(&in_order) {
-            out[i] = *a;
-        }
-        IN_ORDER.with(|buffer| buffer.set(in_order));
-    } else {
-        out.iter_mut().enumerate().for_each(|(i, a)| *a = per_drone(i));
-    }
-}
-
-thread_local! {
-    /// The buffer of [`for_each_drone`].
-    static IN_ORDER: Cell<Vec<Vector>> = const { Cell::new(Vec::new()) };
 }
 
 /// Plain APF with fixed gains: the score is computed (for the metrics) but not used.
@@ -170,27 +140,5 @@ impl Controller for FsaApf {
             let gains = self.gains(ctx.scores[i], ctx.zones[i]);
             apf_acceleration(&ctx.drone(i), ctx.neighbors.of(i), ctx.obstacles, &self.params, gains)
         });
-    }
-}
-
-/// The names [`controller_by_name`] knows.
-pub const CONTROLLER_NAMES: [&str; 6] = ["apf", "fsa-apf", "pso", "pio", "fsa-pso", "fsa-pio"];
-
-/// A registered controller with the APF and optimiser parameters of `scenario`.
-pub fn controller_by_name(name: &str, scenario: &Scenario) -> Result<Box<dyn Controller>> {
-    let params = scenario.apf;
-    if let Some(optimised) = OptimisedApf::named(name, params, &scenario.optimiser) {
-        return Ok(Box::new(optimised));
-    }
-    match name {
-        "apf" => Ok(Box::new(Apf { params })),
-        "fsa-apf" => Ok(Box::new(FsaApf { params })),
-        _ => Err(FsapioError::Invalid {
-            name: "controller",
-            problem: format!(
-                "unknown controller {name:?}; the controllers are {}",
-                CONTROLLER_NAMES.join(", ")
-            ),
-        }),
     }
 }

@@ -17,29 +17,15 @@
 //! Approximations, documented: a drone that enters the perception radius during the
 //! horizon (at most 2 v_max H = 30 m beyond R = 300 m) is ignored; with a neighbour
 //! cap, the cap is applied to the predicted neighbourhood and "h ∈ N_j" is evaluated
-//! among i's predicted neighbours only.
-//!
-//! A [`Snapshot`] owns everything a [`StepContext`] borrows, for one state of a swarm
-//! outside any simulation: it is how `fsapio.lookahead_cost` and
-//! `fsapio.optimise_direction` (and the benchmarks) evaluate this cost and one
-//! optimiser run on a single drone.
+//! among i's predicted neighbours only. A [`crate::control::snapshot::Snapshot`]
+//! evaluates this cost outside a simulation.
 
 use crate::control::controller::StepContext;
-use crate::control::refined::{optimise_direction, Optimiser, Refinement};
-use crate::error::{require_non_negative, require_positive, FsapioError, Result};
-use crate::math::Vector;
-use crate::metrics::run::MetricThresholds;
+use crate::math::{clip_norm, Vector};
 use crate::safety::clustering::barrat_clustering_of;
-use crate::safety::indicators::{
-    drone_row, indicators_from_neighbors, require_bounded_vectors, weight, DroneRow, IndicatorParams,
-    INDICATOR_NAMES,
-};
-use crate::safety::model::SafetyModel;
-use crate::safety::zones::{Zone, ZoneThresholds};
-use crate::scenario::SimParams;
-use crate::simulation::engine::{clip_norm, indicator_rows};
+use crate::safety::indicators::{drone_row, weight, DroneRow};
+use crate::safety::obstacle_indicators::obstacle_row;
 use crate::world::neighbors::{Neighbor, NeighborLists};
-use crate::world::obstacles::{obstacle_row, ObstacleField, OBSTACLE_INDICATOR_NAMES};
 
 /// The cost f_i(a) of one drone at one step, ready to be evaluated many times.
 #[derive(Debug, Clone)]
@@ -152,166 +138,5 @@ impl<'a> LookAhead<'a> {
     pub fn cost(&mut self, a: &Vector) -> f64 {
         self.predicted_row(a);
         self.ctx.model.score_row_with(&self.row, &mut self.scratch)
-    }
-}
-
-/// One snapshot of a swarm with everything a [`StepContext`] borrows (module docs).
-///
-/// What it fills in, since a snapshot has no scenario:
-/// * neighbour lists within R built with the grid ([`NeighborLists::build`]), as the
-///   simulator does;
-/// * scores: every drone's current score in the given frame (indicator rows exactly as
-///   the simulator's); zones from them with the default θ1 = 0.3, θ2 = 0.7;
-/// * targets = the current positions and target velocities = the current velocities
-///   (not used by the look-ahead cost; the attraction of an APF command would be 0);
-/// * Δt = 0.05 s and the default metric thresholds (neither is used by the cost).
-#[derive(Debug, Clone)]
-pub struct Snapshot {
-    positions: Vec<Vector>,
-    velocities: Vec<Vector>,
-    neighbors: NeighborLists,
-    field: ObstacleField,
-    scores: Vec<f64>,
-    zones: Vec<Zone>,
-    model: SafetyModel,
-    indicator_params: IndicatorParams,
-    limits: SimParams,
-    metric_thresholds: MetricThresholds,
-}
-
-impl Snapshot {
-    /// Validates and assesses one snapshot: `positions` (m) and `velocities` (m/s) of
-    /// one length and finite, valid indicator parameters, `v_max` and `a_max` of
-    /// `limits` finite and > 0, and a frame with 8 features (no obstacles) or 10
-    /// (obstacles given: the two obstacle columns follow the eight).
-    pub fn new(
-        positions: Vec<Vector>,
-        velocities: Vec<Vector>,
-        field: ObstacleField,
-        model: SafetyModel,
-        indicator_params: IndicatorParams,
-        limits: SimParams,
-    ) -> Result<Self> {
-        indicator_params.validate()?;
-        require_positive("v_max", limits.v_max)?;
-        require_positive("a_max", limits.a_max)?;
-        if velocities.len() != positions.len() {
-            return Err(FsapioError::Shape {
-                name: "velocities",
-                found: format!("({}, 3)", velocities.len()),
-                expected: format!("({}, 3) to match positions", positions.len()),
-            });
-        }
-        require_bounded_vectors("positions", &positions)?;
-        require_bounded_vectors("velocities", &velocities)?;
-        let expected =
-            INDICATOR_NAMES.len() + if field.is_empty() { 0 } else { OBSTACLE_INDICATOR_NAMES.len() };
-        if model.n_features != expected {
-            let given = if field.is_empty() { "no obstacles are" } else { "obstacles are" };
-            return Err(FsapioError::Invalid {
-                name: "safety_model",
-                problem: format!(
-                    "has {} features, but the indicator rows have {expected} when {given} given \
-                     (8 drone-drone columns, plus 2 obstacle columns with obstacles)",
-                    model.n_features
-                ),
-            });
-        }
-        let neighbors = NeighborLists::build(
-            &positions,
-            indicator_params.perception_radius,
-            indicator_params.max_neighbors,
-        );
-        let indicators = indicators_from_neighbors(&positions, &velocities, &neighbors, &indicator_params);
-        let rows = indicator_rows(&indicators, &positions, &field, &indicator_params);
-        let mut scratch = vec![0.0; expected];
-        let scores: Vec<f64> =
-            rows.chunks_exact(expected).map(|row| model.score_row_with(row, &mut scratch)).collect();
-        let thresholds = ZoneThresholds::default();
-        let zones = scores.iter().map(|&s| thresholds.classify(s)).collect();
-        Ok(Self {
-            positions,
-            velocities,
-            neighbors,
-            field,
-            scores,
-            zones,
-            model,
-            indicator_params,
-            limits,
-            metric_thresholds: MetricThresholds::default(),
-        })
-    }
-
-    /// Number of drones.
-    pub fn len(&self) -> usize {
-        self.positions.len()
-    }
-
-    /// True with no drone.
-    pub fn is_empty(&self) -> bool {
-        self.positions.is_empty()
-    }
-
-    /// Every drone's current score in the frame.
-    pub fn scores(&self) -> &[f64] {
-        &self.scores
-    }
-
-    /// The context a controller would see at this state.
-    pub fn context(&self) -> StepContext<'_> {
-        StepContext {
-            time: 0.0,
-            dt: SimParams::default().dt,
-            positions: &self.positions,
-            velocities: &self.velocities,
-            targets: &self.positions,
-            target_velocities: &self.velocities,
-            neighbors: &self.neighbors,
-            obstacles: &self.field,
-            scores: &self.scores,
-            zones: &self.zones,
-            model: &self.model,
-            indicator_params: &self.indicator_params,
-            limits: &self.limits,
-            metric_thresholds: &self.metric_thresholds,
-        }
-    }
-
-    /// Checks a drone index, an acceleration and a horizon.
-    fn check(&self, index: usize, acceleration: &Vector, horizon: f64) -> Result<()> {
-        if index >= self.len() {
-            return Err(FsapioError::Invalid {
-                name: "index",
-                problem: format!("must be in [0, {}) for {} drones; got {index}", self.len(), self.len()),
-            });
-        }
-        require_bounded_vectors("acceleration", std::slice::from_ref(acceleration))?;
-        require_non_negative("horizon", horizon)
-    }
-
-    /// f_i(a) of drone `index` over `horizon` seconds (finite, ≥ 0).
-    pub fn lookahead_cost(&self, index: usize, acceleration: Vector, horizon: f64) -> Result<f64> {
-        self.check(index, &acceleration, horizon)?;
-        let ctx = self.context();
-        Ok(LookAhead::new(&ctx, index, horizon).cost(&acceleration))
-    }
-
-    /// One refinement of drone `index`'s direction from the APF command `acceleration`
-    /// ([`optimise_direction`]).
-    pub fn optimise_direction(
-        &self,
-        index: usize,
-        acceleration: Vector,
-        optimiser: &Optimiser,
-        horizon: f64,
-        seed: u64,
-    ) -> Result<Refinement> {
-        self.check(index, &acceleration, horizon)?;
-        let ctx = self.context();
-        optimise_direction(&ctx, index, acceleration, optimiser, horizon, seed).map_err(|e| match e {
-            crate::optimizers::search_space::OptimizeError::Invalid(error) => error,
-            other => FsapioError::Invalid { name: "look-ahead cost", problem: other.to_string() },
-        })
     }
 }

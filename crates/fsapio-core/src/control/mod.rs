@@ -4,3 +4,5 @@ pub mod apf;
 pub mod controller;
 pub mod lookahead;
 pub mod refined;
+pub mod registry;
+pub mod snapshot;

@@ -30,12 +30,13 @@
 //! do not depend on which thread handles which drone.
 
 use crate::control::apf::{apf_acceleration, ApfParams, Gains};
-use crate::control::controller::{for_each_drone, Controller, FsaApf, StepContext};
+use crate::control::controller::{Controller, FsaApf, StepContext};
 use crate::control::lookahead::LookAhead;
 use crate::math::Vector;
 use crate::optimizers::pio::{pio_evaluations, pio_minimize, PioParams, PioVariant};
 use crate::optimizers::pso::{pso_minimize, PsoParams};
 use crate::optimizers::search_space::{OptimizeError, Projection};
+use crate::parallel::for_each_drone;
 use crate::safety::zones::Zone;
 use rand::RngExt;
 use rand_chacha::ChaCha8Rng;

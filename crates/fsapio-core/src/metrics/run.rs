@@ -30,8 +30,7 @@ use rayon::prelude::*;
 use std::collections::BTreeMap;
 use std::ops::Range;
 
-/// Above this many drones the per-step scans run in parallel.
-const PARALLEL_MIN: usize = crate::control::controller::PARALLEL_MIN;
+use crate::parallel::PARALLEL_MIN;
 
 /// Thresholds of the metrics, m (defaults documented in [`Default`]).
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -37,8 +37,9 @@
 //! both i's and j's capped lists.
 
 use crate::error::{require_non_negative, require_positive, FsapioError, Result};
-use crate::math::Vector;
+use crate::math::{Vector, COORDINATE_LIMIT, MIN_DISTANCE};
 use crate::matrix::RowMajor;
+use crate::parallel::PARALLEL_MIN;
 use crate::safety::clustering::{barrat_clustering, barrat_clustering_in_slot};
 use crate::world::neighbors::NeighborLists;
 use rayon::prelude::*;
@@ -55,19 +56,11 @@ pub const INDICATOR_NAMES: [&str; 8] = [
     "clustering",
 ];
 
-/// The distance floor d̂ = max(d, 0.1 m) used in every 1/d.
-pub const MIN_DISTANCE: f64 = 0.1;
-
-/// Above this many drones the per-drone work runs in parallel (rayon). The result
-/// is identical either way: each drone's row is computed independently. The
-/// simulator's threshold ([`crate::control::controller::PARALLEL_MIN`], measured there).
-const PARALLEL_MIN: usize = crate::control::controller::PARALLEL_MIN;
-
 /// The largest exponent τ of the potential energy accepted: each term `(1/d̂ − 1/R)^τ`
 /// is at most `10^τ` (at the 0.1 m floor), so τ ≤ 100 keeps every potential — and its
-/// square in the PCA's variances — finite. Larger τ overflowed to inf (found by
-/// `make fuzz`, τ = 2688, `fuzz/seeds/indicators/regression_large_tau`). The paper
-/// uses τ = 2 and states no bound.
+/// square in the PCA's variances — finite (five coincident drones with τ = 2688
+/// overflow to inf: `fuzz/seeds/indicators/regression_large_tau`). The paper uses
+/// τ = 2 and states no bound.
 pub const MAX_TAU: f64 = 100.0;
 
 /// Parameters of the indicators, with the paper's values as defaults.
@@ -232,13 +225,6 @@ pub struct IndicatorBuffers {
     states: Vec<(Vector, Vector)>,
     rows: Vec<[f64; 8]>,
 }
-
-/// The largest magnitude accepted for a coordinate (m) or a velocity component (m/s):
-/// 1e9 (six times the Earth–Moon distance). Far beyond any flight, and far enough below
-/// f64's range that every squared distance, potential and metric of a swarm stays finite.
-/// Larger finite values are refused ([`FsapioError::TooLarge`]) rather than turned into
-/// an infinite metric. Departure from the paper: it states no such bound.
-pub const COORDINATE_LIMIT: f64 = 1e9;
 
 /// Fails at the first coordinate of `vectors` that is non-finite or beyond
 /// ±[`COORDINATE_LIMIT`].

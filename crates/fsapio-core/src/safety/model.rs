@@ -164,3 +164,20 @@ impl SafetyModel {
         require_variance_threshold(self.variance_threshold)
     }
 }
+
+/// The per-snapshot safety score (SPEC.md §2 steps 1–6 on `y` itself): K scores in
+/// [0, 1], min–max normalised over the rows of `y`.
+///
+/// A single row (K = 1) has no spread and scores 0; K = 0 gives an empty vector. All
+/// scores are 0 when the rows do not differ. Note that for K ≥ 2 distinct rows one
+/// drone always scores 0 and one 1, whatever the danger: use a frozen
+/// [`SafetyModel`] to compare across snapshots.
+pub fn pca_score(y: RowMajorView<'_>, variance_threshold: f64) -> Result<Vec<f64>> {
+    require_variance_threshold(variance_threshold)?;
+    y.require_finite("matrix")?;
+    if y.rows() < 2 {
+        return Ok(vec![0.0; y.rows()]);
+    }
+    let (model, raw) = SafetyModel::fit_with_raw_scores(y, variance_threshold)?;
+    Ok(raw.into_iter().map(|r| model.normalise(r)).collect())
+}

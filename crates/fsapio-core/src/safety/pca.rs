@@ -16,11 +16,11 @@
 //!    indicators (the paper's inner sum to M' is a typo).
 //!
 //! Step 6 (min–max to [0, 1]) lives in [`crate::safety::model`], which also keeps the
-//! frame for scoring new rows. [`pca_score`] is the paper's per-snapshot mode.
+//! frame for scoring new rows; [`crate::safety::model::pca_score`] is the paper's
+//! per-snapshot mode.
 
 use crate::error::{FsapioError, Result};
 use crate::matrix::RowMajorView;
-use crate::safety::model::SafetyModel;
 use faer::{Mat, Side};
 
 /// Relative tolerance below which a column's std counts as zero.
@@ -163,23 +163,6 @@ pub(crate) fn require_variance_threshold(variance_threshold: f64) -> Result<()> 
             requirement: "in (0, 1]",
         })
     }
-}
-
-/// The per-snapshot safety score (SPEC.md §2 steps 1–6 on `y` itself): K scores in
-/// [0, 1], min–max normalised over the rows of `y`.
-///
-/// A single row (K = 1) has no spread and scores 0; K = 0 gives an empty vector. All
-/// scores are 0 when the rows do not differ. Note that for K ≥ 2 distinct rows one
-/// drone always scores 0 and one 1, whatever the danger: use a frozen
-/// [`SafetyModel`] to compare across snapshots.
-pub fn pca_score(y: RowMajorView<'_>, variance_threshold: f64) -> Result<Vec<f64>> {
-    require_variance_threshold(variance_threshold)?;
-    y.require_finite("matrix")?;
-    if y.rows() < 2 {
-        return Ok(vec![0.0; y.rows()]);
-    }
-    let (model, raw) = SafetyModel::fit_with_raw_scores(y, variance_threshold)?;
-    Ok(raw.into_iter().map(|r| model.normalise(r)).collect())
 }
 
 #[cfg(test)]

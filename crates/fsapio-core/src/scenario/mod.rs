@@ -17,11 +17,11 @@
 //!   ±20 m in x and y, every start by up to ±5 m, and the oncoming group's start by
 //!   up to ±50 m along its route.
 //!
-//!   Why this geometry: a first design (cross traffic flying north across the route
-//!   at x = 1 200 m) gave plain APF zero conflicts — its 40 m inter-drone repulsion
-//!   keeps perpendicular traffic 20 m or more apart — so it tested nothing. The
-//!   head-on meeting in a gap was chosen with only `apf` and `fsa-apf` run on it,
-//!   before any optimiser-based controller existed, and is now fixed.
+//!   Why this geometry: cross traffic flying perpendicular to the route gives plain
+//!   APF zero conflicts — its 40 m inter-drone repulsion keeps perpendicular traffic
+//!   20 m or more apart — so it would test nothing. The head-on meeting in a gap was
+//!   chosen with only `apf` and `fsa-apf` run on it, so it favours no optimiser, and
+//!   is kept fixed so results stay comparable.
 //! * [`Scenario::antipodal`] — N drones on a horizontal circle fly to the opposite
 //!   point (the classic ORCA benchmark); starts jittered by up to ±0.5 m × `noise`.
 //! * [`Scenario::crossing`] — two V formations of n meet head-on (lateral offset 10 m).
@@ -33,6 +33,7 @@ pub mod file;
 pub mod parameters;
 
 use crate::control::apf::ApfParams;
+use crate::control::controller::Limits;
 use crate::control::refined::OptimiserParams;
 use crate::error::{FsapioError, Result};
 use crate::math::Vector;
@@ -61,6 +62,13 @@ pub struct SimParams {
 impl Default for SimParams {
     fn default() -> Self {
         Self { dt: 0.05, duration: 200.0, v_max: 15.0, a_max: 10.0 }
+    }
+}
+
+impl SimParams {
+    /// The dynamic limits a controller's commands are clipped to.
+    pub fn limits(&self) -> Limits {
+        Limits { v_max: self.v_max, a_max: self.a_max }
     }
 }
 
@@ -152,7 +160,7 @@ impl Scenario {
     }
 
     /// Checks every field; the message names the offending one. Every parameter must be
-    /// at most [`crate::safety::indicators::COORDINATE_LIMIT`] (1e9) in magnitude.
+    /// at most [`crate::math::COORDINATE_LIMIT`] (1e9) in magnitude.
     pub fn validate(&self) -> Result<()> {
         let n = self.positions.len();
         if n == 0 {

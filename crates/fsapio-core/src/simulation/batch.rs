@@ -5,7 +5,7 @@
 //! a run do not depend on the number of threads or on the order of the batch.
 //! Aggregation (means, confidence intervals, tables) lives in the Python layer.
 
-use crate::control::controller::controller_by_name;
+use crate::control::registry::controller_by_name;
 use crate::error::Result;
 use crate::safety::model::SafetyModel;
 use crate::scenario::Scenario;
@@ -29,8 +29,8 @@ pub struct Job {
 pub fn run_batch(jobs: &[Job], model: &SafetyModel) -> Result<Vec<BTreeMap<String, f64>>> {
     jobs.par_iter()
         .map(|job| {
-            let controller = controller_by_name(&job.controller, &job.scenario)?;
-            let sim = Simulation::new(&job.scenario, controller.as_ref(), Some(model.clone()), job.seed)?;
+            let controller = controller_by_name(&job.controller, job.scenario.apf, &job.scenario.optimiser)?;
+            let sim = Simulation::new(&job.scenario, controller.as_ref(), model.clone(), job.seed)?;
             let steps = sim.total_steps();
             Ok(sim.run(steps.max(1)).metrics)
         })

@@ -18,9 +18,12 @@
 use crate::control::controller::Apf;
 use crate::error::Result;
 use crate::matrix::RowMajorView;
+use crate::safety::indicators::compute_indicators;
 use crate::safety::model::SafetyModel;
+use crate::safety::rows::{indicator_rows, row_width};
 use crate::scenario::Scenario;
 use crate::simulation::engine::Simulation;
+use crate::world::obstacles::ObstacleField;
 
 /// Calibration samples every this many steps.
 pub const CALIBRATION_EVERY: usize = 10;
@@ -28,17 +31,16 @@ pub const CALIBRATION_EVERY: usize = 10;
 /// Fits the scenario's frozen frame (see the module docs).
 pub fn calibrate(scenario: &Scenario) -> Result<SafetyModel> {
     scenario.validate()?;
-    let m =
-        crate::safety::indicators::INDICATOR_NAMES.len() + if scenario.obstacles.is_empty() { 0 } else { 2 };
+    let m = row_width(!scenario.obstacles.is_empty());
     // A placeholder frame: APF ignores scores, so any frame gives the same trajectory.
     let placeholder = SafetyModel::fit(RowMajorView::new(&vec![0.0; 2 * m], 2, m)?, 0.9)?;
     let apf = Apf { params: scenario.apf };
-    let mut sim = Simulation::new(scenario, &apf, Some(placeholder), 0)?;
-    let mut pooled = sim.rows.clone();
+    let mut sim = Simulation::new(scenario, &apf, placeholder, 0)?;
+    let mut pooled = sim.assessment.rows.clone();
     for _ in 0..sim.total_steps() {
         sim.step();
         if sim.step_index % CALIBRATION_EVERY == 0 {
-            pooled.extend_from_slice(&sim.rows);
+            pooled.extend_from_slice(&sim.assessment.rows);
         }
     }
     SafetyModel::fit(RowMajorView::new(&pooled, pooled.len() / m, m)?, scenario.safety.variance_threshold)
@@ -50,10 +52,9 @@ pub fn calibrate(scenario: &Scenario) -> Result<SafetyModel> {
 pub fn snapshot_frame(scenario: &Scenario) -> Result<SafetyModel> {
     scenario.validate()?;
     let params = &scenario.safety.indicators;
-    let indicators =
-        crate::safety::indicators::compute_indicators(&scenario.positions, &scenario.velocities, params)?;
-    let field = crate::world::obstacles::ObstacleField::new(scenario.obstacle_list()?);
-    let rows = crate::simulation::engine::indicator_rows(&indicators, &scenario.positions, &field, params);
+    let indicators = compute_indicators(&scenario.positions, &scenario.velocities, params)?;
+    let field = ObstacleField::new(scenario.obstacle_list()?);
+    let rows = indicator_rows(&indicators, &scenario.positions, &field, params);
     let n = scenario.positions.len();
     SafetyModel::fit(RowMajorView::new(&rows, n, rows.len() / n.max(1))?, scenario.safety.variance_threshold)
 }

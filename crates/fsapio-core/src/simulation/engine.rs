@@ -9,43 +9,32 @@
 //! 4. the targets advance with their leaders; metrics observe the new state.
 //!
 //! # The frozen frame
-//! Unless given one, a simulation calibrates its [`SafetyModel`] with
-//! [`calibrate`] (see [`crate::simulation::calibration`]). Recorded scores, zones and metrics
-//! always use that frame. With `safety.per_snapshot` the *controller* instead sees
+//! A simulation scores in the [`SafetyModel`] it is given, usually the scenario's
+//! calibrated frame ([`crate::simulation::calibration::calibrate`]). Recorded scores,
+//! zones and metrics always use that frame. With `safety.per_snapshot` the *controller* instead sees
 //! the paper's per-snapshot scores ([`pca_score`] over the current N drones, which
 //! always puts one drone at 0 and one at 1); SPEC.md §2 asks for both to be measured.
 
-use crate::control::controller::{Controller, StepContext, PARALLEL_MIN};
+use crate::control::controller::{Controller, StepContext};
 use crate::error::{FsapioError, Result};
-use crate::math::Vector;
+use crate::math::{clip_norm, Vector};
 use crate::matrix::RowMajorView;
 use crate::metrics::run::{MetricsAccumulator, StepObservation};
-use crate::safety::indicators::{indicators_into, require_bounded_vectors, IndicatorBuffers, Indicators};
-use crate::safety::model::SafetyModel;
-use crate::safety::pca::pca_score;
+use crate::parallel::PARALLEL_MIN;
+use crate::safety::assessment::Assessment;
+use crate::safety::indicators::require_bounded_vectors;
+use crate::safety::model::{pca_score, SafetyModel};
 use crate::safety::zones::{Zone, ZoneThresholds};
 use crate::scenario::Scenario;
-use crate::simulation::calibration::calibrate;
 use crate::simulation::recording::RecordOptions;
 pub use crate::simulation::recording::Recording;
 use crate::world::guidance::Guidance;
-use crate::world::neighbors::NeighborLists;
-use crate::world::obstacles::{obstacle_row, ObstacleField, OBSTACLE_INDICATOR_NAMES};
+use crate::world::obstacles::ObstacleField;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 use std::collections::BTreeMap;
 use std::sync::Arc;
-
-/// Clips a vector's norm: `x·min(1, limit/|x|)`.
-pub fn clip_norm(x: Vector, limit: f64) -> Vector {
-    let norm = x.norm();
-    if norm > limit {
-        x * (limit / norm)
-    } else {
-        x
-    }
-}
 
 /// A run's recording and metrics.
 #[derive(Debug, Clone, PartialEq)]
@@ -94,12 +83,8 @@ pub struct Simulation<'c> {
     accelerations: Vec<Vector>,
     /// Accelerations given with [`Simulation::set_accelerations`] for the next step.
     external_accelerations: Option<Vec<Vector>>,
-    neighbors: NeighborLists,
-    indicators: Indicators,
-    indicator_buffers: IndicatorBuffers,
-    pub(crate) rows: Vec<f64>,
-    scores: Vec<f64>,
-    zones: Vec<Zone>,
+    /// The safety assessment of the current state (neighbours … zones, frozen frame).
+    pub(crate) assessment: Assessment,
     /// Scores and zones the controller acts on: the frozen-frame ones, or the
     /// per-snapshot ones when `safety.per_snapshot` is set (then empty = same).
     control_scores: Vec<f64>,
@@ -109,12 +94,13 @@ pub struct Simulation<'c> {
 
 impl<'c> Simulation<'c> {
     /// Starts a simulation of a validated copy of `scenario` under `controller`;
-    /// `model` is the frozen frame (calibrated with [`calibrate`] when `None`); `seed`
-    /// seeds the controller's random stream.
+    /// `model` is the frozen frame the scores are computed in (see
+    /// [`crate::simulation::calibration::calibrate`]); `seed` seeds the controller's
+    /// random stream.
     pub fn new(
         scenario: &Scenario,
         controller: &'c dyn Controller,
-        model: Option<SafetyModel>,
+        model: SafetyModel,
         seed: u64,
     ) -> Result<Self> {
         Self::start(scenario, ControllerHandle::Borrowed(controller), model, seed)
@@ -124,7 +110,7 @@ impl<'c> Simulation<'c> {
     pub fn new_shared(
         scenario: &Scenario,
         controller: Arc<dyn Controller>,
-        model: Option<SafetyModel>,
+        model: SafetyModel,
         seed: u64,
     ) -> Result<Simulation<'static>> {
         Simulation::start(scenario, ControllerHandle::Shared(controller), model, seed)
@@ -133,14 +119,10 @@ impl<'c> Simulation<'c> {
     fn start(
         scenario: &Scenario,
         controller: ControllerHandle<'c>,
-        model: Option<SafetyModel>,
+        model: SafetyModel,
         seed: u64,
     ) -> Result<Self> {
         scenario.validate()?;
-        let model = match model {
-            Some(model) => model,
-            None => calibrate(scenario)?,
-        };
         let n = scenario.positions.len();
         let field = ObstacleField::new(scenario.obstacle_list()?);
         let guidance = Guidance::new(scenario.groups.clone());
@@ -168,12 +150,7 @@ impl<'c> Simulation<'c> {
             target_velocities,
             accelerations: vec![Vector::zeros(); n],
             external_accelerations: None,
-            neighbors: NeighborLists::default(),
-            indicators: Indicators::default(),
-            indicator_buffers: IndicatorBuffers::default(),
-            rows: Vec::new(),
-            scores: Vec::new(),
-            zones: Vec::new(),
+            assessment: Assessment::default(),
             control_scores: Vec::new(),
             control_zones: Vec::new(),
             metrics,
@@ -186,40 +163,18 @@ impl<'c> Simulation<'c> {
     /// Neighbour lists, indicators, scores and zones of the current state.
     fn assess(&mut self) {
         let params = &self.scenario.safety.indicators;
-        self.neighbors.rebuild(&self.positions, params.perception_radius, params.max_neighbors);
-        indicators_into(
+        self.assessment.assess(
             &self.positions,
             &self.velocities,
-            &self.neighbors,
+            &self.field,
             params,
-            &mut self.indicator_buffers,
-            &mut self.indicators,
+            &self.model,
+            &self.thresholds,
         );
-        indicator_rows_into(&self.indicators, &self.positions, &self.field, params, &mut self.rows);
         let m = self.model.n_features;
-        let n = self.positions.len();
-        self.scores.resize(n, 0.0);
-        self.zones.resize(n, Zone::Safe);
-        let (model, thresholds) = (&self.model, &self.thresholds);
-        let score = |scratch: &mut Vec<f64>, (row, (s, z)): (&[f64], (&mut f64, &mut Zone))| {
-            *s = model.score_row_with(row, scratch);
-            *z = thresholds.classify(*s);
-        };
-        // Each row is scored on its own: the same result serially or in parallel.
-        if n >= PARALLEL_MIN {
-            self.rows
-                .par_chunks_exact(m)
-                .zip(self.scores.par_iter_mut().zip(self.zones.par_iter_mut()))
-                .for_each_init(|| vec![0.0; m], score);
-        } else {
-            let mut scratch = vec![0.0; m];
-            self.rows
-                .chunks_exact(m)
-                .zip(self.scores.iter_mut().zip(self.zones.iter_mut()))
-                .for_each(|item| score(&mut scratch, item));
-        }
         if self.scenario.safety.per_snapshot {
-            let view = RowMajorView::new(&self.rows, self.positions.len(), m).expect("N rows of M");
+            let view =
+                RowMajorView::new(&self.assessment.rows, self.positions.len(), m).expect("N rows of M");
             self.control_scores = pca_score(view, self.scenario.safety.variance_threshold)
                 .unwrap_or_else(|_| vec![0.0; self.positions.len()]);
             self.control_zones = self.control_scores.iter().map(|&s| self.thresholds.classify(s)).collect();
@@ -232,11 +187,11 @@ impl<'c> Simulation<'c> {
             positions: &self.positions,
             velocities: &self.velocities,
             targets: &self.targets,
-            neighbors: &self.neighbors,
+            neighbors: &self.assessment.neighbors,
             obstacles: &self.field,
-            indicators: &self.indicators,
-            scores: &self.scores,
-            zones: &self.zones,
+            indicators: &self.assessment.indicators,
+            scores: &self.assessment.scores,
+            zones: &self.assessment.zones,
         });
     }
 
@@ -249,13 +204,21 @@ impl<'c> Simulation<'c> {
             velocities: &self.velocities,
             targets: &self.targets,
             target_velocities: &self.target_velocities,
-            neighbors: &self.neighbors,
+            neighbors: &self.assessment.neighbors,
             obstacles: &self.field,
-            scores: if self.scenario.safety.per_snapshot { &self.control_scores } else { &self.scores },
-            zones: if self.scenario.safety.per_snapshot { &self.control_zones } else { &self.zones },
+            scores: if self.scenario.safety.per_snapshot {
+                &self.control_scores
+            } else {
+                &self.assessment.scores
+            },
+            zones: if self.scenario.safety.per_snapshot {
+                &self.control_zones
+            } else {
+                &self.assessment.zones
+            },
             model: &self.model,
             indicator_params: &self.scenario.safety.indicators,
-            limits: &self.scenario.sim,
+            limits: self.scenario.sim.limits(),
             metric_thresholds: &self.scenario.metrics,
         }
     }
@@ -328,12 +291,12 @@ impl<'c> Simulation<'c> {
 
     /// Current scores (frozen frame).
     pub fn scores(&self) -> &[f64] {
-        &self.scores
+        &self.assessment.scores
     }
 
     /// Current zones (frozen frame).
     pub fn zones(&self) -> &[Zone] {
-        &self.zones
+        &self.assessment.zones
     }
 
     /// The accelerations integrated by the last step (before the a_max clip; zeros
@@ -364,7 +327,7 @@ impl<'c> Simulation<'c> {
 
     /// Current indicator rows (N × M, row-major).
     pub fn indicator_rows(&self) -> &[f64] {
-        &self.rows
+        &self.assessment.rows
     }
 
     /// Time, s.
@@ -382,13 +345,13 @@ impl<'c> Simulation<'c> {
             recording.velocities.extend(self.velocities.iter().flat_map(|v| [v.x, v.y, v.z]));
         }
         if arrays.scores {
-            recording.scores.extend_from_slice(&self.scores);
+            recording.scores.extend_from_slice(&self.assessment.scores);
         }
         if arrays.zones {
-            recording.zones.extend(self.zones.iter().map(|z| z.code()));
+            recording.zones.extend(self.assessment.zones.iter().map(|z| z.code()));
         }
         if arrays.indicators {
-            recording.indicators.extend_from_slice(&self.rows);
+            recording.indicators.extend_from_slice(&self.assessment.rows);
         }
     }
 
@@ -418,48 +381,5 @@ impl<'c> Simulation<'c> {
             }
         }
         Ok(SimOutput { recording, metrics: self.metrics.finish(), safety_model: self.model })
-    }
-}
-
-/// The indicator rows (N × M): the eight drone–drone indicators, then the two
-/// obstacle columns when the world has obstacles.
-pub fn indicator_rows(
-    indicators: &Indicators,
-    positions: &[Vector],
-    field: &ObstacleField,
-    params: &crate::safety::indicators::IndicatorParams,
-) -> Vec<f64> {
-    let mut rows = Vec::new();
-    indicator_rows_into(indicators, positions, field, params, &mut rows);
-    rows
-}
-
-/// [`indicator_rows`] into `rows`, reusing its memory; the rows are filled in parallel
-/// above [`PARALLEL_MIN`] drones (each row on its own: the same values either way).
-pub fn indicator_rows_into(
-    indicators: &Indicators,
-    positions: &[Vector],
-    field: &ObstacleField,
-    params: &crate::safety::indicators::IndicatorParams,
-    rows: &mut Vec<f64>,
-) {
-    let base = crate::safety::indicators::INDICATOR_NAMES.len();
-    let m = if field.is_empty() { base } else { base + OBSTACLE_INDICATOR_NAMES.len() };
-    let n = positions.len();
-    rows.resize(n * m, 0.0);
-    let fill = |(i, row): (usize, &mut [f64])| {
-        for (k, value) in row[..base].iter_mut().enumerate() {
-            *value = indicators.column(k)[i];
-        }
-        if m > base {
-            let (energy, force) = obstacle_row(&positions[i], field, params);
-            row[base] = energy;
-            row[base + 1] = force;
-        }
-    };
-    if n >= PARALLEL_MIN {
-        rows.par_chunks_exact_mut(m).enumerate().for_each(fill);
-    } else {
-        rows.chunks_exact_mut(m).enumerate().for_each(fill);
     }
 }

@@ -5,13 +5,14 @@
 use crate::error::{FsapioError, Result};
 use crate::math::Vector;
 use crate::metrics::run::{MetricsAccumulator, StepObservation};
-use crate::safety::indicators::{indicators_from_neighbors, require_bounded_vectors};
+use crate::safety::assessment::Assessment;
+use crate::safety::indicators::require_bounded_vectors;
 use crate::safety::model::SafetyModel;
+use crate::safety::rows::row_width;
 use crate::safety::zones::ZoneThresholds;
 use crate::scenario::Scenario;
-use crate::simulation::engine::{indicator_rows, Recording};
+use crate::simulation::recording::Recording;
 use crate::world::guidance::Guidance;
-use crate::world::neighbors::NeighborLists;
 use crate::world::obstacles::ObstacleField;
 use std::collections::BTreeMap;
 
@@ -49,7 +50,7 @@ pub fn evaluate_trajectory(
         });
     }
     let field = ObstacleField::new(scenario.obstacle_list()?);
-    let m = crate::safety::indicators::INDICATOR_NAMES.len() + if field.is_empty() { 0 } else { 2 };
+    let m = row_width(!field.is_empty());
     if model.n_features != m {
         return Err(FsapioError::Invalid {
             name: "safety_model",
@@ -64,7 +65,7 @@ pub fn evaluate_trajectory(
     let mut recording = Recording { n_indicators: m, ..Recording::default() };
     let mut targets = vec![Vector::zeros(); n];
     let mut target_velocities = vec![Vector::zeros(); n];
-    let mut scratch = vec![0.0; m];
+    let mut assessment = Assessment::default();
     for (t, ((&time, p), v)) in times.iter().zip(positions).zip(velocities).enumerate() {
         if p.len() != n || v.len() != n {
             return Err(FsapioError::Invalid {
@@ -75,29 +76,25 @@ pub fn evaluate_trajectory(
         require_bounded_vectors("positions", p)?;
         require_bounded_vectors("velocities", v)?;
         guidance.targets_at(time, &mut targets, &mut target_velocities);
-        let lists = NeighborLists::build(p, params.perception_radius, params.max_neighbors);
-        let indicators = indicators_from_neighbors(p, v, &lists, &params);
-        let rows = indicator_rows(&indicators, p, &field, &params);
-        let scores: Vec<f64> =
-            rows.chunks_exact(m).map(|row| model.score_row_with(row, &mut scratch)).collect();
-        let zones: Vec<_> = scores.iter().map(|&s| thresholds.classify(s)).collect();
+        assessment.assess(p, v, &field, &params, model, &thresholds);
+        let Assessment { neighbors, indicators, rows, scores, zones, .. } = &assessment;
         metrics.observe(&StepObservation {
             time,
             positions: p,
             velocities: v,
             targets: &targets,
-            neighbors: &lists,
+            neighbors,
             obstacles: &field,
-            indicators: &indicators,
-            scores: &scores,
-            zones: &zones,
+            indicators,
+            scores,
+            zones,
         });
         recording.times.push(time);
         recording.positions.extend(p.iter().flat_map(|q| [q.x, q.y, q.z]));
         recording.velocities.extend(v.iter().flat_map(|q| [q.x, q.y, q.z]));
-        recording.scores.extend_from_slice(&scores);
+        recording.scores.extend_from_slice(scores);
         recording.zones.extend(zones.iter().map(|z| z.code()));
-        recording.indicators.extend_from_slice(&rows);
+        recording.indicators.extend_from_slice(rows);
     }
     Ok((recording, metrics.finish()))
 }

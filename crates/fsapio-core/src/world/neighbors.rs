@@ -26,9 +26,7 @@ use rayon::prelude::*;
 
 /// Below this many drones the brute-force scan is used.
 const BRUTE_FORCE_MAX: usize = 64;
-/// Above this many drones the per-drone queries run in parallel (the simulator's
-/// threshold, [`crate::control::controller::PARALLEL_MIN`], measured there).
-const PARALLEL_MIN: usize = crate::control::controller::PARALLEL_MIN;
+use crate::parallel::PARALLEL_MIN;
 /// Relative enlargement of the grid cell over R (see the module docs).
 const CELL_MARGIN: f64 = 1e-6;
 /// Largest |coordinate| / cell for which the grid is exact.

@@ -46,7 +46,7 @@
 
 use crate::error::FsapioError;
 use crate::math::Vector;
-use crate::safety::indicators::COORDINATE_LIMIT;
+use crate::math::COORDINATE_LIMIT;
 use crate::scenario::parameters::PARAMETER_NAMES;
 use crate::scenario::Scenario;
 use crate::world::guidance::Group;

@@ -1,0 +1,80 @@
+//! The safety assessment of one state of the swarm, the pipeline of SPEC.md §1–§2 in
+//! one place: neighbour lists within R → the indicators → the indicator rows (plus
+//! the obstacle columns) → each row's score in a frozen [`SafetyModel`] → its zone.
+//! The simulator, trajectory evaluation and snapshots all assess through it; an
+//! [`Assessment`] keeps its buffers from one state to the next, so a simulation
+//! allocates nothing here after its first step.
+
+use crate::math::Vector;
+use crate::parallel::PARALLEL_MIN;
+use crate::safety::indicators::{indicators_into, IndicatorBuffers, IndicatorParams, Indicators};
+use crate::safety::model::SafetyModel;
+use crate::safety::rows::indicator_rows_into;
+use crate::safety::zones::{Zone, ZoneThresholds};
+use crate::world::neighbors::NeighborLists;
+use crate::world::obstacles::ObstacleField;
+use rayon::prelude::*;
+
+/// The assessed state: neighbour lists, indicators, rows (N × M, row-major), scores in
+/// [0, 1] and zones, with the buffers reused by the next [`Assessment::assess`].
+#[derive(Debug, Clone, Default)]
+pub struct Assessment {
+    /// Neighbours within the perception radius.
+    pub neighbors: NeighborLists,
+    /// The eight drone–drone indicators.
+    pub indicators: Indicators,
+    buffers: IndicatorBuffers,
+    /// The indicator rows (N × M, row-major).
+    pub rows: Vec<f64>,
+    /// Every drone's score in the frame.
+    pub scores: Vec<f64>,
+    /// The zones of the scores.
+    pub zones: Vec<Zone>,
+}
+
+impl Assessment {
+    /// Assesses the drones at `positions` (m) with `velocities` (m/s), inputs already
+    /// validated, in the frame `model` (whose width must be the rows', see
+    /// [`crate::safety::rows::row_width`]). Each row is scored on its own, in parallel
+    /// above [`PARALLEL_MIN`] drones: the same result either way.
+    pub fn assess(
+        &mut self,
+        positions: &[Vector],
+        velocities: &[Vector],
+        field: &ObstacleField,
+        params: &IndicatorParams,
+        model: &SafetyModel,
+        thresholds: &ZoneThresholds,
+    ) {
+        self.neighbors.rebuild(positions, params.perception_radius, params.max_neighbors);
+        indicators_into(
+            positions,
+            velocities,
+            &self.neighbors,
+            params,
+            &mut self.buffers,
+            &mut self.indicators,
+        );
+        indicator_rows_into(&self.indicators, positions, field, params, &mut self.rows);
+        let m = model.n_features;
+        let n = positions.len();
+        self.scores.resize(n, 0.0);
+        self.zones.resize(n, Zone::Safe);
+        let score = |scratch: &mut Vec<f64>, (row, (s, z)): (&[f64], (&mut f64, &mut Zone))| {
+            *s = model.score_row_with(row, scratch);
+            *z = thresholds.classify(*s);
+        };
+        if n >= PARALLEL_MIN {
+            self.rows
+                .par_chunks_exact(m)
+                .zip(self.scores.par_iter_mut().zip(self.zones.par_iter_mut()))
+                .for_each_init(|| vec![0.0; m], score);
+        } else {
+            let mut scratch = vec![0.0; m];
+            self.rows
+                .chunks_exact(m)
+                .zip(self.scores.iter_mut().zip(self.zones.iter_mut()))
+                .for_each(|item| score(&mut scratch, item));
+        }
+    }
+}
