@@ -16,8 +16,20 @@ finite and within ±:data:`COORDINATE_LIMIT` (1e9), and so must every gain and r
 """
 
 from fsapio import scenario_file
-from fsapio._config_error import ConfigError
-from fsapio._fsapio import COORDINATE_LIMIT, InternalError, __version__
+from fsapio._fsapio import (
+    COORDINATE_LIMIT,
+    ConfigError,
+    EigenError,
+    FsapioError,
+    InternalError,
+    InvalidArgumentError,
+    NonFiniteError,
+    OutOfRangeError,
+    SafetyModelJsonError,
+    ShapeError,
+    TooLargeError,
+    __version__,
+)
 from fsapio.comparison import TABLE3_METRICS, Comparison, compare
 from fsapio.indicators import INDICATOR_NAMES, OBSTACLE_INDICATOR_NAMES, Indicators, indicators
 from fsapio.lookahead import Refinement, lookahead_cost, optimise_direction
@@ -54,18 +66,26 @@ __all__ = [
     "Comparison",
     "ConfigError",
     "Cylinder",
+    "EigenError",
     "Formation",
+    "FsapioError",
     "Indicators",
     "InternalError",
+    "InvalidArgumentError",
+    "NonFiniteError",
     "OptimizeResult",
+    "OutOfRangeError",
     "Refinement",
     "SafetyModel",
+    "SafetyModelJsonError",
     "Scenario",
+    "ShapeError",
     "SimResult",
     "Simulation",
     "SweepError",
     "SweepResult",
     "SweepSpec",
+    "TooLargeError",
     "__version__",
     "compare",
     "evaluate",

@@ -10,7 +10,7 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
-from fsapio._config_error import ConfigError
+from fsapio._fsapio import ConfigError
 from fsapio.scenario import PARAMETER_NAMES, SCENARIO_NAMES, Scenario
 from fsapio.simulation import CONTROLLER_NAMES
 from fsapio.sweep_spec import SCENARIO_OPTIONS, SweepSpec, build_scenario, metric_names

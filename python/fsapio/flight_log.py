@@ -38,7 +38,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from fsapio._config_error import ConfigError
+from fsapio._fsapio import ConfigError
 
 REQUIRED_COLUMNS: tuple[str, ...] = ("t", "id", "x", "y", "z")
 VELOCITY_COLUMNS: tuple[str, ...] = ("vx", "vy", "vz")

@@ -14,7 +14,7 @@ import os
 from pathlib import Path
 
 from fsapio import _fsapio
-from fsapio._config_error import ConfigError
+from fsapio._fsapio import ConfigError
 from fsapio.scenario import Scenario
 
 

@@ -37,7 +37,7 @@ from functools import cached_property, lru_cache
 from pathlib import Path
 from typing import Any
 
-from fsapio._config_error import ConfigError
+from fsapio._fsapio import ConfigError
 from fsapio.scenario import PARAMETER_NAMES, Scenario
 
 if sys.version_info >= (3, 11):

@@ -1,8 +1,8 @@
 //! numpy ↔ core conversions with shape checks that name the argument.
 
+use crate::errors::ShapeError;
 use fsapio_core::{RowMajorView, Vector};
 use numpy::{PyReadonlyArrayDyn, PyUntypedArrayMethods};
-use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
 /// "(5, 2)" for a shape.
@@ -17,10 +17,7 @@ pub(crate) fn shape_text(shape: &[usize]) -> String {
 pub(crate) fn vectors(name: &str, array: &PyReadonlyArrayDyn<'_, f64>) -> PyResult<Vec<Vector>> {
     let shape = array.shape();
     if shape.len() != 2 || shape[1] != 3 {
-        return Err(PyValueError::new_err(format!(
-            "{name} has shape {}; expected (N, 3)",
-            shape_text(shape)
-        )));
+        return Err(ShapeError::new_err(format!("{name} has shape {}; expected (N, 3)", shape_text(shape))));
     }
     let view = array.as_array();
     Ok(view.outer_iter().map(|row| Vector::new(row[0], row[1], row[2])).collect())
@@ -30,10 +27,7 @@ pub(crate) fn vectors(name: &str, array: &PyReadonlyArrayDyn<'_, f64>) -> PyResu
 pub(crate) fn matrix(name: &str, array: &PyReadonlyArrayDyn<'_, f64>) -> PyResult<(Vec<f64>, usize, usize)> {
     let shape = array.shape();
     if shape.len() != 2 {
-        return Err(PyValueError::new_err(format!(
-            "{name} has shape {}; expected (K, M)",
-            shape_text(shape)
-        )));
+        return Err(ShapeError::new_err(format!("{name} has shape {}; expected (K, M)", shape_text(shape))));
     }
     let data: Vec<f64> = array.as_array().iter().copied().collect();
     Ok((data, shape[0], shape[1]))
@@ -43,7 +37,7 @@ pub(crate) fn matrix(name: &str, array: &PyReadonlyArrayDyn<'_, f64>) -> PyResul
 pub(crate) fn vector(name: &str, array: &PyReadonlyArrayDyn<'_, f64>) -> PyResult<Vec<f64>> {
     let shape = array.shape();
     if shape.len() != 1 {
-        return Err(PyValueError::new_err(format!("{name} has shape {}; expected (K,)", shape_text(shape))));
+        return Err(ShapeError::new_err(format!("{name} has shape {}; expected (K,)", shape_text(shape))));
     }
     Ok(array.as_array().iter().copied().collect())
 }

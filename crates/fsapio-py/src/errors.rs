@@ -1,15 +1,77 @@
 //! From core errors to Python exceptions, and the guard that keeps Rust panics from
 //! crossing the boundary.
 //!
-//! Every [`FsapioError`] is a `ValueError` whose message names the argument. A panic
-//! (a bug, never a reaction to bad input) becomes `fsapio.InternalError`, a
-//! `RuntimeError` subclass whose message says so and describes the call.
+//! Every [`CoreError`] variant has its own Python class, a subclass of
+//! `fsapio.FsapioError`, itself a `ValueError` (so `except ValueError` keeps working);
+//! the message names the argument. Bad input files raise `fsapio.ConfigError(file, key,
+//! problem)`, also a `ValueError`. A panic (a bug, never a reaction to bad input)
+//! becomes `fsapio.InternalError`, a `RuntimeError` subclass whose message says so and
+//! describes the call.
 
-use fsapio_core::FsapioError;
-use pyo3::exceptions::{PyRuntimeError, PyValueError};
+use fsapio_core::FsapioError as CoreError;
+use pyo3::exceptions::{PyRuntimeError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
+use pyo3::types::{PyCFunction, PyDict, PyTuple};
 use std::any::Any;
 use std::panic::{catch_unwind, AssertUnwindSafe};
+
+pyo3::create_exception!(
+    fsapio,
+    FsapioError,
+    PyValueError,
+    "Invalid input to fsapio: the base class of its argument errors (a ValueError)."
+);
+pyo3::create_exception!(
+    fsapio,
+    ShapeError,
+    FsapioError,
+    "An array with the wrong shape; the message names the argument, its shape and the expected one."
+);
+pyo3::create_exception!(
+    fsapio,
+    NonFiniteError,
+    FsapioError,
+    "A NaN or infinity where a finite number is required; the message names the argument, row and column."
+);
+pyo3::create_exception!(
+    fsapio,
+    TooLargeError,
+    FsapioError,
+    "A coordinate (m) or velocity component (m/s) beyond fsapio.COORDINATE_LIMIT."
+);
+pyo3::create_exception!(
+    fsapio,
+    OutOfRangeError,
+    FsapioError,
+    "A scalar parameter outside its allowed range; the message names the parameter and the range."
+);
+pyo3::create_exception!(
+    fsapio,
+    InvalidArgumentError,
+    FsapioError,
+    "An argument that is invalid for another reason (unknown name, inconsistent lengths, …)."
+);
+pyo3::create_exception!(
+    fsapio,
+    EigenError,
+    FsapioError,
+    "The eigendecomposition of the indicator covariance failed."
+);
+pyo3::create_exception!(
+    fsapio,
+    SafetyModelJsonError,
+    FsapioError,
+    "A safety model's JSON that does not parse or is inconsistent."
+);
+pyo3::create_exception!(
+    fsapio,
+    ConfigError,
+    PyValueError,
+    "ConfigError(file, key, problem): a problem in an input file (scenario TOML, sweep TOML, \
+flight log). str(err) is \"FILE: KEY: PROBLEM\" (KEY a dotted path such as \
+drones.positions[2]), or \"FILE: PROBLEM\" when key is None; the parts are the attributes \
+file, key and problem."
+);
 
 pyo3::create_exception!(
     _fsapio,
@@ -19,12 +81,84 @@ pyo3::create_exception!(
 );
 
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add("InternalError", m.py().get_type::<InternalError>())
+    let py = m.py();
+    m.add("InternalError", py.get_type::<InternalError>())?;
+    m.add("FsapioError", py.get_type::<FsapioError>())?;
+    m.add("ShapeError", py.get_type::<ShapeError>())?;
+    m.add("NonFiniteError", py.get_type::<NonFiniteError>())?;
+    m.add("TooLargeError", py.get_type::<TooLargeError>())?;
+    m.add("OutOfRangeError", py.get_type::<OutOfRangeError>())?;
+    m.add("InvalidArgumentError", py.get_type::<InvalidArgumentError>())?;
+    m.add("EigenError", py.get_type::<EigenError>())?;
+    m.add("SafetyModelJsonError", py.get_type::<SafetyModelJsonError>())?;
+    let config_error = py.get_type::<ConfigError>();
+    // A builtin function does not bind to an instance; partialmethod makes it a method.
+    let init = PyCFunction::new_closure(py, Some(c"__init__"), None, config_error_init)?;
+    let method = py.import("functools")?.getattr("partialmethod")?.call1((init,))?;
+    config_error.setattr("__init__", method)?;
+    m.add("ConfigError", config_error)
 }
 
-/// Converts a core error into the Python exception a user sees.
-pub(crate) fn to_py(error: FsapioError) -> PyErr {
-    PyValueError::new_err(error.to_string())
+/// `ConfigError.__init__(self, file, key, problem)`: the attributes, and the message
+/// "FILE: KEY: PROBLEM" (or "FILE: PROBLEM" when `key` is None or empty).
+fn config_error_init(args: &Bound<'_, PyTuple>, kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<()> {
+    const NAMES: [&str; 3] = ["file", "key", "problem"];
+    let this = args.get_item(0)?;
+    let mut parts = Vec::with_capacity(3);
+    for (k, name) in NAMES.iter().enumerate() {
+        let by_keyword = match kwargs {
+            Some(kwargs) => kwargs.get_item(name)?,
+            None => None,
+        };
+        match (args.get_item(k + 1).ok(), by_keyword) {
+            (Some(value), None) | (None, Some(value)) => parts.push(value),
+            (Some(_), Some(_)) => {
+                return Err(PyTypeError::new_err(format!(
+                    "ConfigError() got multiple values for argument '{name}'"
+                )))
+            }
+            (None, None) => {
+                return Err(PyTypeError::new_err(format!("ConfigError() missing required argument '{name}'")))
+            }
+        }
+    }
+    if args.len() > 4
+        || kwargs.is_some_and(|kw| kw.keys().iter().any(|k| !NAMES.iter().any(|n| k.eq(n).unwrap_or(false))))
+    {
+        return Err(PyTypeError::new_err("ConfigError() takes exactly the arguments (file, key, problem)"));
+    }
+    let file = parts[0].str()?;
+    let (key, problem) = (&parts[1], &parts[2]);
+    let message = if key.is_truthy()? {
+        format!("{file}: {}: {}", key.str()?, problem.str()?)
+    } else {
+        format!("{file}: {}", problem.str()?)
+    };
+    this.setattr("file", &file)?;
+    this.setattr("key", key)?;
+    this.setattr("problem", problem)?;
+    let py = args.py();
+    py.get_type::<PyValueError>().getattr("__init__")?.call1((this, message))?;
+    Ok(())
+}
+
+/// The exception of a scenario-file error, as the Python side raises it.
+pub(crate) fn config_error(source: &str, key: Option<String>, problem: String) -> PyErr {
+    ConfigError::new_err((source.to_string(), key, problem))
+}
+
+/// Converts a core error into the Python exception a user sees: one class per variant.
+pub(crate) fn to_py(error: CoreError) -> PyErr {
+    let message = error.to_string();
+    match error {
+        CoreError::Shape { .. } => ShapeError::new_err(message),
+        CoreError::NonFinite { .. } => NonFiniteError::new_err(message),
+        CoreError::TooLarge { .. } => TooLargeError::new_err(message),
+        CoreError::OutOfRange { .. } => OutOfRangeError::new_err(message),
+        CoreError::Invalid { .. } => InvalidArgumentError::new_err(message),
+        CoreError::Eigen(_) => EigenError::new_err(message),
+        CoreError::ModelJson(_) => SafetyModelJsonError::new_err(message),
+    }
 }
 
 /// Runs `work` with the GIL released, turning core errors into `ValueError` and a
@@ -32,7 +166,7 @@ pub(crate) fn to_py(error: FsapioError) -> PyErr {
 pub(crate) fn run_released<T, F>(py: Python<'_>, call: impl FnOnce() -> String, work: F) -> PyResult<T>
 where
     T: Send,
-    F: FnOnce() -> Result<T, FsapioError> + Send,
+    F: FnOnce() -> Result<T, CoreError> + Send,
 {
     match py.detach(|| catch_unwind(AssertUnwindSafe(work))) {
         Ok(result) => result.map_err(to_py),

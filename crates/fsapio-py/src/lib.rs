@@ -21,7 +21,7 @@ mod zones;
 #[pymodule]
 fn _fsapio(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
-    m.add("COORDINATE_LIMIT", fsapio_core::safety::indicators::COORDINATE_LIMIT)?;
+    m.add("COORDINATE_LIMIT", fsapio_core::math::COORDINATE_LIMIT)?;
     errors::register(m)?;
     comparison::register(m)?;
     indicators::register(m)?;

@@ -10,10 +10,7 @@ use pyo3::prelude::*;
 fn scenario_from_toml(py: Python<'_>, text: &str, source: &str) -> PyResult<PyScenario> {
     match py.detach(|| Scenario::from_toml(text)) {
         Ok(inner) => Ok(PyScenario { inner }),
-        Err(error) => {
-            let class = py.import("fsapio._config_error")?.getattr("ConfigError")?;
-            Err(PyErr::from_value(class.call1((source, error.key, error.problem))?))
-        }
+        Err(error) => Err(crate::errors::config_error(source, error.key, error.problem)),
     }
 }
 

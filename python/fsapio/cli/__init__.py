@@ -19,7 +19,7 @@ import os
 import sys
 from collections.abc import Sequence
 
-from fsapio._config_error import ConfigError
+from fsapio._fsapio import ConfigError
 from fsapio._fsapio import __version__
 
 #: The modules of :mod:`fsapio.cli` that add a command, in ``--help`` order.

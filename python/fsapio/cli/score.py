@@ -37,7 +37,7 @@ from typing import Any
 import numpy as np
 
 from fsapio._atomic import atomic_open
-from fsapio._config_error import ConfigError
+from fsapio._fsapio import ConfigError
 from fsapio.cli._common import (
     add_format_argument,
     plots_module,
