@@ -17,7 +17,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from fsapio import _fsapio
 from fsapio._arrays import as_float, as_float_array
-from fsapio._config_error import ConfigError
+from fsapio._fsapio import ConfigError
 from fsapio.obstacles import Cylinder, cylinder_tuples
 
 PARAMETER_NAMES: tuple[str, ...] = tuple(

@@ -14,7 +14,7 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any, TypeGuard
 
-from fsapio._config_error import ConfigError
+from fsapio._fsapio import ConfigError
 from fsapio.runs import CONTROLLER_NAMES
 from fsapio.scenario import PARAMETER_NAMES, SCENARIO_NAMES, Scenario, load_scenario
 from fsapio.sweeps.options import SCENARIO_OPTIONS, build_scenario, metric_names
