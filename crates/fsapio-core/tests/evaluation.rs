@@ -2,6 +2,7 @@
 
 use fsapio_core::control::registry::controller_by_name;
 use fsapio_core::scenario::Scenario;
+use fsapio_core::simulation::calibration::calibrate;
 use fsapio_core::simulation::engine::Simulation;
 use fsapio_core::simulation::evaluation::evaluate_trajectory;
 use fsapio_core::Vector;

@@ -3,6 +3,7 @@
 use fsapio_core::control::controller::Apf;
 use fsapio_core::control::lookahead::LookAhead;
 use fsapio_core::scenario::Scenario;
+use fsapio_core::simulation::calibration::calibrate;
 use fsapio_core::simulation::engine::Simulation;
 use fsapio_core::world::guidance::Group;
 use fsapio_core::Vector;
@@ -76,7 +77,6 @@ fn a_snapshot_sees_what_the_simulator_sees_and_refines_as_the_controller_does() 
     use fsapio_core::control::apf::apf_acceleration;
     use fsapio_core::control::refined::{optimise_direction, OptimisedApf, Optimiser};
     use fsapio_core::control::snapshot::Snapshot;
-    use fsapio_core::simulation::calibration::calibrate;
     use fsapio_core::{ObstacleField, PioVariant};
 
     let scenario = Scenario::paper(2, 1.0);
@@ -92,7 +92,7 @@ fn a_snapshot_sees_what_the_simulator_sees_and_refines_as_the_controller_does() 
         ObstacleField::new(scenario.obstacle_list().unwrap()),
         model,
         scenario.safety.indicators,
-        scenario.sim,
+        scenario.sim.limits(),
     )
     .unwrap();
     assert_eq!(snapshot.scores(), sim.scores());
