@@ -214,11 +214,11 @@ def _assemble(
     positions = np.full(shape, np.nan)
     velocities = np.full(shape, np.nan)
     present = np.zeros(shape[:2], dtype=bool)
-    k, i = time_index[order], drone_index[order]
-    positions[k, i] = data[order, :3]
+    at_time, of_drone = time_index[order], drone_index[order]
+    positions[at_time, of_drone] = data[order, :3]
     if velocity_given:
-        velocities[k, i] = data[order, 3:6]
-    present[k, i] = True
+        velocities[at_time, of_drone] = data[order, 3:6]
+    present[at_time, of_drone] = True
     if not velocity_given:
         velocities = derive_velocities(times, positions, present)
     return FlightLog(

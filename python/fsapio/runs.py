@@ -242,7 +242,8 @@ def simulate(
         )
     if not isinstance(controller, str) or controller not in CONTROLLER_NAMES:
         raise _fsapio.InvalidArgumentError(
-            f"controller: unknown controller {controller!r}; the controllers are {', '.join(CONTROLLER_NAMES)}"
+            f"controller: unknown controller {controller!r}; "
+            f"the controllers are {', '.join(CONTROLLER_NAMES)}"
         )
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
         raise ValueError(f"seed must be a non-negative int; got {seed!r}")

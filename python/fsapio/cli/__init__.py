@@ -19,8 +19,7 @@ import os
 import sys
 from collections.abc import Sequence
 
-from fsapio._fsapio import ConfigError
-from fsapio._fsapio import __version__
+from fsapio._fsapio import ConfigError, __version__
 
 #: The modules of :mod:`fsapio.cli` that add a command, in ``--help`` order.
 COMMAND_MODULES: tuple[str, ...] = ("run", "compare", "score", "scenarios", "sweep")
