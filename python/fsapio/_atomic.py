@@ -7,16 +7,55 @@ when source and target are on the same file system, which a sibling temporary fi
 guarantees. Ctrl-C, a kill or an exception mid-write therefore leaves either the old
 file or no file under the final name — never a truncated one. The temporary file is
 removed when the write fails.
+
+The temporary name is ``.<name>.<pid>.<random><suffix>``. A process killed mid-write
+(SIGKILL) cannot remove its own, so every write first removes the temporary files of
+the same target left by processes that no longer run on this machine: a rerun never
+finds an earlier run's hidden, possibly large, leftovers beside its file.
 """
 
 from __future__ import annotations
 
 import contextlib
 import os
+import re
 import tempfile
 from collections.abc import Iterator
 from pathlib import Path
 from typing import IO
+
+
+def _process_gone(pid: int) -> bool:
+    """Whether no process ``pid`` runs here (POSIX ``kill(pid, 0)``; on Windows, where
+    ``os.kill`` would terminate the process, every pid counts as running)."""
+    if pid == os.getpid() or os.name != "posix":
+        return False
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return True
+    except (PermissionError, OSError):  # another user's process, or no kill() here
+        return False
+    return False
+
+
+def remove_stale_temporaries(target: Path, suffix: str) -> list[Path]:
+    """Removes the temporary files of ``target`` whose writing process is gone."""
+    pattern = re.compile(
+        rf"\.{re.escape(target.name)}\.(\d+)\.[A-Za-z0-9_]+{re.escape(suffix)}"
+    )
+    removed = []
+    try:
+        entries = list(target.parent.iterdir())
+    except OSError:
+        return removed
+    for entry in entries:
+        match = pattern.fullmatch(entry.name)
+        if match is not None and _process_gone(int(match.group(1))):
+            with contextlib.suppress(OSError):
+                entry.unlink()
+                removed.append(entry)
+    return removed
 
 
 @contextlib.contextmanager
@@ -27,9 +66,11 @@ def atomic_path(path: str | os.PathLike[str], suffix: str | None = None) -> Iter
     target's own) keeps writers that infer the format from the extension happy."""
     target = Path(path)
     target.parent.mkdir(parents=True, exist_ok=True)
+    suffix = target.suffix if suffix is None else suffix
+    remove_stale_temporaries(target, suffix)
     fd, tmp = tempfile.mkstemp(
-        prefix=f".{target.name}.",
-        suffix=target.suffix if suffix is None else suffix,
+        prefix=f".{target.name}.{os.getpid()}.",
+        suffix=suffix,
         dir=target.parent,
     )
     os.close(fd)

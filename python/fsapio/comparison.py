@@ -22,6 +22,7 @@ from typing import Any
 import numpy as np
 
 from fsapio import _fsapio
+from fsapio._limits import MAX_SEED
 from fsapio.runs import CONTROLLER_NAMES, calibrated_frame, simulate
 from fsapio.safety import SafetyModel
 from fsapio.scenario import SCENARIO_NAMES, Scenario
@@ -202,6 +203,11 @@ def compare(
         raise ValueError(f"runs must be a positive int; got {runs!r}")
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
         raise ValueError(f"seed must be a non-negative int; got {seed!r}")
+    if seed + runs - 1 > MAX_SEED:
+        raise ValueError(
+            f"seed + runs - 1 = {seed + runs - 1} is beyond 2**64 - 1 = {MAX_SEED} "
+            "(run k uses seed + k); give a smaller seed or fewer runs"
+        )
     if isinstance(scenario, str):
         if scenario not in SCENARIO_NAMES:
             raise ValueError(

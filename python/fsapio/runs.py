@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import json
 import os
+import zipfile
+import zlib
 from collections.abc import Iterable
 from pathlib import Path
 
@@ -13,6 +15,7 @@ from numpy.typing import ArrayLike, NDArray
 from fsapio import _fsapio
 from fsapio._arrays import as_float_array
 from fsapio._atomic import atomic_open
+from fsapio._limits import MAX_SEED
 from fsapio.orca import simulate_orca
 from fsapio.safety import SafetyModel
 from fsapio.scenario import Scenario
@@ -98,7 +101,24 @@ class SimResult:
 
 
 def load(path: str | os.PathLike[str]) -> SimResult:
-    """Reads a run written by :meth:`SimResult.save`."""
+    """Reads a run written by :meth:`SimResult.save`. A file that is not such a run —
+    truncated, corrupt, empty, another format — is a ``ValueError`` naming the file
+    (a missing file stays ``FileNotFoundError``)."""
+    try:
+        return _load(path)
+    except (zipfile.BadZipFile, zlib.error, EOFError, KeyError, UnicodeDecodeError) as error:
+        problem = f"{type(error).__name__}: {error}"
+    except ValueError as error:
+        if str(error).startswith(f"{path}: "):
+            raise
+        problem = str(error)
+    raise ValueError(
+        f"{path}: not a readable fsapio result (an .npz written by SimResult.save); the "
+        f"file is truncated, corrupt or of another kind ({' '.join(problem.split())})"
+    ) from None
+
+
+def _load(path: str | os.PathLike[str]) -> SimResult:
     with np.load(path, allow_pickle=False) as data:
         if "metadata" not in data.files:
             raise ValueError(f"{path}: not a fsapio result (no metadata)")
@@ -232,6 +252,8 @@ def simulate(
         )
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
         raise ValueError(f"seed must be a non-negative int; got {seed!r}")
+    if seed > MAX_SEED:
+        raise ValueError(f"seed must be in [0, 2**64 - 1 = {MAX_SEED}]; got {seed}")
     every = _check_record_every(record_every)
     if safety_model is not None and not isinstance(safety_model, SafetyModel):
         raise TypeError("safety_model must be a fsapio.SafetyModel")

@@ -16,6 +16,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from fsapio import _fsapio
 from fsapio._arrays import as_float, as_float_array
+from fsapio._limits import MAX_SEED
 from fsapio.obstacles import Cylinder, cylinder_tuples
 
 #: Every parameter's dotted name.
@@ -33,6 +34,8 @@ def _as_count(value: object, name: str) -> int:
         raise TypeError(f"{name} must be an int; got {type(value).__name__}")
     if value < 0:
         raise ValueError(f"{name} must be >= 0; got {value}")
+    if value > MAX_SEED:  # a u64 (seed) or usize (count) in the native core
+        raise ValueError(f"{name} must be <= 2**64 - 1 = {MAX_SEED}; got {value}")
     return int(value)
 
 
@@ -126,6 +129,13 @@ class Scenario:
             raise ValueError("give exactly one of goals (one per drone) or formations")
         groups = []
         if formations is not None:
+            if isinstance(formations, Formation) or not isinstance(formations, Sequence):
+                raise TypeError(
+                    "formations must be a sequence of fsapio.Formation; got "
+                    f"{type(formations).__name__}"
+                )
+            if len(formations) == 0:
+                raise ValueError("formations is empty; give at least one fsapio.Formation")
             first = 0
             for k, formation in enumerate(formations):
                 if not isinstance(formation, Formation):

@@ -8,6 +8,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from fsapio import _fsapio
 from fsapio._arrays import as_float_array
+from fsapio._limits import MAX_SEED
 from fsapio.safety import SafetyModel
 from fsapio.scenario import Scenario
 
@@ -50,6 +51,8 @@ class Simulation:
             )
         if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
             raise ValueError(f"seed must be a non-negative int; got {seed!r}")
+        if seed > MAX_SEED:
+            raise ValueError(f"seed must be in [0, 2**64 - 1 = {MAX_SEED}]; got {seed}")
         if safety_model is not None and not isinstance(safety_model, SafetyModel):
             raise TypeError("safety_model must be a fsapio.SafetyModel")
         native_model = None if safety_model is None else safety_model._native

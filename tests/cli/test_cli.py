@@ -413,5 +413,5 @@ def test_ctrl_c_stops_cleanly_with_status_130(tmp_path: Path) -> None:
     process.send_signal(signal.SIGINT)
     _, stderr = process.communicate(timeout=60)
     assert process.returncode == 130, stderr
-    assert stderr == "fsapio: interrupted; the files already written are kept\n"
-    assert not (tmp_path / "c").exists() or not list((tmp_path / "c").glob(".*"))
+    assert stderr == "fsapio: interrupted by SIGINT; no partial result folder is left\n"
+    assert list(tmp_path.iterdir()) == []  # neither the folder nor a partial sibling

@@ -6,9 +6,10 @@ Each command lives in its own module of this package, which exposes
 :data:`COMMAND_MODULES`.
 
 Exit status: 0 on success; 2 for a bad argument, a bad value or a bad input file (one
-line ``fsapio: error: ...`` on standard error, no traceback); 130 after Ctrl-C (the files
-already written stay: every file is written under a temporary name and renamed); 1 for
-an unexpected internal error (``FSAPIO_DEBUG=1`` shows its traceback).
+line ``fsapio: error: ...`` on standard error, no traceback); 130 after Ctrl-C (SIGINT)
+and 143 after SIGTERM, with one line naming the signal (a result folder is written
+whole or not at all, :mod:`fsapio._result_dir`); 1 for an unexpected internal error
+(``FSAPIO_DEBUG=1`` shows its traceback).
 """
 
 from __future__ import annotations
@@ -21,6 +22,7 @@ from collections.abc import Sequence
 
 from fsapio._config_error import ConfigError
 from fsapio._fsapio import __version__
+from fsapio.cli import _signals
 
 #: The modules of :mod:`fsapio.cli` that add a command, in ``--help`` order.
 COMMAND_MODULES: tuple[str, ...] = ("run", "compare", "score", "scenarios", "sweep")
@@ -74,9 +76,24 @@ def main(argv: Sequence[str] | None = None) -> int:
         parser.print_help(sys.stderr)
         return 2
     try:
+        with _signals.handled():
+            return _run(args)
+    except KeyboardInterrupt as error:  # a signal between the command's end and here
+        return _interrupted(error)
+
+
+def _interrupted(error: BaseException | None = None) -> int:
+    return _fail(
+        f"interrupted by {_signals.name(error)}; no partial result folder is left",
+        _signals.exit_status(error),
+    )
+
+
+def _run(args: argparse.Namespace) -> int:
+    try:
         return int(args.func(args))
-    except KeyboardInterrupt:
-        return _fail("interrupted; the files already written are kept", 130)
+    except KeyboardInterrupt as error:
+        return _interrupted(error)
     except UsageError as error:
         return _fail(f"error: {error}", 2)
     except BrokenPipeError:  # e.g. `fsapio show forest | head`: the reader left
@@ -84,17 +101,35 @@ def main(argv: Sequence[str] | None = None) -> int:
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return 0
     except (ConfigError, ValueError, TypeError, OSError, ModuleNotFoundError) as error:
+        if _signals.received() is not None:
+            return _interrupted()
         if os.environ.get("FSAPIO_DEBUG"):
             raise
         return _fail(f"error: {_one_line(error)}", 2)
     except Exception as error:
+        if _signals.received() is not None:
+            return _interrupted()
         if os.environ.get("FSAPIO_DEBUG"):
             raise
-        return _fail(
-            f"internal error: {type(error).__name__}: {_one_line(error)} "
-            "(please report it; FSAPIO_DEBUG=1 shows the traceback)",
-            1,
-        )
+        return _internal_error(error)
+    except BaseException as error:
+        # pyo3's PanicException derives from BaseException; after a signal it is the
+        # interrupt surfacing inside a native call (see fsapio.cli._signals).
+        if isinstance(error, (SystemExit, GeneratorExit)):
+            raise
+        if _signals.received() is not None:
+            return _interrupted()
+        if os.environ.get("FSAPIO_DEBUG"):
+            raise
+        return _internal_error(error)
+
+
+def _internal_error(error: BaseException) -> int:
+    return _fail(
+        f"internal error: {type(error).__name__}: {_one_line(error)} "
+        "(please report it; FSAPIO_DEBUG=1 shows the traceback)",
+        1,
+    )
 
 
 def _one_line(error: BaseException) -> str:

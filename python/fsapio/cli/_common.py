@@ -28,6 +28,46 @@ def non_negative_int(text: str) -> int:
     return value
 
 
+#: The largest seed the API takes (``Scenario.named(..., seed=)``, ``simulate(seed=)``
+#: are unsigned 64-bit).
+MAX_SEED: int = 2**64 - 1
+
+
+def seed_int(text: str) -> int:
+    """argparse type: a seed, a whole number in [0, 2**64 - 1]."""
+    value = non_negative_int(text)
+    if value > MAX_SEED:
+        raise argparse.ArgumentTypeError(
+            f"must be in [0, 2**64 - 1 = {MAX_SEED}] (seeds are unsigned 64-bit); got {value}"
+        )
+    return value
+
+
+def output_folder(text: str) -> Path:
+    """argparse type: the name of a result folder (not empty, not the current directory)."""
+    if not text.strip() or Path(text) == Path("."):
+        raise argparse.ArgumentTypeError(
+            f"expected a folder name; got {text!r} (a result folder is never the current "
+            "directory: its files are written together, then renamed into place)"
+        )
+    return Path(text)
+
+
+def add_out_arguments(parser: argparse.ArgumentParser, default: str) -> None:
+    """``--out DIR`` and ``--overwrite``."""
+    parser.add_argument(
+        "--out",
+        type=output_folder,
+        metavar="DIR",
+        help=f"output folder (default {default}); written whole or not at all",
+    )
+    parser.add_argument(
+        "--overwrite",
+        action="store_true",
+        help="replace DIR when it already holds files (default: refuse)",
+    )
+
+
 def positive_int(text: str) -> int:
     """argparse type: a whole number ≥ 1."""
     value = non_negative_int(text)

@@ -5,7 +5,8 @@ The numbers are exactly those of :func:`fsapio.compare` (instance k built with s
 ``S + k``; every run scored in one frame fitted on a plain-APF run of the nominal
 geometry). The runs go to Rust in chunks, so the progress bar moves and Ctrl-C stops
 within a chunk. Writes ``table.md``, ``table.csv``, ``table.json`` and
-``comparison.png`` into ``--out`` (default ``out/<scenario>-compare-seed<S>``).
+``comparison.png`` and ``manifest.json`` (scenario, controllers, runs, seed) into
+``--out`` (default ``out/<scenario>-compare-seed<S>``), whole or not at all.
 """
 
 from __future__ import annotations
@@ -16,13 +17,15 @@ from pathlib import Path
 from typing import Any
 
 from fsapio._progress import progress
+from fsapio._result_dir import MANIFEST_NAME, check_out, result_folder
 from fsapio.cli._common import (
     add_format_argument,
     add_scenario_argument,
-    non_negative_int,
+    add_out_arguments,
     plots_module,
     positive_int,
     resolve_scenario,
+    seed_int,
     slug,
     write_text,
 )
@@ -67,11 +70,9 @@ def register(subparsers: Any) -> None:
         "--runs", type=positive_int, default=20, metavar="N", help="runs each (default 20)"
     )
     parser.add_argument(
-        "--seed", type=non_negative_int, default=0, metavar="S", help="first seed (default 0)"
+        "--seed", type=seed_int, default=0, metavar="S", help="first seed (default 0)"
     )
-    parser.add_argument(
-        "--out", type=Path, metavar="DIR", help="default out/<scenario>-compare-seed<S>"
-    )
+    add_out_arguments(parser, "out/<scenario>-compare-seed<S>")
     add_format_argument(parser)
     parser.add_argument("--no-figures", action="store_true", help="tables only")
     parser.add_argument("--quiet", action="store_true", help="no progress bar, no table")
@@ -106,17 +107,26 @@ def run_comparison(
 
 def handle(args: argparse.Namespace) -> int:
     """Runs ``fsapio compare``."""
+    if args.out is not None:
+        check_out(args.out, args.overwrite)  # before the runs, not after them
     comparison = run_comparison(args.scenario, args.controllers, args.runs, args.seed, args.quiet)
     out = args.out or Path("out") / f"{slug(comparison.scenario)}-compare-seed{args.seed}"
-    out.mkdir(parents=True, exist_ok=True)
-    written = [
-        write_text(out / "table.md", comparison.to_markdown()),
-        comparison.to_csv(out / "table.csv"),
-        write_text(out / "table.json", comparison.to_json() + "\n"),
-    ]
-    if not args.no_figures:
-        chart = out / f"comparison.{args.format}"
-        written.append(plots_module().save_comparison_figure(comparison, chart))
+    identity = {
+        "scenario": comparison.scenario,
+        "controllers": list(args.controllers),
+        "runs": args.runs,
+        "seed": args.seed,
+    }
+    with result_folder(out, identity, args.overwrite) as folder:
+        written = [
+            write_text(folder / "table.md", comparison.to_markdown()),
+            comparison.to_csv(folder / "table.csv"),
+            write_text(folder / "table.json", comparison.to_json() + "\n"),
+        ]
+        if not args.no_figures:
+            chart = folder / f"comparison.{args.format}"
+            written.append(plots_module().save_comparison_figure(comparison, chart))
+    written.append(Path(MANIFEST_NAME))
     if not args.quiet:
         print(
             f"{comparison.scenario}: {args.runs} runs each, seeds {args.seed}–"

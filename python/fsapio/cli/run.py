@@ -1,6 +1,12 @@
 """``fsapio run``: simulate one scenario under one controller and write everything.
 
-Writes into ``--out`` (default ``out/<scenario>-<controller>-seed<S>``):
+Writes into ``--out`` (default ``out/<scenario>-<controller>-seed<S>``), whole or not at
+all: the files are written into a partial sibling folder that is renamed to ``--out``
+once complete (:mod:`fsapio._result_dir`); a folder that already holds files is refused
+unless ``--overwrite`` is given:
+
+* ``manifest.json`` — the scenario, controller and seed that made every file of the
+  folder, and each file's size and SHA-256;
 
 * ``metrics.json`` — ``{"scenario", "controller", "seed", "metrics": {...}}``
   (non-finite metrics as ``null``);
@@ -31,20 +37,23 @@ from typing import Any
 
 from fsapio._atomic import atomic_open
 from fsapio._progress import progress
+from fsapio._result_dir import MANIFEST_NAME, check_out, result_folder
 from fsapio.cli._common import (
     add_format_argument,
+    add_out_arguments,
     add_scenario_argument,
     controller_name,
     format_value,
-    non_negative_int,
     plots_module,
     positive_float,
     resolve_scenario,
+    seed_int,
     slug,
     write_json,
     write_text,
 )
 from fsapio.runs import CONTROLLER_NAMES, SimResult, simulate
+from fsapio.scenario import Scenario
 
 #: Zone codes as written in the CSV files.
 ZONE_NAMES: tuple[str, ...] = ("safe", "alert", "high-risk")
@@ -71,10 +80,11 @@ def register(subparsers: Any) -> None:
         "run",
         help="simulate a scenario; write metrics, trajectories and figures",
         description="Simulate one scenario under one controller; write the metrics, the "
-        "trajectories (npz, csv), the safety frame, the scenario file and the figures, "
+        "trajectories (npz, csv), the safety frame, the scenario file, the figures and "
+        "a manifest naming the run, "
         "and print a short metrics table. --seed seeds the controller and, for a built-in "
         "scenario, picks its Monte-Carlo instance.",
-        epilog="Files written: metrics.json, trajectory.npz, trajectory.csv, "
+        epilog="Files written: manifest.json, metrics.json, trajectory.npz, trajectory.csv, "
         "safety_model.json, scenario.toml, figures (top_view, view_3d, scores, zones, "
         "separation) and with --animate animation.gif/.mp4.",
     )
@@ -88,7 +98,7 @@ def register(subparsers: Any) -> None:
     )
     parser.add_argument(
         "--seed",
-        type=non_negative_int,
+        type=seed_int,
         default=0,
         metavar="S",
         help="controller seed; for a built-in scenario also its Monte-Carlo instance (default 0)",
@@ -96,12 +106,7 @@ def register(subparsers: Any) -> None:
     parser.add_argument(
         "--duration", type=positive_float, metavar="T", help="override sim.duration, s"
     )
-    parser.add_argument(
-        "--out",
-        type=Path,
-        metavar="DIR",
-        help="output directory (default out/<scenario>-<controller>-seed<S>)",
-    )
+    add_out_arguments(parser, "out/<scenario>-<controller>-seed<S>")
     parser.add_argument("--animate", action="store_true", help="also write an animation")
     add_format_argument(parser)
     parser.add_argument(
@@ -137,20 +142,43 @@ def animation_path(out: Path) -> Path:
     return out / ("animation.mp4" if shutil.which("ffmpeg") else "animation.gif")
 
 
+def _simulate(scenario: Scenario, args: argparse.Namespace) -> SimResult:
+    """The run; a recording beyond :func:`simulate`'s memory budget is refused with the
+    advice this command can follow (its API advice names ``simulate``'s arguments)."""
+    try:
+        return simulate(scenario, args.controller, seed=args.seed)
+    except ValueError as error:
+        text = str(error)
+        if not text.startswith("max_recording_bytes:"):
+            raise
+        size = text.removeprefix("max_recording_bytes:").split(";")[0].strip()
+        dt = scenario.parameters()["sim.dt"]
+        where = "--duration" if args.duration is not None else "sim.duration"
+        raise ValueError(
+            f"{where} {scenario.parameters()['sim.duration']:g} s: {size}; give a shorter "
+            f"--duration, or a larger sim.dt than {dt:g} s in a scenario file "
+            f"(fsapio show {args.scenario} > my.toml, edit, fsapio run my.toml)"
+        ) from None
+
+
 def handle(args: argparse.Namespace) -> int:
     """Runs ``fsapio run``."""
     scenario, _ = resolve_scenario(args.scenario, args.seed)
     if args.duration is not None:
         scenario = scenario.with_parameters({"sim.duration": args.duration})
     out = args.out or Path("out") / f"{slug(scenario.name)}-{args.controller}-seed{args.seed}"
+    check_out(out, args.overwrite)  # before the flight, not after it
+    identity = {"scenario": scenario.name, "controller": args.controller, "seed": args.seed}
     stages = 3 + (0 if args.no_figures else 1) + (1 if args.animate else 0)
-    with progress(stages, f"{scenario.name} · {args.controller}", args.quiet) as bar:
-        result = simulate(scenario, args.controller, seed=args.seed)
+    with (
+        progress(stages, f"{scenario.name} · {args.controller}", args.quiet) as bar,
+        result_folder(out, identity, args.overwrite) as folder,
+    ):
+        result = _simulate(scenario, args)
         bar.update()
-        out.mkdir(parents=True, exist_ok=True)
         written = [
             write_json(
-                out / "metrics.json",
+                folder / "metrics.json",
                 {
                     "scenario": scenario.name,
                     "controller": args.controller,
@@ -158,22 +186,23 @@ def handle(args: argparse.Namespace) -> int:
                     "metrics": result.metrics,
                 },
             ),
-            result.save(out / "trajectory.npz"),
-            write_text(out / "safety_model.json", result.safety_model.to_json() + "\n"),
-            write_text(out / "scenario.toml", scenario.to_toml()),
+            result.save(folder / "trajectory.npz"),
+            write_text(folder / "safety_model.json", result.safety_model.to_json() + "\n"),
+            write_text(folder / "scenario.toml", scenario.to_toml()),
         ]
         bar.update()
-        written.append(write_trajectory_csv(result, out / "trajectory.csv"))
+        written.append(write_trajectory_csv(result, folder / "trajectory.csv"))
         bar.update()
         if not args.no_figures:
-            written += plots_module().save_run_figures(result, out, fmt=args.format)
+            written += plots_module().save_run_figures(result, folder, fmt=args.format)
             bar.update()
         if args.animate:
-            written.append(plots_module().animate(result, animation_path(out)))
+            written.append(plots_module().animate(result, animation_path(folder)))
             bar.update()
     if not args.quiet:
         print_summary(result)
-        print(f"wrote {len(written)} files to {out}/: {', '.join(p.name for p in written)}")
+        names = ", ".join(p.name for p in [*written, Path(MANIFEST_NAME)])
+        print(f"wrote {len(written) + 1} files to {out}/: {names}")
     return 0
 
 

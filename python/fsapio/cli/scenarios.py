@@ -7,7 +7,7 @@ import argparse
 import sys
 from typing import Any
 
-from fsapio.cli._common import add_scenario_argument, non_negative_int, resolve_scenario
+from fsapio.cli._common import add_scenario_argument, resolve_scenario, seed_int
 from fsapio.scenario import SCENARIO_NAMES, Scenario
 
 #: One line per built-in scenario (geometry in fsapio-core's scenario.rs).
@@ -40,7 +40,7 @@ def register(subparsers: Any) -> None:
     add_scenario_argument(show)
     show.add_argument(
         "--seed",
-        type=non_negative_int,
+        type=seed_int,
         default=0,
         metavar="S",
         help="the built-in scenario's Monte-Carlo instance (default 0)",

@@ -19,7 +19,8 @@ logs can be scored in the same frame.
 A drone absent at some timestamps is scored only where present (the indicators of a
 timestamp are computed among the drones present at it). Writes into ``--out`` (default
 ``out/<log name>-scores``): ``scores.csv`` (``t,id,score,zone`` and the indicators,
-one row per drone present per timestamp), ``safety_model.json``, ``metrics.json``
+one row per drone present per timestamp), ``safety_model.json``, ``manifest.json``
+(the log, scenario and model that made the folder's files), ``metrics.json``
 (only when every drone is present at every timestamp: the metrics of SPEC.md §6 over
 the log; arrival and formation error then refer to the last positions) and the
 timeline figures of :func:`fsapio.figures.plots.save_score_figures`.
@@ -38,8 +39,10 @@ import numpy as np
 
 from fsapio._atomic import atomic_open
 from fsapio._config_error import ConfigError
+from fsapio._result_dir import MANIFEST_NAME, check_out, result_folder
 from fsapio.cli._common import (
     add_format_argument,
+    add_out_arguments,
     plots_module,
     positive_float,
     resolve_scenario,
@@ -102,7 +105,7 @@ def register(subparsers: Any) -> None:
     parser.add_argument(
         "--theta2", type=unit_interval, help="high-risk threshold (default 0.7, or the scenario's)"
     )
-    parser.add_argument("--out", type=Path, metavar="DIR", help="default out/<log name>-scores")
+    add_out_arguments(parser, "out/<log name>-scores")
     add_format_argument(parser)
     parser.add_argument("--no-figures", action="store_true", help="data files only")
     parser.add_argument("--quiet", action="store_true", help="no summary")
@@ -257,6 +260,8 @@ def handle(args: argparse.Namespace) -> int:
     theta2 = parameters.get("safety.theta2", 0.7)
     if theta1 >= theta2:
         raise ValueError(f"theta1 ({theta1}) must be below theta2 ({theta2})")
+    out = args.out or Path("out") / f"{slug(args.log.stem)}-scores"
+    check_out(out, args.overwrite)
     log = read_flight_log(args.log)
     if log.skipped_rows:
         print(
@@ -267,18 +272,25 @@ def handle(args: argparse.Namespace) -> int:
     n_features = len(INDICATOR_NAMES) + (len(OBSTACLE_INDICATOR_NAMES) if obstacles else 0)
     model = load_model(args.model, n_features) if args.model is not None else None
     result, model = score_log(log, parameters, model, obstacles)
-    out = args.out or Path("out") / f"{slug(args.log.stem)}-scores"
-    out.mkdir(parents=True, exist_ok=True)
-    written = [
-        write_scores_csv(log, result, out / "scores.csv"),
-        write_text(out / "safety_model.json", model.to_json() + "\n"),
-    ]
-    if log.complete:
-        written.append(
-            write_json(out / "metrics.json", {"log": str(args.log), **{"metrics": result.metrics}})
-        )
-    if not args.no_figures:
-        written += plots_module().save_score_figures(result, out, fmt=args.format)
+    identity = {
+        "log": str(args.log),
+        "scenario": args.scenario,
+        "model": None if args.model is None else str(args.model),
+    }
+    with result_folder(out, identity, args.overwrite) as folder:
+        written = [
+            write_scores_csv(log, result, folder / "scores.csv"),
+            write_text(folder / "safety_model.json", model.to_json() + "\n"),
+        ]
+        if log.complete:
+            written.append(
+                write_json(
+                    folder / "metrics.json", {"log": str(args.log), **{"metrics": result.metrics}}
+                )
+            )
+        if not args.no_figures:
+            written += plots_module().save_score_figures(result, folder, fmt=args.format)
+    written.append(Path(MANIFEST_NAME))
     if not args.quiet:
         scored = int(log.present.sum())
         zones = result.zones[log.present]

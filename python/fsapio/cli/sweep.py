@@ -8,8 +8,8 @@
 
 Exit status: 0 every run written; 1 some runs failed (listed in DIR/failures.json;
 rerun to retry them); 2 a bad sweep file, an out directory holding another sweep, or
-an unreachable scheduler (nothing written); 130 interrupted by Ctrl-C or SIGTERM (the
-finished runs are saved; rerun to resume).
+an unreachable scheduler (nothing written); 130 interrupted by Ctrl-C, 143 by SIGTERM
+(the finished runs are saved; rerun to resume).
 """
 
 from __future__ import annotations
@@ -20,6 +20,8 @@ import sys
 import threading
 from collections.abc import Sequence
 from typing import Any
+
+from fsapio.cli import _signals
 
 
 def _add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -70,17 +72,13 @@ def _fail(message: str) -> int:
     return 2
 
 
-def _raise_interrupt(signum: int, frame: object) -> None:
-    raise KeyboardInterrupt
-
-
 def _terminate_as_interrupt() -> Any:
     """SIGTERM (a batch system's time limit, ``kill``) stops the sweep like Ctrl-C: the
     finished rows are flushed first. Returns the previous handler (None off the main
     thread, where handlers cannot be set)."""
     if threading.current_thread() is not threading.main_thread():
         return None
-    return signal.signal(signal.SIGTERM, _raise_interrupt)
+    return signal.signal(signal.SIGTERM, _signals.raise_interrupt)
 
 
 def handler(args: argparse.Namespace) -> int:
@@ -125,7 +123,7 @@ def handler(args: argparse.Namespace) -> int:
             "command to resume",
             file=sys.stderr,
         )
-        return 130
+        return _signals.exit_status()
     finally:
         if previous is not None:
             signal.signal(signal.SIGTERM, previous)

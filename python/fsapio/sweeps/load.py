@@ -11,6 +11,7 @@ from pathlib import Path
 from typing import Any
 
 from fsapio._config_error import ConfigError
+from fsapio._limits import MAX_SEED, MAX_SWEEP_RUNS
 from fsapio.runs import CONTROLLER_NAMES
 from fsapio.scenario import PARAMETER_NAMES, SCENARIO_NAMES, Scenario
 from fsapio.sweeps.spec import SCENARIO_OPTIONS, SweepSpec, build_scenario, metric_names
@@ -19,6 +20,9 @@ _KEYS = ("scenario", "controllers", "seeds", "metrics", "plot", "frame", "descri
 _TABLES = ("fixed", "grid", "points")
 _FRAMES = ("point", "run")
 _DEFAULT_PLOT = ("conflicts", "min_separation", "arrival_time", "safety_score")
+#: Grids of at least this many points show a progress bar while they are checked
+#: (about 60 µs a point: 10 000 points take half a second).
+_PROGRESS_POINTS = 10_000
 
 
 def _flatten(table: Mapping[str, Any], prefix: str = "") -> dict[str, Any]:
@@ -42,9 +46,10 @@ def _describe(value: object) -> str:
 
 
 class Validator:
-    def __init__(self, file: str, base_dir: Path) -> None:
+    def __init__(self, file: str, base_dir: Path, quiet: bool = True) -> None:
         self.file = file
         self.base_dir = base_dir
+        self.quiet = quiet
         self._base: Scenario | None = None
 
     def error(self, key: str | None, problem: str) -> ConfigError:
@@ -61,6 +66,7 @@ class Validator:
         self.scenario_data = scenario_data
         controllers = self.controllers(data.get("controllers"))
         seeds = self.seeds(data.get("seeds", 1))
+        self.runs_per_point = len(controllers) * len(seeds)
         fixed = self.fixed(data.get("fixed", {}))
         if "grid" in data and "points" in data:
             raise self.error("points", "give either [grid] or [[points]], not both")
@@ -145,14 +151,26 @@ class Validator:
         if isinstance(value, int) and not isinstance(value, bool):
             if value < 1:
                 raise self.error("seeds", f"{problem}; got {value}")
+            if value > MAX_SWEEP_RUNS:
+                raise self.error(
+                    "seeds",
+                    f"{value} seeds is beyond the limit of {MAX_SWEEP_RUNS} runs of a sweep "
+                    "(every run is a task and a row held in memory); split the sweep",
+                )
             return tuple(range(value))
         if not isinstance(value, list) or not value:
             raise self.error("seeds", f"{problem}; got {_describe(value)}")
         for k, seed in enumerate(value):
-            if not isinstance(seed, int) or isinstance(seed, bool) or seed < 0:
-                raise self.error(f"seeds[{k}]", f"expected an integer >= 0; got {_describe(seed)}")
-            if seed in value[:k]:
+            if not isinstance(seed, int) or isinstance(seed, bool) or not 0 <= seed <= MAX_SEED:
+                raise self.error(
+                    f"seeds[{k}]",
+                    f"expected an integer in [0, 2**64 - 1 = {MAX_SEED}]; got {_describe(seed)}",
+                )
+        seen: set[int] = set()
+        for k, seed in enumerate(value):
+            if seed in seen:
                 raise self.error(f"seeds[{k}]", f"seed {seed} is listed twice")
+            seen.add(seed)
         return tuple(value)
 
     def metrics(self, value: object) -> tuple[str, ...]:
@@ -288,6 +306,16 @@ class Validator:
                     raise self.error(f"{key}[{k}]", f"repeats {v!r}")
             axes[name] = normal
         self.check_exclusive({**fixed, **axes}, "grid")
+        size = math.prod(len(v) for v in axes.values())
+        runs = size * self.runs_per_point
+        if runs > MAX_SWEEP_RUNS:
+            shape = " × ".join(str(len(v)) for v in axes.values())
+            raise self.error(
+                "grid",
+                f"{shape} = {size} points × {self.runs_per_point} runs each (controllers × "
+                f"seeds) = {runs} runs, beyond the limit of {MAX_SWEEP_RUNS} runs of a sweep "
+                "(every run is a task and a row held in memory); split the sweep",
+            )
         names = tuple(axes)
         points = tuple(
             dict(zip(names, combo, strict=True)) for combo in itertools.product(*axes.values())
@@ -299,6 +327,14 @@ class Validator:
     ) -> tuple[tuple[str, ...], tuple[dict[str, Any], ...]]:
         if not isinstance(value, list) or not value:
             raise self.error("points", "expected a non-empty list of tables ([[points]])")
+        runs = len(value) * self.runs_per_point
+        if runs > MAX_SWEEP_RUNS:
+            raise self.error(
+                "points",
+                f"{len(value)} points × {self.runs_per_point} runs each (controllers × seeds) "
+                f"= {runs} runs, beyond the limit of {MAX_SWEEP_RUNS} runs of a sweep (every "
+                "run is a task and a row held in memory); split the sweep",
+            )
         points: list[dict[str, Any]] = []
         names: tuple[str, ...] = ()
         for k, table in enumerate(value):
@@ -329,11 +365,16 @@ class Validator:
     def check_points(self, spec: SweepSpec, listed: bool) -> None:
         """Builds every point's scenario once: catches combinations that are invalid
         together (``safety.theta1`` above ``safety.theta2``, ...)."""
-        for p, point in enumerate(spec.points):
-            try:
-                build_scenario(spec.scenario_ref(), {**spec.fixed, **point}, spec.seeds[0])
-            except (ValueError, TypeError) as err:
-                if listed:
-                    raise self.error(f"points[{p}]", str(err)) from None
-                where = ", ".join(f"{k} = {v!r}" for k, v in point.items())
-                raise self.error("grid", f"at {where}: {err}") from None
+        from fsapio._progress import progress
+
+        quiet = self.quiet or len(spec.points) < _PROGRESS_POINTS
+        with progress(len(spec.points), "checking the sweep's points", quiet) as bar:
+            for p, point in enumerate(spec.points):
+                try:
+                    build_scenario(spec.scenario_ref(), {**spec.fixed, **point}, spec.seeds[0])
+                except (ValueError, TypeError) as err:
+                    if listed:
+                        raise self.error(f"points[{p}]", str(err)) from None
+                    where = ", ".join(f"{k} = {v!r}" for k, v in point.items())
+                    raise self.error("grid", f"at {where}: {err}") from None
+                bar.update()

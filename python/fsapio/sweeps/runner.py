@@ -266,13 +266,15 @@ class SweepResult:
         return len(self.rows) == self.total
 
 
-def _as_spec(spec: SweepSpec | str | os.PathLike[str] | Mapping[str, Any]) -> SweepSpec:
+def _as_spec(
+    spec: SweepSpec | str | os.PathLike[str] | Mapping[str, Any], quiet: bool = True
+) -> SweepSpec:
     if isinstance(spec, SweepSpec):
         return spec
     if isinstance(spec, (str, os.PathLike)):
-        return load_sweep(spec)
+        return load_sweep(spec, quiet=quiet)
     if isinstance(spec, Mapping):
-        return SweepSpec.from_dict(spec)
+        return SweepSpec.from_dict(spec, quiet=quiet)
     raise TypeError(f"spec must be a path, a mapping or a SweepSpec; got {type(spec).__name__}")
 
 
@@ -310,7 +312,7 @@ def sweep(
     from fsapio._progress import progress  # tqdm: imported when a sweep runs
 
     started = time.perf_counter()
-    spec = _as_spec(spec)
+    spec = _as_spec(spec, quiet)
     out = Path(out) if out is not None else default_out(spec)
     if workers is not None and (
         isinstance(workers, bool) or int(workers) != workers or workers < 1

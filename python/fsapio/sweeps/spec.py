@@ -140,13 +140,20 @@ class SweepSpec:
     # ----------------------------------------------------------------- construction
     @classmethod
     def from_dict(
-        cls, data: Mapping[str, Any], file: str = "<sweep>", base_dir: Path | None = None
+        cls,
+        data: Mapping[str, Any],
+        file: str = "<sweep>",
+        base_dir: Path | None = None,
+        quiet: bool = True,
     ) -> SweepSpec:
         """Validates the content of a sweep file (as parsed TOML, or the same shape in
-        Python); relative scenario paths are resolved against ``base_dir``."""
+        Python); relative scenario paths are resolved against ``base_dir``. A sweep is
+        at most :data:`fsapio._limits.MAX_SWEEP_RUNS` runs (checked before the grid is
+        expanded); ``quiet=False`` shows a progress bar while the points of a large
+        grid are checked (each point's scenario is built once)."""
         from fsapio.sweeps.load import Validator
 
-        return Validator(str(file), base_dir or Path.cwd()).spec(data)
+        return Validator(str(file), base_dir or Path.cwd(), quiet).spec(data)
 
     # ------------------------------------------------------------------- expansion
     @property
@@ -225,10 +232,13 @@ class SweepSpec:
         return _digest(self.to_dict())
 
     def columns(self) -> list[tuple[str, str]]:
-        """The result columns and their types (``"str"``, ``"int"``, ``"float"``,
-        ``"bool"``), in order."""
+        """The result columns and their types (``"str"``, ``"int"``, ``"uint"``,
+        ``"float"``, ``"bool"``), in order. ``seed`` is ``"uint"`` (unsigned 64-bit,
+        as the seeds of the native core) when a seed is beyond 2**63 - 1, which a
+        signed 64-bit Parquet column cannot hold."""
         values = {**self.fixed, **(self.points[0] if self.points else {})}
-        cols = [("run_id", "str"), ("point", "int"), ("controller", "str"), ("seed", "int")]
+        seed_kind = "uint" if max(self.seeds, default=0) > 2**63 - 1 else "int"
+        cols = [("run_id", "str"), ("point", "int"), ("controller", "str"), ("seed", seed_kind)]
         for name in [*self.fixed, *self.swept]:
             value = values[name]
             kind = (
@@ -248,20 +258,22 @@ def _digest(data: Any) -> str:
     return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 
-def load_sweep(path: str | Path) -> SweepSpec:
-    """Reads and validates a sweep file (TOML)."""
+def load_sweep(path: str | Path, quiet: bool = True) -> SweepSpec:
+    """Reads and validates a sweep file (TOML; a UTF-8 byte-order mark at its start, as
+    spreadsheet programs and Windows editors write, is accepted as in scenario files)."""
     path = Path(path)
     label = str(path)
     try:
         with open(path, "rb") as handle:
-            data = tomllib.load(handle)
+            raw = handle.read()
+        data = tomllib.loads(raw.decode("utf-8").removeprefix("\ufeff"))
     except FileNotFoundError:
         raise ConfigError(label, None, "no such file") from None
     except tomllib.TOMLDecodeError as err:
         raise ConfigError(label, None, f"invalid TOML: {err}") from None
     except UnicodeDecodeError as err:
         raise ConfigError(label, None, f"not UTF-8 text: {err}") from None
-    return SweepSpec.from_dict(data, label, path.resolve().parent)
+    return SweepSpec.from_dict(data, label, path.resolve().parent, quiet)
 
 
 # ------------------------------------------------------------------------ scenarios

@@ -55,7 +55,7 @@ def _require_pyarrow() -> Any:
 
 
 def _parse(kind: str, text: str) -> Any:
-    if kind == "int":
+    if kind in ("int", "uint"):
         return int(text)
     if kind == "float":
         return float(text)
@@ -170,7 +170,13 @@ def write_rows(
         pq = _require_pyarrow()
         import pyarrow as pa
 
-        types = {"str": pa.string(), "int": pa.int64(), "float": pa.float64(), "bool": pa.bool_()}
+        types = {
+            "str": pa.string(),
+            "int": pa.int64(),
+            "uint": pa.uint64(),
+            "float": pa.float64(),
+            "bool": pa.bool_(),
+        }
         schema = pa.schema([(name, types[kind]) for name, kind in columns])
         table = pa.table({name: [row[name] for row in rows] for name, _ in columns}, schema=schema)
         with atomic_path(path) as tmp:

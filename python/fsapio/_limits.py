@@ -1,0 +1,30 @@
+"""The limits of user-given sizes and seeds, checked before anything is allocated.
+
+Seeds are unsigned 64-bit integers in the native core: every entry point takes
+``0 <= seed <= 2**64 - 1`` and refuses anything else with a ``ValueError`` naming the
+argument and the range (rather than the binding's ``OverflowError: int too big to
+convert``, which names nothing).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+#: The largest seed (the native core's seeds are ``u64``).
+MAX_SEED: int = 2**64 - 1
+
+#: The largest sweep (grid points × controllers × seeds) :func:`fsapio.sweep` expands.
+#: Every run becomes a task and a row held in memory (about 2 kB each with its
+#: identity and values), so ten million runs take some 20 GB before the first flight;
+#: beyond this a sweep is refused while its file is read, before any list is built.
+MAX_SWEEP_RUNS: int = 1_000_000
+
+
+def check_seed(value: object, name: str = "seed") -> int:
+    """``value`` as a seed: an ``int`` (not a bool) in ``[0, 2**64 - 1]``; else
+    ``TypeError`` / ``ValueError`` naming ``name`` and the range."""
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)):
+        raise TypeError(f"{name} must be an int in [0, 2**64 - 1]; got {type(value).__name__}")
+    if not 0 <= value <= MAX_SEED:
+        raise ValueError(f"{name} must be in [0, 2**64 - 1 = {MAX_SEED}]; got {value}")
+    return int(value)

@@ -1,0 +1,170 @@
+"""Result folders that appear whole or not at all.
+
+A command that writes a folder of results (``fsapio run``, ``compare``, ``score``)
+writes every file into a *partial* sibling, ``DIR.partial-<pid>-<random>``, and renames
+it to ``DIR`` once the last file is written. An interrupted or failed command
+therefore leaves either no ``DIR`` or the earlier ``DIR`` untouched — never a folder
+in which the files of two runs sit side by side. ``DIR`` is refused when it already
+holds files, unless ``overwrite`` is given: then the earlier folder is moved aside
+(``DIR.old-<pid>-<random>``), the new one renamed into place and the earlier one
+removed.
+
+A killed process (SIGKILL, a power cut) cannot clean up after itself, so every call
+first removes the partial and old siblings of ``DIR`` left by processes that no longer
+run (the pid in the name is checked, on this machine). The partial folder's name is not
+hidden: what a killed run leaves is visible to ``ls`` until the next run removes it.
+
+Every result folder holds ``manifest.json``: what made the files (``identity``: the
+scenario, controller(s) and seed) and each file's size and SHA-256, so that a file
+taken out of its folder can be traced back to the run that wrote it.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import hashlib
+import json
+import os
+import re
+import secrets
+import shutil
+import signal
+from collections.abc import Iterator, Mapping
+from pathlib import Path
+from typing import Any
+
+#: The sidecar naming the run of every file in a result folder.
+MANIFEST_NAME = "manifest.json"
+MANIFEST_FORMAT = "fsapio.results/1"
+
+_SIBLING = re.compile(r"\.(?:partial|old)-(\d+)-[0-9a-f]{8}$")
+
+
+class ResultDirError(ValueError):
+    """A result folder that cannot be written (named in the message)."""
+
+
+def _alive(pid: int) -> bool:
+    # POSIX only: on Windows os.kill(pid, 0) would terminate the process.
+    if pid == os.getpid() or os.name != "posix":
+        return True
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:  # another user's live process
+        return True
+    return True
+
+
+def remove_stale_siblings(out: Path) -> list[Path]:
+    """Removes ``out.partial-*`` and ``out.old-*`` folders whose process is gone;
+    returns what was removed."""
+    parent = out.parent if str(out.parent) else Path(".")
+    removed = []
+    if not parent.is_dir():
+        return removed
+    for entry in parent.iterdir():
+        if not entry.name.startswith(out.name + "."):
+            continue
+        match = _SIBLING.fullmatch(entry.name[len(out.name) :])
+        if match is None or _alive(int(match.group(1))):
+            continue
+        shutil.rmtree(entry, ignore_errors=True)
+        removed.append(entry)
+    return removed
+
+
+def check_out(out: Path, overwrite: bool) -> None:
+    """Refuses an ``out`` that is empty text, a file, or a folder holding files
+    (without ``overwrite``); ``ResultDirError`` names ``--out``."""
+    if str(out) in ("", "."):
+        raise ResultDirError(
+            "--out: expected a folder name; the current directory is not a result folder"
+        )
+    if out.exists() and not out.is_dir():
+        raise ResultDirError(f"--out: {out} exists and is not a folder")
+    if out.is_dir() and not overwrite:
+        held = sorted(p.name for p in out.iterdir())
+        if held:
+            listed = ", ".join(held[:3]) + (", ..." if len(held) > 3 else "")
+            raise ResultDirError(
+                f"--out: {out} already holds {len(held)} files ({listed}); give "
+                "--overwrite to replace that folder, or another --out"
+            )
+
+
+def _digest(path: Path) -> str:
+    sha = hashlib.sha256()
+    with open(path, "rb") as handle:
+        for block in iter(lambda: handle.read(1 << 20), b""):
+            sha.update(block)
+    return sha.hexdigest()
+
+
+def write_manifest(folder: Path, identity: Mapping[str, Any]) -> Path:
+    """``manifest.json``: ``identity`` and the size and SHA-256 of every file."""
+    files = {
+        p.name: {"bytes": p.stat().st_size, "sha256": _digest(p)}
+        for p in sorted(folder.iterdir())
+        if p.is_file() and p.name != MANIFEST_NAME
+    }
+    path = folder / MANIFEST_NAME
+    text = json.dumps(
+        {"format": MANIFEST_FORMAT, **identity, "files": files}, indent=2, allow_nan=False
+    )
+    path.write_text(text + "\n", encoding="utf-8")
+    return path
+
+
+@contextlib.contextmanager
+def result_folder(
+    out: str | os.PathLike[str], identity: Mapping[str, Any], overwrite: bool = False
+) -> Iterator[Path]:
+    """Yields the partial folder to write into; on a clean exit writes the manifest
+    (``identity`` names the run) and renames the folder to ``out``. On an exception or
+    an interrupt the partial folder is removed and ``out`` is left as it was."""
+    out = Path(out)
+    check_out(out, overwrite)
+    remove_stale_siblings(out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    token = f"{os.getpid()}-{secrets.token_hex(4)}"
+    partial = out.with_name(f"{out.name}.partial-{token}")
+    partial.mkdir()
+    try:
+        yield partial
+        write_manifest(partial, identity)
+        with _signals_blocked():
+            _move_into_place(partial, out, token)
+    except BaseException:
+        shutil.rmtree(partial, ignore_errors=True)
+        raise
+
+
+@contextlib.contextmanager
+def _signals_blocked() -> Iterator[None]:
+    """SIGINT and SIGTERM held back (delivered afterwards) while the folders are
+    renamed, so that Ctrl-C cannot fall between the two renames of an overwrite."""
+    mask = getattr(signal, "pthread_sigmask", None)
+    if mask is None:  # pragma: no cover - Windows
+        yield
+        return
+    held = {signal.SIGINT, signal.SIGTERM}
+    previous = mask(signal.SIG_BLOCK, held)
+    try:
+        yield
+    finally:
+        mask(signal.SIG_SETMASK, previous)
+
+
+def _move_into_place(partial: Path, out: Path, token: str) -> None:
+    if out.is_dir() and any(out.iterdir()):
+        old = out.with_name(f"{out.name}.old-{token}")
+        os.rename(out, old)
+        os.rename(partial, out)
+        shutil.rmtree(old, ignore_errors=True)
+    else:
+        # An empty folder is replaced by the rename (POSIX); elsewhere remove it first.
+        if out.is_dir() and os.name != "posix":
+            out.rmdir()
+        os.rename(partial, out)

@@ -1,0 +1,90 @@
+"""SIGINT and SIGTERM stop every command the same way.
+
+While a command runs, both signals raise :class:`Interrupted` (a ``KeyboardInterrupt``)
+in the main thread, and the signal is remembered: :func:`fsapio.cli.main` prints one
+line naming it and exits with ``128 + signal number`` (130 for SIGINT, 143 for SIGTERM,
+the shell's convention). Only the first signal raises; later ones while the command
+unwinds (removing its partial folder) are noted and ignored, so that cleanup finishes.
+
+Remembering the signal also lets the entry point recognise an interrupt that surfaced
+as some other exception: a ``KeyboardInterrupt`` raised while a native call was
+importing NumPy's C API becomes pyo3's ``PanicException`` ("Failed to access NumPy array
+API capsule"); after a signal that is still an interrupt, not an internal error.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import signal
+import threading
+from collections.abc import Iterator
+from types import FrameType
+
+#: The signals handled, and their names in messages.
+HANDLED: dict[int, str] = {signal.SIGINT: "SIGINT", signal.SIGTERM: "SIGTERM"}
+
+_received: list[int] = []
+
+
+class Interrupted(KeyboardInterrupt):
+    """Raised by the handler of SIGINT or SIGTERM; ``signum`` is the signal."""
+
+    def __init__(self, signum: int) -> None:
+        super().__init__(HANDLED.get(signum, str(signum)))
+        self.signum = signum
+
+
+def _handler(signum: int, frame: FrameType | None) -> None:
+    first = not _received
+    _received.append(signum)
+    if first:
+        raise Interrupted(signum)
+
+
+def received() -> int | None:
+    """The first signal received since :func:`handled` was entered, or None."""
+    return _received[0] if _received else None
+
+
+def exit_status(error: BaseException | None = None) -> int:
+    """``128 + signum`` of the signal received (130 for a plain ``KeyboardInterrupt``)."""
+    signum = received()
+    if signum is None and isinstance(error, Interrupted):
+        signum = error.signum
+    return 128 + (signum if signum is not None else signal.SIGINT)
+
+
+def name(error: BaseException | None = None) -> str:
+    """The name of the signal received (``SIGINT`` for a plain ``KeyboardInterrupt``)."""
+    signum = received()
+    if signum is None and isinstance(error, Interrupted):
+        signum = error.signum
+    return HANDLED.get(signum if signum is not None else signal.SIGINT, "SIGINT")
+
+
+def raise_interrupt(signum: int, frame: FrameType | None) -> None:
+    """A signal handler for code that installs its own (``fsapio sweep``): the same
+    as the one :func:`handled` installs."""
+    _handler(signum, frame)
+
+
+@contextlib.contextmanager
+def handled() -> Iterator[None]:
+    """SIGINT and SIGTERM raise :class:`Interrupted` inside the block (main thread
+    only: elsewhere handlers cannot be set and the block runs unchanged)."""
+    _received.clear()
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    # A signal the parent told us to ignore (a background job of a non-interactive
+    # shell ignores SIGINT) stays ignored.
+    previous = {
+        signum: signal.signal(signum, _handler)
+        for signum in HANDLED
+        if signal.getsignal(signum) is not signal.SIG_IGN
+    }
+    try:
+        yield
+    finally:
+        for signum, handler in previous.items():
+            signal.signal(signum, handler)
