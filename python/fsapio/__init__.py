@@ -15,7 +15,7 @@ finite and within ±:data:`COORDINATE_LIMIT` (1e9), and so must every gain and r
 (``k_r``, ``d0``, ``perception_radius``, every scenario parameter), so that no metric overflows.
 """
 
-from fsapio import scenario_file
+from fsapio import _numpy_api, scenario_file  # noqa: F401  (_numpy_api: see its docs)
 from fsapio._config_error import ConfigError
 from fsapio._fsapio import COORDINATE_LIMIT, InternalError, __version__
 from fsapio.comparison import TABLE3_METRICS, Comparison, compare
