@@ -64,7 +64,8 @@ def _fail(message: str, status: int) -> int:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Runs the command line (``argv`` without the program name; default
-    ``sys.argv[1:]``) and returns the exit status."""
+    ``sys.argv[1:]``) and returns the exit status. Without ``argv`` (the ``fsapio``
+    program) a signal after the command's end is ignored: the process is exiting."""
     parser = build_parser()
     try:
         args = parser.parse_args(argv)
@@ -76,7 +77,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         parser.print_help(sys.stderr)
         return 2
     try:
-        with _signals.handled():
+        with _signals.handled(final=argv is None):
             return _run(args)
     except KeyboardInterrupt as error:  # a signal between the command's end and here
         return _interrupted(error)

@@ -68,10 +68,20 @@ def raise_interrupt(signum: int, frame: FrameType | None) -> None:
     _handler(signum, frame)
 
 
+def _ignore_late(signum: int, frame: FrameType | None) -> None:
+    _received.append(signum)
+
+
 @contextlib.contextmanager
-def handled() -> Iterator[None]:
+def handled(final: bool = False) -> Iterator[None]:
     """SIGINT and SIGTERM raise :class:`Interrupted` inside the block (main thread
-    only: elsewhere handlers cannot be set and the block runs unchanged)."""
+    only: elsewhere handlers cannot be set and the block runs unchanged).
+
+    ``final``: the process exits right after the block (the ``fsapio`` program). A
+    signal after the command's end is then ignored instead of meeting Python's
+    default handlers again, which would turn a finished command into a
+    ``KeyboardInterrupt`` or a death by signal with its exit status lost. Otherwise
+    (``main([...])`` called in a process that goes on) the handlers are restored."""
     _received.clear()
     if threading.current_thread() is not threading.main_thread():
         yield
@@ -87,4 +97,4 @@ def handled() -> Iterator[None]:
         yield
     finally:
         for signum, handler in previous.items():
-            signal.signal(signum, handler)
+            signal.signal(signum, _ignore_late if final else handler)
