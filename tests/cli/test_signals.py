@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import hashlib
 import json
-import os
 import random
 import signal
 import subprocess
@@ -26,9 +25,10 @@ pytestmark = pytest.mark.skipif(
 
 
 def moment(*key: object) -> float:
-    """A signal moment in [0, 4] s after the command's handlers are installed, seeded by the test's parameters (reproducible
-    whatever tests run, in whatever order)."""
+    """A signal moment in [0, 4] s after the command's handlers are installed, seeded
+    by the test's parameters (reproducible whatever tests run, in whatever order)."""
     return random.Random(f"fsapio-signals-{key}").uniform(0.0, 4.0)
+
 
 EXPECTED_STATUS = {signal.SIGINT: 130, signal.SIGTERM: 143}
 
@@ -214,9 +214,7 @@ def test_every_file_is_named_by_the_manifest_and_score_reads_the_csv(
     assert flight_log.read_text().splitlines()[0] == "t,id,x,y,z,vx,vy,vz,score,zone"
     done = run_cli("score", flight_log, "--no-figures", "--quiet", "--out", tmp_path / "s")
     assert done.returncode == 0, done.stderr
-    check_complete(
-        tmp_path / "s", {"log": str(flight_log), "scenario": None, "model": None}
-    )
+    check_complete(tmp_path / "s", {"log": str(flight_log), "scenario": None, "model": None})
 
 
 @pytest.mark.parametrize("signum", [signal.SIGINT, signal.SIGTERM], ids=["SIGINT", "SIGTERM"])

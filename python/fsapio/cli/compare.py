@@ -20,8 +20,8 @@ from fsapio._progress import progress
 from fsapio._result_dir import MANIFEST_NAME, check_out, result_folder
 from fsapio.cli._common import (
     add_format_argument,
-    add_scenario_argument,
     add_out_arguments,
+    add_scenario_argument,
     plots_module,
     positive_int,
     resolve_scenario,
