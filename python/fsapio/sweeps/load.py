@@ -20,6 +20,12 @@ _KEYS = ("scenario", "controllers", "seeds", "metrics", "plot", "frame", "descri
 _TABLES = ("fixed", "grid", "points")
 _FRAMES = ("point", "run")
 _DEFAULT_PLOT = ("conflicts", "min_separation", "arrival_time", "safety_score")
+#: The largest counts a sweep builds scenarios with: a run with n drones costs
+#: O(n²) neighbour work per step (and its calibration flight as much), so 100 000
+#: drones is already days of one run; beyond it the native core would try to allocate
+#: the scenario and could abort the process instead of raising.
+_COUNT_LIMITS: dict[str, int] = {"swarm.n": 100_000, "world.n_obstacles": 1_000_000}
+
 #: Grids of at least this many points show a progress bar while they are checked
 #: (about 60 µs a point: 10 000 points take half a second).
 _PROGRESS_POINTS = 10_000
@@ -67,6 +73,7 @@ class Validator:
         controllers = self.controllers(data.get("controllers"))
         seeds = self.seeds(data.get("seeds", 1))
         self.runs_per_point = len(controllers) * len(seeds)
+        self.n_seeds = len(seeds)
         fixed = self.fixed(data.get("fixed", {}))
         if "grid" in data and "points" in data:
             raise self.error("points", "give either [grid] or [[points]], not both")
@@ -250,6 +257,13 @@ class Validator:
             if not low_ok:
                 relation = ">" if option.strict else ">="
                 raise self.error(key, f"must be {relation} {option.minimum:g}; got {normal!r}")
+            limit = _COUNT_LIMITS.get(name)
+            if limit is not None and normal > limit:
+                raise self.error(
+                    key,
+                    f"{normal} is beyond the limit of {limit} for a sweep (each run builds "
+                    "and flies the scenario; memory and time grow with it)",
+                )
         else:
             try:
                 self.base().with_parameters({name: normal})
@@ -309,11 +323,16 @@ class Validator:
         size = math.prod(len(v) for v in axes.values())
         runs = size * self.runs_per_point
         if runs > MAX_SWEEP_RUNS:
-            shape = " × ".join(str(len(v)) for v in axes.values())
+            each = f"{self.runs_per_point} runs each (controllers × seeds)"
+            if axes:
+                shape = " × ".join(str(len(v)) for v in axes.values())
+                key, what = "grid", f"{shape} = {size} points × {each}"
+            else:
+                key, what = "seeds", f"{self.runs_per_point // self.n_seeds} controllers × "
+                what += f"{self.n_seeds} seeds"
             raise self.error(
-                "grid",
-                f"{shape} = {size} points × {self.runs_per_point} runs each (controllers × "
-                f"seeds) = {runs} runs, beyond the limit of {MAX_SWEEP_RUNS} runs of a sweep "
+                key,
+                f"{what} = {runs} runs, beyond the limit of {MAX_SWEEP_RUNS} runs of a sweep "
                 "(every run is a task and a row held in memory); split the sweep",
             )
         names = tuple(axes)
@@ -372,9 +391,11 @@ class Validator:
             for p, point in enumerate(spec.points):
                 try:
                     build_scenario(spec.scenario_ref(), {**spec.fixed, **point}, spec.seeds[0])
-                except (ValueError, TypeError) as err:
+                except (ValueError, TypeError, MemoryError) as err:
                     if listed:
                         raise self.error(f"points[{p}]", str(err)) from None
+                    if not point:  # no grid: the fixed values alone
+                        raise self.error("fixed", str(err)) from None
                     where = ", ".join(f"{k} = {v!r}" for k, v in point.items())
                     raise self.error("grid", f"at {where}: {err}") from None
                 bar.update()

@@ -273,6 +273,8 @@ def load_sweep(path: str | Path, quiet: bool = True) -> SweepSpec:
         raise ConfigError(label, None, f"invalid TOML: {err}") from None
     except UnicodeDecodeError as err:
         raise ConfigError(label, None, f"not UTF-8 text: {err}") from None
+    except OSError as err:  # a folder, no permission
+        raise ConfigError(label, None, err.strerror or str(err)) from None
     return SweepSpec.from_dict(data, label, path.resolve().parent, quiet)
 
 
@@ -295,7 +297,13 @@ def build_scenario(
                 continue
             if option.keyword is None:  # world.obstacle_density
                 n = int(values.get("swarm.n", 10))
-                options["n_obstacles"] = round(value * forest_area_km2(n))
+                count = round(value * forest_area_km2(n))
+                if count > 1_000_000:  # the limit of world.n_obstacles in a sweep
+                    raise ValueError(
+                        f"world.obstacle_density {value:g} per km² gives {count} cylinders, "
+                        "beyond the limit of 1000000 for a sweep"
+                    )
+                options["n_obstacles"] = count
             else:
                 options[option.keyword] = value
         if nominal:
