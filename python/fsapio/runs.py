@@ -4,8 +4,6 @@ from __future__ import annotations
 
 import json
 import os
-import zipfile
-import zlib
 from collections.abc import Iterable
 from pathlib import Path
 
@@ -106,12 +104,16 @@ def load(path: str | os.PathLike[str]) -> SimResult:
     (a missing file stays ``FileNotFoundError``)."""
     try:
         return _load(path)
-    except (zipfile.BadZipFile, zlib.error, EOFError, KeyError, UnicodeDecodeError) as error:
-        problem = f"{type(error).__name__}: {error}"
+    except (OSError, MemoryError):  # missing, unreadable: the file system's own words
+        raise
     except ValueError as error:
         if str(error).startswith(f"{path}: "):
             raise
         problem = str(error)
+    except Exception as error:
+        # Damaged bytes surface from zipfile (BadZipFile, bad CRC), zlib, the .npy
+        # header parser (tokenize.TokenError, SyntaxError), json, the metadata keys...
+        problem = f"{type(error).__name__}: {error}"
     raise ValueError(
         f"{path}: not a readable fsapio result (an .npz written by SimResult.save); the "
         f"file is truncated, corrupt or of another kind ({' '.join(problem.split())})"
@@ -119,7 +121,9 @@ def load(path: str | os.PathLike[str]) -> SimResult:
 
 
 def _load(path: str | os.PathLike[str]) -> SimResult:
-    with np.load(path, allow_pickle=False) as data:
+    # The file is opened here, not by np.load: np.load leaks its handle when the zip
+    # directory is unreadable (a truncated file), a ResourceWarning per bad file.
+    with open(path, "rb") as handle, np.load(handle, allow_pickle=False) as data:
         if "metadata" not in data.files:
             raise ValueError(f"{path}: not a fsapio result (no metadata)")
         metadata = json.loads(str(data["metadata"]))

@@ -18,7 +18,9 @@ from typing import Any
 
 from fsapio._progress import progress
 from fsapio._result_dir import MANIFEST_NAME, check_out, result_folder
+from fsapio.cli import UsageError
 from fsapio.cli._common import (
+    MAX_SEED,
     add_format_argument,
     add_out_arguments,
     add_scenario_argument,
@@ -107,6 +109,11 @@ def run_comparison(
 
 def handle(args: argparse.Namespace) -> int:
     """Runs ``fsapio compare``."""
+    if args.seed + args.runs - 1 > MAX_SEED:
+        raise UsageError(
+            f"--seed {args.seed} with --runs {args.runs}: run k uses seed S + k, and the "
+            f"last, {args.seed + args.runs - 1}, is beyond 2**64 - 1 = {MAX_SEED}"
+        )
     if args.out is not None:
         check_out(args.out, args.overwrite)  # before the runs, not after them
     comparison = run_comparison(args.scenario, args.controllers, args.runs, args.seed, args.quiet)
