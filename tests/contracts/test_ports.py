@@ -43,7 +43,7 @@ def test_every_local_cluster_has_no_dashboard() -> None:
 def test_no_fixed_port_in_a_test() -> None:
     """No literal port: ``--port N`` / ``port=N`` with N > 0, or ``host:8786``-style
     addresses, outside comments and docstrings' examples."""
-    pattern = re.compile(r"(--port\"?,\s*\"[1-9]\d*\"|\bport\s*=\s*[1-9]\d*|:87[89]\d\b)")
+    pattern = re.compile(r"(--port\"?,\s*\"[1-9]\d*\"|port\s*=\s*[1-9]\d*|:87[89]\d\b)")
     for path in SOURCES:
         if path.name == "test_ports.py":
             continue
