@@ -47,8 +47,8 @@ def output_folder(text: str) -> Path:
     """argparse type: the name of a result folder (not empty, not the current directory)."""
     if not text.strip() or Path(text) == Path("."):
         raise argparse.ArgumentTypeError(
-            f"expected a folder name; got {text!r} (a result folder is never the current "
-            "directory: its files are written together, then renamed into place)"
+            f"expected a folder name; got {text!r} (the current directory is never a "
+            "result folder)"
         )
     return Path(text)
 

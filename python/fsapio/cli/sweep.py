@@ -25,6 +25,8 @@ from fsapio.cli import _signals
 
 
 def _add_arguments(parser: argparse.ArgumentParser) -> None:
+    from fsapio.cli._common import output_folder
+
     parser.add_argument("spec", nargs="?", metavar="SWEEP.toml", help="the sweep file")
     parser.add_argument(
         "--scheduler",
@@ -39,6 +41,7 @@ def _add_arguments(parser: argparse.ArgumentParser) -> None:
     )
     parser.add_argument(
         "--out",
+        type=output_folder,
         metavar="DIR",
         help="output directory (default: ./<SWEEP>-results); reused to resume",
     )
