@@ -47,8 +47,7 @@ def output_folder(text: str) -> Path:
     """argparse type: the name of a result folder (not empty, not the current directory)."""
     if not text.strip() or Path(text) == Path("."):
         raise argparse.ArgumentTypeError(
-            f"expected a folder name; got {text!r} (the current directory is never a "
-            "result folder)"
+            f"expected a folder name; got {text!r} (the current directory is never a result folder)"
         )
     return Path(text)
 
