@@ -33,7 +33,7 @@ from fsapio.cli._common import (
 )
 from fsapio.comparison import _NOMINAL, Comparison, compare
 from fsapio.runs import CONTROLLER_NAMES, calibrated_frame
-from fsapio.scenario import Scenario
+from fsapio.scenario import SCENARIO_NAMES, Scenario
 
 DEFAULT_CONTROLLERS: tuple[str, ...] = ("apf", "pso", "pio", "fsa-pio")
 
@@ -114,10 +114,17 @@ def handle(args: argparse.Namespace) -> int:
             f"--seed {args.seed} with --runs {args.runs}: run k uses seed S + k, and the "
             f"last, {args.seed + args.runs - 1}, is beyond 2**64 - 1 = {MAX_SEED}"
         )
-    if args.out is not None:
-        check_out(args.out, args.overwrite)  # before the runs, not after them
+    if args.out is None:  # the name Comparison.scenario will have
+        name = (
+            args.scenario
+            if args.scenario in SCENARIO_NAMES
+            else resolve_scenario(args.scenario, args.seed)[0].name
+        )
+        out = Path("out") / f"{slug(name)}-compare-seed{args.seed}"
+    else:
+        out = args.out
+    check_out(out, args.overwrite)  # before the runs, not after them
     comparison = run_comparison(args.scenario, args.controllers, args.runs, args.seed, args.quiet)
-    out = args.out or Path("out") / f"{slug(comparison.scenario)}-compare-seed{args.seed}"
     identity = {
         "scenario": comparison.scenario,
         "controllers": list(args.controllers),
