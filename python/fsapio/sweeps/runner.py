@@ -340,7 +340,10 @@ def sweep(
         source = Path(spec.file) if Path(spec.file).is_file() else None
         store = ResultStore.open(out, meta, format, source)
         try:
-            runs = spec.runs()
+            # about 45 µs a run: a progress bar for large sweeps (1e6 runs: 45 s)
+            expanding = quiet or len(spec) < 10_000
+            with progress(len(spec.points), "expanding the sweep", expanding) as bar:
+                runs = spec.runs(bar)
             done = store.done_ids()
             todo = [run for run in runs if run.run_id not in done]
             ref = spec.scenario_ref()

@@ -161,10 +161,13 @@ class SweepSpec:
         """Whether the scenario is a built-in name (not a file)."""
         return self.scenario_data is None
 
-    def runs(self) -> list[Run]:
-        """Every run, in order: points, then controllers, then seeds."""
+    def runs(self, bar: Any = None) -> list[Run]:
+        """Every run, in order: points, then controllers, then seeds (``bar``: a
+        progress bar advanced once per point, or None)."""
         out = []
         for p, point in enumerate(self.points):
+            if bar is not None:
+                bar.update()
             values = {**self.fixed, **point}
             for controller in self.controllers:
                 for seed in self.seeds:
