@@ -78,9 +78,10 @@ def remove_stale_siblings(out: Path) -> list[Path]:
 def check_out(out: Path, overwrite: bool) -> None:
     """Refuses an ``out`` that is empty text, a file, or a folder holding files
     (without ``overwrite``); ``ResultDirError`` names ``--out``."""
-    if str(out) in ("", "."):
+    if out.name in ("", ".", ".."):
         raise ResultDirError(
-            "--out: expected a folder name; the current directory is not a result folder"
+            f"--out: expected a folder name; got {str(out)!r} (the current directory, a "
+            "parent or the root is never a result folder)"
         )
     if out.exists() and not out.is_dir():
         raise ResultDirError(f"--out: {out} exists and is not a folder")
@@ -135,7 +136,7 @@ def result_folder(
         yield partial
         write_manifest(partial, identity)
         with _signals_blocked():
-            _move_into_place(partial, out, token)
+            _move_into_place(partial, out, token, overwrite)
     except BaseException:
         shutil.rmtree(partial, ignore_errors=True)
         raise
@@ -157,8 +158,13 @@ def _signals_blocked() -> Iterator[None]:
         mask(signal.SIG_SETMASK, previous)
 
 
-def _move_into_place(partial: Path, out: Path, token: str) -> None:
+def _move_into_place(partial: Path, out: Path, token: str, overwrite: bool) -> None:
     if out.is_dir() and any(out.iterdir()):
+        if not overwrite:  # another process filled it meanwhile
+            raise ResultDirError(
+                f"--out: {out} was filled by another process while this one ran; give "
+                "--overwrite to replace it, or another --out"
+            )
         old = out.with_name(f"{out.name}.old-{token}")
         os.rename(out, old)
         os.rename(partial, out)

@@ -283,10 +283,13 @@ def test_a_duration_too_long_to_record_names_the_options_the_cli_has(
 
 
 # ------------------------------------------------------------------ result folders
-@pytest.mark.parametrize("text", ["", " ", "."])
+@pytest.mark.parametrize("text", ["", " ", ".", "..", "/", "a/..", "./"])
 def test_out_must_name_a_folder(text: str) -> None:
     with pytest.raises(argparse.ArgumentTypeError, match=r"^expected a folder name"):
         output_folder(text)
+    if text.strip():
+        with pytest.raises(ResultDirError, match=r"^--out: expected a folder name"):
+            check_out(Path(text), overwrite=True)
 
 
 @settings(
@@ -346,3 +349,14 @@ def test_hostile_calls_never_print_a_traceback(capsys: pytest.CaptureFixture[str
         status, err = cli(capsys, *args)
         assert status == 2, (args, err)
         assert err.startswith("fsapio: error: ") and err.count("\n") == 1, (args, err)
+
+
+def test_a_folder_filled_meanwhile_is_not_replaced(tmp_path: Path) -> None:
+    out = tmp_path / "res"
+    with pytest.raises(ResultDirError, match=r"was filled by another process"):
+        with result_folder(out, {"seed": 0}) as folder:
+            (folder / "mine.txt").write_text("mine")
+            out.mkdir()
+            (out / "theirs.txt").write_text("theirs")  # a concurrent run finished first
+    assert [p.name for p in out.iterdir()] == ["theirs.txt"]
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["res"]

@@ -44,8 +44,9 @@ def seed_int(text: str) -> int:
 
 
 def output_folder(text: str) -> Path:
-    """argparse type: the name of a result folder (not empty, not the current directory)."""
-    if not text.strip() or Path(text) == Path("."):
+    """argparse type: the name of a result folder (not empty, not the current directory,
+    not a parent ``..`` or the root, which a replacing rename must never move)."""
+    if not text.strip() or Path(text).name in ("", ".", ".."):
         raise argparse.ArgumentTypeError(
             f"expected a folder name; got {text!r} (the current directory is never a result folder)"
         )
