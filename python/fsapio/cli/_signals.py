@@ -68,20 +68,18 @@ def raise_interrupt(signum: int, frame: FrameType | None) -> None:
     _handler(signum, frame)
 
 
-def _ignore_late(signum: int, frame: FrameType | None) -> None:
-    _received.append(signum)
-
-
 @contextlib.contextmanager
 def handled(final: bool = False) -> Iterator[None]:
     """SIGINT and SIGTERM raise :class:`Interrupted` inside the block (main thread
     only: elsewhere handlers cannot be set and the block runs unchanged).
 
-    ``final``: the process exits right after the block (the ``fsapio`` program). A
-    signal after the command's end is then ignored instead of meeting Python's
-    default handlers again, which would turn a finished command into a
-    ``KeyboardInterrupt`` or a death by signal with its exit status lost. Otherwise
-    (``main([...])`` called in a process that goes on) the handlers are restored."""
+    ``final``: the process exits right after the block (the ``fsapio`` program). Both
+    signals are then ignored (``SIG_IGN``) instead of meeting Python's handlers again:
+    a Python-level handler is reset to the default action while the interpreter
+    finalises, so a signal in that window (which lasts while pyarrow, Dask or thread
+    pools shut down) killed a finished command with its exit status lost (-2).
+    ``SIG_IGN`` is left in place by finalisation. Otherwise (``main([...])`` called in
+    a process that goes on) the previous handlers are restored."""
     _received.clear()
     if threading.current_thread() is not threading.main_thread():
         yield
@@ -97,4 +95,4 @@ def handled(final: bool = False) -> Iterator[None]:
         yield
     finally:
         for signum, handler in previous.items():
-            signal.signal(signum, _ignore_late if final else handler)
+            signal.signal(signum, signal.SIG_IGN if final else handler)
