@@ -6,6 +6,7 @@ import json
 import os
 from collections.abc import Iterable
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -18,17 +19,18 @@ from fsapio.orca import simulate_orca
 from fsapio.safety import SafetyModel
 from fsapio.scenario import Scenario
 
-#: The controllers :func:`simulate` knows ("orca" needs the optional pyrvo package).
 CONTROLLER_NAMES: tuple[str, ...] = (*_fsapio.CONTROLLER_NAMES, "orca")
+"""The controllers :func:`simulate` knows (``"orca"`` needs the optional pyrvo
+package: ``pip install fsapio[orca]``)."""
 
 _ARRAYS = ("times", "positions", "velocities", "scores", "zones", "indicators")
 _FORMAT = "fsapio.SimResult/1"
 
-#: The per-drone arrays a run can record (``simulate(..., record=...)``); ``times`` is
-#: always recorded.
 RECORDED_ARRAYS: tuple[str, ...] = tuple(_fsapio.RECORDED_ARRAYS)
-#: The default recording budget of :func:`simulate`: 2 GiB.
+"""The per-drone arrays a run can record (``simulate(..., record=...)``); ``times``
+(s) is always recorded."""
 DEFAULT_MAX_RECORDING_BYTES: int = int(_fsapio.DEFAULT_MAX_RECORDING_BYTES)
+"""The default recording budget of :func:`simulate`, in bytes (2 GiB)."""
 
 
 class SimResult:
@@ -46,7 +48,7 @@ class SimResult:
 
     def __init__(
         self,
-        arrays: dict[str, NDArray[np.generic]],
+        arrays: dict[str, NDArray[Any]],
         metrics: dict[str, float],
         safety_model: SafetyModel,
         scenario: Scenario,
@@ -96,6 +98,18 @@ class SimResult:
             f"SimResult(scenario={self.scenario.name!r}, controller={self.controller!r}, "
             f"seed={self.seed}, steps={t}, drones={n})"
         )
+
+
+def recorded(result: SimResult, name: str) -> NDArray[Any]:
+    """The per-drone array ``name`` (one of :data:`RECORDED_ARRAYS`) of ``result``; a
+    ``ValueError`` naming it if the run left it out of its recording."""
+    array = getattr(result, name)
+    if array is None:
+        raise ValueError(
+            f"the run did not record {name} (recorded: {', '.join(result.record) or 'nothing'}); "
+            f"simulate it with record including {name!r}"
+        )
+    return array
 
 
 def load(path: str | os.PathLike[str]) -> SimResult:
@@ -167,7 +181,7 @@ def evaluate(
     if not isinstance(scenario, Scenario):
         raise TypeError(f"scenario must be a fsapio.Scenario; got {type(scenario).__name__}")
     model = calibrated_frame(scenario) if safety_model is None else safety_model
-    arrays, metrics = _fsapio.evaluate(
+    arrays, metrics = _fsapio.evaluate(  # type: ignore[attr-defined]
         scenario._native,
         model._native,
         as_float_array(times, "times"),

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import os
 from collections.abc import Mapping, Sequence
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -16,17 +17,30 @@ from numpy.typing import ArrayLike, NDArray
 
 from fsapio import _fsapio
 from fsapio._arrays import as_float, as_float_array
+from fsapio._fsapio import ConfigError
 from fsapio._limits import MAX_SEED
 from fsapio.obstacles import Cylinder, cylinder_tuples
 
-#: Every parameter's dotted name.
 PARAMETER_NAMES: tuple[str, ...] = tuple(
     name for name, _ in _fsapio.Scenario.antipodal(2, 10.0, 0, 0.0).parameters()
 )
+"""Every scenario parameter's dotted name (``"apf.k_r"``, ``"sim.duration"``, …), as
+accepted by :meth:`Scenario.with_parameters`; units in ``docs/scenario-format.md``."""
 
 
-#: The built-in scenarios, by :meth:`Scenario.named` name.
 SCENARIO_NAMES: tuple[str, ...] = ("paper", "antipodal", "crossing", "forest", "corridor")
+"""The built-in scenarios, by :meth:`Scenario.named` name."""
+
+#: The :meth:`Scenario.named` options that turn a built-in scenario's random
+#: perturbation off: its nominal geometry, on which :func:`fsapio.compare` and the
+#: sweeps fit a frozen safety frame. The forest has none (its cylinders are the
+#: geometry).
+NOMINAL_OPTIONS: dict[str, dict[str, float]] = {
+    "paper": {"perturbation": 0.0},
+    "crossing": {"perturbation": 0.0},
+    "corridor": {"perturbation": 0.0},
+    "antipodal": {"noise": 0.0},
+}
 
 
 def _as_count(value: object, name: str) -> int:
@@ -156,7 +170,7 @@ class Scenario:
             if velocities is None:
                 velocities = np.concatenate([f.initial_velocities() for f in formations])
         else:
-            if positions is None:
+            if positions is None or goals is None:  # goals: given, checked above
                 raise ValueError("positions are required with goals")
             p = as_float_array(positions, "positions")
             g = as_float_array(goals, "goals")
@@ -257,24 +271,20 @@ class Scenario:
     @classmethod
     def load(cls, path: str | os.PathLike[str]) -> Scenario:
         """Reads a scenario file (TOML; :func:`fsapio.scenario_file.load_scenario`)."""
-        from fsapio.scenario_file import load_scenario
-
         return load_scenario(path)
 
     def to_toml(self) -> str:
         """The scenario as a scenario file (:func:`fsapio.scenario_file.dumps_scenario`)."""
-        from fsapio.scenario_file import dumps_scenario
-
         return dumps_scenario(self)
 
     def with_parameters(self, parameters: Mapping[str, Any]) -> Scenario:
         """A copy with the given parameters (dotted names) changed; validated."""
         return Scenario._wrap(self._native.with_parameters(_parameter_pairs(parameters)))
 
-    def parameters(self) -> dict[str, float | int | bool | None]:
+    def parameters(self) -> dict[str, Any]:
         """Every parameter by dotted name (``safety.max_neighbors``: an int or None;
         ``safety.per_snapshot``: a bool)."""
-        out: dict[str, float | int | bool | None] = dict(self._native.parameters())
+        out: dict[str, Any] = dict(self._native.parameters())
         cap = int(out["safety.max_neighbors"] or 0)
         out["safety.max_neighbors"] = cap if cap > 0 else None
         out["safety.per_snapshot"] = bool(out["safety.per_snapshot"])
@@ -366,3 +376,31 @@ class Scenario:
             f"Scenario({self.name!r}, n_drones={self.n_drones}, "
             f"obstacles={len(self._native.obstacles)})"
         )
+
+
+# ------------------------------------------------------------------ scenario files
+def loads_scenario(text: str, source: str = "<string>") -> Scenario:
+    """The scenario described by the TOML ``text``; ``source`` names it in errors."""
+    if not isinstance(text, str):
+        raise TypeError(f"text must be a str; got {type(text).__name__}")
+    return Scenario._wrap(_fsapio.scenario_from_toml(text, str(source)))
+
+
+def load_scenario(path: str | os.PathLike[str]) -> Scenario:
+    """Reads a scenario file. A file that cannot be read or decoded (UTF-8) is a
+    :class:`ConfigError` too."""
+    try:
+        text = Path(path).read_text(encoding="utf-8")
+    except UnicodeDecodeError as error:
+        raise ConfigError(str(path), None, f"not UTF-8 text ({error.reason})") from None
+    except OSError as error:
+        raise ConfigError(str(path), None, error.strerror or str(error)) from None
+    return loads_scenario(text, str(path))
+
+
+def dumps_scenario(scenario: Scenario) -> str:
+    """``scenario`` as a scenario file (TOML): every parameter with its unit as a
+    comment, every drone, group and cylinder."""
+    if not isinstance(scenario, Scenario):
+        raise TypeError(f"scenario must be a fsapio.Scenario; got {type(scenario).__name__}")
+    return _fsapio.scenario_to_toml(scenario._native)

@@ -1,9 +1,9 @@
 //! Evaluating a recorded trajectory reproduces what the simulator measured.
 
-use fsapio_core::controller::controller_by_name;
-use fsapio_core::evaluation::evaluate_trajectory;
+use fsapio_core::control::registry::controller_by_name;
 use fsapio_core::scenario::Scenario;
-use fsapio_core::simulator::Simulation;
+use fsapio_core::simulation::engine::Simulation;
+use fsapio_core::simulation::evaluation::evaluate_trajectory;
 use fsapio_core::Vector;
 
 fn snapshots(flat: &[f64], n: usize) -> Vec<Vec<Vector>> {
@@ -16,8 +16,9 @@ fn snapshots(flat: &[f64], n: usize) -> Vec<Vec<Vector>> {
 fn a_simulated_run_evaluates_to_its_own_metrics_and_scores() {
     let scenario = Scenario::paper(5, 1.0);
     let n = scenario.positions.len();
-    let controller = controller_by_name("fsa-apf", &scenario).unwrap();
-    let out = Simulation::new(&scenario, controller.as_ref(), None, 1).unwrap().run(1);
+    let controller = controller_by_name("fsa-apf", scenario.apf, &scenario.optimiser).unwrap();
+    let out =
+        Simulation::new(&scenario, controller.as_ref(), calibrate(&scenario).unwrap(), 1).unwrap().run(1);
     let rec = &out.recording;
     let (again, metrics) = evaluate_trajectory(
         &scenario,
@@ -35,7 +36,7 @@ fn a_simulated_run_evaluates_to_its_own_metrics_and_scores() {
 #[test]
 fn bad_trajectories_are_rejected() {
     let scenario = Scenario::paper(0, 0.0);
-    let model = fsapio_core::calibration::calibrate(&scenario).unwrap();
+    let model = fsapio_core::simulation::calibration::calibrate(&scenario).unwrap();
     let p = vec![scenario.positions.clone(); 2];
     let err = evaluate_trajectory(&scenario, &model, &[0.0, 0.0], &p, &p).unwrap_err().to_string();
     assert!(err.contains("times: must increase strictly"), "{err}");

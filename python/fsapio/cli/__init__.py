@@ -20,8 +20,7 @@ import os
 import sys
 from collections.abc import Sequence
 
-from fsapio._config_error import ConfigError
-from fsapio._fsapio import __version__
+from fsapio._fsapio import ConfigError, __version__
 from fsapio.cli import _signals
 
 #: The modules of :mod:`fsapio.cli` that add a command, in ``--help`` order.

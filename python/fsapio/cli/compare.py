@@ -5,7 +5,8 @@ The numbers are exactly those of :func:`fsapio.compare` (instance k built with s
 ``S + k``; every run scored in one frame fitted on a plain-APF run of the nominal
 geometry). The runs go to Rust in chunks, so the progress bar moves and Ctrl-C stops
 within a chunk. Writes ``table.md``, ``table.csv``, ``table.json`` and
-``comparison.png`` and ``manifest.json`` (scenario, controllers, runs, seed) into
+``comparison.png`` and ``manifest.json`` (scenario, controllers, runs, seed, interval,
+baseline) into
 ``--out`` (default ``out/<scenario>-compare-seed<S>``), whole or not at all.
 """
 
@@ -31,9 +32,10 @@ from fsapio.cli._common import (
     slug,
     write_text,
 )
-from fsapio.comparison import _NOMINAL, Comparison, compare
+from fsapio.comparison import Comparison, compare
 from fsapio.runs import CONTROLLER_NAMES, calibrated_frame
-from fsapio.scenario import SCENARIO_NAMES, Scenario
+from fsapio.scenario import NOMINAL_OPTIONS, SCENARIO_NAMES, Scenario
+from fsapio.statistics import INTERVAL_METHODS
 
 DEFAULT_CONTROLLERS: tuple[str, ...] = ("apf", "pso", "pio", "fsa-pio")
 
@@ -57,7 +59,8 @@ def register(subparsers: Any) -> None:
         "compare",
         help="compare controllers over Monte-Carlo runs (the paper's Table 3)",
         description="Fly every controller on the same Monte-Carlo instances and tabulate "
-        "the mean and 95%% confidence half-width of every metric (fsapio.compare).",
+        "the mean and 95%% confidence interval of every metric (fsapio.compare); with "
+        "--baseline, paired tests against one controller.",
         epilog="Files written: table.md, table.csv, table.json, comparison.png (or .svg).",
     )
     add_scenario_argument(parser)
@@ -75,6 +78,19 @@ def register(subparsers: Any) -> None:
         "--seed", type=seed_int, default=0, metavar="S", help="first seed (default 0)"
     )
     add_out_arguments(parser, "out/<scenario>-compare-seed<S>")
+    parser.add_argument(
+        "--interval",
+        choices=INTERVAL_METHODS,
+        default="bca",
+        help="confidence interval of the means: BCa bootstrap (default), percentile "
+        "bootstrap or Student t",
+    )
+    parser.add_argument(
+        "--baseline",
+        metavar="CONTROLLER",
+        help="pair every other controller with this one on the shared seeds: mean "
+        "difference with its CI and the Wilcoxon signed-rank p-value",
+    )
     add_format_argument(parser)
     parser.add_argument("--no-figures", action="store_true", help="tables only")
     parser.add_argument("--quiet", action="store_true", help="no progress bar, no table")
@@ -82,11 +98,17 @@ def register(subparsers: Any) -> None:
 
 
 def run_comparison(
-    spec: str, controllers: tuple[str, ...], runs: int, seed: int, quiet: bool
+    spec: str,
+    controllers: tuple[str, ...],
+    runs: int,
+    seed: int,
+    quiet: bool,
+    interval: str = "bca",
+    baseline: str | None = None,
 ) -> Comparison:
     """:func:`fsapio.compare` in chunks of runs, with a progress bar; same numbers."""
-    if spec in _NOMINAL:
-        nominal: Scenario = Scenario.named(spec, seed=seed, **_NOMINAL[spec])
+    if spec in NOMINAL_OPTIONS:
+        nominal: Scenario = Scenario.named(spec, seed=seed, **NOMINAL_OPTIONS[spec])
         target: Scenario | str = spec
     else:
         scenario, built_in = resolve_scenario(spec, seed)
@@ -104,11 +126,16 @@ def run_comparison(
                 per_run[controller] += part.per_run[controller]
                 bar.update(count)
     name = target if isinstance(target, str) else target.name
-    return Comparison(name, runs, seed, per_run)
+    return Comparison(name, runs, seed, per_run, interval=interval, baseline=baseline)
 
 
 def handle(args: argparse.Namespace) -> int:
     """Runs ``fsapio compare``."""
+    if args.baseline is not None and args.baseline not in args.controllers:
+        raise UsageError(
+            f"--baseline {args.baseline!r} must be one of "
+            f"--controllers {','.join(args.controllers)}"
+        )
     if args.seed + args.runs - 1 > MAX_SEED:
         raise UsageError(
             f"--seed {args.seed} with --runs {args.runs}: run k uses seed S + k, and the "
@@ -124,12 +151,22 @@ def handle(args: argparse.Namespace) -> int:
     else:
         out = args.out
     check_out(out, args.overwrite)  # before the runs, not after them
-    comparison = run_comparison(args.scenario, args.controllers, args.runs, args.seed, args.quiet)
+    comparison = run_comparison(
+        args.scenario,
+        args.controllers,
+        args.runs,
+        args.seed,
+        args.quiet,
+        interval=args.interval,
+        baseline=args.baseline,
+    )
     identity = {
         "scenario": comparison.scenario,
         "controllers": list(args.controllers),
         "runs": args.runs,
         "seed": args.seed,
+        "interval": args.interval,
+        "baseline": args.baseline,
     }
     with result_folder(out, identity, args.overwrite) as folder:
         written = [
@@ -144,7 +181,7 @@ def handle(args: argparse.Namespace) -> int:
     if not args.quiet:
         print(
             f"{comparison.scenario}: {args.runs} runs each, seeds {args.seed}–"
-            f"{args.seed + args.runs - 1}, mean ± 95% half-width\n"
+            f"{args.seed + args.runs - 1}, mean [{comparison.interval_label}]\n"
         )
         print(comparison.to_markdown())
         print(f"wrote {len(written)} files to {out}/: {', '.join(p.name for p in written)}")

@@ -1,34 +1,70 @@
-"""Validation of sweep files (:meth:`fsapio.SweepSpec.from_dict`): every problem is a
-:class:`fsapio.ConfigError` naming the file and the key."""
+"""Reading and validation of sweep files (:func:`fsapio.load_sweep`,
+:meth:`fsapio.SweepSpec.from_dict`): every problem is a :class:`fsapio.ConfigError`
+naming the file and the key. :func:`validate_sweep` returns the checked fields of a
+:class:`~fsapio.SweepSpec`, which builds itself from them."""
 
 from __future__ import annotations
 
 import itertools
 import json
 import math
+import os
+import sys
 from collections.abc import Mapping
 from pathlib import Path
-from typing import Any
+from typing import Any, TypeGuard
 
-from fsapio._config_error import ConfigError
+from fsapio._fsapio import ConfigError
 from fsapio._limits import MAX_SEED, MAX_SWEEP_RUNS
 from fsapio.runs import CONTROLLER_NAMES
-from fsapio.scenario import PARAMETER_NAMES, SCENARIO_NAMES, Scenario
-from fsapio.sweeps.spec import SCENARIO_OPTIONS, SweepSpec, build_scenario, metric_names
+from fsapio.scenario import PARAMETER_NAMES, SCENARIO_NAMES, Scenario, load_scenario
+from fsapio.sweeps.options import COUNT_LIMITS, SCENARIO_OPTIONS, build_scenario, metric_names
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover - Python 3.10
+    import tomli as tomllib
 
 _KEYS = ("scenario", "controllers", "seeds", "metrics", "plot", "frame", "description")
 _TABLES = ("fixed", "grid", "points")
 _FRAMES = ("point", "run")
 _DEFAULT_PLOT = ("conflicts", "min_separation", "arrival_time", "safety_score")
-#: The largest counts a sweep builds scenarios with: a run with n drones costs
-#: O(n²) neighbour work per step (and its calibration flight as much), so 100 000
-#: drones is already days of one run; beyond it the native core would try to allocate
-#: the scenario and could abort the process instead of raising.
-_COUNT_LIMITS: dict[str, int] = {"swarm.n": 100_000, "world.n_obstacles": 1_000_000}
-
 #: Grids of at least this many points show a progress bar while they are checked
 #: (about 60 µs a point: 10 000 points take half a second).
 _PROGRESS_POINTS = 10_000
+
+
+def read_sweep_file(path: str | os.PathLike[str]) -> tuple[dict[str, Any], str, Path]:
+    """A sweep file's parsed TOML, its label for errors and the directory relative
+    scenario paths are resolved against."""
+    path = Path(path)
+    label = str(path)
+    try:
+        with open(path, "rb") as handle:
+            raw = handle.read()
+        # A UTF-8 byte-order mark (spreadsheet programs, Windows editors) is accepted,
+        # as in scenario files.
+        data = tomllib.loads(raw.decode("utf-8").removeprefix("\ufeff"))
+    except FileNotFoundError:
+        raise ConfigError(label, None, "no such file") from None
+    except tomllib.TOMLDecodeError as err:
+        raise ConfigError(label, None, f"invalid TOML: {err}") from None
+    except UnicodeDecodeError as err:
+        raise ConfigError(label, None, f"not UTF-8 text: {err}") from None
+    except OSError as err:  # a folder, no permission
+        raise ConfigError(label, None, err.strerror or str(err)) from None
+    return data, label, path.resolve().parent
+
+
+def validate_sweep(
+    data: Mapping[str, Any], file: str, base_dir: Path, quiet: bool = True
+) -> dict[str, Any]:
+    """The checked fields of the sweep described by ``data`` (the keyword arguments of
+    :class:`~fsapio.SweepSpec`); relative scenario paths resolved against ``base_dir``.
+    At most :data:`~fsapio._limits.MAX_SWEEP_RUNS` runs, checked before the grid is
+    expanded; ``quiet=False`` shows a progress bar while a large grid's points are
+    checked."""
+    return Validator(file, base_dir, quiet).fields(data)
 
 
 def _flatten(table: Mapping[str, Any], prefix: str = "") -> dict[str, Any]:
@@ -43,7 +79,7 @@ def _flatten(table: Mapping[str, Any], prefix: str = "") -> dict[str, Any]:
     return flat
 
 
-def _is_number(value: object) -> bool:
+def _is_number(value: object) -> TypeGuard[int | float]:
     return isinstance(value, (int, float)) and not isinstance(value, bool)
 
 
@@ -61,7 +97,7 @@ class Validator:
     def error(self, key: str | None, problem: str) -> ConfigError:
         return ConfigError(self.file, key, problem)
 
-    def spec(self, data: Mapping[str, Any]) -> SweepSpec:
+    def fields(self, data: Mapping[str, Any]) -> dict[str, Any]:
         if not isinstance(data, Mapping):
             raise self.error(None, "expected a table of keys")
         for key in data:
@@ -91,22 +127,22 @@ class Validator:
         description = data.get("description", "")
         if not isinstance(description, str):
             raise self.error("description", "expected a string")
-        spec = SweepSpec(
-            scenario=scenario,
-            controllers=controllers,
-            seeds=seeds,
-            fixed=fixed,
-            swept=swept,
-            points=points,
-            metrics=metrics,
-            plot=plot,
-            frame=frame,
-            description=description,
-            file=self.file,
-            scenario_data=scenario_data,
-        )
-        self.check_points(spec, "points" in data)
-        return spec
+        ref = ("builtin", scenario) if scenario_data is None else ("data", scenario_data)
+        self.check_points(ref, fixed, points, seeds[0], "points" in data)
+        return {
+            "scenario": scenario,
+            "controllers": controllers,
+            "seeds": seeds,
+            "fixed": fixed,
+            "swept": swept,
+            "points": points,
+            "metrics": metrics,
+            "plot": plot,
+            "frame": frame,
+            "description": description,
+            "file": self.file,
+            "scenario_data": scenario_data,
+        }
 
     # -------------------------------------------------------------------- scenario
     def scenario(self, value: object) -> tuple[str, dict[str, Any] | None]:
@@ -129,12 +165,6 @@ class Validator:
         resolved = path if path.is_absolute() else self.base_dir / path
         if not resolved.is_file():
             raise self.error("scenario", f"no such scenario file: {resolved}")
-        try:
-            from fsapio.scenario_file import load_scenario  # written separately (issue 6)
-        except ImportError:
-            raise self.error(
-                "scenario", "scenario files need fsapio.scenario_file, missing from this build"
-            ) from None
         return value, load_scenario(resolved).to_dict()
 
     # ------------------------------------------------------------------ simple keys
@@ -257,7 +287,7 @@ class Validator:
             if not low_ok:
                 relation = ">" if option.strict else ">="
                 raise self.error(key, f"must be {relation} {option.minimum:g}; got {normal!r}")
-            limit = _COUNT_LIMITS.get(name)
+            limit = COUNT_LIMITS.get(name)
             if limit is not None and normal > limit:
                 raise self.error(
                     key,
@@ -277,8 +307,10 @@ class Validator:
         if self._base is None:
             if self.scenario_data is not None:
                 self._base = Scenario.from_dict(self.scenario_data)
-            else:
+            elif self.name is not None:
                 self._base = Scenario.named(self.name)
+            else:  # pragma: no cover - fields() sets one of the two
+                raise AssertionError("a sweep has a built-in name or a scenario file")
         return self._base
 
     def fixed(self, table: object) -> dict[str, Any]:
@@ -381,16 +413,25 @@ class Validator:
             points.append(point)
         return names, tuple(points)
 
-    def check_points(self, spec: SweepSpec, listed: bool) -> None:
-        """Builds every point's scenario once: catches combinations that are invalid
-        together (``safety.theta1`` above ``safety.theta2``, ...)."""
-        from fsapio._progress import progress
+    def check_points(
+        self,
+        ref: tuple[str, Any],
+        fixed: Mapping[str, Any],
+        points: tuple[dict[str, Any], ...],
+        seed: int,
+        listed: bool,
+    ) -> None:
+        """Builds every point's scenario once (``ref`` as :meth:`SweepSpec.scenario_ref`):
+        catches combinations that are invalid together (``safety.theta1`` above
+        ``safety.theta2``, ...). A grid of :data:`_PROGRESS_POINTS` points or more
+        shows a progress bar unless the validator is quiet."""
+        from fsapio._progress import progress  # tqdm: imported only when a sweep is read
 
-        quiet = self.quiet or len(spec.points) < _PROGRESS_POINTS
-        with progress(len(spec.points), "checking the sweep's points", quiet) as bar:
-            for p, point in enumerate(spec.points):
+        quiet = self.quiet or len(points) < _PROGRESS_POINTS
+        with progress(len(points), "checking the sweep's points", quiet) as bar:
+            for p, point in enumerate(points):
                 try:
-                    build_scenario(spec.scenario_ref(), {**spec.fixed, **point}, spec.seeds[0])
+                    build_scenario(ref, {**fixed, **point}, seed)
                 except (ValueError, TypeError, MemoryError) as err:
                     if listed:
                         raise self.error(f"points[{p}]", str(err)) from None

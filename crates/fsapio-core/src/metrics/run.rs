@@ -1,0 +1,435 @@
+//! Per-run metrics (SPEC.md §6), accumulated step by step.
+//!
+//! | metric | definition |
+//! |--------|-----------|
+//! | `collisions` | entries (rising edges) of a pair into collision: drone–drone separation < 2 r_body, or drone–obstacle clearance < r_body |
+//! | `conflicts` | entries of a pair into conflict: separation < `conflict_distance`, or clearance < `obstacle_conflict_distance` |
+//! | `drone_conflicts`, `obstacle_conflicts` | the two parts of `conflicts` |
+//! | `min_separation` | smallest drone–drone distance over the run, m (pairs beyond R are not seen: R if none ever came within R) |
+//! | `min_obstacle_clearance` | smallest drone–obstacle clearance, m (R if none came within R, or no obstacles) |
+//! | `arrival_time` | first time every drone is within `arrival_tolerance` of its final target, s (the run's duration if never; see `arrived_fraction`) |
+//! | `arrived_fraction` | fraction of drones within `arrival_tolerance` of their final targets at the end |
+//! | `path_length` | mean over drones of the flown distance, m |
+//! | `formation_error` | mean over steps and drones of the distance to the slot, m |
+//! | `approach_rate` … `clustering`, `safety_score` | time averages (over steps and drones) of the Table 3 columns |
+//! | `zone_safe`, `zone_alert`, `zone_high_risk` | fraction of drone-steps in each zone |
+//! | `order`, `safety`, `union`, `algebraic_connectivity` | SwarmLab's swarm metrics ([`crate::metrics::swarm`]), time averages over sampled steps |
+//! | `stalled` | drones stalled at the end of the run: slower than 0.5 m/s while more than 4 × `arrival_tolerance` from their target for the last 5 s or more (stuck in an APF local minimum — reported, not hidden; a drone that stalls and escapes is not counted) |
+//!
+//! The first step observed is the initial state. The swarm metrics are sampled every
+//! `swarm_metrics_every` steps; `algebraic_connectivity` (dense O(N³)) only for
+//! N ≤ 500, and is absent from the result for larger swarms.
+
+use crate::math::Vector;
+use crate::metrics::swarm as swarm_metrics;
+use crate::safety::indicators::Indicators;
+use crate::safety::zones::Zone;
+use crate::world::neighbors::NeighborLists;
+use crate::world::obstacles::ObstacleField;
+use rayon::prelude::*;
+use std::collections::BTreeMap;
+use std::ops::Range;
+
+use crate::parallel::PARALLEL_MIN;
+
+/// Thresholds of the metrics, m (defaults documented in [`Default`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MetricThresholds {
+    /// Drone body radius r_body (default 1 m): collisions at 2 r_body (drone–drone) and r_body (obstacle).
+    pub body_radius: f64,
+    /// Drone–drone conflict distance (default 15 m).
+    pub conflict_distance: f64,
+    /// Drone–obstacle conflict clearance (default 10 m).
+    pub obstacle_conflict_distance: f64,
+    /// Arrival tolerance (default 10 m).
+    pub arrival_tolerance: f64,
+}
+
+impl Default for MetricThresholds {
+    fn default() -> Self {
+        Self {
+            body_radius: 1.0,
+            conflict_distance: 15.0,
+            obstacle_conflict_distance: 10.0,
+            arrival_tolerance: 10.0,
+        }
+    }
+}
+
+/// Sample the swarm metrics every this many steps.
+const SWARM_METRICS_EVERY: usize = 10;
+/// Largest N for which the algebraic connectivity is computed.
+const CONNECTIVITY_MAX_N: usize = 500;
+/// Stall detection: speed below this (m/s) ...
+const STALL_SPEED: f64 = 0.5;
+/// ... for this long (s).
+const STALL_TIME: f64 = 5.0;
+
+/// One step as the metrics see it.
+#[derive(Debug, Clone, Copy)]
+pub struct StepObservation<'a> {
+    /// Time, s.
+    pub time: f64,
+    /// Positions, m.
+    pub positions: &'a [Vector],
+    /// Velocities, m/s.
+    pub velocities: &'a [Vector],
+    /// Current targets, m.
+    pub targets: &'a [Vector],
+    /// Neighbours within R.
+    pub neighbors: &'a NeighborLists,
+    /// Obstacles.
+    pub obstacles: &'a ObstacleField,
+    /// Indicators of the step.
+    pub indicators: &'a Indicators,
+    /// Scores of the step.
+    pub scores: &'a [f64],
+    /// Zones of the step.
+    pub zones: &'a [Zone],
+}
+
+/// Accumulates the metrics of one run.
+#[derive(Debug, Clone)]
+pub struct MetricsAccumulator {
+    thresholds: MetricThresholds,
+    perception_radius: f64,
+    final_targets: Vec<Vector>,
+    steps: usize,
+    previous_positions: Vec<Vector>,
+    path_length: Vec<f64>,
+    collision_pairs: Vec<(usize, usize)>,
+    conflict_pairs: Vec<(usize, usize)>,
+    collisions: usize,
+    drone_conflicts: usize,
+    obstacle_conflicts: usize,
+    min_separation: f64,
+    min_clearance: f64,
+    arrival_time: Option<f64>,
+    last_time: f64,
+    sums: BTreeMap<&'static str, f64>,
+    swarm_samples: usize,
+    stall_started: Vec<Option<f64>>,
+    /// Working memory, reused every step: the distances to the targets (summed in
+    /// index order), the pair scans of the drone chunks, and the step's pair set.
+    distances: Vec<f64>,
+    scan_parts: Vec<PairScan>,
+    current_pairs: Vec<(usize, usize)>,
+    /// The same for the sampled swarm metrics: the collision-distance lists and the
+    /// union-find arrays.
+    safety_lists: NeighborLists,
+    union_parent: Vec<usize>,
+    union_size: Vec<usize>,
+}
+
+/// Pair key: drone–drone (i, j) with i < j; drone–obstacle (i, N + k).
+fn pair(i: usize, j: usize) -> (usize, usize) {
+    (i.min(j), i.max(j))
+}
+
+/// The number of pairs of `current` that were not in `previous` (a rising edge each):
+/// `(drone–drone pairs, all pairs)` (a drone–drone pair's second member is below `n`).
+/// `current` is sorted, deduplicated and swapped into `previous`; both buffers are
+/// reused (the caller refills `current`).
+fn entered(
+    previous: &mut Vec<(usize, usize)>,
+    current: &mut Vec<(usize, usize)>,
+    n: usize,
+) -> (usize, usize) {
+    // A set: any sort gives the same sorted, deduplicated vector.
+    if current.len() >= PARALLEL_MIN {
+        current.par_sort_unstable();
+    } else {
+        current.sort_unstable();
+    }
+    current.dedup();
+    let rising = |p: &(usize, usize)| {
+        if previous.binary_search(p).is_err() {
+            (usize::from(p.1 < n), 1)
+        } else {
+            (0, 0)
+        }
+    };
+    let add = |a: (usize, usize), b: (usize, usize)| (a.0 + b.0, a.1 + b.1);
+    let counts = if current.len() >= PARALLEL_MIN {
+        current.par_iter().map(rising).reduce(|| (0, 0), add)
+    } else {
+        current.iter().map(rising).fold((0, 0), add)
+    };
+    std::mem::swap(previous, current);
+    counts
+}
+
+/// A step's drone–drone and drone–obstacle pairs below the collision and conflict
+/// distances (unsorted, possibly repeated) and the step's smallest separation and
+/// clearance, over some drones.
+#[derive(Debug, Clone, Default)]
+struct PairScan {
+    min_separation: f64,
+    min_clearance: f64,
+    collisions: Vec<(usize, usize)>,
+    conflicts: Vec<(usize, usize)>,
+}
+
+impl PairScan {
+    /// Scans the drones in `slots` of the neighbour lists (their storage order, which
+    /// keeps the lists' reads in cache; the results do not depend on the order),
+    /// replacing what the scan held (its buffers are reused).
+    fn scan(&mut self, step: &StepObservation<'_>, slots: Range<usize>, t: &MetricThresholds, radius: f64) {
+        let n = step.positions.len();
+        self.min_separation = f64::INFINITY;
+        self.min_clearance = f64::INFINITY;
+        self.collisions.clear();
+        self.conflicts.clear();
+        let range = radius.max(t.obstacle_conflict_distance);
+        let order = step.neighbors.locality_order();
+        for s in slots {
+            let i = order[s];
+            for nb in step.neighbors.stored(s).0 {
+                let d = nb.distance_squared.sqrt();
+                self.min_separation = self.min_separation.min(d);
+                if d < 2.0 * t.body_radius {
+                    self.collisions.push(pair(i, nb.index));
+                }
+                if d < t.conflict_distance {
+                    self.conflicts.push(pair(i, nb.index));
+                }
+            }
+            step.obstacles.for_each_within(&step.positions[i], range, |k, proximity| {
+                self.min_clearance = self.min_clearance.min(proximity.clearance);
+                if proximity.clearance < t.body_radius {
+                    self.collisions.push((i, n + k));
+                }
+                if proximity.clearance < t.obstacle_conflict_distance {
+                    self.conflicts.push((i, n + k));
+                }
+            });
+        }
+    }
+}
+
+impl MetricsAccumulator {
+    /// A fresh accumulator for `final_targets.len()` drones.
+    pub fn new(thresholds: MetricThresholds, perception_radius: f64, final_targets: Vec<Vector>) -> Self {
+        let n = final_targets.len();
+        Self {
+            thresholds,
+            perception_radius,
+            final_targets,
+            steps: 0,
+            previous_positions: Vec::new(),
+            path_length: vec![0.0; n],
+            collision_pairs: Vec::new(),
+            conflict_pairs: Vec::new(),
+            collisions: 0,
+            drone_conflicts: 0,
+            obstacle_conflicts: 0,
+            min_separation: perception_radius,
+            min_clearance: perception_radius,
+            arrival_time: None,
+            last_time: 0.0,
+            sums: BTreeMap::new(),
+            swarm_samples: 0,
+            stall_started: vec![None; n],
+            distances: Vec::new(),
+            scan_parts: Vec::new(),
+            current_pairs: Vec::new(),
+            safety_lists: NeighborLists::default(),
+            union_parent: Vec::new(),
+            union_size: Vec::new(),
+        }
+    }
+
+    fn add(&mut self, key: &'static str, value: f64) {
+        *self.sums.entry(key).or_insert(0.0) += value;
+    }
+
+    /// Takes one step into account.
+    ///
+    /// Big swarms (N ≥ [`PARALLEL_MIN`]) scan the pairs and the per-drone terms in
+    /// parallel; every result is the same as the serial pass: the pair sets are
+    /// sorted and deduplicated, minima do not depend on the order, and every sum runs
+    /// serially in index order over the same terms.
+    pub fn observe(&mut self, step: &StepObservation<'_>) {
+        let n = step.positions.len();
+        let t = self.thresholds;
+        let radius = self.perception_radius;
+        let parts = &mut self.scan_parts;
+        if n >= PARALLEL_MIN {
+            let chunk = n.div_ceil(4 * rayon::current_num_threads()).max(1);
+            parts.resize_with(n.div_ceil(chunk), PairScan::default);
+            parts
+                .par_iter_mut()
+                .enumerate()
+                .for_each(|(c, part)| part.scan(step, c * chunk..((c + 1) * chunk).min(n), &t, radius));
+        } else {
+            parts.resize_with(1, PairScan::default);
+            parts[0].scan(step, 0..n, &t, radius);
+        }
+        for part in parts.iter() {
+            self.min_separation = self.min_separation.min(part.min_separation);
+            self.min_clearance = self.min_clearance.min(part.min_clearance);
+        }
+        let current = &mut self.current_pairs;
+        current.clear();
+        parts.iter().for_each(|part| current.extend_from_slice(&part.collisions));
+        self.collisions += entered(&mut self.collision_pairs, current, n).1;
+        current.clear();
+        parts.iter().for_each(|part| current.extend_from_slice(&part.conflicts));
+        let (drone_pairs, all_pairs) = entered(&mut self.conflict_pairs, current, n);
+        self.drone_conflicts += drone_pairs;
+        self.obstacle_conflicts += all_pairs - drone_pairs;
+
+        let parallel = n >= PARALLEL_MIN;
+        if !self.previous_positions.is_empty() {
+            let add = |(length, (p, q)): (&mut f64, (&Vector, &Vector))| *length += (p - q).norm();
+            if parallel {
+                self.path_length
+                    .par_iter_mut()
+                    .zip(step.positions.par_iter().zip(&self.previous_positions))
+                    .for_each(add);
+            } else {
+                self.path_length
+                    .iter_mut()
+                    .zip(step.positions.iter().zip(&self.previous_positions))
+                    .for_each(add);
+            }
+        }
+        self.previous_positions.clear();
+        self.previous_positions.extend_from_slice(step.positions);
+
+        self.last_time = step.time;
+        let stall = |(i, started): (usize, &mut Option<f64>)| {
+            let far = (step.positions[i] - step.targets[i]).norm() > 4.0 * t.arrival_tolerance;
+            if step.velocities[i].norm() < STALL_SPEED && far {
+                started.get_or_insert(step.time);
+            } else {
+                *started = None;
+            }
+        };
+        if parallel {
+            self.stall_started.par_iter_mut().enumerate().for_each(stall);
+        } else {
+            self.stall_started.iter_mut().enumerate().for_each(stall);
+        }
+        if self.arrival_time.is_none() && self.all_arrived(step.positions) {
+            self.arrival_time = Some(step.time);
+        }
+
+        let per_drone = 1.0 / n.max(1) as f64;
+        let formation_error: f64 = if parallel {
+            let distances = &mut self.distances;
+            step.positions
+                .par_iter()
+                .zip(step.targets)
+                .map(|(p, g)| (p - g).norm())
+                .collect_into_vec(distances);
+            distances.iter().sum::<f64>() * per_drone
+        } else {
+            step.positions.iter().zip(step.targets).map(|(p, g)| (p - g).norm()).sum::<f64>() * per_drone
+        };
+        self.add("formation_error", formation_error);
+        let ind = step.indicators;
+        for (name, column) in [
+            ("approach_rate", &ind.approach_rate),
+            ("potential_energy", &ind.potential_energy),
+            ("max_repulsive_force", &ind.max_repulsive_force),
+            ("weighted_degree", &ind.weighted_degree),
+            ("strength", &ind.strength),
+            ("clustering", &ind.clustering),
+        ] {
+            self.add(name, column.iter().sum::<f64>() * per_drone);
+        }
+        self.add("safety_score", step.scores.iter().sum::<f64>() * per_drone);
+        for (name, zone) in
+            [("zone_safe", Zone::Safe), ("zone_alert", Zone::Alert), ("zone_high_risk", Zone::HighRisk)]
+        {
+            self.add(name, step.zones.iter().filter(|z| **z == zone).count() as f64 * per_drone);
+        }
+        if self.steps % SWARM_METRICS_EVERY == 0 {
+            self.swarm_samples += 1;
+            self.add("order", swarm_metrics::order(step.velocities));
+            let safety =
+                swarm_metrics::safety_in(step.positions, 2.0 * t.body_radius, &mut self.safety_lists);
+            self.add("safety", safety);
+            let union = swarm_metrics::union_in(step.neighbors, &mut self.union_parent, &mut self.union_size);
+            self.add("union", union);
+            if n <= CONNECTIVITY_MAX_N {
+                self.add("algebraic_connectivity", swarm_metrics::algebraic_connectivity(step.neighbors));
+            }
+        }
+        self.steps += 1;
+    }
+
+    fn all_arrived(&self, positions: &[Vector]) -> bool {
+        positions
+            .iter()
+            .zip(&self.final_targets)
+            .all(|(p, g)| (p - g).norm() <= self.thresholds.arrival_tolerance)
+    }
+
+    /// The metrics, by name (see the module docs). Every value is finite.
+    pub fn finish(&self) -> BTreeMap<String, f64> {
+        let n = self.final_targets.len();
+        let mut out = BTreeMap::new();
+        let steps = self.steps.max(1) as f64;
+        let swarm = self.swarm_samples.max(1) as f64;
+        for (name, sum) in &self.sums {
+            let per = if ["order", "safety", "union", "algebraic_connectivity"].contains(name) {
+                swarm
+            } else {
+                steps
+            };
+            out.insert(name.to_string(), sum / per);
+        }
+        let arrived = if self.previous_positions.is_empty() {
+            0
+        } else {
+            self.previous_positions
+                .iter()
+                .zip(&self.final_targets)
+                .filter(|(p, g)| (*p - *g).norm() <= self.thresholds.arrival_tolerance)
+                .count()
+        };
+        let count = |x: usize| x as f64;
+        out.insert("collisions".into(), count(self.collisions));
+        out.insert("conflicts".into(), count(self.drone_conflicts + self.obstacle_conflicts));
+        out.insert("drone_conflicts".into(), count(self.drone_conflicts));
+        out.insert("obstacle_conflicts".into(), count(self.obstacle_conflicts));
+        out.insert("min_separation".into(), self.min_separation);
+        out.insert("min_obstacle_clearance".into(), self.min_clearance);
+        out.insert("arrival_time".into(), self.arrival_time.unwrap_or(self.last_time));
+        out.insert("arrived_fraction".into(), count(arrived) / count(n.max(1)));
+        out.insert("path_length".into(), self.path_length.iter().sum::<f64>() / count(n.max(1)));
+        let stalled = self
+            .stall_started
+            .iter()
+            .flatten()
+            .filter(|since| self.last_time - **since >= STALL_TIME)
+            .count();
+        out.insert("stalled".into(), count(stalled));
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::entered;
+
+    #[test]
+    fn a_conflict_entered_twice_counts_twice() {
+        let mut previous = Vec::new();
+        // Pairs with a second member ≥ n = 10 are drone–obstacle pairs.
+        let steps =
+            [vec![(0, 1)], vec![(0, 1)], vec![], vec![(0, 1), (0, 1), (4, 12)], vec![(2, 3), (4, 12)]];
+        let counts: Vec<(usize, usize)> = steps
+            .into_iter()
+            .map(|mut now| {
+                let counts = entered(&mut previous, &mut now, 10);
+                // `now` holds the old set: the caller's buffer, refilled next step.
+                counts
+            })
+            .collect();
+        assert_eq!(counts, vec![(1, 1), (0, 0), (0, 0), (1, 2), (1, 1)]);
+        assert_eq!(previous, vec![(2, 3), (4, 12)]);
+    }
+}

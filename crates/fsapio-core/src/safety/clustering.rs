@@ -1,0 +1,170 @@
+//! Barrat's weighted clustering coefficient with weights `w_ij = 1/d_ij`.
+//!
+//! ```text
+//! c_i = 1 / (s_i (k_i − 1)) · Σ_{j ≠ h ∈ N_i, h ∈ N_j} (w_ij + w_ih) / 2
+//! ```
+//! over ordered pairs (j, h), with `s_i = Σ_{j∈N_i} w_ij` and `k_i = |N_i|`; 0 when
+//! k_i < 2. This is Barrat et al. (PNAS 2004) and python-igraph's
+//! `transitivity_local_undirected(weights=w, mode="zero")`.
+//!
+//! Departure from the paper: it writes the normaliser as a "clustering factor" and
+//! the numerator as `w_ij + w_jk`; SPEC.md §1 fixes both to Barrat's definition.
+//!
+//! With a neighbour cap the relation may be asymmetric; "h ∈ N_j" then means h is in
+//! j's capped list.
+//!
+//! # Algorithm
+//! The members of N_i are marked in a per-thread array indexed by drone slot or index
+//! (the mark is h's position in i's list, so it also finds w_ih, computed once per
+//! member); then every h of every neighbour j's list is looked up in O(1): O(Σ_j k_j)
+//! per drone, with no data-dependent branch. The terms are added in the order of increasing h within
+//! each j — the order of a merge of the two sorted lists — so the sum is the same to the
+//! last bit as the textbook merge, [`barrat_clustering_merge`], kept as the reference
+//! (profile of a 100 000-drone crossing: the merge's unpredictable branches made the
+//! clustering a third of the step).
+
+use crate::world::neighbors::{Neighbor, NeighborLists};
+use std::cell::RefCell;
+
+/// Per-thread scratch: `marks[h]` = 1 + h's position in the current drone's list (0
+/// for a drone not in it; all zero between calls), `weights[1 + a]` = w of member a
+/// (`weights[0] = 0`). It grows to the largest drone index seen and is then reused, so
+/// a simulation allocates nothing here after its first step.
+#[derive(Default)]
+struct Scratch {
+    marks: Vec<u32>,
+    weights: Vec<f64>,
+}
+
+thread_local! {
+    static SCRATCH: RefCell<Scratch> = RefCell::new(Scratch::default());
+}
+
+/// The clustering coefficient of drone `i`. `weight(d²)` maps a squared distance to
+/// the edge weight (1/d with the distance floor); `strength` is s_i. The members are
+/// marked by slot (see [`NeighborLists`]'s layout), so the marks read while walking
+/// the neighbours' lists are as close together in memory as the lists themselves.
+pub fn barrat_clustering(lists: &NeighborLists, i: usize, strength: f64, weight: impl Fn(f64) -> f64) -> f64 {
+    barrat_clustering_in_slot(lists, lists.slot(i), strength, weight)
+}
+
+/// [`barrat_clustering`] of the drone stored in slot `s` of `lists`.
+pub fn barrat_clustering_in_slot(
+    lists: &NeighborLists,
+    s: usize,
+    strength: f64,
+    weight: impl Fn(f64) -> f64,
+) -> f64 {
+    let (own, own_slots) = lists.stored(s);
+    marked(
+        own,
+        |a| own_slots[a] as usize,
+        |a| {
+            let (theirs, their_slots) = lists.stored(own_slots[a] as usize);
+            theirs.iter().zip(their_slots).map(|(nb, &s)| (nb.index, s as usize))
+        },
+        strength,
+        weight,
+    )
+}
+
+/// [`barrat_clustering`] from drone i's own list and a way to get any neighbour j's
+/// list (both sorted by index). Only the members of j's list that are also in i's are
+/// read, so j's list may leave i out. The members are marked by index.
+pub fn barrat_clustering_of<'l>(
+    own: &[Neighbor],
+    list_of: impl Fn(usize) -> &'l [Neighbor],
+    strength: f64,
+    weight: impl Fn(f64) -> f64,
+) -> f64 {
+    marked(
+        own,
+        |a| own[a].index,
+        |a| list_of(own[a].index).iter().map(|nb| (nb.index, nb.index)),
+        strength,
+        weight,
+    )
+}
+
+/// The marked-array algorithm of the module docs. `key(a)` is the mark key (index or
+/// slot) of member a of `own`; `members_of(a)` yields `(index, key)` of every drone in
+/// the list of member a, in index order.
+fn marked<I: Iterator<Item = (usize, usize)>>(
+    own: &[Neighbor],
+    key: impl Fn(usize) -> usize,
+    members_of: impl Fn(usize) -> I,
+    strength: f64,
+    weight: impl Fn(f64) -> f64,
+) -> f64 {
+    let k = own.len();
+    if k < 2 || strength <= 0.0 {
+        return 0.0;
+    }
+    SCRATCH.with(|scratch| {
+        let Scratch { marks, weights } = &mut *scratch.borrow_mut();
+        let largest = (0..k).map(&key).max().unwrap_or(0);
+        if marks.len() <= largest {
+            marks.resize(largest + 1, 0);
+        }
+        weights.clear();
+        weights.push(0.0);
+        for (a, nb) in own.iter().enumerate() {
+            marks[key(a)] = u32::try_from(a + 1).expect("a neighbour list shorter than 2^32");
+            weights.push(weight(nb.distance_squared));
+        }
+        let (marks_read, weights): (&[u32], &[f64]) = (marks, weights);
+        let mut numerator = 0.0;
+        for (a, nb_j) in own.iter().enumerate() {
+            let w_ij = weights[a + 1];
+            for (h, h_key) in members_of(a) {
+                let mark = marks_read.get(h_key).copied().unwrap_or(0) as usize;
+                // A non-member adds 0.5 (w_ij + 0) × 0 = +0.0, which leaves the
+                // (non-negative) sum unchanged to the bit: a multiply instead of a branch
+                // that would mispredict (about half the members of j's list are not in
+                // i's; a plain `if` or select was compiled to such a branch).
+                let member = f64::from(u8::from((mark != 0) & (h != nb_j.index)));
+                numerator += 0.5 * (w_ij + weights[mark]) * member;
+            }
+        }
+        for a in 0..k {
+            marks[key(a)] = 0;
+        }
+        numerator / (strength * (k as f64 - 1.0))
+    })
+}
+
+/// The same coefficient by merging the two sorted lists for every j: the textbook
+/// algorithm, kept as the reference both marked variants are tested against
+/// (`tests/clustering.rs`, bit for bit).
+pub fn barrat_clustering_merge<'l>(
+    own: &[Neighbor],
+    list_of: impl Fn(usize) -> &'l [Neighbor],
+    strength: f64,
+    weight: impl Fn(f64) -> f64,
+) -> f64 {
+    let k = own.len();
+    if k < 2 || strength <= 0.0 {
+        return 0.0;
+    }
+    let mut numerator = 0.0;
+    for nb_j in own {
+        let w_ij = weight(nb_j.distance_squared);
+        let theirs = list_of(nb_j.index);
+        let (mut a, mut b) = (0, 0);
+        while a < own.len() && b < theirs.len() {
+            let (h_own, h_theirs) = (own[a].index, theirs[b].index);
+            if h_own < h_theirs {
+                a += 1;
+            } else if h_theirs < h_own {
+                b += 1;
+            } else {
+                if h_own != nb_j.index {
+                    numerator += 0.5 * (w_ij + weight(own[a].distance_squared));
+                }
+                a += 1;
+                b += 1;
+            }
+        }
+    }
+    numerator / (strength * (k as f64 - 1.0))
+}
