@@ -100,8 +100,10 @@ pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
 }
 
 /// `ConfigError.__init__(self, file, key, problem)`: the attributes, and the message
-/// "FILE: KEY: PROBLEM" (or "FILE: PROBLEM" when `key` is None or empty).
-fn config_error_init(args: &Bound<'_, PyTuple>, kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<()> {
+/// "FILE: KEY: PROBLEM" (or "FILE: PROBLEM" when `key` is None or empty). Returns
+/// `None` explicitly: a closure's `()` becomes an empty tuple, which `__init__` must
+/// not return.
+fn config_error_init(args: &Bound<'_, PyTuple>, kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<Py<PyAny>> {
     const NAMES: [&str; 3] = ["file", "key", "problem"];
     let this = args.get_item(0)?;
     let mut parts = Vec::with_capacity(3);
@@ -139,7 +141,7 @@ fn config_error_init(args: &Bound<'_, PyTuple>, kwargs: Option<&Bound<'_, PyDict
     this.setattr("problem", problem)?;
     let py = args.py();
     py.get_type::<PyValueError>().getattr("__init__")?.call1((this, message))?;
-    Ok(())
+    Ok(py.None())
 }
 
 /// The exception of a scenario-file error, as the Python side raises it.
