@@ -17,16 +17,40 @@ class InternalError(RuntimeError):
     """A broken invariant inside the Rust core (a bug, never bad input: bad input is a
     ValueError or :class:`fsapio.ConfigError` naming the argument)."""
 
-class FsapioError(ValueError): ...
-class ShapeError(FsapioError): ...
-class NonFiniteError(FsapioError): ...
-class TooLargeError(FsapioError): ...
-class OutOfRangeError(FsapioError): ...
-class InvalidArgumentError(FsapioError): ...
-class EigenError(FsapioError): ...
-class SafetyModelJsonError(FsapioError): ...
+class FsapioError(ValueError):
+    """Invalid input to fsapio: the base class of its argument errors (a ValueError)."""
+
+class ShapeError(FsapioError):
+    """An array with the wrong shape; the message names the argument, its shape and the
+    expected one."""
+
+class NonFiniteError(FsapioError):
+    """A NaN or infinity where a finite number is required; the message names the
+    argument, row and column."""
+
+class TooLargeError(FsapioError):
+    """A coordinate (m) or velocity component (m/s) beyond fsapio.COORDINATE_LIMIT."""
+
+class OutOfRangeError(FsapioError):
+    """A scalar parameter outside its allowed range; the message names the parameter and
+    the range."""
+
+class InvalidArgumentError(FsapioError):
+    """An argument that is invalid for another reason (unknown name, inconsistent
+    lengths, …)."""
+
+class EigenError(FsapioError):
+    """The eigendecomposition of the indicator covariance failed."""
+
+class SafetyModelJsonError(FsapioError):
+    """A safety model's JSON that does not parse or is inconsistent."""
 
 class ConfigError(ValueError):
+    """ConfigError(file, key, problem): a problem in an input file (scenario TOML, sweep
+    TOML, flight log). ``str(err)`` is ``"FILE: KEY: PROBLEM"`` (KEY a dotted path such
+    as ``drones.positions[2]``), or ``"FILE: PROBLEM"`` when key is None; the parts are
+    the attributes ``file``, ``key`` and ``problem``."""
+
     file: str
     key: str | None
     problem: str
