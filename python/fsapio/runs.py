@@ -265,7 +265,7 @@ def simulate(
             f"scenario must be a fsapio.Scenario or a built-in name; got {type(scenario).__name__}"
         )
     if not isinstance(controller, str) or controller not in CONTROLLER_NAMES:
-        raise ValueError(
+        raise _fsapio.InvalidArgumentError(
             f"unknown controller {controller!r}; the controllers are {', '.join(CONTROLLER_NAMES)}"
         )
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:

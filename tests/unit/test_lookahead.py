@@ -241,14 +241,15 @@ def test_bad_arguments_are_named(swarm, change, kind, message):
     positions, velocities, model = swarm
     p, v, index, a, kw = change(positions.copy(), velocities.copy(), np.array([1.0, 2.0, 3.0]))
     for info in call_both(p, v, index, a, model, **kw):
-        assert info.type is kind
+        # the native errors are subclasses of ValueError (fsapio.FsapioError's family)
+        assert issubclass(info.type, kind)
         assert info.match(message)
 
 
 def test_a_ten_column_frame_needs_obstacles(swarm_with_obstacles):
     positions, velocities, model = swarm_with_obstacles
     for info in call_both(positions, velocities, 0, [1.0, 0.0, 0.0], model):
-        assert info.type is ValueError
+        assert issubclass(info.type, ValueError)
         assert info.match("safety_model: has 10 features, but the indicator rows have 8 when no")
 
 
