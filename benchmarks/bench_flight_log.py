@@ -32,7 +32,7 @@ from pathlib import Path
 
 import numpy as np
 
-from fsapio._config_error import ConfigError
+from fsapio import ConfigError
 from fsapio.flight_log import (
     KNOWN_COLUMNS,
     REQUIRED_COLUMNS,

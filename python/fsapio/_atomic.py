@@ -42,7 +42,7 @@ def _process_gone(pid: int) -> bool:
 def remove_stale_temporaries(target: Path, suffix: str) -> list[Path]:
     """Removes the temporary files of ``target`` whose writing process is gone."""
     pattern = re.compile(rf"\.{re.escape(target.name)}\.(\d+)\.[A-Za-z0-9_]+{re.escape(suffix)}")
-    removed = []
+    removed: list[Path] = []
     try:
         entries = list(target.parent.iterdir())
     except OSError:

@@ -61,7 +61,7 @@ def remove_stale_siblings(out: Path) -> list[Path]:
     """Removes ``out.partial-*`` and ``out.old-*`` folders whose process is gone;
     returns what was removed."""
     parent = out.parent if str(out.parent) else Path(".")
-    removed = []
+    removed: list[Path] = []
     if not parent.is_dir():
         return removed
     for entry in parent.iterdir():

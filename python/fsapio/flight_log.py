@@ -197,8 +197,8 @@ def _assemble(
         differ = np.flatnonzero((data[later] != data[earlier]).any(axis=1))
         if len(differ):
             bad = later[differ]
-            k = int(np.argmin(bad))  # the earliest differing row in the file
-            row, base = int(bad[k]), int(earlier[differ[k]])
+            worst = int(np.argmin(bad))  # the earliest differing row in the file
+            row, base = int(bad[worst]), int(earlier[differ[worst]])
             number = (lambda r: int(lines[r])) if lines is not None else (lambda r: r + 1)
             raise ConfigError(
                 source,
