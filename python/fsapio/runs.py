@@ -14,6 +14,7 @@ from numpy.typing import ArrayLike, NDArray
 from fsapio import _fsapio
 from fsapio._arrays import as_float_array
 from fsapio._atomic import atomic_open
+from fsapio._limits import MAX_SEED
 from fsapio.orca import simulate_orca
 from fsapio.safety import SafetyModel
 from fsapio.scenario import Scenario
@@ -112,8 +113,31 @@ def recorded(result: SimResult, name: str) -> NDArray[Any]:
 
 
 def load(path: str | os.PathLike[str]) -> SimResult:
-    """Reads a run written by :meth:`SimResult.save`."""
-    with np.load(path, allow_pickle=False) as data:
+    """Reads a run written by :meth:`SimResult.save`. A file that is not such a run —
+    truncated, corrupt, empty, another format — is a ``ValueError`` naming the file
+    (a missing file stays ``FileNotFoundError``)."""
+    try:
+        return _load(path)
+    except (OSError, MemoryError):  # missing, unreadable: the file system's own words
+        raise
+    except ValueError as error:
+        if str(error).startswith(f"{path}: "):
+            raise
+        problem = str(error)
+    except Exception as error:
+        # Damaged bytes surface from zipfile (BadZipFile, bad CRC), zlib, the .npy
+        # header parser (tokenize.TokenError, SyntaxError), json, the metadata keys...
+        problem = f"{type(error).__name__}: {error}"
+    raise ValueError(
+        f"{path}: not a readable fsapio result (an .npz written by SimResult.save); the "
+        f"file is truncated, corrupt or of another kind ({' '.join(problem.split())})"
+    ) from None
+
+
+def _load(path: str | os.PathLike[str]) -> SimResult:
+    # The file is opened here, not by np.load: np.load leaks its handle when the zip
+    # directory is unreadable (a truncated file), a ResourceWarning per bad file.
+    with open(path, "rb") as handle, np.load(handle, allow_pickle=False) as data:
         if "metadata" not in data.files:
             raise ValueError(f"{path}: not a fsapio result (no metadata)")
         metadata = json.loads(str(data["metadata"]))
@@ -242,11 +266,12 @@ def simulate(
         )
     if not isinstance(controller, str) or controller not in CONTROLLER_NAMES:
         raise _fsapio.InvalidArgumentError(
-            f"controller: unknown controller {controller!r}; "
-            f"the controllers are {', '.join(CONTROLLER_NAMES)}"
+            f"unknown controller {controller!r}; the controllers are {', '.join(CONTROLLER_NAMES)}"
         )
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
         raise ValueError(f"seed must be a non-negative int; got {seed!r}")
+    if seed > MAX_SEED:
+        raise ValueError(f"seed must be in [0, 2**64 - 1 = {MAX_SEED}]; got {seed}")
     every = _check_record_every(record_every)
     if safety_model is not None and not isinstance(safety_model, SafetyModel):
         raise TypeError("safety_model must be a fsapio.SafetyModel")

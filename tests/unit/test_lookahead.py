@@ -241,6 +241,7 @@ def test_bad_arguments_are_named(swarm, change, kind, message):
     positions, velocities, model = swarm
     p, v, index, a, kw = change(positions.copy(), velocities.copy(), np.array([1.0, 2.0, 3.0]))
     for info in call_both(p, v, index, a, model, **kw):
+        # the native errors are subclasses of ValueError (fsapio.FsapioError's family)
         assert issubclass(info.type, kind)
         assert info.match(message)
 

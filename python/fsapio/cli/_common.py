@@ -29,6 +29,46 @@ def non_negative_int(text: str) -> int:
     return value
 
 
+#: The largest seed the API takes (``Scenario.named(..., seed=)``, ``simulate(seed=)``
+#: are unsigned 64-bit).
+MAX_SEED: int = 2**64 - 1
+
+
+def seed_int(text: str) -> int:
+    """argparse type: a seed, a whole number in [0, 2**64 - 1]."""
+    value = non_negative_int(text)
+    if value > MAX_SEED:
+        raise argparse.ArgumentTypeError(
+            f"must be in [0, 2**64 - 1 = {MAX_SEED}] (seeds are unsigned 64-bit); got {value}"
+        )
+    return value
+
+
+def output_folder(text: str) -> Path:
+    """argparse type: the name of a result folder (not empty, not the current directory,
+    not a parent ``..`` or the root, which a replacing rename must never move)."""
+    if not text.strip() or Path(text).name in ("", ".", ".."):
+        raise argparse.ArgumentTypeError(
+            f"expected a folder name; got {text!r} (the current directory is never a result folder)"
+        )
+    return Path(text)
+
+
+def add_out_arguments(parser: argparse.ArgumentParser, default: str) -> None:
+    """``--out DIR`` and ``--overwrite``."""
+    parser.add_argument(
+        "--out",
+        type=output_folder,
+        metavar="DIR",
+        help=f"output folder (default {default}); written whole or not at all",
+    )
+    parser.add_argument(
+        "--overwrite",
+        action="store_true",
+        help="replace DIR when it already holds files (default: refuse)",
+    )
+
+
 def positive_int(text: str) -> int:
     """argparse type: a whole number ≥ 1."""
     value = non_negative_int(text)

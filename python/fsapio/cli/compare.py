@@ -5,31 +5,36 @@ The numbers are exactly those of :func:`fsapio.compare` (instance k built with s
 ``S + k``; every run scored in one frame fitted on a plain-APF run of the nominal
 geometry). The runs go to Rust in chunks, so the progress bar moves and Ctrl-C stops
 within a chunk. Writes ``table.md``, ``table.csv``, ``table.json`` and
-``comparison.png`` into ``--out`` (default ``out/<scenario>-compare-seed<S>``).
+``comparison.png`` and ``manifest.json`` (scenario, controllers, runs, seed, interval,
+baseline) into
+``--out`` (default ``out/<scenario>-compare-seed<S>``), whole or not at all.
 """
 
 from __future__ import annotations
 
 import argparse
 import os
-import sys
 from pathlib import Path
 from typing import Any
 
 from fsapio._progress import progress
+from fsapio._result_dir import MANIFEST_NAME, check_out, result_folder
+from fsapio.cli import UsageError
 from fsapio.cli._common import (
+    MAX_SEED,
     add_format_argument,
+    add_out_arguments,
     add_scenario_argument,
-    non_negative_int,
     plots_module,
     positive_int,
     resolve_scenario,
+    seed_int,
     slug,
     write_text,
 )
 from fsapio.comparison import Comparison, compare
 from fsapio.runs import CONTROLLER_NAMES, calibrated_frame
-from fsapio.scenario import NOMINAL_OPTIONS, Scenario
+from fsapio.scenario import NOMINAL_OPTIONS, SCENARIO_NAMES, Scenario
 from fsapio.statistics import INTERVAL_METHODS
 
 DEFAULT_CONTROLLERS: tuple[str, ...] = ("apf", "pso", "pio", "fsa-pio")
@@ -70,11 +75,9 @@ def register(subparsers: Any) -> None:
         "--runs", type=positive_int, default=20, metavar="N", help="runs each (default 20)"
     )
     parser.add_argument(
-        "--seed", type=non_negative_int, default=0, metavar="S", help="first seed (default 0)"
+        "--seed", type=seed_int, default=0, metavar="S", help="first seed (default 0)"
     )
-    parser.add_argument(
-        "--out", type=Path, metavar="DIR", help="default out/<scenario>-compare-seed<S>"
-    )
+    add_out_arguments(parser, "out/<scenario>-compare-seed<S>")
     parser.add_argument(
         "--interval",
         choices=INTERVAL_METHODS,
@@ -129,12 +132,25 @@ def run_comparison(
 def handle(args: argparse.Namespace) -> int:
     """Runs ``fsapio compare``."""
     if args.baseline is not None and args.baseline not in args.controllers:
-        print(
-            f"fsapio compare: error: --baseline {args.baseline!r} must be one of "
-            f"--controllers {','.join(args.controllers)}",
-            file=sys.stderr,
+        raise UsageError(
+            f"--baseline {args.baseline!r} must be one of "
+            f"--controllers {','.join(args.controllers)}"
         )
-        return 2
+    if args.seed + args.runs - 1 > MAX_SEED:
+        raise UsageError(
+            f"--seed {args.seed} with --runs {args.runs}: run k uses seed S + k, and the "
+            f"last, {args.seed + args.runs - 1}, is beyond 2**64 - 1 = {MAX_SEED}"
+        )
+    if args.out is None:  # the name Comparison.scenario will have
+        name = (
+            args.scenario
+            if args.scenario in SCENARIO_NAMES
+            else resolve_scenario(args.scenario, args.seed)[0].name
+        )
+        out = Path("out") / f"{slug(name)}-compare-seed{args.seed}"
+    else:
+        out = args.out
+    check_out(out, args.overwrite)  # before the runs, not after them
     comparison = run_comparison(
         args.scenario,
         args.controllers,
@@ -144,16 +160,24 @@ def handle(args: argparse.Namespace) -> int:
         interval=args.interval,
         baseline=args.baseline,
     )
-    out = args.out or Path("out") / f"{slug(comparison.scenario)}-compare-seed{args.seed}"
-    out.mkdir(parents=True, exist_ok=True)
-    written = [
-        write_text(out / "table.md", comparison.to_markdown()),
-        comparison.to_csv(out / "table.csv"),
-        write_text(out / "table.json", comparison.to_json() + "\n"),
-    ]
-    if not args.no_figures:
-        chart = out / f"comparison.{args.format}"
-        written.append(plots_module().save_comparison_figure(comparison, chart))
+    identity = {
+        "scenario": comparison.scenario,
+        "controllers": list(args.controllers),
+        "runs": args.runs,
+        "seed": args.seed,
+        "interval": args.interval,
+        "baseline": args.baseline,
+    }
+    with result_folder(out, identity, args.overwrite) as folder:
+        written = [
+            write_text(folder / "table.md", comparison.to_markdown()),
+            comparison.to_csv(folder / "table.csv"),
+            write_text(folder / "table.json", comparison.to_json() + "\n"),
+        ]
+        if not args.no_figures:
+            chart = folder / f"comparison.{args.format}"
+            written.append(plots_module().save_comparison_figure(comparison, chart))
+    written.append(Path(MANIFEST_NAME))
     if not args.quiet:
         print(
             f"{comparison.scenario}: {args.runs} runs each, seeds {args.seed}–"

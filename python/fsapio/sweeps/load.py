@@ -15,9 +15,10 @@ from pathlib import Path
 from typing import Any, TypeGuard
 
 from fsapio._fsapio import ConfigError
+from fsapio._limits import MAX_SEED, MAX_SWEEP_RUNS
 from fsapio.runs import CONTROLLER_NAMES
 from fsapio.scenario import PARAMETER_NAMES, SCENARIO_NAMES, Scenario, load_scenario
-from fsapio.sweeps.options import SCENARIO_OPTIONS, build_scenario, metric_names
+from fsapio.sweeps.options import COUNT_LIMITS, SCENARIO_OPTIONS, build_scenario, metric_names
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -28,6 +29,9 @@ _KEYS = ("scenario", "controllers", "seeds", "metrics", "plot", "frame", "descri
 _TABLES = ("fixed", "grid", "points")
 _FRAMES = ("point", "run")
 _DEFAULT_PLOT = ("conflicts", "min_separation", "arrival_time", "safety_score")
+#: Grids of at least this many points show a progress bar while they are checked
+#: (about 60 µs a point: 10 000 points take half a second).
+_PROGRESS_POINTS = 10_000
 
 
 def read_sweep_file(path: str | os.PathLike[str]) -> tuple[dict[str, Any], str, Path]:
@@ -37,20 +41,30 @@ def read_sweep_file(path: str | os.PathLike[str]) -> tuple[dict[str, Any], str, 
     label = str(path)
     try:
         with open(path, "rb") as handle:
-            data = tomllib.load(handle)
+            raw = handle.read()
+        # A UTF-8 byte-order mark (spreadsheet programs, Windows editors) is accepted,
+        # as in scenario files.
+        data = tomllib.loads(raw.decode("utf-8").removeprefix("\ufeff"))
     except FileNotFoundError:
         raise ConfigError(label, None, "no such file") from None
     except tomllib.TOMLDecodeError as err:
         raise ConfigError(label, None, f"invalid TOML: {err}") from None
     except UnicodeDecodeError as err:
         raise ConfigError(label, None, f"not UTF-8 text: {err}") from None
+    except OSError as err:  # a folder, no permission
+        raise ConfigError(label, None, err.strerror or str(err)) from None
     return data, label, path.resolve().parent
 
 
-def validate_sweep(data: Mapping[str, Any], file: str, base_dir: Path) -> dict[str, Any]:
+def validate_sweep(
+    data: Mapping[str, Any], file: str, base_dir: Path, quiet: bool = True
+) -> dict[str, Any]:
     """The checked fields of the sweep described by ``data`` (the keyword arguments of
-    :class:`~fsapio.SweepSpec`); relative scenario paths resolved against ``base_dir``."""
-    return Validator(file, base_dir).fields(data)
+    :class:`~fsapio.SweepSpec`); relative scenario paths resolved against ``base_dir``.
+    At most :data:`~fsapio._limits.MAX_SWEEP_RUNS` runs, checked before the grid is
+    expanded; ``quiet=False`` shows a progress bar while a large grid's points are
+    checked."""
+    return Validator(file, base_dir, quiet).fields(data)
 
 
 def _flatten(table: Mapping[str, Any], prefix: str = "") -> dict[str, Any]:
@@ -74,9 +88,10 @@ def _describe(value: object) -> str:
 
 
 class Validator:
-    def __init__(self, file: str, base_dir: Path) -> None:
+    def __init__(self, file: str, base_dir: Path, quiet: bool = True) -> None:
         self.file = file
         self.base_dir = base_dir
+        self.quiet = quiet
         self._base: Scenario | None = None
 
     def error(self, key: str | None, problem: str) -> ConfigError:
@@ -93,6 +108,8 @@ class Validator:
         self.scenario_data = scenario_data
         controllers = self.controllers(data.get("controllers"))
         seeds = self.seeds(data.get("seeds", 1))
+        self.runs_per_point = len(controllers) * len(seeds)
+        self.n_seeds = len(seeds)
         fixed = self.fixed(data.get("fixed", {}))
         if "grid" in data and "points" in data:
             raise self.error("points", "give either [grid] or [[points]], not both")
@@ -171,14 +188,26 @@ class Validator:
         if isinstance(value, int) and not isinstance(value, bool):
             if value < 1:
                 raise self.error("seeds", f"{problem}; got {value}")
+            if value > MAX_SWEEP_RUNS:
+                raise self.error(
+                    "seeds",
+                    f"{value} seeds is beyond the limit of {MAX_SWEEP_RUNS} runs of a sweep "
+                    "(every run is a task and a row held in memory); split the sweep",
+                )
             return tuple(range(value))
         if not isinstance(value, list) or not value:
             raise self.error("seeds", f"{problem}; got {_describe(value)}")
         for k, seed in enumerate(value):
-            if not isinstance(seed, int) or isinstance(seed, bool) or seed < 0:
-                raise self.error(f"seeds[{k}]", f"expected an integer >= 0; got {_describe(seed)}")
-            if seed in value[:k]:
+            if not isinstance(seed, int) or isinstance(seed, bool) or not 0 <= seed <= MAX_SEED:
+                raise self.error(
+                    f"seeds[{k}]",
+                    f"expected an integer in [0, 2**64 - 1 = {MAX_SEED}]; got {_describe(seed)}",
+                )
+        seen: set[int] = set()
+        for k, seed in enumerate(value):
+            if seed in seen:
                 raise self.error(f"seeds[{k}]", f"seed {seed} is listed twice")
+            seen.add(seed)
         return tuple(value)
 
     def metrics(self, value: object) -> tuple[str, ...]:
@@ -258,6 +287,13 @@ class Validator:
             if not low_ok:
                 relation = ">" if option.strict else ">="
                 raise self.error(key, f"must be {relation} {option.minimum:g}; got {normal!r}")
+            limit = COUNT_LIMITS.get(name)
+            if limit is not None and normal > limit:
+                raise self.error(
+                    key,
+                    f"{normal} is beyond the limit of {limit} for a sweep (each run builds "
+                    "and flies the scenario; memory and time grow with it)",
+                )
         else:
             try:
                 self.base().with_parameters({name: normal})
@@ -316,6 +352,21 @@ class Validator:
                     raise self.error(f"{key}[{k}]", f"repeats {v!r}")
             axes[name] = normal
         self.check_exclusive({**fixed, **axes}, "grid")
+        size = math.prod(len(v) for v in axes.values())
+        runs = size * self.runs_per_point
+        if runs > MAX_SWEEP_RUNS:
+            each = f"{self.runs_per_point} runs each (controllers × seeds)"
+            if axes:
+                shape = " × ".join(str(len(v)) for v in axes.values())
+                key, what = "grid", f"{shape} = {size} points × {each}"
+            else:
+                key, what = "seeds", f"{self.runs_per_point // self.n_seeds} controllers × "
+                what += f"{self.n_seeds} seeds"
+            raise self.error(
+                key,
+                f"{what} = {runs} runs, beyond the limit of {MAX_SWEEP_RUNS} runs of a sweep "
+                "(every run is a task and a row held in memory); split the sweep",
+            )
         names = tuple(axes)
         points = tuple(
             dict(zip(names, combo, strict=True)) for combo in itertools.product(*axes.values())
@@ -327,6 +378,14 @@ class Validator:
     ) -> tuple[tuple[str, ...], tuple[dict[str, Any], ...]]:
         if not isinstance(value, list) or not value:
             raise self.error("points", "expected a non-empty list of tables ([[points]])")
+        runs = len(value) * self.runs_per_point
+        if runs > MAX_SWEEP_RUNS:
+            raise self.error(
+                "points",
+                f"{len(value)} points × {self.runs_per_point} runs each (controllers × seeds) "
+                f"= {runs} runs, beyond the limit of {MAX_SWEEP_RUNS} runs of a sweep (every "
+                "run is a task and a row held in memory); split the sweep",
+            )
         points: list[dict[str, Any]] = []
         names: tuple[str, ...] = ()
         for k, table in enumerate(value):
@@ -364,12 +423,20 @@ class Validator:
     ) -> None:
         """Builds every point's scenario once (``ref`` as :meth:`SweepSpec.scenario_ref`):
         catches combinations that are invalid together (``safety.theta1`` above
-        ``safety.theta2``, ...)."""
-        for p, point in enumerate(points):
-            try:
-                build_scenario(ref, {**fixed, **point}, seed)
-            except (ValueError, TypeError) as err:
-                if listed:
-                    raise self.error(f"points[{p}]", str(err)) from None
-                where = ", ".join(f"{k} = {v!r}" for k, v in point.items())
-                raise self.error("grid", f"at {where}: {err}") from None
+        ``safety.theta2``, ...). A grid of :data:`_PROGRESS_POINTS` points or more
+        shows a progress bar unless the validator is quiet."""
+        from fsapio._progress import progress  # tqdm: imported only when a sweep is read
+
+        quiet = self.quiet or len(points) < _PROGRESS_POINTS
+        with progress(len(points), "checking the sweep's points", quiet) as bar:
+            for p, point in enumerate(points):
+                try:
+                    build_scenario(ref, {**fixed, **point}, seed)
+                except (ValueError, TypeError, MemoryError) as err:
+                    if listed:
+                        raise self.error(f"points[{p}]", str(err)) from None
+                    if not point:  # no grid: the fixed values alone
+                        raise self.error("fixed", str(err)) from None
+                    where = ", ".join(f"{k} = {v!r}" for k, v in point.items())
+                    raise self.error("grid", f"at {where}: {err}") from None
+                bar.update()

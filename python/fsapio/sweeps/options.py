@@ -49,6 +49,14 @@ SCENARIO_OPTIONS: dict[str, ScenarioOption] = {
 }
 
 
+#: The largest counts a sweep builds scenarios with: a run with n drones costs
+#: O(n²) neighbour work per step (and its calibration flight as much), so 100 000
+#: drones is already days of one run; beyond it the native core would try to allocate
+#: the scenario and could abort the process instead of raising. ``world.n_obstacles``'s
+#: limit also bounds the cylinders ``world.obstacle_density`` gives.
+COUNT_LIMITS: dict[str, int] = {"swarm.n": 100_000, "world.n_obstacles": 1_000_000}
+
+
 def forest_area_km2(n: int) -> float:
     """Area of the forest scenario's obstacle field for ``n`` drones, km²: cylinders
     are drawn in x ∈ [300, 1700] m, |y| ≤ 20 n + 200 m (``scenario.rs``)."""
@@ -78,7 +86,14 @@ def build_scenario(
                 continue
             if option.keyword is None:  # world.obstacle_density
                 n = int(values.get("swarm.n", 10))
-                options["n_obstacles"] = round(value * forest_area_km2(n))
+                count = round(value * forest_area_km2(n))
+                limit = COUNT_LIMITS["world.n_obstacles"]
+                if count > limit:
+                    raise ValueError(
+                        f"world.obstacle_density {value:g} per km² gives {count} cylinders, "
+                        f"beyond the limit of {limit} for a sweep"
+                    )
+                options["n_obstacles"] = count
             else:
                 options[option.keyword] = value
         if nominal:

@@ -265,13 +265,15 @@ class SweepResult:
         return len(self.rows) == self.total
 
 
-def _as_spec(spec: SweepSpec | str | os.PathLike[str] | Mapping[str, Any]) -> SweepSpec:
+def _as_spec(
+    spec: SweepSpec | str | os.PathLike[str] | Mapping[str, Any], quiet: bool = True
+) -> SweepSpec:
     if isinstance(spec, SweepSpec):
         return spec
     if isinstance(spec, (str, os.PathLike)):
-        return load_sweep(spec)
+        return load_sweep(spec, quiet=quiet)
     if isinstance(spec, Mapping):
-        return SweepSpec.from_dict(spec)
+        return SweepSpec.from_dict(spec, quiet=quiet)
     raise TypeError(f"spec must be a path, a mapping or a SweepSpec; got {type(spec).__name__}")
 
 
@@ -313,7 +315,7 @@ def sweep(
     from fsapio._progress import progress  # tqdm: imported when a sweep runs
 
     started = time.perf_counter()
-    spec = _as_spec(spec)
+    spec = _as_spec(spec, quiet)
     out = Path(out) if out is not None else default_out(spec)
     if workers is not None and (
         isinstance(workers, bool) or int(workers) != workers or workers < 1
@@ -341,7 +343,10 @@ def sweep(
         source = Path(spec.file) if Path(spec.file).is_file() else None
         store = ResultStore.open(out, meta, format, source)
         try:
-            runs = spec.runs()
+            # about 45 µs a run: a progress bar for large sweeps (1e6 runs: 45 s)
+            expanding = quiet or len(spec) < 10_000
+            with progress(len(spec.points), "expanding the sweep", expanding) as bar:
+                runs = spec.runs(bar)
             done = store.done_ids()
             todo = [run for run in runs if run.run_id not in done]
             ref = spec.scenario_ref()

@@ -86,11 +86,18 @@ class SweepSpec:
     # ----------------------------------------------------------------- construction
     @classmethod
     def from_dict(
-        cls, data: Mapping[str, Any], file: str = "<sweep>", base_dir: Path | None = None
+        cls,
+        data: Mapping[str, Any],
+        file: str = "<sweep>",
+        base_dir: Path | None = None,
+        quiet: bool = True,
     ) -> SweepSpec:
         """Validates the content of a sweep file (as parsed TOML, or the same shape in
-        Python); relative scenario paths are resolved against ``base_dir``."""
-        return cls(**validate_sweep(data, str(file), base_dir or Path.cwd()))
+        Python); relative scenario paths are resolved against ``base_dir``. A sweep is
+        at most :data:`fsapio._limits.MAX_SWEEP_RUNS` runs (checked before the grid is
+        expanded); ``quiet=False`` shows a progress bar while the points of a large
+        grid are checked (each point's scenario is built once)."""
+        return cls(**validate_sweep(data, str(file), base_dir or Path.cwd(), quiet))
 
     # ------------------------------------------------------------------- expansion
     @property
@@ -98,10 +105,13 @@ class SweepSpec:
         """Whether the scenario is a built-in name (not a file)."""
         return self.scenario_data is None
 
-    def runs(self) -> list[Run]:
-        """Every run, in order: points, then controllers, then seeds."""
+    def runs(self, bar: Any = None) -> list[Run]:
+        """Every run, in order: points, then controllers, then seeds (``bar``: a
+        progress bar advanced once per point, or None)."""
         out: list[Run] = []
         for p, point in enumerate(self.points):
+            if bar is not None:
+                bar.update()
             values = {**self.fixed, **point}
             for controller in self.controllers:
                 for seed in self.seeds:
@@ -169,10 +179,13 @@ class SweepSpec:
         return _digest(self.to_dict())
 
     def columns(self) -> list[tuple[str, str]]:
-        """The result columns and their types (``"str"``, ``"int"``, ``"float"``,
-        ``"bool"``), in order."""
+        """The result columns and their types (``"str"``, ``"int"``, ``"uint"``,
+        ``"float"``, ``"bool"``), in order. ``seed`` is ``"uint"`` (unsigned 64-bit,
+        as the seeds of the native core) when a seed is beyond 2**63 - 1, which a
+        signed 64-bit Parquet column cannot hold."""
         values = {**self.fixed, **(self.points[0] if self.points else {})}
-        cols = [("run_id", "str"), ("point", "int"), ("controller", "str"), ("seed", "int")]
+        seed_kind = "uint" if max(self.seeds, default=0) > 2**63 - 1 else "int"
+        cols = [("run_id", "str"), ("point", "int"), ("controller", "str"), ("seed", seed_kind)]
         for name in [*self.fixed, *self.swept]:
             value = values[name]
             kind = (
@@ -192,7 +205,8 @@ def _digest(data: Any) -> str:
     return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 
-def load_sweep(path: str | os.PathLike[str]) -> SweepSpec:
-    """Reads and validates a sweep file (TOML)."""
+def load_sweep(path: str | os.PathLike[str], quiet: bool = True) -> SweepSpec:
+    """Reads and validates a sweep file (TOML; a UTF-8 byte-order mark at its start, as
+    spreadsheet programs and Windows editors write, is accepted as in scenario files)."""
     data, label, base_dir = read_sweep_file(path)
-    return SweepSpec.from_dict(data, label, base_dir)
+    return SweepSpec.from_dict(data, label, base_dir, quiet)
