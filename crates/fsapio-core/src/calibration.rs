@@ -1,6 +1,8 @@
-//! How a scenario's frozen safety frame is calibrated (SPEC.md §2, "why both").
+//! How a scenario's frozen safety frame is calibrated (SPEC.md §2, "why both", and §2a).
 //!
-//! The frame is fitted on the pooled indicator rows (every drone, every
+//! The default calibration, `safety.calibration = "danger-anchored"`, fits the score's
+//! scale to danger outcomes ([`crate::danger_calibration`]). What follows describes
+//! `"apf-range"`, the first frame, kept by name. The frame is fitted on the pooled indicator rows (every drone, every
 //! [`CALIBRATION_EVERY`]-th step) of a plain-APF run of the scenario: the loadings
 //! carry the covariance structure of the indicators in the situations this scenario
 //! produces, and the score's 0 and 1 are the least and most dangerous rows of that
@@ -16,6 +18,7 @@
 //! reference lies tens of standard deviations from the pooled rows.
 
 use crate::controller::Apf;
+use crate::danger_calibration::Calibration;
 use crate::error::Result;
 use crate::matrix::RowMajorView;
 use crate::safety_model::SafetyModel;
@@ -25,8 +28,20 @@ use crate::simulator::Simulation;
 /// Calibration samples every this many steps.
 pub const CALIBRATION_EVERY: usize = 10;
 
-/// Fits the scenario's frozen frame (see the module docs).
+/// Fits the scenario's frozen frame as `safety.calibration` says: `"danger-anchored"`
+/// ([`crate::danger_calibration`]) or `"apf-range"` ([`calibrate_apf_range`]).
 pub fn calibrate(scenario: &Scenario) -> Result<SafetyModel> {
+    scenario.validate()?;
+    match scenario.safety.calibration {
+        Calibration::DangerAnchored => {
+            crate::danger_calibration::calibrate_on(&crate::danger_calibration::calibration_flights(scenario))
+        }
+        Calibration::ApfRange => calibrate_apf_range(scenario),
+    }
+}
+
+/// The first frame (see the module docs): min–max of one plain-APF flight.
+pub fn calibrate_apf_range(scenario: &Scenario) -> Result<SafetyModel> {
     scenario.validate()?;
     let m = crate::INDICATOR_NAMES.len() + if scenario.obstacles.is_empty() { 0 } else { 2 };
     // A placeholder frame: APF ignores scores, so any frame gives the same trajectory.
@@ -40,7 +55,12 @@ pub fn calibrate(scenario: &Scenario) -> Result<SafetyModel> {
             pooled.extend_from_slice(&sim.rows);
         }
     }
-    SafetyModel::fit(RowMajorView::new(&pooled, pooled.len() / m, m)?, scenario.safety.variance_threshold)
+    let mut model = SafetyModel::fit(
+        RowMajorView::new(&pooled, pooled.len() / m, m)?,
+        scenario.safety.variance_threshold,
+    )?;
+    model.calibration = Calibration::ApfRange.as_str().to_string();
+    Ok(model)
 }
 
 /// A frame fitted on the scenario's initial snapshot alone (every drone's indicator

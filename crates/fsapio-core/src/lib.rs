@@ -29,10 +29,12 @@
 #![warn(missing_docs)]
 
 pub mod apf;
+pub mod assessment;
 pub mod calibration;
 pub mod clustering;
 pub mod comparison;
 pub mod controller;
+pub mod danger_calibration;
 pub mod error;
 pub mod evaluation;
 pub mod guidance;

@@ -45,6 +45,41 @@ pub const PARAMETER_NAMES: [&str; 34] = [
     "optimiser.trigger_horizon",
 ];
 
+/// The named-choice (string-valued) parameters, in a stable order.
+pub const CHOICE_NAMES: [&str; 1] = ["safety.calibration"];
+
+fn unknown_choice(name: &str) -> FsapioError {
+    FsapioError::Invalid {
+        name: "parameter",
+        problem: format!("unknown choice parameter {name:?}; known: {}", CHOICE_NAMES.join(", ")),
+    }
+}
+
+impl Scenario {
+    /// The value of a named-choice parameter ([`CHOICE_NAMES`]).
+    pub fn choice(&self, name: &str) -> Result<&'static str> {
+        match name {
+            "safety.calibration" => Ok(self.safety.calibration.as_str()),
+            _ => Err(unknown_choice(name)),
+        }
+    }
+
+    /// Sets a named-choice parameter; an unknown value is an error naming the
+    /// parameter and listing the allowed values.
+    pub fn set_choice(&mut self, name: &str, value: &str) -> Result<()> {
+        match name {
+            "safety.calibration" => self.safety.calibration = value.parse()?,
+            _ => return Err(unknown_choice(name)),
+        }
+        Ok(())
+    }
+
+    /// Every named-choice parameter with its value, in [`CHOICE_NAMES`] order.
+    pub fn choices(&self) -> Vec<(&'static str, &'static str)> {
+        CHOICE_NAMES.iter().map(|&n| (n, self.choice(n).expect("a known name"))).collect()
+    }
+}
+
 fn slot<'a>(scenario: &'a mut Scenario, name: &str) -> Option<&'a mut f64> {
     let s = scenario;
     Some(match name {

@@ -74,6 +74,9 @@ pub struct SafetyParams {
     pub variance_threshold: f64,
     /// Controllers act on per-snapshot scores instead of the frozen frame (default false).
     pub per_snapshot: bool,
+    /// How the frozen frame's scale is calibrated (`safety.calibration`; default
+    /// `"danger-anchored"`, see [`crate::danger_calibration`]).
+    pub calibration: crate::danger_calibration::Calibration,
 }
 
 impl Default for SafetyParams {
@@ -84,6 +87,7 @@ impl Default for SafetyParams {
             theta2: 0.7,
             variance_threshold: 0.9,
             per_snapshot: false,
+            calibration: crate::danger_calibration::Calibration::default(),
         }
     }
 }

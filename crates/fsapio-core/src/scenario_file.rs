@@ -335,6 +335,13 @@ fn read_section(scenario: &mut Scenario, section: &str, value: &Value) -> FileRe
     let reference = Scenario::paper(0, 0.0);
     for (name, value) in table {
         let key = format!("{section}.{name}");
+        if crate::parameters::CHOICE_NAMES.contains(&key.as_str()) {
+            let Value::String(text) = value else {
+                return Err(wrong_type(&key, "a string", value));
+            };
+            scenario.set_choice(&key, text).map_err(|e| at(&key, problem_of(&e)))?;
+            continue;
+        }
         let Some(&dotted) = PARAMETER_NAMES.iter().find(|n| **n == key && !n.starts_with("guidance.")) else {
             let known: Vec<&str> = PARAMETER_NAMES
                 .iter()

@@ -37,6 +37,7 @@ fn comment(name: &str) -> &'static str {
         "safety.theta2" => "score ≥ θ2: high-risk",
         "safety.variance_threshold" => "PCA variance threshold μ",
         "safety.per_snapshot" => "controllers act on per-snapshot scores",
+        "safety.calibration" => "the frame's score scale: danger-anchored or apf-range",
         "apf.k_a" => "attraction, m/s²",
         "apf.k_r" => "obstacle repulsion, m/s²",
         "apf.d0" => "obstacle repulsion range, m",
@@ -107,6 +108,12 @@ impl Scenario {
                     float(value)
                 };
                 let _ = writeln!(w, "{key} = {text}  # {}", comment(name));
+            }
+            for (name, value) in self.choices() {
+                let Some(key) = name.strip_prefix(section).and_then(|k| k.strip_prefix('.')) else {
+                    continue;
+                };
+                let _ = writeln!(w, "{key} = {}  # {}", toml_string(value), comment(name));
             }
         }
         let as_goal = drone_goals(self);
