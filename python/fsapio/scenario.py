@@ -43,11 +43,19 @@ def _vector3(value: ArrayLike, name: str) -> list[float]:
     return array.tolist()
 
 
+def _choice_pairs(parameters: Mapping[str, Any] | None) -> list[tuple[str, str]]:
+    """The str-valued (named-choice) parameters, e.g. ``safety.calibration``."""
+    return [(k, v) for k, v in (parameters or {}).items() if isinstance(v, str)]
+
+
 def _parameter_pairs(parameters: Mapping[str, Any] | None) -> list[tuple[str, float]]:
+    """The numeric parameters (str values are choices: :func:`_choice_pairs`)."""
     pairs = []
     for key, value in (parameters or {}).items():
         if not isinstance(key, str):
             raise TypeError(f"parameter names must be str; got {key!r}")
+        if isinstance(value, str):
+            continue
         if key == "safety.max_neighbors" and value is None:
             value = 0
         if key == "safety.per_snapshot" and isinstance(value, (bool, np.bool_)):
@@ -170,6 +178,7 @@ class Scenario:
             groups,
             cylinder_tuples(obstacles),
             _parameter_pairs(parameters),
+            _choice_pairs(parameters),
         )
 
     @classmethod
@@ -259,15 +268,18 @@ class Scenario:
 
     def with_parameters(self, parameters: Mapping[str, Any]) -> Scenario:
         """A copy with the given parameters (dotted names) changed; validated."""
-        return Scenario._wrap(self._native.with_parameters(_parameter_pairs(parameters)))
+        return Scenario._wrap(
+            self._native.with_parameters(_parameter_pairs(parameters), _choice_pairs(parameters))
+        )
 
-    def parameters(self) -> dict[str, float | int | bool | None]:
+    def parameters(self) -> dict[str, float | int | bool | str | None]:
         """Every parameter by dotted name (``safety.max_neighbors``: an int or None;
         ``safety.per_snapshot``: a bool)."""
-        out: dict[str, float | int | bool | None] = dict(self._native.parameters())
+        out: dict[str, float | int | bool | str | None] = dict(self._native.parameters())
         cap = int(out["safety.max_neighbors"] or 0)
         out["safety.max_neighbors"] = cap if cap > 0 else None
         out["safety.per_snapshot"] = bool(out["safety.per_snapshot"])
+        out.update(self._native.choices())
         return out
 
     def to_dict(self) -> dict[str, Any]:
@@ -313,6 +325,7 @@ class Scenario:
                 groups,
                 [tuple(c) for c in data["obstacles"]],
                 _parameter_pairs(parameters),
+                _choice_pairs(parameters),
             )
         )
 

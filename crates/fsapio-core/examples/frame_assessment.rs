@@ -30,6 +30,9 @@ fn main() {
     let frame = calibrate(&nominal).unwrap();
     eprintln!("{} {:?}", frame.calibration, frame.score_map);
     let test: Vec<Scenario> = (1..=runs).map(|k| build(name, k, false)).collect();
+    if std::env::var("COLS").is_ok() {
+        column_aucs(&test);
+    }
     let a = assess_frame(&test, &frame).unwrap();
     println!(
         "{name}: AUC {:.3} recall {:.3} precision {:.3} share {:.4} danger-safe {:.3} (danger {} of {})",
@@ -41,4 +44,21 @@ fn main() {
         a.danger_steps,
         a.drone_steps
     );
+}
+
+#[allow(dead_code)]
+fn column_aucs(test: &[Scenario]) {
+    let mut rows = Vec::new();
+    let mut labels = Vec::new();
+    let mut m = 0;
+    for s in test {
+        let f = fsapio_core::assessment::fly_apf(s, 1, None).unwrap();
+        m = f.n_features;
+        rows.extend(f.rows);
+        labels.extend(f.labels);
+    }
+    for j in 0..m {
+        let col: Vec<f64> = rows.chunks_exact(m).map(|r| r[j]).collect();
+        eprintln!("column {j}: AUC {:.3}", fsapio_core::assessment::roc_auc(&col, &labels));
+    }
 }

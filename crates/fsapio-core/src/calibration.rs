@@ -1,7 +1,7 @@
 //! How a scenario's frozen safety frame is calibrated (SPEC.md §2, "why both", and §2a).
 //!
-//! The default calibration, `safety.calibration = "danger-anchored"`, fits the score's
-//! scale to danger outcomes ([`crate::danger_calibration`]). What follows describes
+//! The default calibration, `safety.calibration = "danger-weighted"`, fits the score's
+//! weighting and scale to danger outcomes ([`crate::danger_calibration`]). What follows describes
 //! `"apf-range"`, the first frame, kept by name. The frame is fitted on the pooled indicator rows (every drone, every
 //! [`CALIBRATION_EVERY`]-th step) of a plain-APF run of the scenario: the loadings
 //! carry the covariance structure of the indicators in the situations this scenario
@@ -28,14 +28,16 @@ use crate::simulator::Simulation;
 /// Calibration samples every this many steps.
 pub const CALIBRATION_EVERY: usize = 10;
 
-/// Fits the scenario's frozen frame as `safety.calibration` says: `"danger-anchored"`
-/// ([`crate::danger_calibration`]) or `"apf-range"` ([`calibrate_apf_range`]).
+/// Fits the scenario's frozen frame as `safety.calibration` says: `"danger-weighted"`
+/// or `"danger-anchored"` ([`crate::danger_calibration`]), or `"apf-range"`
+/// ([`calibrate_apf_range`]).
 pub fn calibrate(scenario: &Scenario) -> Result<SafetyModel> {
     scenario.validate()?;
     match scenario.safety.calibration {
-        Calibration::DangerAnchored => {
-            crate::danger_calibration::calibrate_on(&crate::danger_calibration::calibration_flights(scenario))
-        }
+        Calibration::DangerWeighted | Calibration::DangerAnchored => crate::danger_calibration::calibrate_on(
+            &crate::danger_calibration::calibration_flights(scenario),
+            scenario.safety.calibration,
+        ),
         Calibration::ApfRange => calibrate_apf_range(scenario),
     }
 }

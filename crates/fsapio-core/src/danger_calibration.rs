@@ -46,8 +46,11 @@ use std::str::FromStr;
 /// How the frame's score scale is calibrated (`safety.calibration`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Calibration {
-    /// Knots fitted to danger on plain-APF calibration flights (module docs).
+    /// Indicator weights and knots fitted to danger on plain-APF calibration flights
+    /// (module docs).
     #[default]
+    DangerWeighted,
+    /// The PCA's γ-weighted raw score, knots fitted to danger (module docs).
     DangerAnchored,
     /// Min–max of one plain-APF flight (the first frame).
     ApfRange,
@@ -55,13 +58,14 @@ pub enum Calibration {
 
 impl Calibration {
     /// The names, in variant order.
-    pub const NAMES: [&'static str; 2] = ["danger-anchored", "apf-range"];
+    pub const NAMES: [&'static str; 3] = ["danger-weighted", "danger-anchored", "apf-range"];
 
     /// The name.
     pub fn as_str(self) -> &'static str {
         match self {
-            Self::DangerAnchored => Self::NAMES[0],
-            Self::ApfRange => Self::NAMES[1],
+            Self::DangerWeighted => Self::NAMES[0],
+            Self::DangerAnchored => Self::NAMES[1],
+            Self::ApfRange => Self::NAMES[2],
         }
     }
 }
@@ -71,6 +75,7 @@ impl FromStr for Calibration {
 
     fn from_str(s: &str) -> Result<Self> {
         match s {
+            "danger-weighted" => Ok(Self::DangerWeighted),
             "danger-anchored" => Ok(Self::DangerAnchored),
             "apf-range" => Ok(Self::ApfRange),
             _ => Err(FsapioError::Invalid {
@@ -85,9 +90,12 @@ impl FromStr for Calibration {
 }
 
 /// θ2's knot: this share of the calibration's danger drone-steps lies above it.
-pub const ANCHOR_RECALL_HIGH: f64 = 0.95;
+pub const ANCHOR_RECALL_HIGH: f64 = 0.98;
+/// … unless that puts more than this share of the calibration's drone-steps in the
+/// high-risk zone: then θ2's knot is the raw score that holds this share.
+pub const ANCHOR_MAX_SHARE: f64 = 0.1;
 /// θ1's knot: this share of the calibration's danger drone-steps lies above it.
-pub const ANCHOR_RECALL_ALERT: f64 = 0.99;
+pub const ANCHOR_RECALL_ALERT: f64 = 0.995;
 /// Fewer danger drone-steps than this leave the anchors at their min–max positions
 /// (the 5% quantile of fewer than 20 values is their minimum).
 pub const MIN_DANGER_STEPS: usize = 20;
@@ -110,7 +118,7 @@ pub fn calibration_flights(scenario: &Scenario) -> Vec<Scenario> {
     let n = scenario.positions.len();
     let steps = (scenario.sim.duration / scenario.sim.dt).round().max(1.0) as usize;
     let count = (FLIGHT_BUDGET / (n * steps).max(1)).clamp(1, MAX_FLIGHTS);
-    let amplitude = scenario.metrics.conflict_distance / 3.0;
+    let amplitude = scenario.metrics.conflict_distance;
     let mut flights = vec![scenario.clone()];
     for k in 1..count as u64 {
         let mut rng = ChaCha8Rng::seed_from_u64(k);
@@ -130,6 +138,109 @@ pub fn calibration_flights(scenario: &Scenario) -> Vec<Scenario> {
     flights
 }
 
+/// Ridge penalty of the danger weighting (per unit of the class-balanced sample weight).
+pub const RIDGE: f64 = 1e-2;
+
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+/// `log(1 + e^z)` without overflow.
+fn softplus(z: f64) -> f64 {
+    if z > 0.0 {
+        z + (-z).exp().ln_1p()
+    } else {
+        z.exp().ln_1p()
+    }
+}
+
+/// The danger weighting: a class-balanced, ridge-penalised logistic regression of the
+/// danger label on the standardised indicator rows (K × M, row-major),
+///
+/// ```text
+/// min_{w, b}  Σ_i c_i [log(1 + e^{z_i}) − y_i z_i] + (λ/2)|w|²,   z_i = w·y'_i + b,
+/// ```
+///
+/// with c_i = 1/(2 K₊) for danger rows and 1/(2 K₋) for the others (each class weighs
+/// ½: danger is 1–2% of drone-steps and would otherwise barely move the fit) and
+/// λ = [`RIDGE`]; solved by Newton's method with step halving (deterministic, M + 1
+/// unknowns). Returns w (the intercept does not rank), or `None` without at least
+/// [`MIN_DANGER_STEPS`] danger rows and as many others.
+pub fn danger_weights(standardised: &[f64], labels: &[bool], m: usize) -> Option<Vec<f64>> {
+    let positives = labels.iter().filter(|&&l| l).count();
+    let negatives = labels.len() - positives;
+    if positives < MIN_DANGER_STEPS || negatives < MIN_DANGER_STEPS {
+        return None;
+    }
+    let (cp, cn) = (0.5 / positives as f64, 0.5 / negatives as f64);
+    let d = m + 1;
+    let loss = |beta: &[f64]| -> f64 {
+        let data: f64 = standardised
+            .chunks_exact(m)
+            .zip(labels)
+            .map(|(y, &l)| {
+                let z = dot(&beta[..m], y) + beta[m];
+                if l {
+                    cp * (softplus(z) - z)
+                } else {
+                    cn * softplus(z)
+                }
+            })
+            .sum();
+        data + 0.5 * RIDGE * dot(&beta[..m], &beta[..m])
+    };
+    let mut beta = vec![0.0; d];
+    let mut current = loss(&beta);
+    for _ in 0..100 {
+        let mut gradient = nalgebra::DVector::<f64>::zeros(d);
+        let mut hessian = nalgebra::DMatrix::<f64>::zeros(d, d);
+        for (y, &l) in standardised.chunks_exact(m).zip(labels) {
+            let z = dot(&beta[..m], y) + beta[m];
+            let p = 1.0 / (1.0 + (-z).exp());
+            let c = if l { cp } else { cn };
+            let residual = c * (p - f64::from(u8::from(l)));
+            let curvature = c * p * (1.0 - p);
+            for a in 0..d {
+                let xa = if a < m { y[a] } else { 1.0 };
+                gradient[a] += residual * xa;
+                for b in 0..=a {
+                    let xb = if b < m { y[b] } else { 1.0 };
+                    hessian[(a, b)] += curvature * xa * xb;
+                }
+            }
+        }
+        for a in 0..d {
+            for b in 0..a {
+                hessian[(b, a)] = hessian[(a, b)];
+            }
+            let penalty = if a < m { RIDGE } else { 1e-9 };
+            hessian[(a, a)] += penalty;
+            if a < m {
+                gradient[a] += RIDGE * beta[a];
+            }
+        }
+        let step = hessian.cholesky()?.solve(&gradient);
+        let mut scale = 1.0;
+        let mut accepted = false;
+        for _ in 0..30 {
+            let trial: Vec<f64> = beta.iter().zip(step.iter()).map(|(b, s)| b - scale * s).collect();
+            let value = loss(&trial);
+            if value <= current {
+                beta = trial;
+                current = value;
+                accepted = true;
+                break;
+            }
+            scale *= 0.5;
+        }
+        if !accepted || scale * step.norm() < 1e-10 {
+            break;
+        }
+    }
+    beta.truncate(m);
+    beta.iter().all(|w| w.is_finite()).then_some(beta)
+}
+
 /// The lower empirical quantile `sorted[⌊q (n − 1)⌋]` of sorted values.
 fn quantile(sorted: &[f64], q: f64) -> f64 {
     sorted[((q * (sorted.len() - 1) as f64).floor() as usize).min(sorted.len() - 1)]
@@ -144,7 +255,13 @@ pub fn anchor_knots(raw: &[f64], labels: &[bool], theta1: f64, theta2: f64) -> V
     let mut danger: Vec<f64> = raw.iter().zip(labels).filter(|(_, &l)| l).map(|(&r, _)| r).collect();
     danger.sort_by(f64::total_cmp);
     let (r1, r2) = if danger.len() >= MIN_DANGER_STEPS {
-        (quantile(&danger, 1.0 - ANCHOR_RECALL_ALERT), quantile(&danger, 1.0 - ANCHOR_RECALL_HIGH))
+        let mut all = raw.to_vec();
+        all.sort_by(f64::total_cmp);
+        let share_anchor = quantile(&all, 1.0 - ANCHOR_MAX_SHARE);
+        (
+            quantile(&danger, 1.0 - ANCHOR_RECALL_ALERT),
+            quantile(&danger, 1.0 - ANCHOR_RECALL_HIGH).max(share_anchor),
+        )
     } else {
         (lo + theta1 * (hi - lo), lo + theta2 * (hi - lo))
     };
@@ -177,7 +294,13 @@ pub fn apply_knots(knots: &[[f64; 2]], raw: f64) -> f64 {
 /// the result does not depend on the number of threads): the PCA on the pooled rows
 /// (every `stride`-th step of each flight), the knots on the same rows and their danger
 /// labels, θ1 and θ2 from the first scenario.
-pub fn calibrate_on(flights: &[Scenario]) -> Result<SafetyModel> {
+pub fn calibrate_on(flights: &[Scenario], calibration: Calibration) -> Result<SafetyModel> {
+    if calibration == Calibration::ApfRange {
+        return Err(FsapioError::Invalid {
+            name: "calibration",
+            problem: "apf-range is not fitted on flights; use calibration::calibrate".into(),
+        });
+    }
     let first = flights
         .first()
         .ok_or_else(|| FsapioError::Invalid { name: "scenarios", problem: "none given".into() })?;
@@ -198,9 +321,20 @@ pub fn calibrate_on(flights: &[Scenario]) -> Result<SafetyModel> {
     let rows: Vec<f64> = flown.iter().flat_map(|f| f.rows.iter().copied()).collect();
     let labels: Vec<bool> = flown.iter().flat_map(|f| f.labels.iter().copied()).collect();
     let view = RowMajorView::new(&rows, rows.len() / m, m)?;
-    let (mut model, raw) = SafetyModel::fit_with_raw_scores(view, first.safety.variance_threshold)?;
+    let (mut model, mut raw) = SafetyModel::fit_with_raw_scores(view, first.safety.variance_threshold)?;
+    if calibration == Calibration::DangerWeighted {
+        let k = rows.len() / m;
+        let mut standardised = vec![0.0; k * m];
+        for (row, out) in rows.chunks_exact(m).zip(standardised.chunks_exact_mut(m)) {
+            crate::pca::standardise_row(&model.means, &model.stds, row, out);
+        }
+        if let Some(weights) = danger_weights(&standardised, &labels, m) {
+            raw = standardised.chunks_exact(m).map(|y| dot(&weights, y)).collect();
+            model.danger_weights = weights;
+        }
+    }
     model.score_map = anchor_knots(&raw, &labels, first.safety.theta1, first.safety.theta2);
-    model.calibration = Calibration::DangerAnchored.as_str().to_string();
+    model.calibration = calibration.as_str().to_string();
     Ok(model)
 }
 
@@ -214,7 +348,9 @@ mod tests {
             assert_eq!(name.parse::<Calibration>().unwrap().as_str(), name);
         }
         let err = "apf".parse::<Calibration>().unwrap_err().to_string();
-        assert!(err.contains("safety.calibration") && err.contains("danger-anchored, apf-range"), "{err}");
+        assert!(
+            err.contains("safety.calibration") && err.contains("danger-weighted, danger-anchored, apf-range")
+        );
     }
 
     #[test]
@@ -225,9 +361,9 @@ mod tests {
         raw.extend((0..100).map(|i| 10.0 + i as f64 / 100.0));
         labels.extend([true; 100]);
         let knots = anchor_knots(&raw, &labels, 0.3, 0.7);
-        assert_eq!(knots, vec![[0.0, 0.0], [10.0, 0.3], [10.05, 0.7], [10.99, 1.0]]);
+        assert_eq!(knots, vec![[0.0, 0.0], [10.0, 0.3], [10.01, 0.7], [10.99, 1.0]]);
         let high = raw.iter().zip(&labels).filter(|(&r, &l)| l && apply_knots(&knots, r) >= 0.7).count();
-        assert_eq!(high, 95);
+        assert_eq!(high, 99);
         assert_eq!(apply_knots(&knots, -5.0), 0.0);
         assert_eq!(apply_knots(&knots, 50.0), 1.0);
         assert!((apply_knots(&knots, 5.0) - 0.15).abs() < 1e-12);

@@ -40,7 +40,7 @@ pub struct SafetyModel {
     /// Largest raw score over the fitted rows.
     pub score_max: f64,
     /// How the scale was set: `"min-max"` ([`Self::fit`]; frames written before this
-    /// field existed read as it), `"apf-range"` or `"danger-anchored"`
+    /// field existed read as it), `"apf-range"`, `"danger-anchored"` or `"danger-weighted"`
     /// ([`crate::danger_calibration`]).
     #[serde(default = "min_max_name")]
     pub calibration: String,
@@ -49,6 +49,11 @@ pub struct SafetyModel {
     /// ([`crate::danger_calibration::apply_knots`]).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub score_map: Vec<[f64; 2]>,
+    /// Danger-oriented weights w of the standardised row (length M): when present the
+    /// raw score is `w · y'` instead of the γ-weighted PCA projection
+    /// ([`crate::danger_calibration::danger_weights`]); empty otherwise.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub danger_weights: Vec<f64>,
 }
 
 /// The calibration name of a plain min–max frame.
@@ -104,6 +109,7 @@ impl SafetyModel {
             score_max,
             calibration: min_max_name(),
             score_map: Vec::new(),
+            danger_weights: Vec::new(),
         };
         Ok((model, raw))
     }
@@ -117,6 +123,9 @@ impl SafetyModel {
     /// M) is overwritten, so a hot loop allocates nothing.
     pub fn raw_score_with(&self, row: &[f64], scratch: &mut [f64]) -> f64 {
         standardise_row(&self.means, &self.stds, row, scratch);
+        if !self.danger_weights.is_empty() {
+            return self.danger_weights.iter().zip(scratch.iter()).map(|(w, y)| w * y).sum();
+        }
         project(&self.loadings, &self.explained_variance_ratio, scratch)
     }
 
@@ -185,11 +194,17 @@ impl SafetyModel {
         if self.stds.iter().any(|s| *s < 0.0) || self.score_max < self.score_min {
             return bad("stds must be >= 0 and score_min <= score_max".into());
         }
-        if ![MIN_MAX, "apf-range", "danger-anchored"].contains(&self.calibration.as_str()) {
+        if ![MIN_MAX, "apf-range", "danger-anchored", "danger-weighted"].contains(&self.calibration.as_str())
+        {
             return bad(format!(
-                "unknown calibration {:?}; known: min-max, apf-range, danger-anchored",
+                "unknown calibration {:?}; known: min-max, apf-range, danger-anchored, danger-weighted",
                 self.calibration
             ));
+        }
+        if !(self.danger_weights.is_empty() || self.danger_weights.len() == m)
+            || self.danger_weights.iter().any(|w| !w.is_finite())
+        {
+            return bad(format!("danger_weights must be empty or {m} finite numbers"));
         }
         let map = &self.score_map;
         if map.iter().flatten().any(|x| !x.is_finite())

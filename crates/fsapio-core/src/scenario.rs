@@ -75,7 +75,7 @@ pub struct SafetyParams {
     /// Controllers act on per-snapshot scores instead of the frozen frame (default false).
     pub per_snapshot: bool,
     /// How the frozen frame's scale is calibrated (`safety.calibration`; default
-    /// `"danger-anchored"`, see [`crate::danger_calibration`]).
+    /// `"danger-weighted"`, see [`crate::danger_calibration`]).
     pub calibration: crate::danger_calibration::Calibration,
 }
 

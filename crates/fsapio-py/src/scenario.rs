@@ -72,6 +72,7 @@ impl PyScenario {
         groups: Vec<([f64; 3], [f64; 3], f64, Vec<usize>, Vec<[f64; 3]>)>,
         obstacles: Vec<(f64, f64, f64, f64)>,
         parameters: Vec<(String, f64)>,
+        choices: Vec<(String, String)>,
     ) -> PyResult<Self> {
         let p = vectors("positions", &positions)?;
         let v = vectors("velocities", &velocities)?;
@@ -93,16 +94,32 @@ impl PyScenario {
         for (key, value) in parameters {
             scenario.set_parameter(&key, value).map_err(to_py)?;
         }
+        for (key, value) in choices {
+            scenario.set_choice(&key, &value).map_err(to_py)?;
+        }
         checked(scenario)
     }
 
     /// A copy with parameters changed by dotted name, validated.
-    fn with_parameters(&self, parameters: Vec<(String, f64)>) -> PyResult<Self> {
+    #[pyo3(signature = (parameters, choices=Vec::new()))]
+    fn with_parameters(
+        &self,
+        parameters: Vec<(String, f64)>,
+        choices: Vec<(String, String)>,
+    ) -> PyResult<Self> {
         let mut scenario = self.inner.clone();
         for (key, value) in parameters {
             scenario.set_parameter(&key, value).map_err(to_py)?;
         }
+        for (key, value) in choices {
+            scenario.set_choice(&key, &value).map_err(to_py)?;
+        }
         checked(scenario)
+    }
+
+    /// The named-choice parameters as (dotted name, value) pairs.
+    fn choices(&self) -> Vec<(String, String)> {
+        self.inner.choices().into_iter().map(|(k, v)| (k.to_string(), v.to_string())).collect()
     }
 
     /// The groups as (start, goal, cruise_speed, members, slots) tuples.

@@ -276,7 +276,11 @@ fn evaluate<'py>(
 }
 
 /// A (T, N, 3) array as T snapshots of N vectors.
-fn snapshots(name: &str, array: &PyReadonlyArrayDyn<'_, f64>, t: usize) -> PyResult<Vec<Vec<Vector>>> {
+pub(crate) fn snapshots(
+    name: &str,
+    array: &PyReadonlyArrayDyn<'_, f64>,
+    t: usize,
+) -> PyResult<Vec<Vec<Vector>>> {
     let shape = array.shape();
     if shape.len() != 3 || shape[2] != 3 || shape[0] != t {
         return Err(pyo3::exceptions::PyValueError::new_err(format!(

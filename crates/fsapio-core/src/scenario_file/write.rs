@@ -37,7 +37,7 @@ fn comment(name: &str) -> &'static str {
         "safety.theta2" => "score ≥ θ2: high-risk",
         "safety.variance_threshold" => "PCA variance threshold μ",
         "safety.per_snapshot" => "controllers act on per-snapshot scores",
-        "safety.calibration" => "the frame's score scale: danger-anchored or apf-range",
+        "safety.calibration" => "the frame's score scale: danger-weighted, danger-anchored or apf-range",
         "apf.k_a" => "attraction, m/s²",
         "apf.k_r" => "obstacle repulsion, m/s²",
         "apf.d0" => "obstacle repulsion range, m",
