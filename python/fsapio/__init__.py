@@ -18,6 +18,14 @@ finite and within ±:data:`COORDINATE_LIMIT` (1e9), and so must every gain and r
 from fsapio import scenario_file
 from fsapio._config_error import ConfigError
 from fsapio._fsapio import COORDINATE_LIMIT, InternalError, __version__
+from fsapio.assessment import (
+    CALIBRATION_NAMES,
+    DANGER_HORIZON,
+    FrameAssessment,
+    assess_frame,
+    calibrate_on,
+    danger_labels,
+)
 from fsapio.comparison import TABLE3_METRICS, Comparison, compare
 from fsapio.indicators import INDICATOR_NAMES, OBSTACLE_INDICATOR_NAMES, Indicators, indicators
 from fsapio.lookahead import Refinement, lookahead_cost, optimise_direction
@@ -41,6 +49,12 @@ from fsapio.sweep_spec import SweepSpec, load_sweep
 from fsapio.sweep_store import SweepError
 
 __all__ = [
+    "CALIBRATION_NAMES",
+    "DANGER_HORIZON",
+    "FrameAssessment",
+    "assess_frame",
+    "calibrate_on",
+    "danger_labels",
     "CONTROLLER_NAMES",
     "COORDINATE_LIMIT",
     "DEFAULT_MAX_RECORDING_BYTES",
