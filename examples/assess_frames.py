@@ -3,6 +3,7 @@ mean on plain-APF Monte-Carlo runs that were not used to fit the frame.
 
     .venv/bin/python examples/assess_frames.py            # the README table (≈ 10 min)
     .venv/bin/python examples/assess_frames.py --runs 4   # quicker, noisier
+    .venv/bin/python examples/assess_frames.py --only-unseen --runs 6
 
 Per scenario the frame is calibrated on the seed-0 nominal geometry (what ``compare``
 does) and tested on runs with seeds 1..runs. ``antipodal`` runs with n = 20 and start
@@ -66,6 +67,7 @@ def main() -> None:
     parser.add_argument("--runs", type=int, default=10)
     parser.add_argument("--calibrations", default="apf-range,danger-weighted")
     parser.add_argument("--unseen", action="store_true", help="also the unseen geometries")
+    parser.add_argument("--only-unseen", action="store_true", help="only the unseen geometries")
     args = parser.parse_args()
     calibrations = args.calibrations.split(",")
     print(
@@ -73,7 +75,8 @@ def main() -> None:
         "danger / drone-steps | test |"
     )
     print("|---|---|---|---|---|---|---|---|---|")
-    cases = [(n, o, "") for n, o in CASES]
+    args.unseen = args.unseen or args.only_unseen
+    cases = [] if args.only_unseen else [(n, o, "") for n, o in CASES]
     if args.unseen:
         cases += [(n, o, " (unseen)") for n, o in UNSEEN]
     for name, options, tag in cases:

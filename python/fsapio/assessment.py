@@ -112,9 +112,7 @@ def _instances(scenario: Scenario | str, runs: int, seed: int, options: dict[str
                 f"{', '.join(SCENARIO_NAMES)}"
             )
         tests = [Scenario.named(scenario, seed=seed + k, **options) for k in range(runs)]
-        nominal = Scenario.named(
-            scenario, seed=0, **{**options, **_NOMINAL.get(scenario, {})}
-        )
+        nominal = Scenario.named(scenario, seed=0, **{**options, **_NOMINAL.get(scenario, {})})
         return scenario, nominal, tests
     if isinstance(scenario, Scenario):
         if options:
@@ -160,7 +158,9 @@ def assess_frame(
     return FrameAssessment(name, len(tests), safety_model.calibration, values)
 
 
-def calibrate_on(scenarios: Sequence[Scenario], calibration: str = CALIBRATION_NAMES[0]) -> SafetyModel:
+def calibrate_on(
+    scenarios: Sequence[Scenario], calibration: str = CALIBRATION_NAMES[0]
+) -> SafetyModel:
     """A frame fitted on plain-APF flights of the given scenarios (``"danger-weighted"``
     or ``"danger-anchored"``; docs/zones.md), e.g. on Monte-Carlo instances of a
     scenario instead of the jittered copies ``safety.calibration`` flies."""

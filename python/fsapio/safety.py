@@ -159,13 +159,15 @@ class SafetyModel:
             f"calibration {self.calibration}; {self.n_components} of {self.n_features} "
             f"components kept (explained variance {gamma[: self.n_components].sum():.3f})",
             f"raw score = {kind} · standardised row:",
-            *(f"  {name:28s} {w:+.4f}" for name, w in zip(names, weights)),
+            *(f"  {name:28s} {w:+.4f}" for name, w in zip(names, weights, strict=True)),
         ]
         if len(self.score_map):
             knots = ", ".join(f"{r:.4g} → {s:g}" for r, s in self.score_map)
             lines.append(f"score map (raw → score): {knots}")
         else:
-            lines.append(f"score = min–max of raw over [{self.score_min:.4g}, {self.score_max:.4g}]")
+            lines.append(
+                f"score = min–max of raw over [{self.score_min:.4g}, {self.score_max:.4g}]"
+            )
         return "\n".join(lines)
 
     def __eq__(self, other: object) -> bool:

@@ -95,7 +95,9 @@ def test_the_calibrated_frame_round_trips_and_an_old_frame_loads(paper_frame):
         old.pop(key, None)
     legacy = fsapio.SafetyModel.from_json(json.dumps(old))
     assert legacy.calibration == "min-max" and legacy.score_map.shape == (0, 2)
-    z = np.where(legacy.stds > 0, (rows - legacy.means) / np.where(legacy.stds > 0, legacy.stds, 1), 0)
+    z = np.where(
+        legacy.stds > 0, (rows - legacy.means) / np.where(legacy.stds > 0, legacy.stds, 1), 0
+    )
     gamma = legacy.explained_variance_ratio[: legacy.n_components]
     raw = z @ legacy.loadings @ gamma
     span = legacy.score_max - legacy.score_min
@@ -111,7 +113,7 @@ def test_bad_frames_and_choices_are_refused():
         fsapio.SafetyModel.from_json(json.dumps({**data, "score_map": [[1.0, 0.5], [0.0, 0.7]]}))
     with pytest.raises(ValueError, match="calibration"):
         fsapio.SafetyModel.from_json(json.dumps({**data, "calibration": "guess"}))
-    with pytest.raises(ValueError, match="safety.calibration.*danger-weighted"):
+    with pytest.raises(ValueError, match=r"safety\.calibration.*danger-weighted"):
         fsapio.Scenario.paper().with_parameters({"safety.calibration": "apf"})
     s = fsapio.Scenario.paper().with_parameters({"safety.calibration": "apf-range"})
     assert s.parameters()["safety.calibration"] == "apf-range"
