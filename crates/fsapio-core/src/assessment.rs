@@ -331,6 +331,9 @@ pub fn fly_apf(scenario: &Scenario, every: usize, steps: Option<usize>) -> Resul
     Ok(ApfFlight { n_features: m, n_drones: n, kept_steps, rows, labels })
 }
 
+/// One assessed flight: raw scores, scores, labels, θ1, θ2.
+type FlightScores = (Vec<f64>, Vec<f64>, Vec<bool>, f64, f64);
+
 /// The test of SPEC.md §2a of `model` on plain-APF flights of `scenarios` (run in
 /// parallel; the result does not depend on the number of threads), every drone-step
 /// of every flight pooled. θ1 and θ2 come from each scenario.
@@ -338,7 +341,7 @@ pub fn assess_frame(scenarios: &[Scenario], model: &SafetyModel) -> Result<ZoneA
     if scenarios.is_empty() {
         return Err(FsapioError::Invalid { name: "scenarios", problem: "none given".into() });
     }
-    let parts: Vec<(Vec<f64>, Vec<f64>, Vec<bool>, f64, f64)> = scenarios
+    let parts: Vec<FlightScores> = scenarios
         .par_iter()
         .map(|scenario| {
             let flight = fly_apf(scenario, 1, None)?;
