@@ -1,8 +1,8 @@
 //! Prints the test of SPEC.md §2a for a scenario's frame on Monte-Carlo plain-APF runs:
 //! `cargo run --release -p fsapio-core --example frame_assessment -- paper 20`.
-use fsapio_core::assessment::assess_frame;
-use fsapio_core::calibration::calibrate;
 use fsapio_core::scenario::Scenario;
+use fsapio_core::simulation::calibration::calibrate;
+use fsapio_core::simulation::frame_assessment::assess_frame;
 
 fn build(name: &str, seed: u64, nominal: bool) -> Scenario {
     let p = if nominal { 0.0 } else { 1.0 };
@@ -52,13 +52,13 @@ fn column_aucs(test: &[Scenario]) {
     let mut labels = Vec::new();
     let mut m = 0;
     for s in test {
-        let f = fsapio_core::assessment::fly_apf(s, 1, None).unwrap();
+        let f = fsapio_core::simulation::frame_assessment::fly_apf(s, 1, None).unwrap();
         m = f.n_features;
         rows.extend(f.rows);
         labels.extend(f.labels);
     }
     for j in 0..m {
         let col: Vec<f64> = rows.chunks_exact(m).map(|r| r[j]).collect();
-        eprintln!("column {j}: AUC {:.3}", fsapio_core::assessment::roc_auc(&col, &labels));
+        eprintln!("column {j}: AUC {:.3}", fsapio_core::simulation::frame_assessment::roc_auc(&col, &labels));
     }
 }

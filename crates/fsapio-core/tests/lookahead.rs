@@ -1,17 +1,18 @@
 //! The optimisers' look-ahead cost.
 
-use fsapio_core::controller::Apf;
-use fsapio_core::guidance::Group;
-use fsapio_core::lookahead::LookAhead;
+use fsapio_core::control::controller::Apf;
+use fsapio_core::control::lookahead::LookAhead;
 use fsapio_core::scenario::Scenario;
-use fsapio_core::simulator::Simulation;
+use fsapio_core::simulation::calibration::calibrate;
+use fsapio_core::simulation::engine::Simulation;
+use fsapio_core::world::guidance::Group;
 use fsapio_core::Vector;
 
 #[test]
 fn a_zero_horizon_reproduces_the_current_indicator_row() {
     let scenario = Scenario::paper(2, 1.0);
     let apf = Apf { params: scenario.apf };
-    let mut sim = Simulation::new(&scenario, &apf, None, 0).unwrap();
+    let mut sim = Simulation::new(&scenario, &apf, calibrate(&scenario).unwrap(), 0).unwrap();
     for _ in 0..1500 {
         sim.step();
     }
@@ -57,7 +58,7 @@ fn accelerating_toward_an_oncoming_drone_costs_more_than_braking() {
         vec![],
     );
     let apf = Apf { params: scenario.apf };
-    let mut sim = Simulation::new(&scenario, &apf, None, 0).unwrap();
+    let mut sim = Simulation::new(&scenario, &apf, calibrate(&scenario).unwrap(), 0).unwrap();
     while (sim.positions()[1] - sim.positions()[0]).norm() > 150.0 {
         sim.step();
     }
@@ -73,16 +74,15 @@ fn accelerating_toward_an_oncoming_drone_costs_more_than_braking() {
 
 #[test]
 fn a_snapshot_sees_what_the_simulator_sees_and_refines_as_the_controller_does() {
-    use fsapio_core::apf::apf_acceleration;
-    use fsapio_core::calibration::calibrate;
-    use fsapio_core::lookahead::Snapshot;
-    use fsapio_core::optimised::{optimise_direction, OptimisedApf, Optimiser};
+    use fsapio_core::control::apf::apf_acceleration;
+    use fsapio_core::control::refined::{optimise_direction, OptimisedApf, Optimiser};
+    use fsapio_core::control::snapshot::Snapshot;
     use fsapio_core::{ObstacleField, PioVariant};
 
     let scenario = Scenario::paper(2, 1.0);
     let model = calibrate(&scenario).unwrap();
     let apf = Apf { params: scenario.apf };
-    let mut sim = Simulation::new(&scenario, &apf, Some(model.clone()), 0).unwrap();
+    let mut sim = Simulation::new(&scenario, &apf, model.clone(), 0).unwrap();
     for _ in 0..1500 {
         sim.step();
     }
@@ -92,7 +92,7 @@ fn a_snapshot_sees_what_the_simulator_sees_and_refines_as_the_controller_does() 
         ObstacleField::new(scenario.obstacle_list().unwrap()),
         model,
         scenario.safety.indicators,
-        scenario.sim,
+        scenario.sim.limits(),
     )
     .unwrap();
     assert_eq!(snapshot.scores(), sim.scores());

@@ -1,11 +1,11 @@
-//! Binding of `fsapio_core::assessment` and `fsapio_core::danger_calibration`: danger
+//! Binding of `fsapio_core::simulation::frame_assessment` and `fsapio_core::simulation::danger_calibration`: danger
 //! labels, the test of a frame (SPEC.md §2a), and calibrating a frame on given flights.
 
 use crate::errors::run_released;
 use crate::safety_model::PySafetyModel;
 use crate::scenario::PyScenario;
-use fsapio_core::assessment::{self, DangerEvent};
-use fsapio_core::danger_calibration::{self, Calibration};
+use fsapio_core::simulation::danger_calibration::{self, Calibration};
+use fsapio_core::simulation::frame_assessment::{self as assessment, DangerEvent};
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray2, PyReadonlyArrayDyn};
 use pyo3::prelude::*;

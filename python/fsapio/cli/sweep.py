@@ -21,6 +21,11 @@ import threading
 from collections.abc import Sequence
 from typing import Any
 
+from fsapio.cli import main as fsapio_main
+from fsapio.sweeps.runner import sweep
+from fsapio.sweeps.store import SweepError
+from fsapio.sweeps.summary import write_summary
+
 
 def _add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("spec", nargs="?", metavar="SWEEP.toml", help="the sweep file")
@@ -62,6 +67,18 @@ def _add_arguments(parser: argparse.ArgumentParser) -> None:
         metavar="S",
         help="write finished rows to disk at least every S seconds (default 10; 0: every run)",
     )
+    parser.add_argument(
+        "--interval",
+        choices=("bca", "percentile", "t"),
+        default="bca",
+        help="confidence interval of the summary's means (default bca: BCa bootstrap)",
+    )
+    parser.add_argument(
+        "--baseline",
+        metavar="CONTROLLER",
+        help="in the summary, pair every other controller with this one seed by seed "
+        "(mean difference with its CI, Wilcoxon signed-rank p-value)",
+    )
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
 
 
@@ -86,16 +103,12 @@ def _terminate_as_interrupt() -> Any:
 def handler(args: argparse.Namespace) -> int:
     """Runs ``fsapio sweep`` for parsed ``args``; returns the exit status. A
     :class:`fsapio.ConfigError` propagates (the entry point prints it, exit 2)."""
-    from fsapio.sweep_runner import sweep
-    from fsapio.sweep_store import SweepError
-    from fsapio.sweep_summary import write_summary
-
     if args.summary is not None:
         if args.spec is not None or args.scheduler is not None:
             return _fail("--summary DIR takes no sweep file and no --scheduler")
         try:
-            files = write_summary(args.summary)
-        except SweepError as err:
+            files = write_summary(args.summary, args.interval, args.baseline)
+        except (SweepError, ValueError) as err:
             return _fail(str(err))
         print(f"fsapio: sweep summary: {len(files)} files in {files[0].parent}", file=sys.stderr)
         return 0
@@ -116,6 +129,8 @@ def handler(args: argparse.Namespace) -> int:
             quiet=args.quiet,
             connect_timeout=args.connect_timeout,
             flush_seconds=args.flush_seconds,
+            interval=args.interval,
+            baseline=args.baseline,
         )
     except SweepError as err:
         return _fail(str(err))
@@ -160,8 +175,6 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 def main(argv: Sequence[str] | None = None) -> int:
     """``fsapio sweep ARGS`` (``argv`` without the command name; default
     ``sys.argv[1:]``): the exit status, errors handled as by :func:`fsapio.cli.main`."""
-    from fsapio.cli import main as fsapio_main
-
     return fsapio_main(["sweep", *(sys.argv[1:] if argv is None else argv)])
 
 
