@@ -40,7 +40,7 @@ def test_parameters_by_dotted_name():
     s = fsapio.Scenario.paper()
     p = s.parameters()
     # the numbers, and the named choices (str values)
-    assert set(p) == set(fsapio.PARAMETER_NAMES) | {"safety.calibration"}
+    assert set(p) == {*fsapio.PARAMETER_NAMES, *fsapio.CHOICE_NAMES}
     assert p["safety.calibration"] == "danger-weighted"
     assert p["apf.k_a"] == 5.0 and p["apf.k_r"] == 15.0 and p["apf.d0"] == 200.0
     assert p["sim.dt"] == 0.05 and p["sim.duration"] == 200.0 and p["safety.max_neighbors"] is None

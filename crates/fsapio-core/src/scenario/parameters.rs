@@ -3,6 +3,12 @@
 //! scenario files and sweeps go through, so an unknown name is an error everywhere.
 //!
 //! `safety.max_neighbors` is a count; 0 means "no cap".
+//!
+//! Named choices (`"apf.field"`, …) are the string-valued parameters: each is an enum
+//! of its owning parameter struct with `NAMES`, `as_str` and `FromStr`, listed in
+//! [`CHOICE_NAMES`] and read and set by [`Scenario::choice`] and
+//! [`Scenario::set_choice`]. Scenario files hold them as strings
+//! (`[apf] field = "paper"`), Python takes them wherever it takes a parameter.
 
 use crate::error::{FsapioError, Result};
 use crate::scenario::Scenario;
@@ -45,38 +51,41 @@ pub const PARAMETER_NAMES: [&str; 34] = [
     "optimiser.trigger_horizon",
 ];
 
-/// The named-choice (string-valued) parameters, in a stable order.
+/// The dotted names of the named-choice (string-valued) parameters, in a stable order.
 pub const CHOICE_NAMES: [&str; 1] = ["safety.calibration"];
 
-fn unknown_choice(name: &str) -> FsapioError {
-    FsapioError::Invalid {
-        name: "parameter",
-        problem: format!("unknown choice parameter {name:?}; known: {}", CHOICE_NAMES.join(", ")),
+/// The allowed values of the named choice `name`.
+pub fn choice_values(name: &str) -> Result<&'static [&'static str]> {
+    match name {
+        "safety.calibration" => Ok(&crate::simulation::danger_calibration::Calibration::NAMES),
+        _ => Err(unknown_choice(name)),
     }
 }
 
-impl Scenario {
-    /// The value of a named-choice parameter ([`CHOICE_NAMES`]).
-    pub fn choice(&self, name: &str) -> Result<&'static str> {
-        match name {
-            "safety.calibration" => Ok(self.safety.calibration.as_str()),
-            _ => Err(unknown_choice(name)),
-        }
+/// The error of an unknown value for the named choice `name`: names the parameter and
+/// lists the allowed values.
+pub(crate) fn unknown_choice_value(name: &'static str, value: &str, allowed: &[&str]) -> FsapioError {
+    FsapioError::Invalid {
+        name,
+        problem: format!("unknown value {value:?}; the values are {}", allowed.join(", ")),
     }
+}
 
-    /// Sets a named-choice parameter; an unknown value is an error naming the
-    /// parameter and listing the allowed values.
-    pub fn set_choice(&mut self, name: &str, value: &str) -> Result<()> {
-        match name {
-            "safety.calibration" => self.safety.calibration = value.parse()?,
-            _ => return Err(unknown_choice(name)),
-        }
-        Ok(())
-    }
+fn unknown_choice(name: &str) -> FsapioError {
+    let problem = if PARAMETER_NAMES.contains(&name) {
+        format!("{name} is a number, not a named choice; the named choices are {}", CHOICE_NAMES.join(", "))
+    } else {
+        format!("unknown named choice {name:?}; the named choices are {}", CHOICE_NAMES.join(", "))
+    };
+    FsapioError::Invalid { name: "parameter", problem }
+}
 
-    /// Every named-choice parameter with its value, in [`CHOICE_NAMES`] order.
-    pub fn choices(&self) -> Vec<(&'static str, &'static str)> {
-        CHOICE_NAMES.iter().map(|&n| (n, self.choice(n).expect("a known name"))).collect()
+/// The error of reading or setting a named choice as a number.
+fn not_a_number(name: &str) -> FsapioError {
+    let values = choice_values(name).map(|v| v.join(", ")).unwrap_or_default();
+    FsapioError::Invalid {
+        name: "parameter",
+        problem: format!("{name} is a named choice: give it as a string, one of {values}"),
     }
 }
 
@@ -136,10 +145,13 @@ pub(crate) fn qualified(section: &str, error: FsapioError) -> FsapioError {
 }
 
 fn unknown(name: &str) -> FsapioError {
+    if CHOICE_NAMES.contains(&name) {
+        return not_a_number(name);
+    }
     let section = name.split('.').next().unwrap_or("");
-    let same_section: Vec<&str> =
-        PARAMETER_NAMES.iter().copied().filter(|n| n.starts_with(&format!("{section}."))).collect();
-    let known = if same_section.is_empty() { PARAMETER_NAMES.to_vec() } else { same_section };
+    let all = || PARAMETER_NAMES.iter().chain(&CHOICE_NAMES).copied();
+    let same_section: Vec<&str> = all().filter(|n| n.starts_with(&format!("{section}."))).collect();
+    let known = if same_section.is_empty() { all().collect() } else { same_section };
     FsapioError::Invalid {
         name: "parameter",
         problem: format!("unknown parameter {name:?}; known: {}", known.join(", ")),
@@ -231,6 +243,29 @@ impl Scenario {
     pub fn parameters(&self) -> Vec<(&'static str, f64)> {
         PARAMETER_NAMES.iter().map(|&n| (n, self.parameter(n).expect("a known name"))).collect()
     }
+
+    /// The value of a named choice by dotted name (`"apf.field"` → `"paper"`).
+    pub fn choice(&self, name: &str) -> Result<&'static str> {
+        match name {
+            "safety.calibration" => Ok(self.safety.calibration.as_str()),
+            _ => Err(unknown_choice(name)),
+        }
+    }
+
+    /// Sets a named choice by dotted name; an unknown value is an error naming the
+    /// parameter and listing the allowed values.
+    pub fn set_choice(&mut self, name: &str, value: &str) -> Result<()> {
+        match name {
+            "safety.calibration" => self.safety.calibration = value.parse()?,
+            _ => return Err(unknown_choice(name)),
+        }
+        Ok(())
+    }
+
+    /// Every named choice with its value, in [`CHOICE_NAMES`] order.
+    pub fn choices(&self) -> Vec<(&'static str, &'static str)> {
+        CHOICE_NAMES.iter().map(|&n| (n, self.choice(n).expect("a known name"))).collect()
+    }
 }
 
 #[cfg(test)]
@@ -276,6 +311,48 @@ mod tests {
             scenario.validate().unwrap_err().to_string(),
             "velocities has 2e9 at row 2, column 1, beyond the limit ±1e9 (m, m/s)"
         );
+    }
+
+    #[test]
+    fn every_choice_reads_and_writes_back_every_value() {
+        let mut s = Scenario::paper(0, 0.0);
+        for (name, value) in s.choices() {
+            let allowed = choice_values(name).unwrap();
+            assert!(allowed.contains(&value), "{name} = {value}");
+            for &v in allowed {
+                s.set_choice(name, v).unwrap();
+                assert_eq!(s.choice(name).unwrap(), v);
+            }
+            s.set_choice(name, value).unwrap();
+        }
+        assert_eq!(s, Scenario::paper(0, 0.0));
+        assert_eq!(s.choices().len(), CHOICE_NAMES.len());
+    }
+
+    #[test]
+    fn an_unknown_choice_value_names_the_parameter_and_lists_the_values() {
+        let mut s = Scenario::paper(0, 0.0);
+        let err = s.set_choice("safety.calibration", "apf-rnge").unwrap_err().to_string();
+        let values = choice_values("safety.calibration").unwrap().join(", ");
+        assert_eq!(err, format!("safety.calibration: unknown value \"apf-rnge\"; the values are {values}"));
+        assert_eq!(s, Scenario::paper(0, 0.0), "a refused value changes nothing");
+    }
+
+    #[test]
+    fn choices_and_numbers_are_not_confused() {
+        let mut s = Scenario::paper(0, 0.0);
+        let err = s.set_parameter("safety.calibration", 1.0).unwrap_err().to_string();
+        assert!(err.contains("safety.calibration is a named choice") && err.contains("apf-range"), "{err}");
+        assert!(s.parameter("safety.calibration").unwrap_err().to_string().contains("named choice"));
+        let err = s.set_choice("safety.theta2", "apf-range").unwrap_err().to_string();
+        assert!(err.contains("safety.theta2 is a number"), "{err}");
+        let err = s.choice("safety.calibraton").unwrap_err().to_string();
+        assert!(
+            err.contains("unknown named choice \"safety.calibraton\"") && err.contains("safety.calibration"),
+            "{err}"
+        );
+        let err = s.set_parameter("safety.calibraton", 1.0).unwrap_err().to_string();
+        assert!(err.contains("safety.calibration") && err.contains("safety.theta2"), "{err}");
     }
 
     #[test]

@@ -78,13 +78,9 @@ impl FromStr for Calibration {
             "danger-weighted" => Ok(Self::DangerWeighted),
             "danger-anchored" => Ok(Self::DangerAnchored),
             "apf-range" => Ok(Self::ApfRange),
-            _ => Err(FsapioError::Invalid {
-                name: "safety.calibration",
-                problem: format!(
-                    "unknown calibration {s:?}; the calibrations are {}",
-                    Self::NAMES.join(", ")
-                ),
-            }),
+            _ => {
+                Err(crate::scenario::parameters::unknown_choice_value("safety.calibration", s, &Self::NAMES))
+            }
         }
     }
 }

@@ -37,7 +37,7 @@ fn comment(name: &str) -> &'static str {
         "safety.theta2" => "score ≥ θ2: high-risk",
         "safety.variance_threshold" => "PCA variance threshold μ",
         "safety.per_snapshot" => "controllers act on per-snapshot scores",
-        "safety.calibration" => "the frame's score scale: danger-weighted, danger-anchored or apf-range",
+        "safety.calibration" => "how the frozen frame's score scale is calibrated",
         "apf.k_a" => "attraction, m/s²",
         "apf.k_r" => "obstacle repulsion, m/s²",
         "apf.d0" => "obstacle repulsion range, m",
@@ -113,7 +113,10 @@ impl Scenario {
                 let Some(key) = name.strip_prefix(section).and_then(|k| k.strip_prefix('.')) else {
                     continue;
                 };
-                let _ = writeln!(w, "{key} = {}  # {}", toml_string(value), comment(name));
+                let values = crate::scenario::parameters::choice_values(name)
+                    .map(|v| v.join(", "))
+                    .unwrap_or_default();
+                let _ = writeln!(w, "{key} = {}  # {}; one of {values}", toml_string(value), comment(name));
             }
         }
         let as_goal = drone_goals(self);
