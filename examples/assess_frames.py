@@ -87,7 +87,7 @@ def main() -> None:
     if args.unseen:
         nominal = slalom(0)
         for calibration in calibrations:
-            frame = fsapio.simulation.calibrated_frame(
+            frame = fsapio.runs.calibrated_frame(
                 nominal.with_parameters({"safety.calibration": calibration})
             )
             tests = [slalom(seed) for seed in range(1, args.runs + 1)]

@@ -149,7 +149,7 @@ def assess_frame(
     if calibration is not None:
         nominal = nominal.with_parameters({"safety.calibration": calibration})
     if safety_model is None:
-        from fsapio.simulation import calibrated_frame
+        from fsapio.runs import calibrated_frame
 
         safety_model = calibrated_frame(nominal)
     elif not isinstance(safety_model, SafetyModel):

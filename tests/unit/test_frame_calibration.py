@@ -59,7 +59,7 @@ def test_danger_label_arguments_are_checked():
 
 @pytest.fixture(scope="module")
 def paper_frame():
-    return fsapio.simulation.calibrated_frame(fsapio.Scenario.paper(perturbation=0.0))
+    return fsapio.runs.calibrated_frame(fsapio.Scenario.paper(perturbation=0.0))
 
 
 def test_the_default_frame_passes_and_a_frame_that_misses_danger_fails(paper_frame):
