@@ -85,6 +85,9 @@ pub struct SafetyParams {
     pub variance_threshold: f64,
     /// Controllers act on per-snapshot scores instead of the frozen frame (default false).
     pub per_snapshot: bool,
+    /// How the frozen frame's scale is calibrated (`safety.calibration`; default
+    /// `"danger-weighted"`, see [`crate::simulation::danger_calibration`]).
+    pub calibration: crate::simulation::danger_calibration::Calibration,
 }
 
 impl Default for SafetyParams {
@@ -95,6 +98,7 @@ impl Default for SafetyParams {
             theta2: 0.7,
             variance_threshold: 0.9,
             per_snapshot: false,
+            calibration: crate::simulation::danger_calibration::Calibration::default(),
         }
     }
 }
