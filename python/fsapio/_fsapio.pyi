@@ -43,6 +43,8 @@ def pio_minimize(
     seed: int,
     init_spread: float,
     unit_sphere: bool,
+    operators: str = ...,
+    tolerance: float = ...,
 ) -> _NativeResult: ...
 def pso_minimize(
     fun: _Cost,

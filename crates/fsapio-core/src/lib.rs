@@ -70,7 +70,7 @@ pub use obstacles::{
 };
 pub use optimizer::{Bounds, OptimizeError, OptimizeResult, Projection};
 pub use pca::pca_score;
-pub use pio::{landmark_populations, pio_evaluations, pio_minimize, PioParams, PioVariant};
+pub use pio::{landmark_populations, pio_evaluations, pio_minimize, PioOperators, PioParams, PioVariant};
 pub use pso::{pso_evaluations, pso_minimize, PsoParams};
 pub use safety_model::SafetyModel;
 pub use scenario_file::ScenarioFileError;
