@@ -19,7 +19,7 @@ use std::hint::black_box;
 use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
-use fsapio_core::lookahead::{LookAhead, Snapshot};
+use fsapio_core::lookahead::{CostKind, LookAhead, Snapshot};
 use fsapio_core::optimised::{Optimiser, OptimiserParams};
 use fsapio_core::scenario::SimParams;
 use fsapio_core::{
@@ -78,7 +78,13 @@ fn pio_call(c: &mut Criterion) {
     for k in NEIGHBOURS {
         let (snapshot, command) = cluster(k, 42);
         group.bench_with_input(BenchmarkId::new("improved", k), &k, |b, _| {
-            b.iter(|| black_box(snapshot.optimise_direction(0, command, &optimiser, 1.0, 7).unwrap()))
+            b.iter(|| {
+                black_box(
+                    snapshot
+                        .optimise_direction(0, command, &optimiser, 1.0, (CostKind::Score, 0.0), 7)
+                        .unwrap(),
+                )
+            })
         });
     }
     group.finish();

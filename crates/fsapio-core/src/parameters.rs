@@ -253,3 +253,64 @@ mod tests {
         );
     }
 }
+
+/// The string-valued parameters (named choices) of this branch, by dotted name. The
+/// `live` branch builds the shared mechanism (scenario files, sweeps); these arms join
+/// its table at merge.
+pub const CHOICE_NAMES: [&str; 2] = ["optimiser.cost", "optimiser.pio"];
+
+impl Scenario {
+    /// The value of the named choice `name` (one of [`CHOICE_NAMES`]).
+    pub fn choice(&self, name: &str) -> Result<&'static str> {
+        match name {
+            "optimiser.cost" => Ok(self.optimiser.cost.as_str()),
+            "optimiser.pio" => Ok(self.optimiser.operators.as_str()),
+            _ => Err(unknown_choice(name)),
+        }
+    }
+
+    /// Sets the named choice `name` to `value`; the error names the parameter and lists
+    /// the allowed values.
+    pub fn set_choice(&mut self, name: &str, value: &str) -> Result<()> {
+        match name {
+            "optimiser.cost" => self.optimiser.cost = value.parse()?,
+            "optimiser.pio" => self.optimiser.operators = value.parse()?,
+            _ => return Err(unknown_choice(name)),
+        }
+        Ok(())
+    }
+
+    /// Every named choice with its value, in the order of [`CHOICE_NAMES`].
+    pub fn choices(&self) -> Vec<(&'static str, &'static str)> {
+        CHOICE_NAMES.iter().map(|&name| (name, self.choice(name).expect("a listed choice"))).collect()
+    }
+}
+
+fn unknown_choice(name: &str) -> FsapioError {
+    FsapioError::Invalid {
+        name: "choice",
+        problem: format!("unknown choice '{name}'; the choices are {}", CHOICE_NAMES.join(", ")),
+    }
+}
+
+#[cfg(test)]
+mod choice_tests {
+    use super::*;
+
+    #[test]
+    fn choices_round_trip_and_name_bad_values() {
+        let mut s = Scenario::paper(0, 0.0);
+        assert_eq!(s.choices(), vec![("optimiser.cost", "ranked"), ("optimiser.pio", "repaired")]);
+        s.set_choice("optimiser.cost", "score").unwrap();
+        s.set_choice("optimiser.pio", "literal").unwrap();
+        assert_eq!(s.choice("optimiser.cost").unwrap(), "score");
+        assert_eq!(s.choice("optimiser.pio").unwrap(), "literal");
+        let err = s.set_choice("optimiser.cost", "fast").unwrap_err().to_string();
+        assert!(err.contains("optimiser.cost") && err.contains("\"ranked\", \"score\""), "{err}");
+        assert!(s
+            .set_choice("optimiser.colour", "red")
+            .unwrap_err()
+            .to_string()
+            .contains("optimiser.colour"));
+    }
+}

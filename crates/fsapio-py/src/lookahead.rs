@@ -8,7 +8,7 @@
 use crate::arrays::{shape_text, vectors};
 use crate::errors::run_released;
 use crate::safety_model::PySafetyModel;
-use fsapio_core::lookahead::Snapshot;
+use fsapio_core::lookahead::{CostKind, Snapshot};
 use fsapio_core::optimised::{Optimiser, OptimiserParams};
 use fsapio_core::scenario::SimParams;
 use fsapio_core::{IndicatorParams, Obstacle, ObstacleField, PioVariant, Vector};
@@ -185,7 +185,7 @@ fn optimise_direction<'py>(
         || format!("optimise_direction(N = {n}, index = {index}, seed = {seed})"),
         || {
             let (snapshot, a) = inputs.snapshot(model)?;
-            snapshot.optimise_direction(index, a, &optimiser, horizon, seed)
+            snapshot.optimise_direction(index, a, &optimiser, horizon, (CostKind::Score, 0.0), seed)
         },
     )?;
     Ok((

@@ -105,6 +105,15 @@ impl PyScenario {
         checked(scenario)
     }
 
+    /// A copy with the named choices (dotted names, string values) changed.
+    fn with_choices(&self, choices: Vec<(String, String)>) -> PyResult<Self> {
+        let mut scenario = self.inner.clone();
+        for (key, value) in choices {
+            scenario.set_choice(&key, &value).map_err(to_py)?;
+        }
+        checked(scenario)
+    }
+
     /// The groups as (start, goal, cruise_speed, members, slots) tuples.
     #[getter]
     #[allow(clippy::type_complexity)]
