@@ -83,7 +83,9 @@ def run(method: str, f: Callable[[np.ndarray], float], n: int, seed: int) -> tup
     if method.startswith("pio"):
         variant = "canonical" if method.endswith("canonical") else "improved"
         operators = "literal" if "literal" in method else "repaired"
-        r = fsapio.pio_minimize(f, x0, bounds=bounds, seed=seed, variant=variant, operators=operators)
+        r = fsapio.pio_minimize(
+            f, x0, bounds=bounds, seed=seed, variant=variant, operators=operators
+        )
         return r.fun, r.nfev
     if method == "pso":
         iters = (BUDGET - POPULATION) // POPULATION
@@ -119,7 +121,10 @@ def main() -> None:
     parser.add_argument("--functions", nargs="+", default=list(FUNCTIONS))
     args = parser.parse_args()
     start = time.perf_counter()
-    print(f"# Standard test set: {args.seeds} seeds, budget {BUDGET} evaluations, box [{LOW}, {HIGH}]^n")
+    print(
+        f"# Standard test set: {args.seeds} seeds, budget {BUDGET} evaluations, "
+        f"box [{LOW}, {HIGH}]^n"
+    )
     print("final value: median [25%, 75%] (median evaluations)\n")
     header = "| function | n | " + " | ".join(args.methods) + " |"
     print(header)
@@ -130,7 +135,9 @@ def main() -> None:
             cells = []
             medians = {}
             for method in args.methods:
-                results = [run(method, make_problem(kind, n, seed), n, seed) for seed in range(args.seeds)]
+                results = [
+                    run(method, make_problem(kind, n, seed), n, seed) for seed in range(args.seeds)
+                ]
                 values = np.array([r[0] for r in results])
                 q1, med, q3 = np.quantile(values, [0.25, 0.5, 0.75])
                 medians[method] = med
