@@ -16,16 +16,26 @@ finite and within ±:data:`COORDINATE_LIMIT` (1e9), and so must every gain and r
 """
 
 from fsapio import scenario_file
-from fsapio._config_error import ConfigError
-from fsapio._fsapio import COORDINATE_LIMIT, InternalError, __version__
+from fsapio._fsapio import (
+    COORDINATE_LIMIT,
+    ConfigError,
+    EigenError,
+    FsapioError,
+    InternalError,
+    InvalidArgumentError,
+    NonFiniteError,
+    OutOfRangeError,
+    SafetyModelJsonError,
+    ShapeError,
+    TooLargeError,
+    __version__,
+)
 from fsapio.comparison import TABLE3_METRICS, Comparison, compare
 from fsapio.indicators import INDICATOR_NAMES, OBSTACLE_INDICATOR_NAMES, Indicators, indicators
 from fsapio.lookahead import Refinement, lookahead_cost, optimise_direction
 from fsapio.obstacles import Cylinder
 from fsapio.optimizers import PIO_VARIANTS, OptimizeResult, pio_minimize, pso_minimize
-from fsapio.safety import SafetyModel, pca_score, zones
-from fsapio.scenario import PARAMETER_NAMES, SCENARIO_NAMES, Formation, Scenario
-from fsapio.simulation import (
+from fsapio.runs import (
     CONTROLLER_NAMES,
     DEFAULT_MAX_RECORDING_BYTES,
     RECORDED_ARRAYS,
@@ -35,10 +45,12 @@ from fsapio.simulation import (
     recording_bytes,
     simulate,
 )
-from fsapio.stepping import Simulation
-from fsapio.sweep_runner import SweepResult, sweep
-from fsapio.sweep_spec import SweepSpec, load_sweep
-from fsapio.sweep_store import SweepError
+from fsapio.safety import SafetyModel, pca_score, zones
+from fsapio.scenario import PARAMETER_NAMES, SCENARIO_NAMES, Formation, Scenario
+from fsapio.simulation import Simulation
+from fsapio.sweeps.runner import SweepResult, sweep
+from fsapio.sweeps.spec import SweepSpec, load_sweep
+from fsapio.sweeps.store import SweepError
 
 __all__ = [
     "CONTROLLER_NAMES",
@@ -54,18 +66,26 @@ __all__ = [
     "Comparison",
     "ConfigError",
     "Cylinder",
+    "EigenError",
     "Formation",
+    "FsapioError",
     "Indicators",
     "InternalError",
+    "InvalidArgumentError",
+    "NonFiniteError",
     "OptimizeResult",
+    "OutOfRangeError",
     "Refinement",
     "SafetyModel",
+    "SafetyModelJsonError",
     "Scenario",
+    "ShapeError",
     "SimResult",
     "Simulation",
     "SweepError",
     "SweepResult",
     "SweepSpec",
+    "TooLargeError",
     "__version__",
     "compare",
     "evaluate",

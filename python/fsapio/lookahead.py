@@ -10,14 +10,15 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import TypedDict
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from fsapio import _fsapio
-from fsapio._arrays import as_float, as_float_array
+from fsapio._arrays import as_float, as_float_array, as_int, as_seed
 from fsapio.obstacles import Cylinder, cylinder_tuples
-from fsapio.optimizers import PIO_VARIANTS, _as_int, _as_seed
+from fsapio.optimizers import PIO_VARIANTS
 from fsapio.safety import SafetyModel
 
 
@@ -125,11 +126,24 @@ def optimise_direction(
         *args,
         **_keywords(perception_radius, tau, k_r, d0, horizon, v_max, a_max, obstacles),
         variant=variant,
-        seed=_as_seed(seed),
+        seed=as_seed(seed),
     )
     return Refinement(
         acceleration=fused, u_best=u_best, best_cost=best_cost, apf_cost=apf_cost, nfev=nfev
     )
+
+
+class _Keywords(TypedDict):
+    """The keyword arguments both native calls take."""
+
+    perception_radius: float
+    tau: float
+    k_r: float
+    d0: float
+    horizon: float
+    v_max: float
+    a_max: float
+    obstacles: list[tuple[float, float, float, float]]
 
 
 def _common(
@@ -138,12 +152,12 @@ def _common(
     index: object,
     acceleration: ArrayLike,
     safety_model: object,
-) -> tuple[NDArray[np.float64], NDArray[np.float64], int, NDArray[np.float64], object]:
+) -> tuple[NDArray[np.float64], NDArray[np.float64], int, NDArray[np.float64], _fsapio.SafetyModel]:
     if not isinstance(safety_model, SafetyModel):
         raise TypeError(
             f"safety_model must be a fsapio.SafetyModel; got {type(safety_model).__name__}"
         )
-    drone = _as_int(index, "index")
+    drone = as_int(index, "index")
     if drone < 0:
         raise ValueError(f"index must be a non-negative drone index; got {drone}")
     return (
@@ -164,7 +178,7 @@ def _keywords(
     v_max: float,
     a_max: float,
     obstacles: Sequence[Cylinder],
-) -> dict[str, object]:
+) -> _Keywords:
     return {
         "perception_radius": as_float(perception_radius, "perception_radius"),
         "tau": as_float(tau, "tau"),

@@ -1,11 +1,12 @@
 //! The ranked look-ahead cost (SPEC.md §4 "Repairs"): a direction predicted to come into
 //! conflict within the horizon costs more than every direction that does not.
 
-use fsapio_core::controller::Apf;
-use fsapio_core::guidance::Group;
-use fsapio_core::lookahead::{CostKind, LookAhead, COLLISION_OFFSET};
+use fsapio_core::control::controller::Apf;
+use fsapio_core::control::lookahead::{CostKind, LookAhead, COLLISION_OFFSET};
 use fsapio_core::scenario::Scenario;
-use fsapio_core::simulator::Simulation;
+use fsapio_core::simulation::calibration::calibrate;
+use fsapio_core::simulation::engine::Simulation;
+use fsapio_core::world::guidance::Group;
 use fsapio_core::Vector;
 
 /// `n` unit directions on a Fibonacci sphere.
@@ -65,7 +66,7 @@ fn a_conflicting_direction_ranks_below_every_conflict_free_one() {
     for (case, others) in cases.iter().enumerate() {
         let scenario = situation(others);
         let apf = Apf { params: scenario.apf };
-        let sim = Simulation::new(&scenario, &apf, None, 0).unwrap();
+        let sim = Simulation::new(&scenario, &apf, calibrate(&scenario).unwrap(), 0).unwrap();
         let ctx = sim.context();
         let a_max = scenario.sim.a_max;
         let mut look = LookAhead::new(&ctx, 0, 1.0).with_cost(CostKind::Ranked, 1.0);
@@ -97,7 +98,7 @@ fn the_ranked_cost_is_not_flat_where_the_clipped_score_is() {
     // In the crowd, directions whose clipped score is equal are still told apart.
     let scenario = Scenario::antipodal(16, 150.0, 3, 0.0);
     let apf = Apf { params: scenario.apf };
-    let mut sim = Simulation::new(&scenario, &apf, None, 0).unwrap();
+    let mut sim = Simulation::new(&scenario, &apf, calibrate(&scenario).unwrap(), 0).unwrap();
     for _ in 0..600 {
         sim.step();
     }

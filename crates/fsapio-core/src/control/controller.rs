@@ -1,0 +1,144 @@
+//! The controller interface every method plugs into, and the APF controllers.
+//!
+//! A [`Controller`] maps the state of one step to an acceleration command for every
+//! drone; the simulator clips it to a_max and integrates. Controllers see the
+//! neighbour lists, obstacles, targets and the safety scores and zones the simulator
+//! computed with the scenario's frozen [`crate::safety::model::SafetyModel`], and get a seeded random
+//! stream, so optimiser-based controllers (PSO, PIO, FSA-PIO) and user-written ones
+//! need no change to the simulator.
+
+use crate::control::apf::{apf_acceleration, ApfParams, DroneState, Gains};
+use crate::math::Vector;
+use crate::metrics::run::MetricThresholds;
+use crate::parallel::for_each_drone;
+use crate::safety::indicators::IndicatorParams;
+use crate::safety::model::SafetyModel;
+use crate::safety::zones::Zone;
+use crate::world::neighbors::NeighborLists;
+use crate::world::obstacles::ObstacleField;
+use rand_chacha::ChaCha8Rng;
+
+/// The dynamic limits of the drones: the simulator clips every commanded acceleration
+/// to `a_max` and every velocity to `v_max`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Limits {
+    /// Speed limit v_max, m/s (paper: 15).
+    pub v_max: f64,
+    /// Acceleration limit a_max, m/s² (paper: 10).
+    pub a_max: f64,
+}
+
+impl Default for Limits {
+    fn default() -> Self {
+        Self { v_max: 15.0, a_max: 10.0 }
+    }
+}
+
+/// What a controller sees at one step.
+#[derive(Debug, Clone, Copy)]
+pub struct StepContext<'a> {
+    /// Simulation time, s.
+    pub time: f64,
+    /// Time step Δt, s.
+    pub dt: f64,
+    /// Positions, m.
+    pub positions: &'a [Vector],
+    /// Velocities, m/s.
+    pub velocities: &'a [Vector],
+    /// Target (slot) positions, m.
+    pub targets: &'a [Vector],
+    /// Target velocities, m/s.
+    pub target_velocities: &'a [Vector],
+    /// Neighbours within the perception radius.
+    pub neighbors: &'a NeighborLists,
+    /// The obstacles.
+    pub obstacles: &'a ObstacleField,
+    /// Safety scores in [0, 1] (frozen frame).
+    pub scores: &'a [f64],
+    /// Zones of the scores.
+    pub zones: &'a [Zone],
+    /// The frozen frame the scores come from (for look-ahead costs).
+    pub model: &'a SafetyModel,
+    /// The indicator parameters of the scenario.
+    pub indicator_params: &'a IndicatorParams,
+    /// The dynamic limits the commands are clipped to.
+    pub limits: Limits,
+    /// Metric thresholds (conflict distances, for the optimisers' trigger).
+    pub metric_thresholds: &'a MetricThresholds,
+}
+
+impl StepContext<'_> {
+    /// Drone i's state for the potential field.
+    pub fn drone(&self, index: usize) -> DroneState<'_> {
+        DroneState {
+            index,
+            positions: self.positions,
+            velocity: self.velocities[index],
+            target: self.targets[index],
+            target_velocity: self.target_velocities[index],
+        }
+    }
+}
+
+/// A collision-avoidance method.
+pub trait Controller: Send + Sync {
+    /// The registered name ("apf", "fsa-apf", …).
+    fn name(&self) -> &str;
+    /// Writes the commanded acceleration (m/s², before the a_max clip) of every drone
+    /// into `out` (length N). `rng` is this run's controller stream.
+    fn accelerations(&self, ctx: &StepContext<'_>, rng: &mut ChaCha8Rng, out: &mut [Vector]);
+}
+
+/// Plain APF with fixed gains: the score is computed (for the metrics) but not used.
+#[derive(Debug, Clone, Default)]
+pub struct Apf {
+    /// Field parameters.
+    pub params: ApfParams,
+}
+
+impl Controller for Apf {
+    fn name(&self) -> &str {
+        "apf"
+    }
+
+    fn accelerations(&self, ctx: &StepContext<'_>, _rng: &mut ChaCha8Rng, out: &mut [Vector]) {
+        let gains = self.params.fixed_gains();
+        for_each_drone(out, ctx.neighbors.locality_order(), |i| {
+            apf_acceleration(&ctx.drone(i), ctx.neighbors.of(i), ctx.obstacles, &self.params, gains)
+        });
+    }
+}
+
+/// FSA-APF: safety score → zone → adaptive gains (no optimiser).
+///
+/// `k_r^i = k_r (1 + α s)`, `k_a^i = k_a (1 − β s)` with s the drone's score, except in
+/// the high-risk zone where s = 1 is used: repulsion maximised, attraction
+/// suppressed (the paper's Table 1). Safe and alert drones use their own score.
+#[derive(Debug, Clone, Default)]
+pub struct FsaApf {
+    /// Field parameters.
+    pub params: ApfParams,
+}
+
+impl FsaApf {
+    /// The gains for a drone with score `s` in zone `zone`.
+    pub fn gains(&self, s: f64, zone: Zone) -> Gains {
+        match zone {
+            Zone::HighRisk => self.params.adaptive_gains(1.0),
+            Zone::Safe | Zone::Alert => self.params.adaptive_gains(s),
+        }
+    }
+}
+
+impl Controller for FsaApf {
+    fn name(&self) -> &str {
+        "fsa-apf"
+    }
+
+    fn accelerations(&self, ctx: &StepContext<'_>, _rng: &mut ChaCha8Rng, out: &mut [Vector]) {
+        for_each_drone(out, ctx.neighbors.locality_order(), |i| {
+            let gains = self.gains(ctx.scores[i], ctx.zones[i]);
+            apf_acceleration(&ctx.drone(i), ctx.neighbors.of(i), ctx.obstacles, &self.params, gains)
+        });
+    }
+}

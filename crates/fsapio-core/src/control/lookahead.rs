@@ -1,0 +1,309 @@
+//! The look-ahead cost of the optimiser-based controllers (SPEC.md §4).
+//!
+//! `f_i(a)` is drone i's safety score, in the scenario's frozen frame, at the state it
+//! would reach after applying the acceleration `a` for a horizon H (default 1 s; one
+//! 0.05 s step moves a drone ~1 cm and gives no signal):
+//!
+//! ```text
+//! a ← a·min(1, a_max/|a|),  v' = clip(v + a H, v_max),  p' = p + ½ (v + v') H
+//! ```
+//!
+//! (constant acceleration, the speed clip applied at the end of the horizon), with
+//! every neighbour extrapolated at constant velocity (`p_j' = p_j + v_j H`) and the
+//! obstacle columns taken at p'. The indicator row is computed exactly as in
+//! [`crate::safety::indicators`] over the predicted local neighbourhood: the drones in i's
+//! current neighbour list (within R now), of which those within R of p' count.
+//!
+//! Approximations, documented: a drone that enters the perception radius during the
+//! horizon (at most 2 v_max H = 30 m beyond R = 300 m) is ignored; with a neighbour
+//! cap, the cap is applied to the predicted neighbourhood and "h ∈ N_j" is evaluated
+//! among i's predicted neighbours only. A [`crate::control::snapshot::Snapshot`]
+//! evaluates this cost outside a simulation.
+
+use crate::control::controller::StepContext;
+use crate::error::{FsapioError, Result};
+use crate::math::{clip_norm, Vector};
+use crate::safety::clustering::barrat_clustering_of;
+use crate::safety::indicators::{drone_row, weight, DroneRow};
+use crate::safety::obstacle_indicators::obstacle_row;
+use crate::world::neighbors::{Neighbor, NeighborLists};
+
+/// The cost f_i(a) of one drone at one step, ready to be evaluated many times.
+#[derive(Debug, Clone)]
+pub struct LookAhead<'a> {
+    ctx: &'a StepContext<'a>,
+    index: usize,
+    horizon: f64,
+    /// Predicted positions: [p_i' (filled per evaluation), neighbours' ...].
+    positions: Vec<Vector>,
+    velocities: Vec<Vector>,
+    row: Vec<f64>,
+    scratch: Vec<f64>,
+    /// Without a neighbour cap: the predicted neighbours' lists among themselves
+    /// (local indices, sorted), which do not depend on drone i's acceleration, and a
+    /// buffer for i's own list. With a cap every evaluation rebuilds all lists.
+    fixed_lists: Option<NeighborLists>,
+    own: Vec<Neighbor>,
+    kind: CostKind,
+    progress_weight: f64,
+}
+
+/// Which look-ahead cost the optimiser minimises (`optimiser.cost`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum CostKind {
+    /// The repaired cost (SPEC.md §4 "Repairs", [`LookAhead::ranked_cost`]): a smoothly
+    /// squashed unclipped score, a progress term and a dominating collision term.
+    #[default]
+    Ranked,
+    /// The paper's literal cost: the predicted score clipped to [0, 1] ([`LookAhead::score`]).
+    Score,
+}
+
+impl CostKind {
+    /// The names, in the order of the variants: the values of `optimiser.cost`.
+    pub const NAMES: [&'static str; 2] = ["ranked", "score"];
+
+    /// The name of this choice.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            CostKind::Ranked => "ranked",
+            CostKind::Score => "score",
+        }
+    }
+}
+
+impl std::str::FromStr for CostKind {
+    type Err = FsapioError;
+
+    fn from_str(s: &str) -> Result<Self> {
+        match s {
+            "ranked" => Ok(CostKind::Ranked),
+            "score" => Ok(CostKind::Score),
+            other => Err(FsapioError::Invalid {
+                name: "optimiser.cost",
+                problem: format!("must be one of \"ranked\", \"score\"; got \"{other}\""),
+            }),
+        }
+    }
+}
+
+/// The offset of the collision term: every predicted collision costs at least this,
+/// more than any collision-free direction can cost (< 1 + progress weight ≤ 2).
+pub const COLLISION_OFFSET: f64 = 2.0;
+
+impl<'a> LookAhead<'a> {
+    /// The look-ahead of drone `index` over `horizon` seconds.
+    pub fn new(ctx: &'a StepContext<'a>, index: usize, horizon: f64) -> Self {
+        let mut positions = vec![ctx.positions[index]];
+        let mut velocities = vec![ctx.velocities[index]];
+        for nb in ctx.neighbors.of(index) {
+            let j = nb.index;
+            positions.push(ctx.positions[j] + ctx.velocities[j] * horizon);
+            velocities.push(ctx.velocities[j]);
+        }
+        let m = ctx.model.n_features;
+        let params = ctx.indicator_params;
+        // Local index 0 is drone i; far away while the neighbours' lists are built so
+        // that no list contains it (barrat_clustering_of never reads it there anyway).
+        let fixed_lists = params.max_neighbors.is_none().then(|| {
+            let mut others = positions.clone();
+            others[0] = Vector::repeat(f64::MAX);
+            NeighborLists::brute_force(&others, params.perception_radius, None)
+        });
+        let own = Vec::with_capacity(positions.len());
+        Self {
+            ctx,
+            index,
+            horizon,
+            positions,
+            velocities,
+            row: vec![0.0; m],
+            scratch: vec![0.0; m],
+            fixed_lists,
+            own,
+            kind: CostKind::Score,
+            progress_weight: 0.0,
+        }
+    }
+
+    /// The same look-ahead with cost `kind` and progress weight `w_p` (in [0, 1]; only
+    /// the ranked cost uses it).
+    pub fn with_cost(mut self, kind: CostKind, progress_weight: f64) -> Self {
+        self.kind = kind;
+        self.progress_weight = progress_weight.clamp(0.0, 1.0);
+        self
+    }
+
+    /// Drone i's predicted position and velocity under acceleration `a` (m/s²).
+    pub fn predicted_state(&self, a: &Vector) -> (Vector, Vector) {
+        let limits = self.ctx.limits;
+        let p = self.ctx.positions[self.index];
+        let v = self.ctx.velocities[self.index];
+        let a = clip_norm(*a, limits.a_max);
+        let v_end = clip_norm(v + a * self.horizon, limits.v_max);
+        (p + (v + v_end) * (0.5 * self.horizon), v_end)
+    }
+
+    /// The indicator row of drone i at its predicted state (8 columns, plus the 2
+    /// obstacle columns when the frame has them).
+    pub fn predicted_row(&mut self, a: &Vector) -> &[f64] {
+        let (p, v) = self.predicted_state(a);
+        self.positions[0] = p;
+        self.velocities[0] = v;
+        let params = self.ctx.indicator_params;
+        let n_total = self.ctx.positions.len();
+        let base = match &self.fixed_lists {
+            Some(fixed) => {
+                // Only drone i moves with the decision: rescan its own list (the test
+                // and order of NeighborLists::brute_force), then the row as drone_row.
+                let r2 = params.perception_radius * params.perception_radius;
+                self.own.clear();
+                for (j, q) in self.positions.iter().enumerate().skip(1) {
+                    let d2 = (q - p).norm_squared();
+                    if d2.is_finite() && d2 <= r2 {
+                        self.own.push(Neighbor { index: j, distance_squared: d2 });
+                    }
+                }
+                let mut row = DroneRow::new(params);
+                for nb in &self.own {
+                    row.add(p - self.positions[nb.index], v - self.velocities[nb.index], nb.distance_squared);
+                }
+                let clustering =
+                    barrat_clustering_of(&self.own, |j| fixed.of(j), row.weighted_degree, weight);
+                row.finish(clustering, n_total)
+            }
+            None => {
+                let lists = NeighborLists::brute_force(
+                    &self.positions,
+                    params.perception_radius,
+                    params.max_neighbors,
+                );
+                drone_row(&self.positions, &self.velocities, &lists, params, 0, n_total)
+            }
+        };
+        self.row[..base.len()].copy_from_slice(&base);
+        if self.row.len() > base.len() {
+            let (energy, force) = obstacle_row(&p, self.ctx.obstacles, params);
+            self.row[base.len()] = energy;
+            self.row[base.len() + 1] = force;
+        }
+        &self.row
+    }
+
+    /// f_i(a) of the chosen [`CostKind`] (the paper's score unless set by [`Self::with_cost`]).
+    pub fn cost(&mut self, a: &Vector) -> f64 {
+        match self.kind {
+            CostKind::Score => self.score(a),
+            CostKind::Ranked => self.ranked_cost(a),
+        }
+    }
+
+    /// The paper's cost: the predicted safety score in [0, 1].
+    pub fn score(&mut self, a: &Vector) -> f64 {
+        self.predicted_row(a);
+        self.ctx.model.score_row_with(&self.row, &mut self.scratch)
+    }
+
+    /// The predicted score without the clip to [0, 1]: `(raw − score_min)/(score_max −
+    /// score_min)` (0 for a degenerate frame, as [`crate::safety::model::SafetyModel::normalise`]).
+    pub fn unclipped_score(&mut self, a: &Vector) -> f64 {
+        self.predicted_row(a);
+        let model = self.ctx.model;
+        let raw = model.raw_score_with(&self.row, &mut self.scratch);
+        let range = model.score_max - model.score_min;
+        let scale = model.score_max.abs().max(model.score_min.abs()).max(1.0);
+        if range <= 1e-12 * scale {
+            0.0
+        } else {
+            (raw - model.score_min) / range
+        }
+    }
+
+    /// The repaired cost (SPEC.md §4 "Repairs"):
+    ///
+    /// ```text
+    /// f(a) = q(s) + w_p g + C
+    /// q(s) = ½ (1 + z/(1 + |z|)),  z = 2 (s − ½)            s = unclipped predicted score
+    /// g    = ½ (1 + (|p' − x_g| − |p − x_g|) / (v_max H))    x_g = the drone's target
+    /// C    = 0 without a predicted conflict, else
+    ///        2 + Σ_j (D − d_j)/D + Σ_o (D_o − c_o)/D_o
+    /// ```
+    ///
+    /// q is strictly increasing in s and lies in (0, 1): it ranks directions all the way
+    /// into a crowd (the clipped score is flat at 1 there) and in open sky (flat at 0),
+    /// with a resolution that only degrades like 1/s² far outside [0, 1]. g ∈ [0, 1] is
+    /// the change of the distance to the target over the horizon in units of the
+    /// largest possible one (|p' − p| ≤ v_max H), ½ for no change; w_p ∈ [0, 1]
+    /// (`optimiser.progress_weight`) lets avoiding not mean fleeing. C is the
+    /// collision term: d_j is the closest approach over [0, H] to neighbour j (i moving
+    /// on the straight segment p → p', j at constant velocity), counted when below the
+    /// conflict distance D; c_o the clearance to a cylinder at the segment's points
+    /// ¼, ½, ¾, 1 (the smallest), counted when below the obstacle conflict distance D_o.
+    /// Any direction predicted to come into conflict costs ≥ 2 > q + w_p g, so it ranks
+    /// below every direction that is not, and deeper conflicts rank lower still.
+    ///
+    /// Approximations: i's path is the chord p → p' (the constant-acceleration arc
+    /// bends by at most a_max H²/8 = 1.25 m at the defaults); only the neighbours of the
+    /// look-ahead (i's current list) are checked; the clearance is sampled at four points.
+    pub fn ranked_cost(&mut self, a: &Vector) -> f64 {
+        let s = self.unclipped_score(a);
+        let z = 2.0 * (s - 0.5);
+        let q = 0.5 * (1.0 + z / (1.0 + z.abs()));
+        let (p1, _) = self.predicted_state(a);
+        let p0 = self.ctx.positions[self.index];
+        let reach = self.ctx.limits.v_max * self.horizon;
+        let g = if reach > 0.0 {
+            let target = self.ctx.targets[self.index];
+            0.5 * (1.0 + ((p1 - target).norm() - (p0 - target).norm()) / reach)
+        } else {
+            0.5
+        };
+        q + self.progress_weight * g + self.collision_term(&p1)
+    }
+
+    /// C of [`Self::ranked_cost`] for drone i ending the horizon at `p1`.
+    pub fn collision_term(&self, p1: &Vector) -> f64 {
+        let thresholds = self.ctx.metric_thresholds;
+        let (d_conf, d_obst) = (thresholds.conflict_distance, thresholds.obstacle_conflict_distance);
+        let p0 = self.ctx.positions[self.index];
+        let mut depth = 0.0;
+        let mut any = false;
+        // Neighbour j at local index k ≥ 1 (the k-th of i's list): relative motion
+        // linear over [0, H], i from p0 to p1, j from its position by v_j H.
+        for (k, nb) in self.ctx.neighbors.of(self.index).iter().enumerate().map(|(k, nb)| (k + 1, nb)) {
+            let q0 = self.ctx.positions[nb.index];
+            let dp = q0 - p0;
+            let dv = (self.positions[k] - q0) - (p1 - p0);
+            let dv2 = dv.norm_squared();
+            let t = if dv2 > 0.0 { (-dp.dot(&dv) / dv2).clamp(0.0, 1.0) } else { 0.0 };
+            let d = (dp + dv * t).norm();
+            if d < d_conf {
+                any = true;
+                depth += (d_conf - d) / d_conf;
+            }
+        }
+        if !self.ctx.obstacles.is_empty() {
+            let mut nearest: Vec<(usize, f64)> = Vec::new();
+            for lambda in [0.25, 0.5, 0.75, 1.0] {
+                let x = p0 + (p1 - p0) * lambda;
+                self.ctx.obstacles.for_each_within(&x, d_obst, |o, proximity| {
+                    match nearest.iter_mut().find(|(j, _)| *j == o) {
+                        Some(entry) => entry.1 = entry.1.min(proximity.clearance),
+                        None => nearest.push((o, proximity.clearance)),
+                    }
+                });
+            }
+            for (_, c) in nearest {
+                if c < d_obst {
+                    any = true;
+                    depth += (d_obst - c) / d_obst;
+                }
+            }
+        }
+        if any {
+            COLLISION_OFFSET + depth
+        } else {
+            0.0
+        }
+    }
+}

@@ -1,0 +1,183 @@
+//! The frozen-frame safety model (SPEC.md §2, step 6 and "why both").
+//!
+//! [`SafetyModel::fit`] runs PCA on pooled indicator rows and stores the frame —
+//! column means and stds, the oriented loadings, γ, M', and the min and max raw
+//! score over the fitted rows. [`SafetyModel::score`] applies that frame to new rows:
+//!
+//! ```text
+//! score = clip((raw − raw_min) / (raw_max − raw_min), 0, 1)
+//! ```
+//!
+//! so a drone in open sky can score near 0 instead of being forced to 1 as in the
+//! per-snapshot mode. A degenerate fitted range
+//! (`raw_max − raw_min ≤ 1e-12·max(1, |raw_max|, |raw_min|)`) scores everything 0.
+
+use crate::error::{FsapioError, Result};
+use crate::matrix::RowMajorView;
+use crate::safety::pca::{
+    project, require_variance_threshold, standardise_row, PrincipalComponents, Standardisation,
+};
+use serde::{Deserialize, Serialize};
+
+/// A fitted, frozen PCA frame that scores indicator rows in [0, 1].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SafetyModel {
+    /// Number of indicator columns M.
+    pub n_features: usize,
+    /// The variance threshold μ used in the fit.
+    pub variance_threshold: f64,
+    /// Column means of the fitted rows.
+    pub means: Vec<f64>,
+    /// Column sample stds (ddof = 1) of the fitted rows.
+    pub stds: Vec<f64>,
+    /// γ_k of all M components, descending.
+    pub explained_variance_ratio: Vec<f64>,
+    /// The M' kept, oriented eigenvectors (each of length M).
+    pub loadings: Vec<Vec<f64>>,
+    /// Smallest raw score over the fitted rows.
+    pub score_min: f64,
+    /// Largest raw score over the fitted rows.
+    pub score_max: f64,
+}
+
+impl SafetyModel {
+    /// Fits the frame on K ≥ 2 finite rows.
+    pub fn fit(y: RowMajorView<'_>, variance_threshold: f64) -> Result<Self> {
+        Self::fit_with_raw_scores(y, variance_threshold).map(|(model, _)| model)
+    }
+
+    /// Fits the frame and also returns the raw scores of the fitted rows.
+    pub fn fit_with_raw_scores(y: RowMajorView<'_>, variance_threshold: f64) -> Result<(Self, Vec<f64>)> {
+        require_variance_threshold(variance_threshold)?;
+        if y.rows() < 2 {
+            return Err(FsapioError::Invalid {
+                name: "matrix",
+                problem: format!("needs at least 2 rows to fit a safety model; got {}", y.rows()),
+            });
+        }
+        if y.cols() == 0 {
+            return Err(FsapioError::Invalid { name: "matrix", problem: "has no columns".into() });
+        }
+        y.require_finite("matrix")?;
+        let (k, m) = (y.rows(), y.cols());
+        let stats = Standardisation::fit(y);
+        if let Some(j) = (0..m).find(|&j| !(stats.means[j].is_finite() && stats.stds[j].is_finite())) {
+            return Err(FsapioError::Invalid {
+                name: "matrix",
+                problem: format!("column {j} is too large to standardise (its mean or spread overflows f64)"),
+            });
+        }
+        let mut standardised = vec![0.0; k * m];
+        for i in 0..k {
+            stats.apply(y.row(i), &mut standardised[i * m..(i + 1) * m]);
+        }
+        let pcs = PrincipalComponents::fit(&standardised, k, m, variance_threshold)?;
+        let raw: Vec<f64> = standardised.chunks_exact(m).map(|row| pcs.raw_score(row)).collect();
+        let score_min = raw.iter().copied().fold(f64::INFINITY, f64::min);
+        let score_max = raw.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let model = Self {
+            n_features: m,
+            variance_threshold,
+            means: stats.means,
+            stds: stats.stds,
+            explained_variance_ratio: pcs.explained_variance_ratio,
+            loadings: pcs.loadings,
+            score_min,
+            score_max,
+        };
+        Ok((model, raw))
+    }
+
+    /// Number of kept components M'.
+    pub fn n_components(&self) -> usize {
+        self.loadings.len()
+    }
+
+    /// The raw (un-normalised) score of one row of M indicators; `scratch` (length
+    /// M) is overwritten, so a hot loop allocates nothing.
+    pub fn raw_score_with(&self, row: &[f64], scratch: &mut [f64]) -> f64 {
+        standardise_row(&self.means, &self.stds, row, scratch);
+        project(&self.loadings, &self.explained_variance_ratio, scratch)
+    }
+
+    /// The score in [0, 1] of one row of M indicators (see [`Self::raw_score_with`]).
+    pub fn score_row_with(&self, row: &[f64], scratch: &mut [f64]) -> f64 {
+        self.normalise(self.raw_score_with(row, scratch))
+    }
+
+    /// Maps a raw score into [0, 1] with the fitted min and max (clipped).
+    pub fn normalise(&self, raw: f64) -> f64 {
+        let range = self.score_max - self.score_min;
+        let scale = self.score_max.abs().max(self.score_min.abs()).max(1.0);
+        if range <= 1e-12 * scale {
+            0.0
+        } else {
+            ((raw - self.score_min) / range).clamp(0.0, 1.0)
+        }
+    }
+
+    /// Scores K rows of M indicators in the frozen frame.
+    pub fn score(&self, y: RowMajorView<'_>) -> Result<Vec<f64>> {
+        if y.cols() != self.n_features {
+            return Err(FsapioError::Shape {
+                name: "matrix",
+                found: format!("({}, {})", y.rows(), y.cols()),
+                expected: format!("(K, {}) as in the fit", self.n_features),
+            });
+        }
+        y.require_finite("matrix")?;
+        let mut scratch = vec![0.0; self.n_features];
+        Ok((0..y.rows()).map(|i| self.score_row_with(y.row(i), &mut scratch)).collect())
+    }
+
+    /// Serialises the frame to JSON; floats are written so that they read back exactly.
+    pub fn to_json(&self) -> String {
+        serde_json::to_string(self).expect("a SafetyModel of finite floats always serialises")
+    }
+
+    /// Reads a frame written by [`Self::to_json`], checking its consistency.
+    pub fn from_json(json: &str) -> Result<Self> {
+        let model: Self = serde_json::from_str(json).map_err(|e| FsapioError::ModelJson(e.to_string()))?;
+        model.check_consistency()?;
+        Ok(model)
+    }
+
+    fn check_consistency(&self) -> Result<()> {
+        let bad = |problem: String| Err(FsapioError::ModelJson(problem));
+        let m = self.n_features;
+        if self.means.len() != m || self.stds.len() != m || self.explained_variance_ratio.len() != m {
+            return bad(format!(
+                "means, stds and explained_variance_ratio must have n_features = {m} entries"
+            ));
+        }
+        if self.loadings.len() > m || self.loadings.iter().any(|v| v.len() != m) {
+            return bad(format!("loadings must be at most {m} vectors of length {m}"));
+        }
+        let all = self.means.iter().chain(&self.stds).chain(&self.explained_variance_ratio);
+        let all = all.chain(self.loadings.iter().flatten());
+        if !all.chain([&self.score_min, &self.score_max]).all(|x| x.is_finite()) {
+            return bad("every number must be finite".into());
+        }
+        if self.stds.iter().any(|s| *s < 0.0) || self.score_max < self.score_min {
+            return bad("stds must be >= 0 and score_min <= score_max".into());
+        }
+        require_variance_threshold(self.variance_threshold)
+    }
+}
+
+/// The per-snapshot safety score (SPEC.md §2 steps 1–6 on `y` itself): K scores in
+/// [0, 1], min–max normalised over the rows of `y`.
+///
+/// A single row (K = 1) has no spread and scores 0; K = 0 gives an empty vector. All
+/// scores are 0 when the rows do not differ. Note that for K ≥ 2 distinct rows one
+/// drone always scores 0 and one 1, whatever the danger: use a frozen
+/// [`SafetyModel`] to compare across snapshots.
+pub fn pca_score(y: RowMajorView<'_>, variance_threshold: f64) -> Result<Vec<f64>> {
+    require_variance_threshold(variance_threshold)?;
+    y.require_finite("matrix")?;
+    if y.rows() < 2 {
+        return Ok(vec![0.0; y.rows()]);
+    }
+    let (model, raw) = SafetyModel::fit_with_raw_scores(y, variance_threshold)?;
+    Ok(raw.into_iter().map(|r| model.normalise(r)).collect())
+}
