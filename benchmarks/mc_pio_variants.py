@@ -24,7 +24,7 @@ from fsapio.scenario import Scenario
 
 def batch(name: str, runs: int, controllers, choices, frame) -> dict:
     instances = [Scenario.named(name, seed=k) for k in range(runs)]
-    natives = [s._native.with_choices(list(choices.items())) for s in instances]
+    natives = [s._native.with_parameters(list(choices.items())) for s in instances]
     jobs = [(n, c, k) for c in controllers for k, n in enumerate(natives)]
     metrics = _fsapio.run_batch_metrics(jobs, frame._native)
     return {c: metrics[i * runs : (i + 1) * runs] for i, c in enumerate(controllers)}

@@ -46,13 +46,22 @@ from fsapio.runs import (
     simulate,
 )
 from fsapio.safety import SafetyModel, pca_score, zones
-from fsapio.scenario import PARAMETER_NAMES, SCENARIO_NAMES, Formation, Scenario
+from fsapio.scenario import (
+    CHOICE_NAMES,
+    CHOICE_VALUES,
+    PARAMETER_NAMES,
+    SCENARIO_NAMES,
+    Formation,
+    Scenario,
+)
 from fsapio.simulation import Simulation
 from fsapio.sweeps.runner import SweepResult, sweep
 from fsapio.sweeps.spec import SweepSpec, load_sweep
 from fsapio.sweeps.store import SweepError
 
 __all__ = [
+    "CHOICE_NAMES",
+    "CHOICE_VALUES",
     "CONTROLLER_NAMES",
     "COORDINATE_LIMIT",
     "DEFAULT_MAX_RECORDING_BYTES",

@@ -79,10 +79,9 @@ impl std::str::FromStr for CostKind {
         match s {
             "ranked" => Ok(CostKind::Ranked),
             "score" => Ok(CostKind::Score),
-            other => Err(FsapioError::Invalid {
-                name: "optimiser.cost",
-                problem: format!("must be one of \"ranked\", \"score\"; got \"{other}\""),
-            }),
+            other => {
+                Err(crate::scenario::parameters::unknown_choice_value("optimiser.cost", other, &Self::NAMES))
+            }
         }
     }
 }

@@ -156,10 +156,9 @@ impl std::str::FromStr for PioOperators {
         match s {
             "repaired" => Ok(PioOperators::Repaired),
             "literal" => Ok(PioOperators::Literal),
-            other => Err(crate::error::FsapioError::Invalid {
-                name: "optimiser.pio",
-                problem: format!("must be one of \"repaired\", \"literal\"; got \"{other}\""),
-            }),
+            other => {
+                Err(crate::scenario::parameters::unknown_choice_value("optimiser.pio", other, &Self::NAMES))
+            }
         }
     }
 }

@@ -251,6 +251,14 @@ impl Scenario {
         {
             crate::error::require_positive(name, value)?;
         }
+        crate::error::require_non_negative("optimiser.tolerance", o.tolerance)?;
+        if !(0.0..=1.0).contains(&o.progress_weight) {
+            return Err(FsapioError::OutOfRange {
+                name: "optimiser.progress_weight",
+                value: o.progress_weight,
+                requirement: "in [0, 1]",
+            });
+        }
         let mut owner = vec![None; n];
         for (g, group) in self.groups.iter().enumerate() {
             crate::error::require_positive("guidance.cruise_speed", group.cruise_speed)?;

@@ -3,12 +3,18 @@
 //! scenario files and sweeps go through, so an unknown name is an error everywhere.
 //!
 //! `safety.max_neighbors` is a count; 0 means "no cap".
+//!
+//! Named choices (`"apf.field"`, …) are the string-valued parameters: each is an enum
+//! of its owning parameter struct with `NAMES`, `as_str` and `FromStr`, listed in
+//! [`CHOICE_NAMES`] and read and set by [`Scenario::choice`] and
+//! [`Scenario::set_choice`]. Scenario files hold them as strings
+//! (`[apf] field = "paper"`), Python takes them wherever it takes a parameter.
 
 use crate::error::{FsapioError, Result};
 use crate::scenario::Scenario;
 
 /// The dotted names, in a stable order (sections sim, safety, apf, metrics).
-pub const PARAMETER_NAMES: [&str; 34] = [
+pub const PARAMETER_NAMES: [&str; 36] = [
     "sim.dt",
     "sim.duration",
     "sim.v_max",
@@ -43,7 +49,48 @@ pub const PARAMETER_NAMES: [&str; 34] = [
     "optimiser.init_spread",
     "optimiser.horizon",
     "optimiser.trigger_horizon",
+    "optimiser.progress_weight",
+    "optimiser.tolerance",
 ];
+
+/// The dotted names of the named-choice (string-valued) parameters, in a stable order.
+pub const CHOICE_NAMES: [&str; 2] = ["optimiser.cost", "optimiser.pio"];
+
+/// The allowed values of the named choice `name`.
+pub fn choice_values(name: &str) -> Result<&'static [&'static str]> {
+    match name {
+        "optimiser.cost" => Ok(&crate::control::lookahead::CostKind::NAMES),
+        "optimiser.pio" => Ok(&crate::optimizers::pio::PioOperators::NAMES),
+        _ => Err(unknown_choice(name)),
+    }
+}
+
+/// The error of an unknown value for the named choice `name`: names the parameter and
+/// lists the allowed values.
+pub(crate) fn unknown_choice_value(name: &'static str, value: &str, allowed: &[&str]) -> FsapioError {
+    FsapioError::Invalid {
+        name,
+        problem: format!("unknown value {value:?}; the values are {}", allowed.join(", ")),
+    }
+}
+
+fn unknown_choice(name: &str) -> FsapioError {
+    let problem = if PARAMETER_NAMES.contains(&name) {
+        format!("{name} is a number, not a named choice; the named choices are {}", CHOICE_NAMES.join(", "))
+    } else {
+        format!("unknown named choice {name:?}; the named choices are {}", CHOICE_NAMES.join(", "))
+    };
+    FsapioError::Invalid { name: "parameter", problem }
+}
+
+/// The error of reading or setting a named choice as a number.
+fn not_a_number(name: &str) -> FsapioError {
+    let values = choice_values(name).map(|v| v.join(", ")).unwrap_or_default();
+    FsapioError::Invalid {
+        name: "parameter",
+        problem: format!("{name} is a named choice: give it as a string, one of {values}"),
+    }
+}
 
 fn slot<'a>(scenario: &'a mut Scenario, name: &str) -> Option<&'a mut f64> {
     let s = scenario;
@@ -76,6 +123,8 @@ fn slot<'a>(scenario: &'a mut Scenario, name: &str) -> Option<&'a mut f64> {
         "optimiser.init_spread" => &mut s.optimiser.init_spread,
         "optimiser.horizon" => &mut s.optimiser.horizon,
         "optimiser.trigger_horizon" => &mut s.optimiser.trigger_horizon,
+        "optimiser.progress_weight" => &mut s.optimiser.progress_weight,
+        "optimiser.tolerance" => &mut s.optimiser.tolerance,
         _ => return None,
     })
 }
@@ -101,10 +150,13 @@ pub(crate) fn qualified(section: &str, error: FsapioError) -> FsapioError {
 }
 
 fn unknown(name: &str) -> FsapioError {
+    if CHOICE_NAMES.contains(&name) {
+        return not_a_number(name);
+    }
     let section = name.split('.').next().unwrap_or("");
-    let same_section: Vec<&str> =
-        PARAMETER_NAMES.iter().copied().filter(|n| n.starts_with(&format!("{section}."))).collect();
-    let known = if same_section.is_empty() { PARAMETER_NAMES.to_vec() } else { same_section };
+    let all = || PARAMETER_NAMES.iter().chain(&CHOICE_NAMES).copied();
+    let same_section: Vec<&str> = all().filter(|n| n.starts_with(&format!("{section}."))).collect();
+    let known = if same_section.is_empty() { all().collect() } else { same_section };
     FsapioError::Invalid {
         name: "parameter",
         problem: format!("unknown parameter {name:?}; known: {}", known.join(", ")),
@@ -196,6 +248,31 @@ impl Scenario {
     pub fn parameters(&self) -> Vec<(&'static str, f64)> {
         PARAMETER_NAMES.iter().map(|&n| (n, self.parameter(n).expect("a known name"))).collect()
     }
+
+    /// The value of a named choice by dotted name (`"optimiser.cost"` → `"ranked"`).
+    pub fn choice(&self, name: &str) -> Result<&'static str> {
+        match name {
+            "optimiser.cost" => Ok(self.optimiser.cost.as_str()),
+            "optimiser.pio" => Ok(self.optimiser.operators.as_str()),
+            _ => Err(unknown_choice(name)),
+        }
+    }
+
+    /// Sets a named choice by dotted name; an unknown value is an error naming the
+    /// parameter and listing the allowed values.
+    pub fn set_choice(&mut self, name: &str, value: &str) -> Result<()> {
+        match name {
+            "optimiser.cost" => self.optimiser.cost = value.parse()?,
+            "optimiser.pio" => self.optimiser.operators = value.parse()?,
+            _ => return Err(unknown_choice(name)),
+        }
+        Ok(())
+    }
+
+    /// Every named choice with its value, in [`CHOICE_NAMES`] order.
+    pub fn choices(&self) -> Vec<(&'static str, &'static str)> {
+        CHOICE_NAMES.iter().map(|&n| (n, self.choice(n).expect("a known name"))).collect()
+    }
 }
 
 #[cfg(test)]
@@ -244,6 +321,56 @@ mod tests {
     }
 
     #[test]
+    fn every_choice_reads_and_writes_back_every_value() {
+        let mut s = Scenario::paper(0, 0.0);
+        for (name, value) in s.choices() {
+            let allowed = choice_values(name).unwrap();
+            assert!(allowed.contains(&value), "{name} = {value}");
+            for &v in allowed {
+                s.set_choice(name, v).unwrap();
+                assert_eq!(s.choice(name).unwrap(), v);
+            }
+            s.set_choice(name, value).unwrap();
+        }
+        assert_eq!(s, Scenario::paper(0, 0.0));
+        assert_eq!(s.choices().len(), CHOICE_NAMES.len());
+    }
+
+    #[test]
+    fn the_default_choices_are_the_repaired_ones() {
+        let s = Scenario::paper(0, 0.0);
+        assert_eq!(s.choices(), vec![("optimiser.cost", "ranked"), ("optimiser.pio", "repaired")]);
+    }
+
+    #[test]
+    fn an_unknown_choice_value_names_the_parameter_and_lists_the_values() {
+        let mut s = Scenario::paper(0, 0.0);
+        for (name, bad) in [("optimiser.cost", "scor"), ("optimiser.pio", "literl")] {
+            let err = s.set_choice(name, bad).unwrap_err().to_string();
+            let values = choice_values(name).unwrap().join(", ");
+            assert_eq!(err, format!("{name}: unknown value \"{bad}\"; the values are {values}"));
+            assert_eq!(s, Scenario::paper(0, 0.0), "a refused value changes nothing");
+        }
+    }
+
+    #[test]
+    fn choices_and_numbers_are_not_confused() {
+        let mut s = Scenario::paper(0, 0.0);
+        let err = s.set_parameter("optimiser.cost", 1.0).unwrap_err().to_string();
+        assert!(err.contains("optimiser.cost is a named choice") && err.contains("ranked"), "{err}");
+        assert!(s.parameter("optimiser.cost").unwrap_err().to_string().contains("named choice"));
+        let err = s.set_choice("optimiser.horizon", "ranked").unwrap_err().to_string();
+        assert!(err.contains("optimiser.horizon is a number"), "{err}");
+        let err = s.choice("optimiser.csot").unwrap_err().to_string();
+        assert!(
+            err.contains("unknown named choice \"optimiser.csot\"") && err.contains("optimiser.cost"),
+            "{err}"
+        );
+        let err = s.set_parameter("optimiser.cots", 1.0).unwrap_err().to_string();
+        assert!(err.contains("optimiser.cost") && err.contains("optimiser.horizon"), "{err}");
+    }
+
+    #[test]
     fn an_unknown_name_lists_the_known_ones_of_its_section() {
         let err = Scenario::paper(0, 0.0).set_parameter("apf.kr", 1.0).unwrap_err().to_string();
         assert!(
@@ -251,66 +378,5 @@ mod tests {
                 && err.contains("apf.k_r")
                 && !err.contains("sim.dt")
         );
-    }
-}
-
-/// The string-valued parameters (named choices) of this branch, by dotted name. The
-/// `live` branch builds the shared mechanism (scenario files, sweeps); these arms join
-/// its table at merge.
-pub const CHOICE_NAMES: [&str; 2] = ["optimiser.cost", "optimiser.pio"];
-
-impl Scenario {
-    /// The value of the named choice `name` (one of [`CHOICE_NAMES`]).
-    pub fn choice(&self, name: &str) -> Result<&'static str> {
-        match name {
-            "optimiser.cost" => Ok(self.optimiser.cost.as_str()),
-            "optimiser.pio" => Ok(self.optimiser.operators.as_str()),
-            _ => Err(unknown_choice(name)),
-        }
-    }
-
-    /// Sets the named choice `name` to `value`; the error names the parameter and lists
-    /// the allowed values.
-    pub fn set_choice(&mut self, name: &str, value: &str) -> Result<()> {
-        match name {
-            "optimiser.cost" => self.optimiser.cost = value.parse()?,
-            "optimiser.pio" => self.optimiser.operators = value.parse()?,
-            _ => return Err(unknown_choice(name)),
-        }
-        Ok(())
-    }
-
-    /// Every named choice with its value, in the order of [`CHOICE_NAMES`].
-    pub fn choices(&self) -> Vec<(&'static str, &'static str)> {
-        CHOICE_NAMES.iter().map(|&name| (name, self.choice(name).expect("a listed choice"))).collect()
-    }
-}
-
-fn unknown_choice(name: &str) -> FsapioError {
-    FsapioError::Invalid {
-        name: "choice",
-        problem: format!("unknown choice '{name}'; the choices are {}", CHOICE_NAMES.join(", ")),
-    }
-}
-
-#[cfg(test)]
-mod choice_tests {
-    use super::*;
-
-    #[test]
-    fn choices_round_trip_and_name_bad_values() {
-        let mut s = Scenario::paper(0, 0.0);
-        assert_eq!(s.choices(), vec![("optimiser.cost", "ranked"), ("optimiser.pio", "repaired")]);
-        s.set_choice("optimiser.cost", "score").unwrap();
-        s.set_choice("optimiser.pio", "literal").unwrap();
-        assert_eq!(s.choice("optimiser.cost").unwrap(), "score");
-        assert_eq!(s.choice("optimiser.pio").unwrap(), "literal");
-        let err = s.set_choice("optimiser.cost", "fast").unwrap_err().to_string();
-        assert!(err.contains("optimiser.cost") && err.contains("\"ranked\", \"score\""), "{err}");
-        assert!(s
-            .set_choice("optimiser.colour", "red")
-            .unwrap_err()
-            .to_string()
-            .contains("optimiser.colour"));
     }
 }

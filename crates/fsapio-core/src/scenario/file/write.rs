@@ -57,6 +57,10 @@ fn comment(name: &str) -> &'static str {
         "optimiser.init_spread" => "initial spread of the swarm around the APF direction",
         "optimiser.horizon" => "look-ahead horizon, s",
         "optimiser.trigger_horizon" => "conflict trigger horizon of pio and pso, s",
+        "optimiser.progress_weight" => "weight of the progress term of the ranked cost, in [0, 1]",
+        "optimiser.tolerance" => "convergence tolerance of the repaired PIO (unit directions)",
+        "optimiser.cost" => "the look-ahead cost the optimiser minimises",
+        "optimiser.pio" => "the PIO operators",
         _ => "",
     }
 }
@@ -107,6 +111,15 @@ impl Scenario {
                     float(value)
                 };
                 let _ = writeln!(w, "{key} = {text}  # {}", comment(name));
+            }
+            for (name, value) in self.choices() {
+                let Some(key) = name.strip_prefix(section).and_then(|k| k.strip_prefix('.')) else {
+                    continue;
+                };
+                let values = crate::scenario::parameters::choice_values(name)
+                    .map(|v| v.join(", "))
+                    .unwrap_or_default();
+                let _ = writeln!(w, "{key} = {}  # {}; one of {values}", toml_string(value), comment(name));
             }
         }
         let as_goal = drone_goals(self);
