@@ -15,6 +15,7 @@ one simulation and keeps its metrics. The file (``docs/sweeps.md``)::
     [grid]                          # the Cartesian product of these lists ...
     apf.k_r = [10.0, 15.0, 20.0]
     apf.field = ["paper"]           # a named choice (fsapio.CHOICE_NAMES): strings
+    optimiser.cost = ["ranked", "score"]  # a named choice (fsapio.CHOICE_NAMES): strings
     swarm.n = [5, 10]
 
     # ... or instead of [grid], explicit points:

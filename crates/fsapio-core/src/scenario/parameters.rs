@@ -14,7 +14,7 @@ use crate::error::{FsapioError, Result};
 use crate::scenario::Scenario;
 
 /// The dotted names, in a stable order (sections sim, safety, apf, metrics).
-pub const PARAMETER_NAMES: [&str; 34] = [
+pub const PARAMETER_NAMES: [&str; 36] = [
     "sim.dt",
     "sim.duration",
     "sim.v_max",
@@ -49,15 +49,19 @@ pub const PARAMETER_NAMES: [&str; 34] = [
     "optimiser.init_spread",
     "optimiser.horizon",
     "optimiser.trigger_horizon",
+    "optimiser.progress_weight",
+    "optimiser.tolerance",
 ];
 
 /// The dotted names of the named-choice (string-valued) parameters, in a stable order.
-pub const CHOICE_NAMES: [&str; 1] = ["safety.calibration"];
+pub const CHOICE_NAMES: [&str; 3] = ["safety.calibration", "optimiser.cost", "optimiser.pio"];
 
 /// The allowed values of the named choice `name`.
 pub fn choice_values(name: &str) -> Result<&'static [&'static str]> {
     match name {
         "safety.calibration" => Ok(&crate::simulation::danger_calibration::Calibration::NAMES),
+        "optimiser.cost" => Ok(&crate::control::lookahead::CostKind::NAMES),
+        "optimiser.pio" => Ok(&crate::optimizers::pio::PioOperators::NAMES),
         _ => Err(unknown_choice(name)),
     }
 }
@@ -120,6 +124,8 @@ fn slot<'a>(scenario: &'a mut Scenario, name: &str) -> Option<&'a mut f64> {
         "optimiser.init_spread" => &mut s.optimiser.init_spread,
         "optimiser.horizon" => &mut s.optimiser.horizon,
         "optimiser.trigger_horizon" => &mut s.optimiser.trigger_horizon,
+        "optimiser.progress_weight" => &mut s.optimiser.progress_weight,
+        "optimiser.tolerance" => &mut s.optimiser.tolerance,
         _ => return None,
     })
 }
@@ -248,6 +254,8 @@ impl Scenario {
     pub fn choice(&self, name: &str) -> Result<&'static str> {
         match name {
             "safety.calibration" => Ok(self.safety.calibration.as_str()),
+            "optimiser.cost" => Ok(self.optimiser.cost.as_str()),
+            "optimiser.pio" => Ok(self.optimiser.operators.as_str()),
             _ => Err(unknown_choice(name)),
         }
     }
@@ -257,6 +265,8 @@ impl Scenario {
     pub fn set_choice(&mut self, name: &str, value: &str) -> Result<()> {
         match name {
             "safety.calibration" => self.safety.calibration = value.parse()?,
+            "optimiser.cost" => self.optimiser.cost = value.parse()?,
+            "optimiser.pio" => self.optimiser.operators = value.parse()?,
             _ => return Err(unknown_choice(name)),
         }
         Ok(())
@@ -330,12 +340,29 @@ mod tests {
     }
 
     #[test]
+    fn the_default_choices_are_the_repaired_and_danger_calibrated_ones() {
+        let s = Scenario::paper(0, 0.0);
+        assert_eq!(
+            s.choices(),
+            vec![
+                ("safety.calibration", "danger-weighted"),
+                ("optimiser.cost", "ranked"),
+                ("optimiser.pio", "repaired")
+            ]
+        );
+    }
+
+    #[test]
     fn an_unknown_choice_value_names_the_parameter_and_lists_the_values() {
         let mut s = Scenario::paper(0, 0.0);
-        let err = s.set_choice("safety.calibration", "apf-rnge").unwrap_err().to_string();
-        let values = choice_values("safety.calibration").unwrap().join(", ");
-        assert_eq!(err, format!("safety.calibration: unknown value \"apf-rnge\"; the values are {values}"));
-        assert_eq!(s, Scenario::paper(0, 0.0), "a refused value changes nothing");
+        for (name, bad) in
+            [("safety.calibration", "apf-rnge"), ("optimiser.cost", "scor"), ("optimiser.pio", "literl")]
+        {
+            let err = s.set_choice(name, bad).unwrap_err().to_string();
+            let values = choice_values(name).unwrap().join(", ");
+            assert_eq!(err, format!("{name}: unknown value \"{bad}\"; the values are {values}"));
+            assert_eq!(s, Scenario::paper(0, 0.0), "a refused value changes nothing");
+        }
     }
 
     #[test]
@@ -353,6 +380,18 @@ mod tests {
         );
         let err = s.set_parameter("safety.calibraton", 1.0).unwrap_err().to_string();
         assert!(err.contains("safety.calibration") && err.contains("safety.theta2"), "{err}");
+        let err = s.set_parameter("optimiser.cost", 1.0).unwrap_err().to_string();
+        assert!(err.contains("optimiser.cost is a named choice") && err.contains("ranked"), "{err}");
+        assert!(s.parameter("optimiser.cost").unwrap_err().to_string().contains("named choice"));
+        let err = s.set_choice("optimiser.horizon", "ranked").unwrap_err().to_string();
+        assert!(err.contains("optimiser.horizon is a number"), "{err}");
+        let err = s.choice("optimiser.csot").unwrap_err().to_string();
+        assert!(
+            err.contains("unknown named choice \"optimiser.csot\"") && err.contains("optimiser.cost"),
+            "{err}"
+        );
+        let err = s.set_parameter("optimiser.cots", 1.0).unwrap_err().to_string();
+        assert!(err.contains("optimiser.cost") && err.contains("optimiser.horizon"), "{err}");
     }
 
     #[test]

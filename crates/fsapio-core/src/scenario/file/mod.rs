@@ -11,6 +11,8 @@
 //! duration = 250.0            # `metrics.*`, `optimiser.*` by its last part; the
 //! [safety]                    # others keep the paper's values
 //! theta2 = 0.75
+//! [optimiser]                 # a named choice is a string
+//! cost = "score"
 //!
 //! [[drones]]                  # explicit drones, indexed 0, 1, … in file order
 //! position = [0.0, 0.0, 60.0]
