@@ -24,7 +24,14 @@ from fsapio.lookahead import Refinement, lookahead_cost, optimise_direction
 from fsapio.obstacles import Cylinder
 from fsapio.optimizers import PIO_VARIANTS, OptimizeResult, pio_minimize, pso_minimize
 from fsapio.safety import SafetyModel, pca_score, zones
-from fsapio.scenario import PARAMETER_NAMES, SCENARIO_NAMES, Formation, Scenario
+from fsapio.scenario import (
+    CHOICE_NAMES,
+    CHOICE_VALUES,
+    PARAMETER_NAMES,
+    SCENARIO_NAMES,
+    Formation,
+    Scenario,
+)
 from fsapio.simulation import (
     CONTROLLER_NAMES,
     DEFAULT_MAX_RECORDING_BYTES,
@@ -41,6 +48,8 @@ from fsapio.sweep_spec import SweepSpec, load_sweep
 from fsapio.sweep_store import SweepError
 
 __all__ = [
+    "CHOICE_NAMES",
+    "CHOICE_VALUES",
     "CONTROLLER_NAMES",
     "COORDINATE_LIMIT",
     "DEFAULT_MAX_RECORDING_BYTES",

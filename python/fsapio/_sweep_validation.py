@@ -11,7 +11,13 @@ from pathlib import Path
 from typing import Any
 
 from fsapio._config_error import ConfigError
-from fsapio.scenario import PARAMETER_NAMES, SCENARIO_NAMES, Scenario
+from fsapio.scenario import (
+    CHOICE_NAMES,
+    CHOICE_VALUES,
+    PARAMETER_NAMES,
+    SCENARIO_NAMES,
+    Scenario,
+)
 from fsapio.simulation import CONTROLLER_NAMES
 from fsapio.sweep_spec import SCENARIO_OPTIONS, SweepSpec, build_scenario, metric_names
 
@@ -189,10 +195,10 @@ class Validator:
 
     # ------------------------------------------------------------------ names, values
     def known_names(self) -> str:
-        return ", ".join((*PARAMETER_NAMES, *SCENARIO_OPTIONS))
+        return ", ".join((*PARAMETER_NAMES, *CHOICE_NAMES, *SCENARIO_OPTIONS))
 
     def check_name(self, name: str, key: str) -> None:
-        if name in PARAMETER_NAMES:
+        if name in PARAMETER_NAMES or name in CHOICE_NAMES:
             return
         option = SCENARIO_OPTIONS.get(name)
         if option is None:
@@ -212,10 +218,21 @@ class Validator:
 
     def value(self, name: str, value: object, key: str) -> Any:
         """Type-checks and normalises one value; checks it alone against the scenario."""
-        if name == "safety.per_snapshot":
+        if name in CHOICE_NAMES:
+            allowed = CHOICE_VALUES[name]
+            if not isinstance(value, str):
+                raise self.error(
+                    key, f"expected a string, one of {', '.join(allowed)}; got {_describe(value)}"
+                )
+            if value not in allowed:
+                raise self.error(
+                    key, f"unknown value {value!r}; the values are {', '.join(allowed)}"
+                )
+            normal: Any = value
+        elif name == "safety.per_snapshot":
             if not isinstance(value, bool):
                 raise self.error(key, f"expected true or false; got {_describe(value)}")
-            normal: Any = value
+            normal = value
         elif name == "safety.max_neighbors" or (
             name in SCENARIO_OPTIONS and SCENARIO_OPTIONS[name].kind is int
         ):

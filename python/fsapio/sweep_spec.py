@@ -14,13 +14,15 @@ one simulation and keeps its metrics. The file (``docs/sweeps.md``)::
 
     [grid]                          # the Cartesian product of these lists ...
     apf.k_r = [10.0, 15.0, 20.0]
+    apf.field = ["paper"]           # a named choice (fsapio.CHOICE_NAMES): strings
     swarm.n = [5, 10]
 
     # ... or instead of [grid], explicit points:
     # [[points]]
     # apf.k_r = 10.0
 
-Names are dotted: a scenario parameter (:data:`fsapio.PARAMETER_NAMES`, applied with
+Names are dotted: a scenario parameter (:data:`fsapio.PARAMETER_NAMES` and the named
+choices :data:`fsapio.CHOICE_NAMES`, applied with
 :meth:`Scenario.with_parameters`) or a construction option of a built-in scenario
 (:data:`SCENARIO_OPTIONS`). Every problem is a :class:`fsapio.ConfigError` naming the
 file and the key, e.g. ``sweep.toml: grid.apf.k_x: unknown parameter (known: ...)``.
@@ -38,7 +40,7 @@ from pathlib import Path
 from typing import Any
 
 from fsapio._config_error import ConfigError
-from fsapio.scenario import PARAMETER_NAMES, Scenario
+from fsapio.scenario import CHOICE_NAMES, PARAMETER_NAMES, Scenario
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -232,7 +234,13 @@ class SweepSpec:
         for name in [*self.fixed, *self.swept]:
             value = values[name]
             kind = (
-                "bool" if isinstance(value, bool) else "int" if isinstance(value, int) else "float"
+                "str"
+                if isinstance(value, str)
+                else "bool"
+                if isinstance(value, bool)
+                else "int"
+                if isinstance(value, int)
+                else "float"
             )
             cols.append((name, kind))
         cols += [(m, "float") for m in self.metrics]
@@ -274,7 +282,7 @@ def build_scenario(
     from fsapio.comparison import _NOMINAL
 
     kind, what = ref
-    parameters = {k: v for k, v in values.items() if k in PARAMETER_NAMES}
+    parameters = {k: v for k, v in values.items() if k in PARAMETER_NAMES or k in CHOICE_NAMES}
     if kind == "builtin":
         options: dict[str, Any] = {}
         for name, value in values.items():

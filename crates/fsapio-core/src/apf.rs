@@ -40,14 +40,48 @@
 //! `k_a^i = k_a (1 − β s_i)` for the safety score s_i ∈ [0, 1] (the paper's
 //! `k_a (1 − β)` ignores the score, contradicting its own Table 1).
 
+use crate::error::FsapioError;
 use crate::indicators::MIN_DISTANCE;
 use crate::math::Vector;
 use crate::neighbors::Neighbor;
 use crate::obstacles::ObstacleField;
 
+/// Which potential field the APF-based controllers fly (`apf.field`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum ApfField {
+    /// `"paper"`: the field of the module docs, the paper's terms with fixed ranges.
+    #[default]
+    Paper,
+}
+
+impl ApfField {
+    /// The value names, in declaration order.
+    pub const NAMES: [&'static str; 1] = ["paper"];
+
+    /// The value's name.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Self::Paper => "paper",
+        }
+    }
+}
+
+impl std::str::FromStr for ApfField {
+    type Err = FsapioError;
+
+    fn from_str(value: &str) -> Result<Self, FsapioError> {
+        match value {
+            "paper" => Ok(Self::Paper),
+            _ => Err(crate::parameters::unknown_choice_value("apf.field", value, &Self::NAMES)),
+        }
+    }
+}
+
 /// APF gains and ranges; defaults are the paper's Table 2 plus documented choices.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ApfParams {
+    /// The field (`apf.field`).
+    pub field: ApfField,
     /// Attraction gain k_a, m/s² (paper: 5).
     pub k_a: f64,
     /// Repulsion gain k_r, m/s² (paper: 15).
@@ -72,6 +106,7 @@ pub struct ApfParams {
 impl Default for ApfParams {
     fn default() -> Self {
         Self {
+            field: ApfField::default(),
             k_a: 5.0,
             k_r: 15.0,
             d0: 200.0,

@@ -11,6 +11,8 @@
 //! duration = 250.0            # `metrics.*`, `optimiser.*` by its last part; the
 //! [safety]                    # others keep the paper's values
 //! theta2 = 0.75
+//! [apf]                       # a named choice is a string
+//! field = "paper"
 //!
 //! [[drones]]                  # explicit drones, indexed 0, 1, … in file order
 //! position = [0.0, 0.0, 60.0]
@@ -49,7 +51,7 @@ use crate::guidance::Group;
 use crate::indicators::COORDINATE_LIMIT;
 use crate::math::Vector;
 use crate::obstacles::{Cylinder, ObstacleField};
-use crate::parameters::PARAMETER_NAMES;
+use crate::parameters::{CHOICE_NAMES, PARAMETER_NAMES};
 use crate::scenario::Scenario;
 use thiserror::Error;
 
@@ -335,9 +337,18 @@ fn read_section(scenario: &mut Scenario, section: &str, value: &Value) -> FileRe
     let reference = Scenario::paper(0, 0.0);
     for (name, value) in table {
         let key = format!("{section}.{name}");
+        if CHOICE_NAMES.contains(&key.as_str()) {
+            let Value::String(text) = value else {
+                let values = crate::parameters::choice_values(&key).map(|v| v.join(", ")).unwrap_or_default();
+                return Err(wrong_type(&key, &format!("a string (one of {values})"), value));
+            };
+            scenario.set_choice(&key, text).map_err(|e| at(&key, problem_of(&e)))?;
+            continue;
+        }
         let Some(&dotted) = PARAMETER_NAMES.iter().find(|n| **n == key && !n.starts_with("guidance.")) else {
             let known: Vec<&str> = PARAMETER_NAMES
                 .iter()
+                .chain(&CHOICE_NAMES)
                 .filter_map(|n| n.strip_prefix(section).and_then(|rest| rest.strip_prefix('.')))
                 .collect();
             return Err(at(key, format!("unknown key; expected one of {}", known.join(", "))));

@@ -46,6 +46,7 @@ fn comment(name: &str) -> &'static str {
         "apf.swirl" => "tangential share of the repulsion",
         "apf.alpha" => "FSA gain on repulsion: k_r (1 + α s)",
         "apf.beta" => "FSA gain on attraction: k_a (1 − β s)",
+        "apf.field" => "the potential field of every APF-based controller",
         "metrics.body_radius" => "m; collision below 2 body radii",
         "metrics.conflict_distance" => "drone–drone conflict below this separation, m",
         "metrics.obstacle_conflict_distance" => "drone–obstacle conflict below this clearance, m",
@@ -107,6 +108,13 @@ impl Scenario {
                     float(value)
                 };
                 let _ = writeln!(w, "{key} = {text}  # {}", comment(name));
+            }
+            for (name, value) in self.choices() {
+                let Some(key) = name.strip_prefix(section).and_then(|k| k.strip_prefix('.')) else {
+                    continue;
+                };
+                let values = crate::parameters::choice_values(name).map(|v| v.join(", ")).unwrap_or_default();
+                let _ = writeln!(w, "{key} = {}  # {}; one of {values}", toml_string(value), comment(name));
             }
         }
         let as_goal = drone_goals(self);
