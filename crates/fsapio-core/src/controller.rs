@@ -68,6 +68,10 @@ impl StepContext<'_> {
         DroneState {
             index,
             positions: self.positions,
+            velocities: self.velocities,
+            targets: self.targets,
+            target_velocities: self.target_velocities,
+            limits: crate::apf::FieldLimits::new(self.limits, self.metric_thresholds),
             velocity: self.velocities[index],
             target: self.targets[index],
             target_velocity: self.target_velocities[index],

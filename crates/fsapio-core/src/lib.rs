@@ -46,6 +46,7 @@ pub mod obstacles;
 pub mod optimised;
 pub mod optimizer;
 pub mod parameters;
+pub mod passing;
 pub mod pca;
 pub mod pio;
 pub mod pso;
