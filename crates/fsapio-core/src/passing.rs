@@ -8,24 +8,26 @@
 //! short of them. This field keeps the attraction, damping, swirl and the repulsion's
 //! shape `k_r (1/ρ − 1)/ρ²` (ρ = d/D) and changes only the range D, per pair and step:
 //!
-//! * **hold ratio** — the repulsion reaches twice the acceleration authority where
-//!   `k_r (1/ρ − 1)/ρ² = 2 a_max`, i.e. at ρ_h, the real root of
-//!   `(2 a_max/k_r) ρ³ + ρ − 1 = 0` (0.63 for a_max = 10 m/s², k_r = 15). A range
-//!   `D = m/ρ_h` makes the repulsion at distance m outweigh, after the a_max clip,
-//!   any other term up to a_max (attraction plus damping toward a target that may
-//!   lie inside an obstacle, the swirl), so a drone is not pulled inside the distance
-//!   m it is asked to keep (with ρ_h at 1 a_max the swirl and damping let drones graze
-//!   the conflict distances: measured in `benchmarks/liveness.py`);
+//! * **hold ratio** — the repulsion reaches three times the acceleration authority
+//!   where `k_r (1/ρ − 1)/ρ² = 3 a_max`, i.e. at ρ_h, the real root of
+//!   `(3 a_max/k_r) ρ³ + ρ − 1 = 0` (0.59 for a_max = 10 m/s², k_r = 15). A range
+//!   `D = (m + braking distance)/ρ_h` makes the repulsion at the distance m it is
+//!   asked to keep, plus its braking distance, outweigh after the a_max clip the other
+//!   terms (attraction plus damping toward a target that may lie inside an obstacle,
+//!   the swirl, neighbours pushing from the other side in a crowd). Measured in
+//!   `benchmarks/liveness.py`: at 1 a_max drones grazed the conflict distances
+//!   (clearances 9.3 m, separations 12.7 m), at 2 a_max the crowd of the antipodal
+//!   circle still squeezed pairs to 14.8 m; at 3 a_max none was entered;
 //! * **obstacles** — with c = max(0, −v·n̂) the speed toward the surface (n̂ the
 //!   outward normal) and a_b = a_max/2 the braking deceleration (half the authority,
 //!   the other half left for steering and attraction):
-//!   `D = m_o/ρ_h + c²/(2 a_b)`, m_o = `metrics.obstacle_conflict_distance`, the
+//!   `D = (m_o + c²/(2 a_b))/ρ_h`, m_o = `metrics.obstacle_conflict_distance`, the
 //!   clearance the scenario asks for. A drone flying past or away from a cylinder
 //!   (c = 0) feels it only near m_o; one flying at it starts braking where its
 //!   braking distance, plus that margin, reaches the surface;
 //! * **drones** — with c = max(0, −(v_i − v_j)·n̂_ij) the closing speed of the pair
 //!   (both brake, so the relative deceleration is 2 a_b):
-//!   `D = m_ij/ρ_h + c²/(4 a_b)`, where m_ij = s = `metrics.conflict_distance`, the
+//!   `D = (m_ij + c²/(4 a_b))/ρ_h`, where m_ij = s = `metrics.conflict_distance`, the
 //!   separation the scenario asks for — except for a pair whose targets have both
 //!   stopped (goals reached by their carrots or leaders), which is held no further
 //!   apart than half the distance between those targets:
@@ -34,9 +36,9 @@
 //!   close on each other are still repelled from their braking distance.
 //!
 //! `apf.d0` and `apf.d0_drone` (the paper field's fixed ranges) are not used. With
-//! the defaults (a_max = 10 m/s², s = 15 m, m_o = 10 m, ρ_h = 0.63): a drone flying at
-//! a cylinder at 10 m/s is repelled from 26 m, at 15 m/s from 38 m, one flying past it
-//! from 16 m; two drones closing head-on at 20 m/s from 44 m, side by side from 24 m
+//! the defaults (a_max = 10 m/s², s = 15 m, m_o = 10 m, ρ_h = 0.59): a drone flying at
+//! a cylinder at 10 m/s is repelled from 34 m, at 15 m/s from 55 m, one flying past it
+//! from 17 m; two drones closing head-on at 20 m/s from 59 m, side by side from 25 m
 //! (the paper field: 40 m whatever they do); a formation spaced 30 m apart feels no repulsion between its
 //! members.
 //!
@@ -51,7 +53,7 @@ use crate::neighbors::Neighbor;
 use crate::obstacles::ObstacleField;
 
 /// The repulsion at the asked distance, in units of a_max (see the module docs).
-pub const HOLD_AUTHORITY: f64 = 2.0;
+pub const HOLD_AUTHORITY: f64 = 3.0;
 
 /// The hold ratio ρ_h: the real root of `q ρ³ + ρ − 1 = 0`, q = force/k_r, where the
 /// repulsion `k_r (1/ρ − 1)/ρ²` equals `force` (Cardano; 1 without repulsion or force).
@@ -66,15 +68,15 @@ pub fn hold_ratio(force: f64, k_r: f64) -> f64 {
     (-r / 2.0 + root).cbrt() + (-r / 2.0 - root).cbrt()
 }
 
-/// The range of an obstacle's repulsion, m: `margin/ρ_h + c²/(2 a_b)` for closing speed
-/// `closing` (m/s, ≥ 0) and braking deceleration `braking` (m/s²).
+/// The range of an obstacle's repulsion, m: `(margin + c²/(2 a_b))/ρ_h` for closing
+/// speed `closing` (m/s, ≥ 0) and braking deceleration `braking` (m/s²).
 pub fn obstacle_range(closing: f64, margin: f64, hold: f64, braking: f64) -> f64 {
-    margin / hold + closing * closing / (2.0 * braking)
+    (margin + closing * closing / (2.0 * braking)) / hold
 }
 
-/// The range of a neighbour's repulsion, m: `margin/ρ_h + c²/(4 a_b)` (both drones brake).
+/// The range of a neighbour's repulsion, m: `(margin + c²/(4 a_b))/ρ_h` (both drones brake).
 pub fn drone_range(closing: f64, margin: f64, hold: f64, braking: f64) -> f64 {
-    margin / hold + closing * closing / (4.0 * braking)
+    (margin + closing * closing / (4.0 * braking)) / hold
 }
 
 /// The static margin of a pair, m: s, or `clamp(½ |x_g,i − x_g,j|, 4 r_body, s)` when
@@ -167,7 +169,7 @@ mod tests {
     fn ranges_follow_the_braking_distance() {
         // v²/(2 a_b): 10 m/s at 5 m/s² brakes in 10 m.
         assert_eq!(obstacle_range(10.0, 10.0, 1.0, 5.0), 20.0);
-        assert_eq!(obstacle_range(0.0, 10.0, 0.5, 5.0), 20.0);
+        assert_eq!(obstacle_range(10.0, 10.0, 0.5, 5.0), 40.0);
         // A pair closing at 20 m/s, each braking at 5 m/s²: 20 m.
         assert_eq!(drone_range(20.0, 15.0, 1.0, 5.0), 35.0);
         assert_eq!(pair_margin(10.0, true, 15.0, 1.0), 5.0);
