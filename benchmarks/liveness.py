@@ -50,9 +50,7 @@ def gap_scenario(n: int = 12, gap: float = 140.0, seed: int = 0) -> fsapio.Scena
             jitter = rng.uniform(-5.0, 5.0, 2)
             starts.append([side * 300.0 + jitter[0], y + jitter[1], ALTITUDE])
             goals.append([-side * 300.0, y, ALTITUDE])
-    obstacles = [
-        fsapio.Cylinder(0.0, s * (gap / 2.0 + radius), radius, 200.0) for s in (-1.0, 1.0)
-    ]
+    obstacles = [fsapio.Cylinder(0.0, s * (gap / 2.0 + radius), radius, 200.0) for s in (-1.0, 1.0)]
     return fsapio.Scenario(
         np.array(starts),
         goals=np.array(goals),
