@@ -13,9 +13,9 @@ this kind): ``n`` drones (2–10), starts and goals uniform in a square of ``sid
   drawn as a random chain (each new start placed beside an earlier one, then shifted
   into the square);
 * an optional radius per drone (``radii``): drawn in ``[r_min, r_max]`` and kept in the
-  case for methods that use one (the fsapio scenario takes their maximum as
-  ``metrics.body_radius``; ORCA each agent's own radius is not used by
-  :func:`fsapio.simulate`, so it flies with its default radius).
+  case for methods that use one; the fsapio scenario takes their maximum as
+  ``metrics.body_radius`` (so collisions are judged for the largest drone), and ORCA
+  through :func:`fsapio.simulate` flies with its own documented radius.
 
 A case **fails** when a collision occurs (``metrics.collisions`` > 0: a separation
 below 2 r_body) or some drone is more than ``tolerance`` m (2) from its goal at the
