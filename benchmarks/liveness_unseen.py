@@ -1,3 +1,6 @@
+"""Geometries the passing field was not tuned on (gap widths, counts, forest densities,
+circles): apf and fsa-pio, 3 seeds, both fields. ``python benchmarks/liveness_unseen.py``"""
+
 import sys
 
 sys.path.insert(0, "benchmarks")
@@ -34,7 +37,13 @@ for name, build in cases.items():
                     "min_obstacle_clearance",
                 ]:
                     agg.setdefault(k, []).append(m[k])
-            print(
-                f"| {name} | {field} | {c} | {sum(agg['arrived_fraction']) / 3:.0%} | {sum(agg['collisions']):.0f} | {sum(agg['conflicts']) / 3:.1f} | {min(agg['min_separation']):.1f} | {min(agg['min_obstacle_clearance']):.1f} |",
-                flush=True,
+            arrived = sum(agg["arrived_fraction"]) / 3
+            cells = [
+                f"{arrived:.0%}",
+                f"{sum(agg['collisions']):.0f}",
+                f"{sum(agg['conflicts']) / 3:.1f}",
+                f"{min(agg['min_separation']):.1f}",
+                f"{min(agg['min_obstacle_clearance']):.1f}",
+            ]
+            print(f"| {name} | {field} | {c} | " + " | ".join(cells) + " |", flush=True)
             )
