@@ -46,4 +46,3 @@ for name, build in cases.items():
                 f"{min(agg['min_obstacle_clearance']):.1f}",
             ]
             print(f"| {name} | {field} | {c} | " + " | ".join(cells) + " |", flush=True)
-            )
