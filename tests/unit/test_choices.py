@@ -11,7 +11,8 @@ import numpy as np
 import pytest
 
 import fsapio
-from fsapio.sweep_spec import SweepSpec, build_scenario
+from fsapio.sweeps.options import build_scenario
+from fsapio.sweeps.spec import SweepSpec
 
 
 def test_the_tables_name_every_choice_and_its_values() -> None:

@@ -3,10 +3,11 @@
 //! circle swaps — each checked where the paper's literal field is known to fail, so
 //! the checks can fail.
 
-use fsapio_core::controller::controller_by_name;
-use fsapio_core::guidance::{Group, Guidance};
+use fsapio_core::control::registry::controller_by_name;
 use fsapio_core::scenario::Scenario;
-use fsapio_core::simulator::Simulation;
+use fsapio_core::simulation::calibration::calibrate;
+use fsapio_core::simulation::engine::Simulation;
+use fsapio_core::world::guidance::{Group, Guidance};
 use fsapio_core::{Cylinder, Vector};
 use std::collections::BTreeMap;
 
@@ -31,8 +32,8 @@ fn own_goals(name: &str, starts: &[Vector], goals: &[Vector], obstacles: Vec<Cyl
 /// Runs `scenario` with `controller`; the metrics and every drone's final distance to
 /// its goal (m).
 fn fly(scenario: &Scenario, controller: &str) -> (BTreeMap<String, f64>, Vec<f64>) {
-    let control = controller_by_name(controller, scenario).unwrap();
-    let mut sim = Simulation::new(scenario, control.as_ref(), None, 0).unwrap();
+    let control = controller_by_name(controller, scenario.apf, &scenario.optimiser).unwrap();
+    let mut sim = Simulation::new(scenario, control.as_ref(), calibrate(scenario).unwrap(), 0).unwrap();
     while sim.step_index() < sim.total_steps() {
         sim.step();
     }

@@ -1,7 +1,7 @@
 //! Scenario files: exact round trips of every built-in scenario, and one precise
 //! message (key and problem) per kind of bad file.
 
-use fsapio_core::parameters::{choice_values, CHOICE_NAMES};
+use fsapio_core::scenario::parameters::{choice_values, CHOICE_NAMES};
 use fsapio_core::scenario::Scenario;
 use fsapio_core::ScenarioFileError;
 
@@ -181,8 +181,8 @@ mod properties {
     /// (subnormals, -0.0 and the limit itself included).
     fn finite() -> impl Strategy<Value = f64> {
         prop_oneof![
-            any::<f64>().prop_filter("a coordinate", |x| x.abs() <= fsapio_core::COORDINATE_LIMIT),
-            Just(fsapio_core::COORDINATE_LIMIT),
+            any::<f64>().prop_filter("a coordinate", |x| x.abs() <= fsapio_core::math::COORDINATE_LIMIT),
+            Just(fsapio_core::math::COORDINATE_LIMIT),
             Just(-0.0),
             -1e9..1e9f64,
         ]
@@ -194,7 +194,7 @@ mod properties {
         #[test]
         fn any_finite_coordinates_round_trip_bit_for_bit(
             x in finite(), y in finite(), z in finite(), vx in finite(), goal in finite(),
-            k_r in 0.0..=fsapio_core::COORDINATE_LIMIT,
+            k_r in 0.0..=fsapio_core::math::COORDINATE_LIMIT,
         ) {
             let mut s = Scenario::forest(2, 0, 0);
             s.positions[0] = fsapio_core::Vector::new(x, y, z);

@@ -3,9 +3,9 @@
 
 use crate::arrays::vectors;
 use crate::errors::to_py;
-use fsapio_core::guidance::Group;
-use fsapio_core::obstacles::Cylinder;
 use fsapio_core::scenario::Scenario;
+use fsapio_core::world::guidance::Group;
+use fsapio_core::world::obstacles::Cylinder;
 use fsapio_core::Vector;
 use numpy::{PyArray2, PyReadonlyArrayDyn};
 use pyo3::exceptions::PyValueError;
@@ -174,7 +174,7 @@ impl PyScenario {
     /// Final targets of every drone (where it must arrive), m.
     #[getter]
     fn goals<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
-        let guidance = fsapio_core::guidance::Guidance::new(self.inner.groups.clone());
+        let guidance = fsapio_core::world::guidance::Guidance::new(self.inner.groups.clone());
         rows(py, &guidance.final_targets(self.inner.positions.len()))
     }
 
@@ -185,7 +185,7 @@ impl PyScenario {
         time: f64,
     ) -> (Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<f64>>) {
         let n = self.inner.positions.len();
-        let guidance = fsapio_core::guidance::Guidance::new(self.inner.groups.clone());
+        let guidance = fsapio_core::world::guidance::Guidance::new(self.inner.groups.clone());
         let (mut targets, mut velocities) = (vec![Vector::zeros(); n], vec![Vector::zeros(); n]);
         guidance.targets_at(time, &mut targets, &mut velocities);
         (rows(py, &targets), rows(py, &velocities))
@@ -204,10 +204,10 @@ impl PyScenario {
     /// The allowed values of every named choice, as (dotted name, values) pairs.
     #[staticmethod]
     fn choice_values() -> Vec<(String, Vec<String>)> {
-        fsapio_core::parameters::CHOICE_NAMES
+        fsapio_core::scenario::parameters::CHOICE_NAMES
             .iter()
             .map(|&name| {
-                let values = fsapio_core::parameters::choice_values(name).expect("a known name");
+                let values = fsapio_core::scenario::parameters::choice_values(name).expect("a known name");
                 (name.to_string(), values.iter().map(|v| v.to_string()).collect())
             })
             .collect()
