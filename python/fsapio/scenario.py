@@ -29,13 +29,13 @@ PARAMETER_NAMES: tuple[str, ...] = tuple(
 """Every scenario parameter's dotted name (``"apf.k_r"``, ``"sim.duration"``, …), as
 accepted by :meth:`Scenario.with_parameters`; units in ``docs/scenario-format.md``."""
 
-#: The dotted names of the named-choice (str-valued) parameters.
 CHOICE_NAMES: tuple[str, ...] = tuple(name for name, _ in _fsapio.Scenario.choice_values())
+"""The dotted names of the named-choice (str-valued) parameters."""
 
-#: The allowed values of every named choice.
 CHOICE_VALUES: dict[str, tuple[str, ...]] = {
     name: tuple(values) for name, values in _fsapio.Scenario.choice_values()
 }
+"""The allowed values of every named choice."""
 
 
 SCENARIO_NAMES: tuple[str, ...] = ("paper", "antipodal", "crossing", "forest", "corridor")

@@ -64,6 +64,19 @@ fn every_value_of_every_named_choice_round_trips_and_is_written_as_a_string() {
 
 #[test]
 fn a_named_choice_in_a_file_must_be_one_of_its_values() {
+    let values = choice_values("apf.field").unwrap().join(", ");
+    assert_eq!(
+        error(&with("[apf]\nfield = \"papr\"")),
+        format!("apf.field: unknown value \"papr\"; the values are {values}")
+    );
+    assert_eq!(
+        error(&with("[apf]\nfield = 1")),
+        format!("apf.field: expected a string (one of {values}); got an integer")
+    );
+    let unknown = error(&with("[apf]\nfeild = \"paper\""));
+    assert!(unknown.starts_with("apf.feild: unknown key; expected one of ") && unknown.ends_with(", field"));
+    let s = Scenario::from_toml(&with("[apf]\nfield = \"paper\"")).unwrap();
+    assert_eq!(s.choice("apf.field").unwrap(), "paper");
     let values = choice_values("optimiser.cost").unwrap().join(", ");
     assert_eq!(
         error(&with("[optimiser]\ncost = \"scor\"")),

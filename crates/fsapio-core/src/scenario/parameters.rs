@@ -54,11 +54,12 @@ pub const PARAMETER_NAMES: [&str; 36] = [
 ];
 
 /// The dotted names of the named-choice (string-valued) parameters, in a stable order.
-pub const CHOICE_NAMES: [&str; 3] = ["safety.calibration", "optimiser.cost", "optimiser.pio"];
+pub const CHOICE_NAMES: [&str; 4] = ["apf.field", "safety.calibration", "optimiser.cost", "optimiser.pio"];
 
 /// The allowed values of the named choice `name`.
 pub fn choice_values(name: &str) -> Result<&'static [&'static str]> {
     match name {
+        "apf.field" => Ok(&crate::control::apf::ApfField::NAMES),
         "safety.calibration" => Ok(&crate::simulation::danger_calibration::Calibration::NAMES),
         "optimiser.cost" => Ok(&crate::control::lookahead::CostKind::NAMES),
         "optimiser.pio" => Ok(&crate::optimizers::pio::PioOperators::NAMES),
@@ -253,6 +254,7 @@ impl Scenario {
     /// The value of a named choice by dotted name (`"apf.field"` → `"paper"`).
     pub fn choice(&self, name: &str) -> Result<&'static str> {
         match name {
+            "apf.field" => Ok(self.apf.field.as_str()),
             "safety.calibration" => Ok(self.safety.calibration.as_str()),
             "optimiser.cost" => Ok(self.optimiser.cost.as_str()),
             "optimiser.pio" => Ok(self.optimiser.operators.as_str()),
@@ -264,6 +266,7 @@ impl Scenario {
     /// parameter and listing the allowed values.
     pub fn set_choice(&mut self, name: &str, value: &str) -> Result<()> {
         match name {
+            "apf.field" => self.apf.field = value.parse()?,
             "safety.calibration" => self.safety.calibration = value.parse()?,
             "optimiser.cost" => self.optimiser.cost = value.parse()?,
             "optimiser.pio" => self.optimiser.operators = value.parse()?,
@@ -345,6 +348,7 @@ mod tests {
         assert_eq!(
             s.choices(),
             vec![
+                ("apf.field", "passing"),
                 ("safety.calibration", "danger-weighted"),
                 ("optimiser.cost", "ranked"),
                 ("optimiser.pio", "repaired")
@@ -355,9 +359,12 @@ mod tests {
     #[test]
     fn an_unknown_choice_value_names_the_parameter_and_lists_the_values() {
         let mut s = Scenario::paper(0, 0.0);
-        for (name, bad) in
-            [("safety.calibration", "apf-rnge"), ("optimiser.cost", "scor"), ("optimiser.pio", "literl")]
-        {
+        for (name, bad) in [
+            ("apf.field", "papr"),
+            ("safety.calibration", "apf-rnge"),
+            ("optimiser.cost", "scor"),
+            ("optimiser.pio", "literl"),
+        ] {
             let err = s.set_choice(name, bad).unwrap_err().to_string();
             let values = choice_values(name).unwrap().join(", ");
             assert_eq!(err, format!("{name}: unknown value \"{bad}\"; the values are {values}"));
@@ -392,6 +399,15 @@ mod tests {
         );
         let err = s.set_parameter("optimiser.cots", 1.0).unwrap_err().to_string();
         assert!(err.contains("optimiser.cost") && err.contains("optimiser.horizon"), "{err}");
+        let err = s.set_parameter("apf.field", 1.0).unwrap_err().to_string();
+        assert!(err.contains("apf.field is a named choice") && err.contains("paper"), "{err}");
+        assert!(s.parameter("apf.field").unwrap_err().to_string().contains("named choice"));
+        let err = s.set_choice("apf.k_r", "paper").unwrap_err().to_string();
+        assert!(err.contains("apf.k_r is a number"), "{err}");
+        let err = s.choice("apf.feild").unwrap_err().to_string();
+        assert!(err.contains("unknown named choice \"apf.feild\"") && err.contains("apf.field"), "{err}");
+        let err = s.set_parameter("apf.fild", 1.0).unwrap_err().to_string();
+        assert!(err.contains("apf.field") && err.contains("apf.k_r"), "{err}");
     }
 
     #[test]

@@ -11,6 +11,8 @@
 //! duration = 250.0            # `metrics.*`, `optimiser.*` by its last part; the
 //! [safety]                    # others keep the paper's values
 //! theta2 = 0.75
+//! [apf]                       # a named choice is a string
+//! field = "paper"
 //! [optimiser]                 # a named choice is a string
 //! cost = "score"
 //!

@@ -47,6 +47,7 @@ fn comment(name: &str) -> &'static str {
         "apf.swirl" => "tangential share of the repulsion",
         "apf.alpha" => "FSA gain on repulsion: k_r (1 + α s)",
         "apf.beta" => "FSA gain on attraction: k_a (1 − β s)",
+        "apf.field" => "the potential field of every APF-based controller",
         "metrics.body_radius" => "m; collision below 2 body radii",
         "metrics.conflict_distance" => "drone–drone conflict below this separation, m",
         "metrics.obstacle_conflict_distance" => "drone–obstacle conflict below this clearance, m",
