@@ -35,6 +35,7 @@ pub mod comparison;
 pub mod controller;
 pub mod error;
 pub mod evaluation;
+pub mod filter;
 pub mod guidance;
 pub mod indicators;
 pub mod lookahead;
