@@ -82,6 +82,11 @@ pub trait Controller: Send + Sync {
     /// Writes the commanded acceleration (m/s², before the a_max clip) of every drone
     /// into `out` (length N). `rng` is this run's controller stream.
     fn accelerations(&self, ctx: &StepContext<'_>, rng: &mut ChaCha8Rng, out: &mut [Vector]);
+    /// Whether the simulator must pass this controller's commands through the safety
+    /// filter whatever `filter.cbf` says (the `cbf` controller).
+    fn always_filtered(&self) -> bool {
+        false
+    }
 }
 
 /// Runs `per_drone` for every drone and writes its result to `out[i]`. Above
@@ -174,7 +179,29 @@ impl Controller for FsaApf {
 }
 
 /// The names [`controller_by_name`] knows.
-pub const CONTROLLER_NAMES: [&str; 6] = ["apf", "fsa-apf", "pso", "pio", "fsa-pso", "fsa-pio"];
+pub const CONTROLLER_NAMES: [&str; 7] = ["apf", "fsa-apf", "pso", "pio", "fsa-pso", "fsa-pio", "cbf"];
+
+/// `cbf`: plain APF with fixed gains, every command through the safety filter of
+/// SPEC.md §4b ([`crate::filter`]), the filter's own baseline.
+#[derive(Debug, Clone, Default)]
+pub struct Cbf {
+    /// The APF that proposes the commands.
+    pub apf: Apf,
+}
+
+impl Controller for Cbf {
+    fn name(&self) -> &str {
+        "cbf"
+    }
+
+    fn accelerations(&self, ctx: &StepContext<'_>, rng: &mut ChaCha8Rng, out: &mut [Vector]) {
+        self.apf.accelerations(ctx, rng, out);
+    }
+
+    fn always_filtered(&self) -> bool {
+        true
+    }
+}
 
 /// A registered controller with the APF and optimiser parameters of `scenario`.
 pub fn controller_by_name(name: &str, scenario: &Scenario) -> Result<Box<dyn Controller>> {
@@ -185,6 +212,7 @@ pub fn controller_by_name(name: &str, scenario: &Scenario) -> Result<Box<dyn Con
     match name {
         "apf" => Ok(Box::new(Apf { params })),
         "fsa-apf" => Ok(Box::new(FsaApf { params })),
+        "cbf" => Ok(Box::new(Cbf { apf: Apf { params } })),
         _ => Err(FsapioError::Invalid {
             name: "controller",
             problem: format!(

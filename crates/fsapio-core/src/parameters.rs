@@ -7,8 +7,8 @@
 use crate::error::{FsapioError, Result};
 use crate::scenario::Scenario;
 
-/// The dotted names, in a stable order (sections sim, safety, apf, metrics).
-pub const PARAMETER_NAMES: [&str; 34] = [
+/// The dotted names, in a stable order (sections sim, safety, apf, metrics, guidance, optimiser, filter).
+pub const PARAMETER_NAMES: [&str; 40] = [
     "sim.dt",
     "sim.duration",
     "sim.v_max",
@@ -43,6 +43,12 @@ pub const PARAMETER_NAMES: [&str; 34] = [
     "optimiser.init_spread",
     "optimiser.horizon",
     "optimiser.trigger_horizon",
+    "filter.cbf",
+    "filter.margin",
+    "filter.obstacle_margin",
+    "filter.gamma",
+    "filter.braking",
+    "filter.range",
 ];
 
 fn slot<'a>(scenario: &'a mut Scenario, name: &str) -> Option<&'a mut f64> {
@@ -76,6 +82,11 @@ fn slot<'a>(scenario: &'a mut Scenario, name: &str) -> Option<&'a mut f64> {
         "optimiser.init_spread" => &mut s.optimiser.init_spread,
         "optimiser.horizon" => &mut s.optimiser.horizon,
         "optimiser.trigger_horizon" => &mut s.optimiser.trigger_horizon,
+        "filter.margin" => &mut s.filter.margin,
+        "filter.obstacle_margin" => &mut s.filter.obstacle_margin,
+        "filter.gamma" => &mut s.filter.gamma,
+        "filter.braking" => &mut s.filter.braking,
+        "filter.range" => &mut s.filter.range,
         _ => return None,
     })
 }
@@ -118,6 +129,7 @@ impl Scenario {
             "safety.max_neighbors" => Ok(self.safety.indicators.max_neighbors.map_or(0.0, |k| k as f64)),
             "guidance.cruise_speed" => Ok(self.groups.first().map_or(0.0, |g| g.cruise_speed)),
             "safety.per_snapshot" => Ok(if self.safety.per_snapshot { 1.0 } else { 0.0 }),
+            "filter.cbf" => Ok(if self.filter.cbf { 1.0 } else { 0.0 }),
             "optimiser.population" => Ok(self.optimiser.population as f64),
             "optimiser.map_compass_iters" => Ok(self.optimiser.map_compass_iters as f64),
             "optimiser.landmark_iters" => Ok(self.optimiser.landmark_iters as f64),
@@ -162,6 +174,16 @@ impl Scenario {
                     });
                 }
                 self.safety.per_snapshot = value == 1.0;
+            }
+            "filter.cbf" => {
+                if value != 0.0 && value != 1.0 {
+                    return Err(FsapioError::OutOfRange {
+                        name: "filter.cbf",
+                        value,
+                        requirement: "0 (off) or 1 (filter every controller's command)",
+                    });
+                }
+                self.filter.cbf = value == 1.0;
             }
             "optimiser.population" | "optimiser.map_compass_iters" | "optimiser.landmark_iters" => {
                 if !(value >= 0.0 && value.fract() == 0.0 && value < 1e7) {

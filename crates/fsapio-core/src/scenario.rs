@@ -111,6 +111,8 @@ pub struct Scenario {
     pub metrics: MetricThresholds,
     /// Optimiser-based controllers (PIO, PSO).
     pub optimiser: OptimiserParams,
+    /// The safety filter (SPEC.md §4b).
+    pub filter: crate::filter::FilterParams,
 }
 
 fn invalid(name: &'static str, problem: String) -> FsapioError {
@@ -137,6 +139,7 @@ impl Scenario {
             apf: ApfParams::default(),
             metrics: MetricThresholds::default(),
             optimiser: OptimiserParams::default(),
+            filter: crate::filter::FilterParams::default(),
         }
     }
 
@@ -206,6 +209,7 @@ impl Scenario {
                 requirement: "in [0, 1] (k_a (1 − β s) must stay ≥ 0)",
             });
         }
+        self.filter.validate()?;
         let m = &self.metrics;
         for (name, value) in [
             ("metrics.body_radius", m.body_radius),

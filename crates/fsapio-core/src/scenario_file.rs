@@ -60,7 +60,7 @@ use toml::{Table, Value};
 pub const SCENARIO_FORMAT_VERSION: i64 = 1;
 
 /// Parameter sections of the file, in the order they are written.
-const SECTIONS: [&str; 5] = ["sim", "safety", "apf", "metrics", "optimiser"];
+const SECTIONS: [&str; 6] = ["sim", "safety", "apf", "metrics", "optimiser", "filter"];
 
 /// Every key allowed at the top of the file.
 const TOP_LEVEL_KEYS: [&str; 10] =
@@ -342,7 +342,7 @@ fn read_section(scenario: &mut Scenario, section: &str, value: &Value) -> FileRe
                 .collect();
             return Err(at(key, format!("unknown key; expected one of {}", known.join(", "))));
         };
-        let x = if dotted == "safety.per_snapshot" {
+        let x = if dotted == "safety.per_snapshot" || dotted == "filter.cbf" {
             match value {
                 Value::Boolean(b) => f64::from(u8::from(*b)),
                 other => return Err(wrong_type(&key, "a boolean", other)),

@@ -57,6 +57,12 @@ fn comment(name: &str) -> &'static str {
         "optimiser.init_spread" => "initial spread of the swarm around the APF direction",
         "optimiser.horizon" => "look-ahead horizon, s",
         "optimiser.trigger_horizon" => "conflict trigger horizon of pio and pso, s",
+        "filter.cbf" => "filter every controller's command (SPEC §4b)",
+        "filter.margin" => "pair separation D_s = r_i + r_j + margin, m",
+        "filter.obstacle_margin" => "obstacle separation D_o = r_i + margin, m",
+        "filter.gamma" => "class-K term γ h³ of the barrier, s/m²",
+        "filter.braking" => "braking budget α = braking · a_max, in (0, 1/2]",
+        "filter.range" => "partner range, m; 0: braking distance at 2 v_max",
         _ => "",
     }
 }
@@ -99,7 +105,7 @@ impl Scenario {
                 let Some(key) = name.strip_prefix(section).and_then(|k| k.strip_prefix('.')) else {
                     continue;
                 };
-                let text = if name == "safety.per_snapshot" {
+                let text = if name == "safety.per_snapshot" || name == "filter.cbf" {
                     (value != 0.0).to_string()
                 } else if INTEGER_PARAMETERS.contains(&name) {
                     format!("{}", value as u64)
