@@ -293,6 +293,25 @@ impl<'c> Simulation<'c> {
         Ok(())
     }
 
+    /// Sets the body radius of each drone (m, finite, > 0; one per drone), used by the
+    /// safety filter's separations D_s = rᵢ + rⱼ + `filter.margin` and
+    /// D_o = rᵢ + `filter.obstacle_margin`. Default: `metrics.body_radius` each.
+    pub fn set_radii(&mut self, radii: &[f64]) -> Result<()> {
+        if radii.len() != self.positions.len() {
+            return Err(FsapioError::Shape {
+                name: "radii",
+                found: format!("({},)", radii.len()),
+                expected: format!("({},), one per drone", self.positions.len()),
+            });
+        }
+        for &r in radii {
+            crate::error::require_positive("radii", r)?;
+            crate::error::require_within_limit("radii", r)?;
+        }
+        self.radii = radii.to_vec();
+        Ok(())
+    }
+
     /// Advances one time step Δt.
     pub fn step(&mut self) {
         let sim = self.scenario.sim;

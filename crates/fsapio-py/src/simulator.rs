@@ -186,9 +186,19 @@ impl PySimulation {
         )
     }
 
-    fn set_accelerations(&mut self, accelerations: PyReadonlyArrayDyn<'_, f64>) -> PyResult<()> {
+    #[pyo3(signature = (accelerations, filter = false))]
+    fn set_accelerations(
+        &mut self,
+        accelerations: PyReadonlyArrayDyn<'_, f64>,
+        filter: bool,
+    ) -> PyResult<()> {
         let a = crate::arrays::vectors("accelerations", &accelerations)?;
-        self.inner.set_accelerations(&a).map_err(to_py)
+        self.inner.set_accelerations_filtered(&a, filter).map_err(to_py)
+    }
+
+    #[getter]
+    fn filter_active<'py>(&self, py: Python<'py>) -> Bound<'py, numpy::PyArray1<bool>> {
+        numpy::PyArray1::from_vec(py, self.inner.filter_active())
     }
 
     fn metrics<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
