@@ -4,8 +4,9 @@
 //! Which partners each drone constrains against: every drone within
 //! [`FilterParams::neighbor_range`], found with its own neighbour lists, uncapped, so the
 //! indicators' `safety.max_neighbors` does not hide a closing drone from the filter.
-//! The range covers the braking distance at the largest closing speed, 2 v_max, so a
-//! pair outside it has h > 0 with room to spare and would not constrain anything.
+//! The range covers the braking distance at the largest closing speed the swarm can
+//! reach during the step, so a pair outside it has h > 0 and would not constrain
+//! anything.
 
 use super::drone::{filter_drone, DroneLimits, Partner, Surface};
 use super::solver::{HalfSpace, Scratch};
@@ -57,27 +58,27 @@ impl FilterParams {
     }
 
     /// The drone-partner range, m: `range` when > 0, else
-    /// `2 r_max + margin + v_c²/(2·2α) + v_c Δt` with v_c = 2 v_max the largest
-    /// closing speed — D_s plus the pair's braking distance at that speed plus one
-    /// step of travel. A pair farther apart has h > 0 whatever the velocities.
-    pub fn neighbor_range(&self, max_radius: f64, sim: &SimParams) -> f64 {
+    /// `2 r_max + margin + v_c²/(2·2α) + v_c Δt` with v_c = 2 (u + a_max Δt) the
+    /// largest closing speed possible during this step, u the swarm's fastest speed
+    /// now (≤ v_max) — D_s plus the pair's braking distance at that speed plus one
+    /// step of travel. A pair farther apart has h ≥ sqrt(v_c² + 2A v_c Δt) − v_c > 0
+    /// through the step whatever the velocities, so its constraint cannot bind.
+    pub fn neighbor_range(&self, max_radius: f64, fastest: f64, sim: &SimParams) -> f64 {
         if self.range > 0.0 {
             return self.range;
         }
-        let closing = 2.0 * sim.v_max;
+        let closing = 2.0 * (fastest.min(sim.v_max) + sim.a_max * sim.dt);
         2.0 * max_radius + self.margin + closing * closing / (4.0 * self.alpha(sim)) + closing * sim.dt
     }
 
-    /// The drone-surface range, m: `r_max + obstacle_margin + v_max²/(2α) + v_max Δt`
-    /// (`range` when > 0).
-    pub fn obstacle_range(&self, max_radius: f64, sim: &SimParams) -> f64 {
+    /// The drone-surface range, m: `r_max + obstacle_margin + u_c²/(2α) + u_c Δt` with
+    /// u_c = u + a_max Δt (`range` when > 0).
+    pub fn obstacle_range(&self, max_radius: f64, fastest: f64, sim: &SimParams) -> f64 {
         if self.range > 0.0 {
             return self.range;
         }
-        max_radius
-            + self.obstacle_margin
-            + sim.v_max * sim.v_max / (2.0 * self.alpha(sim))
-            + sim.v_max * sim.dt
+        let closing = fastest.min(sim.v_max) + sim.a_max * sim.dt;
+        max_radius + self.obstacle_margin + closing * closing / (2.0 * self.alpha(sim)) + closing * sim.dt
     }
 }
 
@@ -114,8 +115,9 @@ impl StepFilter {
     ) {
         let n = positions.len();
         let max_radius = radii.iter().copied().fold(0.0, f64::max);
-        self.neighbors.rebuild(positions, params.neighbor_range(max_radius, sim), None);
-        let obstacle_range = params.obstacle_range(max_radius, sim);
+        let fastest = velocities.iter().map(Vector::norm).fold(0.0, f64::max);
+        self.neighbors.rebuild(positions, params.neighbor_range(max_radius, fastest, sim), None);
+        let obstacle_range = params.obstacle_range(max_radius, fastest, sim);
         let limits = DroneLimits { braking: params.alpha(sim), a_max: sim.a_max, gamma: params.gamma };
         self.flags.resize(n, 0);
         let neighbors = &self.neighbors;
