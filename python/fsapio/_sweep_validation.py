@@ -212,7 +212,7 @@ class Validator:
 
     def value(self, name: str, value: object, key: str) -> Any:
         """Type-checks and normalises one value; checks it alone against the scenario."""
-        if name == "safety.per_snapshot":
+        if name in ("safety.per_snapshot", "filter.cbf"):
             if not isinstance(value, bool):
                 raise self.error(key, f"expected true or false; got {_describe(value)}")
             normal: Any = value

@@ -43,6 +43,10 @@ def _vector3(value: ArrayLike, name: str) -> list[float]:
     return array.tolist()
 
 
+#: The on/off parameters (given and returned as bools).
+_BOOL_PARAMETERS = ("safety.per_snapshot", "filter.cbf")
+
+
 def _parameter_pairs(parameters: Mapping[str, Any] | None) -> list[tuple[str, float]]:
     pairs = []
     for key, value in (parameters or {}).items():
@@ -50,7 +54,7 @@ def _parameter_pairs(parameters: Mapping[str, Any] | None) -> list[tuple[str, fl
             raise TypeError(f"parameter names must be str; got {key!r}")
         if key == "safety.max_neighbors" and value is None:
             value = 0
-        if key == "safety.per_snapshot" and isinstance(value, (bool, np.bool_)):
+        if key in _BOOL_PARAMETERS and isinstance(value, (bool, np.bool_)):
             value = float(value)
         pairs.append((key, as_float(value, key)))
     return pairs
@@ -263,11 +267,12 @@ class Scenario:
 
     def parameters(self) -> dict[str, float | int | bool | None]:
         """Every parameter by dotted name (``safety.max_neighbors``: an int or None;
-        ``safety.per_snapshot``: a bool)."""
+        ``safety.per_snapshot`` and ``filter.cbf``: bools)."""
         out: dict[str, float | int | bool | None] = dict(self._native.parameters())
         cap = int(out["safety.max_neighbors"] or 0)
         out["safety.max_neighbors"] = cap if cap > 0 else None
-        out["safety.per_snapshot"] = bool(out["safety.per_snapshot"])
+        for name in _BOOL_PARAMETERS:
+            out[name] = bool(out[name])
         return out
 
     def to_dict(self) -> dict[str, Any]:
