@@ -139,6 +139,25 @@ fn main() {
         .map(str::to_string)
         .collect();
     let offset: u64 = std::env::var("SEED_OFFSET").ok().and_then(|s| s.parse().ok()).unwrap_or(0);
+    if let Ok(path) = std::env::var("DUMP") {
+        // The cases as JSON lines (n, radii, starts, goals, duration) for the ORCA side
+        // (benchmarks/bench_filter.py).
+        let mut text = String::new();
+        for n in [2usize, 4, 6, 8, 10] {
+            for k in 0..cases {
+                let c = case(n, offset + 1000 * n as u64 + k);
+                let xy = |v: &[Vector]| v.iter().map(|p| vec![p.x, p.y, p.z]).collect::<Vec<_>>();
+                let line = serde_json::json!({
+                    "n": n, "radii": c.radii, "starts": xy(&c.scenario.positions), "goals": xy(&c.goals),
+                    "duration": c.scenario.sim.duration,
+                });
+                text.push_str(&line.to_string());
+                text.push('\n');
+            }
+        }
+        std::fs::write(&path, text).expect("DUMP writable");
+        return;
+    }
     println!("controller, drones, cases, collided, stuck(>2 m at 8x), min gap to r_i+r_j (m), mean infeasible share");
     for n in [2usize, 4, 6, 8, 10] {
         let set: Vec<Case> = (0..cases).map(|k| case(n, offset + 1000 * n as u64 + k)).collect();

@@ -56,6 +56,7 @@ pub struct Filtered {
 }
 
 /// Filters drone i's command `nominal` at state (`position`, `velocity`).
+#[allow(clippy::too_many_arguments)] // the drone's state, its command, its world and two reused buffers
 pub fn filter_drone(
     position: Vector,
     velocity: Vector,

@@ -110,6 +110,7 @@ pub struct Scratch {
 
 /// The optimum on the line `point + t·dir` (‖dir‖ = 1) lying on plane `on`, subject to
 /// planes `0..on` and the ball. `direction`: maximise `targetᵀ a` instead of the distance.
+#[allow(clippy::too_many_arguments)] // the line, the problem and the mode, as in RVO2-3D
 fn program1(
     planes: &[Plane],
     on: usize,
