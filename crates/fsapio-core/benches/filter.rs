@@ -27,7 +27,7 @@ const A_MAX: f64 = 10.0;
 
 fn instances() -> Vec<(Vector, Vec<HalfSpace>)> {
     let mut rng = ChaCha8Rng::seed_from_u64(7);
-    let mut unit = |rng: &mut ChaCha8Rng| loop {
+    let unit = |rng: &mut ChaCha8Rng| loop {
         let v = Vector::new(
             rng.random_range(-1.0..1.0),
             rng.random_range(-1.0..1.0),
@@ -110,10 +110,17 @@ fn main() {
     group.finish();
     criterion.final_summary();
     let ours = mean_seconds(
-        |k| drop(black_box(solve_with(data[k % 64].0, &data[k % 64].1, A_MAX, &mut scratch))),
+        |k| {
+            black_box(solve_with(data[k % 64].0, &data[k % 64].1, A_MAX, &mut scratch));
+        },
         200_000,
     );
-    let theirs = mean_seconds(|k| drop(black_box(clarabel(data[k % 64].0, &data[k % 64].1))), 2_000);
+    let theirs = mean_seconds(
+        |k| {
+            black_box(clarabel(data[k % 64].0, &data[k % 64].1));
+        },
+        2_000,
+    );
     println!(
         "filter QP, 10 half-spaces ({active}/64 instances change the command): ours {:.3} µs, Clarabel {:.1} µs, ratio {:.0}x",
         ours * 1e6,
