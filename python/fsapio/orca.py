@@ -87,7 +87,9 @@ def simulate_orca(
     if radii is not None:
         radii = np.asarray(radii, dtype=float)
         if radii.shape != (scenario.n_drones,) or not np.all(np.isfinite(radii) & (radii > 0)):
-            raise ValueError(f"radii must be {scenario.n_drones} finite radii > 0; got shape {radii.shape}")
+            raise ValueError(
+                f"radii must be {scenario.n_drones} finite radii > 0; got shape {radii.shape}"
+            )
     for position, velocity in zip(scenario.positions, scenario.velocities, strict=True):
         agent = sim.add_agent((float(position[0]), float(position[1])))
         sim.set_agent_velocity(agent, (float(velocity[0]), float(velocity[1])))

@@ -25,7 +25,7 @@ def test_filter_parameters_round_trip_as_bool_and_numbers():
     assert p["filter.cbf"] is True
     assert p["filter.braking"] == 0.25
     assert fsapio.Scenario.paper().parameters()["filter.cbf"] is False
-    with pytest.raises(ValueError, match="filter.braking"):
+    with pytest.raises(ValueError, match=r"filter\.braking"):
         fsapio.Simulation(fsapio.Scenario.paper().with_parameters({"filter.braking": 0.9}), "apf")
 
 
