@@ -43,8 +43,10 @@ def main(path: str) -> None:
     print("controller, drones, cases, collided, stuck(>2 m at 8x), min gap to r_i+r_j (m)")
     for n in sorted(rows):
         r = rows[n]
-        print(f"orca, {n}, {len(r)}, {sum(c for c, _, _ in r)}, {sum(s for _, s, _ in r)}, "
-              f"{min(g for _, _, g in r):.3f}")
+        print(
+            f"orca, {n}, {len(r)}, {sum(c for c, _, _ in r)}, {sum(s for _, s, _ in r)}, "
+            f"{min(g for _, _, g in r):.3f}"
+        )
 
 
 if __name__ == "__main__":
