@@ -7,10 +7,10 @@
 //! Run: `cargo run --release -p fsapio-core --example filter_circle -- CONTROLLER [filter]`
 //! (e.g. `cbf`, `fsa-pio filter`, `apf`).
 
-use fsapio_core::calibration::snapshot_frame;
-use fsapio_core::controller::controller_by_name;
+use fsapio_core::control::registry::controller_by_name;
 use fsapio_core::scenario::Scenario;
-use fsapio_core::simulator::Simulation;
+use fsapio_core::simulation::calibration::snapshot_frame;
+use fsapio_core::simulation::engine::Simulation;
 use std::time::Instant;
 
 fn main() {
@@ -20,9 +20,9 @@ fn main() {
     scenario.safety.indicators.max_neighbors = Some(10);
     scenario.sim.duration = 697.0;
     scenario.filter.cbf = args.get(2).map(String::as_str) == Some("filter");
-    let controller = controller_by_name(name, &scenario).unwrap();
+    let controller = controller_by_name(name, scenario.apf, &scenario.optimiser).unwrap();
     let frame = snapshot_frame(&scenario).unwrap();
-    let sim = Simulation::new(&scenario, controller.as_ref(), Some(frame), 0).unwrap();
+    let sim = Simulation::new(&scenario, controller.as_ref(), frame, 0).unwrap();
     let start = Instant::now();
     let out = sim.run(1_000_000);
     let m = &out.metrics;

@@ -16,10 +16,11 @@
 //! `SEED_OFFSET=1000` for unseen cases; `APF_D0_DRONE=20` sets `apf.d0_drone` (the
 //! issue's smaller inter-drone range, under which plain APF collides most).
 
-use fsapio_core::controller::controller_by_name;
-use fsapio_core::guidance::Group;
+use fsapio_core::control::registry::controller_by_name;
 use fsapio_core::scenario::Scenario;
-use fsapio_core::simulator::Simulation;
+use fsapio_core::simulation::calibration::calibrate;
+use fsapio_core::simulation::engine::Simulation;
+use fsapio_core::world::guidance::Group;
 use fsapio_core::Vector;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -109,8 +110,10 @@ fn fly(case: &Case, controller: &str) -> (bool, bool, f64, f64) {
             scenario.filter.braking = b.parse().expect("filter@B: a number");
         }
     }
-    let ctrl = controller_by_name(name, &scenario).expect("a controller");
-    let mut sim = Simulation::new(&scenario, ctrl.as_ref(), None, 0).expect("a valid case");
+    let ctrl = controller_by_name(name, scenario.apf, &scenario.optimiser).expect("a controller");
+    let mut sim =
+        Simulation::new(&scenario, ctrl.as_ref(), calibrate(&scenario).expect("a calibrated frame"), 0)
+            .expect("a valid case");
     sim.set_radii(&case.radii).unwrap();
     let n = case.radii.len();
     let mut gap = f64::INFINITY;

@@ -21,9 +21,9 @@
 
 use fsapio_core::filter::barrier::{pair_barrier, pair_half_space, surface_barrier, surface_half_space};
 use fsapio_core::filter::{filter_drone, DroneLimits, FilterParams, Partner, Scratch, StepFilter};
-use fsapio_core::obstacles::{Obstacle, ObstacleField};
+use fsapio_core::math::clip_norm;
 use fsapio_core::scenario::SimParams;
-use fsapio_core::simulator::clip_norm;
+use fsapio_core::world::obstacles::{Obstacle, ObstacleField};
 use fsapio_core::Vector;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;

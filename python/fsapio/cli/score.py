@@ -1,6 +1,7 @@
 """``fsapio score``: the safety assessment applied to recorded flights.
 
-Reads a flight log (:mod:`fsapio.flight_log`: the CSV layout of ``fsapio run``),
+Reads a flight log (:mod:`fsapio.flight_log`: the CSV layout of ``fsapio run``, or
+the same columns in a Parquet file),
 computes the eight indicators, the safety score and the zone of every drone at every
 timestamp with :func:`fsapio.evaluate`, on a minimal scenario built from the log: the
 log's drones, each drone's last position as its goal, no obstacles and the paper's
@@ -22,7 +23,7 @@ timestamp are computed among the drones present at it). Writes into ``--out`` (d
 one row per drone present per timestamp), ``safety_model.json``, ``metrics.json``
 (only when every drone is present at every timestamp: the metrics of SPEC.md §6 over
 the log; arrival and formation error then refer to the last positions) and the
-timeline figures of :func:`fsapio.plots.save_score_figures`.
+timeline figures of :func:`fsapio.figures.plots.save_score_figures`.
 """
 
 from __future__ import annotations
@@ -37,7 +38,7 @@ from typing import Any
 import numpy as np
 
 from fsapio._atomic import atomic_open
-from fsapio._config_error import ConfigError
+from fsapio._fsapio import ConfigError
 from fsapio.cli._common import (
     add_format_argument,
     plots_module,
@@ -51,9 +52,9 @@ from fsapio.cli.run import ZONE_NAMES
 from fsapio.flight_log import FlightLog, read_flight_log
 from fsapio.indicators import INDICATOR_NAMES, OBSTACLE_INDICATOR_NAMES
 from fsapio.obstacles import Cylinder
+from fsapio.runs import SimResult, evaluate, recorded
 from fsapio.safety import SafetyModel
 from fsapio.scenario import Scenario
-from fsapio.simulation import SimResult, evaluate
 
 
 def unit_interval(text: str) -> float:
@@ -71,7 +72,7 @@ def register(subparsers: Any) -> None:
     """Adds ``score``."""
     parser = subparsers.add_parser(
         "score",
-        help="score the safety of recorded trajectories (a flight log CSV)",
+        help="score the safety of recorded trajectories (a flight log, CSV or Parquet)",
         description="Compute the indicators, safety scores and zones of every drone at "
         "every timestamp of a flight log (CSV with a header: t,id,x,y,z required; "
         "vx,vy,vz optional, else derived by finite differences).",
@@ -183,7 +184,7 @@ def score_log(
         first = evaluate(scenario, log.times[rows], positions, velocities, placeholder)
         parts.append((rows, columns, scenario, positions, velocities, first))
     if model is None:
-        pooled = np.concatenate([p[-1].indicators.reshape(-1, m) for p in parts])
+        pooled = np.concatenate([recorded(p[-1], "indicators").reshape(-1, m) for p in parts])
         model = SafetyModel.fit(pooled, parameters.get("safety.variance_threshold", 0.9))
         parts = [(*p[:5], evaluate(p[2], log.times[p[0]], p[3], p[4], model)) for p in parts]
     if len(parts) == 1 and log.complete:
@@ -218,7 +219,7 @@ def write_scores_csv(log: FlightLog, result: SimResult, path: Path) -> Path:
     """``t,id,score,zone`` + the indicators (8, or 10 with obstacles), one row per drone
     present per timestamp."""
     names = list(INDICATOR_NAMES)
-    if result.indicators.shape[2] > len(names):
+    if recorded(result, "indicators").shape[2] > len(names):
         names += OBSTACLE_INDICATOR_NAMES
     with atomic_open(path) as handle:
         writer = csv.writer(handle, lineterminator="\n")
@@ -229,9 +230,9 @@ def write_scores_csv(log: FlightLog, result: SimResult, path: Path) -> Path:
                     [
                         time,
                         log.ids[i],
-                        float(result.scores[k, i]),
-                        ZONE_NAMES[int(result.zones[k, i])],
-                        *result.indicators[k, i].tolist(),
+                        float(recorded(result, "scores")[k, i]),
+                        ZONE_NAMES[int(recorded(result, "zones")[k, i])],
+                        *recorded(result, "indicators")[k, i].tolist(),
                     ]
                 )
     return path
@@ -281,7 +282,7 @@ def handle(args: argparse.Namespace) -> int:
         written += plots_module().save_score_figures(result, out, fmt=args.format)
     if not args.quiet:
         scored = int(log.present.sum())
-        zones = result.zones[log.present]
+        zones = recorded(result, "zones")[log.present]
         shares = ", ".join(
             f"{name} {np.mean(zones == code):.1%}" for code, name in enumerate(ZONE_NAMES)
         )

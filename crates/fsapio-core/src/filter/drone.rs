@@ -93,7 +93,7 @@ pub fn filter_drone(
         inside += usize::from(is_inside);
         constraints.push(h);
     }
-    let clipped = crate::simulator::clip_norm(nominal, limits.a_max);
+    let clipped = crate::math::clip_norm(nominal, limits.a_max);
     let solution = solve_with(nominal, constraints, limits.a_max, scratch);
     Filtered {
         acceleration: solution.point,

@@ -11,14 +11,14 @@
 use super::drone::{filter_drone, DroneLimits, Partner, Surface};
 use super::solver::{HalfSpace, Scratch};
 use crate::math::Vector;
-use crate::neighbors::NeighborLists;
-use crate::obstacles::ObstacleField;
 use crate::scenario::SimParams;
+use crate::world::neighbors::NeighborLists;
+use crate::world::obstacles::ObstacleField;
 use rayon::prelude::*;
 use std::collections::BTreeMap;
 
 /// Minimum drone count for the parallel loop (as the rest of the step).
-const PARALLEL_MIN: usize = crate::controller::PARALLEL_MIN;
+const PARALLEL_MIN: usize = crate::parallel::PARALLEL_MIN;
 
 /// Parameters of the safety filter (`filter.*`, SPEC.md §4b).
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -1,0 +1,442 @@
+//! The simulation engine: assess → control → clip → integrate, step after step.
+//!
+//! Per step (Δt):
+//! 1. neighbour lists within R (grid: O(N k)), the indicators (plus the obstacle
+//!    columns when the world has obstacles), the safety score in the frozen frame
+//!    and the zones;
+//! 2. the controller's accelerations, clipped `a ← a·min(1, a_max/|a|)`;
+//! 3. double integrator `v ← clip(v + a Δt, v_max)`, `p ← p + v Δt`;
+//! 4. the targets advance with their leaders; metrics observe the new state.
+//!
+//! # The frozen frame
+//! A simulation scores in the [`SafetyModel`] it is given, usually the scenario's
+//! calibrated frame ([`crate::simulation::calibration::calibrate`]). Recorded scores,
+//! zones and metrics always use that frame. With `safety.per_snapshot` the *controller* instead sees
+//! the paper's per-snapshot scores ([`pca_score`] over the current N drones, which
+//! always puts one drone at 0 and one at 1); SPEC.md §2 asks for both to be measured.
+
+use crate::control::controller::{Controller, StepContext};
+use crate::error::{FsapioError, Result};
+use crate::math::{clip_norm, Vector};
+use crate::matrix::RowMajorView;
+use crate::metrics::run::{MetricsAccumulator, StepObservation};
+use crate::parallel::PARALLEL_MIN;
+use crate::safety::assessment::Assessment;
+use crate::safety::indicators::require_bounded_vectors;
+use crate::safety::model::{pca_score, SafetyModel};
+use crate::safety::zones::{Zone, ZoneThresholds};
+use crate::scenario::Scenario;
+use crate::simulation::recording::RecordOptions;
+pub use crate::simulation::recording::Recording;
+use crate::world::guidance::Guidance;
+use crate::world::obstacles::ObstacleField;
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use rayon::prelude::*;
+use std::collections::BTreeMap;
+use std::sync::Arc;
+
+/// A run's recording and metrics.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SimOutput {
+    /// The recorded arrays.
+    pub recording: Recording,
+    /// The metrics by name.
+    pub metrics: BTreeMap<String, f64>,
+    /// The frame the scores were computed in.
+    pub safety_model: SafetyModel,
+}
+
+/// The controller a simulation runs: borrowed, or shared (for a simulation that must
+/// own everything it uses, like the Python `Simulation`).
+#[derive(Clone)]
+enum ControllerHandle<'c> {
+    Borrowed(&'c dyn Controller),
+    Shared(Arc<dyn Controller>),
+}
+
+impl ControllerHandle<'_> {
+    fn get(&self) -> &dyn Controller {
+        match self {
+            Self::Borrowed(controller) => *controller,
+            Self::Shared(controller) => controller.as_ref(),
+        }
+    }
+}
+
+/// A running simulation.
+#[derive(Clone)]
+pub struct Simulation<'c> {
+    scenario: Scenario,
+    controller: ControllerHandle<'c>,
+    model: SafetyModel,
+    field: ObstacleField,
+    guidance: Guidance,
+    thresholds: ZoneThresholds,
+    rng: ChaCha8Rng,
+    pub(crate) step_index: usize,
+    time: f64,
+    positions: Vec<Vector>,
+    velocities: Vec<Vector>,
+    targets: Vec<Vector>,
+    target_velocities: Vec<Vector>,
+    accelerations: Vec<Vector>,
+    /// Accelerations given with [`Simulation::set_accelerations`] for the next step.
+    external_accelerations: Option<Vec<Vector>>,
+    /// The safety assessment of the current state (neighbours … zones, frozen frame).
+    pub(crate) assessment: Assessment,
+    /// Scores and zones the controller acts on: the frozen-frame ones, or the
+    /// per-snapshot ones when `safety.per_snapshot` is set (then empty = same).
+    control_scores: Vec<f64>,
+    control_zones: Vec<Zone>,
+    metrics: MetricsAccumulator,
+    /// The safety filter stage and whether the next external commands go through it.
+    filter: crate::filter::StepFilter,
+    filter_external: bool,
+    /// Body radius per drone, m (`metrics.body_radius` each for now).
+    radii: Vec<f64>,
+}
+
+impl<'c> Simulation<'c> {
+    /// Starts a simulation of a validated copy of `scenario` under `controller`;
+    /// `model` is the frozen frame the scores are computed in (see
+    /// [`crate::simulation::calibration::calibrate`]); `seed` seeds the controller's
+    /// random stream.
+    pub fn new(
+        scenario: &Scenario,
+        controller: &'c dyn Controller,
+        model: SafetyModel,
+        seed: u64,
+    ) -> Result<Self> {
+        Self::start(scenario, ControllerHandle::Borrowed(controller), model, seed)
+    }
+
+    /// [`Self::new`] with a shared controller: the simulation borrows nothing.
+    pub fn new_shared(
+        scenario: &Scenario,
+        controller: Arc<dyn Controller>,
+        model: SafetyModel,
+        seed: u64,
+    ) -> Result<Simulation<'static>> {
+        Simulation::start(scenario, ControllerHandle::Shared(controller), model, seed)
+    }
+
+    fn start(
+        scenario: &Scenario,
+        controller: ControllerHandle<'c>,
+        model: SafetyModel,
+        seed: u64,
+    ) -> Result<Self> {
+        scenario.validate()?;
+        let n = scenario.positions.len();
+        let field = ObstacleField::new(scenario.obstacle_list()?);
+        let guidance = Guidance::new(scenario.groups.clone());
+        let mut targets = vec![Vector::zeros(); n];
+        let mut target_velocities = vec![Vector::zeros(); n];
+        guidance.targets_at(0.0, &mut targets, &mut target_velocities);
+        let metrics = MetricsAccumulator::new(
+            scenario.metrics,
+            scenario.safety.indicators.perception_radius,
+            guidance.final_targets(n),
+        );
+        let mut sim = Self {
+            thresholds: ZoneThresholds::new(scenario.safety.theta1, scenario.safety.theta2)?,
+            scenario: scenario.clone(),
+            controller,
+            model,
+            field,
+            guidance,
+            rng: ChaCha8Rng::seed_from_u64(seed),
+            step_index: 0,
+            time: 0.0,
+            positions: scenario.positions.clone(),
+            velocities: scenario.velocities.clone(),
+            targets,
+            target_velocities,
+            accelerations: vec![Vector::zeros(); n],
+            external_accelerations: None,
+            assessment: Assessment::default(),
+            control_scores: Vec::new(),
+            control_zones: Vec::new(),
+            metrics,
+            filter: Default::default(),
+            filter_external: false,
+            radii: vec![scenario.metrics.body_radius; n],
+        };
+        sim.assess();
+        sim.observe();
+        Ok(sim)
+    }
+
+    /// Neighbour lists, indicators, scores and zones of the current state.
+    fn assess(&mut self) {
+        let params = &self.scenario.safety.indicators;
+        self.assessment.assess(
+            &self.positions,
+            &self.velocities,
+            &self.field,
+            params,
+            &self.model,
+            &self.thresholds,
+        );
+        let m = self.model.n_features;
+        if self.scenario.safety.per_snapshot {
+            let view =
+                RowMajorView::new(&self.assessment.rows, self.positions.len(), m).expect("N rows of M");
+            self.control_scores = pca_score(view, self.scenario.safety.variance_threshold)
+                .unwrap_or_else(|_| vec![0.0; self.positions.len()]);
+            self.control_zones = self.control_scores.iter().map(|&s| self.thresholds.classify(s)).collect();
+        }
+    }
+
+    fn observe(&mut self) {
+        self.metrics.observe(&StepObservation {
+            time: self.time,
+            positions: &self.positions,
+            velocities: &self.velocities,
+            targets: &self.targets,
+            neighbors: &self.assessment.neighbors,
+            obstacles: &self.field,
+            indicators: &self.assessment.indicators,
+            scores: &self.assessment.scores,
+            zones: &self.assessment.zones,
+        });
+    }
+
+    /// What the controller sees at the current state.
+    pub fn context(&self) -> StepContext<'_> {
+        StepContext {
+            time: self.time,
+            dt: self.scenario.sim.dt,
+            positions: &self.positions,
+            velocities: &self.velocities,
+            targets: &self.targets,
+            target_velocities: &self.target_velocities,
+            neighbors: &self.assessment.neighbors,
+            obstacles: &self.field,
+            scores: if self.scenario.safety.per_snapshot {
+                &self.control_scores
+            } else {
+                &self.assessment.scores
+            },
+            zones: if self.scenario.safety.per_snapshot {
+                &self.control_zones
+            } else {
+                &self.assessment.zones
+            },
+            model: &self.model,
+            indicator_params: &self.scenario.safety.indicators,
+            limits: self.scenario.sim.limits(),
+            metric_thresholds: &self.scenario.metrics,
+        }
+    }
+
+    /// Replaces the controller's output for the next [`Self::step`] only: that step
+    /// integrates `accelerations` (m/s², one per drone, finite) after the same a_max
+    /// clip, and the controller is not called (its random stream does not advance).
+    /// A second call before the step replaces the first.
+    pub fn set_accelerations(&mut self, accelerations: &[Vector]) -> Result<()> {
+        self.set_accelerations_filtered(accelerations, false)
+    }
+
+    /// [`Self::set_accelerations`], through the safety filter when `filter` is true (a
+    /// shield for the user's own controller; `filter.*` parameters as for the
+    /// controllers, whatever `filter.cbf` says).
+    pub fn set_accelerations_filtered(&mut self, accelerations: &[Vector], filter: bool) -> Result<()> {
+        if accelerations.len() != self.positions.len() {
+            return Err(FsapioError::Shape {
+                name: "accelerations",
+                found: format!("({}, 3)", accelerations.len()),
+                expected: format!("({}, 3), one row per drone", self.positions.len()),
+            });
+        }
+        require_bounded_vectors("accelerations", accelerations)?;
+        self.external_accelerations = Some(accelerations.to_vec());
+        self.filter_external = filter;
+        Ok(())
+    }
+
+    /// Sets the body radius of each drone (m, finite, > 0; one per drone), used by the
+    /// safety filter's separations D_s = rᵢ + rⱼ + `filter.margin` and
+    /// D_o = rᵢ + `filter.obstacle_margin`. Default: `metrics.body_radius` each.
+    pub fn set_radii(&mut self, radii: &[f64]) -> Result<()> {
+        if radii.len() != self.positions.len() {
+            return Err(FsapioError::Shape {
+                name: "radii",
+                found: format!("({},)", radii.len()),
+                expected: format!("({},), one per drone", self.positions.len()),
+            });
+        }
+        for &r in radii {
+            crate::error::require_positive("radii", r)?;
+            crate::error::require_within_limit("radii", r)?;
+        }
+        self.radii = radii.to_vec();
+        Ok(())
+    }
+
+    /// Advances one time step Δt.
+    pub fn step(&mut self) {
+        let sim = self.scenario.sim;
+        let filtered = if let Some(external) = self.external_accelerations.take() {
+            self.accelerations.copy_from_slice(&external);
+            self.filter_external
+        } else {
+            let mut accelerations = std::mem::take(&mut self.accelerations);
+            let mut rng = self.rng.clone();
+            self.controller.get().accelerations(&self.context(), &mut rng, &mut accelerations);
+            self.rng = rng;
+            self.accelerations = accelerations;
+            self.scenario.filter.cbf || self.controller.get().always_filtered()
+        };
+        if filtered {
+            let (s, field) = (&self.scenario, &self.field);
+            self.filter.apply(
+                &self.positions,
+                &self.velocities,
+                &self.radii,
+                field,
+                &s.filter,
+                &sim,
+                &mut self.accelerations,
+            );
+        }
+        // Each drone is integrated on its own: the same result serially or in parallel.
+        let integrate = |((p, v), a): ((&mut Vector, &mut Vector), &Vector)| {
+            let a = clip_norm(*a, sim.a_max);
+            *v = clip_norm(*v + a * sim.dt, sim.v_max);
+            *p += *v * sim.dt;
+        };
+        if self.positions.len() >= PARALLEL_MIN {
+            self.positions
+                .par_iter_mut()
+                .zip(&mut self.velocities)
+                .zip(&self.accelerations)
+                .for_each(integrate);
+        } else {
+            self.positions.iter_mut().zip(&mut self.velocities).zip(&self.accelerations).for_each(integrate);
+        }
+        self.step_index += 1;
+        self.time = self.step_index as f64 * sim.dt;
+        self.guidance.targets_at(self.time, &mut self.targets, &mut self.target_velocities);
+        self.assess();
+        self.observe();
+    }
+
+    /// Number of steps of the scenario's duration.
+    pub fn total_steps(&self) -> usize {
+        (self.scenario.sim.duration / self.scenario.sim.dt).round() as usize
+    }
+
+    /// Positions, m.
+    pub fn positions(&self) -> &[Vector] {
+        &self.positions
+    }
+
+    /// Velocities, m/s.
+    pub fn velocities(&self) -> &[Vector] {
+        &self.velocities
+    }
+
+    /// Current scores (frozen frame).
+    pub fn scores(&self) -> &[f64] {
+        &self.assessment.scores
+    }
+
+    /// Current zones (frozen frame).
+    pub fn zones(&self) -> &[Zone] {
+        &self.assessment.zones
+    }
+
+    /// The accelerations integrated by the last step (before the a_max clip; zeros
+    /// before the first step).
+    pub fn accelerations(&self) -> &[Vector] {
+        &self.accelerations
+    }
+
+    /// Steps taken.
+    pub fn step_index(&self) -> usize {
+        self.step_index
+    }
+
+    /// The frozen frame the scores are computed in.
+    pub fn safety_model(&self) -> &SafetyModel {
+        &self.model
+    }
+
+    /// The scenario (validated copy).
+    pub fn scenario(&self) -> &Scenario {
+        &self.scenario
+    }
+
+    /// The metrics of the steps observed so far (the initial state included).
+    pub fn metrics(&self) -> BTreeMap<String, f64> {
+        let mut metrics = self.metrics.finish();
+        self.filter.add_metrics(&mut metrics);
+        metrics
+    }
+
+    /// Per drone: whether the safety filter changed its command in the last filtered
+    /// step (empty before the first one).
+    pub fn filter_active(&self) -> Vec<bool> {
+        self.filter.active()
+    }
+
+    /// Current indicator rows (N × M, row-major).
+    pub fn indicator_rows(&self) -> &[f64] {
+        &self.assessment.rows
+    }
+
+    /// Time, s.
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    fn record(&self, recording: &mut Recording) {
+        let arrays = recording.arrays;
+        recording.times.push(self.time);
+        if arrays.positions {
+            recording.positions.extend(self.positions.iter().flat_map(|p| [p.x, p.y, p.z]));
+        }
+        if arrays.velocities {
+            recording.velocities.extend(self.velocities.iter().flat_map(|v| [v.x, v.y, v.z]));
+        }
+        if arrays.scores {
+            recording.scores.extend_from_slice(&self.assessment.scores);
+        }
+        if arrays.zones {
+            recording.zones.extend(self.assessment.zones.iter().map(|z| z.code()));
+        }
+        if arrays.indicators {
+            recording.indicators.extend_from_slice(&self.assessment.rows);
+        }
+    }
+
+    /// Runs to the scenario's duration, recording every `record_every`-th step (≥ 1)
+    /// and every array, whatever its size (see [`Self::run_recorded`]).
+    pub fn run(self, record_every: usize) -> SimOutput {
+        let options = RecordOptions { max_bytes: u64::MAX, ..RecordOptions::every(record_every) };
+        self.run_recorded(options).expect("an unlimited budget")
+    }
+
+    /// Runs to the scenario's duration (from the current step on), recording as
+    /// `options` says; fails before the first step when the recording would exceed
+    /// `options.max_bytes` (see [`crate::simulation::recording`]). The buffers are reserved once.
+    pub fn run_recorded(mut self, options: RecordOptions) -> Result<SimOutput> {
+        let every = options.every.max(1);
+        let steps = self.total_steps();
+        let (n, m) = (self.positions.len(), self.model.n_features);
+        options.check_budget(steps, n, m)?;
+        let mut recording = Recording::with_capacity(options.arrays, options.snapshots(steps), n, m);
+        if self.step_index % every == 0 {
+            self.record(&mut recording);
+        }
+        while self.step_index < steps {
+            self.step();
+            if self.step_index % every == 0 {
+                self.record(&mut recording);
+            }
+        }
+        Ok(SimOutput { recording, metrics: self.metrics(), safety_model: self.model })
+    }
+}
