@@ -70,6 +70,10 @@ def _vector3(value: ArrayLike, name: str) -> list[float]:
     return array.tolist()
 
 
+#: The on/off parameters (given and returned as bools).
+_BOOL_PARAMETERS = ("safety.per_snapshot", "filter.cbf")
+
+
 def _parameter_pairs(parameters: Mapping[str, Any] | None) -> list[tuple[str, float | str]]:
     """(name, value) pairs for the native layer: a str value goes to the named choice
     of that name (the core names the parameter and lists the values if it is not one),
@@ -86,7 +90,7 @@ def _parameter_pairs(parameters: Mapping[str, Any] | None) -> list[tuple[str, fl
             raise TypeError(f"{key} is a named choice: give a str, one of {values}; got {value!r}")
         if key == "safety.max_neighbors" and value is None:
             value = 0
-        if key == "safety.per_snapshot" and isinstance(value, (bool, np.bool_)):
+        if key in _BOOL_PARAMETERS and isinstance(value, (bool, np.bool_)):
             value = float(value)
         pairs.append((key, as_float(value, key)))
     return pairs
@@ -303,11 +307,12 @@ class Scenario:
 
     def parameters(self) -> dict[str, Any]:
         """Every parameter by dotted name (``safety.max_neighbors``: an int or None;
-        ``safety.per_snapshot``: a bool), then every named choice (a str)."""
+        ``safety.per_snapshot`` and ``filter.cbf``: bools), then every named choice (a str)."""
         out: dict[str, Any] = dict(self._native.parameters())
         cap = int(out["safety.max_neighbors"] or 0)
         out["safety.max_neighbors"] = cap if cap > 0 else None
-        out["safety.per_snapshot"] = bool(out["safety.per_snapshot"])
+        for name in _BOOL_PARAMETERS:
+            out[name] = bool(out[name])
         out.update(self._native.choices())
         return out
 

@@ -30,6 +30,7 @@
 
 pub mod control;
 pub mod error;
+pub mod filter;
 pub mod math;
 pub mod matrix;
 pub mod metrics;

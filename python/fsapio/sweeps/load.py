@@ -285,7 +285,7 @@ class Validator:
                     key, f"unknown value {value!r}; the values are {', '.join(allowed)}"
                 )
             normal: Any = value
-        elif name == "safety.per_snapshot":
+        elif name in ("safety.per_snapshot", "filter.cbf"):
             if not isinstance(value, bool):
                 raise self.error(key, f"expected true or false; got {_describe(value)}")
             normal = value
