@@ -94,7 +94,11 @@ def test_a_sweep_runs_every_choice_value_and_refuses_unknown_ones() -> None:
     ):
         with pytest.raises(fsapio.ConfigError) as info:
             SweepSpec.from_dict(
-                {"scenario": "antipodal", "controllers": ["fsa-pio"], "grid": {"optimiser": {"cost": [bad]}}}
+                {
+                    "scenario": "antipodal",
+                    "controllers": ["fsa-pio"],
+                    "grid": {"optimiser": {"cost": [bad]}},
+                }
             )
         assert str(info.value).endswith(f"grid.optimiser.cost[0]: {problem}")
 
@@ -111,4 +115,6 @@ def test_a_sweep_file_over_choice_values_runs_and_summarises(tmp_path: Path) -> 
     )
     result = fsapio.sweep(path, out=tmp_path / "out")
     assert [row["optimiser.cost"] for row in result.rows] == values
-    assert (tmp_path / "out" / "summary" / "plots" / "min_separation-vs-optimiser.cost.png").is_file()
+    assert (
+        tmp_path / "out" / "summary" / "plots" / "min_separation-vs-optimiser.cost.png"
+    ).is_file()
