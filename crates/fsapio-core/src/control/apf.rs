@@ -215,7 +215,10 @@ impl Default for FieldLimits {
 
 impl FieldLimits {
     /// The limits of a scenario's parameters.
-    pub fn new(limits: crate::control::controller::Limits, metrics: &crate::metrics::run::MetricThresholds) -> Self {
+    pub fn new(
+        limits: crate::control::controller::Limits,
+        metrics: &crate::metrics::run::MetricThresholds,
+    ) -> Self {
         Self {
             a_max: limits.a_max,
             v_max: limits.v_max,

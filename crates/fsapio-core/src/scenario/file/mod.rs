@@ -339,7 +339,9 @@ fn read_section(scenario: &mut Scenario, section: &str, value: &Value) -> FileRe
         let key = format!("{section}.{name}");
         if CHOICE_NAMES.contains(&key.as_str()) {
             let Value::String(text) = value else {
-                let values = crate::scenario::parameters::choice_values(&key).map(|v| v.join(", ")).unwrap_or_default();
+                let values = crate::scenario::parameters::choice_values(&key)
+                    .map(|v| v.join(", "))
+                    .unwrap_or_default();
                 return Err(wrong_type(&key, &format!("a string (one of {values})"), value));
             };
             scenario.set_choice(&key, text).map_err(|e| at(&key, problem_of(&e)))?;

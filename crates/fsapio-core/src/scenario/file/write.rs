@@ -113,7 +113,9 @@ impl Scenario {
                 let Some(key) = name.strip_prefix(section).and_then(|k| k.strip_prefix('.')) else {
                     continue;
                 };
-                let values = crate::scenario::parameters::choice_values(name).map(|v| v.join(", ")).unwrap_or_default();
+                let values = crate::scenario::parameters::choice_values(name)
+                    .map(|v| v.join(", "))
+                    .unwrap_or_default();
                 let _ = writeln!(w, "{key} = {}  # {}; one of {values}", toml_string(value), comment(name));
             }
         }
