@@ -14,7 +14,7 @@ pub const MIN_DISTANCE: f64 = 0.1;
 /// The largest magnitude accepted for a coordinate (m) or a velocity component (m/s):
 /// 1e9 (six times the Earth–Moon distance). Far beyond any flight, and far enough below
 /// f64's range that every squared distance, potential and metric of a swarm stays finite.
-/// Larger finite values are refused ([`crate::error::FsapioError::TooLarge`]) rather than turned into
+/// Larger finite values are refused (`FsapioError::TooLarge`, which the error module defines) rather than turned into
 /// an infinite metric. Departure from the paper: it states no such bound.
 pub const COORDINATE_LIMIT: f64 = 1e9;
 
