@@ -130,7 +130,7 @@ def main() -> None:
     table = [row(header), row(["---"] * 3 + [":--"] + ["--:"] * 5)]
 
     # ------------------------------------------------------------- the paper scenario
-    paper = fsapio.Scenario.paper()
+    paper = fsapio.Scenario.paper().with_parameters({"apf.field": "paper"})  # NumPy: paper field
     parameters = paper.parameters()
     steps = round(parameters["sim.duration"] / parameters["sim.dt"])
     n = paper.n_drones
@@ -183,7 +183,7 @@ def main() -> None:
     for size in args.n:
         scenario = fsapio.Scenario.antipodal(n=size, radius=30.0 * size / (2 * math.pi), noise=4.0)
         dt = scenario.parameters()["sim.dt"]
-        scenario = scenario.with_parameters({"sim.duration": args.steps * dt})
+        scenario = scenario.with_parameters({"sim.duration": args.steps * dt, "apf.field": "paper"})
         model = fsapio.SafetyModel.fit(
             fsapio.indicators(scenario.positions, scenario.velocities).matrix()
         )

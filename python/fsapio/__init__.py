@@ -30,6 +30,14 @@ from fsapio._fsapio import (
     TooLargeError,
     __version__,
 )
+from fsapio.assessment import (
+    CALIBRATION_NAMES,
+    DANGER_HORIZON,
+    FrameAssessment,
+    assess_frame,
+    calibrate_on,
+    danger_labels,
+)
 from fsapio.comparison import TABLE3_METRICS, Comparison, compare
 from fsapio.indicators import INDICATOR_NAMES, OBSTACLE_INDICATOR_NAMES, Indicators, indicators
 from fsapio.lookahead import Refinement, lookahead_cost, optimise_direction
@@ -46,15 +54,26 @@ from fsapio.runs import (
     simulate,
 )
 from fsapio.safety import SafetyModel, pca_score, zones
-from fsapio.scenario import PARAMETER_NAMES, SCENARIO_NAMES, Formation, Scenario
+from fsapio.scenario import (
+    CHOICE_NAMES,
+    CHOICE_VALUES,
+    PARAMETER_NAMES,
+    SCENARIO_NAMES,
+    Formation,
+    Scenario,
+)
 from fsapio.simulation import Simulation
 from fsapio.sweeps.runner import SweepResult, sweep
 from fsapio.sweeps.spec import SweepSpec, load_sweep
 from fsapio.sweeps.store import SweepError
 
 __all__ = [
+    "CALIBRATION_NAMES",
+    "CHOICE_NAMES",
+    "CHOICE_VALUES",
     "CONTROLLER_NAMES",
     "COORDINATE_LIMIT",
+    "DANGER_HORIZON",
     "DEFAULT_MAX_RECORDING_BYTES",
     "INDICATOR_NAMES",
     "OBSTACLE_INDICATOR_NAMES",
@@ -68,6 +87,7 @@ __all__ = [
     "Cylinder",
     "EigenError",
     "Formation",
+    "FrameAssessment",
     "FsapioError",
     "Indicators",
     "InternalError",
@@ -87,7 +107,10 @@ __all__ = [
     "SweepSpec",
     "TooLargeError",
     "__version__",
+    "assess_frame",
+    "calibrate_on",
     "compare",
+    "danger_labels",
     "evaluate",
     "indicators",
     "load",

@@ -55,8 +55,17 @@ def pio_minimize(
     seed: int = 0,
     init_spread: float = 0.3,
     unit_sphere: bool = False,
+    operators: str = "repaired",
+    tolerance: float = 0.0,
 ) -> OptimizeResult:
     """Minimises ``fun`` from ``x0`` by pigeon-inspired optimisation.
+
+    ``operators="repaired"`` (default, SPEC.md §4 "Repairs"): with ``bounds`` the flock
+    starts uniformly in the box (pigeon 0 at ``x0``); the map-and-compass pull goes,
+    per component, toward both the pigeon's remembered best and ``x_best``, and the
+    landmark phase starts from the remembered places; a pigeon that did not move is not
+    re-evaluated, and a flock within ``tolerance`` of ``x_best`` stops (0: never).
+    ``operators="literal"`` is the paper's operators exactly as described below.
 
     Pigeon 0 starts at ``x0``, the others at ``x0 + init_spread·ξ`` (ξ standard
     normal); velocities 0. Map and compass, ``t = 1 … map_compass_iters``::
@@ -97,6 +106,8 @@ def pio_minimize(
             seed=as_seed(seed),
             init_spread=as_float(init_spread, "init_spread"),
             unit_sphere=_as_bool(unit_sphere, "unit_sphere"),
+            operators=operators,
+            tolerance=as_float(tolerance, "tolerance"),
         )
     )
 

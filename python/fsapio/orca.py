@@ -62,9 +62,13 @@ def simulate_orca(
     time_horizon: float = 5.0,
     time_horizon_obstacles: float = 5.0,
     polygon_sides: int = 16,
+    radii: np.ndarray | None = None,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Flies ``scenario`` with ORCA; returns times (T,), positions and velocities
-    (T, N, 3) of every step (T = steps + 1, the initial state included)."""
+    (T, N, 3) of every step (T = steps + 1, the initial state included).
+
+    ``radii`` (N,), m: one ORCA radius per agent (mixed body sizes), instead of the
+    common ``radius``."""
     pyrvo = _import_pyrvo()
     altitude = require_planar(scenario)
     p = scenario.parameters()
@@ -80,9 +84,17 @@ def simulate_orca(
         radius,
         v_max,
     )
+    if radii is not None:
+        radii = np.asarray(radii, dtype=float)
+        if radii.shape != (scenario.n_drones,) or not np.all(np.isfinite(radii) & (radii > 0)):
+            raise ValueError(
+                f"radii must be {scenario.n_drones} finite radii > 0; got shape {radii.shape}"
+            )
     for position, velocity in zip(scenario.positions, scenario.velocities, strict=True):
         agent = sim.add_agent((float(position[0]), float(position[1])))
         sim.set_agent_velocity(agent, (float(velocity[0]), float(velocity[1])))
+        if radii is not None:
+            sim.set_agent_radius(agent, float(radii[agent]))
     scale = 1.0 / math.cos(math.pi / polygon_sides)
     for cylinder in scenario.obstacles:
         if cylinder.height < altitude:

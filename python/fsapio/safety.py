@@ -37,7 +37,10 @@ class SafetyModel:
 
     ``score = clip((raw − score_min) / (score_max − score_min), 0, 1)`` where ``raw``
     is the γ-weighted projection in the fitted frame and ``score_min`` / ``score_max``
-    are the extreme raw scores of the fitted rows.
+    are the extreme raw scores of the fitted rows. A frame calibrated on danger
+    (``safety.calibration``, docs/zones.md) replaces the min–max by a monotone
+    :attr:`score_map` and, for ``"danger-weighted"``, the projection by
+    :attr:`danger_weights`; :meth:`describe` prints all of it.
     """
 
     __slots__ = ("_native",)
@@ -117,6 +120,56 @@ class SafetyModel:
         """Largest raw score over the fitted rows."""
         return self._native.score_max
 
+    @property
+    def calibration(self) -> str:
+        """How the score scale was set: ``"min-max"`` (:meth:`fit`, and frames written
+        before calibrations had names), ``"apf-range"``, ``"danger-anchored"`` or
+        ``"danger-weighted"`` (``safety.calibration``; docs/zones.md)."""
+        return self._native.calibration
+
+    @property
+    def score_map(self) -> NDArray[np.float64]:
+        """(K, 2) knots ``[raw, score]`` of the monotone piecewise-linear map from the
+        raw score to [0, 1] (clipped outside); empty (0, 2) for min–max."""
+        return self._native.score_map
+
+    @property
+    def danger_weights(self) -> NDArray[np.float64]:
+        """(M,) danger-oriented weights w: when not empty the raw score is ``w · y'``
+        (``y'`` the standardised row) instead of the γ-weighted PCA projection."""
+        return self._native.danger_weights
+
+    def raw_score(self, matrix: ArrayLike) -> NDArray[np.float64]:
+        """The raw (un-normalised) scores of the rows of a (K, M) matrix."""
+        return self._native.raw_score(as_float_array(matrix, "matrix"))
+
+    def describe(self) -> str:
+        """A few lines for a person: calibration, components, explained variance, the
+        weight of each indicator in the raw score, and the map's knots."""
+        from fsapio.indicators import INDICATOR_NAMES, OBSTACLE_INDICATOR_NAMES
+
+        names = [*INDICATOR_NAMES, *OBSTACLE_INDICATOR_NAMES][: self.n_features]
+        gamma = self.explained_variance_ratio
+        if len(self.danger_weights):
+            weights, kind = self.danger_weights, "danger weights w"
+        else:
+            weights = self.loadings @ gamma[: self.n_components]
+            kind = "PCA weights Σ γ_k v_k"
+        lines = [
+            f"calibration {self.calibration}; {self.n_components} of {self.n_features} "
+            f"components kept (explained variance {gamma[: self.n_components].sum():.3f})",
+            f"raw score = {kind} · standardised row:",
+            *(f"  {name:28s} {w:+.4f}" for name, w in zip(names, weights, strict=True)),
+        ]
+        if len(self.score_map):
+            knots = ", ".join(f"{r:.4g} → {s:g}" for r, s in self.score_map)
+            lines.append(f"score map (raw → score): {knots}")
+        else:
+            lines.append(
+                f"score = min–max of raw over [{self.score_min:.4g}, {self.score_max:.4g}]"
+            )
+        return "\n".join(lines)
+
     def __eq__(self, other: object) -> bool:
         return isinstance(other, SafetyModel) and self.to_json() == other.to_json()
 
@@ -129,7 +182,7 @@ class SafetyModel:
     def __repr__(self) -> str:
         return (
             f"SafetyModel(n_features={self.n_features}, n_components={self.n_components}, "
-            f"variance_threshold={self.variance_threshold})"
+            f"variance_threshold={self.variance_threshold}, calibration={self.calibration!r})"
         )
 
 

@@ -2,7 +2,9 @@
 
 The built-in geometries are documented in ``fsapio-core``'s ``scenario.rs`` and in the
 README. All lengths are metres, speeds m/s, times s. Parameters are named by dotted
-names (:data:`PARAMETER_NAMES`: ``"sim.dt"``, ``"apf.k_r"``, ``"safety.theta2"``, …).
+names (:data:`PARAMETER_NAMES`: ``"sim.dt"``, ``"apf.k_r"``, ``"safety.theta2"``, …);
+the named choices (:data:`CHOICE_NAMES`, e.g. ``"apf.field"``) take a str, one of
+:data:`CHOICE_VALUES`, wherever a parameter is accepted.
 """
 
 from __future__ import annotations
@@ -26,6 +28,14 @@ PARAMETER_NAMES: tuple[str, ...] = tuple(
 )
 """Every scenario parameter's dotted name (``"apf.k_r"``, ``"sim.duration"``, …), as
 accepted by :meth:`Scenario.with_parameters`; units in ``docs/scenario-format.md``."""
+
+CHOICE_NAMES: tuple[str, ...] = tuple(name for name, _ in _fsapio.Scenario.choice_values())
+"""The dotted names of the named-choice (str-valued) parameters."""
+
+CHOICE_VALUES: dict[str, tuple[str, ...]] = {
+    name: tuple(values) for name, values in _fsapio.Scenario.choice_values()
+}
+"""The allowed values of every named choice."""
 
 
 SCENARIO_NAMES: tuple[str, ...] = ("paper", "antipodal", "crossing", "forest", "corridor")
@@ -60,14 +70,27 @@ def _vector3(value: ArrayLike, name: str) -> list[float]:
     return array.tolist()
 
 
-def _parameter_pairs(parameters: Mapping[str, Any] | None) -> list[tuple[str, float]]:
-    pairs = []
+#: The on/off parameters (given and returned as bools).
+_BOOL_PARAMETERS = ("safety.per_snapshot", "filter.cbf")
+
+
+def _parameter_pairs(parameters: Mapping[str, Any] | None) -> list[tuple[str, float | str]]:
+    """(name, value) pairs for the native layer: a str value goes to the named choice
+    of that name (the core names the parameter and lists the values if it is not one),
+    anything else must be a number."""
+    pairs: list[tuple[str, float | str]] = []
     for key, value in (parameters or {}).items():
         if not isinstance(key, str):
             raise TypeError(f"parameter names must be str; got {key!r}")
+        if isinstance(value, (str, np.str_)):
+            pairs.append((key, str(value)))
+            continue
+        if key in CHOICE_NAMES:
+            values = ", ".join(CHOICE_VALUES[key])
+            raise TypeError(f"{key} is a named choice: give a str, one of {values}; got {value!r}")
         if key == "safety.max_neighbors" and value is None:
             value = 0
-        if key == "safety.per_snapshot" and isinstance(value, (bool, np.bool_)):
+        if key in _BOOL_PARAMETERS and isinstance(value, (bool, np.bool_)):
             value = float(value)
         pairs.append((key, as_float(value, key)))
     return pairs
@@ -122,7 +145,8 @@ class Scenario:
     its goal at ``cruise_speed``. With ``formations`` the drones are the formations'
     members in order; ``positions`` and ``velocities`` then default to the slots at
     t = 0 flying at cruise speed. ``parameters`` maps dotted names to values
-    (:data:`PARAMETER_NAMES`); everything not given keeps the paper's value.
+    (:data:`PARAMETER_NAMES`, numbers; :data:`CHOICE_NAMES`, str such as
+    ``{"apf.field": "paper"}``); everything not given keeps its default.
     """
 
     __slots__ = ("_native",)
@@ -283,11 +307,13 @@ class Scenario:
 
     def parameters(self) -> dict[str, Any]:
         """Every parameter by dotted name (``safety.max_neighbors``: an int or None;
-        ``safety.per_snapshot``: a bool)."""
+        ``safety.per_snapshot`` and ``filter.cbf``: bools), then every named choice (a str)."""
         out: dict[str, Any] = dict(self._native.parameters())
         cap = int(out["safety.max_neighbors"] or 0)
         out["safety.max_neighbors"] = cap if cap > 0 else None
-        out["safety.per_snapshot"] = bool(out["safety.per_snapshot"])
+        for name in _BOOL_PARAMETERS:
+            out[name] = bool(out[name])
+        out.update(self._native.choices())
         return out
 
     def to_dict(self) -> dict[str, Any]:

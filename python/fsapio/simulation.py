@@ -70,18 +70,31 @@ class Simulation:
             raise ValueError(f"n must be >= 0; got {n}")
         self._native.step(int(n))
 
-    def set_accelerations(self, accelerations: ArrayLike) -> None:
+    def set_accelerations(self, accelerations: ArrayLike, filter: bool = False) -> None:
         """Replaces the controller's output for the **next step only** with
         ``accelerations`` ((N, 3), m/s², finite). That step then applies the same limits
         as every step — ``a ← a·min(1, a_max/|a|)``, ``v ← clip(v + aΔt, v_max)`` — and
         does not call the controller (its random stream does not advance); the step
         after it uses the controller again. A second call before the step replaces the
-        first. Call it before every :meth:`step` to drive the drones yourself."""
+        first. Call it before every :meth:`step` to drive the drones yourself.
+
+        ``filter=True`` passes the commands through the safety filter of SPEC.md §4b
+        (``filter.*`` parameters, whatever ``filter.cbf`` says): a shield for your own
+        controller or a learned policy. The default leaves them as given."""
         a = as_float_array(accelerations, "accelerations")
         if a.ndim != 2 or a.shape[1] != 3 or a.shape[0] != self.n_drones:
             shape = "(" + ", ".join(str(d) for d in a.shape) + ("," if a.ndim == 1 else "") + ")"
             raise ValueError(f"accelerations has shape {shape}; expected ({self.n_drones}, 3)")
-        self._native.set_accelerations(a)
+        if not isinstance(filter, (bool, np.bool_)):
+            raise TypeError(f"filter must be a bool; got {type(filter).__name__}")
+        self._native.set_accelerations(a, bool(filter))
+
+    @property
+    def filter_active(self) -> NDArray[np.bool_]:
+        """Per drone (N bools): whether the safety filter changed its command in the last
+        filtered step; all False before the first one."""
+        active = np.asarray(self._native.filter_active, dtype=bool)
+        return active if active.size else np.zeros(self.n_drones, dtype=bool)
 
     def metrics(self) -> dict[str, float]:
         """The metrics of the steps taken so far (the initial state included), as

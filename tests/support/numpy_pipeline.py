@@ -211,6 +211,10 @@ class NumpyPipeline:
     def __post_init__(self) -> None:
         data = self.scenario.to_dict()
         par = {**data["parameters"], **self.parameters}
+        if par.get("apf.field", "paper") != "paper":
+            raise ValueError(
+                f"NumpyPipeline implements apf.field = 'paper'; got {par['apf.field']!r}"
+            )
         if par["safety.max_neighbors"] is not None or par["safety.per_snapshot"]:
             raise ValueError("the NumPy pipeline supports neither max_neighbors nor per_snapshot")
         self.par = par

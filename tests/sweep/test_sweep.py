@@ -171,7 +171,9 @@ def test_scenario_options_map_to_constructors(tmp_path: Path) -> None:
     assert build_scenario(antipodal.scenario_ref(), antipodal.fixed, 0).n_drones == 6
 
 
-_KNOWN = ", ".join((*fsapio.PARAMETER_NAMES, *fsapio.sweeps.options.SCENARIO_OPTIONS))
+_KNOWN = ", ".join(
+    (*fsapio.PARAMETER_NAMES, *fsapio.CHOICE_NAMES, *fsapio.sweeps.options.SCENARIO_OPTIONS)
+)
 
 BAD_FILES = [
     (

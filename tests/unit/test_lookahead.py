@@ -64,7 +64,8 @@ def test_fusion_never_worsens_the_cost_and_keeps_the_magnitude(swarm, variant, i
         assert cost == pytest.approx(r.best_cost, abs=1e-12)
     else:
         np.testing.assert_array_equal(r.acceleration, a)
-    assert r.nfev == {"improved": 2269, "canonical": 2116}[variant]
+    # The repaired PIO skips unmoved pigeons and stops a converged flock: at most the budget.
+    assert 0 < r.nfev <= {"improved": 2269, "canonical": 2116}[variant]
 
 
 def test_pio_improves_an_accelerating_into_a_neighbour(swarm):
@@ -171,7 +172,7 @@ def test_the_gil_is_released(swarm):
 def test_refinement_repr(swarm):
     positions, velocities, model = swarm
     r = fsapio.optimise_direction(positions, velocities, 0, [1.0, 0.0, 0.0], model)
-    assert repr(r).startswith("Refinement(acceleration=array(") and "nfev=2269" in repr(r)
+    assert repr(r).startswith("Refinement(acceleration=array(") and f"nfev={r.nfev}" in repr(r)
 
 
 # Error paths --------------------------------------------------------------------------
@@ -272,6 +273,6 @@ def test_a_lone_drone_and_an_empty_swarm(swarm):
     lone = fsapio.optimise_direction(
         [[0.0, 0.0, 50.0]], [[1.0, 0.0, 0.0]], 0, [1.0, 0.0, 0.0], model
     )
-    assert lone.nfev == 2269 and lone.best_cost <= lone.apf_cost
+    assert 0 < lone.nfev <= 2269 and lone.best_cost <= lone.apf_cost
     with pytest.raises(ValueError, match=r"index: must be in \[0, 0\)"):
         fsapio.lookahead_cost(np.zeros((0, 3)), np.zeros((0, 3)), 0, [1.0, 0.0, 0.0], model)

@@ -33,7 +33,7 @@ STATE_STRIDE = 5  # one-step checks from every 5th recorded state
 
 @pytest.fixture(scope="module")
 def paper_run():
-    scenario = fsapio.Scenario.paper()
+    scenario = fsapio.Scenario.paper().with_parameters({"apf.field": "paper"})  # the reference
     return scenario, fsapio.simulate(scenario, "fsa-apf")
 
 

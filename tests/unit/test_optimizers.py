@@ -73,7 +73,8 @@ def test_result_fields(name):
     assert isinstance(result.x, np.ndarray) and result.x.dtype == np.float64
     assert result.x.shape == (3,)
     assert type(result.fun) is float and type(result.nfev) is int and type(result.nit) is int
-    assert result.nfev == len(calls) == DEFAULT_NFEV[name]
+    # The repaired PIO does not re-evaluate a pigeon that did not move: at most the budget.
+    assert result.nfev == len(calls) <= DEFAULT_NFEV[name]
     assert result.nit == 180
     assert result.history.shape == (180,) and result.history.dtype == np.float64
     assert np.all(np.diff(result.history) <= 0.0)

@@ -39,7 +39,9 @@ def test_a_formation_starts_in_its_slots_flying_along_the_route():
 def test_parameters_by_dotted_name():
     s = fsapio.Scenario.paper()
     p = s.parameters()
-    assert set(p) == set(fsapio.PARAMETER_NAMES)
+    # the numbers, and the named choices (str values)
+    assert set(p) == {*fsapio.PARAMETER_NAMES, *fsapio.CHOICE_NAMES}
+    assert p["safety.calibration"] == "danger-weighted"
     assert p["apf.k_a"] == 5.0 and p["apf.k_r"] == 15.0 and p["apf.d0"] == 200.0
     assert p["sim.dt"] == 0.05 and p["sim.duration"] == 200.0 and p["safety.max_neighbors"] is None
     t = s.with_parameters({"apf.k_r": 20.0, "safety.max_neighbors": 6, "sim.duration": 50})

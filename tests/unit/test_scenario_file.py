@@ -100,7 +100,7 @@ BAD_FILES = [
         GOOD + "[apf]\nkr = 1\n",
         "apf.kr",
         "unknown key; expected one of k_a, k_r, d0, d0_drone, "
-        "attraction_length, k_v, swirl, alpha, beta",
+        "attraction_length, k_v, swirl, alpha, beta, field",
     ),
     (
         GOOD + "[[obstacles]]\ncenter = [250, 0]\nradius = -1\nheight = 9\n",

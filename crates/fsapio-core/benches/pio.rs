@@ -20,7 +20,7 @@ use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use fsapio_core::control::controller::Limits;
-use fsapio_core::control::lookahead::LookAhead;
+use fsapio_core::control::lookahead::{CostKind, LookAhead};
 use fsapio_core::control::refined::{Optimiser, OptimiserParams};
 use fsapio_core::control::snapshot::Snapshot;
 use fsapio_core::{
@@ -79,7 +79,13 @@ fn pio_call(c: &mut Criterion) {
     for k in NEIGHBOURS {
         let (snapshot, command) = cluster(k, 42);
         group.bench_with_input(BenchmarkId::new("improved", k), &k, |b, _| {
-            b.iter(|| black_box(snapshot.optimise_direction(0, command, &optimiser, 1.0, 7).unwrap()))
+            b.iter(|| {
+                black_box(
+                    snapshot
+                        .optimise_direction(0, command, &optimiser, 1.0, (CostKind::Score, 0.0), 7)
+                        .unwrap(),
+                )
+            })
         });
     }
     group.finish();

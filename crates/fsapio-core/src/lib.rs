@@ -30,6 +30,7 @@
 
 pub mod control;
 pub mod error;
+pub mod filter;
 pub mod math;
 pub mod matrix;
 pub mod metrics;
@@ -43,7 +44,9 @@ pub mod world;
 pub use error::{FsapioError, Result};
 pub use math::{clip_norm, Real, Vector, COORDINATE_LIMIT, MIN_DISTANCE};
 pub use matrix::{RowMajor, RowMajorView};
-pub use optimizers::pio::{landmark_populations, pio_evaluations, pio_minimize, PioParams, PioVariant};
+pub use optimizers::pio::{
+    landmark_populations, pio_evaluations, pio_minimize, PioOperators, PioParams, PioVariant,
+};
 pub use optimizers::pso::{pso_evaluations, pso_minimize, PsoParams};
 pub use optimizers::search_space::{Bounds, OptimizeError, OptimizeResult, Projection};
 pub use safety::indicators::{compute_indicators, IndicatorParams, Indicators, INDICATOR_NAMES, MAX_TAU};

@@ -75,6 +75,7 @@ fn accelerating_toward_an_oncoming_drone_costs_more_than_braking() {
 #[test]
 fn a_snapshot_sees_what_the_simulator_sees_and_refines_as_the_controller_does() {
     use fsapio_core::control::apf::apf_acceleration;
+    use fsapio_core::control::lookahead::CostKind;
     use fsapio_core::control::refined::{optimise_direction, OptimisedApf, Optimiser};
     use fsapio_core::control::snapshot::Snapshot;
     use fsapio_core::{ObstacleField, PioVariant};
@@ -110,10 +111,16 @@ fn a_snapshot_sees_what_the_simulator_sees_and_refines_as_the_controller_does() 
             scenario.apf.fixed_gains(),
         );
         let seed = 100 + i as u64;
-        let in_sim = optimise_direction(&ctx, i, a, &optimiser, horizon, seed).unwrap();
-        assert_eq!(snapshot.optimise_direction(i, a, &optimiser, horizon, seed).unwrap(), in_sim);
-        assert_eq!(controller.refine(&ctx, i, a, seed), in_sim.acceleration);
+        // The paper's score cost: a snapshot (whose targets are its positions) and the
+        // simulation agree bit for bit.
+        let score = (CostKind::Score, 0.0);
+        let in_sim = optimise_direction(&ctx, i, a, &optimiser, horizon, score, seed).unwrap();
+        assert_eq!(snapshot.optimise_direction(i, a, &optimiser, horizon, score, seed).unwrap(), in_sim);
         assert_eq!(snapshot.lookahead_cost(i, a, horizon).unwrap(), in_sim.apf_cost);
-        assert!(in_sim.best_cost <= in_sim.apf_cost && in_sim.nfev == 2269);
+        assert!(in_sim.best_cost <= in_sim.apf_cost && in_sim.nfev <= 2269);
+        // The controller refines with the scenario's cost (ranked, with progress).
+        let ranked = (scenario.optimiser.cost, scenario.optimiser.progress_weight);
+        let own_cost = optimise_direction(&ctx, i, a, &optimiser, horizon, ranked, seed).unwrap();
+        assert_eq!(controller.refine(&ctx, i, a, seed), own_cost.acceleration);
     }
 }

@@ -39,7 +39,7 @@ fn improved(
     seed: u64,
     projection: Projection,
 ) -> Outcome {
-    let params = PioParams { projection, ..PioParams::default() };
+    let params = PioParams { projection, ..PioParams::literal(PioVariant::Improved) };
     pio_minimize(|x: &[f64]| Ok(cost(x)), x0, &params, bounds, seed)
 }
 
@@ -50,7 +50,7 @@ fn canonical(
     seed: u64,
     projection: Projection,
 ) -> Outcome {
-    let params = PioParams { projection, ..PioParams::canonical() };
+    let params = PioParams { projection, ..PioParams::literal(PioVariant::Canonical) };
     pio_minimize(|x: &[f64]| Ok(cost(x)), x0, &params, bounds, seed)
 }
 
@@ -73,11 +73,16 @@ fn optimisers() -> [(&'static str, Run); 3] {
 #[test]
 fn nfev_is_the_number_of_cost_calls_and_matches_the_budget_functions() {
     for params in [
-        PioParams::default(),
-        PioParams::canonical(),
-        PioParams { population: 7, map_compass_iters: 3, landmark_iters: 9, ..PioParams::default() },
-        PioParams { population: 1, ..PioParams::canonical() },
-        PioParams { map_compass_iters: 0, landmark_iters: 0, ..PioParams::default() },
+        PioParams::literal(PioVariant::Improved),
+        PioParams::literal(PioVariant::Canonical),
+        PioParams {
+            population: 7,
+            map_compass_iters: 3,
+            landmark_iters: 9,
+            ..PioParams::literal(PioVariant::Improved)
+        },
+        PioParams { population: 1, ..PioParams::literal(PioVariant::Canonical) },
+        PioParams { map_compass_iters: 0, landmark_iters: 0, ..PioParams::literal(PioVariant::Improved) },
     ] {
         let (result, calls) = pio_calls(&params);
         assert_eq!(result.nfev, calls);
@@ -85,8 +90,8 @@ fn nfev_is_the_number_of_cost_calls_and_matches_the_budget_functions() {
         assert_eq!(result.iterations, params.map_compass_iters + params.landmark_iters);
         assert_eq!(result.history.len(), result.iterations);
     }
-    assert_eq!(pio_evaluations(&PioParams::default()), 2269);
-    assert_eq!(pio_evaluations(&PioParams::canonical()), 2116);
+    assert_eq!(pio_evaluations(&PioParams::literal(PioVariant::Improved)), 2269);
+    assert_eq!(pio_evaluations(&PioParams::literal(PioVariant::Canonical)), 2116);
     for params in [PsoParams::default(), PsoParams { population: 3, iters: 0, ..PsoParams::default() }] {
         let mut calls = 0;
         let cost = |x: &[f64]| {
@@ -111,26 +116,32 @@ fn measured_landmark_populations(base: PioParams) -> Vec<usize> {
 #[test]
 fn improved_landmark_phase_never_runs_with_fewer_than_three_pigeons() {
     for population in [3, 4, 5, 6, 20, 33] {
-        let params = PioParams { population, ..PioParams::default() };
+        let params = PioParams { population, ..PioParams::literal(PioVariant::Improved) };
         let measured = measured_landmark_populations(params);
         assert_eq!(measured, landmark_populations(&params), "population {population}");
         assert_eq!(measured.len(), 80);
         assert!(measured.iter().all(|&n| n >= 3), "population {population}: {measured:?}");
         assert_eq!(*measured.last().unwrap(), 3);
     }
-    let measured = measured_landmark_populations(PioParams::default());
+    let measured = measured_landmark_populations(PioParams::literal(PioVariant::Improved));
     assert_eq!(&measured[..4], &[10, 5, 3, 3]);
 }
 
 #[test]
 fn canonical_landmark_phase_halves_down_to_one_pigeon() {
-    let measured = measured_landmark_populations(PioParams::canonical());
-    assert_eq!(measured, landmark_populations(&PioParams::canonical()));
+    let measured = measured_landmark_populations(PioParams::literal(PioVariant::Canonical));
+    assert_eq!(measured, landmark_populations(&PioParams::literal(PioVariant::Canonical)));
     assert_eq!(&measured[..6], &[10, 5, 3, 2, 1, 1]);
     assert!(measured[4..].iter().all(|&n| n == 1));
     // Each map-and-compass iteration costs the whole population.
-    let calls =
-        |n| pio_calls(&PioParams { map_compass_iters: n, landmark_iters: 0, ..PioParams::canonical() }).1;
+    let calls = |n| {
+        pio_calls(&PioParams {
+            map_compass_iters: n,
+            landmark_iters: 0,
+            ..PioParams::literal(PioVariant::Canonical)
+        })
+        .1
+    };
     assert_eq!(calls(1) - calls(0), 20);
     assert_eq!(calls(0), 20);
 }
@@ -209,9 +220,13 @@ fn every_evaluated_point_respects_the_bounds() {
                     "{name}: {:?}",
                     result.x
                 );
+            } else if name == "PSO" {
+                // A bounded PSO run starts uniformly in the box (member 0 at the clipped
+                // x0), so it finds the optimum from a start far outside too.
+                assert!((result.x[1] - 0.3).abs() < 1e-3, "{name}: {:?}", result.x);
             } else {
-                // Far outside the box the whole initial swarm clips onto one corner, so
-                // nothing ever moves: start inside the box.
+                // The literal PIO start: far outside the box the whole initial swarm clips
+                // onto one corner, so nothing ever moves.
                 assert_eq!(result.x, clipped, "{name}");
             }
         }
@@ -251,7 +266,7 @@ fn a_cost_error_stops_the_run_at_once_and_comes_back_unchanged() {
     struct Refused(usize);
     for stop_at in [1, 20, 21, 2021, 2116, 2269] {
         for variant in [PioVariant::Improved, PioVariant::Canonical] {
-            let params = PioParams { variant, ..PioParams::default() };
+            let params = PioParams { variant, ..PioParams::literal(PioVariant::Improved) };
             if stop_at > pio_evaluations(&params) {
                 continue;
             }
@@ -325,7 +340,7 @@ fn invalid_inputs_are_rejected_before_any_evaluation() {
     let pso = |x0: &[f64], params: &PsoParams, bounds: Option<&Bounds>| {
         invalid(pso_minimize(no_calls, x0, params, bounds, 0))
     };
-    let defaults = PioParams::default();
+    let defaults = PioParams::literal(PioVariant::Improved);
     assert!(pio(&[], &defaults, None).to_string().contains("x0"));
     assert!(matches!(
         pio(&[0.0, f64::NAN], &defaults, None),
@@ -347,7 +362,7 @@ fn invalid_inputs_are_rejected_before_any_evaluation() {
         err.to_string(),
         "population must be >= 3 for the improved variant (its ring needs three pigeons); got 2"
     );
-    assert!(pio(&[0.0], &PioParams { population: 0, ..PioParams::canonical() }, None)
+    assert!(pio(&[0.0], &PioParams { population: 0, ..PioParams::literal(PioVariant::Canonical) }, None)
         .to_string()
         .contains("population"));
     assert!(pso(&[0.0], &PsoParams { population: 0, ..PsoParams::default() }, None)
@@ -363,7 +378,8 @@ fn invalid_inputs_are_rejected_before_any_evaluation() {
 
 #[test]
 fn zero_iterations_evaluate_the_initial_swarm_only() {
-    let params = PioParams { map_compass_iters: 0, landmark_iters: 0, ..PioParams::default() };
+    let params =
+        PioParams { map_compass_iters: 0, landmark_iters: 0, ..PioParams::literal(PioVariant::Improved) };
     let (result, calls) = pio_calls(&params);
     assert_eq!((calls, result.iterations, result.history.len()), (20, 0, 0));
     let pso = PsoParams { iters: 0, ..PsoParams::default() };
@@ -382,7 +398,8 @@ fn negative_costs_are_handled_by_the_shifted_landmark_weights() {
     let target = [0.3, -0.6];
     for lowering in [100.0, 5e-5] {
         for variant in [PioVariant::Improved, PioVariant::Canonical] {
-            let params = PioParams { variant, map_compass_iters: 20, ..PioParams::default() };
+            let params =
+                PioParams { variant, map_compass_iters: 20, ..PioParams::literal(PioVariant::Improved) };
             let cost = |x: &[f64]| sphere_at(&target)(x).map(|f| f - lowering);
             let result = pio_minimize(cost, &[0.0, 0.0], &params, None, 4).unwrap();
             assert!(result.x.iter().all(|v| v.is_finite()));

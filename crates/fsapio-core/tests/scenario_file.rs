@@ -1,6 +1,7 @@
 //! Scenario files: exact round trips of every built-in scenario, and one precise
 //! message (key and problem) per kind of bad file.
 
+use fsapio_core::scenario::parameters::{choice_values, CHOICE_NAMES};
 use fsapio_core::scenario::Scenario;
 use fsapio_core::ScenarioFileError;
 
@@ -45,6 +46,55 @@ fn changed_parameters_and_odd_floats_round_trip() {
     let back = Scenario::from_toml(&s.to_toml()).unwrap();
     assert_eq!(back, s);
     assert!(back.positions[0].x.is_sign_negative());
+}
+
+#[test]
+fn every_value_of_every_named_choice_round_trips_and_is_written_as_a_string() {
+    for name in CHOICE_NAMES {
+        for &value in choice_values(name).unwrap() {
+            let mut s = Scenario::forest(3, 4, 0);
+            s.set_choice(name, value).unwrap();
+            let text = s.to_toml();
+            let key = name.split_once('.').unwrap().1;
+            assert!(text.contains(&format!("\n{key} = \"{value}\"")), "{name} = {value}\n{text}");
+            assert_eq!(Scenario::from_toml(&text).unwrap(), s, "{name} = {value}");
+        }
+    }
+}
+
+#[test]
+fn a_named_choice_in_a_file_must_be_one_of_its_values() {
+    let values = choice_values("apf.field").unwrap().join(", ");
+    assert_eq!(
+        error(&with("[apf]\nfield = \"papr\"")),
+        format!("apf.field: unknown value \"papr\"; the values are {values}")
+    );
+    assert_eq!(
+        error(&with("[apf]\nfield = 1")),
+        format!("apf.field: expected a string (one of {values}); got an integer")
+    );
+    let unknown = error(&with("[apf]\nfeild = \"paper\""));
+    assert!(unknown.starts_with("apf.feild: unknown key; expected one of ") && unknown.ends_with(", field"));
+    let s = Scenario::from_toml(&with("[apf]\nfield = \"paper\"")).unwrap();
+    assert_eq!(s.choice("apf.field").unwrap(), "paper");
+    let values = choice_values("optimiser.cost").unwrap().join(", ");
+    assert_eq!(
+        error(&with("[optimiser]\ncost = \"scor\"")),
+        format!("optimiser.cost: unknown value \"scor\"; the values are {values}")
+    );
+    assert_eq!(
+        error(&with("[optimiser]\ncost = 1")),
+        format!("optimiser.cost: expected a string (one of {values}); got an integer")
+    );
+    let unknown = error(&with("[optimiser]\ncots = \"score\""));
+    assert!(
+        unknown.starts_with("optimiser.cots: unknown key; expected one of ")
+            && unknown.ends_with(", cost, pio"),
+        "{unknown}"
+    );
+    let s = Scenario::from_toml(&with("[optimiser]\ncost = \"score\"\npio = \"literal\"")).unwrap();
+    assert_eq!(s.choice("optimiser.cost").unwrap(), "score");
+    assert_eq!(s.choice("optimiser.pio").unwrap(), "literal");
 }
 
 #[test]

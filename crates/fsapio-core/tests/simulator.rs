@@ -1,7 +1,9 @@
 //! The simulator end to end: the field is the gradient of its potential, drones reach
 //! their goals and get around cylinders, limits hold, runs are reproducible.
 
-use fsapio_core::control::apf::{apf_acceleration, apf_potential, ApfParams, DroneState};
+use fsapio_core::control::apf::{
+    apf_acceleration, apf_potential, ApfField, ApfParams, DroneState, FieldLimits,
+};
 use fsapio_core::control::controller::Apf;
 use fsapio_core::control::refined::OptimiserParams;
 use fsapio_core::control::registry::controller_by_name;
@@ -22,7 +24,7 @@ fn single_drone(start: Vector, goal: Vector, obstacles: Vec<Cylinder>) -> Scenar
 
 #[test]
 fn the_conservative_field_is_minus_the_gradient_of_the_potential() {
-    let params = ApfParams { k_v: 0.0, swirl: 0.0, ..ApfParams::default() };
+    let params = ApfParams { field: ApfField::Paper, k_v: 0.0, swirl: 0.0, ..ApfParams::default() };
     let field = ObstacleField::new(vec![Obstacle::cylinder(0.0, 0.0, 30.0, 200.0).unwrap()]);
     let mut rng = ChaCha8Rng::seed_from_u64(3);
     let gains = params.fixed_gains();
@@ -45,6 +47,10 @@ fn the_conservative_field_is_minus_the_gradient_of_the_potential() {
                 &DroneState {
                     index: 0,
                     positions: &owned,
+                    velocities: &[Vector::zeros(); 2],
+                    targets: &[target, target],
+                    target_velocities: &[Vector::zeros(); 2],
+                    limits: FieldLimits::default(),
                     velocity: Vector::zeros(),
                     target,
                     target_velocity: Vector::zeros(),
@@ -59,6 +65,10 @@ fn the_conservative_field_is_minus_the_gradient_of_the_potential() {
             &DroneState {
                 index: 0,
                 positions: &positions,
+                velocities: &[Vector::zeros(); 2],
+                targets: &[target, target],
+                target_velocities: &[Vector::zeros(); 2],
+                limits: FieldLimits::default(),
                 velocity: Vector::zeros(),
                 target,
                 target_velocity: Vector::zeros(),
@@ -88,7 +98,7 @@ fn the_conservative_field_is_minus_the_gradient_of_the_potential() {
 
 #[test]
 fn obstacle_repulsion_points_away_from_the_cylinder() {
-    let params = ApfParams { k_a: 0.0, k_v: 0.0, swirl: 0.0, ..ApfParams::default() };
+    let params = ApfParams { field: ApfField::Paper, k_a: 0.0, k_v: 0.0, swirl: 0.0, ..ApfParams::default() };
     let field = ObstacleField::new(vec![Obstacle::cylinder(0.0, 0.0, 30.0, 200.0).unwrap()]);
     for angle in (0..36).map(|k| k as f64 * 10f64.to_radians()) {
         let p = Vector::new(80.0 * angle.cos(), 80.0 * angle.sin(), 50.0);
@@ -97,6 +107,10 @@ fn obstacle_repulsion_points_away_from_the_cylinder() {
             &DroneState {
                 index: 0,
                 positions: &positions,
+                velocities: &[Vector::zeros()],
+                targets: &[p],
+                target_velocities: &[Vector::zeros()],
+                limits: FieldLimits::default(),
                 velocity: Vector::zeros(),
                 target: p,
                 target_velocity: Vector::zeros(),

@@ -9,26 +9,25 @@
 //! 22–60–100 (Rastrigin). Observed over the 20 seeds, worst of the two transforms
 //! (median / max), with the asserted bounds about 2–10× above the max:
 //!
-//! | function, n | improved PIO (= canonical) | PSO |
+//! | function, n | improved PIO (repaired operators) | PSO |
 //! |---|---|---|
-//! | sphere 2 | 4e-32 / 8e-14 | 1e-20 / 1e-18 |
-//! | sphere 5 | 3e-5 / 5e-3 | 3e-14 / 1e-12 |
-//! | sphere 10 | 0.12 / 0.59 | 2e-9 / 3e-8 |
-//! | Rosenbrock 2 | 0.012 / 0.12 | 3e-8 / 3.5e-6 |
-//! | Rosenbrock 5 | 0.40 / 59 | 0.10 / 3.9 |
-//! | Rosenbrock 10 | 57 / 333 | 1.0 / 8.4 |
-//! | Rastrigin 2 | 0 / 1.99 | 0.99 / 1.99 |
-//! | Rastrigin 5 | 1.99 / 7.0 | 1.99 / 6.0 |
-//! | Rastrigin 10 | 12 / 28 | 5.0 / 8.0 |
+//! | sphere 2 | 8e-34 / 4e-31 | 1e-20 / 1e-18 |
+//! | sphere 5 | 1e-16 / 3e-8 | 3e-14 / 1e-12 |
+//! | sphere 10 | 4e-5 / 1.4e-3 | 2e-9 / 3e-8 |
+//! | Rosenbrock 2 | 4e-7 / 8e-3 | 3e-8 / 3.5e-6 |
+//! | Rosenbrock 5 | 0.30 / 4.7 | 0.10 / 3.9 |
+//! | Rosenbrock 10 | 4.1 / 71 | 1.0 / 8.4 |
+//! | Rastrigin 2 | 1.6e-10 / 1.99 | 0.99 / 1.99 |
+//! | Rastrigin 5 | 1.99 / 6.0 | 1.99 / 6.0 |
+//! | Rastrigin 10 | 5.0 / 8.2 | 5.0 / 8.0 |
 //!
-//! Plainly: PIO (2 269 evaluations; canonical 2 116) is reliable on the sphere up to
-//! n = 5 and on 2-D Rosenbrock, weak beyond; PSO (3 620 evaluations) is better
-//! everywhere but 2-D Rastrigin, and stays better at PIO's budget (112 iterations,
-//! 2 260 evaluations; measured, not asserted). Both end in a
-//! nearby local minimum of Rastrigin (values are multiples of ≈ 0.995). The reason
-//! PIO stalls is its map-and-compass contraction (`pio.rs` module docs); improved and
-//! canonical PIO return identical results on every problem here, because the
-//! landmark phase starts from a swarm already collapsed to ≈ 1e-10.
+//! Canonical PIO is within a few percent of improved PIO on every row (same map-and-
+//! compass phase; the landmark phase, where they differ, changes little here).
+//! PIO (at most 2 269 evaluations; canonical 2 116) with the repaired operators of
+//! SPEC.md §4 is now close to PSO (3 620 evaluations) on Rastrigin and 5-D Rosenbrock,
+//! behind it on the 10-D sphere and Rosenbrock. With the paper-literal operators
+//! (`PioOperators::Literal`) the map-and-compass phase collapsed the flock to ≈ 1e-10
+//! and the medians were 0.12 (sphere 10), 57 (Rosenbrock 10), 12 (Rastrigin 10).
 //! `cargo test --release --test standard_functions -- --nocapture` prints the table.
 
 mod benchmark_functions;
@@ -83,15 +82,15 @@ fn check(optimiser: Optimiser, table: &[(Kind, usize, f64, f64)]) {
 
 /// (function, n, median bound, max bound) for PIO, both variants.
 const PIO_BOUNDS: &[(Kind, usize, f64, f64)] = &[
-    (Kind::Sphere, 2, 1e-20, 1e-12),
-    (Kind::Sphere, 5, 1e-4, 1e-2),
-    (Kind::Sphere, 10, 0.3, 1.0),
-    (Kind::Rosenbrock, 2, 0.05, 0.5),
-    (Kind::Rosenbrock, 5, 1.0, 100.0),
-    (Kind::Rosenbrock, 10, 100.0, 500.0),
-    (Kind::Rastrigin, 2, 1e-9, 2.5),
+    (Kind::Sphere, 2, 1e-28, 1e-28),
+    (Kind::Sphere, 5, 1e-14, 1e-6),
+    (Kind::Sphere, 10, 3e-4, 1e-2),
+    (Kind::Rosenbrock, 2, 1e-5, 0.05),
+    (Kind::Rosenbrock, 5, 1.0, 20.0),
+    (Kind::Rosenbrock, 10, 15.0, 300.0),
+    (Kind::Rastrigin, 2, 1e-8, 2.5),
     (Kind::Rastrigin, 5, 3.0, 10.0),
-    (Kind::Rastrigin, 10, 15.0, 40.0),
+    (Kind::Rastrigin, 10, 8.0, 15.0),
 ];
 
 #[test]

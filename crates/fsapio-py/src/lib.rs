@@ -6,6 +6,7 @@
 use pyo3::prelude::*;
 
 mod arrays;
+mod assessment;
 mod comparison;
 mod errors;
 mod indicators;
@@ -22,6 +23,7 @@ mod zones;
 fn _fsapio(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add("COORDINATE_LIMIT", fsapio_core::math::COORDINATE_LIMIT)?;
+    assessment::register(m)?;
     errors::register(m)?;
     comparison::register(m)?;
     indicators::register(m)?;

@@ -9,6 +9,7 @@ use crate::arrays::{shape_text, vectors};
 use crate::errors::run_released;
 use crate::safety_model::PySafetyModel;
 use fsapio_core::control::controller::Limits;
+use fsapio_core::control::lookahead::CostKind;
 use fsapio_core::control::refined::{Optimiser, OptimiserParams};
 use fsapio_core::control::snapshot::Snapshot;
 use fsapio_core::{IndicatorParams, Obstacle, ObstacleField, PioVariant, Vector};
@@ -188,7 +189,7 @@ fn optimise_direction<'py>(
         || format!("optimise_direction(N = {n}, index = {index}, seed = {seed})"),
         || {
             let (snapshot, a) = inputs.snapshot(model)?;
-            snapshot.optimise_direction(index, a, &optimiser, horizon, seed)
+            snapshot.optimise_direction(index, a, &optimiser, horizon, (CostKind::Score, 0.0), seed)
         },
     )?;
     Ok((

@@ -23,7 +23,7 @@ type NativeResult<'py> = (Bound<'py, PyArray1<f64>>, f64, usize, Bound<'py, PyAr
 #[pyfunction]
 #[pyo3(signature = (
     fun, x0, *, population, map_compass_iters, landmark_iters, map_compass_factor, variant,
-    bounds, seed, init_spread, unit_sphere
+    bounds, seed, init_spread, unit_sphere, operators="repaired", tolerance=0.0
 ))]
 #[allow(clippy::too_many_arguments)]
 fn pio_minimize<'py>(
@@ -39,7 +39,10 @@ fn pio_minimize<'py>(
     seed: u64,
     init_spread: f64,
     unit_sphere: bool,
+    operators: &str,
+    tolerance: f64,
 ) -> PyResult<NativeResult<'py>> {
+    let operators: fsapio_core::PioOperators = operators.parse().map_err(to_py)?;
     let variant = match variant {
         "improved" => PioVariant::Improved,
         "canonical" => PioVariant::Canonical,
@@ -56,6 +59,8 @@ fn pio_minimize<'py>(
         map_compass_factor,
         init_spread,
         variant,
+        operators,
+        tolerance,
         projection: projection(unit_sphere),
         ..PioParams::default()
     };

@@ -99,6 +99,46 @@ impl PySafetyModel {
     fn score_max(&self) -> f64 {
         self.inner.score_max
     }
+
+    #[getter]
+    fn calibration(&self) -> String {
+        self.inner.calibration.clone()
+    }
+
+    /// (K, 2): the knots [raw, score] of the score map (empty for min–max).
+    #[getter]
+    fn score_map<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+        let map = &self.inner.score_map;
+        Array2::from_shape_fn((map.len(), 2), |(k, c)| map[k][c]).into_pyarray(py)
+    }
+
+    /// (M,) danger weights of the standardised row (empty: the PCA projection).
+    #[getter]
+    fn danger_weights<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_slice(py, &self.inner.danger_weights)
+    }
+
+    /// Raw (un-normalised) scores of the rows of a (K, M) matrix.
+    fn raw_score<'py>(
+        &self,
+        py: Python<'py>,
+        matrix: PyReadonlyArrayDyn<'py, f64>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let (data, rows, cols) = self::matrix("matrix", &matrix)?;
+        if cols != self.inner.n_features {
+            return Err(pyo3::exceptions::PyValueError::new_err(format!(
+                "matrix has {cols} columns; the frame has {}",
+                self.inner.n_features
+            )));
+        }
+        let y = view(&data, rows, cols);
+        y.require_finite("matrix").map_err(crate::errors::to_py)?;
+        let mut scratch = vec![0.0; cols];
+        Ok(PyArray1::from_vec(
+            py,
+            (0..rows).map(|i| self.inner.raw_score_with(y.row(i), &mut scratch)).collect(),
+        ))
+    }
 }
 
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {

@@ -18,6 +18,29 @@ pub(crate) struct PyScenario {
     pub(crate) inner: Scenario,
 }
 
+/// A parameter's value from Python: a number (`set_parameter`) or the name of a
+/// named choice's value (`set_choice`).
+#[derive(FromPyObject)]
+pub(crate) enum ParameterValue {
+    /// A named choice's value (`"apf.field"`: `"paper"`, …).
+    Choice(String),
+    /// A number.
+    Number(f64),
+}
+
+/// Applies (dotted name, value) pairs in order: strings to the named choices, numbers to
+/// the numeric parameters.
+fn apply(scenario: &mut Scenario, parameters: Vec<(String, ParameterValue)>) -> PyResult<()> {
+    for (key, value) in parameters {
+        match value {
+            ParameterValue::Choice(text) => scenario.set_choice(&key, &text),
+            ParameterValue::Number(x) => scenario.set_parameter(&key, x),
+        }
+        .map_err(to_py)?;
+    }
+    Ok(())
+}
+
 fn checked(scenario: Scenario) -> PyResult<PyScenario> {
     scenario.validate().map_err(to_py)?;
     Ok(PyScenario { inner: scenario })
@@ -71,7 +94,7 @@ impl PyScenario {
         velocities: PyReadonlyArrayDyn<'_, f64>,
         groups: Vec<([f64; 3], [f64; 3], f64, Vec<usize>, Vec<[f64; 3]>)>,
         obstacles: Vec<(f64, f64, f64, f64)>,
-        parameters: Vec<(String, f64)>,
+        parameters: Vec<(String, ParameterValue)>,
     ) -> PyResult<Self> {
         let p = vectors("positions", &positions)?;
         let v = vectors("velocities", &velocities)?;
@@ -90,18 +113,15 @@ impl PyScenario {
             .map(|(center_x, center_y, radius, height)| Cylinder { center_x, center_y, radius, height })
             .collect();
         let mut scenario = Scenario::new(name, p, v, groups, obstacles);
-        for (key, value) in parameters {
-            scenario.set_parameter(&key, value).map_err(to_py)?;
-        }
+        apply(&mut scenario, parameters)?;
         checked(scenario)
     }
 
-    /// A copy with parameters changed by dotted name, validated.
-    fn with_parameters(&self, parameters: Vec<(String, f64)>) -> PyResult<Self> {
+    /// A copy with parameters changed by dotted name (a str value sets a named
+    /// choice), validated.
+    fn with_parameters(&self, parameters: Vec<(String, ParameterValue)>) -> PyResult<Self> {
         let mut scenario = self.inner.clone();
-        for (key, value) in parameters {
-            scenario.set_parameter(&key, value).map_err(to_py)?;
-        }
+        apply(&mut scenario, parameters)?;
         checked(scenario)
     }
 
@@ -174,6 +194,23 @@ impl PyScenario {
     /// Every parameter as (dotted name, value) pairs (`safety.max_neighbors` 0: no cap).
     fn parameters(&self) -> Vec<(String, f64)> {
         self.inner.parameters().into_iter().map(|(k, v)| (k.to_string(), v)).collect()
+    }
+
+    /// Every named choice as (dotted name, value) pairs.
+    fn choices(&self) -> Vec<(String, String)> {
+        self.inner.choices().into_iter().map(|(k, v)| (k.to_string(), v.to_string())).collect()
+    }
+
+    /// The allowed values of every named choice, as (dotted name, values) pairs.
+    #[staticmethod]
+    fn choice_values() -> Vec<(String, Vec<String>)> {
+        fsapio_core::scenario::parameters::CHOICE_NAMES
+            .iter()
+            .map(|&name| {
+                let values = fsapio_core::scenario::parameters::choice_values(name).expect("a known name");
+                (name.to_string(), values.iter().map(|v| v.to_string()).collect())
+            })
+            .collect()
     }
 }
 

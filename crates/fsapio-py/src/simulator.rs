@@ -196,9 +196,19 @@ impl PySimulation {
         )
     }
 
-    fn set_accelerations(&mut self, accelerations: PyReadonlyArrayDyn<'_, f64>) -> PyResult<()> {
+    #[pyo3(signature = (accelerations, filter = false))]
+    fn set_accelerations(
+        &mut self,
+        accelerations: PyReadonlyArrayDyn<'_, f64>,
+        filter: bool,
+    ) -> PyResult<()> {
         let a = crate::arrays::vectors("accelerations", &accelerations)?;
-        self.inner.set_accelerations(&a).map_err(to_py)
+        self.inner.set_accelerations_filtered(&a, filter).map_err(to_py)
+    }
+
+    #[getter]
+    fn filter_active<'py>(&self, py: Python<'py>) -> Bound<'py, numpy::PyArray1<bool>> {
+        numpy::PyArray1::from_vec(py, self.inner.filter_active())
     }
 
     fn metrics<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
@@ -286,7 +296,11 @@ fn evaluate<'py>(
 }
 
 /// A (T, N, 3) array as T snapshots of N vectors.
-fn snapshots(name: &str, array: &PyReadonlyArrayDyn<'_, f64>, t: usize) -> PyResult<Vec<Vec<Vector>>> {
+pub(crate) fn snapshots(
+    name: &str,
+    array: &PyReadonlyArrayDyn<'_, f64>,
+    t: usize,
+) -> PyResult<Vec<Vec<Vector>>> {
     let shape = array.shape();
     if shape.len() != 3 || shape[2] != 3 || shape[0] != t {
         return Err(pyo3::exceptions::PyValueError::new_err(format!(

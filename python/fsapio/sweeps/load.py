@@ -17,7 +17,14 @@ from typing import Any, TypeGuard
 from fsapio._fsapio import ConfigError
 from fsapio._limits import MAX_SEED, MAX_SWEEP_RUNS
 from fsapio.runs import CONTROLLER_NAMES
-from fsapio.scenario import PARAMETER_NAMES, SCENARIO_NAMES, Scenario, load_scenario
+from fsapio.scenario import (
+    CHOICE_NAMES,
+    CHOICE_VALUES,
+    PARAMETER_NAMES,
+    SCENARIO_NAMES,
+    Scenario,
+    load_scenario,
+)
 from fsapio.sweeps.options import COUNT_LIMITS, SCENARIO_OPTIONS, build_scenario, metric_names
 
 if sys.version_info >= (3, 11):
@@ -244,10 +251,10 @@ class Validator:
 
     # ------------------------------------------------------------------ names, values
     def known_names(self) -> str:
-        return ", ".join((*PARAMETER_NAMES, *SCENARIO_OPTIONS))
+        return ", ".join((*PARAMETER_NAMES, *CHOICE_NAMES, *SCENARIO_OPTIONS))
 
     def check_name(self, name: str, key: str) -> None:
-        if name in PARAMETER_NAMES:
+        if name in PARAMETER_NAMES or name in CHOICE_NAMES:
             return
         option = SCENARIO_OPTIONS.get(name)
         if option is None:
@@ -267,10 +274,21 @@ class Validator:
 
     def value(self, name: str, value: object, key: str) -> Any:
         """Type-checks and normalises one value; checks it alone against the scenario."""
-        if name == "safety.per_snapshot":
+        if name in CHOICE_NAMES:
+            allowed = CHOICE_VALUES[name]
+            if not isinstance(value, str):
+                raise self.error(
+                    key, f"expected a string, one of {', '.join(allowed)}; got {_describe(value)}"
+                )
+            if value not in allowed:
+                raise self.error(
+                    key, f"unknown value {value!r}; the values are {', '.join(allowed)}"
+                )
+            normal: Any = value
+        elif name in ("safety.per_snapshot", "filter.cbf"):
             if not isinstance(value, bool):
                 raise self.error(key, f"expected true or false; got {_describe(value)}")
-            normal: Any = value
+            normal = value
         elif name == "safety.max_neighbors" or (
             name in SCENARIO_OPTIONS and SCENARIO_OPTIONS[name].kind is int
         ):

@@ -10,7 +10,7 @@ from functools import lru_cache
 from typing import Any
 
 from fsapio.runs import simulate
-from fsapio.scenario import NOMINAL_OPTIONS, PARAMETER_NAMES, Scenario
+from fsapio.scenario import CHOICE_NAMES, NOMINAL_OPTIONS, PARAMETER_NAMES, Scenario
 
 
 @dataclass(frozen=True)
@@ -77,7 +77,7 @@ def build_scenario(
     construction options (``nominal``: perturbations off, as :func:`fsapio.compare`
     fits its frame), or the scenario file's; then the values' parameters applied."""
     kind, what = ref
-    parameters = {k: v for k, v in values.items() if k in PARAMETER_NAMES}
+    parameters = {k: v for k, v in values.items() if k in PARAMETER_NAMES or k in CHOICE_NAMES}
     if kind == "builtin":
         options: dict[str, Any] = {}
         for name, value in values.items():

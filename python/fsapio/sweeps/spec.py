@@ -14,13 +14,16 @@ one simulation and keeps its metrics. The file (``docs/sweeps.md``)::
 
     [grid]                          # the Cartesian product of these lists ...
     apf.k_r = [10.0, 15.0, 20.0]
+    apf.field = ["paper"]           # a named choice (fsapio.CHOICE_NAMES): strings
+    optimiser.cost = ["ranked", "score"]  # a named choice (fsapio.CHOICE_NAMES): strings
     swarm.n = [5, 10]
 
     # ... or instead of [grid], explicit points:
     # [[points]]
     # apf.k_r = 10.0
 
-Names are dotted: a scenario parameter (:data:`fsapio.PARAMETER_NAMES`, applied with
+Names are dotted: a scenario parameter (:data:`fsapio.PARAMETER_NAMES` and the named
+choices :data:`fsapio.CHOICE_NAMES`, applied with
 :meth:`Scenario.with_parameters`) or a construction option of a built-in scenario
 (:data:`~fsapio.sweeps.options.SCENARIO_OPTIONS`). Every problem is a
 :class:`fsapio.ConfigError` naming the file and the key, e.g.
@@ -189,7 +192,13 @@ class SweepSpec:
         for name in [*self.fixed, *self.swept]:
             value = values[name]
             kind = (
-                "bool" if isinstance(value, bool) else "int" if isinstance(value, int) else "float"
+                "str"
+                if isinstance(value, str)
+                else "bool"
+                if isinstance(value, bool)
+                else "int"
+                if isinstance(value, int)
+                else "float"
             )
             cols.append((name, kind))
         cols += [(m, "float") for m in self.metrics]

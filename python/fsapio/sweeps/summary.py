@@ -83,9 +83,12 @@ def summarize(
 
 
 def _value(value: object) -> str:
-    """A swept value for a legend: ``true``/``false``, or the number in ``g`` form."""
+    """A swept value for a legend: ``true``/``false``, a named choice's str as it is,
+    or the number in ``g`` form."""
     if isinstance(value, bool):
         return str(value).lower()
+    if isinstance(value, str):
+        return value
     return f"{value:g}"
 
 
@@ -219,15 +222,22 @@ def _plot(
         grid = figure.subplots(rows, columns, sharey=True, squeeze=False)
         for axes in grid.flat[len(panels) :]:
             axes.set_visible(False)
+        # A named choice (str values) is a categorical axis, in the order of the points.
+        categories = list(dict.fromkeys(p[swept] for p in spec["points"]))
+        categorical = any(isinstance(v, str) for v in categories)
+
+        def position(value: Any) -> float:
+            return float(categories.index(value)) if categorical else float(value)
+
         for axes, (key, members) in zip(grid.flat, panels.items(), strict=False):
             for controller in spec["controllers"]:
                 line = sorted(
                     (r for r in members if r["controller"] == controller),
-                    key=lambda r: r["values"][swept],
+                    key=lambda r: position(r["values"][swept]),
                 )
                 if not line:
                     continue
-                x = np.array([r["values"][swept] for r in line], dtype=float)
+                x = np.array([position(r["values"][swept]) for r in line], dtype=float)
                 mean = np.array([r["stats"][metric].mean for r in line])
                 low = np.array([r["stats"][metric].low for r in line])
                 high = np.array([r["stats"][metric].high for r in line])
@@ -240,6 +250,8 @@ def _plot(
                     ", ".join(f"{k} = {_value(v)}" for k, v in zip(others, key, strict=True)),
                     fontsize="medium",
                 )
+            if categorical:
+                axes.set_xticks(range(len(categories)), categories)
             axes.set_xlabel(swept)
             axes.grid(alpha=0.3)
         for axes in grid[:, 0]:

@@ -1,4 +1,6 @@
-//! The artificial potential field (SPEC.md §3), non-dimensionalised so that the
+//! The paper's artificial potential field (SPEC.md §3, `apf.field = "paper"`; the
+//! default `"passing"` field of [`crate::control::passing`] keeps its terms and derives the
+//! ranges from speed and braking distance), non-dimensionalised so that the
 //! paper's gains (k_a = 5, k_r = 15, d0 = 200 m) are the defaults and produce the
 //! intended behaviour.
 //!
@@ -40,13 +42,54 @@
 //! `k_a^i = k_a (1 − β s_i)` for the safety score s_i ∈ [0, 1] (the paper's
 //! `k_a (1 − β)` ignores the score, contradicting its own Table 1).
 
+use crate::error::FsapioError;
 use crate::math::{Vector, MIN_DISTANCE};
 use crate::world::neighbors::Neighbor;
 use crate::world::obstacles::ObstacleField;
 
+/// Which potential field the APF-based controllers fly (`apf.field`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum ApfField {
+    /// `"passing"` (default): the paper's terms with ranges from closing speed and
+    /// braking distance and the inter-drone range tied to the asked separation
+    /// ([`crate::control::passing`]).
+    #[default]
+    Passing,
+    /// `"paper"`: the field of the module docs, the paper's terms with the fixed
+    /// ranges d0 and d0_drone.
+    Paper,
+}
+
+impl ApfField {
+    /// The value names, in declaration order.
+    pub const NAMES: [&'static str; 2] = ["passing", "paper"];
+
+    /// The value's name.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Self::Passing => "passing",
+            Self::Paper => "paper",
+        }
+    }
+}
+
+impl std::str::FromStr for ApfField {
+    type Err = FsapioError;
+
+    fn from_str(value: &str) -> Result<Self, FsapioError> {
+        match value {
+            "passing" => Ok(Self::Passing),
+            "paper" => Ok(Self::Paper),
+            _ => Err(crate::scenario::parameters::unknown_choice_value("apf.field", value, &Self::NAMES)),
+        }
+    }
+}
+
 /// APF gains and ranges; defaults are the paper's Table 2 plus documented choices.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ApfParams {
+    /// The field (`apf.field`).
+    pub field: ApfField,
     /// Attraction gain k_a, m/s² (paper: 5).
     pub k_a: f64,
     /// Repulsion gain k_r, m/s² (paper: 15).
@@ -71,6 +114,7 @@ pub struct ApfParams {
 impl Default for ApfParams {
     fn default() -> Self {
         Self {
+            field: ApfField::default(),
             k_a: 5.0,
             k_r: 15.0,
             d0: 200.0,
@@ -145,6 +189,46 @@ pub fn attraction_potential(offset_from_target: &Vector, k_a: f64, length: f64) 
     }
 }
 
+/// The scenario's limits and asked distances the passing field derives its ranges
+/// from (the paper field does not use them).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FieldLimits {
+    /// a_max, m/s² (`sim.a_max`).
+    pub a_max: f64,
+    /// v_max, m/s (`sim.v_max`).
+    pub v_max: f64,
+    /// The drone–drone separation asked for, m (`metrics.conflict_distance`).
+    pub separation: f64,
+    /// The drone–obstacle clearance asked for, m (`metrics.obstacle_conflict_distance`).
+    pub clearance: f64,
+    /// The body radius r_body, m (`metrics.body_radius`).
+    pub body_radius: f64,
+}
+
+impl Default for FieldLimits {
+    /// The default scenario's values.
+    fn default() -> Self {
+        let metrics = crate::metrics::run::MetricThresholds::default();
+        Self::new(crate::scenario::SimParams::default().limits(), &metrics)
+    }
+}
+
+impl FieldLimits {
+    /// The limits of a scenario's parameters.
+    pub fn new(
+        limits: crate::control::controller::Limits,
+        metrics: &crate::metrics::run::MetricThresholds,
+    ) -> Self {
+        Self {
+            a_max: limits.a_max,
+            v_max: limits.v_max,
+            separation: metrics.conflict_distance,
+            clearance: metrics.obstacle_conflict_distance,
+            body_radius: metrics.body_radius,
+        }
+    }
+}
+
 /// Everything the field of drone i depends on.
 #[derive(Debug, Clone, Copy)]
 pub struct DroneState<'a> {
@@ -152,6 +236,14 @@ pub struct DroneState<'a> {
     pub index: usize,
     /// All positions, m.
     pub positions: &'a [Vector],
+    /// All velocities, m/s (the passing field's closing speeds).
+    pub velocities: &'a [Vector],
+    /// All targets, m (the passing field's pair ranges).
+    pub targets: &'a [Vector],
+    /// All targets' velocities, m/s (the passing field's pair ranges).
+    pub target_velocities: &'a [Vector],
+    /// The scenario's limits (the passing field's ranges).
+    pub limits: FieldLimits,
     /// Drone i's velocity, m/s.
     pub velocity: Vector,
     /// Drone i's target (slot) position, m.
@@ -160,8 +252,25 @@ pub struct DroneState<'a> {
     pub target_velocity: Vector,
 }
 
-/// The APF acceleration of one drone (before the a_max clip), m/s².
+/// The APF acceleration of one drone (before the a_max clip), m/s², in the field
+/// `params.field` selects.
 pub fn apf_acceleration(
+    state: &DroneState<'_>,
+    neighbours: &[Neighbor],
+    obstacles: &ObstacleField,
+    params: &ApfParams,
+    gains: Gains,
+) -> Vector {
+    match params.field {
+        ApfField::Passing => {
+            crate::control::passing::passing_acceleration(state, neighbours, obstacles, params, gains)
+        }
+        ApfField::Paper => paper_acceleration(state, neighbours, obstacles, params, gains),
+    }
+}
+
+/// The paper field's acceleration of one drone (before the a_max clip), m/s².
+pub fn paper_acceleration(
     state: &DroneState<'_>,
     neighbours: &[Neighbor],
     obstacles: &ObstacleField,
@@ -203,9 +312,9 @@ pub fn apf_acceleration(
     a
 }
 
-/// The total potential of drone i (attraction + obstacle and neighbour repulsion; no
-/// damping or swirl), whose negative gradient in p_i is the conservative part of
-/// [`apf_acceleration`]. Used to test the field by finite differences.
+/// The total potential of drone i in the paper field (attraction + obstacle and
+/// neighbour repulsion; no damping or swirl), whose negative gradient in p_i is the
+/// conservative part of [`paper_acceleration`]. Used to test the field by finite differences.
 pub fn apf_potential(
     state: &DroneState<'_>,
     obstacles: &ObstacleField,

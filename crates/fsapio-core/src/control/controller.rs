@@ -73,6 +73,10 @@ impl StepContext<'_> {
         DroneState {
             index,
             positions: self.positions,
+            velocities: self.velocities,
+            targets: self.targets,
+            target_velocities: self.target_velocities,
+            limits: crate::control::apf::FieldLimits::new(self.limits, self.metric_thresholds),
             velocity: self.velocities[index],
             target: self.targets[index],
             target_velocity: self.target_velocities[index],
@@ -87,6 +91,11 @@ pub trait Controller: Send + Sync {
     /// Writes the commanded acceleration (m/s², before the a_max clip) of every drone
     /// into `out` (length N). `rng` is this run's controller stream.
     fn accelerations(&self, ctx: &StepContext<'_>, rng: &mut ChaCha8Rng, out: &mut [Vector]);
+    /// Whether the simulator must pass this controller's commands through the safety
+    /// filter whatever `filter.cbf` says (the `cbf` controller).
+    fn always_filtered(&self) -> bool {
+        false
+    }
 }
 
 /// Plain APF with fixed gains: the score is computed (for the metrics) but not used.
@@ -140,5 +149,27 @@ impl Controller for FsaApf {
             let gains = self.gains(ctx.scores[i], ctx.zones[i]);
             apf_acceleration(&ctx.drone(i), ctx.neighbors.of(i), ctx.obstacles, &self.params, gains)
         });
+    }
+}
+
+/// `cbf`: plain APF with fixed gains, every command through the safety filter of
+/// SPEC.md §4b ([`crate::filter`]), the filter's own baseline.
+#[derive(Debug, Clone, Default)]
+pub struct Cbf {
+    /// The APF that proposes the commands.
+    pub apf: Apf,
+}
+
+impl Controller for Cbf {
+    fn name(&self) -> &str {
+        "cbf"
+    }
+
+    fn accelerations(&self, ctx: &StepContext<'_>, rng: &mut ChaCha8Rng, out: &mut [Vector]) {
+        self.apf.accelerations(ctx, rng, out);
+    }
+
+    fn always_filtered(&self) -> bool {
+        true
     }
 }

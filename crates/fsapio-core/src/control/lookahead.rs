@@ -21,6 +21,7 @@
 //! evaluates this cost outside a simulation.
 
 use crate::control::controller::StepContext;
+use crate::error::{FsapioError, Result};
 use crate::math::{clip_norm, Vector};
 use crate::safety::clustering::barrat_clustering_of;
 use crate::safety::indicators::{drone_row, weight, DroneRow};
@@ -43,7 +44,51 @@ pub struct LookAhead<'a> {
     /// buffer for i's own list. With a cap every evaluation rebuilds all lists.
     fixed_lists: Option<NeighborLists>,
     own: Vec<Neighbor>,
+    kind: CostKind,
+    progress_weight: f64,
 }
+
+/// Which look-ahead cost the optimiser minimises (`optimiser.cost`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum CostKind {
+    /// The repaired cost (SPEC.md §4 "Repairs", [`LookAhead::ranked_cost`]): a smoothly
+    /// squashed unclipped score, a progress term and a dominating collision term.
+    #[default]
+    Ranked,
+    /// The paper's literal cost: the predicted score clipped to [0, 1] ([`LookAhead::score`]).
+    Score,
+}
+
+impl CostKind {
+    /// The names, in the order of the variants: the values of `optimiser.cost`.
+    pub const NAMES: [&'static str; 2] = ["ranked", "score"];
+
+    /// The name of this choice.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            CostKind::Ranked => "ranked",
+            CostKind::Score => "score",
+        }
+    }
+}
+
+impl std::str::FromStr for CostKind {
+    type Err = FsapioError;
+
+    fn from_str(s: &str) -> Result<Self> {
+        match s {
+            "ranked" => Ok(CostKind::Ranked),
+            "score" => Ok(CostKind::Score),
+            other => {
+                Err(crate::scenario::parameters::unknown_choice_value("optimiser.cost", other, &Self::NAMES))
+            }
+        }
+    }
+}
+
+/// The offset of the collision term: every predicted collision costs at least this,
+/// more than any collision-free direction can cost (< 1 + progress weight ≤ 2).
+pub const COLLISION_OFFSET: f64 = 2.0;
 
 impl<'a> LookAhead<'a> {
     /// The look-ahead of drone `index` over `horizon` seconds.
@@ -75,7 +120,17 @@ impl<'a> LookAhead<'a> {
             scratch: vec![0.0; m],
             fixed_lists,
             own,
+            kind: CostKind::Score,
+            progress_weight: 0.0,
         }
+    }
+
+    /// The same look-ahead with cost `kind` and progress weight `w_p` (in [0, 1]; only
+    /// the ranked cost uses it).
+    pub fn with_cost(mut self, kind: CostKind, progress_weight: f64) -> Self {
+        self.kind = kind;
+        self.progress_weight = progress_weight.clamp(0.0, 1.0);
+        self
     }
 
     /// Drone i's predicted position and velocity under acceleration `a` (m/s²).
@@ -134,9 +189,120 @@ impl<'a> LookAhead<'a> {
         &self.row
     }
 
-    /// f_i(a): the predicted safety score in [0, 1].
+    /// f_i(a) of the chosen [`CostKind`] (the paper's score unless set by [`Self::with_cost`]).
     pub fn cost(&mut self, a: &Vector) -> f64 {
+        match self.kind {
+            CostKind::Score => self.score(a),
+            CostKind::Ranked => self.ranked_cost(a),
+        }
+    }
+
+    /// The paper's cost: the predicted safety score in [0, 1].
+    pub fn score(&mut self, a: &Vector) -> f64 {
         self.predicted_row(a);
         self.ctx.model.score_row_with(&self.row, &mut self.scratch)
+    }
+
+    /// The predicted score without the clip to [0, 1]: `(raw − score_min)/(score_max −
+    /// score_min)` (0 for a degenerate frame, as [`crate::safety::model::SafetyModel::normalise`]).
+    pub fn unclipped_score(&mut self, a: &Vector) -> f64 {
+        self.predicted_row(a);
+        let model = self.ctx.model;
+        let raw = model.raw_score_with(&self.row, &mut self.scratch);
+        let range = model.score_max - model.score_min;
+        let scale = model.score_max.abs().max(model.score_min.abs()).max(1.0);
+        if range <= 1e-12 * scale {
+            0.0
+        } else {
+            (raw - model.score_min) / range
+        }
+    }
+
+    /// The repaired cost (SPEC.md §4 "Repairs"):
+    ///
+    /// ```text
+    /// f(a) = q(s) + w_p g + C
+    /// q(s) = ½ (1 + z/(1 + |z|)),  z = 2 (s − ½)            s = unclipped predicted score
+    /// g    = ½ (1 + (|p' − x_g| − |p − x_g|) / (v_max H))    x_g = the drone's target
+    /// C    = 0 without a predicted conflict, else
+    ///        2 + Σ_j (D − d_j)/D + Σ_o (D_o − c_o)/D_o
+    /// ```
+    ///
+    /// q is strictly increasing in s and lies in (0, 1): it ranks directions all the way
+    /// into a crowd (the clipped score is flat at 1 there) and in open sky (flat at 0),
+    /// with a resolution that only degrades like 1/s² far outside [0, 1]. g ∈ [0, 1] is
+    /// the change of the distance to the target over the horizon in units of the
+    /// largest possible one (|p' − p| ≤ v_max H), ½ for no change; w_p ∈ [0, 1]
+    /// (`optimiser.progress_weight`) lets avoiding not mean fleeing. C is the
+    /// collision term: d_j is the closest approach over [0, H] to neighbour j (i moving
+    /// on the straight segment p → p', j at constant velocity), counted when below the
+    /// conflict distance D; c_o the clearance to a cylinder at the segment's points
+    /// ¼, ½, ¾, 1 (the smallest), counted when below the obstacle conflict distance D_o.
+    /// Any direction predicted to come into conflict costs ≥ 2 > q + w_p g, so it ranks
+    /// below every direction that is not, and deeper conflicts rank lower still.
+    ///
+    /// Approximations: i's path is the chord p → p' (the constant-acceleration arc
+    /// bends by at most a_max H²/8 = 1.25 m at the defaults); only the neighbours of the
+    /// look-ahead (i's current list) are checked; the clearance is sampled at four points.
+    pub fn ranked_cost(&mut self, a: &Vector) -> f64 {
+        let s = self.unclipped_score(a);
+        let z = 2.0 * (s - 0.5);
+        let q = 0.5 * (1.0 + z / (1.0 + z.abs()));
+        let (p1, _) = self.predicted_state(a);
+        let p0 = self.ctx.positions[self.index];
+        let reach = self.ctx.limits.v_max * self.horizon;
+        let g = if reach > 0.0 {
+            let target = self.ctx.targets[self.index];
+            0.5 * (1.0 + ((p1 - target).norm() - (p0 - target).norm()) / reach)
+        } else {
+            0.5
+        };
+        q + self.progress_weight * g + self.collision_term(&p1)
+    }
+
+    /// C of [`Self::ranked_cost`] for drone i ending the horizon at `p1`.
+    pub fn collision_term(&self, p1: &Vector) -> f64 {
+        let thresholds = self.ctx.metric_thresholds;
+        let (d_conf, d_obst) = (thresholds.conflict_distance, thresholds.obstacle_conflict_distance);
+        let p0 = self.ctx.positions[self.index];
+        let mut depth = 0.0;
+        let mut any = false;
+        // Neighbour j at local index k ≥ 1 (the k-th of i's list): relative motion
+        // linear over [0, H], i from p0 to p1, j from its position by v_j H.
+        for (k, nb) in self.ctx.neighbors.of(self.index).iter().enumerate().map(|(k, nb)| (k + 1, nb)) {
+            let q0 = self.ctx.positions[nb.index];
+            let dp = q0 - p0;
+            let dv = (self.positions[k] - q0) - (p1 - p0);
+            let dv2 = dv.norm_squared();
+            let t = if dv2 > 0.0 { (-dp.dot(&dv) / dv2).clamp(0.0, 1.0) } else { 0.0 };
+            let d = (dp + dv * t).norm();
+            if d < d_conf {
+                any = true;
+                depth += (d_conf - d) / d_conf;
+            }
+        }
+        if !self.ctx.obstacles.is_empty() {
+            let mut nearest: Vec<(usize, f64)> = Vec::new();
+            for lambda in [0.25, 0.5, 0.75, 1.0] {
+                let x = p0 + (p1 - p0) * lambda;
+                self.ctx.obstacles.for_each_within(&x, d_obst, |o, proximity| {
+                    match nearest.iter_mut().find(|(j, _)| *j == o) {
+                        Some(entry) => entry.1 = entry.1.min(proximity.clearance),
+                        None => nearest.push((o, proximity.clearance)),
+                    }
+                });
+            }
+            for (_, c) in nearest {
+                if c < d_obst {
+                    any = true;
+                    depth += (d_obst - c) / d_obst;
+                }
+            }
+        }
+        if any {
+            COLLISION_OFFSET + depth
+        } else {
+            0.0
+        }
     }
 }

@@ -3,6 +3,7 @@
 pub mod apf;
 pub mod controller;
 pub mod lookahead;
+pub mod passing;
 pub mod refined;
 pub mod registry;
 pub mod snapshot;

@@ -31,9 +31,9 @@
 
 use crate::control::apf::{apf_acceleration, ApfParams, Gains};
 use crate::control::controller::{Controller, FsaApf, StepContext};
-use crate::control::lookahead::LookAhead;
+use crate::control::lookahead::{CostKind, LookAhead};
 use crate::math::Vector;
-use crate::optimizers::pio::{pio_evaluations, pio_minimize, PioParams, PioVariant};
+use crate::optimizers::pio::{pio_evaluations, pio_minimize, PioOperators, PioParams, PioVariant};
 use crate::optimizers::pso::{pso_minimize, PsoParams};
 use crate::optimizers::search_space::{OptimizeError, Projection};
 use crate::parallel::for_each_drone;
@@ -59,6 +59,16 @@ pub struct OptimiserParams {
     pub horizon: f64,
     /// Trigger horizon T_c of the baselines, s (fsapio: 3).
     pub trigger_horizon: f64,
+    /// The look-ahead cost (`optimiser.cost`; fsapio: ranked, paper: score).
+    pub cost: CostKind,
+    /// w_p, the weight of the progress term of the ranked cost, in [0, 1] (fsapio: 0.5).
+    pub progress_weight: f64,
+    /// The PIO operators (`optimiser.pio`; fsapio: repaired, paper: literal).
+    pub operators: PioOperators,
+    /// Convergence tolerance of the repaired PIO on unit directions, rad-like units of
+    /// the max-norm (fsapio: 1e-3: a direction within 1e-3 of u_best moves the predicted
+    /// position by at most ½ a_max H² · 1e-3 ≈ 5 mm, far below any distance that matters).
+    pub tolerance: f64,
 }
 
 impl Default for OptimiserParams {
@@ -71,6 +81,10 @@ impl Default for OptimiserParams {
             init_spread: 0.3,
             horizon: 1.0,
             trigger_horizon: 3.0,
+            cost: CostKind::Ranked,
+            progress_weight: 0.5,
+            operators: PioOperators::Repaired,
+            tolerance: 1e-3,
         }
     }
 }
@@ -85,6 +99,8 @@ impl OptimiserParams {
             map_compass_factor: self.map_compass_factor,
             init_spread: self.init_spread,
             variant,
+            operators: self.operators,
+            tolerance: self.tolerance,
             projection: Projection::UnitSphere,
             ..PioParams::default()
         }
@@ -131,6 +147,7 @@ pub struct OptimisedApf {
     optimiser: Optimiser,
     horizon: f64,
     trigger_horizon: f64,
+    cost: (CostKind, f64),
 }
 
 impl OptimisedApf {
@@ -153,6 +170,7 @@ impl OptimisedApf {
             optimiser,
             horizon: params.horizon,
             trigger_horizon: params.trigger_horizon,
+            cost: (params.cost, params.progress_weight),
         })
     }
 
@@ -174,7 +192,7 @@ impl OptimisedApf {
     /// The fused command of one triggered drone: [`optimise_direction`]'s acceleration,
     /// or a^APF itself if the optimiser fails (see there).
     pub fn refine(&self, ctx: &StepContext<'_>, i: usize, a_apf: Vector, seed: u64) -> Vector {
-        optimise_direction(ctx, i, a_apf, &self.optimiser, self.horizon, seed)
+        optimise_direction(ctx, i, a_apf, &self.optimiser, self.horizon, self.cost, seed)
             .map_or(a_apf, |refinement| refinement.acceleration)
     }
 }
@@ -206,7 +224,7 @@ impl Refinement {
 
 /// One refinement of drone `i`'s direction, as every optimiser-based controller does it
 /// for a triggered drone (module docs): the look-ahead cost `f(u) = f_i(|a^APF| u)` over
-/// `horizon` seconds ([`LookAhead`]), minimised over the unit sphere by `optimiser` from
+/// `horizon` seconds ([`LookAhead`], of `cost` = (kind, progress weight)), minimised over the unit sphere by `optimiser` from
 /// `u_0 = a^APF/|a^APF|` with `seed`, then the fusion. [`OptimisedApf::refine`] is this
 /// function; `fsapio.optimise_direction` calls it on one snapshot.
 ///
@@ -218,9 +236,10 @@ pub fn optimise_direction(
     a_apf: Vector,
     optimiser: &Optimiser,
     horizon: f64,
+    cost: (CostKind, f64),
     seed: u64,
 ) -> Result<Refinement, OptimizeError<Infallible>> {
-    let mut look = LookAhead::new(ctx, i, horizon);
+    let mut look = LookAhead::new(ctx, i, horizon).with_cost(cost.0, cost.1);
     let apf_cost = look.cost(&a_apf);
     let magnitude = a_apf.norm();
     if magnitude == 0.0 {

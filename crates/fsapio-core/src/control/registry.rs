@@ -1,12 +1,12 @@
 //! The registry of controllers: names → controllers.
 
 use crate::control::apf::ApfParams;
-use crate::control::controller::{Apf, Controller, FsaApf};
+use crate::control::controller::{Apf, Cbf, Controller, FsaApf};
 use crate::control::refined::{OptimisedApf, OptimiserParams};
 use crate::error::{FsapioError, Result};
 
 /// The names [`controller_by_name`] knows.
-pub const CONTROLLER_NAMES: [&str; 6] = ["apf", "fsa-apf", "pso", "pio", "fsa-pso", "fsa-pio"];
+pub const CONTROLLER_NAMES: [&str; 7] = ["apf", "fsa-apf", "pso", "pio", "fsa-pso", "fsa-pio", "cbf"];
 
 /// A registered controller with the APF parameters `params` and, for the
 /// optimiser-based ones, the optimiser parameters `optimiser` (a scenario's `apf` and
@@ -22,6 +22,7 @@ pub fn controller_by_name(
     match name {
         "apf" => Ok(Box::new(Apf { params })),
         "fsa-apf" => Ok(Box::new(FsaApf { params })),
+        "cbf" => Ok(Box::new(Cbf { apf: Apf { params } })),
         _ => Err(FsapioError::Invalid {
             name: "controller",
             problem: format!(

@@ -4,7 +4,7 @@
 //! optimiser run on a single drone.
 
 use crate::control::controller::{Limits, StepContext};
-use crate::control::lookahead::LookAhead;
+use crate::control::lookahead::{CostKind, LookAhead};
 use crate::control::refined::{optimise_direction, Optimiser, Refinement};
 use crate::error::{require_non_negative, require_positive, FsapioError, Result};
 use crate::math::Vector;
@@ -163,11 +163,12 @@ impl Snapshot {
         acceleration: Vector,
         optimiser: &Optimiser,
         horizon: f64,
+        cost: (CostKind, f64),
         seed: u64,
     ) -> Result<Refinement> {
         self.check(index, &acceleration, horizon)?;
         let ctx = self.context();
-        optimise_direction(&ctx, index, acceleration, optimiser, horizon, seed).map_err(|e| match e {
+        optimise_direction(&ctx, index, acceleration, optimiser, horizon, cost, seed).map_err(|e| match e {
             OptimizeError::Invalid(error) => error,
             other => FsapioError::Invalid { name: "look-ahead cost", problem: other.to_string() },
         })

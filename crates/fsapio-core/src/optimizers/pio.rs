@@ -52,16 +52,31 @@
 //! leaves non-negative costs untouched. (The best survivor then weighs 1/ε, exactly as
 //! a zero cost does in the paper's formula, so it dominates every centre it is in.)
 //!
-//! What to expect: with r = 0.02 the map-and-compass phase contracts the swarm by
-//! about `Π_t e^(−r t/2) ≈ e^(−50)` around x_best; on the standard test functions the
-//! swarm is ≈ 1e-10 wide when it ends, and the landmark phase, which only moves
-//! pigeons toward convex combinations of survivors, never found a better point, so
-//! improved and canonical PIO returned the same result there (`tests/standard_functions.rs`).
-//! The two differ when the landmark phase starts from a spread swarm (e.g. few
-//! map-and-compass iterations).
+//! **Repaired operators** ([`PioOperators::Repaired`], the default; SPEC.md §4
+//! "Repairs"). Measured on the literal operators above: the pull toward x_best alone,
+//! with mean coefficient ½ and a decaying memory, contracts the flock geometrically
+//! whatever the landscape — on a shifted 6-D ellipsoid its RMS spread was 0.76, 0.15,
+//! 4e-3, 4e-6, 1e-10 at t = 0, 25, 50, 75, 100 — so the landmark phase started from a
+//! point and improved = canonical bit for bit. The repair:
 //!
-//! The best point ever evaluated is returned. A run evaluates the cost exactly
-//! [`pio_evaluations`] times: N_p for the initial swarm, N_p per map-and-compass
+//! * a bounded run starts uniformly in the box (pigeon 0 at x0);
+//! * map and compass pulls each pigeon, per component, toward its own remembered best
+//!   m_i (its "map") and toward x_best (the "compass"), with c = 1.49618 on each pull:
+//!   `V_ik ← V_ik e^(−rt) + c r1 (m_ik − x_ik) + c r2 (x_best,k − x_ik)`; the flock then
+//!   contracts only as fast as the remembered places converge;
+//! * the landmark phase starts from the remembered places m_i; each survivor proposes
+//!   `x' = P(x + 2 rand (c_k − x))` (uniform on the segment from x to its mirror image
+//!   through c_k, so E[x'] = c_k) and keeps it only if it is better; a survivor that
+//!   does not move is not re-evaluated (a lone canonical survivor costs nothing);
+//! * [`PioParams::tolerance`] stops a collapsed flock.
+//!
+//! Measured (`benchmarks/bench_pio_testset.py`): the repaired operators beat the
+//! literal ones on most of the standard test set, and stay behind PSO on most of it.
+//! Improved and canonical PIO differ (the landmark phase now runs on a spread flock)
+//! but the ring topology did not measurably beat the global centre there.
+//!
+//! The best point ever evaluated is returned. A literal run evaluates the cost exactly
+//! [`pio_evaluations`] times (a repaired one at most that): N_p for the initial swarm, N_p per map-and-compass
 //! iteration and the survivor count per landmark iteration (20 + 2 000 + 249 = 2 269
 //! for the improved defaults, 20 + 2 000 + 96 = 2 116 for the canonical ones).
 //!
@@ -74,14 +89,14 @@
 //! let params = PioParams::default();
 //! let result = pio_minimize(shifted_sphere, &[0.0, 0.0, 0.0], &params, None, 7).unwrap();
 //! assert!(result.fun < 1e-8);
-//! assert_eq!(result.nfev, pio_evaluations(&params));
+//! assert!(result.nfev <= pio_evaluations(&params));
 //! assert_eq!(result.history.len(), 180);
 //! ```
 
 use crate::error::{require_non_negative, require_positive, Result};
 use crate::optimizers::search_space::{
-    initial_swarm, validate_population, validate_start, Bounds, Incumbent, Objective, OptimizeError,
-    OptimizeResult, Projection, SearchSpace,
+    initial_swarm, uniform_swarm, validate_population, validate_start, Bounds, Incumbent, Objective,
+    OptimizeError, OptimizeResult, Projection, SearchSpace,
 };
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -106,6 +121,48 @@ impl PioVariant {
     }
 }
 
+/// Which initialisation and map-and-compass operator a run uses (module docs).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum PioOperators {
+    /// The repaired operators: a bounds-uniform start for bounded calls, each pigeon's
+    /// remembered best in the map-and-compass pull (so the flock contracts only as fast
+    /// as the pigeons find better places), the landmark phase starting from those
+    /// remembered places, and no re-evaluation of a pigeon that did not move.
+    #[default]
+    Repaired,
+    /// The paper's operators as SPEC.md §4's two bullets state them (the first build):
+    /// spread around x0 even with bounds, the pull toward x_best alone, one scalar draw
+    /// per pigeon, every landmark survivor evaluated every iteration.
+    Literal,
+}
+
+impl PioOperators {
+    /// The names, in the order of the variants: the values of `optimiser.pio`.
+    pub const NAMES: [&'static str; 2] = ["repaired", "literal"];
+
+    /// The name of this choice.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            PioOperators::Repaired => "repaired",
+            PioOperators::Literal => "literal",
+        }
+    }
+}
+
+impl std::str::FromStr for PioOperators {
+    type Err = crate::error::FsapioError;
+
+    fn from_str(s: &str) -> Result<Self> {
+        match s {
+            "repaired" => Ok(PioOperators::Repaired),
+            "literal" => Ok(PioOperators::Literal),
+            other => {
+                Err(crate::scenario::parameters::unknown_choice_value("optimiser.pio", other, &Self::NAMES))
+            }
+        }
+    }
+}
+
 /// PIO parameters; the defaults are the paper's (Table 2) and SPEC.md §4's.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PioParams {
@@ -118,7 +175,8 @@ pub struct PioParams {
     /// r, the velocity decay factor of the map-and-compass phase (finite, ≥ 0). Default 0.02.
     pub map_compass_factor: f64,
     /// σ, the spread of the initial swarm around x0, in the units of x (finite, ≥ 0).
-    /// Default 0.3 (for unit directions, about 17°).
+    /// Default 0.3 (for unit directions, about 17°). Unused by a repaired run with
+    /// bounds, which starts uniformly in the box.
     pub init_spread: f64,
     /// ε in the landmark weights `1/(f + ε)` (finite, > 0). Default 1e-12: it keeps the
     /// weight finite (≤ 10¹²) at a cost of exactly 0 and changes the weight of any cost
@@ -126,6 +184,14 @@ pub struct PioParams {
     pub epsilon: f64,
     /// Landmark operator. Default [`PioVariant::Improved`].
     pub variant: PioVariant,
+    /// Initialisation and map-and-compass operator. Default [`PioOperators::Repaired`].
+    pub operators: PioOperators,
+    /// Convergence tolerance, in the units of x (finite, ≥ 0; repaired operators only).
+    /// Before each iteration, a run whose pigeons all lie within `tolerance` of x_best
+    /// (max-norm; in the map-and-compass phase also every pigeon's remembered best, and
+    /// every |V_ik| ≤ tolerance) stops: a collapsed flock only re-evaluates x_best. Default 0
+    /// (never stops early: the result does not depend on it).
+    pub tolerance: f64,
     /// Projection of every candidate. Default [`Projection::None`].
     pub projection: Projection,
 }
@@ -140,6 +206,8 @@ impl Default for PioParams {
             init_spread: 0.3,
             epsilon: 1e-12,
             variant: PioVariant::Improved,
+            operators: PioOperators::Repaired,
+            tolerance: 0.0,
             projection: Projection::None,
         }
     }
@@ -151,6 +219,11 @@ impl PioParams {
         Self { variant: PioVariant::Canonical, ..Self::default() }
     }
 
+    /// The paper-literal operators ([`PioOperators::Literal`]) of `variant`.
+    pub fn literal(variant: PioVariant) -> Self {
+        Self { variant, operators: PioOperators::Literal, ..Self::default() }
+    }
+
     /// Checks every parameter; the error names the first bad one.
     pub fn validate(&self) -> Result<()> {
         let requirement = match self.variant {
@@ -160,6 +233,7 @@ impl PioParams {
         validate_population(self.population, self.variant.min_survivors(), requirement)?;
         require_non_negative("map_compass_factor", self.map_compass_factor)?;
         require_non_negative("init_spread", self.init_spread)?;
+        require_non_negative("tolerance", self.tolerance)?;
         require_positive("epsilon", self.epsilon)
     }
 }
@@ -178,10 +252,16 @@ pub fn landmark_populations(params: &PioParams) -> Vec<usize> {
         .collect()
 }
 
-/// The exact number of cost evaluations of a run with `params`:
-/// `N_p (1 + N_c1) + Σ_t n_t`.
+/// The number of cost evaluations of a full run with `params`:
+/// `N_p (1 + N_c1) + Σ_t n_t` — exact for the literal operators, an upper bound for the
+/// repaired ones (which skip pigeons that did not move and may stop at `tolerance`).
 pub fn pio_evaluations(params: &PioParams) -> usize {
     params.population * (1 + params.map_compass_iters) + landmark_populations(params).iter().sum::<usize>()
+}
+
+/// The largest max-norm distance of any of `points` from `centre`.
+fn spread(points: &[Vec<f64>], centre: &[f64]) -> f64 {
+    points.iter().flat_map(|x| x.iter().zip(centre).map(|(a, b)| (a - b).abs())).fold(0.0_f64, f64::max)
 }
 
 /// Minimises `cost` from `x0` by PIO (module docs), seeded by `seed`: the same seed
@@ -202,34 +282,70 @@ where
 {
     params.validate()?;
     validate_start(x0, bounds)?;
+    let repaired = params.operators == PioOperators::Repaired;
     let space = SearchSpace { projection: params.projection, bounds };
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut objective = Objective::new(cost);
-    let mut pigeons = initial_swarm(x0, params.population, params.init_spread, &space, &mut rng);
+    let mut pigeons = match bounds {
+        Some(bounds) if repaired => uniform_swarm(x0, params.population, bounds, &space, &mut rng),
+        _ => initial_swarm(x0, params.population, params.init_spread, &space, &mut rng),
+    };
     let mut costs =
         pigeons.iter().map(|x| objective.evaluate(x)).collect::<std::result::Result<Vec<_>, _>>()?;
     let mut best = Incumbent::best_of(&pigeons, &costs);
     let mut history = Vec::with_capacity(params.map_compass_iters + params.landmark_iters);
+    // Each pigeon's remembered best place (the repaired operators' "map").
+    let mut memory = pigeons.clone();
+    let mut memory_costs = costs.clone();
+    let stop = |points: &[Vec<f64>], best: &Incumbent| {
+        repaired && params.tolerance > 0.0 && spread(points, &best.x) <= params.tolerance
+    };
 
     // Map and compass.
     let mut velocities = vec![vec![0.0; x0.len()]; params.population];
     for t in 1..=params.map_compass_iters {
+        if stop(&pigeons, &best)
+            && stop(&memory, &best)
+            && velocities.iter().flatten().all(|v: &f64| v.abs() <= params.tolerance)
+        {
+            break;
+        }
         let decay = (-params.map_compass_factor * t as f64).exp();
-        for ((x, v), f) in pigeons.iter_mut().zip(&mut velocities).zip(&mut costs) {
-            let pull = rng.random::<f64>();
-            for ((xk, vk), bk) in x.iter_mut().zip(v.iter_mut()).zip(&best.x) {
-                *vk = *vk * decay + pull * (bk - *xk);
-                *xk += *vk;
+        for (i, (x, v)) in pigeons.iter_mut().zip(&mut velocities).enumerate() {
+            if repaired {
+                // V ← V e^(−rt) + r1 ∘ (m_i − x) + r2 ∘ (x_best − x), per component.
+                for k in 0..x.len() {
+                    let (r1, r2) = (rng.random::<f64>(), rng.random::<f64>());
+                    v[k] = v[k] * decay + PULL * (r1 * (memory[i][k] - x[k]) + r2 * (best.x[k] - x[k]));
+                    x[k] += v[k];
+                }
+            } else {
+                let pull = rng.random::<f64>();
+                for ((xk, vk), bk) in x.iter_mut().zip(v.iter_mut()).zip(&best.x) {
+                    *vk = *vk * decay + pull * (bk - *xk);
+                    *xk += *vk;
+                }
             }
             space.constrain(x);
-            *f = objective.evaluate(x)?;
+            costs[i] = objective.evaluate(x)?;
+            if costs[i] < memory_costs[i] {
+                memory_costs[i] = costs[i];
+                memory[i].clone_from(x);
+            }
         }
         best.offer_all(&pigeons, &costs);
         history.push(best.fun);
     }
 
-    // Landmark.
+    // Landmark: the repaired flock lands at the places it remembers.
+    if repaired {
+        pigeons = memory;
+        costs = memory_costs;
+    }
     for survivors in landmark_populations(params) {
+        if stop(&pigeons, &best) {
+            break;
+        }
         keep_best(&mut pigeons, &mut costs, survivors);
         let weights = landmark_weights(&costs, params.epsilon);
         let n = pigeons.len();
@@ -243,10 +359,30 @@ where
             }
         };
         for ((x, centre), f) in pigeons.iter_mut().zip(&centres).zip(&mut costs) {
-            let pull = rng.random::<f64>();
+            // Repaired: x' uniform on the segment from x to its mirror image through c,
+            // so E[x'] = c and the survivors sample around their centre instead of
+            // halving their distance to it every iteration.
+            let pull = if repaired { 2.0 * rng.random::<f64>() } else { rng.random::<f64>() };
+            let before = repaired.then(|| x.clone());
             x.iter_mut().zip(centre).for_each(|(xk, ck)| *xk += pull * (ck - *xk));
             space.constrain(x);
-            *f = objective.evaluate(x)?;
+            match before {
+                // Literal: every survivor is evaluated where it lands.
+                None => *f = objective.evaluate(x)?,
+                // Repaired: a pigeon that did not move (a lone survivor, a collapsed
+                // ring) keeps its cost; one that moved keeps the new place only if it
+                // is better (a landmark is a place remembered for being good).
+                Some(previous) if previous != *x => {
+                    let proposed = objective.evaluate(x)?;
+                    best.offer(x, proposed);
+                    if proposed < *f {
+                        *f = proposed;
+                    } else {
+                        *x = previous;
+                    }
+                }
+                Some(_) => {}
+            }
         }
         best.offer_all(&pigeons, &costs);
         history.push(best.fun);
@@ -354,3 +490,10 @@ mod tests {
         assert!(bad(PioParams { epsilon: 0.0, ..PioParams::default() }).contains("epsilon"));
     }
 }
+
+/// The repaired pull coefficient, c = 1.49618 on each of the two pulls (Clerc–Kennedy's
+/// constriction value, [`crate::optimizers::pso::COGNITIVE`]): with the paper's unit coefficients the
+/// mean total pull is 1 and the flock contracts geometrically whatever the landscape;
+/// at c ≈ 1.5 each pigeon oscillates about its attractors, and the flock contracts only
+/// as its remembered places converge.
+const PULL: f64 = crate::optimizers::pso::COGNITIVE;

@@ -2,8 +2,9 @@
 //! baseline of SPEC.md §4–5.
 //!
 //! The swarm starts like PIO's ([`crate::optimizers::pio`]): particle 0 at `P(x0)`, particle i ≥ 1
-//! at `P(x0 + σ ξ_i)` (ξ_i standard normal, σ = [`PsoParams::init_spread`], P = the
-//! projection and the clip to the bounds), velocities 0. Each iteration, every particle
+//! uniform in the box when `bounds` are given, else at `P(x0 + σ ξ_i)` (ξ_i standard
+//! normal, σ = [`PsoParams::init_spread`], P = the projection and the clip to the
+//! bounds), velocities 0. Each iteration, every particle
 //! i and component k:
 //!
 //! ```text
@@ -38,8 +39,8 @@
 
 use crate::error::{require_non_negative, Result};
 use crate::optimizers::search_space::{
-    initial_swarm, validate_population, validate_start, Bounds, Incumbent, Objective, OptimizeError,
-    OptimizeResult, Projection, SearchSpace,
+    initial_swarm, uniform_swarm, validate_population, validate_start, Bounds, Incumbent, Objective,
+    OptimizeError, OptimizeResult, Projection, SearchSpace,
 };
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -102,7 +103,10 @@ where
     let space = SearchSpace { projection: params.projection, bounds };
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut objective = Objective::new(cost);
-    let mut particles = initial_swarm(x0, params.population, params.init_spread, &space, &mut rng);
+    let mut particles = match bounds {
+        Some(bounds) => uniform_swarm(x0, params.population, bounds, &space, &mut rng),
+        None => initial_swarm(x0, params.population, params.init_spread, &space, &mut rng),
+    };
     let mut costs =
         particles.iter().map(|x| objective.evaluate(x)).collect::<std::result::Result<Vec<_>, _>>()?;
     let mut personal_best = particles.clone();

@@ -214,6 +214,15 @@ impl Incumbent {
         best
     }
 
+    /// Replaces the incumbent by `x` if it is strictly better.
+    pub(crate) fn offer(&mut self, x: &[f64], fun: f64) {
+        if fun < self.fun {
+            self.fun = fun;
+            self.x.clear();
+            self.x.extend_from_slice(x);
+        }
+    }
+
     /// Replaces the incumbent by any strictly better point.
     pub(crate) fn offer_all(&mut self, points: &[Vec<f64>], costs: &[f64]) {
         for (x, &fun) in points.iter().zip(costs) {
@@ -277,6 +286,31 @@ pub(crate) fn initial_swarm(
     swarm.push(x0.to_vec());
     for xi in noise.chunks_exact(x0.len()) {
         swarm.push(x0.iter().zip(xi).map(|(x, z)| x + spread * z).collect());
+    }
+    swarm.iter_mut().for_each(|x| space.constrain(x));
+    swarm
+}
+
+/// The start of a bounded population run (SPEC.md §4, repairs): member 0 is `constrain(x0)`, member i ≥ 1 is
+/// uniform in the box (`lower + U[0, 1) (upper − lower)` component by component, then
+/// constrained like any candidate).
+pub(crate) fn uniform_swarm(
+    x0: &[f64],
+    population: usize,
+    bounds: &Bounds,
+    space: &SearchSpace<'_>,
+    rng: &mut ChaCha8Rng,
+) -> Vec<Vec<f64>> {
+    let mut swarm = vec![x0.to_vec()];
+    for _ in 1..population {
+        swarm.push(
+            bounds
+                .lower()
+                .iter()
+                .zip(bounds.upper())
+                .map(|(l, u)| l + rng.random::<f64>() * (u - l))
+                .collect(),
+        );
     }
     swarm.iter_mut().for_each(|x| space.constrain(x));
     swarm

@@ -9,7 +9,8 @@
 //! ```
 //!
 //! so a drone in open sky can score near 0 instead of being forced to 1 as in the
-//! per-snapshot mode. A degenerate fitted range
+//! per-snapshot mode. A calibrated frame may replace the min–max by a monotone
+//! piecewise-linear `score_map` (see [`crate::simulation::danger_calibration`]). A degenerate fitted range
 //! (`raw_max − raw_min ≤ 1e-12·max(1, |raw_max|, |raw_min|)`) scores everything 0.
 
 use crate::error::{FsapioError, Result};
@@ -38,6 +39,28 @@ pub struct SafetyModel {
     pub score_min: f64,
     /// Largest raw score over the fitted rows.
     pub score_max: f64,
+    /// How the scale was set: `"min-max"` ([`Self::fit`]; frames written before this
+    /// field existed read as it), `"apf-range"`, `"danger-anchored"` or `"danger-weighted"`
+    /// ([`crate::simulation::danger_calibration`]).
+    #[serde(default = "min_max_name")]
+    pub calibration: String,
+    /// The monotone map raw → score as knots `[raw, score]` (raws strictly increasing,
+    /// scores non-decreasing in [0, 1]), or empty for min–max
+    /// ([`crate::simulation::danger_calibration::apply_knots`]).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub score_map: Vec<[f64; 2]>,
+    /// Danger-oriented weights w of the standardised row (length M): when present the
+    /// raw score is `w · y'` instead of the γ-weighted PCA projection
+    /// ([`crate::simulation::danger_calibration::danger_weights`]); empty otherwise.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub danger_weights: Vec<f64>,
+}
+
+/// The calibration name of a plain min–max frame.
+pub const MIN_MAX: &str = "min-max";
+
+fn min_max_name() -> String {
+    MIN_MAX.to_string()
 }
 
 impl SafetyModel {
@@ -84,6 +107,9 @@ impl SafetyModel {
             loadings: pcs.loadings,
             score_min,
             score_max,
+            calibration: min_max_name(),
+            score_map: Vec::new(),
+            danger_weights: Vec::new(),
         };
         Ok((model, raw))
     }
@@ -97,6 +123,9 @@ impl SafetyModel {
     /// M) is overwritten, so a hot loop allocates nothing.
     pub fn raw_score_with(&self, row: &[f64], scratch: &mut [f64]) -> f64 {
         standardise_row(&self.means, &self.stds, row, scratch);
+        if !self.danger_weights.is_empty() {
+            return self.danger_weights.iter().zip(scratch.iter()).map(|(w, y)| w * y).sum();
+        }
         project(&self.loadings, &self.explained_variance_ratio, scratch)
     }
 
@@ -105,8 +134,12 @@ impl SafetyModel {
         self.normalise(self.raw_score_with(row, scratch))
     }
 
-    /// Maps a raw score into [0, 1] with the fitted min and max (clipped).
+    /// Maps a raw score into [0, 1]: through the score map when there is one, else
+    /// with the fitted min and max (clipped).
     pub fn normalise(&self, raw: f64) -> f64 {
+        if !self.score_map.is_empty() {
+            return crate::simulation::danger_calibration::apply_knots(&self.score_map, raw);
+        }
         let range = self.score_max - self.score_min;
         let scale = self.score_max.abs().max(self.score_min.abs()).max(1.0);
         if range <= 1e-12 * scale {
@@ -160,6 +193,25 @@ impl SafetyModel {
         }
         if self.stds.iter().any(|s| *s < 0.0) || self.score_max < self.score_min {
             return bad("stds must be >= 0 and score_min <= score_max".into());
+        }
+        if ![MIN_MAX, "apf-range", "danger-anchored", "danger-weighted"].contains(&self.calibration.as_str())
+        {
+            return bad(format!(
+                "unknown calibration {:?}; known: min-max, apf-range, danger-anchored, danger-weighted",
+                self.calibration
+            ));
+        }
+        if !(self.danger_weights.is_empty() || self.danger_weights.len() == m)
+            || self.danger_weights.iter().any(|w| !w.is_finite())
+        {
+            return bad(format!("danger_weights must be empty or {m} finite numbers"));
+        }
+        let map = &self.score_map;
+        if map.iter().flatten().any(|x| !x.is_finite())
+            || map.iter().any(|[_, s]| !(0.0..=1.0).contains(s))
+            || map.windows(2).any(|w| w[1][0] <= w[0][0] || w[1][1] < w[0][1])
+        {
+            return bad("score_map must be finite knots [raw, score] with strictly increasing raws and non-decreasing scores in [0, 1]".into());
         }
         require_variance_threshold(self.variance_threshold)
     }

@@ -85,6 +85,9 @@ pub struct SafetyParams {
     pub variance_threshold: f64,
     /// Controllers act on per-snapshot scores instead of the frozen frame (default false).
     pub per_snapshot: bool,
+    /// How the frozen frame's scale is calibrated (`safety.calibration`; default
+    /// `"danger-weighted"`, see [`crate::simulation::danger_calibration`]).
+    pub calibration: crate::simulation::danger_calibration::Calibration,
 }
 
 impl Default for SafetyParams {
@@ -95,6 +98,7 @@ impl Default for SafetyParams {
             theta2: 0.7,
             variance_threshold: 0.9,
             per_snapshot: false,
+            calibration: crate::simulation::danger_calibration::Calibration::default(),
         }
     }
 }
@@ -122,6 +126,8 @@ pub struct Scenario {
     pub metrics: MetricThresholds,
     /// Optimiser-based controllers (PIO, PSO).
     pub optimiser: OptimiserParams,
+    /// The safety filter (SPEC.md §4b).
+    pub filter: crate::filter::FilterParams,
 }
 
 fn invalid(name: &'static str, problem: String) -> FsapioError {
@@ -148,6 +154,7 @@ impl Scenario {
             apf: ApfParams::default(),
             metrics: MetricThresholds::default(),
             optimiser: OptimiserParams::default(),
+            filter: crate::filter::FilterParams::default(),
         }
     }
 
@@ -217,6 +224,7 @@ impl Scenario {
                 requirement: "in [0, 1] (k_a (1 − β s) must stay ≥ 0)",
             });
         }
+        self.filter.validate()?;
         let m = &self.metrics;
         for (name, value) in [
             ("metrics.body_radius", m.body_radius),
@@ -250,6 +258,14 @@ impl Scenario {
             [("optimiser.horizon", o.horizon), ("optimiser.trigger_horizon", o.trigger_horizon)]
         {
             crate::error::require_positive(name, value)?;
+        }
+        crate::error::require_non_negative("optimiser.tolerance", o.tolerance)?;
+        if !(0.0..=1.0).contains(&o.progress_weight) {
+            return Err(FsapioError::OutOfRange {
+                name: "optimiser.progress_weight",
+                value: o.progress_weight,
+                requirement: "in [0, 1]",
+            });
         }
         let mut owner = vec![None; n];
         for (g, group) in self.groups.iter().enumerate() {

@@ -3,12 +3,18 @@
 //! scenario files and sweeps go through, so an unknown name is an error everywhere.
 //!
 //! `safety.max_neighbors` is a count; 0 means "no cap".
+//!
+//! Named choices (`"apf.field"`, …) are the string-valued parameters: each is an enum
+//! of its owning parameter struct with `NAMES`, `as_str` and `FromStr`, listed in
+//! [`CHOICE_NAMES`] and read and set by [`Scenario::choice`] and
+//! [`Scenario::set_choice`]. Scenario files hold them as strings
+//! (`[apf] field = "paper"`), Python takes them wherever it takes a parameter.
 
 use crate::error::{FsapioError, Result};
 use crate::scenario::Scenario;
 
-/// The dotted names, in a stable order (sections sim, safety, apf, metrics).
-pub const PARAMETER_NAMES: [&str; 34] = [
+/// The dotted names, in a stable order (sections sim, safety, apf, metrics, guidance, optimiser, filter).
+pub const PARAMETER_NAMES: [&str; 42] = [
     "sim.dt",
     "sim.duration",
     "sim.v_max",
@@ -43,7 +49,56 @@ pub const PARAMETER_NAMES: [&str; 34] = [
     "optimiser.init_spread",
     "optimiser.horizon",
     "optimiser.trigger_horizon",
+    "optimiser.progress_weight",
+    "optimiser.tolerance",
+    "filter.cbf",
+    "filter.margin",
+    "filter.obstacle_margin",
+    "filter.gamma",
+    "filter.braking",
+    "filter.range",
 ];
+
+/// The dotted names of the named-choice (string-valued) parameters, in a stable order.
+pub const CHOICE_NAMES: [&str; 4] = ["apf.field", "safety.calibration", "optimiser.cost", "optimiser.pio"];
+
+/// The allowed values of the named choice `name`.
+pub fn choice_values(name: &str) -> Result<&'static [&'static str]> {
+    match name {
+        "apf.field" => Ok(&crate::control::apf::ApfField::NAMES),
+        "safety.calibration" => Ok(&crate::simulation::danger_calibration::Calibration::NAMES),
+        "optimiser.cost" => Ok(&crate::control::lookahead::CostKind::NAMES),
+        "optimiser.pio" => Ok(&crate::optimizers::pio::PioOperators::NAMES),
+        _ => Err(unknown_choice(name)),
+    }
+}
+
+/// The error of an unknown value for the named choice `name`: names the parameter and
+/// lists the allowed values.
+pub(crate) fn unknown_choice_value(name: &'static str, value: &str, allowed: &[&str]) -> FsapioError {
+    FsapioError::Invalid {
+        name,
+        problem: format!("unknown value {value:?}; the values are {}", allowed.join(", ")),
+    }
+}
+
+fn unknown_choice(name: &str) -> FsapioError {
+    let problem = if PARAMETER_NAMES.contains(&name) {
+        format!("{name} is a number, not a named choice; the named choices are {}", CHOICE_NAMES.join(", "))
+    } else {
+        format!("unknown named choice {name:?}; the named choices are {}", CHOICE_NAMES.join(", "))
+    };
+    FsapioError::Invalid { name: "parameter", problem }
+}
+
+/// The error of reading or setting a named choice as a number.
+fn not_a_number(name: &str) -> FsapioError {
+    let values = choice_values(name).map(|v| v.join(", ")).unwrap_or_default();
+    FsapioError::Invalid {
+        name: "parameter",
+        problem: format!("{name} is a named choice: give it as a string, one of {values}"),
+    }
+}
 
 fn slot<'a>(scenario: &'a mut Scenario, name: &str) -> Option<&'a mut f64> {
     let s = scenario;
@@ -76,6 +131,13 @@ fn slot<'a>(scenario: &'a mut Scenario, name: &str) -> Option<&'a mut f64> {
         "optimiser.init_spread" => &mut s.optimiser.init_spread,
         "optimiser.horizon" => &mut s.optimiser.horizon,
         "optimiser.trigger_horizon" => &mut s.optimiser.trigger_horizon,
+        "optimiser.progress_weight" => &mut s.optimiser.progress_weight,
+        "optimiser.tolerance" => &mut s.optimiser.tolerance,
+        "filter.margin" => &mut s.filter.margin,
+        "filter.obstacle_margin" => &mut s.filter.obstacle_margin,
+        "filter.gamma" => &mut s.filter.gamma,
+        "filter.braking" => &mut s.filter.braking,
+        "filter.range" => &mut s.filter.range,
         _ => return None,
     })
 }
@@ -101,10 +163,13 @@ pub(crate) fn qualified(section: &str, error: FsapioError) -> FsapioError {
 }
 
 fn unknown(name: &str) -> FsapioError {
+    if CHOICE_NAMES.contains(&name) {
+        return not_a_number(name);
+    }
     let section = name.split('.').next().unwrap_or("");
-    let same_section: Vec<&str> =
-        PARAMETER_NAMES.iter().copied().filter(|n| n.starts_with(&format!("{section}."))).collect();
-    let known = if same_section.is_empty() { PARAMETER_NAMES.to_vec() } else { same_section };
+    let all = || PARAMETER_NAMES.iter().chain(&CHOICE_NAMES).copied();
+    let same_section: Vec<&str> = all().filter(|n| n.starts_with(&format!("{section}."))).collect();
+    let known = if same_section.is_empty() { all().collect() } else { same_section };
     FsapioError::Invalid {
         name: "parameter",
         problem: format!("unknown parameter {name:?}; known: {}", known.join(", ")),
@@ -118,6 +183,7 @@ impl Scenario {
             "safety.max_neighbors" => Ok(self.safety.indicators.max_neighbors.map_or(0.0, |k| k as f64)),
             "guidance.cruise_speed" => Ok(self.groups.first().map_or(0.0, |g| g.cruise_speed)),
             "safety.per_snapshot" => Ok(if self.safety.per_snapshot { 1.0 } else { 0.0 }),
+            "filter.cbf" => Ok(if self.filter.cbf { 1.0 } else { 0.0 }),
             "optimiser.population" => Ok(self.optimiser.population as f64),
             "optimiser.map_compass_iters" => Ok(self.optimiser.map_compass_iters as f64),
             "optimiser.landmark_iters" => Ok(self.optimiser.landmark_iters as f64),
@@ -163,6 +229,16 @@ impl Scenario {
                 }
                 self.safety.per_snapshot = value == 1.0;
             }
+            "filter.cbf" => {
+                if value != 0.0 && value != 1.0 {
+                    return Err(FsapioError::OutOfRange {
+                        name: "filter.cbf",
+                        value,
+                        requirement: "0 (off) or 1 (filter every controller's command)",
+                    });
+                }
+                self.filter.cbf = value == 1.0;
+            }
             "optimiser.population" | "optimiser.map_compass_iters" | "optimiser.landmark_iters" => {
                 if !(value >= 0.0 && value.fract() == 0.0 && value < 1e7) {
                     return Err(FsapioError::Invalid {
@@ -195,6 +271,35 @@ impl Scenario {
     /// Every parameter with its value, in [`PARAMETER_NAMES`] order.
     pub fn parameters(&self) -> Vec<(&'static str, f64)> {
         PARAMETER_NAMES.iter().map(|&n| (n, self.parameter(n).expect("a known name"))).collect()
+    }
+
+    /// The value of a named choice by dotted name (`"apf.field"` → `"paper"`).
+    pub fn choice(&self, name: &str) -> Result<&'static str> {
+        match name {
+            "apf.field" => Ok(self.apf.field.as_str()),
+            "safety.calibration" => Ok(self.safety.calibration.as_str()),
+            "optimiser.cost" => Ok(self.optimiser.cost.as_str()),
+            "optimiser.pio" => Ok(self.optimiser.operators.as_str()),
+            _ => Err(unknown_choice(name)),
+        }
+    }
+
+    /// Sets a named choice by dotted name; an unknown value is an error naming the
+    /// parameter and listing the allowed values.
+    pub fn set_choice(&mut self, name: &str, value: &str) -> Result<()> {
+        match name {
+            "apf.field" => self.apf.field = value.parse()?,
+            "safety.calibration" => self.safety.calibration = value.parse()?,
+            "optimiser.cost" => self.optimiser.cost = value.parse()?,
+            "optimiser.pio" => self.optimiser.operators = value.parse()?,
+            _ => return Err(unknown_choice(name)),
+        }
+        Ok(())
+    }
+
+    /// Every named choice with its value, in [`CHOICE_NAMES`] order.
+    pub fn choices(&self) -> Vec<(&'static str, &'static str)> {
+        CHOICE_NAMES.iter().map(|&n| (n, self.choice(n).expect("a known name"))).collect()
     }
 }
 
@@ -241,6 +346,90 @@ mod tests {
             scenario.validate().unwrap_err().to_string(),
             "velocities has 2e9 at row 2, column 1, beyond the limit ±1e9 (m, m/s)"
         );
+    }
+
+    #[test]
+    fn every_choice_reads_and_writes_back_every_value() {
+        let mut s = Scenario::paper(0, 0.0);
+        for (name, value) in s.choices() {
+            let allowed = choice_values(name).unwrap();
+            assert!(allowed.contains(&value), "{name} = {value}");
+            for &v in allowed {
+                s.set_choice(name, v).unwrap();
+                assert_eq!(s.choice(name).unwrap(), v);
+            }
+            s.set_choice(name, value).unwrap();
+        }
+        assert_eq!(s, Scenario::paper(0, 0.0));
+        assert_eq!(s.choices().len(), CHOICE_NAMES.len());
+    }
+
+    #[test]
+    fn the_default_choices_are_the_repaired_and_danger_calibrated_ones() {
+        let s = Scenario::paper(0, 0.0);
+        assert_eq!(
+            s.choices(),
+            vec![
+                ("apf.field", "passing"),
+                ("safety.calibration", "danger-weighted"),
+                ("optimiser.cost", "ranked"),
+                ("optimiser.pio", "repaired")
+            ]
+        );
+    }
+
+    #[test]
+    fn an_unknown_choice_value_names_the_parameter_and_lists_the_values() {
+        let mut s = Scenario::paper(0, 0.0);
+        for (name, bad) in [
+            ("apf.field", "papr"),
+            ("safety.calibration", "apf-rnge"),
+            ("optimiser.cost", "scor"),
+            ("optimiser.pio", "literl"),
+        ] {
+            let err = s.set_choice(name, bad).unwrap_err().to_string();
+            let values = choice_values(name).unwrap().join(", ");
+            assert_eq!(err, format!("{name}: unknown value \"{bad}\"; the values are {values}"));
+            assert_eq!(s, Scenario::paper(0, 0.0), "a refused value changes nothing");
+        }
+    }
+
+    #[test]
+    fn choices_and_numbers_are_not_confused() {
+        let mut s = Scenario::paper(0, 0.0);
+        let err = s.set_parameter("safety.calibration", 1.0).unwrap_err().to_string();
+        assert!(err.contains("safety.calibration is a named choice") && err.contains("apf-range"), "{err}");
+        assert!(s.parameter("safety.calibration").unwrap_err().to_string().contains("named choice"));
+        let err = s.set_choice("safety.theta2", "apf-range").unwrap_err().to_string();
+        assert!(err.contains("safety.theta2 is a number"), "{err}");
+        let err = s.choice("safety.calibraton").unwrap_err().to_string();
+        assert!(
+            err.contains("unknown named choice \"safety.calibraton\"") && err.contains("safety.calibration"),
+            "{err}"
+        );
+        let err = s.set_parameter("safety.calibraton", 1.0).unwrap_err().to_string();
+        assert!(err.contains("safety.calibration") && err.contains("safety.theta2"), "{err}");
+        let err = s.set_parameter("optimiser.cost", 1.0).unwrap_err().to_string();
+        assert!(err.contains("optimiser.cost is a named choice") && err.contains("ranked"), "{err}");
+        assert!(s.parameter("optimiser.cost").unwrap_err().to_string().contains("named choice"));
+        let err = s.set_choice("optimiser.horizon", "ranked").unwrap_err().to_string();
+        assert!(err.contains("optimiser.horizon is a number"), "{err}");
+        let err = s.choice("optimiser.csot").unwrap_err().to_string();
+        assert!(
+            err.contains("unknown named choice \"optimiser.csot\"") && err.contains("optimiser.cost"),
+            "{err}"
+        );
+        let err = s.set_parameter("optimiser.cots", 1.0).unwrap_err().to_string();
+        assert!(err.contains("optimiser.cost") && err.contains("optimiser.horizon"), "{err}");
+        let err = s.set_parameter("apf.field", 1.0).unwrap_err().to_string();
+        assert!(err.contains("apf.field is a named choice") && err.contains("paper"), "{err}");
+        assert!(s.parameter("apf.field").unwrap_err().to_string().contains("named choice"));
+        let err = s.set_choice("apf.k_r", "paper").unwrap_err().to_string();
+        assert!(err.contains("apf.k_r is a number"), "{err}");
+        let err = s.choice("apf.feild").unwrap_err().to_string();
+        assert!(err.contains("unknown named choice \"apf.feild\"") && err.contains("apf.field"), "{err}");
+        let err = s.set_parameter("apf.fild", 1.0).unwrap_err().to_string();
+        assert!(err.contains("apf.field") && err.contains("apf.k_r"), "{err}");
     }
 
     #[test]

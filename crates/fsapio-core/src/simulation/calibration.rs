@@ -1,6 +1,8 @@
-//! How a scenario's frozen safety frame is calibrated (SPEC.md §2, "why both").
+//! How a scenario's frozen safety frame is calibrated (SPEC.md §2, "why both", and §2a).
 //!
-//! The frame is fitted on the pooled indicator rows (every drone, every
+//! The default calibration, `safety.calibration = "danger-weighted"`, fits the score's
+//! weighting and scale to danger outcomes ([`crate::simulation::danger_calibration`]). What follows describes
+//! `"apf-range"`, the first frame, kept by name. The frame is fitted on the pooled indicator rows (every drone, every
 //! [`CALIBRATION_EVERY`]-th step) of a plain-APF run of the scenario: the loadings
 //! carry the covariance structure of the indicators in the situations this scenario
 //! produces, and the score's 0 and 1 are the least and most dangerous rows of that
@@ -22,14 +24,31 @@ use crate::safety::indicators::compute_indicators;
 use crate::safety::model::SafetyModel;
 use crate::safety::rows::{indicator_rows, row_width};
 use crate::scenario::Scenario;
+use crate::simulation::danger_calibration::Calibration;
 use crate::simulation::engine::Simulation;
 use crate::world::obstacles::ObstacleField;
 
 /// Calibration samples every this many steps.
 pub const CALIBRATION_EVERY: usize = 10;
 
-/// Fits the scenario's frozen frame (see the module docs).
+/// Fits the scenario's frozen frame as `safety.calibration` says: `"danger-weighted"`
+/// or `"danger-anchored"` ([`crate::simulation::danger_calibration`]), or `"apf-range"`
+/// ([`calibrate_apf_range`]).
 pub fn calibrate(scenario: &Scenario) -> Result<SafetyModel> {
+    scenario.validate()?;
+    match scenario.safety.calibration {
+        Calibration::DangerWeighted | Calibration::DangerAnchored => {
+            crate::simulation::danger_calibration::calibrate_on(
+                &crate::simulation::danger_calibration::calibration_flights(scenario),
+                scenario.safety.calibration,
+            )
+        }
+        Calibration::ApfRange => calibrate_apf_range(scenario),
+    }
+}
+
+/// The first frame (see the module docs): min–max of one plain-APF flight.
+pub fn calibrate_apf_range(scenario: &Scenario) -> Result<SafetyModel> {
     scenario.validate()?;
     let m = row_width(!scenario.obstacles.is_empty());
     // A placeholder frame: APF ignores scores, so any frame gives the same trajectory.
@@ -43,7 +62,12 @@ pub fn calibrate(scenario: &Scenario) -> Result<SafetyModel> {
             pooled.extend_from_slice(&sim.assessment.rows);
         }
     }
-    SafetyModel::fit(RowMajorView::new(&pooled, pooled.len() / m, m)?, scenario.safety.variance_threshold)
+    let mut model = SafetyModel::fit(
+        RowMajorView::new(&pooled, pooled.len() / m, m)?,
+        scenario.safety.variance_threshold,
+    )?;
+    model.calibration = Calibration::ApfRange.as_str().to_string();
+    Ok(model)
 }
 
 /// A frame fitted on the scenario's initial snapshot alone (every drone's indicator

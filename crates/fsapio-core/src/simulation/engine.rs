@@ -90,6 +90,11 @@ pub struct Simulation<'c> {
     control_scores: Vec<f64>,
     control_zones: Vec<Zone>,
     metrics: MetricsAccumulator,
+    /// The safety filter stage and whether the next external commands go through it.
+    filter: crate::filter::StepFilter,
+    filter_external: bool,
+    /// Body radius per drone, m (`metrics.body_radius` each for now).
+    radii: Vec<f64>,
 }
 
 impl<'c> Simulation<'c> {
@@ -154,6 +159,9 @@ impl<'c> Simulation<'c> {
             control_scores: Vec::new(),
             control_zones: Vec::new(),
             metrics,
+            filter: Default::default(),
+            filter_external: false,
+            radii: vec![scenario.metrics.body_radius; n],
         };
         sim.assess();
         sim.observe();
@@ -228,6 +236,13 @@ impl<'c> Simulation<'c> {
     /// clip, and the controller is not called (its random stream does not advance).
     /// A second call before the step replaces the first.
     pub fn set_accelerations(&mut self, accelerations: &[Vector]) -> Result<()> {
+        self.set_accelerations_filtered(accelerations, false)
+    }
+
+    /// [`Self::set_accelerations`], through the safety filter when `filter` is true (a
+    /// shield for the user's own controller; `filter.*` parameters as for the
+    /// controllers, whatever `filter.cbf` says).
+    pub fn set_accelerations_filtered(&mut self, accelerations: &[Vector], filter: bool) -> Result<()> {
         if accelerations.len() != self.positions.len() {
             return Err(FsapioError::Shape {
                 name: "accelerations",
@@ -237,20 +252,54 @@ impl<'c> Simulation<'c> {
         }
         require_bounded_vectors("accelerations", accelerations)?;
         self.external_accelerations = Some(accelerations.to_vec());
+        self.filter_external = filter;
+        Ok(())
+    }
+
+    /// Sets the body radius of each drone (m, finite, > 0; one per drone), used by the
+    /// safety filter's separations D_s = rᵢ + rⱼ + `filter.margin` and
+    /// D_o = rᵢ + `filter.obstacle_margin`. Default: `metrics.body_radius` each.
+    pub fn set_radii(&mut self, radii: &[f64]) -> Result<()> {
+        if radii.len() != self.positions.len() {
+            return Err(FsapioError::Shape {
+                name: "radii",
+                found: format!("({},)", radii.len()),
+                expected: format!("({},), one per drone", self.positions.len()),
+            });
+        }
+        for &r in radii {
+            crate::error::require_positive("radii", r)?;
+            crate::error::require_within_limit("radii", r)?;
+        }
+        self.radii = radii.to_vec();
         Ok(())
     }
 
     /// Advances one time step Δt.
     pub fn step(&mut self) {
         let sim = self.scenario.sim;
-        if let Some(external) = self.external_accelerations.take() {
+        let filtered = if let Some(external) = self.external_accelerations.take() {
             self.accelerations.copy_from_slice(&external);
+            self.filter_external
         } else {
             let mut accelerations = std::mem::take(&mut self.accelerations);
             let mut rng = self.rng.clone();
             self.controller.get().accelerations(&self.context(), &mut rng, &mut accelerations);
             self.rng = rng;
             self.accelerations = accelerations;
+            self.scenario.filter.cbf || self.controller.get().always_filtered()
+        };
+        if filtered {
+            let (s, field) = (&self.scenario, &self.field);
+            self.filter.apply(
+                &self.positions,
+                &self.velocities,
+                &self.radii,
+                field,
+                &s.filter,
+                &sim,
+                &mut self.accelerations,
+            );
         }
         // Each drone is integrated on its own: the same result serially or in parallel.
         let integrate = |((p, v), a): ((&mut Vector, &mut Vector), &Vector)| {
@@ -322,7 +371,15 @@ impl<'c> Simulation<'c> {
 
     /// The metrics of the steps observed so far (the initial state included).
     pub fn metrics(&self) -> BTreeMap<String, f64> {
-        self.metrics.finish()
+        let mut metrics = self.metrics.finish();
+        self.filter.add_metrics(&mut metrics);
+        metrics
+    }
+
+    /// Per drone: whether the safety filter changed its command in the last filtered
+    /// step (empty before the first one).
+    pub fn filter_active(&self) -> Vec<bool> {
+        self.filter.active()
     }
 
     /// Current indicator rows (N × M, row-major).
@@ -380,6 +437,6 @@ impl<'c> Simulation<'c> {
                 self.record(&mut recording);
             }
         }
-        Ok(SimOutput { recording, metrics: self.metrics.finish(), safety_model: self.model })
+        Ok(SimOutput { recording, metrics: self.metrics(), safety_model: self.model })
     }
 }

@@ -2,6 +2,8 @@
 
 pub mod batch;
 pub mod calibration;
+pub mod danger_calibration;
 pub mod engine;
 pub mod evaluation;
+pub mod frame_assessment;
 pub mod recording;

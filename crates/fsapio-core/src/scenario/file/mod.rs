@@ -11,6 +11,10 @@
 //! duration = 250.0            # `metrics.*`, `optimiser.*` by its last part; the
 //! [safety]                    # others keep the paper's values
 //! theta2 = 0.75
+//! [apf]                       # a named choice is a string
+//! field = "paper"
+//! [optimiser]                 # a named choice is a string
+//! cost = "score"
 //!
 //! [[drones]]                  # explicit drones, indexed 0, 1, … in file order
 //! position = [0.0, 0.0, 60.0]
@@ -47,7 +51,7 @@
 use crate::error::FsapioError;
 use crate::math::Vector;
 use crate::math::COORDINATE_LIMIT;
-use crate::scenario::parameters::PARAMETER_NAMES;
+use crate::scenario::parameters::{CHOICE_NAMES, PARAMETER_NAMES};
 use crate::scenario::Scenario;
 use crate::world::guidance::Group;
 use crate::world::obstacles::{Cylinder, ObstacleField};
@@ -60,11 +64,22 @@ use toml::{Table, Value};
 pub const SCENARIO_FORMAT_VERSION: i64 = 1;
 
 /// Parameter sections of the file, in the order they are written.
-const SECTIONS: [&str; 5] = ["sim", "safety", "apf", "metrics", "optimiser"];
+const SECTIONS: [&str; 6] = ["sim", "safety", "apf", "metrics", "optimiser", "filter"];
 
 /// Every key allowed at the top of the file.
-const TOP_LEVEL_KEYS: [&str; 10] =
-    ["format", "name", "drones", "formations", "obstacles", "sim", "safety", "apf", "metrics", "optimiser"];
+const TOP_LEVEL_KEYS: [&str; 11] = [
+    "format",
+    "name",
+    "drones",
+    "formations",
+    "obstacles",
+    "sim",
+    "safety",
+    "apf",
+    "metrics",
+    "optimiser",
+    "filter",
+];
 
 /// Parameters held as whole numbers in the file (the others are floats, except
 /// `safety.per_snapshot`, a boolean).
@@ -335,14 +350,25 @@ fn read_section(scenario: &mut Scenario, section: &str, value: &Value) -> FileRe
     let reference = Scenario::paper(0, 0.0);
     for (name, value) in table {
         let key = format!("{section}.{name}");
+        if CHOICE_NAMES.contains(&key.as_str()) {
+            let Value::String(text) = value else {
+                let values = crate::scenario::parameters::choice_values(&key)
+                    .map(|v| v.join(", "))
+                    .unwrap_or_default();
+                return Err(wrong_type(&key, &format!("a string (one of {values})"), value));
+            };
+            scenario.set_choice(&key, text).map_err(|e| at(&key, problem_of(&e)))?;
+            continue;
+        }
         let Some(&dotted) = PARAMETER_NAMES.iter().find(|n| **n == key && !n.starts_with("guidance.")) else {
             let known: Vec<&str> = PARAMETER_NAMES
                 .iter()
+                .chain(&CHOICE_NAMES)
                 .filter_map(|n| n.strip_prefix(section).and_then(|rest| rest.strip_prefix('.')))
                 .collect();
             return Err(at(key, format!("unknown key; expected one of {}", known.join(", "))));
         };
-        let x = if dotted == "safety.per_snapshot" {
+        let x = if dotted == "safety.per_snapshot" || dotted == "filter.cbf" {
             match value {
                 Value::Boolean(b) => f64::from(u8::from(*b)),
                 other => return Err(wrong_type(&key, "a boolean", other)),

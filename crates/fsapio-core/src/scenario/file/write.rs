@@ -37,6 +37,7 @@ fn comment(name: &str) -> &'static str {
         "safety.theta2" => "score ≥ θ2: high-risk",
         "safety.variance_threshold" => "PCA variance threshold μ",
         "safety.per_snapshot" => "controllers act on per-snapshot scores",
+        "safety.calibration" => "how the frozen frame's score scale is calibrated",
         "apf.k_a" => "attraction, m/s²",
         "apf.k_r" => "obstacle repulsion, m/s²",
         "apf.d0" => "obstacle repulsion range, m",
@@ -46,6 +47,7 @@ fn comment(name: &str) -> &'static str {
         "apf.swirl" => "tangential share of the repulsion",
         "apf.alpha" => "FSA gain on repulsion: k_r (1 + α s)",
         "apf.beta" => "FSA gain on attraction: k_a (1 − β s)",
+        "apf.field" => "the potential field of every APF-based controller",
         "metrics.body_radius" => "m; collision below 2 body radii",
         "metrics.conflict_distance" => "drone–drone conflict below this separation, m",
         "metrics.obstacle_conflict_distance" => "drone–obstacle conflict below this clearance, m",
@@ -57,6 +59,16 @@ fn comment(name: &str) -> &'static str {
         "optimiser.init_spread" => "initial spread of the swarm around the APF direction",
         "optimiser.horizon" => "look-ahead horizon, s",
         "optimiser.trigger_horizon" => "conflict trigger horizon of pio and pso, s",
+        "optimiser.progress_weight" => "weight of the progress term of the ranked cost, in [0, 1]",
+        "optimiser.tolerance" => "convergence tolerance of the repaired PIO (unit directions)",
+        "optimiser.cost" => "the look-ahead cost the optimiser minimises",
+        "optimiser.pio" => "the PIO operators",
+        "filter.cbf" => "filter every controller's command (SPEC §4b)",
+        "filter.margin" => "pair separation D_s = r_i + r_j + margin, m",
+        "filter.obstacle_margin" => "obstacle separation D_o = r_i + margin, m",
+        "filter.gamma" => "class-K term γ h³ of the barrier, s/m²",
+        "filter.braking" => "braking budget α = braking · a_max, in (0, 1/2]",
+        "filter.range" => "partner range, m; 0: braking distance at 2 v_max",
         _ => "",
     }
 }
@@ -99,7 +111,7 @@ impl Scenario {
                 let Some(key) = name.strip_prefix(section).and_then(|k| k.strip_prefix('.')) else {
                     continue;
                 };
-                let text = if name == "safety.per_snapshot" {
+                let text = if name == "safety.per_snapshot" || name == "filter.cbf" {
                     (value != 0.0).to_string()
                 } else if INTEGER_PARAMETERS.contains(&name) {
                     format!("{}", value as u64)
@@ -107,6 +119,15 @@ impl Scenario {
                     float(value)
                 };
                 let _ = writeln!(w, "{key} = {text}  # {}", comment(name));
+            }
+            for (name, value) in self.choices() {
+                let Some(key) = name.strip_prefix(section).and_then(|k| k.strip_prefix('.')) else {
+                    continue;
+                };
+                let values = crate::scenario::parameters::choice_values(name)
+                    .map(|v| v.join(", "))
+                    .unwrap_or_default();
+                let _ = writeln!(w, "{key} = {}  # {}; one of {values}", toml_string(value), comment(name));
             }
         }
         let as_goal = drone_goals(self);

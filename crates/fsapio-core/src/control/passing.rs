@@ -1,0 +1,180 @@
+//! The default potential field, `apf.field = "passing"`: the paper's terms with
+//! ranges that follow from speed and braking distance instead of the fixed d0, so that
+//! gaps, forests and goals close together stay passable (SPEC.md §3 "Liveness").
+//!
+//! The paper's literal field ([`crate::control::apf`], `"paper"`) repels everything within a
+//! fixed d0 = 200 m (obstacles) and 40 m (drones), whatever the drone does: a gap
+//! narrower than ≈ 2·d0 is a wall, and drones whose goals lie closer than 40 m park
+//! short of them. This field keeps the attraction, damping, swirl and the repulsion's
+//! shape `k_r (1/ρ − 1)/ρ²` (ρ = d/D) and changes only the range D, per pair and step:
+//!
+//! * **hold ratio** — the repulsion reaches three times the acceleration authority
+//!   where `k_r (1/ρ − 1)/ρ² = 3 a_max`, i.e. at ρ_h, the real root of
+//!   `(3 a_max/k_r) ρ³ + ρ − 1 = 0` (0.59 for a_max = 10 m/s², k_r = 15). A range
+//!   `D = (m + braking distance)/ρ_h` makes the repulsion at the distance m it is
+//!   asked to keep, plus its braking distance, outweigh after the a_max clip the other
+//!   terms (attraction plus damping toward a target that may lie inside an obstacle,
+//!   the swirl, neighbours pushing from the other side in a crowd). Measured in
+//!   `benchmarks/liveness.py`: at 1 a_max drones grazed the conflict distances
+//!   (clearances 9.3 m, separations 12.7 m), at 2 a_max the crowd of the antipodal
+//!   circle still squeezed pairs to 14.8 m; at 3 a_max none was entered;
+//! * **obstacles** — with c = max(0, −v·n̂) the speed toward the surface (n̂ the
+//!   outward normal) and a_b = a_max/2 the braking deceleration (half the authority,
+//!   the other half left for steering and attraction):
+//!   `D = (m_o + c²/(2 a_b))/ρ_h`, m_o = `metrics.obstacle_conflict_distance`, the
+//!   clearance the scenario asks for. A drone flying past or away from a cylinder
+//!   (c = 0) feels it only near m_o; one flying at it starts braking where its
+//!   braking distance, plus that margin, reaches the surface;
+//! * **drones** — with c = max(0, −(v_i − v_j)·n̂_ij) the closing speed of the pair
+//!   (both brake, so the relative deceleration is 2 a_b):
+//!   `D = (m_ij + c²/(4 a_b))/ρ_h`, where m_ij = s = `metrics.conflict_distance`, the
+//!   separation the scenario asks for — except for a pair whose targets have both
+//!   stopped (goals reached by their carrots or leaders), which is held no further
+//!   apart than half the distance between those targets:
+//!   `m_ij = clamp(½ |x_g,i − x_g,j|, 4 r_body, s)`. Two drones whose goals are 10 m
+//!   apart are not held 15 m apart, so neither parks short of its goal; drones that
+//!   close on each other are still repelled from their braking distance.
+//!
+//! `apf.d0` and `apf.d0_drone` (the paper field's fixed ranges) are not used. With
+//! the defaults (a_max = 10 m/s², s = 15 m, m_o = 10 m, ρ_h = 0.59): a drone flying at
+//! a cylinder at 10 m/s is repelled from 34 m, at 15 m/s from 55 m, one flying past it
+//! from 17 m; two drones closing head-on at 20 m/s from 59 m, side by side from 25 m
+//! (the paper field: 40 m whatever they do); a formation spaced 30 m apart feels no repulsion between its
+//! members.
+//!
+//! The deadlock breaking is the paper field's deterministic swirl (tangential
+//! `swirl × |F_rep|`; obstacles: toward the target's side; pairs: fixed handedness).
+//! The potential of this field depends on the velocities, so it is not the gradient of
+//! a position potential: [`crate::control::apf::apf_potential`] describes the paper field only.
+
+use crate::control::apf::{attraction, repulsion_magnitude, ApfParams, DroneState, Gains};
+use crate::math::Vector;
+use crate::world::neighbors::Neighbor;
+use crate::world::obstacles::ObstacleField;
+
+/// The repulsion at the asked distance, in units of a_max (see the module docs).
+pub const HOLD_AUTHORITY: f64 = 3.0;
+
+/// The hold ratio ρ_h: the real root of `q ρ³ + ρ − 1 = 0`, q = force/k_r, where the
+/// repulsion `k_r (1/ρ − 1)/ρ²` equals `force` (Cardano; 1 without repulsion or force).
+pub fn hold_ratio(force: f64, k_r: f64) -> f64 {
+    if !(force > 0.0 && k_r > 0.0) {
+        return 1.0;
+    }
+    // ρ³ + pρ + r = 0 with p = 1/q, r = −1/q: one real root (the discriminant is > 0).
+    let p = k_r / force;
+    let r = -p;
+    let root = (r * r / 4.0 + p * p * p / 27.0).sqrt();
+    (-r / 2.0 + root).cbrt() + (-r / 2.0 - root).cbrt()
+}
+
+/// The range of an obstacle's repulsion, m: `(margin + c²/(2 a_b))/ρ_h` for closing
+/// speed `closing` (m/s, ≥ 0) and braking deceleration `braking` (m/s²).
+pub fn obstacle_range(closing: f64, margin: f64, hold: f64, braking: f64) -> f64 {
+    (margin + closing * closing / (2.0 * braking)) / hold
+}
+
+/// The range of a neighbour's repulsion, m: `(margin + c²/(4 a_b))/ρ_h` (both drones brake).
+pub fn drone_range(closing: f64, margin: f64, hold: f64, braking: f64) -> f64 {
+    (margin + closing * closing / (4.0 * braking)) / hold
+}
+
+/// The static margin of a pair, m: s, or `clamp(½ |x_g,i − x_g,j|, 4 r_body, s)` when
+/// both targets have stopped.
+pub fn pair_margin(target_distance: f64, both_stopped: bool, separation: f64, body_radius: f64) -> f64 {
+    if both_stopped {
+        (0.5 * target_distance).min(separation).max(4.0 * body_radius)
+    } else {
+        separation
+    }
+}
+
+/// The passing field's acceleration of one drone (before the a_max clip), m/s².
+pub fn passing_acceleration(
+    state: &DroneState<'_>,
+    neighbours: &[Neighbor],
+    obstacles: &ObstacleField,
+    params: &ApfParams,
+    gains: Gains,
+) -> Vector {
+    let i = state.index;
+    let p = state.positions[i];
+    let v = state.velocity;
+    let limits = &state.limits;
+    let braking = 0.5 * limits.a_max;
+    let hold = hold_ratio(HOLD_AUTHORITY * limits.a_max, gains.k_r);
+    let mut a = attraction(&(p - state.target), gains.k_a, params.attraction_length);
+    a -= (v - state.target_velocity) * params.k_v;
+    let to_target = state.target - p;
+    let reach = obstacle_range(v.norm(), limits.clearance, hold, braking);
+    obstacles.for_each_within(&p, reach, |_, proximity| {
+        let closing = (-v.dot(&proximity.outward)).max(0.0);
+        let range = obstacle_range(closing, limits.clearance, hold, braking);
+        let magnitude = repulsion_magnitude(proximity.clearance, range, gains.k_r);
+        if magnitude > 0.0 {
+            a += proximity.outward * magnitude;
+            if params.swirl > 0.0 {
+                let tangent = Vector::z().cross(&proximity.outward);
+                let side = if tangent.dot(&to_target) >= 0.0 { 1.0 } else { -1.0 };
+                a += tangent * (side * params.swirl * magnitude);
+            }
+        }
+    });
+    let stopped = state.target_velocity == Vector::zeros();
+    for nb in neighbours {
+        let j = nb.index;
+        let d = nb.distance_squared.sqrt();
+        if d <= 0.0 {
+            continue;
+        }
+        let away = (p - state.positions[j]) / d;
+        let closing = (-(v - state.velocities[j]).dot(&away)).max(0.0);
+        let margin = pair_margin(
+            (state.target - state.targets[j]).norm(),
+            stopped && state.target_velocities[j] == Vector::zeros(),
+            limits.separation,
+            limits.body_radius,
+        );
+        let range = drone_range(closing, margin, hold, braking);
+        let magnitude = repulsion_magnitude(d, range, gains.k_r);
+        if magnitude > 0.0 {
+            a += away * magnitude;
+            if params.swirl > 0.0 {
+                // The paper field's fixed handedness: both turn the same way around
+                // each other, which breaks the symmetric head-on deadlock.
+                a += Vector::z().cross(&away) * (params.swirl * magnitude);
+            }
+        }
+    }
+    a
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_hold_ratio_is_where_the_repulsion_reaches_the_force() {
+        for (force, k_r) in [(10.0, 15.0), (10.0, 26.25), (5.0, 1.0), (0.1, 100.0)] {
+            let rho = hold_ratio(force, k_r);
+            assert!(rho > 0.0 && rho < 1.0, "{rho}");
+            let d0 = 20.0;
+            let got = repulsion_magnitude(rho * d0, d0, k_r);
+            assert!((got - force).abs() < 1e-9 * force.max(1.0), "{force} {k_r}: {got}");
+        }
+        assert_eq!(hold_ratio(0.0, 15.0), 1.0);
+    }
+
+    #[test]
+    fn ranges_follow_the_braking_distance() {
+        // v²/(2 a_b): 10 m/s at 5 m/s² brakes in 10 m.
+        assert_eq!(obstacle_range(10.0, 10.0, 1.0, 5.0), 20.0);
+        assert_eq!(obstacle_range(10.0, 10.0, 0.5, 5.0), 40.0);
+        // A pair closing at 20 m/s, each braking at 5 m/s²: 20 m.
+        assert_eq!(drone_range(20.0, 15.0, 1.0, 5.0), 35.0);
+        assert_eq!(pair_margin(10.0, true, 15.0, 1.0), 5.0);
+        assert_eq!(pair_margin(10.0, false, 15.0, 1.0), 15.0);
+        assert_eq!(pair_margin(100.0, true, 15.0, 1.0), 15.0);
+        assert_eq!(pair_margin(0.0, true, 15.0, 1.0), 4.0);
+    }
+}

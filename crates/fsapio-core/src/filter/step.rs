@@ -1,0 +1,214 @@
+//! The filter as a stage of the simulation step: after the controller (or the user's
+//! commands), before the a_max clip, which the filtered command already respects.
+//!
+//! Which partners each drone constrains against: every drone within
+//! [`FilterParams::neighbor_range`], found with its own neighbour lists, uncapped, so the
+//! indicators' `safety.max_neighbors` does not hide a closing drone from the filter.
+//! The range covers the braking distance at the largest closing speed the swarm can
+//! reach during the step, so a pair outside it has h > 0 and would not constrain
+//! anything.
+
+use super::drone::{filter_drone, DroneLimits, Partner, Surface};
+use super::solver::{HalfSpace, Scratch};
+use crate::math::Vector;
+use crate::scenario::SimParams;
+use crate::world::neighbors::NeighborLists;
+use crate::world::obstacles::ObstacleField;
+use rayon::prelude::*;
+use std::collections::BTreeMap;
+
+/// Minimum drone count for the parallel loop (as the rest of the step).
+const PARALLEL_MIN: usize = crate::parallel::PARALLEL_MIN;
+
+/// Parameters of the safety filter (`filter.*`, SPEC.md §4b).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FilterParams {
+    /// Filter every controller's command (default false: the paper's controllers as
+    /// they are; the `cbf` controller filters whatever this says).
+    pub cbf: bool,
+    /// D_s = rᵢ + rⱼ + margin, m. Default 13 m: with the default 1 m bodies, D_s is the
+    /// default `metrics.conflict_distance` (15 m), so the filter keeps the separation
+    /// the conflict metric counts.
+    pub margin: f64,
+    /// D_o = rᵢ + obstacle_margin, m. Default 9 m: the default
+    /// `metrics.obstacle_conflict_distance` (10 m) for 1 m bodies.
+    pub obstacle_margin: f64,
+    /// γ of the class-K term γh³ (s/m², default 1): how fast h may decay toward 0.
+    /// Larger lets drones approach the separation faster.
+    pub gamma: f64,
+    /// Braking budget as a fraction of a_max, in (0, 1/2] (default 1/3): the barrier
+    /// assumes each drone brakes with α = braking · a_max for the pair, so a drone
+    /// facing several closing partners (two from opposite sides, say) still has the
+    /// acceleration to meet all of them; with α = a_max such a drone's QP is infeasible.
+    pub braking: f64,
+    /// Partner range, m; 0 (default) derives it: see [`Self::neighbor_range`].
+    pub range: f64,
+}
+
+impl Default for FilterParams {
+    fn default() -> Self {
+        Self { cbf: false, margin: 13.0, obstacle_margin: 9.0, gamma: 1.0, braking: 1.0 / 3.0, range: 0.0 }
+    }
+}
+
+impl FilterParams {
+    /// The braking budget α = braking · a_max, m/s².
+    pub fn alpha(&self, sim: &SimParams) -> f64 {
+        self.braking * sim.a_max
+    }
+
+    /// The drone-partner range, m: `range` when > 0, else
+    /// `2 r_max + margin + v_c²/(2·2α) + v_c Δt` with v_c = 2 (u + a_max Δt) the
+    /// largest closing speed possible during this step, u the swarm's fastest speed
+    /// now (≤ v_max) — D_s plus the pair's braking distance at that speed plus one
+    /// step of travel. A pair farther apart has h ≥ sqrt(v_c² + 2A v_c Δt) − v_c > 0
+    /// through the step whatever the velocities, so its constraint cannot bind.
+    pub fn neighbor_range(&self, max_radius: f64, fastest: f64, sim: &SimParams) -> f64 {
+        if self.range > 0.0 {
+            return self.range;
+        }
+        let closing = 2.0 * (fastest.min(sim.v_max) + sim.a_max * sim.dt);
+        2.0 * max_radius + self.margin + closing * closing / (4.0 * self.alpha(sim)) + closing * sim.dt
+    }
+
+    /// The drone-surface range, m: `r_max + obstacle_margin + u_c²/(2α) + u_c Δt` with
+    /// u_c = u + a_max Δt (`range` when > 0).
+    pub fn obstacle_range(&self, max_radius: f64, fastest: f64, sim: &SimParams) -> f64 {
+        if self.range > 0.0 {
+            return self.range;
+        }
+        let closing = fastest.min(sim.v_max) + sim.a_max * sim.dt;
+        max_radius + self.obstacle_margin + closing * closing / (2.0 * self.alpha(sim)) + closing * sim.dt
+    }
+}
+
+/// Per drone-step flags.
+const ACTIVE: u8 = 1;
+const INFEASIBLE: u8 = 2;
+const INSIDE: u8 = 4;
+
+/// The filter stage of a simulation: its neighbour lists, per-drone flags of the last
+/// filtered step, and counts over the run.
+#[derive(Debug, Clone, Default)]
+pub struct StepFilter {
+    neighbors: NeighborLists,
+    flags: Vec<u8>,
+    drone_steps: u64,
+    active: u64,
+    infeasible: u64,
+    inside: u64,
+}
+
+impl StepFilter {
+    /// Filters `accelerations` (the commands, in place) at the state (`positions`,
+    /// `velocities`), drone i with body radius `radii[i]`.
+    #[allow(clippy::too_many_arguments)]
+    pub fn apply(
+        &mut self,
+        positions: &[Vector],
+        velocities: &[Vector],
+        radii: &[f64],
+        field: &ObstacleField,
+        params: &FilterParams,
+        sim: &SimParams,
+        accelerations: &mut [Vector],
+    ) {
+        let n = positions.len();
+        let max_radius = radii.iter().copied().fold(0.0, f64::max);
+        let fastest = velocities.iter().map(Vector::norm).fold(0.0, f64::max);
+        self.neighbors.rebuild(positions, params.neighbor_range(max_radius, fastest, sim), None);
+        let obstacle_range = params.obstacle_range(max_radius, fastest, sim);
+        let limits = DroneLimits { braking: params.alpha(sim), a_max: sim.a_max, gamma: params.gamma };
+        self.flags.resize(n, 0);
+        let neighbors = &self.neighbors;
+        let per_drone = |buffers: &mut (Vec<HalfSpace>, Scratch),
+                         (i, (a, flag)): (usize, (&mut Vector, &mut u8))| {
+            let p = positions[i];
+            let partners = neighbors.of(i).iter().map(|nb| Partner {
+                position: positions[nb.index],
+                velocity: velocities[nb.index],
+                separation: radii[i] + radii[nb.index] + params.margin,
+                braking: limits.braking,
+            });
+            let mut surfaces = Vec::new();
+            field.for_each_within(&p, obstacle_range, |_, proximity| {
+                surfaces.push(Surface {
+                    clearance: proximity.clearance,
+                    outward: proximity.outward,
+                    separation: radii[i] + params.obstacle_margin,
+                })
+            });
+            let (constraints, scratch) = buffers;
+            let out = filter_drone(p, velocities[i], *a, partners, surfaces, &limits, constraints, scratch);
+            *a = out.acceleration;
+            *flag = if out.changed { ACTIVE } else { 0 }
+                | if out.feasible { 0 } else { INFEASIBLE }
+                | if out.inside > 0 { INSIDE } else { 0 };
+        };
+        let init = || (Vec::new(), Scratch::default());
+        if n >= PARALLEL_MIN {
+            accelerations
+                .par_iter_mut()
+                .zip(self.flags.par_iter_mut())
+                .enumerate()
+                .for_each_init(init, per_drone);
+        } else {
+            let mut buffers = init();
+            accelerations
+                .iter_mut()
+                .zip(self.flags.iter_mut())
+                .enumerate()
+                .for_each(|item| per_drone(&mut buffers, item));
+        }
+        self.drone_steps += n as u64;
+        let count = |bit: u8| self.flags.iter().filter(|&&f| f & bit != 0).count() as u64;
+        self.active += count(ACTIVE);
+        self.infeasible += count(INFEASIBLE);
+        self.inside += count(INSIDE);
+    }
+
+    /// Per drone: whether the last filtered step changed its command (empty before).
+    pub fn active(&self) -> Vec<bool> {
+        self.flags.iter().map(|&f| f & ACTIVE != 0).collect()
+    }
+
+    /// Whether any step was filtered.
+    pub fn used(&self) -> bool {
+        self.drone_steps > 0
+    }
+
+    /// Adds `filter_active` (share of filtered drone-steps whose command changed),
+    /// `filter_infeasible` (share solved by the least-violation fallback) and
+    /// `filter_inside` (share with a partner or surface inside its separation) to
+    /// `metrics`, when any step was filtered (a run without the filter has none of the
+    /// three, so its metrics are those of a build without the filter).
+    pub fn add_metrics(&self, metrics: &mut BTreeMap<String, f64>) {
+        if !self.used() {
+            return;
+        }
+        let total = self.drone_steps as f64;
+        metrics.insert("filter_active".into(), self.active as f64 / total);
+        metrics.insert("filter_infeasible".into(), self.infeasible as f64 / total);
+        metrics.insert("filter_inside".into(), self.inside as f64 / total);
+    }
+}
+
+impl FilterParams {
+    /// Checks the values, naming the dotted parameter.
+    pub fn validate(&self) -> crate::error::Result<()> {
+        use crate::error::{require_non_negative, require_positive, FsapioError};
+        require_non_negative("filter.margin", self.margin)?;
+        require_non_negative("filter.obstacle_margin", self.obstacle_margin)?;
+        require_positive("filter.gamma", self.gamma)?;
+        require_non_negative("filter.range", self.range)?;
+        if !(self.braking > 0.0 && self.braking <= 0.5) {
+            return Err(FsapioError::OutOfRange {
+                name: "filter.braking",
+                value: self.braking,
+                requirement:
+                    "in (0, 0.5]: one drone alone must be able to brake a pair at 2·braking·a_max ≤ a_max",
+            });
+        }
+        Ok(())
+    }
+}

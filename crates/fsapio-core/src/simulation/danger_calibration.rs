@@ -1,0 +1,376 @@
+//! The score scale of a frozen frame (`safety.calibration`, SPEC.md §2a).
+//!
+//! A frame's PCA (loadings, γ, standardisation) ranks drone-steps; the *scale* — which
+//! raw score is 0.3 and which 0.7 — decides what the zones mean. Two scales:
+//!
+//! * `"danger-anchored"` (the default): the raw score is mapped to [0, 1] by a
+//!   monotone piecewise-linear map whose knots are fitted to danger outcomes on
+//!   plain-APF calibration flights of the scenario ([`calibration_flights`]):
+//!
+//!   ```text
+//!   raw:   r_min ──── r₁ ──────── r₂ ──────── r_max
+//!   score:   0       θ1           θ2           1
+//!   ```
+//!
+//!   with r_min, r_max the extreme raw scores of the calibration rows, r₂ the raw score
+//!   above which [`ANCHOR_RECALL_HIGH`] = 95% of the calibration's danger drone-steps
+//!   lie (so the high-risk zone, score ≥ θ2, catches 95% of danger on the runs it was
+//!   fitted on; the SPEC's test asks 90% on runs it was not fitted on — the 5 points
+//!   are the margin for the difference), and r₁ the raw score above which
+//!   [`ANCHOR_RECALL_ALERT`] = 99% lie (a danger drone-step is almost never "safe").
+//!   When the calibration flights see fewer than [`MIN_DANGER_STEPS`] danger
+//!   drone-steps (plain APF meets no conflict there: nothing to anchor on), r₁ and r₂
+//!   fall back to the min–max positions θ1 and θ2 of [r_min, r_max]. Between knots the
+//!   map is linear, outside it is clipped to 0 and 1. Danger is the label of
+//!   [`crate::simulation::frame_assessment`] (in conflict within T_c = 3 s).
+//!
+//!   Why quantiles of danger and not a fitted probability (isotonic or logistic
+//!   P(danger | raw)): danger is rare (0.5–2% of drone-steps), so P(danger | raw) ≥ 0.7
+//!   holds only at the very top of the raw scale and the high-risk zone would catch a
+//!   small fraction of danger — the opposite of what the zones are for. Anchoring θ2
+//!   on the recall keeps θ1 = 0.3 and θ2 = 0.7 and fixes the scale instead.
+//! * `"apf-range"`: min–max of the raw scores of one plain-APF flight of the scenario
+//!   (every 10th step), the first frame; kept for the record.
+
+use crate::error::{FsapioError, Result};
+use crate::math::Vector;
+use crate::matrix::RowMajorView;
+use crate::safety::model::SafetyModel;
+use crate::scenario::Scenario;
+use crate::simulation::frame_assessment::{fly_apf, ApfFlight};
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use rayon::prelude::*;
+use std::str::FromStr;
+
+/// How the frame's score scale is calibrated (`safety.calibration`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Calibration {
+    /// Indicator weights and knots fitted to danger on plain-APF calibration flights
+    /// (module docs).
+    #[default]
+    DangerWeighted,
+    /// The PCA's γ-weighted raw score, knots fitted to danger (module docs).
+    DangerAnchored,
+    /// Min–max of one plain-APF flight (the first frame).
+    ApfRange,
+}
+
+impl Calibration {
+    /// The names, in variant order.
+    pub const NAMES: [&'static str; 3] = ["danger-weighted", "danger-anchored", "apf-range"];
+
+    /// The name.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Self::DangerWeighted => Self::NAMES[0],
+            Self::DangerAnchored => Self::NAMES[1],
+            Self::ApfRange => Self::NAMES[2],
+        }
+    }
+}
+
+impl FromStr for Calibration {
+    type Err = FsapioError;
+
+    fn from_str(s: &str) -> Result<Self> {
+        match s {
+            "danger-weighted" => Ok(Self::DangerWeighted),
+            "danger-anchored" => Ok(Self::DangerAnchored),
+            "apf-range" => Ok(Self::ApfRange),
+            _ => {
+                Err(crate::scenario::parameters::unknown_choice_value("safety.calibration", s, &Self::NAMES))
+            }
+        }
+    }
+}
+
+/// θ2's knot: this share of the calibration's danger drone-steps lies above it.
+pub const ANCHOR_RECALL_HIGH: f64 = 0.98;
+/// … unless that puts more than this share of the calibration's drone-steps in the
+/// high-risk zone: then θ2's knot is the raw score that holds this share.
+pub const ANCHOR_MAX_SHARE: f64 = 0.1;
+/// θ1's knot: this share of the calibration's danger drone-steps lies above it.
+pub const ANCHOR_RECALL_ALERT: f64 = 0.995;
+/// Fewer danger drone-steps than this leave the anchors at their min–max positions
+/// (the 5% quantile of fewer than 20 values is their minimum).
+pub const MIN_DANGER_STEPS: usize = 20;
+/// Calibration flights: at most this many (the scenario as given, then jittered copies) …
+pub const MAX_FLIGHTS: usize = 8;
+/// … and no more than this many drone-steps flown in all (at least one flight).
+pub const FLIGHT_BUDGET: usize = 4_000_000;
+/// At most this many indicator rows are pooled (the step stride grows beyond it).
+pub const ROW_BUDGET: usize = 400_000;
+
+/// The plain-APF calibration flights of `scenario`: the scenario itself, then copies
+/// whose starts (x, y) and obstacle centres are shifted uniformly within
+/// ±`metrics.conflict_distance`/3 (5 m by default: the start jitter of the paper
+/// scenario's Monte-Carlo runs) from the seeded stream `k`, so that the anchors see
+/// several versions of the scenario's encounters instead of one. The number of
+/// flights is min([`MAX_FLIGHTS`], [`FLIGHT_BUDGET`] / (N · steps)), at least 1: a big
+/// swarm meets enough conflicts in one flight. A jittered copy that would start a
+/// drone inside an obstacle is left out.
+pub fn calibration_flights(scenario: &Scenario) -> Vec<Scenario> {
+    let n = scenario.positions.len();
+    let steps = (scenario.sim.duration / scenario.sim.dt).round().max(1.0) as usize;
+    let count = (FLIGHT_BUDGET / (n * steps).max(1)).clamp(1, MAX_FLIGHTS);
+    let amplitude = scenario.metrics.conflict_distance;
+    let mut flights = vec![scenario.clone()];
+    for k in 1..count as u64 {
+        let mut rng = ChaCha8Rng::seed_from_u64(k);
+        let mut copy = scenario.clone();
+        let mut jitter = || amplitude * rng.random_range(-1.0..=1.0);
+        for p in &mut copy.positions {
+            *p += Vector::new(jitter(), jitter(), 0.0);
+        }
+        for c in &mut copy.obstacles {
+            c.center_x += jitter();
+            c.center_y += jitter();
+        }
+        if copy.validate().is_ok() {
+            flights.push(copy);
+        }
+    }
+    flights
+}
+
+/// Ridge penalty of the danger weighting (per unit of the class-balanced sample weight).
+pub const RIDGE: f64 = 1e-2;
+
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+/// `log(1 + e^z)` without overflow.
+fn softplus(z: f64) -> f64 {
+    if z > 0.0 {
+        z + (-z).exp().ln_1p()
+    } else {
+        z.exp().ln_1p()
+    }
+}
+
+/// The danger weighting: a class-balanced, ridge-penalised logistic regression of the
+/// danger label on the standardised indicator rows (K × M, row-major),
+///
+/// ```text
+/// min_{w, b}  Σ_i c_i [log(1 + e^{z_i}) − y_i z_i] + (λ/2)|w|²,   z_i = w·y'_i + b,
+/// ```
+///
+/// with c_i = 1/(2 K₊) for danger rows and 1/(2 K₋) for the others (each class weighs
+/// ½: danger is 1–2% of drone-steps and would otherwise barely move the fit) and
+/// λ = [`RIDGE`]; solved by Newton's method with step halving (deterministic, M + 1
+/// unknowns). Returns w (the intercept does not rank), or `None` without at least
+/// [`MIN_DANGER_STEPS`] danger rows and as many others.
+pub fn danger_weights(standardised: &[f64], labels: &[bool], m: usize) -> Option<Vec<f64>> {
+    let positives = labels.iter().filter(|&&l| l).count();
+    let negatives = labels.len() - positives;
+    if positives < MIN_DANGER_STEPS || negatives < MIN_DANGER_STEPS {
+        return None;
+    }
+    let (cp, cn) = (0.5 / positives as f64, 0.5 / negatives as f64);
+    let d = m + 1;
+    let loss = |beta: &[f64]| -> f64 {
+        let data: f64 = standardised
+            .chunks_exact(m)
+            .zip(labels)
+            .map(|(y, &l)| {
+                let z = dot(&beta[..m], y) + beta[m];
+                if l {
+                    cp * (softplus(z) - z)
+                } else {
+                    cn * softplus(z)
+                }
+            })
+            .sum();
+        data + 0.5 * RIDGE * dot(&beta[..m], &beta[..m])
+    };
+    let mut beta = vec![0.0; d];
+    let mut current = loss(&beta);
+    for _ in 0..100 {
+        let mut gradient = nalgebra::DVector::<f64>::zeros(d);
+        let mut hessian = nalgebra::DMatrix::<f64>::zeros(d, d);
+        for (y, &l) in standardised.chunks_exact(m).zip(labels) {
+            let z = dot(&beta[..m], y) + beta[m];
+            let p = 1.0 / (1.0 + (-z).exp());
+            let c = if l { cp } else { cn };
+            let residual = c * (p - f64::from(u8::from(l)));
+            let curvature = c * p * (1.0 - p);
+            for a in 0..d {
+                let xa = if a < m { y[a] } else { 1.0 };
+                gradient[a] += residual * xa;
+                for b in 0..=a {
+                    let xb = if b < m { y[b] } else { 1.0 };
+                    hessian[(a, b)] += curvature * xa * xb;
+                }
+            }
+        }
+        for a in 0..d {
+            for b in 0..a {
+                hessian[(b, a)] = hessian[(a, b)];
+            }
+            let penalty = if a < m { RIDGE } else { 1e-9 };
+            hessian[(a, a)] += penalty;
+            if a < m {
+                gradient[a] += RIDGE * beta[a];
+            }
+        }
+        let step = hessian.cholesky()?.solve(&gradient);
+        let mut scale = 1.0;
+        let mut accepted = false;
+        for _ in 0..30 {
+            let trial: Vec<f64> = beta.iter().zip(step.iter()).map(|(b, s)| b - scale * s).collect();
+            let value = loss(&trial);
+            if value <= current {
+                beta = trial;
+                current = value;
+                accepted = true;
+                break;
+            }
+            scale *= 0.5;
+        }
+        if !accepted || scale * step.norm() < 1e-10 {
+            break;
+        }
+    }
+    beta.truncate(m);
+    beta.iter().all(|w| w.is_finite()).then_some(beta)
+}
+
+/// The lower empirical quantile `sorted[⌊q (n − 1)⌋]` of sorted values.
+fn quantile(sorted: &[f64], q: f64) -> f64 {
+    sorted[((q * (sorted.len() - 1) as f64).floor() as usize).min(sorted.len() - 1)]
+}
+
+/// The knots (raw, score) of the danger-anchored map from the raw scores of the
+/// calibration rows and their labels (module docs). Raws strictly increase; a knot that
+/// does not is dropped.
+pub fn anchor_knots(raw: &[f64], labels: &[bool], theta1: f64, theta2: f64) -> Vec<[f64; 2]> {
+    let lo = raw.iter().copied().fold(f64::INFINITY, f64::min);
+    let hi = raw.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let mut danger: Vec<f64> = raw.iter().zip(labels).filter(|(_, &l)| l).map(|(&r, _)| r).collect();
+    danger.sort_by(f64::total_cmp);
+    let (r1, r2) = if danger.len() >= MIN_DANGER_STEPS {
+        let mut all = raw.to_vec();
+        all.sort_by(f64::total_cmp);
+        let share_anchor = quantile(&all, 1.0 - ANCHOR_MAX_SHARE);
+        (
+            quantile(&danger, 1.0 - ANCHOR_RECALL_ALERT),
+            quantile(&danger, 1.0 - ANCHOR_RECALL_HIGH).max(share_anchor),
+        )
+    } else {
+        (lo + theta1 * (hi - lo), lo + theta2 * (hi - lo))
+    };
+    let mut knots: Vec<[f64; 2]> = Vec::with_capacity(4);
+    for knot in [[lo, 0.0], [r1, theta1], [r2, theta2], [hi, 1.0]] {
+        match knots.last() {
+            Some(last) if knot[0] <= last[0] => {}
+            _ => knots.push(knot),
+        }
+    }
+    knots
+}
+
+/// The score of `raw` under a piecewise-linear map (knots with strictly increasing
+/// raws), clipped to the end knots' scores outside them.
+pub fn apply_knots(knots: &[[f64; 2]], raw: f64) -> f64 {
+    let (first, last) = (knots[0], knots[knots.len() - 1]);
+    if raw <= first[0] {
+        return first[1];
+    }
+    if raw >= last[0] {
+        return last[1];
+    }
+    let k = knots.partition_point(|knot| knot[0] <= raw);
+    let ([x0, y0], [x1, y1]) = (knots[k - 1], knots[k]);
+    y0 + (y1 - y0) * (raw - x0) / (x1 - x0)
+}
+
+/// Fits the danger-anchored frame on plain-APF flights of `flights` (run in parallel;
+/// the result does not depend on the number of threads): the PCA on the pooled rows
+/// (every `stride`-th step of each flight), the knots on the same rows and their danger
+/// labels, θ1 and θ2 from the first scenario.
+pub fn calibrate_on(flights: &[Scenario], calibration: Calibration) -> Result<SafetyModel> {
+    if calibration == Calibration::ApfRange {
+        return Err(FsapioError::Invalid {
+            name: "calibration",
+            problem: "apf-range is not fitted on flights; use calibration::calibrate".into(),
+        });
+    }
+    let first = flights
+        .first()
+        .ok_or_else(|| FsapioError::Invalid { name: "scenarios", problem: "none given".into() })?;
+    let total: usize = flights
+        .iter()
+        .map(|s| s.positions.len() * ((s.sim.duration / s.sim.dt).round().max(0.0) as usize + 1))
+        .sum();
+    let stride = total.div_ceil(ROW_BUDGET).max(1);
+    let flown: Vec<ApfFlight> =
+        flights.par_iter().map(|s| fly_apf(s, stride, None)).collect::<Result<_>>()?;
+    let m = flown[0].n_features;
+    if flown.iter().any(|f| f.n_features != m) {
+        return Err(FsapioError::Invalid {
+            name: "scenarios",
+            problem: "must all have obstacles or all have none (one indicator width)".into(),
+        });
+    }
+    let rows: Vec<f64> = flown.iter().flat_map(|f| f.rows.iter().copied()).collect();
+    let labels: Vec<bool> = flown.iter().flat_map(|f| f.labels.iter().copied()).collect();
+    let view = RowMajorView::new(&rows, rows.len() / m, m)?;
+    let (mut model, mut raw) = SafetyModel::fit_with_raw_scores(view, first.safety.variance_threshold)?;
+    if calibration == Calibration::DangerWeighted {
+        let k = rows.len() / m;
+        let mut standardised = vec![0.0; k * m];
+        for (row, out) in rows.chunks_exact(m).zip(standardised.chunks_exact_mut(m)) {
+            crate::safety::pca::standardise_row(&model.means, &model.stds, row, out);
+        }
+        if let Some(weights) = danger_weights(&standardised, &labels, m) {
+            raw = standardised.chunks_exact(m).map(|y| dot(&weights, y)).collect();
+            model.danger_weights = weights;
+        }
+    }
+    model.score_map = anchor_knots(&raw, &labels, first.safety.theta1, first.safety.theta2);
+    model.calibration = calibration.as_str().to_string();
+    Ok(model)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names_round_trip_and_an_unknown_one_lists_them() {
+        for name in Calibration::NAMES {
+            assert_eq!(name.parse::<Calibration>().unwrap().as_str(), name);
+        }
+        let err = "apf".parse::<Calibration>().unwrap_err().to_string();
+        assert!(
+            err.contains("safety.calibration") && err.contains("danger-weighted, danger-anchored, apf-range")
+        );
+    }
+
+    #[test]
+    fn knots_put_theta2_at_the_recall_anchor() {
+        // 1 000 safe rows at raw 0..1, 100 danger rows at raw 10..11.
+        let mut raw: Vec<f64> = (0..1000).map(|i| i as f64 / 1000.0).collect();
+        let mut labels = vec![false; 1000];
+        raw.extend((0..100).map(|i| 10.0 + i as f64 / 100.0));
+        labels.extend([true; 100]);
+        let knots = anchor_knots(&raw, &labels, 0.3, 0.7);
+        assert_eq!(knots, vec![[0.0, 0.0], [10.0, 0.3], [10.01, 0.7], [10.99, 1.0]]);
+        let high = raw.iter().zip(&labels).filter(|(&r, &l)| l && apply_knots(&knots, r) >= 0.7).count();
+        assert_eq!(high, 99);
+        assert_eq!(apply_knots(&knots, -5.0), 0.0);
+        assert_eq!(apply_knots(&knots, 50.0), 1.0);
+        assert!((apply_knots(&knots, 5.0) - 0.15).abs() < 1e-12);
+    }
+
+    #[test]
+    fn without_danger_the_knots_are_min_max() {
+        let raw: Vec<f64> = (0..=10).map(f64::from).collect();
+        let knots = anchor_knots(&raw, &[false; 11], 0.3, 0.7);
+        for r in [0.0, 2.5, 7.0, 10.0] {
+            assert!((apply_knots(&knots, r) - r / 10.0).abs() < 1e-12);
+        }
+    }
+}

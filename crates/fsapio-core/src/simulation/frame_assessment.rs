@@ -1,0 +1,415 @@
+//! What the zones mean: danger labels and the test of a frame (SPEC.md §2a).
+//!
+//! # The danger label
+//! Drone i is *in conflict* at step s when some other drone is closer than
+//! `metrics.conflict_distance` (strictly) or some obstacle's clearance is below
+//! `metrics.obstacle_conflict_distance`. All drone pairs within the conflict distance
+//! are seen (no perception radius and no neighbour cap: the label is ground truth, not
+//! what a drone perceives). The drone-step (i, t) is **danger** when i is in conflict at
+//! some step s with `t_t < t_s ≤ t_t + T_c` (T_c = [`DANGER_HORIZON`] = 3 s): the drone
+//! will be in a conflict within the next T_c — it enters one, or is in one that lasts.
+//! A drone-step in the last T_c of a recording looks only as far as the recording goes.
+//!
+//! Why "in conflict within T_c" and not only the rising edge: a drone that stays in a
+//! conflict is exactly where the optimiser must act; counting only entries would call a
+//! drone 5 m from another "safe" for as long as it stays there. Both variants are
+//! computed by [`DangerTracker`]; [`DangerEvent`] names them.
+//!
+//! # The test of a frame
+//! On Monte-Carlo plain-APF runs not used to fit the frame, pooled over every drone-step:
+//! `recall` = P(score ≥ θ2 | danger), `precision` = P(danger | score ≥ θ2), `share` =
+//! P(score ≥ θ2), and the ROC AUC of the *raw* score against the label (Mann–Whitney,
+//! ties counted ½). The frame passes when recall ≥ 0.9 and share ≤ 0.1
+//! ([`ZoneAssessment::passes`]).
+
+use crate::control::controller::Apf;
+use crate::error::{FsapioError, Result};
+use crate::math::Vector;
+use crate::matrix::RowMajorView;
+use crate::metrics::run::MetricThresholds;
+use crate::safety::model::SafetyModel;
+use crate::scenario::Scenario;
+use crate::simulation::engine::Simulation;
+use crate::world::neighbors::NeighborLists;
+use crate::world::obstacles::ObstacleField;
+use rayon::prelude::*;
+
+/// T_c, s: a drone-step is danger when the drone is in conflict within this time.
+pub const DANGER_HORIZON: f64 = 3.0;
+/// The test of SPEC.md §2a: the high-risk zone catches at least this share of danger …
+pub const REQUIRED_RECALL: f64 = 0.9;
+/// … while holding at most this share of all drone-steps.
+pub const MAX_SHARE: f64 = 0.1;
+
+/// Which event makes a drone-step danger (see the module docs).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum DangerEvent {
+    /// The drone is in a conflict at some step within (t, t + T_c] (the default).
+    #[default]
+    InConflict,
+    /// A pair with the drone enters a conflict (a rising edge, as the `conflicts`
+    /// metric counts) within (t, t + T_c].
+    Entry,
+}
+
+/// The drones in conflict at one step, and the pairs that make them so (pair (i, j) of
+/// drones with i < j, or (i, N + k) for obstacle k), sorted.
+pub fn conflict_pairs(
+    positions: &[Vector],
+    field: &ObstacleField,
+    thresholds: &MetricThresholds,
+) -> Vec<(usize, usize)> {
+    let n = positions.len();
+    let lists = NeighborLists::build(positions, thresholds.conflict_distance, None);
+    let mut pairs = Vec::new();
+    for (i, p) in positions.iter().enumerate() {
+        for nb in lists.of(i) {
+            if nb.index > i && nb.distance_squared.sqrt() < thresholds.conflict_distance {
+                pairs.push((i, nb.index));
+            }
+        }
+        field.for_each_within(p, thresholds.obstacle_conflict_distance, |k, proximity| {
+            if proximity.clearance < thresholds.obstacle_conflict_distance {
+                pairs.push((i, n + k));
+            }
+        });
+    }
+    pairs.sort_unstable();
+    pairs.dedup();
+    pairs
+}
+
+/// Labels drone-steps step by step as a trajectory is observed, without keeping the
+/// trajectory: call [`Self::observe`] once per step (time increasing), then
+/// [`Self::labels`].
+#[derive(Debug, Clone)]
+pub struct DangerTracker {
+    n: usize,
+    thresholds: MetricThresholds,
+    previous: Vec<(usize, usize)>,
+    times: Vec<f64>,
+    /// Per step, per drone: in conflict (bit 0), entered a conflict (bit 1).
+    events: Vec<u8>,
+}
+
+impl DangerTracker {
+    /// A tracker for `n` drones with the scenario's conflict thresholds.
+    pub fn new(n: usize, thresholds: MetricThresholds) -> Self {
+        Self { n, thresholds, previous: Vec::new(), times: Vec::new(), events: Vec::new() }
+    }
+
+    /// Records the conflicts of the step at `time` (s).
+    pub fn observe(&mut self, time: f64, positions: &[Vector], field: &ObstacleField) {
+        debug_assert_eq!(positions.len(), self.n);
+        let pairs = conflict_pairs(positions, field, &self.thresholds);
+        let start = self.events.len();
+        self.events.resize(start + self.n, 0);
+        let row = &mut self.events[start..];
+        for &(i, x) in &pairs {
+            let entered = self.previous.binary_search(&(i, x)).is_err();
+            let flags = 1 | if entered { 2 } else { 0 };
+            row[i] |= flags;
+            if x < self.n {
+                row[x] |= flags;
+            }
+        }
+        self.previous = pairs;
+        self.times.push(time);
+    }
+
+    /// Number of steps observed.
+    pub fn steps(&self) -> usize {
+        self.times.len()
+    }
+
+    /// The labels, T × N row-major (step-major): true when the drone-step is danger.
+    pub fn labels(&self, event: DangerEvent, horizon: f64) -> Vec<bool> {
+        let bit = match event {
+            DangerEvent::InConflict => 1,
+            DangerEvent::Entry => 2,
+        };
+        let n = self.n;
+        let mut next_event = vec![f64::INFINITY; n];
+        let mut labels = vec![false; self.events.len()];
+        for t in (0..self.times.len()).rev() {
+            let now = self.times[t];
+            for i in 0..n {
+                labels[t * n + i] = next_event[i] - now <= horizon;
+                if self.events[t * n + i] & bit != 0 {
+                    next_event[i] = now;
+                }
+            }
+        }
+        labels
+    }
+}
+
+/// Danger labels of a recorded trajectory: `times` (T, strictly increasing, s) and
+/// `positions` (T snapshots of N drones); T × N, step-major. See the module docs.
+pub fn danger_labels(
+    scenario: &Scenario,
+    times: &[f64],
+    positions: &[Vec<Vector>],
+    event: DangerEvent,
+    horizon: f64,
+) -> Result<Vec<bool>> {
+    scenario.validate()?;
+    crate::error::require_positive("horizon", horizon)?;
+    let n = scenario.positions.len();
+    if positions.len() != times.len() {
+        return Err(FsapioError::Invalid {
+            name: "positions",
+            problem: format!("{} snapshots for {} times", positions.len(), times.len()),
+        });
+    }
+    if let Some(t) = times.iter().position(|t| !t.is_finite()) {
+        return Err(FsapioError::NonFinite { name: "times", row: t, column: 0, value: times[t] });
+    }
+    if let Some(t) = times.windows(2).position(|w| w[1] <= w[0]) {
+        return Err(FsapioError::Invalid {
+            name: "times",
+            problem: format!("must increase strictly; step {} does not", t + 1),
+        });
+    }
+    let field = ObstacleField::new(scenario.obstacle_list()?);
+    let mut tracker = DangerTracker::new(n, scenario.metrics);
+    for (t, (&time, p)) in times.iter().zip(positions).enumerate() {
+        if p.len() != n {
+            return Err(FsapioError::Invalid {
+                name: "positions",
+                problem: format!("step {t} has {} drones; the scenario has {n}", p.len()),
+            });
+        }
+        crate::safety::indicators::require_bounded_vectors("positions", p)?;
+        tracker.observe(time, p, &field);
+    }
+    Ok(tracker.labels(event, horizon))
+}
+
+/// The ROC AUC of `scores` against `labels` (Mann–Whitney U / (n₊ n₋), tied scores
+/// counted ½); NaN when either class is empty.
+pub fn roc_auc(scores: &[f64], labels: &[bool]) -> f64 {
+    assert_eq!(scores.len(), labels.len(), "one label per score");
+    let positives = labels.iter().filter(|&&l| l).count() as f64;
+    let negatives = labels.len() as f64 - positives;
+    if positives == 0.0 || negatives == 0.0 {
+        return f64::NAN;
+    }
+    let mut order: Vec<usize> = (0..scores.len()).collect();
+    order.sort_by(|&a, &b| scores[a].total_cmp(&scores[b]));
+    // Sum of the (1-based, tie-averaged) ranks of the positives.
+    let mut rank_sum = 0.0;
+    let mut start = 0;
+    while start < order.len() {
+        let mut end = start + 1;
+        while end < order.len() && scores[order[end]] == scores[order[start]] {
+            end += 1;
+        }
+        let rank = (start + end + 1) as f64 / 2.0;
+        let tied_positives = order[start..end].iter().filter(|&&k| labels[k]).count() as f64;
+        rank_sum += rank * tied_positives;
+        start = end;
+    }
+    (rank_sum - positives * (positives + 1.0) / 2.0) / (positives * negatives)
+}
+
+/// How well a frame's high-risk zone flags danger (see the module docs).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ZoneAssessment {
+    /// Drone-steps assessed.
+    pub drone_steps: usize,
+    /// Of which danger.
+    pub danger_steps: usize,
+    /// Drone-steps in the high-risk zone (score ≥ θ2).
+    pub high_risk_steps: usize,
+    /// Danger drone-steps in the high-risk zone.
+    pub caught_steps: usize,
+    /// Danger drone-steps scoring ≤ θ1 ("safe").
+    pub danger_safe_steps: usize,
+    /// ROC AUC of the raw score (NaN without danger or without non-danger steps).
+    pub auc: f64,
+}
+
+impl ZoneAssessment {
+    /// Pools raw and normalised scores with their labels; `theta1`, `theta2` the zones.
+    pub fn from_scores(raw: &[f64], scores: &[f64], labels: &[bool], theta1: f64, theta2: f64) -> Self {
+        assert!(raw.len() == labels.len() && scores.len() == labels.len(), "one label per score");
+        let high = |s: f64| s >= theta2;
+        Self {
+            drone_steps: labels.len(),
+            danger_steps: labels.iter().filter(|&&l| l).count(),
+            high_risk_steps: scores.iter().filter(|&&s| high(s)).count(),
+            caught_steps: scores.iter().zip(labels).filter(|(&s, &l)| l && high(s)).count(),
+            danger_safe_steps: scores.iter().zip(labels).filter(|(&s, &l)| l && s <= theta1).count(),
+            auc: roc_auc(raw, labels),
+        }
+    }
+
+    /// P(high-risk | danger); NaN without danger.
+    pub fn recall(&self) -> f64 {
+        ratio(self.caught_steps, self.danger_steps)
+    }
+
+    /// P(danger | high-risk); NaN when the high-risk zone is empty.
+    pub fn precision(&self) -> f64 {
+        ratio(self.caught_steps, self.high_risk_steps)
+    }
+
+    /// P(high-risk).
+    pub fn share(&self) -> f64 {
+        ratio(self.high_risk_steps, self.drone_steps)
+    }
+
+    /// P(score ≤ θ1 | danger): danger called "safe".
+    pub fn danger_safe(&self) -> f64 {
+        ratio(self.danger_safe_steps, self.danger_steps)
+    }
+
+    /// The test of SPEC.md §2a: recall ≥ 0.9 and share ≤ 0.1. Without any danger
+    /// step there is nothing to catch, and only the share is tested.
+    pub fn passes(&self) -> bool {
+        let recall_ok = self.danger_steps == 0 || self.recall() >= REQUIRED_RECALL;
+        recall_ok && self.share() <= MAX_SHARE
+    }
+}
+
+fn ratio(a: usize, b: usize) -> f64 {
+    if b == 0 {
+        f64::NAN
+    } else {
+        a as f64 / b as f64
+    }
+}
+
+/// One plain-APF flight of a scenario, observed for the assessment: per drone-step the
+/// indicator row, and the danger tracker. `every` keeps the rows of every `every`-th
+/// step (the conflicts are tracked at every step).
+#[derive(Debug, Clone)]
+pub struct ApfFlight {
+    /// Indicator columns M.
+    pub n_features: usize,
+    /// Drones N.
+    pub n_drones: usize,
+    /// The kept steps' indices.
+    pub kept_steps: Vec<usize>,
+    /// Their rows, (kept steps × N) × M, row-major.
+    pub rows: Vec<f64>,
+    /// Per kept step and drone (step-major), the danger label.
+    pub labels: Vec<bool>,
+}
+
+/// Flies plain APF on `scenario` for `steps` steps (its whole duration when `None`),
+/// keeping the indicator rows of every `every`-th step (the initial state included)
+/// and their danger labels ([`DangerEvent::InConflict`], T_c = [`DANGER_HORIZON`]).
+pub fn fly_apf(scenario: &Scenario, every: usize, steps: Option<usize>) -> Result<ApfFlight> {
+    scenario.validate()?;
+    let every = every.max(1);
+    let n = scenario.positions.len();
+    let m = crate::safety::rows::row_width(!scenario.obstacles.is_empty());
+    // APF ignores scores, so any frame gives the same trajectory.
+    let placeholder = SafetyModel::fit(RowMajorView::new(&vec![0.0; 2 * m], 2, m)?, 0.9)?;
+    let apf = Apf { params: scenario.apf };
+    let mut sim = Simulation::new(scenario, &apf, placeholder, 0)?;
+    let field = ObstacleField::new(scenario.obstacle_list()?);
+    let total = steps.unwrap_or_else(|| sim.total_steps()).min(sim.total_steps());
+    let mut tracker = DangerTracker::new(n, scenario.metrics);
+    let mut kept_steps = Vec::new();
+    let mut rows = Vec::new();
+    loop {
+        tracker.observe(sim.time(), sim.positions(), &field);
+        if sim.step_index() % every == 0 {
+            kept_steps.push(sim.step_index());
+            rows.extend_from_slice(sim.indicator_rows());
+        }
+        if sim.step_index() >= total {
+            break;
+        }
+        sim.step();
+    }
+    let all = tracker.labels(DangerEvent::InConflict, DANGER_HORIZON);
+    let labels = kept_steps.iter().flat_map(|&t| all[t * n..(t + 1) * n].iter().copied()).collect();
+    Ok(ApfFlight { n_features: m, n_drones: n, kept_steps, rows, labels })
+}
+
+/// One assessed flight: raw scores, scores, labels, θ1, θ2.
+type FlightScores = (Vec<f64>, Vec<f64>, Vec<bool>, f64, f64);
+
+/// The test of SPEC.md §2a of `model` on plain-APF flights of `scenarios` (run in
+/// parallel; the result does not depend on the number of threads), every drone-step
+/// of every flight pooled. θ1 and θ2 come from each scenario.
+pub fn assess_frame(scenarios: &[Scenario], model: &SafetyModel) -> Result<ZoneAssessment> {
+    if scenarios.is_empty() {
+        return Err(FsapioError::Invalid { name: "scenarios", problem: "none given".into() });
+    }
+    let parts: Vec<FlightScores> = scenarios
+        .par_iter()
+        .map(|scenario| {
+            let flight = fly_apf(scenario, 1, None)?;
+            if flight.n_features != model.n_features {
+                return Err(FsapioError::Invalid {
+                    name: "safety_model",
+                    problem: format!(
+                        "has {} features; the rows of scenario {:?} have {}",
+                        model.n_features, scenario.name, flight.n_features
+                    ),
+                });
+            }
+            let mut scratch = vec![0.0; model.n_features];
+            let raw: Vec<f64> = flight
+                .rows
+                .chunks_exact(flight.n_features)
+                .map(|row| model.raw_score_with(row, &mut scratch))
+                .collect();
+            let scores = raw.iter().map(|&r| model.normalise(r)).collect();
+            Ok((raw, scores, flight.labels, scenario.safety.theta1, scenario.safety.theta2))
+        })
+        .collect::<Result<_>>()?;
+    let (t1, t2) = (parts[0].3, parts[0].4);
+    if parts.iter().any(|p| p.3 != t1 || p.4 != t2) {
+        return Err(FsapioError::Invalid {
+            name: "scenarios",
+            problem: "must share safety.theta1 and safety.theta2".into(),
+        });
+    }
+    let raw: Vec<f64> = parts.iter().flat_map(|p| p.0.iter().copied()).collect();
+    let scores: Vec<f64> = parts.iter().flat_map(|p| p.1.iter().copied()).collect();
+    let labels: Vec<bool> = parts.iter().flat_map(|p| p.2.iter().copied()).collect();
+    Ok(ZoneAssessment::from_scores(&raw, &scores, &labels, t1, t2))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn auc_of_separated_tied_and_reversed_scores() {
+        assert_eq!(roc_auc(&[0.1, 0.2, 0.8, 0.9], &[false, false, true, true]), 1.0);
+        assert_eq!(roc_auc(&[0.9, 0.8, 0.2, 0.1], &[false, false, true, true]), 0.0);
+        assert_eq!(roc_auc(&[0.5, 0.5, 0.5, 0.5], &[false, true, false, true]), 0.5);
+        // one positive above one of two negatives, tied with the other: (1 + ½)/2
+        assert_eq!(roc_auc(&[0.2, 0.5, 0.5], &[false, false, true]), 0.75);
+        assert!(roc_auc(&[0.2, 0.5], &[false, false]).is_nan());
+    }
+
+    #[test]
+    fn labels_look_ahead_the_horizon_only() {
+        let t = MetricThresholds::default();
+        let field = ObstacleField::new(Vec::new());
+        let mut tracker = DangerTracker::new(3, t);
+        // Drones 0 and 1 approach; they are in conflict (< 15 m) from t = 4 s to 5 s.
+        for step in 0..8 {
+            let time = step as f64;
+            let gap = if (4..=5).contains(&step) { 10.0 } else { 100.0 };
+            let p = [Vector::zeros(), Vector::new(gap, 0.0, 0.0), Vector::new(0.0, 500.0, 0.0)];
+            tracker.observe(time, &p, &field);
+        }
+        let labels = tracker.labels(DangerEvent::InConflict, 3.0);
+        let drone = |i: usize| (0..8).map(|s| labels[s * 3 + i]).collect::<Vec<_>>();
+        assert_eq!(drone(0), [false, true, true, true, true, false, false, false]);
+        assert_eq!(drone(1), drone(0));
+        assert_eq!(drone(2), [false; 8]);
+        let entries = tracker.labels(DangerEvent::Entry, 3.0);
+        let entry0: Vec<bool> = (0..8).map(|s| entries[s * 3]).collect();
+        assert_eq!(entry0, [false, true, true, true, false, false, false, false]);
+    }
+}

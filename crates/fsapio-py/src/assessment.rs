@@ -1,0 +1,94 @@
+//! Binding of `fsapio_core::simulation::frame_assessment` and `fsapio_core::simulation::danger_calibration`: danger
+//! labels, the test of a frame (SPEC.md §2a), and calibrating a frame on given flights.
+
+use crate::errors::run_released;
+use crate::safety_model::PySafetyModel;
+use crate::scenario::PyScenario;
+use fsapio_core::simulation::danger_calibration::{self, Calibration};
+use fsapio_core::simulation::frame_assessment::{self as assessment, DangerEvent};
+use numpy::ndarray::Array2;
+use numpy::{IntoPyArray, PyArray2, PyReadonlyArrayDyn};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+/// Danger labels (T, N) bool of a recorded trajectory.
+#[pyfunction]
+#[pyo3(signature = (scenario, times, positions, event="in-conflict", horizon=assessment::DANGER_HORIZON))]
+fn danger_labels<'py>(
+    py: Python<'py>,
+    scenario: &PyScenario,
+    times: PyReadonlyArrayDyn<'py, f64>,
+    positions: PyReadonlyArrayDyn<'py, f64>,
+    event: &str,
+    horizon: f64,
+) -> PyResult<Bound<'py, PyArray2<bool>>> {
+    let event = match event {
+        "in-conflict" => DangerEvent::InConflict,
+        "entry" => DangerEvent::Entry,
+        other => {
+            return Err(pyo3::exceptions::PyValueError::new_err(format!(
+                "event: unknown danger event {other:?}; the events are in-conflict, entry"
+            )))
+        }
+    };
+    let times = crate::arrays::vector("times", &times)?;
+    let p = crate::simulator::snapshots("positions", &positions, times.len())?;
+    let n = scenario.inner.positions.len();
+    let s = scenario.inner.clone();
+    let labels = run_released(
+        py,
+        || format!("danger_labels({} steps)", times.len()),
+        || assessment::danger_labels(&s, &times, &p, event, horizon),
+    )?;
+    let t = times.len();
+    Ok(Array2::from_shape_vec((t, n), labels).expect("T × N labels").into_pyarray(py))
+}
+
+/// The test of SPEC.md §2a of a frame on plain-APF flights of the scenarios: a dict.
+#[pyfunction]
+fn assess_frame<'py>(
+    py: Python<'py>,
+    scenarios: Vec<PyScenario>,
+    safety_model: &PySafetyModel,
+) -> PyResult<Bound<'py, PyDict>> {
+    let scenarios: Vec<_> = scenarios.into_iter().map(|s| s.inner).collect();
+    let model = safety_model.inner.clone();
+    let a = run_released(
+        py,
+        || format!("assess_frame({} flights)", scenarios.len()),
+        || assessment::assess_frame(&scenarios, &model),
+    )?;
+    let out = PyDict::new(py);
+    out.set_item("auc", a.auc)?;
+    out.set_item("recall", a.recall())?;
+    out.set_item("precision", a.precision())?;
+    out.set_item("share", a.share())?;
+    out.set_item("danger_safe", a.danger_safe())?;
+    out.set_item("drone_steps", a.drone_steps)?;
+    out.set_item("danger_steps", a.danger_steps)?;
+    out.set_item("high_risk_steps", a.high_risk_steps)?;
+    out.set_item("passes", a.passes())?;
+    Ok(out)
+}
+
+/// Calibrates a frame on plain-APF flights of the given scenarios.
+#[pyfunction]
+fn calibrate_on(py: Python<'_>, scenarios: Vec<PyScenario>, calibration: &str) -> PyResult<PySafetyModel> {
+    let calibration: Calibration = calibration.parse().map_err(crate::errors::to_py)?;
+    let scenarios: Vec<_> = scenarios.into_iter().map(|s| s.inner).collect();
+    let inner = run_released(
+        py,
+        || format!("calibrate_on({} flights)", scenarios.len()),
+        || danger_calibration::calibrate_on(&scenarios, calibration),
+    )?;
+    Ok(PySafetyModel { inner })
+}
+
+pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("CALIBRATION_NAMES", Calibration::NAMES.to_vec())?;
+    m.add("DANGER_HORIZON", assessment::DANGER_HORIZON)?;
+    m.add_function(wrap_pyfunction!(danger_labels, m)?)?;
+    m.add_function(wrap_pyfunction!(assess_frame, m)?)?;
+    m.add_function(wrap_pyfunction!(calibrate_on, m)?)?;
+    Ok(())
+}

@@ -1,0 +1,170 @@
+"""What the zones mean (SPEC.md §2a): danger labels and the test of a frame.
+
+A drone-step is **danger** when the drone is in a conflict (another drone closer than
+``metrics.conflict_distance``, or an obstacle clearance below
+``metrics.obstacle_conflict_distance``) at some step within the next
+:data:`DANGER_HORIZON` = 3 s. The test of a frame: on Monte-Carlo plain-APF runs not
+used to fit it, the high-risk zone (score ≥ θ2) must catch at least 90% of danger
+drone-steps (recall) while holding at most 10% of all drone-steps (share);
+:func:`assess_frame` reports recall, precision, share and the raw score's ROC AUC.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from fsapio import _fsapio
+from fsapio._arrays import as_float, as_float_array
+from fsapio.safety import SafetyModel
+from fsapio.scenario import SCENARIO_NAMES, Scenario
+
+#: T_c, s: the look-ahead of the danger label.
+DANGER_HORIZON: float = float(_fsapio.DANGER_HORIZON)
+#: The values of ``safety.calibration`` (the first is the default).
+CALIBRATION_NAMES: tuple[str, ...] = tuple(_fsapio.CALIBRATION_NAMES)
+#: The test of SPEC.md §2a: recall at least this …
+REQUIRED_RECALL: float = 0.9
+#: … and share at most this.
+MAX_SHARE: float = 0.1
+
+#: The nominal geometry a built-in scenario's frame is fitted on (as in ``compare``).
+_NOMINAL = {
+    "paper": {"perturbation": 0.0},
+    "crossing": {"perturbation": 0.0},
+    "corridor": {"perturbation": 0.0},
+    "antipodal": {"noise": 0.0},
+}
+
+
+def danger_labels(
+    scenario: Scenario,
+    times: ArrayLike,
+    positions: ArrayLike,
+    *,
+    event: str = "in-conflict",
+    horizon: float = DANGER_HORIZON,
+) -> NDArray[np.bool_]:
+    """(T, N) danger labels of a recorded trajectory (``times`` (T,) strictly
+    increasing, s; ``positions`` (T, N, 3), m) in ``scenario``'s obstacles and conflict
+    thresholds. ``event="entry"`` counts only a pair's entry into conflict (a rising
+    edge, as the ``conflicts`` metric does) instead of being in one."""
+    if not isinstance(scenario, Scenario):
+        raise TypeError(f"scenario must be a fsapio.Scenario; got {type(scenario).__name__}")
+    return _fsapio.danger_labels(
+        scenario._native,
+        as_float_array(times, "times"),
+        as_float_array(positions, "positions"),
+        event,
+        as_float(horizon, "horizon"),
+    )
+
+
+class FrameAssessment:
+    """The test of a frame on plain-APF runs: ``auc`` (raw score vs danger),
+    ``recall``, ``precision``, ``share`` (of the high-risk zone), ``danger_safe``
+    (danger drone-steps scored ≤ θ1), the counts, and ``passes``."""
+
+    def __init__(self, scenario: str, runs: int, calibration: str, values: dict[str, Any]) -> None:
+        self.scenario = scenario
+        self.runs = runs
+        self.calibration = calibration
+        self.auc: float = values["auc"]
+        self.recall: float = values["recall"]
+        self.precision: float = values["precision"]
+        self.share: float = values["share"]
+        self.danger_safe: float = values["danger_safe"]
+        self.drone_steps: int = values["drone_steps"]
+        self.danger_steps: int = values["danger_steps"]
+        self.high_risk_steps: int = values["high_risk_steps"]
+        self.passes: bool = values["passes"]
+
+    def as_dict(self) -> dict[str, Any]:
+        """Everything as plain data."""
+        return dict(vars(self))
+
+    def __str__(self) -> str:
+        def pct(x: float) -> str:
+            return "–" if math.isnan(x) else f"{100 * x:.1f}%"
+
+        auc = "–" if math.isnan(self.auc) else f"{self.auc:.3f}"
+        verdict = "passes" if self.passes else "fails"
+        return (
+            f"{self.scenario} ({self.calibration}, {self.runs} runs): AUC {auc}, "
+            f"recall {pct(self.recall)}, precision {pct(self.precision)}, "
+            f"share {pct(self.share)}, danger called safe {pct(self.danger_safe)} "
+            f"({self.danger_steps} danger of {self.drone_steps} drone-steps) — {verdict}"
+        )
+
+    def __repr__(self) -> str:
+        return f"FrameAssessment({self})"
+
+
+def _instances(scenario: Scenario | str, runs: int, seed: int, options: dict[str, Any]):
+    if isinstance(scenario, str):
+        if scenario not in SCENARIO_NAMES:
+            raise ValueError(
+                f"unknown scenario {scenario!r}; the built-in scenarios are "
+                f"{', '.join(SCENARIO_NAMES)}"
+            )
+        tests = [Scenario.named(scenario, seed=seed + k, **options) for k in range(runs)]
+        nominal = Scenario.named(scenario, seed=0, **{**options, **_NOMINAL.get(scenario, {})})
+        return scenario, nominal, tests
+    if isinstance(scenario, Scenario):
+        if options:
+            raise TypeError("scenario options are only for built-in scenario names")
+        return scenario.name, scenario, [scenario]
+    raise TypeError(
+        f"scenario must be a fsapio.Scenario or a built-in name; got {type(scenario).__name__}"
+    )
+
+
+def assess_frame(
+    scenario: Scenario | str,
+    safety_model: SafetyModel | None = None,
+    *,
+    runs: int = 10,
+    seed: int = 1,
+    calibration: str | None = None,
+    **scenario_options: Any,
+) -> FrameAssessment:
+    """The test of SPEC.md §2a of a frame on ``runs`` plain-APF Monte-Carlo runs.
+
+    For a built-in name, run k is ``Scenario.named(name, seed=seed + k,
+    **scenario_options)``; by default the frame is calibrated on the nominal geometry
+    with seed 0 (as :func:`fsapio.compare` does; for ``forest``, whose geometry is the
+    seed, the seed-0 forest), so with ``seed ≥ 1`` no test run was used to fit it.
+    ``calibration`` overrides ``safety.calibration`` for that fit. A given
+    :class:`Scenario` is flown once, as is. Runs in parallel in Rust (GIL released).
+    """
+    if isinstance(runs, bool) or not isinstance(runs, (int, np.integer)) or runs < 1:
+        raise ValueError(f"runs must be a positive int; got {runs!r}")
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+        raise ValueError(f"seed must be a non-negative int; got {seed!r}")
+    name, nominal, tests = _instances(scenario, int(runs), int(seed), scenario_options)
+    if calibration is not None:
+        nominal = nominal.with_parameters({"safety.calibration": calibration})
+    if safety_model is None:
+        from fsapio.runs import calibrated_frame
+
+        safety_model = calibrated_frame(nominal)
+    elif not isinstance(safety_model, SafetyModel):
+        raise TypeError("safety_model must be a fsapio.SafetyModel")
+    values = _fsapio.assess_frame([t._native for t in tests], safety_model._native)
+    return FrameAssessment(name, len(tests), safety_model.calibration, values)
+
+
+def calibrate_on(
+    scenarios: Sequence[Scenario], calibration: str = CALIBRATION_NAMES[0]
+) -> SafetyModel:
+    """A frame fitted on plain-APF flights of the given scenarios (``"danger-weighted"``
+    or ``"danger-anchored"``; docs/zones.md), e.g. on Monte-Carlo instances of a
+    scenario instead of the jittered copies ``safety.calibration`` flies."""
+    scenarios = list(scenarios)
+    if not scenarios or not all(isinstance(s, Scenario) for s in scenarios):
+        raise TypeError("scenarios must be a non-empty sequence of fsapio.Scenario")
+    return SafetyModel(_fsapio.calibrate_on([s._native for s in scenarios], calibration))
