@@ -12,7 +12,7 @@ import time
 
 import fsapio
 
-CONTROLLERS = ("apf", "pso", "pio", "fsa-pio", "fsa-apf", "fsa-pso", "orca")
+CONTROLLERS = ("apf", "pso", "pio", "fsa-pio", "fsa-apf", "fsa-pso", "cbf", "orca")
 
 
 def main() -> None:

@@ -23,10 +23,12 @@ from fsapio._arrays import as_float, as_float_array
 from fsapio.safety import SafetyModel
 from fsapio.scenario import SCENARIO_NAMES, Scenario
 
-#: T_c, s: the look-ahead of the danger label.
 DANGER_HORIZON: float = float(_fsapio.DANGER_HORIZON)
-#: The values of ``safety.calibration`` (the first is the default).
+"""T_c, s: the look-ahead of the danger label (a drone-step is danger when the drone is
+in a conflict within the next T_c)."""
 CALIBRATION_NAMES: tuple[str, ...] = tuple(_fsapio.CALIBRATION_NAMES)
+"""The values of ``safety.calibration`` (the first, ``"danger-weighted"``, is the
+default)."""
 #: The test of SPEC.md §2a: recall at least this …
 REQUIRED_RECALL: float = 0.9
 #: … and share at most this.

@@ -16,7 +16,7 @@ import csv
 import json
 import math
 import os
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -263,6 +263,7 @@ def compare(
     *,
     interval: str = "bca",
     baseline: str | None = None,
+    parameters: Mapping[str, Any] | None = None,
     **scenario_options: Any,
 ) -> Comparison:
     """Runs every controller on the same ``runs`` Monte-Carlo instances (see the module
@@ -270,7 +271,10 @@ def compare(
     ``"percentile"`` or ``"t"``, :mod:`fsapio.statistics`) and, with ``baseline`` (one
     of ``controllers``, e.g. ``"apf"``), paired differences and Wilcoxon p-values
     against it. ``scenario_options`` go to the built-in scenario's constructor (e.g.
-    ``compare("antipodal", n=20)``)."""
+    ``compare("antipodal", n=20)``); ``parameters`` (dotted names, as for
+    :meth:`Scenario.with_parameters`) are set on every run's scenario and on the one the
+    frame is calibrated on, e.g. ``parameters={"filter.cbf": True}`` flies every
+    controller with the safety filter."""
     if isinstance(controllers, str):
         controllers = (controllers,)
     for controller in controllers:
@@ -319,6 +323,9 @@ def compare(
         raise TypeError(
             f"scenario must be a fsapio.Scenario or a built-in name; got {type(scenario).__name__}"
         )
+    if parameters:
+        instances = [instance.with_parameters(parameters) for instance in instances]
+        nominal = nominal.with_parameters(parameters)
     if safety_model is None:
         safety_model = calibrated_frame(nominal)
     native = [c for c in controllers if c != "orca"]

@@ -27,6 +27,9 @@ WIDE = {
     "metrics.conflict_distance": 40.0,
     "metrics.obstacle_conflict_distance": 400.0,
     "metrics.body_radius": 17.0,
+    # the paper's field: the default one keeps these wide separations, leaving no
+    # conflict or collision for the proximity helpers to find
+    "apf.field": "paper",
 }
 
 

@@ -22,7 +22,9 @@ time t_k = k Δt):
    ``obstacle_repulsive_force = |Σ_{c < d0} k_r (1/ĉ − 1/d0)/ĉ² n̂|``, ĉ = max(c, 0.1 m),
    c the signed clearance to the cylinder's surface and n̂ its outward direction);
    the score in the frozen frame (:func:`reference.reference_model_score`: standardise,
-   project on the kept loadings weighted by γ, min–max with the fitted range, clip);
+   project on the kept loadings weighted by γ — or on the frame's danger weights —,
+   then min–max with the fitted range and clip, or the frame's piecewise-linear score
+   map);
    the zones (``zones.rs``: safe s ≤ θ1, high-risk s ≥ θ2, alert between);
 2. the ``fsa-apf`` acceleration (``controller.rs`` ``FsaApf`` and ``apf.rs``
    ``apf_acceleration``), with s_eff = 1 in the high-risk zone and s otherwise:
@@ -111,6 +113,8 @@ def frozen_frame(safety_model) -> ReferenceModel:
         score_max=high,
         degenerate=bool(degenerate),
         scores=np.zeros(0),
+        danger_weights=np.asarray(safety_model.danger_weights, dtype=np.float64),
+        score_map=np.asarray(safety_model.score_map, dtype=np.float64).reshape(-1, 2),
     )
 
 

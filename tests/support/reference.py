@@ -28,7 +28,7 @@ automatic since ``A_jj = 0``. For a symmetric A both halves equal ``(W ⊙ A²).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -235,6 +235,11 @@ class ReferenceModel:
     score_max: float
     degenerate: bool  # all λ = 0 or max - min negligible ⇒ every score is 0
     scores: np.ndarray  # (K,) min-max normalised fitted scores
+    # A danger-calibrated frame (SPEC §2a): the raw score is ``standardised @ weights``
+    # when weights are given, and the score is the piecewise-linear map through the
+    # knots ``[raw, score]`` (constant beyond the end knots) instead of min-max.
+    danger_weights: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    score_map: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
 
 
 def constant_columns(means, stds):
@@ -314,11 +319,17 @@ def reference_pca_score(matrix, variance_threshold=0.9):
 
 
 def reference_model_score(model, matrix):
-    """Score new rows in the frozen frame and clip to [0, 1]."""
+    """Score new rows in the frozen frame: min–max scaled and clipped to [0, 1], or
+    through the frame's score map when it has one."""
     y = np.asarray(matrix, dtype=np.float64)
+    standardised = standardise(y, model.means, model.stds, model.constant)
+    if len(model.danger_weights):
+        raw = standardised @ model.danger_weights
+    else:
+        raw = standardised @ model.loadings @ model.explained_variance_ratio[: model.n_components]
+    if len(model.score_map):
+        return np.interp(raw, model.score_map[:, 0], model.score_map[:, 1])
     if model.degenerate:
         return np.zeros(len(y))
-    standardised = standardise(y, model.means, model.stds, model.constant)
-    raw = standardised @ model.loadings @ model.explained_variance_ratio[: model.n_components]
     scaled = (raw - model.score_min) / (model.score_max - model.score_min)
     return np.clip(scaled, 0.0, 1.0)

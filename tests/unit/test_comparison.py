@@ -28,12 +28,20 @@ def test_t_critical_values():
 
 
 def test_statistics_are_those_of_the_per_run_metrics(paper10):
+    spread_seen = False
     for controller in CONTROLLERS:
-        values = np.array([m["conflicts"] for m in paper10.per_run[controller]])
-        assert len(values) == 10
-        assert paper10.mean(controller, "conflicts") == pytest.approx(values.mean())
-        expected = t_critical(9) * values.std(ddof=1) / math.sqrt(10)
-        assert paper10.ci95(controller, "conflicts") == pytest.approx(expected)
+        for metric in ("conflicts", "min_separation", "arrival_time"):
+            values = np.array([m[metric] for m in paper10.per_run[controller]])
+            assert len(values) == 10
+            assert paper10.mean(controller, metric) == pytest.approx(values.mean())
+            if np.ptp(values) == 0:
+                # A sample without spread has no t interval (documented: NaN).
+                assert math.isnan(paper10.ci95(controller, metric))
+                continue
+            spread_seen = True
+            expected = t_critical(9) * values.std(ddof=1) / math.sqrt(10)
+            assert paper10.ci95(controller, metric) == pytest.approx(expected)
+    assert spread_seen
 
 
 def test_each_run_equals_a_single_simulation(paper10):
@@ -114,3 +122,21 @@ def test_bad_arguments(kwargs, error, message):
 def test_unknown_scenario_name():
     with pytest.raises(ValueError, match="unknown scenario 'papr'"):
         fsapio.compare("papr", controllers=("apf",))
+
+
+def test_parameters_are_set_on_every_run():
+    plain = fsapio.compare("paper", controllers=("apf",), runs=2, seed=5, interval="t")
+    filtered = fsapio.compare(
+        "paper", controllers=("apf",), runs=2, seed=5, interval="t",
+        parameters={"filter.cbf": True},
+    )
+    # the filter's own metrics appear only in filtered runs, in every one of them
+    assert all("filter_active" in m for m in filtered.per_run["apf"])
+    assert not any("filter_active" in m for m in plain.per_run["apf"])
+    # and each run is the single simulation of its seed with the parameter set
+    scenario = fsapio.Scenario.paper(seed=6).with_parameters({"filter.cbf": True})
+    frame = fsapio.runs.calibrated_frame(
+        fsapio.Scenario.paper(seed=5, perturbation=0.0).with_parameters({"filter.cbf": True})
+    )
+    single = fsapio.simulate(scenario, "apf", seed=6, record_every=4000, safety_model=frame)
+    assert filtered.per_run["apf"][1] == single.metrics

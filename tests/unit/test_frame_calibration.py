@@ -38,7 +38,10 @@ def placeholder_frame(scenario):
 
 
 def test_danger_labels_match_numpy_on_an_apf_run():
-    scenario = fsapio.Scenario.paper(seed=3).with_parameters({"sim.duration": 160.0})
+    # the paper's field: the default one meets no conflict on this scenario
+    scenario = fsapio.Scenario.paper(seed=3).with_parameters(
+        {"sim.duration": 160.0, "apf.field": "paper"}
+    )
     run = fsapio.simulate(scenario, "apf", safety_model=placeholder_frame(scenario))
     labels = fsapio.danger_labels(scenario, run.times, run.positions)
     expected = numpy_danger_labels(scenario, run.times, run.positions)

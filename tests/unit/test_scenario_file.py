@@ -86,7 +86,7 @@ BAD_FILES = [
         "speed = 3\n" + GOOD,
         "speed",
         "unknown key; expected one of format, name, drones, "
-        "formations, obstacles, sim, safety, apf, metrics, optimiser",
+        "formations, obstacles, sim, safety, apf, metrics, optimiser, filter",
     ),
     (GOOD + "[sim]\ndt = 'x'\n", "sim.dt", "expected a number; got a string"),
     (GOOD + "[sim]\nduration = -5\n", "sim.duration", "must be finite and > 0; got -5"),

@@ -3,7 +3,8 @@
 //! The default calibration, `safety.calibration = "danger-weighted"`, fits the score's
 //! weighting and scale to danger outcomes ([`crate::simulation::danger_calibration`]). What follows describes
 //! `"apf-range"`, the first frame, kept by name. The frame is fitted on the pooled indicator rows (every drone, every
-//! [`CALIBRATION_EVERY`]-th step) of a plain-APF run of the scenario: the loadings
+//! [`CALIBRATION_EVERY`]-th step) of a plain-APF run of the scenario ([`reference_scenario`]:
+//! its gains, the paper's field, no filter): the loadings
 //! carry the covariance structure of the indicators in the situations this scenario
 //! produces, and the score's 0 and 1 are the least and most dangerous rows of that
 //! run. It is deterministic (APF uses no randomness) and independent of the
@@ -26,6 +27,7 @@ use crate::safety::rows::{indicator_rows, row_width};
 use crate::scenario::Scenario;
 use crate::simulation::danger_calibration::Calibration;
 use crate::simulation::engine::Simulation;
+use crate::simulation::frame_assessment::reference_scenario;
 use crate::world::obstacles::ObstacleField;
 
 /// Calibration samples every this many steps.
@@ -53,6 +55,7 @@ pub fn calibrate_apf_range(scenario: &Scenario) -> Result<SafetyModel> {
     let m = row_width(!scenario.obstacles.is_empty());
     // A placeholder frame: APF ignores scores, so any frame gives the same trajectory.
     let placeholder = SafetyModel::fit(RowMajorView::new(&vec![0.0; 2 * m], 2, m)?, 0.9)?;
+    let scenario = &reference_scenario(scenario);
     let apf = Apf { params: scenario.apf };
     let mut sim = Simulation::new(scenario, &apf, placeholder, 0)?;
     let mut pooled = sim.assessment.rows.clone();

@@ -21,7 +21,16 @@
 //! P(score ≥ θ2), and the ROC AUC of the *raw* score against the label (Mann–Whitney,
 //! ties counted ½). The frame passes when recall ≥ 0.9 and share ≤ 0.1
 //! ([`ZoneAssessment::passes`]).
+//!
+//! # The reference flights
+//! "Plain APF" here is [`reference_scenario`]: the scenario's gains with the paper's
+//! literal field (`apf.field = "paper"`) and no safety filter, whatever the scenario flies. The zones exist
+//! to flag the danger the uncorrected method runs into, and a label needs danger to
+//! happen: the default passing field avoids most conflicts (on the paper scenario its
+//! flights hold no danger drone-step at all), which would leave θ2 nowhere to be placed
+//! and the test of a frame with nothing to test.
 
+use crate::control::apf::ApfField;
 use crate::control::controller::Apf;
 use crate::error::{FsapioError, Result};
 use crate::math::Vector;
@@ -298,11 +307,23 @@ pub struct ApfFlight {
     pub labels: Vec<bool>,
 }
 
-/// Flies plain APF on `scenario` for `steps` steps (its whole duration when `None`),
+/// The scenario of the reference flights (see the module docs), flown by
+/// `Apf { params: reference.apf }`: `scenario` with `apf.field = "paper"` and without
+/// the safety filter (`filter.cbf = false`, which would otherwise apply to any
+/// controller and remove the danger the zones are calibrated on).
+pub fn reference_scenario(scenario: &Scenario) -> Scenario {
+    let mut reference = scenario.clone();
+    reference.apf.field = ApfField::Paper;
+    reference.filter.cbf = false;
+    reference
+}
+
+/// Flies plain APF ([`reference_scenario`]) on `scenario` for `steps` steps (its whole duration when `None`),
 /// keeping the indicator rows of every `every`-th step (the initial state included)
 /// and their danger labels ([`DangerEvent::InConflict`], T_c = [`DANGER_HORIZON`]).
 pub fn fly_apf(scenario: &Scenario, every: usize, steps: Option<usize>) -> Result<ApfFlight> {
     scenario.validate()?;
+    let scenario = &reference_scenario(scenario);
     let every = every.max(1);
     let n = scenario.positions.len();
     let m = crate::safety::rows::row_width(!scenario.obstacles.is_empty());
