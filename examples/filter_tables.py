@@ -52,11 +52,17 @@ def main() -> None:
         plain_controllers = native + (("orca",) if name in PLANAR else ())
         plain = fsapio.compare(name, plain_controllers, runs=args.runs, interval="t", **options)
         filtered = fsapio.compare(
-            name, native, runs=args.runs, interval="t",
-            parameters={"filter.cbf": True}, **options,
+            name,
+            native,
+            runs=args.runs,
+            interval="t",
+            parameters={"filter.cbf": True},
+            **options,
         )
-        print(f"\n#### {name} {options or ''} ({args.runs} runs, "
-              f"{time.perf_counter() - started:.0f} s)\n")
+        print(
+            f"\n#### {name} {options or ''} ({args.runs} runs, "
+            f"{time.perf_counter() - started:.0f} s)\n"
+        )
         print("| controller | filter | " + " | ".join(label for _, label in SHOWN) + " |")
         print("|---|---|" + "---|" * len(SHOWN))
         for controller in plain_controllers:

@@ -127,7 +127,11 @@ def test_unknown_scenario_name():
 def test_parameters_are_set_on_every_run():
     plain = fsapio.compare("paper", controllers=("apf",), runs=2, seed=5, interval="t")
     filtered = fsapio.compare(
-        "paper", controllers=("apf",), runs=2, seed=5, interval="t",
+        "paper",
+        controllers=("apf",),
+        runs=2,
+        seed=5,
+        interval="t",
         parameters={"filter.cbf": True},
     )
     # the filter's own metrics appear only in filtered runs, in every one of them
