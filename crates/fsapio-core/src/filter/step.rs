@@ -193,6 +193,24 @@ impl StepFilter {
     }
 }
 
+impl StepFilter {
+    /// The state carried from step to step (see [`crate::simulation::state`]): the
+    /// per-drone flags of the last step and the counters; the partner lists are rebuilt
+    /// every step.
+    pub(crate) fn carried(&self) -> crate::simulation::state::FilterState {
+        crate::simulation::state::FilterState {
+            flags: self.flags.clone(),
+            counters: [self.drone_steps, self.active, self.infeasible, self.inside],
+        }
+    }
+
+    /// Puts back what [`Self::carried`] returned.
+    pub(crate) fn restore_carried(&mut self, state: &crate::simulation::state::FilterState) {
+        self.flags.clone_from(&state.flags);
+        [self.drone_steps, self.active, self.infeasible, self.inside] = state.counters;
+    }
+}
+
 impl FilterParams {
     /// Checks the values, naming the dotted parameter.
     pub fn validate(&self) -> crate::error::Result<()> {

@@ -439,4 +439,93 @@ impl<'c> Simulation<'c> {
         }
         Ok(SimOutput { recording, metrics: self.metrics(), safety_model: self.model })
     }
+
+    // --- State snapshots and the learning environments (crate::simulation::{state, worlds}).
+
+    /// The state every future step depends on (see [`crate::simulation::state`]).
+    pub fn state(&self) -> crate::simulation::state::SimulationState {
+        use crate::simulation::state::{row, RngState, SimulationState, STATE_FORMAT};
+        SimulationState {
+            format: STATE_FORMAT,
+            step_index: self.step_index,
+            positions: self.positions.iter().map(row).collect(),
+            velocities: self.velocities.iter().map(row).collect(),
+            accelerations: self.accelerations.iter().map(row).collect(),
+            external_accelerations: self.external_accelerations.as_ref().map(|a| a.iter().map(row).collect()),
+            filter_external: self.filter_external,
+            radii: self.radii.clone(),
+            rng: RngState::of(&self.rng),
+            filter: self.filter.carried(),
+        }
+    }
+
+    /// Puts this simulation (same scenario, controller and frame) in `state`: from
+    /// here on it steps bit for bit as the simulation the state was taken from. The
+    /// state is checked first (an error names the bad field and changes nothing). The
+    /// run metrics restart at the restored state (see [`crate::simulation::state`]).
+    pub fn restore_state(&mut self, state: &crate::simulation::state::SimulationState) -> Result<()> {
+        use crate::simulation::state::vector;
+        state.validate(self.positions.len())?;
+        self.step_index = state.step_index;
+        self.time = state.step_index as f64 * self.scenario.sim.dt;
+        self.positions = state.positions.iter().map(vector).collect();
+        self.velocities = state.velocities.iter().map(vector).collect();
+        self.accelerations = state.accelerations.iter().map(vector).collect();
+        self.external_accelerations =
+            state.external_accelerations.as_ref().map(|a| a.iter().map(vector).collect());
+        self.filter_external = state.filter_external;
+        self.radii.clone_from(&state.radii);
+        self.rng = state.rng.to_rng();
+        self.filter.restore_carried(&state.filter);
+        self.guidance.targets_at(self.time, &mut self.targets, &mut self.target_velocities);
+        let n = self.positions.len();
+        self.metrics = MetricsAccumulator::new(
+            self.scenario.metrics,
+            self.scenario.safety.indicators.perception_radius,
+            self.guidance.final_targets(n),
+        );
+        self.assess();
+        self.observe();
+        Ok(())
+    }
+
+    /// The controller's command for the current state (m/s², before the a_max clip),
+    /// as [`Self::step`] would compute it, advancing the random stream as that step
+    /// would: after `set_accelerations(command)` the next step flies what the
+    /// controller would have flown (unfiltered) with the same stream afterwards. For
+    /// residual actions (command + correction) and drones flown by the controller
+    /// while others are driven from outside.
+    pub fn controller_command(&mut self) -> Vec<Vector> {
+        let mut command = self.accelerations.clone();
+        let mut rng = self.rng.clone();
+        self.controller.get().accelerations(&self.context(), &mut rng, &mut command);
+        self.rng = rng;
+        command
+    }
+
+    /// Whether the steps this simulation's controller flies go through the safety
+    /// filter (`filter.cbf`, or a controller that always is).
+    pub fn controller_filtered(&self) -> bool {
+        self.scenario.filter.cbf || self.controller.get().always_filtered()
+    }
+
+    /// The current targets (m), moving with their leaders.
+    pub fn targets(&self) -> &[Vector] {
+        &self.targets
+    }
+
+    /// The final targets (m): where the leaders stop.
+    pub fn final_targets(&self) -> Vec<Vector> {
+        self.guidance.final_targets(self.positions.len())
+    }
+
+    /// The obstacles.
+    pub fn obstacle_field(&self) -> &ObstacleField {
+        &self.field
+    }
+
+    /// The neighbour lists of the current state (within the perception radius R).
+    pub fn neighbor_lists(&self) -> &crate::world::neighbors::NeighborLists {
+        &self.assessment.neighbors
+    }
 }

@@ -6,4 +6,7 @@ pub mod danger_calibration;
 pub mod engine;
 pub mod evaluation;
 pub mod frame_assessment;
+pub mod observation;
 pub mod recording;
+pub mod state;
+pub mod worlds;

@@ -1,0 +1,171 @@
+//! A simulation's state as data: what [`Simulation::state`] saves and
+//! [`Simulation::restore_state`] puts back, so that stepping a restored simulation gives
+//! bit for bit what stepping the original would have given.
+//!
+//! # What the future of a run depends on
+//! Step k + 1 is a function of the positions, velocities, the step index (time =
+//! k Δt, which gives the targets through the guidance), the controller's random stream,
+//! the commands set for the next step (and whether they go through the filter) and
+//! the body radii. Everything else the engine holds is recomputed from those: the
+//! neighbour lists, indicators, scores and zones of the assessment, the filter's
+//! partner lists; the controllers keep no state between steps. The snapshot also keeps
+//! the accelerations of the last step and the filter's per-drone flags and counters, so
+//! that `accelerations()`, `filter_active()` and the filter shares of `metrics()` read
+//! the same after a restore.
+//!
+//! The run metrics accumulated before the snapshot are *not* in it: a restored
+//! simulation's `metrics()` cover the steps from the snapshot's state on (that state
+//! is their first observation). Saving the accumulator would tie the format to every
+//! metric's internals, for numbers that do not change the trajectory.
+//!
+//! # Format
+//! [`SimulationState::to_json`]: JSON with `format` = [`STATE_FORMAT`]; every float
+//! is finite and prints in its shortest round-trip form, which serde_json (with
+//! `float_roundtrip`) reads back to the same bits. The random stream is stored as its
+//! ChaCha8 seed, stream and word position (the position is a u128, stored as two u64
+//! halves).
+
+use crate::error::{FsapioError, Result};
+use crate::math::Vector;
+#[cfg(doc)]
+use crate::simulation::engine::Simulation;
+use rand_chacha::ChaCha8Rng;
+use serde::{Deserialize, Serialize};
+
+/// The version of the state format; [`SimulationState::from_json`] refuses others.
+pub const STATE_FORMAT: u32 = 1;
+
+/// Everything a simulation's future steps depend on (see the module docs).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SimulationState {
+    /// [`STATE_FORMAT`].
+    pub format: u32,
+    /// Steps taken (time = `step_index` · Δt).
+    pub step_index: usize,
+    /// Positions, m.
+    pub positions: Vec<[f64; 3]>,
+    /// Velocities, m/s.
+    pub velocities: Vec<[f64; 3]>,
+    /// The accelerations integrated by the last step, m/s² (before the a_max clip).
+    pub accelerations: Vec<[f64; 3]>,
+    /// Commands set for the next step, m/s², and whether they go through the filter.
+    pub external_accelerations: Option<Vec<[f64; 3]>>,
+    /// Whether `external_accelerations` go through the safety filter.
+    pub filter_external: bool,
+    /// Body radius per drone, m.
+    pub radii: Vec<f64>,
+    /// The controller's random stream.
+    pub rng: RngState,
+    /// The safety filter's per-drone flags of its last step and its counters.
+    pub filter: FilterState,
+}
+
+/// A ChaCha8 stream's position: seed, stream number and word position.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct RngState {
+    /// The 32-byte key.
+    pub seed: [u8; 32],
+    /// The stream number.
+    pub stream: u64,
+    /// The word position, low and high 64 bits.
+    pub word_pos: [u64; 2],
+}
+
+impl RngState {
+    /// The state of `rng`.
+    pub fn of(rng: &ChaCha8Rng) -> Self {
+        let pos = rng.get_word_pos();
+        Self { seed: rng.get_seed(), stream: rng.get_stream(), word_pos: [pos as u64, (pos >> 64) as u64] }
+    }
+
+    /// The stream at this state: the same numbers from here on as the saved one.
+    pub fn to_rng(&self) -> ChaCha8Rng {
+        use rand::SeedableRng;
+        let mut rng = ChaCha8Rng::from_seed(self.seed);
+        rng.set_stream(self.stream);
+        rng.set_word_pos(u128::from(self.word_pos[0]) | (u128::from(self.word_pos[1]) << 64));
+        rng
+    }
+}
+
+/// The safety filter's carried-over state: per-drone flags of its last step (empty
+/// before the first) and its counts of drone-steps filtered, changed, infeasible and
+/// inside.
+#[derive(Debug, Clone, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct FilterState {
+    /// Per-drone flag bits of the last filtered step.
+    pub flags: Vec<u8>,
+    /// Drone-steps filtered, changed, infeasible, inside.
+    pub counters: [u64; 4],
+}
+
+impl SimulationState {
+    /// The state as JSON (see the module docs).
+    pub fn to_json(&self) -> String {
+        serde_json::to_string(self).expect("a state of plain numbers serialises")
+    }
+
+    /// Reads a state written by [`Self::to_json`]; a malformed text or another format
+    /// version is an error naming `state`. The values are checked against a
+    /// simulation by [`Self::validate`] when restored.
+    pub fn from_json(text: &str) -> Result<Self> {
+        let state: Self = serde_json::from_str(text).map_err(|e| FsapioError::Invalid {
+            name: "state",
+            problem: format!("not a simulation state: {e}"),
+        })?;
+        if state.format != STATE_FORMAT {
+            return Err(FsapioError::Invalid {
+                name: "state",
+                problem: format!("format {} is not the supported format {STATE_FORMAT}", state.format),
+            });
+        }
+        Ok(state)
+    }
+
+    /// Checks the state fits a simulation of `n` drones: every per-drone array has n
+    /// rows, every number is finite and within [`crate::math::COORDINATE_LIMIT`], the
+    /// radii are > 0 and the filter flags are empty or n long.
+    pub fn validate(&self, n: usize) -> Result<()> {
+        let rows = |name: &'static str, len: usize| {
+            if len == n {
+                Ok(())
+            } else {
+                Err(FsapioError::Shape {
+                    name,
+                    found: format!("({len}, 3)"),
+                    expected: format!("({n}, 3), one row per drone of the simulation"),
+                })
+            }
+        };
+        let vectors = |name: &'static str, rows_of: &[[f64; 3]]| -> Result<()> {
+            rows(name, rows_of.len())?;
+            let v: Vec<Vector> = rows_of.iter().map(|r| Vector::new(r[0], r[1], r[2])).collect();
+            crate::safety::indicators::require_bounded_vectors(name, &v)
+        };
+        vectors("state.positions", &self.positions)?;
+        vectors("state.velocities", &self.velocities)?;
+        vectors("state.accelerations", &self.accelerations)?;
+        if let Some(external) = &self.external_accelerations {
+            vectors("state.external_accelerations", external)?;
+        }
+        rows("state.radii", self.radii.len())?;
+        for &r in &self.radii {
+            crate::error::require_positive("state.radii", r)?;
+            crate::error::require_within_limit("state.radii", r)?;
+        }
+        if !self.filter.flags.is_empty() {
+            rows("state.filter.flags", self.filter.flags.len())?;
+        }
+        Ok(())
+    }
+}
+
+/// `v` as `[x, y, z]`.
+pub(crate) fn row(v: &Vector) -> [f64; 3] {
+    [v.x, v.y, v.z]
+}
+
+/// `[x, y, z]` as a vector.
+pub(crate) fn vector(r: &[f64; 3]) -> Vector {
+    Vector::new(r[0], r[1], r[2])
+}
