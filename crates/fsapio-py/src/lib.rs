@@ -8,6 +8,7 @@ use pyo3::prelude::*;
 mod arrays;
 mod assessment;
 mod comparison;
+mod envs;
 mod errors;
 mod indicators;
 mod lookahead;
@@ -26,6 +27,7 @@ fn _fsapio(m: &Bound<'_, PyModule>) -> PyResult<()> {
     assessment::register(m)?;
     errors::register(m)?;
     comparison::register(m)?;
+    envs::register(m)?;
     indicators::register(m)?;
     lookahead::register(m)?;
     optimizers::register(m)?;

@@ -269,6 +269,30 @@ impl PySimulation {
     fn safety_model(&self) -> PySafetyModel {
         PySafetyModel { inner: self.inner.safety_model().clone() }
     }
+
+    // --- State snapshots and copies (fsapio_core::simulation::state).
+
+    /// The state as JSON (see `fsapio_core::simulation::state`).
+    fn get_state(&self) -> String {
+        self.inner.state().to_json()
+    }
+
+    /// Puts the simulation in a state from `get_state` (checked first).
+    fn set_state(&mut self, state: &str) -> PyResult<()> {
+        let state = fsapio_core::simulation::state::SimulationState::from_json(state).map_err(to_py)?;
+        self.inner.restore_state(&state).map_err(to_py)
+    }
+
+    /// An independent copy: the whole engine, metrics included.
+    fn copy(&self) -> Self {
+        Self { inner: self.inner.clone() }
+    }
+
+    /// The controller's command for the current state (advances its random stream as
+    /// the next step would).
+    fn controller_command<'py>(&mut self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+        vector_rows(py, &self.inner.controller_command())
+    }
 }
 
 /// Scores recorded trajectories (T, N, 3) in a frame: arrays dict and metrics dict.
