@@ -10,7 +10,7 @@ from fsapio import _fsapio
 from fsapio._arrays import as_float_array
 from fsapio._limits import MAX_SEED
 from fsapio.safety import SafetyModel
-from fsapio.scenario import Scenario
+from fsapio.scenario import Scenario, loads_scenario
 
 
 class Simulation:
@@ -156,6 +156,66 @@ class Simulation:
     def safety_model(self) -> SafetyModel:
         """The frozen frame the scores are computed in."""
         return SafetyModel(self._native.safety_model)
+
+    def controller_command(self) -> NDArray[np.float64]:
+        """(N, 3) the controller's command for the current state, m/s² (before the a_max
+        clip and unfiltered), computed as the next :meth:`step` would; the controller's
+        random stream advances as that step would advance it. To fly a correction on
+        top of it: ``sim.set_accelerations(sim.controller_command() + correction)`` —
+        with a zero correction the step is the controller's own (for a controller that
+        is not filtered)."""
+        return self._native.controller_command()
+
+    def get_state(self) -> str:
+        """The state every future step depends on, as JSON text: positions, velocities,
+        the last accelerations, the step index, the controller's random stream, the
+        commands set for the next step, the body radii and the safety filter's flags
+        and counters. :meth:`set_state` on a simulation of the same scenario,
+        controller and frame then steps bit for bit as this one. The run metrics
+        accumulated so far are not part of it (a restored simulation's
+        :meth:`metrics` count from the restored state on)."""
+        return self._native.get_state()
+
+    def set_state(self, state: str) -> None:
+        """Puts the simulation in ``state`` (from :meth:`get_state` of a simulation of
+        the same scenario, controller and frame); a malformed or inconsistent state
+        raises an error naming the field and changes nothing."""
+        if not isinstance(state, str):
+            raise TypeError(f"state must be the str of get_state(); got {type(state).__name__}")
+        self._native.set_state(state)
+
+    def copy(self) -> Simulation:
+        """An independent copy of the whole simulation (metrics included)."""
+        clone = Simulation.__new__(Simulation)
+        clone._native = self._native.copy()
+        clone.scenario = self.scenario
+        clone.controller = self.controller
+        clone.seed = self.seed
+        return clone
+
+    def __copy__(self) -> Simulation:
+        return self.copy()
+
+    def __deepcopy__(self, memo: dict[int, object]) -> Simulation:
+        return self.copy()
+
+    def __getstate__(self) -> dict[str, object]:
+        # Pickled as scenario file text, frame JSON and state JSON: all exact for floats.
+        return {
+            "scenario": self.scenario.to_toml(),
+            "controller": self.controller,
+            "seed": self.seed,
+            "safety_model": self.safety_model.to_json(),
+            "state": self.get_state(),
+        }
+
+    def __setstate__(self, data: dict[str, object]) -> None:
+        scenario = loads_scenario(str(data["scenario"]), "<pickled Simulation>")
+        model = SafetyModel.from_json(str(data["safety_model"]))
+        seed = data["seed"]
+        assert isinstance(seed, int)
+        Simulation.__init__(self, scenario, str(data["controller"]), seed, model)
+        self.set_state(str(data["state"]))
 
     def __repr__(self) -> str:
         return (

@@ -1,0 +1,1 @@
+"""Tests of fsapio.envs (the learning environments) and of Simulation state snapshots."""
