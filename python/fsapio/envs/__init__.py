@@ -1,0 +1,59 @@
+"""Learning environments over fsapio's swarms: a PettingZoo ``ParallelEnv``
+(:func:`parallel_env`) and a Gymnasium ``VectorEnv`` of many worlds stepped in one
+native call (:func:`vector_env`), with the safety assessment in the observation and
+the CBF safety filter as an optional shield. Needs the ``rl`` extra
+(``pip install fsapio[rl]``: gymnasium, pettingzoo). See ``docs/envs.md``.
+
+Both take the same options:
+
+- ``scenario``: a built-in name (episode seed s → ``Scenario.named(name, seed=s,
+  **scenario_options)``), a scenario file or a :class:`fsapio.Scenario`;
+- ``controller`` (default ``"fsa-apf"``): the scenario controller that gives the
+  residual mode its base command and flies drones whose episode has ended;
+- ``action``: ``"absolute"`` (the policy's acceleration is flown) or ``"residual"``
+  (added to the controller's command for the current state);
+- ``shield``: ``"cbf"`` (every command goes through the safety filter of SPEC.md §4b
+  before it flies) or None;
+- ``k`` (default 4): neighbours observed; ``reward``: :class:`RewardWeights` or a
+  mapping of some of its fields; ``max_steps``: episode length (default: the
+  scenario's duration); ``safety_model``: the frozen frame (default: calibrated on
+  the nominal instance).
+"""
+
+from __future__ import annotations
+
+import os
+from typing import Any
+
+from fsapio.envs.observations import OBSERVATION_FIELDS, observation_fields
+from fsapio.envs.parallel import FsapioParallelEnv
+from fsapio.envs.rewards import RewardWeights, drone_rewards
+from fsapio.envs.vector import FsapioVectorEnv
+from fsapio.scenario import Scenario
+
+__all__ = [
+    "OBSERVATION_FIELDS",
+    "FsapioParallelEnv",
+    "FsapioVectorEnv",
+    "RewardWeights",
+    "drone_rewards",
+    "observation_fields",
+    "parallel_env",
+    "vector_env",
+]
+
+
+def parallel_env(scenario: str | os.PathLike[str] | Scenario, **options: Any) -> FsapioParallelEnv:
+    """A PettingZoo ``ParallelEnv`` whose agents are the drones of ``scenario`` (the
+    options: see :mod:`fsapio.envs`)."""
+    return FsapioParallelEnv(scenario, **options)
+
+
+def vector_env(
+    scenario: str | os.PathLike[str] | Scenario,
+    num_envs: int,
+    **options: Any,
+) -> FsapioVectorEnv:
+    """A Gymnasium ``VectorEnv`` of ``num_envs`` worlds of ``scenario``, stepped
+    together in one native call (the options: see :mod:`fsapio.envs`)."""
+    return FsapioVectorEnv(scenario, num_envs, **options)
