@@ -17,6 +17,7 @@ nav:
   - Sweeps: sweeps.md
   - Figures: figures.md
   - Determinism: determinism.md
+  - Learning environments: envs.md
   - Benchmarks: benchmarks.md
   - API reference: api.md
 markdown_extensions:
