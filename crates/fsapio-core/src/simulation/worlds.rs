@@ -33,7 +33,7 @@
 
 use crate::control::controller::Controller;
 use crate::error::{FsapioError, Result};
-use crate::math::{clip_norm, Vector};
+use crate::math::{clip_norm, Vector, COORDINATE_LIMIT};
 use crate::safety::model::SafetyModel;
 use crate::scenario::Scenario;
 use crate::simulation::engine::Simulation;
@@ -113,11 +113,15 @@ impl World {
         let before: Vec<f64> = self.distances_to_targets();
         let needs_command = options.residual || controlled.iter().any(|&c| !c);
         let command = if needs_command { self.sim.controller_command() } else { Vec::new() };
+        let a_max = self.sim.scenario().sim.a_max;
         let requested: Vec<Vector> = (0..actions.len())
-            .map(|i| match (controlled[i], options.residual) {
-                (false, _) => command[i],
-                (true, true) => command[i] + actions[i],
-                (true, false) => actions[i],
+            .map(|i| {
+                let a = match (controlled[i], options.residual) {
+                    (false, _) => command[i],
+                    (true, true) => command[i] + actions[i],
+                    (true, false) => actions[i],
+                };
+                within_limit(a, a_max)
             })
             .collect();
         self.sim.set_accelerations_filtered(&requested, options.shield)?;
@@ -156,7 +160,7 @@ impl World {
         if flown.is_empty() {
             signals.effort = vec![0.0; n];
         }
-        for i in 0..n {
+        for (i, p) in positions.iter().enumerate() {
             let nearest_drone = sim
                 .neighbor_lists()
                 .of(i)
@@ -164,10 +168,8 @@ impl World {
                 .map(|nb| nb.distance_squared)
                 .fold(f64::INFINITY, f64::min)
                 .sqrt();
-            let clearance = sim
-                .obstacle_field()
-                .nearest_clearance(&positions[i])
-                .map_or(f64::INFINITY, |(_, near)| near.clearance);
+            let clearance =
+                sim.obstacle_field().nearest_clearance(p).map_or(f64::INFINITY, |(_, near)| near.clearance);
             signals.collided[i] = nearest_drone < 2.0 * t.body_radius || clearance < t.body_radius;
             signals.conflict[i] =
                 nearest_drone < t.conflict_distance || clearance < t.obstacle_conflict_distance;
@@ -181,6 +183,20 @@ impl World {
             }
         }
         signals
+    }
+}
+
+/// `a`, or `clip(a)` when a component exceeds [`COORDINATE_LIMIT`]: the controller's
+/// own command can (APF repulsion at the distance floor, m/s² in the 1e9s), and
+/// commands from outside must stay within it. The step clips every command to a_max
+/// anyway, so this changes nothing that flies except for the filter's input; commands
+/// within the limit pass untouched, so that a zero residual flies the controller
+/// exactly.
+fn within_limit(a: Vector, a_max: f64) -> Vector {
+    if a.iter().all(|x| x.abs() <= COORDINATE_LIMIT) {
+        a
+    } else {
+        clip_norm(a, a_max)
     }
 }
 
