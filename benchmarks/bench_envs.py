@@ -10,7 +10,7 @@ wall time):
   infos or checks), to isolate the layer's overhead;
 - ``Simulation loop``: one ``fsapio.Simulation`` per world, ``set_accelerations`` +
   ``step()`` each in a Python loop (the bare engine as a user would drive it);
-- ``MPE2 simple_spread``: ``mpe2.simple_spread_v3.parallel_env(N=agents,
+- ``MPE2 simple_spread``: ``mpe2.simple_spread_v4.parallel_env(N=agents,
   continuous_actions=True)``, one env per world in a loop (if mpe2 is installed:
   ``pip install mpe2``; not a CI dependency).
 
@@ -51,7 +51,9 @@ def scenario_options(n: int) -> dict[str, float]:
 
 def fsapio_rates(worlds: int, n: int, seconds: float) -> dict[str, float]:
     options = scenario_options(n)
-    frame = calibrated_frame(fsapio.Scenario.antipodal(**options))
+    # One frame for every size (calibrating on a 1 000-drone run would take longer than
+    # the benchmark; the frame changes the scores, not the work per step).
+    frame = calibrated_frame(fsapio.Scenario.antipodal(**scenario_options(10)))
     env = envs.vector_env(
         "antipodal", worlds, scenario_options=options, safety_model=frame, max_steps=10**9
     )
@@ -83,10 +85,10 @@ def fsapio_rates(worlds: int, n: int, seconds: float) -> dict[str, float]:
 
 def mpe2_rate(worlds: int, n: int, seconds: float) -> float | None:
     try:
-        from mpe2 import simple_spread_v3
+        import mpe2.simple_spread_v4 as simple_spread_v4
     except ImportError:
         return None
-    games = [simple_spread_v3.parallel_env(N=n, continuous_actions=True) for _ in range(worlds)]
+    games = [simple_spread_v4.parallel_env(N=n, continuous_actions=True) for _ in range(worlds)]
     for w, game in enumerate(games):
         game.reset(seed=w)
         for agent in game.possible_agents:
@@ -109,7 +111,9 @@ def main() -> None:
     print("|---|---|---|---|")
     for worlds, n in CASES:
         rates = fsapio_rates(worlds, n, args.seconds)
-        mpe = mpe2_rate(worlds, n, args.seconds)
+        # MPE2 steps a world's N agents in Python with O(N²) pair loops: at 1 000 agents
+        # one step takes minutes, so it is measured for the small case only.
+        mpe = mpe2_rate(worlds, n, args.seconds) if n <= 100 else None
         if mpe is not None:
             rates["MPE2 simple_spread"] = mpe
         for what, value in rates.items():
