@@ -128,6 +128,37 @@ impl Default for ApfParams {
     }
 }
 
+impl ApfParams {
+    /// Checks the gains and ranges, naming the dotted parameter: d0 and d0_drone above
+    /// the 0.1 m distance floor (else the Khatib factor `1/d̂ − 1/d0` turns repulsion
+    /// into attraction), L finite and > 0, the other gains finite and ≥ 0, β ≤ 1 (the
+    /// attraction gain k_a (1 − β s) must stay ≥ 0 for every score s ∈ [0, 1]).
+    pub fn validate(&self) -> crate::error::Result<()> {
+        use crate::error::{require_non_negative, require_positive, require_repulsion_range, FsapioError};
+        require_repulsion_range("apf.d0", self.d0)?;
+        require_repulsion_range("apf.d0_drone", self.d0_drone)?;
+        require_positive("apf.attraction_length", self.attraction_length)?;
+        for (name, value) in [
+            ("apf.k_a", self.k_a),
+            ("apf.k_r", self.k_r),
+            ("apf.k_v", self.k_v),
+            ("apf.swirl", self.swirl),
+            ("apf.alpha", self.alpha),
+            ("apf.beta", self.beta),
+        ] {
+            require_non_negative(name, value)?;
+        }
+        if self.beta > 1.0 {
+            return Err(FsapioError::OutOfRange {
+                name: "apf.beta",
+                value: self.beta,
+                requirement: "in [0, 1] (k_a (1 − β s) must stay ≥ 0)",
+            });
+        }
+        Ok(())
+    }
+}
+
 /// The gains applied to one drone.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Gains {

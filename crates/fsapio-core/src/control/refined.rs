@@ -89,7 +89,68 @@ impl Default for OptimiserParams {
     }
 }
 
+/// The largest population or iteration count accepted (exclusive), as for every count
+/// set by name: N_p (1 + N_c1) cost evaluations per triggered drone and step must stay
+/// a count a run can finish, and N_p pigeons an allocation that cannot abort.
+pub const MAX_OPTIMISER_COUNT: usize = 10_000_000;
+
 impl OptimiserParams {
+    /// Checks every parameter, naming the dotted one: N_p ≥ 3 (improved PIO keeps 3
+    /// pigeons in its landmark phase), N_c1 ≥ 1, every count below
+    /// [`MAX_OPTIMISER_COUNT`]; r, σ and the tolerance finite and ≥ 0; the horizons
+    /// finite and > 0; w_p in [0, 1].
+    pub fn validate(&self) -> crate::error::Result<()> {
+        use crate::error::{require_non_negative, require_positive, FsapioError};
+        for (name, value) in [
+            ("optimiser.population", self.population),
+            ("optimiser.map_compass_iters", self.map_compass_iters),
+        ] {
+            if value == 0 {
+                return Err(FsapioError::OutOfRange { name, value: 0.0, requirement: "at least 1" });
+            }
+        }
+        if self.population < 3 {
+            return Err(FsapioError::OutOfRange {
+                name: "optimiser.population",
+                value: self.population as f64,
+                requirement: "at least 3 (improved PIO keeps 3 pigeons in its landmark phase)",
+            });
+        }
+        for (name, value) in [
+            ("optimiser.population", self.population),
+            ("optimiser.map_compass_iters", self.map_compass_iters),
+            ("optimiser.landmark_iters", self.landmark_iters),
+        ] {
+            if value >= MAX_OPTIMISER_COUNT {
+                return Err(FsapioError::OutOfRange {
+                    name,
+                    value: value as f64,
+                    requirement: "below 10000000 (fsapio_core::control::refined::MAX_OPTIMISER_COUNT)",
+                });
+            }
+        }
+        for (name, value) in [
+            ("optimiser.map_compass_factor", self.map_compass_factor),
+            ("optimiser.init_spread", self.init_spread),
+        ] {
+            require_non_negative(name, value)?;
+        }
+        for (name, value) in
+            [("optimiser.horizon", self.horizon), ("optimiser.trigger_horizon", self.trigger_horizon)]
+        {
+            require_positive(name, value)?;
+        }
+        require_non_negative("optimiser.tolerance", self.tolerance)?;
+        if !(0.0..=1.0).contains(&self.progress_weight) {
+            return Err(FsapioError::OutOfRange {
+                name: "optimiser.progress_weight",
+                value: self.progress_weight,
+                requirement: "in [0, 1]",
+            });
+        }
+        Ok(())
+    }
+
     /// PIO parameters of the given variant, searching unit directions.
     pub fn pio(&self, variant: PioVariant) -> PioParams {
         PioParams {

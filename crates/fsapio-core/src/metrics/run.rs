@@ -56,6 +56,21 @@ impl Default for MetricThresholds {
     }
 }
 
+impl MetricThresholds {
+    /// Checks every threshold finite and > 0, naming the dotted parameter.
+    pub fn validate(&self) -> crate::error::Result<()> {
+        for (name, value) in [
+            ("metrics.body_radius", self.body_radius),
+            ("metrics.conflict_distance", self.conflict_distance),
+            ("metrics.obstacle_conflict_distance", self.obstacle_conflict_distance),
+            ("metrics.arrival_tolerance", self.arrival_tolerance),
+        ] {
+            crate::error::require_positive(name, value)?;
+        }
+        Ok(())
+    }
+}
+
 /// Sample the swarm metrics every this many steps.
 const SWARM_METRICS_EVERY: usize = 10;
 /// Largest N for which the algebraic connectivity is computed.

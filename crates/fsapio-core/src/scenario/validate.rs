@@ -1,0 +1,109 @@
+//! [`Scenario::validate`]: the parameter structs check themselves (each `validate()`
+//! sits beside its fields and names the dotted parameter), the scenario checks what
+//! spans them: drones, groups and where the drones start.
+
+use crate::error::{FsapioError, Result};
+use crate::safety::indicators::require_bounded_vectors;
+use crate::scenario::Scenario;
+use crate::world::obstacles::ObstacleField;
+
+fn invalid(name: &'static str, problem: String) -> FsapioError {
+    FsapioError::Invalid { name, problem }
+}
+
+impl Scenario {
+    /// Checks every field; the message names the offending one. Every parameter must be
+    /// at most [`crate::math::COORDINATE_LIMIT`] (1e9) in magnitude.
+    pub fn validate(&self) -> Result<()> {
+        let n = self.positions.len();
+        if n == 0 {
+            return Err(invalid("positions", "the scenario has no drones".into()));
+        }
+        if self.velocities.len() != n {
+            return Err(FsapioError::Shape {
+                name: "velocities",
+                found: format!("({}, 3)", self.velocities.len()),
+                expected: format!("({n}, 3) to match positions"),
+            });
+        }
+        require_bounded_vectors("positions", &self.positions)?;
+        require_bounded_vectors("velocities", &self.velocities)?;
+        self.validate_parameters()?;
+        self.validate_groups()?;
+        self.validate_starts()
+    }
+
+    /// Checks every parameter section by its own `validate()`, after bounding every
+    /// parameter's magnitude by [`crate::math::COORDINATE_LIMIT`]; the error names the
+    /// dotted parameter (`sim.dt`, `safety.theta1`, …).
+    pub fn validate_parameters(&self) -> Result<()> {
+        for (name, value) in self.parameters() {
+            crate::error::require_within_limit(name, value)?;
+        }
+        self.sim.validate()?;
+        self.safety.validate()?;
+        self.apf.validate()?;
+        self.filter.validate()?;
+        self.metrics.validate()?;
+        self.optimiser.validate()
+    }
+
+    /// Every group consistent (one slot per member, bounded route and slots, a cruise
+    /// speed > 0) and every drone in exactly one group.
+    fn validate_groups(&self) -> Result<()> {
+        let n = self.positions.len();
+        let mut owner = vec![None; n];
+        for (g, group) in self.groups.iter().enumerate() {
+            crate::error::require_positive("guidance.cruise_speed", group.cruise_speed)?;
+            if group.slots.len() != group.members.len() {
+                return Err(invalid(
+                    "groups",
+                    format!("group {g} has {} members but {} slots", group.members.len(), group.slots.len()),
+                ));
+            }
+            require_bounded_vectors("slots", &group.slots)?;
+            require_bounded_vectors("route", &[group.start, group.goal])?;
+            for &i in &group.members {
+                match owner.get(i) {
+                    None => {
+                        return Err(invalid(
+                            "groups",
+                            format!("group {g} names drone {i}, but there are {n} drones"),
+                        ))
+                    }
+                    Some(Some(other)) => {
+                        return Err(invalid("groups", format!("drone {i} is in groups {other} and {g}")))
+                    }
+                    Some(None) => owner[i] = Some(g),
+                }
+            }
+        }
+        if let Some(i) = owner.iter().position(Option::is_none) {
+            return Err(invalid(
+                "groups",
+                format!("drone {i} belongs to no group (give it a goal or a formation slot)"),
+            ));
+        }
+        Ok(())
+    }
+
+    /// No drone starts inside (or touching) an obstacle: clearance > body radius.
+    fn validate_starts(&self) -> Result<()> {
+        let body = self.metrics.body_radius;
+        let field = ObstacleField::new(self.obstacle_list()?);
+        for (i, p) in self.positions.iter().enumerate() {
+            if let Some((k, proximity)) = field.nearest_clearance(p) {
+                if proximity.clearance <= body {
+                    return Err(invalid(
+                        "positions",
+                        format!(
+                            "drone {i} starts inside obstacle {k} (clearance {:.3} m ≤ body radius {body} m)",
+                            proximity.clearance
+                        ),
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+}
