@@ -86,7 +86,19 @@ BAD_FILES = [
         "speed = 3\n" + GOOD,
         "speed",
         "unknown key; expected one of format, name, drones, "
-        "formations, obstacles, sim, safety, apf, metrics, optimiser",
+        "formations, obstacles, sim, safety, apf, metrics, optimiser, filter",
+    ),
+    (
+        GOOD + "[sim]\ndt = 500.0\n",
+        "sim.dt",
+        "must be at most sim.duration (a run takes duration/dt steps); "
+        "got dt = 500, duration = 200",
+    ),
+    (GOOD + "[filter]\ncbf = 1\n", "filter.cbf", "expected a boolean; got an integer"),
+    (
+        GOOD + "[[drones]]\ngoal = [1, 1, 1]\n",
+        "drones[1].position",
+        "missing (an array of 3 numbers)",
     ),
     (GOOD + "[sim]\ndt = 'x'\n", "sim.dt", "expected a number; got a string"),
     (GOOD + "[sim]\nduration = -5\n", "sim.duration", "must be finite and > 0; got -5"),

@@ -147,7 +147,7 @@ fn with(extra: &str) -> String {
 fn each_bad_file_gets_one_line_naming_the_key() {
     let drone = "[[drones]]\nposition = [0.0, 0.0, 60.0]\ngoal = [1.0, 0.0, 60.0]\n";
     let cases: Vec<(String, &str)> = vec![
-        (format!("colour = 1\n{MINIMAL}"), "colour: unknown key; expected one of format, name, drones, formations, obstacles, sim, safety, apf, metrics, optimiser"),
+        (format!("colour = 1\n{MINIMAL}"), "colour: unknown key; expected one of format, name, drones, formations, obstacles, sim, safety, apf, metrics, optimiser, filter"),
         (with("[sim]\ndt = \"fast\""), "sim.dt: expected a number; got a string"),
         (with("[sim]\ndt = -0.1"), "sim.dt: must be finite and > 0; got -0.1"),
         (with("[sim]\ndt = nan"), "sim.dt: must be finite; got NaN"),
@@ -176,6 +176,30 @@ fn each_bad_file_gets_one_line_naming_the_key() {
         ("name = 3\n".into(), "name: expected a string; got an integer"),
         ("drones = 3\n".into(), "drones: expected an array of tables ([[drones]]); got an integer"),
         ("[[drones]\n".into(), "invalid TOML at line 1, column 10: unclosed array table, expected `]`"),
+        (with("[sim]\ndt = 300.0"), "sim.dt: must be at most sim.duration (a run takes duration/dt steps); got dt = 300, duration = 200"),
+        (with("[sim]\nduration = 0.01"), "sim.dt: must be at most sim.duration (a run takes duration/dt steps); got dt = 0.05, duration = 0.01"),
+        (with("[optimiser]\nlandmark_iters = 10000000"), "optimiser.landmark_iters: must be below 10000000 (fsapio_core::control::refined::MAX_OPTIMISER_COUNT); got 10000000"),
+        (with("[optimiser]\npopulation = -3"), "optimiser.population: must be >= 0; got -3"),
+        (with("[optimiser]\npopulation = 20.0"), "optimiser.population: expected an integer; got a float"),
+        (with("[filter]\ngama = 1.0"), "filter.gama: unknown key; expected one of cbf, margin, obstacle_margin, gamma, braking, range"),
+        (with("[filter]\ncbf = 1"), "filter.cbf: expected a boolean; got an integer"),
+        (with("[filter]\nbraking = 0.9"), "filter.braking: must be in (0, 0.5]: one drone alone must be able to brake a pair at 2·braking·a_max ≤ a_max; got 0.9"),
+        (with("[safety]\ntau = inf"), "safety.tau: must be finite; got inf"),
+        (with("[safety]\ntau = 0"), "safety.tau: must be finite and > 0; got 0"),
+        (with("[apf]\nk_r = 2e9"), "apf.k_r: must be at most 1e9 in magnitude (fsapio.COORDINATE_LIMIT); got 2000000000"),
+        (format!("sim = 3\n{MINIMAL}"), "sim: expected a table; got an integer"),
+        (with("[[drones]]\ngoal = [1, 1, 1]"), "drones[1].position: missing (an array of 3 numbers)"),
+        (with("[[obstacles]]\ncenter = [0, 0]\nheight = 10"), "obstacles[1].radius: missing (a number, m)"),
+        (with("[[formations]]\nstart = [0, -300, 60]\ngoal = [9, -300, 60]"), "formations[1].slots: missing (an array of [x, y, z] offsets)"),
+        (with("[[formations]]\nstart = [0, -300, 60]\ngoal = [9, -300, 60]\nslots = []"), "formations[1].slots: must hold at least one slot"),
+        (with("[[formations]]\nstart = [0, -300, 60]\ngoal = [9, -300, 60]\nslots = [[0, 0, 0]]\nmembers = [-1]"), "formations[1].members[0]: must be >= 0; got -1"),
+        (with("[[formations]]\nstart = [0, -300, 60]\ngoal = [9, -300, 60]\nslots = [[0, 0, 0]]\nmembers = [0.5]"), "formations[1].members[0]: expected a drone index (integer); got a float"),
+        (with("[[formations]]\nstart = [0, -300, 60]\ngoal = [9, -300, 60]\nslots = [[0, \"a\", 0]]"), "formations[1].slots[0][1]: expected a number; got a string"),
+        (with("[[drones]]\nposition = [0.0, 9.0, 60.0]\ncruise_speed = 3"), "drones[1].cruise_speed: only allowed with goal (a formation's speed is its own)"),
+        ("name = 1979-05-27\n".into(), "name: expected a string; got a date-time"),
+        ("name = \" \"\n".into(), "name: must not be empty"),
+        ("format = 1.0\n".into(), "format: expected an integer; got a float"),
+        ("drones = [1]\n".into(), "drones[0]: expected a table; got an integer"),
     ];
     let mut failures = Vec::new();
     for (text, expected) in &cases {
@@ -193,7 +217,16 @@ mod properties {
     //! text — arbitrary, or a valid file with one byte changed — makes the reader panic.
 
     use super::*;
+    use fsapio_core::scenario::parameters::PARAMETER_NAMES;
     use proptest::prelude::*;
+
+    /// Parameters the file holds as integers.
+    const INTEGER_PARAMETERS: [&str; 4] = [
+        "safety.max_neighbors",
+        "optimiser.population",
+        "optimiser.map_compass_iters",
+        "optimiser.landmark_iters",
+    ];
 
     /// Any f64 bit pattern a coordinate may take: finite and within the coordinate limit
     /// (subnormals, -0.0 and the limit itself included).
@@ -225,6 +258,39 @@ mod properties {
             let back = back.unwrap();
             prop_assert_eq!(back.positions[0].x.to_bits(), x.to_bits());
             prop_assert_eq!(back, s);
+        }
+
+        #[test]
+        fn random_valid_scenarios_round_trip_exactly(
+            n in 1usize..6,
+            seed in any::<u64>(),
+            factors in proptest::collection::vec(0.5..1.5f64, PARAMETER_NAMES.len()),
+            picks in proptest::collection::vec(any::<prop::sample::Index>(), CHOICE_NAMES.len()),
+            flags in any::<(bool, bool)>(),
+            n_obstacles in 0usize..4,
+        ) {
+            let mut s = Scenario::forest(n, n_obstacles, seed);
+            s.positions[0].y += 0.25;
+            s.groups[0].start = s.positions[0];
+            for (&name, factor) in PARAMETER_NAMES.iter().zip(&factors) {
+                let value = s.parameter(name).unwrap();
+                let changed = match name {
+                    "safety.per_snapshot" => f64::from(u8::from(flags.0)),
+                    "filter.cbf" => f64::from(u8::from(flags.1)),
+                    _ if INTEGER_PARAMETERS.contains(&name) => (value * factor).round(),
+                    _ => value * factor,
+                };
+                s.set_parameter(name, changed).unwrap();
+            }
+            for (&name, pick) in CHOICE_NAMES.iter().zip(&picks) {
+                let values = choice_values(name).unwrap();
+                s.set_choice(name, values[pick.index(values.len())]).unwrap();
+            }
+            prop_assume!(s.validate().is_ok());
+            let text = s.to_toml();
+            let back = Scenario::from_toml(&text);
+            prop_assert!(back.is_ok(), "{:?}\n{}", back, text);
+            prop_assert_eq!(back.unwrap(), s);
         }
 
         #[test]

@@ -1,0 +1,258 @@
+//! Building a [`Scenario`] from the typed entries of a file: drones, formations and
+//! their groups in the order the format defines, then every parameter section over
+//! the defaults. Checks here are those only a file can fail (a member index that no
+//! `[[drones]]` entry defines, a cruise speed given twice); the scenario's own rules
+//! are [`Scenario::validate`]'s.
+
+use super::read::{Coordinates, FormationEntry, Number, ScenarioFile};
+use super::{at, FileResult, ScenarioFileError, SCENARIO_FORMAT_VERSION};
+use crate::math::Vector;
+use crate::scenario::Scenario;
+use crate::world::guidance::Group;
+use crate::world::obstacles::Cylinder;
+
+/// The default cruise speed of a formation or a drone's own goal, m/s.
+const DEFAULT_CRUISE_SPEED: f64 = 10.0;
+
+fn put<T>(slot: &mut T, value: Option<T>) {
+    if let Some(value) = value {
+        *slot = value;
+    }
+}
+
+fn number(value: Option<Number>) -> Option<f64> {
+    value.map(|n| n.0)
+}
+
+/// A cruise speed, m/s: the given one (> 0) or the default.
+fn cruise_speed(key: String, value: Option<Number>) -> FileResult<f64> {
+    let speed = number(value).unwrap_or(DEFAULT_CRUISE_SPEED);
+    if speed > 0.0 {
+        Ok(speed)
+    } else {
+        Err(at(key, format!("must be > 0; got {speed}")))
+    }
+}
+
+/// A length of an obstacle, m (> 0).
+fn length(key: String, Number(value): Number) -> FileResult<f64> {
+    if value > 0.0 {
+        Ok(value)
+    } else {
+        Err(at(key, format!("must be > 0; got {value}")))
+    }
+}
+
+/// The scenario the file describes and the number of its `[[drones]]` entries (the
+/// drones that formations create come after them).
+pub(super) fn build(file: ScenarioFile) -> FileResult<(Scenario, usize)> {
+    if let Some(version) = file.format {
+        if version.0 != SCENARIO_FORMAT_VERSION {
+            return Err(at(
+                "format",
+                format!("unsupported version {}; this fsapio reads version 1", version.0),
+            ));
+        }
+    }
+    let name = file.name()?;
+    let explicit = file.drones.len();
+    let mut positions: Vec<Vector> = file.drones.iter().map(|d| d.position.vector()).collect();
+    let mut velocities: Vec<Vector> =
+        file.drones.iter().map(|d| d.velocity.map_or_else(Vector::zeros, Coordinates::vector)).collect();
+    let mut own_goals = Vec::with_capacity(explicit);
+    for (i, drone) in file.drones.iter().enumerate() {
+        let key = format!("drones[{i}].cruise_speed");
+        own_goals.push(match drone.goal {
+            Some(goal) => Some((goal.vector(), cruise_speed(key, drone.cruise_speed)?)),
+            None if drone.cruise_speed.is_some() => {
+                return Err(at(key, "only allowed with goal (a formation's speed is its own)"))
+            }
+            None => None,
+        });
+    }
+
+    let mut owner: Vec<Option<usize>> = vec![None; explicit];
+    let mut groups = Vec::with_capacity(file.formations.len() + explicit);
+    for (k, formation) in file.formations.iter().enumerate() {
+        let mut group = formation_group(k, formation)?;
+        match &formation.members {
+            Some(members) => {
+                for (j, member) in members.iter().enumerate() {
+                    let key = format!("formations[{k}].members[{j}]");
+                    let i = usize::try_from(member.0).unwrap_or(usize::MAX);
+                    match owner.get(i) {
+                        None => {
+                            return Err(at(
+                                key,
+                                format!(
+                                    "drone {} does not exist; [[drones]] defines {explicit} (0 to {})",
+                                    member.0,
+                                    explicit.saturating_sub(1)
+                                ),
+                            ))
+                        }
+                        Some(Some(other)) => {
+                            return Err(at(
+                                key,
+                                format!("drone {i} is already a member of formations[{other}]"),
+                            ))
+                        }
+                        Some(None) => owner[i] = Some(k),
+                    }
+                    if own_goals[i].is_some() {
+                        return Err(at(
+                            key,
+                            format!("drone {i} has its own goal; give it a goal or a formation, not both"),
+                        ));
+                    }
+                    group.members.push(i);
+                }
+            }
+            None => {
+                let rotation = group.rotation();
+                let route = group.goal - group.start;
+                let heading = if route.norm() > 0.0 { route.normalize() } else { Vector::zeros() };
+                for slot in &group.slots {
+                    group.members.push(positions.len());
+                    positions.push(group.start + rotation * slot);
+                    velocities.push(heading * group.cruise_speed);
+                }
+            }
+        }
+        groups.push(group);
+    }
+    for (i, goal) in own_goals.into_iter().enumerate() {
+        match (goal, owner[i]) {
+            (Some((goal, cruise_speed)), _) => groups.push(Group {
+                start: positions[i],
+                goal,
+                cruise_speed,
+                members: vec![i],
+                slots: vec![Vector::zeros()],
+            }),
+            (None, None) => return Err(at(
+                format!("drones[{i}]"),
+                "has no goal and is in no formation (give it a goal, or list it in a formation's members)",
+            )),
+            (None, Some(_)) => {}
+        }
+    }
+    if positions.is_empty() {
+        return Err(ScenarioFileError {
+            key: None,
+            problem: "the scenario has no drones (add [[drones]] or [[formations]])".into(),
+        });
+    }
+    let obstacles = file
+        .obstacles
+        .iter()
+        .enumerate()
+        .map(|(k, o)| {
+            Ok(Cylinder {
+                center_x: o.center.0[0],
+                center_y: o.center.0[1],
+                radius: length(format!("obstacles[{k}].radius"), o.radius)?,
+                height: length(format!("obstacles[{k}].height"), o.height)?,
+            })
+        })
+        .collect::<FileResult<Vec<_>>>()?;
+    let mut scenario = Scenario::new(&name, positions, velocities, groups, obstacles);
+    apply_sections(&mut scenario, &file);
+    Ok((scenario, explicit))
+}
+
+/// A formation's group, members still to be filled in.
+fn formation_group(k: usize, formation: &FormationEntry) -> FileResult<Group> {
+    let cruise_speed = cruise_speed(format!("formations[{k}].cruise_speed"), formation.cruise_speed)?;
+    if formation.slots.is_empty() {
+        return Err(at(format!("formations[{k}].slots"), "must hold at least one slot"));
+    }
+    if let Some(members) = &formation.members {
+        if members.len() != formation.slots.len() {
+            return Err(at(
+                format!("formations[{k}].members"),
+                format!(
+                    "has {} drones but slots has {}; give one slot per member",
+                    members.len(),
+                    formation.slots.len()
+                ),
+            ));
+        }
+    }
+    Ok(Group {
+        start: formation.start.vector(),
+        goal: formation.goal.vector(),
+        cruise_speed,
+        members: Vec::new(),
+        slots: formation.slots.iter().map(|s| s.vector()).collect(),
+    })
+}
+
+/// A count as the parameter structs hold it (saturating: a count beyond `usize` is
+/// refused by their `validate`).
+fn count(value: u64) -> usize {
+    usize::try_from(value).unwrap_or(usize::MAX)
+}
+
+/// Sets every parameter the file gives; the others keep their defaults.
+fn apply_sections(scenario: &mut Scenario, file: &ScenarioFile) {
+    let (s, f) = (&mut scenario.sim, &file.sim);
+    put(&mut s.dt, number(f.dt));
+    put(&mut s.duration, number(f.duration));
+    put(&mut s.v_max, number(f.v_max));
+    put(&mut s.a_max, number(f.a_max));
+
+    let (s, f) = (&mut scenario.safety, &file.safety);
+    put(&mut s.indicators.perception_radius, number(f.perception_radius));
+    put(&mut s.indicators.tau, number(f.tau));
+    put(&mut s.indicators.k_r, number(f.k_r));
+    put(&mut s.indicators.d0, number(f.d0));
+    if let Some(cap) = f.max_neighbors {
+        // 0 means "no cap", as in `safety.max_neighbors` everywhere.
+        s.indicators.max_neighbors = (cap.0 != 0).then(|| count(cap.0));
+    }
+    put(&mut s.theta1, number(f.theta1));
+    put(&mut s.theta2, number(f.theta2));
+    put(&mut s.variance_threshold, number(f.variance_threshold));
+    put(&mut s.per_snapshot, f.per_snapshot);
+    put(&mut s.calibration, f.calibration.map(|c| c.0));
+
+    let (a, f) = (&mut scenario.apf, &file.apf);
+    put(&mut a.k_a, number(f.k_a));
+    put(&mut a.k_r, number(f.k_r));
+    put(&mut a.d0, number(f.d0));
+    put(&mut a.d0_drone, number(f.d0_drone));
+    put(&mut a.attraction_length, number(f.attraction_length));
+    put(&mut a.k_v, number(f.k_v));
+    put(&mut a.swirl, number(f.swirl));
+    put(&mut a.alpha, number(f.alpha));
+    put(&mut a.beta, number(f.beta));
+    put(&mut a.field, f.field.map(|c| c.0));
+
+    let (m, f) = (&mut scenario.metrics, &file.metrics);
+    put(&mut m.body_radius, number(f.body_radius));
+    put(&mut m.conflict_distance, number(f.conflict_distance));
+    put(&mut m.obstacle_conflict_distance, number(f.obstacle_conflict_distance));
+    put(&mut m.arrival_tolerance, number(f.arrival_tolerance));
+
+    let (o, f) = (&mut scenario.optimiser, &file.optimiser);
+    put(&mut o.population, f.population.map(|c| count(c.0)));
+    put(&mut o.map_compass_iters, f.map_compass_iters.map(|c| count(c.0)));
+    put(&mut o.landmark_iters, f.landmark_iters.map(|c| count(c.0)));
+    put(&mut o.map_compass_factor, number(f.map_compass_factor));
+    put(&mut o.init_spread, number(f.init_spread));
+    put(&mut o.horizon, number(f.horizon));
+    put(&mut o.trigger_horizon, number(f.trigger_horizon));
+    put(&mut o.progress_weight, number(f.progress_weight));
+    put(&mut o.tolerance, number(f.tolerance));
+    put(&mut o.cost, f.cost.map(|c| c.0));
+    put(&mut o.operators, f.pio.map(|c| c.0));
+
+    let (c, f) = (&mut scenario.filter, &file.filter);
+    put(&mut c.cbf, f.cbf);
+    put(&mut c.margin, number(f.margin));
+    put(&mut c.obstacle_margin, number(f.obstacle_margin));
+    put(&mut c.gamma, number(f.gamma));
+    put(&mut c.braking, number(f.braking));
+    put(&mut c.range, number(f.range));
+}
