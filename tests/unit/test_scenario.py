@@ -117,3 +117,45 @@ def test_bad_scenarios_are_clear_errors(call, error, message):
     with pytest.raises(error) as info:
         call()
     assert message in str(info.value)
+
+
+@pytest.mark.parametrize(
+    ("build", "message"),
+    [
+        (lambda: fsapio.Scenario.antipodal(radius=-200), "radius must be finite and > 0; got -200"),
+        (lambda: fsapio.Scenario.antipodal(radius=0.0), "radius must be finite and > 0; got 0"),
+        (
+            lambda: fsapio.Scenario.antipodal(radius=float("nan")),
+            "radius must be finite and > 0; got NaN",
+        ),
+        (lambda: fsapio.Scenario.antipodal(n=0), "n must be at least 1; got 0"),
+        (lambda: fsapio.Scenario.antipodal(noise=-1.0), "noise must be finite and >= 0; got -1"),
+        (lambda: fsapio.Scenario.corridor(gap=-500), "gap must be finite and > 0; got -500"),
+        (lambda: fsapio.Scenario.corridor(gap=float("inf")), "gap must be finite and > 0; got inf"),
+        (lambda: fsapio.Scenario.corridor(n=0), "n must be at least 1; got 0"),
+        (
+            lambda: fsapio.Scenario.crossing(perturbation=float("nan")),
+            "perturbation must be finite and >= 0; got NaN",
+        ),
+        (lambda: fsapio.Scenario.crossing(n=0), "n must be at least 1; got 0"),
+        (lambda: fsapio.Scenario.forest(n=0), "n must be at least 1; got 0"),
+        (
+            lambda: fsapio.Scenario.paper(perturbation=-1.0),
+            "perturbation must be finite and >= 0; got -1",
+        ),
+    ],
+)
+def test_nonsense_builder_arguments_are_refused_by_name(build, message):
+    with pytest.raises(fsapio.OutOfRangeError) as caught:
+        build()
+    assert str(caught.value) == message
+    assert isinstance(caught.value, ValueError)
+
+
+def test_a_time_step_longer_than_the_duration_is_refused():
+    with pytest.raises(
+        fsapio.InvalidArgumentError, match=r"^sim\.dt: must be at most sim\.duration"
+    ):
+        fsapio.Scenario.paper().with_parameters({"sim.dt": 500.0})
+    short = fsapio.Scenario.paper().with_parameters({"sim.duration": 1.0, "sim.dt": 1.0})
+    assert short.parameters()["sim.dt"] == 1.0

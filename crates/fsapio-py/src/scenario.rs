@@ -8,7 +8,6 @@ use fsapio_core::world::guidance::Group;
 use fsapio_core::world::obstacles::Cylinder;
 use fsapio_core::Vector;
 use numpy::{PyArray2, PyReadonlyArrayDyn};
-use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
 /// A scenario (see `fsapio.Scenario`).
@@ -58,29 +57,31 @@ fn rows<'py>(py: Python<'py>, vectors: &[Vector]) -> Bound<'py, PyArray2<f64>> {
 impl PyScenario {
     #[staticmethod]
     fn paper(seed: u64, perturbation: f64) -> PyResult<Self> {
+        Scenario::check_paper(perturbation).map_err(to_py)?;
         checked(Scenario::paper(seed, perturbation))
     }
 
     #[staticmethod]
     fn antipodal(n: usize, radius: f64, seed: u64, noise: f64) -> PyResult<Self> {
-        if n == 0 {
-            return Err(PyValueError::new_err("n must be at least 1; got 0"));
-        }
+        Scenario::check_antipodal(n, radius, noise).map_err(to_py)?;
         checked(Scenario::antipodal(n, radius, seed, noise))
     }
 
     #[staticmethod]
     fn crossing(n: usize, seed: u64, perturbation: f64) -> PyResult<Self> {
+        Scenario::check_crossing(n, perturbation).map_err(to_py)?;
         checked(Scenario::crossing(n, seed, perturbation))
     }
 
     #[staticmethod]
     fn forest(n: usize, n_obstacles: usize, seed: u64) -> PyResult<Self> {
+        Scenario::check_forest(n).map_err(to_py)?;
         checked(Scenario::forest(n, n_obstacles, seed))
     }
 
     #[staticmethod]
     fn corridor(n: usize, gap: f64, seed: u64, perturbation: f64) -> PyResult<Self> {
+        Scenario::check_corridor(n, gap, perturbation).map_err(to_py)?;
         checked(Scenario::corridor(n, gap, seed, perturbation))
     }
 

@@ -27,6 +27,7 @@
 //! * [`Scenario::corridor`] — a V formation through a corridor between two rows of
 //!   cylinders (`gap` m wide), where APF's narrow-passage oscillation shows.
 
+use crate::error::{require_non_negative, require_positive, FsapioError, Result};
 use crate::math::Vector;
 use crate::scenario::Scenario;
 use crate::world::guidance::Group;
@@ -36,7 +37,8 @@ use rand_chacha::ChaCha8Rng;
 
 impl Scenario {
     /// The paper's scenario (see the module docs); `perturbation` scales the
-    /// Monte-Carlo perturbations drawn from `seed` (0 gives the nominal geometry).
+    /// Monte-Carlo perturbations drawn from `seed` (0 gives the nominal geometry). The
+    /// arguments are used as given: [`Scenario::check_paper`] refuses nonsense.
     pub fn paper(seed: u64, perturbation: f64) -> Self {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         let mut jitter = |amplitude: f64| perturbation * amplitude * rng.random_range(-1.0..=1.0);
@@ -82,6 +84,7 @@ impl Scenario {
     }
 
     /// N drones on a circle of `radius` m swap to the opposite points (own goals, 10 m/s).
+    /// The arguments are used as given: [`Scenario::check_antipodal`] refuses nonsense.
     pub fn antipodal(n: usize, radius: f64, seed: u64, noise: f64) -> Self {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         let altitude = 60.0;
@@ -108,6 +111,7 @@ impl Scenario {
     }
 
     /// Two V formations of `n` drones each meet head-on along x (10 m lateral offset).
+    /// The arguments are used as given: [`Scenario::check_crossing`] refuses nonsense.
     pub fn crossing(n: usize, seed: u64, perturbation: f64) -> Self {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         let altitude = 60.0;
@@ -176,7 +180,8 @@ impl Scenario {
 
     /// `n` drones abreast (40 m apart) fly 2 000 m east through `n_obstacles` random
     /// cylinders (r ∈ [10, 30] m, at least 60 m apart surface to surface) in
-    /// x ∈ [300, 1700] m, |y| ≤ 20 n + 200 m.
+    /// x ∈ [300, 1700] m, |y| ≤ 20 n + 200 m. The arguments are used as given:
+    /// [`Scenario::check_forest`] refuses nonsense.
     pub fn forest(n: usize, n_obstacles: usize, seed: u64) -> Self {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         let altitude = 60.0;
@@ -223,7 +228,8 @@ impl Scenario {
     }
 
     /// A V formation of `n` drones flies through a corridor `gap` m wide between two
-    /// rows of cylinders (r = 20 m, 60 m apart) from x = 500 to 1 300 m.
+    /// rows of cylinders (r = 20 m, 60 m apart) from x = 500 to 1 300 m. The arguments
+    /// are used as given: [`Scenario::check_corridor`] refuses nonsense.
     pub fn corridor(n: usize, gap: f64, seed: u64, perturbation: f64) -> Self {
         let mut scenario = Self::crossing(n, seed, perturbation);
         scenario.positions.truncate(n);
@@ -254,3 +260,93 @@ impl Scenario {
     }
 }
 
+/// `n` at least 1: a built-in scenario of no drones has nothing to fly.
+fn require_drones(n: usize) -> Result<()> {
+    if n == 0 {
+        return Err(FsapioError::OutOfRange { name: "n", value: 0.0, requirement: "at least 1" });
+    }
+    Ok(())
+}
+
+/// The argument checks of the builders: each refuses, naming the argument, what would
+/// build a scenario other than the one described (a negative radius mirrors the circle,
+/// a negative gap crosses the cylinder rows) or not a scenario at all (NaN, ±inf, no
+/// drones). The builders themselves take their arguments as given.
+impl Scenario {
+    /// Checks the arguments of [`Scenario::paper`]: `perturbation` finite and ≥ 0.
+    pub fn check_paper(perturbation: f64) -> Result<()> {
+        require_non_negative("perturbation", perturbation)
+    }
+
+    /// Checks the arguments of [`Scenario::antipodal`]: `n` ≥ 1, `radius` (m) finite
+    /// and > 0, `noise` finite and ≥ 0.
+    pub fn check_antipodal(n: usize, radius: f64, noise: f64) -> Result<()> {
+        require_drones(n)?;
+        require_positive("radius", radius)?;
+        require_non_negative("noise", noise)
+    }
+
+    /// Checks the arguments of [`Scenario::crossing`]: `n` ≥ 1, `perturbation` finite
+    /// and ≥ 0.
+    pub fn check_crossing(n: usize, perturbation: f64) -> Result<()> {
+        require_drones(n)?;
+        require_non_negative("perturbation", perturbation)
+    }
+
+    /// Checks the arguments of [`Scenario::forest`]: `n` ≥ 1.
+    pub fn check_forest(n: usize) -> Result<()> {
+        require_drones(n)
+    }
+
+    /// Checks the arguments of [`Scenario::corridor`]: `n` ≥ 1, `gap` (m) finite and
+    /// > 0, `perturbation` finite and ≥ 0.
+    pub fn check_corridor(n: usize, gap: f64, perturbation: f64) -> Result<()> {
+        require_drones(n)?;
+        require_positive("gap", gap)?;
+        require_non_negative("perturbation", perturbation)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn nonsense_arguments_are_refused_by_name() {
+        let message = |r: Result<()>| r.unwrap_err().to_string();
+        assert_eq!(
+            message(Scenario::check_antipodal(10, -200.0, 0.0)),
+            "radius must be finite and > 0; got -200"
+        );
+        assert_eq!(message(Scenario::check_antipodal(10, 0.0, 0.0)), "radius must be finite and > 0; got 0");
+        assert_eq!(
+            message(Scenario::check_antipodal(10, f64::NAN, 0.0)),
+            "radius must be finite and > 0; got NaN"
+        );
+        assert_eq!(message(Scenario::check_antipodal(0, 200.0, 0.0)), "n must be at least 1; got 0");
+        assert_eq!(
+            message(Scenario::check_antipodal(3, 200.0, -1.0)),
+            "noise must be finite and >= 0; got -1"
+        );
+        assert_eq!(message(Scenario::check_corridor(5, -500.0, 1.0)), "gap must be finite and > 0; got -500");
+        assert_eq!(
+            message(Scenario::check_corridor(5, f64::INFINITY, 1.0)),
+            "gap must be finite and > 0; got inf"
+        );
+        assert_eq!(
+            message(Scenario::check_crossing(5, f64::NAN)),
+            "perturbation must be finite and >= 0; got NaN"
+        );
+        assert_eq!(message(Scenario::check_forest(0)), "n must be at least 1; got 0");
+        assert_eq!(message(Scenario::check_paper(-1.0)), "perturbation must be finite and >= 0; got -1");
+    }
+
+    #[test]
+    fn the_default_arguments_pass() {
+        assert!(Scenario::check_paper(1.0).is_ok());
+        assert!(Scenario::check_antipodal(10, 200.0, 0.0).is_ok());
+        assert!(Scenario::check_crossing(5, 1.0).is_ok());
+        assert!(Scenario::check_forest(10).is_ok());
+        assert!(Scenario::check_corridor(5, 200.0, 1.0).is_ok());
+    }
+}
