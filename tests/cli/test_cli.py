@@ -272,7 +272,7 @@ BAD_SCENARIOS = [
         "key.toml",
         "colour = 'red'\n" + GOOD,
         "key.toml: colour: unknown key; expected one of format, name, drones, formations, "
-        "obstacles, sim, safety, apf, metrics, optimiser",
+        "obstacles, sim, safety, apf, metrics, optimiser, filter",
     ),
     (
         "theta.toml",

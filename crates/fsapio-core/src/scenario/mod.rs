@@ -48,8 +48,8 @@ impl SimParams {
     }
 
     /// Checks Δt, T, v_max and a_max finite and > 0, and Δt ≤ T: a run takes
-    /// round(T/Δt) steps, so a Δt above T gives a run of at most one step (none at all
-    /// beyond 2T) that reports every drone as arrived at t = 0.
+    /// round(T/Δt) steps, so a Δt above T gives at most one step, and beyond 2T none
+    /// (a run that reports its arrival time as 0 s).
     pub fn validate(&self) -> Result<()> {
         for (name, value) in [
             ("sim.dt", self.dt),
