@@ -421,6 +421,13 @@ fn weighted_centre(points: &[Vec<f64>], weights: &[f64], members: &[usize]) -> V
     centre
 }
 
+/// The repaired pull coefficient, c = 1.49618 on each of the two pulls (Clerc–Kennedy's
+/// constriction value, [`crate::optimizers::pso::COGNITIVE`]): with the paper's unit coefficients the
+/// mean total pull is 1 and the flock contracts geometrically whatever the landscape;
+/// at c ≈ 1.5 each pigeon oscillates about its attractors, and the flock contracts only
+/// as its remembered places converge.
+const PULL: f64 = crate::optimizers::pso::COGNITIVE;
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -490,10 +497,3 @@ mod tests {
         assert!(bad(PioParams { epsilon: 0.0, ..PioParams::default() }).contains("epsilon"));
     }
 }
-
-/// The repaired pull coefficient, c = 1.49618 on each of the two pulls (Clerc–Kennedy's
-/// constriction value, [`crate::optimizers::pso::COGNITIVE`]): with the paper's unit coefficients the
-/// mean total pull is 1 and the flock contracts geometrically whatever the landscape;
-/// at c ≈ 1.5 each pigeon oscillates about its attractors, and the flock contracts only
-/// as its remembered places converge.
-const PULL: f64 = crate::optimizers::pso::COGNITIVE;
