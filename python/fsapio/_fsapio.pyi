@@ -9,6 +9,8 @@ from numpy.typing import NDArray
 __version__: str
 """The package version (``fsapio-py``'s Cargo version)."""
 COORDINATE_LIMIT: float
+MAX_SEED: int
+SIZE_LIMITS: dict[str, int]
 """The bound on every coordinate (m), velocity component (m/s), gain and range that
 fsapio accepts: 1e9, so that no metric overflows."""
 INDICATOR_NAMES: list[str]
@@ -29,7 +31,9 @@ class NonFiniteError(FsapioError):
     argument, row and column."""
 
 class TooLargeError(FsapioError):
-    """A coordinate (m) or velocity component (m/s) beyond fsapio.COORDINATE_LIMIT."""
+    """A coordinate (m) or velocity component (m/s) beyond fsapio.COORDINATE_LIMIT, or a
+    count (drones, obstacles, optimiser iterations or population) beyond its limit in
+    fsapio.SIZE_LIMITS."""
 
 class OutOfRangeError(FsapioError):
     """A scalar parameter outside its allowed range; the message names the parameter and
@@ -243,7 +247,9 @@ class Simulation:
         safety_model: SafetyModel | None = None,
     ) -> None: ...
     def step(self, n: int) -> None: ...
-    def set_accelerations(self, accelerations: NDArray[np.float64], filter: bool = False) -> None: ...
+    def set_accelerations(
+        self, accelerations: NDArray[np.float64], filter: bool = False
+    ) -> None: ...
     @property
     def filter_active(self) -> NDArray[np.bool_]: ...
     def metrics(self) -> dict[str, float]: ...
@@ -282,3 +288,6 @@ def assess_frame(
     scenarios: list[Scenario], safety_model: SafetyModel
 ) -> dict[str, float | int | bool]: ...
 def calibrate_on(scenarios: list[Scenario], calibration: str) -> SafetyModel: ...
+def cancel_running() -> None:
+    """Every interruptible native call running now, on any thread, stops at its next
+    step and raises KeyboardInterrupt; calls started afterwards are not affected."""

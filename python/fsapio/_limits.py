@@ -1,17 +1,32 @@
-"""The limits of user-given sizes and seeds, checked before anything is allocated.
+"""The limits of user-given sizes and seeds, checked before anything is allocated: the
+one home of :data:`MAX_SEED` in Python (the CLI, the array helpers and every entry point
+import it from here; its value comes from the native core's ``limits::MAX_SEED``).
 
 Seeds are unsigned 64-bit integers in the native core: every entry point takes
 ``0 <= seed <= 2**64 - 1`` and refuses anything else with a ``ValueError`` naming the
 argument and the range (rather than the binding's ``OverflowError: int too big to
-convert``, which names nothing).
+convert``, which names nothing). Counts that size native memory (drones, obstacles,
+optimiser iterations and population) have the limits of :data:`SIZE_LIMITS`, enforced
+by the native core with a :class:`fsapio.TooLargeError` naming the argument.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-#: The largest seed (the native core's seeds are ``u64``).
-MAX_SEED: int = 2**64 - 1
+from fsapio import _fsapio
+
+#: The largest seed (the native core's seeds are ``u64``): 2**64 - 1.
+MAX_SEED: int = int(_fsapio.MAX_SEED)
+
+SIZE_LIMITS: dict[str, int] = dict(_fsapio.SIZE_LIMITS)
+"""The largest counts the native core builds or runs, checked before anything is
+allocated (a :class:`fsapio.TooLargeError` naming the argument beyond them):
+``drones`` (1 000 000) and ``obstacles`` (1 000 000) of a built-in scenario, optimiser
+``iterations`` per phase (10 000 000: one history entry each) and ``population``
+(1 000 000), and ``swarm_floats`` = population × len(x0) (100 000 000, 800 MB). A
+recording is limited by its byte budget (``max_recording_bytes``) instead, and memory
+the system refuses for it is a ``MemoryError``."""
 
 #: The largest sweep (grid points × controllers × seeds) :func:`fsapio.sweep` expands.
 #: Every run becomes a task and a row held in memory (about 2 kB each with its

@@ -82,6 +82,33 @@ pub enum FsapioError {
     /// A serialised safety model could not be read.
     #[error("invalid safety model JSON: {0}")]
     ModelJson(String),
+    /// A count (drones, obstacles, iterations, …) beyond its stated limit
+    /// ([`crate::limits`]): refused before anything is allocated.
+    #[error("{name} = {value} is beyond the limit of {limit} {what}")]
+    TooMany {
+        /// Argument name.
+        name: &'static str,
+        /// The count given.
+        value: u64,
+        /// The largest count allowed.
+        limit: u64,
+        /// What is counted and why it is limited.
+        what: &'static str,
+    },
+    /// Memory sized by the input that could not be reserved (the allocation failed, or
+    /// its size overflows): refused instead of aborting the process.
+    #[error("{name}: cannot allocate {bytes} bytes for {what}")]
+    Allocation {
+        /// The argument that sized it.
+        name: &'static str,
+        /// The bytes asked for (saturated at 2⁶⁴ − 1).
+        bytes: u64,
+        /// What the memory was for.
+        what: &'static str,
+    },
+    /// The caller asked the work to stop ([`crate::cancel::Cancel`]) before it finished.
+    #[error("interrupted before the work finished")]
+    Interrupted,
 }
 
 /// Checks that a scalar is finite and strictly positive.

@@ -28,9 +28,11 @@
 //! ```
 #![warn(missing_docs)]
 
+pub mod cancel;
 pub mod control;
 pub mod error;
 pub mod filter;
+pub mod limits;
 pub mod math;
 pub mod matrix;
 pub mod metrics;
@@ -41,6 +43,7 @@ pub mod scenario;
 pub mod simulation;
 pub mod world;
 
+pub use cancel::Cancel;
 pub use error::{FsapioError, Result};
 pub use math::{clip_norm, Real, Vector, COORDINATE_LIMIT, MIN_DISTANCE};
 pub use matrix::{RowMajor, RowMajorView};

@@ -1,7 +1,7 @@
 //! Binding of `fsapio_core::simulation::frame_assessment` and `fsapio_core::simulation::danger_calibration`: danger
 //! labels, the test of a frame (SPEC.md §2a), and calibrating a frame on given flights.
 
-use crate::errors::run_released;
+use crate::errors::{run_interruptible, run_released};
 use crate::safety_model::PySafetyModel;
 use crate::scenario::PyScenario;
 use fsapio_core::simulation::danger_calibration::{self, Calibration};
@@ -53,10 +53,10 @@ fn assess_frame<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let scenarios: Vec<_> = scenarios.into_iter().map(|s| s.inner).collect();
     let model = safety_model.inner.clone();
-    let a = run_released(
+    let a = run_interruptible(
         py,
         || format!("assess_frame({} flights)", scenarios.len()),
-        || assessment::assess_frame(&scenarios, &model),
+        |cancel| assessment::assess_frame_until(&scenarios, &model, cancel),
     )?;
     let out = PyDict::new(py);
     out.set_item("auc", a.auc)?;
@@ -76,10 +76,10 @@ fn assess_frame<'py>(
 fn calibrate_on(py: Python<'_>, scenarios: Vec<PyScenario>, calibration: &str) -> PyResult<PySafetyModel> {
     let calibration: Calibration = calibration.parse().map_err(crate::errors::to_py)?;
     let scenarios: Vec<_> = scenarios.into_iter().map(|s| s.inner).collect();
-    let inner = run_released(
+    let inner = run_interruptible(
         py,
         || format!("calibrate_on({} flights)", scenarios.len()),
-        || danger_calibration::calibrate_on(&scenarios, calibration),
+        |cancel| danger_calibration::calibrate_on_until(&scenarios, calibration, cancel),
     )?;
     Ok(PySafetyModel { inner })
 }

@@ -1,9 +1,9 @@
 //! Binding of `fsapio_core::simulation::batch`: a batch of runs in parallel, GIL released.
 
-use crate::errors::run_released;
+use crate::errors::run_interruptible;
 use crate::safety_model::PySafetyModel;
 use crate::scenario::PyScenario;
-use fsapio_core::simulation::batch::{run_batch, Job};
+use fsapio_core::simulation::batch::{run_batch_until, Job};
 use pyo3::prelude::*;
 use std::collections::BTreeMap;
 
@@ -17,7 +17,11 @@ fn run_batch_metrics(
     let jobs: Vec<Job> =
         jobs.into_iter().map(|(s, controller, seed)| Job { scenario: s.inner, controller, seed }).collect();
     let model = safety_model.inner;
-    run_released(py, || format!("a batch of {} runs", jobs.len()), || run_batch(&jobs, &model))
+    run_interruptible(
+        py,
+        || format!("a batch of {} runs", jobs.len()),
+        |cancel| run_batch_until(&jobs, &model, cancel),
+    )
 }
 
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {

@@ -8,12 +8,17 @@
 //! becomes `fsapio.InternalError`, a `RuntimeError` subclass whose message says so and
 //! describes the call.
 
+use fsapio_core::Cancel;
 use fsapio_core::FsapioError as CoreError;
-use pyo3::exceptions::{PyRuntimeError, PyTypeError, PyValueError};
+use pyo3::exceptions::{PyKeyboardInterrupt, PyMemoryError, PyRuntimeError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyCFunction, PyDict, PyTuple};
 use std::any::Any;
 use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::sync::mpsc;
+use std::sync::Mutex;
+use std::time::{Duration, Instant};
 
 pyo3::create_exception!(
     fsapio,
@@ -37,7 +42,7 @@ pyo3::create_exception!(
     fsapio,
     TooLargeError,
     FsapioError,
-    "A coordinate (m) or velocity component (m/s) beyond fsapio.COORDINATE_LIMIT."
+    "A coordinate (m) or velocity component (m/s) beyond fsapio.COORDINATE_LIMIT, or a count (drones, obstacles, optimiser iterations or population) beyond its limit in fsapio.SIZE_LIMITS."
 );
 pyo3::create_exception!(
     fsapio,
@@ -96,7 +101,8 @@ pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let init = PyCFunction::new_closure(py, Some(c"__init__"), None, config_error_init)?;
     let method = py.import("functools")?.getattr("partialmethod")?.call1((init,))?;
     config_error.setattr("__init__", method)?;
-    m.add("ConfigError", config_error)
+    m.add("ConfigError", config_error)?;
+    m.add_function(wrap_pyfunction!(cancel_running, m)?)
 }
 
 /// `ConfigError.__init__(self, file, key, problem)`: the attributes, and the message
@@ -160,6 +166,9 @@ pub(crate) fn to_py(error: CoreError) -> PyErr {
         CoreError::Invalid { .. } => InvalidArgumentError::new_err(message),
         CoreError::Eigen(_) => EigenError::new_err(message),
         CoreError::ModelJson(_) => SafetyModelJsonError::new_err(message),
+        CoreError::TooMany { .. } => TooLargeError::new_err(message),
+        CoreError::Allocation { .. } => PyMemoryError::new_err(message),
+        CoreError::Interrupted => PyKeyboardInterrupt::new_err(message),
     }
 }
 
@@ -174,6 +183,140 @@ where
         Ok(result) => result.map_err(to_py),
         Err(panic) => Err(internal_error(panic.as_ref(), call)),
     }
+}
+
+/// How often [`run_interruptible`] looks for pending signals while the work runs.
+const SIGNAL_POLL: Duration = Duration::from_millis(50);
+
+/// Bumped by [`cancel_running`]: a call that sees it change since it started stops.
+static CANCEL_EPOCH: AtomicU64 = AtomicU64::new(0);
+
+/// [`run_released`] for long work that Ctrl-C must stop: `work` runs on a worker
+/// thread with the GIL released, and the calling thread waits for it, looking for
+/// pending signals every [`SIGNAL_POLL`] (50 ms) with the GIL re-acquired briefly
+/// (`Python::check_signals`, which runs the Python handlers — only on the main
+/// thread, as CPython allows). When a handler raises (SIGINT's `KeyboardInterrupt`, or
+/// what the CLI installs for SIGTERM), `work`'s [`Cancel`] says stop, the worker ends at
+/// its next step, and that exception is raised: within 50 ms plus one step. The same
+/// happens to every call running when [`cancel_running`] is called (a call on another
+/// thread cannot see signals: the sweep's thread pool uses that on Ctrl-C).
+/// Uninterrupted, the result is exactly that of `work(Cancel::NEVER)`.
+pub(crate) fn run_interruptible<T, F>(py: Python<'_>, call: impl FnOnce() -> String, work: F) -> PyResult<T>
+where
+    T: Send,
+    F: FnOnce(Cancel<'_>) -> Result<T, CoreError> + Send,
+{
+    let epoch = CANCEL_EPOCH.load(Ordering::Relaxed);
+    let stop = AtomicBool::new(false);
+    let requested = || stop.load(Ordering::Relaxed) || CANCEL_EPOCH.load(Ordering::Relaxed) != epoch;
+    let (outcome, interrupt) = py.detach(|| {
+        std::thread::scope(|scope| {
+            let (done, finished) = mpsc::channel::<()>();
+            let requested = &requested;
+            let worker = std::thread::Builder::new()
+                .name("fsapio-work".into())
+                .stack_size(WORKER_STACK)
+                .spawn_scoped(scope, move || {
+                    let outcome = catch_unwind(AssertUnwindSafe(|| work(Cancel::new(requested))));
+                    let _ = done.send(());
+                    outcome
+                });
+            let worker = match worker {
+                Ok(worker) => worker,
+                Err(e) => {
+                    return (
+                        Ok(Err(CoreError::Invalid {
+                            name: "threads",
+                            problem: format!("cannot start a worker thread: {e}"),
+                        })),
+                        None,
+                    )
+                }
+            };
+            let mut interrupt = None;
+            while let Err(mpsc::RecvTimeoutError::Timeout) = finished.recv_timeout(SIGNAL_POLL) {
+                if interrupt.is_some() {
+                    continue;
+                }
+                if CANCEL_EPOCH.load(Ordering::Relaxed) != epoch {
+                    interrupt = Some(PyKeyboardInterrupt::new_err("cancelled by fsapio's cancel_running()"));
+                } else if let Err(raised) = Python::attach(|py| py.check_signals()) {
+                    interrupt = Some(raised);
+                }
+                if interrupt.is_some() {
+                    stop.store(true, Ordering::Relaxed);
+                }
+            }
+            let outcome = worker.join().unwrap_or_else(Err);
+            (outcome, interrupt)
+        })
+    });
+    if let Some(raised) = interrupt {
+        return Err(raised);
+    }
+    match outcome {
+        Ok(result) => result.map_err(to_py),
+        Err(panic) => Err(internal_error(panic.as_ref(), call)),
+    }
+}
+
+/// [`run_interruptible`] without the worker thread, for short calls made often
+/// (`Simulation.step(1)` in a control loop: a thread costs ~150 µs, five steps of 10
+/// drones). `work` runs on the calling thread, and its [`Cancel`] test itself looks for
+/// signals (GIL re-acquired briefly) once [`SIGNAL_POLL`] has passed since the start or
+/// the last look — so only `work` that polls on the calling thread, not from rayon
+/// workers, can be interrupted this way.
+pub(crate) fn run_interruptible_here<T, F>(
+    py: Python<'_>,
+    call: impl FnOnce() -> String,
+    work: F,
+) -> PyResult<T>
+where
+    T: Send,
+    F: FnOnce(Cancel<'_>) -> Result<T, CoreError> + Send,
+{
+    let epoch = CANCEL_EPOCH.load(Ordering::Relaxed);
+    let start = Instant::now();
+    let poll = SIGNAL_POLL.as_nanos() as u64;
+    let next_look = AtomicU64::new(poll);
+    let interrupt = Mutex::new(None);
+    let requested = || {
+        if CANCEL_EPOCH.load(Ordering::Relaxed) != epoch {
+            return true;
+        }
+        let now = start.elapsed().as_nanos() as u64;
+        if now < next_look.load(Ordering::Relaxed) {
+            return false;
+        }
+        next_look.store(now + poll, Ordering::Relaxed);
+        match Python::attach(|py| py.check_signals()) {
+            Ok(()) => false,
+            Err(raised) => {
+                *interrupt.lock().unwrap_or_else(|e| e.into_inner()) = Some(raised);
+                true
+            }
+        }
+    };
+    let outcome = py.detach(|| catch_unwind(AssertUnwindSafe(|| work(Cancel::new(&requested)))));
+    if let Some(raised) = interrupt.into_inner().unwrap_or_else(|e| e.into_inner()) {
+        return Err(raised);
+    }
+    match outcome {
+        Ok(result) => result.map_err(to_py),
+        Err(panic) => Err(internal_error(panic.as_ref(), call)),
+    }
+}
+
+/// The worker thread's stack: the main thread's usual 8 MiB, not the 2 MiB default
+/// of spawned threads, so that the work sees the stack it would have had inline.
+const WORKER_STACK: usize = 8 << 20;
+
+/// `fsapio._fsapio.cancel_running()`: every interruptible native call running now, on
+/// any thread, stops at its next step and raises `KeyboardInterrupt`; calls started
+/// afterwards are not affected.
+#[pyfunction]
+pub(crate) fn cancel_running() {
+    CANCEL_EPOCH.fetch_add(1, Ordering::Relaxed);
 }
 
 /// Runs `work` with the GIL held (it calls back into Python, e.g. a cost function),

@@ -23,6 +23,18 @@ mod zones;
 fn _fsapio(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add("COORDINATE_LIMIT", fsapio_core::math::COORDINATE_LIMIT)?;
+    m.add("MAX_SEED", fsapio_core::limits::MAX_SEED)?;
+    let sizes = pyo3::types::PyDict::new(m.py());
+    for (name, limit) in [
+        ("drones", fsapio_core::limits::MAX_DRONES),
+        ("obstacles", fsapio_core::limits::MAX_OBSTACLES),
+        ("iterations", fsapio_core::limits::MAX_ITERATIONS),
+        ("population", fsapio_core::limits::MAX_POPULATION),
+        ("swarm_floats", fsapio_core::limits::MAX_SWARM_FLOATS),
+    ] {
+        sizes.set_item(name, limit)?;
+    }
+    m.add("SIZE_LIMITS", sizes)?;
     assessment::register(m)?;
     errors::register(m)?;
     comparison::register(m)?;

@@ -65,6 +65,12 @@ fn pio_minimize<'py>(
         ..PioParams::default()
     };
     let (x0, bounds) = (vector("x0", &x0)?, bounds_of(bounds)?);
+    fsapio_core::limits::require_optimiser_size(
+        population,
+        x0.len(),
+        &[("map_compass_iters", map_compass_iters), ("landmark_iters", landmark_iters)],
+    )
+    .map_err(to_py)?;
     require_callable(&fun)?;
     let result = run_attached(
         || format!("pio_minimize(x0 of length {}, seed={seed})", x0.len()),
@@ -93,6 +99,7 @@ fn pso_minimize<'py>(
 ) -> PyResult<NativeResult<'py>> {
     let params = PsoParams { population, iters, init_spread, projection: projection(unit_sphere) };
     let (x0, bounds) = (vector("x0", &x0)?, bounds_of(bounds)?);
+    fsapio_core::limits::require_optimiser_size(population, x0.len(), &[("iters", iters)]).map_err(to_py)?;
     require_callable(&fun)?;
     let result = run_attached(
         || format!("pso_minimize(x0 of length {}, seed={seed})", x0.len()),

@@ -3,6 +3,7 @@
 
 use crate::arrays::vectors;
 use crate::errors::to_py;
+use fsapio_core::limits;
 use fsapio_core::scenario::Scenario;
 use fsapio_core::world::guidance::Group;
 use fsapio_core::world::obstacles::Cylinder;
@@ -54,6 +55,11 @@ fn rows<'py>(py: Python<'py>, vectors: &[Vector]) -> Bound<'py, PyArray2<f64>> {
     PyArray2::from_vec2(py, &data).expect("rows of 3")
 }
 
+/// `n` within [`limits::MAX_DRONES`], checked before a built-in scenario allocates N drones.
+fn drones(n: usize) -> PyResult<()> {
+    limits::require_count("n", n, limits::MAX_DRONES, "drones").map_err(to_py)
+}
+
 #[pymethods]
 impl PyScenario {
     #[staticmethod]
@@ -63,6 +69,7 @@ impl PyScenario {
 
     #[staticmethod]
     fn antipodal(n: usize, radius: f64, seed: u64, noise: f64) -> PyResult<Self> {
+        drones(n)?;
         if n == 0 {
             return Err(PyValueError::new_err("n must be at least 1; got 0"));
         }
@@ -71,16 +78,21 @@ impl PyScenario {
 
     #[staticmethod]
     fn crossing(n: usize, seed: u64, perturbation: f64) -> PyResult<Self> {
+        drones(n)?;
         checked(Scenario::crossing(n, seed, perturbation))
     }
 
     #[staticmethod]
     fn forest(n: usize, n_obstacles: usize, seed: u64) -> PyResult<Self> {
+        drones(n)?;
+        limits::require_count("n_obstacles", n_obstacles, limits::MAX_OBSTACLES, "obstacles")
+            .map_err(to_py)?;
         checked(Scenario::forest(n, n_obstacles, seed))
     }
 
     #[staticmethod]
     fn corridor(n: usize, gap: f64, seed: u64, perturbation: f64) -> PyResult<Self> {
+        drones(n)?;
         checked(Scenario::corridor(n, gap, seed, perturbation))
     }
 

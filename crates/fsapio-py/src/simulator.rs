@@ -1,12 +1,13 @@
 //! Binding of `fsapio_core::simulation::engine`.
 
-use crate::errors::{run_released, to_py};
+use crate::errors::{run_interruptible, run_interruptible_here, to_py};
 use crate::safety_model::PySafetyModel;
 use crate::scenario::PyScenario;
 use fsapio_core::control::registry::controller_by_name;
-use fsapio_core::simulation::calibration::calibrate;
+use fsapio_core::simulation::calibration::calibrate_until;
 use fsapio_core::simulation::engine::Simulation;
-use fsapio_core::simulation::evaluation::evaluate_trajectory;
+use fsapio_core::simulation::evaluation::evaluate_trajectory_until;
+use fsapio_core::simulation::frame_check::require_frame_fits;
 use fsapio_core::simulation::recording::{RecordOptions, RecordedArrays, Recording};
 use fsapio_core::Vector;
 use numpy::ndarray::{Array1, Array2, Array3};
@@ -38,17 +39,20 @@ fn simulate<'py>(
     let options = record_options(record_every, record.as_deref(), max_recording_bytes)?;
     let (steps, m) = recording_shape(&scenario);
     options.check_budget(steps, n, m).map_err(to_py)?;
-    let output = run_released(
+    if let Some(model) = &model {
+        require_frame_fits(model, &scenario).map_err(to_py)?;
+    }
+    let output = run_interruptible(
         py,
         || format!("simulate({:?}, controller={controller_name:?}, seed={seed})", scenario.name),
-        || {
+        |cancel| {
             let controller = controller_by_name(&controller_name, scenario.apf, &scenario.optimiser)?;
             let model = match model {
                 Some(model) => model,
-                None => calibrate(&scenario)?,
+                None => calibrate_until(&scenario, cancel)?,
             };
             let sim = Simulation::new(&scenario, controller.as_ref(), model, seed)?;
-            sim.run_recorded(options)
+            sim.run_recorded_until(options, cancel)
         },
     )?;
     let arrays = recording_arrays(py, output.recording, n)?;
@@ -165,14 +169,14 @@ impl PySimulation {
         let scenario = scenario.inner.clone();
         let controller_name = controller.to_string();
         let model = safety_model.map(|m| m.inner);
-        let inner = run_released(
+        let inner = run_interruptible(
             py,
             || format!("Simulation({:?}, controller={controller_name:?}, seed={seed})", scenario.name),
-            || {
+            |cancel| {
                 let controller = controller_by_name(&controller_name, scenario.apf, &scenario.optimiser)?;
                 let model = match model {
                     Some(model) => model,
-                    None => calibrate(&scenario)?,
+                    None => calibrate_until(&scenario, cancel)?,
                 };
                 Simulation::new_shared(&scenario, controller.into(), model, seed)
             },
@@ -180,15 +184,17 @@ impl PySimulation {
         Ok(Self { inner })
     }
 
-    /// Advances `n` steps with the GIL released.
+    /// Advances `n` steps with the GIL released; Ctrl-C stops it between two steps
+    /// (the simulation stays at the last step finished).
     fn step(&mut self, py: Python<'_>, n: usize) -> PyResult<()> {
         let sim = &mut self.inner;
         let at = sim.step_index();
-        run_released(
+        run_interruptible_here(
             py,
             || format!("Simulation.step(n={n}) at step {at}"),
-            || {
+            |cancel| {
                 for _ in 0..n {
+                    cancel.check()?;
                     sim.step();
                 }
                 Ok(())
@@ -287,10 +293,10 @@ fn evaluate<'py>(
     let n = p.first().map_or(0, Vec::len);
     let scenario = scenario.inner.clone();
     let model = safety_model.inner.clone();
-    let (recording, metrics) = run_released(
+    let (recording, metrics) = run_interruptible(
         py,
         || format!("evaluate({} steps)", times.len()),
-        || evaluate_trajectory(&scenario, &model, &times, &p, &v),
+        |cancel| evaluate_trajectory_until(&scenario, &model, &times, &p, &v, cancel),
     )?;
     Ok((recording_arrays(py, recording, n)?, metrics_dict(py, &metrics)?))
 }

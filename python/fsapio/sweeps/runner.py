@@ -36,7 +36,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from fsapio import runs
+from fsapio import _fsapio, runs
 from fsapio._fsapio import __version__
 from fsapio.safety import SafetyModel
 from fsapio.sweeps.options import build_scenario
@@ -117,9 +117,14 @@ def _run_local(
         futures = [pool.submit(execute_run, ref, task) for task in tasks]
         for future in as_completed(futures):
             collect(future.result())
+    except KeyboardInterrupt:
+        # Ctrl-C reaches the main thread only: the simulations running on the pool's
+        # threads are told to stop at their next step (they raise KeyboardInterrupt,
+        # which execute_run does not turn into an error row).
+        _fsapio.cancel_running()
+        raise
     finally:
-        # Ctrl-C: drop what has not started; running simulations finish (they are
-        # short, and a thread in Rust cannot be interrupted).
+        # Drop what has not started; wait for the (now stopping) running ones.
         pool.shutdown(wait=True, cancel_futures=True)
 
 

@@ -175,46 +175,150 @@ impl SafetyModel {
         Ok(model)
     }
 
+    /// Every field of a frame read from JSON, checked against what [`Self::fit`] and
+    /// the calibrations write (module docs of [`crate::safety::pca`]); the first
+    /// problem becomes [`FsapioError::ModelJson`] naming `safety_model.FIELD`:
+    ///
+    /// * `n_features` M ≥ 1; `means`, `stds`, `explained_variance_ratio` of length M;
+    ///   every number finite, `stds` ≥ 0;
+    /// * γ (`explained_variance_ratio`) each in [0, 1], descending, summing to 1 within
+    ///   [`RATIO_SUM_TOLERANCE`] — or all 0 with no loadings, the frame of rows that do
+    ///   not differ;
+    /// * `loadings`: exactly the M' vectors the fit keeps for these γ and μ (the
+    ///   smallest M' with γ₁ + … + γ_M' ≥ μ), each of length M, of unit length and
+    ///   mutually orthogonal within [`LOADING_TOLERANCE`];
+    /// * `score_min` ≤ `score_max` with a finite difference (equal is what a fit on
+    ///   rows that do not differ writes: every score is then 0);
+    /// * `danger_weights` empty or M numbers of magnitude ≤ [`MAX_DANGER_WEIGHT`];
+    ///   `score_map` knots with strictly increasing raws (finite differences) and
+    ///   non-decreasing scores in [0, 1]; μ in (0, 1]; a known `calibration`.
     fn check_consistency(&self) -> Result<()> {
-        let bad = |problem: String| Err(FsapioError::ModelJson(problem));
+        let bad = |problem: String| Err(FsapioError::ModelJson(format!("safety_model.{problem}")));
         let m = self.n_features;
-        if self.means.len() != m || self.stds.len() != m || self.explained_variance_ratio.len() != m {
+        if m == 0 {
+            return bad("n_features must be at least 1; got 0".into());
+        }
+        for (name, values) in [
+            ("means", &self.means),
+            ("stds", &self.stds),
+            ("explained_variance_ratio", &self.explained_variance_ratio),
+        ] {
+            if values.len() != m {
+                return bad(format!("{name} has {} entries; n_features = {m} requires {m}", values.len()));
+            }
+            if let Some(j) = values.iter().position(|x| !x.is_finite()) {
+                return bad(format!("{name}[{j}] is {}; every number must be finite", values[j]));
+            }
+        }
+        if let Some(j) = self.stds.iter().position(|s| *s < 0.0) {
+            return bad(format!("stds[{j}] is {}; a standard deviation is >= 0", self.stds[j]));
+        }
+        require_variance_threshold(self.variance_threshold).map_err(|_| {
+            FsapioError::ModelJson(format!(
+                "safety_model.variance_threshold must be in (0, 1]; got {}",
+                self.variance_threshold
+            ))
+        })?;
+        let ratios = &self.explained_variance_ratio;
+        if let Some(j) = ratios.iter().position(|g| !(0.0..=1.0).contains(g)) {
+            return bad(format!("explained_variance_ratio[{j}] is {}; a ratio is in [0, 1]", ratios[j]));
+        }
+        if let Some(j) = ratios.windows(2).position(|w| w[1] > w[0]) {
             return bad(format!(
-                "means, stds and explained_variance_ratio must have n_features = {m} entries"
+                "explained_variance_ratio must be in descending order; entry {} ({}) exceeds entry {j} ({})",
+                j + 1,
+                ratios[j + 1],
+                ratios[j]
             ));
         }
-        if self.loadings.len() > m || self.loadings.iter().any(|v| v.len() != m) {
-            return bad(format!("loadings must be at most {m} vectors of length {m}"));
+        let total: f64 = ratios.iter().sum();
+        let degenerate = total == 0.0 && self.loadings.is_empty();
+        if !degenerate && (total - 1.0).abs() > RATIO_SUM_TOLERANCE {
+            return bad(format!(
+                "explained_variance_ratio sums to {total}; the ratios of a fit sum to 1 (within {RATIO_SUM_TOLERANCE:e})"
+            ));
         }
-        let all = self.means.iter().chain(&self.stds).chain(&self.explained_variance_ratio);
-        let all = all.chain(self.loadings.iter().flatten());
-        if !all.chain([&self.score_min, &self.score_max]).all(|x| x.is_finite()) {
-            return bad("every number must be finite".into());
+        let kept = if degenerate { 0 } else { kept_components(ratios, self.variance_threshold) };
+        if self.loadings.len() != kept {
+            return bad(format!(
+                "loadings has {} vectors; explained_variance_ratio and variance_threshold = {} keep {kept} components",
+                self.loadings.len(),
+                self.variance_threshold
+            ));
         }
-        if self.stds.iter().any(|s| *s < 0.0) || self.score_max < self.score_min {
-            return bad("stds must be >= 0 and score_min <= score_max".into());
+        for (k, v) in self.loadings.iter().enumerate() {
+            if v.len() != m {
+                return bad(format!("loadings[{k}] has {} entries; n_features = {m} requires {m}", v.len()));
+            }
+            if let Some(j) = v.iter().position(|x| !x.is_finite()) {
+                return bad(format!("loadings[{k}][{j}] is {}; every number must be finite", v[j]));
+            }
+            for (l, w) in self.loadings[..=k].iter().enumerate() {
+                let dot: f64 = v.iter().zip(w).map(|(a, b)| a * b).sum();
+                let expected = if l == k { 1.0 } else { 0.0 };
+                if (dot - expected).abs() > LOADING_TOLERANCE {
+                    return bad(if l == k {
+                        format!("loadings[{k}] has length {}; loadings are unit vectors (within {LOADING_TOLERANCE:e})", dot.sqrt())
+                    } else {
+                        format!("loadings[{l}] · loadings[{k}] = {dot}; loadings are orthogonal (within {LOADING_TOLERANCE:e})")
+                    });
+                }
+            }
+        }
+        let (low, high) = (self.score_min, self.score_max);
+        if !(low.is_finite() && high.is_finite() && low <= high && (high - low).is_finite()) {
+            return bad(format!(
+                "score_min = {low} and score_max = {high} must be finite, score_min <= score_max, with a finite difference"
+            ));
         }
         if ![MIN_MAX, "apf-range", "danger-anchored", "danger-weighted"].contains(&self.calibration.as_str())
         {
             return bad(format!(
-                "unknown calibration {:?}; known: min-max, apf-range, danger-anchored, danger-weighted",
+                "calibration is {:?}; known: min-max, apf-range, danger-anchored, danger-weighted",
                 self.calibration
             ));
         }
         if !(self.danger_weights.is_empty() || self.danger_weights.len() == m)
-            || self.danger_weights.iter().any(|w| !w.is_finite())
+            || self.danger_weights.iter().any(|w| w.is_nan() || w.abs() > MAX_DANGER_WEIGHT)
         {
-            return bad(format!("danger_weights must be empty or {m} finite numbers"));
+            return bad(format!(
+                "danger_weights must be empty or {m} numbers of magnitude at most {MAX_DANGER_WEIGHT:e}"
+            ));
         }
         let map = &self.score_map;
         if map.iter().flatten().any(|x| !x.is_finite())
             || map.iter().any(|[_, s]| !(0.0..=1.0).contains(s))
-            || map.windows(2).any(|w| w[1][0] <= w[0][0] || w[1][1] < w[0][1])
+            || map
+                .windows(2)
+                .any(|w| !(w[1][0] > w[0][0] && (w[1][0] - w[0][0]).is_finite()) || w[1][1] < w[0][1])
         {
             return bad("score_map must be finite knots [raw, score] with strictly increasing raws and non-decreasing scores in [0, 1]".into());
         }
-        require_variance_threshold(self.variance_threshold)
+        Ok(())
     }
+}
+
+/// Tolerance on Σγ = 1 for a frame read from JSON (a fit's ratios sum to 1 within
+/// M·2⁻⁵², a hand-edited file written with six decimals within 1e-6·M).
+pub const RATIO_SUM_TOLERANCE: f64 = 1e-5;
+/// Tolerance on |v| = 1 and vᵢ·vⱼ = 0 of the loadings of a frame read from JSON.
+pub const LOADING_TOLERANCE: f64 = 1e-6;
+/// The largest danger weight a frame read from JSON may hold: the weights multiply
+/// standardised indicators (a few units), so a larger weight is a corrupted file,
+/// and 1e300 would overflow the raw score to ±inf.
+pub const MAX_DANGER_WEIGHT: f64 = 1e100;
+
+/// M′ of step 3 of [`crate::safety::pca`]: the smallest count whose cumulative ratio
+/// reaches μ (1e-12 slack), all M when none does — the rule [`SafetyModel::fit`] keeps by.
+fn kept_components(ratios: &[f64], variance_threshold: f64) -> usize {
+    let mut cumulative = 0.0;
+    for (c, ratio) in ratios.iter().enumerate() {
+        cumulative += ratio;
+        if cumulative >= variance_threshold - crate::safety::pca::THRESHOLD_SLACK {
+            return c + 1;
+        }
+    }
+    ratios.len()
 }
 
 /// The per-snapshot safety score (SPEC.md §2 steps 1–6 on `y` itself): K scores in

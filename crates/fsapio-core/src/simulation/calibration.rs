@@ -17,6 +17,7 @@
 //! high-risk zone empty as well: the indicators grow like 1/d² and 1/d³, so such a
 //! reference lies tens of standard deviations from the pooled rows.
 
+use crate::cancel::Cancel;
 use crate::control::controller::Apf;
 use crate::error::Result;
 use crate::matrix::RowMajorView;
@@ -35,20 +36,31 @@ pub const CALIBRATION_EVERY: usize = 10;
 /// or `"danger-anchored"` ([`crate::simulation::danger_calibration`]), or `"apf-range"`
 /// ([`calibrate_apf_range`]).
 pub fn calibrate(scenario: &Scenario) -> Result<SafetyModel> {
+    calibrate_until(scenario, Cancel::NEVER)
+}
+
+/// [`calibrate`], asking `cancel` before every step of every calibration flight.
+pub fn calibrate_until(scenario: &Scenario, cancel: Cancel<'_>) -> Result<SafetyModel> {
     scenario.validate()?;
     match scenario.safety.calibration {
         Calibration::DangerWeighted | Calibration::DangerAnchored => {
-            crate::simulation::danger_calibration::calibrate_on(
+            crate::simulation::danger_calibration::calibrate_on_until(
                 &crate::simulation::danger_calibration::calibration_flights(scenario),
                 scenario.safety.calibration,
+                cancel,
             )
         }
-        Calibration::ApfRange => calibrate_apf_range(scenario),
+        Calibration::ApfRange => calibrate_apf_range_until(scenario, cancel),
     }
 }
 
 /// The first frame (see the module docs): min–max of one plain-APF flight.
 pub fn calibrate_apf_range(scenario: &Scenario) -> Result<SafetyModel> {
+    calibrate_apf_range_until(scenario, Cancel::NEVER)
+}
+
+/// [`calibrate_apf_range`], asking `cancel` before every step.
+pub fn calibrate_apf_range_until(scenario: &Scenario, cancel: Cancel<'_>) -> Result<SafetyModel> {
     scenario.validate()?;
     let m = row_width(!scenario.obstacles.is_empty());
     // A placeholder frame: APF ignores scores, so any frame gives the same trajectory.
@@ -57,6 +69,7 @@ pub fn calibrate_apf_range(scenario: &Scenario) -> Result<SafetyModel> {
     let mut sim = Simulation::new(scenario, &apf, placeholder, 0)?;
     let mut pooled = sim.assessment.rows.clone();
     for _ in 0..sim.total_steps() {
+        cancel.check()?;
         sim.step();
         if sim.step_index % CALIBRATION_EVERY == 0 {
             pooled.extend_from_slice(&sim.assessment.rows);

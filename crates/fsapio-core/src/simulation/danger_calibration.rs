@@ -32,12 +32,13 @@
 //! * `"apf-range"`: min–max of the raw scores of one plain-APF flight of the scenario
 //!   (every 10th step), the first frame; kept for the record.
 
+use crate::cancel::Cancel;
 use crate::error::{FsapioError, Result};
 use crate::math::Vector;
 use crate::matrix::RowMajorView;
 use crate::safety::model::SafetyModel;
 use crate::scenario::Scenario;
-use crate::simulation::frame_assessment::{fly_apf, ApfFlight};
+use crate::simulation::frame_assessment::{fly_apf_until, ApfFlight};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
@@ -291,6 +292,15 @@ pub fn apply_knots(knots: &[[f64; 2]], raw: f64) -> f64 {
 /// (every `stride`-th step of each flight), the knots on the same rows and their danger
 /// labels, θ1 and θ2 from the first scenario.
 pub fn calibrate_on(flights: &[Scenario], calibration: Calibration) -> Result<SafetyModel> {
+    calibrate_on_until(flights, calibration, Cancel::NEVER)
+}
+
+/// [`calibrate_on`], asking `cancel` before every step of every flight.
+pub fn calibrate_on_until(
+    flights: &[Scenario],
+    calibration: Calibration,
+    cancel: Cancel<'_>,
+) -> Result<SafetyModel> {
     if calibration == Calibration::ApfRange {
         return Err(FsapioError::Invalid {
             name: "calibration",
@@ -306,7 +316,7 @@ pub fn calibrate_on(flights: &[Scenario], calibration: Calibration) -> Result<Sa
         .sum();
     let stride = total.div_ceil(ROW_BUDGET).max(1);
     let flown: Vec<ApfFlight> =
-        flights.par_iter().map(|s| fly_apf(s, stride, None)).collect::<Result<_>>()?;
+        flights.par_iter().map(|s| fly_apf_until(s, stride, None, cancel)).collect::<Result<_>>()?;
     let m = flown[0].n_features;
     if flown.iter().any(|f| f.n_features != m) {
         return Err(FsapioError::Invalid {

@@ -15,6 +15,7 @@
 //! the paper's per-snapshot scores ([`pca_score`] over the current N drones, which
 //! always puts one drone at 0 and one at 1); SPEC.md §2 asks for both to be measured.
 
+use crate::cancel::Cancel;
 use crate::control::controller::{Controller, StepContext};
 use crate::error::{FsapioError, Result};
 use crate::math::{clip_norm, Vector};
@@ -130,6 +131,7 @@ impl<'c> Simulation<'c> {
         scenario.validate()?;
         let n = scenario.positions.len();
         let field = ObstacleField::new(scenario.obstacle_list()?);
+        crate::simulation::frame_check::require_frame_fits(&model, scenario)?;
         let guidance = Guidance::new(scenario.groups.clone());
         let mut targets = vec![Vector::zeros(); n];
         let mut target_velocities = vec![Vector::zeros(); n];
@@ -422,16 +424,23 @@ impl<'c> Simulation<'c> {
     /// Runs to the scenario's duration (from the current step on), recording as
     /// `options` says; fails before the first step when the recording would exceed
     /// `options.max_bytes` (see [`crate::simulation::recording`]). The buffers are reserved once.
-    pub fn run_recorded(mut self, options: RecordOptions) -> Result<SimOutput> {
+    pub fn run_recorded(self, options: RecordOptions) -> Result<SimOutput> {
+        self.run_recorded_until(options, Cancel::NEVER)
+    }
+
+    /// [`Self::run_recorded`], asking `cancel` before every step (an interrupted run
+    /// returns [`FsapioError::Interrupted`] and nothing of its recording).
+    pub fn run_recorded_until(mut self, options: RecordOptions, cancel: Cancel<'_>) -> Result<SimOutput> {
         let every = options.every.max(1);
         let steps = self.total_steps();
         let (n, m) = (self.positions.len(), self.model.n_features);
         options.check_budget(steps, n, m)?;
-        let mut recording = Recording::with_capacity(options.arrays, options.snapshots(steps), n, m);
+        let mut recording = Recording::try_with_capacity(options.arrays, options.snapshots(steps), n, m)?;
         if self.step_index % every == 0 {
             self.record(&mut recording);
         }
         while self.step_index < steps {
+            cancel.check()?;
             self.step();
             if self.step_index % every == 0 {
                 self.record(&mut recording);

@@ -2,6 +2,7 @@
 //! and the full metrics of SPEC.md §6 for recorded positions and velocities — for an
 //! outside method (ORCA) or a real flight log — in a given frozen frame.
 
+use crate::cancel::Cancel;
 use crate::error::{FsapioError, Result};
 use crate::math::Vector;
 use crate::metrics::run::{MetricsAccumulator, StepObservation};
@@ -27,6 +28,18 @@ pub fn evaluate_trajectory(
     positions: &[Vec<Vector>],
     velocities: &[Vec<Vector>],
 ) -> Result<(Recording, BTreeMap<String, f64>)> {
+    evaluate_trajectory_until(scenario, model, times, positions, velocities, Cancel::NEVER)
+}
+
+/// [`evaluate_trajectory`], asking `cancel` before every step.
+pub fn evaluate_trajectory_until(
+    scenario: &Scenario,
+    model: &SafetyModel,
+    times: &[f64],
+    positions: &[Vec<Vector>],
+    velocities: &[Vec<Vector>],
+    cancel: Cancel<'_>,
+) -> Result<(Recording, BTreeMap<String, f64>)> {
     scenario.validate()?;
     let n = scenario.positions.len();
     if positions.len() != times.len() || velocities.len() != times.len() {
@@ -51,12 +64,7 @@ pub fn evaluate_trajectory(
     }
     let field = ObstacleField::new(scenario.obstacle_list()?);
     let m = row_width(!field.is_empty());
-    if model.n_features != m {
-        return Err(FsapioError::Invalid {
-            name: "safety_model",
-            problem: format!("has {} features; this scenario's indicator rows have {m}", model.n_features),
-        });
-    }
+    crate::simulation::frame_check::require_frame_fits(model, scenario)?;
     let thresholds = ZoneThresholds::new(scenario.safety.theta1, scenario.safety.theta2)?;
     let guidance = Guidance::new(scenario.groups.clone());
     let params = scenario.safety.indicators;
@@ -67,6 +75,7 @@ pub fn evaluate_trajectory(
     let mut target_velocities = vec![Vector::zeros(); n];
     let mut assessment = Assessment::default();
     for (t, ((&time, p), v)) in times.iter().zip(positions).zip(velocities).enumerate() {
+        cancel.check()?;
         if p.len() != n || v.len() != n {
             return Err(FsapioError::Invalid {
                 name: "positions",

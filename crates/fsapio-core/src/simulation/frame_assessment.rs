@@ -22,6 +22,7 @@
 //! ties counted ½). The frame passes when recall ≥ 0.9 and share ≤ 0.1
 //! ([`ZoneAssessment::passes`]).
 
+use crate::cancel::Cancel;
 use crate::control::controller::Apf;
 use crate::error::{FsapioError, Result};
 use crate::math::Vector;
@@ -302,6 +303,16 @@ pub struct ApfFlight {
 /// keeping the indicator rows of every `every`-th step (the initial state included)
 /// and their danger labels ([`DangerEvent::InConflict`], T_c = [`DANGER_HORIZON`]).
 pub fn fly_apf(scenario: &Scenario, every: usize, steps: Option<usize>) -> Result<ApfFlight> {
+    fly_apf_until(scenario, every, steps, Cancel::NEVER)
+}
+
+/// [`fly_apf`], asking `cancel` before every step.
+pub fn fly_apf_until(
+    scenario: &Scenario,
+    every: usize,
+    steps: Option<usize>,
+    cancel: Cancel<'_>,
+) -> Result<ApfFlight> {
     scenario.validate()?;
     let every = every.max(1);
     let n = scenario.positions.len();
@@ -324,6 +335,7 @@ pub fn fly_apf(scenario: &Scenario, every: usize, steps: Option<usize>) -> Resul
         if sim.step_index() >= total {
             break;
         }
+        cancel.check()?;
         sim.step();
     }
     let all = tracker.labels(DangerEvent::InConflict, DANGER_HORIZON);
@@ -338,22 +350,23 @@ type FlightScores = (Vec<f64>, Vec<f64>, Vec<bool>, f64, f64);
 /// parallel; the result does not depend on the number of threads), every drone-step
 /// of every flight pooled. θ1 and θ2 come from each scenario.
 pub fn assess_frame(scenarios: &[Scenario], model: &SafetyModel) -> Result<ZoneAssessment> {
+    assess_frame_until(scenarios, model, Cancel::NEVER)
+}
+
+/// [`assess_frame`], asking `cancel` before every step of every flight.
+pub fn assess_frame_until(
+    scenarios: &[Scenario],
+    model: &SafetyModel,
+    cancel: Cancel<'_>,
+) -> Result<ZoneAssessment> {
     if scenarios.is_empty() {
         return Err(FsapioError::Invalid { name: "scenarios", problem: "none given".into() });
     }
     let parts: Vec<FlightScores> = scenarios
         .par_iter()
         .map(|scenario| {
-            let flight = fly_apf(scenario, 1, None)?;
-            if flight.n_features != model.n_features {
-                return Err(FsapioError::Invalid {
-                    name: "safety_model",
-                    problem: format!(
-                        "has {} features; the rows of scenario {:?} have {}",
-                        model.n_features, scenario.name, flight.n_features
-                    ),
-                });
-            }
+            crate::simulation::frame_check::require_frame_fits(model, scenario)?;
+            let flight = fly_apf_until(scenario, 1, None, cancel)?;
             let mut scratch = vec![0.0; model.n_features];
             let raw: Vec<f64> = flight
                 .rows

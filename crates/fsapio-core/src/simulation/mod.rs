@@ -6,4 +6,5 @@ pub mod danger_calibration;
 pub mod engine;
 pub mod evaluation;
 pub mod frame_assessment;
+pub mod frame_check;
 pub mod recording;

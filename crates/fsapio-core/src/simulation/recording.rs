@@ -172,19 +172,38 @@ pub struct Recording {
 
 impl Recording {
     /// An empty recording with room for `snapshots` snapshots of N drones, M columns
-    /// (exactly [`RecordOptions::estimate_bytes`]).
-    pub fn with_capacity(arrays: RecordedArrays, snapshots: usize, n: usize, m: usize) -> Self {
-        let room = |keep: bool, per_drone: usize| if keep { snapshots * n * per_drone } else { 0 };
-        Self {
-            times: Vec::with_capacity(snapshots),
-            positions: Vec::with_capacity(room(arrays.positions, 3)),
-            velocities: Vec::with_capacity(room(arrays.velocities, 3)),
-            scores: Vec::with_capacity(room(arrays.scores, 1)),
-            zones: Vec::with_capacity(room(arrays.zones, 1)),
-            indicators: Vec::with_capacity(room(arrays.indicators, m)),
-            n_indicators: m,
-            arrays,
-        }
+    /// (exactly [`RecordOptions::estimate_bytes`]), reserved with `try_reserve_exact`:
+    /// memory the system refuses (or a size that overflows) is
+    /// [`FsapioError::Allocation`] naming `max_recording_bytes`, not an abort.
+    pub fn try_with_capacity(arrays: RecordedArrays, snapshots: usize, n: usize, m: usize) -> Result<Self> {
+        let mut recording = Self { n_indicators: m, arrays, ..Self::default() };
+        let bytes = RecordOptions { every: 1, arrays, max_bytes: u64::MAX }.estimate_bytes(
+            snapshots.saturating_sub(1),
+            n,
+            m,
+        );
+        let fail = || FsapioError::Allocation { name: "max_recording_bytes", bytes, what: "the recording" };
+        let room = |keep: bool, per_drone: usize| {
+            if keep {
+                snapshots.checked_mul(n).and_then(|x| x.checked_mul(per_drone)).ok_or_else(fail)
+            } else {
+                Ok(0)
+            }
+        };
+        let (p, v, s, z, i) = (
+            room(arrays.positions, 3)?,
+            room(arrays.velocities, 3)?,
+            room(arrays.scores, 1)?,
+            room(arrays.zones, 1)?,
+            room(arrays.indicators, m)?,
+        );
+        recording.times.try_reserve_exact(snapshots).map_err(|_| fail())?;
+        recording.positions.try_reserve_exact(p).map_err(|_| fail())?;
+        recording.velocities.try_reserve_exact(v).map_err(|_| fail())?;
+        recording.scores.try_reserve_exact(s).map_err(|_| fail())?;
+        recording.zones.try_reserve_exact(z).map_err(|_| fail())?;
+        recording.indicators.try_reserve_exact(i).map_err(|_| fail())?;
+        Ok(recording)
     }
 }
 
@@ -197,7 +216,7 @@ mod tests {
         let arrays = RecordedArrays { velocities: false, ..RecordedArrays::ALL };
         let options = RecordOptions { every: 3, arrays, max_bytes: u64::MAX };
         let (steps, n, m) = (100, 7, 10);
-        let rec = Recording::with_capacity(arrays, options.snapshots(steps), n, m);
+        let rec = Recording::try_with_capacity(arrays, options.snapshots(steps), n, m).unwrap();
         let bytes = 8
             * (rec.times.capacity()
                 + rec.positions.capacity()
@@ -217,6 +236,14 @@ mod tests {
         assert!(message.contains("would take 133188 bytes"), "{message}");
         assert!(message.contains("budget is 1000 bytes"), "{message}");
         assert!(options.check_budget(0, 1, 8).is_ok());
+    }
+
+    #[test]
+    fn a_recording_too_large_for_memory_is_an_error_not_an_abort() {
+        let err = Recording::try_with_capacity(RecordedArrays::ALL, usize::MAX / 2, 1000, 8).unwrap_err();
+        assert!(matches!(err, FsapioError::Allocation { name: "max_recording_bytes", .. }), "{err}");
+        let err = Recording::try_with_capacity(RecordedArrays::ALL, 1 << 40, 1, 8).unwrap_err();
+        assert!(err.to_string().contains("cannot allocate"), "{err}");
     }
 
     #[test]

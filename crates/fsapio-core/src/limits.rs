@@ -1,0 +1,64 @@
+//! The stated limits of the counts a user gives, checked before anything is allocated.
+//!
+//! A count sizes memory: a scenario of N drones holds a few hundred bytes per drone in
+//! the simulator (state, targets, neighbour lists, indicator rows) before its first
+//! step; an optimiser keeps `population × dimension` floats and one history entry per
+//! iteration. Beyond these limits the request is refused with
+//! [`FsapioError::TooMany`] naming the argument (in Python a `TooLargeError`, a
+//! `ValueError`), instead of an allocation that aborts the process. The limits are a
+//! hundred times the largest runs fsapio is benchmarked at (10 000 drones, the
+//! defaults' few thousand evaluations), so they refuse only what no machine could fly.
+//! Recordings are sized by a byte budget instead ([`crate::simulation::recording`]).
+
+use crate::error::{FsapioError, Result};
+
+/// The largest seed: seeds are `u64` everywhere.
+pub const MAX_SEED: u64 = u64::MAX;
+/// The most drones a built-in scenario is built with.
+pub const MAX_DRONES: usize = 1_000_000;
+/// The most obstacles a built-in scenario is built with.
+pub const MAX_OBSTACLES: usize = 1_000_000;
+/// The most iterations of an optimiser phase (one history entry, 8 bytes, each).
+pub const MAX_ITERATIONS: usize = 10_000_000;
+/// The most individuals (pigeons, particles) of an optimiser.
+pub const MAX_POPULATION: usize = 1_000_000;
+/// The most floats an optimiser's swarm holds, `population × dimension` (800 MB).
+pub const MAX_SWARM_FLOATS: usize = 100_000_000;
+
+/// `Err(TooMany)` when `value` exceeds `limit`; `what` says what is counted.
+pub fn require_count(name: &'static str, value: usize, limit: usize, what: &'static str) -> Result<()> {
+    if value <= limit {
+        Ok(())
+    } else {
+        Err(FsapioError::TooMany { name, value: value as u64, limit: limit as u64, what })
+    }
+}
+
+/// Checks an optimiser's population, iterations and swarm size against the limits.
+pub fn require_optimiser_size(
+    population: usize,
+    dimension: usize,
+    iterations: &[(&'static str, usize)],
+) -> Result<()> {
+    require_count("population", population, MAX_POPULATION, "individuals")?;
+    for &(name, value) in iterations {
+        require_count(name, value, MAX_ITERATIONS, "iterations (one history entry each)")?;
+    }
+    let floats = population.saturating_mul(dimension);
+    require_count("population", floats, MAX_SWARM_FLOATS, "floats in the swarm (population × len(x0))")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn counts_at_the_limit_pass_and_beyond_are_named() {
+        assert!(require_count("n", MAX_DRONES, MAX_DRONES, "drones").is_ok());
+        let err = require_count("n", MAX_DRONES + 1, MAX_DRONES, "drones").unwrap_err().to_string();
+        assert_eq!(err, "n = 1000001 is beyond the limit of 1000000 drones");
+        let err = require_optimiser_size(20, 3, &[("landmark_iters", usize::MAX)]).unwrap_err();
+        assert!(err.to_string().starts_with("landmark_iters = "), "{err}");
+        assert!(require_optimiser_size(1_000_000, 101, &[]).is_err());
+    }
+}
