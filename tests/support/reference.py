@@ -43,7 +43,7 @@ INDICATOR_NAMES = (
     "clustering",
 )
 DISTANCE_FLOOR = 0.1  # m; every 1/d uses max(d, DISTANCE_FLOOR)
-CONSTANT_COLUMN_RTOL = 1e-12  # std ≤ this · max(1, |mean|) ⇒ constant column
+CONSTANT_COLUMN_RTOL = 1e-12  # std ≤ this · |mean| ⇒ constant column (scale-free)
 THRESHOLD_SLACK = 1e-12  # cumulative gamma ≥ μ - slack keeps enough components
 ORIENTATION_TOL = 1e-9  # |Σ v| ≤ this ⇒ orient by the largest-magnitude component
 DEGENERATE_RANGE_RTOL = 1e-12  # max - min ≤ this · max(1, |max|, |min|) ⇒ all scores 0
@@ -238,7 +238,7 @@ class ReferenceModel:
 
 
 def constant_columns(means, stds):
-    return stds <= CONSTANT_COLUMN_RTOL * np.maximum(1.0, np.abs(means))
+    return stds <= CONSTANT_COLUMN_RTOL * np.abs(means)
 
 
 def standardise(matrix, means, stds, constant):

@@ -177,3 +177,14 @@ def test_reference_fit_agrees_with_model_fields():
     np.testing.assert_allclose(model.stds, expected.stds, rtol=1e-12)
     assert model.score_min == pytest.approx(expected.score_min, rel=1e-9, abs=1e-12)
     assert model.score_max == pytest.approx(expected.score_max, rel=1e-9, abs=1e-12)
+
+
+@pytest.mark.parametrize("scale", [1e-7, 1e-3, 1e5])
+def test_scaling_the_matrix_or_one_column_changes_no_score(scale):
+    positions, velocities = random_formation(np.random.default_rng(8), 60)
+    matrix = fsapio.indicators(positions, velocities).matrix()
+    expected = fsapio.pca_score(matrix)
+    np.testing.assert_allclose(fsapio.pca_score(matrix * scale), expected, rtol=0, atol=1e-9)
+    column = matrix.copy()
+    column[:, 3] *= scale
+    np.testing.assert_allclose(fsapio.pca_score(column), expected, rtol=0, atol=1e-9)

@@ -2,8 +2,12 @@
 //!
 //! For a K×M matrix Y (rows = drones or drone × time samples, columns = indicators):
 //! 1. standardise each column with its mean and sample standard deviation
-//!    (ddof = 1); a column with `std ≤ 1e-12·max(1, |mean|)` carries no information
-//!    and standardises to 0;
+//!    (ddof = 1); a column with `std ≤ 1e-12·|mean|` (its spread is round-off of its
+//!    level, or it is exactly constant) carries no information and standardises to 0.
+//!    The test is relative to the column's own scale only, so scaling a column by any
+//!    factor c ≠ 0 leaves every score unchanged (`pca_score(c·Y) = pca_score(Y)` up to
+//!    rounding); an absolute floor would make the columns of small units (indicators
+//!    in km⁻¹, a 1e-7-scaled matrix) count as constant;
 //! 2. `Z = Y'ᵀY' / (K − 1)`, eigen-decomposed with faer's self-adjoint eigensolver;
 //!    eigenvalues sorted descending, round-off negatives clamped to 0,
 //!    `γ_k = λ_k / Σλ`;
@@ -26,7 +30,7 @@ use faer::{Mat, Side};
 /// Relative tolerance below which a column's std counts as zero.
 pub const CONSTANT_COLUMN_TOLERANCE: f64 = 1e-12;
 /// Slack on the cumulative explained variance when choosing M'.
-const THRESHOLD_SLACK: f64 = 1e-12;
+pub(crate) const THRESHOLD_SLACK: f64 = 1e-12;
 /// A component sum within this of 0 is oriented by its largest component.
 const ORIENTATION_TOLERANCE: f64 = 1e-9;
 
@@ -66,9 +70,10 @@ impl Standardisation {
     }
 }
 
-/// True when a column with this mean and std has spread (module docs, step 1).
+/// True when a column with this mean and std has spread (module docs, step 1):
+/// `std > 1e-12·|mean|`, relative to the column's own scale (so `std > 0` for mean 0).
 pub fn informative(mean: f64, std: f64) -> bool {
-    std > CONSTANT_COLUMN_TOLERANCE * mean.abs().max(1.0)
+    std > CONSTANT_COLUMN_TOLERANCE * mean.abs()
 }
 
 /// `out_j = (row_j − mean_j) / std_j`, or 0 for a constant column.
