@@ -30,6 +30,7 @@ from fsapio._fsapio import (
     TooLargeError,
     __version__,
 )
+from fsapio._limits import SIZE_LIMITS
 from fsapio.assessment import (
     CALIBRATION_NAMES,
     DANGER_HORIZON,
@@ -81,6 +82,7 @@ __all__ = [
     "PIO_VARIANTS",
     "RECORDED_ARRAYS",
     "SCENARIO_NAMES",
+    "SIZE_LIMITS",
     "TABLE3_METRICS",
     "Comparison",
     "ConfigError",

@@ -8,6 +8,8 @@ import operator
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from fsapio._limits import MAX_SEED
+
 
 def as_float_array(value: ArrayLike, name: str) -> NDArray[np.float64]:
     """``value`` as a C-contiguous float64 array; a ``TypeError`` naming ``name`` if it
@@ -27,10 +29,6 @@ def as_float(value: object, name: str) -> float:
     return float(value)
 
 
-#: The largest seed the native module takes (a u64).
-U64_MAX = 2**64 - 1
-
-
 def as_int(value: object, name: str) -> int:
     """``value`` as a Python int (anything with ``__index__`` but a bool); a
     ``TypeError`` naming ``name`` otherwise."""
@@ -45,6 +43,6 @@ def as_int(value: object, name: str) -> int:
 def as_seed(value: object) -> int:
     """``value`` as a seed in [0, 2⁶⁴ − 1]."""
     seed = as_int(value, "seed")
-    if not 0 <= seed <= U64_MAX:
+    if not 0 <= seed <= MAX_SEED:
         raise ValueError(f"seed must be in [0, 2**64 - 1]; got {seed}")
     return seed

@@ -270,7 +270,13 @@ def compare(
     ``"percentile"`` or ``"t"``, :mod:`fsapio.statistics`) and, with ``baseline`` (one
     of ``controllers``, e.g. ``"apf"``), paired differences and Wilcoxon p-values
     against it. ``scenario_options`` go to the built-in scenario's constructor (e.g.
-    ``compare("antipodal", n=20)``)."""
+    ``compare("antipodal", n=20)``).
+
+    Without ``safety_model`` the frame is calibrated first on the nominal geometry
+    (plain-APF flights of it, at most 4 million drone-steps: about the cost of one to a
+    few runs). A given frame must fit the scenario's indicator rows (8 columns, 10 with
+    obstacles): another is a ``ValueError`` naming ``safety_model``. Ctrl-C stops the
+    runs within about 50 ms (``KeyboardInterrupt``)."""
     if isinstance(controllers, str):
         controllers = (controllers,)
     for controller in controllers:

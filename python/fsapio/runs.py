@@ -247,8 +247,12 @@ def simulate(
     ``seed`` seeds the controller's random stream (the scenario's own perturbations are
     fixed when the scenario is built). ``safety_model`` is the frozen frame for the
     scores; by default it is calibrated on a plain-APF run of the same scenario, so
-    that runs of different controllers on one scenario are scored alike. The GIL is
-    released while Rust simulates.
+    that runs of different controllers on one scenario are scored alike — a
+    calibration that flies the scenario with plain APF once or a few times first
+    (at most 4 million drone-steps; pass a saved frame to skip it). A given frame must
+    have the width of the scenario's indicator rows (8, or 10 with obstacles), else a
+    ``ValueError`` names ``safety_model``. The GIL is released while Rust simulates;
+    Ctrl-C (during the calibration too) raises ``KeyboardInterrupt`` within about 50 ms.
 
     Recording: every ``record_every``-th step is recorded (steps 0, k, 2k, …; the
     metrics always cover every step). ``record`` is ``"all"`` or the names of the

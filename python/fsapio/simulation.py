@@ -26,6 +26,18 @@ class Simulation:
     :attr:`scores`, :attr:`zones`, :attr:`indicators`) return fresh numpy arrays:
     copies, which later steps do not change and whose changes do not reach the
     simulation. Use :meth:`set_accelerations` to act on it.
+
+    Without ``safety_model`` the constructor first calibrates the frame: plain-APF
+    calibration flights of the whole scenario (up to 8 of them, at most 4 million
+    drone-steps in all; docs/zones.md), which cost about as much as flying the scenario
+    once or a few times — seconds for the paper scenario, many minutes for thousands
+    of drones. Pass a frame (e.g. ``fsapio.runs.calibrated_frame(scenario)`` saved
+    once) to skip it. Ctrl-C interrupts the calibration and :meth:`step` within about
+    50 ms (``KeyboardInterrupt``); an interrupted ``step(n)`` leaves the simulation at
+    the last step it finished (:attr:`step_index`).
+
+    A ``safety_model`` must have the width of the scenario's indicator rows (8, or 10
+    with obstacles): another is a ``ValueError`` naming ``safety_model``.
     """
 
     __slots__ = ("_native", "controller", "scenario", "seed")
@@ -63,7 +75,9 @@ class Simulation:
 
     def step(self, n: int = 1) -> None:
         """Advances ``n`` ≥ 0 time steps of ``sim.dt`` (the GIL is released meanwhile).
-        Steps beyond the scenario's duration are allowed: the simulation goes on."""
+        Steps beyond the scenario's duration are allowed: the simulation goes on.
+        Ctrl-C stops it between two steps with ``KeyboardInterrupt``, the simulation
+        left at the last step finished."""
         if isinstance(n, bool) or not isinstance(n, (int, np.integer)):
             raise TypeError(f"n must be an int; got {type(n).__name__}")
         if n < 0:

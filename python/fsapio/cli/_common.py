@@ -11,6 +11,7 @@ from pathlib import Path
 from typing import Any
 
 from fsapio._atomic import atomic_open
+from fsapio._limits import MAX_SEED
 from fsapio.runs import CONTROLLER_NAMES
 from fsapio.scenario import SCENARIO_NAMES, Scenario, load_scenario
 
@@ -27,11 +28,6 @@ def non_negative_int(text: str) -> int:
     if value < 0:
         raise argparse.ArgumentTypeError(f"must be >= 0; got {value}")
     return value
-
-
-#: The largest seed the API takes (``Scenario.named(..., seed=)``, ``simulate(seed=)``
-#: are unsigned 64-bit).
-MAX_SEED: int = 2**64 - 1
 
 
 def seed_int(text: str) -> int:
