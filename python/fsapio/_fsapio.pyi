@@ -10,6 +10,8 @@ from numpy.typing import NDArray
 __version__: str
 """The package version (``fsapio-py``'s Cargo version)."""
 COORDINATE_LIMIT: float
+MAX_SEED: int
+SIZE_LIMITS: dict[str, int]
 """The bound on every coordinate (m), velocity component (m/s), gain and range that
 fsapio accepts: 1e9, so that no metric overflows."""
 INDICATOR_NAMES: list[str]
@@ -30,7 +32,9 @@ class NonFiniteError(FsapioError):
     argument, row and column."""
 
 class TooLargeError(FsapioError):
-    """A coordinate (m) or velocity component (m/s) beyond fsapio.COORDINATE_LIMIT."""
+    """A coordinate (m) or velocity component (m/s) beyond fsapio.COORDINATE_LIMIT, or a
+    count (drones, obstacles, optimiser iterations or population) beyond its limit in
+    fsapio.SIZE_LIMITS."""
 
 class OutOfRangeError(FsapioError):
     """A scalar parameter outside its allowed range; the message names the parameter and
@@ -319,3 +323,6 @@ def assess_frame(
     scenarios: list[Scenario], safety_model: SafetyModel
 ) -> dict[str, float | int | bool]: ...
 def calibrate_on(scenarios: list[Scenario], calibration: str) -> SafetyModel: ...
+def cancel_running() -> None:
+    """Every interruptible native call running now, on any thread, stops at its next
+    step and raises KeyboardInterrupt; calls started afterwards are not affected."""

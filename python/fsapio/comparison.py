@@ -274,7 +274,13 @@ def compare(
     ``compare("antipodal", n=20)``); ``parameters`` (dotted names, as for
     :meth:`Scenario.with_parameters`) are set on every run's scenario and on the one the
     frame is calibrated on, e.g. ``parameters={"filter.cbf": True}`` flies every
-    controller with the safety filter."""
+    controller with the safety filter.
+
+    Without ``safety_model`` the frame is calibrated first on the nominal geometry
+    (plain-APF flights of it, at most 4 million drone-steps: about the cost of one to a
+    few runs). A given frame must fit the scenario's indicator rows (8 columns, 10 with
+    obstacles): another is a ``ValueError`` naming ``safety_model``. Ctrl-C stops the
+    runs within about 50 ms (``KeyboardInterrupt``)."""
     if isinstance(controllers, str):
         controllers = (controllers,)
     for controller in controllers:

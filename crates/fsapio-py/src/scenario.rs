@@ -3,6 +3,7 @@
 
 use crate::arrays::vectors;
 use crate::errors::to_py;
+use fsapio_core::limits;
 use fsapio_core::scenario::Scenario;
 use fsapio_core::world::guidance::Group;
 use fsapio_core::world::obstacles::Cylinder;
@@ -53,6 +54,11 @@ fn rows<'py>(py: Python<'py>, vectors: &[Vector]) -> Bound<'py, PyArray2<f64>> {
     PyArray2::from_vec2(py, &data).expect("rows of 3")
 }
 
+/// `n` within [`limits::MAX_DRONES`], checked before a built-in scenario allocates N drones.
+fn drones(n: usize) -> PyResult<()> {
+    limits::require_count("n", n, limits::MAX_DRONES, "drones").map_err(to_py)
+}
+
 #[pymethods]
 impl PyScenario {
     #[staticmethod]
@@ -63,24 +69,30 @@ impl PyScenario {
 
     #[staticmethod]
     fn antipodal(n: usize, radius: f64, seed: u64, noise: f64) -> PyResult<Self> {
+        drones(n)?;
         Scenario::check_antipodal(n, radius, noise).map_err(to_py)?;
         checked(Scenario::antipodal(n, radius, seed, noise))
     }
 
     #[staticmethod]
     fn crossing(n: usize, seed: u64, perturbation: f64) -> PyResult<Self> {
+        drones(n)?;
         Scenario::check_crossing(n, perturbation).map_err(to_py)?;
         checked(Scenario::crossing(n, seed, perturbation))
     }
 
     #[staticmethod]
     fn forest(n: usize, n_obstacles: usize, seed: u64) -> PyResult<Self> {
+        drones(n)?;
         Scenario::check_forest(n).map_err(to_py)?;
+        limits::require_count("n_obstacles", n_obstacles, limits::MAX_OBSTACLES, "obstacles")
+            .map_err(to_py)?;
         checked(Scenario::forest(n, n_obstacles, seed))
     }
 
     #[staticmethod]
     fn corridor(n: usize, gap: f64, seed: u64, perturbation: f64) -> PyResult<Self> {
+        drones(n)?;
         Scenario::check_corridor(n, gap, perturbation).map_err(to_py)?;
         checked(Scenario::corridor(n, gap, seed, perturbation))
     }

@@ -6,6 +6,7 @@ pub mod danger_calibration;
 pub mod engine;
 pub mod evaluation;
 pub mod frame_assessment;
+pub mod frame_check;
 pub mod observation;
 pub mod recording;
 pub mod state;
