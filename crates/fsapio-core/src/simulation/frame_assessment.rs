@@ -30,8 +30,8 @@
 //! flights hold no danger drone-step at all), which would leave θ2 nowhere to be placed
 //! and the test of a frame with nothing to test.
 
-use crate::control::apf::ApfField;
 use crate::cancel::Cancel;
+use crate::control::apf::ApfField;
 use crate::control::controller::Apf;
 use crate::error::{FsapioError, Result};
 use crate::math::Vector;
