@@ -10,10 +10,13 @@ from numpy.typing import NDArray
 __version__: str
 """The package version (``fsapio-py``'s Cargo version)."""
 COORDINATE_LIMIT: float
-MAX_SEED: int
-SIZE_LIMITS: dict[str, int]
 """The bound on every coordinate (m), velocity component (m/s), gain and range that
 fsapio accepts: 1e9, so that no metric overflows."""
+MAX_SEED: int
+"""The largest seed, 2**64 - 1 (seeds are u64 in the core)."""
+SIZE_LIMITS: dict[str, int]
+"""The largest count accepted per name (drones, obstacles, optimiser iterations,
+population): a larger one is a TooLargeError naming it."""
 INDICATOR_NAMES: list[str]
 
 class InternalError(RuntimeError):
