@@ -2,6 +2,10 @@
 
 import sys
 
-from fsapio.cli import main
+try:
+    from fsapio.cli import main
+except KeyboardInterrupt:  # Ctrl-C while numpy, scipy and the extension load
+    print("fsapio: interrupted by SIGINT; no partial result folder is left", file=sys.stderr)
+    sys.exit(130)
 
 sys.exit(main())

@@ -65,9 +65,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Runs the command line (``argv`` without the program name; default
     ``sys.argv[1:]``) and returns the exit status. Without ``argv`` (the ``fsapio``
     program) a signal after the command's end is ignored: the process is exiting."""
-    parser = build_parser()
     try:
+        parser = build_parser()  # imports every command: Ctrl-C may land here
         args = parser.parse_args(argv)
+    except KeyboardInterrupt as error:
+        return _interrupted(error)
     except UsageError as error:
         return _fail(f"error: {error}", 2)
     except SystemExit as done:  # --help, --version
