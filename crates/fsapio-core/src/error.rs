@@ -106,7 +106,7 @@ pub enum FsapioError {
         /// What the memory was for.
         what: &'static str,
     },
-    /// The caller asked the work to stop ([`crate::cancel::Cancel`]) before it finished.
+    /// The caller asked the work to stop (a `Cancel` test, in `cancel.rs` above this module) before it finished.
     #[error("interrupted before the work finished")]
     Interrupted,
 }
