@@ -20,7 +20,7 @@
 //! half-spaces add up to the pair's. That holds only if both drones can meet their
 //! share; a drone squeezed between two closing neighbours cannot (its two shares point
 //! in opposite directions) and the pair it fails then closes in (measured: 1.5 m inside
-//! D_s in `tests/filter.rs`'s squeeze with shares). Here the shares apply to slack only:
+//! D_s in `tests/integration/filter/separations.rs`'s squeeze with shares). Here the shares apply to slack only:
 //!
 //! ```text
 //! −Δpᵀ aᵢ ≤ (αᵢ/A) b   when b ≥ 0 (nothing to do: the pair's slack is split);

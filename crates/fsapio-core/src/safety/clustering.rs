@@ -135,7 +135,7 @@ fn marked<I: Iterator<Item = (usize, usize)>>(
 
 /// The same coefficient by merging the two sorted lists for every j: the textbook
 /// algorithm, kept as the reference both marked variants are tested against
-/// (`tests/clustering.rs`, bit for bit).
+/// (`tests/integration/safety/clustering.rs`, bit for bit).
 pub fn barrat_clustering_merge<'l>(
     own: &[Neighbor],
     list_of: impl Fn(usize) -> &'l [Neighbor],

@@ -2,9 +2,7 @@
 //! schedule, determinism, bounds, the unit-sphere projection and the error paths.
 //! Accuracy on standard functions is in `standard_functions.rs`.
 
-mod benchmark_functions;
-
-use benchmark_functions::{Kind, Problem, Transform};
+use super::benchmark_functions::{Kind, Problem, Transform};
 use fsapio_core::{
     landmark_populations, pio_evaluations, pio_minimize, pso_evaluations, pso_minimize, Bounds, FsapioError,
     OptimizeError, OptimizeResult, PioParams, PioVariant, Projection, PsoParams,

@@ -1,9 +1,7 @@
 //! The repaired PIO operators versus the paper-literal ones, and improved versus
 //! canonical PIO (SPEC.md §4, "Repairs found by measurement").
 
-mod benchmark_functions;
-
-use benchmark_functions::{Kind, Problem, Transform};
+use super::benchmark_functions::{Kind, Problem, Transform};
 use fsapio_core::{pio_minimize, Bounds, PioOperators, PioParams, PioVariant};
 use std::convert::Infallible;
 

@@ -9,7 +9,7 @@
 //!   change of any column, agrees with `SafetyModel::fit(..).score(..)` and with a
 //!   transcription of SPEC.md §2 on nalgebra's eigensolver.
 //!
-//! The neighbour-search properties are in `neighbor_invariants.rs`.
+//! The neighbour-search properties are in `world/neighbors.rs`.
 //!
 //! Floating-point boundary effects are kept out by construction, so that tolerances
 //! can be tight (1e-9 relative): random formations are rejected when a pair is closer

@@ -28,11 +28,9 @@
 //! behind it on the 10-D sphere and Rosenbrock. With the paper-literal operators
 //! (`PioOperators::Literal`) the map-and-compass phase collapsed the flock to ≈ 1e-10
 //! and the medians were 0.12 (sphere 10), 57 (Rosenbrock 10), 12 (Rastrigin 10).
-//! `cargo test --release --test standard_functions -- --nocapture` prints the table.
+//! `cargo test --release --test integration standard_functions -- --nocapture` prints the table.
 
-mod benchmark_functions;
-
-use benchmark_functions::{Kind, Problem, Transform};
+use super::benchmark_functions::{Kind, Problem, Transform};
 use fsapio_core::{pio_minimize, pso_minimize, PioParams, PsoParams};
 use std::convert::Infallible;
 

@@ -1,0 +1,3 @@
+//! The run metrics.
+
+mod run;

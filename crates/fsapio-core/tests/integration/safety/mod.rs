@@ -1,0 +1,4 @@
+//! The safety assessment: clustering, indicators and the PCA score.
+
+mod clustering;
+mod invariants;

@@ -1,0 +1,4 @@
+//! The simulation: the engine and the evaluation of recorded trajectories.
+
+mod engine;
+mod evaluation;

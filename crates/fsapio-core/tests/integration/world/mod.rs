@@ -1,0 +1,3 @@
+//! The world: the neighbour search.
+
+mod neighbors;
