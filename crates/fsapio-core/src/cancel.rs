@@ -5,7 +5,7 @@
 //! test, and every long loop — a simulation's steps, the calibration flights, the runs
 //! of a batch — asks [`Cancel::check`] once per step and returns
 //! [`FsapioError::Interrupted`] when the test says stop. A step is never cut in half,
-//! so an interrupted [`Simulation`](crate::simulation::engine::Simulation) is left at
+//! so an interrupted simulation is left at
 //! the last step it finished. Polling costs one call per step (nanoseconds against a
 //! step's microseconds), so a test should be cheap — an atomic load, not a system call.
 //! [`Cancel::NEVER`] polls nothing: results never depend on whether a call could be

@@ -83,7 +83,7 @@ pub enum FsapioError {
     #[error("invalid safety model JSON: {0}")]
     ModelJson(String),
     /// A count (drones, obstacles, iterations, …) beyond its stated limit
-    /// ([`crate::limits`]): refused before anything is allocated.
+    /// (`limits.rs`, above this module): refused before anything is allocated.
     #[error("{name} = {value} is beyond the limit of {limit} {what}")]
     TooMany {
         /// Argument name.
@@ -109,6 +109,16 @@ pub enum FsapioError {
     /// The caller asked the work to stop (a `Cancel` test, in `cancel.rs` above this module) before it finished.
     #[error("interrupted before the work finished")]
     Interrupted,
+}
+
+/// The error of an unknown value for the named choice `name` (a string-valued
+/// parameter such as `"apf.field"`): names the parameter and lists the allowed values.
+/// Each choice enum's `FromStr` returns it, so the message is the same for every one.
+pub(crate) fn unknown_choice_value(name: &'static str, value: &str, allowed: &[&str]) -> FsapioError {
+    FsapioError::Invalid {
+        name,
+        problem: format!("unknown value {value:?}; the values are {}", allowed.join(", ")),
+    }
 }
 
 /// Checks that a scalar is finite and strictly positive.

@@ -8,7 +8,7 @@
 //! `ValueError`), instead of an allocation that aborts the process. The limits are a
 //! hundred times the largest runs fsapio is benchmarked at (10 000 drones, the
 //! defaults' few thousand evaluations), so they refuse only what no machine could fly.
-//! Recordings are sized by a byte budget instead ([`crate::simulation::recording`]).
+//! Recordings are sized by a byte budget instead (`simulation/recording.rs`).
 
 use crate::error::{FsapioError, Result};
 

@@ -14,7 +14,7 @@ pub const PARALLEL_MIN: usize = 2048;
 
 /// Runs `per_drone` for every drone and writes its result to `out[i]`. Above
 /// [`PARALLEL_MIN`] drones the calls run in parallel and visit the drones in `order`
-/// (the neighbour lists' [`NeighborLists::locality_order`](crate::world::neighbors::NeighborLists::locality_order), where every drone's list and
+/// (the neighbour lists' `locality_order`, in `world/neighbors.rs`, where every drone's list and
 /// its neighbours' data are close in memory: in index order the list reads missed the
 /// cache and were half of the APF's time at 100 000 drones). `per_drone` must depend on
 /// its drone only, so the results are the same in any order and on any number of

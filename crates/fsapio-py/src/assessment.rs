@@ -4,7 +4,8 @@
 use crate::errors::{run_interruptible, run_released};
 use crate::safety_model::PySafetyModel;
 use crate::scenario::PyScenario;
-use fsapio_core::simulation::danger_calibration::{self, Calibration};
+use fsapio_core::safety::score_scale::Calibration;
+use fsapio_core::simulation::danger_calibration;
 use fsapio_core::simulation::frame_assessment::{self as assessment, DangerEvent};
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray2, PyReadonlyArrayDyn};

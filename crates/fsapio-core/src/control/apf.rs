@@ -80,7 +80,7 @@ impl std::str::FromStr for ApfField {
         match value {
             "passing" => Ok(Self::Passing),
             "paper" => Ok(Self::Paper),
-            _ => Err(crate::scenario::parameters::unknown_choice_value("apf.field", value, &Self::NAMES)),
+            _ => Err(crate::error::unknown_choice_value("apf.field", value, &Self::NAMES)),
         }
     }
 }
@@ -240,14 +240,14 @@ impl Default for FieldLimits {
     /// The default scenario's values.
     fn default() -> Self {
         let metrics = crate::metrics::run::MetricThresholds::default();
-        Self::new(crate::scenario::SimParams::default().limits(), &metrics)
+        Self::new(crate::world::dynamics::Limits::default(), &metrics)
     }
 }
 
 impl FieldLimits {
     /// The limits of a scenario's parameters.
     pub fn new(
-        limits: crate::control::controller::Limits,
+        limits: crate::world::dynamics::Limits,
         metrics: &crate::metrics::run::MetricThresholds,
     ) -> Self {
         Self {

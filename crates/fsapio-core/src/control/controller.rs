@@ -14,25 +14,10 @@ use crate::parallel::for_each_drone;
 use crate::safety::indicators::IndicatorParams;
 use crate::safety::model::SafetyModel;
 use crate::safety::zones::Zone;
+pub use crate::world::dynamics::Limits;
 use crate::world::neighbors::NeighborLists;
 use crate::world::obstacles::ObstacleField;
 use rand_chacha::ChaCha8Rng;
-
-/// The dynamic limits of the drones: the simulator clips every commanded acceleration
-/// to `a_max` and every velocity to `v_max`.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Limits {
-    /// Speed limit v_max, m/s (paper: 15).
-    pub v_max: f64,
-    /// Acceleration limit a_max, m/s² (paper: 10).
-    pub a_max: f64,
-}
-
-impl Default for Limits {
-    fn default() -> Self {
-        Self { v_max: 15.0, a_max: 10.0 }
-    }
-}
 
 /// What a controller sees at one step.
 #[derive(Debug, Clone, Copy)]

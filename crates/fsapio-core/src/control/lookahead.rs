@@ -79,9 +79,7 @@ impl std::str::FromStr for CostKind {
         match s {
             "ranked" => Ok(CostKind::Ranked),
             "score" => Ok(CostKind::Score),
-            other => {
-                Err(crate::scenario::parameters::unknown_choice_value("optimiser.cost", other, &Self::NAMES))
-            }
+            other => Err(crate::error::unknown_choice_value("optimiser.cost", other, &Self::NAMES)),
         }
     }
 }

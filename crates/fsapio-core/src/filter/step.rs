@@ -11,10 +11,11 @@
 use super::drone::{filter_drone, DroneLimits, Partner, Surface};
 use super::solver::{HalfSpace, Scratch};
 use crate::math::Vector;
-use crate::scenario::SimParams;
+use crate::world::dynamics::SimParams;
 use crate::world::neighbors::NeighborLists;
 use crate::world::obstacles::ObstacleField;
 use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
 /// Minimum drone count for the parallel loop (as the rest of the step).
@@ -193,19 +194,30 @@ impl StepFilter {
     }
 }
 
+/// The safety filter's carried-over state (part of a saved simulation state): per-drone flags of its last step (empty
+/// before the first) and its counts of drone-steps filtered, changed, infeasible and
+/// inside.
+#[derive(Debug, Clone, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct FilterState {
+    /// Per-drone flag bits of the last filtered step.
+    pub flags: Vec<u8>,
+    /// Drone-steps filtered, changed, infeasible, inside.
+    pub counters: [u64; 4],
+}
+
 impl StepFilter {
-    /// The state carried from step to step (see [`crate::simulation::state`]): the
+    /// The state carried from step to step (a simulation saves it with its state): the
     /// per-drone flags of the last step and the counters; the partner lists are rebuilt
     /// every step.
-    pub(crate) fn carried(&self) -> crate::simulation::state::FilterState {
-        crate::simulation::state::FilterState {
+    pub(crate) fn carried(&self) -> FilterState {
+        FilterState {
             flags: self.flags.clone(),
             counters: [self.drone_steps, self.active, self.infeasible, self.inside],
         }
     }
 
     /// Puts back what [`Self::carried`] returned.
-    pub(crate) fn restore_carried(&mut self, state: &crate::simulation::state::FilterState) {
+    pub(crate) fn restore_carried(&mut self, state: &FilterState) {
         self.flags.clone_from(&state.flags);
         [self.drone_steps, self.active, self.infeasible, self.inside] = state.counters;
     }

@@ -156,9 +156,7 @@ impl std::str::FromStr for PioOperators {
         match s {
             "repaired" => Ok(PioOperators::Repaired),
             "literal" => Ok(PioOperators::Literal),
-            other => {
-                Err(crate::scenario::parameters::unknown_choice_value("optimiser.pio", other, &Self::NAMES))
-            }
+            other => Err(crate::error::unknown_choice_value("optimiser.pio", other, &Self::NAMES)),
         }
     }
 }

@@ -7,4 +7,5 @@ pub mod model;
 pub mod obstacle_indicators;
 pub mod pca;
 pub mod rows;
+pub mod score_scale;
 pub mod zones;

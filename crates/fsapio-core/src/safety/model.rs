@@ -10,7 +10,8 @@
 //!
 //! so a drone in open sky can score near 0 instead of being forced to 1 as in the
 //! per-snapshot mode. A calibrated frame may replace the min–max by a monotone
-//! piecewise-linear `score_map` (see [`crate::simulation::danger_calibration`]). A degenerate fitted range
+//! piecewise-linear `score_map` ([`crate::safety::score_scale`]; fitted to danger
+//! outcomes by the calibration flights of the simulation layer). A degenerate fitted range
 //! (`raw_max − raw_min ≤ 1e-12·max(1, |raw_max|, |raw_min|)`) scores everything 0.
 
 use crate::error::{FsapioError, Result};
@@ -41,17 +42,18 @@ pub struct SafetyModel {
     pub score_max: f64,
     /// How the scale was set: `"min-max"` ([`Self::fit`]; frames written before this
     /// field existed read as it), `"apf-range"`, `"danger-anchored"` or `"danger-weighted"`
-    /// ([`crate::simulation::danger_calibration`]).
+    /// ([`crate::safety::score_scale::Calibration`]).
     #[serde(default = "min_max_name")]
     pub calibration: String,
     /// The monotone map raw → score as knots `[raw, score]` (raws strictly increasing,
     /// scores non-decreasing in [0, 1]), or empty for min–max
-    /// ([`crate::simulation::danger_calibration::apply_knots`]).
+    /// ([`crate::safety::score_scale::apply_knots`]).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub score_map: Vec<[f64; 2]>,
     /// Danger-oriented weights w of the standardised row (length M): when present the
     /// raw score is `w · y'` instead of the γ-weighted PCA projection
-    /// ([`crate::simulation::danger_calibration::danger_weights`]); empty otherwise.
+    /// (a ridge-penalised logistic regression on danger, fitted by the danger-weighted
+    /// calibration); empty otherwise.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub danger_weights: Vec<f64>,
 }
@@ -138,7 +140,7 @@ impl SafetyModel {
     /// with the fitted min and max (clipped).
     pub fn normalise(&self, raw: f64) -> f64 {
         if !self.score_map.is_empty() {
-            return crate::simulation::danger_calibration::apply_knots(&self.score_map, raw);
+            return crate::safety::score_scale::apply_knots(&self.score_map, raw);
         }
         let range = self.score_max - self.score_min;
         let scale = self.score_max.abs().max(self.score_min.abs()).max(1.0);

@@ -63,6 +63,34 @@ pub fn obstacle_row(p: &Vector, field: &ObstacleField, params: &IndicatorParams)
 mod tests {
     use super::*;
     use crate::world::obstacles::Obstacle;
+    use rand::{RngExt, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    #[test]
+    fn the_columns_of_a_large_forest_equal_the_rows_drone_by_drone() {
+        // 10 000 cylinders over 10 km × 10 km, 3 000 drones: the parallel columns (a
+        // local query per drone) must equal each drone's row computed on its own.
+        let mut rng = ChaCha8Rng::seed_from_u64(14);
+        let forest = (0..10_000)
+            .map(|_| {
+                let (x, y) = (rng.random_range(-5000.0..5000.0), rng.random_range(-5000.0..5000.0));
+                Obstacle::cylinder(x, y, rng.random_range(0.5..10.0), rng.random_range(1.0..100.0)).unwrap()
+            })
+            .collect();
+        let field = ObstacleField::new(forest);
+        let positions: Vec<Vector> = (0..3000)
+            .map(|_| {
+                let (x, y) = (rng.random_range(-5000.0..5000.0), rng.random_range(-5000.0..5000.0));
+                Vector::new(x, y, rng.random_range(0.0..120.0))
+            })
+            .collect();
+        let params = IndicatorParams::default();
+        let (energy, force) = obstacle_indicators(&positions, &field, &params);
+        assert!(energy.iter().filter(|&&e| e > 0.0).count() > 100);
+        for (i, p) in positions.iter().enumerate() {
+            assert_eq!((energy[i], force[i]), obstacle_row(p, &field, &params));
+        }
+    }
 
     #[test]
     fn obstacle_indicators_by_hand() {

@@ -1,7 +1,8 @@
 //! Scenarios: drones, their groups and routes, obstacles and every parameter of a run.
 //!
-//! `mod` holds the types and the parameter structs owned here ([`SimParams`],
-//! [`SafetyParams`]); [`builtin`] the named scenarios; [`parameters`] every scalar
+//! `mod` holds the types and the parameter structs owned here ([`SafetyParams`]; the
+//! `[sim]` section, [`SimParams`], is the drones' dynamics and lives in
+//! [`crate::world::dynamics`]); [`builtin`] the named scenarios; [`parameters`] every scalar
 //! parameter by dotted name; `validate` the scenario's checks, which call each
 //! parameter struct's own `validate()`; [`file`] the TOML scenario files.
 
@@ -11,7 +12,6 @@ pub mod parameters;
 mod validate;
 
 use crate::control::apf::ApfParams;
-use crate::control::controller::Limits;
 use crate::control::refined::OptimiserParams;
 use crate::error::{FsapioError, Result};
 use crate::math::Vector;
@@ -19,58 +19,9 @@ use crate::metrics::run::MetricThresholds;
 use crate::safety::indicators::IndicatorParams;
 use crate::safety::zones::ZoneThresholds;
 use crate::scenario::parameters::qualified;
+pub use crate::world::dynamics::SimParams;
 use crate::world::guidance::Group;
 use crate::world::obstacles::{Cylinder, Obstacle};
-
-/// Time stepping and dynamic limits.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct SimParams {
-    /// Δt, s (paper: 0.05).
-    pub dt: f64,
-    /// Duration T, s (paper: 200).
-    pub duration: f64,
-    /// Speed limit v_max, m/s (paper: 15).
-    pub v_max: f64,
-    /// Acceleration limit a_max, m/s² (paper: 10).
-    pub a_max: f64,
-}
-
-impl Default for SimParams {
-    fn default() -> Self {
-        Self { dt: 0.05, duration: 200.0, v_max: 15.0, a_max: 10.0 }
-    }
-}
-
-impl SimParams {
-    /// The dynamic limits a controller's commands are clipped to.
-    pub fn limits(&self) -> Limits {
-        Limits { v_max: self.v_max, a_max: self.a_max }
-    }
-
-    /// Checks Δt, T, v_max and a_max finite and > 0, and Δt ≤ T: a run takes
-    /// round(T/Δt) steps, so a Δt above T gives at most one step, and beyond 2T none
-    /// (a run that reports its arrival time as 0 s).
-    pub fn validate(&self) -> Result<()> {
-        for (name, value) in [
-            ("sim.dt", self.dt),
-            ("sim.duration", self.duration),
-            ("sim.v_max", self.v_max),
-            ("sim.a_max", self.a_max),
-        ] {
-            crate::error::require_positive(name, value)?;
-        }
-        if self.dt > self.duration {
-            return Err(FsapioError::Invalid {
-                name: "sim.dt",
-                problem: format!(
-                    "must be at most sim.duration (a run takes duration/dt steps); got dt = {}, duration = {}",
-                    self.dt, self.duration
-                ),
-            });
-        }
-        Ok(())
-    }
-}
 
 /// Safety assessment parameters.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -86,8 +37,8 @@ pub struct SafetyParams {
     /// Controllers act on per-snapshot scores instead of the frozen frame (default false).
     pub per_snapshot: bool,
     /// How the frozen frame's scale is calibrated (`safety.calibration`; default
-    /// `"danger-weighted"`, see [`crate::simulation::danger_calibration`]).
-    pub calibration: crate::simulation::danger_calibration::Calibration,
+    /// `"danger-weighted"`, see [`crate::safety::score_scale::Calibration`]).
+    pub calibration: crate::safety::score_scale::Calibration,
 }
 
 impl Default for SafetyParams {
@@ -98,7 +49,7 @@ impl Default for SafetyParams {
             theta2: 0.7,
             variance_threshold: 0.9,
             per_snapshot: false,
-            calibration: crate::simulation::danger_calibration::Calibration::default(),
+            calibration: crate::safety::score_scale::Calibration::default(),
         }
     }
 }

@@ -66,19 +66,10 @@ pub const CHOICE_NAMES: [&str; 4] = ["apf.field", "safety.calibration", "optimis
 pub fn choice_values(name: &str) -> Result<&'static [&'static str]> {
     match name {
         "apf.field" => Ok(&crate::control::apf::ApfField::NAMES),
-        "safety.calibration" => Ok(&crate::simulation::danger_calibration::Calibration::NAMES),
+        "safety.calibration" => Ok(&crate::safety::score_scale::Calibration::NAMES),
         "optimiser.cost" => Ok(&crate::control::lookahead::CostKind::NAMES),
         "optimiser.pio" => Ok(&crate::optimizers::pio::PioOperators::NAMES),
         _ => Err(unknown_choice(name)),
-    }
-}
-
-/// The error of an unknown value for the named choice `name`: names the parameter and
-/// lists the allowed values.
-pub(crate) fn unknown_choice_value(name: &'static str, value: &str, allowed: &[&str]) -> FsapioError {
-    FsapioError::Invalid {
-        name,
-        problem: format!("unknown value {value:?}; the values are {}", allowed.join(", ")),
     }
 }
 

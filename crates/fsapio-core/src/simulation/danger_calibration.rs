@@ -1,4 +1,5 @@
-//! The score scale of a frozen frame (`safety.calibration`, SPEC.md §2a).
+//! Fitting the score scale of a frozen frame (`safety.calibration`, SPEC.md §2a; the
+//! choice and the map are [`crate::safety::score_scale`]).
 //!
 //! A frame's PCA (loadings, γ, standardisation) ranks drone-steps; the *scale* — which
 //! raw score is 0.3 and which 0.7 — decides what the zones mean. Two scales:
@@ -37,54 +38,12 @@ use crate::error::{FsapioError, Result};
 use crate::math::Vector;
 use crate::matrix::RowMajorView;
 use crate::safety::model::SafetyModel;
+use crate::safety::score_scale::Calibration;
 use crate::scenario::Scenario;
 use crate::simulation::frame_assessment::{fly_apf_until, ApfFlight};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
-use std::str::FromStr;
-
-/// How the frame's score scale is calibrated (`safety.calibration`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum Calibration {
-    /// Indicator weights and knots fitted to danger on plain-APF calibration flights
-    /// (module docs).
-    #[default]
-    DangerWeighted,
-    /// The PCA's γ-weighted raw score, knots fitted to danger (module docs).
-    DangerAnchored,
-    /// Min–max of one plain-APF flight (the first frame).
-    ApfRange,
-}
-
-impl Calibration {
-    /// The names, in variant order.
-    pub const NAMES: [&'static str; 3] = ["danger-weighted", "danger-anchored", "apf-range"];
-
-    /// The name.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            Self::DangerWeighted => Self::NAMES[0],
-            Self::DangerAnchored => Self::NAMES[1],
-            Self::ApfRange => Self::NAMES[2],
-        }
-    }
-}
-
-impl FromStr for Calibration {
-    type Err = FsapioError;
-
-    fn from_str(s: &str) -> Result<Self> {
-        match s {
-            "danger-weighted" => Ok(Self::DangerWeighted),
-            "danger-anchored" => Ok(Self::DangerAnchored),
-            "apf-range" => Ok(Self::ApfRange),
-            _ => {
-                Err(crate::scenario::parameters::unknown_choice_value("safety.calibration", s, &Self::NAMES))
-            }
-        }
-    }
-}
 
 /// θ2's knot: this share of the calibration's danger drone-steps lies above it.
 pub const ANCHOR_RECALL_HIGH: f64 = 0.98;
@@ -272,21 +231,6 @@ pub fn anchor_knots(raw: &[f64], labels: &[bool], theta1: f64, theta2: f64) -> V
     knots
 }
 
-/// The score of `raw` under a piecewise-linear map (knots with strictly increasing
-/// raws), clipped to the end knots' scores outside them.
-pub fn apply_knots(knots: &[[f64; 2]], raw: f64) -> f64 {
-    let (first, last) = (knots[0], knots[knots.len() - 1]);
-    if raw <= first[0] {
-        return first[1];
-    }
-    if raw >= last[0] {
-        return last[1];
-    }
-    let k = knots.partition_point(|knot| knot[0] <= raw);
-    let ([x0, y0], [x1, y1]) = (knots[k - 1], knots[k]);
-    y0 + (y1 - y0) * (raw - x0) / (x1 - x0)
-}
-
 /// Fits the danger-anchored frame on plain-APF flights of `flights` (run in parallel;
 /// the result does not depend on the number of threads): the PCA on the pooled rows
 /// (every `stride`-th step of each flight), the knots on the same rows and their danger
@@ -347,17 +291,7 @@ pub fn calibrate_on_until(
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn names_round_trip_and_an_unknown_one_lists_them() {
-        for name in Calibration::NAMES {
-            assert_eq!(name.parse::<Calibration>().unwrap().as_str(), name);
-        }
-        let err = "apf".parse::<Calibration>().unwrap_err().to_string();
-        assert!(
-            err.contains("safety.calibration") && err.contains("danger-weighted, danger-anchored, apf-range")
-        );
-    }
+    use crate::safety::score_scale::apply_knots;
 
     #[test]
     fn knots_put_theta2_at_the_recall_anchor() {

@@ -26,6 +26,7 @@
 //! halves).
 
 use crate::error::{FsapioError, Result};
+pub use crate::filter::step::FilterState;
 use crate::math::Vector;
 #[cfg(doc)]
 use crate::simulation::engine::Simulation;
@@ -86,17 +87,6 @@ impl RngState {
         rng.set_word_pos(u128::from(self.word_pos[0]) | (u128::from(self.word_pos[1]) << 64));
         rng
     }
-}
-
-/// The safety filter's carried-over state: per-drone flags of its last step (empty
-/// before the first) and its counts of drone-steps filtered, changed, infeasible and
-/// inside.
-#[derive(Debug, Clone, Default, PartialEq, Eq, Serialize, Deserialize)]
-pub struct FilterState {
-    /// Per-drone flag bits of the last filtered step.
-    pub flags: Vec<u8>,
-    /// Drone-steps filtered, changed, infeasible, inside.
-    pub counters: [u64; 4],
 }
 
 impl SimulationState {

@@ -1,5 +1,6 @@
-//! The world the drones fly in: neighbour search, obstacles and guidance.
+//! The world the drones fly in: their dynamics, neighbour search, obstacles and guidance.
 
+pub mod dynamics;
 pub mod guidance;
 pub mod neighbors;
 pub mod obstacles;

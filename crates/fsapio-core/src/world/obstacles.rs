@@ -1,6 +1,6 @@
 //! Static obstacles (SPEC.md §1 "Obstacles"): their geometry, the signed clearance
 //! of a point to them and a spatial index over many of them (the two obstacle
-//! indicator columns built on them are in [`crate::safety::obstacle_indicators`]).
+//! indicator columns built on them are in the safety layer, `safety/obstacle_indicators.rs`).
 //!
 //! # Geometry
 //! The world frame is z-up, in metres. A [`Cylinder`] stands on the ground: its axis
@@ -268,8 +268,6 @@ impl ObstacleField {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::safety::indicators::IndicatorParams;
-    use crate::safety::obstacle_indicators::{obstacle_indicators, obstacle_row};
     use rand::{RngExt, SeedableRng};
     use rand_chacha::ChaCha8Rng;
 
@@ -382,13 +380,5 @@ mod tests {
         // ~10 000 × (60 m)² / (10 km)² ≈ 0.4 boxes expected in reach.
         assert!(field.bvh.intersect_aabb(&cube).count() < 20);
         assert!(field.contains_point(&field.obstacles()[17].parry_pose().translation.to_array().into()));
-        let (low, high) = (Vector::new(-5000.0, -5000.0, 0.0), Vector::new(5000.0, 5000.0, 120.0));
-        let positions: Vec<Vector> = (0..3000).map(|_| random_point(&mut rng, low, high)).collect();
-        let params = IndicatorParams::default();
-        let (energy, force) = obstacle_indicators(&positions, &field, &params);
-        assert!(energy.iter().filter(|&&e| e > 0.0).count() > 100);
-        for (i, p) in positions.iter().enumerate() {
-            assert_eq!((energy[i], force[i]), obstacle_row(p, &field, &params));
-        }
     }
 }

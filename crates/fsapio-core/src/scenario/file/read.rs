@@ -15,7 +15,7 @@ use crate::control::lookahead::CostKind;
 use crate::error::FsapioError;
 use crate::math::{Vector, COORDINATE_LIMIT};
 use crate::optimizers::pio::PioOperators;
-use crate::simulation::danger_calibration::Calibration;
+use crate::safety::score_scale::Calibration;
 use serde::de::{self, Deserializer, SeqAccess, Visitor};
 use serde::Deserialize;
 use std::fmt;
