@@ -143,8 +143,8 @@ pub(crate) fn require_repulsion_range(name: &'static str, value: f64) -> Result<
 
 /// Checks that a parameter's magnitude is at most [`crate::math::COORDINATE_LIMIT`] (1e9): a
 /// larger gain or range overflows the repulsion `k_r (1/ρ − 1)/ρ²` at the 0.1 m floor to
-/// ±inf and the a_max clip of an infinite command to NaN (found by Hypothesis:
-/// `apf.d0_drone = 1e300`, `k_r = 1e300`).
+/// ±inf and the a_max clip of an infinite command to NaN (e.g. `apf.d0_drone = 1e300`
+/// with `k_r = 1e300`).
 pub(crate) fn require_within_limit(name: &'static str, value: f64) -> Result<()> {
     if value.abs() <= crate::math::COORDINATE_LIMIT || value.is_nan() {
         Ok(())
@@ -155,6 +155,22 @@ pub(crate) fn require_within_limit(name: &'static str, value: f64) -> Result<()>
             requirement: "at most 1e9 in magnitude (fsapio.COORDINATE_LIMIT)",
         })
     }
+}
+
+/// Checks the times of a run's snapshots, s: finite and strictly increasing (a step
+/// whose time does not advance has no Δt to integrate or to time a conflict over). The
+/// error names the first bad step.
+pub(crate) fn require_snapshot_times(name: &'static str, times: &[f64]) -> Result<()> {
+    if let Some(t) = times.iter().position(|t| !t.is_finite()) {
+        return Err(FsapioError::NonFinite { name, row: t, column: 0, value: times[t] });
+    }
+    if let Some(t) = times.windows(2).position(|w| w[1] <= w[0]) {
+        return Err(FsapioError::Invalid {
+            name,
+            problem: format!("must increase strictly; step {} does not", t + 1),
+        });
+    }
+    Ok(())
 }
 
 /// Checks that a scalar is finite and non-negative.

@@ -180,6 +180,21 @@ impl ApfParams {
     }
 }
 
+/// Adds an obstacle's push to the acceleration `a`, m/s²: the repulsion `magnitude`
+/// along `outward` (the unit normal from the surface to the drone), then, with
+/// `swirl` > 0, the swirl term `swirl · magnitude` along ẑ × n̂, signed to turn the
+/// drone toward the side its target lies on (`to_target`, from the drone). Both fields
+/// (paper and passing) push this way; the two terms are added to `a` one after the
+/// other, in this order, so the sum rounds as it always has.
+pub fn add_obstacle_push(a: &mut Vector, outward: Vector, magnitude: f64, to_target: &Vector, swirl: f64) {
+    *a += outward * magnitude;
+    if swirl > 0.0 {
+        let tangent = Vector::z().cross(&outward);
+        let side = if tangent.dot(to_target) >= 0.0 { 1.0 } else { -1.0 };
+        *a += tangent * (side * swirl * magnitude);
+    }
+}
+
 /// Magnitude of the repulsion at distance `d` for range `d0` and gain `k_r`:
 /// `k_r (1/ρ − 1)/ρ²`, ρ = max(d, 0.1 m)/d0; 0 for d ≥ d0.
 pub fn repulsion_magnitude(d: f64, d0: f64, k_r: f64) -> f64 {
@@ -315,12 +330,7 @@ pub fn paper_acceleration(
     let to_target = state.target - p;
     obstacles.for_each_within(&p, params.d0, |_, proximity| {
         let magnitude = repulsion_magnitude(proximity.clearance, params.d0, gains.k_r);
-        a += proximity.outward * magnitude;
-        if params.swirl > 0.0 {
-            let tangent = Vector::z().cross(&proximity.outward);
-            let side = if tangent.dot(&to_target) >= 0.0 { 1.0 } else { -1.0 };
-            a += tangent * (side * params.swirl * magnitude);
-        }
+        add_obstacle_push(&mut a, proximity.outward, magnitude, &to_target, params.swirl);
     });
     let d0 = params.d0_drone;
     for nb in neighbours {

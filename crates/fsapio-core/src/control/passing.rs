@@ -47,7 +47,7 @@
 //! The potential of this field depends on the velocities, so it is not the gradient of
 //! a position potential: [`crate::control::apf::apf_potential`] describes the paper field only.
 
-use crate::control::apf::{attraction, repulsion_magnitude, ApfParams, DroneState, Gains};
+use crate::control::apf::{add_obstacle_push, attraction, repulsion_magnitude, ApfParams, DroneState, Gains};
 use crate::math::Vector;
 use crate::world::neighbors::Neighbor;
 use crate::world::obstacles::ObstacleField;
@@ -112,12 +112,7 @@ pub fn passing_acceleration(
         let range = obstacle_range(closing, limits.clearance, hold, braking);
         let magnitude = repulsion_magnitude(proximity.clearance, range, gains.k_r);
         if magnitude > 0.0 {
-            a += proximity.outward * magnitude;
-            if params.swirl > 0.0 {
-                let tangent = Vector::z().cross(&proximity.outward);
-                let side = if tangent.dot(&to_target) >= 0.0 { 1.0 } else { -1.0 };
-                a += tangent * (side * params.swirl * magnitude);
-            }
+            add_obstacle_push(&mut a, proximity.outward, magnitude, &to_target, params.swirl);
         }
     });
     let stopped = state.target_velocity == Vector::zeros();

@@ -53,15 +53,7 @@ pub fn evaluate_trajectory_until(
             ),
         });
     }
-    if let Some(t) = times.iter().position(|t| !t.is_finite()) {
-        return Err(FsapioError::NonFinite { name: "times", row: t, column: 0, value: times[t] });
-    }
-    if let Some(t) = times.windows(2).position(|w| w[1] <= w[0]) {
-        return Err(FsapioError::Invalid {
-            name: "times",
-            problem: format!("must increase strictly; step {} does not", t + 1),
-        });
-    }
+    crate::error::require_snapshot_times("times", times)?;
     let field = ObstacleField::new(scenario.obstacle_list()?);
     let m = row_width(!field.is_empty());
     crate::simulation::frame_check::require_frame_fits(model, scenario)?;

@@ -172,15 +172,7 @@ pub fn danger_labels(
             problem: format!("{} snapshots for {} times", positions.len(), times.len()),
         });
     }
-    if let Some(t) = times.iter().position(|t| !t.is_finite()) {
-        return Err(FsapioError::NonFinite { name: "times", row: t, column: 0, value: times[t] });
-    }
-    if let Some(t) = times.windows(2).position(|w| w[1] <= w[0]) {
-        return Err(FsapioError::Invalid {
-            name: "times",
-            problem: format!("must increase strictly; step {} does not", t + 1),
-        });
-    }
+    crate::error::require_snapshot_times("times", times)?;
     let field = ObstacleField::new(scenario.obstacle_list()?);
     let mut tracker = DangerTracker::new(n, scenario.metrics);
     for (t, (&time, p)) in times.iter().zip(positions).enumerate() {
