@@ -228,6 +228,9 @@ def scenario_to_toml(scenario: Scenario) -> str: ...
 
 DEFAULT_MAX_RECORDING_BYTES: int
 RECORDED_ARRAYS: list[str]
+METRIC_NAMES: list[str]
+"""Every metric a run can report (the keys of ``SimResult.metrics``), sorted; the
+safety filter's shares are added to a filtered run's."""
 
 def simulate(
     scenario: Scenario,

@@ -6,10 +6,9 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from functools import lru_cache
 from typing import Any
 
-from fsapio.runs import simulate
+from fsapio import _fsapio
 from fsapio.scenario import CHOICE_NAMES, NOMINAL_OPTIONS, PARAMETER_NAMES, Scenario
 
 
@@ -59,15 +58,16 @@ COUNT_LIMITS: dict[str, int] = {"swarm.n": 100_000, "world.n_obstacles": 1_000_0
 
 def forest_area_km2(n: int) -> float:
     """Area of the forest scenario's obstacle field for ``n`` drones, km²: cylinders
-    are drawn in x ∈ [300, 1700] m, |y| ≤ 20 n + 200 m (``scenario.rs``)."""
+    are drawn in x ∈ [300, 1700] m, |y| ≤ 20 n + 200 m (``scenario/builtin.rs``)."""
     return 1.4 * 2.0 * (20.0 * n + 200.0) / 1000.0
 
 
-@lru_cache(maxsize=1)
 def metric_names() -> tuple[str, ...]:
-    """Every metric a run reports (the keys of ``SimResult.metrics``), sorted."""
-    probe = Scenario.antipodal(2, 10.0).with_parameters({"sim.duration": 0.2})
-    return tuple(sorted(simulate(probe, "apf", record_every=10**6).metrics))
+    """Every metric a run reports (the keys of ``SimResult.metrics``), sorted: the core's
+    list, known without running anything. ``algebraic_connectivity`` is absent from runs
+    of more than 500 drones; the safety filter's shares (``filter_active``, …) are not
+    run metrics and are not listed."""
+    return tuple(sorted(_fsapio.METRIC_NAMES))
 
 
 def build_scenario(

@@ -32,6 +32,39 @@ use std::ops::Range;
 
 use crate::parallel::PARALLEL_MIN;
 
+/// Every metric [`MetricsAccumulator::finish`] can report (the table of the module
+/// docs), sorted by name as its map is: the names a sweep or a user may ask for, known
+/// without running anything. `algebraic_connectivity` is absent for swarms above 500
+/// drones; a run with the safety filter adds the filter's own shares (`filter_active`,
+/// `filter_infeasible`, `filter_inside`), which are not run metrics.
+pub const METRIC_NAMES: [&str; 25] = [
+    "algebraic_connectivity",
+    "approach_rate",
+    "arrival_time",
+    "arrived_fraction",
+    "clustering",
+    "collisions",
+    "conflicts",
+    "drone_conflicts",
+    "formation_error",
+    "max_repulsive_force",
+    "min_obstacle_clearance",
+    "min_separation",
+    "obstacle_conflicts",
+    "order",
+    "path_length",
+    "potential_energy",
+    "safety",
+    "safety_score",
+    "stalled",
+    "strength",
+    "union",
+    "weighted_degree",
+    "zone_alert",
+    "zone_high_risk",
+    "zone_safe",
+];
+
 /// Thresholds of the metrics, m (defaults documented in [`Default`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MetricThresholds {

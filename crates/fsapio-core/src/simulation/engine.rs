@@ -538,3 +538,25 @@ impl<'c> Simulation<'c> {
         &self.assessment.neighbors
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::control::registry::controller_by_name;
+    use crate::metrics::run::METRIC_NAMES;
+    use crate::simulation::calibration::snapshot_frame;
+
+    #[test]
+    fn a_run_reports_exactly_the_metric_names() {
+        let mut scenario = Scenario::antipodal(2, 10.0, 0, 0.0);
+        scenario.sim.duration = 0.2;
+        let controller = controller_by_name("apf", scenario.apf, &scenario.optimiser).unwrap();
+        let mut sim =
+            Simulation::new(&scenario, controller.as_ref(), snapshot_frame(&scenario).unwrap(), 0).unwrap();
+        for _ in 0..sim.total_steps() {
+            sim.step();
+        }
+        let names: Vec<String> = sim.metrics().into_keys().collect();
+        assert_eq!(names, METRIC_NAMES);
+    }
+}
