@@ -59,12 +59,13 @@ test-wheel: wheel ## Install the wheel into a fresh venv outside the checkout; r
 
 test: build test-rust test-python test-wheel ## Build everything and run every Rust and Python test, then the installed-wheel check
 
-lint: $(STAMP) docs ## rustfmt, clippy (-D warnings), ruff, mypy (python/fsapio, [tool.mypy] of pyproject.toml), the docs built with warnings as errors
+lint: build docs ## rustfmt, clippy (-D warnings), ruff, mypy (python/fsapio, [tool.mypy] of pyproject.toml), the stub checked against the built module (mypy.stubtest), the docs built with warnings as errors
 	$(CARGO) fmt --all --check
 	$(CARGO) clippy --workspace --all-targets --locked -- -D warnings
 	$(VENV_ABS)/bin/ruff check python tests benchmarks examples
 	$(VENV_ABS)/bin/ruff format --check python tests benchmarks examples
 	$(VENV_ABS)/bin/mypy
+	$(PY) -m mypy.stubtest fsapio._fsapio
 
 docs: $(STAMP) ## The documentation site in site/ (mkdocs + mkdocstrings): pages and the API reference from the docstrings; any warning fails
 	NO_MKDOCS_2_WARNING=1 $(VENV_ABS)/bin/mkdocs build --strict --quiet

@@ -2,10 +2,59 @@
 :mod:`fsapio`, which convert, validate and document."""
 
 from collections.abc import Callable
-from typing import Any
+from typing import Any, final
 
 import numpy as np
 from numpy.typing import NDArray
+
+# Every name the module exports (pyo3 fills ``__all__`` as each item is added; stubtest
+# checks this list against it).
+__all__ = [
+    "CALIBRATION_NAMES",
+    "CONTROLLER_NAMES",
+    "COORDINATE_LIMIT",
+    "DANGER_HORIZON",
+    "DEFAULT_MAX_RECORDING_BYTES",
+    "INDICATOR_NAMES",
+    "MAX_SEED",
+    "METRIC_NAMES",
+    "OBSERVATION_FIELDS",
+    "OBSTACLE_INDICATOR_NAMES",
+    "RECORDED_ARRAYS",
+    "SIZE_LIMITS",
+    "ConfigError",
+    "EigenError",
+    "FsapioError",
+    "InternalError",
+    "InvalidArgumentError",
+    "NonFiniteError",
+    "OutOfRangeError",
+    "SafetyModel",
+    "SafetyModelJsonError",
+    "Scenario",
+    "ShapeError",
+    "Simulation",
+    "TooLargeError",
+    "Worlds",
+    "__version__",
+    "assess_frame",
+    "calibrate_on",
+    "cancel_running",
+    "danger_labels",
+    "evaluate",
+    "indicators",
+    "lookahead_cost",
+    "optimise_direction",
+    "pca_score",
+    "pio_minimize",
+    "pso_minimize",
+    "recording_bytes",
+    "run_batch_metrics",
+    "scenario_from_toml",
+    "scenario_to_toml",
+    "simulate",
+    "zones",
+]
 
 __version__: str
 """The package version (``fsapio-py``'s Cargo version)."""
@@ -144,6 +193,7 @@ def optimise_direction(
     obstacles: list[tuple[float, float, float, float]],
 ) -> tuple[NDArray[np.float64], NDArray[np.float64], float, float, int]: ...
 
+@final
 class SafetyModel:
     @staticmethod
     def fit(matrix: NDArray[np.float64], variance_threshold: float) -> SafetyModel: ...
@@ -183,6 +233,7 @@ CONTROLLER_NAMES: list[str]
 _Group = tuple[list[float], list[float], float, list[int], list[list[float]]]
 _Cylinder = tuple[float, float, float, float]
 
+@final
 class Scenario:
     @staticmethod
     def paper(seed: int, perturbation: float) -> Scenario: ...
@@ -222,6 +273,8 @@ class Scenario:
     def obstacles(self) -> list[_Cylinder]: ...
     @property
     def goals(self) -> NDArray[np.float64]: ...
+    def targets_at(self, time: float) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """Every drone's target position and velocity at time t (s): two (N, 3) arrays."""
 
 def scenario_from_toml(text: str, source: str) -> Scenario: ...
 def scenario_to_toml(scenario: Scenario) -> str: ...
@@ -241,18 +294,33 @@ def simulate(
     record: list[str] | None = None,
     max_recording_bytes: int | None = None,
 ) -> tuple[dict[str, NDArray[np.generic]], dict[str, float], SafetyModel]: ...
+def evaluate(
+    scenario: Scenario,
+    safety_model: SafetyModel,
+    times: NDArray[np.float64],
+    positions: NDArray[np.float64],
+    velocities: NDArray[np.float64],
+) -> tuple[dict[str, NDArray[np.generic]], dict[str, float]]:
+    """Scores recorded trajectories (T, N, 3) in a frame: arrays dict and metrics dict."""
+
+def run_batch_metrics(
+    jobs: list[tuple[Scenario, str, int]], safety_model: SafetyModel
+) -> list[dict[str, float]]:
+    """Runs (scenario, controller, seed) jobs in parallel in one frame; metrics per job."""
+
 def recording_bytes(
     scenario: Scenario, record_every: int, record: list[str] | None = None
 ) -> int: ...
 
+@final
 class Simulation:
-    def __init__(
-        self,
+    def __new__(
+        cls,
         scenario: Scenario,
         controller: str,
         seed: int,
         safety_model: SafetyModel | None = None,
-    ) -> None: ...
+    ) -> Simulation: ...
     def step(self, n: int) -> None: ...
     def set_accelerations(
         self, accelerations: NDArray[np.float64], filter: bool = False
@@ -287,9 +355,10 @@ class Simulation:
 
 OBSERVATION_FIELDS: list[str]
 
+@final
 class Worlds:
-    def __init__(
-        self,
+    def __new__(
+        cls,
         scenarios: list[Scenario],
         seeds: list[int],
         controller: str,
@@ -297,7 +366,7 @@ class Worlds:
         k: int,
         residual: bool,
         shield: bool,
-    ) -> None: ...
+    ) -> Worlds: ...
     def reset(self, worlds: list[tuple[int, Scenario, int]]) -> None: ...
     def step(
         self,

@@ -340,7 +340,7 @@ def compare(
         for controller in native
         for k, instance in enumerate(instances)
     ]
-    metrics = _fsapio.run_batch_metrics(jobs, safety_model._native)  # type: ignore[attr-defined]
+    metrics = _fsapio.run_batch_metrics(jobs, safety_model._native)
     per_run = {c: metrics[i * runs : (i + 1) * runs] for i, c in enumerate(native)}
     if "orca" in controllers:  # driven from Python, run by run
         per_run["orca"] = [

@@ -115,7 +115,7 @@ def simulate_orca(
     velocities = np.empty((steps + 1, n, 3))
     positions[0], velocities[0] = scenario.positions, scenario.velocities
     for step in range(1, steps + 1):
-        targets, target_velocities = scenario._native.targets_at((step - 1) * dt)  # type: ignore[attr-defined]
+        targets, target_velocities = scenario._native.targets_at((step - 1) * dt)
         current = positions[step - 1]
         preferred = target_velocities + (targets - current) / PREFERRED_VELOCITY_TIME
         speed = np.linalg.norm(preferred[:, :2], axis=1, keepdims=True)

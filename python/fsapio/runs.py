@@ -181,7 +181,7 @@ def evaluate(
     if not isinstance(scenario, Scenario):
         raise TypeError(f"scenario must be a fsapio.Scenario; got {type(scenario).__name__}")
     model = calibrated_frame(scenario) if safety_model is None else safety_model
-    arrays, metrics = _fsapio.evaluate(  # type: ignore[attr-defined]
+    arrays, metrics = _fsapio.evaluate(
         scenario._native,
         model._native,
         as_float_array(times, "times"),
