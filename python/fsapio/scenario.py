@@ -1,6 +1,6 @@
 """Scenarios: drones, routes, cylinders and every parameter of a run (SPEC.md §6).
 
-The built-in geometries are documented in ``fsapio-core``'s ``scenario.rs`` and in the
+The built-in geometries are documented in ``fsapio-core``'s ``scenario/builtin.rs`` and in the
 README. All lengths are metres, speeds m/s, times s. Parameters are named by dotted
 names (:data:`PARAMETER_NAMES`: ``"sim.dt"``, ``"apf.k_r"``, ``"safety.theta2"``, …);
 the named choices (:data:`CHOICE_NAMES`, e.g. ``"apf.field"``) take a str, one of

@@ -1,7 +1,7 @@
 """Scenario files: a :class:`~fsapio.Scenario` described in TOML instead of code.
 
 The format is documented in ``docs/scenario-format.md``; parsing and validation live in
-Rust (``fsapio-core``'s ``scenario_file.rs``), so a Rust embedder reads the same files.
+Rust (``fsapio-core``'s ``scenario/file/``), so a Rust embedder reads the same files.
 Every problem in a file raises :class:`fsapio.ConfigError` naming the file, the key
 (a dotted path with 0-based indices, e.g. ``drones[2].position``) and the problem.
 :func:`dumps_scenario` writes every field, floats shortest-round-trip, so

@@ -10,7 +10,7 @@ from typing import Any
 from fsapio.cli._common import add_scenario_argument, resolve_scenario, seed_int
 from fsapio.scenario import SCENARIO_NAMES, Scenario
 
-#: One line per built-in scenario (geometry in fsapio-core's scenario.rs).
+#: One line per built-in scenario (geometry in fsapio-core's scenario/builtin.rs).
 DESCRIPTIONS: dict[str, str] = {
     "paper": "the paper's case: a V of 5 through two gates and a splitting cylinder, "
     "3 drones head-on (8 drones, 5 cylinders, 200 s)",

@@ -2,7 +2,7 @@
 clearances, and the conflict and collision entries the run's metrics count.
 
 The figures (:mod:`fsapio.figures.plots`) need these per recorded step; the run's ``metrics``
-dict only keeps run-level totals. Definitions follow ``metrics.rs`` (SPEC.md §6):
+dict only keeps run-level totals. Definitions follow ``metrics/run.rs`` (SPEC.md §6):
 
 - separation: Euclidean drone–drone distance, m;
 - clearance: signed distance from a drone to a cylinder's surface (the cylinder spans

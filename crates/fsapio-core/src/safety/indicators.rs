@@ -91,7 +91,7 @@ impl IndicatorParams {
     ///
     /// d0 must exceed the 0.1 m distance floor: with d0 ≤ d̂ the Khatib factor
     /// `1/d̂ − 1/d0` of a pair inside the range is ≤ 0 (repulsion turned attraction), and
-    /// for a subnormal d0 `1/d0` overflows (found by fuzzing,
+    /// for a subnormal d0 `1/d0` overflows (the case kept as
     /// `fuzz/seeds/indicators/regression_subnormal_d0`).
     pub fn validate(&self) -> Result<()> {
         for (name, value) in [
