@@ -4,7 +4,7 @@
 //! `[sim]` section, [`SimParams`], is the drones' dynamics and lives in
 //! [`crate::world::dynamics`]); [`builtin`] the named scenarios; [`parameters`] every scalar
 //! parameter by dotted name; `validate` the scenario's checks, which call each
-//! parameter struct's own `validate()`; [`file`] the TOML scenario files.
+//! parameter struct's own `validate()`; [`file`](mod@file) the TOML scenario files.
 
 pub mod builtin;
 pub mod file;
