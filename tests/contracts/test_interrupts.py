@@ -4,7 +4,8 @@ moment of a long ``simulate``, a ``Simulation`` construction (its calibration fl
 raises ``KeyboardInterrupt`` within :data:`BOUND` seconds of the signal — no
 ``PanicException``, no traceback, no waiting for the call to finish (each would run for
 minutes). The native side polls for signals every 50 ms (``run_interruptible`` in
-``crates/fsapio-py/src/errors.rs``)."""
+``crates/fsapio-py/src/errors.rs``); the sweep's pool threads, which cannot see
+signals, run in a ``CancelScope`` the main thread cancels."""
 
 from __future__ import annotations
 
@@ -13,10 +14,15 @@ import signal
 import subprocess
 import sys
 import textwrap
+import threading
 import time
 from pathlib import Path
 
+import numpy as np
 import pytest
+
+import fsapio
+from fsapio import _fsapio
 
 pytestmark = pytest.mark.skipif(
     not Path("/proc/self/status").exists(), reason="POSIX signals, Linux /proc"
@@ -63,18 +69,7 @@ def script(call: str) -> str:
         """)
 
 
-# The thread-pool sweep sometimes ignores the signal (seen once in a fresh-clone CI run:
-# no exit within 60 s): a SIGINT that lands before the pool's first native call starts
-# is not yet carried to the runs started after it. Known defect of issue 17, kept
-# visible here rather than removed.
-SWEEP_RACE = pytest.mark.xfail(
-    reason="sweep: a SIGINT before the pool's first native call can be lost", strict=False
-)
-
-
-@pytest.mark.parametrize(
-    "name", [pytest.param(n, marks=SWEEP_RACE) if n == "sweep" else n for n in CASES]
-)
+@pytest.mark.parametrize("name", list(CASES))
 def test_sigint_stops_a_long_native_call(tmp_path: Path, name: str) -> None:
     call = CASES[name]
     if name == "sweep":
@@ -104,3 +99,57 @@ def test_sigint_stops_a_long_native_call(tmp_path: Path, name: str) -> None:
     assert process.returncode == 130 and out == "interrupted\n", err
     assert "Traceback" not in err and "PanicException" not in err and "panicked" not in err, err
     assert latency < BOUND, f"{name} stopped {latency:.2f} s after SIGINT"
+
+
+# ------------------------------------------------------------------ CancelScope
+def _long_run() -> fsapio.Scenario:
+    """Seconds to minutes of flight (10**6 steps of 30 drones), never recorded."""
+    return fsapio.Scenario.antipodal(n=30).with_parameters({"sim.duration": 1e5})
+
+
+def _fly(scenario: fsapio.Scenario) -> None:
+    frame = fsapio.SafetyModel.fit(np.random.default_rng(0).random((20, 8)))
+    fsapio.simulate(scenario, "fsa-apf", record=(), record_every=10**6, safety_model=frame)
+
+
+def test_a_call_started_in_a_cancelled_scope_raises_at_once() -> None:
+    # The sweep's race: a pool thread that begins its native call only after Ctrl-C
+    # (it was still building its scenario, or waiting for the point's frame) must not
+    # fly its whole run.
+    scope = _fsapio.CancelScope()
+    scope.cancel()
+    started = time.monotonic()
+    with pytest.raises(KeyboardInterrupt, match="CancelScope"), scope:
+        _fly(_long_run())
+    assert time.monotonic() - started < 1.0
+    assert scope.cancelled
+
+
+def test_cancel_from_another_thread_stops_a_running_call_and_only_in_its_scope() -> None:
+    scope = _fsapio.CancelScope()
+    outcome: list[BaseException | None] = []
+
+    def worker() -> None:
+        try:
+            with scope:
+                _fly(_long_run())
+            outcome.append(None)
+        except BaseException as err:  # KeyboardInterrupt is what we expect
+            outcome.append(err)
+
+    thread = threading.Thread(target=worker)
+    thread.start()
+    time.sleep(0.3)
+    assert thread.is_alive(), "the run finished before the cancel"
+    sent = time.monotonic()
+    scope.cancel()
+    thread.join(timeout=30)
+    assert not thread.is_alive()
+    assert time.monotonic() - sent < BOUND
+    assert len(outcome) == 1 and isinstance(outcome[0], KeyboardInterrupt), outcome
+    # Outside the scope (and on this thread, which never entered it) calls still run.
+    short = fsapio.Scenario.antipodal(n=5)
+    assert fsapio.simulate(short, "apf", record=()).metrics["arrival_time"] > 0
+    with scope:
+        pass
+    assert fsapio.simulate(short, "apf", record=()).metrics["arrival_time"] > 0

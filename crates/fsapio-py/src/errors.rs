@@ -14,10 +14,11 @@ use pyo3::exceptions::{PyKeyboardInterrupt, PyMemoryError, PyRuntimeError, PyTyp
 use pyo3::prelude::*;
 use pyo3::types::{PyCFunction, PyDict, PyTuple};
 use std::any::Any;
+use std::cell::RefCell;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::mpsc;
-use std::sync::Mutex;
+use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
 pyo3::create_exception!(
@@ -102,7 +103,7 @@ pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let method = py.import("functools")?.getattr("partialmethod")?.call1((init,))?;
     config_error.setattr("__init__", method)?;
     m.add("ConfigError", config_error)?;
-    m.add_function(wrap_pyfunction!(cancel_running, m)?)
+    m.add_class::<CancelScope>()
 }
 
 /// `ConfigError.__init__(self, file, key, problem)`: the attributes, and the message
@@ -188,8 +189,8 @@ where
 /// How often [`run_interruptible`] looks for pending signals while the work runs.
 const SIGNAL_POLL: Duration = Duration::from_millis(50);
 
-/// Bumped by [`cancel_running`]: a call that sees it change since it started stops.
-static CANCEL_EPOCH: AtomicU64 = AtomicU64::new(0);
+/// The message of the `KeyboardInterrupt` a cancelled [`CancelScope`] raises.
+const SCOPE_CANCELLED: &str = "cancelled: the fsapio.CancelScope this call runs in was cancelled";
 
 /// [`run_released`] for long work that Ctrl-C must stop: `work` runs on a worker
 /// thread with the GIL released, and the calling thread waits for it, looking for
@@ -197,18 +198,22 @@ static CANCEL_EPOCH: AtomicU64 = AtomicU64::new(0);
 /// (`Python::check_signals`, which runs the Python handlers — only on the main
 /// thread, as CPython allows). When a handler raises (SIGINT's `KeyboardInterrupt`, or
 /// what the CLI installs for SIGTERM), `work`'s [`Cancel`] says stop, the worker ends at
-/// its next step, and that exception is raised: within 50 ms plus one step. The same
-/// happens to every call running when [`cancel_running`] is called (a call on another
-/// thread cannot see signals: the sweep's thread pool uses that on Ctrl-C).
-/// Uninterrupted, the result is exactly that of `work(Cancel::NEVER)`.
+/// its next step, and that exception is raised: within 50 ms plus one step. A call on
+/// another thread cannot see signals; it stops the same way when a [`CancelScope`] it
+/// runs in is cancelled — also when the scope was cancelled before the call began (the
+/// sweep's thread pool relies on that). Uninterrupted, the result is exactly that of
+/// `work(Cancel::NEVER)`.
 pub(crate) fn run_interruptible<T, F>(py: Python<'_>, call: impl FnOnce() -> String, work: F) -> PyResult<T>
 where
     T: Send,
     F: FnOnce(Cancel<'_>) -> Result<T, CoreError> + Send,
 {
-    let epoch = CANCEL_EPOCH.load(Ordering::Relaxed);
+    let scopes = EnteredScopes::of_this_thread();
+    if scopes.cancelled() {
+        return Err(PyKeyboardInterrupt::new_err(SCOPE_CANCELLED));
+    }
     let stop = AtomicBool::new(false);
-    let requested = || stop.load(Ordering::Relaxed) || CANCEL_EPOCH.load(Ordering::Relaxed) != epoch;
+    let requested = || stop.load(Ordering::Relaxed) || scopes.cancelled();
     let (outcome, interrupt) = py.detach(|| {
         std::thread::scope(|scope| {
             let (done, finished) = mpsc::channel::<()>();
@@ -238,8 +243,8 @@ where
                 if interrupt.is_some() {
                     continue;
                 }
-                if CANCEL_EPOCH.load(Ordering::Relaxed) != epoch {
-                    interrupt = Some(PyKeyboardInterrupt::new_err("cancelled by fsapio's cancel_running()"));
+                if scopes.cancelled() {
+                    interrupt = Some(PyKeyboardInterrupt::new_err(SCOPE_CANCELLED));
                 } else if let Err(raised) = Python::attach(|py| py.check_signals()) {
                     interrupt = Some(raised);
                 }
@@ -255,6 +260,10 @@ where
         return Err(raised);
     }
     match outcome {
+        // The work saw a scope's cancellation before the poll above did.
+        Ok(Err(CoreError::Interrupted)) if scopes.cancelled() => {
+            Err(PyKeyboardInterrupt::new_err(SCOPE_CANCELLED))
+        }
         Ok(result) => result.map_err(to_py),
         Err(panic) => Err(internal_error(panic.as_ref(), call)),
     }
@@ -275,13 +284,16 @@ where
     T: Send,
     F: FnOnce(Cancel<'_>) -> Result<T, CoreError> + Send,
 {
-    let epoch = CANCEL_EPOCH.load(Ordering::Relaxed);
+    let scopes = EnteredScopes::of_this_thread();
+    if scopes.cancelled() {
+        return Err(PyKeyboardInterrupt::new_err(SCOPE_CANCELLED));
+    }
     let start = Instant::now();
     let poll = SIGNAL_POLL.as_nanos() as u64;
     let next_look = AtomicU64::new(poll);
     let interrupt = Mutex::new(None);
     let requested = || {
-        if CANCEL_EPOCH.load(Ordering::Relaxed) != epoch {
+        if scopes.cancelled() {
             return true;
         }
         let now = start.elapsed().as_nanos() as u64;
@@ -302,6 +314,9 @@ where
         return Err(raised);
     }
     match outcome {
+        Ok(Err(CoreError::Interrupted)) if scopes.cancelled() => {
+            Err(PyKeyboardInterrupt::new_err(SCOPE_CANCELLED))
+        }
         Ok(result) => result.map_err(to_py),
         Err(panic) => Err(internal_error(panic.as_ref(), call)),
     }
@@ -311,12 +326,82 @@ where
 /// of spawned threads, so that the work sees the stack it would have had inline.
 const WORKER_STACK: usize = 8 << 20;
 
-/// `fsapio._fsapio.cancel_running()`: every interruptible native call running now, on
-/// any thread, stops at its next step and raises `KeyboardInterrupt`; calls started
-/// afterwards are not affected.
-#[pyfunction]
-pub(crate) fn cancel_running() {
-    CANCEL_EPOCH.fetch_add(1, Ordering::Relaxed);
+/// `fsapio._fsapio.CancelScope()`: Ctrl-C for the native calls of threads that cannot
+/// see signals (only the main thread runs Python's signal handlers).
+///
+/// A thread enters a scope with `with scope:`; every interruptible native call the
+/// thread makes inside it ([`run_interruptible`], [`run_interruptible_here`]) stops at
+/// its next step with `KeyboardInterrupt` once `scope.cancel()` is called from any
+/// thread. Cancellation is sticky: a call that *starts* after `cancel()` — a pool
+/// thread that was still building its scenario, or waiting on a lock, when Ctrl-C came
+/// — raises at once instead of running to its end. (The first design bumped a global
+/// epoch that only the calls already running saw; such a late call then flew its whole
+/// run, and the sweep's `shutdown(wait=True)` waited minutes for it.) Scopes nest; one
+/// scope may be entered by many threads at once.
+#[pyclass(module = "fsapio._fsapio", frozen)]
+pub(crate) struct CancelScope {
+    cancelled: Arc<AtomicBool>,
+}
+
+#[pymethods]
+impl CancelScope {
+    #[new]
+    fn new() -> Self {
+        Self { cancelled: Arc::new(AtomicBool::new(false)) }
+    }
+
+    /// Stops every interruptible call in the scope now and every one started later.
+    fn cancel(&self) {
+        self.cancelled.store(true, Ordering::Relaxed);
+    }
+
+    /// Whether [`CancelScope::cancel`] has been called.
+    #[getter]
+    fn cancelled(&self) -> bool {
+        self.cancelled.load(Ordering::Relaxed)
+    }
+
+    fn __enter__(slf: Py<Self>) -> Py<Self> {
+        let flag = Arc::clone(&slf.get().cancelled);
+        ENTERED.with(|entered| entered.borrow_mut().push(flag));
+        slf
+    }
+
+    #[pyo3(signature = (*_exc))]
+    fn __exit__(&self, _exc: &Bound<'_, PyTuple>) -> bool {
+        ENTERED.with(|entered| {
+            let mut entered = entered.borrow_mut();
+            if let Some(k) = entered.iter().rposition(|flag| Arc::ptr_eq(flag, &self.cancelled)) {
+                entered.remove(k);
+            }
+        });
+        false
+    }
+
+    fn __repr__(&self) -> String {
+        format!("CancelScope(cancelled={})", if self.cancelled() { "True" } else { "False" })
+    }
+}
+
+thread_local! {
+    /// The flags of the [`CancelScope`]s this thread is inside, innermost last.
+    static ENTERED: RefCell<Vec<Arc<AtomicBool>>> = const { RefCell::new(Vec::new()) };
+}
+
+/// The scopes a call was made in, taken on the calling thread when it starts (the
+/// work itself runs on other threads, which have no scopes of their own).
+struct EnteredScopes(Vec<Arc<AtomicBool>>);
+
+impl EnteredScopes {
+    fn of_this_thread() -> Self {
+        Self(ENTERED.with(|entered| entered.borrow().clone()))
+    }
+
+    /// One atomic load per scope entered (usually none or one): cheap enough for a poll
+    /// once per simulation step.
+    fn cancelled(&self) -> bool {
+        self.0.iter().any(|flag| flag.load(Ordering::Relaxed))
+    }
 }
 
 /// Runs `work` with the GIL held (it calls back into Python, e.g. a cost function),

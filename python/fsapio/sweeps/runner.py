@@ -112,20 +112,28 @@ def _run_local(
 ) -> None:
     from concurrent.futures import ThreadPoolExecutor, as_completed
 
+    # Ctrl-C reaches the main thread only. The pool's threads run inside ``scope``;
+    # cancelling it stops their native calls at the next step (KeyboardInterrupt, which
+    # execute_run does not turn into an error row) *and* any call a thread starts later
+    # — one still building its scenario, or waiting for the point's frame, when the
+    # signal came — so that shutdown() below waits milliseconds, not whole runs.
+    scope = _fsapio.CancelScope()
     pool = ThreadPoolExecutor(max_workers=workers, thread_name_prefix="fsapio-sweep")
     try:
-        futures = [pool.submit(execute_run, ref, task) for task in tasks]
+        futures = [pool.submit(_in_scope, scope, ref, task) for task in tasks]
         for future in as_completed(futures):
             collect(future.result())
-    except KeyboardInterrupt:
-        # Ctrl-C reaches the main thread only: the simulations running on the pool's
-        # threads are told to stop at their next step (they raise KeyboardInterrupt,
-        # which execute_run does not turn into an error row).
-        _fsapio.cancel_running()
-        raise
     finally:
+        # Leaving early (Ctrl-C, SIGTERM, a failed write): stop the running runs. After
+        # a complete sweep nothing runs and this changes nothing.
+        scope.cancel()
         # Drop what has not started; wait for the (now stopping) running ones.
         pool.shutdown(wait=True, cancel_futures=True)
+
+
+def _in_scope(scope: Any, ref: tuple[str, Any], task: Mapping[str, Any]) -> dict[str, Any]:
+    with scope:
+        return execute_run(ref, task)
 
 
 def _connect(address: str, timeout: float) -> Any:
