@@ -19,10 +19,17 @@ Any other column, a missing required one, or a row with the wrong number of cell
 a :class:`~fsapio.ConfigError`. Faults handled, and how:
 
 * rows out of time order are sorted (stable, by ``t``);
-* the log must be synchronous: the drones present at a timestamp share its exact
-  ``t`` value. A drone absent at some timestamps (it disappeared and reappeared, or
-  rows are missing) is scored only where present: the indicators of a timestamp are
-  computed among the drones present at it;
+* clocks that disagree slightly: rows are matched into *frames* (the instants at which
+  the drones are scored together) within ``time_tolerance`` seconds — see
+  :func:`match_timestamps`. The default is :data:`TOLERANCE_FRACTION` (a quarter) of
+  the log's own sampling interval; ``time_tolerance=0`` asks for exact equality. A row
+  that shares its frame with no other drone (its drone's clock is off by more than the
+  tolerance, or the others are absent) is scored as if that drone flew alone — degree
+  0, no neighbours — so the readers count such rows and warn
+  (:class:`UnmatchedRowsWarning`; ``fsapio score`` prints the count);
+* a drone absent at some frames (it disappeared and reappeared, or rows are missing)
+  is scored only where present: the indicators of a frame are computed among the
+  drones present at it;
 * a duplicate ``(t, id)`` row identical to an earlier one is dropped (counted); one
   that differs is a ConfigError (which to trust cannot be decided);
 * a row with an empty, NaN or infinite number, or an empty ``id``, is skipped
@@ -44,6 +51,7 @@ from __future__ import annotations
 import csv
 import math
 import os
+import warnings
 from dataclasses import dataclass
 from typing import Any
 
@@ -60,16 +68,34 @@ KNOWN_COLUMNS: tuple[str, ...] = REQUIRED_COLUMNS + VELOCITY_COLUMNS + IGNORED_C
 #: Bytes of CSV text parsed per block (rows per Parquet batch: this divided by 64).
 BLOCK_BYTES = 1 << 23
 
+#: The default ``time_tolerance`` as a fraction of the log's sampling interval (the
+#: smallest, over the drones, of the median interval between a drone's consecutive
+#: rows). A quarter: an offset clock is matched up to a quarter of a step, while two
+#: consecutive samples of one drone (a step apart) can never fall into one frame, and a
+#: row half-way between two frames (ambiguous) is never forced into either.
+TOLERANCE_FRACTION = 0.25
+
+
+class UnmatchedRowsWarning(UserWarning):
+    """Rows of a multi-drone flight log that share their frame with no other drone
+    (within ``time_tolerance``): each is scored as if its drone flew alone (degree 0,
+    score of an isolated drone). Usually a drone whose clock is offset by more than the
+    tolerance; the message gives the count, the drones and the tolerance."""
+
 
 @dataclass(frozen=True)
 class FlightLog:
-    """A synchronous log of N drones at T timestamps.
+    """A log of N drones at T frames (instants matched within ``time_tolerance``).
 
     ``times`` (T,) strictly increasing, s; ``ids`` the N drone ids; ``positions`` and
     ``velocities`` (T, N, 3), NaN where a drone is absent; ``present`` (T, N) bool;
     ``derived_velocities`` whether velocities came from finite differences;
     ``skipped_rows`` rows dropped for an empty or non-finite number; ``duplicate_rows``
-    identical repeated rows dropped; ``source`` the file name.
+    identical repeated rows dropped; ``source`` the file name; ``time_tolerance`` the
+    tolerance the rows were matched into frames with (s); ``aligned_rows`` the rows
+    whose own ``t`` differed from their frame's (and was replaced by it);
+    ``unmatched_rows`` the rows that share their frame with no other drone (always 0
+    for a single drone).
     """
 
     times: NDArray[np.float64]
@@ -81,6 +107,9 @@ class FlightLog:
     skipped_rows: int
     duplicate_rows: int
     source: str
+    time_tolerance: float = 0.0
+    aligned_rows: int = 0
+    unmatched_rows: int = 0
 
     @property
     def complete(self) -> bool:
@@ -129,6 +158,90 @@ def derive_velocities(
     return velocities
 
 
+def sampling_interval(t: NDArray[np.float64], drone: NDArray[np.intp]) -> float | None:
+    """The log's sampling interval, s: the smallest, over the drones, of the median
+    positive interval between one drone's consecutive rows (``t`` the rows' times,
+    ``drone`` their drone codes). A drone's own rows are spaced by its logging period
+    whatever its clock's offset, so the offset does not bias this; the median ignores a
+    few lost or jittered rows, and the smallest drone keeps a fast-logging drone's
+    consecutive samples out of one frame. None when no drone has two distinct times."""
+    order = np.lexsort((t, drone))
+    ts, ds = t[order], drone[order]
+    same = ds[1:] == ds[:-1]
+    gaps = np.diff(ts)
+    keep = same & (gaps > 0)
+    if not keep.any():
+        return None
+    owners, gaps = ds[1:][keep], gaps[keep]
+    # owners are sorted (rows sorted by drone): split into each drone's gaps
+    starts = np.flatnonzero(np.concatenate([[True], owners[1:] != owners[:-1]]))
+    return float(min(np.median(part) for part in np.split(gaps, starts[1:])))
+
+
+def _checked_tolerance(time_tolerance: float | None) -> float | None:
+    """``time_tolerance`` as a float (None stays None); a clear error otherwise."""
+    if time_tolerance is None:
+        return None
+    if isinstance(time_tolerance, bool) or not isinstance(time_tolerance, (int, float)):
+        raise TypeError(
+            f"time_tolerance must be a number of seconds or None; got {time_tolerance!r}"
+        )
+    tolerance = float(time_tolerance)
+    if not (math.isfinite(tolerance) and tolerance >= 0.0):
+        raise ValueError(
+            f"time_tolerance must be a finite number of seconds >= 0; got {time_tolerance!r}"
+        )
+    return tolerance
+
+
+def match_timestamps(
+    t: NDArray[np.float64], drone: NDArray[np.intp], time_tolerance: float | None = None
+) -> tuple[NDArray[np.float64], NDArray[np.intp], float]:
+    """Groups rows into frames: ``(times, frame_of_row, tolerance)``.
+
+    ``t`` (rows,) the rows' timestamps, s; ``drone`` their drone codes (for the default
+    tolerance only). The distinct timestamps are taken in increasing order and each
+    frame gathers those within ``tolerance`` of its earliest one (so a frame spans at
+    most ``tolerance`` s); its time is the timestamp most of its rows carry (the
+    earliest on a tie), so an exactly synchronous log keeps its times unchanged and a
+    drone with an offset clock takes the others' times. Positions are not moved: a row
+    matched to a frame δ s from its own time is off by |v|·δ (1.5 cm for 1 ms at
+    15 m/s).
+
+    ``time_tolerance``: s, finite and ≥ 0 (0: exact equality, the behaviour of earlier
+    versions); None: :data:`TOLERANCE_FRACTION` × :func:`sampling_interval` (0 when the
+    interval is unknown: no drone has two timestamps)."""
+    checked = _checked_tolerance(time_tolerance)
+    if checked is None:
+        interval = sampling_interval(t, drone)
+        tolerance = 0.0 if interval is None else TOLERANCE_FRACTION * interval
+    else:
+        tolerance = checked
+    unique, inverse, counts = np.unique(t, return_inverse=True, return_counts=True)
+    frame = np.arange(len(unique), dtype=np.intp)
+    if tolerance > 0.0 and len(unique) > 1:
+        # Greedy in time order. A gap wider than the tolerance always starts a frame;
+        # only within a run of close timestamps (rare) is the span walked one by one.
+        breaks = np.concatenate([[True], np.diff(unique) > tolerance])
+        frame = np.cumsum(breaks) - 1
+        run_starts = np.flatnonzero(breaks)
+        run_ends = np.append(run_starts[1:], len(unique))
+        if (unique[run_ends - 1] - unique[run_starts] > tolerance).any():
+            frame = np.empty(len(unique), dtype=np.intp)
+            number, first = -1, -math.inf
+            for k, u in enumerate(unique.tolist()):
+                if u - first > tolerance:
+                    number, first = number + 1, u
+                frame[k] = number
+    n_frames = int(frame[-1]) + 1 if len(frame) else 0
+    # each frame's time: the timestamp with the most rows, the earliest on a tie
+    best = np.lexsort((unique, -counts, frame))
+    first_of_frame = best[np.concatenate([[True], frame[best][1:] != frame[best][:-1]])]
+    times = unique[first_of_frame]
+    assert len(times) == n_frames
+    return times, frame[inverse].astype(np.intp), tolerance
+
+
 def _check_header(source: str, header: list[str], where: str = "column") -> list[str]:
     """The velocity columns given; raises the header's ConfigErrors."""
     for name in header:
@@ -172,13 +285,15 @@ def _assemble(
     velocity_given: bool,
     skipped: int,
     row_word: str = "line",
+    time_tolerance: float | None = None,
 ) -> FlightLog:
     """The log from its usable rows in file order: times ``t``, drone codes ``drone``
     into ``names``, ``data`` (rows, 3 or 6) and each row's line number (None: row
-    numbers are the 1-based positions)."""
+    numbers are the 1-based positions); rows matched into frames within
+    ``time_tolerance`` (:func:`match_timestamps`)."""
     if len(t) == 0:
         raise ConfigError(source, None, "no usable rows (every row is empty or has NaN cells)")
-    times, time_index = np.unique(t, return_inverse=True)
+    times, time_index, tolerance = match_timestamps(t, drone, time_tolerance)
     ids = _id_order(set(names))
     rank = np.empty(len(names), dtype=np.intp)
     position = {name: i for i, name in enumerate(ids)}
@@ -194,12 +309,26 @@ def _assemble(
         # the first row of each key (in file order) is kept; a later one must match it
         first = np.searchsorted(sorted_key, sorted_key[repeat])
         later, earlier = order[repeat], order[first]
+        number = (lambda r: int(lines[r])) if lines is not None else (lambda r: r + 1)
+        close = np.flatnonzero(t[later] != t[earlier])
+        if len(close):
+            # two samples of one drone within the tolerance: not a duplicate, a tolerance
+            # wider than this drone's logging period
+            worst = int(np.argmin(later[close]))
+            row, base = int(later[close[worst]]), int(earlier[close[worst]])
+            raise ConfigError(
+                source,
+                f"{row_word} {number(row)}",
+                f"drone {names[int(drone[row])]!r} has two rows in one frame (t = "
+                f"{float(t[base])!r} at {row_word} {number(base)} and t = {float(t[row])!r}): "
+                f"time_tolerance = {tolerance:g} s is not below its logging period; "
+                "give a smaller time_tolerance (--time-tolerance; 0 for exact times)",
+            )
         differ = np.flatnonzero((data[later] != data[earlier]).any(axis=1))
         if len(differ):
             bad = later[differ]
             worst = int(np.argmin(bad))  # the earliest differing row in the file
             row, base = int(bad[worst]), int(earlier[differ[worst]])
-            number = (lambda r: int(lines[r])) if lines is not None else (lambda r: r + 1)
             raise ConfigError(
                 source,
                 f"{row_word} {number(row)}",
@@ -221,6 +350,8 @@ def _assemble(
     present[at_time, of_drone] = True
     if not velocity_given:
         velocities = derive_velocities(times, positions, present)
+    kept_t = t[order]
+    alone = present.sum(axis=1) == 1
     return FlightLog(
         times=times.astype(float),
         ids=tuple(ids),
@@ -231,6 +362,31 @@ def _assemble(
         skipped_rows=skipped,
         duplicate_rows=duplicates,
         source=source,
+        time_tolerance=tolerance,
+        aligned_rows=int((kept_t != times[at_time]).sum()),
+        unmatched_rows=int(alone.sum()) if len(ids) > 1 else 0,
+    )
+
+
+def warn_unmatched(log: FlightLog, stacklevel: int = 2) -> None:
+    """Issues the :class:`UnmatchedRowsWarning` of ``log`` (nothing when every row
+    shares its frame with another drone)."""
+    if log.unmatched_rows:
+        warnings.warn(unmatched_message(log), UnmatchedRowsWarning, stacklevel=stacklevel + 1)
+
+
+def unmatched_message(log: FlightLog) -> str:
+    """The sentence that reports ``log.unmatched_rows``: count, drones, tolerance."""
+    alone = log.present & (log.present.sum(axis=1) == 1)[:, None]
+    per_drone = alone.sum(axis=0)
+    worst = np.argsort(-per_drone, kind="stable")[: min(3, int((per_drone > 0).sum()))]
+    drones = ", ".join(f"{log.ids[i]!r}: {int(per_drone[i])}" for i in worst.tolist())
+    more = ", …" if (per_drone > 0).sum() > 3 else ""
+    return (
+        f"{log.source}: {log.unmatched_rows} of {int(log.present.sum())} rows match no other "
+        f"drone's timestamp within time_tolerance = {log.time_tolerance:g} s (rows by drone: "
+        f"{drones}{more}); each is scored as if its drone flew alone (degree 0). If a "
+        "drone's clock is offset, give a larger time_tolerance (--time-tolerance)"
     )
 
 
@@ -255,7 +411,12 @@ class _Rows:
         return mapping
 
     def finish(
-        self, source: str, velocity_given: bool, with_lines: bool, row_word: str
+        self,
+        source: str,
+        velocity_given: bool,
+        with_lines: bool,
+        row_word: str,
+        time_tolerance: float | None,
     ) -> FlightLog:
         def joined(parts: list[NDArray[Any]], dtype: Any, shape: tuple[int, ...]) -> NDArray[Any]:
             return np.concatenate(parts) if parts else np.empty(shape, dtype=dtype)
@@ -270,13 +431,23 @@ class _Rows:
             velocity_given,
             self.skipped,
             row_word,
+            time_tolerance,
         )
 
 
-def read_flight_log_python(path: str | os.PathLike[str]) -> FlightLog:
+def read_flight_log_python(
+    path: str | os.PathLike[str], time_tolerance: float | None = None
+) -> FlightLog:
     """Reads a log line by line with :mod:`csv` (see the module docs): the exact
     reference for every cell Python's ``float`` accepts, and the source of every error
-    message (line and column). Slower than :func:`read_flight_log`, same result."""
+    message (line and column). Slower than :func:`read_flight_log`, same result (and the
+    same ``time_tolerance`` and :class:`UnmatchedRowsWarning`)."""
+    log = _read_python(path, _checked_tolerance(time_tolerance))
+    warn_unmatched(log)
+    return log
+
+
+def _read_python(path: str | os.PathLike[str], time_tolerance: float | None) -> FlightLog:
     source = str(path)
     handle = _open_text(path, source)
     with handle:
@@ -331,7 +502,7 @@ def read_flight_log_python(path: str | os.PathLike[str]) -> FlightLog:
         rows.data.append(np.array(data, dtype=float).reshape(len(t), rows.width))
         rows.drone.append(np.array(drones, dtype=np.intp))
         rows.lines.append(np.array(lines, dtype=np.int64))
-    return rows.finish(source, bool(velocity_given), True, "line")
+    return rows.finish(source, bool(velocity_given), True, "line", time_tolerance)
 
 
 class _Fallback(Exception):
@@ -346,12 +517,23 @@ def _is_parquet(path: str | os.PathLike[str]) -> bool:
         return False
 
 
-def read_flight_log(path: str | os.PathLike[str]) -> FlightLog:
+def read_flight_log(path: str | os.PathLike[str], time_tolerance: float | None = None) -> FlightLog:
     """Reads a CSV or Parquet log in blocks (see the module docs for the layout, the
-    faults handled and the memory held)."""
+    faults handled and the memory held).
+
+    ``time_tolerance``: s; rows whose timestamps lie this close are one frame
+    (:func:`match_timestamps`); None (default): a quarter of the log's sampling interval;
+    0: exact equality. Rows that share their frame with no other drone are counted in
+    ``unmatched_rows`` and reported by an :class:`UnmatchedRowsWarning`."""
+    log = _read(path, _checked_tolerance(time_tolerance))
+    warn_unmatched(log)
+    return log
+
+
+def _read(path: str | os.PathLike[str], time_tolerance: float | None) -> FlightLog:
     source = str(path)
     if _is_parquet(path):
-        return _read_parquet(path, source)
+        return _read_parquet(path, source, time_tolerance)
     handle = _open_text(path, source)
     with handle:
         try:
@@ -363,9 +545,9 @@ def read_flight_log(path: str | os.PathLike[str]) -> FlightLog:
     header = [name.strip() for name in header_row]
     velocity_given = _check_header(source, header)
     try:
-        return _read_csv_arrow(path, source, header, velocity_given)
+        return _read_csv_arrow(path, source, header, velocity_given, time_tolerance)
     except _Fallback:
-        return read_flight_log_python(path)
+        return _read_python(path, time_tolerance)
 
 
 def _block_rows(
@@ -403,7 +585,11 @@ def _block_rows(
 
 
 def _read_csv_arrow(
-    path: str | os.PathLike[str], source: str, header: list[str], velocity_given: list[str]
+    path: str | os.PathLike[str],
+    source: str,
+    header: list[str],
+    velocity_given: list[str],
+    time_tolerance: float | None,
 ) -> FlightLog:
     import pyarrow as pa
     import pyarrow.csv as pacsv
@@ -440,13 +626,15 @@ def _read_csv_arrow(
             columns = {name: batch.column(k) for k, name in enumerate(batch.schema.names)}
             _block_rows(rows, columns, numeric, others)
     try:
-        return rows.finish(source, bool(velocity_given), False, "line")
+        return rows.finish(source, bool(velocity_given), False, "line", time_tolerance)
     except ConfigError:
         # Line numbers of blank lines are not known to Arrow: the exact reader names them.
         raise _Fallback from None
 
 
-def _read_parquet(path: str | os.PathLike[str], source: str) -> FlightLog:
+def _read_parquet(
+    path: str | os.PathLike[str], source: str, time_tolerance: float | None
+) -> FlightLog:
     import pyarrow as pa
     import pyarrow.compute as pc
     import pyarrow.parquet as pq
@@ -472,7 +660,7 @@ def _read_parquet(path: str | os.PathLike[str], source: str) -> FlightLog:
             columns[name] = column
         _block_rows(rows, columns, numeric, others)
         seen += batch.num_rows
-    return rows.finish(source, bool(velocity_given), False, "row")
+    return rows.finish(source, bool(velocity_given), False, "row", time_tolerance)
 
 
 def _parquet_number(source: str, name: str, column: Any, seen: int) -> Any:

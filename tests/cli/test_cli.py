@@ -246,6 +246,35 @@ def test_score_without_velocities_fits_its_own_frame(tmp_path: Path) -> None:
     assert len(read_csv(tmp_path / "s" / "scores.csv")) == 120
 
 
+def test_score_matches_an_offset_clock_and_reports_one_beyond_the_tolerance(
+    tmp_path: Path,
+) -> None:
+    log = tmp_path / "log.csv"
+    lines = ["t,id,x,y,z"]
+    for k in range(10):
+        for i in range(4):  # drone 2's clock reads 1 ms ahead
+            lines.append(f"{k * 0.5 + (0.001 if i == 2 else 0.0)!r},{i},{k},{40.0 * i},60")
+    log.write_text("\n".join(lines) + "\n")
+    done = fsapio_cli("score", log, "--out", tmp_path / "a", "--no-figures")
+    assert done.returncode == 0 and done.stderr == "", done.stderr
+    assert "4 drones, 10 timestamps, 40 drone-steps scored" in done.stdout
+    assert "10 rows matched to another drone's timestamp (within 0.125 s)" in done.stdout
+    strict = fsapio_cli(
+        "score", log, "--out", tmp_path / "b", "--no-figures", "--time-tolerance", "0.0005"
+    )
+    assert strict.returncode == 0, strict.stderr
+    assert strict.stderr == (
+        f"fsapio: warning: {log}: 10 of 40 rows match no other drone's timestamp within "
+        "time_tolerance = 0.0005 s (rows by drone: '2': 10); each is scored as if its drone "
+        "flew alone (degree 0). If a drone's clock is offset, give a larger time_tolerance "
+        "(--time-tolerance)\n"
+    )
+    assert "4 drones, 20 timestamps" in strict.stdout
+    refused = fsapio_cli("score", log, "--out", tmp_path / "c", "--time-tolerance", "-1")
+    assert refused.returncode == 2
+    assert "argument --time-tolerance: must be finite and >= 0; got -1" in refused.stderr
+
+
 def test_score_the_shipped_flight_log(tmp_path: Path) -> None:
     """examples/flight-logs/crossing.csv (1 Hz, positions only, drone 3 lost for 5 s)."""
     log = ROOT / "examples" / "flight-logs" / "crossing.csv"

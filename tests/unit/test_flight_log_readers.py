@@ -3,6 +3,7 @@ same arrays, same counts, same errors; BOM, CRLF and Parquet logs."""
 
 from __future__ import annotations
 
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -26,13 +27,23 @@ def same(a: flight_log.FlightLog, b: flight_log.FlightLog) -> None:
         b.duplicate_rows,
         b.derived_velocities,
     )
+    assert (a.time_tolerance, a.aligned_rows, a.unmatched_rows) == (
+        b.time_tolerance,
+        b.aligned_rows,
+        b.unmatched_rows,
+    )
 
 
 def outcome(reader, path: Path):
-    try:
-        return reader(path), None
-    except fsapio.ConfigError as error:
-        return None, str(error)
+    """(log, error, warnings): the log or the ConfigError's message, and the
+    UnmatchedRowsWarning messages issued."""
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", flight_log.UnmatchedRowsWarning)
+        try:
+            log, error = reader(path), None
+        except fsapio.ConfigError as err:
+            log, error = None, str(err)
+    return log, error, [str(w.message) for w in caught]
 
 
 CELLS = st.sampled_from(["0", "1.5", "-2", "1e3", "", "nan", "inf", " 3 ", "7"])
@@ -59,11 +70,13 @@ def test_block_reader_equals_the_exact_reader(tmp_path_factory, rows, velocities
     end = "\r\n" if crlf else "\n"
     path = tmp_path_factory.mktemp("log") / "log.csv"
     path.write_bytes((b"\xef\xbb\xbf" if bom else b"") + (end.join(lines) + end).encode())
-    fast, fast_error = outcome(read_flight_log, path)
-    exact, exact_error = outcome(read_flight_log_python, path)
+    fast, fast_error, fast_warnings = outcome(read_flight_log, path)
+    exact, exact_error, exact_warnings = outcome(read_flight_log_python, path)
     assert fast_error == exact_error
+    assert fast_warnings == exact_warnings
     if exact is not None:
         same(fast, exact)
+        assert len(exact_warnings) == (exact.unmatched_rows > 0)
 
 
 def test_bom_and_crlf_are_read(tmp_path: Path) -> None:
@@ -92,8 +105,11 @@ def test_a_parquet_log_equals_its_csv(tmp_path: Path) -> None:
         }
     )
     pq.write_table(table, tmp_path / "log.parquet")
-    parquet = read_flight_log(tmp_path / "log.parquet")
-    same(parquet, read_flight_log(csv_path))
+    # at t = 1 only b is left (a's row has a NaN): scored alone, and said so
+    with pytest.warns(flight_log.UnmatchedRowsWarning, match="1 of 3 rows"):
+        parquet = read_flight_log(tmp_path / "log.parquet")
+    with pytest.warns(flight_log.UnmatchedRowsWarning, match="1 of 3 rows"):
+        same(parquet, read_flight_log(csv_path))
     assert parquet.skipped_rows == 1 and parquet.duplicate_rows == 1
 
 

@@ -17,8 +17,12 @@ otherwise it is fitted on the log itself, on the indicator rows of every drone a
 timestamp (variance threshold 0.9), and written to ``safety_model.json`` so that other
 logs can be scored in the same frame.
 
-A drone absent at some timestamps is scored only where present (the indicators of a
-timestamp are computed among the drones present at it). Writes into ``--out`` (default
+Rows are matched into instants within ``--time-tolerance`` seconds (default a
+quarter of the log's sampling interval; :func:`fsapio.flight_log.match_timestamps`),
+so a drone whose clock is off by a millisecond is still scored with the others; rows
+that match no other drone are counted in a warning on standard error. A drone absent
+at some timestamps is scored only where present (the indicators of a timestamp are
+computed among the drones present at it). Writes into ``--out`` (default
 ``out/<log name>-scores``): ``scores.csv`` (``t,id,score,zone`` and the indicators,
 one row per drone present per timestamp), ``safety_model.json``, ``manifest.json``
 (the log, scenario and model that made the folder's files), ``metrics.json``
@@ -32,7 +36,9 @@ from __future__ import annotations
 import argparse
 import csv
 import itertools
+import math
 import sys
+import warnings
 from pathlib import Path
 from typing import Any
 
@@ -52,7 +58,12 @@ from fsapio.cli._common import (
     write_text,
 )
 from fsapio.cli.run import ZONE_NAMES
-from fsapio.flight_log import FlightLog, read_flight_log
+from fsapio.flight_log import (
+    FlightLog,
+    UnmatchedRowsWarning,
+    read_flight_log,
+    unmatched_message,
+)
 from fsapio.indicators import INDICATOR_NAMES, OBSTACLE_INDICATOR_NAMES
 from fsapio.obstacles import Cylinder
 from fsapio.runs import SimResult, evaluate, recorded
@@ -68,6 +79,17 @@ def unit_interval(text: str) -> float:
         raise argparse.ArgumentTypeError(f"expected a number; got {text!r}") from None
     if not 0.0 <= value <= 1.0:
         raise argparse.ArgumentTypeError(f"must be in [0, 1]; got {text}")
+    return value
+
+
+def seconds_or_zero(text: str) -> float:
+    """argparse type: a finite number of seconds >= 0."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number; got {text!r}") from None
+    if not (math.isfinite(value) and value >= 0):
+        raise argparse.ArgumentTypeError(f"must be finite and >= 0; got {text}")
     return value
 
 
@@ -99,6 +121,13 @@ def register(subparsers: Any) -> None:
         type=Path,
         metavar="MODEL.json",
         help="score in this frozen frame (default: fit one on the log)",
+    )
+    parser.add_argument(
+        "--time-tolerance",
+        type=seconds_or_zero,
+        metavar="S",
+        help="rows whose timestamps lie within S seconds are one instant (default: a "
+        "quarter of the log's sampling interval; 0: exact times)",
     )
     parser.add_argument(
         "--theta1", type=unit_interval, help="safe zone threshold (default 0.3, or the scenario's)"
@@ -263,13 +292,17 @@ def handle(args: argparse.Namespace) -> int:
         raise ValueError(f"theta1 ({theta1}) must be below theta2 ({theta2})")
     out = args.out or Path("out") / f"{slug(args.log.stem)}-scores"
     check_out(out, args.overwrite)
-    log = read_flight_log(args.log)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", UnmatchedRowsWarning)  # printed below, once
+        log = read_flight_log(args.log, args.time_tolerance)
     if log.skipped_rows:
         print(
             f"fsapio: warning: {args.log}: skipped {log.skipped_rows} rows with an empty, "
             "NaN or infinite number",
             file=sys.stderr,
         )
+    if log.unmatched_rows:
+        print(f"fsapio: warning: {unmatched_message(log)}", file=sys.stderr)
     n_features = len(INDICATOR_NAMES) + (len(OBSTACLE_INDICATOR_NAMES) if obstacles else 0)
     model = load_model(args.model, n_features) if args.model is not None else None
     result, model = score_log(log, parameters, model, obstacles)
@@ -277,6 +310,7 @@ def handle(args: argparse.Namespace) -> int:
         "log": str(args.log),
         "scenario": args.scenario,
         "model": None if args.model is None else str(args.model),
+        "time_tolerance": log.time_tolerance,  # s, the one used (given or derived)
     }
     with result_folder(out, identity, args.overwrite) as folder:
         written = [
@@ -305,6 +339,11 @@ def handle(args: argparse.Namespace) -> int:
         )
         if log.duplicate_rows:
             print(f"  {log.duplicate_rows} duplicate rows dropped")
+        if log.aligned_rows:
+            print(
+                f"  {log.aligned_rows} rows matched to another drone's timestamp "
+                f"(within {log.time_tolerance:g} s)"
+            )
         if not log.complete:
             print(f"  {log.present.size - scored} drone-steps absent (not scored)")
         print(f"  zones: {shares}")
