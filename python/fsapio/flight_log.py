@@ -58,7 +58,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from fsapio._fsapio import ConfigError
+from fsapio._fsapio import COORDINATE_LIMIT, ConfigError
 
 REQUIRED_COLUMNS: tuple[str, ...] = ("t", "id", "x", "y", "z")
 VELOCITY_COLUMNS: tuple[str, ...] = ("vx", "vy", "vz")
@@ -293,6 +293,17 @@ def _assemble(
     ``time_tolerance`` (:func:`match_timestamps`)."""
     if len(t) == 0:
         raise ConfigError(source, None, "no usable rows (every row is empty or has NaN cells)")
+    number = (lambda r: int(lines[r])) if lines is not None else (lambda r: r + 1)
+    beyond = np.abs(data) > COORDINATE_LIMIT
+    if beyond.any():
+        # named here by line and column, not later as "positions has … at row 0"
+        row, column = (int(k) for k in np.argwhere(beyond)[0])
+        raise ConfigError(
+            source,
+            f"{row_word} {number(row)}, column {(['x', 'y', 'z', *VELOCITY_COLUMNS])[column]!r}",
+            f"{float(data[row, column])!r} is beyond the coordinate limit "
+            f"±{COORDINATE_LIMIT:g} (m, m/s)",
+        )
     times, time_index, tolerance = match_timestamps(t, drone, time_tolerance)
     ids = _id_order(set(names))
     rank = np.empty(len(names), dtype=np.intp)
@@ -309,7 +320,6 @@ def _assemble(
         # the first row of each key (in file order) is kept; a later one must match it
         first = np.searchsorted(sorted_key, sorted_key[repeat])
         later, earlier = order[repeat], order[first]
-        number = (lambda r: int(lines[r])) if lines is not None else (lambda r: r + 1)
         close = np.flatnonzero(t[later] != t[earlier])
         if len(close):
             # two samples of one drone within the tolerance: not a duplicate, a tolerance

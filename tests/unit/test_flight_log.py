@@ -124,6 +124,14 @@ BAD_LOGS = [
     ("t,id,x,y,z\n0,0,1,2\n", "{path}: line 2: has 4 cells; the header names 5"),
     ("t,id,x,y,z\n0,0,1,abc,3\n", "{path}: line 2, column 'y': not a number: 'abc'"),
     ("t,id,x,y,z\n0,0,nan,1,1\n", "{path}: no usable rows (every row is empty or has NaN cells)"),
+    (
+        "t,id,x,y,z\n0,0,1,2,3\n\n0,1,5,-1e308,0\n",
+        "{path}: line 4, column 'y': -1e+308 is beyond the coordinate limit ±1e+09 (m, m/s)",
+    ),
+    (
+        "t,id,x,y,z,vx,vy,vz\n0,0,1,2,3,0,0,2e9\n",
+        "{path}: line 2, column 'vz': 2000000000.0 is beyond the coordinate limit ±1e+09 (m, m/s)",
+    ),
 ]
 
 
