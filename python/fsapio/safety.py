@@ -128,6 +128,17 @@ class SafetyModel:
         return self._native.calibration
 
     @property
+    def feature_names(self) -> tuple[str, ...]:
+        """The names of the columns the frame was fitted on, in order — for the frames
+        fsapio calibrates, :data:`fsapio.INDICATOR_NAMES` and, with obstacles, the two
+        obstacle columns — or ``()`` when unknown (a frame fitted on a bare matrix, or
+        written before frames stored names). When present, every simulation,
+        evaluation and frame assessment checks them against its scenario's columns (an
+        ``InvalidArgumentError`` naming ``safety_model``); otherwise only the width is
+        checked."""
+        return tuple(self._native.feature_names)
+
+    @property
     def score_map(self) -> NDArray[np.float64]:
         """(K, 2) knots ``[raw, score]`` of the monotone piecewise-linear map from the
         raw score to [0, 1] (clipped outside); empty (0, 2) for min–max."""

@@ -123,6 +123,18 @@ BAD = {
     "danger-weights-huge": (lambda d: {"danger_weights": [1e300] * 6}, r"danger_weights"),
     "variance-threshold-2": (lambda d: {"variance_threshold": 2.0}, r"variance_threshold"),
     "score-map-unordered": (lambda d: {"score_map": [[1.0, 0.5], [0.0, 0.7]]}, r"score_map"),
+    "feature-names-short": (
+        lambda d: {"feature_names": list("abcde")},
+        r"feature_names has 5 entries; n_features = 6",
+    ),
+    "feature-names-twice": (
+        lambda d: {"feature_names": list("abcdea")},
+        r"feature_names\[5\] = \"a\" appears twice",
+    ),
+    "feature-names-empty-name": (
+        lambda d: {"feature_names": ["a", "b", " ", "d", "e", "f"]},
+        r"feature_names\[2\] is empty",
+    ),
 }
 
 
@@ -141,3 +153,57 @@ def test_from_json_names_the_bad_field(good: dict, case: str) -> None:
     change, pattern = BAD[case]
     with pytest.raises(fsapio.SafetyModelJsonError, match=rf"safety_model\.{pattern}"):
         fsapio.SafetyModel.from_json(edited(good, **change(good)))
+
+
+# ------------------------------------------------------------------ column names
+@pytest.fixture(scope="module")
+def calibrated() -> fsapio.SafetyModel:
+    return fsapio.runs.calibrated_frame(TINY)
+
+
+def renamed(model: fsapio.SafetyModel, names: list[str] | None) -> fsapio.SafetyModel:
+    data = json.loads(model.to_json())
+    if names is None:
+        del data["feature_names"]  # a frame written before frames stored names
+    else:
+        data["feature_names"] = names
+    return fsapio.SafetyModel.from_json(json.dumps(data))
+
+
+def test_the_frames_fsapio_fits_name_their_columns(calibrated) -> None:
+    assert calibrated.feature_names == fsapio.INDICATOR_NAMES
+    assert json.loads(calibrated.to_json())["feature_names"] == list(fsapio.INDICATOR_NAMES)
+    # a fit on a bare matrix knows no names, and its JSON has none
+    assert frame(8).feature_names == ()
+    assert "feature_names" not in json.loads(frame(8).to_json())
+
+
+@pytest.mark.parametrize("entry", list(ENTRY_POINTS))
+def test_a_frame_with_other_columns_is_refused_everywhere(calibrated, entry: str) -> None:
+    names = list(fsapio.INDICATOR_NAMES)
+    names[0], names[4] = names[4], names[0]  # same width, degree where approach_rate is
+    with pytest.raises(fsapio.InvalidArgumentError) as info:
+        ENTRY_POINTS[entry](renamed(calibrated, names))
+    message = str(info.value)
+    assert message.startswith("safety_model: was fitted on the columns degree, "), message
+    assert '(column 0: "degree" where the rows have "approach_rate")' in message
+
+
+def test_evaluate_refuses_a_frame_with_other_columns(calibrated, recorded) -> None:
+    names = [f"column_{k}" for k in range(8)]
+    with pytest.raises(fsapio.InvalidArgumentError, match="safety_model: was fitted on"):
+        fsapio.runs.evaluate(
+            TINY,
+            recorded.times,
+            recorded.positions,
+            recorded.velocities,
+            renamed(calibrated, names),
+        )
+
+
+def test_a_frame_written_before_names_still_loads_and_runs(calibrated) -> None:
+    old = renamed(calibrated, None)
+    assert old.feature_names == ()
+    named = fsapio.simulate(TINY, "fsa-apf", safety_model=calibrated, record=("scores",))
+    unnamed = fsapio.simulate(TINY, "fsa-apf", safety_model=old, record=("scores",))
+    np.testing.assert_array_equal(named.scores, unnamed.scores)

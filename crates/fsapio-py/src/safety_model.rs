@@ -105,6 +105,12 @@ impl PySafetyModel {
         self.inner.calibration.clone()
     }
 
+    /// The names of the columns the frame was fitted on (empty when unknown).
+    #[getter]
+    fn feature_names(&self) -> Vec<String> {
+        self.inner.feature_names.clone()
+    }
+
     /// (K, 2): the knots [raw, score] of the score map (empty for min–max).
     #[getter]
     fn score_map<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {

@@ -54,6 +54,14 @@ pub struct SafetyModel {
     /// ([`crate::simulation::danger_calibration::danger_weights`]); empty otherwise.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub danger_weights: Vec<f64>,
+    /// The names of the M columns the frame was fitted on, in order (for the frames
+    /// fsapio calibrates: [`crate::safety::rows::row_names`]), or empty when unknown —
+    /// a frame fitted on a bare matrix, or written before this field existed. When
+    /// present, every entry point checks them against the scenario's columns
+    /// ([`crate::simulation::frame_check`]): the width alone cannot tell two
+    /// 10-column layouts apart.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub feature_names: Vec<String>,
 }
 
 /// The calibration name of a plain min–max frame.
@@ -64,6 +72,14 @@ fn min_max_name() -> String {
 }
 
 impl SafetyModel {
+    /// This frame with the names of its columns (see [`Self::feature_names`]); `names`
+    /// must have [`Self::n_features`] entries (the callers pass the rows' own names).
+    pub fn with_feature_names(mut self, names: Vec<String>) -> Self {
+        debug_assert_eq!(names.len(), self.n_features);
+        self.feature_names = names;
+        self
+    }
+
     /// Fits the frame on K ≥ 2 finite rows.
     pub fn fit(y: RowMajorView<'_>, variance_threshold: f64) -> Result<Self> {
         Self::fit_with_raw_scores(y, variance_threshold).map(|(model, _)| model)
@@ -110,6 +126,7 @@ impl SafetyModel {
             calibration: min_max_name(),
             score_map: Vec::new(),
             danger_weights: Vec::new(),
+            feature_names: Vec::new(),
         };
         Ok((model, raw))
     }
@@ -191,12 +208,28 @@ impl SafetyModel {
     ///   rows that do not differ writes: every score is then 0);
     /// * `danger_weights` empty or M numbers of magnitude ≤ [`MAX_DANGER_WEIGHT`];
     ///   `score_map` knots with strictly increasing raws (finite differences) and
-    ///   non-decreasing scores in [0, 1]; μ in (0, 1]; a known `calibration`.
+    ///   non-decreasing scores in [0, 1]; μ in (0, 1]; a known `calibration`;
+    /// * `feature_names` absent (empty) or M distinct, non-empty names.
     fn check_consistency(&self) -> Result<()> {
         let bad = |problem: String| Err(FsapioError::ModelJson(format!("safety_model.{problem}")));
         let m = self.n_features;
         if m == 0 {
             return bad("n_features must be at least 1; got 0".into());
+        }
+        let names = &self.feature_names;
+        if !names.is_empty() {
+            if names.len() != m {
+                return bad(format!(
+                    "feature_names has {} entries; n_features = {m} requires {m}",
+                    names.len()
+                ));
+            }
+            if let Some(j) = names.iter().position(|name| name.trim().is_empty()) {
+                return bad(format!("feature_names[{j}] is empty; every column needs a name"));
+            }
+            if let Some(j) = (1..m).find(|&j| names[..j].contains(&names[j])) {
+                return bad(format!("feature_names[{j}] = {:?} appears twice", names[j]));
+            }
         }
         for (name, values) in [
             ("means", &self.means),

@@ -15,6 +15,12 @@ pub fn row_width(has_obstacles: bool) -> usize {
     INDICATOR_NAMES.len() + if has_obstacles { OBSTACLE_INDICATOR_NAMES.len() } else { 0 }
 }
 
+/// The names of the [`row_width`] columns of an indicator row, in order.
+pub fn row_names(has_obstacles: bool) -> Vec<String> {
+    let obstacle_columns: &[&str] = if has_obstacles { &OBSTACLE_INDICATOR_NAMES } else { &[] };
+    INDICATOR_NAMES.iter().chain(obstacle_columns).map(|name| name.to_string()).collect()
+}
+
 /// The indicator rows (N × M): the eight drone–drone indicators, then the two
 /// obstacle columns when the world has obstacles.
 pub fn indicator_rows(

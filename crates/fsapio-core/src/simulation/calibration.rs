@@ -44,7 +44,8 @@ pub fn calibrate(scenario: &Scenario) -> Result<SafetyModel> {
 /// [`calibrate`], asking `cancel` before every step of every calibration flight.
 pub fn calibrate_until(scenario: &Scenario, cancel: Cancel<'_>) -> Result<SafetyModel> {
     scenario.validate()?;
-    match scenario.safety.calibration {
+    let names = crate::safety::rows::row_names(!scenario.obstacles.is_empty());
+    let model = match scenario.safety.calibration {
         Calibration::DangerWeighted | Calibration::DangerAnchored => {
             crate::simulation::danger_calibration::calibrate_on_until(
                 &crate::simulation::danger_calibration::calibration_flights(scenario),
@@ -53,7 +54,10 @@ pub fn calibrate_until(scenario: &Scenario, cancel: Cancel<'_>) -> Result<Safety
             )
         }
         Calibration::ApfRange => calibrate_apf_range_until(scenario, cancel),
-    }
+    }?;
+    // The frames fsapio fits know their columns: written into their JSON, checked
+    // wherever they are used (crate::simulation::frame_check).
+    Ok(if model.feature_names.is_empty() { model.with_feature_names(names) } else { model })
 }
 
 /// The first frame (see the module docs): min–max of one plain-APF flight.
