@@ -24,7 +24,12 @@ SIZE_LIMITS: dict[str, int] = dict(_fsapio.SIZE_LIMITS)
 allocated (a :class:`fsapio.TooLargeError` naming the argument beyond them):
 ``drones`` (1 000 000) and ``obstacles`` (1 000 000) of a built-in scenario, optimiser
 ``iterations`` per phase (10 000 000: one history entry each) and ``population``
-(1 000 000), and ``swarm_floats`` = population × len(x0) (100 000 000, 800 MB). A
+(1 000 000), ``swarm_floats`` = population × len(x0) (100 000 000, 800 MB), and
+``neighbor_entries`` = Σᵢ |Nᵢ|, the drone–neighbour pairs of one snapshot (50 000 000,
+about 1.8 GB of neighbour lists: 20 000 drones within R of one another would need
+4·10⁸), checked by :func:`fsapio.indicators`, :func:`fsapio.evaluate` and every
+simulation step before the lists are built — ``max_neighbors`` / ``safety.max_neighbors``
+= k keeps any swarm under it (at most N·k pairs). A
 recording is limited by its byte budget (``max_recording_bytes``) instead, and memory
 the system refuses for it is a ``MemoryError``."""
 

@@ -124,6 +124,12 @@ def indicators(
     Distances below 0.1 m are floored in every ``1/d``; a drone with no neighbour has
     every indicator 0. Neighbour search uses a uniform grid (cell = R), so the cost is
     O(N k), not O(N²). The GIL is released during the computation.
+
+    A swarm so dense that its neighbour lists would hold more than
+    ``fsapio.SIZE_LIMITS["neighbor_entries"]`` (50 000 000) drone–neighbour pairs in all
+    (20 000 drones within R of one another: 4·10⁸, some 14 GB) is refused before the
+    lists are built, with a :class:`fsapio.TooLargeError` naming ``positions``, the
+    pairs and their size; ``max_neighbors`` bounds them by N·max_neighbors.
     """
     if max_neighbors is not None:
         if isinstance(max_neighbors, bool) or not isinstance(max_neighbors, (int, np.integer)):

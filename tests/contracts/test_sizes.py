@@ -13,6 +13,7 @@ import fsapio
 from tests.contracts.test_hostile import in_subprocess
 
 OPTIMISER = "fun = lambda x: float((x ** 2).sum()); x0 = np.zeros(3)\n"
+DENSE = "p = np.random.default_rng(0).uniform(0.0, 100.0, (20000, 3))\n"
 
 CASES = {
     "antipodal-n": ("fsapio.Scenario.antipodal(n=10**9)", "TooLargeError", "n = 1000000000"),
@@ -49,6 +50,28 @@ CASES = {
         "TooLargeError",
         "floats in the swarm",
     ),
+    # 20 000 drones in a 100 m box: every pair within R, 4e8 neighbour entries (14 GB)
+    "indicators-dense": (
+        DENSE + "fsapio.indicators(p, np.zeros_like(p))",
+        "TooLargeError",
+        "positions: 20000 drones have 399980000 neighbours in all within perception_radius "
+        "= 300 m (neighbour lists of about 14399 MB), beyond the limit of 50000000 entries; "
+        "give max_neighbors",
+    ),
+    "Simulation-dense": (
+        DENSE + "fsapio.Simulation(fsapio.Scenario(p, np.zeros_like(p), goals=p), "
+        "safety_model=fsapio.SafetyModel.fit(np.eye(8)[:4] + 1))",
+        "TooLargeError",
+        "positions: 20000 drones have 399980000 neighbours in all within "
+        "safety.perception_radius = 300 m",
+    ),
+    "evaluate-dense": (
+        DENSE + "s = fsapio.Scenario(p, np.zeros_like(p), goals=p)\n"
+        "fsapio.evaluate(s, [0.0], p[None], np.zeros_like(p)[None], "
+        "fsapio.SafetyModel.fit(np.eye(8)[:4] + 1))",
+        "TooLargeError",
+        "neighbours in all within safety.perception_radius",
+    ),
     "recording-beyond-memory": (
         "s = fsapio.Scenario.antipodal(3).with_parameters({'sim.duration': 1e8})\n"
         "fsapio.simulate(s, 'apf', safety_model=fsapio.SafetyModel.fit(np.eye(8)[:4] + 1),"
@@ -83,3 +106,17 @@ def test_the_limits_are_stated_and_the_seed_maximum_has_one_home() -> None:
     assert issubclass(fsapio.TooLargeError, ValueError)
     with pytest.raises(fsapio.TooLargeError, match=r"n = 1000001 is beyond the limit of 1000000"):
         fsapio.Scenario.antipodal(n=1_000_001)
+
+
+def test_a_dense_swarm_with_a_cap_is_scored_and_keeps_its_bound() -> None:
+    """The advice of the refusal works: capped at k the same swarm runs under the same
+    memory cap, with every drone at degree k."""
+    done = in_subprocess(
+        "import numpy as np, fsapio\n"
+        + DENSE
+        + "out = fsapio.indicators(p, np.zeros_like(p), max_neighbors=10)\n"
+        "print(out.degree.min(), out.degree.max(), len(out.degree))\n"
+    )
+    assert done.returncode == 0, (done.returncode, done.stderr[-2000:])
+    assert done.stdout.split() == ["10.0", "10.0", "20000"]
+    assert fsapio.SIZE_LIMITS["neighbor_entries"] == 50_000_000

@@ -106,6 +106,29 @@ pub enum FsapioError {
         /// What the memory was for.
         what: &'static str,
     },
+    /// Drones so densely packed that their neighbour lists would pass the stated limit
+    /// on entries (`limits::MAX_NEIGHBOR_ENTRIES`): refused before the lists are built.
+    #[error(
+        "{name}: {drones} drones have {entries} neighbours in all within {radius_name} = {radius} m \
+         (neighbour lists of about {} MB), beyond the limit of {limit} entries; {advice}",
+        entries.saturating_mul(crate::limits::NEIGHBOR_ENTRY_BYTES) / 1_000_000
+    )]
+    TooManyNeighbors {
+        /// The argument holding the positions.
+        name: &'static str,
+        /// The parameter that sets the radius.
+        radius_name: &'static str,
+        /// Number of drones.
+        drones: u64,
+        /// The radius, m.
+        radius: f64,
+        /// Σᵢ |Nᵢ|, the entries the lists would hold.
+        entries: u64,
+        /// The largest total allowed.
+        limit: u64,
+        /// How to stay under it.
+        advice: &'static str,
+    },
     /// The caller asked the work to stop (a `Cancel` test, in `cancel.rs` above this module) before it finished.
     #[error("interrupted before the work finished")]
     Interrupted,

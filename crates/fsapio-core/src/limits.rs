@@ -25,6 +25,17 @@ pub const MAX_POPULATION: usize = 1_000_000;
 /// The most floats an optimiser's swarm holds, `population × dimension` (800 MB).
 pub const MAX_SWARM_FLOATS: usize = 100_000_000;
 
+/// The most entries (Σᵢ |Nᵢ|, drone–neighbour pairs) the neighbour lists of one
+/// snapshot may hold: about 1.8 GB at the build's peak ([`NEIGHBOR_ENTRY_BYTES`]
+/// each). A swarm denser than that (20 000 drones within R of one another: 4·10⁸) is
+/// refused before its lists are built ([`crate::world::neighbors`]); fsapio's largest
+/// benchmarked swarms hold a few million. Capping the lists
+/// (`safety.max_neighbors` = k: at most N·k entries) keeps any swarm under it.
+pub const MAX_NEIGHBOR_ENTRIES: usize = 50_000_000;
+/// Bytes one neighbour entry takes at the build's peak: the candidate (16), the
+/// stored neighbour (16) and its slot (4).
+pub const NEIGHBOR_ENTRY_BYTES: u64 = 36;
+
 /// `Err(TooMany)` when `value` exceeds `limit`; `what` says what is counted.
 pub fn require_count(name: &'static str, value: usize, limit: usize, what: &'static str) -> Result<()> {
     if value <= limit {

@@ -169,6 +169,7 @@ pub(crate) fn to_py(error: CoreError) -> PyErr {
         CoreError::ModelJson(_) => SafetyModelJsonError::new_err(message),
         CoreError::TooMany { .. } => TooLargeError::new_err(message),
         CoreError::Allocation { .. } => PyMemoryError::new_err(message),
+        CoreError::TooManyNeighbors { .. } => TooLargeError::new_err(message),
         CoreError::Interrupted => PyKeyboardInterrupt::new_err(message),
     }
 }

@@ -32,6 +32,7 @@ fn _fsapio(m: &Bound<'_, PyModule>) -> PyResult<()> {
         ("iterations", fsapio_core::limits::MAX_ITERATIONS),
         ("population", fsapio_core::limits::MAX_POPULATION),
         ("swarm_floats", fsapio_core::limits::MAX_SWARM_FLOATS),
+        ("neighbor_entries", fsapio_core::limits::MAX_NEIGHBOR_ENTRIES),
     ] {
         sizes.set_item(name, limit)?;
     }

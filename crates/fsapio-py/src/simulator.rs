@@ -195,7 +195,7 @@ impl PySimulation {
             |cancel| {
                 for _ in 0..n {
                     cancel.check()?;
-                    sim.step();
+                    sim.try_step()?;
                 }
                 Ok(())
             },

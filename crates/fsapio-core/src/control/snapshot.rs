@@ -85,7 +85,7 @@ impl Snapshot {
         }
         let mut assessment = Assessment::default();
         let thresholds = ZoneThresholds::default();
-        assessment.assess(&positions, &velocities, &field, &indicator_params, &model, &thresholds);
+        assessment.try_assess(&positions, &velocities, &field, &indicator_params, &model, &thresholds)?;
         let Assessment { neighbors, scores, zones, .. } = assessment;
         Ok(Self {
             positions,

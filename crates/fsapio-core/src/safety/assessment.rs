@@ -5,6 +5,8 @@
 //! [`Assessment`] keeps its buffers from one state to the next, so a simulation
 //! allocates nothing here after its first step.
 
+use crate::error::{FsapioError, Result};
+use crate::limits::MAX_NEIGHBOR_ENTRIES;
 use crate::math::Vector;
 use crate::parallel::PARALLEL_MIN;
 use crate::safety::indicators::{indicators_into, IndicatorBuffers, IndicatorParams, Indicators};
@@ -46,7 +48,57 @@ impl Assessment {
         model: &SafetyModel,
         thresholds: &ZoneThresholds,
     ) {
-        self.neighbors.rebuild(positions, params.perception_radius, params.max_neighbors);
+        // Without a limit the assessment never refuses.
+        let _ = self.assess_within(positions, velocities, field, params, model, thresholds, None);
+    }
+
+    /// [`Self::assess`], refused with [`FsapioError::TooManyNeighbors`] (before the
+    /// neighbour lists are built) when they would pass [`MAX_NEIGHBOR_ENTRIES`]: the
+    /// form every entry point that a user's swarm reaches calls. Under the limit the
+    /// result is exactly [`Self::assess`]'s.
+    pub fn try_assess(
+        &mut self,
+        positions: &[Vector],
+        velocities: &[Vector],
+        field: &ObstacleField,
+        params: &IndicatorParams,
+        model: &SafetyModel,
+        thresholds: &ZoneThresholds,
+    ) -> Result<()> {
+        self.assess_within(
+            positions,
+            velocities,
+            field,
+            params,
+            model,
+            thresholds,
+            Some(MAX_NEIGHBOR_ENTRIES),
+        )
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn assess_within(
+        &mut self,
+        positions: &[Vector],
+        velocities: &[Vector],
+        field: &ObstacleField,
+        params: &IndicatorParams,
+        model: &SafetyModel,
+        thresholds: &ZoneThresholds,
+        limit: Option<usize>,
+    ) -> Result<()> {
+        self.neighbors
+            .rebuild_within(positions, params.perception_radius, params.max_neighbors, limit)
+            .map_err(|entries| FsapioError::TooManyNeighbors {
+                name: "positions",
+                radius_name: "safety.perception_radius",
+                drones: positions.len() as u64,
+                radius: params.perception_radius,
+                entries,
+                limit: MAX_NEIGHBOR_ENTRIES as u64,
+                advice: "set safety.max_neighbors to keep only the k nearest (at most N·k entries), \
+                         or a smaller safety.perception_radius",
+            })?;
         indicators_into(
             positions,
             velocities,
@@ -76,5 +128,6 @@ impl Assessment {
                 .zip(self.scores.iter_mut().zip(self.zones.iter_mut()))
                 .for_each(|item| score(&mut scratch, item));
         }
+        Ok(())
     }
 }

@@ -77,7 +77,7 @@ pub fn calibrate_apf_range_until(scenario: &Scenario, cancel: Cancel<'_>) -> Res
     let mut pooled = sim.assessment.rows.clone();
     for _ in 0..sim.total_steps() {
         cancel.check()?;
-        sim.step();
+        sim.try_step()?;
         if sim.step_index % CALIBRATION_EVERY == 0 {
             pooled.extend_from_slice(&sim.assessment.rows);
         }

@@ -165,22 +165,22 @@ impl<'c> Simulation<'c> {
             filter_external: false,
             radii: vec![scenario.metrics.body_radius; n],
         };
-        sim.assess();
+        sim.assess(true)?;
         sim.observe();
         Ok(sim)
     }
 
-    /// Neighbour lists, indicators, scores and zones of the current state.
-    fn assess(&mut self) {
+    /// Neighbour lists, indicators, scores and zones of the current state; `checked`:
+    /// refused when the neighbour lists would pass their limit (see [`Self::try_step`]).
+    fn assess(&mut self, checked: bool) -> Result<()> {
         let params = &self.scenario.safety.indicators;
-        self.assessment.assess(
-            &self.positions,
-            &self.velocities,
-            &self.field,
-            params,
-            &self.model,
-            &self.thresholds,
-        );
+        let (p, v, field, model, thresholds) =
+            (&self.positions, &self.velocities, &self.field, &self.model, &self.thresholds);
+        if checked {
+            self.assessment.try_assess(p, v, field, params, model, thresholds)?;
+        } else {
+            self.assessment.assess(p, v, field, params, model, thresholds);
+        }
         let m = self.model.n_features;
         if self.scenario.safety.per_snapshot {
             let view =
@@ -189,6 +189,7 @@ impl<'c> Simulation<'c> {
                 .unwrap_or_else(|_| vec![0.0; self.positions.len()]);
             self.control_zones = self.control_scores.iter().map(|&s| self.thresholds.classify(s)).collect();
         }
+        Ok(())
     }
 
     fn observe(&mut self) {
@@ -277,8 +278,26 @@ impl<'c> Simulation<'c> {
         Ok(())
     }
 
-    /// Advances one time step Δt.
+    /// Advances one time step Δt. The neighbour lists are built without the limit of
+    /// [`Self::try_step`] (a swarm that packs itself denser than
+    /// [`crate::limits::MAX_NEIGHBOR_ENTRIES`] allows is built anyway); every entry
+    /// point a user's swarm reaches calls [`Self::try_step`].
     pub fn step(&mut self) {
+        // Unchecked: never refuses.
+        let _ = self.advance(false);
+    }
+
+    /// [`Self::step`], refused with [`FsapioError::TooManyNeighbors`] when the new
+    /// state's neighbour lists would hold more than
+    /// [`crate::limits::MAX_NEIGHBOR_ENTRIES`] entries — checked before they are built,
+    /// so a swarm that packs itself that densely during a run fails cleanly instead of
+    /// aborting on an allocation. The refused step has moved the drones but not
+    /// assessed them: the simulation cannot go on. Otherwise exactly [`Self::step`].
+    pub fn try_step(&mut self) -> Result<()> {
+        self.advance(true)
+    }
+
+    fn advance(&mut self, checked: bool) -> Result<()> {
         let sim = self.scenario.sim;
         let filtered = if let Some(external) = self.external_accelerations.take() {
             self.accelerations.copy_from_slice(&external);
@@ -321,8 +340,9 @@ impl<'c> Simulation<'c> {
         self.step_index += 1;
         self.time = self.step_index as f64 * sim.dt;
         self.guidance.targets_at(self.time, &mut self.targets, &mut self.target_velocities);
-        self.assess();
+        self.assess(checked)?;
         self.observe();
+        Ok(())
     }
 
     /// Number of steps of the scenario's duration.
@@ -441,7 +461,7 @@ impl<'c> Simulation<'c> {
         }
         while self.step_index < steps {
             cancel.check()?;
-            self.step();
+            self.try_step()?;
             if self.step_index % every == 0 {
                 self.record(&mut recording);
             }
@@ -493,7 +513,7 @@ impl<'c> Simulation<'c> {
             self.scenario.safety.indicators.perception_radius,
             self.guidance.final_targets(n),
         );
-        self.assess();
+        self.assess(true)?;
         self.observe();
         Ok(())
     }

@@ -85,7 +85,7 @@ pub fn evaluate_trajectory_until(
         require_bounded_vectors("positions", p)?;
         require_bounded_vectors("velocities", v)?;
         guidance.targets_at(time, &mut targets, &mut target_velocities);
-        assessment.assess(p, v, &field, &params, model, &thresholds);
+        assessment.try_assess(p, v, &field, &params, model, &thresholds)?;
         let Assessment { neighbors, indicators, rows, scores, zones, .. } = &assessment;
         metrics.observe(&StepObservation {
             time,

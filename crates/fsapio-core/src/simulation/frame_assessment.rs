@@ -357,7 +357,7 @@ pub fn fly_apf_until(
             break;
         }
         cancel.check()?;
-        sim.step();
+        sim.try_step()?;
     }
     let all = tracker.labels(DangerEvent::InConflict, DANGER_HORIZON);
     let labels = kept_steps.iter().flat_map(|&t| all[t * n..(t + 1) * n].iter().copied()).collect();

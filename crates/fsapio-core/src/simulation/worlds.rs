@@ -125,7 +125,7 @@ impl World {
             })
             .collect();
         self.sim.set_accelerations_filtered(&requested, options.shield)?;
-        self.sim.step();
+        self.sim.try_step()?;
         self.signals = self.measure(&before, &requested, self.sim.accelerations(), options.shield);
         observe(&self.sim, &options.layout, &mut self.observations);
         Ok(())

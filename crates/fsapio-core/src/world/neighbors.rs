@@ -20,6 +20,17 @@
 //! ordered by `(d², index)` so ties go to the lower index. The capped relation is
 //! no longer symmetric (i may keep j while j drops i), like the topological
 //! interaction of ORCA and SwarmLab.
+//!
+//! # The bound on their size
+//! Without a cap a swarm packed closer than R holds N(N − 1) entries: 20 000 drones
+//! in a 100 m box, 4·10⁸ entries, 14 GB at the build's peak (36 bytes an entry: the
+//! candidate, the stored neighbour and its slot), an allocation that aborts the
+//! process. [`NeighborLists::rebuild_within`] refuses such a build *before allocating*:
+//! from the occupied grid cells it bounds the entries from above (each drone's
+//! candidates in the 27 cells around it, at most the cap), in O(cells); only when that
+//! bound passes the limit does it count them exactly (the distance tests of the build,
+//! nothing stored) and, when the count passes too, return it. Under the limit the
+//! lists are exactly those of [`NeighborLists::rebuild`].
 
 use crate::math::Vector;
 use rayon::prelude::*;
@@ -108,6 +119,21 @@ impl NeighborLists {
     /// [`Self::build`] in place, reusing this value's memory (the simulator's lists,
     /// rebuilt every step). The lists are the same as a fresh build's.
     pub fn rebuild(&mut self, positions: &[Vector], radius: f64, max_neighbors: Option<usize>) {
+        // Without a limit the build never refuses.
+        let _ = self.rebuild_within(positions, radius, max_neighbors, None);
+    }
+
+    /// [`Self::rebuild`], refused before anything is allocated when the lists would
+    /// hold more than `limit` entries in all (Σᵢ |Nᵢ|, capped lists counted capped; see
+    /// the module docs): `Err(entries)`, the exact total, and the lists are left empty.
+    /// `None` never refuses (and counts nothing).
+    pub fn rebuild_within(
+        &mut self,
+        positions: &[Vector],
+        radius: f64,
+        max_neighbors: Option<usize>,
+        limit: Option<usize>,
+    ) -> Result<(), u64> {
         let n = positions.len();
         slot(n); // every index and slot below fits in u32
         let cell = radius * (1.0 + CELL_MARGIN);
@@ -115,13 +141,34 @@ impl NeighborLists {
         let cells = extent / cell;
         let mut buffers = std::mem::take(&mut self.buffers);
         if n <= BRUTE_FORCE_MAX || cells.is_nan() || cells >= GRID_MAX_CELLS {
+            if let Some(limit) = limit {
+                let each = max_neighbors.unwrap_or(usize::MAX).min(n.saturating_sub(1));
+                if n.saturating_mul(each) > limit {
+                    let entries = brute_force_entries(positions, radius, max_neighbors);
+                    if entries > limit as u64 {
+                        self.clear();
+                        self.buffers = buffers;
+                        return Err(entries);
+                    }
+                }
+            }
             self.brute_force_into(positions, radius, max_neighbors, &mut buffers.parts);
             self.buffers = buffers;
-            return;
+            return Ok(());
         }
         let BuildBuffers { keyed, sorted, cells, parts } = &mut buffers;
         Grid::sort(positions, cell, keyed, &mut self.order, sorted, cells);
         let grid = Grid { order: &self.order, sorted, cells };
+        if let Some(limit) = limit {
+            if grid.entry_bound(max_neighbors) > limit as u64 {
+                let entries = grid.entries(radius, max_neighbors);
+                if entries > limit as u64 {
+                    self.clear();
+                    self.buffers = buffers;
+                    return Err(entries);
+                }
+            }
+        }
         let used = if n >= PARALLEL_MIN {
             // Chunks of cells in parallel; each drone's list depends on nothing else, so
             // the result is the same for any number of threads.
@@ -144,6 +191,17 @@ impl NeighborLists {
         };
         self.concatenate(&parts[..used]);
         self.buffers = buffers;
+        Ok(())
+    }
+
+    /// No drones (the state of refused lists).
+    fn clear(&mut self) {
+        self.offsets.clear();
+        self.offsets.push(0);
+        self.entries.clear();
+        self.slots.clear();
+        self.order.clear();
+        self.slot_of.clear();
     }
 
     /// Concatenates the segments, built in the slot order `self.order` (see the
@@ -247,6 +305,19 @@ impl NeighborLists {
     pub fn contains(&self, i: usize, j: usize) -> bool {
         self.of(i).binary_search_by_key(&j, |nb| nb.index).is_ok()
     }
+}
+
+/// Σᵢ |Nᵢ| by testing every pair (each list counted at most `max_neighbors`).
+fn brute_force_entries(positions: &[Vector], radius: f64, max_neighbors: Option<usize>) -> u64 {
+    let cap = max_neighbors.unwrap_or(usize::MAX);
+    let count = |i: usize| {
+        let p = positions[i];
+        let members = (0..positions.len())
+            .filter(|&j| is_neighbor(i, j, (positions[j] - p).norm_squared(), radius * radius))
+            .count();
+        members.min(cap) as u64
+    };
+    (0..positions.len()).into_par_iter().map(count).sum()
 }
 
 /// `s` as a stored slot (see the type's layout on the `u32` range); builders call it
@@ -390,6 +461,63 @@ impl Grid<'_> {
         (end > *cursor).then(|| (self.cells[*cursor].1, self.cells[end - 1].2))
     }
 
+    /// The ranges in `order` of the occupied cells around `cell` (itself included),
+    /// into `around`; `cursors` as for [`Self::column_range`].
+    fn around(&self, [cx, cy, cz]: CellKey, cursors: &mut [usize; 9], around: &mut Vec<(usize, usize)>) {
+        around.clear();
+        for (cursor, (dx, dy)) in cursors.iter_mut().zip(COLUMN_OFFSETS) {
+            let column = [cx + dx, cy + dy, cz];
+            if *cursor == usize::MAX {
+                *cursor = self.cells.partition_point(|(k, _, _)| *k < [column[0], column[1], cz - 1]);
+            }
+            around.extend(self.column_range(column, cursor));
+        }
+    }
+
+    /// An upper bound of Σᵢ |Nᵢ| in O(cells): each drone's candidates (the drones of
+    /// the 27 cells around its own, less itself), at most `max_neighbors`.
+    fn entry_bound(&self, max_neighbors: Option<usize>) -> u64 {
+        let cap = max_neighbors.unwrap_or(usize::MAX);
+        let (mut cursors, mut around) = ([usize::MAX; 9], Vec::new());
+        let mut bound = 0u64;
+        for &(key, start, end) in self.cells {
+            self.around(key, &mut cursors, &mut around);
+            let candidates: usize = around.iter().map(|&(a, b)| b - a).sum();
+            let each = (candidates - 1).min(cap) as u64;
+            bound = bound.saturating_add(each.saturating_mul((end - start) as u64));
+        }
+        bound
+    }
+
+    /// Σᵢ |Nᵢ| exactly (each list counted at most `max_neighbors`): the distance tests
+    /// of [`Self::query_cells`], nothing stored. Cells in parallel.
+    fn entries(&self, radius: f64, max_neighbors: Option<usize>) -> u64 {
+        let cap = max_neighbors.unwrap_or(usize::MAX);
+        let radius_squared = radius * radius;
+        let chunk = self.cells.len().div_ceil(4 * rayon::current_num_threads()).max(1);
+        self.cells
+            .par_chunks(chunk)
+            .map(|cells| {
+                let (mut cursors, mut around) = ([usize::MAX; 9], Vec::new());
+                let mut total = 0u64;
+                for &(key, start, end) in cells {
+                    self.around(key, &mut cursors, &mut around);
+                    for (&i, &p) in self.order[start..end].iter().zip(&self.sorted[start..end]) {
+                        let mut members = 0usize;
+                        for &(a, b) in &around {
+                            for (&j, q) in self.order[a..b].iter().zip(&self.sorted[a..b]) {
+                                members +=
+                                    usize::from(is_neighbor(i, j, (q - p).norm_squared(), radius_squared));
+                            }
+                        }
+                        total += members.min(cap) as u64;
+                    }
+                }
+                total
+            })
+            .sum()
+    }
+
     /// The lists of every drone in `cells`: the 27 cells around each cell are looked
     /// up once for all its drones. Candidates come in cell order, not index order;
     /// [`finish_slice`] orders them, so the lists do not depend on it. A candidate's
@@ -478,6 +606,61 @@ mod tests {
                     NeighborLists::brute_force(&p, 300.0, cap),
                     "n={n} cap={cap:?}"
                 );
+            }
+        }
+    }
+
+    fn total(lists: &NeighborLists) -> u64 {
+        (0..lists.len()).map(|i| lists.of(i).len() as u64).sum()
+    }
+
+    #[test]
+    fn a_limit_refuses_exactly_the_builds_beyond_it_and_changes_nothing_below() {
+        // Grid (500, 3000 drones) and brute-force (40) paths, with and without a cap:
+        // at the exact total the build goes through and equals the unchecked one; one
+        // entry less and it is refused with that total, the lists left empty.
+        for (n, side, seed) in [(40, 300.0, 5), (500, 800.0, 6), (3000, 3000.0, 7)] {
+            let p = random_swarm(n, side, seed);
+            for cap in [None, Some(3)] {
+                let reference = NeighborLists::build(&p, 300.0, cap);
+                let entries = total(&reference);
+                assert!(entries > 0, "n={n}: a swarm with neighbours");
+                let mut lists = NeighborLists::default();
+                assert_eq!(lists.rebuild_within(&p, 300.0, cap, Some(entries as usize)), Ok(()));
+                assert_eq!(lists, reference, "n={n} cap={cap:?}");
+                assert_eq!(lists.rebuild_within(&p, 300.0, cap, Some(entries as usize - 1)), Err(entries));
+                assert!(lists.is_empty());
+                // and a refused value rebuilds normally afterwards
+                assert_eq!(lists.rebuild_within(&p, 300.0, cap, None), Ok(()));
+                assert_eq!(lists, reference);
+            }
+        }
+    }
+
+    #[test]
+    fn a_packed_swarm_counts_every_pair_and_a_cap_bounds_it() {
+        // 2 000 drones in a 100 m box, R = 300 m: every pair a neighbour.
+        let (n, p) = (2000u64, random_swarm(2000, 50.0, 8));
+        let mut lists = NeighborLists::default();
+        assert_eq!(lists.rebuild_within(&p, 300.0, None, Some(1000)), Err(n * (n - 1)));
+        assert_eq!(lists.rebuild_within(&p, 300.0, Some(10), Some(1000)), Err(n * 10));
+        assert_eq!(lists.rebuild_within(&p, 300.0, Some(10), Some(20_000)), Ok(()));
+        assert_eq!(total(&lists), n * 10);
+    }
+
+    #[test]
+    fn the_cell_bound_is_never_below_the_exact_count() {
+        for (n, side, seed) in [(100, 200.0, 9), (1000, 1500.0, 10), (5000, 4000.0, 11)] {
+            let p = random_swarm(n, side, seed);
+            let cell = 300.0 * (1.0 + CELL_MARGIN);
+            let (mut keyed, mut order, mut sorted, mut cells) =
+                (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+            Grid::sort(&p, cell, &mut keyed, &mut order, &mut sorted, &mut cells);
+            let grid = Grid { order: &order, sorted: &sorted, cells: &cells };
+            for cap in [None, Some(2)] {
+                let exact = total(&NeighborLists::build(&p, 300.0, cap));
+                assert_eq!(grid.entries(300.0, cap), exact, "n={n} cap={cap:?}");
+                assert!(grid.entry_bound(cap) >= exact, "n={n} cap={cap:?}");
             }
         }
     }
