@@ -19,6 +19,7 @@ from PIL import Image
 
 import fsapio
 from fsapio.cli import main
+from tests.support.processes import wait_until_handled
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -438,7 +439,8 @@ def test_ctrl_c_stops_cleanly_with_status_130(tmp_path: Path) -> None:
         stderr=subprocess.PIPE,
         text=True,
     )
-    time.sleep(2.0)
+    wait_until_handled(process.pid)  # a signal during `import fsapio` is Python's to handle
+    time.sleep(1.0)
     process.send_signal(signal.SIGINT)
     _, stderr = process.communicate(timeout=60)
     assert process.returncode == 130, stderr

@@ -19,6 +19,8 @@ from pathlib import Path
 
 import pytest
 
+from tests.support.processes import wait_until_handled
+
 pytestmark = pytest.mark.skipif(
     not Path("/proc/self/status").exists(), reason="POSIX signals, Linux /proc"
 )
@@ -53,26 +55,6 @@ def check_complete(folder: Path, identity: dict) -> None:
     for name, entry in manifest["files"].items():
         data = (folder / name).read_bytes()
         assert len(data) == entry["bytes"] and hashlib.sha256(data).hexdigest() == entry["sha256"]
-
-
-def wait_until_handled(pid: int) -> None:
-    """Waits until process ``pid`` catches SIGTERM (Linux: the ``SigCgt`` mask of
-    /proc/PID/status), i.e. until the command's handlers are installed. Before that
-    Python is still importing fsapio, and a signal has Python's default effect (nothing
-    has been written yet); that window is not what these tests are about."""
-    status = Path(f"/proc/{pid}/status")
-    deadline = time.monotonic() + 60
-    while time.monotonic() < deadline:
-        try:
-            fields = dict(
-                line.split(":", 1) for line in status.read_text().splitlines() if ":" in line
-            )
-        except FileNotFoundError:
-            return  # already finished
-        if int(fields["SigCgt"].strip(), 16) & (1 << (signal.SIGTERM - 1)):
-            return
-        time.sleep(0.005)
-    raise AssertionError("the command never installed its SIGTERM handler")
 
 
 def interrupt(args: list[str], signum: int, delay: float) -> tuple[int, str]:

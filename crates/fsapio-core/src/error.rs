@@ -110,8 +110,7 @@ pub enum FsapioError {
     /// on entries (`limits::MAX_NEIGHBOR_ENTRIES`): refused before the lists are built.
     #[error(
         "{name}: {drones} drones have {entries} neighbours in all within {radius_name} = {radius} m \
-         (neighbour lists of about {} MB), beyond the limit of {limit} entries; {advice}",
-        entries.saturating_mul(crate::limits::NEIGHBOR_ENTRY_BYTES) / 1_000_000
+         (neighbour lists of about {megabytes} MB), beyond the limit of {limit} entries; {advice}"
     )]
     TooManyNeighbors {
         /// The argument holding the positions.
@@ -124,6 +123,8 @@ pub enum FsapioError {
         radius: f64,
         /// Σᵢ |Nᵢ|, the entries the lists would hold.
         entries: u64,
+        /// The memory those entries would take at the build's peak, MB.
+        megabytes: u64,
         /// The largest total allowed.
         limit: u64,
         /// How to stay under it.

@@ -28,7 +28,7 @@ pub const MAX_SWARM_FLOATS: usize = 100_000_000;
 /// The most entries (Σᵢ |Nᵢ|, drone–neighbour pairs) the neighbour lists of one
 /// snapshot may hold: about 1.8 GB at the build's peak ([`NEIGHBOR_ENTRY_BYTES`]
 /// each). A swarm denser than that (20 000 drones within R of one another: 4·10⁸) is
-/// refused before its lists are built ([`crate::world::neighbors`]); fsapio's largest
+/// refused before its lists are built (`world/neighbors.rs`); fsapio's largest
 /// benchmarked swarms hold a few million. Capping the lists
 /// (`safety.max_neighbors` = k: at most N·k entries) keeps any swarm under it.
 pub const MAX_NEIGHBOR_ENTRIES: usize = 50_000_000;

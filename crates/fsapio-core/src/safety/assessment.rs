@@ -6,7 +6,7 @@
 //! allocates nothing here after its first step.
 
 use crate::error::{FsapioError, Result};
-use crate::limits::MAX_NEIGHBOR_ENTRIES;
+use crate::limits::{MAX_NEIGHBOR_ENTRIES, NEIGHBOR_ENTRY_BYTES};
 use crate::math::Vector;
 use crate::parallel::PARALLEL_MIN;
 use crate::safety::indicators::{indicators_into, IndicatorBuffers, IndicatorParams, Indicators};
@@ -95,6 +95,7 @@ impl Assessment {
                 drones: positions.len() as u64,
                 radius: params.perception_radius,
                 entries,
+                megabytes: entries.saturating_mul(NEIGHBOR_ENTRY_BYTES) / 1_000_000,
                 limit: MAX_NEIGHBOR_ENTRIES as u64,
                 advice: "set safety.max_neighbors to keep only the k nearest (at most N·k entries), \
                          or a smaller safety.perception_radius",

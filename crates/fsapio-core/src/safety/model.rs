@@ -60,7 +60,7 @@ pub struct SafetyModel {
     /// fsapio calibrates: [`crate::safety::rows::row_names`]), or empty when unknown —
     /// a frame fitted on a bare matrix, or written before this field existed. When
     /// present, every entry point checks them against the scenario's columns
-    /// ([`crate::simulation::frame_check`]): the width alone cannot tell two
+    /// (`simulation/frame_check.rs`): the width alone cannot tell two
     /// 10-column layouts apart.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub feature_names: Vec<String>,
