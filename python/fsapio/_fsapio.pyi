@@ -22,6 +22,7 @@ __all__ = [
     "OBSTACLE_INDICATOR_NAMES",
     "RECORDED_ARRAYS",
     "SIZE_LIMITS",
+    "CancelScope",
     "ConfigError",
     "EigenError",
     "FsapioError",
@@ -39,7 +40,6 @@ __all__ = [
     "__version__",
     "assess_frame",
     "calibrate_on",
-    "cancel_running",
     "danger_labels",
     "evaluate",
     "indicators",
@@ -401,6 +401,7 @@ def assess_frame(
 ) -> dict[str, float | int | bool]: ...
 def calibrate_on(scenarios: list[Scenario], calibration: str) -> SafetyModel: ...
 
+@final
 class CancelScope:
     """Ctrl-C for threads that cannot see signals: every interruptible native call a
     thread makes inside ``with scope:`` raises KeyboardInterrupt at its next step once
