@@ -28,10 +28,11 @@ import os
 import re
 import secrets
 import shutil
-import signal
 from collections.abc import Iterator, Mapping
 from pathlib import Path
 from typing import Any
+
+from fsapio._uninterrupted import uninterrupted
 
 #: The sidecar naming the run of every file in a result folder.
 MANIFEST_NAME = "manifest.json"
@@ -135,27 +136,11 @@ def result_folder(
     try:
         yield partial
         write_manifest(partial, identity)
-        with _signals_blocked():
+        with uninterrupted():  # Ctrl-C must not fall between the two renames
             _move_into_place(partial, out, token, overwrite)
     except BaseException:
         shutil.rmtree(partial, ignore_errors=True)
         raise
-
-
-@contextlib.contextmanager
-def _signals_blocked() -> Iterator[None]:
-    """SIGINT and SIGTERM held back (delivered afterwards) while the folders are
-    renamed, so that Ctrl-C cannot fall between the two renames of an overwrite."""
-    mask = getattr(signal, "pthread_sigmask", None)
-    if mask is None:  # pragma: no cover - Windows
-        yield
-        return
-    held = {signal.SIGINT, signal.SIGTERM}
-    previous = mask(signal.SIG_BLOCK, held)
-    try:
-        yield
-    finally:
-        mask(signal.SIG_SETMASK, previous)
 
 
 def _move_into_place(partial: Path, out: Path, token: str, overwrite: bool) -> None:

@@ -59,6 +59,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from fsapio._fsapio import COORDINATE_LIMIT, ConfigError
+from fsapio._uninterrupted import uninterrupted
 
 REQUIRED_COLUMNS: tuple[str, ...] = ("t", "id", "x", "y", "z")
 VELOCITY_COLUMNS: tuple[str, ...] = ("vx", "vy", "vz")
@@ -601,8 +602,10 @@ def _read_csv_arrow(
     velocity_given: list[str],
     time_tolerance: float | None,
 ) -> FlightLog:
-    import pyarrow as pa
-    import pyarrow.csv as pacsv
+    with uninterrupted():  # see fsapio._uninterrupted
+        import pyarrow as pa
+        import pyarrow.compute  # imported here, used by _block_rows
+        import pyarrow.csv as pacsv
 
     numeric = ["t", "x", "y", "z", *velocity_given]
     others = [name for name in header if name not in numeric and name != "id"]
@@ -645,9 +648,10 @@ def _read_csv_arrow(
 def _read_parquet(
     path: str | os.PathLike[str], source: str, time_tolerance: float | None
 ) -> FlightLog:
-    import pyarrow as pa
-    import pyarrow.compute as pc
-    import pyarrow.parquet as pq
+    with uninterrupted():  # see fsapio._uninterrupted
+        import pyarrow as pa
+        import pyarrow.compute as pc
+        import pyarrow.parquet as pq
 
     try:
         file = pq.ParquetFile(path)

@@ -30,6 +30,8 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from fsapio._uninterrupted import uninterrupted
+
 #: The interval methods: ``"bca"`` (default, BCa bootstrap), ``"percentile"``
 #: (percentile bootstrap) and ``"t"`` (Student t).
 INTERVAL_METHODS: tuple[str, ...] = ("bca", "percentile", "t")
@@ -103,7 +105,8 @@ def _sample(values: ArrayLike, name: str) -> NDArray[np.float64]:
 def t_critical(df: int, confidence: float = 0.95) -> float:
     """The two-sided Student-t critical value ``t_{(1+c)/2, df}``; e.g. 2.093 for df
     19 at c = 0.95."""
-    from scipy.stats import t
+    with uninterrupted():
+        from scipy.stats import t
 
     return float(t.ppf(0.5 + confidence / 2.0, df))
 
@@ -137,7 +140,8 @@ def mean_interval(
 def _bootstrap(
     array: NDArray[np.float64], method: str, confidence: float, n_resamples: int, seed: int
 ) -> tuple[float, float]:
-    from scipy.stats import bootstrap
+    with uninterrupted():
+        from scipy.stats import bootstrap
 
     with warnings.catch_warnings():
         # A bootstrap distribution with (almost) no spread: BCa is undefined and scipy
@@ -185,7 +189,8 @@ def paired(
 def wilcoxon_p(differences: ArrayLike) -> float:
     """The two-sided Wilcoxon signed-rank p-value of paired ``differences`` (zeros
     dropped); NaN when none is non-zero."""
-    from scipy.stats import wilcoxon
+    with uninterrupted():
+        from scipy.stats import wilcoxon
 
     d = _sample(differences, "differences")
     if not np.any(d != 0.0):

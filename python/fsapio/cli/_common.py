@@ -12,6 +12,7 @@ from typing import Any
 
 from fsapio._atomic import atomic_open
 from fsapio._limits import MAX_SEED
+from fsapio._uninterrupted import uninterrupted
 from fsapio.runs import CONTROLLER_NAMES
 from fsapio.scenario import SCENARIO_NAMES, Scenario, load_scenario
 
@@ -176,6 +177,7 @@ def format_value(value: float) -> str:
 def plots_module() -> Any:
     """:mod:`fsapio.figures.plots`, imported only when figures are written (matplotlib is slow
     to import)."""
-    import fsapio.figures.plots
+    with uninterrupted():  # see fsapio._uninterrupted: a cut import can abort at exit
+        import fsapio.figures.plots
 
     return fsapio.figures.plots

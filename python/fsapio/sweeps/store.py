@@ -31,6 +31,7 @@ from pathlib import Path
 from typing import Any
 
 from fsapio._atomic import atomic_open, atomic_path
+from fsapio._uninterrupted import uninterrupted
 
 FORMATS = ("parquet", "csv")
 _META = "sweep.json"
@@ -45,8 +46,9 @@ class SweepError(Exception):
 
 def _require_pyarrow() -> Any:
     try:
-        import pyarrow  # noqa: F401
-        import pyarrow.parquet as pq
+        with uninterrupted():  # see fsapio._uninterrupted
+            import pyarrow  # noqa: F401
+            import pyarrow.parquet as pq
     except ImportError:
         raise SweepError(
             "Parquet results need pyarrow: pip install 'fsapio[dask]' (or use the csv format)"

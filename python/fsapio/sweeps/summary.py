@@ -26,6 +26,7 @@ from typing import Any
 import numpy as np
 
 from fsapio._atomic import atomic_open, atomic_path
+from fsapio._uninterrupted import uninterrupted
 from fsapio.statistics import INTERVAL_METHODS, PairedTest, format_p, mean_interval, paired
 from fsapio.sweeps.store import load_results
 
@@ -183,8 +184,9 @@ def _plot(
 ) -> None:
     """One figure: ``metric`` against ``swept``, a line and CI band per controller,
     one panel per combination of the other swept values (small multiples, shared y)."""
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from matplotlib.figure import Figure
+    with uninterrupted():  # see fsapio._uninterrupted
+        from matplotlib.backends.backend_agg import FigureCanvasAgg
+        from matplotlib.figure import Figure
 
     colours = {c: f"C{k % 10}" for k, c in enumerate(spec["controllers"])}
     title = f"{metric} (mean, 95% CI) — {spec['scenario']}"
