@@ -2,7 +2,7 @@
 :mod:`fsapio`, which convert, validate and document."""
 
 from collections.abc import Callable
-from typing import Any, final
+from typing import Any, Literal, final
 
 import numpy as np
 from numpy.typing import NDArray
@@ -412,4 +412,4 @@ class CancelScope:
     @property
     def cancelled(self) -> bool: ...
     def __enter__(self) -> CancelScope: ...
-    def __exit__(self, *exc: object) -> bool: ...
+    def __exit__(self, *exc: object) -> Literal[False]: ...

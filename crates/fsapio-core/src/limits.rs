@@ -36,6 +36,28 @@ pub const MAX_NEIGHBOR_ENTRIES: usize = 50_000_000;
 /// stored neighbour (16) and its slot (4).
 pub const NEIGHBOR_ENTRY_BYTES: u64 = 36;
 
+/// The refusal of neighbour lists beyond [`MAX_NEIGHBOR_ENTRIES`]: `drones` drones
+/// whose lists within `radius` (m, the parameter `radius_name`) would hold `entries`
+/// entries, [`NEIGHBOR_ENTRY_BYTES`] each; `advice` says what to set instead.
+pub fn too_many_neighbors(
+    radius_name: &'static str,
+    drones: usize,
+    radius: f64,
+    entries: u64,
+    advice: &'static str,
+) -> FsapioError {
+    FsapioError::TooManyNeighbors {
+        name: "positions",
+        radius_name,
+        drones: drones as u64,
+        radius,
+        entries,
+        megabytes: entries.saturating_mul(NEIGHBOR_ENTRY_BYTES) / 1_000_000,
+        limit: MAX_NEIGHBOR_ENTRIES as u64,
+        advice,
+    }
+}
+
 /// `Err(TooMany)` when `value` exceeds `limit`; `what` says what is counted.
 pub fn require_count(name: &'static str, value: usize, limit: usize, what: &'static str) -> Result<()> {
     if value <= limit {

@@ -131,7 +131,9 @@ def _run_local(
         pool.shutdown(wait=True, cancel_futures=True)
 
 
-def _in_scope(scope: Any, ref: tuple[str, Any], task: Mapping[str, Any]) -> dict[str, Any]:
+def _in_scope(
+    scope: _fsapio.CancelScope, ref: tuple[str, Any], task: Mapping[str, Any]
+) -> dict[str, Any]:
     with scope:
         return execute_run(ref, task)
 

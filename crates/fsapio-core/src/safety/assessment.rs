@@ -5,8 +5,8 @@
 //! [`Assessment`] keeps its buffers from one state to the next, so a simulation
 //! allocates nothing here after its first step.
 
-use crate::error::{FsapioError, Result};
-use crate::limits::{MAX_NEIGHBOR_ENTRIES, NEIGHBOR_ENTRY_BYTES};
+use crate::error::Result;
+use crate::limits::{too_many_neighbors, MAX_NEIGHBOR_ENTRIES};
 use crate::math::Vector;
 use crate::parallel::PARALLEL_MIN;
 use crate::safety::indicators::{indicators_into, IndicatorBuffers, IndicatorParams, Indicators};
@@ -52,7 +52,7 @@ impl Assessment {
         let _ = self.assess_within(positions, velocities, field, params, model, thresholds, None);
     }
 
-    /// [`Self::assess`], refused with [`FsapioError::TooManyNeighbors`] (before the
+    /// [`Self::assess`], refused with [`crate::error::FsapioError::TooManyNeighbors`] (before the
     /// neighbour lists are built) when they would pass [`MAX_NEIGHBOR_ENTRIES`]: the
     /// form every entry point that a user's swarm reaches calls. Under the limit the
     /// result is exactly [`Self::assess`]'s.
@@ -89,16 +89,15 @@ impl Assessment {
     ) -> Result<()> {
         self.neighbors
             .rebuild_within(positions, params.perception_radius, params.max_neighbors, limit)
-            .map_err(|entries| FsapioError::TooManyNeighbors {
-                name: "positions",
-                radius_name: "safety.perception_radius",
-                drones: positions.len() as u64,
-                radius: params.perception_radius,
-                entries,
-                megabytes: entries.saturating_mul(NEIGHBOR_ENTRY_BYTES) / 1_000_000,
-                limit: MAX_NEIGHBOR_ENTRIES as u64,
-                advice: "set safety.max_neighbors to keep only the k nearest (at most N·k entries), \
-                         or a smaller safety.perception_radius",
+            .map_err(|entries| {
+                too_many_neighbors(
+                    "safety.perception_radius",
+                    positions.len(),
+                    params.perception_radius,
+                    entries,
+                    "set safety.max_neighbors to keep only the k nearest (at most N·k entries), \
+                     or a smaller safety.perception_radius",
+                )
             })?;
         indicators_into(
             positions,

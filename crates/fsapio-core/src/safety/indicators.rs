@@ -37,7 +37,7 @@
 //! both i's and j's capped lists.
 
 use crate::error::{require_non_negative, require_positive, FsapioError, Result};
-use crate::limits::{MAX_NEIGHBOR_ENTRIES, NEIGHBOR_ENTRY_BYTES};
+use crate::limits::{too_many_neighbors, MAX_NEIGHBOR_ENTRIES};
 use crate::math::{Vector, COORDINATE_LIMIT, MIN_DISTANCE};
 use crate::matrix::RowMajor;
 use crate::parallel::PARALLEL_MIN;
@@ -267,15 +267,14 @@ pub fn compute_indicators(
     let mut lists = NeighborLists::default();
     lists
         .rebuild_within(positions, params.perception_radius, params.max_neighbors, Some(MAX_NEIGHBOR_ENTRIES))
-        .map_err(|entries| FsapioError::TooManyNeighbors {
-            name: "positions",
-            radius_name: "perception_radius",
-            drones: positions.len() as u64,
-            radius: params.perception_radius,
-            entries,
-            megabytes: entries.saturating_mul(NEIGHBOR_ENTRY_BYTES) / 1_000_000,
-            limit: MAX_NEIGHBOR_ENTRIES as u64,
-            advice: "give max_neighbors to keep only the k nearest (at most N·k entries), or a smaller perception_radius",
+        .map_err(|entries| {
+            too_many_neighbors(
+                "perception_radius",
+                positions.len(),
+                params.perception_radius,
+                entries,
+                "give max_neighbors to keep only the k nearest (at most N·k entries), or a smaller perception_radius",
+            )
         })?;
     Ok(indicators_from_neighbors(positions, velocities, &lists, params))
 }
