@@ -48,8 +48,9 @@ run: build ## The main job: the paper scenario — every controller side by side
 	$(PY) examples/paper.py
 	$(VENV_ABS)/bin/fsapio run paper --controller fsa-pio --out out/paper
 
-# The examples are not built here (each would be another thin-LTO link); `make lint`'s
-# clippy --all-targets checks that they compile.
+# The examples are not built here (four more links that no test runs); `make lint`'s
+# clippy --all-targets checks that they compile. The release dependency tree is the one
+# `make build` compiled (see [profile.release] in Cargo.toml).
 test-rust: $(STAMP) ## Rust unit, property and doc tests (release profile, shared with the wheel)
 	$(CARGO) test --workspace --release --locked --tests
 	$(CARGO) test --workspace --release --locked --doc
