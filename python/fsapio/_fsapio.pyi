@@ -196,7 +196,11 @@ def optimise_direction(
 @final
 class SafetyModel:
     @staticmethod
-    def fit(matrix: NDArray[np.float64], variance_threshold: float) -> SafetyModel: ...
+    def fit(
+        matrix: NDArray[np.float64],
+        variance_threshold: float,
+        feature_names: list[str] | None = None,
+    ) -> SafetyModel: ...
     def score(self, matrix: NDArray[np.float64]) -> NDArray[np.float64]: ...
     def raw_score(self, matrix: NDArray[np.float64]) -> NDArray[np.float64]: ...
     @property
@@ -295,6 +299,7 @@ def simulate(
     safety_model: SafetyModel | None = None,
     record: list[str] | None = None,
     max_recording_bytes: int | None = None,
+    progress: Callable[[int, int], object] | None = None,
 ) -> tuple[dict[str, NDArray[np.generic]], dict[str, float], SafetyModel]: ...
 def evaluate(
     scenario: Scenario,
@@ -322,6 +327,7 @@ class Simulation:
         controller: str,
         seed: int,
         safety_model: SafetyModel | None = None,
+        progress: Callable[[int, int], object] | None = None,
     ) -> Simulation: ...
     def step(self, n: int) -> None: ...
     def set_accelerations(

@@ -6,7 +6,7 @@ import json
 import os
 from collections.abc import Iterable
 from pathlib import Path
-from typing import Any
+from typing import Any, BinaryIO
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -15,6 +15,7 @@ from fsapio import _fsapio
 from fsapio._arrays import as_float_array
 from fsapio._atomic import atomic_open
 from fsapio._limits import MAX_SEED
+from fsapio._progress import ProgressArg, check_progress, step_progress
 from fsapio.orca import simulate_orca
 from fsapio.safety import SafetyModel
 from fsapio.scenario import Scenario
@@ -137,7 +138,17 @@ def load(path: str | os.PathLike[str]) -> SimResult:
 def _load(path: str | os.PathLike[str]) -> SimResult:
     # The file is opened here, not by np.load: np.load leaks its handle when the zip
     # directory is unreadable (a truncated file), a ResourceWarning per bad file.
-    with open(path, "rb") as handle, np.load(handle, allow_pickle=False) as data:
+    with open(path, "rb") as handle:
+        # np.load reads anything that is neither a zip nor an .npy as a pickle and then
+        # advises allow_pickle, which is unsafe; every .npz begins with a zip header.
+        if handle.read(2) != b"PK":
+            raise ValueError("not a zip archive, which every .npz is")
+        handle.seek(0)
+        return _load_archive(path, handle)
+
+
+def _load_archive(path: str | os.PathLike[str], handle: BinaryIO) -> SimResult:
+    with np.load(handle, allow_pickle=False) as data:
         if "metadata" not in data.files:
             raise ValueError(f"{path}: not a fsapio result (no metadata)")
         metadata = json.loads(str(data["metadata"]))
@@ -240,6 +251,7 @@ def simulate(
     *,
     record: str | Iterable[str] = "all",
     max_recording_bytes: int = DEFAULT_MAX_RECORDING_BYTES,
+    progress: ProgressArg = None,
 ) -> SimResult:
     """Simulates ``scenario`` (a :class:`Scenario`, or a built-in name with its default
     options) under ``controller`` (one of :data:`CONTROLLER_NAMES`).
@@ -261,7 +273,15 @@ def simulate(
     recording's exact size (:func:`recording_bytes`) is checked against
     ``max_recording_bytes`` (default :data:`DEFAULT_MAX_RECORDING_BYTES`, 2 GiB)
     before anything runs: a ``ValueError`` states the estimate and the budget.
+
+    Progress, in steps of the calibration flights and of the run: by default a bar on
+    standard error once the call has lasted 2 s, and only when standard error is a
+    terminal; ``progress=False`` never, ``True`` always, or a callable
+    ``report(done, total)`` called from this thread about every 50 ms and once at the
+    end (an exception it raises stops the run and is raised here). ``"orca"`` runs in
+    pyrvo and reports nothing.
     """
+    check_progress(progress)
     if isinstance(scenario, str):
         scenario = Scenario.named(scenario)
     if not isinstance(scenario, Scenario):
@@ -304,7 +324,8 @@ def simulate(
             thinned, result.metrics, result.safety_model, scenario, "orca", int(seed), every
         )
     native_model = None if safety_model is None else safety_model._native
-    arrays, metrics, model = _fsapio.simulate(
-        scenario._native, controller, int(seed), every, native_model, names, budget
-    )
+    with step_progress(progress, f"{scenario.name} · {controller}") as report:
+        arrays, metrics, model = _fsapio.simulate(
+            scenario._native, controller, int(seed), every, native_model, names, budget, report
+        )
     return SimResult(arrays, metrics, SafetyModel(model), scenario, controller, int(seed), every)

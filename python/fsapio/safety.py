@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
@@ -51,12 +53,23 @@ class SafetyModel:
         self._native = native
 
     @classmethod
-    def fit(cls, matrix: ArrayLike, variance_threshold: float = 0.9) -> SafetyModel:
-        """Fits the frame on a (K, M) matrix with K ≥ 2 finite rows."""
+    def fit(
+        cls,
+        matrix: ArrayLike,
+        variance_threshold: float = 0.9,
+        *,
+        feature_names: Sequence[str] | None = None,
+    ) -> SafetyModel:
+        """Fits the frame on a (K, M) matrix with K ≥ 2 finite rows. ``feature_names``
+        (M distinct non-empty strings, e.g. :data:`fsapio.INDICATOR_NAMES` for rows of
+        :func:`fsapio.indicators`) is stored in the frame (:attr:`feature_names`, the
+        JSON) and checked wherever the frame is used; without it only the width is."""
+        names = None if feature_names is None else _feature_names(feature_names)
         return cls(
             _fsapio.SafetyModel.fit(
                 as_float_array(matrix, "matrix"),
                 as_float(variance_threshold, "variance_threshold"),
+                names,
             )
         )
 
@@ -205,3 +218,15 @@ def zones(scores: ArrayLike, theta1: float = 0.3, theta2: float = 0.7) -> NDArra
         as_float(theta1, "theta1"),
         as_float(theta2, "theta2"),
     )
+
+
+def _feature_names(names: object) -> list[str]:
+    """``names`` as a list of str, else a ``TypeError`` naming it (the core checks that
+    there is one per column, none blank, no two alike)."""
+    if isinstance(names, str) or not isinstance(names, Sequence):
+        raise TypeError(f"feature_names must be a sequence of str; got {type(names).__name__}")
+    listed = list(names)
+    for name in listed:
+        if not isinstance(name, str):
+            raise TypeError(f"feature_names must hold str; got {type(name).__name__}")
+    return listed

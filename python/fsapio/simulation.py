@@ -3,12 +3,15 @@ to other code (reinforcement learning, their own controllers)."""
 
 from __future__ import annotations
 
+import threading
+
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from fsapio import _fsapio
 from fsapio._arrays import as_float_array
 from fsapio._limits import MAX_SEED
+from fsapio._progress import ProgressArg, check_progress, step_progress
 from fsapio.safety import SafetyModel
 from fsapio.scenario import Scenario, loads_scenario
 
@@ -34,13 +37,20 @@ class Simulation:
     of drones. Pass a frame (e.g. ``fsapio.runs.calibrated_frame(scenario)`` saved
     once) to skip it. Ctrl-C interrupts the calibration and :meth:`step` within about
     50 ms (``KeyboardInterrupt``); an interrupted ``step(n)`` leaves the simulation at
-    the last step it finished (:attr:`step_index`).
+    the last step it finished (:attr:`step_index`). ``progress`` reports the
+    calibration's steps as :func:`fsapio.simulate` does (by default a bar on a terminal
+    once it has lasted 2 s).
 
     A ``safety_model`` must have the width of the scenario's indicator rows (8, or 10
     with obstacles): another is a ``ValueError`` naming ``safety_model``.
+
+    Threads: calls on one simulation are serialised by a lock, so a second thread that
+    reads :attr:`positions` while another steps waits for that step to finish (the
+    GIL is released meanwhile); to step in parallel, give each thread its own
+    simulation (:meth:`copy`).
     """
 
-    __slots__ = ("_native", "controller", "scenario", "seed")
+    __slots__ = ("_lock", "_native", "controller", "scenario", "seed")
 
     def __init__(
         self,
@@ -48,6 +58,8 @@ class Simulation:
         controller: str = "fsa-apf",
         seed: int = 0,
         safety_model: SafetyModel | None = None,
+        *,
+        progress: ProgressArg = None,
     ) -> None:
         if isinstance(scenario, str):
             scenario = Scenario.named(scenario)
@@ -67,8 +79,13 @@ class Simulation:
             raise ValueError(f"seed must be in [0, 2**64 - 1 = {MAX_SEED}]; got {seed}")
         if safety_model is not None and not isinstance(safety_model, SafetyModel):
             raise TypeError("safety_model must be a fsapio.SafetyModel")
+        check_progress(progress)
+        self._lock = threading.RLock()
         native_model = None if safety_model is None else safety_model._native
-        self._native = _fsapio.Simulation(scenario._native, controller, int(seed), native_model)
+        with step_progress(progress, f"{scenario.name} · calibration") as report:
+            self._native = _fsapio.Simulation(
+                scenario._native, controller, int(seed), native_model, report
+            )
         self.scenario = scenario
         self.controller = controller
         self.seed = int(seed)
@@ -82,7 +99,8 @@ class Simulation:
             raise TypeError(f"n must be an int; got {type(n).__name__}")
         if n < 0:
             raise ValueError(f"n must be >= 0; got {n}")
-        self._native.step(int(n))
+        with self._lock:
+            self._native.step(int(n))
 
     def set_accelerations(self, accelerations: ArrayLike, filter: bool = False) -> None:
         """Replaces the controller's output for the **next step only** with
@@ -101,19 +119,22 @@ class Simulation:
             raise ValueError(f"accelerations has shape {shape}; expected ({self.n_drones}, 3)")
         if not isinstance(filter, (bool, np.bool_)):
             raise TypeError(f"filter must be a bool; got {type(filter).__name__}")
-        self._native.set_accelerations(a, bool(filter))
+        with self._lock:
+            self._native.set_accelerations(a, bool(filter))
 
     @property
     def filter_active(self) -> NDArray[np.bool_]:
         """Per drone (N bools): whether the safety filter changed its command in the last
         filtered step; all False before the first one."""
-        active = np.asarray(self._native.filter_active, dtype=bool)
+        with self._lock:
+            active = np.asarray(self._native.filter_active, dtype=bool)
         return active if active.size else np.zeros(self.n_drones, dtype=bool)
 
     def metrics(self) -> dict[str, float]:
         """The metrics of the steps taken so far (the initial state included), as
         :func:`fsapio.simulate` reports them for a whole run."""
-        return dict(self._native.metrics())
+        with self._lock:
+            return dict(self._native.metrics())
 
     @property
     def n_drones(self) -> int:
@@ -123,53 +144,63 @@ class Simulation:
     @property
     def time(self) -> float:
         """Simulation time, s (``step_index · dt``)."""
-        return float(self._native.time)
+        with self._lock:
+            return float(self._native.time)
 
     @property
     def step_index(self) -> int:
         """Steps taken."""
-        return int(self._native.step_index)
+        with self._lock:
+            return int(self._native.step_index)
 
     @property
     def total_steps(self) -> int:
         """Steps of the scenario's duration (what :func:`fsapio.simulate` runs)."""
-        return int(self._native.total_steps)
+        with self._lock:
+            return int(self._native.total_steps)
 
     @property
     def positions(self) -> NDArray[np.float64]:
         """(N, 3) positions, m (a copy)."""
-        return self._native.positions
+        with self._lock:
+            return self._native.positions
 
     @property
     def velocities(self) -> NDArray[np.float64]:
         """(N, 3) velocities, m/s (a copy)."""
-        return self._native.velocities
+        with self._lock:
+            return self._native.velocities
 
     @property
     def accelerations(self) -> NDArray[np.float64]:
         """(N, 3) accelerations the last step integrated, before the a_max clip
         (zeros before the first step; a copy)."""
-        return self._native.accelerations
+        with self._lock:
+            return self._native.accelerations
 
     @property
     def scores(self) -> NDArray[np.float64]:
         """(N,) safety scores of the current state in the frozen frame (a copy)."""
-        return self._native.scores
+        with self._lock:
+            return self._native.scores
 
     @property
     def zones(self) -> NDArray[np.int8]:
         """(N,) zone codes of the current state: 0 safe, 1 alert, 2 high-risk (a copy)."""
-        return self._native.zones
+        with self._lock:
+            return self._native.zones
 
     @property
     def indicators(self) -> NDArray[np.float64]:
         """(N, M) indicator rows of the current state (a copy)."""
-        return self._native.indicators
+        with self._lock:
+            return self._native.indicators
 
     @property
     def safety_model(self) -> SafetyModel:
         """The frozen frame the scores are computed in."""
-        return SafetyModel(self._native.safety_model)
+        with self._lock:
+            return SafetyModel(self._native.safety_model)
 
     def controller_command(self) -> NDArray[np.float64]:
         """(N, 3) the controller's command for the current state, m/s² (before the a_max
@@ -178,7 +209,8 @@ class Simulation:
         top of it: ``sim.set_accelerations(sim.controller_command() + correction)`` —
         with a zero correction the step is the controller's own (for a controller that
         is not filtered)."""
-        return self._native.controller_command()
+        with self._lock:
+            return self._native.controller_command()
 
     def get_state(self) -> str:
         """The state every future step depends on, as JSON text: positions, velocities,
@@ -188,7 +220,8 @@ class Simulation:
         controller and frame then steps bit for bit as this one. The run metrics
         accumulated so far are not part of it (a restored simulation's
         :meth:`metrics` count from the restored state on)."""
-        return self._native.get_state()
+        with self._lock:
+            return self._native.get_state()
 
     def set_state(self, state: str) -> None:
         """Puts the simulation in ``state`` (from :meth:`get_state` of a simulation of
@@ -196,12 +229,15 @@ class Simulation:
         raises an error naming the field and changes nothing."""
         if not isinstance(state, str):
             raise TypeError(f"state must be the str of get_state(); got {type(state).__name__}")
-        self._native.set_state(state)
+        with self._lock:
+            self._native.set_state(state)
 
     def copy(self) -> Simulation:
         """An independent copy of the whole simulation (metrics included)."""
         clone = Simulation.__new__(Simulation)
-        clone._native = self._native.copy()
+        clone._lock = threading.RLock()
+        with self._lock:
+            clone._native = self._native.copy()
         clone.scenario = self.scenario
         clone.controller = self.controller
         clone.seed = self.seed

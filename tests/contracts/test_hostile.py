@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import pickle
 import resource
 import subprocess
 import sys
@@ -268,6 +269,23 @@ def test_a_missing_result_file_stays_file_not_found(tmp_path: Path) -> None:
     (tmp_path / "empty.npz").write_bytes(b"")
     with pytest.raises(ValueError, match=r"empty\.npz: not a readable fsapio result"):
         fsapio.load(tmp_path / "empty.npz")
+
+
+@pytest.mark.parametrize("kind", ["text", "pickle", "npy"])
+def test_a_file_of_another_kind_is_named_without_unsafe_advice(tmp_path: Path, kind: str) -> None:
+    path = tmp_path / "other.npz"
+    if kind == "text":
+        path.write_text("t,id,x,y,z\n0,a,0,0,0\n")
+    elif kind == "pickle":
+        path.write_bytes(pickle.dumps({"positions": [1, 2, 3]}))
+    else:
+        np.save(path.with_suffix(".npy"), np.zeros(3))
+        path.write_bytes(path.with_suffix(".npy").read_bytes())
+    with pytest.raises(ValueError) as raised:
+        fsapio.load(path)
+    message = str(raised.value)
+    assert message.startswith(f"{path}: not a readable fsapio result"), message
+    assert "pickle" not in message, message  # np.load's advice to allow_pickle is unsafe
 
 
 def test_a_duration_too_long_to_record_names_the_options_the_cli_has(

@@ -143,3 +143,31 @@ def test_json_round_trip_of_degenerate_model():
     restored = fsapio.SafetyModel.from_json(model.to_json())
     assert restored.to_json() == model.to_json()
     np.testing.assert_array_equal(restored.score(np.eye(3)), 0.0)
+
+
+def test_fit_with_feature_names_stores_them_and_changes_nothing_else():
+    m = correlated_matrix(np.random.default_rng(7), 40, 8)
+    named = fsapio.SafetyModel.fit(m, feature_names=fsapio.INDICATOR_NAMES)
+    bare = fsapio.SafetyModel.fit(m)
+    assert named.feature_names == tuple(fsapio.INDICATOR_NAMES)
+    assert bare.feature_names == ()
+    assert json.loads(named.to_json())["feature_names"] == list(fsapio.INDICATOR_NAMES)
+    np.testing.assert_array_equal(named.score(m), bare.score(m))
+    again = fsapio.SafetyModel.from_json(named.to_json())
+    assert again.feature_names == named.feature_names
+
+
+@pytest.mark.parametrize(
+    ("names", "error", "match"),
+    [
+        (list("abcdefg"), ValueError, r"^feature_names: has 7 entries; n_features = 8"),
+        (list("abcdefga"), ValueError, r"^feature_names: \[7\] = \"a\" appears twice"),
+        (["a", "b", " ", "d", "e", "f", "g", "h"], ValueError, r"^feature_names: \[2\] is empty"),
+        ("abcdefgh", TypeError, r"^feature_names must be a sequence of str; got str"),
+        ([1, 2, 3, 4, 5, 6, 7, 8], TypeError, r"^feature_names must hold str; got int"),
+    ],
+)
+def test_fit_refuses_feature_names_a_frame_file_would_refuse(names, error, match):
+    m = correlated_matrix(np.random.default_rng(8), 20, 8)
+    with pytest.raises(error, match=match):
+        fsapio.SafetyModel.fit(m, feature_names=names)

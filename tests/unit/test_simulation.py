@@ -1,5 +1,7 @@
 """fsapio.Simulation: stepping equals simulate, external accelerations, errors."""
 
+import threading
+
 import numpy as np
 import pytest
 
@@ -118,3 +120,42 @@ def test_errors_name_the_argument(scenario, frame):
     sim.step(0)
     assert sim.step_index == 0
     assert "step=0" in repr(sim)
+
+
+def test_one_simulation_used_from_two_threads_is_serialised(scenario, frame):
+    """Two threads stepping one simulation while a third reads it: no error (PyO3's
+    "Already borrowed" before the lock), and the state is that of the same number of
+    steps taken by one thread."""
+    shared = fsapio.Simulation(scenario, "fsa-apf", safety_model=frame)
+    alone = fsapio.Simulation(scenario, "fsa-apf", safety_model=frame)
+    errors: list[BaseException] = []
+    done = threading.Event()
+
+    def stepper() -> None:
+        try:
+            for _ in range(40):
+                shared.step(2)
+        except BaseException as error:  # pragma: no cover - the failure being tested
+            errors.append(error)
+
+    def reader() -> None:
+        try:
+            while not done.is_set():
+                assert shared.positions.shape == (shared.n_drones, 3)
+        except BaseException as error:  # pragma: no cover
+            errors.append(error)
+
+    threads = [threading.Thread(target=stepper) for _ in range(2)]
+    watcher = threading.Thread(target=reader)
+    watcher.start()
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    done.set()
+    watcher.join()
+    assert errors == []
+    alone.step(160)
+    assert shared.step_index == alone.step_index == 160
+    np.testing.assert_array_equal(shared.positions, alone.positions)
+    np.testing.assert_array_equal(shared.velocities, alone.velocities)

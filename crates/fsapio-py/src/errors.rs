@@ -209,12 +209,57 @@ where
     T: Send,
     F: FnOnce(Cancel<'_>) -> Result<T, CoreError> + Send,
 {
+    run_interruptible_reporting(py, call, None, work)
+}
+
+/// A Python callable `report(done, total)` for [`run_interruptible_reporting`]: `done`
+/// counts the work's [`Cancel`] polls (the core's long loops poll once per step, so
+/// for a calibration and a run these are steps), capped at `total`.
+pub(crate) struct Progress {
+    pub(crate) report: Py<PyAny>,
+    pub(crate) total: u64,
+}
+
+impl Progress {
+    /// Calls `report` when `done` moved since the last call; its exception stops the work.
+    fn report(&self, py: Python<'_>, polls: &AtomicU64, last: &mut Option<u64>) -> PyResult<()> {
+        let done = polls.load(Ordering::Relaxed).min(self.total);
+        if *last != Some(done) {
+            self.report.call1(py, (done, self.total))?;
+            *last = Some(done);
+        }
+        Ok(())
+    }
+}
+
+/// [`run_interruptible`] that also tells `progress` how far the work has come: from the
+/// waiting thread at each signal poll (every 50 ms, never from the work's threads),
+/// and once more when the work has finished. An exception raised by the report stops
+/// the work like Ctrl-C and is raised in its place.
+pub(crate) fn run_interruptible_reporting<T, F>(
+    py: Python<'_>,
+    call: impl FnOnce() -> String,
+    progress: Option<&Progress>,
+    work: F,
+) -> PyResult<T>
+where
+    T: Send,
+    F: FnOnce(Cancel<'_>) -> Result<T, CoreError> + Send,
+{
     let scopes = EnteredScopes::of_this_thread();
     if scopes.cancelled() {
         return Err(PyKeyboardInterrupt::new_err(SCOPE_CANCELLED));
     }
     let stop = AtomicBool::new(false);
-    let requested = || stop.load(Ordering::Relaxed) || scopes.cancelled();
+    let polls = AtomicU64::new(0);
+    let counting = progress.is_some();
+    let requested = || {
+        if counting {
+            polls.fetch_add(1, Ordering::Relaxed);
+        }
+        stop.load(Ordering::Relaxed) || scopes.cancelled()
+    };
+    let mut last = None;
     let (outcome, interrupt) = py.detach(|| {
         std::thread::scope(|scope| {
             let (done, finished) = mpsc::channel::<()>();
@@ -246,7 +291,10 @@ where
                 }
                 if scopes.cancelled() {
                     interrupt = Some(PyKeyboardInterrupt::new_err(SCOPE_CANCELLED));
-                } else if let Err(raised) = Python::attach(|py| py.check_signals()) {
+                } else if let Err(raised) = Python::attach(|py| {
+                    py.check_signals()?;
+                    progress.map_or(Ok(()), |p| p.report(py, &polls, &mut last))
+                }) {
                     interrupt = Some(raised);
                 }
                 if interrupt.is_some() {
@@ -265,7 +313,13 @@ where
         Ok(Err(CoreError::Interrupted)) if scopes.cancelled() => {
             Err(PyKeyboardInterrupt::new_err(SCOPE_CANCELLED))
         }
-        Ok(result) => result.map_err(to_py),
+        Ok(Ok(value)) => {
+            if let Some(progress) = progress {
+                progress.report(py, &polls, &mut last)?;
+            }
+            Ok(value)
+        }
+        Ok(Err(error)) => Err(to_py(error)),
         Err(panic) => Err(internal_error(panic.as_ref(), call)),
     }
 }

@@ -3,6 +3,7 @@
 
 use crate::arrays::{matrix, view};
 use crate::errors::run_released;
+use fsapio_core::safety::model::SafetyModel;
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArrayDyn};
 use pyo3::prelude::*;
@@ -16,14 +17,23 @@ pub(crate) struct PySafetyModel {
 
 #[pymethods]
 impl PySafetyModel {
+    /// `feature_names`: the matrix's column names (one per column), stored in the frame.
     #[staticmethod]
-    #[pyo3(signature = (matrix, variance_threshold))]
-    fn fit(py: Python<'_>, matrix: PyReadonlyArrayDyn<'_, f64>, variance_threshold: f64) -> PyResult<Self> {
+    #[pyo3(signature = (matrix, variance_threshold, feature_names=None))]
+    fn fit(
+        py: Python<'_>,
+        matrix: PyReadonlyArrayDyn<'_, f64>,
+        variance_threshold: f64,
+        feature_names: Option<Vec<String>>,
+    ) -> PyResult<Self> {
         let (data, rows, cols) = self::matrix("matrix", &matrix)?;
         let inner = run_released(
             py,
             || format!("SafetyModel.fit(matrix of shape ({rows}, {cols}))"),
-            || fsapio_core::safety::model::SafetyModel::fit(view(&data, rows, cols), variance_threshold),
+            || match feature_names {
+                Some(names) => SafetyModel::fit_named(view(&data, rows, cols), variance_threshold, names),
+                None => SafetyModel::fit(view(&data, rows, cols), variance_threshold),
+            },
         )?;
         Ok(Self { inner })
     }

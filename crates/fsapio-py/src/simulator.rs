@@ -1,10 +1,12 @@
 //! Binding of `fsapio_core::simulation::engine`.
 
-use crate::errors::{run_interruptible, run_interruptible_here, to_py};
+use crate::errors::{
+    run_interruptible, run_interruptible_here, run_interruptible_reporting, to_py, Progress,
+};
 use crate::safety_model::PySafetyModel;
 use crate::scenario::PyScenario;
 use fsapio_core::control::registry::controller_by_name;
-use fsapio_core::simulation::calibration::calibrate_until;
+use fsapio_core::simulation::calibration::{calibrate_until, calibration_steps};
 use fsapio_core::simulation::engine::Simulation;
 use fsapio_core::simulation::evaluation::evaluate_trajectory_until;
 use fsapio_core::simulation::frame_check::require_frame_fits;
@@ -18,9 +20,10 @@ use pyo3::types::PyDict;
 
 /// Runs a scenario; returns a dict of arrays (the recorded ones), the metrics dict and
 /// the safety model. `record` names the arrays to keep; the recording budget is
-/// checked before anything runs (calibration included).
+/// checked before anything runs (calibration included). `progress(done, total)` is
+/// called as the steps of the calibration (when no frame is given) and of the run go.
 #[pyfunction]
-#[pyo3(signature = (scenario, controller, seed, record_every, safety_model=None, record=None, max_recording_bytes=None))]
+#[pyo3(signature = (scenario, controller, seed, record_every, safety_model=None, record=None, max_recording_bytes=None, progress=None))]
 #[allow(clippy::too_many_arguments)]
 fn simulate<'py>(
     py: Python<'py>,
@@ -31,6 +34,7 @@ fn simulate<'py>(
     safety_model: Option<PySafetyModel>,
     record: Option<Vec<String>>,
     max_recording_bytes: Option<u64>,
+    progress: Option<Py<PyAny>>,
 ) -> PyResult<(Bound<'py, PyDict>, Bound<'py, PyDict>, PySafetyModel)> {
     let scenario = scenario.inner.clone();
     let controller_name = controller.to_string();
@@ -42,9 +46,12 @@ fn simulate<'py>(
     if let Some(model) = &model {
         require_frame_fits(model, &scenario).map_err(to_py)?;
     }
-    let output = run_interruptible(
+    let calibration = if model.is_none() { calibration_steps(&scenario) } else { 0 };
+    let progress = progress.map(|report| Progress { report, total: calibration + steps as u64 });
+    let output = run_interruptible_reporting(
         py,
         || format!("simulate({:?}, controller={controller_name:?}, seed={seed})", scenario.name),
+        progress.as_ref(),
         |cancel| {
             let controller = controller_by_name(&controller_name, scenario.apf, &scenario.optimiser)?;
             let model = match model {
@@ -157,21 +164,29 @@ fn vector_rows<'py>(py: Python<'py>, vectors: &[Vector]) -> Bound<'py, PyArray2<
 
 #[pymethods]
 impl PySimulation {
+    /// `progress(done, total)` is called as the calibration's steps go (only when no
+    /// frame is given: otherwise there is nothing long to report).
     #[new]
-    #[pyo3(signature = (scenario, controller, seed, safety_model=None))]
+    #[pyo3(signature = (scenario, controller, seed, safety_model=None, progress=None))]
     fn new(
         py: Python<'_>,
         scenario: &PyScenario,
         controller: &str,
         seed: u64,
         safety_model: Option<PySafetyModel>,
+        progress: Option<Py<PyAny>>,
     ) -> PyResult<Self> {
         let scenario = scenario.inner.clone();
         let controller_name = controller.to_string();
         let model = safety_model.map(|m| m.inner);
-        let inner = run_interruptible(
+        let progress = match (&model, progress) {
+            (None, Some(report)) => Some(Progress { report, total: calibration_steps(&scenario) }),
+            _ => None,
+        };
+        let inner = run_interruptible_reporting(
             py,
             || format!("Simulation({:?}, controller={controller_name:?}, seed={seed})", scenario.name),
+            progress.as_ref(),
             |cancel| {
                 let controller = controller_by_name(&controller_name, scenario.apf, &scenario.optimiser)?;
                 let model = match model {

@@ -142,11 +142,19 @@ def animation_path(out: Path) -> Path:
     return out / ("animation.mp4" if shutil.which("ffmpeg") else "animation.gif")
 
 
-def _simulate(scenario: Scenario, args: argparse.Namespace) -> SimResult:
-    """The run; a recording beyond :func:`simulate`'s memory budget is refused with the
-    advice this command can follow (its API advice names ``simulate``'s arguments)."""
+def _simulate(scenario: Scenario, args: argparse.Namespace, bar: Any) -> SimResult:
+    """The run, its steps (calibration flights included) shown after the stage bar
+    ``bar`` when that is shown; a recording beyond :func:`simulate`'s memory budget is
+    refused with the advice this command can follow (its API advice names
+    ``simulate``'s arguments)."""
+
+    def report(done: int, total: int) -> None:
+        bar.set_postfix_str(f"step {done}/{total}")
+
     try:
-        return simulate(scenario, args.controller, seed=args.seed)
+        return simulate(
+            scenario, args.controller, seed=args.seed, progress=False if bar.disable else report
+        )
     except ValueError as error:
         text = str(error)
         if not text.startswith("max_recording_bytes:"):
@@ -174,7 +182,8 @@ def handle(args: argparse.Namespace) -> int:
         progress(stages, f"{scenario.name} · {args.controller}", args.quiet) as bar,
         result_folder(out, identity, args.overwrite) as folder,
     ):
-        result = _simulate(scenario, args)
+        result = _simulate(scenario, args, bar)
+        bar.set_postfix_str("")
         bar.update()
         written = [
             write_json(

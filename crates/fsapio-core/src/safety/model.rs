@@ -73,7 +73,33 @@ fn min_max_name() -> String {
     MIN_MAX.to_string()
 }
 
+/// `Err(problem)` unless `names` are `m` distinct, non-empty (not blank) column names;
+/// `problem` starts with `feature_names`.
+fn feature_names_problem(names: &[String], m: usize) -> std::result::Result<(), String> {
+    if names.len() != m {
+        return Err(format!("feature_names has {} entries; n_features = {m} requires {m}", names.len()));
+    }
+    if let Some(j) = names.iter().position(|name| name.trim().is_empty()) {
+        return Err(format!("feature_names[{j}] is empty; every column needs a name"));
+    }
+    if let Some(j) = (1..m).find(|&j| names[..j].contains(&names[j])) {
+        return Err(format!("feature_names[{j}] = {:?} appears twice", names[j]));
+    }
+    Ok(())
+}
+
 impl SafetyModel {
+    /// [`Self::fit`] that names the columns: `names` must be M distinct, non-empty
+    /// names (the same rule as a frame's JSON), else [`FsapioError::Invalid`] naming
+    /// `feature_names`.
+    pub fn fit_named(y: RowMajorView<'_>, variance_threshold: f64, names: Vec<String>) -> Result<Self> {
+        if let Err(problem) = feature_names_problem(&names, y.cols()) {
+            let problem = problem.trim_start_matches("feature_names").trim_start().to_string();
+            return Err(FsapioError::Invalid { name: "feature_names", problem });
+        }
+        Ok(Self::fit(y, variance_threshold)?.with_feature_names(names))
+    }
+
     /// This frame with the names of its columns (see [`Self::feature_names`]); `names`
     /// must have [`Self::n_features`] entries (the callers pass the rows' own names).
     pub fn with_feature_names(mut self, names: Vec<String>) -> Self {
@@ -218,19 +244,9 @@ impl SafetyModel {
         if m == 0 {
             return bad("n_features must be at least 1; got 0".into());
         }
-        let names = &self.feature_names;
-        if !names.is_empty() {
-            if names.len() != m {
-                return bad(format!(
-                    "feature_names has {} entries; n_features = {m} requires {m}",
-                    names.len()
-                ));
-            }
-            if let Some(j) = names.iter().position(|name| name.trim().is_empty()) {
-                return bad(format!("feature_names[{j}] is empty; every column needs a name"));
-            }
-            if let Some(j) = (1..m).find(|&j| names[..j].contains(&names[j])) {
-                return bad(format!("feature_names[{j}] = {:?} appears twice", names[j]));
+        if !self.feature_names.is_empty() {
+            if let Err(problem) = feature_names_problem(&self.feature_names, m) {
+                return bad(problem);
             }
         }
         for (name, values) in [

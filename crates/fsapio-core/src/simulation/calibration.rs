@@ -60,6 +60,25 @@ pub fn calibrate_until(scenario: &Scenario, cancel: Cancel<'_>) -> Result<Safety
     Ok(if model.feature_names.is_empty() { model.with_feature_names(names) } else { model })
 }
 
+/// The steps [`calibrate_until`] flies, summed over its flights: the number of times it
+/// asks its [`Cancel`] (once before every step of every flight), so a caller that
+/// counts the polls knows how far the calibration has come (the binding's progress
+/// bar). `safety.calibration = "apf-range"` flies the scenario once; the danger
+/// calibrations fly [`crate::simulation::danger_calibration::calibration_flights`].
+/// An invalid scenario counts 0 (the calibration itself reports the error).
+pub fn calibration_steps(scenario: &Scenario) -> u64 {
+    if scenario.validate().is_err() {
+        return 0;
+    }
+    let steps = |s: &Scenario| (s.sim.duration / s.sim.dt).round() as u64;
+    match scenario.safety.calibration {
+        Calibration::DangerWeighted | Calibration::DangerAnchored => {
+            crate::simulation::danger_calibration::calibration_flights(scenario).iter().map(steps).sum()
+        }
+        Calibration::ApfRange => steps(scenario),
+    }
+}
+
 /// The first frame (see the module docs): min–max of one plain-APF flight.
 pub fn calibrate_apf_range(scenario: &Scenario) -> Result<SafetyModel> {
     calibrate_apf_range_until(scenario, Cancel::NEVER)
