@@ -3,7 +3,6 @@
 
 use crate::arrays::vectors;
 use crate::errors::to_py;
-use fsapio_core::limits;
 use fsapio_core::scenario::Scenario;
 use fsapio_core::world::guidance::Group;
 use fsapio_core::world::obstacles::Cylinder;
@@ -54,47 +53,36 @@ fn rows<'py>(py: Python<'py>, vectors: &[Vector]) -> Bound<'py, PyArray2<f64>> {
     PyArray2::from_vec2(py, &data).expect("rows of 3")
 }
 
-/// `n` within [`limits::MAX_DRONES`], checked before a built-in scenario allocates N drones.
-fn drones(n: usize) -> PyResult<()> {
-    limits::require_count("n", n, limits::MAX_DRONES, "drones").map_err(to_py)
+/// A built-in scenario from its fallible builder (arguments checked, then validated).
+fn wrapped(built: fsapio_core::Result<Scenario>) -> PyResult<PyScenario> {
+    built.map(|inner| PyScenario { inner }).map_err(to_py)
 }
 
 #[pymethods]
 impl PyScenario {
     #[staticmethod]
     fn paper(seed: u64, perturbation: f64) -> PyResult<Self> {
-        Scenario::check_paper(perturbation).map_err(to_py)?;
-        checked(Scenario::paper(seed, perturbation))
+        wrapped(Scenario::try_paper(seed, perturbation))
     }
 
     #[staticmethod]
     fn antipodal(n: usize, radius: f64, seed: u64, noise: f64) -> PyResult<Self> {
-        drones(n)?;
-        Scenario::check_antipodal(n, radius, noise).map_err(to_py)?;
-        checked(Scenario::antipodal(n, radius, seed, noise))
+        wrapped(Scenario::try_antipodal(n, radius, seed, noise))
     }
 
     #[staticmethod]
     fn crossing(n: usize, seed: u64, perturbation: f64) -> PyResult<Self> {
-        drones(n)?;
-        Scenario::check_crossing(n, perturbation).map_err(to_py)?;
-        checked(Scenario::crossing(n, seed, perturbation))
+        wrapped(Scenario::try_crossing(n, seed, perturbation))
     }
 
     #[staticmethod]
     fn forest(n: usize, n_obstacles: usize, seed: u64) -> PyResult<Self> {
-        drones(n)?;
-        Scenario::check_forest(n).map_err(to_py)?;
-        limits::require_count("n_obstacles", n_obstacles, limits::MAX_OBSTACLES, "obstacles")
-            .map_err(to_py)?;
-        checked(Scenario::forest(n, n_obstacles, seed))
+        wrapped(Scenario::try_forest(n, n_obstacles, seed))
     }
 
     #[staticmethod]
     fn corridor(n: usize, gap: f64, seed: u64, perturbation: f64) -> PyResult<Self> {
-        drones(n)?;
-        Scenario::check_corridor(n, gap, perturbation).map_err(to_py)?;
-        checked(Scenario::corridor(n, gap, seed, perturbation))
+        wrapped(Scenario::try_corridor(n, gap, seed, perturbation))
     }
 
     /// A scenario from its parts: `groups` are (start, goal, cruise_speed, members,

@@ -28,6 +28,7 @@
 //!   cylinders (`gap` m wide), where APF's narrow-passage oscillation shows.
 
 use crate::error::{require_non_negative, require_positive, FsapioError, Result};
+use crate::limits;
 use crate::math::Vector;
 use crate::scenario::Scenario;
 use crate::world::guidance::Group;
@@ -38,7 +39,7 @@ use rand_chacha::ChaCha8Rng;
 impl Scenario {
     /// The paper's scenario (see the module docs); `perturbation` scales the
     /// Monte-Carlo perturbations drawn from `seed` (0 gives the nominal geometry). The
-    /// arguments are used as given: [`Scenario::check_paper`] refuses nonsense.
+    /// arguments are used as given: [`Scenario::try_paper`] refuses nonsense.
     pub fn paper(seed: u64, perturbation: f64) -> Self {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         let mut jitter = |amplitude: f64| perturbation * amplitude * rng.random_range(-1.0..=1.0);
@@ -84,7 +85,7 @@ impl Scenario {
     }
 
     /// N drones on a circle of `radius` m swap to the opposite points (own goals, 10 m/s).
-    /// The arguments are used as given: [`Scenario::check_antipodal`] refuses nonsense.
+    /// The arguments are used as given: [`Scenario::try_antipodal`] refuses nonsense.
     pub fn antipodal(n: usize, radius: f64, seed: u64, noise: f64) -> Self {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         let altitude = 60.0;
@@ -111,7 +112,7 @@ impl Scenario {
     }
 
     /// Two V formations of `n` drones each meet head-on along x (10 m lateral offset).
-    /// The arguments are used as given: [`Scenario::check_crossing`] refuses nonsense.
+    /// The arguments are used as given: [`Scenario::try_crossing`] refuses nonsense.
     pub fn crossing(n: usize, seed: u64, perturbation: f64) -> Self {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         let altitude = 60.0;
@@ -181,7 +182,7 @@ impl Scenario {
     /// `n` drones abreast (40 m apart) fly 2 000 m east through `n_obstacles` random
     /// cylinders (r ∈ [10, 30] m, at least 60 m apart surface to surface) in
     /// x ∈ [300, 1700] m, |y| ≤ 20 n + 200 m. The arguments are used as given:
-    /// [`Scenario::check_forest`] refuses nonsense.
+    /// [`Scenario::try_forest`] refuses nonsense.
     pub fn forest(n: usize, n_obstacles: usize, seed: u64) -> Self {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         let altitude = 60.0;
@@ -229,7 +230,7 @@ impl Scenario {
 
     /// A V formation of `n` drones flies through a corridor `gap` m wide between two
     /// rows of cylinders (r = 20 m, 60 m apart) from x = 500 to 1 300 m. The arguments
-    /// are used as given: [`Scenario::check_corridor`] refuses nonsense.
+    /// are used as given: [`Scenario::try_corridor`] refuses nonsense.
     pub fn corridor(n: usize, gap: f64, seed: u64, perturbation: f64) -> Self {
         let mut scenario = Self::crossing(n, seed, perturbation);
         scenario.positions.truncate(n);
@@ -265,46 +266,59 @@ fn require_drones(n: usize) -> Result<()> {
     if n == 0 {
         return Err(FsapioError::OutOfRange { name: "n", value: 0.0, requirement: "at least 1" });
     }
-    Ok(())
+    limits::require_count("n", n, limits::MAX_DRONES, "drones")
 }
 
-/// The argument checks of the builders: each refuses, naming the argument, what would
-/// build a scenario other than the one described (a negative radius mirrors the circle,
-/// a negative gap crosses the cylinder rows) or not a scenario at all (NaN, ±inf, no
-/// drones). The builders themselves take their arguments as given.
+/// The fallible builders, for arguments from outside (the Python binding, files, a
+/// user's input): each refuses, naming the argument, what would build a scenario other
+/// than the one described (a negative radius mirrors the circle, a negative gap crosses
+/// the cylinder rows), not a scenario at all (NaN, ±inf, no drones), or more than
+/// [`crate::limits::MAX_DRONES`] drones / [`crate::limits::MAX_OBSTACLES`] obstacles
+/// (refused before anything is allocated); then builds and validates. The infallible
+/// builders above take their arguments as given.
 impl Scenario {
-    /// Checks the arguments of [`Scenario::paper`]: `perturbation` finite and ≥ 0.
-    pub fn check_paper(perturbation: f64) -> Result<()> {
-        require_non_negative("perturbation", perturbation)
+    /// [`Scenario::paper`]; `perturbation` finite and ≥ 0.
+    pub fn try_paper(seed: u64, perturbation: f64) -> Result<Self> {
+        require_non_negative("perturbation", perturbation)?;
+        validated(Self::paper(seed, perturbation))
     }
 
-    /// Checks the arguments of [`Scenario::antipodal`]: `n` ≥ 1, `radius` (m) finite
-    /// and > 0, `noise` finite and ≥ 0.
-    pub fn check_antipodal(n: usize, radius: f64, noise: f64) -> Result<()> {
+    /// [`Scenario::antipodal`]; `n` in 1..=`MAX_DRONES`, `radius` (m) finite and > 0,
+    /// `noise` finite and ≥ 0.
+    pub fn try_antipodal(n: usize, radius: f64, seed: u64, noise: f64) -> Result<Self> {
         require_drones(n)?;
         require_positive("radius", radius)?;
-        require_non_negative("noise", noise)
+        require_non_negative("noise", noise)?;
+        validated(Self::antipodal(n, radius, seed, noise))
     }
 
-    /// Checks the arguments of [`Scenario::crossing`]: `n` ≥ 1, `perturbation` finite
-    /// and ≥ 0.
-    pub fn check_crossing(n: usize, perturbation: f64) -> Result<()> {
+    /// [`Scenario::crossing`]; `n` in 1..=`MAX_DRONES`, `perturbation` finite and ≥ 0.
+    pub fn try_crossing(n: usize, seed: u64, perturbation: f64) -> Result<Self> {
         require_drones(n)?;
-        require_non_negative("perturbation", perturbation)
+        require_non_negative("perturbation", perturbation)?;
+        validated(Self::crossing(n, seed, perturbation))
     }
 
-    /// Checks the arguments of [`Scenario::forest`]: `n` ≥ 1.
-    pub fn check_forest(n: usize) -> Result<()> {
-        require_drones(n)
+    /// [`Scenario::forest`]; `n` in 1..=`MAX_DRONES`, `n_obstacles` ≤ `MAX_OBSTACLES`.
+    pub fn try_forest(n: usize, n_obstacles: usize, seed: u64) -> Result<Self> {
+        require_drones(n)?;
+        limits::require_count("n_obstacles", n_obstacles, limits::MAX_OBSTACLES, "obstacles")?;
+        validated(Self::forest(n, n_obstacles, seed))
     }
 
-    /// Checks the arguments of [`Scenario::corridor`]: `n` ≥ 1, `gap` (m) finite and
-    /// > 0, `perturbation` finite and ≥ 0.
-    pub fn check_corridor(n: usize, gap: f64, perturbation: f64) -> Result<()> {
+    /// [`Scenario::corridor`]; `n` in 1..=`MAX_DRONES`, `gap` (m) finite and > 0,
+    /// `perturbation` finite and ≥ 0.
+    pub fn try_corridor(n: usize, gap: f64, seed: u64, perturbation: f64) -> Result<Self> {
         require_drones(n)?;
         require_positive("gap", gap)?;
-        require_non_negative("perturbation", perturbation)
+        require_non_negative("perturbation", perturbation)?;
+        validated(Self::corridor(n, gap, seed, perturbation))
     }
+}
+
+fn validated(scenario: Scenario) -> Result<Scenario> {
+    scenario.validate()?;
+    Ok(scenario)
 }
 
 #[cfg(test)]
@@ -313,40 +327,53 @@ mod tests {
 
     #[test]
     fn nonsense_arguments_are_refused_by_name() {
-        let message = |r: Result<()>| r.unwrap_err().to_string();
+        let message = |r: Result<Scenario>| r.unwrap_err().to_string();
         assert_eq!(
-            message(Scenario::check_antipodal(10, -200.0, 0.0)),
+            message(Scenario::try_antipodal(10, -200.0, 0, 0.0)),
             "radius must be finite and > 0; got -200"
         );
-        assert_eq!(message(Scenario::check_antipodal(10, 0.0, 0.0)), "radius must be finite and > 0; got 0");
+        assert_eq!(message(Scenario::try_antipodal(10, 0.0, 0, 0.0)), "radius must be finite and > 0; got 0");
         assert_eq!(
-            message(Scenario::check_antipodal(10, f64::NAN, 0.0)),
+            message(Scenario::try_antipodal(10, f64::NAN, 0, 0.0)),
             "radius must be finite and > 0; got NaN"
         );
-        assert_eq!(message(Scenario::check_antipodal(0, 200.0, 0.0)), "n must be at least 1; got 0");
+        assert_eq!(message(Scenario::try_antipodal(0, 200.0, 0, 0.0)), "n must be at least 1; got 0");
         assert_eq!(
-            message(Scenario::check_antipodal(3, 200.0, -1.0)),
+            message(Scenario::try_antipodal(3, 200.0, 0, -1.0)),
             "noise must be finite and >= 0; got -1"
         );
-        assert_eq!(message(Scenario::check_corridor(5, -500.0, 1.0)), "gap must be finite and > 0; got -500");
         assert_eq!(
-            message(Scenario::check_corridor(5, f64::INFINITY, 1.0)),
+            message(Scenario::try_corridor(5, -500.0, 0, 1.0)),
+            "gap must be finite and > 0; got -500"
+        );
+        assert_eq!(
+            message(Scenario::try_corridor(5, f64::INFINITY, 0, 1.0)),
             "gap must be finite and > 0; got inf"
         );
         assert_eq!(
-            message(Scenario::check_crossing(5, f64::NAN)),
+            message(Scenario::try_crossing(5, 0, f64::NAN)),
             "perturbation must be finite and >= 0; got NaN"
         );
-        assert_eq!(message(Scenario::check_forest(0)), "n must be at least 1; got 0");
-        assert_eq!(message(Scenario::check_paper(-1.0)), "perturbation must be finite and >= 0; got -1");
+        assert_eq!(message(Scenario::try_forest(0, 40, 0)), "n must be at least 1; got 0");
+        assert_eq!(message(Scenario::try_paper(0, -1.0)), "perturbation must be finite and >= 0; got -1");
     }
 
     #[test]
-    fn the_default_arguments_pass() {
-        assert!(Scenario::check_paper(1.0).is_ok());
-        assert!(Scenario::check_antipodal(10, 200.0, 0.0).is_ok());
-        assert!(Scenario::check_crossing(5, 1.0).is_ok());
-        assert!(Scenario::check_forest(10).is_ok());
-        assert!(Scenario::check_corridor(5, 200.0, 1.0).is_ok());
+    fn too_many_drones_or_obstacles_are_refused_before_building() {
+        let message = |r: Result<Scenario>| r.unwrap_err().to_string();
+        assert!(message(Scenario::try_antipodal(usize::MAX, 200.0, 0, 0.0)).starts_with("n "));
+        assert!(message(Scenario::try_forest(10, usize::MAX, 0)).starts_with("n_obstacles "));
+    }
+
+    #[test]
+    fn the_default_arguments_build_what_the_infallible_builders_build() {
+        assert_eq!(Scenario::try_paper(3, 1.0).unwrap(), Scenario::paper(3, 1.0));
+        assert_eq!(
+            Scenario::try_antipodal(10, 200.0, 1, 0.5).unwrap(),
+            Scenario::antipodal(10, 200.0, 1, 0.5)
+        );
+        assert_eq!(Scenario::try_crossing(5, 2, 1.0).unwrap(), Scenario::crossing(5, 2, 1.0));
+        assert_eq!(Scenario::try_forest(10, 40, 4).unwrap(), Scenario::forest(10, 40, 4));
+        assert_eq!(Scenario::try_corridor(5, 200.0, 5, 1.0).unwrap(), Scenario::corridor(5, 200.0, 5, 1.0));
     }
 }

@@ -415,23 +415,7 @@ impl<'c> Simulation<'c> {
     }
 
     fn record(&self, recording: &mut Recording) {
-        let arrays = recording.arrays;
-        recording.times.push(self.time);
-        if arrays.positions {
-            recording.positions.extend(self.positions.iter().flat_map(|p| [p.x, p.y, p.z]));
-        }
-        if arrays.velocities {
-            recording.velocities.extend(self.velocities.iter().flat_map(|v| [v.x, v.y, v.z]));
-        }
-        if arrays.scores {
-            recording.scores.extend_from_slice(&self.assessment.scores);
-        }
-        if arrays.zones {
-            recording.zones.extend(self.assessment.zones.iter().map(|z| z.code()));
-        }
-        if arrays.indicators {
-            recording.indicators.extend_from_slice(&self.assessment.rows);
-        }
+        recording.push(self.time, &self.positions, &self.velocities, &self.assessment);
     }
 
     /// Runs to the scenario's duration, recording every `record_every`-th step (≥ 1)

@@ -12,7 +12,7 @@ use crate::safety::model::SafetyModel;
 use crate::safety::rows::row_width;
 use crate::safety::zones::ZoneThresholds;
 use crate::scenario::Scenario;
-use crate::simulation::recording::Recording;
+use crate::simulation::recording::{RecordedArrays, Recording};
 use crate::world::guidance::Guidance;
 use crate::world::obstacles::ObstacleField;
 use std::collections::BTreeMap;
@@ -62,7 +62,7 @@ pub fn evaluate_trajectory_until(
     let params = scenario.safety.indicators;
     let mut metrics =
         MetricsAccumulator::new(scenario.metrics, params.perception_radius, guidance.final_targets(n));
-    let mut recording = Recording { n_indicators: m, ..Recording::default() };
+    let mut recording = Recording { n_indicators: m, arrays: RecordedArrays::ALL, ..Recording::default() };
     let mut targets = vec![Vector::zeros(); n];
     let mut target_velocities = vec![Vector::zeros(); n];
     let mut assessment = Assessment::default();
@@ -78,7 +78,7 @@ pub fn evaluate_trajectory_until(
         require_bounded_vectors("velocities", v)?;
         guidance.targets_at(time, &mut targets, &mut target_velocities);
         assessment.try_assess(p, v, &field, &params, model, &thresholds)?;
-        let Assessment { neighbors, indicators, rows, scores, zones, .. } = &assessment;
+        let Assessment { neighbors, indicators, scores, zones, .. } = &assessment;
         metrics.observe(&StepObservation {
             time,
             positions: p,
@@ -90,12 +90,7 @@ pub fn evaluate_trajectory_until(
             scores,
             zones,
         });
-        recording.times.push(time);
-        recording.positions.extend(p.iter().flat_map(|q| [q.x, q.y, q.z]));
-        recording.velocities.extend(v.iter().flat_map(|q| [q.x, q.y, q.z]));
-        recording.scores.extend_from_slice(scores);
-        recording.zones.extend(zones.iter().map(|z| z.code()));
-        recording.indicators.extend_from_slice(rows);
+        recording.push(time, p, v, &assessment);
     }
     Ok((recording, metrics.finish()))
 }

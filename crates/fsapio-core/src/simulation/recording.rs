@@ -15,6 +15,8 @@
 //! allocated; [`DEFAULT_MAX_RECORDING_BYTES`] is 2 GiB.
 
 use crate::error::{FsapioError, Result};
+use crate::math::Vector;
+use crate::safety::assessment::Assessment;
 
 /// The default recording budget: 2 GiB.
 pub const DEFAULT_MAX_RECORDING_BYTES: u64 = 2 << 30;
@@ -171,6 +173,29 @@ pub struct Recording {
 }
 
 impl Recording {
+    /// Appends one snapshot: the time, and of the arrays [`Self::arrays`] keeps the
+    /// positions and velocities given and the assessment's scores, zones and indicator
+    /// rows. The one place a snapshot is written, for simulated and evaluated runs.
+    pub fn push(&mut self, time: f64, positions: &[Vector], velocities: &[Vector], assessment: &Assessment) {
+        let arrays = self.arrays;
+        self.times.push(time);
+        if arrays.positions {
+            self.positions.extend(positions.iter().flat_map(|p| [p.x, p.y, p.z]));
+        }
+        if arrays.velocities {
+            self.velocities.extend(velocities.iter().flat_map(|v| [v.x, v.y, v.z]));
+        }
+        if arrays.scores {
+            self.scores.extend_from_slice(&assessment.scores);
+        }
+        if arrays.zones {
+            self.zones.extend(assessment.zones.iter().map(|z| z.code()));
+        }
+        if arrays.indicators {
+            self.indicators.extend_from_slice(&assessment.rows);
+        }
+    }
+
     /// An empty recording with room for `snapshots` snapshots of N drones, M columns
     /// (exactly [`RecordOptions::estimate_bytes`]), reserved with `try_reserve_exact`:
     /// memory the system refuses (or a size that overflows) is
