@@ -82,7 +82,10 @@ class Simulation:
         check_progress(progress)
         self._lock = threading.RLock()
         native_model = None if safety_model is None else safety_model._native
-        with step_progress(progress, f"{scenario.name} · calibration") as report:
+        # With a frame there is no calibration, so nothing long to report (and no bar
+        # to build: an RL loop may construct simulations by the thousand).
+        calibrating = progress if safety_model is None else False
+        with step_progress(calibrating, f"{scenario.name} · calibration") as report:
             self._native = _fsapio.Simulation(
                 scenario._native, controller, int(seed), native_model, report
             )
