@@ -55,8 +55,12 @@ test-rust: $(STAMP) ## Rust unit, property and doc tests (release profile, share
 	$(CARGO) test --workspace --release --locked --tests
 	$(CARGO) test --workspace --release --locked --doc
 
-test-python: build ## Python tests
-	$(PY) -m pytest
+# One pytest worker per core (pytest-xdist): most of the suite waits on subprocesses
+# and native calls, so two workers on two cores took 307 s where one took 383 s
+# (the same machine, the same load).
+PYTEST_WORKERS ?= auto
+test-python: build ## Python tests (PYTEST_WORKERS=0: in this one process)
+	$(PY) -m pytest -n $(PYTEST_WORKERS)
 
 test-wheel: wheel ## Install the wheel into a fresh venv outside the checkout; run the README tour and `fsapio run paper` there
 	$(PY) tests/wheel/check_wheel.py --dist dist

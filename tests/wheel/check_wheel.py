@@ -2,7 +2,8 @@
 outside the checkout, the built wheel installed into it with pip (dependencies pinned
 by ``requirements-dev.txt`` as constraints), then, from an empty directory that holds
 no source, ``import fsapio`` must come from that environment, the README's tour
-(its first ``python`` block under "A five-minute tour") must run, and
+(its first ``python`` block under "A five-minute tour", its Monte-Carlo comparison cut
+from 20 runs to 4: the number of runs changes no code path) must run, and
 ``fsapio run paper`` must write its files. Also checks the wheel's contents (abi3
 tag, the type stubs and ``py.typed``) and that the sdist carries the Rust sources.
 
@@ -26,13 +27,17 @@ ROOT = Path(__file__).resolve().parents[2]
 
 
 def tour() -> str:
-    """The README's tour: the first python block after its heading."""
+    """The README's tour: the first python block after its heading, with its one
+    ``runs=20`` comparison flying 4 runs (80 flights were most of the check's time)."""
     text = (ROOT / "README.md").read_text(encoding="utf-8")
     section = text.split("## A five-minute tour", 1)[1]
     match = re.search(r"```python\n(.*?)```", section, re.S)
     if match is None:
         raise SystemExit("README.md: no python block under 'A five-minute tour'")
-    return match.group(1)
+    code = match.group(1)
+    if code.count("runs=20") != 1:
+        raise SystemExit("README.md: the tour should hold exactly one `runs=20` comparison")
+    return code.replace("runs=20", "runs=4")
 
 
 def check_archives(dist: Path) -> Path:

@@ -29,17 +29,33 @@ fn own_goals(name: &str, starts: &[Vector], goals: &[Vector], obstacles: Vec<Cyl
     Scenario::new(name, starts.to_vec(), vec![Vector::zeros(); starts.len()], groups, obstacles)
 }
 
-/// Runs `scenario` with `controller`; the metrics and every drone's final distance to
-/// its goal (m).
-fn fly(scenario: &Scenario, controller: &str) -> (BTreeMap<String, f64>, Vec<f64>) {
-    let control = controller_by_name(controller, scenario.apf, &scenario.optimiser).unwrap();
-    let mut sim = Simulation::new(scenario, control.as_ref(), calibrate(scenario).unwrap(), 0).unwrap();
-    while sim.step_index() < sim.total_steps() {
-        sim.step();
-    }
+/// Runs `scenario` with each of `controllers`, all scored in the one frame calibrated
+/// on the scenario (as `compare` does); per controller, the metrics and every drone's
+/// final distance to its goal (m).
+fn fly_each<'a>(
+    scenario: &Scenario,
+    controllers: &[&'a str],
+) -> Vec<(&'a str, BTreeMap<String, f64>, Vec<f64>)> {
+    let frame = calibrate(scenario).unwrap();
     let goals = Guidance::new(scenario.groups.clone()).final_targets(scenario.positions.len());
-    let distances = sim.positions().iter().zip(&goals).map(|(p, g)| (p - g).norm()).collect();
-    (sim.metrics(), distances)
+    controllers
+        .iter()
+        .map(|&name| {
+            let control = controller_by_name(name, scenario.apf, &scenario.optimiser).unwrap();
+            let mut sim = Simulation::new(scenario, control.as_ref(), frame.clone(), 0).unwrap();
+            while sim.step_index() < sim.total_steps() {
+                sim.step();
+            }
+            let distances = sim.positions().iter().zip(&goals).map(|(p, g)| (p - g).norm()).collect();
+            (name, sim.metrics(), distances)
+        })
+        .collect()
+}
+
+/// [`fly_each`] with one controller.
+fn fly(scenario: &Scenario, controller: &str) -> (BTreeMap<String, f64>, Vec<f64>) {
+    let (_, metrics, distances) = fly_each(scenario, &[controller]).remove(0);
+    (metrics, distances)
 }
 
 fn with_field(mut scenario: Scenario, field: &str) -> Scenario {
@@ -107,8 +123,7 @@ fn a_pair_swaps_through_a_gap_of_three_times_its_separation() {
         let goals = [starts[1], starts[0]];
         let mut scenario = own_goals("pair-gap", &starts, &goals, gate(gap));
         scenario.sim.duration = 150.0;
-        for controller in ["apf", "fsa-apf", "fsa-pio"] {
-            let (metrics, distances) = fly(&scenario, controller);
+        for (controller, metrics, distances) in fly_each(&scenario, &["apf", "fsa-apf", "fsa-pio"]) {
             assert!(worst(&distances) < 2.0, "{controller}, offset {offset}: {distances:?}");
             assert_eq!(metrics["collisions"], 0.0, "{controller}");
         }
@@ -119,8 +134,7 @@ fn a_pair_swaps_through_a_gap_of_three_times_its_separation() {
 fn small_gaps_pass_and_the_paper_field_walls_them() {
     for (n, gap) in [(4, 140.0), (6, 100.0)] {
         let scenario = gap_swap(n, gap);
-        for controller in ["apf", "fsa-apf", "fsa-pio"] {
-            let (metrics, distances) = fly(&scenario, controller);
+        for (controller, metrics, distances) in fly_each(&scenario, &["apf", "fsa-apf", "fsa-pio"]) {
             assert!(worst(&distances) < 2.0, "{n} drones, gap {gap}, {controller}: {distances:?}");
             assert_eq!(metrics["collisions"], 0.0);
         }
@@ -133,8 +147,7 @@ fn small_gaps_pass_and_the_paper_field_walls_them() {
 fn small_forests_pass() {
     for seed in [1, 2, 3] {
         let scenario = Scenario::forest(3, 15, seed);
-        for controller in ["apf", "fsa-apf", "fsa-pio"] {
-            let (metrics, _) = fly(&scenario, controller);
+        for (controller, metrics, _) in fly_each(&scenario, &["apf", "fsa-apf", "fsa-pio"]) {
             assert_eq!(metrics["arrived_fraction"], 1.0, "seed {seed}, {controller}");
             assert_eq!(metrics["collisions"], 0.0, "seed {seed}, {controller}");
         }
@@ -154,8 +167,7 @@ fn a_lone_formation_keeps_its_slots_within_a_metre() {
     let positions: Vec<Vector> = group.slots.iter().map(|s| group.start + s).collect();
     let velocities = vec![Vector::new(10.0, 0.0, 0.0); 5];
     let scenario = Scenario::new("lone", positions, velocities, vec![group], vec![]);
-    for controller in ["apf", "fsa-apf"] {
-        let (metrics, _) = fly(&scenario, controller);
+    for (controller, metrics, _) in fly_each(&scenario, &["apf", "fsa-apf"]) {
         assert!(metrics["formation_error"] <= 1.0, "{controller}: {}", metrics["formation_error"]);
         assert_eq!(metrics["arrived_fraction"], 1.0, "{controller}");
     }
@@ -164,8 +176,7 @@ fn a_lone_formation_keeps_its_slots_within_a_metre() {
 #[test]
 fn the_symmetric_ten_circle_swaps() {
     let scenario = Scenario::antipodal(10, 200.0, 0, 0.0);
-    for controller in ["apf", "fsa-apf", "fsa-pio"] {
-        let (metrics, distances) = fly(&scenario, controller);
+    for (controller, metrics, distances) in fly_each(&scenario, &["apf", "fsa-apf", "fsa-pio"]) {
         assert!(worst(&distances) < 2.0, "{controller}: {distances:?}");
         assert_eq!(metrics["collisions"], 0.0, "{controller}");
     }
