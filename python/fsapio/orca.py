@@ -11,11 +11,17 @@ Choices (documented, settable through :func:`simulate_orca`):
   otherwise a ``ValueError`` (ORCA is 2-D);
 * preferred velocity toward the drone's current target (its formation slot or carrot):
   ``v_pref = clip(v_target + (x_target − p)/τ, v_max)`` with τ = 2 s;
-* agent radius = 0.55 × the conflict distance (8.25 m): ORCA keeps pairs at least two
-  radii apart, i.e. 10% beyond the separation the conflict metric checks (with
-  exactly half, agents held at contact — ORCA's deadlock on the circle — dip below
-  15 m by rounding and count thousands of conflicts); neighbour distance = the
-  perception radius R, max neighbours 10, time horizons 5 s;
+* agent radius = 0.55 × the conflict distance (8.25 m) for a drone of the default body
+  radius ``metrics.body_radius`` (1 m): ORCA keeps pairs at least two radii apart,
+  i.e. 10% beyond the separation the conflict metric checks (with exactly half,
+  agents held at contact — ORCA's deadlock on the circle — dip below 15 m by rounding
+  and count thousands of conflicts); neighbour distance = the perception radius R,
+  max neighbours 10, time horizons 5 s;
+* mixed body sizes (:attr:`fsapio.Scenario.radii`): drone i's ORCA radius is
+  ``r_i + (radius − metrics.body_radius)``, its body radius plus the margin the
+  default radius keeps over the default body (7.25 m by default), so two drones are
+  held at least r_i + r_j + 2 × margin apart; a drone of the default size gets
+  ``radius`` itself;
 * cylinders become 16-sided polygons circumscribing the circle;
 * ORCA has no acceleration limit: a_max is not enforced (its velocities can jump);
 * ORCA is deterministic: the seed is not used.
@@ -55,6 +61,21 @@ def require_planar(scenario: Scenario) -> float:
     return float(z[0])
 
 
+def _orca_radii(bodies: np.ndarray, body_radius: float, radius: float) -> np.ndarray:
+    """Every agent's ORCA radius: ``radius`` for a drone of the default body radius,
+    ``r_i + (radius − body_radius)`` for the others (see the module docs)."""
+    if not (math.isfinite(radius) and radius > 0):
+        raise ValueError(f"radius must be finite and > 0; got {radius}")
+    radii = np.where(bodies == body_radius, radius, bodies + (radius - body_radius))
+    if np.any(radii <= 0):
+        k = int(np.argmax(radii <= 0))
+        raise ValueError(
+            f"radius {radius} m leaves drone {k} (body radius {bodies[k]} m) an ORCA radius "
+            f"of {radii[k]} m; give radius > {body_radius - bodies[k]} m or radii"
+        )
+    return radii
+
+
 def simulate_orca(
     scenario: Scenario,
     radius: float | None = None,
@@ -67,14 +88,19 @@ def simulate_orca(
     """Flies ``scenario`` with ORCA; returns times (T,), positions and velocities
     (T, N, 3) of every step (T = steps + 1, the initial state included).
 
-    ``radii`` (N,), m: one ORCA radius per agent (mixed body sizes), instead of the
-    common ``radius``."""
+    ``radius``, m: the ORCA radius of a drone of the default body radius (default 0.55 ×
+    the conflict distance); every other drone gets its body radius r_i
+    (:attr:`fsapio.Scenario.radii`) plus the same margin, ``r_i + radius −
+    metrics.body_radius``. ``radii`` (N,), m: the ORCA radius of every agent, as given
+    (overrides both)."""
     pyrvo = _import_pyrvo()
     altitude = require_planar(scenario)
     p = scenario.parameters()
     dt, v_max = p["sim.dt"], p["sim.v_max"]
     steps = round(p["sim.duration"] / dt)
     radius = 0.55 * p["metrics.conflict_distance"] if radius is None else float(radius)
+    if radii is None:
+        radii = _orca_radii(scenario.radii, p["metrics.body_radius"], radius)
     sim = pyrvo.RVOSimulator(
         dt,
         p["safety.perception_radius"],
@@ -84,17 +110,15 @@ def simulate_orca(
         radius,
         v_max,
     )
-    if radii is not None:
-        radii = np.asarray(radii, dtype=float)
-        if radii.shape != (scenario.n_drones,) or not np.all(np.isfinite(radii) & (radii > 0)):
-            raise ValueError(
-                f"radii must be {scenario.n_drones} finite radii > 0; got shape {radii.shape}"
-            )
+    radii = np.asarray(radii, dtype=float)
+    if radii.shape != (scenario.n_drones,) or not np.all(np.isfinite(radii) & (radii > 0)):
+        raise ValueError(
+            f"radii must be {scenario.n_drones} finite radii > 0; got shape {radii.shape}"
+        )
     for position, velocity in zip(scenario.positions, scenario.velocities, strict=True):
         agent = sim.add_agent((float(position[0]), float(position[1])))
         sim.set_agent_velocity(agent, (float(velocity[0]), float(velocity[1])))
-        if radii is not None:
-            sim.set_agent_radius(agent, float(radii[agent]))
+        sim.set_agent_radius(agent, float(radii[agent]))
     scale = 1.0 / math.cos(math.pi / polygon_sides)
     for cylinder in scenario.obstacles:
         if cylinder.height < altitude:

@@ -19,7 +19,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from fsapio import _fsapio
 from fsapio._arrays import as_float, as_float_array
-from fsapio._fsapio import ConfigError
+from fsapio._fsapio import COORDINATE_LIMIT, ConfigError
 from fsapio._limits import MAX_SEED
 from fsapio.obstacles import Cylinder, cylinder_tuples
 
@@ -70,6 +70,21 @@ def _vector3(value: ArrayLike, name: str) -> list[float]:
     return array.tolist()
 
 
+def _radii(value: ArrayLike, n: int, name: str) -> NDArray[np.float64]:
+    """``value`` as ``n`` body radii (m): finite, > 0 and at most 1e9; the error names
+    ``name`` and the first bad entry (``radii[3]``)."""
+    radii = as_float_array(value, name)
+    if radii.shape != (n,):
+        raise ValueError(f"{name} has shape {radii.shape}; expected ({n},), one per drone")
+    bad = ~(np.isfinite(radii) & (radii > 0) & (radii <= COORDINATE_LIMIT))
+    if bad.any():
+        k = int(np.argmax(bad))
+        raise ValueError(
+            f"{name}[{k}] must be a body radius: finite, > 0 and at most 1e9 m; got {radii[k]}"
+        )
+    return radii
+
+
 #: The on/off parameters (given and returned as bools).
 _BOOL_PARAMETERS = ("safety.per_snapshot", "filter.cbf")
 
@@ -101,13 +116,19 @@ class Formation:
 
     The leader flies from ``start`` to ``goal`` (m) at ``cruise_speed`` (m/s) and stops;
     member k's target is ``leader + Rot_z(heading) slots[k]``, with the (K, 3) ``slots``
-    given in the leader's frame (x forward, y left, z up).
+    given in the leader's frame (x forward, y left, z up). ``radii`` (K,), m: the
+    members' body radii (None: each has ``metrics.body_radius``).
     """
 
-    __slots__ = ("cruise_speed", "goal", "slots", "start")
+    __slots__ = ("cruise_speed", "goal", "radii", "slots", "start")
 
     def __init__(
-        self, slots: ArrayLike, start: ArrayLike, goal: ArrayLike, cruise_speed: float = 10.0
+        self,
+        slots: ArrayLike,
+        start: ArrayLike,
+        goal: ArrayLike,
+        cruise_speed: float = 10.0,
+        radii: ArrayLike | None = None,
     ) -> None:
         self.slots = as_float_array(slots, "slots")
         if self.slots.ndim != 2 or self.slots.shape[1] != 3 or len(self.slots) == 0:
@@ -115,6 +136,7 @@ class Formation:
         self.start = np.array(_vector3(start, "start"))
         self.goal = np.array(_vector3(goal, "goal"))
         self.cruise_speed = as_float(cruise_speed, "cruise_speed")
+        self.radii = None if radii is None else _radii(radii, len(self.slots), "radii")
 
     def initial_positions(self) -> NDArray[np.float64]:
         """(K, 3) slot positions at t = 0."""
@@ -144,7 +166,10 @@ class Scenario:
     With ``goals`` each drone has its own target, which moves from the drone's start to
     its goal at ``cruise_speed``. With ``formations`` the drones are the formations'
     members in order; ``positions`` and ``velocities`` then default to the slots at
-    t = 0 flying at cruise speed. ``parameters`` maps dotted names to values
+    t = 0 flying at cruise speed. ``radii`` (N,), m: the drones' body radii (default
+    ``metrics.body_radius`` each; or per formation, :class:`Formation` ``radii``): a pair
+    collides closer than r_i + r_j, a drone and a cylinder at a clearance below r_i, and
+    the safety filter keeps r_i + r_j + ``filter.margin``. ``parameters`` maps dotted names to values
     (:data:`PARAMETER_NAMES`, numbers; :data:`CHOICE_NAMES`, str such as
     ``{"apf.field": "paper"}``); everything not given keeps its default.
     """
@@ -162,10 +187,12 @@ class Scenario:
         cruise_speed: float = 10.0,
         parameters: Mapping[str, Any] | None = None,
         name: str = "custom",
+        radii: ArrayLike | None = None,
     ) -> None:
         if (goals is None) == (formations is None):
             raise ValueError("give exactly one of goals (one per drone) or formations")
         groups = []
+        own_radii: list[float | None] = []
         if formations is not None:
             if isinstance(formations, Formation) or not isinstance(formations, Sequence):
                 raise TypeError(
@@ -175,6 +202,7 @@ class Scenario:
             if len(formations) == 0:
                 raise ValueError("formations is empty; give at least one fsapio.Formation")
             first = 0
+            member_radii: list[float | None] = []
             for k, formation in enumerate(formations):
                 if not isinstance(formation, Formation):
                     raise TypeError(f"formations[{k}] must be a fsapio.Formation")
@@ -189,6 +217,15 @@ class Scenario:
                     )
                 )
                 first += count
+                member_radii.extend(
+                    [None] * count if formation.radii is None else formation.radii.tolist()
+                )
+            if any(r is not None for r in member_radii):
+                if radii is not None:
+                    raise ValueError(
+                        "give the body radii either as radii or as the formations' radii, not both"
+                    )
+                own_radii = member_radii
             if positions is None:
                 positions = np.concatenate([f.initial_positions() for f in formations])
             if velocities is None:
@@ -211,13 +248,17 @@ class Scenario:
                 velocities = np.zeros_like(p)
         if not isinstance(name, str):
             raise TypeError(f"name must be a str; got {type(name).__name__}")
+        p = as_float_array(positions, "positions")
+        if radii is not None:
+            own_radii = _radii(radii, p.shape[0] if p.ndim >= 1 else 0, "radii").tolist()
         self._native = _fsapio.Scenario.build(
             name,
-            as_float_array(positions, "positions"),
+            p,
             as_float_array(velocities, "velocities"),
             groups,
             cylinder_tuples(obstacles),
             _parameter_pairs(parameters),
+            own_radii,
         )
 
     @classmethod
@@ -318,7 +359,8 @@ class Scenario:
 
     def to_dict(self) -> dict[str, Any]:
         """Everything that defines the scenario, as plain Python data (JSON-ready);
-        :meth:`from_dict` rebuilds it exactly."""
+        :meth:`from_dict` rebuilds it exactly. ``"radii"`` (one per drone, None for the
+        default) is present only when some drone has a radius of its own."""
         return {
             "name": self.name,
             "positions": self.positions.tolist(),
@@ -335,7 +377,7 @@ class Scenario:
             ],
             "obstacles": [list(c) for c in self._native.obstacles],
             "parameters": self.parameters(),
-        }
+        } | ({"radii": own} if (own := self._native.own_radii) else {})
 
     @classmethod
     def from_dict(cls, data: Mapping[str, Any]) -> Scenario:
@@ -359,6 +401,7 @@ class Scenario:
                 groups,
                 [tuple(c) for c in data["obstacles"]],
                 _parameter_pairs(parameters),
+                [None if r is None else float(r) for r in data.get("radii", [])],
             )
         )
 
@@ -381,6 +424,11 @@ class Scenario:
     def velocities(self) -> NDArray[np.float64]:
         """(N, 3) initial velocities, m/s."""
         return self._native.velocities
+
+    @property
+    def radii(self) -> NDArray[np.float64]:
+        """(N,) body radii, m: each drone's own, or ``metrics.body_radius``."""
+        return self._native.radii
 
     @property
     def goals(self) -> NDArray[np.float64]:

@@ -7,7 +7,7 @@ use fsapio_core::scenario::Scenario;
 use fsapio_core::world::guidance::Group;
 use fsapio_core::world::obstacles::Cylinder;
 use fsapio_core::Vector;
-use numpy::{PyArray2, PyReadonlyArrayDyn};
+use numpy::{PyArray1, PyArray2, PyReadonlyArrayDyn};
 use pyo3::prelude::*;
 
 /// A scenario (see `fsapio.Scenario`).
@@ -86,9 +86,11 @@ impl PyScenario {
     }
 
     /// A scenario from its parts: `groups` are (start, goal, cruise_speed, members,
-    /// slots) tuples; `parameters` are (dotted name, value) pairs applied in order.
+    /// slots) tuples; `parameters` are (dotted name, value) pairs applied in order;
+    /// `radii` one body radius per drone (None: `metrics.body_radius`), or empty.
     #[staticmethod]
-    #[allow(clippy::type_complexity)]
+    #[allow(clippy::type_complexity, clippy::too_many_arguments)]
+    #[pyo3(signature = (name, positions, velocities, groups, obstacles, parameters, radii=Vec::new()))]
     fn build(
         name: &str,
         positions: PyReadonlyArrayDyn<'_, f64>,
@@ -96,6 +98,7 @@ impl PyScenario {
         groups: Vec<([f64; 3], [f64; 3], f64, Vec<usize>, Vec<[f64; 3]>)>,
         obstacles: Vec<(f64, f64, f64, f64)>,
         parameters: Vec<(String, ParameterValue)>,
+        radii: Vec<Option<f64>>,
     ) -> PyResult<Self> {
         let p = vectors("positions", &positions)?;
         let v = vectors("velocities", &velocities)?;
@@ -114,6 +117,9 @@ impl PyScenario {
             .map(|(center_x, center_y, radius, height)| Cylinder { center_x, center_y, radius, height })
             .collect();
         let mut scenario = Scenario::new(name, p, v, groups, obstacles);
+        if radii.iter().any(Option::is_some) {
+            scenario.radii = radii;
+        }
         apply(&mut scenario, parameters)?;
         checked(scenario)
     }
@@ -164,6 +170,22 @@ impl PyScenario {
     #[getter]
     fn velocities<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
         rows(py, &self.inner.velocities)
+    }
+
+    /// The body radius of every drone, m (N,): its own, or `metrics.body_radius`.
+    #[getter]
+    fn radii<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_vec(py, self.inner.radii())
+    }
+
+    /// The radii given per drone (None: the default), empty when none is.
+    #[getter]
+    fn own_radii(&self) -> Vec<Option<f64>> {
+        if self.inner.has_own_radii() {
+            self.inner.radii.clone()
+        } else {
+            Vec::new()
+        }
     }
 
     /// Cylinders as (center_x, center_y, radius, height) tuples.

@@ -2,8 +2,8 @@
 //!
 //! | metric | definition |
 //! |--------|-----------|
-//! | `collisions` | entries (rising edges) of a pair into collision: drone–drone separation < 2 r_body, or drone–obstacle clearance < r_body |
-//! | `conflicts` | entries of a pair into conflict: separation < `conflict_distance`, or clearance < `obstacle_conflict_distance` |
+//! | `collisions` | entries (rising edges) of a pair into collision: drone–drone separation < r_i + r_j, or drone–obstacle clearance < r_i (r_i the body radius of drone i, [`crate::scenario::Scenario::radii`]) |
+//! | `conflicts` | entries of a pair into conflict: separation < `conflict_distance`, or clearance < `obstacle_conflict_distance` (scalar separations, whatever the drones' sizes) |
 //! | `drone_conflicts`, `obstacle_conflicts` | the two parts of `conflicts` |
 //! | `min_separation` | smallest drone–drone distance over the run, m (pairs beyond R are not seen: R if none ever came within R) |
 //! | `min_obstacle_clearance` | smallest drone–obstacle clearance, m (R if none came within R, or no obstacles) |
@@ -13,12 +13,17 @@
 //! | `formation_error` | mean over steps and drones of the distance to the slot, m |
 //! | `approach_rate` … `clustering`, `safety_score` | time averages (over steps and drones) of the Table 3 columns |
 //! | `zone_safe`, `zone_alert`, `zone_high_risk` | fraction of drone-steps in each zone |
-//! | `order`, `safety`, `union`, `algebraic_connectivity` | SwarmLab's swarm metrics ([`crate::metrics::swarm`]), time averages over sampled steps |
+//! | `order`, `safety`, `union`, `algebraic_connectivity` | SwarmLab's swarm metrics ([`crate::metrics::swarm`]; `safety` counts the pairs closer than r_i + r_j), time averages over sampled steps |
 //! | `stalled` | drones stalled at the end of the run: slower than 0.5 m/s while more than 4 × `arrival_tolerance` from their target for the last 5 s or more (stuck in an APF local minimum — reported, not hidden; a drone that stalls and escapes is not counted) |
 //!
 //! The first step observed is the initial state. The swarm metrics are sampled every
 //! `swarm_metrics_every` steps; `algebraic_connectivity` (dense O(N³)) only for
 //! N ≤ 500, and is absent from the result for larger swarms.
+//!
+//! Drone pairs are read from the neighbour lists within R: a pair whose r_i + r_j
+//! exceeds R (or one dropped by a `safety.max_neighbors` cap) is not seen. With every
+//! radius equal to `metrics.body_radius` the collision test `d < r + r` is the former
+//! `d < 2 r_body` bit for bit (doubling is exact).
 
 use crate::math::Vector;
 use crate::metrics::swarm as swarm_metrics;
@@ -68,11 +73,15 @@ pub const METRIC_NAMES: [&str; 25] = [
 /// Thresholds of the metrics, m (defaults documented in [`Default`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MetricThresholds {
-    /// Drone body radius r_body (default 1 m): collisions at 2 r_body (drone–drone) and r_body (obstacle).
+    /// The default drone body radius r_body (default 1 m), for every drone without a
+    /// radius of its own ([`crate::scenario::Scenario::radii`]): collisions at
+    /// r_i + r_j (drone–drone) and r_i (obstacle).
     pub body_radius: f64,
-    /// Drone–drone conflict distance (default 15 m).
+    /// Drone–drone conflict distance (default 15 m): a separation standard between
+    /// centres, the same for every pair whatever the drones' sizes (not a body size).
     pub conflict_distance: f64,
-    /// Drone–obstacle conflict clearance (default 10 m).
+    /// Drone–obstacle conflict clearance (default 10 m): a separation standard from the
+    /// surface, the same for every drone whatever its size.
     pub obstacle_conflict_distance: f64,
     /// Arrival tolerance (default 10 m).
     pub arrival_tolerance: f64,
@@ -140,6 +149,10 @@ pub struct StepObservation<'a> {
 #[derive(Debug, Clone)]
 pub struct MetricsAccumulator {
     thresholds: MetricThresholds,
+    /// Body radius of each drone, m.
+    radii: Vec<f64>,
+    /// The largest of `radii` (the reach of the collision-pair search of `safety`).
+    max_radius: f64,
     perception_radius: f64,
     final_targets: Vec<Vector>,
     steps: usize,
@@ -222,7 +235,14 @@ impl PairScan {
     /// Scans the drones in `slots` of the neighbour lists (their storage order, which
     /// keeps the lists' reads in cache; the results do not depend on the order),
     /// replacing what the scan held (its buffers are reused).
-    fn scan(&mut self, step: &StepObservation<'_>, slots: Range<usize>, t: &MetricThresholds, radius: f64) {
+    fn scan(
+        &mut self,
+        step: &StepObservation<'_>,
+        slots: Range<usize>,
+        t: &MetricThresholds,
+        radii: &[f64],
+        radius: f64,
+    ) {
         let n = step.positions.len();
         self.min_separation = f64::INFINITY;
         self.min_clearance = f64::INFINITY;
@@ -235,7 +255,7 @@ impl PairScan {
             for nb in step.neighbors.stored(s).0 {
                 let d = nb.distance_squared.sqrt();
                 self.min_separation = self.min_separation.min(d);
-                if d < 2.0 * t.body_radius {
+                if d < radii[i] + radii[nb.index] {
                     self.collisions.push(pair(i, nb.index));
                 }
                 if d < t.conflict_distance {
@@ -244,7 +264,7 @@ impl PairScan {
             }
             step.obstacles.for_each_within(&step.positions[i], range, |k, proximity| {
                 self.min_clearance = self.min_clearance.min(proximity.clearance);
-                if proximity.clearance < t.body_radius {
+                if proximity.clearance < radii[i] {
                     self.collisions.push((i, n + k));
                 }
                 if proximity.clearance < t.obstacle_conflict_distance {
@@ -256,11 +276,20 @@ impl PairScan {
 }
 
 impl MetricsAccumulator {
-    /// A fresh accumulator for `final_targets.len()` drones.
-    pub fn new(thresholds: MetricThresholds, perception_radius: f64, final_targets: Vec<Vector>) -> Self {
+    /// A fresh accumulator for `final_targets.len()` drones of body radii `radii` (m, one
+    /// per drone; [`crate::scenario::Scenario::radii`]).
+    pub fn new(
+        thresholds: MetricThresholds,
+        perception_radius: f64,
+        final_targets: Vec<Vector>,
+        radii: Vec<f64>,
+    ) -> Self {
         let n = final_targets.len();
+        assert_eq!(radii.len(), n, "one radius per drone");
         Self {
             thresholds,
+            max_radius: radii.iter().copied().fold(0.0, f64::max),
+            radii,
             perception_radius,
             final_targets,
             steps: 0,
@@ -287,6 +316,15 @@ impl MetricsAccumulator {
         }
     }
 
+    /// Replaces the body radii (m, one per drone) from the next observed step on (a
+    /// simulation's [`crate::simulation::engine::Simulation::set_radii`]).
+    pub fn set_radii(&mut self, radii: &[f64]) {
+        assert_eq!(radii.len(), self.radii.len(), "one radius per drone");
+        self.radii.clear();
+        self.radii.extend_from_slice(radii);
+        self.max_radius = radii.iter().copied().fold(0.0, f64::max);
+    }
+
     fn add(&mut self, key: &'static str, value: f64) {
         *self.sums.entry(key).or_insert(0.0) += value;
     }
@@ -301,17 +339,17 @@ impl MetricsAccumulator {
         let n = step.positions.len();
         let t = self.thresholds;
         let radius = self.perception_radius;
+        let radii = &self.radii[..];
         let parts = &mut self.scan_parts;
         if n >= PARALLEL_MIN {
             let chunk = n.div_ceil(4 * rayon::current_num_threads()).max(1);
             parts.resize_with(n.div_ceil(chunk), PairScan::default);
-            parts
-                .par_iter_mut()
-                .enumerate()
-                .for_each(|(c, part)| part.scan(step, c * chunk..((c + 1) * chunk).min(n), &t, radius));
+            parts.par_iter_mut().enumerate().for_each(|(c, part)| {
+                part.scan(step, c * chunk..((c + 1) * chunk).min(n), &t, radii, radius)
+            });
         } else {
             parts.resize_with(1, PairScan::default);
-            parts[0].scan(step, 0..n, &t, radius);
+            parts[0].scan(step, 0..n, &t, radii, radius);
         }
         for part in parts.iter() {
             self.min_separation = self.min_separation.min(part.min_separation);
@@ -396,8 +434,12 @@ impl MetricsAccumulator {
         if self.steps % SWARM_METRICS_EVERY == 0 {
             self.swarm_samples += 1;
             self.add("order", swarm_metrics::order(step.velocities));
-            let safety =
-                swarm_metrics::safety_in(step.positions, 2.0 * t.body_radius, &mut self.safety_lists);
+            let safety = swarm_metrics::safety_of_bodies_in(
+                step.positions,
+                &self.radii,
+                self.max_radius,
+                &mut self.safety_lists,
+            );
             self.add("safety", safety);
             let union = swarm_metrics::union_in(step.neighbors, &mut self.union_parent, &mut self.union_size);
             self.add("union", union);

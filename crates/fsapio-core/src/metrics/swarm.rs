@@ -4,7 +4,7 @@
 //! | metric | formula | range |
 //! |--------|---------|-------|
 //! | [`order`] | `1/(M(M−1)) Σ_{i≠j} v_i·v_j/(|v_i||v_j|)` over the M moving drones | [−1/(M−1), 1] |
-//! | [`safety`] | `1 − #{pairs with d_ij < d_c} / (N(N−1)/2)` | [0, 1] |
+//! | [`safety`] | `1 − #{pairs with d_ij < d_c} / (N(N−1)/2)` (d_c = r_i + r_j in [`safety_of_bodies`]) | [0, 1] |
 //! | [`union`] | `1 − (n_components − 1)/(N − 1)` of the neighbour graph | [0, 1] |
 //! | [`algebraic_connectivity`] | `λ₂(L)/N`, L the unweighted graph Laplacian | [0, 1] |
 //!
@@ -65,6 +65,45 @@ pub fn safety_in(positions: &[Vector], collision_distance: f64, lists: &mut Neig
     let limit = collision_distance * collision_distance;
     let colliding: usize = (0..n)
         .map(|i| lists.of(i).iter().filter(|nb| nb.index > i && nb.distance_squared < limit).count())
+        .sum();
+    let pairs = n as f64 * (n as f64 - 1.0) / 2.0;
+    1.0 - colliding as f64 / pairs
+}
+
+/// [`safety`] for drones of body radii `radii` (m, one per drone): a pair collides
+/// closer than `r_i + r_j`. With every radius r it is `safety(positions, 2 r)` exactly
+/// (`r + r = 2 r` in floating point, and the same lists are searched).
+pub fn safety_of_bodies(positions: &[Vector], radii: &[f64]) -> f64 {
+    let max_radius = radii.iter().copied().fold(0.0, f64::max);
+    safety_of_bodies_in(positions, radii, max_radius, &mut NeighborLists::default())
+}
+
+/// [`safety_of_bodies`] with the pairs' lists rebuilt in `lists`, `max_radius` the
+/// largest of `radii` (the pairs are searched within `2 max_radius`).
+pub fn safety_of_bodies_in(
+    positions: &[Vector],
+    radii: &[f64],
+    max_radius: f64,
+    lists: &mut NeighborLists,
+) -> f64 {
+    let n = positions.len();
+    let reach = 2.0 * max_radius;
+    if n < 2 || reach.is_nan() || reach <= 0.0 {
+        return 1.0;
+    }
+    assert_eq!(radii.len(), n, "one radius per drone");
+    lists.rebuild(positions, reach, None);
+    let colliding: usize = (0..n)
+        .map(|i| {
+            lists
+                .of(i)
+                .iter()
+                .filter(|nb| {
+                    let contact = radii[i] + radii[nb.index];
+                    nb.index > i && nb.distance_squared < contact * contact
+                })
+                .count()
+        })
         .sum();
     let pairs = n as f64 * (n as f64 - 1.0) / 2.0;
     1.0 - colliding as f64 / pairs

@@ -86,6 +86,9 @@ pub struct Scenario {
     pub groups: Vec<Group>,
     /// Vertical cylinders.
     pub obstacles: Vec<Cylinder>,
+    /// Body radius of each drone, m: empty (every drone `metrics.body_radius`), or one
+    /// entry per drone, `None` for the default. Read them with [`Scenario::radii`].
+    pub radii: Vec<Option<f64>>,
     /// Time stepping and limits.
     pub sim: SimParams,
     /// Safety assessment.
@@ -115,6 +118,7 @@ impl Scenario {
             velocities,
             groups,
             obstacles,
+            radii: Vec::new(),
             sim: SimParams::default(),
             safety: SafetyParams::default(),
             apf: ApfParams::default(),
@@ -122,6 +126,25 @@ impl Scenario {
             optimiser: OptimiserParams::default(),
             filter: crate::filter::FilterParams::default(),
         }
+    }
+
+    /// The body radius r_i of every drone, m, in drone order: its own radius where one
+    /// is given, `metrics.body_radius` elsewhere. A pair collides closer than r_i + r_j,
+    /// a drone and a cylinder at a clearance below r_i; the safety filter keeps
+    /// D_s = r_i + r_j + `filter.margin` (SPEC.md §4b, §6).
+    pub fn radii(&self) -> Vec<f64> {
+        (0..self.positions.len()).map(|i| self.radius(i)).collect()
+    }
+
+    /// The body radius of drone `i`, m (see [`Self::radii`]).
+    pub fn radius(&self, i: usize) -> f64 {
+        self.radii.get(i).copied().flatten().unwrap_or(self.metrics.body_radius)
+    }
+
+    /// Whether some drone has a radius of its own (else every drone has
+    /// `metrics.body_radius`).
+    pub fn has_own_radii(&self) -> bool {
+        self.radii.iter().any(Option::is_some)
     }
 
     /// The obstacles as collision geometry.

@@ -188,6 +188,7 @@ impl Scenario {
                     velocities: Vec::new(),
                     groups: Vec::new(),
                     obstacles: Vec::new(),
+                    radii: Vec::new(),
                     ..*self
                 };
                 slot(&mut copy, name).map(|v| *v).ok_or_else(|| unknown(name))

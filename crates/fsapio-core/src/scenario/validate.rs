@@ -29,6 +29,7 @@ impl Scenario {
         require_bounded_vectors("positions", &self.positions)?;
         require_bounded_vectors("velocities", &self.velocities)?;
         self.validate_parameters()?;
+        self.validate_radii()?;
         self.validate_groups()?;
         self.validate_starts()
     }
@@ -87,11 +88,38 @@ impl Scenario {
         Ok(())
     }
 
-    /// No drone starts inside (or touching) an obstacle: clearance > body radius.
+    /// The per-drone radii: none, or one per drone, each finite, > 0 and at most
+    /// [`crate::math::COORDINATE_LIMIT`] (m).
+    fn validate_radii(&self) -> Result<()> {
+        let n = self.positions.len();
+        if !self.radii.is_empty() && self.radii.len() != n {
+            return Err(FsapioError::Shape {
+                name: "radii",
+                found: format!("({},)", self.radii.len()),
+                expected: format!("({n},) to match positions, or none"),
+            });
+        }
+        for (i, r) in self.radii.iter().enumerate() {
+            if let Some(r) = *r {
+                if !(r.is_finite() && r > 0.0 && r <= crate::math::COORDINATE_LIMIT) {
+                    return Err(invalid(
+                        "radii",
+                        format!(
+                            "the radius of drone {i} must be finite, > 0 and at most 1e9 m; got {}",
+                            crate::error::shown(&r)
+                        ),
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// No drone starts inside (or touching) an obstacle: clearance > its body radius r_i.
     fn validate_starts(&self) -> Result<()> {
-        let body = self.metrics.body_radius;
         let field = ObstacleField::new(self.obstacle_list()?);
         for (i, p) in self.positions.iter().enumerate() {
+            let body = self.radius(i);
             if let Some((k, proximity)) = field.nearest_clearance(p) {
                 if proximity.clearance <= body {
                     return Err(invalid(

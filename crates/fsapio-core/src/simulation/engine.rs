@@ -94,7 +94,8 @@ pub struct Simulation<'c> {
     /// The safety filter stage and whether the next external commands go through it.
     filter: crate::filter::StepFilter,
     filter_external: bool,
-    /// Body radius per drone, m (`metrics.body_radius` each for now).
+    /// Body radius per drone, m: the scenario's ([`Scenario::radii`]) unless
+    /// [`Self::set_radii`] replaced them.
     radii: Vec<f64>,
 }
 
@@ -136,10 +137,12 @@ impl<'c> Simulation<'c> {
         let mut targets = vec![Vector::zeros(); n];
         let mut target_velocities = vec![Vector::zeros(); n];
         guidance.targets_at(0.0, &mut targets, &mut target_velocities);
+        let radii = scenario.radii();
         let metrics = MetricsAccumulator::new(
             scenario.metrics,
             scenario.safety.indicators.perception_radius,
             guidance.final_targets(n),
+            radii.clone(),
         );
         let mut sim = Self {
             thresholds: ZoneThresholds::new(scenario.safety.theta1, scenario.safety.theta2)?,
@@ -163,7 +166,7 @@ impl<'c> Simulation<'c> {
             metrics,
             filter: Default::default(),
             filter_external: false,
-            radii: vec![scenario.metrics.body_radius; n],
+            radii,
         };
         sim.assess(true)?;
         sim.observe();
@@ -259,9 +262,11 @@ impl<'c> Simulation<'c> {
         Ok(())
     }
 
-    /// Sets the body radius of each drone (m, finite, > 0; one per drone), used by the
-    /// safety filter's separations D_s = rᵢ + rⱼ + `filter.margin` and
-    /// D_o = rᵢ + `filter.obstacle_margin`. Default: `metrics.body_radius` each.
+    /// Replaces the body radius of each drone (m, finite, > 0; one per drone), used by
+    /// the safety filter's separations D_s = rᵢ + rⱼ + `filter.margin` and
+    /// D_o = rᵢ + `filter.obstacle_margin`, and by the collision metrics from the next
+    /// step on. Default: the scenario's ([`Scenario::radii`]), which a scenario gives
+    /// with its own per-drone radii; this is the override.
     pub fn set_radii(&mut self, radii: &[f64]) -> Result<()> {
         if radii.len() != self.positions.len() {
             return Err(FsapioError::Shape {
@@ -275,6 +280,7 @@ impl<'c> Simulation<'c> {
             crate::error::require_within_limit("radii", r)?;
         }
         self.radii = radii.to_vec();
+        self.metrics.set_radii(radii);
         Ok(())
     }
 
@@ -348,6 +354,11 @@ impl<'c> Simulation<'c> {
     /// Number of steps of the scenario's duration.
     pub fn total_steps(&self) -> usize {
         (self.scenario.sim.duration / self.scenario.sim.dt).round() as usize
+    }
+
+    /// The body radius of each drone, m (the scenario's, or those of [`Self::set_radii`]).
+    pub fn radii(&self) -> &[f64] {
+        &self.radii
     }
 
     /// Positions, m.
@@ -496,6 +507,7 @@ impl<'c> Simulation<'c> {
             self.scenario.metrics,
             self.scenario.safety.indicators.perception_radius,
             self.guidance.final_targets(n),
+            self.radii.clone(),
         );
         self.assess(true)?;
         self.observe();

@@ -19,7 +19,8 @@ use std::collections::BTreeMap;
 
 /// Evaluates a trajectory of T steps: `positions[t]` and `velocities[t]` hold the N
 /// drones at `times[t]` (strictly increasing). The scenario supplies the obstacles,
-/// the targets (for formation error and arrival), the thresholds and parameters. The
+/// the targets (for formation error and arrival), the body radii of the collision
+/// metrics ([`Scenario::radii`]), the thresholds and parameters. The
 /// recording holds every step.
 pub fn evaluate_trajectory(
     scenario: &Scenario,
@@ -60,8 +61,12 @@ pub fn evaluate_trajectory_until(
     let thresholds = ZoneThresholds::new(scenario.safety.theta1, scenario.safety.theta2)?;
     let guidance = Guidance::new(scenario.groups.clone());
     let params = scenario.safety.indicators;
-    let mut metrics =
-        MetricsAccumulator::new(scenario.metrics, params.perception_radius, guidance.final_targets(n));
+    let mut metrics = MetricsAccumulator::new(
+        scenario.metrics,
+        params.perception_radius,
+        guidance.final_targets(n),
+        scenario.radii(),
+    );
     let mut recording = Recording { n_indicators: m, arrays: RecordedArrays::ALL, ..Recording::default() };
     let mut targets = vec![Vector::zeros(); n];
     let mut target_velocities = vec![Vector::zeros(); n];

@@ -20,8 +20,8 @@
 //! - `progress` = ‖gᵢ − pᵢ‖ before − ‖gᵢ − pᵢ‖ after, m (g the current target, so a
 //!   target moving away counts against);
 //! - `effort` = ‖clip(aᵢ)‖² Δt, m²/s³, with aᵢ the command flown (after the shield);
-//! - `collided`: another drone within 2 r_body or an obstacle within r_body
-//!   (`metrics.body_radius`), as the `collisions` metric counts;
+//! - `collided`: another drone j closer than r_i + r_j or an obstacle closer than r_i
+//!   (the body radii, [`Simulation::radii`]), as the `collisions` metric counts;
 //! - `conflict`: another drone within `metrics.conflict_distance` (among those within
 //!   the perception radius R) or an obstacle within `metrics.obstacle_conflict_distance`;
 //! - `arrived`: within `metrics.arrival_tolerance` of the final target;
@@ -160,17 +160,15 @@ impl World {
         if flown.is_empty() {
             signals.effort = vec![0.0; n];
         }
+        let radii = sim.radii();
         for (i, p) in positions.iter().enumerate() {
-            let nearest_drone = sim
-                .neighbor_lists()
-                .of(i)
-                .iter()
-                .map(|nb| nb.distance_squared)
-                .fold(f64::INFINITY, f64::min)
-                .sqrt();
+            let neighbors = sim.neighbor_lists().of(i);
+            let nearest_drone =
+                neighbors.iter().map(|nb| nb.distance_squared).fold(f64::INFINITY, f64::min).sqrt();
+            let touching = neighbors.iter().any(|nb| nb.distance_squared.sqrt() < radii[i] + radii[nb.index]);
             let clearance =
                 sim.obstacle_field().nearest_clearance(p).map_or(f64::INFINITY, |(_, near)| near.clearance);
-            signals.collided[i] = nearest_drone < 2.0 * t.body_radius || clearance < t.body_radius;
+            signals.collided[i] = touching || clearance < radii[i];
             signals.conflict[i] =
                 nearest_drone < t.conflict_distance || clearance < t.obstacle_conflict_distance;
         }

@@ -34,6 +34,15 @@ fn cruise_speed(key: String, value: Option<Number>) -> FileResult<f64> {
     }
 }
 
+/// A drone's body radius, m: > 0 and at most [`crate::math::COORDINATE_LIMIT`].
+fn body_radius(key: String, Number(value): Number) -> FileResult<f64> {
+    if value > 0.0 && value <= crate::math::COORDINATE_LIMIT {
+        Ok(value)
+    } else {
+        Err(at(key, format!("must be > 0 and at most 1e9 (m); got {value}")))
+    }
+}
+
 /// A length of an obstacle, m (> 0).
 fn length(key: String, Number(value): Number) -> FileResult<f64> {
     if value > 0.0 {
@@ -59,6 +68,12 @@ pub(super) fn build(file: ScenarioFile) -> FileResult<(Scenario, usize)> {
     let mut positions: Vec<Vector> = file.drones.iter().map(|d| d.position.vector()).collect();
     let mut velocities: Vec<Vector> =
         file.drones.iter().map(|d| d.velocity.map_or_else(Vector::zeros, Coordinates::vector)).collect();
+    let mut radii = file
+        .drones
+        .iter()
+        .enumerate()
+        .map(|(i, d)| d.radius.map(|r| body_radius(format!("drones[{i}].radius"), r)).transpose())
+        .collect::<FileResult<Vec<Option<f64>>>>()?;
     let mut own_goals = Vec::with_capacity(explicit);
     for (i, drone) in file.drones.iter().enumerate() {
         let key = format!("drones[{i}].cruise_speed");
@@ -109,6 +124,15 @@ pub(super) fn build(file: ScenarioFile) -> FileResult<(Scenario, usize)> {
                 }
             }
             None => {
+                let given = match &formation.radii {
+                    Some(given) => given
+                        .iter()
+                        .enumerate()
+                        .map(|(j, &r)| body_radius(format!("formations[{k}].radii[{j}]"), r).map(Some))
+                        .collect::<FileResult<Vec<_>>>()?,
+                    None => vec![None; group.slots.len()],
+                };
+                radii.extend(given);
                 let rotation = group.rotation();
                 let route = group.goal - group.start;
                 let heading = if route.norm() > 0.0 { route.normalize() } else { Vector::zeros() };
@@ -157,6 +181,9 @@ pub(super) fn build(file: ScenarioFile) -> FileResult<(Scenario, usize)> {
         })
         .collect::<FileResult<Vec<_>>>()?;
     let mut scenario = Scenario::new(&name, positions, velocities, groups, obstacles);
+    if radii.iter().any(Option::is_some) {
+        scenario.radii = radii;
+    }
     apply_sections(&mut scenario, &file);
     Ok((scenario, explicit))
 }
@@ -166,6 +193,24 @@ fn formation_group(k: usize, formation: &FormationEntry) -> FileResult<Group> {
     let cruise_speed = cruise_speed(format!("formations[{k}].cruise_speed"), formation.cruise_speed)?;
     if formation.slots.is_empty() {
         return Err(at(format!("formations[{k}].slots"), "must hold at least one slot"));
+    }
+    if let Some(radii) = &formation.radii {
+        if formation.members.is_some() {
+            return Err(at(
+                format!("formations[{k}].radii"),
+                "only allowed without members (a member's radius is its [[drones]] entry's `radius`)",
+            ));
+        }
+        if radii.len() != formation.slots.len() {
+            return Err(at(
+                format!("formations[{k}].radii"),
+                format!(
+                    "has {} radii but slots has {}; give one radius per slot",
+                    radii.len(),
+                    formation.slots.len()
+                ),
+            ));
+        }
     }
     if let Some(members) = &formation.members {
         if members.len() != formation.slots.len() {

@@ -21,6 +21,7 @@
 //! velocity = [10.0, 0.0, 0.0] # default [0, 0, 0]
 //! goal = [2000.0, 0.0, 60.0]  # a drone of its own: its carrot flies position → goal
 //! cruise_speed = 10.0         # with `goal` only (default 10)
+//! radius = 3.0                # body radius, m (default `metrics.body_radius`)
 //!
 //! [[formations]]              # a virtual leader flying start → goal with slots
 //! start = [0.0, 100.0, 60.0]
@@ -29,6 +30,8 @@
 //! slots = [[0.0, 0.0, 0.0], [-30.0, 30.0, 0.0]]   # leader frame: x forward, y left
 //! members = [1, 2]            # drone indices; without `members` the formation
 //!                             # creates its drones at the slots, flying at cruise speed
+//! # radii = [3.0, 2.0]        # without `members`: its drones' body radii, one per
+//!                             # slot (a member's radius is its [[drones]] `radius`)
 //!
 //! [[obstacles]]               # vertical cylinders standing on z = 0
 //! center = [900.0, 10.0]
@@ -40,15 +43,16 @@
 //! drone with a `goal`, in drone order. Drones a formation creates come after the
 //! explicit ones, formation by formation. [`Scenario::to_toml`] writes every field
 //! (floats shortest-round-trip, so [`Scenario::from_toml`] gives back an equal
-//! scenario, bit for bit) and falls back to formations only when the scenario's group
+//! scenario, bit for bit; a drone's `radius` only when it has one of its own, so a
+//! scenario without radii writes the file it always did) and falls back to formations only when the scenario's group
 //! order cannot be expressed with per-drone goals.
 //!
 //! Reading goes in three steps: `read` parses the text into typed entries (serde
 //! derive, unknown keys refused, each value's type and finiteness checked), `build`
 //! makes the scenario from them, and the validation here runs the parameter structs'
-//! own checks ([`Scenario::validate_parameters`]), then the geometry (two drones closer
-//! than twice the body radius `metrics.body_radius` at the start, or a drone whose
-//! clearance from a cylinder is at most the body radius), then the rest of
+//! own checks ([`Scenario::validate_parameters`]), then the geometry (two drones i, j
+//! closer than r_i + r_j at the start, or a drone whose clearance from a cylinder is
+//! at most its r_i; r the body radii, [`Scenario::radii`]), then the rest of
 //! [`Scenario::validate`]. Every error names the key as a dotted path with 0-based
 //! indices (`drones[2].position`, `formations[0].members[3]`, `safety.theta1`).
 
@@ -145,17 +149,17 @@ fn position_key(scenario: &Scenario, explicit: usize, i: usize) -> String {
 
 /// Overlapping starts and drones inside (or touching) a cylinder.
 fn check_geometry(scenario: &Scenario, explicit: usize) -> FileResult<()> {
-    let body = scenario.metrics.body_radius;
+    let radii = scenario.radii();
     let p = &scenario.positions;
     for j in 0..p.len() {
         for i in 0..j {
             let distance = (p[j] - p[i]).norm();
-            if distance < 2.0 * body {
+            let contact = radii[i] + radii[j];
+            if distance < contact {
                 return Err(at(
                     position_key(scenario, explicit, j),
                     format!(
-                        "drone {j} starts {distance} m from drone {i}, closer than 2 body radii ({} m)",
-                        2.0 * body
+                        "drone {j} starts {distance} m from drone {i}, closer than their body radii r_{i} + r_{j} ({contact} m)"
                     ),
                 ));
             }
@@ -165,6 +169,7 @@ fn check_geometry(scenario: &Scenario, explicit: usize) -> FileResult<()> {
         scenario.obstacle_list().map_err(|e| ScenarioFileError { key: None, problem: e.to_string() })?;
     let field = ObstacleField::new(obstacles);
     for (i, position) in p.iter().enumerate() {
+        let body = radii[i];
         let mut nearest: Option<(usize, f64)> = None;
         field.for_each_within(position, body, |k, proximity| {
             if nearest.is_none_or(|(j, c)| (proximity.clearance, k) < (c, j)) {

@@ -227,6 +227,7 @@ pub(super) struct DroneEntry {
     pub(super) velocity: Option<Coordinates<3>>,
     pub(super) goal: Option<Coordinates<3>>,
     pub(super) cruise_speed: Option<Number>,
+    pub(super) radius: Option<Number>,
 }
 
 /// One `[[formations]]` entry.
@@ -240,6 +241,8 @@ pub(super) struct FormationEntry {
     pub(super) slots: Vec<Coordinates<3>>,
     #[serde(default, deserialize_with = "members")]
     pub(super) members: Option<Vec<DroneIndex>>,
+    #[serde(default, deserialize_with = "radii")]
+    pub(super) radii: Option<Vec<Number>>,
 }
 
 /// One `[[obstacles]]` entry.
@@ -377,6 +380,10 @@ fn slots<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<Coordinates<3>>, D::Erro
 
 fn members<'de, D: Deserializer<'de>>(d: D) -> Result<Option<Vec<DroneIndex>>, D::Error> {
     array_of(d, "an array of drone indices").map(Some)
+}
+
+fn radii<'de, D: Deserializer<'de>>(d: D) -> Result<Option<Vec<Number>>, D::Error> {
+    array_of(d, "an array of body radii (numbers, m), one per slot").map(Some)
 }
 
 /// What a missing key should hold, for the message.

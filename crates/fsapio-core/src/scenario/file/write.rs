@@ -139,6 +139,9 @@ impl Scenario {
         }
         for (i, (p, v)) in self.positions.iter().zip(&self.velocities).enumerate() {
             let _ = writeln!(w, "\n[[drones]]  # {i}\nposition = {}\nvelocity = {}", vector(p), vector(v));
+            if let Some(radius) = self.radii.get(i).copied().flatten() {
+                let _ = writeln!(w, "radius = {}  # body radius, m", float(radius));
+            }
             if let Some(group) = goal_of[i] {
                 let _ = writeln!(
                     w,

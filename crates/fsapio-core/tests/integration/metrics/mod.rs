@@ -1,3 +1,4 @@
 //! The run metrics.
 
+mod radii;
 mod run;

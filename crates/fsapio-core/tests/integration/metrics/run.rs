@@ -10,8 +10,12 @@ fn run(
 ) -> std::collections::BTreeMap<String, f64> {
     let params = IndicatorParams::default();
     let finals = steps.last().unwrap().1.clone();
-    let mut acc =
-        MetricsAccumulator::new(MetricThresholds::default(), params.perception_radius, finals.clone());
+    let mut acc = MetricsAccumulator::new(
+        MetricThresholds::default(),
+        params.perception_radius,
+        finals.clone(),
+        vec![MetricThresholds::default().body_radius; finals.len()],
+    );
     for (time, p, v) in steps {
         let lists = NeighborLists::build(p, params.perception_radius, None);
         let ind = compute_indicators(p, v, &params).unwrap();

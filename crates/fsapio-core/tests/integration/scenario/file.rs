@@ -161,11 +161,11 @@ fn each_bad_file_gets_one_line_naming_the_key() {
         (with("[[obstacles]]\ncenter = [0, 0]\nradius = -5\nheight = 10"), "obstacles[1].radius: must be > 0; got -5"),
         (with("[[obstacles]]\ncenter = [0, 0, 0]\nradius = 5\nheight = 10"), "obstacles[1].center: expected an array of 2 numbers; got 3 elements"),
         (with("[[obstacles]]\ncenter = [3, 0]\nradius = 5\nheight = 100"), "drones[0].position: drone 0 starts inside obstacles[1] (clearance -2.000 m ≤ body radius 1 m)"),
-        (with("[[drones]]\nposition = [0.5, 0.0, 60.0]\ngoal = [1, 1, 1]"), "drones[1].position: drone 1 starts 0.5 m from drone 0, closer than 2 body radii (2 m)"),
+        (with("[[drones]]\nposition = [0.5, 0.0, 60.0]\ngoal = [1, 1, 1]"), "drones[1].position: drone 1 starts 0.5 m from drone 0, closer than their body radii r_0 + r_1 (2 m)"),
         (with("[[drones]]\nposition = [0.0, 60.0]"), "drones[1].position: expected an array of 3 numbers; got 2 elements"),
         (with("[[drones]]\nposition = [0.0, 9.0, 60.0]\nvelocity = [2e9, 0, 0]\ngoal = [1, 1, 1]"), "drones[1].velocity[0]: must be within ±1e9 (m, m/s); got 2e9"),
         (with("[[drones]]\nposition = [0.0, 9.0, 60.0]"), "drones[1]: has no goal and is in no formation (give it a goal, or list it in a formation's members)"),
-        (with("[[drones]]\nposition = [0.0, 9.0, 60.0]\nspeed = 3"), "drones[1].speed: unknown key; expected one of position, velocity, goal, cruise_speed"),
+        (with("[[drones]]\nposition = [0.0, 9.0, 60.0]\nspeed = 3"), "drones[1].speed: unknown key; expected one of position, velocity, goal, cruise_speed, radius"),
         (with("[[formations]]\nstart = [0, -300, 60]\ngoal = [9, -300, 60]\nslots = [[0, 0, 0]]\nmembers = [7]"), "formations[1].members[0]: drone 7 does not exist; [[drones]] defines 1 (0 to 0)"),
         (with("[[formations]]\nstart = [0, -300, 60]\ngoal = [9, -300, 60]\nslots = [[0, 0, 0]]\nmembers = [0]"), "formations[1].members[0]: drone 0 has its own goal; give it a goal or a formation, not both"),
         (with("[[formations]]\nstart = [0, -300, 60]\ngoal = [9, -300, 60]\nslots = [[0, 0, 0]]\nmembers = [0, 1]"), "formations[1].members: has 2 drones but slots has 1; give one slot per member"),
@@ -268,6 +268,7 @@ mod properties {
             picks in proptest::collection::vec(any::<prop::sample::Index>(), CHOICE_NAMES.len()),
             flags in any::<(bool, bool)>(),
             n_obstacles in 0usize..4,
+            radii in proptest::collection::vec(proptest::option::of(0.1..4.0f64), 6),
         ) {
             let mut s = Scenario::forest(n, n_obstacles, seed);
             s.positions[0].y += 0.25;
@@ -286,6 +287,12 @@ mod properties {
                 let values = choice_values(name).unwrap();
                 s.set_choice(name, values[pick.index(values.len())]).unwrap();
             }
+            if radii[..n].iter().any(Option::is_some) {
+                s.radii = radii[..n].to_vec();
+            }
+            let r = s.radii();
+            let apart = |i: usize, j: usize| (s.positions[i] - s.positions[j]).norm() >= r[i] + r[j];
+            prop_assume!((0..n).all(|j| (0..j).all(|i| apart(i, j))));
             prop_assume!(s.validate().is_ok());
             let text = s.to_toml();
             let back = Scenario::from_toml(&text);

@@ -1,3 +1,4 @@
-//! Scenario files.
+//! Scenario files and body radii.
 
 mod file;
+mod radii;
