@@ -185,8 +185,9 @@ def evaluate(
 ) -> SimResult:
     """Scores a trajectory fsapio did not fly (an outside method, a recorded flight):
     ``times`` (T,) strictly increasing, ``positions`` and ``velocities`` (T, N, 3) for
-    the N drones of ``scenario``, which supplies the obstacles, targets, thresholds
-    and parameters. Returns a :class:`SimResult` (controller "external") with the
+    the N drones of ``scenario``, which supplies the obstacles, targets, body radii
+    (:attr:`Scenario.radii`: the collisions count pairs closer than r_i + r_j),
+    thresholds and parameters. Returns a :class:`SimResult` (controller "external") with the
     indicators, scores and zones of every step and the metrics of SPEC.md §6, in
     ``safety_model`` (default: the scenario's calibrated frame)."""
     if not isinstance(scenario, Scenario):
