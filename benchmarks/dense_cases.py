@@ -12,14 +12,18 @@ this kind): ``n`` drones (2–10), starts and goals uniform in a square of ``sid
   ``start_spacing + 1`` of at least one other start: drones begin next to a neighbour,
   drawn as a random chain (each new start placed beside an earlier one, then shifted
   into the square);
-* an optional radius per drone (``radii``): drawn in ``[r_min, r_max]`` and kept in the
-  case for methods that use one; the fsapio scenario takes their maximum as
-  ``metrics.body_radius`` (so collisions are judged for the largest drone), and ORCA
-  through :func:`fsapio.simulate` flies with its own documented radius.
+* an optional radius per drone (``radii``): drawn in ``[r_min, r_max]`` and given to
+  the scenario (``fsapio.Scenario(radii=)``), so the library's ``collisions`` metric
+  judges each pair at r_i + r_j and the safety filter keeps r_i + r_j +
+  ``filter.margin``; ``metrics.body_radius`` is their maximum (what the controllers'
+  own body-size terms see). ORCA flies the same cases with agent radii
+  r_i + ``filter.margin``/2 (so it keeps the separation the filter keeps) and is
+  scored by :func:`fsapio.evaluate` with the same scenario.
 
-A case **fails** when a collision occurs (``metrics.collisions`` > 0: a separation
-below 2 r_body) or some drone is more than ``tolerance`` m (2) from its goal at the
-timeout, ``timeout_factor`` (8) × the longest straight-line time
+A case **fails** when a collision occurs (``metrics.collisions`` > 0: a pair closer
+than r_i + r_j, or a drone closer than r_i to a cylinder) or some drone is more than
+``tolerance`` m (2) from its goal at the timeout, ``timeout_factor`` (8) × the longest
+straight-line time
 ``max_i |goal_i − start_i| / cruise_speed`` (+ 10 s for starting from rest).
 
 Importable (:func:`make_case`, :func:`case_scenario`, :func:`run_case`,
@@ -27,6 +31,9 @@ Importable (:func:`make_case`, :func:`case_scenario`, :func:`run_case`,
 
     python benchmarks/dense_cases.py --counts 2 4 6 8 10 --cases 100 \\
         --controllers apf fsa-apf fsa-pio orca --field passing paper
+
+    python benchmarks/dense_cases.py --counts 2 6 10 --cases 100 \\
+        --controllers cbf orca --radii 2 8 --filter-margin 1
 
 prints the failed share (with its 95% Wilson interval) per controller and count.
 """
@@ -110,17 +117,54 @@ def timeout(case: Case, cruise_speed: float = 10.0, factor: float = 8.0) -> floa
     return factor * longest / cruise_speed + 10.0
 
 
-def case_scenario(case: Case, field: str | None = None, factor: float = 8.0) -> fsapio.Scenario:
-    """The case as a scenario flown until its timeout (``field``: ``apf.field``)."""
+def case_scenario(
+    case: Case,
+    field: str | None = None,
+    factor: float = 8.0,
+    filter_margin: float | None = None,
+) -> fsapio.Scenario:
+    """The case as a scenario flown until its timeout, its drones of the case's radii
+    (``field``: ``apf.field``; ``filter_margin``: ``filter.margin``, m)."""
     parameters: dict[str, object] = {
         "sim.duration": timeout(case, factor=factor),
         "metrics.body_radius": float(case.radii.max()),
     }
     if field is not None:
         parameters["apf.field"] = field
+    if filter_margin is not None:
+        parameters["filter.margin"] = filter_margin
     return fsapio.Scenario(
-        case.starts, goals=case.goals, parameters=parameters, name=f"dense-{len(case.starts)}"
+        case.starts,
+        goals=case.goals,
+        radii=case.radii,
+        parameters=parameters,
+        name=f"dense-{len(case.starts)}",
     )
+
+
+def _fly(
+    scenario: fsapio.Scenario, controller: str, seed: int, frame: fsapio.SafetyModel | None
+) -> tuple[np.ndarray, dict[str, float], fsapio.SafetyModel]:
+    """Final positions, metrics and frame of one flight; ORCA with agent radii
+    r_i + ``filter.margin``/2, scored by :func:`fsapio.evaluate`."""
+    if controller == "orca":
+        from fsapio.orca import simulate_orca
+
+        radii = scenario.radii + 0.5 * scenario.parameters()["filter.margin"]
+        times, positions, velocities = simulate_orca(scenario, radii=radii)
+        result = fsapio.evaluate(scenario, times, positions, velocities, frame)
+        return positions[-1], result.metrics, result.safety_model
+    steps = round(scenario.parameters()["sim.duration"] / scenario.parameters()["sim.dt"])
+    result = fsapio.simulate(
+        scenario,
+        controller,
+        seed=seed,
+        record_every=steps,
+        safety_model=frame,
+        record=("positions",),
+    )
+    assert result.positions is not None
+    return result.positions[-1], result.metrics, result.safety_model
 
 
 def run_case(
@@ -129,27 +173,20 @@ def run_case(
     field: str | None = None,
     tolerance: float = 2.0,
     factor: float = 8.0,
+    filter_margin: float | None = None,
 ) -> dict[str, dict[str, float]]:
     """Flies ``case`` with every controller (``"orca"`` included); per controller:
     ``failed`` (1.0 or 0.0), ``collisions``, ``worst`` (largest final distance to a
-    goal, m) and ``arrived`` (share of drones within ``tolerance``)."""
-    scenario = case_scenario(case, field, factor)
-    steps = round(scenario.parameters()["sim.duration"] / scenario.parameters()["sim.dt"])
+    goal, m) and ``arrived`` (share of drones within ``tolerance``). The first flight's
+    frame scores the others."""
+    scenario = case_scenario(case, field, factor, filter_margin)
     frame = None
     out = {}
     for controller in controllers:
-        result = fsapio.simulate(
-            scenario,
-            controller,
-            seed=case.seed,
-            record_every=steps,
-            safety_model=frame if controller != "orca" else None,
-            record=("positions",),
-        )
-        if controller == "apf" and frame is None:
-            frame = result.safety_model
-        distance = np.linalg.norm(result.positions[-1] - scenario.goals, axis=1)
-        collisions = float(result.metrics["collisions"])
+        final, metrics, model = _fly(scenario, controller, case.seed, frame)
+        frame = model if frame is None else frame
+        distance = np.linalg.norm(final - scenario.goals, axis=1)
+        collisions = float(metrics["collisions"])
         out[controller] = {
             "failed": float(collisions > 0 or bool(np.any(distance > tolerance))),
             "collisions": collisions,
@@ -177,21 +214,27 @@ def failed_shares(
     field: str | None = None,
     first_seed: int = 0,
     radii: tuple[float, float] | None = None,
-) -> dict[tuple[int, str], tuple[int, int]]:
-    """(failures, cases) per (count, controller), every controller on the same cases."""
+    filter_margin: float | None = None,
+) -> dict[tuple[int, str], tuple[int, int, int]]:
+    """(failures, cases, collided) per (count, controller), every controller on the same
+    cases (``collided``: the cases failed by a collision)."""
     order = list(controllers)
     if "apf" in order:  # flown first: its frame is reused by the others
         order.remove("apf")
         order.insert(0, "apf")
-    table: dict[tuple[int, str], tuple[int, int]] = {}
+    table: dict[tuple[int, str], tuple[int, int, int]] = {}
     for n in counts:
         tally = dict.fromkeys(order, 0)
+        collided = dict.fromkeys(order, 0)
         for k in range(cases):
             case = make_case(n, first_seed + k, radii=radii)
-            for controller, row in run_case(case, order, field).items():
+            for controller, row in run_case(
+                case, order, field, filter_margin=filter_margin
+            ).items():
                 tally[controller] += int(row["failed"])
+                collided[controller] += int(row["collisions"] > 0)
         for controller in order:
-            table[(n, controller)] = (tally[controller], cases)
+            table[(n, controller)] = (tally[controller], cases, collided[controller])
     return table
 
 
@@ -205,6 +248,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         "--field", nargs="+", default=[None], help="apf.field values (default: the default)"
     )
     parser.add_argument("--radii", type=float, nargs=2, default=None, metavar=("MIN", "MAX"))
+    parser.add_argument(
+        "--filter-margin", type=float, default=None, help="filter.margin, m (default: its default)"
+    )
     args = parser.parse_args(argv)
     for field in args.field:
         controllers = args.controllers
@@ -218,17 +264,21 @@ def main(argv: Sequence[str] | None = None) -> int:
             field,
             args.first_seed,
             tuple(args.radii) if args.radii else None,
+            args.filter_margin,
         )
         label = field or "default"
-        print(f"\napf.field = {label}: failed share (95% Wilson) over {args.cases} cases per count")
+        print(
+            f"\napf.field = {label}: failed share (95% Wilson; cases with a collision) over "
+            f"{args.cases} cases per count"
+        )
         print("| controller | " + " | ".join(f"n = {n}" for n in args.counts) + " |")
         print("|---" * (len(args.counts) + 1) + "|")
         for controller in dict.fromkeys(c for _, c in table):
             cells = []
             for n in args.counts:
-                failures, total = table[(n, controller)]
+                failures, total, collided = table[(n, controller)]
                 low, high = wilson(failures, total)
-                cells.append(f"{failures / total:.0%} [{low:.0%}, {high:.0%}]")
+                cells.append(f"{failures / total:.0%} [{low:.0%}, {high:.0%}] ({collided} coll.)")
             print(f"| {controller} | " + " | ".join(cells) + " |")
         print(f"({time.perf_counter() - start:.0f} s)", file=sys.stderr)
     return 0
