@@ -169,8 +169,8 @@ class Scenario:
     t = 0 flying at cruise speed. ``radii`` (N,), m: the drones' body radii (default
     ``metrics.body_radius`` each; or per formation, :class:`Formation` ``radii``): a pair
     collides closer than r_i + r_j, a drone and a cylinder at a clearance below r_i, and
-    the safety filter keeps r_i + r_j + ``filter.margin``. ``parameters`` maps dotted names to values
-    (:data:`PARAMETER_NAMES`, numbers; :data:`CHOICE_NAMES`, str such as
+    the safety filter keeps r_i + r_j + ``filter.margin``. ``parameters`` maps dotted
+    names to values (:data:`PARAMETER_NAMES`, numbers; :data:`CHOICE_NAMES`, str such as
     ``{"apf.field": "paper"}``); everything not given keeps its default.
     """
 

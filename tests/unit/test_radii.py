@@ -191,5 +191,5 @@ def test_orca_gets_the_scenarios_radii(monkeypatch) -> None:
     assert given == {0: 3.0, 1: 6.0, 2: 4.5}
     orca.simulate_orca(s, radii=np.array([1.0, 2.0, 3.0]))  # as given
     assert given == {0: 1.0, 1: 2.0, 2: 3.0}
-    with pytest.raises(ValueError, match="leaves drone 0 .* an ORCA radius"):
+    with pytest.raises(ValueError, match=r"leaves drone 0 .* an ORCA radius"):
         orca.simulate_orca(s.with_parameters({"metrics.body_radius": 5.0}), radius=0.5)

@@ -127,7 +127,8 @@ BAD_FILES = [
     (
         GOOD + "[[drones]]\nposition = [1.0, 1.0, 60.0]\ngoal = [0, 0, 0]\n",
         "drones[1].position",
-        "drone 1 starts 1.4142135623730951 m from drone 0, closer than their body radii r_0 + r_1 (2 m)",
+        "drone 1 starts 1.4142135623730951 m from drone 0, closer than their body radii "
+        "r_0 + r_1 (2 m)",
     ),
     (
         GOOD + "[[drones]]\nposition = [1.0, 60.0]\n",

@@ -157,3 +157,18 @@ fn bad_radii_in_files_name_the_key() {
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
+
+#[test]
+fn the_learning_worlds_collided_signal_uses_the_radii() {
+    use fsapio_core::simulation::observation::ObservationLayout;
+    use fsapio_core::simulation::worlds::World;
+    // 8 m apart: 5 m drones touch (8 < 10), 1 m and 4 m drones do not (8 > 5).
+    for (radii, collided) in [(vec![Some(5.0); 2], true), (vec![None, Some(4.0)], false)] {
+        let mut s = pair(8.0);
+        s.radii = radii;
+        let controller = std::sync::Arc::new(Apf { params: s.apf });
+        let model = calibrate(&s).unwrap();
+        let world = World::new(&s, controller, model, 0, &ObservationLayout { k: 1, m: 8 }).unwrap();
+        assert_eq!(world.signals.collided, vec![collided; 2], "{:?}", s.radii);
+    }
+}
