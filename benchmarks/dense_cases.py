@@ -15,16 +15,19 @@ this kind): ``n`` drones (2–10), starts and goals uniform in a square of ``sid
 * an optional radius per drone (``radii``): drawn in ``[r_min, r_max]`` and given to
   the scenario (``fsapio.Scenario(radii=)``), so the library's ``collisions`` metric
   judges each pair at r_i + r_j and the safety filter keeps r_i + r_j +
-  ``filter.margin``; ``metrics.body_radius`` is their maximum (what the controllers'
-  own body-size terms see). ORCA flies the same cases with agent radii
-  r_i + ``filter.margin``/2 (so it keeps the separation the filter keeps) and is
-  scored by :func:`fsapio.evaluate` with the same scenario.
+  ``filter.margin``. ``metrics.body_radius`` keeps its default (1 m), so the
+  controllers' own body-size terms (e.g. the passing field's pair margin, at least
+  4 r_body) do not see the sizes: with r_body = the largest radius, as before the radii
+  reached the scenario, ``cbf`` was stuck in 10 of the first 10 six-drone cases, with
+  1 m in none. ORCA flies the same cases with agent radii r_i + ``filter.margin``/2
+  (so it keeps the separation the filter keeps) and is scored by
+  :func:`fsapio.evaluate` with the same scenario.
 
 A case **fails** when a collision occurs (``metrics.collisions`` > 0: a pair closer
 than r_i + r_j, or a drone closer than r_i to a cylinder) or some drone is more than
 ``tolerance`` m (2) from its goal at the timeout, ``timeout_factor`` (8) × the longest
-straight-line time
-``max_i |goal_i − start_i| / cruise_speed`` (+ 10 s for starting from rest).
+straight-line time ``max_i |goal_i − start_i| / cruise_speed`` (+ 10 s for starting
+from rest).
 
 Importable (:func:`make_case`, :func:`case_scenario`, :func:`run_case`,
 :func:`failed_shares`) and a CLI::
@@ -125,10 +128,7 @@ def case_scenario(
 ) -> fsapio.Scenario:
     """The case as a scenario flown until its timeout, its drones of the case's radii
     (``field``: ``apf.field``; ``filter_margin``: ``filter.margin``, m)."""
-    parameters: dict[str, object] = {
-        "sim.duration": timeout(case, factor=factor),
-        "metrics.body_radius": float(case.radii.max()),
-    }
+    parameters: dict[str, object] = {"sim.duration": timeout(case, factor=factor)}
     if field is not None:
         parameters["apf.field"] = field
     if filter_margin is not None:

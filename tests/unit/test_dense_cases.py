@@ -46,7 +46,6 @@ def test_per_drone_radii_widen_the_start_spacing() -> None:
     np.fill_diagonal(starts, np.inf)
     assert starts.min() >= 1.5 * 2.0 * case.radii.max() - 1e-9
     scenario = dense_cases.case_scenario(case)
-    assert scenario.parameters()["metrics.body_radius"] == case.radii.max()
     np.testing.assert_array_equal(scenario.radii, case.radii)  # collisions at r_i + r_j
 
 
