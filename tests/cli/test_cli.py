@@ -323,8 +323,8 @@ BAD_SCENARIOS = [
     (
         "overlap.toml",
         GOOD + GOOD,
-        "overlap.toml: drones[1].position: drone 1 starts 0 m from drone 0, closer than 2 body "
-        "radii (2 m)",
+        "overlap.toml: drones[1].position: drone 1 starts 0 m from drone 0, closer than their "
+        "body radii r_0 + r_1 (2 m)",
     ),
     (
         "type.toml",
