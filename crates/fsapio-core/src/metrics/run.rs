@@ -2,7 +2,7 @@
 //!
 //! | metric | definition |
 //! |--------|-----------|
-//! | `collisions` | entries (rising edges) of a pair into collision: drone–drone separation < r_i + r_j, or drone–obstacle clearance < r_i (r_i the body radius of drone i, [`crate::scenario::Scenario::radii`]) |
+//! | `collisions` | entries (rising edges) of a pair into collision: drone–drone separation < r_i + r_j, or drone–obstacle clearance < r_i (r_i the body radius of drone i, given to the accumulator: the scenario's `Scenario::radii`) |
 //! | `conflicts` | entries of a pair into conflict: separation < `conflict_distance`, or clearance < `obstacle_conflict_distance` (scalar separations, whatever the drones' sizes) |
 //! | `drone_conflicts`, `obstacle_conflicts` | the two parts of `conflicts` |
 //! | `min_separation` | smallest drone–drone distance over the run, m (pairs beyond R are not seen: R if none ever came within R) |
@@ -74,7 +74,7 @@ pub const METRIC_NAMES: [&str; 25] = [
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MetricThresholds {
     /// The default drone body radius r_body (default 1 m), for every drone without a
-    /// radius of its own ([`crate::scenario::Scenario::radii`]): collisions at
+    /// radius of its own (the scenario's `radii`): collisions at
     /// r_i + r_j (drone–drone) and r_i (obstacle).
     pub body_radius: f64,
     /// Drone–drone conflict distance (default 15 m): a separation standard between
@@ -277,7 +277,7 @@ impl PairScan {
 
 impl MetricsAccumulator {
     /// A fresh accumulator for `final_targets.len()` drones of body radii `radii` (m, one
-    /// per drone; [`crate::scenario::Scenario::radii`]).
+    /// per drone; a scenario's `Scenario::radii`).
     pub fn new(
         thresholds: MetricThresholds,
         perception_radius: f64,
@@ -317,7 +317,7 @@ impl MetricsAccumulator {
     }
 
     /// Replaces the body radii (m, one per drone) from the next observed step on (a
-    /// simulation's [`crate::simulation::engine::Simulation::set_radii`]).
+    /// simulation's `Simulation::set_radii`).
     pub fn set_radii(&mut self, radii: &[f64]) {
         assert_eq!(radii.len(), self.radii.len(), "one radius per drone");
         self.radii.clear();
