@@ -1,4 +1,7 @@
-//! Run metrics and SwarmLab's swarm metrics.
+//! Run metrics, SwarmLab's swarm metrics, and the contacts (collisions, conflicts) both
+//! the metrics and the recorded-run proximity functions are built on.
 
+pub mod contacts;
+pub mod proximity;
 pub mod run;
 pub mod swarm;

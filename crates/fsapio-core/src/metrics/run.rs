@@ -21,6 +21,7 @@
 //! N ≤ 500, and is absent from the result for larger swarms.
 
 use crate::math::Vector;
+use crate::metrics::contacts::{Contact, ContactRule, PairSet, StepContacts, StepGeometry};
 use crate::metrics::swarm as swarm_metrics;
 use crate::safety::indicators::Indicators;
 use crate::safety::zones::Zone;
@@ -28,7 +29,6 @@ use crate::world::neighbors::NeighborLists;
 use crate::world::obstacles::ObstacleField;
 use rayon::prelude::*;
 use std::collections::BTreeMap;
-use std::ops::Range;
 
 use crate::parallel::PARALLEL_MIN;
 
@@ -145,8 +145,10 @@ pub struct MetricsAccumulator {
     steps: usize,
     previous_positions: Vec<Vector>,
     path_length: Vec<f64>,
-    collision_pairs: Vec<(usize, usize)>,
-    conflict_pairs: Vec<(usize, usize)>,
+    /// Body radius of every drone, m (the collision rule's r_i).
+    radii: Vec<f64>,
+    collision_pairs: PairSet,
+    conflict_pairs: PairSet,
     collisions: usize,
     drone_conflicts: usize,
     obstacle_conflicts: usize,
@@ -158,101 +160,15 @@ pub struct MetricsAccumulator {
     swarm_samples: usize,
     stall_started: Vec<Option<f64>>,
     /// Working memory, reused every step: the distances to the targets (summed in
-    /// index order), the pair scans of the drone chunks, and the step's pair set.
+    /// index order), the step's contacts and their entries.
     distances: Vec<f64>,
-    scan_parts: Vec<PairScan>,
-    current_pairs: Vec<(usize, usize)>,
+    contacts: StepContacts,
+    entries: Vec<Contact>,
     /// The same for the sampled swarm metrics: the collision-distance lists and the
     /// union-find arrays.
     safety_lists: NeighborLists,
     union_parent: Vec<usize>,
     union_size: Vec<usize>,
-}
-
-/// Pair key: drone–drone (i, j) with i < j; drone–obstacle (i, N + k).
-fn pair(i: usize, j: usize) -> (usize, usize) {
-    (i.min(j), i.max(j))
-}
-
-/// The number of pairs of `current` that were not in `previous` (a rising edge each):
-/// `(drone–drone pairs, all pairs)` (a drone–drone pair's second member is below `n`).
-/// `current` is sorted, deduplicated and swapped into `previous`; both buffers are
-/// reused (the caller refills `current`).
-fn entered(
-    previous: &mut Vec<(usize, usize)>,
-    current: &mut Vec<(usize, usize)>,
-    n: usize,
-) -> (usize, usize) {
-    // A set: any sort gives the same sorted, deduplicated vector.
-    if current.len() >= PARALLEL_MIN {
-        current.par_sort_unstable();
-    } else {
-        current.sort_unstable();
-    }
-    current.dedup();
-    let rising = |p: &(usize, usize)| {
-        if previous.binary_search(p).is_err() {
-            (usize::from(p.1 < n), 1)
-        } else {
-            (0, 0)
-        }
-    };
-    let add = |a: (usize, usize), b: (usize, usize)| (a.0 + b.0, a.1 + b.1);
-    let counts = if current.len() >= PARALLEL_MIN {
-        current.par_iter().map(rising).reduce(|| (0, 0), add)
-    } else {
-        current.iter().map(rising).fold((0, 0), add)
-    };
-    std::mem::swap(previous, current);
-    counts
-}
-
-/// A step's drone–drone and drone–obstacle pairs below the collision and conflict
-/// distances (unsorted, possibly repeated) and the step's smallest separation and
-/// clearance, over some drones.
-#[derive(Debug, Clone, Default)]
-struct PairScan {
-    min_separation: f64,
-    min_clearance: f64,
-    collisions: Vec<(usize, usize)>,
-    conflicts: Vec<(usize, usize)>,
-}
-
-impl PairScan {
-    /// Scans the drones in `slots` of the neighbour lists (their storage order, which
-    /// keeps the lists' reads in cache; the results do not depend on the order),
-    /// replacing what the scan held (its buffers are reused).
-    fn scan(&mut self, step: &StepObservation<'_>, slots: Range<usize>, t: &MetricThresholds, radius: f64) {
-        let n = step.positions.len();
-        self.min_separation = f64::INFINITY;
-        self.min_clearance = f64::INFINITY;
-        self.collisions.clear();
-        self.conflicts.clear();
-        let range = radius.max(t.obstacle_conflict_distance);
-        let order = step.neighbors.locality_order();
-        for s in slots {
-            let i = order[s];
-            for nb in step.neighbors.stored(s).0 {
-                let d = nb.distance_squared.sqrt();
-                self.min_separation = self.min_separation.min(d);
-                if d < 2.0 * t.body_radius {
-                    self.collisions.push(pair(i, nb.index));
-                }
-                if d < t.conflict_distance {
-                    self.conflicts.push(pair(i, nb.index));
-                }
-            }
-            step.obstacles.for_each_within(&step.positions[i], range, |k, proximity| {
-                self.min_clearance = self.min_clearance.min(proximity.clearance);
-                if proximity.clearance < t.body_radius {
-                    self.collisions.push((i, n + k));
-                }
-                if proximity.clearance < t.obstacle_conflict_distance {
-                    self.conflicts.push((i, n + k));
-                }
-            });
-        }
-    }
 }
 
 impl MetricsAccumulator {
@@ -266,8 +182,9 @@ impl MetricsAccumulator {
             steps: 0,
             previous_positions: Vec::new(),
             path_length: vec![0.0; n],
-            collision_pairs: Vec::new(),
-            conflict_pairs: Vec::new(),
+            radii: vec![thresholds.body_radius; n],
+            collision_pairs: PairSet::default(),
+            conflict_pairs: PairSet::default(),
             collisions: 0,
             drone_conflicts: 0,
             obstacle_conflicts: 0,
@@ -279,8 +196,8 @@ impl MetricsAccumulator {
             swarm_samples: 0,
             stall_started: vec![None; n],
             distances: Vec::new(),
-            scan_parts: Vec::new(),
-            current_pairs: Vec::new(),
+            contacts: StepContacts::default(),
+            entries: Vec::new(),
             safety_lists: NeighborLists::default(),
             union_parent: Vec::new(),
             union_size: Vec::new(),
@@ -300,32 +217,27 @@ impl MetricsAccumulator {
     pub fn observe(&mut self, step: &StepObservation<'_>) {
         let n = step.positions.len();
         let t = self.thresholds;
-        let radius = self.perception_radius;
-        let parts = &mut self.scan_parts;
-        if n >= PARALLEL_MIN {
-            let chunk = n.div_ceil(4 * rayon::current_num_threads()).max(1);
-            parts.resize_with(n.div_ceil(chunk), PairScan::default);
-            parts
-                .par_iter_mut()
-                .enumerate()
-                .for_each(|(c, part)| part.scan(step, c * chunk..((c + 1) * chunk).min(n), &t, radius));
-        } else {
-            parts.resize_with(1, PairScan::default);
-            parts[0].scan(step, 0..n, &t, radius);
-        }
-        for part in parts.iter() {
-            self.min_separation = self.min_separation.min(part.min_separation);
-            self.min_clearance = self.min_clearance.min(part.min_clearance);
-        }
-        let current = &mut self.current_pairs;
-        current.clear();
-        parts.iter().for_each(|part| current.extend_from_slice(&part.collisions));
-        self.collisions += entered(&mut self.collision_pairs, current, n).1;
-        current.clear();
-        parts.iter().for_each(|part| current.extend_from_slice(&part.conflicts));
-        let (drone_pairs, all_pairs) = entered(&mut self.conflict_pairs, current, n);
+        let rule = ContactRule {
+            radii: &self.radii,
+            conflict_distance: t.conflict_distance,
+            obstacle_conflict_distance: t.obstacle_conflict_distance,
+        };
+        let geometry = StepGeometry {
+            positions: step.positions,
+            neighbors: step.neighbors,
+            obstacles: step.obstacles,
+            obstacle_range: self.perception_radius.max(rule.obstacle_reach()),
+        };
+        let contacts = &mut self.contacts;
+        contacts.scan(&geometry, &rule);
+        self.min_separation = self.min_separation.min(contacts.min_separation);
+        self.min_clearance = self.min_clearance.min(contacts.min_clearance);
+        self.collision_pairs.advance(&mut contacts.collisions, &mut self.entries);
+        self.collisions += self.entries.len();
+        self.conflict_pairs.advance(&mut contacts.conflicts, &mut self.entries);
+        let drone_pairs = self.entries.iter().filter(|c| c.pair.1 < n).count();
         self.drone_conflicts += drone_pairs;
-        self.obstacle_conflicts += all_pairs - drone_pairs;
+        self.obstacle_conflicts += self.entries.len() - drone_pairs;
 
         let parallel = n >= PARALLEL_MIN;
         if !self.previous_positions.is_empty() {
@@ -456,28 +368,5 @@ impl MetricsAccumulator {
             .count();
         out.insert("stalled".into(), count(stalled));
         out
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::entered;
-
-    #[test]
-    fn a_conflict_entered_twice_counts_twice() {
-        let mut previous = Vec::new();
-        // Pairs with a second member ≥ n = 10 are drone–obstacle pairs.
-        let steps =
-            [vec![(0, 1)], vec![(0, 1)], vec![], vec![(0, 1), (0, 1), (4, 12)], vec![(2, 3), (4, 12)]];
-        let counts: Vec<(usize, usize)> = steps
-            .into_iter()
-            .map(|mut now| {
-                let counts = entered(&mut previous, &mut now, 10);
-                // `now` holds the old set: the caller's buffer, refilled next step.
-                counts
-            })
-            .collect();
-        assert_eq!(counts, vec![(1, 1), (0, 0), (0, 0), (1, 2), (1, 1)]);
-        assert_eq!(previous, vec![(2, 3), (4, 12)]);
     }
 }
