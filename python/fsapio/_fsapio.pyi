@@ -40,10 +40,15 @@ __all__ = [
     "__version__",
     "assess_frame",
     "calibrate_on",
+    "close_pairs",
+    "contact_entries",
+    "cylinder_clearance",
     "danger_labels",
     "evaluate",
     "indicators",
     "lookahead_cost",
+    "min_clearance_per_step",
+    "min_separation_per_step",
     "optimise_direction",
     "pca_score",
     "pio_minimize",
@@ -126,6 +131,28 @@ def indicators(
 ) -> tuple[dict[str, NDArray[np.float64]], float, float]: ...
 def pca_score(matrix: NDArray[np.float64], variance_threshold: float) -> NDArray[np.float64]: ...
 def zones(scores: NDArray[np.float64], theta1: float, theta2: float) -> NDArray[np.int8]: ...
+
+_EntryColumns = tuple[
+    NDArray[np.int64], NDArray[np.int64], NDArray[np.int64], NDArray[np.bool_], NDArray[np.float64]
+]
+_Cylinders = list[tuple[float, float, float, float]]
+
+def contact_entries(
+    positions: NDArray[np.float64],
+    radii: NDArray[np.float64],
+    cylinders: _Cylinders,
+    *,
+    conflict_distance: float,
+    obstacle_conflict_distance: float,
+) -> tuple[_EntryColumns, _EntryColumns]: ...
+def close_pairs(
+    positions: NDArray[np.float64], distance: float
+) -> tuple[NDArray[np.int64], NDArray[np.int64], NDArray[np.int64], NDArray[np.float64]]: ...
+def min_separation_per_step(positions: NDArray[np.float64]) -> NDArray[np.float64]: ...
+def min_clearance_per_step(
+    positions: NDArray[np.float64], cylinders: _Cylinders
+) -> NDArray[np.float64]: ...
+def cylinder_clearance(points: NDArray[np.float64], cylinders: _Cylinders) -> NDArray[np.float64]: ...
 
 _Cost = Callable[[NDArray[np.float64]], object]
 _Bounds = tuple[NDArray[np.float64], NDArray[np.float64]]

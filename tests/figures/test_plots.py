@@ -18,6 +18,7 @@ from PIL import Image
 
 import fsapio
 from fsapio.figures import plots, proximity
+from tests.support import proximity_reference as reference
 
 SHORT = {"sim.duration": 20.0}
 # Thresholds wide enough that 20 s of the paper scenario has drone and cylinder
@@ -100,21 +101,27 @@ def test_no_conflicts_found_when_the_metrics_count_none(run):
     assert len(proximity.find_conflicts(run)) == 0
 
 
-def test_grid_and_brute_force_find_the_same_pairs(crowded, monkeypatch):
+def test_the_references_grid_and_brute_force_find_the_same_pairs(crowded, monkeypatch):
+    # The NumPy reference's two paths agree, and the core's entries of a run match them.
     rng = np.random.default_rng(3)
     positions = rng.uniform(0.0, 120.0, (6, 90, 3))
-    brute = proximity.close_pairs(positions, 12.0)
-    expected_min = proximity.min_separation_per_step(positions)
-    expected_events = proximity.find_conflicts(crowded)
-    monkeypatch.setattr(proximity, "BRUTE_FORCE_MAX_DRONES", 0)
-    grid = proximity.close_pairs(positions, 12.0)
+    brute = reference.close_pairs(positions, 12.0)
+    expected_min = reference.min_separation_per_step(positions)
+    expected_events = reference.find_conflicts(crowded)
+    monkeypatch.setattr(reference, "BRUTE_FORCE_MAX_DRONES", 0)
+    grid = reference.close_pairs(positions, 12.0)
     assert len(brute[0]) > 0
     for a, b in zip(brute, grid, strict=True):
         np.testing.assert_allclose(a, b)
-    np.testing.assert_allclose(proximity.min_separation_per_step(positions), expected_min)
-    events = proximity.find_conflicts(crowded)
+    np.testing.assert_allclose(reference.min_separation_per_step(positions), expected_min)
+    events = reference.find_conflicts(crowded)
     np.testing.assert_array_equal(events.step, expected_events.step)
     np.testing.assert_array_equal(events.other, expected_events.other)
+    core = proximity.find_conflicts(crowded)
+    for name in ("step", "drone", "other", "with_obstacle"):
+        np.testing.assert_array_equal(getattr(core, name), getattr(events, name))
+    np.testing.assert_allclose(core.distance, events.distance, rtol=1e-9, atol=1e-9)
+    np.testing.assert_allclose(core.position, events.position)
 
 
 def test_min_separation_and_clearance_agree_with_the_run(run):

@@ -1,28 +1,23 @@
-"""How close the drones came, recomputed from recorded positions: separations, obstacle
-clearances, and the conflict and collision entries the run's metrics count.
+"""The independent NumPy reference of :mod:`fsapio.figures.proximity` (whose functions
+the core now computes, ``metrics/proximity.rs``): separations, obstacle clearances, and
+the conflict and collision entries, re-derived here with NumPy only.
 
-The figures (:mod:`fsapio.figures.plots`) need these per recorded step; the run's ``metrics``
-dict only keeps run-level totals. Definitions follow ``metrics/run.rs`` (SPEC.md §6):
-
-- separation: Euclidean drone–drone distance, m;
-- clearance: signed distance from a drone to a cylinder's surface (the cylinder spans
-  0 ≤ z ≤ height; negative inside), m;
-- a *conflict* is a pair's entry (rising edge) into separation < ``conflict_distance``
-  or clearance < ``obstacle_conflict_distance``; a *collision* an entry into separation
-  < 2 ``body_radius`` or clearance < ``body_radius``. The first recorded step counts as
-  an entry for every pair already inside.
-
-With ``record_every = 1`` the counts equal the metrics ``conflicts`` and
-``collisions``; with a coarser recording, entries between recorded steps are not seen.
-Everything is numpy only and scales to large swarms: close pairs come from a uniform
-grid over (step, cell) keys, processed in chunks of steps, so memory grows with the
-number of close pairs, never with N².
+Definitions (SPEC.md §6): separation the Euclidean drone–drone distance, m; clearance
+the signed distance from a drone to a cylinder's surface (the cylinder spans 0 ≤ z ≤
+height; negative inside), m; a *conflict* is a pair's entry (rising edge) into
+separation < ``conflict_distance`` or clearance < ``obstacle_conflict_distance``; a
+*collision* an entry into separation < 2 ``body_radius`` or clearance < ``body_radius``
+(one radius for every drone). The first step counts as an entry for every pair already
+inside. Close pairs come from a uniform grid over (step, cell) keys above
+:data:`BRUTE_FORCE_MAX_DRONES` drones, so the reference scales to big runs (the
+benchmark ``benchmarks/bench_proximity.py`` times it against the core).
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 from itertools import pairwise, product
+from types import SimpleNamespace
 
 import numpy as np
 from numpy.typing import NDArray
@@ -397,6 +392,22 @@ def _conflict_thresholds(result) -> tuple[float, float]:
 def _collision_thresholds(result) -> tuple[float, float]:
     body = _threshold(result, "metrics.body_radius")
     return 2.0 * body, body
+
+
+def entries(
+    positions: NDArray[np.float64],
+    obstacles: list[Cylinder],
+    thresholds: list[tuple[float, float]],
+) -> list[ProximityEvents]:
+    """:func:`_entries` on bare positions (T, N, 3) m: one :class:`ProximityEvents`
+    per (drone–drone, drone–cylinder) threshold pair; times are the step indices."""
+    positions = np.asarray(positions, dtype=float)
+    run = SimpleNamespace(
+        positions=positions,
+        times=np.arange(positions.shape[0], dtype=float),
+        scenario=SimpleNamespace(obstacles=obstacles),
+    )
+    return _entries(run, thresholds)
 
 
 def find_conflicts(result) -> ProximityEvents:

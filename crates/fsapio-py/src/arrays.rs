@@ -46,3 +46,22 @@ pub(crate) fn vector(name: &str, array: &PyReadonlyArrayDyn<'_, f64>) -> PyResul
 pub(crate) fn view(data: &[f64], rows: usize, cols: usize) -> RowMajorView<'_> {
     RowMajorView::new(data, rows, cols).expect("rows * cols values")
 }
+
+/// A (T, N, 3) float64 array as step-major positions: `(positions, T, N)`.
+pub(crate) fn frames(
+    name: &str,
+    array: &PyReadonlyArrayDyn<'_, f64>,
+) -> PyResult<(Vec<Vector>, usize, usize)> {
+    let shape = array.shape();
+    if shape.len() != 3 || shape[2] != 3 {
+        return Err(ShapeError::new_err(format!(
+            "{name} has shape {}; expected (T, N, 3)",
+            shape_text(shape)
+        )));
+    }
+    let view = array.as_array();
+    let points = view
+        .outer_iter()
+        .flat_map(|step| step.outer_iter().map(|r| Vector::new(r[0], r[1], r[2])).collect::<Vec<_>>());
+    Ok((points.collect(), shape[0], shape[1]))
+}

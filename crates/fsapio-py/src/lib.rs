@@ -14,6 +14,7 @@ mod indicators;
 mod lookahead;
 mod optimizers;
 mod pca;
+mod proximity;
 mod safety_model;
 mod scenario;
 mod scenario_file;
@@ -45,6 +46,7 @@ fn _fsapio(m: &Bound<'_, PyModule>) -> PyResult<()> {
     lookahead::register(m)?;
     optimizers::register(m)?;
     pca::register(m)?;
+    proximity::register(m)?;
     safety_model::register(m)?;
     scenario::register(m)?;
     scenario_file::register(m)?;

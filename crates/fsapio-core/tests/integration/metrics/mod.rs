@@ -1,3 +1,4 @@
 //! The run metrics.
 
+mod proximity;
 mod run;

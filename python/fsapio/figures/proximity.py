@@ -1,0 +1,148 @@
+"""How close the drones came, from recorded positions: separations, obstacle
+clearances, and the conflict and collision entries the run's metrics count.
+
+The figures (:mod:`fsapio.figures.plots`) need these per recorded step; the run's
+``metrics`` dict only keeps run-level totals. The core computes them
+(``metrics/proximity.rs``), with the contact rule and rising edges the metrics use
+(``metrics/contacts.rs``, SPEC.md §6), so the entries marked are by construction the ones
+counted:
+
+- separation: Euclidean drone–drone distance, m;
+- clearance: signed distance from a drone to a cylinder's surface (the cylinder spans
+  0 ≤ z ≤ height; negative inside), m;
+- a *conflict* is a pair's entry (rising edge) into separation < ``conflict_distance``
+  or clearance < ``obstacle_conflict_distance``; a *collision* an entry into separation
+  < r_i + r_j or clearance < r_i, r the body radii (``metrics.body_radius`` for every
+  drone). The first recorded step counts as an entry for every pair already inside.
+
+With ``record_every = 1`` the counts equal the metrics ``conflicts`` and ``collisions``
+(the run's metrics test the neighbours within the perception radius: the same pairs
+while the conflict distance is below it and no ``max_neighbors`` cap drops any); with
+a coarser recording, entries between recorded steps are not seen. Close pairs come
+from the core's grid neighbour search, so memory grows with the number of close pairs,
+never with N².
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from fsapio import _fsapio
+from fsapio.figures._common import threshold
+from fsapio.obstacles import Cylinder
+
+
+def _positions(positions: NDArray[np.float64]) -> NDArray[np.float64]:
+    return np.ascontiguousarray(positions, dtype=float)
+
+
+def _cylinders(obstacles: list[Cylinder]) -> list[tuple[float, float, float, float]]:
+    return [c.as_tuple() for c in obstacles]
+
+
+def cylinder_clearance(points: NDArray[np.float64], obstacles: list[Cylinder]) -> NDArray:
+    """Signed clearance (m) of ``points`` (..., 3) to each cylinder: (..., K). Outside
+    it is the distance to the solid cylinder; inside, minus the distance to the
+    nearest face (side, top or ground)."""
+    points = _positions(points)
+    if points.ndim == 0 or points.shape[-1] != 3:
+        raise ValueError(f"points has shape {points.shape}; expected (..., 3)")
+    flat = _fsapio.cylinder_clearance(points.reshape(-1, 3), _cylinders(obstacles))
+    return flat.reshape(*points.shape[:-1], len(obstacles))
+
+
+def close_pairs(positions: NDArray[np.float64], distance: float):
+    """Every drone pair closer than ``distance`` (m) at every step of ``positions``
+    (T, N, 3): four arrays ``(step, i, j, separation)`` with i < j, sorted by step,
+    then i, then j."""
+    return _fsapio.close_pairs(_positions(positions), float(distance))
+
+
+def min_separation_per_step(positions: NDArray[np.float64], start_distance: float = 15.0):
+    """(T,) smallest drone–drone separation at each step, m (inf with fewer than two
+    drones). Exact, whatever the swarm's spread (a sweep along its longest axis).
+    ``start_distance`` is accepted for callers of the earlier grid search, which it
+    seeded; the result does not depend on it."""
+    del start_distance
+    return _fsapio.min_separation_per_step(_positions(positions))
+
+
+def min_clearance_per_step(positions: NDArray[np.float64], obstacles: list[Cylinder]):
+    """(T,) smallest drone–cylinder clearance at each step, m (inf without obstacles)."""
+    return _fsapio.min_clearance_per_step(_positions(positions), _cylinders(obstacles))
+
+
+@dataclass(frozen=True)
+class ProximityEvents:
+    """Entries of pairs into conflict (or collision), one row per entry.
+
+    ``step`` recorded step index; ``time`` s; ``drone`` the drone (the lower index of
+    a drone pair); ``other`` the second drone, or the cylinder's index in
+    ``scenario.obstacles`` when ``with_obstacle``; ``position`` (E, 3) m, the pair's
+    midpoint (drone pair) or the drone (obstacle); ``distance`` the separation or
+    clearance at entry, m.
+    """
+
+    step: NDArray[np.int64]
+    time: NDArray[np.float64]
+    drone: NDArray[np.int64]
+    other: NDArray[np.int64]
+    with_obstacle: NDArray[np.bool_]
+    position: NDArray[np.float64]
+    distance: NDArray[np.float64]
+
+    def __len__(self) -> int:
+        return len(self.step)
+
+
+def _events(result, columns) -> ProximityEvents:
+    """The events of one kind from the core's columns, ordered by (step, drone, other)
+    (a drone pair before a cylinder of the same index)."""
+    step, drone, other, with_obstacle, distance = columns
+    positions = np.asarray(result.positions, dtype=float)
+    order = np.lexsort((other, drone, step))
+    step, drone, other = step[order], drone[order], other[order]
+    with_obstacle, distance = with_obstacle[order], distance[order]
+    at = positions[step, drone]
+    mate = positions[step, np.where(with_obstacle, drone, other)]
+    return ProximityEvents(
+        step=step,
+        time=np.asarray(result.times, dtype=float)[step],
+        drone=drone,
+        other=other,
+        with_obstacle=with_obstacle,
+        position=0.5 * (at + mate),
+        distance=distance,
+    )
+
+
+def find_conflicts_and_collisions(result) -> tuple[ProximityEvents, ProximityEvents]:
+    """:func:`find_conflicts` and :func:`find_collisions` from one search (what the top
+    view draws)."""
+    positions = _positions(result.positions)
+    radii = np.full(positions.shape[1], threshold(result, "metrics.body_radius"))
+    collisions, conflicts = _fsapio.contact_entries(
+        positions,
+        radii,
+        _cylinders(result.scenario.obstacles),
+        conflict_distance=threshold(result, "metrics.conflict_distance"),
+        obstacle_conflict_distance=threshold(result, "metrics.obstacle_conflict_distance"),
+    )
+    return _events(result, conflicts), _events(result, collisions)
+
+
+def find_conflicts(result) -> ProximityEvents:
+    """The conflict entries of ``result`` (a :class:`fsapio.SimResult`): separation <
+    ``metrics.conflict_distance`` or clearance < ``metrics.obstacle_conflict_distance``.
+    With ``record_every = 1`` there are ``result.metrics["conflicts"]`` of them."""
+    return find_conflicts_and_collisions(result)[0]
+
+
+def find_collisions(result) -> ProximityEvents:
+    """The collision entries of ``result``: separation < 2 ``metrics.body_radius`` or
+    clearance < ``metrics.body_radius``; ``result.metrics["collisions"]`` of them with
+    ``record_every = 1``."""
+    return find_conflicts_and_collisions(result)[1]
