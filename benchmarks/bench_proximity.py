@@ -95,7 +95,7 @@ def main() -> None:
         f"{os.cpu_count()} CPUs, RAYON_NUM_THREADS={os.environ.get('RAYON_NUM_THREADS', '-')}; "
         f"best of {args.repeats}"
     )
-    print(f"| function | NumPy (s) | core (s) | NumPy ÷ core |\n|---|---|---|---|")
+    print("| function | NumPy (s) | core (s) | NumPy ÷ core |\n|---|---|---|---|")
     for name, numpy_call, core_call, same in cases:
         numpy_time, expected = best_of(args.repeats, numpy_call)
         core_time, got = best_of(args.repeats, core_call)

@@ -152,7 +152,9 @@ def min_separation_per_step(positions: NDArray[np.float64]) -> NDArray[np.float6
 def min_clearance_per_step(
     positions: NDArray[np.float64], cylinders: _Cylinders
 ) -> NDArray[np.float64]: ...
-def cylinder_clearance(points: NDArray[np.float64], cylinders: _Cylinders) -> NDArray[np.float64]: ...
+def cylinder_clearance(
+    points: NDArray[np.float64], cylinders: _Cylinders
+) -> NDArray[np.float64]: ...
 
 _Cost = Callable[[NDArray[np.float64]], object]
 _Bounds = tuple[NDArray[np.float64], NDArray[np.float64]]

@@ -43,13 +43,15 @@ def core_entries(positions, obstacles, radii=None):
 
 
 def key_set(step, drone, other, with_obstacle) -> set[tuple[int, int, int, bool]]:
-    return set(zip(step.tolist(), drone.tolist(), other.tolist(), with_obstacle.tolist()))
+    return set(
+        zip(step.tolist(), drone.tolist(), other.tolist(), with_obstacle.tolist(), strict=True)
+    )
 
 
 def assert_entries_match(core, expected: reference.ProximityEvents, near_tie):
     """Same entries, except drone–cylinder ones within 1e-9 m of their threshold: parry
     and the reference formula may round such a clearance to either side."""
-    step, drone, other, with_obstacle, distance = core
+    step, drone, other, with_obstacle, _ = core
     found = key_set(step, drone, other, with_obstacle)
     wanted = key_set(expected.step, expected.drone, expected.other, expected.with_obstacle)
     assert found == wanted or all(near_tie(key) for key in found ^ wanted)
@@ -125,8 +127,8 @@ def test_ties_at_the_threshold_are_not_inside():
     # neither a conflict nor a collision, in the core as in the reference; 14 m is both
     # a conflict and, for drones 2-3 at 1.5 m, a collision.
     frame = np.array([[0.0, 0, 0], [15.0, 0, 0], [100.0, 0, 0], [101.5, 0, 0], [200.0, 0, 0]])
-    frame = np.vstack([frame, frame[:1] + [0.0, 2.0, 0.0]])
-    positions = np.stack([frame, frame + [0.0, 0.0, 1.0], frame * [1.0, 1.0, 1.0]])
+    frame = np.vstack([frame, frame[:1] + np.array([0.0, 2.0, 0.0])])
+    positions = np.stack([frame, frame + np.array([0.0, 0.0, 1.0]), frame.copy()])
     conflicts, collisions = core_entries(positions, [])
     expected = reference.entries(positions, [], [(CONFLICT, OBSTACLE_CONFLICT), (2 * BODY, BODY)])
     assert key_set(*conflicts[:4]) == key_set(
@@ -134,8 +136,8 @@ def test_ties_at_the_threshold_are_not_inside():
     )
     assert {(s, i, j) for s, i, j, _ in key_set(*conflicts[:4])} == {(0, 0, 5), (0, 2, 3)}
     assert {(s, i, j) for s, i, j, _ in key_set(*collisions[:4])} == {(0, 2, 3)}
-    step, i, j, sep = proximity.close_pairs(positions, 15.0)
-    assert (0, 0, 1) not in set(zip(step.tolist(), i.tolist(), j.tolist()))
+    step, i, j, _ = proximity.close_pairs(positions, 15.0)
+    assert (0, 0, 1) not in set(zip(step.tolist(), i.tolist(), j.tolist(), strict=True))
 
 
 def test_collisions_add_the_two_radii():
@@ -154,12 +156,13 @@ def test_collisions_add_the_two_radii():
     cyl_entered = cyl_inside & ~np.concatenate([np.zeros_like(cyl_inside[:1]), cyl_inside[:-1]])
     step, drone, other, with_obstacle, _ = collisions
     assert int(entered.sum()) > 0 and int(cyl_entered.sum()) > 0
-    assert set(zip(step[~with_obstacle].tolist(), drone[~with_obstacle].tolist(), other[~with_obstacle].tolist())) == set(
-        map(tuple, np.argwhere(entered).tolist())
-    )
-    assert set(zip(step[with_obstacle].tolist(), drone[with_obstacle].tolist())) == set(
-        map(tuple, np.argwhere(cyl_entered).tolist())
-    )
+    pairs = np.column_stack([step, drone, other])
+    assert {tuple(row) for row in pairs[~with_obstacle].tolist()} == {
+        tuple(row) for row in np.argwhere(entered).tolist()
+    }
+    assert {tuple(row) for row in pairs[with_obstacle, :2].tolist()} == {
+        tuple(row) for row in np.argwhere(cyl_entered).tolist()
+    }
 
 
 @pytest.mark.parametrize(
@@ -174,14 +177,20 @@ def test_collisions_add_the_two_radii():
         (lambda: proximity.cylinder_clearance(np.zeros((4, 2)), []), "points has shape"),
         (
             lambda: _fsapio.contact_entries(
-                np.zeros((2, 3, 3)), np.ones(2), [], conflict_distance=1.0,
+                np.zeros((2, 3, 3)),
+                np.ones(2),
+                [],
+                conflict_distance=1.0,
                 obstacle_conflict_distance=1.0,
             ),
             r"radii has shape \(2,\)",
         ),
         (
             lambda: _fsapio.contact_entries(
-                np.zeros((2, 3, 3)), np.array([1.0, -1.0, 1.0]), [], conflict_distance=1.0,
+                np.zeros((2, 3, 3)),
+                np.array([1.0, -1.0, 1.0]),
+                [],
+                conflict_distance=1.0,
                 obstacle_conflict_distance=1.0,
             ),
             "radii must be",

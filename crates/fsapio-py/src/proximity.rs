@@ -148,7 +148,7 @@ fn cylinder_clearance<'py>(
         || format!("cylinder_clearance(M = {m}, {k} cylinders)"),
         || proximity::clearances(&points, &field(&cylinders)?),
     )?;
-    Ok(PyArray1::from_vec(py, values).reshape([m, k])?)
+    PyArray1::from_vec(py, values).reshape([m, k])
 }
 
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {

@@ -142,7 +142,7 @@ fn neighbors_within(lists: &mut NeighborLists, frame: &[Vector], radius: f64) ->
             "distance",
             frame.len(),
             radius,
-            entries as u64,
+            entries,
             "ask for a smaller distance, or fewer drones",
         )
     })
@@ -153,9 +153,9 @@ fn neighbors_within(lists: &mut NeighborLists, frame: &[Vector], radius: f64) ->
 /// already in contact enters.
 ///
 /// # Errors
-/// A rule whose radii do not match the drones or whose thresholds are not finite and
-/// > 0; steps whose drones are so packed that the search would pass the neighbour
-/// limit.
+/// A rule whose radii do not match the drones, or with a radius or threshold that is
+/// not finite and positive; steps whose drones are so packed that the search would
+/// pass the neighbour limit.
 pub fn contact_entries(
     frames: &Frames<'_>,
     obstacles: &ObstacleField,
