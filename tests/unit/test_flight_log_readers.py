@@ -145,7 +145,7 @@ def test_blocks_smaller_than_the_file_give_the_same_log(tmp_path: Path, monkeypa
     path = tmp_path / "log.csv"
     path.write_text("\n".join(lines) + "\n")
     whole = read_flight_log(path)
-    monkeypatch.setattr(flight_log, "BLOCK_BYTES", 256)  # about 10 rows a block
+    monkeypatch.setattr(flight_log.arrow, "BLOCK_BYTES", 256)  # about 10 rows a block
     same(read_flight_log(path), whole)
     same(read_flight_log_python(path), whole)
 
@@ -157,10 +157,10 @@ def test_a_clean_log_does_not_need_the_exact_reader(tmp_path: Path, monkeypatch)
     path = write_trajectory_csv(result, tmp_path / "trajectory.csv")
     exact = read_flight_log_python(path)
 
-    def refuse(path):
+    def refuse(path, time_tolerance):
         raise AssertionError("fell back to the line reader")
 
-    monkeypatch.setattr(flight_log, "read_flight_log_python", refuse)
+    monkeypatch.setattr(flight_log.arrow, "read_lines", refuse)
     same(read_flight_log(path), exact)
 
 
