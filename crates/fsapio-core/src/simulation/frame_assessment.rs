@@ -36,6 +36,7 @@ use crate::control::controller::Apf;
 use crate::error::{FsapioError, Result};
 use crate::math::Vector;
 use crate::matrix::RowMajorView;
+use crate::metrics::contacts::{Contact, ContactRule, PairSet, StepContacts, StepGeometry};
 use crate::metrics::run::MetricThresholds;
 use crate::safety::model::SafetyModel;
 use crate::scenario::Scenario;
@@ -62,31 +63,59 @@ pub enum DangerEvent {
     Entry,
 }
 
-/// The drones in conflict at one step, and the pairs that make them so (pair (i, j) of
-/// drones with i < j, or (i, N + k) for obstacle k), sorted.
+/// The pairs in conflict at one step (pair (i, j) of drones with i < j, or (i, N + k)
+/// for obstacle k), sorted: the contact rule of the run metrics
+/// ([`crate::metrics::contacts`]) over every drone pair within the conflict distance.
 pub fn conflict_pairs(
     positions: &[Vector],
     field: &ObstacleField,
     thresholds: &MetricThresholds,
 ) -> Vec<(usize, usize)> {
-    let n = positions.len();
-    let lists = NeighborLists::build(positions, thresholds.conflict_distance, None);
-    let mut pairs = Vec::new();
-    for (i, p) in positions.iter().enumerate() {
-        for nb in lists.of(i) {
-            if nb.index > i && nb.distance_squared.sqrt() < thresholds.conflict_distance {
-                pairs.push((i, nb.index));
-            }
-        }
-        field.for_each_within(p, thresholds.obstacle_conflict_distance, |k, proximity| {
-            if proximity.clearance < thresholds.obstacle_conflict_distance {
-                pairs.push((i, n + k));
-            }
-        });
+    let mut scan = ConflictScan::default();
+    let mut set = PairSet::default();
+    let mut entries = Vec::new();
+    scan.conflicts(positions, field, thresholds, &mut set, &mut entries);
+    set.pairs().iter().map(|c| c.pair).collect()
+}
+
+/// The working memory of one step's conflict search.
+#[derive(Debug, Clone, Default)]
+struct ConflictScan {
+    lists: NeighborLists,
+    contacts: StepContacts,
+    radii: Vec<f64>,
+}
+
+impl ConflictScan {
+    /// Moves `set` to this step's conflict pairs and `entries` to those that entered
+    /// ([`PairSet::advance`]). Every drone pair within the conflict distance is seen
+    /// (no perception radius, no cap), and obstacles within the obstacle conflict
+    /// clearance.
+    fn conflicts(
+        &mut self,
+        positions: &[Vector],
+        field: &ObstacleField,
+        thresholds: &MetricThresholds,
+        set: &mut PairSet,
+        entries: &mut Vec<Contact>,
+    ) {
+        self.lists.rebuild(positions, thresholds.conflict_distance, None);
+        self.radii.clear();
+        self.radii.resize(positions.len(), thresholds.body_radius);
+        let rule = ContactRule {
+            radii: &self.radii,
+            conflict_distance: thresholds.conflict_distance,
+            obstacle_conflict_distance: thresholds.obstacle_conflict_distance,
+        };
+        let geometry = StepGeometry {
+            positions,
+            neighbors: &self.lists,
+            obstacles: field,
+            obstacle_range: thresholds.obstacle_conflict_distance,
+        };
+        self.contacts.scan(&geometry, &rule);
+        set.advance(&mut self.contacts.conflicts, entries);
     }
-    pairs.sort_unstable();
-    pairs.dedup();
-    pairs
 }
 
 /// Labels drone-steps step by step as a trajectory is observed, without keeping the
@@ -96,7 +125,9 @@ pub fn conflict_pairs(
 pub struct DangerTracker {
     n: usize,
     thresholds: MetricThresholds,
-    previous: Vec<(usize, usize)>,
+    scan: ConflictScan,
+    in_conflict: PairSet,
+    entries: Vec<Contact>,
     times: Vec<f64>,
     /// Per step, per drone: in conflict (bit 0), entered a conflict (bit 1).
     events: Vec<u8>,
@@ -105,25 +136,32 @@ pub struct DangerTracker {
 impl DangerTracker {
     /// A tracker for `n` drones with the scenario's conflict thresholds.
     pub fn new(n: usize, thresholds: MetricThresholds) -> Self {
-        Self { n, thresholds, previous: Vec::new(), times: Vec::new(), events: Vec::new() }
+        Self {
+            n,
+            thresholds,
+            scan: ConflictScan::default(),
+            in_conflict: PairSet::default(),
+            entries: Vec::new(),
+            times: Vec::new(),
+            events: Vec::new(),
+        }
     }
 
     /// Records the conflicts of the step at `time` (s).
     pub fn observe(&mut self, time: f64, positions: &[Vector], field: &ObstacleField) {
         debug_assert_eq!(positions.len(), self.n);
-        let pairs = conflict_pairs(positions, field, &self.thresholds);
+        self.scan.conflicts(positions, field, &self.thresholds, &mut self.in_conflict, &mut self.entries);
         let start = self.events.len();
         self.events.resize(start + self.n, 0);
         let row = &mut self.events[start..];
-        for &(i, x) in &pairs {
-            let entered = self.previous.binary_search(&(i, x)).is_err();
-            let flags = 1 | if entered { 2 } else { 0 };
+        let mut mark = |(i, x): (usize, usize), flags: u8| {
             row[i] |= flags;
             if x < self.n {
                 row[x] |= flags;
             }
-        }
-        self.previous = pairs;
+        };
+        self.in_conflict.pairs().iter().for_each(|c| mark(c.pair, 1));
+        self.entries.iter().for_each(|c| mark(c.pair, 2));
         self.times.push(time);
     }
 
