@@ -85,9 +85,11 @@ struct ScanPart {
 impl ScanPart {
     /// Scans the drones in `slots` of the neighbour lists (their storage order, which
     /// keeps the lists' reads in cache; the results do not depend on the order): every
-    /// stored neighbour, and every obstacle within `obstacle_range` (m). Replaces what
-    /// the part held (its buffers are reused).
-    fn scan(&mut self, step: &StepGeometry<'_>, slots: Range<usize>, rule: &ContactRule<'_>) {
+    /// stored neighbour, and every obstacle within `obstacle_range` (m). A neighbour at
+    /// `reach` ([`ContactRule::drone_reach`]) or beyond is in no contact and is not
+    /// tested (most neighbours within the perception radius are: their radii stay
+    /// unread). Replaces what the part held (its buffers are reused).
+    fn scan(&mut self, step: &StepGeometry<'_>, slots: Range<usize>, rule: &ContactRule<'_>, reach: f64) {
         let n = step.positions.len();
         self.min_separation = f64::INFINITY;
         self.min_clearance = f64::INFINITY;
@@ -99,6 +101,9 @@ impl ScanPart {
             for nb in step.neighbors.stored(s).0 {
                 let d = nb.distance_squared.sqrt();
                 self.min_separation = self.min_separation.min(d);
+                if d >= reach {
+                    continue;
+                }
                 let (collision, conflict) = rule.drones(i, nb.index, d);
                 let contact = Contact { pair: (i.min(nb.index), i.max(nb.index)), distance: d };
                 if collision {
@@ -159,6 +164,7 @@ impl StepContacts {
     /// same as the serial pass's.
     pub fn scan(&mut self, step: &StepGeometry<'_>, rule: &ContactRule<'_>) {
         let n = step.positions.len();
+        let reach = rule.drone_reach();
         let parts = &mut self.parts;
         if n >= PARALLEL_MIN {
             let chunk = n.div_ceil(4 * rayon::current_num_threads()).max(1);
@@ -166,10 +172,10 @@ impl StepContacts {
             parts
                 .par_iter_mut()
                 .enumerate()
-                .for_each(|(c, part)| part.scan(step, c * chunk..((c + 1) * chunk).min(n), rule));
+                .for_each(|(c, part)| part.scan(step, c * chunk..((c + 1) * chunk).min(n), rule, reach));
         } else {
             parts.resize_with(1, ScanPart::default);
-            parts[0].scan(step, 0..n, rule);
+            parts[0].scan(step, 0..n, rule, reach);
         }
         self.min_separation = f64::INFINITY;
         self.min_clearance = f64::INFINITY;
