@@ -9,6 +9,7 @@ import pytest
 from scipy.spatial.distance import pdist
 
 import fsapio
+from fsapio.figures.proximity import find_collisions
 from fsapio.scenario import loads_scenario
 
 
@@ -85,6 +86,8 @@ def test_collisions_of_a_mixed_swarm_match_a_numpy_brute_force() -> None:
     # fsapio.evaluate scores the same recorded flight with the scenario's radii.
     again = fsapio.evaluate(s, times, positions_array, np.array(flown), sim.safety_model)
     assert again.metrics["collisions"] == expected
+    # The figures mark the same entries, with the same radii.
+    assert len(find_collisions(again).step) == expected
     # The same flight scored for drones of the default 1 m.
     plain = fsapio.Scenario(starts, velocities, goals=starts + 20.0 * velocities)
     plain = plain.with_parameters({"sim.duration": 20.0})

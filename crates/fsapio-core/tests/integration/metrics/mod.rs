@@ -1,4 +1,5 @@
 //! The run metrics.
 
+mod proximity;
 mod radii;
 mod run;
