@@ -82,7 +82,7 @@ fn pio_call(c: &mut Criterion) {
             b.iter(|| {
                 black_box(
                     snapshot
-                        .optimise_direction(0, command, &optimiser, 1.0, (CostKind::Score, 0.0), 7)
+                        .optimise_direction(0, command, &optimiser, (1.0, 1.0), (CostKind::Score, 0.0), 7)
                         .unwrap(),
                 )
             })

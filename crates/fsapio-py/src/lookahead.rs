@@ -189,7 +189,15 @@ fn optimise_direction<'py>(
         || format!("optimise_direction(N = {n}, index = {index}, seed = {seed})"),
         || {
             let (snapshot, a) = inputs.snapshot(model)?;
-            snapshot.optimise_direction(index, a, &optimiser, horizon, (CostKind::Score, 0.0), seed)
+            // The paper's score cost has no collision term: T_c = H changes nothing.
+            snapshot.optimise_direction(
+                index,
+                a,
+                &optimiser,
+                (horizon, horizon),
+                (CostKind::Score, 0.0),
+                seed,
+            )
         },
     )?;
     Ok((

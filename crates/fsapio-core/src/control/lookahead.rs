@@ -46,6 +46,8 @@ pub struct LookAhead<'a> {
     own: Vec<Neighbor>,
     kind: CostKind,
     progress_weight: f64,
+    /// T_c ≥ H: how far ahead the collision term looks (the drone coasts at v' after H).
+    conflict_horizon: f64,
 }
 
 /// Which look-ahead cost the optimiser minimises (`optimiser.cost`).
@@ -120,7 +122,15 @@ impl<'a> LookAhead<'a> {
             own,
             kind: CostKind::Score,
             progress_weight: 0.0,
+            conflict_horizon: horizon,
         }
+    }
+
+    /// The same look-ahead whose collision term looks `conflict_horizon` T_c seconds
+    /// ahead (at least H; [`Self::collision_term`]). Without it T_c = H.
+    pub fn with_conflict_horizon(mut self, conflict_horizon: f64) -> Self {
+        self.conflict_horizon = conflict_horizon.max(self.horizon);
+        self
     }
 
     /// The same look-ahead with cost `kind` and progress weight `w_p` (in [0, 1]; only
@@ -232,21 +242,32 @@ impl<'a> LookAhead<'a> {
     /// the change of the distance to the target over the horizon in units of the
     /// largest possible one (|p' − p| ≤ v_max H), ½ for no change; w_p ∈ [0, 1]
     /// (`optimiser.progress_weight`) lets avoiding not mean fleeing. C is the
-    /// collision term: d_j is the closest approach over [0, H] to neighbour j (i moving
-    /// on the straight segment p → p', j at constant velocity), counted when below the
-    /// conflict distance D; c_o the clearance to a cylinder at the segment's points
-    /// ¼, ½, ¾, 1 (the smallest), counted when below the obstacle conflict distance D_o.
+    /// collision term ([`Self::collision_term`]): d_j is the closest approach to
+    /// neighbour j over the conflict horizon T_c (i on the straight segment p → p' over
+    /// [0, H], then coasting at v' to T_c; j at constant velocity), counted when below
+    /// the conflict distance D; c_o the smallest clearance to a cylinder at the points
+    /// ¼, ½, ¾, 1 of each segment, counted when below the obstacle conflict distance D_o.
     /// Any direction predicted to come into conflict costs ≥ 2 > q + w_p g, so it ranks
     /// below every direction that is not, and deeper conflicts rank lower still.
     ///
+    /// Why T_c and not H: the controllers look T_c = `optimiser.trigger_horizon` (3 s,
+    /// the horizon of the danger label, SPEC.md §2a) ahead, because a command that is
+    /// conflict-free for H = 1 s can leave the drone on a velocity that meets a
+    /// neighbour a second later. Measured with fsa-pio (seeds 1–5, conflicts per run):
+    /// an antipodal circle of 32 (radius 300 m, 5 m start noise) 22.4 over H, 13.6 over
+    /// T_c (fsa-apf 0.33); the default forest (seeds 1–2) 1.0 and 0.5 (fsa-apf 0). On the
+    /// symmetric circle of 10 it stays at 9 either way (fsa-apf 0): the horizon is not the
+    /// whole of why the optimiser's commands meet more conflicts than the field's.
+    ///
     /// Approximations: i's path is the chord p → p' (the constant-acceleration arc
     /// bends by at most a_max H²/8 = 1.25 m at the defaults); only the neighbours of the
-    /// look-ahead (i's current list) are checked; the clearance is sampled at four points.
+    /// look-ahead (i's current list) are checked; the clearance is sampled at four points
+    /// per segment.
     pub fn ranked_cost(&mut self, a: &Vector) -> f64 {
         let s = self.unclipped_score(a);
         let z = 2.0 * (s - 0.5);
         let q = 0.5 * (1.0 + z / (1.0 + z.abs()));
-        let (p1, _) = self.predicted_state(a);
+        let (p1, v1) = self.predicted_state(a);
         let p0 = self.ctx.positions[self.index];
         let reach = self.ctx.limits.v_max * self.horizon;
         let g = if reach > 0.0 {
@@ -255,25 +276,39 @@ impl<'a> LookAhead<'a> {
         } else {
             0.5
         };
-        q + self.progress_weight * g + self.collision_term(&p1)
+        q + self.progress_weight * g + self.collision_term(&p1, &v1)
     }
 
-    /// C of [`Self::ranked_cost`] for drone i ending the horizon at `p1`.
-    pub fn collision_term(&self, p1: &Vector) -> f64 {
+    /// C of [`Self::ranked_cost`] for drone i ending the horizon H at `p1` with velocity
+    /// `v1`, looking T_c ([`Self::with_conflict_horizon`]) ahead: over [0, H] i moves on
+    /// the chord p → p1, over [H, T_c] it coasts at v1 (the command's consequence: the
+    /// velocity it leaves the drone with), every neighbour at constant velocity
+    /// throughout; d_j is the closest approach over both segments, c_o the smallest
+    /// clearance at the points ¼, ½, ¾, 1 of each.
+    pub fn collision_term(&self, p1: &Vector, v1: &Vector) -> f64 {
         let thresholds = self.ctx.metric_thresholds;
         let (d_conf, d_obst) = (thresholds.conflict_distance, thresholds.obstacle_conflict_distance);
         let p0 = self.ctx.positions[self.index];
+        let coast = self.conflict_horizon - self.horizon;
+        let p2 = p1 + v1 * coast;
         let mut depth = 0.0;
         let mut any = false;
-        // Neighbour j at local index k ≥ 1 (the k-th of i's list): relative motion
-        // linear over [0, H], i from p0 to p1, j from its position by v_j H.
-        for (k, nb) in self.ctx.neighbors.of(self.index).iter().enumerate().map(|(k, nb)| (k + 1, nb)) {
-            let q0 = self.ctx.positions[nb.index];
-            let dp = q0 - p0;
-            let dv = (self.positions[k] - q0) - (p1 - p0);
+        // Closest distance over one segment of linear relative motion: separation dp
+        // at its start, relative displacement dv over it.
+        let closest = |dp: Vector, dv: Vector| {
             let dv2 = dv.norm_squared();
             let t = if dv2 > 0.0 { (-dp.dot(&dv) / dv2).clamp(0.0, 1.0) } else { 0.0 };
-            let d = (dp + dv * t).norm();
+            (dp + dv * t).norm()
+        };
+        // Neighbour j at local index k ≥ 1 (the k-th of i's list), at q0 now and at
+        // q1 = q0 + v_j H (self.positions[k]) at the end of the horizon.
+        for (k, nb) in self.ctx.neighbors.of(self.index).iter().enumerate().map(|(k, nb)| (k + 1, nb)) {
+            let q0 = self.ctx.positions[nb.index];
+            let q1 = self.positions[k];
+            let mut d = closest(q0 - p0, (q1 - q0) - (p1 - p0));
+            if coast > 0.0 {
+                d = d.min(closest(q1 - p1, (self.velocities[k] - v1) * coast));
+            }
             if d < d_conf {
                 any = true;
                 depth += (d_conf - d) / d_conf;
@@ -281,14 +316,18 @@ impl<'a> LookAhead<'a> {
         }
         if !self.ctx.obstacles.is_empty() {
             let mut nearest: Vec<(usize, f64)> = Vec::new();
-            for lambda in [0.25, 0.5, 0.75, 1.0] {
-                let x = p0 + (p1 - p0) * lambda;
-                self.ctx.obstacles.for_each_within(&x, d_obst, |o, proximity| {
-                    match nearest.iter_mut().find(|(j, _)| *j == o) {
-                        Some(entry) => entry.1 = entry.1.min(proximity.clearance),
-                        None => nearest.push((o, proximity.clearance)),
-                    }
-                });
+            let segments = [(p0, *p1), (*p1, p2)];
+            let used = if coast > 0.0 { 2 } else { 1 };
+            for &(a, b) in &segments[..used] {
+                for lambda in [0.25, 0.5, 0.75, 1.0] {
+                    let x = a + (b - a) * lambda;
+                    self.ctx.obstacles.for_each_within(&x, d_obst, |o, proximity| {
+                        match nearest.iter_mut().find(|(j, _)| *j == o) {
+                            Some(entry) => entry.1 = entry.1.min(proximity.clearance),
+                            None => nearest.push((o, proximity.clearance)),
+                        }
+                    });
+                }
             }
             for (_, c) in nearest {
                 if c < d_obst {

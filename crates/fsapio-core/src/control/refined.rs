@@ -5,7 +5,7 @@
 //! the optimiser search the unit direction u (on the unit sphere, pigeon 0 =
 //! a^APF/|a^APF|) minimising the look-ahead cost
 //! `f(u) = f_i(|a^APF| u)` ([`crate::control::lookahead`]: the drone's frozen-frame score after
-//! H = 1 s), and fuses: `a = |a^APF| u_best` if `f(u_best) < f(a^APF)`, else a^APF
+//! H = 1 s; with the ranked cost, predicted conflicts over T_c = 3 s), and fuses: `a = |a^APF| u_best` if `f(u_best) < f(a^APF)`, else a^APF
 //! (the simulator then clips to a_max). Untriggered drones fly the APF command.
 //!
 //! | name | gains | trigger | optimiser |
@@ -57,7 +57,9 @@ pub struct OptimiserParams {
     pub init_spread: f64,
     /// Look-ahead horizon H of the cost, s (fsapio: 1).
     pub horizon: f64,
-    /// Trigger horizon T_c of the baselines, s (fsapio: 3).
+    /// T_c, s (fsapio: 3, the danger label's horizon): the baselines' conflict trigger
+    /// looks this far ahead, and so does the ranked cost's collision term
+    /// ([`crate::control::lookahead::LookAhead::collision_term`]).
     pub trigger_horizon: f64,
     /// The look-ahead cost (`optimiser.cost`; fsapio: ranked, paper: score).
     pub cost: CostKind,
@@ -253,8 +255,16 @@ impl OptimisedApf {
     /// The fused command of one triggered drone: [`optimise_direction`]'s acceleration,
     /// or a^APF itself if the optimiser fails (see there).
     pub fn refine(&self, ctx: &StepContext<'_>, i: usize, a_apf: Vector, seed: u64) -> Vector {
-        optimise_direction(ctx, i, a_apf, &self.optimiser, self.horizon, self.cost, seed)
-            .map_or(a_apf, |refinement| refinement.acceleration)
+        optimise_direction(
+            ctx,
+            i,
+            a_apf,
+            &self.optimiser,
+            (self.horizon, self.trigger_horizon),
+            self.cost,
+            seed,
+        )
+        .map_or(a_apf, |refinement| refinement.acceleration)
     }
 }
 
@@ -285,7 +295,8 @@ impl Refinement {
 
 /// One refinement of drone `i`'s direction, as every optimiser-based controller does it
 /// for a triggered drone (module docs): the look-ahead cost `f(u) = f_i(|a^APF| u)` over
-/// `horizon` seconds ([`LookAhead`], of `cost` = (kind, progress weight)), minimised over the unit sphere by `optimiser` from
+/// `horizons` = (H, T_c) seconds ([`LookAhead`] over H whose collision term looks T_c
+/// ahead, of `cost` = (kind, progress weight)), minimised over the unit sphere by `optimiser` from
 /// `u_0 = a^APF/|a^APF|` with `seed`, then the fusion. [`OptimisedApf::refine`] is this
 /// function; `fsapio.optimise_direction` calls it on one snapshot.
 ///
@@ -296,11 +307,13 @@ pub fn optimise_direction(
     i: usize,
     a_apf: Vector,
     optimiser: &Optimiser,
-    horizon: f64,
+    horizons: (f64, f64),
     cost: (CostKind, f64),
     seed: u64,
 ) -> Result<Refinement, OptimizeError<Infallible>> {
-    let mut look = LookAhead::new(ctx, i, horizon).with_cost(cost.0, cost.1);
+    let (horizon, conflict_horizon) = horizons;
+    let mut look =
+        LookAhead::new(ctx, i, horizon).with_cost(cost.0, cost.1).with_conflict_horizon(conflict_horizon);
     let apf_cost = look.cost(&a_apf);
     let magnitude = a_apf.norm();
     if magnitude == 0.0 {

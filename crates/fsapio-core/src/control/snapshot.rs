@@ -156,19 +156,20 @@ impl Snapshot {
     }
 
     /// One refinement of drone `index`'s direction from the APF command `acceleration`
-    /// ([`optimise_direction`]).
+    /// ([`optimise_direction`], `horizons` = (H, T_c)).
     pub fn optimise_direction(
         &self,
         index: usize,
         acceleration: Vector,
         optimiser: &Optimiser,
-        horizon: f64,
+        horizons: (f64, f64),
         cost: (CostKind, f64),
         seed: u64,
     ) -> Result<Refinement> {
-        self.check(index, &acceleration, horizon)?;
+        self.check(index, &acceleration, horizons.0)?;
+        require_non_negative("conflict horizon", horizons.1)?;
         let ctx = self.context();
-        optimise_direction(&ctx, index, acceleration, optimiser, horizon, cost, seed).map_err(|e| match e {
+        optimise_direction(&ctx, index, acceleration, optimiser, horizons, cost, seed).map_err(|e| match e {
             OptimizeError::Invalid(error) => error,
             other => FsapioError::Invalid { name: "look-ahead cost", problem: other.to_string() },
         })

@@ -58,7 +58,9 @@ fn comment(name: &str) -> &'static str {
         "optimiser.map_compass_factor" => "R of the map-and-compass operator",
         "optimiser.init_spread" => "initial spread of the swarm around the APF direction",
         "optimiser.horizon" => "look-ahead horizon, s",
-        "optimiser.trigger_horizon" => "conflict trigger horizon of pio and pso, s",
+        "optimiser.trigger_horizon" => {
+            "T_c: the conflict trigger of pio and pso and the look-ahead collision horizon, s"
+        }
         "optimiser.progress_weight" => "weight of the progress term of the ranked cost, in [0, 1]",
         "optimiser.tolerance" => "convergence tolerance of the repaired PIO (unit directions)",
         "optimiser.cost" => "the look-ahead cost the optimiser minimises",

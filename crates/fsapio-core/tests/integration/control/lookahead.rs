@@ -102,6 +102,7 @@ fn a_snapshot_sees_what_the_simulator_sees_and_refines_as_the_controller_does() 
     let controller = OptimisedApf::named("fsa-pio", scenario.apf, &scenario.optimiser).unwrap();
     let optimiser = Optimiser::Pio(scenario.optimiser.pio(PioVariant::Improved));
     let horizon = scenario.optimiser.horizon;
+    let horizons = (horizon, scenario.optimiser.trigger_horizon);
     for i in 0..scenario.positions.len() {
         let a = apf_acceleration(
             &ctx.drone(i),
@@ -114,13 +115,13 @@ fn a_snapshot_sees_what_the_simulator_sees_and_refines_as_the_controller_does() 
         // The paper's score cost: a snapshot (whose targets are its positions) and the
         // simulation agree bit for bit.
         let score = (CostKind::Score, 0.0);
-        let in_sim = optimise_direction(&ctx, i, a, &optimiser, horizon, score, seed).unwrap();
-        assert_eq!(snapshot.optimise_direction(i, a, &optimiser, horizon, score, seed).unwrap(), in_sim);
+        let in_sim = optimise_direction(&ctx, i, a, &optimiser, horizons, score, seed).unwrap();
+        assert_eq!(snapshot.optimise_direction(i, a, &optimiser, horizons, score, seed).unwrap(), in_sim);
         assert_eq!(snapshot.lookahead_cost(i, a, horizon).unwrap(), in_sim.apf_cost);
         assert!(in_sim.best_cost <= in_sim.apf_cost && in_sim.nfev <= 2269);
         // The controller refines with the scenario's cost (ranked, with progress).
         let ranked = (scenario.optimiser.cost, scenario.optimiser.progress_weight);
-        let own_cost = optimise_direction(&ctx, i, a, &optimiser, horizon, ranked, seed).unwrap();
+        let own_cost = optimise_direction(&ctx, i, a, &optimiser, horizons, ranked, seed).unwrap();
         assert_eq!(controller.refine(&ctx, i, a, seed), own_cost.acceleration);
     }
 }

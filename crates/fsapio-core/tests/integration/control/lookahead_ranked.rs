@@ -74,8 +74,8 @@ fn a_conflicting_direction_ranks_below_every_conflict_free_one() {
         for u in &directions {
             let a = u * a_max;
             let cost = look.cost(&a);
-            let (p1, _) = look.predicted_state(&a);
-            if look.collision_term(&p1) > 0.0 {
+            let (p1, v1) = look.predicted_state(&a);
+            if look.collision_term(&p1, &v1) > 0.0 {
                 assert!(cost >= COLLISION_OFFSET);
                 best_conflict = best_conflict.min(cost);
             } else {
@@ -86,9 +86,9 @@ fn a_conflicting_direction_ranks_below_every_conflict_free_one() {
         assert!(best_conflict.is_finite() && worst_free.is_finite(), "case {case} is not mixed");
         assert!(worst_free < best_conflict, "case {case}: {worst_free} vs {best_conflict}");
         // Flying straight on into the drone ahead is predicted to conflict.
-        let (p1, _) = look.predicted_state(&Vector::new(a_max, 0.0, 0.0));
+        let (p1, v1) = look.predicted_state(&Vector::new(a_max, 0.0, 0.0));
         if case < 2 {
-            assert!(look.collision_term(&p1) > 0.0);
+            assert!(look.collision_term(&p1, &v1) > 0.0);
         }
     }
 }
@@ -115,4 +115,27 @@ fn the_ranked_cost_is_not_flat_where_the_clipped_score_is() {
     assert!(distinct > 150, "{distinct} distinct costs of 200");
     assert_eq!("score".parse::<CostKind>().unwrap(), CostKind::Score);
     assert!("flat".parse::<CostKind>().unwrap_err().to_string().contains("optimiser.cost"));
+}
+
+#[test]
+fn the_collision_term_sees_a_conflict_beyond_the_horizon_within_the_conflict_horizon() {
+    // Head-on at 20 m/s closing, 50 m apart: coasting, 30 m apart after H = 1 s (no
+    // conflict yet), inside the 15 m conflict distance after 2.5 s.
+    let scenario = situation(&[(Vector::new(50.0, 0.0, 0.0), Vector::new(-10.0, 0.0, 0.0))]);
+    let apf = Apf { params: scenario.apf };
+    let sim = Simulation::new(&scenario, &apf, calibrate(&scenario).unwrap(), 0).unwrap();
+    let ctx = sim.context();
+    let coast = Vector::zeros();
+    let within_h = LookAhead::new(&ctx, 0, 1.0).with_cost(CostKind::Ranked, 0.0);
+    let (p1, v1) = within_h.predicted_state(&coast);
+    assert_eq!(within_h.collision_term(&p1, &v1), 0.0);
+    let within_tc = LookAhead::new(&ctx, 0, 1.0).with_cost(CostKind::Ranked, 0.0).with_conflict_horizon(3.0);
+    let term = within_tc.collision_term(&p1, &v1);
+    // Closest approach 0 m at 2.5 s: depth (15 − 0)/15 = 1 on top of the offset.
+    assert!((term - (COLLISION_OFFSET + 1.0)).abs() < 1e-9, "{term}");
+    // Turning hard sideways is conflict-free over the whole conflict horizon and so
+    // ranks below coasting.
+    let mut look = within_tc.clone();
+    let side = Vector::new(0.0, scenario.sim.a_max, 0.0);
+    assert!(look.cost(&side) < look.cost(&coast));
 }

@@ -52,7 +52,11 @@ fn fusion_never_makes_the_predicted_cost_worse() {
                     scenario.apf.fixed_gains(),
                 );
                 let fused = controller.refine(&ctx, i, a_apf, 7 + step);
-                let mut look = LookAhead::new(&ctx, i, scenario.optimiser.horizon);
+                // The controller's own cost: ranked, its collision term over T_c.
+                let params = &scenario.optimiser;
+                let mut look = LookAhead::new(&ctx, i, params.horizon)
+                    .with_cost(params.cost, params.progress_weight)
+                    .with_conflict_horizon(params.trigger_horizon);
                 assert!(look.cost(&fused) <= look.cost(&a_apf), "{name} drone {i}");
                 assert!((fused.norm() - a_apf.norm()).abs() <= 1e-9 * (1.0 + a_apf.norm()));
             }

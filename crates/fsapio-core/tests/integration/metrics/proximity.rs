@@ -100,7 +100,8 @@ fn entries_are_what_the_run_metrics_count() {
     let positions = random_walk(2, steps, n, side);
     let frames = Frames::new(&positions, steps, n).unwrap();
     let thresholds = MetricThresholds { body_radius: 2.0, ..MetricThresholds::default() };
-    let radii = vec![thresholds.body_radius; n];
+    // Mixed body sizes (1-4 m), as a scenario's radii give the accumulator.
+    let radii: Vec<f64> = (0..n).map(|i| 1.0 + (i % 4) as f64).collect();
     let rule = ContactRule {
         radii: &radii,
         conflict_distance: thresholds.conflict_distance,
@@ -111,7 +112,8 @@ fn entries_are_what_the_run_metrics_count() {
 
     let params = IndicatorParams::default();
     let last = frames.frame(steps - 1).to_vec();
-    let mut metrics = MetricsAccumulator::new(thresholds, params.perception_radius, last.clone());
+    let mut metrics =
+        MetricsAccumulator::new(thresholds, params.perception_radius, last.clone(), radii.clone());
     let velocities = vec![Vector::x(); n];
     for t in 0..steps {
         let p = frames.frame(t);
