@@ -13,7 +13,8 @@ counted:
 - a *conflict* is a pair's entry (rising edge) into separation < ``conflict_distance``
   or clearance < ``obstacle_conflict_distance``; a *collision* an entry into separation
   < r_i + r_j or clearance < r_i, r the body radii (the scenario's ``radii``:
-  ``metrics.body_radius`` for a drone without a radius of its own). The first recorded step counts as an entry for every pair already inside.
+  ``metrics.body_radius`` for a drone without a radius of its own). The first recorded
+  step counts as an entry for every pair already inside.
 
 With ``record_every = 1`` the counts equal the metrics ``conflicts`` and ``collisions``
 (the run's metrics test the neighbours within the perception radius: the same pairs
