@@ -20,6 +20,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from fsapio import _fsapio
 from fsapio._arrays import as_float, as_float_array
+from fsapio.runs import calibrated_frame
 from fsapio.safety import SafetyModel
 from fsapio.scenario import SCENARIO_NAMES, Scenario
 
@@ -151,8 +152,6 @@ def assess_frame(
     if calibration is not None:
         nominal = nominal.with_parameters({"safety.calibration": calibration})
     if safety_model is None:
-        from fsapio.runs import calibrated_frame
-
         safety_model = calibrated_frame(nominal)
     elif not isinstance(safety_model, SafetyModel):
         raise TypeError("safety_model must be a fsapio.SafetyModel")

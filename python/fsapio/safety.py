@@ -9,6 +9,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from fsapio import _fsapio
 from fsapio._arrays import as_float, as_float_array
+from fsapio.indicators import INDICATOR_NAMES, OBSTACLE_INDICATOR_NAMES
 
 #: Zone codes returned by :func:`zones`.
 SAFE, ALERT, HIGH_RISK = 0, 1, 2
@@ -170,8 +171,6 @@ class SafetyModel:
     def describe(self) -> str:
         """A few lines for a person: calibration, components, explained variance, the
         weight of each indicator in the raw score, and the map's knots."""
-        from fsapio.indicators import INDICATOR_NAMES, OBSTACLE_INDICATOR_NAMES
-
         names = [*INDICATOR_NAMES, *OBSTACLE_INDICATOR_NAMES][: self.n_features]
         gamma = self.explained_variance_ratio
         if len(self.danger_weights):
