@@ -167,7 +167,7 @@ fn a_lone_formation_keeps_its_slots_within_a_metre() {
     let positions: Vec<Vector> = group.slots.iter().map(|s| group.start + s).collect();
     let velocities = vec![Vector::new(10.0, 0.0, 0.0); 5];
     let scenario = Scenario::new("lone", positions, velocities, vec![group], vec![]);
-    for (controller, metrics, _) in fly_each(&scenario, &["apf", "fsa-apf"]) {
+    for (controller, metrics, _) in fly_each(&scenario, &["apf", "fsa-apf", "fsa-pio", "pio", "pso", "cbf"]) {
         assert!(metrics["formation_error"] <= 1.0, "{controller}: {}", metrics["formation_error"]);
         assert_eq!(metrics["arrived_fraction"], 1.0, "{controller}");
     }
