@@ -71,6 +71,12 @@ from fsapio.safety import SafetyModel
 from fsapio.scenario import Scenario
 
 
+def indicator_columns(with_obstacles: bool) -> list[str]:
+    """The indicator row's column names: the eight, then the obstacle columns when the
+    scenario has cylinders (the core's row layout, ``safety/rows.rs``)."""
+    return [*INDICATOR_NAMES, *(OBSTACLE_INDICATOR_NAMES if with_obstacles else ())]
+
+
 def unit_interval(text: str) -> float:
     """argparse type: a number in [0, 1]."""
     try:
@@ -205,7 +211,7 @@ def score_log(
     the result and the frame used."""
     obstacles = list(obstacles or [])
     t, n = log.present.shape
-    m = len(INDICATOR_NAMES) + (len(OBSTACLE_INDICATOR_NAMES) if obstacles else 0)
+    m = len(indicator_columns(bool(obstacles)))
     parts = []
     placeholder = model or SafetyModel.fit(np.vstack([np.zeros(m), np.eye(m)]))
     for rows in segments(log.present):
@@ -250,9 +256,7 @@ def score_log(
 def write_scores_csv(log: FlightLog, result: SimResult, path: Path) -> Path:
     """``t,id,score,zone`` + the indicators (8, or 10 with obstacles), one row per drone
     present per timestamp."""
-    names = list(INDICATOR_NAMES)
-    if recorded(result, "indicators").shape[2] > len(names):
-        names += OBSTACLE_INDICATOR_NAMES
+    names = indicator_columns(recorded(result, "indicators").shape[2] > len(INDICATOR_NAMES))
     with atomic_open(path) as handle:
         writer = csv.writer(handle, lineterminator="\n")
         writer.writerow(["t", "id", "score", "zone", *names])
@@ -303,7 +307,7 @@ def handle(args: argparse.Namespace) -> int:
         )
     if log.unmatched_rows:
         print(f"fsapio: warning: {unmatched_message(log)}", file=sys.stderr)
-    n_features = len(INDICATOR_NAMES) + (len(OBSTACLE_INDICATOR_NAMES) if obstacles else 0)
+    n_features = len(indicator_columns(bool(obstacles)))
     model = load_model(args.model, n_features) if args.model is not None else None
     result, model = score_log(log, parameters, model, obstacles)
     identity = {
