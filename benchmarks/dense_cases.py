@@ -142,11 +142,19 @@ def case_scenario(
     )
 
 
+FILTERED = "+filter"
+"""A controller name ending so flies with the safety filter (e.g. ``fsa-pio+filter``)."""
+
+
 def _fly(
     scenario: fsapio.Scenario, controller: str, seed: int, frame: fsapio.SafetyModel | None
 ) -> tuple[np.ndarray, dict[str, float], fsapio.SafetyModel]:
     """Final positions, metrics and frame of one flight; ORCA with agent radii
-    r_i + ``filter.margin``/2, scored by :func:`fsapio.evaluate`."""
+    r_i + ``filter.margin``/2, scored by :func:`fsapio.evaluate`; ``NAME+filter`` flies
+    controller NAME with ``filter.cbf = true``."""
+    if controller.endswith(FILTERED):
+        controller = controller.removesuffix(FILTERED)
+        scenario = scenario.with_parameters({"filter.cbf": True})
     if controller == "orca":
         from fsapio.orca import simulate_orca
 
@@ -243,7 +251,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--counts", type=int, nargs="+", default=[2, 4, 6, 8, 10])
     parser.add_argument("--cases", type=int, default=100, help="cases per count")
     parser.add_argument("--first-seed", type=int, default=0)
-    parser.add_argument("--controllers", nargs="+", default=[*fsapio.CONTROLLER_NAMES, "orca"])
+    parser.add_argument(
+        "--controllers",
+        nargs="+",
+        default=[*fsapio.CONTROLLER_NAMES, "orca"],
+        help="controller names, 'orca', or NAME+filter (NAME with filter.cbf = true)",
+    )
     parser.add_argument(
         "--field", nargs="+", default=[None], help="apf.field values (default: the default)"
     )
