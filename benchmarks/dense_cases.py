@@ -7,7 +7,11 @@ this kind): ``n`` drones (2–10), starts and goals uniform in a square of ``sid
 (150), at one altitude, at rest;
 
 * no two goals closer than ``goal_spacing`` m (10) — the goals may be closer than the
-  scenario's conflict distance (15 m), which a field must not refuse;
+  scenario's conflict distance (15 m), which a field must not refuse — nor closer than
+  r_i + r_j + ``goal_margin`` (the CLI's ``--filter-margin``, else 1 m): drones of
+  radii 2–8 m whose goals lie 10 m apart cannot both park without a collision, and
+  such a case measures the case, not the controller (in 19% of the 10-drone cases
+  drawn without this rule; every case cbf and ORCA failed in the first 60 was one);
 * every start within ``start_spacing`` collision distances (1.5 × 2 r_body = 3 m) to
   ``start_spacing + 1`` of at least one other start: drones begin next to a neighbour,
   drawn as a random chain (each new start placed beside an earlier one, then shifted
@@ -76,6 +80,7 @@ def make_case(
     start_spacing: float = 1.5,
     body_radius: float = 1.0,
     radii: tuple[float, float] | None = None,
+    goal_margin: float = 1.0,
 ) -> Case:
     """A random case of ``n`` drones from ``seed`` (see the module docs)."""
     if n < 1:
@@ -105,7 +110,8 @@ def make_case(
     for i in range(n):
         for _ in range(10000):
             candidate = rng.uniform(0.0, side, 2)
-            if i == 0 or np.all(np.linalg.norm(goals[:i] - candidate, axis=1) >= goal_spacing):
+            spacing = np.maximum(goal_spacing, radius[:i] + radius[i] + goal_margin)
+            if i == 0 or np.all(np.linalg.norm(goals[:i] - candidate, axis=1) >= spacing):
                 goals[i] = candidate
                 break
         else:
@@ -235,7 +241,8 @@ def failed_shares(
         tally = dict.fromkeys(order, 0)
         collided = dict.fromkeys(order, 0)
         for k in range(cases):
-            case = make_case(n, first_seed + k, radii=radii)
+            margin = 1.0 if filter_margin is None else filter_margin
+            case = make_case(n, first_seed + k, radii=radii, goal_margin=margin)
             for controller, row in run_case(
                 case, order, field, filter_margin=filter_margin
             ).items():

@@ -32,7 +32,8 @@ time t_k = k Δt):
 
    * attraction to the slot x_g (``e = p − x_g``): ``−k_a^i e / L`` for |e| ≤ L, else
      ``−k_a^i e/|e|`` (L = ``apf.attraction_length``);
-   * damping ``−k_v (v − v_g)``, v_g the slot's velocity;
+   * damping ``−k_v^i (v − v_g)``, v_g the slot's velocity, ``k_v^i = k_v √(1 − β s_eff)``
+     (the damping ratio of the suppressed spring stays k_v's);
    * obstacle repulsion for every cylinder with clearance c ≤ d0 (``apf.d0``):
      ``m = k_r^i (1/ρ − 1)/ρ²``, ρ = max(c, 0.1)/d0 (0 for c ≥ d0), along n̂, plus the
      swirl ``swirl · m · σ (ẑ × n̂)`` with σ = +1 if ``(ẑ × n̂)·(x_g − p) ≥ 0`` else −1;
@@ -308,13 +309,14 @@ class NumpyPipeline:
         s = np.where(zones == 2, 1.0, scores)
         k_a = par["apf.k_a"] * (1.0 - par["apf.beta"] * s)
         k_r = par["apf.k_r"] * (1.0 + par["apf.alpha"] * s)
+        k_v = par["apf.k_v"] * np.sqrt(1.0 - par["apf.beta"] * s)
         length, swirl = par["apf.attraction_length"], par["apf.swirl"]
 
         offset = p - targets
         distance = np.sqrt(np.einsum("ij,ij->i", offset, offset))
         gain = np.where(distance <= length, k_a / length, k_a / np.where(distance > 0, distance, 1))
         a = -offset * gain[:, None]
-        a = a - (v - target_velocities) * par["apf.k_v"]
+        a = a - (v - target_velocities) * k_v[:, None]
 
         if len(self.cylinders):
             d0 = par["apf.d0"]

@@ -49,6 +49,16 @@ def test_per_drone_radii_widen_the_start_spacing() -> None:
     np.testing.assert_array_equal(scenario.radii, case.radii)  # collisions at r_i + r_j
 
 
+def test_goals_leave_room_for_the_bodies() -> None:
+    # Radii 2-8 m with goals only 10 m apart would ask two drones to park overlapping.
+    for seed in range(20):
+        case = dense_cases.make_case(10, seed, radii=(2.0, 8.0), goal_margin=1.5)
+        goals = squareform(pdist(case.goals))
+        need = np.maximum(10.0, case.radii[:, None] + case.radii[None, :] + 1.5)
+        np.fill_diagonal(goals, np.inf)
+        assert np.all(goals >= need - 1e-9), seed
+
+
 def test_a_case_too_short_to_arrive_is_failed() -> None:
     case = dense_cases.make_case(2, 0)
     passed = dense_cases.run_case(case, ["apf"])["apf"]

@@ -25,7 +25,8 @@ import fsapio
 from fsapio.figures.proximity import cylinder_clearance
 from tests.support.numpy_pipeline import NumpyPipeline, cylinder_proximity
 
-WHOLE_RUN_ATOL = 1e-9  # m, m/s; measured 2.2e-11 m
+WHOLE_RUN_ATOL = 1e-8  # m, m/s; measured 1.3e-9 m: rounding differences (first > 1e-14 at
+# step 838) grow through the run; less damped high-risk drones (k_v √(1 − β)) amplify them more
 ONE_STEP_ATOL = 1e-11  # m; measured 2.3e-13 m
 DETECTED = 1e-6  # m; a changed pipeline must be off by more than this in one step
 STATE_STRIDE = 5  # one-step checks from every 5th recorded state

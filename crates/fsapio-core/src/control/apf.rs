@@ -40,7 +40,13 @@
 //!
 //! Adaptive gains (FSA, SPEC.md §3): `k_r^i = k_r (1 + α s_i)`,
 //! `k_a^i = k_a (1 − β s_i)` for the safety score s_i ∈ [0, 1] (the paper's
-//! `k_a (1 − β)` ignores the score, contradicting its own Table 1).
+//! `k_a (1 − β)` ignores the score, contradicting its own Table 1). The velocity
+//! damping (fsapio's, not the paper's) follows the suppressed spring,
+//! `k_v^i = k_v √(1 − β s_i)`, so the attraction keeps its damping ratio
+//! ζ = k_v/(2√(k_a/L)): with k_v fixed, a high-risk drone (s = 1, k_a/4) is damped
+//! at twice its ratio and crawls to a goal it is next to (time constant ≈
+//! k_v L/k_a^i: 36 s instead of 9 s), which left 10-drone dense cases with a drone
+//! 2–8 m off its goal at the timeout (`benchmarks/dense_cases.py`).
 
 use crate::error::FsapioError;
 use crate::math::{Vector, MIN_DISTANCE};
@@ -166,17 +172,25 @@ pub struct Gains {
     pub k_a: f64,
     /// Repulsion gain, m/s².
     pub k_r: f64,
+    /// Velocity damping, 1/s.
+    pub k_v: f64,
 }
 
 impl ApfParams {
     /// The fixed gains of plain APF.
     pub fn fixed_gains(&self) -> Gains {
-        Gains { k_a: self.k_a, k_r: self.k_r }
+        Gains { k_a: self.k_a, k_r: self.k_r, k_v: self.k_v }
     }
 
-    /// The adaptive gains for safety score `s` ∈ [0, 1].
+    /// The adaptive gains for safety score `s` ∈ [0, 1] (module docs): the damping
+    /// scales with the square root of the attraction so that ζ stays k_v's.
     pub fn adaptive_gains(&self, s: f64) -> Gains {
-        Gains { k_a: self.k_a * (1.0 - self.beta * s), k_r: self.k_r * (1.0 + self.alpha * s) }
+        let spring = 1.0 - self.beta * s;
+        Gains {
+            k_a: self.k_a * spring,
+            k_r: self.k_r * (1.0 + self.alpha * s),
+            k_v: self.k_v * spring.sqrt(),
+        }
     }
 }
 
@@ -326,7 +340,7 @@ pub fn paper_acceleration(
     let p = state.positions[state.index];
     let offset = p - state.target;
     let mut a = attraction(&offset, gains.k_a, params.attraction_length);
-    a -= (state.velocity - state.target_velocity) * params.k_v;
+    a -= (state.velocity - state.target_velocity) * gains.k_v;
     let to_target = state.target - p;
     obstacles.for_each_within(&p, params.d0, |_, proximity| {
         let magnitude = repulsion_magnitude(proximity.clearance, params.d0, gains.k_r);
@@ -373,4 +387,53 @@ pub fn apf_potential(
         }
     }
     u
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_adaptive_damping_keeps_the_attraction_s_damping_ratio() {
+        let params = ApfParams::default();
+        let ratio = |g: Gains| g.k_v / (2.0 * (g.k_a / params.attraction_length).sqrt());
+        let fixed = ratio(params.fixed_gains());
+        for s in [0.0, 0.1, 0.5, 0.9, 1.0] {
+            let got = ratio(params.adaptive_gains(s));
+            assert!((got - fixed).abs() < 1e-12 * fixed, "s = {s}: ζ {got} against {fixed}");
+        }
+    }
+
+    /// A drone held in the high-risk zone (s = 1) 10 m from its goal, alone, at rest:
+    /// with the fixed damping it is still ≈ 2 m off after 60 s (time constant
+    /// k_v L/k_a^i = 36 s); with the damping ratio kept, within 0.5 m.
+    #[test]
+    fn a_high_risk_drone_next_to_its_goal_reaches_it() {
+        for field in [ApfField::Passing, ApfField::Paper] {
+            let params = ApfParams { field, ..ApfParams::default() };
+            let gains = params.adaptive_gains(1.0);
+            let target = Vector::zeros();
+            let (mut p, mut v) = (Vector::new(10.0, 0.0, 0.0), Vector::zeros());
+            let dt = 0.05;
+            for _ in 0..1200 {
+                let positions = [p];
+                let velocities = [v];
+                let state = DroneState {
+                    index: 0,
+                    positions: &positions,
+                    velocities: &velocities,
+                    targets: &[target],
+                    target_velocities: &[Vector::zeros()],
+                    limits: FieldLimits::default(),
+                    velocity: v,
+                    target,
+                    target_velocity: Vector::zeros(),
+                };
+                let a = apf_acceleration(&state, &[], &ObstacleField::new(vec![]), &params, gains);
+                v += a * dt;
+                p += v * dt;
+            }
+            assert!(p.norm() < 0.5, "{field:?}: {} m from the goal after 60 s", p.norm());
+        }
+    }
 }

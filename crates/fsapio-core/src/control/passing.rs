@@ -104,7 +104,7 @@ pub fn passing_acceleration(
     let braking = 0.5 * limits.a_max;
     let hold = hold_ratio(HOLD_AUTHORITY * limits.a_max, gains.k_r);
     let mut a = attraction(&(p - state.target), gains.k_a, params.attraction_length);
-    a -= (v - state.target_velocity) * params.k_v;
+    a -= (v - state.target_velocity) * gains.k_v;
     let to_target = state.target - p;
     let reach = obstacle_range(v.norm(), limits.clearance, hold, braking);
     obstacles.for_each_within(&p, reach, |_, proximity| {
