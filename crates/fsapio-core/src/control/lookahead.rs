@@ -48,6 +48,9 @@ pub struct LookAhead<'a> {
     progress_weight: f64,
     /// T_c ≥ H: how far ahead the collision term looks (the drone coasts at v' after H).
     conflict_horizon: f64,
+    /// q of the APF command, above which progress may not buy risk
+    /// ([`Self::with_risk_ceiling`]); none: no guard.
+    risk_ceiling: Option<f64>,
 }
 
 /// Which look-ahead cost the optimiser minimises (`optimiser.cost`).
@@ -87,7 +90,9 @@ impl std::str::FromStr for CostKind {
 }
 
 /// The offset of the collision term: every predicted collision costs at least this,
-/// more than any collision-free direction can cost (< 1 + progress weight ≤ 2).
+/// more than any collision-free direction can cost (< 1 + progress weight ≤ 2). With a
+/// risk ceiling ([`LookAhead::with_risk_ceiling`]) the offset grows by 1 + w_p, the most
+/// the guard can add ([`LookAhead::collision_offset`]).
 pub const COLLISION_OFFSET: f64 = 2.0;
 
 impl<'a> LookAhead<'a> {
@@ -123,7 +128,43 @@ impl<'a> LookAhead<'a> {
             kind: CostKind::Score,
             progress_weight: 0.0,
             conflict_horizon: horizon,
+            risk_ceiling: None,
         }
+    }
+
+    /// The same look-ahead whose ranked cost charges a direction predicted riskier than
+    /// `ceiling` (its q above it) the most progress can earn, w_p, plus the excess:
+    /// `f = q + w_p g + C + [q > q̄] (w_p + q − q̄)`. With q̄ = q(a^APF) (what
+    /// [`crate::control::refined::optimise_direction`] sets), a direction riskier than
+    /// the field's command can only win by lowering the collision term C, never by
+    /// progress: f(u) − f(a^APF) ≥ (q_u − q̄) + (C_u − C_APF) since w_p (g_u − g_APF) ≥ −w_p.
+    ///
+    /// Why: with progress alone (w_p = 0.5), the optimiser traded risk for progress and
+    /// met conflicts the field avoids. Measured with fsa-pio (`benchmarks/liveness.py
+    /// --seeds 4 --controllers fsa-pio --fields passing`), conflicts per run without →
+    /// with the guard: paper 0.75 → 0, antipodal 2.0 → 0.25, the 140 m gap 7.0 → 0.25,
+    /// the default forest 7.75 → 0 (fsa-apf: 0 on all four); every drone arrives in
+    /// both. The symmetric circle of 10 keeps 3.5 with the guard (fsa-apf 0).
+    pub fn with_risk_ceiling(mut self, ceiling: f64) -> Self {
+        self.risk_ceiling = Some(ceiling);
+        self
+    }
+
+    /// The least cost of a predicted conflict: [`COLLISION_OFFSET`], plus 1 + w_p with a
+    /// risk ceiling (the guard adds less than that: q − q̄ < 1), so that a conflict
+    /// still ranks below every conflict-free direction.
+    pub fn collision_offset(&self) -> f64 {
+        match self.risk_ceiling {
+            Some(_) => COLLISION_OFFSET + 1.0 + self.progress_weight,
+            None => COLLISION_OFFSET,
+        }
+    }
+
+    /// q(s) of [`Self::ranked_cost`] for acceleration `a`: the squashed unclipped
+    /// predicted score, in (0, 1).
+    pub fn squashed_score(&mut self, a: &Vector) -> f64 {
+        let z = 2.0 * (self.unclipped_score(a) - 0.5);
+        0.5 * (1.0 + z / (1.0 + z.abs()))
     }
 
     /// The same look-ahead whose collision term looks `conflict_horizon` T_c seconds
@@ -229,11 +270,12 @@ impl<'a> LookAhead<'a> {
     /// The repaired cost (SPEC.md §4 "Repairs"):
     ///
     /// ```text
-    /// f(a) = q(s) + w_p g + C
+    /// f(a) = q(s) + w_p g + C [+ G]
     /// q(s) = ½ (1 + z/(1 + |z|)),  z = 2 (s − ½)            s = unclipped predicted score
     /// g    = ½ (1 + (|p' − x_g| − |p − x_g|) / (v_max H))    x_g = the drone's target
     /// C    = 0 without a predicted conflict, else
-    ///        2 + Σ_j (D − d_j)/D + Σ_o (D_o − c_o)/D_o
+    ///        c₀ + Σ_j (D − d_j)/D + Σ_o (D_o − c_o)/D_o      c₀ = Self::collision_offset
+    /// G    = [q > q̄] (w_p + q − q̄)                          with a risk ceiling q̄
     /// ```
     ///
     /// q is strictly increasing in s and lies in (0, 1): it ranks directions all the way
@@ -247,7 +289,7 @@ impl<'a> LookAhead<'a> {
     /// [0, H], then coasting at v' to T_c; j at constant velocity), counted when below
     /// the conflict distance D; c_o the smallest clearance to a cylinder at the points
     /// ¼, ½, ¾, 1 of each segment, counted when below the obstacle conflict distance D_o.
-    /// Any direction predicted to come into conflict costs ≥ 2 > q + w_p g, so it ranks
+    /// Any direction predicted to come into conflict costs ≥ c₀ > q + w_p g + G, so it ranks
     /// below every direction that is not, and deeper conflicts rank lower still.
     ///
     /// Why T_c and not H: the controllers look T_c = `optimiser.trigger_horizon` (3 s,
@@ -264,10 +306,12 @@ impl<'a> LookAhead<'a> {
     /// look-ahead (i's current list) are checked; the clearance is sampled at four points
     /// per segment.
     pub fn ranked_cost(&mut self, a: &Vector) -> f64 {
-        let s = self.unclipped_score(a);
-        let z = 2.0 * (s - 0.5);
-        let q = 0.5 * (1.0 + z / (1.0 + z.abs()));
+        let q = self.squashed_score(a);
         let (p1, v1) = self.predicted_state(a);
+        let guard = match self.risk_ceiling {
+            Some(ceiling) if q > ceiling => self.progress_weight + (q - ceiling),
+            _ => 0.0,
+        };
         let p0 = self.ctx.positions[self.index];
         let reach = self.ctx.limits.v_max * self.horizon;
         let g = if reach > 0.0 {
@@ -276,7 +320,30 @@ impl<'a> LookAhead<'a> {
         } else {
             0.5
         };
-        q + self.progress_weight * g + self.collision_term(&p1, &v1)
+        q + self.progress_weight * g + self.collision_term(&p1, &v1) + guard
+    }
+
+    /// The closest approach, m, of drone i to the neighbour at local index `k` ≥ 1 (the
+    /// k-th of i's list) over T_c: i on the chord p → `p1` over [0, H], then coasting at
+    /// `v1`; the neighbour at constant velocity throughout.
+    fn closest_approach(&self, k: usize, p1: &Vector, v1: &Vector) -> f64 {
+        // Closest distance over one segment of linear relative motion: separation dp
+        // at its start, relative displacement dv over it.
+        let closest = |dp: Vector, dv: Vector| {
+            let dv2 = dv.norm_squared();
+            let t = if dv2 > 0.0 { (-dp.dot(&dv) / dv2).clamp(0.0, 1.0) } else { 0.0 };
+            (dp + dv * t).norm()
+        };
+        let p0 = self.ctx.positions[self.index];
+        let coast = self.conflict_horizon - self.horizon;
+        let q0 = self.ctx.positions[self.ctx.neighbors.of(self.index)[k - 1].index];
+        let q1 = self.positions[k];
+        let d = closest(q0 - p0, (q1 - q0) - (p1 - p0));
+        if coast > 0.0 {
+            d.min(closest(q1 - p1, (self.velocities[k] - v1) * coast))
+        } else {
+            d
+        }
     }
 
     /// C of [`Self::ranked_cost`] for drone i ending the horizon H at `p1` with velocity
@@ -293,22 +360,8 @@ impl<'a> LookAhead<'a> {
         let p2 = p1 + v1 * coast;
         let mut depth = 0.0;
         let mut any = false;
-        // Closest distance over one segment of linear relative motion: separation dp
-        // at its start, relative displacement dv over it.
-        let closest = |dp: Vector, dv: Vector| {
-            let dv2 = dv.norm_squared();
-            let t = if dv2 > 0.0 { (-dp.dot(&dv) / dv2).clamp(0.0, 1.0) } else { 0.0 };
-            (dp + dv * t).norm()
-        };
-        // Neighbour j at local index k ≥ 1 (the k-th of i's list), at q0 now and at
-        // q1 = q0 + v_j H (self.positions[k]) at the end of the horizon.
-        for (k, nb) in self.ctx.neighbors.of(self.index).iter().enumerate().map(|(k, nb)| (k + 1, nb)) {
-            let q0 = self.ctx.positions[nb.index];
-            let q1 = self.positions[k];
-            let mut d = closest(q0 - p0, (q1 - q0) - (p1 - p0));
-            if coast > 0.0 {
-                d = d.min(closest(q1 - p1, (self.velocities[k] - v1) * coast));
-            }
+        for k in 1..=self.ctx.neighbors.of(self.index).len() {
+            let d = self.closest_approach(k, p1, v1);
             if d < d_conf {
                 any = true;
                 depth += (d_conf - d) / d_conf;
@@ -337,7 +390,7 @@ impl<'a> LookAhead<'a> {
             }
         }
         if any {
-            COLLISION_OFFSET + depth
+            self.collision_offset() + depth
         } else {
             0.0
         }

@@ -314,6 +314,12 @@ pub fn optimise_direction(
     let (horizon, conflict_horizon) = horizons;
     let mut look =
         LookAhead::new(ctx, i, horizon).with_cost(cost.0, cost.1).with_conflict_horizon(conflict_horizon);
+    if cost.0 == CostKind::Ranked {
+        // Progress may not buy risk (LookAhead::with_risk_ceiling); a^APF itself is at
+        // the ceiling, so its cost is unchanged.
+        let ceiling = look.squashed_score(&a_apf);
+        look = look.with_risk_ceiling(ceiling);
+    }
     let apf_cost = look.cost(&a_apf);
     let magnitude = a_apf.norm();
     if magnitude == 0.0 {

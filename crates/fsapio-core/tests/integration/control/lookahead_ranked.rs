@@ -139,3 +139,80 @@ fn the_collision_term_sees_a_conflict_beyond_the_horizon_within_the_conflict_hor
     let side = Vector::new(0.0, scenario.sim.a_max, 0.0);
     assert!(look.cost(&side) < look.cost(&coast));
 }
+
+#[test]
+fn with_a_risk_ceiling_progress_does_not_buy_risk() {
+    // Drone 0 flies +x toward its goal with a neighbour 40 m ahead and slightly to the
+    // side: flying on toward the goal gains progress but closes on the neighbour, the
+    // safest direction turns away and loses progress. With
+    // the ceiling q̄ = q(a), any direction u predicted riskier than a costs at least
+    // f(a) + (q_u − q̄) + (C_u − C_a) − w_p (g_a − g_u) + w_p ≥ f(a) + (q_u − q̄) + ΔC:
+    // progress cannot pay for the extra risk.
+    let scenario = situation(&[
+        (Vector::new(-35.0, 6.0, 0.0), Vector::zeros()),
+        (Vector::new(-30.0, -25.0, 0.0), Vector::new(4.0, 0.0, 0.0)),
+    ]);
+    let apf = Apf { params: scenario.apf };
+    let sim = Simulation::new(&scenario, &apf, calibrate(&scenario).unwrap(), 0).unwrap();
+    let ctx = sim.context();
+    let a_max = scenario.sim.a_max;
+    let weight = 0.5;
+    let directions = fibonacci_sphere(400);
+    let mut plain = LookAhead::new(&ctx, 0, 1.0).with_cost(CostKind::Ranked, weight);
+    // The reference: the safest conflict-free direction (lowest q), as a^APF would be
+    // when the field points away from the neighbours.
+    let mut reference = None;
+    let mut safest = f64::INFINITY;
+    for u in &directions {
+        let a = u * a_max;
+        let (p1, v1) = plain.predicted_state(&a);
+        let q = plain.squashed_score(&a);
+        if plain.collision_term(&p1, &v1) == 0.0 && q < safest {
+            (reference, safest) = (Some(a), q);
+        }
+    }
+    let reference = reference.unwrap();
+    let ceiling = plain.squashed_score(&reference);
+    let mut guarded =
+        LookAhead::new(&ctx, 0, 1.0).with_cost(CostKind::Ranked, weight).with_risk_ceiling(ceiling);
+    // The reference itself sits at the ceiling: the guard leaves its cost unchanged.
+    assert_eq!(guarded.cost(&reference), plain.cost(&reference));
+    let (p_ref, v_ref) = plain.predicted_state(&reference);
+    let reference_collision = plain.collision_term(&p_ref, &v_ref);
+    let (mut riskier, mut cheaper_without_guard) = (0, 0);
+    for u in &directions {
+        let a = u * a_max;
+        let q = plain.squashed_score(&a);
+        let (p1, v1) = plain.predicted_state(&a);
+        let collision = plain.collision_term(&p1, &v1);
+        let (f_plain, f_guarded) = (plain.cost(&a), guarded.cost(&a));
+        if q > ceiling {
+            riskier += 1;
+            if f_plain < plain.cost(&reference) {
+                cheaper_without_guard += 1;
+            }
+            // Lower bound of the doc comment, conflict terms compared on equal offsets.
+            let delta_c = (collision - if collision > 0.0 { COLLISION_OFFSET } else { 0.0 })
+                - (reference_collision - if reference_collision > 0.0 { COLLISION_OFFSET } else { 0.0 });
+            if collision == 0.0 && reference_collision == 0.0 {
+                assert!(f_guarded >= guarded.cost(&reference) + (q - ceiling) + delta_c - 1e-12);
+                assert!(f_guarded > guarded.cost(&reference), "a riskier direction won on progress");
+            }
+            assert!((f_guarded - f_plain - (weight + q - ceiling)).abs() < 1e-9 || collision > 0.0);
+        } else {
+            // No guard at or below the ceiling.
+            if collision == 0.0 {
+                assert_eq!(f_guarded, f_plain);
+            }
+        }
+        // A predicted conflict still ranks below every conflict-free direction.
+        if collision > 0.0 {
+            assert!(f_guarded >= guarded.collision_offset());
+        } else {
+            assert!(f_guarded < guarded.collision_offset(), "{f_guarded}");
+        }
+    }
+    // The situation is not vacuous: some riskier direction beat the reference on
+    // progress without the guard.
+    assert!(riskier > 0 && cheaper_without_guard > 0, "{riskier} riskier, {cheaper_without_guard} cheaper");
+}
