@@ -274,7 +274,7 @@ impl<'a> LookAhead<'a> {
     /// q(s) = ½ (1 + z/(1 + |z|)),  z = 2 (s − ½)            s = unclipped predicted score
     /// g    = ½ (1 + (|p' − x_g| − |p − x_g|) / (v_max H))    x_g = the drone's target
     /// C    = 0 without a predicted conflict, else
-    ///        c₀ + Σ_j (D − d_j)/D + Σ_o (D_o − c_o)/D_o      c₀ = Self::collision_offset
+    ///        c₀ + Σ_j (D' − d_j)/D' + Σ_o (D_o' − c_o)/D_o'  c₀ = Self::collision_offset
     /// G    = [q > q̄] (w_p + q − q̄)                          with a risk ceiling q̄
     /// ```
     ///
@@ -287,8 +287,9 @@ impl<'a> LookAhead<'a> {
     /// collision term ([`Self::collision_term`]): d_j is the closest approach to
     /// neighbour j over the conflict horizon T_c (i on the straight segment p → p' over
     /// [0, H], then coasting at v' to T_c; j at constant velocity), counted when below
-    /// the conflict distance D; c_o the smallest clearance to a cylinder at the points
-    /// ¼, ½, ¾, 1 of each segment, counted when below the obstacle conflict distance D_o.
+    /// D' = D + b, the conflict distance D widened by the chord's bend b = a_max H²/8;
+    /// c_o the smallest clearance to a cylinder at the points ¼, ½, ¾, 1 of each
+    /// segment, counted when below D_o' = D_o + b (D_o: the obstacle conflict distance).
     /// Any direction predicted to come into conflict costs ≥ c₀ > q + w_p g + G, so it ranks
     /// below every direction that is not, and deeper conflicts rank lower still.
     ///
@@ -346,15 +347,37 @@ impl<'a> LookAhead<'a> {
         }
     }
 
+    /// a_max H²/8, m: the largest distance between the chord p → p' and the arc the
+    /// drone flies under a constant acceleration of at most a_max over H (the arc's
+    /// sagitta; 1.25 m at the defaults). The collision term widens both conflict
+    /// distances by it.
+    pub fn chord_bend(&self) -> f64 {
+        self.ctx.limits.a_max * self.horizon * self.horizon / 8.0
+    }
+
     /// C of [`Self::ranked_cost`] for drone i ending the horizon H at `p1` with velocity
     /// `v1`, looking T_c ([`Self::with_conflict_horizon`]) ahead: over [0, H] i moves on
     /// the chord p → p1, over [H, T_c] it coasts at v1 (the command's consequence: the
     /// velocity it leaves the drone with), every neighbour at constant velocity
     /// throughout; d_j is the closest approach over both segments, c_o the smallest
-    /// clearance at the points ¼, ½, ¾, 1 of each.
+    /// clearance at the points ¼, ½, ¾, 1 of each. Both are compared with the conflict
+    /// distances widened by the chord's bend b = a_max H²/8 ([`Self::chord_bend`]):
+    /// D + b and D_o + b.
+    ///
+    /// Why the bend: without it the optimisers picked directions whose chord cleared
+    /// D by centimetres while the flown arc did not. Measured
+    /// (conflicts per run, paper scenario seeds 0–3, symmetric circle of 10 seeds 0–3,
+    /// default forest seeds 1–2; without → with the bend): pio 3.25 → 0, 1.75 → 0,
+    /// 30 → 0; fsa-pio 0 → 0, 3.5 → 0, 0 → 0 (minimum separations 14.94–14.97 m
+    /// and obstacle clearances 9.78–9.85 m before: shallow grazes).
     pub fn collision_term(&self, p1: &Vector, v1: &Vector) -> f64 {
         let thresholds = self.ctx.metric_thresholds;
-        let (d_conf, d_obst) = (thresholds.conflict_distance, thresholds.obstacle_conflict_distance);
+        // The chord p → p1 stands for the constant-acceleration arc, which bends away
+        // from it by up to a_max H²/8: a chord that clears D by less than that may
+        // belong to an arc that does not (see the doc comment).
+        let bend = self.chord_bend();
+        let d_conf = thresholds.conflict_distance + bend;
+        let d_obst = thresholds.obstacle_conflict_distance + bend;
         let p0 = self.ctx.positions[self.index];
         let coast = self.conflict_horizon - self.horizon;
         let p2 = p1 + v1 * coast;

@@ -311,15 +311,7 @@ pub fn optimise_direction(
     cost: (CostKind, f64),
     seed: u64,
 ) -> Result<Refinement, OptimizeError<Infallible>> {
-    let (horizon, conflict_horizon) = horizons;
-    let mut look =
-        LookAhead::new(ctx, i, horizon).with_cost(cost.0, cost.1).with_conflict_horizon(conflict_horizon);
-    if cost.0 == CostKind::Ranked {
-        // Progress may not buy risk (LookAhead::with_risk_ceiling); a^APF itself is at
-        // the ceiling, so its cost is unchanged.
-        let ceiling = look.squashed_score(&a_apf);
-        look = look.with_risk_ceiling(ceiling);
-    }
+    let mut look = refinement_lookahead(ctx, i, &a_apf, horizons, cost);
     let apf_cost = look.cost(&a_apf);
     let magnitude = a_apf.norm();
     if magnitude == 0.0 {
@@ -340,6 +332,27 @@ pub fn optimise_direction(
     let direction = Vector::new(best.x[0], best.x[1], best.x[2]);
     let acceleration = if best.fun < apf_cost { direction * magnitude } else { a_apf };
     Ok(Refinement { acceleration, direction, best_cost: best.fun, apf_cost, nfev: best.nfev })
+}
+
+/// The look-ahead [`optimise_direction`] minimises for drone `i` with APF command
+/// `a_apf`: over `horizons` = (H, T_c), of `cost` = (kind, progress weight), and for the
+/// ranked cost with the risk ceiling q(a^APF) ([`LookAhead::with_risk_ceiling`]: progress
+/// may not buy risk; a^APF itself sits at the ceiling, so its cost is unchanged).
+pub fn refinement_lookahead<'a>(
+    ctx: &'a StepContext<'a>,
+    i: usize,
+    a_apf: &Vector,
+    horizons: (f64, f64),
+    cost: (CostKind, f64),
+) -> LookAhead<'a> {
+    let (horizon, conflict_horizon) = horizons;
+    let mut look =
+        LookAhead::new(ctx, i, horizon).with_cost(cost.0, cost.1).with_conflict_horizon(conflict_horizon);
+    if cost.0 == CostKind::Ranked {
+        let ceiling = look.squashed_score(a_apf);
+        look = look.with_risk_ceiling(ceiling);
+    }
+    look
 }
 
 /// SplitMix64 of (step seed, drone index): drone i's optimiser seed.

@@ -216,3 +216,51 @@ fn with_a_risk_ceiling_progress_does_not_buy_risk() {
     // progress without the guard.
     assert!(riskier > 0 && cheaper_without_guard > 0, "{riskier} riskier, {cheaper_without_guard} cheaper");
 }
+
+#[test]
+fn the_collision_term_flags_every_arc_that_comes_into_conflict() {
+    // Drone 0 at 10 m/s along +x; a neighbour 10 m ahead and 13 m aside flies −x at
+    // 10 m/s. For 2 000 commands (directions × magnitudes up to a_max) the relative arc
+    // over H, n(t) = q + v_j t − (v t + ½ a t²) (no speed clip at these speeds: |v'| ≤
+    // √(10² + 10²) < v_max), is sampled finely: when it comes within the conflict
+    // distance D, the collision term (conflict horizon T_c = H) must say so. The chord
+    // of the relative motion misses some of these conflicts (a push away from the
+    // neighbour bends the arc toward it, by up to a_max H²/8 at mid-horizon): the
+    // margin the term adds.
+    let (neighbour, neighbour_velocity) = (Vector::new(10.0, 13.0, 0.0), Vector::new(-10.0, 0.0, 0.0));
+    let scenario = situation(&[(neighbour, neighbour_velocity)]);
+    let apf = Apf { params: scenario.apf };
+    let sim = Simulation::new(&scenario, &apf, calibrate(&scenario).unwrap(), 0).unwrap();
+    let ctx = sim.context();
+    let a_max = scenario.sim.a_max;
+    let d_conf = scenario.metrics.conflict_distance;
+    let horizon = 1.0;
+    let look =
+        LookAhead::new(&ctx, 0, horizon).with_cost(CostKind::Ranked, 0.5).with_conflict_horizon(horizon);
+    assert!((look.chord_bend() - a_max * horizon * horizon / 8.0).abs() < 1e-12);
+    let v = Vector::new(10.0, 0.0, 0.0);
+    let (mut arc_conflicts, mut missed_by_the_chord) = (0, 0);
+    for (k, u) in fibonacci_sphere(500).iter().enumerate() {
+        for scale in [0.25, 0.5, 0.75, 1.0] {
+            let a = u * a_max * scale;
+            let relative = |t: f64| neighbour + neighbour_velocity * t - (v * t + a * (0.5 * t * t));
+            let arc =
+                (0..=400).map(|s| relative(horizon * s as f64 / 400.0).norm()).fold(f64::INFINITY, f64::min);
+            if arc >= d_conf {
+                continue;
+            }
+            arc_conflicts += 1;
+            let (p1, v1) = look.predicted_state(&a);
+            assert!(look.collision_term(&p1, &v1) > 0.0, "direction {k} × {scale}: arc {arc:.3} m");
+            // The chord of the relative motion, from n(0) to n(H).
+            let (start, end) = (relative(0.0), relative(horizon));
+            let dn = end - start;
+            let t = (-start.dot(&dn) / dn.norm_squared()).clamp(0.0, 1.0);
+            if (start + dn * t).norm() >= d_conf {
+                missed_by_the_chord += 1;
+            }
+        }
+    }
+    assert!(arc_conflicts > 100, "{arc_conflicts}");
+    assert!(missed_by_the_chord > 0, "the chord alone flagged every arc conflict");
+}
