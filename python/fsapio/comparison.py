@@ -109,7 +109,10 @@ class Comparison:
                         interval,
                         confidence,
                     )
+                    # Only the metrics both report: the filter's (filter_active, ...)
+                    # exist for filtered controllers alone.
                     for name in self.intervals[controller]
+                    if name in self.intervals[baseline]
                 }
 
     def _values(self, controller: str, metric: str) -> np.ndarray:

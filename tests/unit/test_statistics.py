@@ -147,6 +147,18 @@ def test_comparison_rows_of_one_run_say_n_a(tmp_path):
     assert row["low"] == "nan" and row["baseline"] == "apf" and row["difference"] == "-2.0"
 
 
+def test_a_filtered_controller_pairs_against_an_unfiltered_baseline():
+    # cbf reports the filter's metrics, apf does not: the paired table covers the shared
+    # metrics and the filter's appear in cbf's own row only (examples/table3.py's case).
+    c = _comparison({"apf": [1.0, 2.0, 3.0], "cbf": [0.0, 0.0, 1.0]}, "apf")
+    for run, active in zip(c.per_run["cbf"], (0.1, 0.2, 0.3), strict=True):
+        run["filter_active"] = active
+    c = Comparison("constructed", 3, 0, c.per_run, baseline="apf")
+    assert "filter_active" in c.intervals["cbf"] and "filter_active" not in c.paired["cbf"]
+    assert c.paired["cbf"]["conflicts"].difference == pytest.approx(-5.0 / 3.0)
+    assert "Paired against apf" in c.to_markdown()
+
+
 def test_comparison_rejects_an_unknown_baseline():
     with pytest.raises(ValueError, match="baseline 'orca' is not one of"):
         _comparison({"apf": [1.0, 2.0]}, "orca")
