@@ -298,7 +298,10 @@ def main(argv: Sequence[str] | None = None) -> int:
             for n in args.counts:
                 failures, total, collided = table[(n, controller)]
                 low, high = wilson(failures, total)
-                cells.append(f"{failures / total:.0%} [{low:.0%}, {high:.0%}] ({collided} coll.)")
+                cells.append(
+                    f"{failures}/{total} = {failures / total:.1%} [{low:.1%}, {high:.1%}]"
+                    f" ({collided} coll.)"
+                )
             print(f"| {controller} | " + " | ".join(cells) + " |")
         print(f"({time.perf_counter() - start:.0f} s)", file=sys.stderr)
     return 0

@@ -1,6 +1,7 @@
 """compare() on the other built-in scenarios, ORCA included where the scenario is planar,
 and the two ORCA reference cases of the issue (the symmetric 10-agent circle and a
 1 000-agent circle). Run: .venv/bin/python examples/other_scenarios.py [--runs 10]
+[--only-reference-cases | --skip-reference-cases]
 """
 
 import argparse
@@ -22,11 +23,21 @@ SHOWN = (
 )
 
 
-def table(comparison: fsapio.Comparison) -> str:
+def row(comparison: fsapio.Comparison, controller: str, label: str) -> str:
+    # mean ± the 95% Student-t half-width (0 when every run gave the same value)
+    cells = [
+        f"{comparison.mean(controller, m):.3g} ± "
+        f"{np.nan_to_num(comparison.ci95(controller, m), nan=0.0):.2g}"
+        for m in SHOWN
+    ]
+    return f"| {label} | " + " | ".join(cells) + " |"
+
+
+def table(comparison: fsapio.Comparison, filtered: fsapio.Comparison) -> str:
+    """Every controller of ``comparison``, then fsa-pio of ``filtered`` (the filter on)."""
     lines = ["| controller | " + " | ".join(SHOWN) + " |", "|---|" + "---|" * len(SHOWN)]
-    for c in comparison.controllers:
-        cells = [f"{comparison.mean(c, m):.3g} ± {comparison.ci95(c, m):.2g}" for m in SHOWN]
-        lines.append(f"| {c} | " + " | ".join(cells) + " |")
+    lines += [row(comparison, c, c) for c in comparison.controllers]
+    lines.append(row(filtered, "fsa-pio", "fsa-pio + filter"))
     return "\n".join(lines)
 
 
@@ -50,8 +61,11 @@ def main() -> None:
     parser.add_argument(
         "--only-reference-cases", action="store_true", help="only ORCA's two reference cases"
     )
+    parser.add_argument(
+        "--skip-reference-cases", action="store_true", help="only the built-in scenarios"
+    )
     args = parser.parse_args()
-    planar = ("apf", "pso", "pio", "fsa-pio", "orca")
+    planar = ("apf", "pso", "pio", "fsa-apf", "fsa-pio", "cbf", "orca")
     for name, options in (
         ()
         if args.only_reference_cases
@@ -63,7 +77,14 @@ def main() -> None:
         )
     ):
         c = fsapio.compare(name, planar, runs=args.runs, **options)
-        print(f"\n### {name} {options or ''} ({args.runs} runs)\n\n{table(c)}")
+        filtered = fsapio.compare(
+            name, ("fsa-pio",), runs=args.runs, parameters={"filter.cbf": True}, **options
+        )
+        print(
+            f"\n### {name} {options or ''} ({args.runs} runs)\n\n{table(c, filtered)}", flush=True
+        )
+    if args.skip_reference_cases:
+        return
 
     print("\n### ORCA's reference cases\n")
     symmetric = fsapio.Scenario.antipodal(n=10, radius=200.0)

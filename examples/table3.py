@@ -36,7 +36,11 @@ VARIANTS: tuple[tuple[str, str, dict[str, Any]], ...] = (
     ("fsa-pio, score-only cost", "fsa-pio", {"optimiser.cost": "score"}),
     ("fsa-pio, literal PIO", "fsa-pio", {"optimiser.pio": "literal"}),
     ("fsa-pio, all paper-literal", "fsa-pio", PAPER_LITERAL),
-    ("fsa-pio, all paper-literal + per-snapshot", "fsa-pio", {**PAPER_LITERAL, "safety.per_snapshot": True}),
+    (
+        "fsa-pio, all paper-literal + per-snapshot",
+        "fsa-pio",
+        {**PAPER_LITERAL, "safety.per_snapshot": True},
+    ),
 )
 
 VARIANT_METRICS = (
