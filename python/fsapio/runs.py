@@ -116,35 +116,37 @@ def recorded(result: SimResult, name: str) -> NDArray[Any]:
 def load(path: str | os.PathLike[str]) -> SimResult:
     """Reads a run written by :meth:`SimResult.save`. A file that is not such a run —
     truncated, corrupt, empty, another format — is a ``ValueError`` naming the file
-    (a missing file stays ``FileNotFoundError``)."""
-    try:
-        return _load(path)
-    except (OSError, MemoryError):  # missing, unreadable: the file system's own words
-        raise
-    except ValueError as error:
-        if str(error).startswith(f"{path}: "):
+    (a file that cannot be opened stays the ``OSError`` of ``open``: missing,
+    unreadable, a directory)."""
+    # The file is opened here, not by np.load: np.load leaks its handle when the zip
+    # directory is unreadable (a truncated file), a ResourceWarning per bad file.
+    with open(path, "rb") as handle:  # the file system's own words if it cannot
+        try:
+            return _load(path, handle)
+        except MemoryError:
             raise
-        problem = str(error)
-    except Exception as error:
-        # Damaged bytes surface from zipfile (BadZipFile, bad CRC), zlib, the .npy
-        # header parser (tokenize.TokenError, SyntaxError), json, the metadata keys...
-        problem = f"{type(error).__name__}: {error}"
+        except ValueError as error:
+            if str(error).startswith(f"{path}: "):
+                raise
+            problem = str(error)
+        except Exception as error:
+            # Damaged bytes surface from zipfile (BadZipFile, bad CRC, a seek to an
+            # offset the damaged directory names: OSError), zlib, the .npy header
+            # parser (tokenize.TokenError, SyntaxError), json, the metadata keys...
+            problem = f"{type(error).__name__}: {error}"
     raise ValueError(
         f"{path}: not a readable fsapio result (an .npz written by SimResult.save); the "
         f"file is truncated, corrupt or of another kind ({' '.join(problem.split())})"
     ) from None
 
 
-def _load(path: str | os.PathLike[str]) -> SimResult:
-    # The file is opened here, not by np.load: np.load leaks its handle when the zip
-    # directory is unreadable (a truncated file), a ResourceWarning per bad file.
-    with open(path, "rb") as handle:
-        # np.load reads anything that is neither a zip nor an .npy as a pickle and then
-        # advises allow_pickle, which is unsafe; every .npz begins with a zip header.
-        if handle.read(2) != b"PK":
-            raise ValueError("not a zip archive, which every .npz is")
-        handle.seek(0)
-        return _load_archive(path, handle)
+def _load(path: str | os.PathLike[str], handle: BinaryIO) -> SimResult:
+    # np.load reads anything that is neither a zip nor an .npy as a pickle and then
+    # advises allow_pickle, which is unsafe; every .npz begins with a zip header.
+    if handle.read(2) != b"PK":
+        raise ValueError("not a zip archive, which every .npz is")
+    handle.seek(0)
+    return _load_archive(path, handle)
 
 
 def _load_archive(path: str | os.PathLike[str], handle: BinaryIO) -> SimResult:

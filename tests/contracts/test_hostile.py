@@ -237,6 +237,21 @@ def saved_run(tmp_path_factory: pytest.TempPathFactory) -> bytes:
     return path.read_bytes()
 
 
+def test_a_directory_offset_outside_the_file_is_a_value_error(
+    tmp_path: Path, saved_run: bytes
+) -> None:
+    # Byte n-4 lies in the end-of-central-directory record's directory offset: zipfile
+    # then seeks before the file's start, an OSError (EINVAL) that is the damage's, not
+    # the file system's (found by the property test below).
+    damaged = bytearray(saved_run)
+    damaged[-4] ^= 1
+    path = tmp_path / "damaged.npz"
+    path.write_bytes(bytes(damaged))
+    with pytest.raises(ValueError, match="not a readable fsapio result") as caught:
+        fsapio.load(path)
+    assert str(caught.value).startswith(f"{path}: ")
+
+
 @settings(
     max_examples=40, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture]
 )
