@@ -459,7 +459,7 @@ def test_local_cluster_rows_equal_a_local_run(
     monkeypatch.setenv("PYTHONPATH", _ENV["PYTHONPATH"])  # the worker processes inherit it
     path = write(tmp_path / "sweep.toml", SMALL)
     with distributed.LocalCluster(
-        n_workers=2, processes=True, threads_per_worker=1, dashboard_address=None
+        n_workers=2, processes=True, threads_per_worker=1, dashboard_address=":0"
     ) as cluster:
         out = tmp_path / "out"
         address = cluster.scheduler_address
@@ -495,7 +495,7 @@ def test_a_run_the_cluster_fails_is_submitted_again(
     path = write(tmp_path / "sweep.toml", MEDIUM)
     with (
         distributed.LocalCluster(
-            n_workers=2, processes=True, threads_per_worker=1, dashboard_address=None
+            n_workers=2, processes=True, threads_per_worker=1, dashboard_address=":0"
         ) as cluster,
         distributed.Client(cluster, set_as_default=False) as client,
     ):
