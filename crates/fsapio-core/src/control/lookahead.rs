@@ -144,7 +144,8 @@ impl<'a> LookAhead<'a> {
     /// --seeds 4 --controllers fsa-pio --fields passing`), conflicts per run without →
     /// with the guard: paper 0.75 → 0, antipodal 2.0 → 0.25, the 140 m gap 7.0 → 0.25,
     /// the default forest 7.75 → 0 (fsa-apf: 0 on all four); every drone arrives in
-    /// both. The symmetric circle of 10 keeps 3.5 with the guard (fsa-apf 0).
+    /// both. The symmetric circle of 10 kept 3.5 with the guard alone (fsa-apf 0); the
+    /// chord's bend in [`Self::collision_term`] removes those.
     pub fn with_risk_ceiling(mut self, ceiling: f64) -> Self {
         self.risk_ceiling = Some(ceiling);
         self
