@@ -13,12 +13,12 @@
 use fsapio_core::control::apf::apf_acceleration;
 use fsapio_core::control::controller::FsaApf;
 use fsapio_core::control::refined::{optimise_direction, refinement_lookahead, OptimisedApf, Optimiser};
+use fsapio_core::math::fibonacci_sphere;
 use fsapio_core::optimizers::pio::PioVariant;
 use fsapio_core::safety::zones::Zone;
 use fsapio_core::scenario::Scenario;
 use fsapio_core::simulation::calibration::calibrate;
 use fsapio_core::simulation::engine::Simulation;
-use fsapio_core::Vector;
 
 /// The scenario `name` with `seed`; seed 0 is the nominal geometry (no perturbation),
 /// the one the frame is calibrated on, as `fsapio.compare` does.
@@ -32,18 +32,6 @@ fn build(name: &str, seed: u64) -> Scenario {
         "corridor" => Scenario::corridor(5, 200.0, seed, p),
         other => panic!("unknown scenario {other}"),
     }
-}
-
-fn fibonacci_sphere(n: usize) -> Vec<Vector> {
-    let golden = std::f64::consts::PI * (3.0 - 5.0_f64.sqrt());
-    (0..n)
-        .map(|k| {
-            let z = 1.0 - 2.0 * (k as f64 + 0.5) / n as f64;
-            let r = (1.0 - z * z).sqrt();
-            let phi = golden * k as f64;
-            Vector::new(r * phi.cos(), r * phi.sin(), z)
-        })
-        .collect()
 }
 
 /// The quartiles and the 90th percentile (nearest rank).

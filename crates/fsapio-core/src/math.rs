@@ -27,3 +27,18 @@ pub fn clip_norm(x: Vector, limit: f64) -> Vector {
         x
     }
 }
+
+/// `n` unit vectors spread evenly over the sphere (the Fibonacci lattice: z_k =
+/// 1 − 2(k + ½)/n, azimuth k·π(3 − √5)); the dense reference set of directions the
+/// optimisers are compared against.
+pub fn fibonacci_sphere(n: usize) -> Vec<Vector> {
+    let golden = std::f64::consts::PI * (3.0 - 5.0_f64.sqrt());
+    (0..n)
+        .map(|k| {
+            let z = 1.0 - 2.0 * (k as f64 + 0.5) / n as f64;
+            let r = (1.0 - z * z).sqrt();
+            let phi = golden * k as f64;
+            Vector::new(r * phi.cos(), r * phi.sin(), z)
+        })
+        .collect()
+}

@@ -3,24 +3,12 @@
 
 use fsapio_core::control::controller::Apf;
 use fsapio_core::control::lookahead::{CostKind, LookAhead, COLLISION_OFFSET};
+use fsapio_core::math::fibonacci_sphere;
 use fsapio_core::scenario::Scenario;
 use fsapio_core::simulation::calibration::calibrate;
 use fsapio_core::simulation::engine::Simulation;
 use fsapio_core::world::guidance::Group;
 use fsapio_core::Vector;
-
-/// `n` unit directions on a Fibonacci sphere.
-fn fibonacci_sphere(n: usize) -> Vec<Vector> {
-    let golden = std::f64::consts::PI * (3.0 - 5.0_f64.sqrt());
-    (0..n)
-        .map(|k| {
-            let z = 1.0 - 2.0 * (k as f64 + 0.5) / n as f64;
-            let r = (1.0 - z * z).sqrt();
-            let phi = golden * k as f64;
-            Vector::new(r * phi.cos(), r * phi.sin(), z)
-        })
-        .collect()
-}
 
 /// Drone 0 at the origin flying +x at 10 m/s, the others placed around it.
 fn situation(others: &[(Vector, Vector)]) -> Scenario {
