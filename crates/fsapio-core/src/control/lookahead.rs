@@ -23,8 +23,7 @@
 use crate::control::controller::StepContext;
 use crate::error::{FsapioError, Result};
 use crate::math::{clip_norm, Vector};
-use crate::safety::clustering::barrat_clustering_of;
-use crate::safety::indicators::{drone_row, weight, DroneRow};
+use crate::safety::indicators::{drone_row, DroneRow};
 use crate::safety::obstacle_indicators::obstacle_row;
 use crate::world::neighbors::{Neighbor, NeighborLists};
 
@@ -43,11 +42,18 @@ pub struct LookAhead<'a> {
     /// (local indices, sorted), which do not depend on drone i's acceleration, and a
     /// buffer for i's own list. With a cap every evaluation rebuilds all lists.
     fixed_lists: Option<NeighborLists>,
+    /// With the fixed lists: |N_j| of every local neighbour j among the others (index
+    /// 0, drone i, unused), and a buffer for |N_j ∩ N_i'| ([`Self::predicted_row`]).
+    degrees: Vec<u32>,
+    own_degrees: Vec<u32>,
     own: Vec<Neighbor>,
     kind: CostKind,
     progress_weight: f64,
     /// T_c ≥ H: how far ahead the collision term looks (the drone coasts at v' after H).
     conflict_horizon: f64,
+    /// The local indices k ≥ 1 of the neighbours that can come within the widened
+    /// conflict distance over T_c ([`Self::collision_candidates`]).
+    candidates: Vec<usize>,
     /// q of the APF command, above which progress may not buy risk
     /// ([`Self::with_risk_ceiling`]); none: no guard.
     risk_ceiling: Option<f64>,
@@ -114,8 +120,14 @@ impl<'a> LookAhead<'a> {
             others[0] = Vector::repeat(f64::MAX);
             NeighborLists::brute_force(&others, params.perception_radius, None)
         });
+        let degrees: Vec<u32> = match &fixed_lists {
+            Some(fixed) => {
+                (0..positions.len()).map(|j| if j == 0 { 0 } else { fixed.of(j).len() as u32 }).collect()
+            }
+            None => Vec::new(),
+        };
         let own = Vec::with_capacity(positions.len());
-        Self {
+        let mut look = Self {
             ctx,
             index,
             horizon,
@@ -124,12 +136,36 @@ impl<'a> LookAhead<'a> {
             row: vec![0.0; m],
             scratch: vec![0.0; m],
             fixed_lists,
+            own_degrees: degrees.clone(),
+            degrees,
             own,
             kind: CostKind::Score,
             progress_weight: 0.0,
             conflict_horizon: horizon,
+            candidates: Vec::new(),
             risk_ceiling: None,
-        }
+        };
+        look.candidates = look.collision_candidates();
+        look
+    }
+
+    /// The neighbours [`Self::collision_term`] must check: over [0, T_c] drone i stays
+    /// within max(|v_i|, v_max) T_c of p_i (every point of its chord and coast is a
+    /// convex combination of points within that ball) and neighbour j within |v_j| T_c
+    /// of p_j, so a neighbour with |p_j − p_i| ≥ D + b + (max(|v_i|, v_max) + |v_j|) T_c
+    /// cannot come closer than D + b and adds nothing. Skipping it changes no result;
+    /// in a crowd it skips most of the list.
+    fn collision_candidates(&self) -> Vec<usize> {
+        let p0 = self.ctx.positions[self.index];
+        let own_reach = self.ctx.velocities[self.index].norm().max(self.ctx.limits.v_max);
+        let d_conf = self.ctx.metric_thresholds.conflict_distance + self.chord_bend();
+        let list = self.ctx.neighbors.of(self.index);
+        (1..=list.len())
+            .filter(|&k| {
+                let reach = (own_reach + self.velocities[k].norm()) * self.conflict_horizon;
+                (self.ctx.positions[list[k - 1].index] - p0).norm() < d_conf + reach
+            })
+            .collect()
     }
 
     /// The same look-ahead whose ranked cost charges a direction predicted riskier than
@@ -172,6 +208,7 @@ impl<'a> LookAhead<'a> {
     /// ahead (at least H; [`Self::collision_term`]). Without it T_c = H.
     pub fn with_conflict_horizon(mut self, conflict_horizon: f64) -> Self {
         self.conflict_horizon = conflict_horizon.max(self.horizon);
+        self.candidates = self.collision_candidates();
         self
     }
 
@@ -213,12 +250,42 @@ impl<'a> LookAhead<'a> {
                         self.own.push(Neighbor { index: j, distance_squared: d2 });
                     }
                 }
-                let mut row = DroneRow::new(params);
-                for nb in &self.own {
-                    row.add(p - self.positions[nb.index], v - self.velocities[nb.index], nb.distance_squared);
+                // Barrat's numerator over ordered pairs (j, h) of i's predicted list with
+                // h ∈ N_j: Σ ½ (w_ij + w_ih) = Σ_j w_ij |N_j ∩ N_i'|, since without a cap
+                // the lists are symmetric. |N_j ∩ N_i'| is |N_j| less the members of N_j
+                // that left i's list (usually none): O(k) instead of O(Σ_j |N_j|). The
+                // sum is grouped differently from barrat_clustering_of (≤ 1e-15 relative).
+                let left = self.positions.len() - 1 - self.own.len();
+                if left > 0 {
+                    self.own_degrees.copy_from_slice(&self.degrees);
+                    let mut next = self.own.iter().map(|nb| nb.index).peekable();
+                    for m in 1..self.positions.len() {
+                        if next.peek() == Some(&m) {
+                            next.next();
+                            continue;
+                        }
+                        for h in fixed.of(m) {
+                            self.own_degrees[h.index] -= 1;
+                        }
+                    }
                 }
-                let clustering =
-                    barrat_clustering_of(&self.own, |j| fixed.of(j), row.weighted_degree, weight);
+                let degrees = if left > 0 { &self.own_degrees } else { &self.degrees };
+                let mut row = DroneRow::new(params);
+                let mut numerator = 0.0;
+                for nb in &self.own {
+                    let w = row.add(
+                        p - self.positions[nb.index],
+                        v - self.velocities[nb.index],
+                        nb.distance_squared,
+                    );
+                    numerator += w * f64::from(degrees[nb.index]);
+                }
+                let k = self.own.len();
+                let clustering = if k < 2 || row.weighted_degree <= 0.0 {
+                    0.0
+                } else {
+                    numerator / (row.weighted_degree * (k as f64 - 1.0))
+                };
                 row.finish(clustering, n_total)
             }
             None => {
@@ -384,7 +451,7 @@ impl<'a> LookAhead<'a> {
         let p2 = p1 + v1 * coast;
         let mut depth = 0.0;
         let mut any = false;
-        for k in 1..=self.ctx.neighbors.of(self.index).len() {
+        for &k in &self.candidates {
             let d = self.closest_approach(k, p1, v1);
             if d < d_conf {
                 any = true;

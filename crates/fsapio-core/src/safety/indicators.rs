@@ -411,8 +411,9 @@ impl DroneRow {
     }
 
     /// Adds neighbour j: `offset = p_i − p_j`, `relative_velocity = v_i − v_j`,
-    /// `distance_squared = |p_i − p_j|²`.
-    pub fn add(&mut self, offset: Vector, relative_velocity: Vector, distance_squared: f64) {
+    /// `distance_squared = |p_i − p_j|²`. Returns the edge weight w_ij = 1/max(d, 0.1 m)
+    /// ([`weight`]), for a caller that sums the clustering numerator alongside.
+    pub fn add(&mut self, offset: Vector, relative_velocity: Vector, distance_squared: f64) -> f64 {
         let d = distance_squared.sqrt();
         let inverse = 1.0 / d.max(MIN_DISTANCE);
         // Unit vector from j to i; zero for coincident drones.
@@ -428,6 +429,7 @@ impl DroneRow {
         }
         self.weighted_degree += inverse;
         self.degree += 1;
+        inverse
     }
 
     /// The eight indicators, given the clustering and the swarm size N.

@@ -25,8 +25,84 @@ fn a_zero_horizon_reproduces_the_current_indicator_row() {
         for (k, (a, b)) in row.iter().zip(expected).enumerate() {
             assert!((a - b).abs() <= 1e-12 * (1.0 + b.abs()), "drone {i} column {k}: {a} vs {b}");
         }
-        assert_eq!(look.cost(&Vector::zeros()), sim.scores()[i]);
+        // The look-ahead sums Barrat's numerator grouped differently (Σ_j w_ij |N_j ∩ N_i|).
+        let (cost, score) = (look.cost(&Vector::zeros()), sim.scores()[i]);
+        assert!((cost - score).abs() <= 1e-12, "drone {i}: {cost} vs {score}");
     }
+}
+
+#[test]
+fn the_predicted_row_is_the_indicator_row_at_the_predicted_positions() {
+    use fsapio_core::control::controller::Limits;
+    use fsapio_core::control::snapshot::Snapshot;
+    use fsapio_core::{compute_indicators, IndicatorParams, ObstacleField, RowMajorView, SafetyModel};
+    use rand::{RngExt, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    // Drone 0 flies +x at 12 m/s; 30 others within R = 300 m of it, a third of them
+    // just inside R behind it, so that accelerating forward drops some of them from its
+    // predicted list (the clustering's "left the list" path) while the others stay.
+    let params = IndicatorParams::default();
+    let mut left_seen = 0;
+    for seed in 0..20 {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let mut positions = vec![Vector::zeros()];
+        while positions.len() < 31 {
+            let p = Vector::new(
+                rng.random_range(-1.0..1.0),
+                rng.random_range(-1.0..1.0),
+                rng.random_range(-1.0..1.0),
+            );
+            if p.norm() <= 1.0 && p.norm() > 0.05 {
+                let behind = positions.len() % 3 == 0;
+                positions.push(if behind { Vector::new(-296.0, 0.0, 0.0) + p * 3.0 } else { p * 250.0 });
+            }
+        }
+        let mut velocities: Vec<Vector> = (0..31)
+            .map(|_| {
+                Vector::new(
+                    rng.random_range(-4.0..4.0),
+                    rng.random_range(-4.0..4.0),
+                    rng.random_range(-4.0..4.0),
+                )
+            })
+            .collect();
+        velocities[0] = Vector::new(12.0, 0.0, 0.0);
+        let rows = compute_indicators(&positions, &velocities, &params).unwrap().matrix();
+        let model =
+            SafetyModel::fit(RowMajorView::new(&rows.data, rows.rows, rows.cols).unwrap(), 0.9).unwrap();
+        let snapshot = Snapshot::new(
+            positions.clone(),
+            velocities.clone(),
+            ObstacleField::default(),
+            model,
+            params,
+            Limits::default(),
+        )
+        .unwrap();
+        let ctx = snapshot.context();
+        assert_eq!(ctx.neighbors.of(0).len(), 30, "seed {seed}: every drone starts within R");
+        let horizon = 1.0;
+        let mut look = LookAhead::new(&ctx, 0, horizon);
+        for a in [Vector::new(10.0, 0.0, 0.0), Vector::new(0.0, 8.0, -3.0), Vector::new(-10.0, 1.0, 0.0)] {
+            let (p1, v1) = look.predicted_state(&a);
+            let mut predicted: Vec<Vector> =
+                positions.iter().zip(&velocities).map(|(p, v)| p + v * horizon).collect();
+            predicted[0] = p1;
+            let mut moving = velocities.clone();
+            moving[0] = v1;
+            let expected = compute_indicators(&predicted, &moving, &params).unwrap().matrix();
+            let row = look.predicted_row(&a).to_vec();
+            for (k, (got, want)) in row.iter().zip(&expected.data[..8]).enumerate() {
+                assert!(
+                    (got - want).abs() <= 1e-12 * (1.0 + want.abs()),
+                    "seed {seed}, a {a:?}, column {k}: {got} vs {want}"
+                );
+            }
+            left_seen += usize::from(row[4] < 30.0);
+        }
+    }
+    assert!(left_seen > 5, "only {left_seen} cases had a neighbour leave the predicted list");
 }
 
 #[test]
