@@ -3,7 +3,8 @@
 //! step), the cost the controller's optimiser reaches is compared with the least cost
 //! over 2 000 directions on a Fibonacci sphere (the same look-ahead,
 //! [`refinement_lookahead`], the same |a^APF|), for improved PIO (fsa-pio's), canonical
-//! PIO and PSO, each with the controller's evaluation budget (2 269, 2 116, 2 020).
+//! PIO and PSO, each with the controller's evaluation budget (2 269, 2 116, 2 020), and
+//! improved PIO without the stall stop; with the evaluations each made.
 //!
 //! `cargo run --release -p fsapio-core --example pio_vs_dense -- [SCENARIO [SEEDS [EVERY]]]`,
 //! SCENARIO one of paper, antipodal (16 drones, radius 150 m), crossing, forest,
@@ -14,7 +15,7 @@ use fsapio_core::control::apf::apf_acceleration;
 use fsapio_core::control::controller::FsaApf;
 use fsapio_core::control::refined::{optimise_direction, refinement_lookahead, OptimisedApf, Optimiser};
 use fsapio_core::math::fibonacci_sphere;
-use fsapio_core::optimizers::pio::PioVariant;
+use fsapio_core::optimizers::pio::{PioParams, PioVariant};
 use fsapio_core::safety::zones::Zone;
 use fsapio_core::scenario::Scenario;
 use fsapio_core::simulation::calibration::calibrate;
@@ -52,10 +53,15 @@ fn main() {
             ("improved PIO", Optimiser::Pio(params.pio(PioVariant::Improved))),
             ("canonical PIO", Optimiser::Pio(params.pio(PioVariant::Canonical))),
             ("PSO", Optimiser::Pso(params.pso())),
+            (
+                "improved PIO, no stall stop",
+                Optimiser::Pio(PioParams { stall_iterations: 0, ..params.pio(PioVariant::Improved) }),
+            ),
         ]
     };
-    let mut gaps: Vec<Vec<f64>> = vec![Vec::new(); 3];
-    let mut improved = [0usize; 3];
+    let mut gaps: Vec<Vec<f64>> = vec![Vec::new(); 4];
+    let mut evaluations: Vec<Vec<f64>> = vec![Vec::new(); 4];
+    let mut improved = [0usize; 4];
     let mut room = Vec::new();
     for seed in 1..=seeds {
         let scenario = build(name, seed);
@@ -96,6 +102,7 @@ fn main() {
                             optimise_direction(&ctx, i, a_apf, optimiser, horizons, cost, seed ^ step as u64)
                                 .expect("optimiser");
                         gaps[k].push(found.best_cost - dense);
+                        evaluations[k].push(found.nfev as f64);
                         improved[k] += usize::from(found.improved());
                     }
                 }
@@ -112,13 +119,14 @@ fn main() {
     println!("f(a^APF) − f_dense: quartiles {r1:.4} {r2:.4} {r3:.4}, 90th percentile {r9:.4}");
     let differ = gaps[0].iter().zip(&gaps[1]).filter(|(a, b)| a != b).count();
     println!("improved and canonical PIO differ in {differ} of {n}");
-    println!("| optimiser | f_opt − f_dense: quartiles / 90th percentile | within 1e-3 or better | improved on a^APF |");
-    println!("|---|--:|--:|--:|");
+    println!("| optimiser | f_opt − f_dense: quartiles / 90th percentile | within 1e-3 or better | improved on a^APF | evaluations: median (quartiles) |");
+    println!("|---|--:|--:|--:|--:|");
     for (k, (label, _)) in optimisers(&build(name, 0).optimiser).iter().enumerate() {
         let within = gaps[k].iter().filter(|g| **g <= 1e-3).count() as f64 / n as f64;
         let [q1, q2, q3, q9] = quantiles(gaps[k].clone());
+        let [e1, e2, e3, _] = quantiles(evaluations[k].clone());
         println!(
-            "| {label} | {q1:.4} / {q2:.4} / {q3:.4} / {q9:.4} | {:.0}% | {:.0}% |",
+            "| {label} | {q1:.4} / {q2:.4} / {q3:.4} / {q9:.4} | {:.0}% | {:.0}% | {e2:.0} ({e1:.0}–{e3:.0}) |",
             100.0 * within,
             100.0 * improved[k] as f64 / n as f64
         );

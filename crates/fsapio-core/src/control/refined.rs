@@ -36,10 +36,11 @@ use crate::math::Vector;
 use crate::optimizers::pio::{pio_evaluations, pio_minimize, PioOperators, PioParams, PioVariant};
 use crate::optimizers::pso::{pso_minimize, PsoParams};
 use crate::optimizers::search_space::{OptimizeError, Projection};
-use crate::parallel::for_each_drone;
+use crate::parallel::{for_each_drone, PARALLEL_MIN};
 use crate::safety::zones::Zone;
 use rand::RngExt;
 use rand_chacha::ChaCha8Rng;
+use rayon::prelude::*;
 use std::convert::Infallible;
 
 /// Parameters of the optimiser-based controllers, with the paper's Table 2 values.
@@ -90,6 +91,14 @@ impl Default for OptimiserParams {
         }
     }
 }
+
+/// W of the repaired PIO's stall stop in the controllers ([`PioParams::stall_iterations`],
+/// with `optimiser.tolerance`; `tolerance = 0` turns both stops off). Measured
+/// (`cargo run --release -p fsapio-core --example pio_vs_dense -- SCENARIO 2 10`; median
+/// evaluations without → with, and f_opt − f_dense at the 90th percentile): antipodal-16
+/// 1 280 → 700, 0.0069 → 0.0071; paper 960 → 600, 0 → 0; forest 1 160 → 640, 0 → 0.
+/// W = 20 saved a fifth on antipodal-16 (1 020).
+pub const STALL_ITERATIONS: usize = 10;
 
 /// The largest population or iteration count accepted (exclusive), as for every count
 /// set by name: N_p (1 + N_c1) cost evaluations per triggered drone and step must stay
@@ -164,6 +173,7 @@ impl OptimiserParams {
             variant,
             operators: self.operators,
             tolerance: self.tolerance,
+            stall_iterations: STALL_ITERATIONS,
             projection: Projection::UnitSphere,
             ..PioParams::default()
         }
@@ -281,8 +291,9 @@ pub struct Refinement {
     pub best_cost: f64,
     /// `f_i(a^APF)`, the look-ahead cost of the APF command.
     pub apf_cost: f64,
-    /// Cost evaluations made by the optimiser (2 269 for improved PIO with the
-    /// defaults; 0 when a^APF = 0). The evaluation of `apf_cost` is not counted.
+    /// Cost evaluations made by the optimiser (at most 2 269 for improved PIO with the
+    /// defaults, fewer when its flock converges or its best stalls; 0 when a^APF = 0).
+    /// The evaluation of `apf_cost` is not counted.
     pub nfev: usize,
 }
 
@@ -395,13 +406,26 @@ impl Controller for OptimisedApf {
     fn accelerations(&self, ctx: &StepContext<'_>, rng: &mut ChaCha8Rng, out: &mut [Vector]) {
         let step_seed: u64 = rng.random();
         for_each_drone(out, ctx.neighbors.locality_order(), |i| {
-            let gains = self.gains(ctx, i);
-            let a = apf_acceleration(&ctx.drone(i), ctx.neighbors.of(i), ctx.obstacles, &self.apf, gains);
-            if self.triggered(ctx, i) {
-                self.refine(ctx, i, a, drone_seed(step_seed, i))
-            } else {
-                a
-            }
+            apf_acceleration(&ctx.drone(i), ctx.neighbors.of(i), ctx.obstacles, &self.apf, self.gains(ctx, i))
         });
+        // The triggered drones are refined in parallel whatever the swarm size: one
+        // refinement costs hundreds of look-ahead evaluations (≈ 1 ms at 20 neighbours),
+        // so even two are worth a thread each; each depends on its drone only (its seed
+        // is drone_seed(step seed, i)), so the result does not depend on the threads.
+        let n = out.len();
+        let triggered: Vec<usize> = if n >= PARALLEL_MIN {
+            (0..n).into_par_iter().filter(|&i| self.triggered(ctx, i)).collect()
+        } else {
+            (0..n).filter(|&i| self.triggered(ctx, i)).collect()
+        };
+        let refine = |&i: &usize| self.refine(ctx, i, out[i], drone_seed(step_seed, i));
+        let refined: Vec<Vector> = if triggered.len() > 1 {
+            triggered.par_iter().map(refine).collect()
+        } else {
+            triggered.iter().map(refine).collect()
+        };
+        for (&i, a) in triggered.iter().zip(refined) {
+            out[i] = a;
+        }
     }
 }

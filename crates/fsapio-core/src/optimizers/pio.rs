@@ -68,7 +68,11 @@
 //!   `x' = P(x + 2 rand (c_k − x))` (uniform on the segment from x to its mirror image
 //!   through c_k, so E[x'] = c_k) and keeps it only if it is better; a survivor that
 //!   does not move is not re-evaluated (a lone canonical survivor costs nothing);
-//! * [`PioParams::tolerance`] stops a collapsed flock.
+//! * [`PioParams::tolerance`] stops a collapsed flock, and with
+//!   [`PioParams::stall_iterations`] = W a run whose x_best has not moved by more than
+//!   the tolerance in W iterations (the controllers: W = 10, tolerance 1e-3; measured by
+//!   `examples/pio_vs_dense.rs`, this halves the evaluations and leaves the gap to the
+//!   best of 2 000 directions where it was).
 //!
 //! Measured (`benchmarks/bench_pio_testset.py`): the repaired operators beat the
 //! literal ones on most of the standard test set, and stay behind PSO on most of it.
@@ -190,6 +194,12 @@ pub struct PioParams {
     /// every |V_ik| ≤ tolerance) stops: a collapsed flock only re-evaluates x_best. Default 0
     /// (never stops early: the result does not depend on it).
     pub tolerance: f64,
+    /// W, the stall window, in iterations (repaired operators with `tolerance` > 0 only):
+    /// a run whose best point x_best has stayed within `tolerance` (max-norm) of where it
+    /// was W iterations ago — counted over both phases — stops, since the flock's
+    /// remaining iterations only polish x_best below the tolerance the caller said does
+    /// not matter. Default 0 (no stall stop).
+    pub stall_iterations: usize,
     /// Projection of every candidate. Default [`Projection::None`].
     pub projection: Projection,
 }
@@ -206,6 +216,7 @@ impl Default for PioParams {
             variant: PioVariant::Improved,
             operators: PioOperators::Repaired,
             tolerance: 0.0,
+            stall_iterations: 0,
             projection: Projection::None,
         }
     }
@@ -298,6 +309,18 @@ where
     let stop = |points: &[Vec<f64>], best: &Incumbent| {
         repaired && params.tolerance > 0.0 && spread(points, &best.x) <= params.tolerance
     };
+    // The stall window: x_best where it last moved by more than the tolerance, and when.
+    let stalls = repaired && params.tolerance > 0.0 && params.stall_iterations > 0;
+    let mut anchor = (best.x.clone(), 0usize);
+    let mut stalled = |best: &Incumbent, t: usize| {
+        if !stalls {
+            return false;
+        }
+        if spread(std::slice::from_ref(&anchor.0), &best.x) > params.tolerance {
+            anchor = (best.x.clone(), t);
+        }
+        t - anchor.1 >= params.stall_iterations
+    };
 
     // Map and compass.
     let mut velocities = vec![vec![0.0; x0.len()]; params.population];
@@ -333,6 +356,9 @@ where
         }
         best.offer_all(&pigeons, &costs);
         history.push(best.fun);
+        if stalled(&best, history.len()) {
+            return Ok(finish(best, objective.nfev, history));
+        }
     }
 
     // Landmark: the repaired flock lands at the places it remembers.
@@ -384,9 +410,16 @@ where
         }
         best.offer_all(&pigeons, &costs);
         history.push(best.fun);
+        if stalled(&best, history.len()) {
+            break;
+        }
     }
 
-    Ok(OptimizeResult { x: best.x, fun: best.fun, nfev: objective.nfev, iterations: history.len(), history })
+    Ok(finish(best, objective.nfev, history))
+}
+
+fn finish(best: Incumbent, nfev: usize, history: Vec<f64>) -> OptimizeResult {
+    OptimizeResult { x: best.x, fun: best.fun, nfev, iterations: history.len(), history }
 }
 
 /// Sorts the pigeons by cost (stable: ties keep their order) and keeps the first `n`.
@@ -481,6 +514,29 @@ mod tests {
         keep_best(&mut pigeons, &mut costs, 3);
         assert_eq!(pigeons, vec![vec![3.0], vec![1.0], vec![0.0]]);
         assert_eq!(costs, vec![0.0, 0.1, 0.5]);
+    }
+
+    #[test]
+    fn a_stalled_best_stops_the_run_without_losing_the_optimum() {
+        let sphere =
+            |x: &[f64]| Ok::<f64, std::convert::Infallible>(x.iter().map(|v| (v - 0.5).powi(2)).sum());
+        let base = PioParams { tolerance: 1e-3, ..PioParams::default() };
+        let full = pio_minimize(sphere, &[0.0; 3], &base, None, 3).unwrap();
+        let stalling = PioParams { stall_iterations: 10, ..base };
+        let stopped = pio_minimize(sphere, &[0.0; 3], &stalling, None, 3).unwrap();
+        assert!(stopped.nfev < full.nfev, "{} vs {}", stopped.nfev, full.nfev);
+        // The stop only ends a run whose x_best moved less than the tolerance in the
+        // last W iterations, and the run is the full one's prefix.
+        assert_eq!(stopped.history[..], full.history[..stopped.history.len()]);
+        let last = stopped.history.len() - 1;
+        assert!(stopped.history[last - 10] - stopped.history[last] < 1e-5);
+        assert!(stopped.fun < 1e-5 && full.fun < 1e-5, "{:?} {:?}", stopped.x, full.x);
+        // Without a tolerance the window is ignored.
+        let off = PioParams { tolerance: 0.0, ..stalling };
+        assert_eq!(
+            pio_minimize(sphere, &[0.0; 3], &off, None, 3).unwrap().nfev,
+            pio_minimize(sphere, &[0.0; 3], &PioParams::default(), None, 3).unwrap().nfev
+        );
     }
 
     #[test]
