@@ -11,19 +11,20 @@ and the paper scenario under every fsapio controller.
    weighted by γ, min–max with the frame's score_min / score_max, clipped to [0, 1].
    It is checked against ``fsapio.lookahead_cost`` on random accelerations (printed as
    ``cost agrees: yes/no (max dev)``, tolerance 1e-12), with and without obstacles.
-2. **The PIO call.** :func:`numpy_pio` is improved PIO exactly as SPEC.md §4 (and
-   ``fsapio_core::pio``) define it, with the controllers' parameters: population 20,
-   pigeon 0 = a/|a|, the others normalise(u0 + 0.3ξ), V = 0; 100 map-and-compass
-   iterations with r = 0.02 (one uniform pull per pigeon per iteration, x_best updated
-   after each whole iteration); 80 landmark iterations (stable sort by cost, keep
-   ``max(3, ceil(N/2))``, weights ``1/(f − min(0, f_min) + 1e-12)``, ring centres over
-   k−1, k, k+1, ``u ← normalise(u + rand·(c − u))``); every candidate projected on the
-   unit sphere; then the fusion. The whole population's costs are one batch of array
-   operations per iteration (no Python loop over pigeons). NumPy's random stream is
-   not Rust's, so the two runs search differently; both best costs are printed.
-   ``fsapio.optimise_direction`` and :func:`numpy_pio` are timed at 4, 20 and 100
-   neighbours (best of ``--repeats``; both timings include building the neighbourhood
-   from the snapshot).
+2. **The PIO call.** Two NumPy PIOs, each vectorised over the pigeons (one batch of
+   array operations per iteration, no Python loop over pigeons), with the controllers'
+   population 20, pigeon 0 = a/|a|, the others normalise(u0 + 0.3ξ), V = 0:
+   :func:`numpy_pio_repaired` is what ``fsapio.optimise_direction`` runs (the repaired
+   operators of SPEC.md §4 "Repairs" with the controllers' stops: tolerance 1e-3 and a
+   stall window of 10 iterations), so its ratio compares one algorithm in two
+   implementations; :func:`numpy_pio` is the paper's literal improved PIO (100
+   map-and-compass iterations with r = 0.02, one uniform pull per pigeon per iteration;
+   80 landmark iterations: stable sort by cost, keep ``max(3, ceil(N/2))``, weights
+   ``1/(f − min(0, f_min) + 1e-12)``, ring centres over k−1, k, k+1, ``u ← normalise(u +
+   rand·(c − u))``), every iteration, 2 269 evaluations. NumPy's random stream is not
+   Rust's, so the runs search (and stop) differently; every nfev and best cost is
+   printed. All three are timed at 4, 20 and 100 neighbours (best of ``--repeats``; the
+   timings include building the neighbourhood from the snapshot).
 3. **The paper scenario.** ``fsapio.simulate(Scenario.paper(seed=0), name,
    safety_model=frame, record_every=4000)`` for every controller of
    ``fsapio.CONTROLLER_NAMES`` except "orca" (Python, 2-D), with one frame calibrated
@@ -306,6 +307,107 @@ def numpy_pio(
     return fused, best_u, best_f, apf_cost, nfev
 
 
+PULL = 1.49618  # the repaired operators' pull coefficient (fsapio's PSO constant)
+TOLERANCE = 1e-3  # the controllers' optimiser.tolerance
+STALL_ITERATIONS = 10  # the controllers' stall window W
+
+
+def numpy_pio_repaired(
+    look: NumpyLookAhead, acceleration: np.ndarray, seed: int
+) -> tuple[np.ndarray, np.ndarray, float, float, int]:
+    """Improved PIO with the repaired operators and the stops fsapio's controllers use
+    (SPEC.md §4 "Repairs", ``fsapio_core::pio``): per-component pulls ``c r1 (m − x) +
+    c r2 (x_best − x)`` toward each pigeon's remembered best m and x_best; the landmark
+    phase from the remembered places, each survivor proposing ``x + 2 rand (c_k − x)``
+    and keeping it only if better; the run stops when the flock has collapsed to within
+    the tolerance of x_best, or when x_best has not moved by more than the tolerance in
+    ``STALL_ITERATIONS`` iterations. Vectorised over the pigeons like :func:`numpy_pio`;
+    NumPy's stream is not Rust's, so the two search (and stop) differently."""
+    rng = np.random.default_rng(seed)
+    acceleration = np.asarray(acceleration, dtype=np.float64)
+    apf_cost = float(look.cost(acceleration)[0])
+    magnitude = float(np.linalg.norm(acceleration))
+    if magnitude == 0.0:
+        return acceleration, np.zeros(3), apf_cost, apf_cost, 0
+    u0 = acceleration / magnitude
+    pigeons = np.empty((POPULATION, 3))
+    pigeons[0] = u0
+    pigeons[1:] = u0 + INIT_SPREAD * rng.standard_normal((POPULATION - 1, 3))
+    pigeons = unit_rows(pigeons)
+    costs = look.cost(magnitude * pigeons)
+    nfev = POPULATION
+    best = int(np.argmin(costs))
+    best_u, best_f = pigeons[best].copy(), float(costs[best])
+    memory, memory_costs = pigeons.copy(), costs.copy()
+    velocity = np.zeros_like(pigeons)
+    anchor_u, anchor_t, t_all = best_u.copy(), 0, 0
+
+    def spread(points: np.ndarray) -> float:
+        return float(np.max(np.abs(points - best_u)))
+
+    def stalled() -> bool:
+        nonlocal anchor_u, anchor_t
+        if np.max(np.abs(best_u - anchor_u)) > TOLERANCE:
+            anchor_u, anchor_t = best_u.copy(), t_all
+        return t_all - anchor_t >= STALL_ITERATIONS
+
+    def finish() -> tuple[np.ndarray, np.ndarray, float, float, int]:
+        fused = magnitude * best_u if best_f < apf_cost else acceleration
+        return fused, best_u, best_f, apf_cost, nfev
+
+    for t in range(1, MAP_COMPASS_ITERS + 1):
+        if (
+            spread(pigeons) <= TOLERANCE
+            and spread(memory) <= TOLERANCE
+            and np.max(np.abs(velocity)) <= TOLERANCE
+        ):
+            break
+        r1, r2 = rng.random((POPULATION, 3)), rng.random((POPULATION, 3))
+        velocity = velocity * math.exp(-MAP_COMPASS_FACTOR * t) + PULL * (
+            r1 * (memory - pigeons) + r2 * (best_u - pigeons)
+        )
+        pigeons = unit_rows(pigeons + velocity)
+        costs = look.cost(magnitude * pigeons)
+        nfev += POPULATION
+        better = costs < memory_costs
+        memory[better], memory_costs[better] = pigeons[better], costs[better]
+        k = int(np.argmin(costs))
+        if costs[k] < best_f:
+            best_u, best_f = pigeons[k].copy(), float(costs[k])
+        t_all += 1
+        if stalled():
+            return finish()
+    pigeons, costs = memory, memory_costs
+    n = POPULATION
+    for _ in range(LANDMARK_ITERS):
+        if spread(pigeons) <= TOLERANCE:
+            break
+        n = min(n, max(MIN_SURVIVORS, math.ceil(n / 2)))
+        order = np.argsort(costs, kind="stable")[:n]
+        pigeons, costs = pigeons[order], costs[order]
+        weights = 1.0 / (costs - min(0.0, float(costs.min())) + EPSILON)
+        weighted = weights[:, None] * pigeons
+        ring = weighted + np.roll(weighted, 1, axis=0) + np.roll(weighted, -1, axis=0)
+        ring_weight = weights + np.roll(weights, 1) + np.roll(weights, -1)
+        centres = ring / ring_weight[:, None]
+        proposed = unit_rows(pigeons + 2.0 * rng.random(n)[:, None] * (centres - pigeons))
+        moved = np.any(proposed != pigeons, axis=1)
+        if moved.any():
+            proposed_costs = look.cost(magnitude * proposed[moved])
+            nfev += int(moved.sum())
+            k = int(np.argmin(proposed_costs))
+            if proposed_costs[k] < best_f:
+                best_u, best_f = proposed[moved][k].copy(), float(proposed_costs[k])
+            improves = proposed_costs < costs[moved]
+            keep = np.flatnonzero(moved)[improves]
+            pigeons[keep] = proposed[keep]
+            costs[keep] = proposed_costs[improves]
+        t_all += 1
+        if stalled():
+            break
+    return finish()
+
+
 def cluster(k: int, seed: int) -> tuple[np.ndarray, np.ndarray, fsapio.SafetyModel, np.ndarray]:
     """Drone 0 with exactly k neighbours (module docs): positions, velocities, frame,
     APF command."""
@@ -366,37 +468,50 @@ def check_costs(seed: int = 1, samples: int = 200) -> tuple[bool, float]:
 
 def pio_table(repeats: int) -> None:
     print(
-        f"\none PIO call (improved, {POPULATION} pigeons, {MAP_COMPASS_ITERS}+{LANDMARK_ITERS} "
-        f"iterations), best of {repeats}"
+        f"\none PIO call (improved, {POPULATION} pigeons, at most {MAP_COMPASS_ITERS}+"
+        f"{LANDMARK_ITERS} iterations), best of {repeats}"
+    )
+    print(
+        "fsapio: the controllers' PIO (repaired operators, tolerance 1e-3, stall window 10);\n"
+        "numpy repaired: the same algorithm and stops (its own random stream, so its own "
+        "nfev);\nnumpy literal: the paper's operators, every iteration (2 269 evaluations)"
     )
     header = (
-        f"{'N_neighbours':>12s} {'nfev':>6s} {'fsapio ms':>10s} {'numpy ms':>10s} {'ratio':>8s}"
-        f" {'fsapio f*/f_apf':>16s} {'numpy f*/f_apf':>16s}"
+        f"{'N_neighbours':>12s} {'nfev fsapio/repaired/literal':>28s} {'fsapio ms':>10s} "
+        f"{'repaired ms':>12s} {'ratio':>8s} {'literal ms':>11s} {'ratio':>8s}"
+        f" {'f*/f_apf fsapio':>16s} {'repaired':>16s} {'literal':>16s}"
     )
     print(header)
     for k in NEIGHBOURS:
         positions, velocities, model, command = cluster(k, seed=k)
         native = fsapio.optimise_direction(positions, velocities, 0, command, model, seed=7)
 
-        def ours(p=positions, v=velocities, m=model, a=command):
+        def literal(p=positions, v=velocities, m=model, a=command):
             return numpy_pio(NumpyLookAhead(p, v, 0, m), a, seed=7)
 
-        fused, _, best_f, apf_f, nfev = ours()
-        # fsapio's repaired PIO skips unmoved pigeons and stops a flock converged to
-        # 1e-3, so it evaluates fewer times than the literal NumPy PIO (both printed).
-        assert abs(apf_f - native.apf_cost) <= COST_TOLERANCE
-        assert best_f <= apf_f and np.isclose(np.linalg.norm(fused), COMMAND)
+        def repaired(p=positions, v=velocities, m=model, a=command):
+            return numpy_pio_repaired(NumpyLookAhead(p, v, 0, m), a, seed=7)
+
+        found = {}
+        for name, run in (("literal", literal), ("repaired", repaired)):
+            fused, _, best_f, apf_f, nfev = run()
+            assert abs(apf_f - native.apf_cost) <= COST_TOLERANCE
+            assert best_f <= apf_f and np.isclose(np.linalg.norm(fused), COMMAND)
+            found[name] = (best_f, apf_f, nfev)
         fsapio_s = best_of(
             repeats,
             lambda p=positions, v=velocities, m=model, a=command: fsapio.optimise_direction(
                 p, v, 0, a, m, seed=7
             ),
         )
-        numpy_s = best_of(repeats, ours)
+        repaired_s = best_of(repeats, repaired)
+        literal_s = best_of(repeats, literal)
+        nfevs = f"{native.nfev}/{found['repaired'][2]}/{found['literal'][2]}"
+        costs = "".join(f" {f[0]:7.4f}/{f[1]:<8.4f}" for f in (found["repaired"], found["literal"]))
         print(
-            f"{k:12d} {native.nfev:5d}/{nfev:<5d} {1e3 * fsapio_s:10.3f} {1e3 * numpy_s:10.2f} "
-            f"{numpy_s / fsapio_s:7.1f}x "
-            f"{native.best_cost:7.4f}/{native.apf_cost:<8.4f} {best_f:7.4f}/{apf_f:<8.4f}"
+            f"{k:12d} {nfevs:>28s} {1e3 * fsapio_s:10.3f} {1e3 * repaired_s:12.2f} "
+            f"{repaired_s / fsapio_s:7.1f}x {1e3 * literal_s:11.2f} {literal_s / fsapio_s:7.1f}x "
+            f"{native.best_cost:7.4f}/{native.apf_cost:<8.4f}{costs}"
         )
 
 
