@@ -4,8 +4,9 @@
 //! A frame's PCA (loadings, γ, standardisation) ranks drone-steps; the *scale* — which
 //! raw score is 0.3 and which 0.7 — decides what the zones mean. Two scales:
 //!
-//! * `"danger-anchored"` (the default): the raw score is mapped to [0, 1] by a
-//!   monotone piecewise-linear map whose knots are fitted to danger outcomes on
+//! * `"danger-weighted"` (the default) and `"danger-anchored"`: the raw score (the
+//!   danger-fitted weighting [`danger_weights`], or the paper's PCA projection) is
+//!   mapped to [0, 1] by a monotone piecewise-linear map whose knots are fitted to danger outcomes on
 //!   plain-APF calibration flights of the scenario ([`calibration_flights`]):
 //!
 //!   ```text
@@ -14,11 +15,12 @@
 //!   ```
 //!
 //!   with r_min, r_max the extreme raw scores of the calibration rows, r₂ the raw score
-//!   above which [`ANCHOR_RECALL_HIGH`] = 95% of the calibration's danger drone-steps
-//!   lie (so the high-risk zone, score ≥ θ2, catches 95% of danger on the runs it was
-//!   fitted on; the SPEC's test asks 90% on runs it was not fitted on — the 5 points
-//!   are the margin for the difference), and r₁ the raw score above which
-//!   [`ANCHOR_RECALL_ALERT`] = 99% lie (a danger drone-step is almost never "safe").
+//!   above which [`ANCHOR_RECALL_HIGH`] = 98% of the calibration's danger drone-steps
+//!   lie (so the high-risk zone, score ≥ θ2, catches 98% of danger on the runs it was
+//!   fitted on; the SPEC's test asks 90% on runs it was not fitted on — the 8 points
+//!   are the margin for the difference) unless that holds more than
+//!   [`ANCHOR_MAX_SHARE`] = 10% of the drone-steps, and r₁ the raw score above which
+//!   [`ANCHOR_RECALL_ALERT`] = 99.5% lie (a danger drone-step is almost never "safe").
 //!   When the calibration flights see fewer than [`MIN_DANGER_STEPS`] danger
 //!   drone-steps (plain APF meets no conflict there: nothing to anchor on), r₁ and r₂
 //!   fall back to the min–max positions θ1 and θ2 of [r_min, r_max]. Between knots the
@@ -63,13 +65,18 @@ pub const FLIGHT_BUDGET: usize = 4_000_000;
 pub const ROW_BUDGET: usize = 400_000;
 
 /// The plain-APF calibration flights of `scenario`: the scenario itself, then copies
-/// whose starts (x, y) and obstacle centres are shifted uniformly within
-/// ±`metrics.conflict_distance`/3 (5 m by default: the start jitter of the paper
-/// scenario's Monte-Carlo runs) from the seeded stream `k`, so that the anchors see
-/// several versions of the scenario's encounters instead of one. The number of
-/// flights is min([`MAX_FLIGHTS`], [`FLIGHT_BUDGET`] / (N · steps)), at least 1: a big
-/// swarm meets enough conflicts in one flight. A jittered copy that would start a
-/// drone inside an obstacle is left out.
+/// whose starts (x, y) are shifted uniformly within ±`metrics.conflict_distance` (15 m
+/// by default: the label's own length scale) from the seeded stream `k`, so that the
+/// anchors see several versions of the scenario's encounters instead of one. The
+/// obstacles stay where they are: the frame is fitted for this world, and shifting each
+/// cylinder on its own builds worlds the scenario never has (a corridor with a jagged
+/// wall). Measured (`fsapio.assess_frame`, 10 held-out runs, two draws of the jitter,
+/// recall / share): corridor with the cylinders shifted too 96.5% / 9.7% and 69.9% /
+/// 7.9%, with the starts alone 98.7% / 8.7% and 97.3% / 9.1%; paper 90.8–95.1% and
+/// 93.8–98.3%; antipodal unchanged (no obstacles). The number of flights is
+/// min([`MAX_FLIGHTS`], [`FLIGHT_BUDGET`] / (N · steps)), at least 1: a big swarm meets
+/// enough conflicts in one flight. A jittered copy that would start a drone inside an
+/// obstacle is left out.
 pub fn calibration_flights(scenario: &Scenario) -> Vec<Scenario> {
     let n = scenario.positions.len();
     let steps = (scenario.sim.duration / scenario.sim.dt).round().max(1.0) as usize;
@@ -82,10 +89,6 @@ pub fn calibration_flights(scenario: &Scenario) -> Vec<Scenario> {
         let mut jitter = || amplitude * rng.random_range(-1.0..=1.0);
         for p in &mut copy.positions {
             *p += Vector::new(jitter(), jitter(), 0.0);
-        }
-        for c in &mut copy.obstacles {
-            c.center_x += jitter();
-            c.center_y += jitter();
         }
         if copy.validate().is_ok() {
             flights.push(copy);
@@ -307,6 +310,23 @@ mod tests {
         assert_eq!(apply_knots(&knots, -5.0), 0.0);
         assert_eq!(apply_knots(&knots, 50.0), 1.0);
         assert!((apply_knots(&knots, 5.0) - 0.15).abs() < 1e-12);
+    }
+
+    #[test]
+    fn calibration_flights_jitter_the_starts_within_a_conflict_distance_and_keep_the_world() {
+        let scenario = Scenario::corridor(5, 200.0, 0, 0.0);
+        let flights = calibration_flights(&scenario);
+        assert_eq!(flights.len(), MAX_FLIGHTS);
+        assert_eq!(flights[0].positions, scenario.positions);
+        let d = scenario.metrics.conflict_distance;
+        for copy in &flights[1..] {
+            assert_eq!(copy.obstacles, scenario.obstacles);
+            assert_ne!(copy.positions, scenario.positions);
+            for (p, q) in copy.positions.iter().zip(&scenario.positions) {
+                let shift = p - q;
+                assert!(shift.x.abs() <= d && shift.y.abs() <= d && shift.z == 0.0, "{shift:?}");
+            }
+        }
     }
 
     #[test]
