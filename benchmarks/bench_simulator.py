@@ -3,7 +3,14 @@
 * the whole paper scenario (200 s at Δt = 0.05 s, 8 drones) under each controller,
   with and without the calibration run of the frozen frame;
 * short antipodal runs (1 s = 20 steps) at N = 100, 1 000, 10 000 drones at constant
-  density (30 m between neighbours on the circle), frame given, record_every = 20.
+  density (30 m between neighbours on the circle), frame given, record_every = 20;
+* the zones firing (``--fire``, the speed target of the FSA-PIO issue): the 1 000-drone
+  antipodal circle at the same density with the default frame calibrated on its
+  100-drone version (calibrating on the 1 000 itself flies one 12 800-step APF flight
+  whose crowd puts ~1 000 drones in every perception radius: minutes), flown under
+  fsa-apf until the high-risk share first exceeds 10%; from the last state with a
+  share ≤ 10% (``Simulation.get_state``), fsa-apf and fsa-pio each fly 20 steps, timed
+  (the same state, frame and seed), with the high-risk share printed.
 
 Run: .venv/bin/python benchmarks/bench_simulator.py   (best of --repeats runs)
 """
@@ -34,6 +41,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--quick", action="store_true", help="antipodal up to N = 1 000 only")
+    parser.add_argument("--fire", action="store_true", help="only the zones-firing window")
     args = parser.parse_args()
     print(f"machine : {platform.platform()} ({platform.machine()}), {os.cpu_count()} CPUs")
     print(
@@ -56,6 +64,9 @@ def main() -> None:
         )
         print(f"{controller:10s} {full:20.4f} {given:15.4f} {paper.n_drones * steps / given:15.3g}")
 
+    if args.fire:
+        fire_window(args.repeats)
+        return
     sizes = (100, 1000) if args.quick else (100, 1000, 10000)
     print("\nantipodal, 20 steps, frame given")
     print(f"{'N':>7s} {'controller':10s} {'ms/step':>10s} {'agent-steps/s':>15s}")
@@ -73,6 +84,43 @@ def main() -> None:
             )
             per_step = seconds / 20
             print(f"{n:7d} {controller:10s} {1e3 * per_step:10.3f} {n / per_step:15.3g}")
+
+
+def fire_window(repeats: int, n: int = 1000) -> None:
+    """fsa-pio vs fsa-apf from one 1 000-drone state with ≤ 10% of drones high-risk."""
+    spacing = 30.0
+    scenario = fsapio.Scenario.antipodal(n=n, radius=spacing * n / (2 * math.pi), noise=4.0)
+    small = fsapio.Scenario.antipodal(n=100, radius=spacing * 100 / (2 * math.pi), noise=4.0)
+    frame = fsapio.runs.calibrated_frame(small)
+    sim = fsapio.Simulation(scenario, "fsa-apf", safety_model=frame)
+    state, share, when = sim.get_state(), 0.0, 0.0
+    while sim.step_index < sim.total_steps:
+        sim.step(20)
+        now = float(np.mean(sim.zones == 2))
+        if now > 0.10:
+            break
+        if now >= share:
+            state, share, when = sim.get_state(), now, sim.time
+    print(
+        f"\nzones firing: antipodal N = {n}, frame calibrated on N = 100 ({frame.calibration}); "
+        f"state at t = {when:.0f} s, high-risk share {share:.3f}; 20 steps, best of {repeats}"
+    )
+    per_step = {}
+    for controller in ("fsa-apf", "fsa-pio"):
+        times, last_share = [], 0.0
+        for _ in range(repeats):
+            run = fsapio.Simulation(scenario, controller, safety_model=frame)
+            run.set_state(state)
+            start = time.perf_counter()
+            run.step(20)
+            times.append(time.perf_counter() - start)
+            last_share = float(np.mean(run.zones == 2))
+        per_step[controller] = min(times) / 20
+        print(
+            f"{controller:8s} {1e3 * per_step[controller]:9.2f} ms/step   high-risk share after "
+            f"20 steps {last_share:.3f}"
+        )
+    print(f"fsa-pio / fsa-apf: {per_step['fsa-pio'] / per_step['fsa-apf']:.1f}x (target ≤ 5x)")
 
 
 if __name__ == "__main__":
