@@ -207,7 +207,7 @@ fn quantile(sorted: &[f64], q: f64) -> f64 {
 
 /// The knots (raw, score) of the danger-anchored map from the raw scores of the
 /// calibration rows and their labels (module docs). Raws strictly increase; a knot that
-/// does not is dropped.
+/// does not is dropped, except that θ2's wins over θ1's when the two coincide.
 pub fn anchor_knots(raw: &[f64], labels: &[bool], theta1: f64, theta2: f64) -> Vec<[f64; 2]> {
     let lo = raw.iter().copied().fold(f64::INFINITY, f64::min);
     let hi = raw.iter().copied().fold(f64::NEG_INFINITY, f64::max);
@@ -225,7 +225,10 @@ pub fn anchor_knots(raw: &[f64], labels: &[bool], theta1: f64, theta2: f64) -> V
         (lo + theta1 * (hi - lo), lo + theta2 * (hi - lo))
     };
     let mut knots: Vec<[f64; 2]> = Vec::with_capacity(4);
-    for knot in [[lo, 0.0], [r1, theta1], [r2, theta2], [hi, 1.0]] {
+    // θ2's knot is the one the zones are for: when the danger's low quantiles tie
+    // (few distinct encounters) r₁ = r₂, and it is θ1's knot that goes.
+    let alert = if r1 < r2 { Some([r1, theta1]) } else { None };
+    for knot in [Some([lo, 0.0]), alert, Some([r2, theta2]), Some([hi, 1.0])].into_iter().flatten() {
         match knots.last() {
             Some(last) if knot[0] <= last[0] => {}
             _ => knots.push(knot),
@@ -327,6 +330,18 @@ mod tests {
                 assert!(shift.x.abs() <= d && shift.y.abs() <= d && shift.z == 0.0, "{shift:?}");
             }
         }
+    }
+
+    #[test]
+    fn tied_danger_quantiles_keep_the_high_risk_knot() {
+        // 1 000 safe rows at raw 0..1 and 100 danger rows all at raw 5: r₁ = r₂ = 5.
+        let mut raw: Vec<f64> = (0..1000).map(|i| i as f64 / 1000.0).collect();
+        let mut labels = vec![false; 1000];
+        raw.extend([5.0; 100]);
+        labels.extend([true; 100]);
+        let knots = anchor_knots(&raw, &labels, 0.3, 0.7);
+        assert_eq!(knots, vec![[0.0, 0.0], [5.0, 0.7]]);
+        assert!(raw.iter().zip(&labels).all(|(&r, &l)| !l || apply_knots(&knots, r) >= 0.7));
     }
 
     #[test]
