@@ -22,6 +22,7 @@ import numpy as np
 
 import fsapio
 from fsapio.runs import calibrated_frame
+from fsapio.scenario import NOMINAL_OPTIONS
 
 FLIGHTS = (
     ("apf, paper field", "apf", "paper"),
@@ -32,7 +33,9 @@ FLIGHTS = (
 
 def measure(name: str, seeds: list[int]) -> list[tuple[str, float, float, float, float]]:
     """One row per flight kind: (kind, high-risk share, danger share, recall, conflicts)."""
-    frame = calibrated_frame(fsapio.Scenario.named(name, seed=0))
+    # The frame of fsapio.compare: fitted on the nominal geometry (seed 0, no perturbation).
+    nominal = fsapio.Scenario.named(name, seed=0, **NOMINAL_OPTIONS.get(name, {}))
+    frame = calibrated_frame(nominal)
     rows = []
     for kind, controller, field in FLIGHTS:
         high, danger, caught, conflicts = 0, 0, 0, 0.0

@@ -22,7 +22,7 @@ from fsapio import _fsapio
 from fsapio._arrays import as_float, as_float_array
 from fsapio.runs import calibrated_frame
 from fsapio.safety import SafetyModel
-from fsapio.scenario import SCENARIO_NAMES, Scenario
+from fsapio.scenario import NOMINAL_OPTIONS, SCENARIO_NAMES, Scenario
 
 DANGER_HORIZON: float = float(_fsapio.DANGER_HORIZON)
 """T_c, s: the look-ahead of the danger label (a drone-step is danger when the drone is
@@ -34,14 +34,6 @@ default)."""
 REQUIRED_RECALL: float = 0.9
 #: … and share at most this.
 MAX_SHARE: float = 0.1
-
-#: The nominal geometry a built-in scenario's frame is fitted on (as in ``compare``).
-_NOMINAL = {
-    "paper": {"perturbation": 0.0},
-    "crossing": {"perturbation": 0.0},
-    "corridor": {"perturbation": 0.0},
-    "antipodal": {"noise": 0.0},
-}
 
 
 def danger_labels(
@@ -115,7 +107,8 @@ def _instances(scenario: Scenario | str, runs: int, seed: int, options: dict[str
                 f"{', '.join(SCENARIO_NAMES)}"
             )
         tests = [Scenario.named(scenario, seed=seed + k, **options) for k in range(runs)]
-        nominal = Scenario.named(scenario, seed=0, **{**options, **_NOMINAL.get(scenario, {})})
+        fixed = NOMINAL_OPTIONS.get(scenario, {})
+        nominal = Scenario.named(scenario, seed=0, **{**options, **fixed})
         return scenario, nominal, tests
     if isinstance(scenario, Scenario):
         if options:
