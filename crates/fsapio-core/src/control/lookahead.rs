@@ -163,7 +163,8 @@ impl<'a> LookAhead<'a> {
         (1..=list.len())
             .filter(|&k| {
                 let reach = (own_reach + self.velocities[k].norm()) * self.conflict_horizon;
-                (self.ctx.positions[list[k - 1].index] - p0).norm() < d_conf + reach
+                // 1 µm of slack: a neighbour at the bound to rounding stays checked.
+                (self.ctx.positions[list[k - 1].index] - p0).norm() < d_conf + reach + 1e-6
             })
             .collect()
     }

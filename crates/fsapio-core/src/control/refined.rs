@@ -96,8 +96,8 @@ impl Default for OptimiserParams {
 /// with `optimiser.tolerance`; `tolerance = 0` turns both stops off). Measured
 /// (`cargo run --release -p fsapio-core --example pio_vs_dense -- SCENARIO 2 10`; median
 /// evaluations without → with, and f_opt − f_dense at the 90th percentile): antipodal-16
-/// 1 280 → 700, 0.0069 → 0.0071; paper 960 → 600, 0 → 0; forest 1 160 → 640, 0 → 0.
-/// W = 20 saved a fifth on antipodal-16 (1 020).
+/// 1 240 → 720, 0.0096 → 0.0096; paper 1 060 → 640, 0 → 0; forest 1 080 → 620, 0 → 0.
+/// W = 20 saved a fifth on antipodal-16.
 pub const STALL_ITERATIONS: usize = 10;
 
 /// The largest population or iteration count accepted (exclusive), as for every count
