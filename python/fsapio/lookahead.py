@@ -35,8 +35,10 @@ class Refinement:
     best_cost: float
     #: ``f_i(a)``, the cost of the APF command itself.
     apf_cost: float
-    #: Cost evaluations made by PIO (2 269 improved, 2 116 canonical; 0 when ``a = 0``).
-    #: The evaluation of ``apf_cost`` is not counted.
+    #: Cost evaluations made by PIO: at most 2 269 (improved) or 2 116 (canonical), fewer
+    #: when the flock converges or its best stops moving (the controllers' stops:
+    #: tolerance 1e-3, stall window 10 iterations); 0 when ``a = 0``. The evaluation of
+    #: ``apf_cost`` is not counted.
     nfev: int
 
     @property
@@ -110,8 +112,10 @@ def optimise_direction(
     controllers refine a triggered drone's APF command ``acceleration``.
 
     PIO (``variant`` "improved" as in ``fsa-pio``, or "canonical" as in ``pio``; the
-    paper's population 20, 100 map-and-compass iterations with r = 0.02, 80 landmark
-    iterations) searches the unit direction u, starting from ``acceleration/|acceleration|``
+    paper's population 20, at most 100 map-and-compass iterations with r = 0.02 and 80
+    landmark iterations, the repaired operators, stopping once the flock has collapsed
+    to within 1e-3 or its best direction has moved less than that in 10 iterations)
+    searches the unit direction u, starting from ``acceleration/|acceleration|``
     and seeded by ``seed``, minimising ``f(u) = lookahead_cost(|acceleration|·u)`` (see
     :func:`lookahead_cost` for the cost and the other arguments). Fusion: the result's
     ``acceleration`` is ``|acceleration|·u_best`` if that lowers the cost below the APF
