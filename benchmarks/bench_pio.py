@@ -256,6 +256,27 @@ class NumpyLookAhead:
         return self.score(self.rows(np.atleast_2d(accelerations)))
 
 
+def initial_flock(
+    look: NumpyLookAhead, u0: np.ndarray, magnitude: float, rng: np.random.Generator
+) -> tuple[np.ndarray, np.ndarray]:
+    """Pigeon 0 = u0, the others normalise(u0 + 0.3ξ), and their costs."""
+    pigeons = np.empty((POPULATION, 3))
+    pigeons[0] = u0
+    pigeons[1:] = u0 + INIT_SPREAD * rng.standard_normal((POPULATION - 1, 3))
+    pigeons = unit_rows(pigeons)
+    return pigeons, look.cost(magnitude * pigeons)
+
+
+def ring_centres(pigeons: np.ndarray, costs: np.ndarray) -> np.ndarray:
+    """The improved landmark centres over k−1, k, k+1 with weights
+    ``1/(f − min(0, f_min) + ε)``."""
+    weights = 1.0 / (costs - min(0.0, float(costs.min())) + EPSILON)
+    weighted = weights[:, None] * pigeons
+    ring = weighted + np.roll(weighted, 1, axis=0) + np.roll(weighted, -1, axis=0)
+    ring_weight = weights + np.roll(weights, 1) + np.roll(weights, -1)
+    return ring / ring_weight[:, None]
+
+
 def numpy_pio(
     look: NumpyLookAhead, acceleration: np.ndarray, seed: int
 ) -> tuple[np.ndarray, np.ndarray, float, float, int]:
@@ -267,12 +288,7 @@ def numpy_pio(
     magnitude = float(np.linalg.norm(acceleration))
     if magnitude == 0.0:
         return acceleration, np.zeros(3), apf_cost, apf_cost, 0
-    u0 = acceleration / magnitude
-    pigeons = np.empty((POPULATION, 3))
-    pigeons[0] = u0
-    pigeons[1:] = u0 + INIT_SPREAD * rng.standard_normal((POPULATION - 1, 3))
-    pigeons = unit_rows(pigeons)
-    costs = look.cost(magnitude * pigeons)
+    pigeons, costs = initial_flock(look, acceleration / magnitude, magnitude, rng)
     nfev = POPULATION
     best = int(np.argmin(costs))  # the first of equal minima, like fsapio
     best_u, best_f = pigeons[best].copy(), float(costs[best])
@@ -291,11 +307,7 @@ def numpy_pio(
         n = min(n, max(MIN_SURVIVORS, math.ceil(n / 2)))
         order = np.argsort(costs, kind="stable")[:n]
         pigeons, costs = pigeons[order], costs[order]
-        weights = 1.0 / (costs - min(0.0, float(costs.min())) + EPSILON)
-        weighted = weights[:, None] * pigeons
-        ring = weighted + np.roll(weighted, 1, axis=0) + np.roll(weighted, -1, axis=0)
-        ring_weight = weights + np.roll(weights, 1) + np.roll(weights, -1)
-        centres = ring / ring_weight[:, None]
+        centres = ring_centres(pigeons, costs)
         pull = rng.random(n)[:, None]
         pigeons = unit_rows(pigeons + pull * (centres - pigeons))
         costs = look.cost(magnitude * pigeons)
@@ -329,12 +341,7 @@ def numpy_pio_repaired(
     magnitude = float(np.linalg.norm(acceleration))
     if magnitude == 0.0:
         return acceleration, np.zeros(3), apf_cost, apf_cost, 0
-    u0 = acceleration / magnitude
-    pigeons = np.empty((POPULATION, 3))
-    pigeons[0] = u0
-    pigeons[1:] = u0 + INIT_SPREAD * rng.standard_normal((POPULATION - 1, 3))
-    pigeons = unit_rows(pigeons)
-    costs = look.cost(magnitude * pigeons)
+    pigeons, costs = initial_flock(look, acceleration / magnitude, magnitude, rng)
     nfev = POPULATION
     best = int(np.argmin(costs))
     best_u, best_f = pigeons[best].copy(), float(costs[best])
@@ -385,11 +392,7 @@ def numpy_pio_repaired(
         n = min(n, max(MIN_SURVIVORS, math.ceil(n / 2)))
         order = np.argsort(costs, kind="stable")[:n]
         pigeons, costs = pigeons[order], costs[order]
-        weights = 1.0 / (costs - min(0.0, float(costs.min())) + EPSILON)
-        weighted = weights[:, None] * pigeons
-        ring = weighted + np.roll(weighted, 1, axis=0) + np.roll(weighted, -1, axis=0)
-        ring_weight = weights + np.roll(weights, 1) + np.roll(weights, -1)
-        centres = ring / ring_weight[:, None]
+        centres = ring_centres(pigeons, costs)
         proposed = unit_rows(pigeons + 2.0 * rng.random(n)[:, None] * (centres - pigeons))
         moved = np.any(proposed != pigeons, axis=1)
         if moved.any():
