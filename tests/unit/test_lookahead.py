@@ -148,8 +148,10 @@ def test_the_cost_responds_to_the_horizon_and_the_limits(swarm):
 def test_the_gil_is_released(swarm):
     # Another Python thread must make progress while the call runs in Rust. No timing
     # is asserted: the main thread only counts loop turns while the worker is inside
-    # the call, which stays ~0 if the GIL is held for the whole call.
-    positions, velocities, model = cluster(101, seed=8)
+    # the call, which stays ~0 if the GIL is held for the whole call. 600 neighbours make
+    # the call last ~0.15 s (with 100 it took 2 ms, shorter than the main thread's
+    # wake-up, and the count was 0 with the GIL released).
+    positions, velocities, model = cluster(601, seed=8)
     a = toward_nearest(positions, 0)
     inside = threading.Event()
     done = threading.Event()
