@@ -13,8 +13,8 @@ STAMP := $(VENV_ABS)/.requirements-installed
 # Build with the venv's interpreter so cargo and maturin share one pyo3 configuration.
 export PYO3_PYTHON := $(PY)
 CARGO ?= cargo
-# Sources whose change requires rebuilding the extension.
-NATIVE_SOURCES := $(shell find crates -name '*.rs' -o -name Cargo.toml) Cargo.toml Cargo.lock pyproject.toml
+# Sources whose change requires rebuilding the extension (the general frames are compiled in).
+NATIVE_SOURCES := $(shell find crates -name '*.rs' -o -name Cargo.toml) Cargo.toml Cargo.lock pyproject.toml python/fsapio/frames/general.json
 
 .PHONY: help venv build wheel run test test-rust test-python test-wheel lint docs fmt bench fuzz soak clean
 

@@ -21,6 +21,7 @@ fuzz_target!(|data: &[u8]| {
         k_r: head[2],
         d0: head[3],
         max_neighbors: if head[4].is_finite() && head[4] > 0.0 { Some((head[4] as usize).min(64)) } else { None },
+        ..IndicatorParams::default()
     };
     let vectors: Vec<Vector> = body.chunks_exact(3).map(|c| Vector::new(c[0], c[1], c[2])).collect();
     let n = vectors.len() / 2;

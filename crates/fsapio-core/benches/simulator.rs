@@ -5,22 +5,18 @@
 
 use criterion::{criterion_group, criterion_main, BatchSize, BenchmarkId, Criterion, Throughput};
 use fsapio_core::control::registry::controller_by_name;
-use fsapio_core::safety::rows::indicator_rows;
 use fsapio_core::scenario::Scenario;
 use fsapio_core::simulation::engine::Simulation;
-use fsapio_core::simulation::frame::calibrate::calibrate;
+use fsapio_core::simulation::frame::calibrate::{calibrate, snapshot_frame};
 use fsapio_core::simulation::options::RunOptions;
-use fsapio_core::{compute_indicators, ObstacleField, RowMajorView, SafetyModel};
+use fsapio_core::SafetyModel;
 use std::hint::black_box;
 use std::time::Duration;
 
 fn antipodal(n: usize) -> (Scenario, SafetyModel) {
     let radius = 30.0 * n as f64 / std::f64::consts::TAU;
     let scenario = Scenario::antipodal(n, radius, 1, 4.0);
-    let params = scenario.safety.indicators;
-    let ind = compute_indicators(&scenario.positions, &scenario.velocities, &params).unwrap();
-    let rows = indicator_rows(&ind, &scenario.positions, &ObstacleField::default(), &params);
-    let model = SafetyModel::fit(RowMajorView::new(&rows, n, rows.len() / n).unwrap(), 0.9).unwrap();
+    let model = snapshot_frame(&scenario).unwrap();
     (scenario, model)
 }
 

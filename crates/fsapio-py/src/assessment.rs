@@ -11,6 +11,7 @@ use fsapio_core::simulation::frame::calibrate::{
     calibrate as calibrate_frame, calibrate_on as calibrate_on_flights, calibration_steps,
 };
 use fsapio_core::simulation::frame::danger::{self, DangerEvent};
+use fsapio_core::simulation::frame::general::{self, default_frame as frame_by_default, default_frame_steps};
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray2, PyReadonlyArrayDyn};
 use pyo3::prelude::*;
@@ -92,6 +93,38 @@ fn calibrate(py: Python<'_>, scenario: &PyScenario, progress: Option<Py<PyAny>>)
     Ok(PySafetyModel { inner })
 }
 
+/// The frame a run of the scenario uses without one: the general frame when it fits
+/// (`safety.frame`), else the scenario's calibration (`progress(done, total)` as the
+/// calibration's steps go).
+#[pyfunction]
+#[pyo3(signature = (scenario, progress=None))]
+fn default_frame(py: Python<'_>, scenario: &PyScenario, progress: Option<Py<PyAny>>) -> PyResult<PySafetyModel> {
+    let scenario = scenario.inner.clone();
+    let total = default_frame_steps(&scenario);
+    let progress = progress.filter(|_| total > 0).map(|report| Progress { report, total });
+    let inner = run_interruptible_reporting(
+        py,
+        || format!("default_frame({:?})", scenario.name),
+        progress.as_ref(),
+        |watch| frame_by_default(&scenario, &watch),
+    )?;
+    Ok(PySafetyModel { inner })
+}
+
+/// The shipped general frame for the scenario's rows, or None when it does not fit
+/// (another layout, or a parameter the frames' meaning rests on changed).
+#[pyfunction]
+fn general_frame(scenario: &PyScenario) -> PyResult<Option<PySafetyModel>> {
+    Ok(general::general_frame(&scenario.inner).map_err(crate::errors::to_py)?.map(|inner| PySafetyModel { inner }))
+}
+
+/// The first parameter that keeps the general frame from the scenario, as (name,
+/// fitted value, scenario's value), or None.
+#[pyfunction]
+fn general_frame_mismatch(scenario: &PyScenario) -> PyResult<Option<(String, String, String)>> {
+    Ok(general::GeneralFrames::shipped().map_err(crate::errors::to_py)?.mismatch(&scenario.inner))
+}
+
 /// Calibrates a frame on plain-APF flights of the given scenarios.
 #[pyfunction]
 fn calibrate_on(py: Python<'_>, scenarios: Vec<PyScenario>, calibration: &str) -> PyResult<PySafetyModel> {
@@ -112,5 +145,9 @@ pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(assess_frame, m)?)?;
     m.add_function(wrap_pyfunction!(calibrate, m)?)?;
     m.add_function(wrap_pyfunction!(calibrate_on, m)?)?;
+    m.add_function(wrap_pyfunction!(default_frame, m)?)?;
+    m.add_function(wrap_pyfunction!(general_frame, m)?)?;
+    m.add_function(wrap_pyfunction!(general_frame_mismatch, m)?)?;
+    m.add("GENERAL_FRAMES_JSON", general::GENERAL_FRAMES_JSON)?;
     Ok(())
 }

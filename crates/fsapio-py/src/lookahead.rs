@@ -12,6 +12,8 @@ use fsapio_core::control::controller::Limits;
 use fsapio_core::control::lookahead::CostKind;
 use fsapio_core::control::refined::{Optimiser, OptimiserParams};
 use fsapio_core::control::snapshot::Snapshot;
+use fsapio_core::safety::closest_approach::ColumnSet;
+use fsapio_core::safety::rows::row_width;
 use fsapio_core::{IndicatorParams, Obstacle, ObstacleField, PioVariant, Vector};
 use numpy::{PyArray1, PyReadonlyArrayDyn, PyUntypedArrayMethods};
 use pyo3::exceptions::PyValueError;
@@ -52,12 +54,20 @@ impl Inputs {
             .iter()
             .map(|&(x, y, r, h)| Obstacle::cylinder(x, y, r, h))
             .collect::<fsapio_core::Result<Vec<_>>>()?;
+        // The frame's width says whether its rows end with the closest-approach columns.
+        let has_obstacles = !obstacles.is_empty();
+        let approach = IndicatorParams { columns: ColumnSet::ClosestApproach, ..self.params };
+        let columns = if model.n_features == row_width(&approach, has_obstacles) {
+            ColumnSet::ClosestApproach
+        } else {
+            ColumnSet::Paper
+        };
         let snapshot = Snapshot::new(
             self.positions,
             self.velocities,
             ObstacleField::new(obstacles),
             model,
-            self.params,
+            IndicatorParams { columns, ..self.params },
             self.limits,
         )?;
         Ok((snapshot, self.acceleration))
@@ -82,7 +92,7 @@ fn inputs(
         velocities: vectors("velocities", velocities)?,
         acceleration: vector3("acceleration", acceleration)?,
         obstacles,
-        params: IndicatorParams { perception_radius, tau, k_r, d0, max_neighbors: None },
+        params: IndicatorParams { perception_radius, tau, k_r, d0, max_neighbors: None, ..IndicatorParams::default() },
         limits: Limits { v_max, a_max },
     })
 }

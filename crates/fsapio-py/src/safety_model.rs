@@ -116,6 +116,17 @@ impl PySafetyModel {
     }
 
     /// The names of the columns the frame was fitted on (empty when unknown).
+    /// Which frame this is (`"general-1"`, `"scenario:paper"`, or `"fitted"`).
+    #[getter]
+    fn name(&self) -> String {
+        self.inner.display_name().to_string()
+    }
+
+    /// This frame under another name (the name changes no score).
+    fn with_name(&self, name: &str) -> Self {
+        Self { inner: self.inner.clone().with_name(name) }
+    }
+
     #[getter]
     fn feature_names(&self) -> Vec<String> {
         self.inner.feature_names.clone()

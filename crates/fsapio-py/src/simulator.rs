@@ -8,7 +8,7 @@ use crate::safety_model::PySafetyModel;
 use crate::scenario::PyScenario;
 use fsapio_core::simulation::engine::Simulation;
 use fsapio_core::simulation::evaluation::evaluate_trajectory;
-use fsapio_core::simulation::frame::calibrate::calibration_steps;
+use fsapio_core::simulation::frame::general::default_frame_steps;
 use fsapio_core::simulation::recording::{RecordOptions, RecordedArrays, Recording};
 use fsapio_core::simulation::run::{run, start};
 use fsapio_core::Vector;
@@ -44,7 +44,7 @@ fn simulate<'py>(
     let (steps, _) = recording_shape(&scenario);
     // `run` refuses an invalid scenario, a recording beyond the budget and a frame that
     // does not fit before anything runs (the calibration included).
-    let calibration = if model.is_none() { calibration_steps(&scenario) } else { 0 };
+    let calibration = if model.is_none() { default_frame_steps(&scenario) } else { 0 };
     let progress = progress.map(|report| Progress { report, total: calibration + steps as u64 });
     let output = run_interruptible_reporting(
         py,
@@ -77,7 +77,7 @@ fn record_options(
 
 /// The number of steps and of indicator columns of a scenario's run.
 fn recording_shape(scenario: &fsapio_core::scenario::Scenario) -> (usize, usize) {
-    let m = fsapio_core::safety::rows::row_width(!scenario.obstacles.is_empty());
+    let m = fsapio_core::safety::rows::row_width(&scenario.safety.indicators, !scenario.obstacles.is_empty());
     ((scenario.sim.duration / scenario.sim.dt).round() as usize, m)
 }
 
@@ -170,7 +170,7 @@ impl PySimulation {
         let controller_name = controller.to_string();
         let model = safety_model.map(|m| m.inner);
         let progress = match (&model, progress) {
-            (None, Some(report)) => Some(Progress { report, total: calibration_steps(&scenario) }),
+            (None, Some(report)) => Some(Progress { report, total: default_frame_steps(&scenario) }),
             _ => None,
         };
         let inner = run_interruptible_reporting(

@@ -23,7 +23,7 @@
 use crate::control::controller::StepContext;
 use crate::math::Vector;
 use crate::safety::indicators::{drone_row, DroneRow};
-use crate::safety::obstacle_indicators::obstacle_row;
+use crate::safety::rows::fill_row_tail;
 use crate::world::neighbors::{Neighbor, NeighborLists};
 
 /// The cost f_i(a) of one drone at one step, ready to be evaluated many times.
@@ -204,8 +204,9 @@ impl<'a> LookAhead<'a> {
         crate::world::dynamics::predict(p, v, a, self.horizon, self.ctx.limits)
     }
 
-    /// The indicator row of drone i at its predicted state (8 columns, plus the 2
-    /// obstacle columns when the frame has them).
+    /// The indicator row of drone i at its predicted state (the columns of
+    /// [`crate::safety::rows`]: the eight, then the obstacle and closest-approach
+    /// columns the frame has).
     pub fn predicted_row(&mut self, a: &Vector) -> &[f64] {
         let (p, v) = self.predicted_state(a);
         self.positions[0] = p;
@@ -268,14 +269,17 @@ impl<'a> LookAhead<'a> {
                     params.perception_radius,
                     params.max_neighbors,
                 );
+                // i's capped list, for the closest-approach column below
+                self.own.clear();
+                self.own.extend_from_slice(lists.of(0));
                 drone_row(&self.positions, &self.velocities, &lists, params, 0, n_total)
             }
         };
         self.row[..base.len()].copy_from_slice(&base);
         if self.row.len() > base.len() {
-            let (energy, force) = obstacle_row(&p, self.ctx.obstacles, params);
-            self.row[base.len()] = energy;
-            self.row[base.len() + 1] = force;
+            let (positions, velocities) = (&self.positions, &self.velocities);
+            let neighbours = self.own.iter().map(|nb| (positions[nb.index], velocities[nb.index]));
+            fill_row_tail(&mut self.row[base.len()..], (&p, &v), neighbours, self.ctx.obstacles, params);
         }
         &self.row
     }

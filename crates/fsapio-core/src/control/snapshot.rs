@@ -72,15 +72,16 @@ impl Snapshot {
         }
         require_bounded_vectors("positions", &positions)?;
         require_bounded_vectors("velocities", &velocities)?;
-        let expected = row_width(!field.is_empty());
+        let expected = row_width(&indicator_params, !field.is_empty());
         if model.n_features != expected {
             let given = if field.is_empty() { "no obstacles are" } else { "obstacles are" };
             return Err(FsapioError::Invalid {
                 name: "safety_model",
                 problem: format!(
                     "has {} features, but the indicator rows have {expected} when {given} given \
-                     (8 drone-drone columns, plus 2 obstacle columns with obstacles)",
-                    model.n_features
+                     ({})",
+                    model.n_features,
+                    crate::safety::rows::row_names(&indicator_params, !field.is_empty()).join(", ")
                 ),
             });
         }

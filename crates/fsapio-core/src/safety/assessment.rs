@@ -1,6 +1,6 @@
 //! The safety assessment of one state of the swarm, the pipeline of docs/method.md §1–§2 in
 //! one place: neighbour lists within R → the indicators → the indicator rows (plus
-//! the obstacle columns) → each row's score in a frozen [`SafetyModel`] → its zone.
+//! the obstacle and closest-approach columns) → each row's score in a frozen [`SafetyModel`] → its zone.
 //! The simulator, trajectory evaluation and snapshots all assess through it; an
 //! [`Assessment`] keeps its buffers from one state to the next, so a simulation
 //! allocates nothing here after its first step.
@@ -144,7 +144,8 @@ impl Assessment {
             &mut self.indicators,
             par,
         );
-        indicator_rows_into(&self.indicators, positions, field, params, &mut self.rows, par);
+        let state = (positions, velocities);
+        indicator_rows_into(&self.indicators, state, &self.neighbors, field, params, &mut self.rows, par);
         let m = model.n_features;
         let n = positions.len();
         self.scores.resize(n, 0.0);

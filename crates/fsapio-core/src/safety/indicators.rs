@@ -41,6 +41,7 @@ use crate::limits::{too_many_neighbors, MAX_NEIGHBOR_ENTRIES};
 use crate::math::{Vector, COORDINATE_LIMIT, MIN_DISTANCE};
 use crate::matrix::RowMajor;
 use crate::parallel::Parallelism;
+use crate::safety::closest_approach::ColumnSet;
 use crate::safety::clustering::{barrat_clustering, barrat_clustering_in_slot};
 use crate::world::neighbors::NeighborLists;
 use rayon::prelude::*;
@@ -77,17 +78,31 @@ pub struct IndicatorParams {
     pub d0: f64,
     /// Keep only the nearest `max_neighbors` neighbours (default: no cap).
     pub max_neighbors: Option<usize>,
+    /// The columns of an indicator row beyond these eight (`safety.columns`, default
+    /// the closest-approach columns: [`crate::safety::closest_approach`]).
+    pub columns: ColumnSet,
+    /// T of the closest-approach columns, s (`safety.approach_horizon`, default 3 s, the
+    /// danger label's T_c).
+    pub approach_horizon: f64,
 }
 
 impl Default for IndicatorParams {
     fn default() -> Self {
-        Self { perception_radius: 300.0, tau: 2.0, k_r: 15.0, d0: 200.0, max_neighbors: None }
+        Self {
+            perception_radius: 300.0,
+            tau: 2.0,
+            k_r: 15.0,
+            d0: 200.0,
+            max_neighbors: None,
+            columns: ColumnSet::default(),
+            approach_horizon: 3.0,
+        }
     }
 }
 
 impl IndicatorParams {
-    /// Checks every parameter: R, τ finite and > 0; τ ≤ [`MAX_TAU`]; d0 finite and >
-    /// [`MIN_DISTANCE`]; k_r finite and ≥ 0; R, k_r, d0 at most [`COORDINATE_LIMIT`];
+    /// Checks every parameter: R, τ, T finite and > 0; τ ≤ [`MAX_TAU`]; d0 finite and >
+    /// [`MIN_DISTANCE`]; k_r finite and ≥ 0; R, k_r, d0, T at most [`COORDINATE_LIMIT`];
     /// cap ≥ 1.
     ///
     /// d0 must exceed the 0.1 m distance floor: with d0 ≤ d̂ the Khatib factor
@@ -100,10 +115,12 @@ impl IndicatorParams {
             ("tau", self.tau),
             ("k_r", self.k_r),
             ("d0", self.d0),
+            ("approach_horizon", self.approach_horizon),
         ] {
             crate::error::require_within_limit(name, value)?;
         }
         require_positive("perception_radius", self.perception_radius)?;
+        require_positive("approach_horizon", self.approach_horizon)?;
         require_positive("tau", self.tau)?;
         if self.tau > MAX_TAU {
             return Err(FsapioError::OutOfRange {

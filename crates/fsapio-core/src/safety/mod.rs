@@ -1,6 +1,7 @@
 //! The safety assessment: indicators, PCA safety score and zones.
 
 pub mod assessment;
+pub mod closest_approach;
 pub mod clustering;
 pub mod indicators;
 pub mod model;

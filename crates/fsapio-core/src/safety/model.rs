@@ -66,10 +66,31 @@ pub struct SafetyModel {
     /// 10-column layouts apart.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub feature_names: Vec<String>,
+    /// Which frame this is, for the people reading results: the general frame's name
+    /// and version (`"general-1"`), `"scenario:NAME"` for a frame calibrated on the
+    /// scenario NAME, or empty for a frame fitted on a matrix (shown as
+    /// [`Self::display_name`]). It changes no score.
+    #[serde(default, skip_serializing_if = "String::is_empty")]
+    pub name: String,
 }
 
 /// The calibration name of a plain min–max frame.
 pub const MIN_MAX: &str = "min-max";
+
+/// The frame a run scores in when none is given (`safety.frame`, docs/method.md §2a
+/// "The general frame").
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum FrameChoice {
+    /// The general frame shipped with fsapio, fitted once on a library of generated
+    /// scenarios, when it fits the scenario's rows and parameters; otherwise, as
+    /// [`FrameChoice::Scenario`].
+    #[default]
+    General,
+    /// Calibrated on the scenario itself, as `safety.calibration` says.
+    Scenario,
+}
+
+crate::error::named_choice!(FrameChoice, "safety.frame", { General => "general", Scenario => "scenario" });
 
 /// The frame's `calibration` as JSON holds it: a name, [`MIN_MAX`] for none.
 mod calibration_name {
@@ -176,8 +197,24 @@ impl SafetyModel {
             score_map: Vec::new(),
             danger_weights: Vec::new(),
             feature_names: Vec::new(),
+            name: String::new(),
         };
         Ok((model, raw))
+    }
+
+    /// This frame named `name` (see [`Self::name`]).
+    pub fn with_name(mut self, name: impl Into<String>) -> Self {
+        self.name = name.into();
+        self
+    }
+
+    /// [`Self::name`], or `"fitted"` for a frame without one.
+    pub fn display_name(&self) -> &str {
+        if self.name.is_empty() {
+            "fitted"
+        } else {
+            &self.name
+        }
     }
 
     /// The name of [`Self::calibration`]: [`MIN_MAX`] or the [`Calibration`]'s.

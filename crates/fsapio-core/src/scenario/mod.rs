@@ -43,6 +43,9 @@ pub struct SafetyParams {
     /// How the frozen frame's scale is calibrated (`safety.calibration`; default
     /// `"danger-weighted"`, see [`crate::safety::score_scale::Calibration`]).
     pub calibration: crate::safety::score_scale::Calibration,
+    /// The frame a run uses when none is given (`safety.frame`; default `"general"`,
+    /// see [`crate::safety::model::FrameChoice`]).
+    pub frame: crate::safety::model::FrameChoice,
 }
 
 impl Default for SafetyParams {
@@ -54,6 +57,7 @@ impl Default for SafetyParams {
             variance_threshold: 0.9,
             per_snapshot: false,
             calibration: crate::safety::score_scale::Calibration::default(),
+            frame: crate::safety::model::FrameChoice::default(),
         }
     }
 }

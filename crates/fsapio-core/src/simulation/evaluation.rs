@@ -46,7 +46,7 @@ pub fn evaluate_trajectory(
     }
     crate::error::require_snapshot_times("times", times)?;
     let field = ObstacleField::new(scenario.obstacle_list()?);
-    let m = row_width(!field.is_empty());
+    let m = row_width(&scenario.safety.indicators, !field.is_empty());
     crate::simulation::frame::check::require_frame_fits(model, scenario)?;
     let thresholds = ZoneThresholds::new(scenario.safety.theta1, scenario.safety.theta2)?;
     let guidance = Guidance::new(scenario.groups.clone());

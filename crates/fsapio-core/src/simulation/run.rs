@@ -1,5 +1,5 @@
-//! One way to run a scenario: the controller by name, the frame (given, or calibrated
-//! first), the simulation, its steps to the scenario's duration and its recording.
+//! One way to run a scenario: the controller by name, the frame (given, or the default
+//! frame), the simulation, its steps to the scenario's duration and its recording.
 //! [`run`] is what `fsapio.simulate` calls, [`start`] what `fsapio.Simulation` calls,
 //! and a batch ([`crate::simulation::batch`]) runs its jobs through [`run`];
 //! [`Simulation::run`] steps a simulation already started.
@@ -11,7 +11,7 @@ use crate::safety::model::SafetyModel;
 use crate::safety::rows::row_width;
 use crate::scenario::Scenario;
 use crate::simulation::engine::Simulation;
-use crate::simulation::frame::calibrate::calibrate;
+use crate::simulation::frame::general::default_frame;
 use crate::simulation::frame::check::require_frame_fits;
 use crate::simulation::options::RunOptions;
 use crate::simulation::recording::Recording;
@@ -37,8 +37,9 @@ pub fn controller(name: &str, scenario: &Scenario) -> Result<Arc<dyn Controller>
 
 /// A simulation of `scenario` flown by the controller named `controller` (see
 /// [`self::controller`]), seeded with `seed`, scoring in `frame` — checked against the
-/// scenario — or, when `None`, in the scenario's calibrated frame ([`calibrate`], which
-/// calls `options.before_step()` before each of its steps).
+/// scenario — or, when `None`, in the scenario's default frame ([`default_frame`]: the
+/// general frame, or a calibration, which calls `options.before_step()` before each of
+/// its steps).
 pub fn start(
     scenario: &Scenario,
     controller: &str,
@@ -49,7 +50,7 @@ pub fn start(
     let controller = self::controller(controller, scenario)?;
     let frame = match frame {
         Some(frame) => frame,
-        None => calibrate(scenario, options)?,
+        None => default_frame(scenario, options)?,
     };
     Simulation::new_shared(scenario, controller, frame, seed)
 }
@@ -67,7 +68,7 @@ pub fn run(
 ) -> Result<SimOutput> {
     scenario.validate()?;
     let steps = (scenario.sim.duration / scenario.sim.dt).round() as usize;
-    let m = row_width(!scenario.obstacles.is_empty());
+    let m = row_width(&scenario.safety.indicators, !scenario.obstacles.is_empty());
     options.record.check_budget(steps, scenario.positions.len(), m)?;
     if let Some(frame) = &frame {
         require_frame_fits(frame, scenario)?;

@@ -38,8 +38,11 @@ pub const PARAMETERS: &[Parameter] = &[
     real("safety.theta2", field!(safety.theta2), UNIT_INTERVAL, "", "score ≥ θ2: high-risk"),
     real("safety.variance_threshold", field!(safety.variance_threshold),
         Range::above(0.0, "in (0, 1]").and_at_most(1.0, "in (0, 1]"), "", "PCA variance threshold μ"),
+    real("safety.approach_horizon", field!(safety.indicators.approach_horizon), POSITIVE, "s", "horizon T of the closest-approach columns"),
     flag("safety.per_snapshot", field!(safety.per_snapshot), "controllers act on per-snapshot scores instead of the frozen frame"),
     choice("safety.calibration", field!(safety.calibration), "how the frozen frame's score scale is calibrated"),
+    choice("safety.columns", field!(safety.indicators.columns), "the indicator row: the paper's columns, or with the closest-approach columns"),
+    choice("safety.frame", field!(safety.frame), "the frame a run uses when none is given: the general frame, or calibrated on the scenario"),
     // [apf]: crate::control::apf::ApfParams
     real("apf.k_a", field!(apf.k_a), NON_NEGATIVE, "m/s²", "attraction gain k_a"),
     real("apf.k_r", field!(apf.k_r), NON_NEGATIVE, "m/s²", "obstacle repulsion gain k_r"),

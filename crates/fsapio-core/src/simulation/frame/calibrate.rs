@@ -25,7 +25,7 @@
 use crate::error::{FsapioError, Result};
 use crate::math::Vector;
 use crate::matrix::RowMajorView;
-use crate::safety::indicators::compute_indicators;
+use crate::safety::indicators::indicators_from_neighbors;
 use crate::safety::model::SafetyModel;
 use crate::safety::rows::{indicator_rows, row_names, row_width};
 use crate::safety::score_scale::Calibration;
@@ -33,6 +33,7 @@ use crate::scenario::Scenario;
 use crate::simulation::frame::flight::{fly_apf, ApfFlight};
 use crate::simulation::frame::scale::fit_scale;
 use crate::simulation::options::RunOptions;
+use crate::world::neighbors::NeighborLists;
 use crate::world::obstacles::ObstacleField;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -94,11 +95,12 @@ pub fn calibrate(scenario: &Scenario, options: &RunOptions<'_>) -> Result<Safety
     }?;
     // The frames fsapio fits know their columns: written into their JSON, checked
     // wherever they are used (crate::simulation::frame::check).
-    Ok(if model.feature_names.is_empty() {
-        model.with_feature_names(row_names(!scenario.obstacles.is_empty()))
+    let model = if model.feature_names.is_empty() {
+        model.with_feature_names(row_names(&scenario.safety.indicators, !scenario.obstacles.is_empty()))
     } else {
         model
-    })
+    };
+    Ok(model.with_name(format!("scenario:{}", scenario.name)))
 }
 
 /// The steps [`calibrate`] flies, summed over its flights: the number of times it calls
@@ -157,17 +159,21 @@ pub fn calibrate_on(
     let flown: Vec<ApfFlight> =
         flights.par_iter().map(|s| fly_apf(s, stride, None, true, options)).collect::<Result<_>>()?;
     let m = flown[0].n_features;
-    if flown.iter().any(|f| f.n_features != m) {
+    let params = &first.safety.indicators;
+    let names = row_names(params, !first.obstacles.is_empty());
+    let same_rows = |s: &Scenario| row_names(&s.safety.indicators, !s.obstacles.is_empty()) == names;
+    if !flights.iter().all(same_rows) {
         return Err(FsapioError::Invalid {
             name: "scenarios",
-            problem: "must all have obstacles or all have none (one indicator width)".into(),
+            problem: "must all have obstacles or all have none, and share safety.columns (one row layout)"
+                .into(),
         });
     }
     let rows: Vec<f64> = flown.iter().flat_map(|f| f.rows.iter().copied()).collect();
     let labels: Vec<bool> = flown.iter().flat_map(|f| f.labels.iter().copied()).collect();
     let thresholds = (first.safety.theta1, first.safety.theta2);
     let model = fit_scale(&rows, &labels, m, calibration, first.safety.variance_threshold, thresholds)?;
-    Ok(model.with_feature_names(row_names(m > row_width(false))))
+    Ok(model.with_feature_names(names))
 }
 
 /// A frame fitted on the scenario's initial snapshot alone (every drone's indicator
@@ -176,11 +182,16 @@ pub fn calibrate_on(
 pub fn snapshot_frame(scenario: &Scenario) -> Result<SafetyModel> {
     scenario.validate()?;
     let params = &scenario.safety.indicators;
-    let indicators = compute_indicators(&scenario.positions, &scenario.velocities, params)?;
+    let (p, v) = (&scenario.positions[..], &scenario.velocities[..]);
+    let mut lists = NeighborLists::default();
+    lists.rebuild(p, params.perception_radius, params.max_neighbors);
+    let indicators = indicators_from_neighbors(p, v, &lists, params);
     let field = ObstacleField::new(scenario.obstacle_list()?);
-    let rows = indicator_rows(&indicators, &scenario.positions, &field, params);
-    let n = scenario.positions.len();
-    SafetyModel::fit(RowMajorView::new(&rows, n, rows.len() / n.max(1))?, scenario.safety.variance_threshold)
+    let rows = indicator_rows(&indicators, (p, v), &lists, &field, params);
+    let n = p.len();
+    let m = row_width(params, !field.is_empty());
+    let model = SafetyModel::fit(RowMajorView::new(&rows, n, m)?, scenario.safety.variance_threshold)?;
+    Ok(model.with_feature_names(row_names(params, !field.is_empty())))
 }
 
 #[cfg(test)]

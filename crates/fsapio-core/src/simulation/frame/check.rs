@@ -2,8 +2,9 @@
 //!
 //! A [`SafetyModel`] scores rows of the width it was fitted on, and a scenario's rows
 //! have [`row_width`] columns: the eight drone–drone indicators ([`INDICATOR_NAMES`]),
-//! then, when the world has obstacles, the two obstacle columns
-//! ([`OBSTACLE_INDICATOR_NAMES`]). A frame of the wrong width, or of the right width
+//! then, when the world has obstacles, the two obstacle columns, then the
+//! closest-approach columns when `safety.columns` asks for them
+//! ([`crate::safety::rows`]). A frame of the wrong width, or of the right width
 //! with other columns, would standardise column j with column j′'s mean and std, a
 //! wrong score that nothing downstream can detect. So the width is checked, and so are
 //! the column names when the frame stores them ([`SafetyModel::feature_names`]: the
@@ -15,7 +16,6 @@
 use crate::error::{FsapioError, Result};
 use crate::safety::indicators::INDICATOR_NAMES;
 use crate::safety::model::SafetyModel;
-use crate::safety::obstacle_indicators::OBSTACLE_INDICATOR_NAMES;
 use crate::safety::rows::{row_names, row_width};
 use crate::scenario::Scenario;
 
@@ -23,18 +23,22 @@ use crate::scenario::Scenario;
 /// width (module docs); the message names both widths and the expected columns.
 pub fn require_frame_fits(model: &SafetyModel, scenario: &Scenario) -> Result<()> {
     let obstacles = !scenario.obstacles.is_empty();
-    let m = row_width(obstacles);
+    let params = &scenario.safety.indicators;
+    let m = row_width(params, obstacles);
     if model.n_features == m {
-        return require_names_fit(model, scenario, &row_names(obstacles));
+        return require_names_fit(model, scenario, &row_names(params, obstacles));
     }
-    let columns = if obstacles {
-        format!("the {} indicators then {}", INDICATOR_NAMES.len(), OBSTACLE_INDICATOR_NAMES.join(", "))
+    let names = row_names(params, obstacles);
+    let extra = &names[INDICATOR_NAMES.len()..];
+    let mut columns = if extra.is_empty() {
+        format!("the {} indicators", INDICATOR_NAMES.len())
     } else {
-        format!(
-            "the {} indicators; the scenario has no obstacles, so no obstacle columns",
-            INDICATOR_NAMES.len()
-        )
+        format!("the {} indicators then {}", INDICATOR_NAMES.len(), extra.join(", "))
     };
+    if !obstacles {
+        columns.push_str("; the scenario has no obstacles, so no obstacle columns");
+    }
+    columns.push_str(&format!("; safety.columns = {:?}", params.columns.as_str()));
     Err(FsapioError::Invalid {
         name: "safety_model",
         problem: format!(
@@ -79,13 +83,15 @@ mod tests {
 
     #[test]
     fn names_are_checked_when_the_frame_has_them() {
-        let scenario = Scenario::antipodal(5, 100.0, 0, 0.0);
+        let mut scenario = Scenario::antipodal(5, 100.0, 0, 0.0);
+        scenario.safety.indicators.columns = crate::safety::closest_approach::ColumnSet::Paper;
+        let params = scenario.safety.indicators;
         // no names: the width is the whole check
         assert!(require_frame_fits(&frame(8), &scenario).is_ok());
         // the scenario's own names pass
-        assert!(require_frame_fits(&frame(8).with_feature_names(row_names(false)), &scenario).is_ok());
+        assert!(require_frame_fits(&frame(8).with_feature_names(row_names(&params, false)), &scenario).is_ok());
         // the right width with two columns swapped is refused by name
-        let mut swapped = row_names(false);
+        let mut swapped = row_names(&params, false);
         swapped.swap(0, 4);
         let err = require_frame_fits(&frame(8).with_feature_names(swapped), &scenario).unwrap_err();
         let message = err.to_string();
@@ -95,7 +101,7 @@ mod tests {
             "{message}"
         );
         // the width is still checked first
-        let err = require_frame_fits(&frame(10).with_feature_names(row_names(true)), &scenario).unwrap_err();
+        let err = require_frame_fits(&frame(10).with_feature_names(row_names(&params, true)), &scenario).unwrap_err();
         assert!(err.to_string().contains("has 10 features"), "{err}");
     }
 }

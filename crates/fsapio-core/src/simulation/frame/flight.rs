@@ -65,7 +65,7 @@ pub fn fly_apf(
     let scenario = &reference_scenario(scenario);
     let every = every.max(1);
     let n = scenario.positions.len();
-    let m = row_width(!scenario.obstacles.is_empty());
+    let m = row_width(&scenario.safety.indicators, !scenario.obstacles.is_empty());
     let placeholder = SafetyModel::fit(RowMajorView::new(&vec![0.0; 2 * m], 2, m)?, 0.9)?;
     let apf = Apf { params: scenario.apf };
     let mut sim = Simulation::new(scenario, &apf, placeholder, 0)?;

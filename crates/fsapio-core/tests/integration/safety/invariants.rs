@@ -72,6 +72,7 @@ fn params() -> impl Strategy<Value = IndicatorParams> {
             k_r,
             d0,
             max_neighbors,
+            ..IndicatorParams::default()
         },
     )
 }
