@@ -15,6 +15,7 @@ __all__ = [
     "COORDINATE_LIMIT",
     "DANGER_HORIZON",
     "DEFAULT_MAX_RECORDING_BYTES",
+    "GENERAL_FRAMES_JSON",
     "INDICATOR_NAMES",
     "MAX_SEED",
     "METRIC_NAMES",
@@ -49,7 +50,10 @@ __all__ = [
     "contact_entries",
     "cylinder_clearance",
     "danger_labels",
+    "default_frame",
     "evaluate",
+    "general_frame",
+    "general_frame_mismatch",
     "indicators",
     "lookahead_cost",
     "min_clearance_per_step",
@@ -252,6 +256,9 @@ class SafetyModel:
     def calibration(self) -> str: ...
     @property
     def feature_names(self) -> list[str]: ...
+    @property
+    def name(self) -> str: ...
+    def with_name(self, name: str) -> SafetyModel: ...
     @property
     def score_map(self) -> NDArray[np.float64]: ...
     @property
@@ -457,6 +464,13 @@ def calibrate(
     scenario: Scenario, progress: Callable[[int, int], object] | None = None
 ) -> SafetyModel: ...
 def calibrate_on(scenarios: list[Scenario], calibration: str) -> SafetyModel: ...
+def default_frame(
+    scenario: Scenario, progress: Callable[[int, int], object] | None = None
+) -> SafetyModel: ...
+def general_frame(scenario: Scenario) -> SafetyModel | None: ...
+def general_frame_mismatch(scenario: Scenario) -> tuple[str, str, str] | None: ...
+
+GENERAL_FRAMES_JSON: str
 
 @final
 class CancelScope:

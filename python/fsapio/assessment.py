@@ -20,7 +20,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from fsapio import _fsapio
 from fsapio._arrays import as_float, as_float_array
-from fsapio.runs import calibrated_frame
+from fsapio.runs import calibrate, default_frame
 from fsapio.safety import SafetyModel
 from fsapio.scenario import NOMINAL_OPTIONS, SCENARIO_NAMES, Scenario
 
@@ -62,12 +62,16 @@ def danger_labels(
 class FrameAssessment:
     """The test of a frame on plain-APF runs: ``auc`` (raw score vs danger),
     ``recall``, ``precision``, ``share`` (of the high-risk zone), ``danger_safe``
-    (danger drone-steps scored ≤ θ1), the counts, and ``passes``."""
+    (danger drone-steps scored ≤ θ1), the counts, and ``passes``; ``frame`` and
+    ``calibration`` name the frame tested (:attr:`SafetyModel.name`)."""
 
-    def __init__(self, scenario: str, runs: int, calibration: str, values: dict[str, Any]) -> None:
+    def __init__(
+        self, scenario: str, runs: int, frame: SafetyModel, values: dict[str, Any]
+    ) -> None:
         self.scenario = scenario
         self.runs = runs
-        self.calibration = calibration
+        self.frame: str = frame.name
+        self.calibration: str = frame.calibration
         self.auc: float = values["auc"]
         self.recall: float = values["recall"]
         self.precision: float = values["precision"]
@@ -89,7 +93,7 @@ class FrameAssessment:
         auc = "–" if math.isnan(self.auc) else f"{self.auc:.3f}"
         verdict = "passes" if self.passes else "fails"
         return (
-            f"{self.scenario} ({self.calibration}, {self.runs} runs): AUC {auc}, "
+            f"{self.scenario} ({self.frame}, {self.calibration}, {self.runs} runs): AUC {auc}, "
             f"recall {pct(self.recall)}, precision {pct(self.precision)}, "
             f"share {pct(self.share)}, danger called safe {pct(self.danger_safe)} "
             f"({self.danger_steps} danger of {self.drone_steps} drone-steps) — {verdict}"
@@ -114,13 +118,18 @@ def _instances(scenario: Scenario | str, runs: int, seed: int, options: dict[str
         if options:
             raise TypeError("scenario options are only for built-in scenario names")
         return scenario.name, scenario, [scenario]
+    if isinstance(scenario, Sequence) and scenario and all(isinstance(s, Scenario) for s in scenario):
+        if options:
+            raise TypeError("scenario options are only for built-in scenario names")
+        return scenario[0].name, scenario[0], list(scenario)
     raise TypeError(
-        f"scenario must be a fsapio.Scenario or a built-in name; got {type(scenario).__name__}"
+        "scenario must be a fsapio.Scenario, a non-empty sequence of them or a built-in name; "
+        f"got {type(scenario).__name__}"
     )
 
 
 def assess_frame(
-    scenario: Scenario | str,
+    scenario: Scenario | Sequence[Scenario] | str,
     safety_model: SafetyModel | None = None,
     *,
     runs: int = 10,
@@ -131,25 +140,32 @@ def assess_frame(
     """The test of docs/method.md §2a of a frame on ``runs`` plain-APF Monte-Carlo runs.
 
     For a built-in name, run k is ``Scenario.named(name, seed=seed + k,
-    **scenario_options)``; by default the frame is calibrated on the nominal geometry
-    with seed 0 (as :func:`fsapio.compare` does; for ``forest``, whose geometry is the
-    seed, the seed-0 forest), so with ``seed ≥ 1`` no test run was used to fit it.
-    ``calibration`` overrides ``safety.calibration`` for that fit. A given
-    :class:`Scenario` is flown once, as is. Runs in parallel in Rust (GIL released).
+    **scenario_options)``. Without ``safety_model`` the frame is the one those runs
+    would score in (:func:`fsapio.default_frame` of the nominal geometry, seed 0, as
+    :func:`fsapio.compare` picks it): the general frame, which no built-in scenario was
+    used to fit, or — with ``safety.frame = "scenario"`` in the scenario options'
+    parameters, or with ``calibration`` given — a frame calibrated on the nominal
+    geometry (for ``forest``, whose geometry is the seed, the seed-0 forest), so with
+    ``seed ≥ 1`` no test run was used to fit it. ``calibration`` (one of
+    :data:`CALIBRATION_NAMES`) asks for that per-scenario calibration with it. A given
+    :class:`Scenario` is flown once, as is, and a sequence of them each once (the
+    frame by default the first one's default frame: give ``safety_model`` to test a
+    frame fitted elsewhere). Runs in parallel in Rust (GIL released).
     """
     if isinstance(runs, bool) or not isinstance(runs, (int, np.integer)) or runs < 1:
         raise ValueError(f"runs must be a positive int; got {runs!r}")
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
         raise ValueError(f"seed must be a non-negative int; got {seed!r}")
     name, nominal, tests = _instances(scenario, int(runs), int(seed), scenario_options)
-    if calibration is not None:
-        nominal = nominal.with_parameters({"safety.calibration": calibration})
     if safety_model is None:
-        safety_model = calibrated_frame(nominal)
+        if calibration is not None:
+            safety_model = calibrate(nominal, calibration=calibration)
+        else:
+            safety_model = default_frame(nominal)
     elif not isinstance(safety_model, SafetyModel):
         raise TypeError("safety_model must be a fsapio.SafetyModel")
     values = _fsapio.assess_frame([t._native for t in tests], safety_model._native)
-    return FrameAssessment(name, len(tests), safety_model.calibration, values)
+    return FrameAssessment(name, len(tests), safety_model, values)
 
 
 def calibrate_on(

@@ -24,7 +24,7 @@ import numpy as np
 
 from fsapio import _fsapio
 from fsapio._limits import MAX_SEED
-from fsapio.runs import CONTROLLER_NAMES, calibrated_frame, simulate
+from fsapio.runs import CONTROLLER_NAMES, default_frame, simulate
 from fsapio.safety import SafetyModel
 from fsapio.scenario import NOMINAL_OPTIONS, SCENARIO_NAMES, Scenario
 from fsapio.statistics import (
@@ -279,10 +279,13 @@ def compare(
     frame is calibrated on, e.g. ``parameters={"filter.cbf": True}`` flies every
     controller with the safety filter.
 
-    Without ``safety_model`` the frame is calibrated first on the nominal geometry
-    (plain-APF flights of it, at most 4 million drone-steps: about the cost of one to a
-    few runs). A given frame must fit the scenario's indicator rows (8 columns, 10 with
-    obstacles): another is a ``ValueError`` naming ``safety_model``. Ctrl-C stops the
+    Without ``safety_model`` every run is scored in :func:`fsapio.default_frame` of the
+    nominal geometry: the general frame, or — with ``safety.frame = "scenario"`` in
+    ``parameters``, or parameters it was not fitted for — a frame calibrated first on
+    the nominal geometry (plain-APF flights of it, at most 4 million drone-steps: about
+    the cost of one to a few runs). A given frame must fit the scenario's indicator
+    rows (``safety_model.feature_names``): another is a ``ValueError`` naming
+    ``safety_model``. Ctrl-C stops the
     runs within about 50 ms (``KeyboardInterrupt``)."""
     if isinstance(controllers, str):
         controllers = (controllers,)
@@ -336,7 +339,7 @@ def compare(
         instances = [instance.with_parameters(parameters) for instance in instances]
         nominal = nominal.with_parameters(parameters)
     if safety_model is None:
-        safety_model = calibrated_frame(nominal)
+        safety_model = default_frame(nominal)
     native = [c for c in controllers if c != "orca"]
     jobs = [
         (instance._native, controller, seed + k)

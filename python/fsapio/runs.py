@@ -39,9 +39,11 @@ class SimResult:
     included) and the run's metrics.
 
     ``times`` (T,) s; ``positions``, ``velocities`` (T, N, 3); ``scores`` (T, N) in
-    [0, 1]; ``zones`` (T, N) int8; ``indicators`` (T, N, M) with M = 8, or 10 with the
-    two obstacle columns when the scenario has obstacles; ``metrics`` a dict of floats;
-    ``safety_model`` the frozen frame the scores were computed in; ``scenario``,
+    [0, 1]; ``zones`` (T, N) int8; ``indicators`` (T, N, M), the columns of
+    ``safety_model.feature_names`` (the eight indicators, the two obstacle columns when
+    the scenario has obstacles, then the closest-approach columns of
+    ``safety.columns``); ``metrics`` a dict of floats; ``safety_model`` the frozen frame
+    the scores were computed in (its name: :attr:`frame`); ``scenario``,
     ``controller``, ``seed`` and ``record_every`` what reproduces the run; ``record``
     the names of the per-drone arrays recorded — an array left out of the recording
     (``simulate(..., record=("positions",))``) is ``None``.
@@ -71,6 +73,12 @@ class SimResult:
         self.seed = seed
         self.record_every = record_every
 
+    @property
+    def frame(self) -> str:
+        """The name of the frame the scores are in (:attr:`SafetyModel.name`:
+        ``"general-1"``, ``"scenario:paper"``, …)."""
+        return self.safety_model.name
+
     def save(self, path: str | os.PathLike[str]) -> Path:
         """Writes the run to an ``.npz`` file: the arrays, and as JSON the metrics,
         the scenario (:meth:`Scenario.to_dict`), controller, seed, ``record_every``, the
@@ -86,6 +94,7 @@ class SimResult:
             "record_every": self.record_every,
             "record": list(self.record),
             "metrics": self.metrics,
+            "frame": self.frame,
             "safety_model": self.safety_model.to_json(),
         }
         arrays = {name: getattr(self, name) for name in ("times", *self.record)}
@@ -172,11 +181,69 @@ def _load_archive(path: str | os.PathLike[str], handle: BinaryIO) -> SimResult:
     )
 
 
-def calibrated_frame(scenario: Scenario) -> SafetyModel:
-    """The scenario's default frozen frame: fitted on plain-APF flights of it, as its
-    ``safety.calibration`` says."""
-    with step_progress(None, f"{scenario.name} · calibration") as report:
+def calibrate(
+    scenario: Scenario, *, calibration: str | None = None, progress: ProgressArg = None
+) -> SafetyModel:
+    """The frozen frame calibrated on ``scenario`` itself (docs/method.md §2a): fitted on
+    plain-APF calibration flights of it (the paper's field, no filter; the scenario and
+    up to 7 copies with jittered starts, at most 4 million drone-steps), as its
+    ``safety.calibration`` says — or as ``calibration`` says (one of
+    :data:`fsapio.CALIBRATION_NAMES`). The frame is named ``"scenario:NAME"``
+    (:attr:`SafetyModel.name`). This is what a run scores in with ``safety.frame =
+    "scenario"``, or when the general frame does not fit (:func:`default_frame`).
+
+    ``progress`` reports the flights' steps as :func:`simulate` does (by default a bar
+    on a terminal once it has lasted 2 s). Ctrl-C raises ``KeyboardInterrupt`` within
+    about 50 ms."""
+    check_progress(progress)
+    if not isinstance(scenario, Scenario):
+        raise TypeError(f"scenario must be a fsapio.Scenario; got {type(scenario).__name__}")
+    if calibration is not None:
+        scenario = scenario.with_parameters({"safety.calibration": calibration})
+    with step_progress(progress, f"{scenario.name} · calibration") as report:
         return SafetyModel(_fsapio.calibrate(scenario._native, report))
+
+
+def calibrated_frame(scenario: Scenario) -> SafetyModel:
+    """:func:`calibrate` with the scenario's own ``safety.calibration`` (the name the
+    scripts of ``benchmarks/`` and ``examples/`` use)."""
+    return calibrate(scenario)
+
+
+def general_frame(scenario: Scenario) -> SafetyModel | None:
+    """The general frame shipped with fsapio for ``scenario``'s indicator rows
+    (docs/method.md §2a "The general frame"; fitted once by
+    ``benchmarks/fit_general_frame.py`` on a library of generated scenarios, one frame
+    per row layout), or ``None`` when it does not fit: ``safety.columns`` and the
+    obstacles give a layout it has no frame for, or a parameter its meaning rests on
+    (the indicators' constants, θ1, θ2, the conflict distances, ``safety.calibration``)
+    differs from the value it was fitted with (:func:`general_frame_mismatch` names
+    it)."""
+    if not isinstance(scenario, Scenario):
+        raise TypeError(f"scenario must be a fsapio.Scenario; got {type(scenario).__name__}")
+    native = _fsapio.general_frame(scenario._native)
+    return None if native is None else SafetyModel(native)
+
+
+def general_frame_mismatch(scenario: Scenario) -> tuple[str, str, str] | None:
+    """The first parameter that keeps the general frame from ``scenario``, as ``(name,
+    value the frame was fitted with, scenario's value)``, or ``None``."""
+    if not isinstance(scenario, Scenario):
+        raise TypeError(f"scenario must be a fsapio.Scenario; got {type(scenario).__name__}")
+    return _fsapio.general_frame_mismatch(scenario._native)
+
+
+def default_frame(scenario: Scenario, *, progress: ProgressArg = None) -> SafetyModel:
+    """The frame a run of ``scenario`` scores in when it is given none — what
+    :func:`simulate`, :class:`fsapio.Simulation`, :func:`evaluate`,
+    :func:`fsapio.compare` and the environments use: the general frame
+    (:func:`general_frame`) when ``safety.frame = "general"`` (the default) and it fits,
+    else :func:`calibrate` on the scenario. :attr:`SafetyModel.name` says which."""
+    check_progress(progress)
+    if not isinstance(scenario, Scenario):
+        raise TypeError(f"scenario must be a fsapio.Scenario; got {type(scenario).__name__}")
+    with step_progress(progress, f"{scenario.name} · calibration") as report:
+        return SafetyModel(_fsapio.default_frame(scenario._native, report))
 
 
 def evaluate(
@@ -192,10 +259,11 @@ def evaluate(
     (:attr:`Scenario.radii`: the collisions count pairs closer than r_i + r_j),
     thresholds and parameters. Returns a :class:`SimResult` (controller "external") with the
     indicators, scores and zones of every step and the metrics of docs/method.md §6, in
-    ``safety_model`` (default: the scenario's calibrated frame)."""
+    ``safety_model`` (default: :func:`default_frame`, the general frame unless the
+    scenario asks otherwise — never a frame fitted on the trajectory itself)."""
     if not isinstance(scenario, Scenario):
         raise TypeError(f"scenario must be a fsapio.Scenario; got {type(scenario).__name__}")
-    model = calibrated_frame(scenario) if safety_model is None else safety_model
+    model = default_frame(scenario) if safety_model is None else safety_model
     arrays, metrics = _fsapio.evaluate(
         scenario._native,
         model._native,
@@ -231,7 +299,8 @@ def recording_bytes(
 ) -> int:
     """The exact size in bytes of the arrays :func:`simulate` would record:
     ``(⌊steps/record_every⌋ + 1) · (8 + N·(24 p + 24 v + 8 s + 1 z + 8 M i))`` for the
-    arrays kept (M = 8, or 10 with obstacles)."""
+    arrays kept (M the width of the scenario's indicator rows: 8 or 10, 9 or 12 with the
+    closest-approach columns)."""
     if isinstance(scenario, str):
         scenario = Scenario.named(scenario)
     every = _check_record_every(record_every)
@@ -262,12 +331,14 @@ def simulate(
 
     ``seed`` seeds the controller's random stream (the scenario's own perturbations are
     fixed when the scenario is built). ``safety_model`` is the frozen frame for the
-    scores; by default it is calibrated on a plain-APF run of the same scenario, so
-    that runs of different controllers on one scenario are scored alike — a
-    calibration that flies the scenario with plain APF once or a few times first
-    (at most 4 million drone-steps; pass a saved frame to skip it). A given frame must
-    have the width of the scenario's indicator rows (8, or 10 with obstacles), else a
-    ``ValueError`` names ``safety_model``. The GIL is released while Rust simulates;
+    scores; by default :func:`default_frame`: the general frame shipped with fsapio
+    (no calibration flight), or — with ``safety.frame = "scenario"``, or parameters the
+    general frame was not fitted for — a calibration on plain-APF flights of the
+    scenario first (:func:`calibrate`, at most 4 million drone-steps). The result's
+    :attr:`SimResult.frame` names the frame used. A given frame must have the columns
+    of the scenario's indicator rows (8 or 10 with the paper's columns, 9 or 12 with
+    the closest-approach columns; ``safety.columns``), else a ``ValueError`` names
+    ``safety_model``. The GIL is released while Rust simulates;
     Ctrl-C (during the calibration too) raises ``KeyboardInterrupt`` within about 50 ms.
 
     Recording: every ``record_every``-th step is recorded (steps 0, k, 2k, …; the

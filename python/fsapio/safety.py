@@ -142,10 +142,25 @@ class SafetyModel:
         return self._native.calibration
 
     @property
+    def name(self) -> str:
+        """Which frame this is: the general frame's name and version (``"general-1"``,
+        :func:`fsapio.general_frame`), ``"scenario:NAME"`` for a frame calibrated on the
+        scenario NAME (:func:`fsapio.calibrate`), or ``"fitted"`` (:meth:`fit`). Stored
+        in the JSON; it changes no score."""
+        return self._native.name
+
+    def with_name(self, name: str) -> SafetyModel:
+        """This frame under another :attr:`name` (the same scores)."""
+        if not isinstance(name, str):
+            raise TypeError(f"name must be a str; got {type(name).__name__}")
+        return SafetyModel(self._native.with_name(name))
+
+    @property
     def feature_names(self) -> tuple[str, ...]:
         """The names of the columns the frame was fitted on, in order — for the frames
-        fsapio calibrates, :data:`fsapio.INDICATOR_NAMES` and, with obstacles, the two
-        obstacle columns — or ``()`` when unknown (a frame fitted on a bare matrix, or
+        fsapio calibrates, :data:`fsapio.INDICATOR_NAMES`, with obstacles the two
+        obstacle columns, then the closest-approach columns (``safety.columns``) — or
+        ``()`` when unknown (a frame fitted on a bare matrix, or
         written before frames stored names). When present, every simulation,
         evaluation and frame assessment checks them against its scenario's columns (an
         ``InvalidArgumentError`` naming ``safety_model``); otherwise only the width is
@@ -171,7 +186,11 @@ class SafetyModel:
     def describe(self) -> str:
         """A few lines for a person: calibration, components, explained variance, the
         weight of each indicator in the raw score, and the map's knots."""
-        names = [*INDICATOR_NAMES, *OBSTACLE_INDICATOR_NAMES][: self.n_features]
+        names = list(self.feature_names) or [
+            *INDICATOR_NAMES,
+            *OBSTACLE_INDICATOR_NAMES,
+            *(f"column {j}" for j in range(10, self.n_features)),
+        ][: self.n_features]
         gamma = self.explained_variance_ratio
         if len(self.danger_weights):
             weights, kind = self.danger_weights, "danger weights w"
@@ -179,7 +198,8 @@ class SafetyModel:
             weights = self.loadings @ gamma[: self.n_components]
             kind = "PCA weights Σ γ_k v_k"
         lines = [
-            f"calibration {self.calibration}; {self.n_components} of {self.n_features} "
+            f"frame {self.name}; calibration {self.calibration}; {self.n_components} of "
+            f"{self.n_features} "
             f"components kept (explained variance {gamma[: self.n_components].sum():.3f})",
             f"raw score = {kind} · standardised row:",
             *(f"  {name:28s} {w:+.4f}" for name, w in zip(names, weights, strict=True)),
@@ -204,8 +224,9 @@ class SafetyModel:
 
     def __repr__(self) -> str:
         return (
-            f"SafetyModel(n_features={self.n_features}, n_components={self.n_components}, "
-            f"variance_threshold={self.variance_threshold}, calibration={self.calibration!r})"
+            f"SafetyModel(name={self.name!r}, n_features={self.n_features}, "
+            f"n_components={self.n_components}, variance_threshold={self.variance_threshold}, "
+            f"calibration={self.calibration!r})"
         )
 
 

@@ -30,19 +30,21 @@ class Simulation:
     copies, which later steps do not change and whose changes do not reach the
     simulation. Use :meth:`set_accelerations` to act on it.
 
-    Without ``safety_model`` the constructor first calibrates the frame: plain-APF
-    calibration flights of the whole scenario (up to 8 of them, at most 4 million
-    drone-steps in all; docs/zones.md), which cost about as much as flying the scenario
-    once or a few times — seconds for the paper scenario, many minutes for thousands
-    of drones. Pass a frame (e.g. ``fsapio.runs.calibrated_frame(scenario)`` saved
-    once) to skip it. Ctrl-C interrupts the calibration and :meth:`step` within about
-    50 ms (``KeyboardInterrupt``); an interrupted ``step(n)`` leaves the simulation at
-    the last step it finished (:attr:`step_index`). ``progress`` reports the
-    calibration's steps as :func:`fsapio.simulate` does (by default a bar on a terminal
-    once it has lasted 2 s).
+    Without ``safety_model`` the simulation scores in :func:`fsapio.default_frame`: the
+    general frame shipped with fsapio (nothing to calibrate), or, with ``safety.frame =
+    "scenario"`` or parameters the general frame was not fitted for, a frame calibrated
+    first on plain-APF flights of the whole scenario (up to 8 of them, at most 4
+    million drone-steps in all; docs/zones.md) — seconds for the paper scenario, many
+    minutes for thousands of drones (pass a saved frame to skip it). Ctrl-C interrupts
+    the calibration and :meth:`step` within about 50 ms (``KeyboardInterrupt``); an
+    interrupted ``step(n)`` leaves the simulation at the last step it finished
+    (:attr:`step_index`). ``progress`` reports the calibration's steps as
+    :func:`fsapio.simulate` does (by default a bar on a terminal once it has lasted
+    2 s).
 
-    A ``safety_model`` must have the width of the scenario's indicator rows (8, or 10
-    with obstacles): another is a ``ValueError`` naming ``safety_model``.
+    A ``safety_model`` must have the columns of the scenario's indicator rows (8 or 10,
+    9 or 12 with the closest-approach columns of ``safety.columns``): another is a
+    ``ValueError`` naming ``safety_model``.
 
     Threads: calls on one simulation are serialised by a lock, so a second thread that
     reads :attr:`positions` while another steps waits for that step to finish (the

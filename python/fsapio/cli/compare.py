@@ -33,7 +33,7 @@ from fsapio.cli._common import (
     write_text,
 )
 from fsapio.comparison import Comparison, compare
-from fsapio.runs import CONTROLLER_NAMES, calibrated_frame
+from fsapio.runs import CONTROLLER_NAMES, default_frame
 from fsapio.scenario import NOMINAL_OPTIONS, SCENARIO_NAMES, Scenario
 from fsapio.statistics import INTERVAL_METHODS
 
@@ -113,7 +113,7 @@ def run_comparison(
     else:
         scenario, built_in = resolve_scenario(spec, seed)
         nominal, target = scenario, (spec if built_in else scenario)
-    frame = calibrated_frame(nominal)
+    frame = default_frame(nominal)
     chunk = 2 * (os.cpu_count() or 1)
     per_run: dict[str, list[dict[str, float]]] = {c: [] for c in controllers}
     with progress(len(controllers) * runs, "compare", quiet) as bar:

@@ -16,8 +16,8 @@ Both take the same options:
   before it flies) or None;
 - ``k`` (default 4): neighbours observed; ``reward``: :class:`RewardWeights` or a
   mapping of some of its fields; ``max_steps``: episode length (default: the
-  scenario's duration); ``safety_model``: the frozen frame (default: calibrated on
-  the nominal instance).
+  scenario's duration); ``safety_model``: the frozen frame (default:
+  :func:`fsapio.default_frame` of the nominal instance).
 """
 
 from __future__ import annotations

@@ -14,7 +14,7 @@ import numpy as np
 from fsapio import _fsapio
 from fsapio._arrays import as_int
 from fsapio.envs.rewards import RewardWeights
-from fsapio.runs import calibrated_frame
+from fsapio.runs import default_frame
 from fsapio.safety import SafetyModel
 from fsapio.scenario import NOMINAL_OPTIONS, SCENARIO_NAMES, Scenario
 
@@ -34,8 +34,8 @@ class ScenarioFamily:
       seeds the controller's random stream only.
 
     Every instance is scored in one frozen frame: ``safety_model`` if given, else the
-    one calibrated on the nominal instance (as :func:`fsapio.compare` does), so scores
-    mean the same across episodes."""
+    default frame of the nominal instance (:func:`fsapio.default_frame`, as
+    :func:`fsapio.compare` picks it), so scores mean the same across episodes."""
 
     def __init__(
         self,
@@ -66,7 +66,7 @@ class ScenarioFamily:
         self.n_drones = nominal.n_drones
         if safety_model is not None and not isinstance(safety_model, SafetyModel):
             raise TypeError("safety_model must be a fsapio.SafetyModel or None")
-        self.safety_model = calibrated_frame(nominal) if safety_model is None else safety_model
+        self.safety_model = default_frame(nominal) if safety_model is None else safety_model
         self.parameters = nominal.parameters()
 
     def _nominal(self) -> Scenario:

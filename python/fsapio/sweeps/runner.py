@@ -58,8 +58,8 @@ _frames_lock = threading.Lock()
 def _point_frame(
     ref: tuple[str, Any], identity: str, values: Mapping[str, Any], seed: int
 ) -> SafetyModel:
-    """The frozen frame of a grid point: fitted on a plain-APF run of its nominal
-    geometry (as :func:`fsapio.compare` does), cached per process (256 points)."""
+    """The frozen frame of a grid point: :func:`fsapio.default_frame` of its nominal
+    geometry (as :func:`fsapio.compare` picks it), cached per process (256 points)."""
     key = json.dumps([identity, values, seed], sort_keys=True)
     with _frames_lock:
         if key in _frames:
@@ -70,7 +70,7 @@ def _point_frame(
         with _frames_lock:
             if key in _frames:
                 return _frames[key]
-        model = runs.calibrated_frame(build_scenario(ref, values, seed, nominal=True))
+        model = runs.default_frame(build_scenario(ref, values, seed, nominal=True))
         with _frames_lock:
             _frames[key] = model
             _frame_locks.pop(key, None)

@@ -67,10 +67,9 @@ class SweepSpec:
 
     ``points`` holds only the swept names (``swept``); ``fixed`` the values shared by
     every run; ``metrics`` the kept metric names; ``plot`` those the summary plots;
-    ``frame`` is ``"point"`` (one frozen safety frame per grid point, fitted on a
-    plain-APF run of its nominal geometry, as :func:`fsapio.compare` does) or
-    ``"run"`` (each run calibrated on its own scenario, :func:`fsapio.simulate`'s
-    default)."""
+    ``frame`` is ``"point"`` (one frozen safety frame per grid point, the default
+    frame of its nominal geometry, as :func:`fsapio.compare` picks it) or ``"run"``
+    (each run's own default frame, as :func:`fsapio.simulate` picks it)."""
 
     scenario: str
     controllers: tuple[str, ...]
