@@ -36,7 +36,7 @@ build: $(VENV_ABS)/.native-built ## Build the Rust extension (release) into .ven
 
 # The wheel reuses the release build of `make build` (same profile, features and
 # interpreter: cargo finds the compiled crates up to date and only links and packs).
-dist/.built: $(VENV_ABS)/.native-built $(shell find python -name '*.py' -o -name '*.pyi' -o -name py.typed) README.md
+dist/.built: $(VENV_ABS)/.native-built $(shell find python -name '*.py' -o -name '*.pyi' -o -name py.typed) $(shell find python/fsapio/_examples -type f) README.md
 	rm -rf dist
 	VIRTUAL_ENV=$(VENV_ABS) PATH=$(VENV_ABS)/bin:$$PATH $(VENV_ABS)/bin/maturin build --release --locked --quiet --out dist
 	$(VENV_ABS)/bin/maturin sdist --out dist

@@ -1,4 +1,5 @@
-"""Writes ``examples/flight-logs/crossing.csv``, a synthetic flight log for ``fsapio score``.
+"""Writes the synthetic flight log that ``fsapio examples`` ships for ``fsapio score``
+(``python/fsapio/_examples/flight-logs/crossing.csv``).
 
 It is made from a simulated flight, degraded the way a real log is: ``fsapio.simulate``
 of the built-in ``crossing`` scenario under ``fsa-apf`` (seed 0), sampled at 1 Hz,
@@ -7,7 +8,7 @@ drone 3 missing from t = 10 s to t = 15 s (a lost link). Not a real flight: a fi
 the shape of one, to try the command on.
 
 Run: .venv/bin/python examples/make_flight_log.py
-then: fsapio score examples/flight-logs/crossing.csv
+then: fsapio examples ex && fsapio score ex/flight-logs/crossing.csv
 """
 
 from __future__ import annotations
@@ -18,7 +19,8 @@ import numpy as np
 
 import fsapio
 
-OUT = Path(__file__).resolve().parent / "flight-logs" / "crossing.csv"
+PACKAGE = Path(__file__).resolve().parents[1] / "python" / "fsapio"
+OUT = PACKAGE / "_examples" / "flight-logs" / "crossing.csv"
 
 
 def main() -> None:

@@ -76,23 +76,24 @@ def remove_stale_siblings(out: Path) -> list[Path]:
     return removed
 
 
-def check_out(out: Path, overwrite: bool) -> None:
+def check_out(out: Path, overwrite: bool, argument: str = "--out") -> None:
     """Refuses an ``out`` that is empty text, a file, or a folder holding files
-    (without ``overwrite``); ``ResultDirError`` names ``--out``."""
+    (without ``overwrite``); ``ResultDirError`` names ``argument`` (the option or
+    positional argument that gave ``out``)."""
     if out.name in ("", ".", ".."):
         raise ResultDirError(
-            f"--out: expected a folder name; got {str(out)!r} (the current directory, a "
+            f"{argument}: expected a folder name; got {str(out)!r} (the current directory, a "
             "parent or the root is never a result folder)"
         )
     if out.exists() and not out.is_dir():
-        raise ResultDirError(f"--out: {out} exists and is not a folder")
+        raise ResultDirError(f"{argument}: {out} exists and is not a folder")
     if out.is_dir() and not overwrite:
         held = sorted(p.name for p in out.iterdir())
         if held:
             listed = ", ".join(held[:3]) + (", ..." if len(held) > 3 else "")
             raise ResultDirError(
-                f"--out: {out} already holds {len(held)} files ({listed}); give "
-                "--overwrite to replace that folder, or another --out"
+                f"{argument}: {out} already holds {len(held)} files ({listed}); give "
+                f"--overwrite to replace that folder, or another {argument}"
             )
 
 
@@ -121,13 +122,16 @@ def write_manifest(folder: Path, identity: Mapping[str, Any]) -> Path:
 
 @contextlib.contextmanager
 def result_folder(
-    out: str | os.PathLike[str], identity: Mapping[str, Any], overwrite: bool = False
+    out: str | os.PathLike[str],
+    identity: Mapping[str, Any],
+    overwrite: bool = False,
+    argument: str = "--out",
 ) -> Iterator[Path]:
     """Yields the partial folder to write into; on a clean exit writes the manifest
     (``identity`` names the run) and renames the folder to ``out``. On an exception or
     an interrupt the partial folder is removed and ``out`` is left as it was."""
     out = Path(out)
-    check_out(out, overwrite)
+    check_out(out, overwrite, argument)
     remove_stale_siblings(out)
     out.parent.mkdir(parents=True, exist_ok=True)
     token = f"{os.getpid()}-{secrets.token_hex(4)}"

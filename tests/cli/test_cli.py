@@ -280,8 +280,10 @@ def test_score_matches_an_offset_clock_and_reports_one_beyond_the_tolerance(
 
 
 def test_score_the_shipped_flight_log(tmp_path: Path) -> None:
-    """examples/flight-logs/crossing.csv (1 Hz, positions only, drone 3 lost for 5 s)."""
-    log = ROOT / "examples" / "flight-logs" / "crossing.csv"
+    """flight-logs/crossing.csv of ``fsapio examples`` (1 Hz, positions only, drone 3
+    lost for 5 s)."""
+    ok("examples", tmp_path / "ex")
+    log = tmp_path / "ex" / "flight-logs" / "crossing.csv"
     stdout = ok("score", log, "--out", tmp_path / "s", "--no-figures")
     assert "10 drones, 241 timestamps, 2404 drone-steps scored" in stdout
     assert "6 drone-steps absent" in stdout

@@ -226,3 +226,32 @@ def test_entries_of_a_run_are_what_the_metrics_count(scenario):
     assert len(collisions) == metrics["collisions"]
     if scenario == "forest":
         assert metrics["obstacle_conflicts"] > 0
+
+
+def test_absent_drones_are_left_out_of_their_steps() -> None:
+    """A flight log's absent drone (an all-NaN row) does not count at the steps it is
+    absent: the result equals that of the same steps without it; a partly NaN row is
+    still refused by name."""
+    rng = np.random.default_rng(7)
+    positions = rng.uniform(0.0, 100.0, (12, 5, 3))
+    gappy = positions.copy()
+    gappy[4:9, 2] = np.nan
+    gappy[10:, :] = np.nan  # nobody present
+    separation = proximity.min_separation_per_step
+    expected = separation(positions)
+    expected[4:9] = separation(positions[4:9][:, [0, 1, 3, 4]])
+    expected[10:] = np.inf
+    np.testing.assert_array_equal(proximity.per_present_drones(gappy, separation), expected)
+    cylinder = [fsapio.Cylinder(50.0, 50.0, 5.0, 200.0)]
+
+    def clearance(p: np.ndarray) -> np.ndarray:
+        return proximity.min_clearance_per_step(p, cylinder)
+
+    clear = clearance(positions)
+    clear[4:9] = clearance(positions[4:9][:, [0, 1, 3, 4]])
+    clear[10:] = np.inf
+    np.testing.assert_array_equal(proximity.per_present_drones(gappy, clearance), clear)
+    partly = positions.copy()
+    partly[3, 1, 0] = np.nan
+    with pytest.raises(ValueError, match=r"positions\[3, 1, 0\] = NaN"):
+        proximity.per_present_drones(partly, separation)

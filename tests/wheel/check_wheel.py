@@ -1,11 +1,16 @@
 """The installed-wheel check of ``make test-wheel``: a fresh virtual environment
-outside the checkout, the built wheel installed into it with pip (dependencies pinned
-by ``requirements-dev.txt`` as constraints), then, from an empty directory that holds
-no source, ``import fsapio`` must come from that environment, the README's tour
-(its first ``python`` block under "A five-minute tour", its Monte-Carlo comparison cut
-from 20 runs to 4: the number of runs changes no code path) must run, and
-``fsapio run paper`` must write its files. Also checks the wheel's contents (abi3
-tag, the type stubs and ``py.typed``) and that the sdist carries the Rust sources.
+outside the checkout and, in an empty directory that holds no source but a copy of
+``dist/``, every code block of the README between its tour markers
+(``<!-- --8<-- [start:tour] -->`` … ``[end:tour]``), in order: ``python`` blocks with
+the environment's interpreter, the other blocks as bash scripts with the environment's
+``bin/`` first on ``PATH`` (so the README's ``pip install`` lines install the wheel and
+its extras, every version pinned by ``requirements-dev.txt`` through ``PIP_CONSTRAINT``).
+A block right after a ``<!-- test-wheel: skip (reason) -->`` line is not run (the
+reason is printed). The one change made to the blocks: the 20-run comparisons
+(``runs=20``, ``--runs 20``) fly 4 runs — the number of runs changes no code path.
+Then ``import fsapio`` must come from that environment and ``fsapio run paper`` must
+write its files. Also checks the wheel's contents (abi3 tag, the type stubs,
+``py.typed``, the shipped examples) and that the sdist carries the Rust sources.
 
 Run: python tests/wheel/check_wheel.py --dist dist [--keep]
 """
@@ -13,6 +18,7 @@ Run: python tests/wheel/check_wheel.py --dist dist [--keep]
 from __future__ import annotations
 
 import argparse
+import os
 import re
 import shutil
 import subprocess
@@ -21,23 +27,47 @@ import tarfile
 import tempfile
 import time
 import zipfile
+from dataclasses import dataclass
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
 
 
-def tour() -> str:
-    """The README's tour: the first python block after its heading, with its one
-    ``runs=20`` comparison flying 4 runs (80 flights were most of the check's time)."""
-    text = (ROOT / "README.md").read_text(encoding="utf-8")
-    section = text.split("## A five-minute tour", 1)[1]
-    match = re.search(r"```python\n(.*?)```", section, re.S)
-    if match is None:
-        raise SystemExit("README.md: no python block under 'A five-minute tour'")
-    code = match.group(1)
-    if code.count("runs=20") != 1:
-        raise SystemExit("README.md: the tour should hold exactly one `runs=20` comparison")
-    return code.replace("runs=20", "runs=4")
+START, END = "<!-- --8<-- [start:tour] -->", "<!-- --8<-- [end:tour] -->"
+SKIP = re.compile(r"<!-- test-wheel: skip \((.+?)\) -->\s*$")
+FENCE = re.compile(r"^```(\w*)\n(.*?)^```\s*$", re.S | re.M)
+FASTER = {"runs=20": "runs=4", "--runs 20": "--runs 4"}
+
+
+@dataclass(frozen=True)
+class Block:
+    """One fenced code block of the README's tour."""
+
+    line: int
+    language: str
+    code: str
+    skip: str | None
+
+
+def readme_blocks(text: str) -> list[Block]:
+    """Every fenced block between the tour markers, with the skip reason of a block that
+    follows a skip comment; the comparisons made faster (:data:`FASTER`, each exactly
+    once in the tour)."""
+    if text.count(START) != 1 or text.count(END) != 1:
+        raise SystemExit(f"README.md: expected one {START} and one {END}")
+    offset = text.index(START)
+    section = text[offset : text.index(END)]
+    for slow, fast in FASTER.items():
+        if section.count(slow) != 1:
+            raise SystemExit(f"README.md: the tour should hold exactly one {slow!r}")
+        section = section.replace(slow, fast)
+    blocks = []
+    for match in FENCE.finditer(section):
+        before = section[: match.start()].rstrip("\n").rsplit("\n", 1)[-1]
+        skip = SKIP.match(before)
+        line = text.count("\n", 0, offset + match.start()) + 1
+        blocks.append(Block(line, match.group(1), match.group(2), skip and skip.group(1)))
+    return blocks
 
 
 def check_archives(dist: Path) -> Path:
@@ -49,7 +79,14 @@ def check_archives(dist: Path) -> Path:
     if "-abi3-" not in wheel.name:
         raise SystemExit(f"{wheel.name}: not an abi3 wheel")
     names = set(zipfile.ZipFile(wheel).namelist())
-    for needed in ("fsapio/py.typed", "fsapio/_fsapio.pyi", "fsapio/__init__.py"):
+    for needed in (
+        "fsapio/py.typed",
+        "fsapio/_fsapio.pyi",
+        "fsapio/__init__.py",
+        "fsapio/_examples/scenarios/paper.toml",
+        "fsapio/_examples/sweep.toml",
+        "fsapio/_examples/flight-logs/crossing.csv",
+    ):
         if needed not in names:
             raise SystemExit(f"{wheel.name}: {needed} missing")
     if not any(re.fullmatch(r"fsapio/_fsapio\.abi3\.(so|pyd)", n) for n in names):
@@ -61,9 +98,9 @@ def check_archives(dist: Path) -> Path:
     return wheel
 
 
-def run(command: list[str], cwd: Path, label: str) -> float:
+def run(command: list[str], cwd: Path, label: str, env: dict[str, str] | None = None) -> float:
     start = time.perf_counter()
-    done = subprocess.run(command, cwd=cwd, capture_output=True, text=True)
+    done = subprocess.run(command, cwd=cwd, capture_output=True, text=True, env=env)
     seconds = time.perf_counter() - start
     if done.returncode != 0:
         sys.stderr.write(done.stdout[-4000:] + done.stderr[-4000:])
@@ -77,7 +114,7 @@ def main() -> None:
     parser.add_argument("--dist", type=Path, default=ROOT / "dist")
     parser.add_argument("--keep", action="store_true", help="keep the environment")
     args = parser.parse_args()
-    wheel = check_archives(args.dist.resolve())
+    check_archives(args.dist.resolve())
     base = Path(tempfile.mkdtemp(prefix="fsapio-wheel-"))
     if ROOT in base.parents:
         raise SystemExit(f"{base} is inside the checkout")
@@ -87,20 +124,39 @@ def main() -> None:
     print(f"wheel check in {base}:")
     try:
         run([sys.executable, "-m", "venv", str(venv)], base, "fresh venv")
-        run(
-            [str(python), "-m", "pip", "install", "--quiet", "--disable-pip-version-check",
-             "-c", str(ROOT / "requirements-dev.txt"), str(wheel)],
-            work,
-            "pip install the wheel",
-        )  # fmt: skip
+        shutil.copytree(args.dist.resolve(), work / "dist", ignore=shutil.ignore_patterns(".*"))
+        env = dict(os.environ)
+        env.pop("VIRTUAL_ENV", None)
+        env.pop("PYTHONPATH", None)
+        env["PATH"] = f"{venv / 'bin'}{os.pathsep}{env.get('PATH', '')}"
+        env["PIP_CONSTRAINT"] = str(ROOT / "requirements-dev.txt")
+        env["PIP_DISABLE_PIP_VERSION_CHECK"] = "1"
+        env["MPLBACKEND"] = "Agg"
+        blocks = readme_blocks((ROOT / "README.md").read_text(encoding="utf-8"))
+        for k, block in enumerate(blocks):
+            kind = block.language or "shell"
+            label = f"README block {k + 1}/{len(blocks)} (line {block.line}, {kind})"
+            if block.skip is not None:
+                print(f"  {label}: skipped — {block.skip}")
+                continue
+            if block.language == "python":
+                script = work / f"block{k + 1}.py"
+                script.write_text(block.code, encoding="utf-8")
+                run([str(python), script.name], work, label, env)
+            elif block.language in ("", "sh", "bash", "console"):
+                script = work / f"block{k + 1}.sh"
+                script.write_text("set -euo pipefail\n" + block.code, encoding="utf-8")
+                run(["bash", script.name], work, label, env)
+            else:
+                raise SystemExit(
+                    f"README.md line {block.line}: a {block.language!r} block in the tour"
+                )
         where = subprocess.run(
             [str(python), "-c", "import fsapio; print(fsapio.__file__)"],
             cwd=work, capture_output=True, text=True, check=True,
         ).stdout.strip()  # fmt: skip
         if not Path(where).is_relative_to(venv):
             raise SystemExit(f"fsapio imported from {where}, not from the fresh environment")
-        (work / "tour.py").write_text(tour(), encoding="utf-8")
-        run([str(python), "tour.py"], work, "README tour")
         run([str(venv / "bin" / "fsapio"), "run", "paper", "--out", "paper"], work,
             "fsapio run paper")  # fmt: skip
         for name in ("metrics.json", "trajectory.csv", "scenario.toml"):

@@ -1,4 +1,5 @@
-"""The ``fsapio`` command line: ``run``, ``compare``, ``score``, ``scenarios``, ``show``.
+"""The ``fsapio`` command line: ``run``, ``compare``, ``score``, ``scenarios``, ``show``,
+``sweep``, ``examples``.
 
 Each command lives in its own module of this package, which exposes
 ``register(subparsers)``; the parser it adds sets ``func=handler`` with
@@ -24,7 +25,7 @@ from fsapio._fsapio import ConfigError, __version__
 from fsapio.cli import _signals
 
 #: The modules of :mod:`fsapio.cli` that add a command, in ``--help`` order.
-COMMAND_MODULES: tuple[str, ...] = ("run", "compare", "score", "scenarios", "sweep")
+COMMAND_MODULES: tuple[str, ...] = ("run", "compare", "score", "scenarios", "sweep", "examples")
 
 
 class UsageError(Exception):

@@ -26,7 +26,9 @@ never with N².
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
+from itertools import pairwise
 
 import numpy as np
 from numpy.typing import NDArray
@@ -62,11 +64,39 @@ def close_pairs(positions: NDArray[np.float64], distance: float):
     return _fsapio.close_pairs(_positions(positions), float(distance))
 
 
+def per_present_drones(
+    positions: NDArray[np.float64],
+    per_step: Callable[[NDArray[np.float64]], NDArray[np.float64]],
+    empty: float = np.inf,
+) -> NDArray[np.float64]:
+    """(T,) ``per_step`` (a function of (T', N', 3) positions giving (T',) values, such
+    as :func:`min_separation_per_step`) with the drones absent at a step left out of
+    that step: a drone whose row at a step is NaN in all three coordinates (a flight log
+    that lost it there). Called once per run of consecutive steps with the same drones
+    present; a step with no drone present gives ``empty``. A row with only some NaN
+    coordinates is left in, so ``per_step`` refuses it by name."""
+    positions = np.asarray(positions, dtype=np.float64)
+    if positions.ndim != 3 or positions.shape[-1] != 3:
+        raise ValueError(f"positions has shape {positions.shape}; expected (T, N, 3)")
+    present = np.logical_not(np.isnan(positions).all(axis=2))
+    if present.all():
+        return per_step(positions)
+    out = np.full(len(positions), empty)
+    change = np.flatnonzero((present[1:] != present[:-1]).any(axis=1)) + 1
+    bounds = [0, *change.tolist(), len(positions)]
+    for start, stop in pairwise(bounds):
+        drones = np.flatnonzero(present[start])
+        if len(drones):
+            out[start:stop] = per_step(positions[start:stop][:, drones])
+    return out
+
+
 def min_separation_per_step(positions: NDArray[np.float64], start_distance: float = 15.0):
     """(T,) smallest drone–drone separation at each step, m (inf with fewer than two
     drones). Exact, whatever the swarm's spread (a sweep along its longest axis).
     ``start_distance`` is accepted for callers of the earlier grid search, which it
-    seeded; the result does not depend on it."""
+    seeded; the result does not depend on it. NaN is refused (for a flight log's absent
+    drones, :func:`per_present_drones`)."""
     del start_distance
     return _fsapio.min_separation_per_step(_positions(positions))
 

@@ -24,7 +24,11 @@ from fsapio.figures._common import (
     threshold,
     title,
 )
-from fsapio.figures.proximity import min_clearance_per_step, min_separation_per_step
+from fsapio.figures.proximity import (
+    min_clearance_per_step,
+    min_separation_per_step,
+    per_present_drones,
+)
 from fsapio.runs import SimResult, recorded
 
 
@@ -163,7 +167,7 @@ def plot_separation(result: SimResult, ax: Axes | None = None) -> Axes:
         steps = drawn_steps(len(times))
     floor = 0.1
     clearance = np.full(len(steps), np.inf)
-    separation = min_separation_per_step(positions[steps], start_distance=conflict)
+    separation = per_present_drones(positions[steps], min_separation_per_step)
     if positions.shape[1] >= 2:
         ax.plot(
             times[steps],
@@ -187,7 +191,10 @@ def plot_separation(result: SimResult, ax: Axes | None = None) -> Axes:
         label=f"drone conflict ({conflict:g} m)",
     )
     if result.scenario.obstacles:
-        clearance = min_clearance_per_step(positions[steps], result.scenario.obstacles)
+        obstacles = result.scenario.obstacles
+        clearance = per_present_drones(
+            positions[steps], lambda p: min_clearance_per_step(p, obstacles)
+        )
         ax.plot(
             times[steps],
             np.maximum(clearance, floor),
