@@ -167,7 +167,10 @@ def test_compare_writes_the_tables_of_fsapio_compare(tmp_path: Path) -> None:
     expected = fsapio.compare("paper", controllers=("apf", "fsa-apf"), runs=2, seed=0)
     assert json.loads((out / "table.json").read_text()) == json.loads(expected.to_json())
     assert (out / "table.md").read_text() == expected.to_markdown()
-    assert expected.to_markdown() in stdout
+    assert expected.to_text() in stdout
+    assert max(len(line) for line in stdout.split("\nwrote ")[0].splitlines()) <= 100
+    frame = fsapio.SafetyModel.from_json((out / "safety_model.json").read_text())
+    assert frame.calibration == expected.frame["calibration"]
     rows = read_csv(out / "table.csv")
     assert {row["controller"] for row in rows} == {"apf", "fsa-apf"}
     width, height = png_size(out / "comparison.png")
@@ -277,8 +280,10 @@ def test_score_matches_an_offset_clock_and_reports_one_beyond_the_tolerance(
 
 
 def test_score_the_shipped_flight_log(tmp_path: Path) -> None:
-    """examples/flight-logs/crossing.csv (1 Hz, positions only, drone 3 lost for 5 s)."""
-    log = ROOT / "examples" / "flight-logs" / "crossing.csv"
+    """flight-logs/crossing.csv of ``fsapio examples`` (1 Hz, positions only, drone 3
+    lost for 5 s)."""
+    ok("examples", tmp_path / "ex")
+    log = tmp_path / "ex" / "flight-logs" / "crossing.csv"
     stdout = ok("score", log, "--out", tmp_path / "s", "--no-figures")
     assert "10 drones, 241 timestamps, 2404 drone-steps scored" in stdout
     assert "6 drone-steps absent" in stdout
