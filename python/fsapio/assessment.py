@@ -119,7 +119,11 @@ def _instances(scenario: Scenario | str, runs: int, seed: int, options: dict[str
         if options:
             raise TypeError("scenario options are only for built-in scenario names")
         return scenario.name, scenario, [scenario]
-    if isinstance(scenario, Sequence) and scenario and all(isinstance(s, Scenario) for s in scenario):
+    if (
+        isinstance(scenario, Sequence)
+        and scenario
+        and all(isinstance(s, Scenario) for s in scenario)
+    ):
         if options:
             raise TypeError("scenario options are only for built-in scenario names")
         return scenario[0].name, scenario[0], list(scenario)

@@ -2,12 +2,14 @@
 
 Every controller flies the same ``runs`` Monte-Carlo instances (for a built-in
 scenario, instance k is built with seed ``seed + k``; a given :class:`Scenario` is
-flown as is, and only the controllers' random streams change with k). All runs are
-scored in one frozen safety frame, fitted on plain-APF flights of the nominal geometry
-(perturbation 0; for ``forest``, whose geometry *is* the seed, the first instance), so
-the safety columns of different controllers are comparable. ``fsapio run NAME --seed
-k`` calibrates on instance k itself instead: its scores differ, and so do the flights
-of the controllers the score steers (``fsa-*``); :attr:`Comparison.frame` says which
+flown as is, and only the controllers' random streams change with k; a sequence of
+scenarios flies the k-th in run k). All runs are scored in one frozen safety frame:
+the default frame of the nominal geometry (perturbation 0; for ``forest``, whose
+geometry *is* the seed, the first instance) — the general frame unless the
+parameters ask otherwise — so the safety columns of different controllers are
+comparable. With ``safety.frame = "scenario"``, ``fsapio run NAME --seed k``
+calibrates on instance k itself instead: its scores differ, and so do the flights of
+the controllers the score steers (``fsa-*``); :attr:`Comparison.frame` says which
 frame a comparison used. The runs execute in parallel in Rust with the GIL released.
 The statistics (bootstrap CIs, paired tests against a baseline, Holm's adjustment
 across metrics) are those of :mod:`fsapio.statistics`.
@@ -369,7 +371,7 @@ def frame_of(
 
 
 def compare(
-    scenario: Scenario | str,
+    scenario: Scenario | Sequence[Scenario] | str,
     controllers: Sequence[str] = ("apf", "pso", "pio", "fsa-pio"),
     runs: int = 20,
     seed: int = 0,
@@ -441,9 +443,25 @@ def compare(
         name = scenario.name
         instances = [scenario] * runs
         nominal = scenario
+    elif (
+        isinstance(scenario, Sequence)
+        and scenario
+        and all(isinstance(s, Scenario) for s in scenario)
+    ):
+        if scenario_options:
+            raise TypeError("scenario options are only for built-in scenario names")
+        if runs > len(scenario):
+            raise ValueError(
+                f"runs = {runs} but only {len(scenario)} scenarios were given (run k flies "
+                "the k-th)"
+            )
+        instances = list(scenario)[:runs]
+        name = instances[0].name
+        nominal = instances[0]
     else:
         raise TypeError(
-            f"scenario must be a fsapio.Scenario or a built-in name; got {type(scenario).__name__}"
+            "scenario must be a fsapio.Scenario, a non-empty sequence of them or a built-in "
+            f"name; got {type(scenario).__name__}"
         )
     if parameters:
         instances = [instance.with_parameters(parameters) for instance in instances]

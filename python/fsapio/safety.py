@@ -186,11 +186,14 @@ class SafetyModel:
     def describe(self) -> str:
         """A few lines for a person: calibration, components, explained variance, the
         weight of each indicator in the raw score, and the map's knots."""
-        names = list(self.feature_names) or [
-            *INDICATOR_NAMES,
-            *OBSTACLE_INDICATOR_NAMES,
-            *(f"column {j}" for j in range(10, self.n_features)),
-        ][: self.n_features]
+        names = (
+            list(self.feature_names)
+            or [
+                *INDICATOR_NAMES,
+                *OBSTACLE_INDICATOR_NAMES,
+                *(f"column {j}" for j in range(10, self.n_features)),
+            ][: self.n_features]
+        )
         gamma = self.explained_variance_ratio
         if len(self.danger_weights):
             weights, kind = self.danger_weights, "danger weights w"

@@ -405,6 +405,14 @@ class Scenario:
         return self._native.name
 
     @property
+    def indicator_names(self) -> tuple[str, ...]:
+        """The columns of the scenario's indicator rows, in order (docs/method.md §1):
+        :data:`INDICATOR_NAMES`, the two obstacle columns when it has obstacles, then
+        the closest-approach columns of ``safety.columns`` — what a frame scoring it
+        must have been fitted on (:attr:`SafetyModel.feature_names`)."""
+        return tuple(self._native.indicator_names)
+
+    @property
     def n_drones(self) -> int:
         """Number of drones N."""
         return self._native.n_drones

@@ -59,8 +59,19 @@ fn indicators<'py>(
     Ok((columns, result.max_potential_energy, result.mean_clustering))
 }
 
+/// The names of an indicator row's columns for `columns` (a `safety.columns` name) in a
+/// world with or without obstacles (the core's `safety::rows::row_names`).
+#[pyfunction]
+fn indicator_row_names(columns: &str, obstacles: bool) -> PyResult<Vec<String>> {
+    let columns = columns.parse().map_err(crate::errors::to_py)?;
+    let params = IndicatorParams { columns, ..IndicatorParams::default() };
+    Ok(fsapio_core::safety::rows::row_names(&params, obstacles))
+}
+
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("INDICATOR_NAMES", INDICATOR_NAMES.to_vec())?;
     m.add("OBSTACLE_INDICATOR_NAMES", OBSTACLE_INDICATOR_NAMES.to_vec())?;
+    m.add("CLOSEST_APPROACH_NAMES", fsapio_core::safety::closest_approach::CLOSEST_APPROACH_NAMES.to_vec())?;
+    m.add_function(wrap_pyfunction!(indicator_row_names, m)?)?;
     m.add_function(wrap_pyfunction!(indicators, m)?)
 }

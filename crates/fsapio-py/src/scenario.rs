@@ -157,6 +157,13 @@ impl PyScenario {
         self.inner.name.clone()
     }
 
+    /// The names of the columns of the scenario's indicator rows (safety.columns and
+    /// whether it has obstacles decide them).
+    #[getter]
+    fn indicator_names(&self) -> Vec<String> {
+        fsapio_core::safety::rows::row_names(&self.inner.safety.indicators, !self.inner.obstacles.is_empty())
+    }
+
     #[getter]
     fn n_drones(&self) -> usize {
         self.inner.positions.len()

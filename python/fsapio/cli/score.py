@@ -2,7 +2,7 @@
 
 Reads a flight log (:mod:`fsapio.flight_log`: the CSV layout of ``fsapio run``, or
 the same columns in a Parquet file),
-computes the eight indicators, the safety score and the zone of every drone at every
+computes the indicators, the safety score and the zone of every drone at every
 timestamp with :func:`fsapio.evaluate`, on a minimal scenario built from the log: the
 log's drones, each drone's last position as its goal, no obstacles and the paper's
 parameters — or, with ``--scenario SCENARIO``, that scenario's cylinders (two more
@@ -10,12 +10,15 @@ indicator columns) and parameters — with ``safety.perception_radius``,
 ``safety.theta1`` and ``safety.theta2`` from the options when given.
 
 The frozen frame: ``--model MODEL.json`` (a :class:`fsapio.SafetyModel`, e.g. the
-``safety_model.json`` of ``fsapio run``; 8 features, or 10 with ``--scenario`` of a
-scenario with cylinders: ``fsapio score DIR/trajectory.csv --scenario DIR/scenario.toml
---model DIR/safety_model.json`` reproduces the scores of the run in ``DIR``);
-otherwise it is fitted on the log itself, on the indicator rows of every drone at every
-timestamp (variance threshold 0.9), and written to ``safety_model.json`` so that other
-logs can be scored in the same frame.
+``safety_model.json`` of ``fsapio run``; the columns of the log's indicator rows,
+``safety.columns`` and the cylinders of ``--scenario`` decide them: ``fsapio score
+DIR/trajectory.csv --scenario DIR/scenario.toml --model DIR/safety_model.json``
+reproduces the scores of the run in ``DIR``);
+otherwise the general frame (docs/method.md §2a), the frame runs score in by default,
+when the log's parameters are the ones it was fitted with; otherwise, or with
+``--fit-on-log``, a frame fitted on the log itself, on the indicator rows of every
+drone at every timestamp (variance threshold 0.9). The frame is written to
+``safety_model.json`` so that other logs can be scored in the same frame.
 
 Rows are matched into instants within ``--time-tolerance`` seconds (default a
 quarter of the log's sampling interval; :func:`fsapio.flight_log.match_timestamps`),
@@ -43,6 +46,7 @@ from typing import Any
 
 import numpy as np
 
+from fsapio import _fsapio
 from fsapio._atomic import atomic_open
 from fsapio._fsapio import ConfigError
 from fsapio._parameters import default_real
@@ -66,17 +70,18 @@ from fsapio.flight_log import (
     unmatched_message,
 )
 from fsapio.flight_log.memory import estimated_rows, require_memory
-from fsapio.indicators import INDICATOR_NAMES, OBSTACLE_INDICATOR_NAMES
+from fsapio.indicators import INDICATOR_NAMES
 from fsapio.obstacles import Cylinder
-from fsapio.runs import SimResult, evaluate, recorded
+from fsapio.runs import SimResult, evaluate, general_frame, recorded
 from fsapio.safety import SafetyModel, zones
 from fsapio.scenario import PARAMETERS, Scenario
 
 
-def indicator_columns(with_obstacles: bool) -> list[str]:
+def indicator_columns(with_obstacles: bool, columns: str = "closest-approach") -> list[str]:
     """The indicator row's column names: the eight, then the obstacle columns when the
-    scenario has cylinders (the core's row layout, ``safety/rows.rs``)."""
-    return [*INDICATOR_NAMES, *(OBSTACLE_INDICATOR_NAMES if with_obstacles else ())]
+    scenario has cylinders, then the closest-approach columns of ``columns`` (a
+    ``safety.columns`` name; the core's row layout, ``safety/rows.rs``)."""
+    return list(_fsapio.indicator_row_names(columns, with_obstacles))
 
 
 def unit_interval(text: str) -> float:
@@ -146,7 +151,14 @@ def register(subparsers: Any) -> None:
         "--model",
         type=Path,
         metavar="MODEL.json",
-        help="score in this frozen frame (default: fit one on the log)",
+        help="score in this frozen frame (default: the general frame, or one fitted on the "
+        "log when the parameters are not the general frame's)",
+    )
+    parser.add_argument(
+        "--fit-on-log",
+        action="store_true",
+        help="fit the frame on the log itself (its scores then rank this log's drone-steps "
+        "against one another only)",
     )
     parser.add_argument(
         "--time-tolerance",
@@ -295,17 +307,28 @@ def score_log(
     parameters: dict[str, Any],
     model: SafetyModel | None,
     obstacles: list[Cylinder] | None = None,
+    *,
+    fit_on_log: bool = False,
 ) -> tuple[SimResult, SafetyModel]:
     """Scores every drone present at every timestamp among ``obstacles`` (default
     none); absent entries are NaN (score, indicators, positions) and -1 (zone). Returns
-    the result and the frame used: ``model``, or (None) a frame fitted on the log's
-    own indicator rows (variance threshold ``safety.variance_threshold``, default 0.9).
+    the result and the frame used: ``model``; or (None) the general frame
+    (:func:`fsapio.general_frame` of the log's scenario) when it fits the parameters;
+    or, when it does not or with ``fit_on_log``, a frame fitted on the log's own
+    indicator rows (variance threshold ``safety.variance_threshold``, default 0.9).
     The indicators are computed once (one :func:`fsapio.evaluate` per run of
     timestamps with the same drones present); a fitted frame then scores them."""
     obstacles = list(obstacles or [])
     t, n = log.present.shape
-    m = len(indicator_columns(bool(obstacles)))
+    m = len(
+        indicator_columns(bool(obstacles), parameters.get("safety.columns", "closest-approach"))
+    )
     parts = []
+    if model is None and not fit_on_log:
+        first = segments(log.present)[0]
+        model = general_frame(
+            log_scenario(log, np.flatnonzero(log.present[first[0]]), first, parameters, obstacles)
+        )
     placeholder = model or SafetyModel.fit(np.vstack([np.zeros(m), np.eye(m)]))
     for rows in segments(log.present):
         columns = np.flatnonzero(log.present[rows[0]])
@@ -365,7 +388,7 @@ def _needs_quoting(text: str) -> bool:
 
 
 def write_scores_csv(log: FlightLog, result: SimResult, path: Path) -> Path:
-    """``t,id,score,zone`` + the indicators (8, or 10 with obstacles), one row per drone
+    """``t,id,score,zone`` + the indicator columns (the scenario's), one row per drone
     present per timestamp, in time order then the log's drone order; floats in their
     shortest round-trip form (Arrow's CSV writer), written block by block
     (:data:`WRITE_BLOCK_ROWS`) so the text is never held whole."""
@@ -375,7 +398,7 @@ def write_scores_csv(log: FlightLog, result: SimResult, path: Path) -> Path:
 
     indicators = recorded(result, "indicators")
     scores, zone_codes = recorded(result, "scores"), recorded(result, "zones")
-    names = indicator_columns(indicators.shape[2] > len(INDICATOR_NAMES))
+    names = list(result.scenario.indicator_names)
     header = ["t", "id", "score", "zone", *names]
     ids = pa.array(list(log.ids), type=pa.string())
     zone_names = pa.array(list(ZONE_NAMES), type=pa.string())
@@ -413,18 +436,26 @@ def write_scores_csv(log: FlightLog, result: SimResult, path: Path) -> Path:
 
 def frame_description(model: SafetyModel, model_path: Path | None, rows: int) -> dict[str, Any]:
     """What the scores were computed in, for the summary, ``metrics.json`` and the
-    manifest: ``source`` (``"model"``: a given frame; ``"this log"``: fitted on the
-    scored log), ``file``, ``calibration``, ``components``, ``features``,
-    ``variance_threshold`` and ``fitted_rows`` (the indicator rows fitted, for a frame
-    fitted on the log)."""
+    manifest: ``source`` (``"model"``: a given frame; ``"general"``: the general
+    frame; ``"this log"``: fitted on the scored log), ``name``
+    (:attr:`SafetyModel.name`), ``file``, ``calibration``, ``components``,
+    ``features``, ``variance_threshold`` and ``fitted_rows`` (the indicator rows
+    fitted, for a frame fitted on the log)."""
+    if model_path is not None:
+        source = "model"
+    elif model.name == "fitted":
+        source = "this log"
+    else:
+        source = "general"
     return {
-        "source": "model" if model_path is not None else "this log",
+        "source": source,
+        "name": model.name,
         "file": None if model_path is None else str(model_path),
         "calibration": model.calibration,
         "components": model.n_components,
         "features": model.n_features,
         "variance_threshold": model.variance_threshold,
-        "fitted_rows": None if model_path is not None else rows,
+        "fitted_rows": rows if source == "this log" else None,
     }
 
 
@@ -436,6 +467,11 @@ def frame_sentence(frame: dict[str, Any]) -> str:
     )
     if frame["source"] == "model":
         return f"frame: --model {frame['file']} ({shape})"
+    if frame["source"] == "general":
+        return (
+            f"frame: the general frame {frame['name']} ({shape}; docs/method.md §2a), the "
+            "frame runs score in by default: comparable with another log's and a run's"
+        )
     return (
         f"frame: fitted on this log itself ({frame['fitted_rows']} indicator rows, variance "
         f"threshold {frame['variance_threshold']:g}, {shape}): the scores rank this log's "
@@ -511,10 +547,12 @@ def handle(args: argparse.Namespace) -> int:
         )
     if log.unmatched_rows:
         print(f"fsapio: warning: {unmatched_message(log)}", file=sys.stderr)
-    n_features = len(indicator_columns(bool(obstacles)))
+    n_features = len(
+        indicator_columns(bool(obstacles), parameters.get("safety.columns", "closest-approach"))
+    )
     model = load_model(args.model, n_features) if args.model is not None else None
     try:
-        result, model = score_log(log, parameters, model, obstacles)
+        result, model = score_log(log, parameters, model, obstacles, fit_on_log=args.fit_on_log)
     except MemoryError:
         raise _out_of_memory(args.log) from None
     frame = frame_description(model, args.model, int(log.present.sum()))

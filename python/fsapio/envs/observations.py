@@ -13,7 +13,7 @@ field                    columns content
 ``obstacle_direction``   3       unit vector towards that surface (0 when capped)
 ``score``                1       own safety score in the scenario's frozen frame, [0, 1]
 ``zone``                 3       own zone one-hot: safe, alert, high-risk
-``indicators``           M       own indicator row (8, or 8 + obstacle columns with obstacles)
+``indicators``           M       own indicator row (:attr:`Scenario.indicator_names`)
 ======================== ======= ==========================================================
 
 The layout is the native module's (``fsapio_core::simulation::observation``);
