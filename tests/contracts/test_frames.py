@@ -4,7 +4,9 @@ two obstacle columns, on an 8-column scenario without obstacles) is refused befo
 first step by every entry point that takes one — ``simulate`` whatever it records,
 ``Simulation``, ``compare``, ``evaluate``, ``assess_frame`` — with a ``ValueError``
 naming ``safety_model`` and both widths. ``SafetyModel.from_json`` checks every field
-and names it."""
+and names it. The scenario here has the paper's columns (``safety.columns = "paper"``,
+8 without obstacles); the default layout's refusals are in
+``tests/unit/test_general_frame.py``."""
 
 from __future__ import annotations
 
@@ -15,7 +17,9 @@ import pytest
 
 import fsapio
 
-TINY = fsapio.Scenario.antipodal(6).with_parameters({"sim.duration": 1.0})
+TINY = fsapio.Scenario.antipodal(6).with_parameters(
+    {"sim.duration": 1.0, "safety.columns": "paper"}
+)
 
 
 def frame(width: int) -> fsapio.SafetyModel:

@@ -37,14 +37,16 @@ SETUP = """
 import sys, numpy as np, fsapio
 # Minutes of flight: 10**6 steps of 30 drones (a few ms per 100 steps).
 long = fsapio.Scenario.antipodal(n=30).with_parameters({"sim.duration": 1e5})
-frame = fsapio.SafetyModel.fit(np.random.default_rng(0).random((20, 8)))
+# calibrated on itself (the general frame would skip the calibration flights)
+own = long.with_parameters({"safety.frame": "scenario"})
+frame = fsapio.SafetyModel.fit(np.random.default_rng(0).random((20, len(long.indicator_names))))
 """
 
 CASES = {
     "simulate": "fsapio.simulate(long, 'fsa-apf', record=(), record_every=10**6, "
     "safety_model=frame)",
-    "simulate-calibrating": "fsapio.simulate(long, 'apf', record=(), record_every=10**6)",
-    "Simulation-construction": "fsapio.Simulation(long)",
+    "simulate-calibrating": "fsapio.simulate(own, 'apf', record=(), record_every=10**6)",
+    "Simulation-construction": "fsapio.Simulation(own)",
     "Simulation.step": "fsapio.Simulation(long, safety_model=frame).step(10**9)",
     "compare": "fsapio.compare(long, controllers=('apf', 'fsa-apf'), runs=4, safety_model=frame)",
     "assess_frame": "fsapio.assess_frame(long, frame, runs=2)",
@@ -108,7 +110,9 @@ def _long_run() -> fsapio.Scenario:
 
 
 def _fly(scenario: fsapio.Scenario) -> None:
-    frame = fsapio.SafetyModel.fit(np.random.default_rng(0).random((20, 8)))
+    frame = fsapio.SafetyModel.fit(
+        np.random.default_rng(0).random((20, len(scenario.indicator_names)))
+    )
     fsapio.simulate(scenario, "fsa-apf", record=(), record_every=10**6, safety_model=frame)
 
 

@@ -278,8 +278,9 @@ def test_observation_fields_refuses_bad_arguments(frame) -> None:
         envs.observation_fields(4, 0)
     with pytest.raises(TypeError, match="k must be an integer"):
         envs.observation_fields(2.5, 8)  # type: ignore[arg-type]
-    fields = envs.observation_fields(3, 8)
-    assert fields["indicators"].stop == 14 + 7 * 3 + 8  # D = 14 + 7k + M
+    m = len(fsapio.Scenario.antipodal(n=3).indicator_names)  # 9: with closest_approach
+    fields = envs.observation_fields(3, m)
+    assert fields["indicators"].stop == 14 + 7 * 3 + m  # D = 14 + 7k + M
     native = {
         name: (a, b)
         for name, a, b in _fsapio.Worlds(

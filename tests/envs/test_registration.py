@@ -111,7 +111,8 @@ def test_module_id_form_imports_fsapio_itself() -> None:
     out = subprocess.run(
         [sys.executable, "-c", code], capture_output=True, text=True, timeout=300, check=True
     )
-    assert out.stdout.split() == ["FsapioVectorEnv", "(2,", "3,", f"{14 + 7 * 4 + 8})"]
+    # M = 9: the eight indicators and closest_approach (the default safety.columns)
+    assert out.stdout.split() == ["FsapioVectorEnv", "(2,", "3,", f"{14 + 7 * 4 + 9})"]
 
 
 @pytest.mark.parametrize("name", fsapio.SCENARIO_NAMES)

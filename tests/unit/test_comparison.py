@@ -150,8 +150,9 @@ def test_parameters_are_set_on_every_run():
     assert not any("filter_active" in m for m in plain.per_run["apf"])
     # and each run is the single simulation of its seed with the parameter set
     scenario = fsapio.Scenario.paper(seed=6).with_parameters({"filter.cbf": True})
-    frame = fsapio.runs.calibrated_frame(
+    frame = fsapio.default_frame(
         fsapio.Scenario.paper(seed=5, perturbation=0.0).with_parameters({"filter.cbf": True})
     )
+    assert frame.name == "general-1"
     single = fsapio.simulate(scenario, "apf", seed=6, record_every=4000, safety_model=frame)
     assert filtered.per_run["apf"][1] == single.metrics

@@ -81,7 +81,8 @@ def test_a_drone_that_disappears_is_scored_only_where_present(tmp_path: Path) ->
     assert np.isnan(log.positions[2, 2]).all()
     # velocities of each presence run on their own: exact 10 m/s along x
     np.testing.assert_allclose(log.velocities[log.present][:, 0], 10.0)
-    model = fsapio.SafetyModel.fit(np.random.default_rng(0).uniform(0, 1, (50, 8)))
+    # 9 columns: the eight and closest_approach (the default safety.columns)
+    model = fsapio.SafetyModel.fit(np.random.default_rng(0).uniform(0, 1, (50, 9)))
     result, _ = score_log(log, PARAMETERS, model)
     assert np.isnan(result.scores[2:4, 2]).all() and (result.zones[2:4, 2] == -1).all()
     # at t = 2 only drones 0 and 1 count as each other's neighbours

@@ -21,7 +21,9 @@ from fsapio.indicators import INDICATOR_NAMES
 from .test_flight_log import PARAMETERS
 
 DEGREE = INDICATOR_NAMES.index("degree")
-FRAME = fsapio.SafetyModel.fit(np.random.default_rng(0).uniform(0, 1, (50, 8)))
+FRAME = fsapio.SafetyModel.fit(
+    np.random.default_rng(0).uniform(0, 1, (50, 9))
+)  # 8 + closest_approach
 
 
 def log_text(offsets: list[float], steps: int = 10, dt: float = 0.5) -> str:

@@ -33,7 +33,7 @@ def numpy_danger_labels(scenario, times, positions, horizon=3.0):
 
 
 def placeholder_frame(scenario):
-    m = 10 if scenario.to_dict()["obstacles"] else 8
+    m = len(scenario.indicator_names)
     return fsapio.SafetyModel.fit(np.random.default_rng(0).random((20, m)))
 
 
@@ -86,7 +86,10 @@ def test_the_calibrated_frame_round_trips_and_an_old_frame_loads(paper_frame):
     again = fsapio.SafetyModel.from_json(paper_frame.to_json())
     assert again == paper_frame and again.calibration == "danger-weighted"
     np.testing.assert_array_equal(again.score_map, paper_frame.score_map)
-    rows = np.random.default_rng(1).normal(size=(50, 10)) * paper_frame.stds + paper_frame.means
+    rows = (
+        np.random.default_rng(1).normal(size=(50, paper_frame.n_features)) * paper_frame.stds
+        + paper_frame.means
+    )
     np.testing.assert_array_equal(again.score(rows), paper_frame.score(rows))
     # The score is the knot interpolation of the raw score, clipped.
     knots = paper_frame.score_map

@@ -34,7 +34,11 @@ STATE_STRIDE = 5  # one-step checks from every 5th recorded state
 
 @pytest.fixture(scope="module")
 def paper_run():
-    scenario = fsapio.Scenario.paper().with_parameters({"apf.field": "paper"})  # the reference
+    # the reference implements the paper's columns (the closest-approach columns have
+    # their own NumPy check in test_general_frame.py)
+    scenario = fsapio.Scenario.paper().with_parameters(
+        {"apf.field": "paper", "safety.columns": "paper"}
+    )
     return scenario, fsapio.simulate(scenario, "fsa-apf")
 
 

@@ -18,7 +18,9 @@ def test_result_arrays_have_the_documented_shapes(paper_run):
     assert r.times.shape == (t,) and r.times[0] == 0.0
     assert r.positions.shape == r.velocities.shape == (t, n, 3)
     assert r.zones.dtype == np.int8 and r.zones.shape == (t, n)
-    assert r.indicators.shape == (t, n, 10)  # 8 + the two obstacle columns
+    # 8 + the two obstacle columns + the two closest-approach columns (safety.columns)
+    assert r.indicators.shape == (t, n, 12)
+    assert r.safety_model.feature_names == r.scenario.indicator_names
     assert np.all((r.scores >= 0) & (r.scores <= 1))
     np.testing.assert_array_equal(r.zones, np.stack([fsapio.zones(s) for s in r.scores]))
 
