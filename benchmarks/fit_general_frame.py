@@ -29,8 +29,9 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-import fsapio  # noqa: E402
-from frame_library import FAMILIES, LIBRARY_SEED, library  # noqa: E402
+from frame_library import FAMILIES, LIBRARY_SEED, library
+
+import fsapio
 
 NAME = "general-1"
 PER_FAMILY = 40
@@ -51,7 +52,12 @@ PARAMETERS = (
     "metrics.conflict_distance",
     "metrics.obstacle_conflict_distance",
 )
-LAYOUTS = (("closest-approach", False), ("closest-approach", True), ("paper", False), ("paper", True))
+LAYOUTS = (
+    ("closest-approach", False),
+    ("closest-approach", True),
+    ("paper", False),
+    ("paper", True),
+)
 
 
 def fit(per_family: int) -> dict[str, object]:

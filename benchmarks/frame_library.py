@@ -138,8 +138,14 @@ def _cylinders(rng: np.random.Generator, kind: str, length: float, width: float)
         spacing = float(rng.uniform(40.0, 150.0))
         target = int(rng.integers(8, 60))
         for _ in range(100 * target):
-            c = (rng.uniform(250.0, length - 250.0), rng.uniform(-width, width), rng.uniform(5.0, 40.0))
-            if all(math.hypot(c[0] - o[0], c[1] - o[1]) - c[2] - o[2] >= spacing for o in cylinders):
+            c = (
+                rng.uniform(250.0, length - 250.0),
+                rng.uniform(-width, width),
+                rng.uniform(5.0, 40.0),
+            )
+            if all(
+                math.hypot(c[0] - o[0], c[1] - o[1]) - c[2] - o[2] >= spacing for o in cylinders
+            ):
                 cylinders.append(c)
                 if len(cylinders) == target:
                     break
@@ -158,7 +164,10 @@ def _cylinders(rng: np.random.Generator, kind: str, length: float, width: float)
         centre = rng.uniform(-20.0, 20.0)
         x = start
         while x < min(end, length - 200.0):
-            cylinders += [(x, centre + gap / 2 + radius, radius), (x, centre - gap / 2 - radius, radius)]
+            cylinders += [
+                (x, centre + gap / 2 + radius, radius),
+                (x, centre - gap / 2 - radius, radius),
+            ]
             x += pitch
     else:  # wall with an opening
         radius = float(rng.uniform(8.0, 25.0))
@@ -202,7 +211,9 @@ def _obstacle_world(rng: np.random.Generator, planar: bool, passage: bool) -> fs
         m = int(rng.integers(2, 5))
         y = rng.uniform(-40.0, 40.0)
         # meeting the formation near the obstacles' middle
-        start_x = length + rng.uniform(-200.0, 200.0) if passage else length + rng.uniform(0.0, 600.0)
+        start_x = (
+            length + rng.uniform(-200.0, 200.0) if passage else length + rng.uniform(0.0, 600.0)
+        )
         slots = _slots(rng, "trail", m, float(rng.uniform(20.0, 40.0)))
         formations.append(
             fsapio.Formation(slots, (start_x, y, altitude), (-200.0, y, altitude), speed)
@@ -213,7 +224,9 @@ def _obstacle_world(rng: np.random.Generator, planar: bool, passage: bool) -> fs
     cylinders = [
         c
         for c in cylinders
-        if np.all(np.hypot(positions[:, 0] - c.center_x, positions[:, 1] - c.center_y) > c.radius + 30.0)
+        if np.all(
+            np.hypot(positions[:, 0] - c.center_x, positions[:, 1] - c.center_y) > c.radius + 30.0
+        )
     ]
     duration = max(np.linalg.norm(f.goal - f.start) for f in formations) / speed + 40.0
     return fsapio.Scenario(

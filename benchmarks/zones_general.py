@@ -31,8 +31,9 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-import fsapio  # noqa: E402
-from frame_library import FAMILIES, library  # noqa: E402
+from frame_library import FAMILIES, library
+
+import fsapio
 
 CASES = [
     ("paper", {}),
@@ -93,17 +94,19 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--runs", type=int, default=10)
     parser.add_argument("--frames", default=",".join(FRAMES))
-    parser.add_argument("--library", type=int, default=4, help="unseen generated scenarios per family")
+    parser.add_argument(
+        "--library", type=int, default=4, help="unseen generated scenarios per family"
+    )
     parser.add_argument("--skip-built-in", action="store_true")
     args = parser.parse_args()
     frames = {name: FRAMES[name] for name in args.frames.split(",")}
-    print(
-        "| case | frame | AUC | recall | share | danger ≤ θ1 | danger / drone-steps | test | s |"
-    )
+    print("| case | frame | AUC | recall | share | danger ≤ θ1 | danger / drone-steps | test | s |")
     print("|---|---|---|---|---|---|---|---|---|")
-    cases = [] if args.skip_built_in else [(n, o, "") for n, o in CASES] + [
-        (n, o, " (unseen)") for n, o in UNSEEN
-    ]
+    cases = (
+        []
+        if args.skip_built_in
+        else [(n, o, "") for n, o in CASES] + [(n, o, " (unseen)") for n, o in UNSEEN]
+    )
     for name, options, tag in cases:
         label = name + "".join(f" {k}={v}" for k, v in options.items()) + tag
         nominal = fsapio.Scenario.named(name, seed=0, **options)
