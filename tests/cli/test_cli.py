@@ -220,19 +220,20 @@ def test_score_on_runs_csv_gives_the_scores_the_run_recorded(tmp_path: Path) -> 
     zones = [r["zone"] for r in rows]
     names = np.array(["safe", "alert", "high-risk"])
     assert zones == names[recorded.zones.ravel()].tolist()
-    columns = [*fsapio.INDICATOR_NAMES, *fsapio.OBSTACLE_INDICATOR_NAMES]
+    columns = recorded.scenario.indicator_names  # with the closest-approach columns
+    assert len(columns) == 12
     indicators = np.array([[float(r[name]) for name in columns] for r in rows])
     np.testing.assert_array_equal(indicators.reshape(t, n, -1), recorded.indicators)
     metrics = json.loads((out / "metrics.json").read_text())["metrics"]
     assert metrics["min_separation"] == recorded.metrics["min_separation"]
     assert png_size(out / "scores.png") == (900, 450)
-    # without the cylinders the model's 10 features do not fit the log's 8
+    # without the cylinders the model's 12 features do not fit the log's 9
     done = fsapio_cli("score", run / "trajectory.csv", "--model", run / "safety_model.json")
     assert (done.returncode, done.stderr) == (
         2,
-        f"fsapio: error: {run / 'safety_model.json'}: n_features: the model has 10 features; "
-        "the indicator rows of this log have 8 (give --scenario with the cylinders the model "
-        "was fitted with)\n",
+        f"fsapio: error: {run / 'safety_model.json'}: n_features: the model has 12 features; "
+        "the indicator rows of this log have 9 (give --scenario with the cylinders the model "
+        "was fitted with, or a model fitted with the same safety.columns)\n",
     )
 
 
@@ -246,7 +247,8 @@ def test_score_without_velocities_fits_its_own_frame(tmp_path: Path) -> None:
     stdout = ok("score", log, "--out", tmp_path / "s", "--no-figures", "--perception-radius", "200")
     assert "velocities derived from positions" in stdout
     model = fsapio.SafetyModel.from_json((tmp_path / "s" / "safety_model.json").read_text())
-    assert model.n_features == 8
+    # R = 200 m is not the general frame's 300 m: the frame is fitted on the log (9 columns)
+    assert model.n_features == 9 and model.name == "fitted"
     assert len(read_csv(tmp_path / "s" / "scores.csv")) == 120
 
 

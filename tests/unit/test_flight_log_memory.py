@@ -240,7 +240,16 @@ def test_the_frame_is_named_in_the_summary_metrics_and_manifest(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     log = write_log(tmp_path / "log.csv", drones=4, steps=30, side=300.0)
-    assert main(["score", str(log), "--out", str(tmp_path / "a"), "--no-figures"]) == 0
+    # by default the general frame, the frame runs score in
+    assert main(["score", str(log), "--out", str(tmp_path / "g"), "--no-figures"]) == 0
+    assert "frame: the general frame general-1 (calibration danger-weighted" in (
+        capsys.readouterr().out
+    )
+    general = json.loads((tmp_path / "g" / "metrics.json").read_text())["frame"]
+    assert general["source"] == "general" and general["name"] == "general-1"
+    assert general["fitted_rows"] is None
+    argv = ["score", str(log), "--out", str(tmp_path / "a"), "--no-figures", "--fit-on-log"]
+    assert main(argv) == 0
     out = capsys.readouterr().out
     assert "frame: fitted on this log itself (120 indicator rows" in out
     assert "not comparable with another log's or a run's; give --model" in out

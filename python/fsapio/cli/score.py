@@ -70,7 +70,6 @@ from fsapio.flight_log import (
     unmatched_message,
 )
 from fsapio.flight_log.memory import estimated_rows, require_memory
-from fsapio.indicators import INDICATOR_NAMES
 from fsapio.obstacles import Cylinder
 from fsapio.runs import SimResult, evaluate, general_frame, recorded
 from fsapio.safety import SafetyModel, zones
@@ -193,7 +192,7 @@ def register(subparsers: Any) -> None:
     parser.set_defaults(func=handle)
 
 
-def load_model(path: Path, n_features: int) -> SafetyModel:
+def load_model(path: Path, n_features: int, with_obstacles: bool) -> SafetyModel:
     """A SafetyModel JSON; any problem is a ConfigError naming the file."""
     try:
         text = path.read_text(encoding="utf-8")
@@ -205,9 +204,10 @@ def load_model(path: Path, n_features: int) -> SafetyModel:
         raise ConfigError(str(path), None, " ".join(str(error).split())) from None
     if model.n_features != n_features:
         hint = (
-            "give --scenario with the cylinders the model was fitted with"
-            if n_features == len(INDICATOR_NAMES)
-            else "fit the model on a scenario with obstacles"
+            "fit the model on a scenario with obstacles, or with the same safety.columns"
+            if with_obstacles
+            else "give --scenario with the cylinders the model was fitted with, or a model "
+            "fitted with the same safety.columns"
         )
         raise ConfigError(
             str(path),
@@ -550,7 +550,7 @@ def handle(args: argparse.Namespace) -> int:
     n_features = len(
         indicator_columns(bool(obstacles), parameters.get("safety.columns", "closest-approach"))
     )
-    model = load_model(args.model, n_features) if args.model is not None else None
+    model = load_model(args.model, n_features, bool(obstacles)) if args.model is not None else None
     try:
         result, model = score_log(log, parameters, model, obstacles, fit_on_log=args.fit_on_log)
     except MemoryError:
