@@ -7,8 +7,12 @@ flies them with the paper's field, no filter) are scored in
   closest-approach columns (``safety.columns = "closest-approach"``, the default);
 * ``general-1 paper`` — the shipped general frame of the paper's columns
   (``safety.columns = "paper"``);
-* ``scenario`` — a frame calibrated on the seed-0 nominal geometry (danger-weighted,
-  ``safety.frame = "scenario"``; what every run used before the general frame).
+* ``scenario`` — a frame calibrated on the seed-0 instance (danger-weighted,
+  ``safety.frame = "scenario"``): what ``simulate`` and ``fsapio run`` calibrated on
+  by default before the general frame (the instance they fly);
+* ``nominal`` — a frame calibrated on the seed-0 nominal geometry (perturbation or
+  noise 0): what ``compare`` and ``assess_frame`` calibrated on before (the same as
+  ``scenario`` for the forest, the slalom and the generated scenarios).
 
 The general frames were fitted on the generated library of
 ``benchmarks/frame_library.py`` (``benchmarks/fit_general_frame.py``): no built-in
@@ -53,6 +57,7 @@ FRAMES = {
     "general-1": {},
     "general-1 paper": {"safety.columns": "paper"},
     "scenario": {"safety.frame": "scenario"},
+    "nominal": {"safety.frame": "scenario"},
 }
 
 
@@ -81,10 +86,17 @@ def row(label: str, frame: str, a: fsapio.FrameAssessment, seconds: float) -> st
     )
 
 
-def assess(label: str, nominal: fsapio.Scenario, tests: list[fsapio.Scenario], frames) -> None:
+def assess(
+    label: str,
+    instance: fsapio.Scenario,
+    tests: list[fsapio.Scenario],
+    frames,
+    nominal: fsapio.Scenario | None = None,
+) -> None:
     for frame_name, parameters in frames.items():
         start = time.perf_counter()
-        frame = fsapio.default_frame(nominal.with_parameters(parameters))
+        fitted_on = nominal if frame_name == "nominal" and nominal is not None else instance
+        frame = fsapio.default_frame(fitted_on.with_parameters(parameters))
         runs = [t.with_parameters(parameters) for t in tests]
         a = fsapio.assess_frame(runs, frame)
         print(row(label, frame_name, a, time.perf_counter() - start), flush=True)
@@ -109,9 +121,12 @@ def main() -> None:
     )
     for name, options, tag in cases:
         label = name + "".join(f" {k}={v}" for k, v in options.items()) + tag
-        nominal = fsapio.Scenario.named(name, seed=0, **options)
+        instance = fsapio.Scenario.named(name, seed=0, **options)
+        nominal = fsapio.Scenario.named(
+            name, seed=0, **{**options, **fsapio.scenario.NOMINAL_OPTIONS.get(name, {})}
+        )
         tests = [fsapio.Scenario.named(name, seed=k, **options) for k in range(1, args.runs + 1)]
-        assess(label, nominal, tests, frames)
+        assess(label, instance, tests, frames, nominal)
     if not args.skip_built_in:
         tests = [slalom(seed) for seed in range(1, args.runs + 1)]
         assess("slalom (unseen)", slalom(0), tests, frames)

@@ -303,7 +303,7 @@ def test_a_scenario_file_is_read_once_and_its_content_identifies_the_runs(
     assert spec.scenario_ref()[0] == "data"
     result = fsapio.sweep(path, out=tmp_path / "out", summary=False)
     assert result.complete and not result.failures
-    frame = fsapio.runs.calibrated_frame(
+    frame = fsapio.default_frame(
         fsapio.Scenario.paper(seed=3).with_parameters({"sim.duration": 20.0, "apf.k_r": 20.0})
     )
     expected = fsapio.simulate(

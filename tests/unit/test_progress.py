@@ -10,7 +10,11 @@ import fsapio
 
 @pytest.fixture(scope="module")
 def short_paper() -> fsapio.Scenario:
-    return fsapio.Scenario.paper(seed=0).with_parameters({"sim.duration": 20.0})
+    # calibrated on itself: the calibration is what most of these tests report (the
+    # general frame, the default, calibrates nothing)
+    return fsapio.Scenario.paper(seed=0).with_parameters(
+        {"sim.duration": 20.0, "safety.frame": "scenario"}
+    )
 
 
 def steps_of(scenario: fsapio.Scenario) -> int:
@@ -104,12 +108,19 @@ def test_true_draws_a_bar_and_the_default_stays_quiet_off_a_terminal(
 def test_the_calibrated_frame_is_the_frame_of_a_run_without_one(
     short_paper: fsapio.Scenario,
 ) -> None:
+    # with the general frame (the default) a run calibrates nothing: its steps only
+    run_calls = Calls()
+    default = short_paper.with_parameters({"safety.frame": "general"})
+    general = fsapio.simulate(default, "apf", progress=run_calls)
+    assert check_monotone_to_the_end(run_calls.seen) == steps_of(default)
+    assert general.frame == "general-1"
+    own = short_paper
     calls = Calls()
-    frame = fsapio.SafetyModel(fsapio._fsapio.calibrate(short_paper._native, calls))
+    frame = fsapio.SafetyModel(fsapio._fsapio.calibrate(own._native, calls))
     calibration = check_monotone_to_the_end(calls.seen)
     run_calls = Calls()
-    result = fsapio.simulate(short_paper, "apf", progress=run_calls)
+    result = fsapio.simulate(own, "apf", progress=run_calls)
     # The run reports the same calibration, then its own steps.
-    assert check_monotone_to_the_end(run_calls.seen) == calibration + steps_of(short_paper)
+    assert check_monotone_to_the_end(run_calls.seen) == calibration + steps_of(own)
     assert frame.to_json() == result.safety_model.to_json()
-    assert fsapio.runs.calibrated_frame(short_paper).to_json() == frame.to_json()
+    assert fsapio.runs.calibrated_frame(own).to_json() == frame.to_json()
