@@ -1,4 +1,4 @@
-"""The figures' proximity functions: the core (``fsapio.figures.proximity``, computed by
+"""The figures' proximity functions: the core (``fsapio.metrics``, computed by
 ``metrics/proximity.rs``) against the NumPy implementation they replaced
 (``tests/support/proximity_reference.py``), on a large recorded run.
 
@@ -25,7 +25,7 @@ import numpy as np
 
 import fsapio
 from fsapio import _fsapio
-from fsapio.figures import proximity
+from fsapio import metrics as proximity
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # the repository root: tests.support
 from tests.support import proximity_reference as reference  # after the sys.path entry above

@@ -4,7 +4,7 @@ moment of a long ``simulate``, a ``Simulation`` construction (its calibration fl
 raises ``KeyboardInterrupt`` within :data:`BOUND` seconds of the signal — no
 ``PanicException``, no traceback, no waiting for the call to finish (each would run for
 minutes). The native side polls for signals every 50 ms (``run_interruptible`` in
-``crates/fsapio-py/src/errors.rs``); the sweep's pool threads, which cannot see
+``crates/fsapio-py/src/runtime.rs``); the sweep's pool threads, which cannot see
 signals, run in a ``CancelScope`` the main thread cancels."""
 
 from __future__ import annotations

@@ -17,7 +17,8 @@ from matplotlib.figure import Figure
 from PIL import Image
 
 import fsapio
-from fsapio.figures import plots, proximity
+from fsapio import metrics as proximity
+from fsapio.figures import plots
 from tests.support import proximity_reference as reference
 
 SHORT = {"sim.duration": 20.0}

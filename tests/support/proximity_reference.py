@@ -1,4 +1,4 @@
-"""The independent NumPy reference of :mod:`fsapio.figures.proximity` (whose functions
+"""The independent NumPy reference of :mod:`fsapio.metrics` (whose functions
 the core now computes, ``metrics/proximity.rs``): separations, obstacle clearances, and
 the conflict and collision entries, re-derived here with NumPy only.
 

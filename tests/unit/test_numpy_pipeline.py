@@ -22,7 +22,7 @@ import numpy as np
 import pytest
 
 import fsapio
-from fsapio.figures.proximity import cylinder_clearance
+from fsapio.metrics import cylinder_clearance
 from tests.support.numpy_pipeline import NumpyPipeline, cylinder_proximity
 
 WHOLE_RUN_ATOL = 1e-8  # m, m/s; measured 1.3e-9 m: rounding differences (first > 1e-14 at

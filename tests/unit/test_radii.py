@@ -9,7 +9,7 @@ import pytest
 from scipy.spatial.distance import pdist
 
 import fsapio
-from fsapio.figures.proximity import find_collisions
+from fsapio.metrics import find_collisions
 from fsapio.scenario import loads_scenario
 
 

@@ -1,26 +1,20 @@
 //! `fsapio._fsapio`: the private native module behind the `fsapio` Python package.
 //!
 //! This crate is thin on purpose: convert and validate the arguments, release the
-//! GIL, call `fsapio-core`, convert back. One file per core module it exposes.
+//! GIL, call `fsapio-core`, convert back. One folder per core folder it exposes (safety, simulation, control, optimizers,
+//! metrics, scenario), the errors, and the runtime (GIL, Ctrl-C, progress) beside them.
 
 use pyo3::prelude::*;
 
 mod arrays;
-mod assessment;
-mod comparison;
-mod envs;
+mod control;
 mod errors;
-mod indicators;
-mod lookahead;
+mod metrics;
 mod optimizers;
-mod parameters;
-mod pca;
-mod proximity;
-mod safety_model;
+mod runtime;
+mod safety;
 mod scenario;
-mod scenario_file;
-mod simulator;
-mod zones;
+mod simulation;
 
 #[pymodule]
 fn _fsapio(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -39,20 +33,13 @@ fn _fsapio(m: &Bound<'_, PyModule>) -> PyResult<()> {
         sizes.set_item(name, limit)?;
     }
     m.add("SIZE_LIMITS", sizes)?;
-    assessment::register(m)?;
+    control::register(m)?;
     errors::register(m)?;
-    comparison::register(m)?;
-    envs::register(m)?;
-    indicators::register(m)?;
-    lookahead::register(m)?;
+    metrics::register(m)?;
     optimizers::register(m)?;
-    parameters::register(m)?;
-    pca::register(m)?;
-    proximity::register(m)?;
-    safety_model::register(m)?;
+    runtime::register(m)?;
+    safety::register(m)?;
     scenario::register(m)?;
-    scenario_file::register(m)?;
-    simulator::register(m)?;
-    zones::register(m)?;
+    simulation::register(m)?;
     Ok(())
 }

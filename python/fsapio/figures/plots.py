@@ -12,7 +12,7 @@ left open), write each file atomically and return the paths: :func:`save_run_fig
 
 Large swarms: at most :data:`MAX_DRAWN_DRONES` trajectories (a fixed-seed random subset) and
 :data:`MAX_DRAWN_STEPS` points per curve are drawn; separations and conflict points are
-computed from every recorded step of every drone (:mod:`fsapio.figures.proximity`). Units:
+computed from every recorded step of every drone (:mod:`fsapio.metrics`). Units:
 metres, seconds.
 """
 
@@ -40,9 +40,9 @@ from fsapio.figures._common import (
 )
 from fsapio.figures.animation import animate
 from fsapio.figures.comparison_figure import plot_comparison
-from fsapio.figures.proximity import ProximityEvents, find_collisions, find_conflicts
 from fsapio.figures.spatial_figures import plot_3d, plot_top_view, top_view_size
 from fsapio.figures.time_figures import plot_scores, plot_separation, plot_zone_timeline
+from fsapio.metrics import ProximityEvents, find_collisions, find_conflicts
 from fsapio.runs import SimResult
 
 __all__ = [

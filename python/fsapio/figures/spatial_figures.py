@@ -23,7 +23,7 @@ from fsapio.figures._common import (
     subset_note,
     title,
 )
-from fsapio.figures.proximity import find_conflicts_and_collisions
+from fsapio.metrics import find_conflicts_and_collisions
 from fsapio.runs import SimResult, recorded
 
 # Up to this many conflict (or collision) markers are drawn full size.
@@ -36,7 +36,7 @@ def plot_top_view(result: SimResult, ax: Axes | None = None) -> Axes:
     cylinders drawn to scale as grey discs, starts (○) and goals (★) marked, and the
     points where a pair entered conflict (orange ×) or collision (red ✖) — the
     pair's midpoint, or the drone for a cylinder
-    (:func:`fsapio.figures.proximity.find_conflicts`)."""
+    (:func:`fsapio.metrics.find_conflicts`)."""
     result = check_result(result)
     ax = axes_for(ax, figsize=top_view_size(result))
     positions = recorded(result, "positions")

@@ -24,7 +24,7 @@ from fsapio.figures._common import (
     threshold,
     title,
 )
-from fsapio.figures.proximity import (
+from fsapio.metrics import (
     min_clearance_per_step,
     min_separation_per_step,
     per_present_drones,

@@ -463,3 +463,37 @@ fn references_resolve_to_the_longest_module_prefix() {
     let found = references("world::neighbors::grid", "use super::super::neighbors::Neighbor;", &modules);
     assert_eq!(found, ["world::neighbors".to_string()].into_iter().collect());
 }
+
+/// The binding (`crates/fsapio-py`) mirrors the core folder for folder: each of its
+/// folders binds the core folder of the same name, and each of its files inside a
+/// folder is named after a file or folder of that core folder (or is the folder's
+/// `mod.rs`), so a reader finds the binding of `simulation/frame/` in
+/// `simulation/frame.rs`.
+#[test]
+fn the_binding_mirrors_the_core() {
+    let core = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let binding = core.join("../../fsapio-py/src");
+    let mut mismatches = Vec::new();
+    for entry in std::fs::read_dir(&binding).unwrap() {
+        let folder = entry.unwrap().path();
+        if !folder.is_dir() {
+            continue;
+        }
+        let name = folder.file_name().unwrap().to_string_lossy().into_owned();
+        let core_folder = core.join(&name);
+        if !core_folder.is_dir() {
+            mismatches.push(format!("binding folder {name}/ has no core folder"));
+            continue;
+        }
+        for file in std::fs::read_dir(&folder).unwrap() {
+            let file = file.unwrap().path();
+            let stem = file.file_stem().unwrap().to_string_lossy().into_owned();
+            let in_core =
+                core_folder.join(format!("{stem}.rs")).is_file() || core_folder.join(&stem).is_dir();
+            if stem != "mod" && !in_core {
+                mismatches.push(format!("binding {name}/{stem}.rs has no core {name}/{stem}"));
+            }
+        }
+    }
+    assert!(mismatches.is_empty(), "{mismatches:#?}");
+}

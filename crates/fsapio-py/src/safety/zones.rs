@@ -1,7 +1,7 @@
 //! Binding of `fsapio_core::safety::zones`.
 
 use crate::arrays::vector;
-use crate::errors::run_released;
+use crate::runtime::run_released;
 use fsapio_core::ZoneThresholds;
 use numpy::{PyArray1, PyReadonlyArrayDyn};
 use pyo3::prelude::*;

@@ -7,8 +7,9 @@
 //! it was, and `undo_step` takes the last step back (the environments use it when
 //! Ctrl-C comes during a step, see `fsapio.envs._calls`).
 
-use crate::errors::{run_released, to_py, FsapioError, ShapeError};
-use crate::safety_model::PySafetyModel;
+use crate::errors::{to_py, FsapioError, ShapeError};
+use crate::runtime::run_released;
+use crate::safety::model::PySafetyModel;
 use crate::scenario::PyScenario;
 use fsapio_core::simulation::observation::ObservationLayout;
 use fsapio_core::simulation::run::controller as controller_named;

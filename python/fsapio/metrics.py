@@ -34,7 +34,6 @@ import numpy as np
 from numpy.typing import NDArray
 
 from fsapio import _fsapio
-from fsapio.figures._common import threshold
 from fsapio.obstacles import Cylinder
 
 
@@ -159,8 +158,10 @@ def find_conflicts_and_collisions(result) -> tuple[ProximityEvents, ProximityEve
         positions,
         radii,
         _cylinders(result.scenario.obstacles),
-        conflict_distance=threshold(result, "metrics.conflict_distance"),
-        obstacle_conflict_distance=threshold(result, "metrics.obstacle_conflict_distance"),
+        conflict_distance=float(result.scenario.parameters()["metrics.conflict_distance"]),
+        obstacle_conflict_distance=float(
+            result.scenario.parameters()["metrics.obstacle_conflict_distance"]
+        ),
     )
     return _events(result, conflicts), _events(result, collisions)
 

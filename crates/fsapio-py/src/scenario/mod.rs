@@ -1,5 +1,8 @@
 //! Binding of `fsapio_core::scenario`: the native `Scenario` class (wrapped by
-//! `fsapio.Scenario`).
+//! `fsapio.Scenario`), its parameters by dotted name and the scenario files.
+
+pub(crate) mod file;
+pub(crate) mod parameters;
 
 use crate::arrays::vectors;
 use crate::errors::to_py;
@@ -226,5 +229,7 @@ impl PyScenario {
 }
 
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    file::register(m)?;
+    parameters::register(m)?;
     m.add_class::<PyScenario>()
 }

@@ -9,7 +9,8 @@
 //! `ValueError("fun returned nan at x = [...]")`.
 
 use crate::arrays::vector;
-use crate::errors::{run_attached, to_py};
+use crate::errors::to_py;
+use crate::runtime::run_attached;
 use fsapio_core::{Bounds, OptimizeError, OptimizeResult, PioParams, PioVariant, Projection, PsoParams};
 use numpy::{PyArray1, PyReadonlyArrayDyn};
 use pyo3::exceptions::{PyTypeError, PyValueError};

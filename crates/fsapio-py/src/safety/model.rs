@@ -2,7 +2,7 @@
 //! `fsapio.SafetyModel` in Python.
 
 use crate::arrays::{matrix, view};
-use crate::errors::run_released;
+use crate::runtime::run_released;
 use fsapio_core::safety::model::SafetyModel;
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArrayDyn};

@@ -1,10 +1,9 @@
 //! Binding of `fsapio_core::simulation::{run, engine, evaluation}`: a run, a running
 //! simulation, and the evaluation of a recorded trajectory.
 
-use crate::errors::{
-    run_interruptible, run_interruptible_here, run_interruptible_reporting, to_py, Progress,
-};
-use crate::safety_model::PySafetyModel;
+use crate::errors::to_py;
+use crate::runtime::{run_interruptible, run_interruptible_here, run_interruptible_reporting, Progress};
+use crate::safety::model::PySafetyModel;
 use crate::scenario::PyScenario;
 use fsapio_core::simulation::engine::Simulation;
 use fsapio_core::simulation::evaluation::evaluate_trajectory;

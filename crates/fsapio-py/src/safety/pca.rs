@@ -1,7 +1,7 @@
 //! Binding of `fsapio_core::safety::pca`.
 
 use crate::arrays::{matrix, view};
-use crate::errors::run_released;
+use crate::runtime::run_released;
 use numpy::{PyArray1, PyReadonlyArrayDyn};
 use pyo3::prelude::*;
 

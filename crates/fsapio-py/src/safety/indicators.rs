@@ -1,7 +1,7 @@
 //! Binding of `fsapio_core::safety::indicators`.
 
 use crate::arrays::vectors;
-use crate::errors::run_released;
+use crate::runtime::run_released;
 use fsapio_core::{
     compute_indicators, obstacle_indicators, IndicatorParams, Obstacle, ObstacleField, INDICATOR_NAMES,
     OBSTACLE_INDICATOR_NAMES,

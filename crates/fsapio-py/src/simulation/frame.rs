@@ -2,8 +2,8 @@
 //! (docs/method.md §2a), and calibrating a frame (the scenario's own, or on given
 //! flights).
 
-use crate::errors::{run_interruptible, run_interruptible_reporting, run_released, Progress};
-use crate::safety_model::PySafetyModel;
+use crate::runtime::{run_interruptible, run_interruptible_reporting, run_released, Progress};
+use crate::safety::model::PySafetyModel;
 use crate::scenario::PyScenario;
 use fsapio_core::safety::score_scale::Calibration;
 use fsapio_core::simulation::frame::assess::assess_frame as assess;
@@ -37,7 +37,7 @@ fn danger_labels<'py>(
         }
     };
     let times = crate::arrays::vector("times", &times)?;
-    let p = crate::simulator::snapshots("positions", &positions, times.len())?;
+    let p = crate::simulation::engine::snapshots("positions", &positions, times.len())?;
     let n = scenario.inner.positions.len();
     let s = scenario.inner.clone();
     let labels = run_released(

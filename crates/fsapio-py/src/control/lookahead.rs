@@ -6,8 +6,9 @@
 //! run with the GIL released.
 
 use crate::arrays::{shape_text, vectors};
-use crate::errors::{run_released, to_py};
-use crate::safety_model::PySafetyModel;
+use crate::errors::to_py;
+use crate::runtime::run_released;
+use crate::safety::model::PySafetyModel;
 use fsapio_core::control::controller::Limits;
 use fsapio_core::control::lookahead::CostKind;
 use fsapio_core::control::refined::{Optimiser, OptimiserParams};

@@ -1,7 +1,7 @@
 //! Binding of `fsapio_core::simulation::batch`: a batch of runs in parallel, GIL released.
 
-use crate::errors::run_interruptible;
-use crate::safety_model::PySafetyModel;
+use crate::runtime::run_interruptible;
+use crate::safety::model::PySafetyModel;
 use crate::scenario::PyScenario;
 use fsapio_core::simulation::batch::{run_batch, Job};
 use pyo3::prelude::*;

@@ -1,4 +1,4 @@
-"""fsapio.figures.proximity (computed by the core) against the independent NumPy reference
+"""fsapio.metrics (computed by the core) against the independent NumPy reference
 (tests/support/proximity_reference.py), and its entries against the run metrics."""
 
 from __future__ import annotations
@@ -8,7 +8,7 @@ import pytest
 
 import fsapio
 from fsapio import _fsapio
-from fsapio.figures import proximity
+from fsapio import metrics as proximity
 from tests.support import proximity_reference as reference
 
 CONFLICT, OBSTACLE_CONFLICT, BODY = 15.0, 10.0, 1.0

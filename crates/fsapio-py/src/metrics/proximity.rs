@@ -2,7 +2,8 @@
 //! separations, clearances and the collision and conflict entries of recorded runs.
 
 use crate::arrays::{frames, vector, vectors};
-use crate::errors::{run_released, ShapeError};
+use crate::errors::ShapeError;
+use crate::runtime::run_released;
 use fsapio_core::metrics::contacts::ContactRule;
 use fsapio_core::metrics::proximity::{self, Entry, Frames};
 use fsapio_core::{Obstacle, ObstacleField, Vector};
