@@ -7,10 +7,9 @@
 //! A swarm of at least [`PARALLEL_MIN`] drones is [`Parallelism::Rayon`], a smaller one
 //! [`Parallelism::Serial`]: the neighbour search, the indicators and their rows, the
 //! scores, the controllers, the safety filter, the integrator, the metrics and the
-//! observations all switch together. Measured (`examples/swarm_step.rs`, fsa-apf,
-//! 2 threads, every stage switched together, best of 3): parallel is 12% slower than
-//! serial at 1 000 drones (crossing 1.04 vs 0.93 ms, circle 0.80 vs 0.70 ms), as fast at
-//! 2 000 and 17–27% faster at 4 000.
+//! observations all switch together: below the threshold rayon's scheduling costs more
+//! than a step's per-drone work saves, above it the threads win (the measurements:
+//! `benchmarks/DESIGN_CHOICES.md`).
 //!
 //! # Same results either way
 //! Every pass run through these helpers computes each item on its own (a drone's

@@ -9,11 +9,10 @@ use crate::optimizers::pso::PsoParams;
 use crate::optimizers::search_space::Projection;
 
 /// W of the repaired PIO's stall stop in the controllers ([`PioParams::stall_iterations`],
-/// with `optimiser.tolerance`; `tolerance = 0` turns both stops off). Measured
-/// (`cargo run --release -p fsapio-core --example pio_vs_dense -- SCENARIO 2 10`; median
-/// evaluations without → with, and f_opt − f_dense at the 90th percentile): antipodal-16
-/// 1 240 → 720, 0.0096 → 0.0096; paper 1 060 → 640, 0 → 0; forest 1 080 → 620, 0 → 0.
-/// W = 20 saved a fifth on antipodal-16.
+/// with `optimiser.tolerance`; `tolerance = 0` turns both stops off): a flock whose best
+/// direction has not moved in W iterations has converged for the controllers' purpose,
+/// so the stop saves evaluations without widening the gap to a dense search of the
+/// directions (`benchmarks/DESIGN_CHOICES.md`).
 pub const STALL_ITERATIONS: usize = 10;
 
 /// The largest population or iteration count accepted (exclusive), as for every count

@@ -53,11 +53,10 @@
 //! a zero cost does in the paper's formula, so it dominates every centre it is in.)
 //!
 //! **Repaired operators** ([`PioOperators::Repaired`], the default; docs/method.md §4
-//! "Repairs"). Measured on the literal operators above: the pull toward x_best alone,
-//! with mean coefficient ½ and a decaying memory, contracts the flock geometrically
-//! whatever the landscape — on a shifted 6-D ellipsoid its RMS spread was 0.76, 0.15,
-//! 4e-3, 4e-6, 1e-10 at t = 0, 25, 50, 75, 100 — so the landmark phase started from a
-//! point and improved = canonical bit for bit. The repair:
+//! "Repairs"). With the literal operators above the pull toward x_best alone, with
+//! mean coefficient ½ and a decaying memory, contracts the flock geometrically whatever
+//! the landscape, so the landmark phase starts from a point and improved PIO equals
+//! canonical PIO bit for bit (measured: `benchmarks/DESIGN_CHOICES.md`). The repair:
 //!
 //! * a bounded run starts uniformly in the box (pigeon 0 at x0);
 //! * map and compass pulls each pigeon, per component, toward its own remembered best
@@ -70,14 +69,11 @@
 //!   does not move is not re-evaluated (a lone canonical survivor costs nothing);
 //! * [`PioParams::tolerance`] stops a collapsed flock, and with
 //!   [`PioParams::stall_iterations`] = W a run whose x_best has not moved by more than
-//!   the tolerance in W iterations (the controllers: W = 10, tolerance 1e-3; measured by
-//!   `examples/pio_vs_dense.rs`, this halves the evaluations and leaves the gap to the
-//!   best of 2 000 directions where it was).
+//!   the tolerance in W iterations (the controllers: W = 10, tolerance 1e-3).
 //!
-//! Measured (`benchmarks/bench_pio_testset.py`): the repaired operators beat the
-//! literal ones on most of the standard test set, and stay behind PSO on most of it.
-//! Improved and canonical PIO differ (the landmark phase now runs on a spread flock)
-//! but the ring topology did not measurably beat the global centre there.
+//! Improved and canonical PIO differ with the repair (the landmark phase runs on a
+//! spread flock). How the variants compare with each other and with PSO on the
+//! standard test set: `benchmarks/RESULTS_pio_testset.md`.
 //!
 //! The best point ever evaluated is returned. A literal run evaluates the cost exactly
 //! [`pio_evaluations`] times (a repaired one at most that): N_p for the initial swarm, N_p per map-and-compass
