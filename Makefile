@@ -75,8 +75,9 @@ lint: build docs ## rustfmt, clippy (-D warnings), ruff, mypy (python/fsapio, [t
 	$(VENV_ABS)/bin/mypy
 	$(PY) -m mypy.stubtest fsapio._fsapio
 
-docs: $(STAMP) ## The documentation site in site/ (mkdocs + mkdocstrings): pages and the API reference from the docstrings; any warning fails
+docs: $(STAMP) ## The documentation site in site/ (mkdocs + mkdocstrings) and the crates' rustdoc: pages and the API reference from the docstrings; any warning fails
 	NO_MKDOCS_2_WARNING=1 $(VENV_ABS)/bin/mkdocs build --strict --quiet
+	RUSTDOCFLAGS="-D warnings" $(CARGO) doc --workspace --no-deps --locked --quiet
 
 fmt: $(STAMP) ## Format Rust and Python sources in place
 	$(CARGO) fmt --all

@@ -1,4 +1,4 @@
-//! Scenario files: a [`Scenario`] written as TOML and read back, every field checked.
+//! Scenario files: a [`Scenario`](crate::scenario::Scenario) written as TOML and read back, every field checked.
 //!
 //! The format (documented for users in `docs/scenario-format.md`; lengths in m, speeds
 //! in m/s, times in s):
@@ -41,8 +41,8 @@
 //!
 //! Groups are built in this order: the formations in file order, then one group per
 //! drone with a `goal`, in drone order. Drones a formation creates come after the
-//! explicit ones, formation by formation. [`Scenario::to_toml`] writes every field
-//! (floats shortest-round-trip, so [`Scenario::from_toml`] gives back an equal
+//! explicit ones, formation by formation. [`Scenario::to_toml`](crate::scenario::Scenario::to_toml) writes every field
+//! (floats shortest-round-trip, so [`Scenario::from_toml`](crate::scenario::Scenario::from_toml) gives back an equal
 //! scenario, bit for bit; a drone's `radius` only when it has one of its own, so a
 //! scenario without radii writes the file it always did) and falls back to formations only when the scenario's group
 //! order cannot be expressed with per-drone goals.
@@ -51,10 +51,10 @@
 //! parameter sections through the parameters' declarations, `sections`; the rest by
 //! serde derive; unknown keys refused, each value's type and finiteness checked), `build`
 //! makes the scenario from them, and the validation here runs the parameter structs'
-//! own checks ([`Scenario::validate_parameters`]), then the geometry (two drones i, j
+//! own checks ([`Scenario::validate_parameters`](crate::scenario::Scenario::validate_parameters)), then the geometry (two drones i, j
 //! closer than r_i + r_j at the start, or a drone whose clearance from a cylinder is
-//! at most its r_i; r the body radii, [`Scenario::radii`]), then the rest of
-//! [`Scenario::validate`]. Every error names the key as a dotted path with 0-based
+//! at most its r_i; r the body radii, [`Scenario::radii`](crate::scenario::Scenario::radii)), then the rest of
+//! [`Scenario::validate`](crate::scenario::Scenario::validate). Every error names the key as a dotted path with 0-based
 //! indices (`drones[2].position`, `formations[0].members[3]`, `safety.theta1`).
 
 mod build;

@@ -69,7 +69,7 @@ impl Scenario {
         numeric(name)?.set(self, Value::Real(value))
     }
 
-    /// Every numeric parameter with its value, in [`PARAMETER_NAMES`] order.
+    /// Every numeric parameter with its value, in [`PARAMETER_NAMES`](super::PARAMETER_NAMES) order.
     pub fn parameters(&self) -> Vec<(&'static str, f64)> {
         PARAMETERS.iter().filter_map(|p| Some((p.name, p.value(self).number()?))).collect()
     }

@@ -1,13 +1,13 @@
 //! Every scalar parameter of a scenario, declared once: [`PARAMETERS`] (in `table.rs`)
 //! gives each its dotted name (`"filter.margin"`, the scenario file's `[filter] margin`),
-//! where it lives in a [`Scenario`], its [`Kind`] (a real number in a [`Range`], a
+//! where it lives in a [`Scenario`](crate::scenario::Scenario), its [`Kind`] (a real number in a [`Range`], a
 //! count, a flag or a named choice), its unit and a one-line description. Its default
 //! is the owning struct's `Default` ([`Parameter::default_value`]).
 //!
 //! Everything that names parameters reads the table: the name lists
 //! ([`PARAMETER_NAMES`], [`CHOICE_NAMES`]), reading and setting by name
-//! ([`Scenario::parameter`], [`Scenario::set_choice`], …, in `by_name.rs`), the range
-//! checks of [`Scenario::validate_parameters`], the scenario files' reader and writer
+//! ([`Scenario::parameter`](crate::scenario::Scenario::parameter), [`Scenario::set_choice`](crate::scenario::Scenario::set_choice), …, in `by_name.rs`), the range
+//! checks of [`Scenario::validate_parameters`](crate::scenario::Scenario::validate_parameters), the scenario files' reader and writer
 //! ([`crate::scenario::file`]), the Python binding (its keyword defaults, `with_parameters`,
 //! sweeps) and the parameter table of `docs/scenario-format.md`. So an unknown name is
 //! an error everywhere, and a new parameter is one line of the table.
