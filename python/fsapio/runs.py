@@ -93,6 +93,31 @@ class SimResult:
             np.savez_compressed(handle, metadata=np.array(json.dumps(metadata)), **arrays)
         return path
 
+    def to_arrow(self) -> Any:
+        """The recorded arrays as a ``pyarrow.Table`` in long form: one row per recorded
+        step and drone (step-major), columns ``t`` (s), ``id`` (the drone's index), then
+        what the run recorded: ``x``, ``y``, ``z`` (m), ``vx``, ``vy``, ``vz`` (m/s),
+        ``score``, ``zone`` (0 safe, 1 alert, 2 high-risk) and one column per indicator
+        (``fsapio.INDICATOR_NAMES``, then the obstacle columns). Its ``t, id, x, y, z``
+        (and velocity) columns form a flight log that ``fsapio.flight_log`` and
+        ``fsapio score`` read (``score`` and ``zone`` they ignore; select the columns
+        before writing, as other names are refused)."""
+        from fsapio._trajectory_table import trajectory_table
+
+        return trajectory_table(self)
+
+    def to_pandas(self) -> Any:
+        """:meth:`to_arrow` as a ``pandas.DataFrame`` (pandas is optional: an
+        ``ImportError`` saying so without it)."""
+        import importlib.util
+
+        if importlib.util.find_spec("pandas") is None:
+            raise ImportError(
+                "SimResult.to_pandas needs pandas (pip install pandas); "
+                "SimResult.to_arrow gives the same table without it"
+            ) from None
+        return self.to_arrow().to_pandas()
+
     def __repr__(self) -> str:
         t, n = len(self.times), self.scenario.n_drones
         return (
