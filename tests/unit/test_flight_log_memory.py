@@ -186,7 +186,7 @@ def test_a_frame_fitted_on_the_log_scores_as_a_second_evaluation_would(
     tmp_path: Path,
 ) -> None:
     log = read_flight_log(write_log(tmp_path / "log.csv", drones=12, steps=200, side=400.0))
-    result, model = score_log(log, PARAMETERS, None)
+    result, model = score_log(log, PARAMETERS, None, fit_on_log=True)
     assert model.calibration == "min-max"
     again, _ = score_log(log, PARAMETERS, model)  # one evaluation in the fitted frame
     np.testing.assert_array_equal(result.scores, again.scores)

@@ -80,7 +80,13 @@ pub fn closest_approach(
 
 /// `obstacle_closest_approach` of a drone at `p` with velocity `v` (module docs); 0 for
 /// an empty field.
-pub fn obstacle_closest_approach(p: &Vector, v: &Vector, field: &ObstacleField, horizon: f64, radius: f64) -> f64 {
+pub fn obstacle_closest_approach(
+    p: &Vector,
+    v: &Vector,
+    field: &ObstacleField,
+    horizon: f64,
+    radius: f64,
+) -> f64 {
     if field.is_empty() {
         return 0.0;
     }
@@ -108,7 +114,9 @@ mod tests {
         let at_3 = (40.0f64 * 40.0 + 100.0).sqrt();
         assert!((pair_closest_approach(&p, &v, &q, &w, 3.0) - at_3).abs() < 1e-12);
         // receding: the closest approach is now
-        assert!((pair_closest_approach(&p, &(-v), &q, &w, 3.0) - (100.0f64 * 100.0 + 100.0).sqrt()).abs() < 1e-9);
+        assert!(
+            (pair_closest_approach(&p, &(-v), &q, &w, 3.0) - (100.0f64 * 100.0 + 100.0).sqrt()).abs() < 1e-9
+        );
         // parallel at the same velocity: the current distance
         assert_eq!(pair_closest_approach(&z, &v, &Vector::new(3.0, 4.0, 0.0), &v, 3.0), 5.0);
     }

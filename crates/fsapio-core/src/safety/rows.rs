@@ -25,7 +25,12 @@ pub fn row_names(params: &IndicatorParams, has_obstacles: bool) -> Vec<String> {
         (ColumnSet::ClosestApproach, false) => &CLOSEST_APPROACH_NAMES[..1],
         (ColumnSet::ClosestApproach, true) => &CLOSEST_APPROACH_NAMES,
     };
-    INDICATOR_NAMES.iter().chain(obstacle_columns).chain(approach_columns).map(|name| name.to_string()).collect()
+    INDICATOR_NAMES
+        .iter()
+        .chain(obstacle_columns)
+        .chain(approach_columns)
+        .map(|name| name.to_string())
+        .collect()
 }
 
 /// The width M of an indicator row ([`row_names`]): 8 or 10 for the paper's columns,

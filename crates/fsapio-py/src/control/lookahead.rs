@@ -93,7 +93,14 @@ fn inputs(
         velocities: vectors("velocities", velocities)?,
         acceleration: vector3("acceleration", acceleration)?,
         obstacles,
-        params: IndicatorParams { perception_radius, tau, k_r, d0, max_neighbors: None, ..IndicatorParams::default() },
+        params: IndicatorParams {
+            perception_radius,
+            tau,
+            k_r,
+            d0,
+            max_neighbors: None,
+            ..IndicatorParams::default()
+        },
         limits: Limits { v_max, a_max },
     })
 }

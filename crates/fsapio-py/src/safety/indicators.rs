@@ -29,7 +29,8 @@ fn indicators<'py>(
 ) -> PyResult<(Bound<'py, PyDict>, f64, f64)> {
     let p = vectors("positions", &positions)?;
     let v = vectors("velocities", &velocities)?;
-    let params = IndicatorParams { perception_radius, tau, k_r, d0, max_neighbors, ..IndicatorParams::default() };
+    let params =
+        IndicatorParams { perception_radius, tau, k_r, d0, max_neighbors, ..IndicatorParams::default() };
     let n = p.len();
     let (result, extra) = run_released(
         py,

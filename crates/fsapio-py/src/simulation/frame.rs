@@ -98,7 +98,11 @@ fn calibrate(py: Python<'_>, scenario: &PyScenario, progress: Option<Py<PyAny>>)
 /// calibration's steps go).
 #[pyfunction]
 #[pyo3(signature = (scenario, progress=None))]
-fn default_frame(py: Python<'_>, scenario: &PyScenario, progress: Option<Py<PyAny>>) -> PyResult<PySafetyModel> {
+fn default_frame(
+    py: Python<'_>,
+    scenario: &PyScenario,
+    progress: Option<Py<PyAny>>,
+) -> PyResult<PySafetyModel> {
     let scenario = scenario.inner.clone();
     let total = default_frame_steps(&scenario);
     let progress = progress.filter(|_| total > 0).map(|report| Progress { report, total });
@@ -115,7 +119,9 @@ fn default_frame(py: Python<'_>, scenario: &PyScenario, progress: Option<Py<PyAn
 /// (another layout, or a parameter the frames' meaning rests on changed).
 #[pyfunction]
 fn general_frame(scenario: &PyScenario) -> PyResult<Option<PySafetyModel>> {
-    Ok(general::general_frame(&scenario.inner).map_err(crate::errors::to_py)?.map(|inner| PySafetyModel { inner }))
+    Ok(general::general_frame(&scenario.inner)
+        .map_err(crate::errors::to_py)?
+        .map(|inner| PySafetyModel { inner }))
 }
 
 /// The first parameter that keeps the general frame from the scenario, as (name,

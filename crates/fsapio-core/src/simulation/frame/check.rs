@@ -89,7 +89,9 @@ mod tests {
         // no names: the width is the whole check
         assert!(require_frame_fits(&frame(8), &scenario).is_ok());
         // the scenario's own names pass
-        assert!(require_frame_fits(&frame(8).with_feature_names(row_names(&params, false)), &scenario).is_ok());
+        assert!(
+            require_frame_fits(&frame(8).with_feature_names(row_names(&params, false)), &scenario).is_ok()
+        );
         // the right width with two columns swapped is refused by name
         let mut swapped = row_names(&params, false);
         swapped.swap(0, 4);
@@ -101,7 +103,8 @@ mod tests {
             "{message}"
         );
         // the width is still checked first
-        let err = require_frame_fits(&frame(10).with_feature_names(row_names(&params, true)), &scenario).unwrap_err();
+        let err = require_frame_fits(&frame(10).with_feature_names(row_names(&params, true)), &scenario)
+            .unwrap_err();
         assert!(err.to_string().contains("has 10 features"), "{err}");
     }
 }

@@ -44,6 +44,9 @@ fn the_predicted_row_is_the_indicator_row_at_the_predicted_positions() {
     // Drone 0 flies +x at 12 m/s; 30 others within R = 300 m of it, a third of them
     // just inside R behind it, so that accelerating forward drops some of them from its
     // predicted list (the clustering's "left the list" path) while the others stay.
+    // The frame has the eight columns and closest_approach (the default columns); the
+    // ninth is checked against closest_approach over the predicted neighbours within R.
+    use fsapio_core::safety::closest_approach::closest_approach;
     let params = IndicatorParams::default();
     let mut left_seen = 0;
     for seed in 0..20 {
@@ -71,8 +74,15 @@ fn the_predicted_row_is_the_indicator_row_at_the_predicted_positions() {
             .collect();
         velocities[0] = Vector::new(12.0, 0.0, 0.0);
         let rows = compute_indicators(&positions, &velocities, &params).unwrap().matrix();
+        // a ninth column (any values: the frame's width is what the snapshot checks)
+        let wide: Vec<f64> = rows
+            .data
+            .chunks_exact(rows.cols)
+            .enumerate()
+            .flat_map(|(i, row)| row.iter().copied().chain([i as f64 * 0.1]))
+            .collect();
         let model =
-            SafetyModel::fit(RowMajorView::new(&rows.data, rows.rows, rows.cols).unwrap(), 0.9).unwrap();
+            SafetyModel::fit(RowMajorView::new(&wide, rows.rows, rows.cols + 1).unwrap(), 0.9).unwrap();
         let snapshot = Snapshot::new(
             positions.clone(),
             velocities.clone(),
@@ -101,6 +111,13 @@ fn the_predicted_row_is_the_indicator_row_at_the_predicted_positions() {
                     "seed {seed}, a {a:?}, column {k}: {got} vs {want}"
                 );
             }
+            let within: Vec<(Vector, Vector)> = (1..predicted.len())
+                .filter(|&j| (predicted[j] - p1).norm() <= params.perception_radius)
+                .map(|j| (predicted[j], moving[j]))
+                .collect();
+            let want = closest_approach(&p1, &v1, within, params.approach_horizon, params.perception_radius);
+            assert_eq!(row.len(), 9);
+            assert!((row[8] - want).abs() <= 1e-12 * (1.0 + want.abs()), "seed {seed}: {} vs {want}", row[8]);
             left_seen += usize::from(row[4] < 30.0);
         }
     }

@@ -64,12 +64,14 @@ fn every_choice_reads_and_writes_back_every_value() {
 }
 
 #[test]
-fn the_default_choices_are_the_repaired_and_danger_calibrated_ones() {
+fn the_default_choices_are_the_repaired_danger_calibrated_and_general_ones() {
     let s = Scenario::paper(0, 0.0);
     assert_eq!(
         s.choices(),
         vec![
             ("safety.calibration", "danger-weighted"),
+            ("safety.columns", "closest-approach"),
+            ("safety.frame", "general"),
             ("apf.field", "passing"),
             ("optimiser.cost", "ranked"),
             ("optimiser.pio", "repaired")
@@ -85,6 +87,8 @@ fn an_unknown_choice_value_names_the_parameter_and_lists_the_values() {
         ("safety.calibration", "apf-rnge"),
         ("optimiser.cost", "scor"),
         ("optimiser.pio", "literl"),
+        ("safety.columns", "closest"),
+        ("safety.frame", "own"),
     ] {
         let err = s.set_choice(name, bad).unwrap_err().to_string();
         let values = choice_values(name).unwrap().join(", ");
