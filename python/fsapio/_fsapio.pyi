@@ -11,6 +11,7 @@ from numpy.typing import NDArray
 # checks this list against it).
 __all__ = [
     "CALIBRATION_NAMES",
+    "CLOSEST_APPROACH_NAMES",
     "CONTROLLER_NAMES",
     "COORDINATE_LIMIT",
     "DANGER_HORIZON",
@@ -55,6 +56,7 @@ __all__ = [
     "evaluate",
     "general_frame",
     "general_frame_mismatch",
+    "indicator_row_names",
     "indicators",
     "lookahead_cost",
     "min_clearance_per_step",
@@ -143,6 +145,7 @@ class ConfigError(ValueError):
     problem: str
     def __init__(self, file: str, key: str | None, problem: str) -> None: ...
 
+def indicator_row_names(columns: str, obstacles: bool) -> list[str]: ...
 def indicators(
     positions: NDArray[np.float64],
     velocities: NDArray[np.float64],
@@ -291,6 +294,7 @@ class SafetyModel:
     def score_max(self) -> float: ...
 
 OBSTACLE_INDICATOR_NAMES: list[str]
+CLOSEST_APPROACH_NAMES: list[str]
 CONTROLLER_NAMES: list[str]
 
 _Group = tuple[list[float], list[float], float, list[int], list[list[float]]]

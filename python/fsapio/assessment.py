@@ -104,7 +104,9 @@ class FrameAssessment:
         return f"FrameAssessment({self})"
 
 
-def _instances(scenario: Scenario | str, runs: int, seed: int, options: dict[str, Any]):
+def _instances(
+    scenario: Scenario | Sequence[Scenario] | str, runs: int, seed: int, options: dict[str, Any]
+):
     if isinstance(scenario, str):
         if scenario not in SCENARIO_NAMES:
             raise ValueError(
@@ -126,7 +128,8 @@ def _instances(scenario: Scenario | str, runs: int, seed: int, options: dict[str
     ):
         if options:
             raise TypeError("scenario options are only for built-in scenario names")
-        return scenario[0].name, scenario[0], list(scenario)
+        instances = [s for s in scenario if isinstance(s, Scenario)]
+        return instances[0].name, instances[0], instances
     raise TypeError(
         "scenario must be a fsapio.Scenario, a non-empty sequence of them or a built-in name; "
         f"got {type(scenario).__name__}"

@@ -455,7 +455,7 @@ def compare(
                 f"runs = {runs} but only {len(scenario)} scenarios were given (run k flies "
                 "the k-th)"
             )
-        instances = list(scenario)[:runs]
+        instances = [s for s in scenario if isinstance(s, Scenario)][:runs]
         name = instances[0].name
         nominal = instances[0]
     else:
