@@ -357,6 +357,54 @@ impl NeighborLists {
         &self.order
     }
 
+    /// Every stored entry, list after list in slot order: entry e is the
+    /// (e − start)-th neighbour of the drone whose [`Self::entry_range`] holds e.
+    pub fn entries(&self) -> &[Neighbor] {
+        &self.entries
+    }
+
+    /// Where drone `i`'s list is stored in [`Self::entries`].
+    pub fn entry_range(&self, i: usize) -> std::ops::Range<usize> {
+        let s = self.slot_of[i] as usize;
+        self.offsets[s]..self.offsets[s + 1]
+    }
+
+    /// `out[e]` ← the drone whose list holds entry e (its memory reused).
+    pub fn owners_into(&self, out: &mut Vec<u32>) {
+        out.clear();
+        out.resize(self.entries.len(), 0);
+        for (s, &i) in self.order.iter().enumerate() {
+            out[self.offsets[s]..self.offsets[s + 1]].fill(i as u32);
+        }
+    }
+
+    /// Lists of another layout of the same drones, into `out` (its memory reused): the
+    /// same order, each drone's list holding, for every entry e of its list here for
+    /// which `keep(e)` gives a squared distance, the neighbour `base + e` at that
+    /// distance (docs/method.md §7: the lists of what each drone perceives, whose
+    /// members are its beliefs about its neighbours, stored after the N drones). The
+    /// slots of the new entries are their drones' slots here; the lists are not
+    /// complete within any radius (a belief list is read by its own drone only).
+    pub fn mapped_into(&self, out: &mut NeighborLists, base: usize, keep: impl Fn(usize) -> Option<f64>) {
+        out.order.clone_from(&self.order);
+        out.slot_of.clone_from(&self.slot_of);
+        out.offsets.clear();
+        out.offsets.push(0);
+        out.entries.clear();
+        out.slots.clear();
+        for s in 0..self.order.len() {
+            for e in self.offsets[s]..self.offsets[s + 1] {
+                if let Some(distance_squared) = keep(e) {
+                    out.entries.push(Neighbor { index: base + e, distance_squared });
+                    out.slots.push(self.slots[e]);
+                }
+            }
+            out.offsets.push(out.entries.len());
+        }
+        out.radius = 0.0;
+        out.complete = false;
+    }
+
     /// True when `j` is in drone `i`'s (possibly capped) list. O(log k).
     pub fn contains(&self, i: usize, j: usize) -> bool {
         self.of(i).binary_search_by_key(&j, |nb| nb.index).is_ok()
