@@ -3,6 +3,7 @@
 //! the QP of [`super::solver`].
 
 use super::barrier::{pair_half_space, surface_half_space};
+use super::robust::{robust_pair_half_space, robust_surface_half_space, Margins};
 use super::solver::{solve_with, HalfSpace, Scratch};
 use crate::math::Vector;
 
@@ -18,6 +19,9 @@ pub struct Partner {
     /// The partner's braking budget αⱼ, m/s²; the own share of the pair's constraint is
     /// αᵢ/(αᵢ + αⱼ) (½ for equal drones; 1 for a partner that does not brake, αⱼ = 0).
     pub braking: f64,
+    /// What the drone does not know about the pair ([`super::robust`]; none with perfect
+    /// information).
+    pub margins: Margins,
 }
 
 /// A static surface near the drone.
@@ -29,6 +33,8 @@ pub struct Surface {
     pub outward: Vector,
     /// D_o, m (rᵢ + `filter.obstacle_margin`).
     pub separation: f64,
+    /// What the drone does not know about its clearance ([`super::robust`]).
+    pub margins: Margins,
 }
 
 /// The drone's own filter constants.
@@ -70,26 +76,31 @@ pub fn filter_drone(
     constraints.clear();
     let mut inside = 0;
     for partner in partners {
-        let (h, is_inside) = pair_half_space(
-            position - partner.position,
-            velocity - partner.velocity,
-            partner.separation,
-            limits.braking,
-            partner.braking,
-            limits.gamma,
-        );
+        let (dp, dv) = (position - partner.position, velocity - partner.velocity);
+        let (h, is_inside) = if partner.margins.is_none() {
+            pair_half_space(dp, dv, partner.separation, limits.braking, partner.braking, limits.gamma)
+        } else {
+            let m = &partner.margins;
+            robust_pair_half_space(
+                dp,
+                dv,
+                partner.separation,
+                limits.braking,
+                partner.braking,
+                limits.gamma,
+                m,
+            )
+        };
         inside += usize::from(is_inside);
         constraints.push(h);
     }
     for surface in surfaces {
-        let (h, is_inside) = surface_half_space(
-            surface.clearance,
-            surface.outward,
-            velocity,
-            surface.separation,
-            limits.braking,
-            limits.gamma,
-        );
+        let (c, n, d) = (surface.clearance, surface.outward, surface.separation);
+        let (h, is_inside) = if surface.margins.is_none() {
+            surface_half_space(c, n, velocity, d, limits.braking, limits.gamma)
+        } else {
+            robust_surface_half_space(c, n, velocity, d, limits.braking, limits.gamma, &surface.margins)
+        };
         inside += usize::from(is_inside);
         constraints.push(h);
     }

@@ -2,6 +2,8 @@
 //!
 //! - [`solver`]: the per-drone QP `min ‖a − â‖² s.t. nₖᵀ a ≤ bₖ, ‖a‖ ≤ a_max`;
 //! - [`barrier`]: the pair and surface half-spaces (Wang–Ames–Egerstedt 2017);
+//! - [`robust`]: the margins of imperfect information and their robust half-spaces
+//!   (docs/method.md §7);
 //! - [`drone`]: one drone's filter on plain partner data;
 //! - [`step`]: the stage of the simulation step, and [`FilterParams`].
 //!
@@ -17,9 +19,11 @@
 
 pub mod barrier;
 pub mod drone;
+pub mod robust;
 pub mod solver;
 pub mod step;
 
 pub use drone::{filter_drone, DroneLimits, Filtered, Partner, Surface};
+pub use robust::{Margins, Uncertainty};
 pub use solver::{solve, solve_with, HalfSpace, Scratch, Solution};
 pub use step::{FilterParams, StepFilter};

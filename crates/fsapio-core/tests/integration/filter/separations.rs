@@ -21,7 +21,7 @@
 
 use fsapio_core::filter::barrier::{pair_barrier, pair_half_space, surface_barrier, surface_half_space};
 use fsapio_core::filter::step::partner_range;
-use fsapio_core::filter::{filter_drone, DroneLimits, FilterParams, Partner, Scratch, StepFilter};
+use fsapio_core::filter::{filter_drone, DroneLimits, FilterParams, Margins, Partner, Scratch, StepFilter};
 use fsapio_core::math::clip_norm;
 use fsapio_core::scenario::SimParams;
 use fsapio_core::world::neighbors::NeighborLists;
@@ -232,6 +232,7 @@ fn nothing_near_changes_nothing() {
             velocity: v + Vector::new(5.0, 0.0, 0.0),
             separation: 15.0,
             braking: limits.braking,
+            margins: Margins::NONE,
         };
         let out =
             filter_drone(Vector::zeros(), v, nominal, [partner], [], &limits, &mut constraints, &mut scratch);
