@@ -9,14 +9,44 @@
 //! closing drone from the filter. The range covers the braking distance at the largest
 //! closing speed the swarm can reach during the step, so a pair outside it has h > 0
 //! and would not constrain anything.
+//!
+//! # The world of docs/method.md §7
+//! [`StepFilter::apply_in_world`] takes what the filter knows beyond the true state
+//! ([`FilterWorld`]); with nothing beyond it (and no planar flight or actuator lag) it
+//! is [`StepFilter::apply`], bit for bit. Otherwise, per drone i:
+//!
+//! - a drone that does not cooperate is not filtered (its command stays; it is not
+//!   counted among the filtered drone-steps); a cooperative drone treats it as a partner
+//!   that does not brake (αⱼ = 0): i's share of the pair is 1 and the pair's braking
+//!   budget is αᵢ alone;
+//! - the states are the beliefs of [`crate::world::perception`]: i's own estimate, and
+//!   for each partner its latest received state extrapolated (a partner none of whose
+//!   messages arrived is not seen); partners are within the partner range *and* the
+//!   perception radius R (nothing beyond R is known);
+//! - with an actuator lag τ_a both states are predicted τ_a ahead (i with its delivered
+//!   acceleration, the partner at constant velocity: the predictor for an input delay of
+//!   Jankovic, "Control barrier functions for constrained control of linear systems
+//!   with input delay", ACC 2018, for the lag's equivalent delay τ_a, which a first-order
+//!   lag's response never trails);
+//! - each pair and surface carries the margins of [`super::robust`] for the age of its
+//!   information;
+//! - in planar flight the pair barrier is the horizontal one: with the altitudes fixed
+//!   (Δz constant), d ≥ D_s is the horizontal distance ≥ √(D_s² − Δz²), and a pair with
+//!   |Δz| ≥ D_s cannot come closer than D_s; a surface's outward normal is replaced by
+//!   its horizontal direction (a surface above or below the drone's level, whose normal
+//!   has no horizontal part, cannot be approached in the plane and is left out); the
+//!   command is horizontal, and so is the QP's answer (the least-violation point's
+//!   vertical part, free when every normal is horizontal, is dropped).
 
 use super::drone::{filter_drone, DroneLimits, Partner, Surface};
+use super::robust::{Margins, Uncertainty, BUDGET_FLOOR};
 use super::solver::{HalfSpace, Scratch};
 use crate::math::Vector;
 use crate::parallel::Parallelism;
-use crate::world::dynamics::SimParams;
+use crate::world::dynamics::{horizontal, SimParams};
 use crate::world::neighbors::NeighborLists;
 use crate::world::obstacles::ObstacleField;
+use crate::world::perception::{Belief, Perception};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -91,6 +121,138 @@ pub fn partner_range(velocities: &[Vector], radii: &[f64], params: &FilterParams
     params.neighbor_range(max_radius, fastest, sim)
 }
 
+/// The probability per pair and step with which a partner's information may be older
+/// than the age the partner range is sized for (docs/method.md §7): its constraint could
+/// then bind beyond the range.
+pub const RANGE_AGE_EXCEEDED: f64 = 1e-6;
+
+/// What the safety filter knows of the world beyond the true state (docs/method.md §7;
+/// the module docs say how it is used). [`FilterWorld::IDEAL`]: nothing beyond it.
+#[derive(Debug, Clone, Copy)]
+pub struct FilterWorld<'a> {
+    /// The drones' beliefs; `None`: every drone knows the true state.
+    pub perception: Option<&'a Perception>,
+    /// Whether each drone cooperates (empty: every drone does).
+    pub cooperative: &'a [bool],
+    /// Each drone's delivered acceleration, m/s² (the actuator's state; empty without a
+    /// lag).
+    pub delivered: &'a [Vector],
+    /// The perception radius R, m: with beliefs, no partner beyond it is known.
+    pub perception_radius: f64,
+    /// The bounds the margins are derived from.
+    pub uncertainty: Uncertainty,
+}
+
+impl FilterWorld<'_> {
+    /// Nothing beyond the true state: [`StepFilter::apply`].
+    pub const IDEAL: FilterWorld<'static> = FilterWorld {
+        perception: None,
+        cooperative: &[],
+        delivered: &[],
+        perception_radius: f64::INFINITY,
+        uncertainty: Uncertainty {
+            position_noise: 0.0,
+            velocity_noise: 0.0,
+            lag: 0.0,
+            a_max: 0.0,
+            drone_disturbance: 0.0,
+            pair_disturbance: 0.0,
+        },
+    };
+
+    /// Whether drone `i` cooperates.
+    pub fn cooperates(&self, i: usize) -> bool {
+        self.cooperative.get(i).copied().unwrap_or(true)
+    }
+
+    /// True when the filter knows the true state and every drone cooperates.
+    pub fn is_ideal(&self) -> bool {
+        self.perception.is_none() && self.cooperative.iter().all(|&c| c) && self.uncertainty.is_none()
+    }
+
+    /// The age of the partners' information the partner range is sized for, s
+    /// ([`Perception::age_bound`]: exceeded with probability at most
+    /// [`RANGE_AGE_EXCEEDED`] per pair and step), 0 with perfect information.
+    fn range_age(&self) -> f64 {
+        self.perception.map_or(0.0, |p| p.age_bound(RANGE_AGE_EXCEEDED))
+    }
+
+    /// The smallest braking budget of a pair, m/s²: 2α, or α with a drone that does not
+    /// cooperate, less the pair's disturbance bound (with the floor of [`super::robust`]).
+    fn pair_budget(&self, alpha: f64) -> f64 {
+        let budget = if self.cooperative.iter().all(|&c| c) { 2.0 * alpha } else { alpha };
+        (budget - self.uncertainty.pair_disturbance).max(BUDGET_FLOOR * budget)
+    }
+}
+
+/// The drone-partner range of a state in `world`: [`partner_range`] when the world is
+/// ideal and the integrator plain; else D_s plus the widest pair margin, plus the
+/// braking distance at the largest closing speed (widened by the speed margin) with
+/// the smallest pair budget, plus the travel over a step and the lag — and at most the
+/// perception radius R when the drones perceive (`filter.range` > 0 replaces the
+/// derived range, R still bounding it).
+pub fn partner_range_in(
+    velocities: &[Vector],
+    radii: &[f64],
+    params: &FilterParams,
+    sim: &SimParams,
+    world: &FilterWorld<'_>,
+) -> f64 {
+    if world.is_ideal() && sim.actuator_lag == 0.0 {
+        return partner_range(velocities, radii, params, sim);
+    }
+    let reach = if params.range > 0.0 {
+        params.range
+    } else {
+        let max_radius = radii.iter().copied().fold(0.0, f64::max);
+        let fastest = velocities.iter().map(Vector::norm).fold(0.0, f64::max);
+        let margins = world.uncertainty.pair(world.range_age());
+        let closing = 2.0 * (fastest.min(sim.v_max) + sim.a_max * sim.dt) + margins.closing;
+        let budget = world.pair_budget(params.alpha(sim));
+        2.0 * max_radius
+            + params.margin
+            + margins.position
+            + closing * closing / (2.0 * budget)
+            + closing * (sim.dt + sim.actuator_lag)
+    };
+    if world.perception.is_some() {
+        reach.min(world.perception_radius)
+    } else {
+        reach
+    }
+}
+
+/// The drone-surface range in `world` ([`partner_range_in`]'s counterpart).
+fn obstacle_range_in(
+    max_radius: f64,
+    fastest: f64,
+    params: &FilterParams,
+    sim: &SimParams,
+    world: &FilterWorld<'_>,
+) -> f64 {
+    if params.range > 0.0 {
+        return params.range;
+    }
+    let margins = world.uncertainty.surface();
+    let alpha = params.alpha(sim);
+    let budget = (alpha - margins.disturbance).max(BUDGET_FLOOR * alpha);
+    let closing = fastest.min(sim.v_max) + sim.a_max * sim.dt + margins.closing;
+    max_radius
+        + params.obstacle_margin
+        + margins.position
+        + closing * closing / (2.0 * budget)
+        + closing * (sim.dt + sim.actuator_lag)
+}
+
+/// The state (`p`, `v`) predicted `lag` s ahead under the acceleration `a` (m/s²).
+fn ahead(p: Vector, v: Vector, a: Vector, lag: f64) -> (Vector, Vector) {
+    if lag > 0.0 {
+        (p + v * lag + a * (0.5 * lag * lag), v + a * lag)
+    } else {
+        (p, v)
+    }
+}
+
 /// Per drone-step flags.
 const ACTIVE: u8 = 1;
 const INFEASIBLE: u8 = 2;
@@ -150,6 +312,7 @@ impl StepFilter {
                 velocity: velocities[nb.index],
                 separation: radii[i] + radii[nb.index] + params.margin,
                 braking: limits.braking,
+                margins: Margins::NONE,
             });
             let mut surfaces = Vec::new();
             field.for_each_within(&p, obstacle_range, |_, proximity| {
@@ -157,6 +320,7 @@ impl StepFilter {
                     clearance: proximity.clearance,
                     outward: proximity.outward,
                     separation: radii[i] + params.obstacle_margin,
+                    margins: Margins::NONE,
                 })
             });
             let (constraints, scratch) = buffers;
@@ -170,6 +334,113 @@ impl StepFilter {
         let drones = accelerations.par_iter_mut().zip(self.flags.par_iter_mut()).enumerate();
         Parallelism::of_swarm(n).for_each_init(drones, init, per_drone);
         self.drone_steps += n as u64;
+        let count = |bit: u8| self.flags.iter().filter(|&&f| f & bit != 0).count() as u64;
+        self.active += count(ACTIVE);
+        self.infeasible += count(INFEASIBLE);
+        self.inside += count(INSIDE);
+    }
+
+    /// [`Self::apply`] in `world` (the module docs): exactly [`Self::apply`] when the
+    /// world is ideal and the integrator plain.
+    #[allow(clippy::too_many_arguments)]
+    pub fn apply_in_world(
+        &mut self,
+        positions: &[Vector],
+        velocities: &[Vector],
+        radii: &[f64],
+        field: &ObstacleField,
+        params: &FilterParams,
+        sim: &SimParams,
+        accelerations: &mut [Vector],
+        shared: Option<&NeighborLists>,
+        world: &FilterWorld<'_>,
+    ) {
+        if world.is_ideal() && sim.is_plain() {
+            return self.apply(positions, velocities, radii, field, params, sim, accelerations, shared);
+        }
+        let n = positions.len();
+        let max_radius = radii.iter().copied().fold(0.0, f64::max);
+        let fastest = velocities.iter().map(Vector::norm).fold(0.0, f64::max);
+        let range = partner_range_in(velocities, radii, params, sim, world);
+        let neighbors = match shared {
+            Some(lists) if lists.complete_within(range) => lists,
+            _ => {
+                self.neighbors.rebuild(positions, range, None);
+                &self.neighbors
+            }
+        };
+        let range_squared = range * range;
+        let obstacle_range = obstacle_range_in(max_radius, fastest, params, sim, world);
+        let alpha = params.alpha(sim);
+        let limits = DroneLimits { braking: alpha, a_max: sim.a_max, gamma: params.gamma };
+        let (lag, planar) = (sim.actuator_lag, sim.planar);
+        let belief_of = |i: usize, j: usize| -> Option<Belief> {
+            match world.perception {
+                Some(perception) if i == j => Some(perception.own(i, positions[i], velocities[i])),
+                Some(perception) => perception.observe(i, j, positions[j], velocities[j]),
+                None => Some(Belief { position: positions[j], velocity: velocities[j], age: 0.0 }),
+            }
+        };
+        self.flags.resize(n, 0);
+        let per_drone = |buffers: &mut (Vec<HalfSpace>, Scratch),
+                         (i, (a, flag)): (usize, (&mut Vector, &mut u8))| {
+            if !world.cooperates(i) {
+                *flag = 0;
+                return;
+            }
+            let own = belief_of(i, i).expect("a drone knows itself");
+            let delivered = world.delivered.get(i).copied().unwrap_or_else(Vector::zeros);
+            let (p, v) = ahead(own.position, own.velocity, delivered, lag);
+            let within = neighbors.of(i).iter().filter(|nb| nb.distance_squared <= range_squared);
+            let partners = within.filter_map(|nb| {
+                let j = nb.index;
+                let seen = belief_of(i, j)?;
+                let (mut q, mut w) = ahead(seen.position, seen.velocity, Vector::zeros(), lag);
+                let mut separation = radii[i] + radii[j] + params.margin;
+                if planar {
+                    let dz = p.z - q.z;
+                    if dz.abs() >= separation {
+                        return None;
+                    }
+                    separation = (separation * separation - dz * dz).sqrt();
+                    (q.z, w) = (p.z, horizontal(w));
+                }
+                let braking = if world.cooperates(j) { alpha } else { 0.0 };
+                let margins = world.uncertainty.pair(seen.age);
+                Some(Partner { position: q, velocity: w, separation, braking, margins })
+            });
+            let mut surfaces = Vec::new();
+            let surface_margins = world.uncertainty.surface();
+            field.for_each_within(&p, obstacle_range, |_, proximity| {
+                let outward = if planar {
+                    let flat = horizontal(proximity.outward);
+                    let length = flat.norm();
+                    if length < 1e-9 {
+                        return;
+                    }
+                    flat / length
+                } else {
+                    proximity.outward
+                };
+                surfaces.push(Surface {
+                    clearance: proximity.clearance,
+                    outward,
+                    separation: radii[i] + params.obstacle_margin,
+                    margins: surface_margins,
+                })
+            });
+            let (constraints, scratch) = buffers;
+            let out = filter_drone(p, v, *a, partners, surfaces, &limits, constraints, scratch);
+            *a = if planar { horizontal(out.acceleration) } else { out.acceleration };
+            *flag = if out.changed { ACTIVE } else { 0 }
+                | if out.feasible { 0 } else { INFEASIBLE }
+                | if out.inside > 0 { INSIDE } else { 0 };
+        };
+        let init = || (Vec::new(), Scratch::default());
+        let drones = accelerations.par_iter_mut().zip(self.flags.par_iter_mut()).enumerate();
+        Parallelism::of_swarm(n).for_each_init(drones, init, per_drone);
+        let filtered = (0..n).filter(|&i| world.cooperates(i)).count();
+        self.drone_steps += filtered as u64;
         let count = |bit: u8| self.flags.iter().filter(|&&f| f & bit != 0).count() as u64;
         self.active += count(ACTIVE);
         self.infeasible += count(INFEASIBLE);
