@@ -211,7 +211,7 @@ impl<'a> LookAhead<'a> {
         self.positions[0] = p;
         self.velocities[0] = v;
         let params = self.ctx.indicator_params;
-        let n_total = self.ctx.positions.len();
+        let n_total = self.ctx.swarm_size();
         let base = match &self.fixed_lists {
             Some(fixed) => {
                 // Only drone i moves with the decision: rescan its own list (the test
