@@ -161,7 +161,8 @@ impl Refinement {
 /// for a triggered drone (module docs): the look-ahead cost `f(u) = f_i(|a^APF| u)` over
 /// `horizons` = (H, T_c) seconds ([`LookAhead`] over H whose collision term looks T_c
 /// ahead, of `cost` = (kind, progress weight)), minimised over the unit sphere by `optimiser` from
-/// `u_0 = a^APF/|a^APF|` with `seed`, then the fusion. [`OptimisedApf::refine`] is this
+/// `u_0 = a^APF/|a^APF|` with `seed` (in planar flight over the horizontal unit circle
+/// from the horizontal part of a^APF, at its magnitude), then the fusion. [`OptimisedApf::refine`] is this
 /// function; `fsapio.optimise_direction` calls it on one snapshot.
 ///
 /// The error is the optimiser's: bad parameters, or a NaN cost (the score is clipped
@@ -177,7 +178,11 @@ pub fn optimise_direction(
 ) -> Result<Refinement, OptimizeError<Infallible>> {
     let mut look = refinement_lookahead(ctx, i, &a_apf, horizons, cost);
     let apf_cost = look.cost(&a_apf);
-    let magnitude = a_apf.norm();
+    // In planar flight (docs/method.md §7) the directions are those of the horizontal
+    // unit circle, searched from the field command's horizontal part.
+    let planar = ctx.limits.planar;
+    let searched = ctx.limits.in_plane(a_apf);
+    let magnitude = searched.norm();
     if magnitude == 0.0 {
         return Ok(Refinement {
             acceleration: a_apf,
@@ -187,13 +192,16 @@ pub fn optimise_direction(
             nfev: 0,
         });
     }
-    let u0 = a_apf / magnitude;
-    let cost = |u: &[f64]| Ok::<f64, Infallible>(look.cost(&(Vector::new(u[0], u[1], u[2]) * magnitude)));
+    let u0 = searched / magnitude;
+    let dimensions = if planar { 2 } else { 3 };
+    let unit = |u: &[f64]| Vector::new(u[0], u[1], if planar { 0.0 } else { u[2] });
+    let cost = |u: &[f64]| Ok::<f64, Infallible>(look.cost(&(unit(u) * magnitude)));
+    let start = &u0.as_slice()[..dimensions];
     let best = match optimiser {
-        Optimiser::Pio(params) => pio_minimize(cost, u0.as_slice(), params, None, seed),
-        Optimiser::Pso(params) => pso_minimize(cost, u0.as_slice(), params, None, seed),
+        Optimiser::Pio(params) => pio_minimize(cost, start, params, None, seed),
+        Optimiser::Pso(params) => pso_minimize(cost, start, params, None, seed),
     }?;
-    let direction = Vector::new(best.x[0], best.x[1], best.x[2]);
+    let direction = unit(&best.x);
     let acceleration = if best.fun < apf_cost { direction * magnitude } else { a_apf };
     Ok(Refinement { acceleration, direction, best_cost: best.fun, apf_cost, nfev: best.nfev })
 }
