@@ -83,7 +83,7 @@ fn inputs(
         acceleration: vector3("acceleration", acceleration)?,
         obstacles,
         params: IndicatorParams { perception_radius, tau, k_r, d0, max_neighbors: None },
-        limits: Limits { v_max, a_max },
+        limits: Limits { v_max, a_max, planar: false },
     })
 }
 

@@ -52,9 +52,42 @@ pub struct StepContext<'a> {
     /// The separations asked for (the passing field's margins, the optimisers'
     /// trigger and look-ahead).
     pub separation: &'a Separation,
+    /// Under imperfect information (docs/method.md §7), what the rows of the per-drone
+    /// slices are: then `positions`, `velocities`, `targets` and `target_velocities`
+    /// hold N + E rows — each drone's estimate of itself, then every drone's beliefs
+    /// about its neighbours — and drone i's list in `neighbors` points at i's beliefs
+    /// (docs/method.md §7), so reading `positions[nb.index]` reads what
+    /// i believes. `None` with perfect information: row i is drone i, now.
+    pub beliefs: Option<Beliefs<'a>>,
+}
+
+/// What the rows of a [`StepContext`]'s per-drone slices describe under imperfect
+/// information.
+#[derive(Debug, Clone, Copy)]
+pub struct Beliefs<'a> {
+    /// The age of each row's information, s (0 for the drones' own estimates).
+    pub ages: &'a [f64],
+    /// The drone each row describes.
+    pub drone_of: &'a [usize],
 }
 
 impl StepContext<'_> {
+    /// The number of drones N (the per-drone slices may hold more rows, see
+    /// [`Self::beliefs`]).
+    pub fn swarm_size(&self) -> usize {
+        self.neighbors.len()
+    }
+
+    /// The drone that row `row` of the per-drone slices describes.
+    pub fn drone_of(&self, row: usize) -> usize {
+        self.beliefs.map_or(row, |b| b.drone_of[row])
+    }
+
+    /// The age of the information in row `row`, s (0 with perfect information).
+    pub fn age(&self, row: usize) -> f64 {
+        self.beliefs.map_or(0.0, |b| b.ages[row])
+    }
+
     /// Drone i's state for the potential field.
     pub fn drone(&self, index: usize) -> DroneState<'_> {
         DroneState {

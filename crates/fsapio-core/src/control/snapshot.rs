@@ -134,6 +134,7 @@ impl Snapshot {
             indicator_params: &self.indicator_params,
             limits: self.limits,
             separation: &self.separation,
+            beliefs: None,
         }
     }
 
