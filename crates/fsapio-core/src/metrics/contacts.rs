@@ -80,6 +80,29 @@ struct ScanPart {
     min_clearance: f64,
     collisions: Vec<Contact>,
     conflicts: Vec<Contact>,
+    geometry: Geometry,
+}
+
+/// The horizontal and vertical geometry of a step's drone pairs (docs/method.md §7):
+/// the pairs over each other (horizontal distance below r_i + r_j, whatever their
+/// altitudes), the least horizontal distance, and the least vertical distance among the
+/// pairs over each other.
+#[derive(Debug, Clone, Default)]
+pub struct Geometry {
+    /// Pairs whose horizontal distance is below r_i + r_j (distance: the horizontal one).
+    pub overlapping: Vec<Contact>,
+    /// Least horizontal distance of a pair, m (inf if none).
+    pub min_horizontal: f64,
+    /// Least vertical distance of a pair in `overlapping`, m (inf if none).
+    pub min_vertical: f64,
+}
+
+impl Geometry {
+    fn clear(&mut self) {
+        self.overlapping.clear();
+        self.min_horizontal = f64::INFINITY;
+        self.min_vertical = f64::INFINITY;
+    }
 }
 
 impl ScanPart {
@@ -95,12 +118,23 @@ impl ScanPart {
         self.min_clearance = f64::INFINITY;
         self.collisions.clear();
         self.conflicts.clear();
+        self.geometry.clear();
         let order = step.neighbors.locality_order();
         for s in slots {
             let i = order[s];
+            let p = step.positions[i];
             for nb in step.neighbors.stored(s).0 {
                 let d = nb.distance_squared.sqrt();
                 self.min_separation = self.min_separation.min(d);
+                let delta = step.positions[nb.index] - p;
+                let horizontal = delta.x.hypot(delta.y);
+                let geometry = &mut self.geometry;
+                geometry.min_horizontal = geometry.min_horizontal.min(horizontal);
+                if horizontal < rule.radii[i] + rule.radii[nb.index] {
+                    let pair = (i.min(nb.index), i.max(nb.index));
+                    geometry.overlapping.push(Contact { pair, distance: horizontal });
+                    geometry.min_vertical = geometry.min_vertical.min(delta.z.abs());
+                }
                 if d >= reach {
                     continue;
                 }
@@ -156,6 +190,8 @@ pub struct StepContacts {
     pub min_separation: f64,
     /// Smallest clearance among the obstacles seen, m (inf if none).
     pub min_clearance: f64,
+    /// The step's horizontal and vertical pair geometry.
+    pub geometry: Geometry,
 }
 
 impl StepContacts {
@@ -179,11 +215,16 @@ impl StepContacts {
         self.min_clearance = f64::INFINITY;
         self.collisions.clear();
         self.conflicts.clear();
+        self.geometry.clear();
         for part in parts.iter() {
             self.min_separation = self.min_separation.min(part.min_separation);
             self.min_clearance = self.min_clearance.min(part.min_clearance);
             self.collisions.extend_from_slice(&part.collisions);
             self.conflicts.extend_from_slice(&part.conflicts);
+            let geometry = &mut self.geometry;
+            geometry.min_horizontal = geometry.min_horizontal.min(part.geometry.min_horizontal);
+            geometry.min_vertical = geometry.min_vertical.min(part.geometry.min_vertical);
+            geometry.overlapping.extend_from_slice(&part.geometry.overlapping);
         }
     }
 }

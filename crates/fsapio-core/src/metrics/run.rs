@@ -15,6 +15,13 @@
 //! | `zone_safe`, `zone_alert`, `zone_high_risk` | fraction of drone-steps in each zone |
 //! | `order`, `safety`, `union`, `algebraic_connectivity` | SwarmLab's swarm metrics ([`crate::metrics::swarm`]; `safety` counts the pairs closer than r_i + r_j), time averages over sampled steps |
 //! | `stalled` | drones stalled at the end of the run: slower than 0.5 m/s while more than 4 × `arrival_tolerance` from their target for the last 5 s or more (stuck in an APF local minimum — reported, not hidden; a drone that stalls and escapes is not counted) |
+//! | `horizontal_collisions` | entries of a pair into horizontal overlap: horizontal distance < r_i + r_j, whatever the altitudes (docs/method.md §7) |
+//! | `min_horizontal_separation` | smallest horizontal distance of a pair, m (pairs within R; R if none) |
+//! | `min_vertical_separation` | smallest vertical distance of a pair in horizontal overlap, m (R if none overlapped) |
+//! | `altitude_excursion` | largest \|z − z_start\| of a drone over the run, m |
+//!
+//! Every metric is computed from the true state, whatever the drones perceive (their
+//! perception has its own metrics, [`crate::metrics::perception`]).
 //!
 //! The first step observed is the initial state. The swarm metrics are sampled every
 //! `swarm_metrics_every` steps; `algebraic_connectivity` (dense O(N³)) only for
@@ -42,8 +49,9 @@ use std::collections::BTreeMap;
 /// without running anything. `algebraic_connectivity` is absent for swarms above 500
 /// drones; a run with the safety filter adds the filter's own shares (`filter_active`,
 /// `filter_infeasible`, `filter_inside`), which are not run metrics.
-pub const METRIC_NAMES: [&str; 25] = [
+pub const METRIC_NAMES: [&str; 29] = [
     "algebraic_connectivity",
+    "altitude_excursion",
     "approach_rate",
     "arrival_time",
     "arrived_fraction",
@@ -52,9 +60,12 @@ pub const METRIC_NAMES: [&str; 25] = [
     "conflicts",
     "drone_conflicts",
     "formation_error",
+    "horizontal_collisions",
     "max_repulsive_force",
+    "min_horizontal_separation",
     "min_obstacle_clearance",
     "min_separation",
+    "min_vertical_separation",
     "obstacle_conflicts",
     "order",
     "path_length",
@@ -122,7 +133,14 @@ pub struct MetricsAccumulator {
     path_length: Vec<f64>,
     collision_pairs: PairSet,
     conflict_pairs: PairSet,
+    overlapping_pairs: PairSet,
     collisions: usize,
+    horizontal_collisions: usize,
+    min_horizontal: f64,
+    min_vertical: f64,
+    /// Each drone's altitude at the first observed step, and the largest excursion since.
+    start_altitudes: Vec<f64>,
+    altitude_excursion: f64,
     drone_conflicts: usize,
     obstacle_conflicts: usize,
     min_separation: f64,
@@ -166,7 +184,13 @@ impl MetricsAccumulator {
             path_length: vec![0.0; n],
             collision_pairs: PairSet::default(),
             conflict_pairs: PairSet::default(),
+            overlapping_pairs: PairSet::default(),
             collisions: 0,
+            horizontal_collisions: 0,
+            min_horizontal: perception_radius,
+            min_vertical: perception_radius,
+            start_altitudes: Vec::new(),
+            altitude_excursion: 0.0,
             drone_conflicts: 0,
             obstacle_conflicts: 0,
             min_separation: perception_radius,
@@ -228,6 +252,21 @@ impl MetricsAccumulator {
         let drone_pairs = self.entries.iter().filter(|c| c.pair.1 < n).count();
         self.drone_conflicts += drone_pairs;
         self.obstacle_conflicts += self.entries.len() - drone_pairs;
+        let geometry = &mut contacts.geometry;
+        self.min_horizontal = self.min_horizontal.min(geometry.min_horizontal);
+        self.min_vertical = self.min_vertical.min(geometry.min_vertical);
+        self.overlapping_pairs.advance(&mut geometry.overlapping, &mut self.entries);
+        self.horizontal_collisions += self.entries.len();
+        if self.start_altitudes.is_empty() {
+            self.start_altitudes.extend(step.positions.iter().map(|p| p.z));
+        }
+        let excursion = step
+            .positions
+            .iter()
+            .zip(&self.start_altitudes)
+            .map(|(p, z)| (p.z - z).abs())
+            .fold(0.0, f64::max);
+        self.altitude_excursion = self.altitude_excursion.max(excursion);
 
         let par = Parallelism::of_swarm(n);
         if !self.previous_positions.is_empty() {
@@ -352,6 +391,10 @@ impl MetricsAccumulator {
             .filter(|since| self.last_time - **since >= STALL_TIME)
             .count();
         out.insert("stalled".into(), count(stalled));
+        out.insert("horizontal_collisions".into(), count(self.horizontal_collisions));
+        out.insert("min_horizontal_separation".into(), self.min_horizontal);
+        out.insert("min_vertical_separation".into(), self.min_vertical);
+        out.insert("altitude_excursion".into(), self.altitude_excursion);
         out
     }
 }
