@@ -22,7 +22,9 @@ use crate::scenario::parameters::qualified;
 pub use crate::world::dynamics::SimParams;
 use crate::world::guidance::Group;
 use crate::world::obstacles::{Cylinder, Obstacle};
+pub use crate::world::perception::{CommsParams, SenseParams};
 use crate::world::separation::Separation;
+pub use crate::world::wind::WindParams;
 
 /// The cruise speed of a formation or of a drone's own goal when none is given, m/s.
 pub const DEFAULT_CRUISE_SPEED: f64 = 10.0;
@@ -92,6 +94,12 @@ pub struct Scenario {
     /// Body radius of each drone, m: empty (every drone `metrics.body_radius`), or one
     /// entry per drone, `None` for the default. Read them with [`Scenario::radii`].
     pub radii: Vec<Option<f64>>,
+    /// Whether each drone cooperates: empty (every drone does), or one entry per drone.
+    /// A non-cooperative drone flies its route (attraction and damping toward its
+    /// target, nothing else), avoids no one and is never filtered; the others take the
+    /// whole responsibility for it (docs/method.md §7). Read them with
+    /// [`Scenario::is_cooperative`].
+    pub cooperative: Vec<bool>,
     /// Time stepping and limits.
     pub sim: SimParams,
     /// Safety assessment.
@@ -104,6 +112,12 @@ pub struct Scenario {
     pub optimiser: OptimiserParams,
     /// The safety filter (docs/method.md §4b).
     pub filter: crate::filter::FilterParams,
+    /// Sensing noise (docs/method.md §7).
+    pub sense: SenseParams,
+    /// The radio: delay and loss of the neighbours' states (docs/method.md §7).
+    pub comms: CommsParams,
+    /// Wind and gusts (docs/method.md §7).
+    pub wind: WindParams,
 }
 
 impl Scenario {
@@ -122,12 +136,16 @@ impl Scenario {
             groups,
             obstacles,
             radii: Vec::new(),
+            cooperative: Vec::new(),
             sim: SimParams::default(),
             safety: SafetyParams::default(),
             apf: ApfParams::default(),
             metrics: Separation::default(),
             optimiser: OptimiserParams::default(),
             filter: crate::filter::FilterParams::default(),
+            sense: SenseParams::default(),
+            comms: CommsParams::default(),
+            wind: WindParams::default(),
         }
     }
 
@@ -148,6 +166,28 @@ impl Scenario {
     /// `metrics.body_radius`).
     pub fn has_own_radii(&self) -> bool {
         self.radii.iter().any(Option::is_some)
+    }
+
+    /// Whether drone `i` cooperates (see [`Self::cooperative`]).
+    pub fn is_cooperative(&self, i: usize) -> bool {
+        self.cooperative.get(i).copied().unwrap_or(true)
+    }
+
+    /// Whether some drone does not cooperate.
+    pub fn has_non_cooperative(&self) -> bool {
+        self.cooperative.iter().any(|&c| !c)
+    }
+
+    /// True when the drones meet the world of docs/method.md §1–§6: perfect information
+    /// (no sensing noise, no delay or loss), no wind, no actuator lag, no planar
+    /// constraint and every drone cooperating. Then a run is the one it was before
+    /// §7's effects existed, bit for bit.
+    pub fn is_ideal_world(&self) -> bool {
+        self.sim.is_plain()
+            && self.sense.is_perfect()
+            && self.comms.is_perfect()
+            && self.wind.is_calm()
+            && !self.has_non_cooperative()
     }
 
     /// The obstacles as collision geometry.

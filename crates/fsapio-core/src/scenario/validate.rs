@@ -31,8 +31,70 @@ impl Scenario {
         require_bounded_vectors("velocities", &self.velocities)?;
         self.validate_parameters()?;
         self.validate_radii()?;
+        self.validate_cooperative()?;
         self.validate_groups()?;
-        self.validate_starts()
+        self.validate_starts()?;
+        self.validate_planar()
+    }
+
+    /// The cooperation flags: none, or one per drone.
+    fn validate_cooperative(&self) -> Result<()> {
+        let n = self.positions.len();
+        if !self.cooperative.is_empty() && self.cooperative.len() != n {
+            return Err(FsapioError::Shape {
+                name: "cooperative",
+                found: format!("({},)", self.cooperative.len()),
+                expected: format!("({n},) to match positions, or none"),
+            });
+        }
+        Ok(())
+    }
+
+    /// In planar flight (`sim.planar`) every drone holds its start altitude, so its
+    /// targets must stay there and it must start without vertical velocity: the
+    /// leader's route level (start and goal at one altitude) plus the slot's height
+    /// is the drone's start altitude. Drones may fly at different altitudes (flight
+    /// levels); the message names every drone that breaks the rule (up to five) and
+    /// the altitudes.
+    fn validate_planar(&self) -> Result<()> {
+        if !self.sim.planar {
+            return Ok(());
+        }
+        let same = |a: f64, b: f64| (a - b).abs() <= 1e-9 * a.abs().max(b.abs()).max(1.0);
+        let mut problems = Vec::new();
+        for group in &self.groups {
+            for (&i, slot) in group.members.iter().zip(&group.slots) {
+                let z = self.positions[i].z;
+                let (from, to) = (group.start.z + slot.z, group.goal.z + slot.z);
+                if !same(from, z) || !same(to, z) {
+                    problems.push(format!(
+                        "drone {i} starts at z = {z} m but its target goes from z = {from} m to z = {to} m"
+                    ));
+                } else if self.velocities[i].z != 0.0 {
+                    problems.push(format!(
+                        "drone {i} starts with a vertical velocity of {} m/s",
+                        self.velocities[i].z
+                    ));
+                }
+            }
+        }
+        if problems.is_empty() {
+            return Ok(());
+        }
+        let shown = problems.len().min(5);
+        let more = if problems.len() > shown {
+            format!("; and {} more", problems.len() - shown)
+        } else {
+            String::new()
+        };
+        Err(invalid(
+            "sim.planar",
+            format!(
+                "every drone must hold its start altitude (its goal or formation slot at that altitude, no vertical \
+                 velocity): {}{more}",
+                problems[..shown].join("; ")
+            ),
+        ))
     }
 
     /// Checks every parameter against its declaration ([`PARAMETERS`]: at most

@@ -66,6 +66,7 @@ pub(super) fn build(file: ScenarioFile, parameters: Assignments) -> FileResult<(
         .enumerate()
         .map(|(i, d)| d.radius.map(|r| body_radius(format!("drones[{i}].radius"), r)).transpose())
         .collect::<FileResult<Vec<Option<f64>>>>()?;
+    let mut cooperative: Vec<bool> = file.drones.iter().map(|d| d.cooperative.unwrap_or(true)).collect();
     let mut own_goals = Vec::with_capacity(explicit);
     for (i, drone) in file.drones.iter().enumerate() {
         let key = format!("drones[{i}].cruise_speed");
@@ -125,6 +126,10 @@ pub(super) fn build(file: ScenarioFile, parameters: Assignments) -> FileResult<(
                     None => vec![None; group.slots.len()],
                 };
                 radii.extend(given);
+                match &formation.cooperative {
+                    Some(flags) => cooperative.extend(flags),
+                    None => cooperative.extend(std::iter::repeat_n(true, group.slots.len())),
+                }
                 let rotation = group.rotation();
                 let route = group.goal - group.start;
                 let heading = if route.norm() > 0.0 { route.normalize() } else { Vector::zeros() };
@@ -176,6 +181,9 @@ pub(super) fn build(file: ScenarioFile, parameters: Assignments) -> FileResult<(
     if radii.iter().any(Option::is_some) {
         scenario.radii = radii;
     }
+    if cooperative.iter().any(|&c| !c) {
+        scenario.cooperative = cooperative;
+    }
     apply_parameters(&mut scenario, parameters)?;
     Ok((scenario, explicit))
 }
@@ -199,6 +207,24 @@ fn formation_group(k: usize, formation: &FormationEntry) -> FileResult<Group> {
                 format!(
                     "has {} radii but slots has {}; give one radius per slot",
                     radii.len(),
+                    formation.slots.len()
+                ),
+            ));
+        }
+    }
+    if let Some(flags) = &formation.cooperative {
+        if formation.members.is_some() {
+            return Err(at(
+                format!("formations[{k}].cooperative"),
+                "only allowed without members (a member's flag is its [[drones]] entry's `cooperative`)",
+            ));
+        }
+        if flags.len() != formation.slots.len() {
+            return Err(at(
+                format!("formations[{k}].cooperative"),
+                format!(
+                    "has {} flags but slots has {}; give one flag per slot",
+                    flags.len(),
                     formation.slots.len()
                 ),
             ));

@@ -22,6 +22,7 @@
 //! goal = [2000.0, 0.0, 60.0]  # a drone of its own: its carrot flies position → goal
 //! cruise_speed = 10.0         # with `goal` only (default 10)
 //! radius = 3.0                # body radius, m (default `metrics.body_radius`)
+//! cooperative = false         # flies its route and avoids no one (default true)
 //!
 //! [[formations]]              # a virtual leader flying start → goal with slots
 //! start = [0.0, 100.0, 60.0]
@@ -32,6 +33,7 @@
 //!                             # creates its drones at the slots, flying at cruise speed
 //! # radii = [3.0, 2.0]        # without `members`: its drones' body radii, one per
 //!                             # slot (a member's radius is its [[drones]] `radius`)
+//! # cooperative = [true, false]  # without `members`: one flag per slot (default true)
 //!
 //! [[obstacles]]               # vertical cylinders standing on z = 0
 //! center = [900.0, 10.0]
@@ -43,8 +45,9 @@
 //! drone with a `goal`, in drone order. Drones a formation creates come after the
 //! explicit ones, formation by formation. [`Scenario::to_toml`] writes every field
 //! (floats shortest-round-trip, so [`Scenario::from_toml`] gives back an equal
-//! scenario, bit for bit; a drone's `radius` only when it has one of its own, so a
-//! scenario without radii writes the file it always did) and falls back to formations only when the scenario's group
+//! scenario, bit for bit; a drone's `radius` only when it has one of its own and its
+//! `cooperative = false` only when it does not cooperate, so a scenario without radii or
+//! non-cooperative drones writes the file it always did) and falls back to formations only when the scenario's group
 //! order cannot be expressed with per-drone goals.
 //!
 //! Reading goes in three steps: `read` parses the text into typed entries (the

@@ -176,6 +176,7 @@ pub(super) struct DroneEntry {
     pub(super) goal: Option<Coordinates<3>>,
     pub(super) cruise_speed: Option<Number>,
     pub(super) radius: Option<Number>,
+    pub(super) cooperative: Option<bool>,
 }
 
 /// One `[[formations]]` entry.
@@ -191,6 +192,8 @@ pub(super) struct FormationEntry {
     pub(super) members: Option<Vec<DroneIndex>>,
     #[serde(default, deserialize_with = "radii")]
     pub(super) radii: Option<Vec<Number>>,
+    #[serde(default, deserialize_with = "cooperation")]
+    pub(super) cooperative: Option<Vec<bool>>,
 }
 
 /// One `[[obstacles]]` entry.
@@ -251,6 +254,10 @@ fn members<'de, D: Deserializer<'de>>(d: D) -> Result<Option<Vec<DroneIndex>>, D
 
 fn radii<'de, D: Deserializer<'de>>(d: D) -> Result<Option<Vec<Number>>, D::Error> {
     array_of(d, "an array of body radii (numbers, m), one per slot").map(Some)
+}
+
+fn cooperation<'de, D: Deserializer<'de>>(d: D) -> Result<Option<Vec<bool>>, D::Error> {
+    array_of(d, "an array of true/false, one per slot").map(Some)
 }
 
 /// What a missing key should hold, for the message.

@@ -99,6 +99,9 @@ impl Scenario {
             if let Some(radius) = self.radii.get(i).copied().flatten() {
                 let _ = writeln!(w, "radius = {}  # body radius, m", float(radius));
             }
+            if !self.is_cooperative(i) {
+                let _ = writeln!(w, "cooperative = false  # flies its route, avoids no one");
+            }
             if let Some(group) = goal_of[i] {
                 let _ = writeln!(
                     w,

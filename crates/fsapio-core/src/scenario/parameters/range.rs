@@ -32,6 +32,8 @@ const fn bound(value: f64, inclusive: bool, requirement: &'static str) -> Option
 impl Range {
     /// Every finite value (a count's own rule, ≥ 0, is the only one).
     pub const ANY: Range = Range { low: None, high: None };
+    /// Any finite value (a signed component, such as a wind velocity).
+    pub const FINITE: Range = Range::at_least(f64::NEG_INFINITY, "finite");
     /// Finite and > 0.
     pub const POSITIVE: Range = Range::above(0.0, "finite and > 0");
     /// Finite and ≥ 0.
@@ -108,6 +110,7 @@ impl fmt::Display for Range {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match (self.low, self.high) {
             (None, None) => f.write_str("any"),
+            (Some(l), None) if l.value == f64::NEG_INFINITY => f.write_str("finite"),
             (Some(l), None) => write!(f, "{} {}", if l.inclusive { "≥" } else { ">" }, shown(l.value)),
             (None, Some(h)) => write!(f, "{} {}", if h.inclusive { "≤" } else { "<" }, shown(h.value)),
             (Some(l), Some(h)) => write!(

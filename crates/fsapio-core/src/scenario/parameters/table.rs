@@ -18,7 +18,8 @@ const UNIT_INTERVAL: Range = Range::within(0.0, 1.0, "in [0, 1]");
 const MAX_COUNT: f64 = MAX_OPTIMISER_COUNT as f64;
 const BELOW_MAX_COUNT: &str = "below 10000000 (fsapio_core::control::refined::MAX_OPTIMISER_COUNT)";
 
-/// Every parameter, by section: sim, safety, apf, metrics, guidance, optimiser, filter.
+/// Every parameter, by section: sim, safety, apf, metrics, guidance, optimiser, filter,
+/// sense, comms, wind.
 #[rustfmt::skip]
 pub const PARAMETERS: &[Parameter] = &[
     // [sim]: crate::world::dynamics::SimParams
@@ -26,6 +27,8 @@ pub const PARAMETERS: &[Parameter] = &[
     real("sim.duration", field!(sim.duration), POSITIVE, "s", "duration T of a run (round(T/Δt) steps)"),
     real("sim.v_max", field!(sim.v_max), POSITIVE, "m/s", "speed limit v_max"),
     real("sim.a_max", field!(sim.a_max), POSITIVE, "m/s²", "acceleration limit a_max"),
+    flag("sim.planar", field!(sim.planar), "every drone holds its start altitude; control, filter and integrator in the horizontal plane (docs/method.md §7)"),
+    real("sim.actuator_lag", field!(sim.actuator_lag), NON_NEGATIVE, "s", "time constant τ of the first-order lag of the delivered acceleration (0: none)"),
     // [safety]: crate::scenario::SafetyParams and its crate::safety::indicators::IndicatorParams
     real("safety.perception_radius", field!(safety.indicators.perception_radius), POSITIVE, "m", "perception radius R of the indicators"),
     real("safety.tau", field!(safety.indicators.tau),
@@ -83,7 +86,21 @@ pub const PARAMETERS: &[Parameter] = &[
     real("filter.braking", field!(filter.braking),
         Range::above(0.0, BRAKING).and_at_most(0.5, BRAKING), "", "braking budget α = braking · a_max"),
     real("filter.range", field!(filter.range), NON_NEGATIVE, "m", "partner range (0: the braking distance at 2 v_max)"),
+    // [sense]: crate::world::perception::SenseParams
+    real("sense.position_noise", field!(sense.position_noise), NON_NEGATIVE, "m", "standard deviation σ_p per axis of every position observation and own estimate"),
+    real("sense.velocity_noise", field!(sense.velocity_noise), NON_NEGATIVE, "m/s", "standard deviation σ_v per axis of every velocity observation and own estimate"),
+    // [comms]: crate::world::perception::CommsParams
+    real("comms.delay", field!(comms.delay), NON_NEGATIVE, "s", "delay of the neighbours' states (round(delay/Δt) steps)"),
+    real("comms.loss", field!(comms.loss), Range::at_least(0.0, LOSS).and_below(1.0, LOSS), "", "probability that one message (pair, step) is lost"),
+    // [wind]: crate::world::wind::WindParams
+    real("wind.x", field!(wind.x), Range::FINITE, "m/s", "constant wind along world x"),
+    real("wind.y", field!(wind.y), Range::FINITE, "m/s", "constant wind along world y"),
+    real("wind.gust", field!(wind.gust), NON_NEGATIVE, "m/s", "gust standard deviation σ_g per axis (first-order Gauss–Markov)"),
+    real("wind.drag", field!(wind.drag), NON_NEGATIVE, "1/s", "linear drag per unit mass c: the wind's disturbance is c (w + g)"),
+    real("wind.gust_time", field!(wind.gust_time), POSITIVE, "s", "correlation time T_g of the gusts"),
 ];
+
+const LOSS: &str = "in [0, 1) (a radio that loses every message tells nothing)";
 
 const BRAKING: &str = "in (0, 0.5]: one drone alone must be able to brake a pair at 2·braking·a_max ≤ a_max";
 
