@@ -52,14 +52,20 @@ fn simulation<'c>(
     Simulation::new(scenario, controller, snapshot_frame(scenario).unwrap(), 0).unwrap()
 }
 
-/// A hash of every bit of the state and metrics of `sim`.
+/// Metrics added after the recorded digests (docs/method.md §7's geometry of the pairs):
+/// left out of the hash so that a digest stays comparable with the ones recorded before
+/// them; they are functions of the trajectory the hash covers.
+const NOT_HASHED: [&str; 4] =
+    ["altitude_excursion", "horizontal_collisions", "min_horizontal_separation", "min_vertical_separation"];
+
+/// A hash of every bit of the state and metrics of `sim` (but [`NOT_HASHED`]).
 fn digest(sim: &Simulation) -> u64 {
     let mut hasher = DefaultHasher::new();
     for v in sim.positions().iter().chain(sim.velocities()) {
         v.iter().for_each(|x| x.to_bits().hash(&mut hasher));
     }
     sim.scores().iter().for_each(|x| x.to_bits().hash(&mut hasher));
-    for (name, value) in sim.metrics() {
+    for (name, value) in sim.metrics().into_iter().filter(|(name, _)| !NOT_HASHED.contains(&name.as_str())) {
         name.hash(&mut hasher);
         value.to_bits().hash(&mut hasher);
     }

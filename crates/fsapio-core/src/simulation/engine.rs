@@ -15,6 +15,15 @@
 //! Every per-drone pass runs serially or in parallel by the one rule of
 //! [`crate::parallel`], with the same results.
 //!
+//! # The world as drones meet it
+//! With any effect of docs/method.md §7 on (`engine/world.rs`): the controller sees the
+//! swarm as its drones perceive it ([`crate::simulation::perception`]) and acts on the
+//! zones they compute from it; a drone that does not cooperate flies its route; planar
+//! flight keeps every command horizontal; the filter works on the beliefs with its
+//! robust margins ([`crate::filter::step::FilterWorld`]); the integrator adds the lag
+//! and the wind ([`crate::world::dynamics::step_in_world`]); the broadcasts enter the
+//! history. Without any, the step is the one above, bit for bit.
+//!
 //! # The frozen frame
 //! A simulation scores in the [`SafetyModel`] it is given, usually the scenario's
 //! calibrated frame ([`crate::simulation::frame::calibrate::calibrate`]). Recorded scores,
@@ -24,7 +33,7 @@
 
 use crate::control::controller::{Controller, StepContext};
 use crate::error::{FsapioError, Result};
-use crate::filter::step::partner_range;
+use crate::filter::step::{partner_range, partner_range_in};
 use crate::math::Vector;
 use crate::matrix::RowMajorView;
 use crate::metrics::run::{MetricsAccumulator, StepObservation};
@@ -44,6 +53,7 @@ use std::collections::BTreeMap;
 use std::sync::Arc;
 
 mod saved;
+mod world;
 
 /// The controller a simulation runs: borrowed, or shared (for a simulation that must
 /// own everything it uses, like the Python `Simulation`).
@@ -100,6 +110,8 @@ pub struct Simulation<'c> {
     /// Body radius per drone, m: the scenario's ([`Scenario::radii`]) unless
     /// [`Self::set_radii`] replaced them.
     radii: Vec<f64>,
+    /// The world beyond perfect information (docs/method.md §7); `None` in the ideal one.
+    world: Option<Box<world::World>>,
 }
 
 impl<'c> Simulation<'c> {
@@ -172,6 +184,7 @@ impl<'c> Simulation<'c> {
             filter: Default::default(),
             filter_external: false,
             radii,
+            world: world::World::new(scenario, seed),
         };
         sim.assess(true)?;
         sim.observe();
@@ -184,8 +197,13 @@ impl<'c> Simulation<'c> {
         let s = &self.scenario;
         // The complete range the filter (of a step expected to be filtered) and the
         // metrics will read at this state (crate::simulation::lists).
-        let filter = (self.last_filtered || self.controller_filtered())
-            .then(|| partner_range(&self.velocities, &self.radii, &s.filter, &s.sim));
+        let filter = (self.last_filtered || self.controller_filtered()).then(|| match &self.world {
+            None => partner_range(&self.velocities, &self.radii, &s.filter, &s.sim),
+            Some(world) => {
+                let world = world.filter_world(s.safety.indicators.perception_radius);
+                partner_range_in(&self.velocities, &self.radii, &s.filter, &s.sim, &world)
+            }
+        });
         let wanted = match (filter, self.metrics.pair_reach_next()) {
             (Some(a), Some(b)) => Some(a.max(b)),
             (a, b) => a.or(b),
@@ -198,10 +216,14 @@ impl<'c> Simulation<'c> {
         };
         let state = (&self.positions[..], &self.velocities[..]);
         self.lists.assess(&mut self.assessment, state, setup, wanted, checked)?;
+        self.perceive();
         let m = self.model.n_features;
         if self.scenario.safety.per_snapshot {
-            let view =
-                RowMajorView::new(&self.assessment.rows, self.positions.len(), m).expect("N rows of M");
+            let rows = match self.world.as_deref().and_then(world::World::perceived) {
+                Some(perceived) => &perceived.rows,
+                None => &self.assessment.rows,
+            };
+            let view = RowMajorView::new(rows, self.positions.len(), m).expect("N rows of M");
             self.control_scores = pca_score(view, self.scenario.safety.variance_threshold)
                 .unwrap_or_else(|_| vec![0.0; self.positions.len()]);
             self.control_zones = self.control_scores.iter().map(|&s| self.thresholds.classify(s)).collect();
@@ -210,6 +232,7 @@ impl<'c> Simulation<'c> {
     }
 
     fn observe(&mut self) {
+        self.observe_perception();
         self.metrics.observe(&StepObservation {
             time: self.time,
             positions: &self.positions,
@@ -224,9 +247,18 @@ impl<'c> Simulation<'c> {
         });
     }
 
-    /// What the controller sees at the current state.
+    /// What the controller sees at the current state: the true state, or, when the
+    /// drones' information is imperfect, the swarm as they perceive it and the zones
+    /// they compute from it ([`crate::simulation::perception`]).
     pub fn context(&self) -> StepContext<'_> {
-        StepContext {
+        let per_snapshot = self.scenario.safety.per_snapshot;
+        let perceived = self.world.as_deref().and_then(world::World::perceived);
+        let (scores, zones) = match perceived {
+            _ if per_snapshot => (&self.control_scores[..], &self.control_zones[..]),
+            Some(perceived) => (&perceived.scores[..], &perceived.zones[..]),
+            None => (&self.assessment.scores[..], &self.assessment.zones[..]),
+        };
+        let mut ctx = StepContext {
             time: self.time,
             dt: self.scenario.sim.dt,
             positions: &self.positions,
@@ -235,21 +267,23 @@ impl<'c> Simulation<'c> {
             target_velocities: &self.target_velocities,
             neighbors: &self.assessment.neighbors,
             obstacles: &self.field,
-            scores: if self.scenario.safety.per_snapshot {
-                &self.control_scores
-            } else {
-                &self.assessment.scores
-            },
-            zones: if self.scenario.safety.per_snapshot {
-                &self.control_zones
-            } else {
-                &self.assessment.zones
-            },
+            scores,
+            zones,
             model: &self.model,
             indicator_params: &self.scenario.safety.indicators,
             limits: self.scenario.sim.limits(),
             separation: &self.scenario.metrics,
+            beliefs: None,
+        };
+        if let Some(p) = perceived {
+            ctx.positions = &p.positions;
+            ctx.velocities = &p.velocities;
+            ctx.targets = &p.targets;
+            ctx.target_velocities = &p.target_velocities;
+            ctx.neighbors = &p.lists;
+            ctx.beliefs = self.world.as_deref().and_then(world::World::beliefs);
         }
+        ctx
     }
 
     /// Replaces the controller's output for the next [`Self::step`] only: that step
@@ -322,31 +356,53 @@ impl<'c> Simulation<'c> {
         let sim = self.scenario.sim;
         let filtered = if let Some(external) = self.external_accelerations.take() {
             self.accelerations.copy_from_slice(&external);
+            let mut accelerations = std::mem::take(&mut self.accelerations);
+            self.project_commands(&mut accelerations);
+            self.accelerations = accelerations;
             self.filter_external
         } else {
             let mut accelerations = std::mem::take(&mut self.accelerations);
             let mut rng = self.rng.clone();
             self.controller.get().accelerations(&self.context(), &mut rng, &mut accelerations);
             self.rng = rng;
+            self.world_commands(&mut accelerations);
             self.accelerations = accelerations;
             self.scenario.filter.cbf || self.controller.get().always_filtered()
         };
         if filtered {
             let (s, field) = (&self.scenario, &self.field);
-            self.filter.apply(
-                &self.positions,
-                &self.velocities,
-                &self.radii,
-                field,
-                &s.filter,
-                &sim,
-                &mut self.accelerations,
-                self.lists.complete(&self.assessment),
-            );
+            let shared = self.lists.complete(&self.assessment);
+            match &self.world {
+                None => self.filter.apply(
+                    &self.positions,
+                    &self.velocities,
+                    &self.radii,
+                    field,
+                    &s.filter,
+                    &sim,
+                    &mut self.accelerations,
+                    shared,
+                ),
+                Some(world) => self.filter.apply_in_world(
+                    &self.positions,
+                    &self.velocities,
+                    &self.radii,
+                    field,
+                    &s.filter,
+                    &sim,
+                    &mut self.accelerations,
+                    shared,
+                    &world.filter_world(s.safety.indicators.perception_radius),
+                ),
+            }
         }
         self.last_filtered = filtered;
         let par = Parallelism::of_swarm(self.positions.len());
-        integrate(&mut self.positions, &mut self.velocities, &self.accelerations, &sim, par);
+        if self.world.is_some() {
+            self.integrate_world(par);
+        } else {
+            integrate(&mut self.positions, &mut self.velocities, &self.accelerations, &sim, par);
+        }
         self.step_index += 1;
         self.time = self.step_index as f64 * sim.dt;
         self.guidance.targets_at(self.time, &mut self.targets, &mut self.target_velocities);
@@ -410,6 +466,7 @@ impl<'c> Simulation<'c> {
     pub fn metrics(&self) -> BTreeMap<String, f64> {
         let mut metrics = self.metrics.finish();
         self.filter.add_metrics(&mut metrics);
+        self.add_world_metrics(&mut metrics);
         metrics
     }
 
@@ -442,6 +499,7 @@ impl<'c> Simulation<'c> {
         let mut rng = self.rng.clone();
         self.controller.get().accelerations(&self.context(), &mut rng, &mut command);
         self.rng = rng;
+        self.world_commands(&mut command);
         command
     }
 

@@ -7,6 +7,7 @@ pub mod frame;
 mod lists;
 pub mod observation;
 pub mod options;
+pub mod perception;
 pub mod recording;
 pub mod run;
 pub mod state;

@@ -13,6 +13,13 @@
 //! that `accelerations()`, `filter_active()` and the filter shares of `metrics()` read
 //! the same after a restore.
 //!
+//! In a world with the effects of docs/method.md §7 the future also depends on the
+//! delivered accelerations (the actuator lag's state), the gusts, and the broadcast
+//! history the drones' beliefs are read from: the optional `world` field holds them.
+//! A state without it (saved by a version before it existed, or from the ideal world)
+//! restores them as at the start of a run: delivered accelerations 0, gusts drawn anew,
+//! the history extrapolated backwards from the restored state.
+//!
 //! The run metrics accumulated before the snapshot are *not* in it: a restored
 //! simulation's `metrics()` cover the steps from the snapshot's state on (that state
 //! is their first observation). Saving the accumulator would tie the format to every
@@ -57,6 +64,23 @@ pub struct SimulationState {
     pub rng: RngState,
     /// The safety filter's per-drone flags of its last step and its counters.
     pub filter: FilterState,
+    /// The state of the world beyond the ideal one (docs/method.md §7), if any.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub world: Option<WorldState>,
+}
+
+/// The part of a simulation's state that the world of docs/method.md §7 adds.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct WorldState {
+    /// Every drone's delivered acceleration, m/s² (the actuator lag's state).
+    pub delivered: Vec<[f64; 3]>,
+    /// Every drone's gust velocity, m/s (empty without wind).
+    pub gusts: Vec<[f64; 3]>,
+    /// The broadcast history, oldest row first, each row every drone's position (m) and
+    /// velocity (m/s) (empty with a perfect radio).
+    pub history: Vec<(Vec<[f64; 3]>, Vec<[f64; 3]>)>,
+    /// The step of the newest history row.
+    pub history_newest: i64,
 }
 
 /// A ChaCha8 stream's position: seed, stream number and word position.
@@ -143,6 +167,16 @@ impl SimulationState {
         }
         if !self.filter.flags.is_empty() {
             rows("state.filter.flags", self.filter.flags.len())?;
+        }
+        if let Some(world) = &self.world {
+            vectors("state.world.delivered", &world.delivered)?;
+            if !world.gusts.is_empty() {
+                vectors("state.world.gusts", &world.gusts)?;
+            }
+            for (p, v) in &world.history {
+                vectors("state.world.history", p)?;
+                vectors("state.world.history", v)?;
+            }
         }
         Ok(())
     }

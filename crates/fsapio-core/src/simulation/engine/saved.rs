@@ -4,7 +4,9 @@
 use super::Simulation;
 use crate::error::Result;
 use crate::metrics::run::MetricsAccumulator;
-use crate::simulation::state::{row, vector, RngState, SimulationState, STATE_FORMAT};
+use crate::simulation::state::{row, vector, RngState, SimulationState, WorldState, STATE_FORMAT};
+use crate::world::perception::History;
+use crate::world::wind::Gusts;
 
 impl Simulation<'_> {
     /// The state every future step depends on (see [`crate::simulation::state`]).
@@ -20,6 +22,23 @@ impl Simulation<'_> {
             radii: self.radii.clone(),
             rng: RngState::of(&self.rng),
             filter: self.filter.carried(),
+            world: self.world.as_deref().map(|world| WorldState {
+                delivered: world.delivered.iter().map(row).collect(),
+                gusts: world
+                    .gusts
+                    .as_ref()
+                    .map_or_else(Vec::new, |g| g.velocities().iter().map(row).collect()),
+                history: world.perception.as_ref().and_then(|p| p.history()).map_or_else(Vec::new, |h| {
+                    h.rows()
+                        .map(|(p, v)| (p.iter().map(row).collect(), v.iter().map(row).collect()))
+                        .collect()
+                }),
+                history_newest: world
+                    .perception
+                    .as_ref()
+                    .and_then(|p| p.history())
+                    .map_or(0, History::newest),
+            }),
         }
     }
 
@@ -41,6 +60,7 @@ impl Simulation<'_> {
         self.rng = state.rng.to_rng();
         self.filter.restore_carried(&state.filter);
         self.guidance.targets_at(self.time, &mut self.targets, &mut self.target_velocities);
+        self.restore_world(state);
         let n = self.positions.len();
         self.metrics = MetricsAccumulator::new(
             self.scenario.metrics,
@@ -51,5 +71,39 @@ impl Simulation<'_> {
         self.assess(true)?;
         self.observe();
         Ok(())
+    }
+
+    /// The world's part of a restore (see [`crate::simulation::state`]): from the state's
+    /// `world`, or as at the start of a run at the restored state.
+    fn restore_world(&mut self, state: &SimulationState) {
+        let Some(seed) = self.world.as_deref().map(|w| w.seed) else { return };
+        let Some(mut world) = super::world::World::seeded(&self.scenario, seed) else { return };
+        let step = self.step_index as i64;
+        if let Some(perception) = &mut world.perception {
+            let steps = self.scenario.comms.history_steps(self.scenario.sim.dt);
+            let history = match &state.world {
+                Some(saved) if saved.history.len() == steps => {
+                    let rows: Vec<_> = saved
+                        .history
+                        .iter()
+                        .map(|(p, v)| (p.iter().map(vector).collect(), v.iter().map(vector).collect()))
+                        .collect();
+                    History::restored(saved.history_newest, &rows)
+                }
+                _ => History::new(steps, step, &self.positions, &self.velocities, self.scenario.sim.dt),
+            };
+            if perception.history().is_some() {
+                perception.set_history(history);
+            } else {
+                perception.advance(step, &self.positions, &self.velocities);
+            }
+        }
+        if let Some(saved) = &state.world {
+            world.delivered = saved.delivered.iter().map(vector).collect();
+            if world.gusts.is_some() && saved.gusts.len() == self.positions.len() {
+                world.gusts = Some(Gusts::from_velocities(saved.gusts.iter().map(vector).collect()));
+            }
+        }
+        self.world = Some(world);
     }
 }

@@ -1,0 +1,195 @@
+//! The swarm as its drones perceive it (docs/method.md §7): what the controllers see and
+//! the safety assessment each drone computes when the information is imperfect
+//! (`sense.*`, `comms.*`).
+//!
+//! # The perceived swarm
+//! The controllers read per-drone slices ([`crate::control::controller::StepContext`]):
+//! positions, velocities, targets, and each drone's neighbour list, whose members index
+//! those slices. Under imperfect information the slices have N + E rows: first every
+//! drone's estimate of itself, then, for every entry e of the true neighbour lists
+//! (within R, capped as the indicators ask; E entries in all), the belief of that list's
+//! drone about that neighbour ([`crate::world::perception::Perception::observe`]), and
+//! drone i's list points at its beliefs (row N + e, at the perceived distance from its
+//! own estimate; an unseen neighbour is left out). So a controller that reads
+//! `positions[nb.index]` for a neighbour of i reads what i believes, with no change to
+//! the controller; the targets' rows repeat the neighbours' true targets (the plans the
+//! drones share), and [`PerceivedSwarm::drone_of`] gives the drone a row describes.
+//!
+//! # The perceived assessment
+//! Each drone's indicator row is computed from its own beliefs: its own estimate and its
+//! beliefs about its neighbours (the eight columns of docs/method.md §1 over them, the
+//! obstacle columns at its own estimate). Barrat's clustering needs to know which of its
+//! neighbours are neighbours of each other: drone i decides that from its beliefs, h
+//! neighbour of j when ‖p̃_j − p̃_h‖ ≤ R (uncapped, among i's perceived neighbours).
+//! The row is scored in the frozen frame and zoned: those are the scores and zones the
+//! controllers act on. The recorded scores and zones, the danger labels and every
+//! metric stay those of the true state, so the assessment is scored as it would run on
+//! a real drone (the `perceived_*` metrics of [`crate::metrics::perception`] compare the
+//! two).
+
+use crate::math::Vector;
+use crate::parallel::Parallelism;
+use crate::safety::indicators::{DroneRow, IndicatorParams};
+use crate::safety::model::SafetyModel;
+use crate::safety::obstacle_indicators::obstacle_row;
+use crate::safety::zones::{Zone, ZoneThresholds};
+use crate::world::neighbors::NeighborLists;
+use crate::world::obstacles::ObstacleField;
+use crate::world::perception::{Belief, Perception};
+use rayon::prelude::*;
+
+/// The perceived swarm of one step (module docs), with its buffers.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct PerceivedSwarm {
+    /// N own estimates, then one belief per entry of the true lists, m.
+    pub(crate) positions: Vec<Vector>,
+    /// The same rows' velocities, m/s.
+    pub(crate) velocities: Vec<Vector>,
+    /// The same rows' targets (the drone's own, then each neighbour's), m.
+    pub(crate) targets: Vec<Vector>,
+    /// The same rows' target velocities, m/s.
+    pub(crate) target_velocities: Vec<Vector>,
+    /// The same rows' ages of information, s (0 for the own estimates).
+    pub(crate) ages: Vec<f64>,
+    /// The drone each row describes.
+    pub(crate) drone_of: Vec<usize>,
+    /// Each drone's perceived neighbours (members: rows N + e).
+    pub(crate) lists: NeighborLists,
+    /// The perceived indicator rows (N × M), their scores and zones.
+    pub(crate) rows: Vec<f64>,
+    pub(crate) scores: Vec<f64>,
+    pub(crate) zones: Vec<Zone>,
+    /// Entries of the true lists whose drone has no belief about that neighbour.
+    pub(crate) unseen: usize,
+    /// The least perceived separation of the step (own estimate to belief), m (∞ if none).
+    pub(crate) min_separation: f64,
+    beliefs: Vec<Option<Belief>>,
+    owners: Vec<u32>,
+}
+
+/// What the perceived assessment scores in.
+#[derive(Clone, Copy)]
+pub(crate) struct Frame<'a> {
+    pub(crate) field: &'a ObstacleField,
+    pub(crate) params: &'a IndicatorParams,
+    pub(crate) model: &'a SafetyModel,
+    pub(crate) thresholds: &'a ZoneThresholds,
+}
+
+impl PerceivedSwarm {
+    /// The perceived swarm of the state (`positions`, `velocities`) with targets
+    /// (`targets`, `target_velocities`), whose true neighbour lists are `truth`, as
+    /// `perception` says; then the perceived assessment in `frame`.
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn update(
+        &mut self,
+        perception: &Perception,
+        truth: &NeighborLists,
+        (positions, velocities): (&[Vector], &[Vector]),
+        (targets, target_velocities): (&[Vector], &[Vector]),
+        frame: Frame<'_>,
+    ) {
+        let n = positions.len();
+        let par = Parallelism::of_swarm(n);
+        truth.owners_into(&mut self.owners);
+        let entries = truth.entries();
+        let owners = &self.owners;
+        let belief = |e: usize| {
+            let (i, j) = (owners[e] as usize, entries[e].index);
+            perception.observe(i, j, positions[j], velocities[j])
+        };
+        par.map_collect((0..entries.len()).into_par_iter(), belief, &mut self.beliefs);
+        let rows = n + entries.len();
+        self.positions.resize(rows, Vector::zeros());
+        self.velocities.resize(rows, Vector::zeros());
+        let (own_p, seen_p) = self.positions.split_at_mut(n);
+        let (own_v, seen_v) = self.velocities.split_at_mut(n);
+        let own = own_p.par_iter_mut().zip(own_v.par_iter_mut()).enumerate();
+        par.for_each(own, |(i, (p, v))| {
+            let b = perception.own(i, positions[i], velocities[i]);
+            (*p, *v) = (b.position, b.velocity);
+        });
+        // Unseen entries keep the truth in their rows: no list points at them.
+        let seen = seen_p.par_iter_mut().zip(seen_v.par_iter_mut()).zip(self.beliefs.par_iter()).enumerate();
+        par.for_each(seen, |(e, ((p, v), b))| {
+            let j = entries[e].index;
+            (*p, *v) = b.map_or((positions[j], velocities[j]), |b| (b.position, b.velocity));
+        });
+        self.ages.clear();
+        self.ages.resize(n, 0.0);
+        self.ages.extend(self.beliefs.iter().map(|b| b.map_or(0.0, |b| b.age)));
+        self.drone_of.clear();
+        self.drone_of.extend(0..n);
+        self.drone_of.extend(entries.iter().map(|nb| nb.index));
+        self.targets.clear();
+        self.targets.extend_from_slice(targets);
+        self.targets.extend(entries.iter().map(|nb| targets[nb.index]));
+        self.target_velocities.clear();
+        self.target_velocities.extend_from_slice(target_velocities);
+        self.target_velocities.extend(entries.iter().map(|nb| target_velocities[nb.index]));
+        let (beliefs, p) = (&self.beliefs, &self.positions);
+        truth.mapped_into(&mut self.lists, n, |e| {
+            beliefs[e].map(|b| (b.position - p[owners[e] as usize]).norm_squared())
+        });
+        self.unseen = self.beliefs.iter().filter(|b| b.is_none()).count();
+        self.min_separation =
+            self.lists.entries().iter().map(|nb| nb.distance_squared).fold(f64::INFINITY, f64::min).sqrt();
+        self.assess(frame, par);
+    }
+
+    /// The perceived assessment (module docs).
+    fn assess(&mut self, frame: Frame<'_>, par: Parallelism) {
+        let Frame { field, params, model, thresholds } = frame;
+        let n = self.lists.len();
+        let m = model.n_features;
+        let (positions, velocities, lists) = (&self.positions, &self.velocities, &self.lists);
+        let radius_squared = params.perception_radius * params.perception_radius;
+        let row_of = |(i, row): (usize, &mut [f64])| {
+            let (p, v) = (positions[i], velocities[i]);
+            let list = lists.of(i);
+            let mut drone = DroneRow::new(params);
+            let mut numerator = 0.0;
+            for (k, nb) in list.iter().enumerate() {
+                let w = drone.add(p - positions[nb.index], v - velocities[nb.index], nb.distance_squared);
+                // Barrat's numerator over ordered pairs (j, h) of i's list with h a
+                // perceived neighbour of j: Σ_j w_ij |{h : ‖p̃_j − p̃_h‖ ≤ R}| (the
+                // relation is symmetric).
+                let q = positions[nb.index];
+                let linked = list
+                    .iter()
+                    .enumerate()
+                    .filter(|&(h, other)| {
+                        h != k && (positions[other.index] - q).norm_squared() <= radius_squared
+                    })
+                    .count();
+                numerator += w * linked as f64;
+            }
+            let k = list.len();
+            let clustering = if k < 2 || drone.weighted_degree <= 0.0 {
+                0.0
+            } else {
+                numerator / (drone.weighted_degree * (k as f64 - 1.0))
+            };
+            let base = drone.finish(clustering, n);
+            row[..base.len()].copy_from_slice(&base);
+            if m > base.len() {
+                let (energy, force) = obstacle_row(&p, field, params);
+                row[base.len()] = energy;
+                row[base.len() + 1] = force;
+            }
+        };
+        self.rows.resize(n * m, 0.0);
+        par.for_each(self.rows.par_chunks_exact_mut(m).enumerate(), row_of);
+        self.scores.resize(n, 0.0);
+        self.zones.resize(n, Zone::Safe);
+        let score = |scratch: &mut Vec<f64>, (row, (s, z)): (&[f64], (&mut f64, &mut Zone))| {
+            *s = model.score_row_with(row, scratch);
+            *z = thresholds.classify(*s);
+        };
+        par.for_each_init(
+            self.rows.par_chunks_exact(m).zip(self.scores.par_iter_mut().zip(self.zones.par_iter_mut())),
+            || vec![0.0; m],
+            score,
+        );
+    }
+}
