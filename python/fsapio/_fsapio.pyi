@@ -305,6 +305,7 @@ class Scenario:
         obstacles: list[_Cylinder],
         parameters: list[tuple[str, float | str]],
         radii: list[float | None] = ...,
+        cooperative: list[bool] = ...,
     ) -> Scenario: ...
     def with_parameters(self, parameters: list[tuple[str, float | str]]) -> Scenario: ...
     def parameters(self) -> list[tuple[str, float]]: ...
@@ -324,6 +325,10 @@ class Scenario:
     @property
     def own_radii(self) -> list[float | None]: ...
     @property
+    def cooperative(self) -> NDArray[np.bool_]: ...
+    @property
+    def own_cooperative(self) -> list[bool]: ...
+    @property
     def obstacles(self) -> list[_Cylinder]: ...
     @property
     def goals(self) -> NDArray[np.float64]: ...
@@ -338,6 +343,8 @@ RECORDED_ARRAYS: list[str]
 METRIC_NAMES: list[str]
 """Every metric a run can report (the keys of ``SimResult.metrics``), sorted; the
 safety filter's shares are added to a filtered run's."""
+PERCEPTION_METRIC_NAMES: list[str]
+"""The metrics a run with imperfect information adds (docs/method.md §7), sorted."""
 
 def simulate(
     scenario: Scenario,

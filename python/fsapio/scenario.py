@@ -102,6 +102,25 @@ def _parameter_pairs(parameters: Mapping[str, Any] | None) -> list[tuple[str, fl
     return pairs
 
 
+def _cooperative(value: ArrayLike, n: int) -> list[bool]:
+    """``value`` as ``n`` cooperation flags (bools, or 0/1); the error names
+    ``cooperative`` and the first bad entry."""
+    flags = np.asarray(value)
+    if flags.shape != (n,):
+        raise ValueError(f"cooperative has shape {flags.shape}; expected ({n},), one per drone")
+    if flags.dtype != np.bool_:
+        if not np.issubdtype(flags.dtype, np.number) or not np.isin(flags, (0, 1)).all():
+            bad = next(
+                k
+                for k, f in enumerate(flags.tolist())
+                if isinstance(f, str) or f not in (0, 1)
+            )
+            raise ValueError(
+                f"cooperative[{bad}] must be a bool (True: the drone cooperates); got {flags[bad]!r}"
+            )
+    return [bool(f) for f in flags.tolist()]
+
+
 class Formation:
     """A group flying in formation behind a virtual leader.
 
@@ -160,8 +179,11 @@ class Scenario:
     t = 0 flying at cruise speed. ``radii`` (N,), m: the drones' body radii (default
     ``metrics.body_radius`` each; or per formation, :class:`Formation` ``radii``): a pair
     collides closer than r_i + r_j, a drone and a cylinder at a clearance below r_i, and
-    the safety filter keeps r_i + r_j + ``filter.margin``. ``parameters`` maps dotted
-    names to values (:data:`PARAMETER_NAMES`, numbers; :data:`CHOICE_NAMES`, str such as
+    the safety filter keeps r_i + r_j + ``filter.margin``. ``cooperative`` (N,) bools:
+    whether each drone cooperates (default: all do); a non-cooperative drone flies its
+    route (attraction and damping toward its target), avoids no one and is never
+    filtered, and the others take the whole responsibility for it (docs/method.md §7).
+    ``parameters`` maps dotted names to values (:data:`PARAMETER_NAMES`, numbers; :data:`CHOICE_NAMES`, str such as
     ``{"apf.field": "paper"}``); everything not given keeps its default.
     """
 
@@ -179,6 +201,7 @@ class Scenario:
         parameters: Mapping[str, Any] | None = None,
         name: str = "custom",
         radii: ArrayLike | None = None,
+        cooperative: ArrayLike | None = None,
     ) -> None:
         if (goals is None) == (formations is None):
             raise ValueError("give exactly one of goals (one per drone) or formations")
@@ -240,8 +263,10 @@ class Scenario:
         if not isinstance(name, str):
             raise TypeError(f"name must be a str; got {type(name).__name__}")
         p = as_float_array(positions, "positions")
+        n = p.shape[0] if p.ndim >= 1 else 0
         if radii is not None:
-            own_radii = _radii(radii, p.shape[0] if p.ndim >= 1 else 0, "radii").tolist()
+            own_radii = _radii(radii, n, "radii").tolist()
+        flags = [] if cooperative is None else _cooperative(cooperative, n)
         self._native = _fsapio.Scenario.build(
             name,
             p,
@@ -250,6 +275,7 @@ class Scenario:
             cylinder_tuples(obstacles),
             _parameter_pairs(parameters),
             own_radii,
+            flags,
         )
 
     @classmethod
@@ -354,7 +380,8 @@ class Scenario:
     def to_dict(self) -> dict[str, Any]:
         """Everything that defines the scenario, as plain Python data (JSON-ready);
         :meth:`from_dict` rebuilds it exactly. ``"radii"`` (one per drone, None for the
-        default) is present only when some drone has a radius of its own."""
+        default) is present only when some drone has a radius of its own, ``"cooperative"``
+        (one bool per drone) only when some drone does not cooperate."""
         return {
             "name": self.name,
             "positions": self.positions.tolist(),
@@ -371,7 +398,9 @@ class Scenario:
             ],
             "obstacles": [list(c) for c in self._native.obstacles],
             "parameters": self.parameters(),
-        } | ({"radii": own} if (own := self._native.own_radii) else {})
+        } | ({"radii": own} if (own := self._native.own_radii) else {}) | (
+            {"cooperative": flags} if (flags := self._native.own_cooperative) else {}
+        )
 
     @classmethod
     def from_dict(cls, data: Mapping[str, Any]) -> Scenario:
@@ -396,6 +425,7 @@ class Scenario:
                 [tuple(c) for c in data["obstacles"]],
                 _parameter_pairs(parameters),
                 [None if r is None else float(r) for r in data.get("radii", [])],
+                [bool(c) for c in data.get("cooperative", [])],
             )
         )
 
@@ -423,6 +453,11 @@ class Scenario:
     def radii(self) -> NDArray[np.float64]:
         """(N,) body radii, m: each drone's own, or ``metrics.body_radius``."""
         return self._native.radii
+
+    @property
+    def cooperative(self) -> NDArray[np.bool_]:
+        """(N,) whether each drone cooperates (docs/method.md §7)."""
+        return self._native.cooperative
 
     @property
     def goals(self) -> NDArray[np.float64]:

@@ -87,10 +87,11 @@ impl PyScenario {
 
     /// A scenario from its parts: `groups` are (start, goal, cruise_speed, members,
     /// slots) tuples; `parameters` are (dotted name, value) pairs applied in order;
-    /// `radii` one body radius per drone (None: `metrics.body_radius`), or empty.
+    /// `radii` one body radius per drone (None: `metrics.body_radius`), or empty;
+    /// `cooperative` one flag per drone, or empty (every drone cooperates).
     #[staticmethod]
     #[allow(clippy::type_complexity, clippy::too_many_arguments)]
-    #[pyo3(signature = (name, positions, velocities, groups, obstacles, parameters, radii=Vec::new()))]
+    #[pyo3(signature = (name, positions, velocities, groups, obstacles, parameters, radii=Vec::new(), cooperative=Vec::new()))]
     fn build(
         name: &str,
         positions: PyReadonlyArrayDyn<'_, f64>,
@@ -99,6 +100,7 @@ impl PyScenario {
         obstacles: Vec<(f64, f64, f64, f64)>,
         parameters: Vec<(String, ParameterValue)>,
         radii: Vec<Option<f64>>,
+        cooperative: Vec<bool>,
     ) -> PyResult<Self> {
         let p = vectors("positions", &positions)?;
         let v = vectors("velocities", &velocities)?;
@@ -119,6 +121,9 @@ impl PyScenario {
         let mut scenario = Scenario::new(name, p, v, groups, obstacles);
         if radii.iter().any(Option::is_some) {
             scenario.radii = radii;
+        }
+        if cooperative.iter().any(|&c| !c) {
+            scenario.cooperative = cooperative;
         }
         apply(&mut scenario, parameters)?;
         checked(scenario)
@@ -186,6 +191,19 @@ impl PyScenario {
         } else {
             Vec::new()
         }
+    }
+
+    /// Whether every drone cooperates (N,).
+    #[getter]
+    fn cooperative<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<bool>> {
+        let n = self.inner.positions.len();
+        PyArray1::from_vec(py, (0..n).map(|i| self.inner.is_cooperative(i)).collect())
+    }
+
+    /// The flags given per drone, empty when every drone cooperates.
+    #[getter]
+    fn own_cooperative(&self) -> Vec<bool> {
+        self.inner.cooperative.clone()
     }
 
     /// Cylinders as (center_x, center_y, radius, height) tuples.

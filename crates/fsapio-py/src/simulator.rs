@@ -346,6 +346,7 @@ pub(crate) fn snapshots(
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("CONTROLLER_NAMES", fsapio_core::control::registry::CONTROLLER_NAMES.to_vec())?;
     m.add("METRIC_NAMES", fsapio_core::metrics::run::METRIC_NAMES.to_vec())?;
+    m.add("PERCEPTION_METRIC_NAMES", fsapio_core::metrics::perception::PERCEPTION_METRIC_NAMES.to_vec())?;
     m.add("DEFAULT_MAX_RECORDING_BYTES", fsapio_core::simulation::recording::DEFAULT_MAX_RECORDING_BYTES)?;
     m.add("RECORDED_ARRAYS", RecordedArrays::NAMES.to_vec())?;
     m.add_class::<PySimulation>()?;
