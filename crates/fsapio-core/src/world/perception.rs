@@ -35,8 +35,10 @@
 //! - **Planar flight** (`sim.planar`): altitudes are the drones' assigned flight levels,
 //!   known exactly; the noise is horizontal only.
 //!
-//! Every draw is counter-based ([`crate::world::noise`]): keyed by the run's seed, the
-//! step, the observer and the observed, so the result does not depend on threads.
+//! Every draw is counter-based ([`crate::world::noise`]): one draw per observation,
+//! keyed by the run's seed, the step of the observation (of the message, with a radio),
+//! the observer and the observed; its first word decides whether the message is lost,
+//! the next ones are the noise. So the result does not depend on threads.
 
 use crate::math::Vector;
 use crate::world::noise::{Draw, Stream};
@@ -300,34 +302,44 @@ impl Perception {
         }
     }
 
-    /// The noise (position, velocity) of one observation, keyed by its step, observer
-    /// and observed (module docs); horizontal in planar flight.
+    /// The noise (position, velocity) of one observation from `draw` (its key: the
+    /// observation's step, observer and observed; module docs), horizontal in planar
+    /// flight.
     #[inline]
-    fn noise(&self, step: i64, observer: usize, observed: usize) -> (Vector, Vector) {
+    fn noise(&self, draw: &mut Draw) -> (Vector, Vector) {
         let SenseParams { position_noise: sp, velocity_noise: sv } = self.sense;
         if sp == 0.0 && sv == 0.0 {
             return (Vector::zeros(), Vector::zeros());
         }
-        let mut draw =
-            Draw::new(self.seed, Stream::Observation, step as u64, observer as u64, observed as u64);
-        let z = draw.normals6();
-        let vertical = if self.planar { 0.0 } else { 1.0 };
-        (Vector::new(z[0], z[1], z[2] * vertical) * sp, Vector::new(z[3], z[4], z[5] * vertical) * sv)
+        if self.planar {
+            let z: [f64; 4] = std::array::from_fn(|_| draw.normal());
+            (Vector::new(z[0], z[1], 0.0) * sp, Vector::new(z[2], z[3], 0.0) * sv)
+        } else {
+            let z = draw.normals6();
+            (Vector::new(z[0], z[1], z[2]) * sp, Vector::new(z[3], z[4], z[5]) * sv)
+        }
+    }
+
+    /// The draw of the observation of `observed` by `observer` at `step`: its first word
+    /// decides whether that message is lost ([`Self::lost`]), the next ones are its noise.
+    #[inline]
+    fn draw(&self, step: i64, observer: usize, observed: usize) -> Draw {
+        Draw::new(self.seed, Stream::Observation, step as u64, observer as u64, observed as u64)
     }
 
     /// Drone `i`'s estimate of its own state, now at (`position`, `velocity`).
     #[inline]
     pub fn own(&self, i: usize, position: Vector, velocity: Vector) -> Belief {
-        let (ep, ev) = self.noise(self.step, i, i);
+        let mut draw = self.draw(self.step, i, i);
+        draw.word();
+        let (ep, ev) = self.noise(&mut draw);
         Belief { position: position + ep, velocity: velocity + ev, age: 0.0 }
     }
 
-    /// Whether the message of `step` from `sender` to `receiver` is lost.
-    #[inline]
+    /// Whether the message of `step` from `sender` to `receiver` is lost: the first word
+    /// of its draw, as a uniform in [0, 1), below `comms.loss`.
     pub fn lost(&self, step: i64, sender: usize, receiver: usize) -> bool {
-        self.comms.loss > 0.0
-            && Draw::new(self.seed, Stream::Loss, step as u64, sender as u64, receiver as u64).uniform()
-                < self.comms.loss
+        self.comms.loss > 0.0 && self.draw(step, receiver, sender).uniform() < self.comms.loss
     }
 
     /// What drone `i` believes about neighbour `j`, whose true state now is
@@ -336,18 +348,23 @@ impl Perception {
     #[inline]
     pub fn observe(&self, i: usize, j: usize, position: Vector, velocity: Vector) -> Option<Belief> {
         let Some(history) = &self.history else {
-            let (ep, ev) = self.noise(self.step, i, j);
+            let mut draw = self.draw(self.step, i, j);
+            draw.word();
+            let (ep, ev) = self.noise(&mut draw);
             return Some(Belief { position: position + ep, velocity: velocity + ev, age: 0.0 });
         };
         let oldest = history.oldest();
+        let loss = self.comms.loss;
         let mut s = self.step - self.delay;
         loop {
             if s < oldest {
                 return None;
             }
-            if !self.lost(s, j, i) {
+            let mut draw = self.draw(s, i, j);
+            let fate = draw.uniform();
+            if !(loss > 0.0 && fate < loss) {
                 let (p, v) = history.at(s, j);
-                let (ep, ev) = self.noise(s, i, j);
+                let (ep, ev) = self.noise(&mut draw);
                 let age = (self.step - s) as f64 * self.dt;
                 let velocity = v + ev;
                 return Some(Belief { position: p + ep + velocity * age, velocity, age });

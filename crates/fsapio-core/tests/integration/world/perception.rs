@@ -48,12 +48,13 @@ impl Reference {
         let d = (self.comms.delay / self.dt).round() as i64;
         let h = self.comms.history_steps(self.dt) as i64;
         for s in (t - h + 1..=t - d).rev() {
-            let u = Draw::new(self.seed, Stream::Loss, s as u64, j as u64, i as u64).uniform();
-            if self.comms.loss > 0.0 && u < self.comms.loss {
+            // One draw per message: its first word decides the loss, the rest the noise.
+            let mut draw = Draw::new(self.seed, Stream::Observation, s as u64, i as u64, j as u64);
+            if draw.uniform() < self.comms.loss {
                 continue;
             }
             let (p, v) = self.broadcasts[(s + self.offset) as usize][j];
-            let z = Draw::new(self.seed, Stream::Observation, s as u64, i as u64, j as u64).normals6();
+            let z = draw.normals6();
             let (sp, sv) = (self.sense.position_noise, self.sense.velocity_noise);
             let (ep, ev) = if sp == 0.0 && sv == 0.0 {
                 (Vector::zeros(), Vector::zeros())
