@@ -141,6 +141,11 @@ pub struct FilterWorld<'a> {
     pub perception_radius: f64,
     /// The bounds the margins are derived from.
     pub uncertainty: Uncertainty,
+    /// Beliefs already drawn for the lists the step shares (`shared` of
+    /// [`StepFilter::apply_in_world`]): every drone's own, and one per entry of those
+    /// lists (`None`: unseen) — the same [`Perception`]'s, drawn once for the controller
+    /// and the filter. `None`: the filter draws its own.
+    pub known: Option<(&'a [Belief], &'a [Option<Belief>])>,
 }
 
 impl FilterWorld<'_> {
@@ -158,6 +163,7 @@ impl FilterWorld<'_> {
             drone_disturbance: 0.0,
             pair_disturbance: 0.0,
         },
+        known: None,
     };
 
     /// Whether drone `i` cooperates.
@@ -362,11 +368,11 @@ impl StepFilter {
         let max_radius = radii.iter().copied().fold(0.0, f64::max);
         let fastest = velocities.iter().map(Vector::norm).fold(0.0, f64::max);
         let range = partner_range_in(velocities, radii, params, sim, world);
-        let neighbors = match shared {
-            Some(lists) if lists.complete_within(range) => lists,
+        let (neighbors, known) = match shared {
+            Some(lists) if lists.complete_within(range) => (lists, world.known),
             _ => {
                 self.neighbors.rebuild(positions, range, None);
-                &self.neighbors
+                (&self.neighbors, None)
             }
         };
         let range_squared = range * range;
@@ -374,11 +380,18 @@ impl StepFilter {
         let alpha = params.alpha(sim);
         let limits = DroneLimits { braking: alpha, a_max: sim.a_max, gamma: params.gamma };
         let (lag, planar) = (sim.actuator_lag, sim.planar);
-        let belief_of = |i: usize, j: usize| -> Option<Belief> {
-            match world.perception {
-                Some(perception) if i == j => Some(perception.own(i, positions[i], velocities[i])),
-                Some(perception) => perception.observe(i, j, positions[j], velocities[j]),
-                None => Some(Belief { position: positions[j], velocity: velocities[j], age: 0.0 }),
+        // The beliefs: drawn once with the controller's when known, else drawn here
+        // (the same pure function of the perception either way).
+        let own_belief = |i: usize| match (known, world.perception) {
+            (Some((own, _)), _) => own[i],
+            (None, Some(perception)) => perception.own(i, positions[i], velocities[i]),
+            (None, None) => Belief { position: positions[i], velocity: velocities[i], age: 0.0 },
+        };
+        let belief_of = |i: usize, j: usize, entry: usize| -> Option<Belief> {
+            match (known, world.perception) {
+                (Some((_, beliefs)), _) => beliefs[entry],
+                (None, Some(perception)) => perception.observe(i, j, positions[j], velocities[j]),
+                (None, None) => Some(Belief { position: positions[j], velocity: velocities[j], age: 0.0 }),
             }
         };
         self.flags.resize(n, 0);
@@ -388,13 +401,15 @@ impl StepFilter {
                 *flag = 0;
                 return;
             }
-            let own = belief_of(i, i).expect("a drone knows itself");
+            let own = own_belief(i);
             let delivered = world.delivered.get(i).copied().unwrap_or_else(Vector::zeros);
             let (p, v) = ahead(own.position, own.velocity, delivered, lag);
-            let within = neighbors.of(i).iter().filter(|nb| nb.distance_squared <= range_squared);
-            let partners = within.filter_map(|nb| {
+            let first = neighbors.entry_range(i).start;
+            let within =
+                neighbors.of(i).iter().enumerate().filter(|(_, nb)| nb.distance_squared <= range_squared);
+            let partners = within.filter_map(|(k, nb)| {
                 let j = nb.index;
-                let seen = belief_of(i, j)?;
+                let seen = belief_of(i, j, first + k)?;
                 let (mut q, mut w) = ahead(seen.position, seen.velocity, Vector::zeros(), lag);
                 let mut separation = radii[i] + radii[j] + params.margin;
                 if planar {

@@ -63,9 +63,16 @@ pub(crate) struct PerceivedSwarm {
     pub(crate) unseen: usize,
     /// The least perceived separation of the step (own estimate to belief), m (∞ if none).
     pub(crate) min_separation: f64,
+    /// The beliefs drawn, per entry of the lists they were drawn for (the filter's
+    /// complete lists when `shared`, else the true lists), and every drone's own.
     beliefs: Vec<Option<Belief>>,
+    own: Vec<Belief>,
+    shared: bool,
+    /// Per entry of the true lists: its entry in the lists the beliefs were drawn for.
+    at: Vec<usize>,
     owners: Vec<u32>,
 }
+
 
 /// What the perceived assessment scores in.
 #[derive(Clone, Copy)]
@@ -79,62 +86,95 @@ pub(crate) struct Frame<'a> {
 impl PerceivedSwarm {
     /// The perceived swarm of the state (`positions`, `velocities`) with targets
     /// (`targets`, `target_velocities`), whose true neighbour lists are `truth`, as
-    /// `perception` says; then the perceived assessment in `frame`.
+    /// `perception` says; then the perceived assessment in `frame`. `complete`: lists of
+    /// the state that hold every pair within their radius (the ones the safety filter
+    /// will read, [`crate::simulation::engine::Simulation::complete_neighbor_lists`]):
+    /// when they reach R they hold every entry of `truth`, and the beliefs are drawn once
+    /// for their entries and shared with the filter ([`Self::known`]).
     #[allow(clippy::too_many_arguments)]
     pub(crate) fn update(
         &mut self,
         perception: &Perception,
         truth: &NeighborLists,
+        complete: Option<&NeighborLists>,
         (positions, velocities): (&[Vector], &[Vector]),
         (targets, target_velocities): (&[Vector], &[Vector]),
         frame: Frame<'_>,
     ) {
         let n = positions.len();
         let par = Parallelism::of_swarm(n);
-        truth.owners_into(&mut self.owners);
-        let entries = truth.entries();
-        let owners = &self.owners;
+        let radius = frame.params.perception_radius;
+        let source = complete.filter(|lists| lists.complete_within(radius));
+        self.shared = source.is_some();
+        let source = source.unwrap_or(truth);
+        source.owners_into(&mut self.owners);
+        let (entries, owners) = (source.entries(), &self.owners);
         let belief = |e: usize| {
             let (i, j) = (owners[e] as usize, entries[e].index);
             perception.observe(i, j, positions[j], velocities[j])
         };
         par.map_collect((0..entries.len()).into_par_iter(), belief, &mut self.beliefs);
-        let rows = n + entries.len();
+        let own = |i: usize| perception.own(i, positions[i], velocities[i]);
+        par.map_collect((0..n).into_par_iter(), own, &mut self.own);
+        // Where each entry of the true lists is in the source's (the same lists, or a
+        // superset sorted the same way: a merge per drone).
+        self.at.clear();
+        if self.shared && !std::ptr::eq(source, truth) {
+            self.at.resize(truth.entries().len(), 0);
+            for i in 0..n {
+                let (from, to) = (truth.entry_range(i), source.entry_range(i));
+                let wide = &entries[to.clone()];
+                let mut k = 0;
+                for (e, nb) in truth.entries()[from.clone()].iter().enumerate() {
+                    while wide[k].index != nb.index {
+                        k += 1;
+                    }
+                    self.at[from.start + e] = to.start + k;
+                }
+            }
+        } else {
+            self.at.extend(0..truth.entries().len());
+        }
+        let true_entries = truth.entries();
+        let rows = n + true_entries.len();
         self.positions.resize(rows, Vector::zeros());
         self.velocities.resize(rows, Vector::zeros());
+        self.ages.resize(rows, 0.0);
         let (own_p, seen_p) = self.positions.split_at_mut(n);
         let (own_v, seen_v) = self.velocities.split_at_mut(n);
-        let own = own_p.par_iter_mut().zip(own_v.par_iter_mut()).enumerate();
-        par.for_each(own, |(i, (p, v))| {
-            let b = perception.own(i, positions[i], velocities[i]);
-            (*p, *v) = (b.position, b.velocity);
-        });
+        let (own_a, seen_a) = self.ages.split_at_mut(n);
+        for (i, b) in self.own.iter().enumerate() {
+            (own_p[i], own_v[i], own_a[i]) = (b.position, b.velocity, 0.0);
+        }
         // Unseen entries keep the truth in their rows: no list points at them.
-        let seen = seen_p.par_iter_mut().zip(seen_v.par_iter_mut()).zip(self.beliefs.par_iter()).enumerate();
-        par.for_each(seen, |(e, ((p, v), b))| {
-            let j = entries[e].index;
-            (*p, *v) = b.map_or((positions[j], velocities[j]), |b| (b.position, b.velocity));
+        let (beliefs, at) = (&self.beliefs, &self.at);
+        let seen = seen_p.par_iter_mut().zip(seen_v.par_iter_mut()).zip(seen_a.par_iter_mut()).enumerate();
+        par.for_each(seen, |(e, ((p, v), a))| {
+            let j = true_entries[e].index;
+            (*p, *v, *a) = beliefs[at[e]].map_or((positions[j], velocities[j], 0.0), |b| (b.position, b.velocity, b.age));
         });
-        self.ages.clear();
-        self.ages.resize(n, 0.0);
-        self.ages.extend(self.beliefs.iter().map(|b| b.map_or(0.0, |b| b.age)));
         self.drone_of.clear();
         self.drone_of.extend(0..n);
-        self.drone_of.extend(entries.iter().map(|nb| nb.index));
+        self.drone_of.extend(true_entries.iter().map(|nb| nb.index));
         self.targets.clear();
         self.targets.extend_from_slice(targets);
-        self.targets.extend(entries.iter().map(|nb| targets[nb.index]));
+        self.targets.extend(true_entries.iter().map(|nb| targets[nb.index]));
         self.target_velocities.clear();
         self.target_velocities.extend_from_slice(target_velocities);
-        self.target_velocities.extend(entries.iter().map(|nb| target_velocities[nb.index]));
-        let (beliefs, p) = (&self.beliefs, &self.positions);
-        truth.mapped_into(&mut self.lists, n, |e| {
-            beliefs[e].map(|b| (b.position - p[owners[e] as usize]).norm_squared())
-        });
-        self.unseen = self.beliefs.iter().filter(|b| b.is_none()).count();
+        self.target_velocities.extend(true_entries.iter().map(|nb| target_velocities[nb.index]));
+        let p = &self.positions;
+        truth.mapped_into(&mut self.lists, n, |i, e| beliefs[at[e]].map(|b| (b.position - p[i]).norm_squared()));
+        self.unseen = at.iter().filter(|&&k| beliefs[k].is_none()).count();
         self.min_separation =
             self.lists.entries().iter().map(|nb| nb.distance_squared).fold(f64::INFINITY, f64::min).sqrt();
         self.assess(frame, par);
+    }
+
+    /// The beliefs drawn for the lists the safety filter reads, when they were (the
+    /// lists `complete` of [`Self::update`]): every drone's own, and per entry of those
+    /// lists (`None`: unseen).
+    pub(crate) fn known(&self) -> Option<(&[Belief], &[Option<Belief>])> {
+        self.shared.then_some((&self.own, &self.beliefs))
     }
 
     /// The perceived assessment (module docs).

@@ -379,22 +379,22 @@ impl NeighborLists {
     }
 
     /// Lists of another layout of the same drones, into `out` (its memory reused): the
-    /// same order, each drone's list holding, for every entry e of its list here for
-    /// which `keep(e)` gives a squared distance, the neighbour `base + e` at that
+    /// same order, each drone i's list holding, for every entry e of its list here for
+    /// which `keep(i, e)` gives a squared distance, the neighbour `base + e` at that
     /// distance (docs/method.md §7: the lists of what each drone perceives, whose
     /// members are its beliefs about its neighbours, stored after the N drones). The
     /// slots of the new entries are their drones' slots here; the lists are not
     /// complete within any radius (a belief list is read by its own drone only).
-    pub fn mapped_into(&self, out: &mut NeighborLists, base: usize, keep: impl Fn(usize) -> Option<f64>) {
+    pub fn mapped_into(&self, out: &mut NeighborLists, base: usize, keep: impl Fn(usize, usize) -> Option<f64>) {
         out.order.clone_from(&self.order);
         out.slot_of.clone_from(&self.slot_of);
         out.offsets.clear();
         out.offsets.push(0);
         out.entries.clear();
         out.slots.clear();
-        for s in 0..self.order.len() {
+        for (s, &i) in self.order.iter().enumerate() {
             for e in self.offsets[s]..self.offsets[s + 1] {
-                if let Some(distance_squared) = keep(e) {
+                if let Some(distance_squared) = keep(i, e) {
                     out.entries.push(Neighbor { index: base + e, distance_squared });
                     out.slots.push(self.slots[e]);
                 }

@@ -98,6 +98,7 @@ impl World {
             delivered: &self.delivered,
             perception_radius,
             uncertainty: self.uncertainty,
+            known: self.perceived().and_then(PerceivedSwarm::known),
         }
     }
 
@@ -126,6 +127,7 @@ impl Simulation<'_> {
         world.perceived.update(
             perception,
             &self.assessment.neighbors,
+            self.lists.complete(&self.assessment),
             (&self.positions, &self.velocities),
             (&self.targets, &self.target_velocities),
             frame,
