@@ -127,7 +127,7 @@ impl ScanPart {
                 let d = nb.distance_squared.sqrt();
                 self.min_separation = self.min_separation.min(d);
                 let delta = step.positions[nb.index] - p;
-                let horizontal = delta.x.hypot(delta.y);
+                let horizontal = (delta.x * delta.x + delta.y * delta.y).sqrt();
                 let geometry = &mut self.geometry;
                 geometry.min_horizontal = geometry.min_horizontal.min(horizontal);
                 if horizontal < rule.radii[i] + rule.radii[nb.index] {
