@@ -66,6 +66,12 @@ def benchmarks(cargo: str, swarm_table: Path) -> list[tuple[str, str, list[str]]
             [*py, str(HERE / "bench_swarm.py"), "--out", str(swarm_table)],
         ),
         (
+            "world-step",
+            "A 10 000-drone step with every effect of docs/method.md §7 on vs the ideal step "
+            "(cbf, interleaved, CPU-time ratio)",
+            [cargo, "run", "--release", "--locked", "-q", "-p", "fsapio-core", "--example", "world_step"],
+        ),
+        (
             "compare",
             "A 40-run compare of the paper scenario: 1 vs 2 threads",
             [*py, str(HERE / "bench_compare.py")],

@@ -9,12 +9,15 @@
 //! the 10 nearest neighbours), one ideal and one with every effect on — planar flight,
 //! σ_p = 0.5 m, σ_v = 0.2 m/s, a 0.2 s delay, 10% loss, a 0.1 s actuator lag, a 3 m/s
 //! wind with 1 m/s gusts and every fifth drone non-cooperative — flown by CONTROLLER
-//! (default `cbf`: the filter's margins are the costliest part), each first flown
+//! (default `cbf`), each first flown
 //! WARM-UP steps (default 60, 3 s: the drones start at rest, where the ideal filter's
 //! partner range — the braking distance at the swarm's speed — is smallest), then
-//! ROUNDS rounds (default 5) of STEPS steps (default 3) each, the two alternating. Prints, per simulation, the best wall and CPU time per step (all
-//! threads, Linux `/proc/self/task/*/schedstat`) over the rounds, and the ratio of the
-//! CPU times: the world's cost per step in units of the ideal step's.
+//! ROUNDS rounds (default 5) of STEPS steps (default 3) each, the two alternating.
+//! Prints, per simulation, the best wall and CPU time per step (all threads, Linux
+//! `/proc/self/task/*/schedstat`) over the rounds, and the ratio of the CPU times: the
+//! world's cost per step in units of the ideal step's.
+//! `ONLY=0` or `ONLY=1` times only the ideal or only the world's simulation (for a profiler,
+//! e.g. `perf record`; the ratio is then meaningless).
 
 use fsapio_core::control::registry::controller_by_name;
 use fsapio_core::scenario::Scenario;
@@ -85,7 +88,9 @@ fn main() {
     let only: Option<usize> = std::env::var("ONLY").ok().map(|s| s.parse().unwrap());
     for _ in 0..rounds {
         for (k, (sim, best)) in sims.iter_mut().zip(&mut best).enumerate() {
-            if only.is_some_and(|o| o != k) { continue; }
+            if only.is_some_and(|o| o != k) {
+                continue;
+            }
             let (wall, cpu) = time_steps(sim, steps);
             *best = (best.0.min(wall), best.1.min(cpu));
         }
