@@ -69,7 +69,17 @@ def benchmarks(cargo: str, swarm_table: Path) -> list[tuple[str, str, list[str]]
             "world-step",
             "A 10 000-drone step with every effect of docs/method.md §7 on vs the ideal step "
             "(cbf, interleaved, CPU-time ratio)",
-            [cargo, "run", "--release", "--locked", "-q", "-p", "fsapio-core", "--example", "world_step"],
+            [
+                cargo,
+                "run",
+                "--release",
+                "--locked",
+                "-q",
+                "-p",
+                "fsapio-core",
+                "--example",
+                "world_step",
+            ],
         ),
         (
             "compare",

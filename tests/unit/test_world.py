@@ -112,7 +112,9 @@ def test_a_formation_member_s_flag_in_a_file() -> None:
     cooperative = [true, false]
     """
     np.testing.assert_array_equal(loads_scenario(text).cooperative, [True, False])
-    with pytest.raises(fsapio.ConfigError, match=r"formations\[0\]\.cooperative.*one flag per slot"):
+    with pytest.raises(
+        fsapio.ConfigError, match=r"formations\[0\]\.cooperative.*one flag per slot"
+    ):
         loads_scenario(text.replace("[true, false]", "[true]"))
 
 
