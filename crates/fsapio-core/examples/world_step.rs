@@ -96,7 +96,11 @@ fn main() {
         }
     }
     for (label, (wall, cpu)) in ["ideal world", "every effect on"].iter().zip(best) {
-        println!("{label}: N = {n}, {name}: best {:.1} ms wall, {:.1} ms cpu per step", wall * 1e3, cpu * 1e3);
+        println!(
+            "{label}: N = {n}, {name}: best {:.1} ms wall, {:.1} ms cpu per step",
+            wall * 1e3,
+            cpu * 1e3
+        );
     }
     println!(
         "cpu ratio (every effect on / ideal): {:.2}; wall ratio {:.2} ({rounds} rounds of {steps} steps, interleaved, best of each)",

@@ -73,7 +73,6 @@ pub(crate) struct PerceivedSwarm {
     owners: Vec<u32>,
 }
 
-
 /// What the perceived assessment scores in.
 #[derive(Clone, Copy)]
 pub(crate) struct Frame<'a> {
@@ -151,7 +150,8 @@ impl PerceivedSwarm {
         let seen = seen_p.par_iter_mut().zip(seen_v.par_iter_mut()).zip(seen_a.par_iter_mut()).enumerate();
         par.for_each(seen, |(e, ((p, v), a))| {
             let j = true_entries[e].index;
-            (*p, *v, *a) = beliefs[at[e]].map_or((positions[j], velocities[j], 0.0), |b| (b.position, b.velocity, b.age));
+            (*p, *v, *a) = beliefs[at[e]]
+                .map_or((positions[j], velocities[j], 0.0), |b| (b.position, b.velocity, b.age));
         });
         self.drone_of.clear();
         self.drone_of.extend(0..n);
@@ -163,7 +163,9 @@ impl PerceivedSwarm {
         self.target_velocities.extend_from_slice(target_velocities);
         self.target_velocities.extend(true_entries.iter().map(|nb| target_velocities[nb.index]));
         let p = &self.positions;
-        truth.mapped_into(&mut self.lists, n, |i, e| beliefs[at[e]].map(|b| (b.position - p[i]).norm_squared()));
+        truth.mapped_into(&mut self.lists, n, |i, e| {
+            beliefs[at[e]].map(|b| (b.position - p[i]).norm_squared())
+        });
         self.unseen = at.iter().filter(|&&k| beliefs[k].is_none()).count();
         self.min_separation =
             self.lists.entries().iter().map(|nb| nb.distance_squared).fold(f64::INFINITY, f64::min).sqrt();

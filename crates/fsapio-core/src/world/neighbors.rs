@@ -385,7 +385,12 @@ impl NeighborLists {
     /// members are its beliefs about its neighbours, stored after the N drones). The
     /// slots of the new entries are their drones' slots here; the lists are not
     /// complete within any radius (a belief list is read by its own drone only).
-    pub fn mapped_into(&self, out: &mut NeighborLists, base: usize, keep: impl Fn(usize, usize) -> Option<f64>) {
+    pub fn mapped_into(
+        &self,
+        out: &mut NeighborLists,
+        base: usize,
+        keep: impl Fn(usize, usize) -> Option<f64>,
+    ) {
         out.order.clone_from(&self.order);
         out.slot_of.clone_from(&self.slot_of);
         out.offsets.clear();
