@@ -69,6 +69,9 @@ pub struct SimulationState {
     pub world: Option<WorldState>,
 }
 
+/// One row of the broadcast history: every drone's position (m) and velocity (m/s).
+pub type BroadcastRow = (Vec<[f64; 3]>, Vec<[f64; 3]>);
+
 /// The part of a simulation's state that the world of docs/method.md §7 adds.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct WorldState {
@@ -78,7 +81,7 @@ pub struct WorldState {
     pub gusts: Vec<[f64; 3]>,
     /// The broadcast history, oldest row first, each row every drone's position (m) and
     /// velocity (m/s) (empty with a perfect radio).
-    pub history: Vec<(Vec<[f64; 3]>, Vec<[f64; 3]>)>,
+    pub history: Vec<BroadcastRow>,
     /// The step of the newest history row.
     pub history_newest: i64,
 }
