@@ -39,6 +39,7 @@ zones only steer fsa-pio). Runs go to ``--workers`` processes (default 2).
 from __future__ import annotations
 
 import argparse
+import multiprocessing
 import sys
 import time
 from collections.abc import Sequence
@@ -146,7 +147,10 @@ def run_jobs(jobs: list[tuple], workers: int) -> dict:
             key, metrics = _job(job)
             out[key] = metrics
         return out
-    with ProcessPoolExecutor(workers) as pool:
+    # Spawned, not forked: the parent's native thread pool (the frames' calibration) does
+    # not survive a fork, and forked workers wait on it forever.
+    context = multiprocessing.get_context("spawn")
+    with ProcessPoolExecutor(workers, mp_context=context) as pool:
         for key, metrics in pool.map(_job, jobs, chunksize=1):
             out[key] = metrics
     return out
