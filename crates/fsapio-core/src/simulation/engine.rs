@@ -43,6 +43,7 @@ use crate::safety::indicators::require_bounded_vectors;
 use crate::safety::model::{pca_score, SafetyModel};
 use crate::safety::zones::{Zone, ZoneThresholds};
 use crate::scenario::Scenario;
+use crate::simulation::imperfect;
 use crate::simulation::lists::{Setup, StepLists};
 use crate::world::dynamics::integrate;
 use crate::world::guidance::Guidance;
@@ -111,7 +112,7 @@ pub struct Simulation<'c> {
     /// [`Self::set_radii`] replaced them.
     radii: Vec<f64>,
     /// The world beyond perfect information (docs/method.md §7); `None` in the ideal one.
-    world: Option<Box<world::World>>,
+    world: Option<Box<imperfect::World>>,
 }
 
 impl<'c> Simulation<'c> {
@@ -184,7 +185,7 @@ impl<'c> Simulation<'c> {
             filter: Default::default(),
             filter_external: false,
             radii,
-            world: world::World::new(scenario, seed),
+            world: imperfect::World::new(scenario, seed),
         };
         sim.assess(true)?;
         sim.observe();
@@ -219,7 +220,7 @@ impl<'c> Simulation<'c> {
         self.perceive();
         let m = self.model.n_features;
         if self.scenario.safety.per_snapshot {
-            let rows = match self.world.as_deref().and_then(world::World::perceived) {
+            let rows = match self.world.as_deref().and_then(imperfect::World::perceived) {
                 Some(perceived) => &perceived.rows,
                 None => &self.assessment.rows,
             };
@@ -252,7 +253,7 @@ impl<'c> Simulation<'c> {
     /// they compute from it ([`crate::simulation::perception`]).
     pub fn context(&self) -> StepContext<'_> {
         let per_snapshot = self.scenario.safety.per_snapshot;
-        let perceived = self.world.as_deref().and_then(world::World::perceived);
+        let perceived = self.world.as_deref().and_then(imperfect::World::perceived);
         let (scores, zones) = match perceived {
             _ if per_snapshot => (&self.control_scores[..], &self.control_zones[..]),
             Some(perceived) => (&perceived.scores[..], &perceived.zones[..]),
@@ -281,7 +282,7 @@ impl<'c> Simulation<'c> {
             ctx.targets = &p.targets;
             ctx.target_velocities = &p.target_velocities;
             ctx.neighbors = &p.lists;
-            ctx.beliefs = self.world.as_deref().and_then(world::World::beliefs);
+            ctx.beliefs = self.world.as_deref().and_then(imperfect::World::beliefs);
         }
         ctx
     }

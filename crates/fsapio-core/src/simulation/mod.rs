@@ -4,6 +4,7 @@ pub mod batch;
 pub mod engine;
 pub mod evaluation;
 pub mod frame;
+pub(crate) mod imperfect;
 mod lists;
 pub mod observation;
 pub mod options;

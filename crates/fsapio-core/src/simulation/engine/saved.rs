@@ -77,7 +77,9 @@ impl Simulation<'_> {
     /// `world`, or as at the start of a run at the restored state.
     fn restore_world(&mut self, state: &SimulationState) {
         let Some(seed) = self.world.as_deref().map(|w| w.seed) else { return };
-        let Some(mut world) = super::world::World::seeded(&self.scenario, seed) else { return };
+        let Some(mut world) = crate::simulation::imperfect::World::seeded(&self.scenario, seed) else {
+            return;
+        };
         let step = self.step_index as i64;
         if let Some(perception) = &mut world.perception {
             let steps = self.scenario.comms.history_steps(self.scenario.sim.dt);
