@@ -174,7 +174,7 @@ fn each_bad_file_gets_one_line_naming_the_key() {
         (with("[[drones]]\nposition = [0.0, 60.0]"), "drones[1].position: expected an array of 3 numbers; got 2 elements"),
         (with("[[drones]]\nposition = [0.0, 9.0, 60.0]\nvelocity = [2e9, 0, 0]\ngoal = [1, 1, 1]"), "drones[1].velocity[0]: must be within ±1e9 (m, m/s); got 2e9"),
         (with("[[drones]]\nposition = [0.0, 9.0, 60.0]"), "drones[1]: has no goal and is in no formation (give it a goal, or list it in a formation's members)"),
-        (with("[[drones]]\nposition = [0.0, 9.0, 60.0]\nspeed = 3"), "drones[1].speed: unknown key; expected one of position, velocity, goal, cruise_speed, radius"),
+        (with("[[drones]]\nposition = [0.0, 9.0, 60.0]\nspeed = 3"), "drones[1].speed: unknown key; expected one of position, velocity, goal, cruise_speed, radius, cooperative"),
         (with("[[formations]]\nstart = [0, -300, 60]\ngoal = [9, -300, 60]\nslots = [[0, 0, 0]]\nmembers = [7]"), "formations[1].members[0]: drone 7 does not exist; [[drones]] defines 1 (0 to 0)"),
         (with("[[formations]]\nstart = [0, -300, 60]\ngoal = [9, -300, 60]\nslots = [[0, 0, 0]]\nmembers = [0]"), "formations[1].members[0]: drone 0 has its own goal; give it a goal or a formation, not both"),
         (with("[[formations]]\nstart = [0, -300, 60]\ngoal = [9, -300, 60]\nslots = [[0, 0, 0]]\nmembers = [0, 1]"), "formations[1].members: has 2 drones but slots has 1; give one slot per member"),

@@ -213,12 +213,13 @@ mod table {
                 step(x, up)
             }
         };
-        if let Some(low) = range.low {
+        // An infinite bound (Range::FINITE's) has no inside value to probe at it.
+        if let Some(low) = range.low.filter(|b| b.value.is_finite()) {
             let inside = if low.inclusive { low.value } else { next(low.value, true) };
             out.push((inside, None));
             out.push((next(inside, false), Some(low.requirement)));
         }
-        if let Some(high) = range.high {
+        if let Some(high) = range.high.filter(|b| b.value.is_finite()) {
             let inside = if high.inclusive { high.value } else { next(high.value, false) };
             out.push((inside, None));
             out.push((next(inside, true), Some(high.requirement)));
