@@ -116,7 +116,8 @@ def _cooperative(value: ArrayLike, n: int) -> list[bool]:
                 if isinstance(f, str) or f not in (0, 1)
             )
             raise ValueError(
-                f"cooperative[{bad}] must be a bool (True: the drone cooperates); got {flags[bad]!r}"
+                f"cooperative[{bad}] must be a bool (True: the drone cooperates); "
+                f"got {flags[bad]!r}"
             )
     return [bool(f) for f in flags.tolist()]
 
@@ -183,8 +184,9 @@ class Scenario:
     whether each drone cooperates (default: all do); a non-cooperative drone flies its
     route (attraction and damping toward its target), avoids no one and is never
     filtered, and the others take the whole responsibility for it (docs/method.md §7).
-    ``parameters`` maps dotted names to values (:data:`PARAMETER_NAMES`, numbers; :data:`CHOICE_NAMES`, str such as
-    ``{"apf.field": "paper"}``); everything not given keeps its default.
+    ``parameters`` maps dotted names to values (:data:`PARAMETER_NAMES`, numbers;
+    :data:`CHOICE_NAMES`, str such as ``{"apf.field": "paper"}``); everything not given
+    keeps its default.
     """
 
     __slots__ = ("_native",)
