@@ -111,9 +111,7 @@ def _cooperative(value: ArrayLike, n: int) -> list[bool]:
     if flags.dtype != np.bool_:
         if not np.issubdtype(flags.dtype, np.number) or not np.isin(flags, (0, 1)).all():
             bad = next(
-                k
-                for k, f in enumerate(flags.tolist())
-                if isinstance(f, str) or f not in (0, 1)
+                k for k, f in enumerate(flags.tolist()) if isinstance(f, str) or f not in (0, 1)
             )
             raise ValueError(
                 f"cooperative[{bad}] must be a bool (True: the drone cooperates); "
@@ -384,24 +382,26 @@ class Scenario:
         :meth:`from_dict` rebuilds it exactly. ``"radii"`` (one per drone, None for the
         default) is present only when some drone has a radius of its own, ``"cooperative"``
         (one bool per drone) only when some drone does not cooperate."""
-        return {
-            "name": self.name,
-            "positions": self.positions.tolist(),
-            "velocities": self.velocities.tolist(),
-            "groups": [
-                {
-                    "start": list(s),
-                    "goal": list(g),
-                    "cruise_speed": c,
-                    "members": list(m),
-                    "slots": [list(x) for x in slots],
-                }
-                for s, g, c, m, slots in self._native.groups
-            ],
-            "obstacles": [list(c) for c in self._native.obstacles],
-            "parameters": self.parameters(),
-        } | ({"radii": own} if (own := self._native.own_radii) else {}) | (
-            {"cooperative": flags} if (flags := self._native.own_cooperative) else {}
+        return (
+            {
+                "name": self.name,
+                "positions": self.positions.tolist(),
+                "velocities": self.velocities.tolist(),
+                "groups": [
+                    {
+                        "start": list(s),
+                        "goal": list(g),
+                        "cruise_speed": c,
+                        "members": list(m),
+                        "slots": [list(x) for x in slots],
+                    }
+                    for s, g, c, m, slots in self._native.groups
+                ],
+                "obstacles": [list(c) for c in self._native.obstacles],
+                "parameters": self.parameters(),
+            }
+            | ({"radii": own} if (own := self._native.own_radii) else {})
+            | ({"cooperative": flags} if (flags := self._native.own_cooperative) else {})
         )
 
     @classmethod
