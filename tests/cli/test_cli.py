@@ -305,7 +305,7 @@ BAD_SCENARIOS = [
         "key.toml",
         "colour = 'red'\n" + GOOD,
         "key.toml: colour: unknown key; expected one of format, name, drones, formations, "
-        "obstacles, sim, safety, apf, metrics, optimiser, filter",
+        "obstacles, sim, safety, apf, metrics, optimiser, filter, sense, comms, wind",
     ),
     (
         "theta.toml",

@@ -90,6 +90,8 @@ def _changed(parameter: fsapio.Parameter) -> object:
     assert isinstance(parameter.default, (int, float)) and not isinstance(parameter.default, bool)
     if parameter.range in ("[0, 1]", "(0, 1]", "(0, 0.5]"):
         return parameter.default / 2
+    if parameter.range == "[0, 1)":
+        return (parameter.default + 1) / 2
     return parameter.default * 2 if parameter.default else 1
 
 
