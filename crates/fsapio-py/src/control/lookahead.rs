@@ -101,7 +101,7 @@ fn inputs(
             max_neighbors: None,
             ..IndicatorParams::default()
         },
-        limits: Limits { v_max, a_max },
+        limits: Limits { v_max, a_max, planar: false },
     })
 }
 
