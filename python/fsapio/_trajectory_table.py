@@ -12,12 +12,14 @@ if TYPE_CHECKING:
     from fsapio.runs import SimResult
 
 
-def indicator_columns(width: int) -> tuple[str, ...]:
-    """The column names of an indicator row of ``width`` columns: the eight indicators,
+def indicator_columns(width: int, names: tuple[str, ...] = ()) -> tuple[str, ...]:
+    """The column names of an indicator row of ``width`` columns: ``names`` (the
+    scenario's :attr:`Scenario.indicator_names`) when given, else the eight indicators,
     then the two obstacle columns when there are ten."""
-    names = INDICATOR_NAMES + (OBSTACLE_INDICATOR_NAMES if width > len(INDICATOR_NAMES) else ())
+    if not names:
+        names = INDICATOR_NAMES + (OBSTACLE_INDICATOR_NAMES if width > len(INDICATOR_NAMES) else ())
     if len(names) != width:
-        raise ValueError(f"indicator rows have {width} columns; expected 8 or 10")
+        raise ValueError(f"indicator rows have {width} columns; expected {len(names)}")
     return tuple(names)
 
 
@@ -42,6 +44,6 @@ def trajectory_table(result: SimResult) -> Any:
     if result.indicators is not None:
         width = result.indicators.shape[-1]
         flat = result.indicators.reshape(steps * drones, width)
-        for k, name in enumerate(indicator_columns(width)):
+        for k, name in enumerate(indicator_columns(width, result.scenario.indicator_names)):
             columns[name] = pa.array(flat[:, k], type=pa.float64())
     return pa.table(columns)
