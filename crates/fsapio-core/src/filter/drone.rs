@@ -55,18 +55,19 @@ pub struct Filtered {
     pub inside: usize,
 }
 
-/// Filters drone i's command `nominal` at state (`position`, `velocity`).
-#[allow(clippy::too_many_arguments)] // the drone's state, its command, its world and two reused buffers
-pub fn filter_drone(
+/// Drone i's half-spaces at state (`position`, `velocity`): one per partner
+/// ([`pair_half_space`]) then one per surface ([`surface_half_space`]), written into
+/// `constraints` (cleared first), in that order. Returns how many partners and surfaces
+/// are inside their separation. These are the constraints [`filter_drone`] projects on,
+/// and what the look-ahead of the optimiser-based controllers plans against.
+pub fn half_spaces(
     position: Vector,
     velocity: Vector,
-    nominal: Vector,
     partners: impl IntoIterator<Item = Partner>,
     surfaces: impl IntoIterator<Item = Surface>,
     limits: &DroneLimits,
     constraints: &mut Vec<HalfSpace>,
-    scratch: &mut Scratch,
-) -> Filtered {
+) -> usize {
     constraints.clear();
     let mut inside = 0;
     for partner in partners {
@@ -93,6 +94,22 @@ pub fn filter_drone(
         inside += usize::from(is_inside);
         constraints.push(h);
     }
+    inside
+}
+
+/// Filters drone i's command `nominal` at state (`position`, `velocity`).
+#[allow(clippy::too_many_arguments)] // the drone's state, its command, its world and two reused buffers
+pub fn filter_drone(
+    position: Vector,
+    velocity: Vector,
+    nominal: Vector,
+    partners: impl IntoIterator<Item = Partner>,
+    surfaces: impl IntoIterator<Item = Surface>,
+    limits: &DroneLimits,
+    constraints: &mut Vec<HalfSpace>,
+    scratch: &mut Scratch,
+) -> Filtered {
+    let inside = half_spaces(position, velocity, partners, surfaces, limits, constraints);
     let clipped = crate::math::clip_norm(nominal, limits.a_max);
     let solution = solve_with(nominal, constraints, limits.a_max, scratch);
     Filtered {

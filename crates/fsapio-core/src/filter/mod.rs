@@ -3,6 +3,7 @@
 //! - [`solver`]: the per-drone QP `min ‖a − â‖² s.t. nₖᵀ a ≤ bₖ, ‖a‖ ≤ a_max`;
 //! - [`barrier`]: the pair and surface half-spaces (Wang–Ames–Egerstedt 2017);
 //! - [`drone`]: one drone's filter on plain partner data;
+//! - [`goals`]: final targets closer than the separation the filter keeps;
 //! - [`step`]: the stage of the simulation step, and [`FilterParams`].
 //!
 //! # When the guarantee holds
@@ -17,9 +18,11 @@
 
 pub mod barrier;
 pub mod drone;
+pub mod goals;
 pub mod solver;
 pub mod step;
 
-pub use drone::{filter_drone, DroneLimits, Filtered, Partner, Surface};
+pub use drone::{filter_drone, half_spaces, DroneLimits, Filtered, Partner, Surface};
+pub use goals::{unreachable_goals, TooClose};
 pub use solver::{solve, solve_with, HalfSpace, Scratch, Solution};
 pub use step::{FilterParams, StepFilter};

@@ -37,6 +37,17 @@ pub struct HalfSpace {
     pub offset: f64,
 }
 
+impl HalfSpace {
+    /// How far `a` lies outside, `(nᵀ a − b)/‖n‖` (m/s² for acceleration constraints),
+    /// ≤ 0 inside; for a zero normal the constant violation `−b` (≤ 0 when `b ≥ 0`).
+    pub fn violation(&self, a: &Vector) -> f64 {
+        match unit(self) {
+            Some(plane) => plane.violation(a),
+            None => -self.offset,
+        }
+    }
+}
+
 /// What [`solve`] returns.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Solution {

@@ -27,9 +27,17 @@ pub struct FilterParams {
     /// Filter every controller's command (default false: the paper's controllers as
     /// they are; the `cbf` controller filters whatever this says).
     pub cbf: bool,
-    /// D_s = rᵢ + rⱼ + margin, m. Default 13 m: with the default 1 m bodies, D_s is the
-    /// default `metrics.conflict_distance` (15 m), so the filter keeps the separation
-    /// the conflict metric counts.
+    /// D_s = rᵢ + rⱼ + margin, m. Default 2 m, one diameter of the default body
+    /// (`metrics.body_radius` = 1 m): for drones of that size D_s = 4 m = 4 r_body, the
+    /// closest the passing field (docs/method.md §3) holds two drones parked at their
+    /// goals, so the filter never holds apart two drones the field lets park, and for
+    /// larger bodies it keeps 2 m between their surfaces. The
+    /// conflict distance (`metrics.conflict_distance`, 15 m) is the field's to keep; the
+    /// filter guarantees that no two bodies come within 2 m. With 13 m (D_s = 15 m for
+    /// 1 m bodies, the earlier default) every pair of goals closer than rᵢ + rⱼ + 13 m
+    /// was unreachable with the filter on — in most dense cases with bodies of 2–8 m
+    /// (benchmarks/FSA_VALUE.md) — and the drones parked short without a word; such
+    /// pairs are now reported (`filter_unreachable_goals`, [`crate::filter::goals`]).
     pub margin: f64,
     /// D_o = rᵢ + obstacle_margin, m. Default 9 m: the default
     /// `metrics.obstacle_conflict_distance` (10 m) for 1 m bodies.
@@ -48,7 +56,7 @@ pub struct FilterParams {
 
 impl Default for FilterParams {
     fn default() -> Self {
-        Self { cbf: false, margin: 13.0, obstacle_margin: 9.0, gamma: 1.0, braking: 1.0 / 3.0, range: 0.0 }
+        Self { cbf: false, margin: 2.0, obstacle_margin: 9.0, gamma: 1.0, braking: 1.0 / 3.0, range: 0.0 }
     }
 }
 
