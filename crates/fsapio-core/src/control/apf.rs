@@ -304,12 +304,22 @@ pub struct DroneState<'a> {
     pub target_velocities: &'a [Vector],
     /// The scenario's limits (the passing field's ranges).
     pub limits: FieldLimits,
+    /// Every drone's body radius, m (the passing field's pair and obstacle margins;
+    /// empty: every drone `limits.body_radius`).
+    pub radii: &'a [f64],
     /// Drone i's velocity, m/s.
     pub velocity: Vector,
     /// Drone i's target (slot) position, m.
     pub target: Vector,
     /// The target's velocity, m/s.
     pub target_velocity: Vector,
+}
+
+impl DroneState<'_> {
+    /// Drone j's body radius r_j, m.
+    pub fn radius(&self, j: usize) -> f64 {
+        self.radii.get(j).copied().unwrap_or(self.limits.body_radius)
+    }
 }
 
 /// The APF acceleration of one drone (before the a_max clip), m/s², in the field
@@ -425,6 +435,7 @@ mod tests {
                     targets: &[target],
                     target_velocities: &[Vector::zeros()],
                     limits: FieldLimits::default(),
+                    radii: &[],
                     velocity: v,
                     target,
                     target_velocity: Vector::zeros(),

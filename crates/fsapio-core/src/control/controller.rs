@@ -8,6 +8,7 @@
 //! need no change to the simulator.
 
 use crate::control::apf::{apf_acceleration, ApfParams, DroneState, Gains};
+use crate::filter::FilterParams;
 use crate::math::Vector;
 use crate::metrics::run::MetricThresholds;
 use crate::parallel::for_each_drone;
@@ -50,9 +51,21 @@ pub struct StepContext<'a> {
     pub limits: Limits,
     /// Metric thresholds (conflict distances, for the optimisers' trigger).
     pub metric_thresholds: &'a MetricThresholds,
+    /// Body radius r_i of every drone, m (the scenario's; empty: every drone
+    /// `metrics.body_radius`).
+    pub radii: &'a [f64],
+    /// The safety filter's parameters when this step's commands go through the filter
+    /// (`filter.cbf`, or a controller that is always filtered), else `None`: what the
+    /// optimiser plans against (docs/method.md §4b).
+    pub filter: Option<FilterParams>,
 }
 
 impl StepContext<'_> {
+    /// Drone i's body radius r_i, m.
+    pub fn radius(&self, i: usize) -> f64 {
+        self.radii.get(i).copied().unwrap_or(self.metric_thresholds.body_radius)
+    }
+
     /// Drone i's state for the potential field.
     pub fn drone(&self, index: usize) -> DroneState<'_> {
         DroneState {
@@ -62,6 +75,7 @@ impl StepContext<'_> {
             targets: self.targets,
             target_velocities: self.target_velocities,
             limits: crate::control::apf::FieldLimits::new(self.limits, self.metric_thresholds),
+            radii: self.radii,
             velocity: self.velocities[index],
             target: self.targets[index],
             target_velocity: self.target_velocities[index],

@@ -21,10 +21,14 @@
 //! evaluates this cost outside a simulation.
 
 use crate::control::controller::StepContext;
+use crate::control::safe_set::{violation, INSIDE_TOLERANCE};
 use crate::error::{FsapioError, Result};
+use crate::filter::HalfSpace;
 use crate::math::{clip_norm, Vector};
 use crate::safety::indicators::{drone_row, DroneRow};
+use crate::safety::model::SafetyModel;
 use crate::safety::obstacle_indicators::obstacle_row;
+use crate::safety::score_scale::apply_knots;
 use crate::world::neighbors::{Neighbor, NeighborLists};
 
 /// The cost f_i(a) of one drone at one step, ready to be evaluated many times.
@@ -57,6 +61,9 @@ pub struct LookAhead<'a> {
     /// q of the APF command, above which progress may not buy risk
     /// ([`Self::with_risk_ceiling`]); none: no guard.
     risk_ceiling: Option<f64>,
+    /// The safety filter's half-spaces for drone i ([`Self::with_safe_set`]); empty: no
+    /// filter term.
+    safe_set: Vec<HalfSpace>,
 }
 
 /// Which look-ahead cost the optimiser minimises (`optimiser.cost`).
@@ -101,6 +108,44 @@ impl std::str::FromStr for CostKind {
 /// the guard can add ([`LookAhead::collision_offset`]).
 pub const COLLISION_OFFSET: f64 = 2.0;
 
+/// The frame's score of `raw` without the clip to [0, 1]: inside the frame's fitted
+/// range (its score map's knots, or [score_min, score_max]) the score the zones see
+/// ([`SafetyModel::normalise`]), continued linearly beyond, so that the ranked cost's
+/// score term and the zones share one scale.
+///
+/// * A frame with a score map (the calibrated frames, `safety.calibration`): inside
+///   the knots the map itself, `map(raw)`; beyond the end knots the end score plus
+///   the map's mean slope σ = (score_last − score_first)/(raw_last − raw_first) times
+///   the distance past the knot (the map's end segments may be flat: a flat
+///   continuation would make the cost blind outside the fitted range, the reason the
+///   cost is unclipped at all). A map with σ = 0 (one score everywhere) continues with
+///   the min–max slope 1/(score_max − score_min), or gives the constant score.
+/// * A min–max frame: `(raw − score_min)/(score_max − score_min)`, 0 for a degenerate
+///   range (as [`SafetyModel::normalise`]).
+///
+/// Inside the map a flat segment stays flat: the zones cannot tell those raws apart
+/// either, and the cost then ranks by its other terms.
+pub fn unclipped_normalise(model: &SafetyModel, raw: f64) -> f64 {
+    let range = model.score_max - model.score_min;
+    let scale = model.score_max.abs().max(model.score_min.abs()).max(1.0);
+    let min_max_slope = if range <= 1e-12 * scale { 0.0 } else { 1.0 / range };
+    let knots = &model.score_map;
+    if knots.is_empty() {
+        return (raw - model.score_min) * min_max_slope;
+    }
+    let ([raw_first, score_first], [raw_last, score_last]) = (knots[0], knots[knots.len() - 1]);
+    let mean_slope =
+        if raw_last > raw_first { (score_last - score_first) / (raw_last - raw_first) } else { 0.0 };
+    let slope = if mean_slope > 0.0 { mean_slope } else { min_max_slope };
+    if raw < raw_first {
+        score_first - (raw_first - raw) * slope
+    } else if raw > raw_last {
+        score_last + (raw - raw_last) * slope
+    } else {
+        apply_knots(knots, raw)
+    }
+}
+
 impl<'a> LookAhead<'a> {
     /// The look-ahead of drone `index` over `horizon` seconds.
     pub fn new(ctx: &'a StepContext<'a>, index: usize, horizon: f64) -> Self {
@@ -144,6 +189,7 @@ impl<'a> LookAhead<'a> {
             conflict_horizon: horizon,
             candidates: Vec::new(),
             risk_ceiling: None,
+            safe_set: Vec::new(),
         };
         look.candidates = look.collision_candidates();
         look
@@ -186,6 +232,48 @@ impl<'a> LookAhead<'a> {
     pub fn with_risk_ceiling(mut self, ceiling: f64) -> Self {
         self.risk_ceiling = Some(ceiling);
         self
+    }
+
+    /// The same look-ahead whose ranked cost charges a command the safety filter would
+    /// change (docs/method.md §4b; [`crate::control::safe_set`]): with `constraints` the
+    /// filter's half-spaces `nₖᵀ a ≤ bₖ` for drone i and v = max_k (n̂ₖᵀ a − b̂ₖ) the
+    /// largest violation by the command clipped to a_max (m/s²),
+    ///
+    /// ```text
+    /// F = 0 for v ≤ 1e-9,   else c₀ + v/a_max          (c₀ = Self::collision_offset)
+    /// ```
+    ///
+    /// added to the ranked cost: every command the filter would change ranks below every
+    /// command it would pass unchanged (and free of predicted conflict), and among the
+    /// ones it would change, the nearer to its safe set the better. Why: a direction
+    /// the filter changes is not the direction the optimiser chose; planning inside the
+    /// filter's set makes the two agree, so the filter has the last word without having
+    /// to overrule the plan. The paper's score cost (`optimiser.cost = "score"`) has no
+    /// such term.
+    pub fn with_safe_set(mut self, constraints: Vec<HalfSpace>) -> Self {
+        self.safe_set = constraints;
+        self
+    }
+
+    /// The safety filter's command for `a` (the QP of [`crate::filter::solver`] on the
+    /// safe set) when `a` lies outside the safe set; `None` inside or without one.
+    pub fn safe_projection(&self, a: &Vector) -> Option<Vector> {
+        let a_max = self.ctx.limits.a_max;
+        (!self.safe_set.is_empty() && violation(&self.safe_set, a, a_max) > INSIDE_TOLERANCE)
+            .then(|| crate::filter::solve(*a, &self.safe_set, a_max).point)
+    }
+
+    /// F of [`Self::with_safe_set`] for command `a` (0 without a safe set).
+    pub fn safe_set_term(&self, a: &Vector) -> f64 {
+        if self.safe_set.is_empty() {
+            return 0.0;
+        }
+        let v = violation(&self.safe_set, a, self.ctx.limits.a_max);
+        if v > INSIDE_TOLERANCE {
+            self.collision_offset() + v / self.ctx.limits.a_max
+        } else {
+            0.0
+        }
     }
 
     /// The least cost of a predicted conflict: [`COLLISION_OFFSET`], plus 1 + w_p with a
@@ -321,38 +409,42 @@ impl<'a> LookAhead<'a> {
         self.ctx.model.score_row_with(&self.row, &mut self.scratch)
     }
 
-    /// The predicted score without the clip to [0, 1]: `(raw − score_min)/(score_max −
-    /// score_min)` (0 for a degenerate frame, as [`crate::safety::model::SafetyModel::normalise`]).
+    /// The predicted score without the clip to [0, 1], on the zones' scale:
+    /// [`unclipped_normalise`] of the frame's raw score at the predicted row.
     pub fn unclipped_score(&mut self, a: &Vector) -> f64 {
         self.predicted_row(a);
         let model = self.ctx.model;
         let raw = model.raw_score_with(&self.row, &mut self.scratch);
-        let range = model.score_max - model.score_min;
-        let scale = model.score_max.abs().max(model.score_min.abs()).max(1.0);
-        if range <= 1e-12 * scale {
-            0.0
-        } else {
-            (raw - model.score_min) / range
-        }
+        unclipped_normalise(model, raw)
     }
 
     /// The repaired cost (docs/method.md §4 "Repairs"):
     ///
     /// ```text
-    /// f(a) = q(s) + w_p g + C [+ G]
+    /// f(a) = q(s) + w_p g + C [+ G] [+ F]
     /// q(s) = ½ (1 + z/(1 + |z|)),  z = 2 (s − ½)            s = unclipped predicted score
-    /// g    = ½ (1 + (|p' − x_g| − |p − x_g|) / (v_max H))    x_g = the drone's target
+    /// g    = ½ (1 + (|p' − x_g| − |p_c − x_g|) / (½ |a| H²))  x_g = the drone's target,
+    ///                                                     p_c = p + v H (coasting)
     /// C    = 0 without a predicted conflict, else
     ///        c₀ + Σ_j (D' − d_j)/D' + Σ_o (D_o' − c_o)/D_o'  c₀ = Self::collision_offset
     /// G    = [q > q̄] (w_p + q − q̄)                          with a risk ceiling q̄
+    /// F    = the safety filter's term, with the filter on (Self::with_safe_set)
     /// ```
     ///
     /// q is strictly increasing in s and lies in (0, 1): it ranks directions all the way
     /// into a crowd (the clipped score is flat at 1 there) and in open sky (flat at 0),
     /// with a resolution that only degrades like 1/s² far outside [0, 1]. g ∈ [0, 1] is
-    /// the change of the distance to the target over the horizon in units of the
-    /// largest possible one (|p' − p| ≤ v_max H), ½ for no change; w_p ∈ [0, 1]
-    /// (`optimiser.progress_weight`) lets avoiding not mean fleeing. C is the
+    /// the progress the command makes over coasting, in units of the most it can make:
+    /// the command moves the predicted position by at most |p' − p_c| ≤ ½ |a| H² from
+    /// the coasting one (the speed clip only shortens the move), so g = 0 for the
+    /// command straight at the target, 1 straight away from it, ½ sideways or for
+    /// a = 0 (a is clipped to a_max first); w_p ∈ [0, 1] (`optimiser.progress_weight`)
+    /// lets avoiding not mean fleeing. Why not in units of v_max H (15 m at the
+    /// defaults): a drone at rest near its goal with a command of 1 m/s² moves 0.5 m in
+    /// H, so w_p g varied by at most ±0.017 over all directions and any difference of
+    /// the score term outweighed it: the optimiser turned such drones away from a
+    /// neighbour parked near their goals and held them there for the whole run
+    /// (benchmarks/FSA_VALUE.md). C is the
     /// collision term ([`Self::collision_term`]): d_j is the closest approach to
     /// neighbour j over the conflict horizon T_c (i on the straight segment p → p' over
     /// [0, H], then coasting at v' to T_c; j at constant velocity), counted when below
@@ -383,14 +475,15 @@ impl<'a> LookAhead<'a> {
             _ => 0.0,
         };
         let p0 = self.ctx.positions[self.index];
-        let reach = self.ctx.limits.v_max * self.horizon;
+        let target = self.ctx.targets[self.index];
+        let coast = p0 + self.ctx.velocities[self.index] * self.horizon;
+        let reach = 0.5 * clip_norm(*a, self.ctx.limits.a_max).norm() * self.horizon * self.horizon;
         let g = if reach > 0.0 {
-            let target = self.ctx.targets[self.index];
-            0.5 * (1.0 + ((p1 - target).norm() - (p0 - target).norm()) / reach)
+            (0.5 * (1.0 + ((p1 - target).norm() - (coast - target).norm()) / reach)).clamp(0.0, 1.0)
         } else {
             0.5
         };
-        q + self.progress_weight * g + self.collision_term(&p1, &v1) + guard
+        q + self.progress_weight * g + self.collision_term(&p1, &v1) + guard + self.safe_set_term(a)
     }
 
     /// The closest approach, m, of drone i to the neighbour at local index `k` ≥ 1 (the

@@ -2,8 +2,10 @@
 
 pub mod apf;
 pub mod controller;
+pub mod deadlock;
 pub mod lookahead;
 pub mod passing;
 pub mod refined;
 pub mod registry;
+pub mod safe_set;
 pub mod snapshot;

@@ -35,6 +35,24 @@
 //!   apart are not held 15 m apart, so neither parks short of its goal; drones that
 //!   close on each other are still repelled from their braking distance.
 //!
+//! **Body sizes** (`Scenario(radii=)`, `metrics.body_radius` r_body for drones without
+//! their own). Every rule above is stated for two drones of the default size, whose
+//! bodies touch at 2 r_body. A pair of radii rᵢ, rⱼ is measured in *gap coordinates*:
+//! every centre distance (the pair's, its targets') less `shift = rᵢ + rⱼ − 2 r_body`,
+//! and the asked separation s becomes `s' = max(s − shift, min(s, 4 r_body))`, so that
+//! the margins hold between the surfaces as they do for default bodies: the parked
+//! floor 4 r_body is contact plus one default diameter, s' keeps the centres s apart
+//! unless the bodies need more. A drone's clearance to a cylinder is likewise less
+//! `rᵢ − r_body`. Two drones of the default size have a shift of exactly 0, so their
+//! field is unchanged to the bit. For a parked pair the static part of the range is
+//! capped at the targets' gap (not below m, [`parked_range`]): the field vanishes where
+//! both drones sit on their targets, and still holds at contact.
+//!
+//! Why: with one r_body for every drone, two drones of radii 2–8 m whose goals lie
+//! r_i + r_j + 1 m apart were held no further apart than ½ |x_g,i − x_g,j|, less than
+//! r_i + r_j, and collided near their goals; measured on the dense cases of `benchmarks/FSA_VALUE.md`, these
+//! were 20 of plain APF's 21 collisions and 32 of fsa-apf's 33.
+//!
 //! `apf.d0` and `apf.d0_drone` (the paper field's fixed ranges) are not used. With
 //! the defaults (a_max = 10 m/s², s = 15 m, m_o = 10 m, ρ_h = 0.59): a drone flying at
 //! a cylinder at 10 m/s is repelled from 34 m, at 15 m/s from 55 m, one flying past it
@@ -80,12 +98,42 @@ pub fn drone_range(closing: f64, margin: f64, hold: f64, braking: f64) -> f64 {
 }
 
 /// The static margin of a pair, m: s, or `clamp(½ |x_g,i − x_g,j|, 4 r_body, s)` when
-/// both targets have stopped.
+/// both targets have stopped (in gap coordinates, module docs: the targets' gap and s'
+/// for |x_g,i − x_g,j| and s).
 pub fn pair_margin(target_distance: f64, both_stopped: bool, separation: f64, body_radius: f64) -> f64 {
     if both_stopped {
         (0.5 * target_distance).min(separation).max(4.0 * body_radius)
     } else {
         separation
+    }
+}
+
+/// The shift of a pair's gap coordinates, m: `rᵢ + rⱼ − 2 r_body` (module docs, "Body
+/// sizes"); exactly 0 for two drones of the default size.
+pub fn pair_shift(r_i: f64, r_j: f64, body_radius: f64) -> f64 {
+    r_i + r_j - 2.0 * body_radius
+}
+
+/// s' of a pair shifted by `shift`, m: `max(s − shift, min(s, 4 r_body))`, the asked
+/// centre separation s less the extra body size, but never below the closest hold of
+/// the parked rule (4 r_body: contact plus a default body's diameter); exactly s for a
+/// shift of 0.
+pub fn shifted_separation(separation: f64, shift: f64, body_radius: f64) -> f64 {
+    (separation - shift).max(separation.min(4.0 * body_radius))
+}
+
+/// The range of a pair whose targets have both stopped, m, in gap coordinates: the range
+/// of [`drone_range`] with its static part `m/ρ_h` capped at the targets' gap (but not
+/// below m), `min(m/ρ_h, max(g', m)) + c²/(4 a_b ρ_h)`: the field vanishes where both
+/// drones sit on their targets, so neither is pushed off, and still holds at contact
+/// (there d'/range ≤ 2 r_body/m ≤ ½, a repulsion ≥ 4 k_r). Equal to [`drone_range`], to
+/// the bit, whenever the cap does not bind.
+pub fn parked_range(closing: f64, margin: f64, target_gap: f64, hold: f64, braking: f64) -> f64 {
+    let cap = target_gap.max(margin);
+    if margin / hold <= cap {
+        drone_range(closing, margin, hold, braking)
+    } else {
+        cap + closing * closing / (4.0 * braking) / hold
     }
 }
 
@@ -106,11 +154,13 @@ pub fn passing_acceleration(
     let mut a = attraction(&(p - state.target), gains.k_a, params.attraction_length);
     a -= (v - state.target_velocity) * gains.k_v;
     let to_target = state.target - p;
-    let reach = obstacle_range(v.norm(), limits.clearance, hold, braking);
+    // Gap coordinates (module docs, "Body sizes"): 0 for a drone of the default size.
+    let own_shift = state.radius(i) - limits.body_radius;
+    let reach = obstacle_range(v.norm(), limits.clearance, hold, braking) + own_shift.max(0.0);
     obstacles.for_each_within(&p, reach, |_, proximity| {
         let closing = (-v.dot(&proximity.outward)).max(0.0);
         let range = obstacle_range(closing, limits.clearance, hold, braking);
-        let magnitude = repulsion_magnitude(proximity.clearance, range, gains.k_r);
+        let magnitude = repulsion_magnitude(proximity.clearance - own_shift, range, gains.k_r);
         if magnitude > 0.0 {
             add_obstacle_push(&mut a, proximity.outward, magnitude, &to_target, params.swirl);
         }
@@ -124,14 +174,17 @@ pub fn passing_acceleration(
         }
         let away = (p - state.positions[j]) / d;
         let closing = (-(v - state.velocities[j]).dot(&away)).max(0.0);
-        let margin = pair_margin(
-            (state.target - state.targets[j]).norm(),
-            stopped && state.target_velocities[j] == Vector::zeros(),
-            limits.separation,
-            limits.body_radius,
-        );
-        let range = drone_range(closing, margin, hold, braking);
-        let magnitude = repulsion_magnitude(d, range, gains.k_r);
+        let shift = pair_shift(state.radius(i), state.radius(j), limits.body_radius);
+        let parked = stopped && state.target_velocities[j] == Vector::zeros();
+        let target_gap = (state.target - state.targets[j]).norm() - shift;
+        let separation = shifted_separation(limits.separation, shift, limits.body_radius);
+        let margin = pair_margin(target_gap, parked, separation, limits.body_radius);
+        let range = if parked {
+            parked_range(closing, margin, target_gap, hold, braking)
+        } else {
+            drone_range(closing, margin, hold, braking)
+        };
+        let magnitude = repulsion_magnitude(d - shift, range, gains.k_r);
         if magnitude > 0.0 {
             a += away * magnitude;
             if params.swirl > 0.0 {

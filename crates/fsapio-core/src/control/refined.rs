@@ -21,6 +21,17 @@
 //! reduced by the drone's closing speed toward it times T_c, falls below the obstacle
 //! conflict distance.
 //!
+//! **With the safety filter** (`filter.cbf`, docs/method.md §4b) the controller plans
+//! inside the filter's set instead of against it ([`crate::control::safe_set`]):
+//! 1. a drone the filter holds in a deadlock gets its APF command turned by the
+//!    right-hand rule ([`crate::control::deadlock`]) before anything else;
+//! 2. with the ranked cost, a drone is also triggered when the filter would change its
+//!    command (in any zone), its look-ahead charges every command the filter would
+//!    change ([`LookAhead::with_safe_set`]), its flock starts from the direction of the
+//!    filter's correction of a^APF, and that correction itself is a candidate of the
+//!    fusion ([`optimise_direction`]). Without the filter none of this runs, and with
+//!    the paper's cost (`optimiser.cost = "score"`) only the deadlock rule does.
+//!
 //! **Budget.** PSO gets the evaluation budget of the improved PIO run it replaces
 //! (population 20; iterations chosen so that its evaluations do not exceed
 //! improved PIO's 2 269), so no method wins by evaluating more.
@@ -31,7 +42,9 @@
 
 use crate::control::apf::{apf_acceleration, ApfParams, Gains};
 use crate::control::controller::{Controller, FsaApf, StepContext};
+use crate::control::deadlock::{blocking_normal, right_hand_detour};
 use crate::control::lookahead::{CostKind, LookAhead};
+use crate::control::safe_set::{SafeSet, INSIDE_TOLERANCE};
 use crate::math::Vector;
 use crate::optimizers::pio::{pio_evaluations, pio_minimize, PioOperators, PioParams, PioVariant};
 use crate::optimizers::pso::{pso_minimize, PsoParams};
@@ -255,11 +268,37 @@ impl OptimisedApf {
         }
     }
 
-    fn triggered(&self, ctx: &StepContext<'_>, i: usize) -> bool {
-        match self.trigger {
+    /// Whether drone `i`, whose APF command is `a_apf`, gets the optimiser: its trigger,
+    /// or — when the step's commands go through the safety filter and the cost is the
+    /// ranked one — the filter would change `a_apf` (the optimiser then looks for a
+    /// direction inside the filter's safe set, [`crate::control::safe_set`]).
+    fn triggered(&self, ctx: &StepContext<'_>, i: usize, a_apf: &Vector, safe: Option<&SafeSet>) -> bool {
+        let own = match self.trigger {
             Trigger::HighRisk => ctx.zones[i] == Zone::HighRisk,
             Trigger::ConflictNear => conflict_near(ctx, i, self.trigger_horizon),
-        }
+        };
+        own || (self.cost.0 == CostKind::Ranked
+            && safe.is_some_and(|set| set.violation(a_apf, ctx.limits.a_max) > INSIDE_TOLERANCE))
+    }
+
+    /// The APF command of drone `i`, turned by the right-hand rule when the filter holds
+    /// the drone in a deadlock ([`crate::control::deadlock`]), and whether the drone is
+    /// triggered.
+    fn nominal(&self, ctx: &StepContext<'_>, i: usize) -> (Vector, bool) {
+        let a = apf_acceleration(
+            &ctx.drone(i),
+            ctx.neighbors.of(i),
+            ctx.obstacles,
+            &self.apf,
+            self.gains(ctx, i),
+        );
+        let Some(filter) = &ctx.filter else { return (a, self.triggered(ctx, i, &a, None)) };
+        let set = SafeSet::of(ctx, i, filter);
+        let a = match blocking_normal(ctx, i, &a, &set.constraints, &set.partners) {
+            Some(normal) => right_hand_detour(&a, &normal),
+            None => a,
+        };
+        (a, self.triggered(ctx, i, &a, Some(&set)))
     }
 
     /// The fused command of one triggered drone: [`optimise_direction`]'s acceleration,
@@ -281,7 +320,8 @@ impl OptimisedApf {
 /// What one optimiser run on a drone's direction found ([`optimise_direction`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Refinement {
-    /// The fused command: `|a^APF| u_best` if `best_cost < apf_cost`, else a^APF (not
+    /// The fused command: `|a^APF| u_best` if `best_cost < apf_cost`, else a^APF, or
+    /// the filter's correction of a^APF when that is cheaper still (`projected`; not
     /// clipped to a_max: the simulator clips every command).
     pub acceleration: Vector,
     /// u_best, the best unit direction the optimiser evaluated (the zero vector when
@@ -295,6 +335,10 @@ pub struct Refinement {
     /// defaults, fewer when its flock converges or its best stalls; 0 when a^APF = 0).
     /// The evaluation of `apf_cost` is not counted.
     pub nfev: usize,
+    /// With the safety filter's set ([`LookAhead::with_safe_set`]): the cost of the
+    /// filter's correction of a^APF when that was cheaper than both `|a^APF| u_best`
+    /// and a^APF, and so became the fused command; `None` otherwise.
+    pub projected: Option<f64>,
 }
 
 impl Refinement {
@@ -332,23 +376,44 @@ pub fn optimise_direction(
             best_cost: apf_cost,
             apf_cost,
             nfev: 0,
+            projected: None,
         });
     }
-    let u0 = a_apf / magnitude;
+    // With the filter's set: a^APF outside it starts the flock from the direction of the
+    // filter's correction of a^APF (the nearest safe command), where the safe directions
+    // of the sphere |a| = |a^APF| lie; the fusion still compares with a^APF itself.
+    let u0 = match look.safe_projection(&a_apf) {
+        Some(safe) if safe.norm() > 1e-9 * magnitude.max(1.0) => safe.normalize(),
+        _ => a_apf / magnitude,
+    };
     let cost = |u: &[f64]| Ok::<f64, Infallible>(look.cost(&(Vector::new(u[0], u[1], u[2]) * magnitude)));
     let best = match optimiser {
         Optimiser::Pio(params) => pio_minimize(cost, u0.as_slice(), params, None, seed),
         Optimiser::Pso(params) => pso_minimize(cost, u0.as_slice(), params, None, seed),
     }?;
     let direction = Vector::new(best.x[0], best.x[1], best.x[2]);
-    let acceleration = if best.fun < apf_cost { direction * magnitude } else { a_apf };
-    Ok(Refinement { acceleration, direction, best_cost: best.fun, apf_cost, nfev: best.nfev })
+    let (fused, fused_cost) =
+        if best.fun < apf_cost { (direction * magnitude, best.fun) } else { (a_apf, apf_cost) };
+    // With the filter's set, the filter's own correction of a^APF is a candidate too
+    // (the "project" of planning inside the set): it is inside whenever the filter's QP
+    // is feasible, so the fused command is inside whenever the flock found no cheaper
+    // command inside (docs/method.md §4b).
+    let (acceleration, projected) = match look.safe_projection(&a_apf) {
+        Some(safe) => match look.cost(&safe) {
+            cost if cost < fused_cost => (safe, Some(cost)),
+            _ => (fused, None),
+        },
+        None => (fused, None),
+    };
+    Ok(Refinement { acceleration, direction, best_cost: best.fun, apf_cost, nfev: best.nfev, projected })
 }
 
 /// The look-ahead [`optimise_direction`] minimises for drone `i` with APF command
 /// `a_apf`: over `horizons` = (H, T_c), of `cost` = (kind, progress weight), and for the
 /// ranked cost with the risk ceiling q(a^APF) ([`LookAhead::with_risk_ceiling`]: progress
-/// may not buy risk; a^APF itself sits at the ceiling, so its cost is unchanged).
+/// may not buy risk; a^APF itself sits at the ceiling, so its cost is unchanged) and,
+/// when the step's commands go through the safety filter, with the filter's half-spaces
+/// ([`LookAhead::with_safe_set`]: the optimiser plans inside the filter's safe set).
 pub fn refinement_lookahead<'a>(
     ctx: &'a StepContext<'a>,
     i: usize,
@@ -362,6 +427,9 @@ pub fn refinement_lookahead<'a>(
     if cost.0 == CostKind::Ranked {
         let ceiling = look.squashed_score(a_apf);
         look = look.with_risk_ceiling(ceiling);
+        if let Some(filter) = &ctx.filter {
+            look = look.with_safe_set(SafeSet::of(ctx, i, filter).constraints);
+        }
     }
     look
 }
@@ -405,18 +473,44 @@ impl Controller for OptimisedApf {
 
     fn accelerations(&self, ctx: &StepContext<'_>, rng: &mut ChaCha8Rng, out: &mut [Vector]) {
         let step_seed: u64 = rng.random();
-        for_each_drone(out, ctx.neighbors.locality_order(), |i| {
-            apf_acceleration(&ctx.drone(i), ctx.neighbors.of(i), ctx.obstacles, &self.apf, self.gains(ctx, i))
-        });
-        // The triggered drones are refined in parallel whatever the swarm size: one
-        // refinement costs hundreds of look-ahead evaluations (≈ 1 ms at 20 neighbours),
-        // so even two are worth a thread each; each depends on its drone only (its seed
-        // is drone_seed(step seed, i)), so the result does not depend on the threads.
+        // The nominal commands and the triggers, each of its own drone only; then the
+        // triggered drones are refined in parallel whatever the swarm size: one
+        // refinement costs hundreds of look-ahead evaluations (≈ 1 ms at 20
+        // neighbours), so even two are worth a thread each; each depends on its drone
+        // only (its seed is drone_seed(step seed, i)), so the result does not depend on
+        // the threads.
         let n = out.len();
-        let triggered: Vec<usize> = if n >= PARALLEL_MIN {
-            (0..n).into_par_iter().filter(|&i| self.triggered(ctx, i)).collect()
+        let triggered: Vec<usize> = if ctx.filter.is_none() {
+            for_each_drone(out, ctx.neighbors.locality_order(), |i| {
+                apf_acceleration(
+                    &ctx.drone(i),
+                    ctx.neighbors.of(i),
+                    ctx.obstacles,
+                    &self.apf,
+                    self.gains(ctx, i),
+                )
+            });
+            let out = &*out;
+            if n >= PARALLEL_MIN {
+                (0..n).into_par_iter().filter(|&i| self.triggered(ctx, i, &out[i], None)).collect()
+            } else {
+                (0..n).filter(|&i| self.triggered(ctx, i, &out[i], None)).collect()
+            }
         } else {
-            (0..n).filter(|&i| self.triggered(ctx, i)).collect()
+            let nominal = |i: usize| self.nominal(ctx, i);
+            let commands: Vec<(Vector, bool)> = if n >= PARALLEL_MIN {
+                (0..n).into_par_iter().map(nominal).collect()
+            } else {
+                (0..n).map(nominal).collect()
+            };
+            let mut triggered = Vec::new();
+            for (i, (a, flag)) in commands.into_iter().enumerate() {
+                out[i] = a;
+                if flag {
+                    triggered.push(i);
+                }
+            }
+            triggered
         };
         let refine = |&i: &usize| self.refine(ctx, i, out[i], drone_seed(step_seed, i));
         let refined: Vec<Vector> = if triggered.len() > 1 {

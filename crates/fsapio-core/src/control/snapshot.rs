@@ -133,6 +133,8 @@ impl Snapshot {
             indicator_params: &self.indicator_params,
             limits: self.limits,
             metric_thresholds: &self.metric_thresholds,
+            radii: &[],
+            filter: None,
         }
     }
 

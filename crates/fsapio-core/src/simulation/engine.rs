@@ -234,6 +234,9 @@ impl<'c> Simulation<'c> {
             indicator_params: &self.scenario.safety.indicators,
             limits: self.scenario.sim.limits(),
             metric_thresholds: &self.scenario.metrics,
+            radii: &self.radii,
+            filter: (self.scenario.filter.cbf || self.controller.get().always_filtered())
+                .then_some(self.scenario.filter),
         }
     }
 
@@ -406,6 +409,12 @@ impl<'c> Simulation<'c> {
     pub fn metrics(&self) -> BTreeMap<String, f64> {
         let mut metrics = self.metrics.finish();
         self.filter.add_metrics(&mut metrics);
+        if self.filter.used() {
+            // Final targets closer than the filter's D_s: drones that cannot all arrive.
+            let targets = self.guidance.final_targets(self.positions.len());
+            let close = crate::filter::unreachable_goals(&targets, &self.radii, self.scenario.filter.margin);
+            metrics.insert("filter_unreachable_goals".into(), close.len() as f64);
+        }
         metrics
     }
 

@@ -3,4 +3,7 @@
 mod liveness;
 mod lookahead;
 mod lookahead_ranked;
+mod lookahead_scale;
 mod optimised;
+mod radii;
+mod safe_set;
