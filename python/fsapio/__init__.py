@@ -63,7 +63,7 @@ from fsapio.scenario import (
     Formation,
     Scenario,
 )
-from fsapio.simulation import Simulation
+from fsapio.simulation import Simulation, unreachable_goals
 from fsapio.sweeps.runner import SweepResult, sweep
 from fsapio.sweeps.spec import SweepSpec, load_sweep
 from fsapio.sweeps.store import SweepError
@@ -126,5 +126,6 @@ __all__ = [
     "scenario_file",
     "simulate",
     "sweep",
+    "unreachable_goals",
     "zones",
 ]

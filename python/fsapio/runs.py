@@ -19,6 +19,7 @@ from fsapio._progress import ProgressArg, check_progress, step_progress
 from fsapio.orca import simulate_orca
 from fsapio.safety import SafetyModel
 from fsapio.scenario import Scenario
+from fsapio.simulation import warn_unreachable_goals
 
 CONTROLLER_NAMES: tuple[str, ...] = (*_fsapio.CONTROLLER_NAMES, "orca")
 """The controllers :func:`simulate` knows (``"orca"`` needs the optional pyrvo
@@ -326,6 +327,7 @@ def simulate(
         return SimResult(
             thinned, result.metrics, result.safety_model, scenario, "orca", int(seed), every
         )
+    warn_unreachable_goals(scenario, controller)
     native_model = None if safety_model is None else safety_model._native
     with step_progress(progress, f"{scenario.name} · {controller}") as report:
         arrays, metrics, model = _fsapio.simulate(

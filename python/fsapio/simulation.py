@@ -4,6 +4,7 @@ to other code (reinforcement learning, their own controllers)."""
 from __future__ import annotations
 
 import threading
+import warnings
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -14,6 +15,49 @@ from fsapio._limits import MAX_SEED
 from fsapio._progress import ProgressArg, check_progress, step_progress
 from fsapio.safety import SafetyModel
 from fsapio.scenario import Scenario, loads_scenario
+
+
+def unreachable_goals(scenario: Scenario) -> list[tuple[int, int, float, float]]:
+    """The pairs of drones whose final targets (goals or formation slots) lie closer
+    together than the separation the safety filter keeps, D_s = r_i + r_j +
+    ``filter.margin``: with the filter on, they cannot both reach their targets (one parks
+    short, by up to D_s − distance). ``(i, j, distance, D_s)`` in m, i < j, in pair order
+    (the run reports their count as the metric ``filter_unreachable_goals``)."""
+    from scipy.spatial import cKDTree
+
+    targets = np.asarray(scenario._native.targets_at(float("inf"))[0])
+    radii = np.asarray(scenario.radii)
+    margin = float(scenario.parameters()["filter.margin"])
+    if len(radii) < 2:
+        return []
+    candidates = cKDTree(targets).query_pairs(2.0 * float(radii.max()) + margin, output_type="ndarray")
+    i, j = candidates[:, 0], candidates[:, 1]
+    distance = np.linalg.norm(targets[i] - targets[j], axis=1)
+    separation = radii[i] + radii[j] + margin
+    close = sorted(
+        (int(i[k]), int(j[k]), float(distance[k]), float(separation[k]))
+        for k in np.flatnonzero(distance < separation)
+    )
+    return close
+
+
+def warn_unreachable_goals(scenario: Scenario, controller: str) -> None:
+    """A ``UserWarning`` naming the drones and distances of :func:`unreachable_goals`
+    when ``controller`` flies through the safety filter (``cbf``, or ``filter.cbf``)."""
+    if controller != "cbf" and not scenario.parameters()["filter.cbf"]:
+        return
+    pairs = unreachable_goals(scenario)
+    if not pairs:
+        return
+    shown = ", ".join(f"{i}–{j} {d:.1f} m < {s:.1f} m" for i, j, d, s in pairs[:10])
+    more = f" and {len(pairs) - 10} more" if len(pairs) > 10 else ""
+    warnings.warn(
+        f"{len(pairs)} pair(s) of final targets lie closer than the safety filter's separation "
+        f"r_i + r_j + filter.margin (drones {shown}{more}): with the filter on, these drones "
+        "cannot all reach their targets; lower filter.margin or space the goals",
+        UserWarning,
+        stacklevel=3,
+    )
 
 
 class Simulation:
@@ -92,6 +136,7 @@ class Simulation:
         self.scenario = scenario
         self.controller = controller
         self.seed = int(seed)
+        warn_unreachable_goals(scenario, controller)
 
     def step(self, n: int = 1) -> None:
         """Advances ``n`` ≥ 0 time steps of ``sim.dt`` (the GIL is released meanwhile).

@@ -19,4 +19,9 @@ def test_a_filtered_run_adds_only_the_filter_shares() -> None:
         {"sim.duration": 0.2, "filter.cbf": True}
     )
     reported = set(fsapio.simulate(probe, "apf", record_every=10**6).metrics)
-    assert reported - set(metric_names()) == {"filter_active", "filter_infeasible", "filter_inside"}
+    assert reported - set(metric_names()) == {
+        "filter_active",
+        "filter_infeasible",
+        "filter_inside",
+        "filter_unreachable_goals",
+    }
