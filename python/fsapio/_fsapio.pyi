@@ -20,11 +20,16 @@ __all__ = [
     "METRIC_NAMES",
     "OBSERVATION_FIELDS",
     "OBSTACLE_INDICATOR_NAMES",
+    "PARAMETERS",
+    "PIO_DEFAULTS",
+    "PIO_VARIANTS",
+    "PSO_DEFAULTS",
     "RECORDED_ARRAYS",
     "SIZE_LIMITS",
     "CancelScope",
     "ConfigError",
     "EigenError",
+    "EnvInUseError",
     "FsapioError",
     "InternalError",
     "InvalidArgumentError",
@@ -39,6 +44,7 @@ __all__ = [
     "Worlds",
     "__version__",
     "assess_frame",
+    "calibrate",
     "calibrate_on",
     "close_pairs",
     "contact_entries",
@@ -71,6 +77,17 @@ MAX_SEED: int
 SIZE_LIMITS: dict[str, int]
 """The largest count accepted per name (drones, obstacles, optimiser iterations,
 population): a larger one is a TooLargeError naming it."""
+PARAMETERS: tuple[
+    tuple[str, str, float | int | bool | str, str, str, str, list[str], str | None, bool], ...
+]
+"""Every scenario parameter as the core declares it: (name, kind, default, unit, doc,
+range, values, none, in_file); wrapped by ``fsapio.PARAMETERS``."""
+PIO_VARIANTS: list[str]
+"""The PIO variants by name ("improved", "canonical")."""
+PIO_DEFAULTS: dict[str, float | int | str]
+"""The core's defaults of PIO's parameters (``PioParams::default()``)."""
+PSO_DEFAULTS: dict[str, float | int]
+"""The core's defaults of PSO's parameters (``PsoParams::default()``)."""
 INDICATOR_NAMES: list[str]
 
 class InternalError(RuntimeError):
@@ -106,6 +123,10 @@ class EigenError(FsapioError):
 
 class SafetyModelJsonError(FsapioError):
     """A safety model's JSON that does not parse or is inconsistent."""
+
+class EnvInUseError(FsapioError, RuntimeError):
+    """A call on a fsapio environment (or its native Worlds) while another thread's call
+    on it runs: an environment is not thread-safe."""
 
 class ConfigError(ValueError):
     """ConfigError(file, key, problem): a problem in an input file (scenario TOML, sweep
@@ -293,8 +314,6 @@ class Scenario:
     def with_parameters(self, parameters: list[tuple[str, float | str]]) -> Scenario: ...
     def parameters(self) -> list[tuple[str, float]]: ...
     def choices(self) -> list[tuple[str, str]]: ...
-    @staticmethod
-    def choice_values() -> list[tuple[str, list[str]]]: ...
     @property
     def groups(self) -> list[_Group]: ...
     @property
@@ -416,7 +435,9 @@ class Worlds:
         controlled: NDArray[np.bool_],
         resets: list[tuple[int, Scenario, int]],
     ) -> None: ...
+    def undo_step(self) -> None: ...
     def observations(self) -> NDArray[np.float32]: ...
+    def positions(self) -> NDArray[np.float64]: ...
     def signals(self) -> dict[str, NDArray[Any]]: ...
     @property
     def fields(self) -> list[tuple[str, int, int]]: ...
@@ -439,6 +460,9 @@ def danger_labels(
 def assess_frame(
     scenarios: list[Scenario], safety_model: SafetyModel
 ) -> dict[str, float | int | bool]: ...
+def calibrate(
+    scenario: Scenario, progress: Callable[[int, int], object] | None = None
+) -> SafetyModel: ...
 def calibrate_on(scenarios: list[Scenario], calibration: str) -> SafetyModel: ...
 
 @final

@@ -48,10 +48,11 @@
 //! k_v L/k_a^i: 36 s instead of 9 s), which left 10-drone dense cases with a drone
 //! 2–8 m off its goal at the timeout (`benchmarks/dense_cases.py`).
 
-use crate::error::FsapioError;
 use crate::math::{Vector, MIN_DISTANCE};
+use crate::world::dynamics::Limits;
 use crate::world::neighbors::Neighbor;
 use crate::world::obstacles::ObstacleField;
+use crate::world::separation::Separation;
 
 /// Which potential field the APF-based controllers fly (`apf.field`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -66,30 +67,7 @@ pub enum ApfField {
     Paper,
 }
 
-impl ApfField {
-    /// The value names, in declaration order.
-    pub const NAMES: [&'static str; 2] = ["passing", "paper"];
-
-    /// The value's name.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            Self::Passing => "passing",
-            Self::Paper => "paper",
-        }
-    }
-}
-
-impl std::str::FromStr for ApfField {
-    type Err = FsapioError;
-
-    fn from_str(value: &str) -> Result<Self, FsapioError> {
-        match value {
-            "passing" => Ok(Self::Passing),
-            "paper" => Ok(Self::Paper),
-            _ => Err(crate::error::unknown_choice_value("apf.field", value, &Self::NAMES)),
-        }
-    }
-}
+crate::error::named_choice!(ApfField, "apf.field", { Passing => "passing", Paper => "paper" });
 
 /// APF gains and ranges; defaults are the paper's Table 2 plus documented choices.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -131,37 +109,6 @@ impl Default for ApfParams {
             alpha: 0.75,
             beta: 0.75,
         }
-    }
-}
-
-impl ApfParams {
-    /// Checks the gains and ranges, naming the dotted parameter: d0 and d0_drone above
-    /// the 0.1 m distance floor (else the Khatib factor `1/d̂ − 1/d0` turns repulsion
-    /// into attraction), L finite and > 0, the other gains finite and ≥ 0, β ≤ 1 (the
-    /// attraction gain k_a (1 − β s) must stay ≥ 0 for every score s ∈ [0, 1]).
-    pub fn validate(&self) -> crate::error::Result<()> {
-        use crate::error::{require_non_negative, require_positive, require_repulsion_range, FsapioError};
-        require_repulsion_range("apf.d0", self.d0)?;
-        require_repulsion_range("apf.d0_drone", self.d0_drone)?;
-        require_positive("apf.attraction_length", self.attraction_length)?;
-        for (name, value) in [
-            ("apf.k_a", self.k_a),
-            ("apf.k_r", self.k_r),
-            ("apf.k_v", self.k_v),
-            ("apf.swirl", self.swirl),
-            ("apf.alpha", self.alpha),
-            ("apf.beta", self.beta),
-        ] {
-            require_non_negative(name, value)?;
-        }
-        if self.beta > 1.0 {
-            return Err(FsapioError::OutOfRange {
-                name: "apf.beta",
-                value: self.beta,
-                requirement: "in [0, 1] (k_a (1 − β s) must stay ≥ 0)",
-            });
-        }
-        Ok(())
     }
 }
 
@@ -268,23 +215,19 @@ pub struct FieldLimits {
 impl Default for FieldLimits {
     /// The default scenario's values.
     fn default() -> Self {
-        let metrics = crate::metrics::run::MetricThresholds::default();
-        Self::new(crate::world::dynamics::Limits::default(), &metrics)
+        Self::new(Limits::default(), &Separation::default())
     }
 }
 
 impl FieldLimits {
     /// The limits of a scenario's parameters.
-    pub fn new(
-        limits: crate::world::dynamics::Limits,
-        metrics: &crate::metrics::run::MetricThresholds,
-    ) -> Self {
+    pub fn new(limits: Limits, separation: &Separation) -> Self {
         Self {
             a_max: limits.a_max,
             v_max: limits.v_max,
-            separation: metrics.conflict_distance,
-            clearance: metrics.obstacle_conflict_distance,
-            body_radius: metrics.body_radius,
+            separation: separation.conflict_distance,
+            clearance: separation.obstacle_conflict_distance,
+            body_radius: separation.body_radius,
         }
     }
 }
@@ -319,23 +262,6 @@ impl DroneState<'_> {
     /// Drone j's body radius r_j, m.
     pub fn radius(&self, j: usize) -> f64 {
         self.radii.get(j).copied().unwrap_or(self.limits.body_radius)
-    }
-}
-
-/// The APF acceleration of one drone (before the a_max clip), m/s², in the field
-/// `params.field` selects.
-pub fn apf_acceleration(
-    state: &DroneState<'_>,
-    neighbours: &[Neighbor],
-    obstacles: &ObstacleField,
-    params: &ApfParams,
-    gains: Gains,
-) -> Vector {
-    match params.field {
-        ApfField::Passing => {
-            crate::control::passing::passing_acceleration(state, neighbours, obstacles, params, gains)
-        }
-        ApfField::Paper => paper_acceleration(state, neighbours, obstacles, params, gains),
     }
 }
 
@@ -411,40 +337,6 @@ mod tests {
         for s in [0.0, 0.1, 0.5, 0.9, 1.0] {
             let got = ratio(params.adaptive_gains(s));
             assert!((got - fixed).abs() < 1e-12 * fixed, "s = {s}: ζ {got} against {fixed}");
-        }
-    }
-
-    /// A drone held in the high-risk zone (s = 1) 10 m from its goal, alone, at rest:
-    /// with the fixed damping it is still ≈ 2 m off after 60 s (time constant
-    /// k_v L/k_a^i = 36 s); with the damping ratio kept, within 0.5 m.
-    #[test]
-    fn a_high_risk_drone_next_to_its_goal_reaches_it() {
-        for field in [ApfField::Passing, ApfField::Paper] {
-            let params = ApfParams { field, ..ApfParams::default() };
-            let gains = params.adaptive_gains(1.0);
-            let target = Vector::zeros();
-            let (mut p, mut v) = (Vector::new(10.0, 0.0, 0.0), Vector::zeros());
-            let dt = 0.05;
-            for _ in 0..1200 {
-                let positions = [p];
-                let velocities = [v];
-                let state = DroneState {
-                    index: 0,
-                    positions: &positions,
-                    velocities: &velocities,
-                    targets: &[target],
-                    target_velocities: &[Vector::zeros()],
-                    limits: FieldLimits::default(),
-                    radii: &[],
-                    velocity: v,
-                    target,
-                    target_velocity: Vector::zeros(),
-                };
-                let a = apf_acceleration(&state, &[], &ObstacleField::new(vec![]), &params, gains);
-                v += a * dt;
-                p += v * dt;
-            }
-            assert!(p.norm() < 0.5, "{field:?}: {} m from the goal after 60 s", p.norm());
         }
     }
 }

@@ -7,10 +7,10 @@
 //! stream, so optimiser-based controllers (PSO, PIO, FSA-PIO) and user-written ones
 //! need no change to the simulator.
 
-use crate::control::apf::{apf_acceleration, ApfParams, DroneState, Gains};
+use crate::control::apf::{ApfParams, DroneState, FieldLimits, Gains};
+use crate::control::field::apf_acceleration;
 use crate::filter::FilterParams;
 use crate::math::Vector;
-use crate::metrics::run::MetricThresholds;
 use crate::parallel::for_each_drone;
 use crate::safety::indicators::IndicatorParams;
 use crate::safety::model::SafetyModel;
@@ -18,6 +18,7 @@ use crate::safety::zones::Zone;
 pub use crate::world::dynamics::Limits;
 use crate::world::neighbors::NeighborLists;
 use crate::world::obstacles::ObstacleField;
+use crate::world::separation::Separation;
 use rand_chacha::ChaCha8Rng;
 
 /// What a controller sees at one step.
@@ -49,8 +50,9 @@ pub struct StepContext<'a> {
     pub indicator_params: &'a IndicatorParams,
     /// The dynamic limits the commands are clipped to.
     pub limits: Limits,
-    /// Metric thresholds (conflict distances, for the optimisers' trigger).
-    pub metric_thresholds: &'a MetricThresholds,
+    /// The separations asked for (the passing field's margins, the optimisers'
+    /// trigger and look-ahead).
+    pub separation: &'a Separation,
     /// Body radius r_i of every drone, m (the scenario's; empty: every drone
     /// `metrics.body_radius`).
     pub radii: &'a [f64],
@@ -63,7 +65,7 @@ pub struct StepContext<'a> {
 impl StepContext<'_> {
     /// Drone i's body radius r_i, m.
     pub fn radius(&self, i: usize) -> f64 {
-        self.radii.get(i).copied().unwrap_or(self.metric_thresholds.body_radius)
+        self.radii.get(i).copied().unwrap_or(self.separation.body_radius)
     }
 
     /// Drone i's state for the potential field.
@@ -74,7 +76,7 @@ impl StepContext<'_> {
             velocities: self.velocities,
             targets: self.targets,
             target_velocities: self.target_velocities,
-            limits: crate::control::apf::FieldLimits::new(self.limits, self.metric_thresholds),
+            limits: FieldLimits::new(self.limits, self.separation),
             radii: self.radii,
             velocity: self.velocities[index],
             target: self.targets[index],

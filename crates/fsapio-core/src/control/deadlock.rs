@@ -73,7 +73,7 @@ pub fn blocking_normal(
     let p = ctx.positions[i];
     let to_target = ctx.targets[i] - p;
     let distance = to_target.norm();
-    if distance <= ctx.metric_thresholds.arrival_tolerance || constraints.is_empty() {
+    if distance <= ctx.separation.arrival_tolerance || constraints.is_empty() {
         return None;
     }
     let e = to_target / distance;

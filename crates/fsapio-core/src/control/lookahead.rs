@@ -22,7 +22,6 @@
 
 use crate::control::controller::StepContext;
 use crate::control::safe_set::{violation, INSIDE_TOLERANCE};
-use crate::error::{FsapioError, Result};
 use crate::filter::HalfSpace;
 use crate::math::{clip_norm, Vector};
 use crate::safety::indicators::{drone_row, DroneRow};
@@ -77,30 +76,7 @@ pub enum CostKind {
     Score,
 }
 
-impl CostKind {
-    /// The names, in the order of the variants: the values of `optimiser.cost`.
-    pub const NAMES: [&'static str; 2] = ["ranked", "score"];
-
-    /// The name of this choice.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            CostKind::Ranked => "ranked",
-            CostKind::Score => "score",
-        }
-    }
-}
-
-impl std::str::FromStr for CostKind {
-    type Err = FsapioError;
-
-    fn from_str(s: &str) -> Result<Self> {
-        match s {
-            "ranked" => Ok(CostKind::Ranked),
-            "score" => Ok(CostKind::Score),
-            other => Err(crate::error::unknown_choice_value("optimiser.cost", other, &Self::NAMES)),
-        }
-    }
-}
+crate::error::named_choice!(CostKind, "optimiser.cost", { Ranked => "ranked", Score => "score" });
 
 /// The offset of the collision term: every predicted collision costs at least this,
 /// more than any collision-free direction can cost (< 1 + progress weight ≤ 2). With a
@@ -204,7 +180,7 @@ impl<'a> LookAhead<'a> {
     fn collision_candidates(&self) -> Vec<usize> {
         let p0 = self.ctx.positions[self.index];
         let own_reach = self.ctx.velocities[self.index].norm().max(self.ctx.limits.v_max);
-        let d_conf = self.ctx.metric_thresholds.conflict_distance + self.chord_bend();
+        let d_conf = self.ctx.separation.conflict_distance + self.chord_bend();
         let list = self.ctx.neighbors.of(self.index);
         (1..=list.len())
             .filter(|&k| {
@@ -309,14 +285,11 @@ impl<'a> LookAhead<'a> {
         self
     }
 
-    /// Drone i's predicted position and velocity under acceleration `a` (m/s²).
+    /// Drone i's predicted position and velocity under acceleration `a` (m/s²)
+    /// ([`crate::world::dynamics::predict`]).
     pub fn predicted_state(&self, a: &Vector) -> (Vector, Vector) {
-        let limits = self.ctx.limits;
-        let p = self.ctx.positions[self.index];
-        let v = self.ctx.velocities[self.index];
-        let a = clip_norm(*a, limits.a_max);
-        let v_end = clip_norm(v + a * self.horizon, limits.v_max);
-        (p + (v + v_end) * (0.5 * self.horizon), v_end)
+        let (p, v) = (self.ctx.positions[self.index], self.ctx.velocities[self.index]);
+        crate::world::dynamics::predict(p, v, a, self.horizon, self.ctx.limits)
     }
 
     /// The indicator row of drone i at its predicted state (8 columns, plus the 2
@@ -533,7 +506,7 @@ impl<'a> LookAhead<'a> {
     /// 30 → 0; fsa-pio 0 → 0, 3.5 → 0, 0 → 0 (minimum separations 14.94–14.97 m
     /// and obstacle clearances 9.78–9.85 m before: shallow grazes).
     pub fn collision_term(&self, p1: &Vector, v1: &Vector) -> f64 {
-        let thresholds = self.ctx.metric_thresholds;
+        let thresholds = self.ctx.separation;
         // The chord p → p1 stands for the constant-acceleration arc, which bends away
         // from it by up to a_max H²/8: a chord that clears D by less than that may
         // belong to an arc that does not (see the doc comment).

@@ -40,170 +40,23 @@
 //! stream; drone i's optimiser seed is a SplitMix64 hash of (step seed, i), so results
 //! do not depend on which thread handles which drone.
 
-use crate::control::apf::{apf_acceleration, ApfParams, Gains};
+use crate::control::apf::{ApfParams, Gains};
 use crate::control::controller::{Controller, FsaApf, StepContext};
 use crate::control::deadlock::{blocking_normal, right_hand_detour};
+use crate::control::field::apf_acceleration;
 use crate::control::lookahead::{CostKind, LookAhead};
+pub use crate::control::optimiser_params::{OptimiserParams, MAX_OPTIMISER_COUNT, STALL_ITERATIONS};
 use crate::control::safe_set::{SafeSet, INSIDE_TOLERANCE};
 use crate::math::Vector;
-use crate::optimizers::pio::{pio_evaluations, pio_minimize, PioOperators, PioParams, PioVariant};
+use crate::optimizers::pio::{pio_minimize, PioParams, PioVariant};
 use crate::optimizers::pso::{pso_minimize, PsoParams};
-use crate::optimizers::search_space::{OptimizeError, Projection};
-use crate::parallel::{for_each_drone, PARALLEL_MIN};
+use crate::optimizers::search_space::OptimizeError;
+use crate::parallel::{for_each_drone, Parallelism};
 use crate::safety::zones::Zone;
 use rand::RngExt;
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 use std::convert::Infallible;
-
-/// Parameters of the optimiser-based controllers, with the paper's Table 2 values.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct OptimiserParams {
-    /// Pigeons / particles N_p (paper: 20).
-    pub population: usize,
-    /// Map-and-compass iterations N_c1 (paper: 100).
-    pub map_compass_iters: usize,
-    /// Landmark iterations N_c2 (paper: 80).
-    pub landmark_iters: usize,
-    /// Map-and-compass factor r (paper: 0.02).
-    pub map_compass_factor: f64,
-    /// Spread σ of the initial pigeons around the APF direction (fsapio: 0.3).
-    pub init_spread: f64,
-    /// Look-ahead horizon H of the cost, s (fsapio: 1).
-    pub horizon: f64,
-    /// T_c, s (fsapio: 3, the danger label's horizon): the baselines' conflict trigger
-    /// looks this far ahead, and so does the ranked cost's collision term
-    /// ([`crate::control::lookahead::LookAhead::collision_term`]).
-    pub trigger_horizon: f64,
-    /// The look-ahead cost (`optimiser.cost`; fsapio: ranked, paper: score).
-    pub cost: CostKind,
-    /// w_p, the weight of the progress term of the ranked cost, in [0, 1] (fsapio: 0.5).
-    pub progress_weight: f64,
-    /// The PIO operators (`optimiser.pio`; fsapio: repaired, paper: literal).
-    pub operators: PioOperators,
-    /// Convergence tolerance of the repaired PIO on unit directions, rad-like units of
-    /// the max-norm (fsapio: 1e-3: a direction within 1e-3 of u_best moves the predicted
-    /// position by at most ½ a_max H² · 1e-3 ≈ 5 mm, far below any distance that matters).
-    pub tolerance: f64,
-}
-
-impl Default for OptimiserParams {
-    fn default() -> Self {
-        Self {
-            population: 20,
-            map_compass_iters: 100,
-            landmark_iters: 80,
-            map_compass_factor: 0.02,
-            init_spread: 0.3,
-            horizon: 1.0,
-            trigger_horizon: 3.0,
-            cost: CostKind::Ranked,
-            progress_weight: 0.5,
-            operators: PioOperators::Repaired,
-            tolerance: 1e-3,
-        }
-    }
-}
-
-/// W of the repaired PIO's stall stop in the controllers ([`PioParams::stall_iterations`],
-/// with `optimiser.tolerance`; `tolerance = 0` turns both stops off). Measured
-/// (`cargo run --release -p fsapio-core --example pio_vs_dense -- SCENARIO 2 10`; median
-/// evaluations without → with, and f_opt − f_dense at the 90th percentile): antipodal-16
-/// 1 240 → 720, 0.0096 → 0.0096; paper 1 060 → 640, 0 → 0; forest 1 080 → 620, 0 → 0.
-/// W = 20 saved a fifth on antipodal-16.
-pub const STALL_ITERATIONS: usize = 10;
-
-/// The largest population or iteration count accepted (exclusive), as for every count
-/// set by name: N_p (1 + N_c1) cost evaluations per triggered drone and step must stay
-/// a count a run can finish, and N_p pigeons an allocation that cannot abort.
-pub const MAX_OPTIMISER_COUNT: usize = 10_000_000;
-
-impl OptimiserParams {
-    /// Checks every parameter, naming the dotted one: N_p ≥ 3 (improved PIO keeps 3
-    /// pigeons in its landmark phase), N_c1 ≥ 1, every count below
-    /// [`MAX_OPTIMISER_COUNT`]; r, σ and the tolerance finite and ≥ 0; the horizons
-    /// finite and > 0; w_p in [0, 1].
-    pub fn validate(&self) -> crate::error::Result<()> {
-        use crate::error::{require_non_negative, require_positive, FsapioError};
-        for (name, value) in [
-            ("optimiser.population", self.population),
-            ("optimiser.map_compass_iters", self.map_compass_iters),
-        ] {
-            if value == 0 {
-                return Err(FsapioError::OutOfRange { name, value: 0.0, requirement: "at least 1" });
-            }
-        }
-        if self.population < 3 {
-            return Err(FsapioError::OutOfRange {
-                name: "optimiser.population",
-                value: self.population as f64,
-                requirement: "at least 3 (improved PIO keeps 3 pigeons in its landmark phase)",
-            });
-        }
-        for (name, value) in [
-            ("optimiser.population", self.population),
-            ("optimiser.map_compass_iters", self.map_compass_iters),
-            ("optimiser.landmark_iters", self.landmark_iters),
-        ] {
-            if value >= MAX_OPTIMISER_COUNT {
-                return Err(FsapioError::OutOfRange {
-                    name,
-                    value: value as f64,
-                    requirement: "below 10000000 (fsapio_core::control::refined::MAX_OPTIMISER_COUNT)",
-                });
-            }
-        }
-        for (name, value) in [
-            ("optimiser.map_compass_factor", self.map_compass_factor),
-            ("optimiser.init_spread", self.init_spread),
-        ] {
-            require_non_negative(name, value)?;
-        }
-        for (name, value) in
-            [("optimiser.horizon", self.horizon), ("optimiser.trigger_horizon", self.trigger_horizon)]
-        {
-            require_positive(name, value)?;
-        }
-        require_non_negative("optimiser.tolerance", self.tolerance)?;
-        if !(0.0..=1.0).contains(&self.progress_weight) {
-            return Err(FsapioError::OutOfRange {
-                name: "optimiser.progress_weight",
-                value: self.progress_weight,
-                requirement: "in [0, 1]",
-            });
-        }
-        Ok(())
-    }
-
-    /// PIO parameters of the given variant, searching unit directions.
-    pub fn pio(&self, variant: PioVariant) -> PioParams {
-        PioParams {
-            population: self.population,
-            map_compass_iters: self.map_compass_iters,
-            landmark_iters: self.landmark_iters,
-            map_compass_factor: self.map_compass_factor,
-            init_spread: self.init_spread,
-            variant,
-            operators: self.operators,
-            tolerance: self.tolerance,
-            stall_iterations: STALL_ITERATIONS,
-            projection: Projection::UnitSphere,
-            ..PioParams::default()
-        }
-    }
-
-    /// PSO parameters with (at most) improved PIO's evaluation budget.
-    pub fn pso(&self) -> PsoParams {
-        let budget = pio_evaluations(&self.pio(PioVariant::Improved));
-        let population = self.population.max(1);
-        PsoParams {
-            population,
-            iters: budget.saturating_sub(population) / population,
-            init_spread: self.init_spread,
-            projection: Projection::UnitSphere,
-        }
-    }
-}
 
 /// Which drones get the optimiser.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -446,7 +299,7 @@ pub fn drone_seed(step_seed: u64, i: usize) -> u64 {
 pub fn conflict_near(ctx: &StepContext<'_>, i: usize, horizon: f64) -> bool {
     let p = ctx.positions[i];
     let v = ctx.velocities[i];
-    let limit = ctx.metric_thresholds.conflict_distance;
+    let limit = ctx.separation.conflict_distance;
     let drone = ctx.neighbors.of(i).iter().any(|nb| {
         let dp = ctx.positions[nb.index] - p;
         let dv = ctx.velocities[nb.index] - v;
@@ -457,7 +310,7 @@ pub fn conflict_near(ctx: &StepContext<'_>, i: usize, horizon: f64) -> bool {
     if drone {
         return true;
     }
-    let obstacle_limit = ctx.metric_thresholds.obstacle_conflict_distance;
+    let obstacle_limit = ctx.separation.obstacle_conflict_distance;
     let mut near = false;
     ctx.obstacles.for_each_within(&p, obstacle_limit + ctx.limits.v_max * horizon, |_, proximity| {
         let closing = (-v.dot(&proximity.outward)).max(0.0);
@@ -480,6 +333,7 @@ impl Controller for OptimisedApf {
         // only (its seed is drone_seed(step seed, i)), so the result does not depend on
         // the threads.
         let n = out.len();
+        let parallelism = Parallelism::of_swarm(n);
         let triggered: Vec<usize> = if ctx.filter.is_none() {
             for_each_drone(out, ctx.neighbors.locality_order(), |i| {
                 apf_acceleration(
@@ -491,18 +345,12 @@ impl Controller for OptimisedApf {
                 )
             });
             let out = &*out;
-            if n >= PARALLEL_MIN {
-                (0..n).into_par_iter().filter(|&i| self.triggered(ctx, i, &out[i], None)).collect()
-            } else {
-                (0..n).filter(|&i| self.triggered(ctx, i, &out[i], None)).collect()
-            }
+            let mut flags = Vec::with_capacity(n);
+            parallelism.map_collect((0..n).into_par_iter(), |i| self.triggered(ctx, i, &out[i], None), &mut flags);
+            (0..n).filter(|&i| flags[i]).collect()
         } else {
-            let nominal = |i: usize| self.nominal(ctx, i);
-            let commands: Vec<(Vector, bool)> = if n >= PARALLEL_MIN {
-                (0..n).into_par_iter().map(nominal).collect()
-            } else {
-                (0..n).map(nominal).collect()
-            };
+            let mut commands = Vec::with_capacity(n);
+            parallelism.map_collect((0..n).into_par_iter(), |i| self.nominal(ctx, i), &mut commands);
             let mut triggered = Vec::new();
             for (i, (a, flag)) in commands.into_iter().enumerate() {
                 out[i] = a;
@@ -513,11 +361,9 @@ impl Controller for OptimisedApf {
             triggered
         };
         let refine = |&i: &usize| self.refine(ctx, i, out[i], drone_seed(step_seed, i));
-        let refined: Vec<Vector> = if triggered.len() > 1 {
-            triggered.par_iter().map(refine).collect()
-        } else {
-            triggered.iter().map(refine).collect()
-        };
+        let each_on_a_thread = if triggered.len() > 1 { Parallelism::Rayon } else { Parallelism::Serial };
+        let mut refined = Vec::with_capacity(triggered.len());
+        each_on_a_thread.map_collect(triggered.par_iter(), refine, &mut refined);
         for (&i, a) in triggered.iter().zip(refined) {
             out[i] = a;
         }

@@ -2,9 +2,10 @@
 //!
 //! `mod` holds the types and the parameter structs owned here ([`SafetyParams`]; the
 //! `[sim]` section, [`SimParams`], is the drones' dynamics and lives in
-//! [`crate::world::dynamics`]); [`builtin`] the named scenarios; [`parameters`] every scalar
-//! parameter by dotted name; `validate` the scenario's checks, which call each
-//! parameter struct's own `validate()`; [`file`](mod@file) the TOML scenario files.
+//! [`crate::world::dynamics`]); [`builtin`] the named scenarios; [`parameters`] the one
+//! declaration of every scalar parameter (dotted name, field, range, unit, doc);
+//! `validate` the scenario's checks (every parameter's range from the declaration, then
+//! what spans several fields); [`file`](mod@file) the TOML scenario files.
 
 pub mod builtin;
 pub mod file;
@@ -12,16 +13,17 @@ pub mod parameters;
 mod validate;
 
 use crate::control::apf::ApfParams;
-use crate::control::refined::OptimiserParams;
-use crate::error::{FsapioError, Result};
+use crate::control::optimiser_params::OptimiserParams;
+use crate::error::Result;
 use crate::math::Vector;
-use crate::metrics::run::MetricThresholds;
 use crate::safety::indicators::IndicatorParams;
-use crate::safety::zones::ZoneThresholds;
-use crate::scenario::parameters::qualified;
 pub use crate::world::dynamics::SimParams;
 use crate::world::guidance::Group;
 use crate::world::obstacles::{Cylinder, Obstacle};
+use crate::world::separation::Separation;
+
+/// The cruise speed of a formation or of a drone's own goal when none is given, m/s.
+pub const DEFAULT_CRUISE_SPEED: f64 = 10.0;
 
 /// Safety assessment parameters.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -54,25 +56,6 @@ impl Default for SafetyParams {
     }
 }
 
-impl SafetyParams {
-    /// Checks the indicator parameters ([`IndicatorParams::validate`]), 0 ≤ θ1 < θ2 ≤ 1
-    /// and μ in (0, 1]; the error names the dotted parameter (`safety.tau`).
-    pub fn validate(&self) -> Result<()> {
-        let safety = |e| qualified("safety", e);
-        self.indicators.validate().map_err(safety)?;
-        let (theta1, theta2) = (self.theta1, self.theta2);
-        ZoneThresholds::new(theta1, theta2).map_err(|e| match e {
-            // both names dotted, so a user who set only safety.theta2 sees it named
-            FsapioError::Invalid { name: "theta1", .. } => FsapioError::Invalid {
-                name: "safety.theta1",
-                problem: format!("must be below safety.theta2; got theta1 = {theta1}, theta2 = {theta2}"),
-            },
-            other => safety(other),
-        })?;
-        crate::safety::pca::require_variance_threshold(self.variance_threshold).map_err(safety)
-    }
-}
-
 /// Everything a run needs.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Scenario {
@@ -96,7 +79,7 @@ pub struct Scenario {
     /// Potential field.
     pub apf: ApfParams,
     /// Metric thresholds.
-    pub metrics: MetricThresholds,
+    pub metrics: Separation,
     /// Optimiser-based controllers (PIO, PSO).
     pub optimiser: OptimiserParams,
     /// The safety filter (docs/method.md §4b).
@@ -122,7 +105,7 @@ impl Scenario {
             sim: SimParams::default(),
             safety: SafetyParams::default(),
             apf: ApfParams::default(),
-            metrics: MetricThresholds::default(),
+            metrics: Separation::default(),
             optimiser: OptimiserParams::default(),
             filter: crate::filter::FilterParams::default(),
         }

@@ -4,6 +4,9 @@
 
 use crate::error::{FsapioError, Result};
 use crate::safety::indicators::require_bounded_vectors;
+use crate::safety::zones::ZoneThresholds;
+use crate::scenario::parameters::PARAMETERS;
+use crate::scenario::SafetyParams;
 use crate::scenario::Scenario;
 use crate::world::obstacles::ObstacleField;
 
@@ -34,19 +37,16 @@ impl Scenario {
         self.validate_starts()
     }
 
-    /// Checks every parameter section by its own `validate()`, after bounding every
-    /// parameter's magnitude by [`crate::math::COORDINATE_LIMIT`]; the error names the
-    /// dotted parameter (`sim.dt`, `safety.theta1`, …).
+    /// Checks every parameter against its declaration ([`PARAMETERS`]: at most
+    /// [`crate::math::COORDINATE_LIMIT`] in magnitude, in its range), then what spans
+    /// several fields (Δt ≤ T, θ1 < θ2); the error names the dotted parameter (`sim.dt`,
+    /// `safety.theta1`, …).
     pub fn validate_parameters(&self) -> Result<()> {
-        for (name, value) in self.parameters() {
-            crate::error::require_within_limit(name, value)?;
+        for parameter in PARAMETERS {
+            parameter.check(self)?;
         }
         self.sim.validate()?;
-        self.safety.validate()?;
-        self.apf.validate()?;
-        self.filter.validate()?;
-        self.metrics.validate()?;
-        self.optimiser.validate()
+        self.safety.validate()
     }
 
     /// Every group consistent (one slot per member, bounded route and slots, a cruise
@@ -132,6 +132,24 @@ impl Scenario {
                 }
             }
         }
+        Ok(())
+    }
+}
+
+impl SafetyParams {
+    /// Checks what spans several fields, θ1 < θ2, naming both dotted parameters (each
+    /// one's range is checked by its declaration, [`crate::scenario::parameters`]).
+    pub fn validate(&self) -> Result<()> {
+        let safety = |e| crate::scenario::parameters::qualified("safety", e);
+        let (theta1, theta2) = (self.theta1, self.theta2);
+        ZoneThresholds::new(theta1, theta2).map_err(|e| match e {
+            // both names dotted, so a user who set only safety.theta2 sees it named
+            FsapioError::Invalid { name: "theta1", .. } => FsapioError::Invalid {
+                name: "safety.theta1",
+                problem: format!("must be below safety.theta2; got theta1 = {theta1}, theta2 = {theta2}"),
+            },
+            other => safety(other),
+        })?;
         Ok(())
     }
 }

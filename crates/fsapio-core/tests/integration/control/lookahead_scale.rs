@@ -7,7 +7,8 @@ use fsapio_core::control::lookahead::{unclipped_normalise, CostKind, LookAhead};
 use fsapio_core::math::fibonacci_sphere;
 use fsapio_core::safety::score_scale::Calibration;
 use fsapio_core::scenario::Scenario;
-use fsapio_core::simulation::calibration::calibrate;
+use fsapio_core::simulation::frame::calibrate::calibrate;
+use fsapio_core::simulation::options::RunOptions;
 use fsapio_core::simulation::engine::Simulation;
 
 /// A crowded moment of the antipodal circle, in the default (danger-weighted) frame or
@@ -15,7 +16,7 @@ use fsapio_core::simulation::engine::Simulation;
 fn crowd(calibration: Calibration) -> (Scenario, fsapio_core::safety::model::SafetyModel) {
     let mut scenario = Scenario::antipodal(16, 150.0, 3, 0.0);
     scenario.safety.calibration = calibration;
-    let model = calibrate(&scenario).unwrap();
+    let model = calibrate(&scenario, &RunOptions::default()).unwrap();
     (scenario, model)
 }
 

@@ -2,7 +2,8 @@
 //! "Body sizes"): margins hold between the surfaces, drones of the default size are
 //! unchanged to the bit.
 
-use fsapio_core::control::apf::{apf_acceleration, ApfParams, DroneState, FieldLimits};
+use fsapio_core::control::apf::{ApfParams, DroneState, FieldLimits};
+use fsapio_core::control::field::apf_acceleration;
 use fsapio_core::control::passing::{drone_range, pair_shift, parked_range, shifted_separation};
 use fsapio_core::world::neighbors::NeighborLists;
 use fsapio_core::world::obstacles::{Obstacle, ObstacleField};

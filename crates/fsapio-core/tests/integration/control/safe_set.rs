@@ -12,7 +12,8 @@ use fsapio_core::control::safe_set::{SafeSet, INSIDE_TOLERANCE};
 use fsapio_core::filter::solve;
 use fsapio_core::math::{clip_norm, fibonacci_sphere};
 use fsapio_core::scenario::Scenario;
-use fsapio_core::simulation::calibration::calibrate;
+use fsapio_core::simulation::frame::calibrate::calibrate;
+use fsapio_core::simulation::options::RunOptions;
 use fsapio_core::simulation::engine::Simulation;
 use fsapio_core::world::guidance::Group;
 use fsapio_core::Vector;
@@ -76,7 +77,7 @@ fn a_command_the_safe_set_calls_inside_passes_the_filter_unchanged() {
     for margin in [1.0, 13.0] {
         let s = crossing(margin);
         let apf = Apf { params: s.apf };
-        let mut sim = Simulation::new(&s, &apf, calibrate(&s).unwrap(), 0).unwrap();
+        let mut sim = Simulation::new(&s, &apf, calibrate(&s, &RunOptions::default()).unwrap(), 0).unwrap();
         let (mut agree, mut acted) = (0, 0);
         for _ in 0..400 {
             let out = straight(&sim);
@@ -107,7 +108,7 @@ fn with_the_filter_on_the_optimiser_picks_a_direction_inside_the_safe_set() {
     // for it (filter on) are checked against the filter's set.
     let s = crossing(13.0);
     let apf = Apf { params: s.apf };
-    let mut sim = Simulation::new(&s, &apf, calibrate(&s).unwrap(), 0).unwrap();
+    let mut sim = Simulation::new(&s, &apf, calibrate(&s, &RunOptions::default()).unwrap(), 0).unwrap();
     let fsa_pio = controller_by_name("fsa-pio", s.apf, &s.optimiser).unwrap();
     let mut rng = ChaCha8Rng::seed_from_u64(1);
     let mut out = vec![Vector::zeros(); s.positions.len()];
@@ -152,7 +153,7 @@ fn with_the_filter_on_the_optimiser_picks_a_direction_inside_the_safe_set() {
 fn the_ranked_cost_charges_every_command_the_filter_would_change() {
     let s = crossing(13.0);
     let apf = Apf { params: s.apf };
-    let mut sim = Simulation::new(&s, &apf, calibrate(&s).unwrap(), 0).unwrap();
+    let mut sim = Simulation::new(&s, &apf, calibrate(&s, &RunOptions::default()).unwrap(), 0).unwrap();
     let (mut inside, mut outside) = (0, 0);
     for _ in 0..8 {
         for _ in 0..25 {
@@ -216,7 +217,7 @@ fn head_on(rule: bool) -> (f64, f64, Option<(Vector, Vector)>) {
     let mut s = scenario(&[(at(0.0), at(80.0), 3.0), (at(80.0), at(0.0), 3.0)], 13.0);
     s.sim.duration = 60.0;
     let apf = Apf { params: s.apf };
-    let mut sim = Simulation::new(&s, &apf, calibrate(&s).unwrap(), 0).unwrap();
+    let mut sim = Simulation::new(&s, &apf, calibrate(&s, &RunOptions::default()).unwrap(), 0).unwrap();
     let (mut least, mut first) = (f64::INFINITY, None);
     for _ in 0..sim.total_steps() {
         let mut out = straight(&sim);
@@ -262,7 +263,7 @@ fn a_drone_whose_goal_lies_inside_its_blockers_separation_is_not_turned() {
     let at = |x: f64, y: f64| Vector::new(x, y, 50.0);
     let s = scenario(&[(at(0.0, 0.0), at(40.0, 0.0), 4.0), (at(50.0, 0.0), at(50.0, 0.0), 4.0)], 13.0);
     let apf = Apf { params: s.apf };
-    let mut sim = Simulation::new(&s, &apf, calibrate(&s).unwrap(), 0).unwrap();
+    let mut sim = Simulation::new(&s, &apf, calibrate(&s, &RunOptions::default()).unwrap(), 0).unwrap();
     for _ in 0..800 {
         let ctx = sim.context();
         let filter = ctx.filter.unwrap();
@@ -282,7 +283,7 @@ fn fsa_pio_with_the_filter_gets_past_a_parked_drone() {
     for margin in [1.0, 13.0] {
         let s = blocked(margin);
         let ctrl = controller_by_name("fsa-pio", s.apf, &s.optimiser).unwrap();
-        let mut sim = Simulation::new(&s, ctrl.as_ref(), calibrate(&s).unwrap(), 0).unwrap();
+        let mut sim = Simulation::new(&s, ctrl.as_ref(), calibrate(&s, &RunOptions::default()).unwrap(), 0).unwrap();
         let mut least = f64::INFINITY;
         for _ in 0..sim.total_steps() {
             sim.step();
