@@ -23,22 +23,7 @@ def unreachable_goals(scenario: Scenario) -> list[tuple[int, int, float, float]]
     ``filter.margin``: with the filter on, they cannot both reach their targets (one parks
     short, by up to D_s − distance). ``(i, j, distance, D_s)`` in m, i < j, in pair order
     (the run reports their count as the metric ``filter_unreachable_goals``)."""
-    from scipy.spatial import cKDTree
-
-    targets = np.asarray(scenario._native.targets_at(float("inf"))[0])
-    radii = np.asarray(scenario.radii)
-    margin = float(scenario.parameters()["filter.margin"])
-    if len(radii) < 2:
-        return []
-    candidates = cKDTree(targets).query_pairs(2.0 * float(radii.max()) + margin, output_type="ndarray")
-    i, j = candidates[:, 0], candidates[:, 1]
-    distance = np.linalg.norm(targets[i] - targets[j], axis=1)
-    separation = radii[i] + radii[j] + margin
-    close = sorted(
-        (int(i[k]), int(j[k]), float(distance[k]), float(separation[k]))
-        for k in np.flatnonzero(distance < separation)
-    )
-    return close
+    return list(scenario._native.unreachable_goals())
 
 
 def warn_unreachable_goals(scenario: Scenario, controller: str) -> None:

@@ -214,6 +214,19 @@ impl PyScenario {
         (rows(py, &targets), rows(py, &velocities))
     }
 
+    /// The pairs of drones whose final targets lie closer together than the safety
+    /// filter's separation D_s = r_i + r_j + `filter.margin`
+    /// (`fsapio_core::filter::unreachable_goals`): (i, j, distance m, D_s m), i < j.
+    fn unreachable_goals(&self) -> Vec<(usize, usize, f64, f64)> {
+        let n = self.inner.positions.len();
+        let guidance = fsapio_core::world::guidance::Guidance::new(self.inner.groups.clone());
+        let targets = guidance.final_targets(n);
+        fsapio_core::filter::unreachable_goals(&targets, &self.inner.radii(), self.inner.filter.margin)
+            .into_iter()
+            .map(|c| (c.pair.0, c.pair.1, c.distance, c.separation))
+            .collect()
+    }
+
     /// Every parameter as (dotted name, value) pairs (`safety.max_neighbors` 0: no cap).
     fn parameters(&self) -> Vec<(String, f64)> {
         self.inner.parameters().into_iter().map(|(k, v)| (k.to_string(), v)).collect()
