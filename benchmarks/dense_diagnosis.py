@@ -54,10 +54,22 @@ BINARY: Path | None = None
 
 
 def _example(args: Sequence[str]) -> list[dict]:
-    command = [
-        "cargo", "run", "--release", "--quiet", "-p", "fsapio-core",
-        "--example", "dense_diagnosis", "--", *args,
-    ] if BINARY is None else [str(BINARY), *args]  # fmt: skip
+    command = (
+        [
+            "cargo",
+            "run",
+            "--release",
+            "--quiet",
+            "-p",
+            "fsapio-core",
+            "--example",
+            "dense_diagnosis",
+            "--",
+            *args,
+        ]
+        if BINARY is None
+        else [str(BINARY), *args]
+    )
     out = subprocess.run(command, cwd=ROOT, check=True, capture_output=True, text=True).stdout
     return [json.loads(line) for line in out.splitlines() if line.strip()]
 
@@ -116,8 +128,10 @@ def orca_flights(
             name=f"dense-{case['n']}",
         )
         times, positions, _ = simulate_orca(scenario, radii=radii + 0.5 * margin)
-        rows.append({"n": case["n"], "seed": case["seed"], "controller": "orca", "margin": margin}
-                    | trajectory_outcome(times, positions, goals, radii, case["straight_time"]))  # fmt: skip
+        rows.append(
+            {"n": case["n"], "seed": case["seed"], "controller": "orca", "margin": margin}
+            | trajectory_outcome(times, positions, goals, radii, case["straight_time"])
+        )
     cache.mkdir(parents=True, exist_ok=True)
     path.write_text("".join(json.dumps(r) + "\n" for r in rows))
     return rows
@@ -177,7 +191,11 @@ def failure_table(rows: list[dict]) -> str:
         t[1] += int(r["failed"])
         t[2] += int(r["collided"])
         t[3] += int(r["stuck"] > 0 and not r["collided"])
-    lines = ["| controller | " + " | ".join(f"{n} drones: failed (collided, stuck)" for n in counts) + " |"]
+    lines = [
+        "| controller | "
+        + " | ".join(f"{n} drones: failed (collided, stuck)" for n in counts)
+        + " |"
+    ]
     lines.append("|---" * (len(counts) + 1) + "|")
     for label in order:
         cells = []
@@ -194,15 +212,21 @@ def diagnosis_table(rows: list[dict]) -> str:
     flights that succeeded: share of steps high-risk, goal-ward command with own gains
     over fixed gains, share of steps PIO replaced the command and the mean turn, share
     of steps the filter acted and its mean change."""
-    out = ["| controller | flights | high-risk share | goal-ward own/fixed, m/s² | PIO replaced | PIO turn, ° | filter acts | filter change, m/s² |",
-           "|---|---|--:|--:|--:|--:|--:|--:|"]  # fmt: skip
+    out = [
+        "| controller | flights | high-risk share | goal-ward own/fixed, m/s² | PIO replaced"
+        " | PIO turn, ° | filter acts | filter change, m/s² |",
+        "|---|---|--:|--:|--:|--:|--:|--:|",
+    ]
     groups: dict[tuple[str, bool], list[dict]] = defaultdict(list)
     for r in rows:
         if r["controller"] == "orca":
             continue
         groups[(_label(r), r["failed"])].extend(r["drones"])
     for (label, failed), drones in sorted(groups.items(), key=lambda kv: (kv[0][0], not kv[0][1])):
-        mean = lambda key: statistics.fmean(d[key] for d in drones)  # noqa: E731
+
+        def mean(key: str, drones: list[dict] = drones) -> float:
+            return statistics.fmean(d[key] for d in drones)
+
         replaced = [d for d in drones if d["replaced"] > 0]
         turn = statistics.fmean(d["replaced_angle_deg"] for d in replaced) if replaced else 0.0
         acting = [d for d in drones if d["filter_active"] > 0]
@@ -219,8 +243,12 @@ def stuck_table(rows: list[dict]) -> str:
     """Where the stuck drones of the failed flights sit: nearest neighbour's gap, the
     goal gap (|g_i − g_j| − r_i − r_j), whether the goals are closer than the filter's
     D_s, whether the filter acted over the last 5 s, and the drone's speed."""
-    out = ["| controller | stuck drones | goals closer than D_s | filter active at the end (> 50% of the last 5 s) | speed < 0.2 m/s | median gap to nearest, m | median goal gap, m |",
-           "|---|--:|--:|--:|--:|--:|--:|"]  # fmt: skip
+    out = [
+        "| controller | stuck drones | goals closer than D_s"
+        " | filter active at the end (> 50% of the last 5 s) | speed < 0.2 m/s"
+        " | median gap to nearest, m | median goal gap, m |",
+        "|---|--:|--:|--:|--:|--:|--:|",
+    ]
     groups: dict[str, list[dict]] = defaultdict(list)
     for r in rows:
         if r["controller"] != "orca":
@@ -234,17 +262,18 @@ def stuck_table(rows: list[dict]) -> str:
         slow = sum(s["speed"] < 0.2 for s in stuck)
         gap = statistics.median(s["distance"] - s["radii_sum"] for s in stuck)
         goal_gap = statistics.median(s["goal_distance"] - s["radii_sum"] for s in stuck)
-        out.append(
-            f"| {label} | {len(stuck)} | {closer} | {active} | {slow} | {gap:.1f} | {goal_gap:.1f} |"
-        )
+        cells = [len(stuck), closer, active, slow, f"{gap:.1f}", f"{goal_gap:.1f}"]
+        out.append(f"| {label} | " + " | ".join(map(str, cells)) + " |")
     return "\n".join(out)
 
 
 def collision_table(rows: list[dict]) -> str:
     """The first collision of each collided flight: the pair's goal gap, its zones, and
     whether PIO had replaced either command at that step."""
-    out = ["| controller | collided flights | goal gap < 5 m | both high-risk | a PIO command |",
-           "|---|--:|--:|--:|--:|"]
+    out = [
+        "| controller | collided flights | goal gap < 5 m | both high-risk | a PIO command |",
+        "|---|--:|--:|--:|--:|",
+    ]
     groups: dict[str, list[dict]] = defaultdict(list)
     for r in rows:
         if r.get("first_collision"):
@@ -286,7 +315,10 @@ def _extra_time(r: dict) -> float | None:
 
 def targets_table(rows: list[dict], ours: str = "fsa-pio+filter", base: str = "cbf") -> str:
     """The paired comparisons of the targets, per count."""
-    out = ["| drones | measure | pairs | " + f"{ours} | {base} | Wilcoxon p |", "|---|---|--:|--:|--:|--:|"]
+    out = [
+        "| drones | measure | pairs | " + f"{ours} | {base} | Wilcoxon p |",
+        "|---|---|--:|--:|--:|--:|",
+    ]
     measures = {
         "filter acts (share of drone-steps)": lambda r: r.get("filter_active"),
         "formation error, m": lambda r: r.get("formation_error"),
@@ -308,15 +340,33 @@ def extra_time_table(rows: list[dict]) -> str:
     for r in rows:
         by[(r["n"], r["seed"])][r["controller"]] = r
     names = sorted({r["controller"] for r in rows})
-    out = ["| drones | cases all finished | " + " | ".join(names) + " |", "|---" * (len(names) + 2) + "|"]
+    out = [
+        "| drones | cases all finished | " + " | ".join(names) + " |",
+        "|---" * (len(names) + 2) + "|",
+    ]
     for n in sorted({r["n"] for r in rows}):
-        done = [f for (m, _), f in by.items() if m == n and all(c in f and not f[c]["failed"] for c in names)]
+        done = [
+            f
+            for (m, _), f in by.items()
+            if m == n and all(c in f and not f[c]["failed"] for c in names)
+        ]
         cells = []
         for c in names:
-            mean = statistics.fmean(f[c]["arrival_time"] - f[c]["straight_time"] for f in done) if done else math.nan
-            orca = (statistics.fmean(f["orca"]["arrival_time"] - f["orca"]["straight_time"] for f in done)
-                    if done and "orca" in names else math.nan)  # fmt: skip
-            cells.append(f"{mean:.1f} s ({mean / orca:.1f}× ORCA)" if c != "orca" else f"{mean:.1f} s")
+            mean = (
+                statistics.fmean(f[c]["arrival_time"] - f[c]["straight_time"] for f in done)
+                if done
+                else math.nan
+            )
+            orca = (
+                statistics.fmean(
+                    f["orca"]["arrival_time"] - f["orca"]["straight_time"] for f in done
+                )
+                if done and "orca" in names
+                else math.nan
+            )
+            cells.append(
+                f"{mean:.1f} s ({mean / orca:.1f}× ORCA)" if c != "orca" else f"{mean:.1f} s"
+            )
         out.append(f"| {n} | {len(done)} | " + " | ".join(cells) + " |")
     return "\n".join(out)
 
@@ -334,13 +384,22 @@ def paper_rows(seeds: tuple[int, int], controllers: Sequence[str]) -> list[dict]
             steps = round(s.parameters()["sim.duration"] / s.parameters()["sim.dt"])
             result = fsapio.simulate(s, name, seed=seed, record_every=steps, record=("positions",))
             m = result.metrics
-            rows.append({
-                "n": scenario.n_drones, "seed": seed, "controller": spec, "margin": s.parameters()["filter.margin"],
-                "failed": m["collisions"] > 0 or m["arrived_fraction"] < 1.0, "collided": m["collisions"] > 0,
-                "filter_active": m.get("filter_active", 0.0), "formation_error": m["formation_error"],
-                "arrival_time": m["arrival_time"], "straight_time": 0.0, "path_length": m["path_length"],
-                "conflicts": m["conflicts"],
-            })  # fmt: skip
+            rows.append(
+                {
+                    "n": scenario.n_drones,
+                    "seed": seed,
+                    "controller": spec,
+                    "margin": s.parameters()["filter.margin"],
+                    "failed": m["collisions"] > 0 or m["arrived_fraction"] < 1.0,
+                    "collided": m["collisions"] > 0,
+                    "filter_active": m.get("filter_active", 0.0),
+                    "formation_error": m["formation_error"],
+                    "arrival_time": m["arrival_time"],
+                    "straight_time": 0.0,
+                    "path_length": m["path_length"],
+                    "conflicts": m["conflicts"],
+                }
+            )
     return rows
 
 
@@ -349,9 +408,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("command", choices=["table", "diagnose", "targets", "paper"])
     parser.add_argument("--counts", type=int, nargs="+", default=[4, 6, 10])
     parser.add_argument("--seeds", type=int, nargs=2, default=[0, 100], metavar=("FIRST", "END"))
-    parser.add_argument("--margin", type=float, default=None, help="filter.margin, m (default: its default)")
+    parser.add_argument(
+        "--margin", type=float, default=None, help="filter.margin, m (default: its default)"
+    )
     parser.add_argument("--controllers", nargs="+", default=CONTROLLERS)
-    parser.add_argument("--set", nargs="*", default=[], metavar="KEY=VALUE", help="extra parameters for the example")
+    parser.add_argument(
+        "--set", nargs="*", default=[], metavar="KEY=VALUE", help="extra parameters for the example"
+    )
     parser.add_argument("--cache", type=Path, default=ROOT / "out" / "dense_diagnosis")
     parser.add_argument("--refresh", action="store_true")
     parser.add_argument("--binary", type=Path, default=None, help="a built dense_diagnosis example")
@@ -363,20 +426,35 @@ def main(argv: Sequence[str] | None = None) -> int:
         rows = paper_rows(seeds, ["cbf", "fsa-pio+filter", "apf", "fsa-pio"])
         print(targets_table(rows))
         for a, b in [("fsa-pio", "apf")]:
-            for name, key in [("formation error, m", lambda r: r["formation_error"]),
-                              ("conflicts", lambda r: r["conflicts"])]:  # fmt: skip
+            for name, key in [
+                ("formation error, m", lambda r: r["formation_error"]),
+                ("conflicts", lambda r: r["conflicts"]),
+            ]:
                 k, x, y, p = paired(rows, a, b, key)
                 print(f"{a} vs {b}, {name}: {x:.4g} vs {y:.4g} over {k} seeds, Wilcoxon p {p:.3g}")
         return 0
-    rows = flights(args.counts, seeds, args.controllers, args.margin, args.set, args.cache, args.refresh)
+    rows = flights(
+        args.counts, seeds, args.controllers, args.margin, args.set, args.cache, args.refresh
+    )
     if args.command == "table":
         print(failure_table(rows))
     elif args.command == "diagnose":
-        print(failure_table(rows), diagnosis_table(rows), stuck_table(rows), collision_table(rows), sep="\n\n")
+        print(
+            failure_table(rows),
+            diagnosis_table(rows),
+            stuck_table(rows),
+            collision_table(rows),
+            sep="\n\n",
+        )
     else:
         margin = rows[0]["margin"] if args.margin is None else args.margin
         orca = orca_flights(args.counts, seeds, margin, args.cache, args.refresh)
-        print(failure_table(rows + orca), targets_table(rows), extra_time_table(rows + orca), sep="\n\n")
+        print(
+            failure_table(rows + orca),
+            targets_table(rows),
+            extra_time_table(rows + orca),
+            sep="\n\n",
+        )
     return 0
 
 

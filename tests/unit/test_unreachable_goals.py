@@ -18,16 +18,24 @@ def _pairs_scenario(margin: float | None = None) -> fsapio.Scenario:
     parameters: dict[str, object] = {"sim.duration": 0.5}
     if margin is not None:
         parameters["filter.margin"] = margin
-    return fsapio.Scenario(starts, goals=goals, radii=np.array([2.0, 3.0, 1.0]), parameters=parameters)
+    return fsapio.Scenario(
+        starts, goals=goals, radii=np.array([2.0, 3.0, 1.0]), parameters=parameters
+    )
 
 
 def test_the_pairs_are_the_brute_force_ones() -> None:
     rng = np.random.default_rng(3)
     for margin in (0.5, 2.0, 13.0):
-        starts = np.column_stack([rng.uniform(0, 400, 40), rng.uniform(0, 400, 40), np.full(40, 50.0)])
-        goals = np.column_stack([rng.uniform(0, 120, 40), rng.uniform(0, 120, 40), np.full(40, 50.0)])
+        starts = np.column_stack(
+            [rng.uniform(0, 400, 40), rng.uniform(0, 400, 40), np.full(40, 50.0)]
+        )
+        goals = np.column_stack(
+            [rng.uniform(0, 120, 40), rng.uniform(0, 120, 40), np.full(40, 50.0)]
+        )
         radii = rng.uniform(1.0, 6.0, 40)
-        scenario = fsapio.Scenario(starts, goals=goals, radii=radii, parameters={"filter.margin": margin})
+        scenario = fsapio.Scenario(
+            starts, goals=goals, radii=radii, parameters={"filter.margin": margin}
+        )
         want = [
             (i, j, float(np.linalg.norm(goals[i] - goals[j])), float(radii[i] + radii[j] + margin))
             for i in range(40)
@@ -36,8 +44,12 @@ def test_the_pairs_are_the_brute_force_ones() -> None:
         ]
         got = fsapio.unreachable_goals(scenario)
         assert [(i, j) for i, j, _, _ in got] == [(i, j) for i, j, _, _ in want]
-        np.testing.assert_allclose([d for _, _, d, _ in got], [d for _, _, d, _ in want], rtol=1e-12)
-        np.testing.assert_allclose([s for _, _, _, s in got], [s for _, _, _, s in want], rtol=1e-12)
+        np.testing.assert_allclose(
+            [d for _, _, d, _ in got], [d for _, _, d, _ in want], rtol=1e-12
+        )
+        np.testing.assert_allclose(
+            [s for _, _, _, s in got], [s for _, _, _, s in want], rtol=1e-12
+        )
         assert margin < 2.0 or got, "the check is not vacuous"
 
 

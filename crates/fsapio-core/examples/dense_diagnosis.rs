@@ -39,16 +39,16 @@
 //! in one frame.
 
 use fsapio_core::control::apf::ApfParams;
-use fsapio_core::control::field::apf_acceleration;
 use fsapio_core::control::controller::FsaApf;
+use fsapio_core::control::field::apf_acceleration;
 use fsapio_core::control::registry::controller_by_name;
 use fsapio_core::math::clip_norm;
 use fsapio_core::safety::model::SafetyModel;
 use fsapio_core::safety::zones::Zone;
 use fsapio_core::scenario::Scenario;
+use fsapio_core::simulation::engine::Simulation;
 use fsapio_core::simulation::frame::calibrate::calibrate;
 use fsapio_core::simulation::options::RunOptions;
-use fsapio_core::simulation::engine::Simulation;
 use fsapio_core::world::guidance::Group;
 use fsapio_core::Vector;
 use rand::{RngExt, SeedableRng};
@@ -383,7 +383,8 @@ fn main() {
     let lines: Vec<Vec<Value>> = cases
         .par_iter()
         .map(|c| {
-            let frame = calibrate(&scenario(c, margin, &extra), &RunOptions::default()).expect("a calibrated frame");
+            let frame =
+                calibrate(&scenario(c, margin, &extra), &RunOptions::default()).expect("a calibrated frame");
             controllers.iter().map(|spec| fly(c, spec, margin, &extra, &frame)).collect()
         })
         .collect();

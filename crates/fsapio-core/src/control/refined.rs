@@ -346,7 +346,11 @@ impl Controller for OptimisedApf {
             });
             let out = &*out;
             let mut flags = Vec::with_capacity(n);
-            parallelism.map_collect((0..n).into_par_iter(), |i| self.triggered(ctx, i, &out[i], None), &mut flags);
+            parallelism.map_collect(
+                (0..n).into_par_iter(),
+                |i| self.triggered(ctx, i, &out[i], None),
+                &mut flags,
+            );
             (0..n).filter(|&i| flags[i]).collect()
         } else {
             let mut commands = Vec::with_capacity(n);

@@ -7,9 +7,9 @@ use fsapio_core::control::lookahead::{unclipped_normalise, CostKind, LookAhead};
 use fsapio_core::math::fibonacci_sphere;
 use fsapio_core::safety::score_scale::Calibration;
 use fsapio_core::scenario::Scenario;
+use fsapio_core::simulation::engine::Simulation;
 use fsapio_core::simulation::frame::calibrate::calibrate;
 use fsapio_core::simulation::options::RunOptions;
-use fsapio_core::simulation::engine::Simulation;
 
 /// A crowded moment of the antipodal circle, in the default (danger-weighted) frame or
 /// in `calibration`'s.

@@ -12,9 +12,9 @@ use fsapio_core::control::safe_set::{SafeSet, INSIDE_TOLERANCE};
 use fsapio_core::filter::solve;
 use fsapio_core::math::{clip_norm, fibonacci_sphere};
 use fsapio_core::scenario::Scenario;
+use fsapio_core::simulation::engine::Simulation;
 use fsapio_core::simulation::frame::calibrate::calibrate;
 use fsapio_core::simulation::options::RunOptions;
-use fsapio_core::simulation::engine::Simulation;
 use fsapio_core::world::guidance::Group;
 use fsapio_core::Vector;
 use rand::SeedableRng;
@@ -283,7 +283,8 @@ fn fsa_pio_with_the_filter_gets_past_a_parked_drone() {
     for margin in [1.0, 13.0] {
         let s = blocked(margin);
         let ctrl = controller_by_name("fsa-pio", s.apf, &s.optimiser).unwrap();
-        let mut sim = Simulation::new(&s, ctrl.as_ref(), calibrate(&s, &RunOptions::default()).unwrap(), 0).unwrap();
+        let mut sim =
+            Simulation::new(&s, ctrl.as_ref(), calibrate(&s, &RunOptions::default()).unwrap(), 0).unwrap();
         let mut least = f64::INFINITY;
         for _ in 0..sim.total_steps() {
             sim.step();
