@@ -43,10 +43,12 @@
 //! the margins hold between the surfaces as they do for default bodies: the parked
 //! floor 4 r_body is contact plus one default diameter, s' keeps the centres s apart
 //! unless the bodies need more. A drone's clearance to a cylinder is likewise less
-//! `rᵢ − r_body`. Two drones of the default size have a shift of exactly 0, so their
-//! field is unchanged to the bit. For a parked pair the static part of the range is
-//! capped at the targets' gap (not below m, [`parked_range`]): the field vanishes where
-//! both drones sit on their targets, and still holds at contact.
+//! `rᵢ − r_body`. For a parked pair the static part of the range is capped at the
+//! targets' gap (not below m, [`parked_range`]): the field vanishes where both drones
+//! sit on their targets, and still holds at contact. Two drones of the default size
+//! have a shift of exactly 0, so their field is unchanged to the bit except for that
+//! cap, which binds for them only when both are parked on targets closer than
+//! 4 r_body/ρ_h (6.8 m at the defaults).
 //!
 //! Why: with one r_body for every drone, two drones of radii 2–8 m whose goals lie
 //! r_i + r_j + 1 m apart were held no further apart than ½ |x_g,i − x_g,j|, less than
@@ -73,11 +75,27 @@ use crate::world::obstacles::ObstacleField;
 /// The repulsion at the asked distance, in units of a_max (see the module docs).
 pub const HOLD_AUTHORITY: f64 = 3.0;
 
+/// Below this force/k_r the hold ratio is found by Newton's method instead of Cardano's
+/// formula (far below any real drone: a_max = 10 m/s², k_r = 15 give 2).
+pub const SMALL_HOLD_FORCE: f64 = 1e-4;
+
 /// The hold ratio ρ_h: the real root of `q ρ³ + ρ − 1 = 0`, q = force/k_r, where the
 /// repulsion `k_r (1/ρ − 1)/ρ²` equals `force` (Cardano; 1 without repulsion or force).
 pub fn hold_ratio(force: f64, k_r: f64) -> f64 {
     if !(force > 0.0 && k_r > 0.0) {
         return 1.0;
+    }
+    let q = force / k_r;
+    if q < SMALL_HOLD_FORCE {
+        // Cardano's two cube roots grow like q^(-1/2) and cancel: for q → 0 the sum
+        // loses every digit (at q = 7e-100 it is exactly 0, and p³ overflows below
+        // ~1e-103). f(ρ) = qρ³ + ρ − 1 is increasing and convex on [0, 1] with f(1) = q > 0,
+        // so Newton from ρ = 1 decreases monotonically to the root (error ~q² after one step).
+        let mut rho = 1.0;
+        for _ in 0..4 {
+            rho -= (q * rho * rho * rho + rho - 1.0) / (3.0 * q * rho * rho + 1.0);
+        }
+        return rho;
     }
     // ρ³ + pρ + r = 0 with p = 1/q, r = −1/q: one real root (the discriminant is > 0).
     let p = k_r / force;
@@ -211,6 +229,20 @@ mod tests {
             assert!((got - force).abs() < 1e-9 * force.max(1.0), "{force} {k_r}: {got}");
         }
         assert_eq!(hold_ratio(0.0, 15.0), 1.0);
+    }
+
+    /// A force many orders below k_r (a tiny `sim.a_max`): Cardano cancels to 0 there
+    /// (a field of infinite range and NaN commands); the root still solves qρ³ + ρ = 1
+    /// in (0, 1], on both sides of the switch to Newton.
+    #[test]
+    fn the_hold_ratio_of_a_tiny_force_is_the_root() {
+        for force in [3.2e-98, 1e-300, 1e-12, 1.4e-3, 1.6e-3, 1e-2] {
+            let k_r = 15.0;
+            let rho = hold_ratio(force, k_r);
+            let q = force / k_r;
+            assert!(rho > 0.0 && rho <= 1.0, "{force}: {rho}");
+            assert!((q * rho * rho * rho + rho - 1.0).abs() < 1e-14, "{force}: {rho}");
+        }
     }
 
     #[test]

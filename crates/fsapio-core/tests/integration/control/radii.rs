@@ -1,6 +1,6 @@
 //! The passing field takes each drone's radius (docs/method.md §3; `control/passing.rs`,
-//! "Body sizes"): margins hold between the surfaces, drones of the default size are
-//! unchanged to the bit.
+//! "Body sizes"): margins hold between the surfaces, and giving every drone the default
+//! radius is the same field to the bit as giving none.
 
 use fsapio_core::control::apf::{ApfParams, DroneState, FieldLimits};
 use fsapio_core::control::field::apf_acceleration;
