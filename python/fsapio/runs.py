@@ -16,6 +16,7 @@ from fsapio._arrays import as_float_array
 from fsapio._atomic import atomic_open
 from fsapio._limits import MAX_SEED
 from fsapio._progress import ProgressArg, check_progress, step_progress
+from fsapio._trajectory_table import trajectory_table
 from fsapio.orca import simulate_orca
 from fsapio.safety import SafetyModel
 from fsapio.scenario import Scenario
@@ -103,8 +104,6 @@ class SimResult:
         (and velocity) columns form a flight log that ``fsapio.flight_log`` and
         ``fsapio score`` read (``score`` and ``zone`` they ignore; select the columns
         before writing, as other names are refused)."""
-        from fsapio._trajectory_table import trajectory_table
-
         return trajectory_table(self)
 
     def to_pandas(self) -> Any:
