@@ -54,18 +54,52 @@ pub struct StepContext<'a> {
     /// trigger and look-ahead).
     pub separation: &'a Separation,
     /// Body radius r_i of every drone, m (the scenario's; empty: every drone
-    /// `metrics.body_radius`).
+    /// `metrics.body_radius`), indexed by drone (rows map through [`Self::drone_of`]).
     pub radii: &'a [f64],
     /// The safety filter's parameters when this step's commands go through the filter
     /// (`filter.cbf`, or a controller that is always filtered), else `None`: what the
     /// optimiser plans against (docs/method.md §4b).
     pub filter: Option<FilterParams>,
+    /// Under imperfect information (docs/method.md §7), what the rows of the per-drone
+    /// slices are: then `positions`, `velocities`, `targets` and `target_velocities`
+    /// hold N + E rows — each drone's estimate of itself, then every drone's beliefs
+    /// about its neighbours — and drone i's list in `neighbors` points at i's beliefs
+    /// (docs/method.md §7), so reading `positions[nb.index]` reads what
+    /// i believes. `None` with perfect information: row i is drone i, now.
+    pub beliefs: Option<Beliefs<'a>>,
+}
+
+/// What the rows of a [`StepContext`]'s per-drone slices describe under imperfect
+/// information.
+#[derive(Debug, Clone, Copy)]
+pub struct Beliefs<'a> {
+    /// The age of each row's information, s (0 for the drones' own estimates).
+    pub ages: &'a [f64],
+    /// The drone each row describes.
+    pub drone_of: &'a [usize],
 }
 
 impl StepContext<'_> {
-    /// Drone i's body radius r_i, m.
-    pub fn radius(&self, i: usize) -> f64 {
-        self.radii.get(i).copied().unwrap_or(self.separation.body_radius)
+    /// The number of drones N (the per-drone slices may hold more rows, see
+    /// [`Self::beliefs`]).
+    pub fn swarm_size(&self) -> usize {
+        self.neighbors.len()
+    }
+
+    /// The drone that row `row` of the per-drone slices describes.
+    pub fn drone_of(&self, row: usize) -> usize {
+        self.beliefs.map_or(row, |b| b.drone_of[row])
+    }
+
+    /// The age of the information in row `row`, s (0 with perfect information).
+    pub fn age(&self, row: usize) -> f64 {
+        self.beliefs.map_or(0.0, |b| b.ages[row])
+    }
+
+    /// The body radius r, m, of the drone that row `row` of the per-drone slices
+    /// describes.
+    pub fn radius(&self, row: usize) -> f64 {
+        self.radii.get(self.drone_of(row)).copied().unwrap_or(self.separation.body_radius)
     }
 
     /// Drone i's state for the potential field.
@@ -77,7 +111,10 @@ impl StepContext<'_> {
             targets: self.targets,
             target_velocities: self.target_velocities,
             limits: FieldLimits::new(self.limits, self.separation),
-            radii: self.radii,
+            // The field indexes its radii by row; under imperfect information the rows
+            // are beliefs, not drones, and the field takes `metrics.body_radius` for
+            // every drone (the filter and the safe set still take each drone's own).
+            radii: if self.beliefs.is_some() { &[] } else { self.radii },
             velocity: self.velocities[index],
             target: self.targets[index],
             target_velocity: self.target_velocities[index],

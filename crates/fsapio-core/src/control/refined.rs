@@ -205,7 +205,8 @@ impl Refinement {
 /// for a triggered drone (module docs): the look-ahead cost `f(u) = f_i(|a^APF| u)` over
 /// `horizons` = (H, T_c) seconds ([`LookAhead`] over H whose collision term looks T_c
 /// ahead, of `cost` = (kind, progress weight)), minimised over the unit sphere by `optimiser` from
-/// `u_0 = a^APF/|a^APF|` with `seed`, then the fusion. [`OptimisedApf::refine`] is this
+/// `u_0 = a^APF/|a^APF|` with `seed` (in planar flight over the horizontal unit circle
+/// from the horizontal part of a^APF, at its magnitude), then the fusion. [`OptimisedApf::refine`] is this
 /// function; `fsapio.optimise_direction` calls it on one snapshot.
 ///
 /// The error is the optimiser's: bad parameters, or a NaN cost (the score is clipped
@@ -221,7 +222,11 @@ pub fn optimise_direction(
 ) -> Result<Refinement, OptimizeError<Infallible>> {
     let mut look = refinement_lookahead(ctx, i, &a_apf, horizons, cost);
     let apf_cost = look.cost(&a_apf);
-    let magnitude = a_apf.norm();
+    // In planar flight (docs/method.md §7) the directions are those of the horizontal
+    // unit circle, searched from the field command's horizontal part.
+    let planar = ctx.limits.planar;
+    let searched = ctx.limits.in_plane(a_apf);
+    let magnitude = searched.norm();
     if magnitude == 0.0 {
         return Ok(Refinement {
             acceleration: a_apf,
@@ -235,23 +240,26 @@ pub fn optimise_direction(
     // With the filter's set: a^APF outside it starts the flock from the direction of the
     // filter's correction of a^APF (the nearest safe command), where the safe directions
     // of the sphere |a| = |a^APF| lie; the fusion still compares with a^APF itself.
-    let u0 = match look.safe_projection(&a_apf) {
+    let u0 = match look.safe_projection(&a_apf).map(|safe| ctx.limits.in_plane(safe)) {
         Some(safe) if safe.norm() > 1e-9 * magnitude.max(1.0) => safe.normalize(),
-        _ => a_apf / magnitude,
+        _ => searched / magnitude,
     };
-    let cost = |u: &[f64]| Ok::<f64, Infallible>(look.cost(&(Vector::new(u[0], u[1], u[2]) * magnitude)));
+    let dimensions = if planar { 2 } else { 3 };
+    let unit = |u: &[f64]| Vector::new(u[0], u[1], if planar { 0.0 } else { u[2] });
+    let cost = |u: &[f64]| Ok::<f64, Infallible>(look.cost(&(unit(u) * magnitude)));
+    let start = &u0.as_slice()[..dimensions];
     let best = match optimiser {
-        Optimiser::Pio(params) => pio_minimize(cost, u0.as_slice(), params, None, seed),
-        Optimiser::Pso(params) => pso_minimize(cost, u0.as_slice(), params, None, seed),
+        Optimiser::Pio(params) => pio_minimize(cost, start, params, None, seed),
+        Optimiser::Pso(params) => pso_minimize(cost, start, params, None, seed),
     }?;
-    let direction = Vector::new(best.x[0], best.x[1], best.x[2]);
+    let direction = unit(&best.x);
     let (fused, fused_cost) =
         if best.fun < apf_cost { (direction * magnitude, best.fun) } else { (a_apf, apf_cost) };
     // With the filter's set, the filter's own correction of a^APF is a candidate too
     // (the "project" of planning inside the set): it is inside whenever the filter's QP
     // is feasible, so the fused command is inside whenever the flock found no cheaper
-    // command inside (docs/method.md §4b).
-    let (acceleration, projected) = match look.safe_projection(&a_apf) {
+    // command inside (docs/method.md §4b). In planar flight, its horizontal part.
+    let (acceleration, projected) = match look.safe_projection(&a_apf).map(|safe| ctx.limits.in_plane(safe)) {
         Some(safe) => match look.cost(&safe) {
             cost if cost < fused_cost => (safe, Some(cost)),
             _ => (fused, None),

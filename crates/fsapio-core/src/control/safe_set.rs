@@ -15,10 +15,13 @@
 //! which at the defaults is below R, 100 m against 300 m; a neighbour beyond the filter's
 //! range has a constraint that cannot bind, so the extra partners change nothing), and
 //! with `safety.max_neighbors` only the listed neighbours are seen; the surfaces are those
-//! within the filter's obstacle range for a drone at v_max.
+//! within the filter's obstacle range for a drone at v_max. Under imperfect information
+//! (docs/method.md §7) the half-spaces are built from the drone's beliefs without the
+//! filter's robust margins ([`crate::filter::robust`]): the filter's own set is then
+//! smaller, and it still has the last word.
 
 use crate::control::controller::StepContext;
-use crate::filter::{half_spaces, DroneLimits, FilterParams, HalfSpace, Partner, Surface};
+use crate::filter::{half_spaces, DroneLimits, FilterParams, HalfSpace, Margins, Partner, Surface};
 use crate::math::Vector;
 use crate::world::dynamics::SimParams;
 
@@ -40,8 +43,14 @@ pub struct SafeSet {
 impl SafeSet {
     /// Drone `i`'s filter half-spaces at the step of `ctx` under `filter` (module docs).
     pub fn of(ctx: &StepContext<'_>, i: usize, filter: &FilterParams) -> Self {
-        let sim =
-            SimParams { dt: ctx.dt, duration: ctx.dt, v_max: ctx.limits.v_max, a_max: ctx.limits.a_max };
+        let sim = SimParams {
+            dt: ctx.dt,
+            duration: ctx.dt,
+            v_max: ctx.limits.v_max,
+            a_max: ctx.limits.a_max,
+            planar: ctx.limits.planar,
+            ..SimParams::default()
+        };
         let alpha = filter.alpha(&sim);
         let limits = DroneLimits { braking: alpha, a_max: ctx.limits.a_max, gamma: filter.gamma };
         let r_i = ctx.radius(i);
@@ -54,6 +63,7 @@ impl SafeSet {
                 velocity: ctx.velocities[nb.index],
                 separation: r_i + ctx.radius(nb.index) + filter.margin,
                 braking: alpha,
+                margins: Margins::NONE,
             })
             .collect();
         let mut surfaces = Vec::new();
@@ -64,6 +74,7 @@ impl SafeSet {
                 clearance: proximity.clearance,
                 outward: proximity.outward,
                 separation: r_i + filter.obstacle_margin,
+                margins: Margins::NONE,
             });
         });
         let mut info: Vec<Option<(Vector, f64)>> =

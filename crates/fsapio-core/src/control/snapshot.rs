@@ -136,6 +136,7 @@ impl Snapshot {
             separation: &self.separation,
             radii: &[],
             filter: None,
+            beliefs: None,
         }
     }
 
