@@ -13,7 +13,7 @@
 //! own estimate; an unseen neighbour is left out). So a controller that reads
 //! `positions[nb.index]` for a neighbour of i reads what i believes, with no change to
 //! the controller; the targets' rows repeat the neighbours' true targets (the plans the
-//! drones share), and [`PerceivedSwarm::drone_of`] gives the drone a row describes.
+//! drones share), and `PerceivedSwarm::drone_of` gives the drone a row describes.
 //!
 //! # The perceived assessment
 //! Each drone's indicator row is computed from its own beliefs: its own estimate and its
