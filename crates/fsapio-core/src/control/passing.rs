@@ -35,6 +35,26 @@
 //!   apart are not held 15 m apart, so neither parks short of its goal; drones that
 //!   close on each other are still repelled from their braking distance.
 //!
+//! **Body sizes** (`Scenario(radii=)`, `metrics.body_radius` r_body for drones without
+//! their own). Every rule above is stated for two drones of the default size, whose
+//! bodies touch at 2 r_body. A pair of radii rᵢ, rⱼ is measured in *gap coordinates*:
+//! every centre distance (the pair's, its targets') less `shift = rᵢ + rⱼ − 2 r_body`,
+//! and the asked separation s becomes `s' = max(s − shift, min(s, 4 r_body))`, so that
+//! the margins hold between the surfaces as they do for default bodies: the parked
+//! floor 4 r_body is contact plus one default diameter, s' keeps the centres s apart
+//! unless the bodies need more. A drone's clearance to a cylinder is likewise less
+//! `rᵢ − r_body`. For a parked pair the static part of the range is capped at the
+//! targets' gap (not below m, [`parked_range`]): the field vanishes where both drones
+//! sit on their targets, and still holds at contact. Two drones of the default size
+//! have a shift of exactly 0, so their field is unchanged to the bit except for that
+//! cap, which binds for them only when both are parked on targets closer than
+//! 4 r_body/ρ_h (6.8 m at the defaults).
+//!
+//! Why: with one r_body for every drone, two drones of radii 2–8 m whose goals lie
+//! r_i + r_j + 1 m apart were held no further apart than ½ |x_g,i − x_g,j|, less than
+//! r_i + r_j, and collided near their goals; measured on the dense cases of `benchmarks/FSA_VALUE.md`, these
+//! were 20 of plain APF's 21 collisions and 32 of fsa-apf's 33.
+//!
 //! `apf.d0` and `apf.d0_drone` (the paper field's fixed ranges) are not used. With
 //! the defaults (a_max = 10 m/s², s = 15 m, m_o = 10 m, ρ_h = 0.59): a drone flying at
 //! a cylinder at 10 m/s is repelled from 34 m, at 15 m/s from 55 m, one flying past it
@@ -55,11 +75,27 @@ use crate::world::obstacles::ObstacleField;
 /// The repulsion at the asked distance, in units of a_max (see the module docs).
 pub const HOLD_AUTHORITY: f64 = 3.0;
 
+/// Below this force/k_r the hold ratio is found by Newton's method instead of Cardano's
+/// formula (far below any real drone: a_max = 10 m/s², k_r = 15 give 2).
+pub const SMALL_HOLD_FORCE: f64 = 1e-4;
+
 /// The hold ratio ρ_h: the real root of `q ρ³ + ρ − 1 = 0`, q = force/k_r, where the
 /// repulsion `k_r (1/ρ − 1)/ρ²` equals `force` (Cardano; 1 without repulsion or force).
 pub fn hold_ratio(force: f64, k_r: f64) -> f64 {
     if !(force > 0.0 && k_r > 0.0) {
         return 1.0;
+    }
+    let q = force / k_r;
+    if q < SMALL_HOLD_FORCE {
+        // Cardano's two cube roots grow like q^(-1/2) and cancel: for q → 0 the sum
+        // loses every digit (at q = 7e-100 it is exactly 0, and p³ overflows below
+        // ~1e-103). f(ρ) = qρ³ + ρ − 1 is increasing and convex on [0, 1] with f(1) = q > 0,
+        // so Newton from ρ = 1 decreases monotonically to the root (error ~q² after one step).
+        let mut rho = 1.0;
+        for _ in 0..4 {
+            rho -= (q * rho * rho * rho + rho - 1.0) / (3.0 * q * rho * rho + 1.0);
+        }
+        return rho;
     }
     // ρ³ + pρ + r = 0 with p = 1/q, r = −1/q: one real root (the discriminant is > 0).
     let p = k_r / force;
@@ -80,12 +116,42 @@ pub fn drone_range(closing: f64, margin: f64, hold: f64, braking: f64) -> f64 {
 }
 
 /// The static margin of a pair, m: s, or `clamp(½ |x_g,i − x_g,j|, 4 r_body, s)` when
-/// both targets have stopped.
+/// both targets have stopped (in gap coordinates, module docs: the targets' gap and s'
+/// for |x_g,i − x_g,j| and s).
 pub fn pair_margin(target_distance: f64, both_stopped: bool, separation: f64, body_radius: f64) -> f64 {
     if both_stopped {
         (0.5 * target_distance).min(separation).max(4.0 * body_radius)
     } else {
         separation
+    }
+}
+
+/// The shift of a pair's gap coordinates, m: `rᵢ + rⱼ − 2 r_body` (module docs, "Body
+/// sizes"); exactly 0 for two drones of the default size.
+pub fn pair_shift(r_i: f64, r_j: f64, body_radius: f64) -> f64 {
+    r_i + r_j - 2.0 * body_radius
+}
+
+/// s' of a pair shifted by `shift`, m: `max(s − shift, min(s, 4 r_body))`, the asked
+/// centre separation s less the extra body size, but never below the closest hold of
+/// the parked rule (4 r_body: contact plus a default body's diameter); exactly s for a
+/// shift of 0.
+pub fn shifted_separation(separation: f64, shift: f64, body_radius: f64) -> f64 {
+    (separation - shift).max(separation.min(4.0 * body_radius))
+}
+
+/// The range of a pair whose targets have both stopped, m, in gap coordinates: the range
+/// of [`drone_range`] with its static part `m/ρ_h` capped at the targets' gap (but not
+/// below m), `min(m/ρ_h, max(g', m)) + c²/(4 a_b ρ_h)`: the field vanishes where both
+/// drones sit on their targets, so neither is pushed off, and still holds at contact
+/// (there d'/range ≤ 2 r_body/m ≤ ½, a repulsion ≥ 4 k_r). Equal to [`drone_range`], to
+/// the bit, whenever the cap does not bind.
+pub fn parked_range(closing: f64, margin: f64, target_gap: f64, hold: f64, braking: f64) -> f64 {
+    let cap = target_gap.max(margin);
+    if margin / hold <= cap {
+        drone_range(closing, margin, hold, braking)
+    } else {
+        cap + closing * closing / (4.0 * braking) / hold
     }
 }
 
@@ -106,11 +172,13 @@ pub fn passing_acceleration(
     let mut a = attraction(&(p - state.target), gains.k_a, params.attraction_length);
     a -= (v - state.target_velocity) * gains.k_v;
     let to_target = state.target - p;
-    let reach = obstacle_range(v.norm(), limits.clearance, hold, braking);
+    // Gap coordinates (module docs, "Body sizes"): 0 for a drone of the default size.
+    let own_shift = state.radius(i) - limits.body_radius;
+    let reach = obstacle_range(v.norm(), limits.clearance, hold, braking) + own_shift.max(0.0);
     obstacles.for_each_within(&p, reach, |_, proximity| {
         let closing = (-v.dot(&proximity.outward)).max(0.0);
         let range = obstacle_range(closing, limits.clearance, hold, braking);
-        let magnitude = repulsion_magnitude(proximity.clearance, range, gains.k_r);
+        let magnitude = repulsion_magnitude(proximity.clearance - own_shift, range, gains.k_r);
         if magnitude > 0.0 {
             add_obstacle_push(&mut a, proximity.outward, magnitude, &to_target, params.swirl);
         }
@@ -124,14 +192,17 @@ pub fn passing_acceleration(
         }
         let away = (p - state.positions[j]) / d;
         let closing = (-(v - state.velocities[j]).dot(&away)).max(0.0);
-        let margin = pair_margin(
-            (state.target - state.targets[j]).norm(),
-            stopped && state.target_velocities[j] == Vector::zeros(),
-            limits.separation,
-            limits.body_radius,
-        );
-        let range = drone_range(closing, margin, hold, braking);
-        let magnitude = repulsion_magnitude(d, range, gains.k_r);
+        let shift = pair_shift(state.radius(i), state.radius(j), limits.body_radius);
+        let parked = stopped && state.target_velocities[j] == Vector::zeros();
+        let target_gap = (state.target - state.targets[j]).norm() - shift;
+        let separation = shifted_separation(limits.separation, shift, limits.body_radius);
+        let margin = pair_margin(target_gap, parked, separation, limits.body_radius);
+        let range = if parked {
+            parked_range(closing, margin, target_gap, hold, braking)
+        } else {
+            drone_range(closing, margin, hold, braking)
+        };
+        let magnitude = repulsion_magnitude(d - shift, range, gains.k_r);
         if magnitude > 0.0 {
             a += away * magnitude;
             if params.swirl > 0.0 {
@@ -158,6 +229,20 @@ mod tests {
             assert!((got - force).abs() < 1e-9 * force.max(1.0), "{force} {k_r}: {got}");
         }
         assert_eq!(hold_ratio(0.0, 15.0), 1.0);
+    }
+
+    /// A force many orders below k_r (a tiny `sim.a_max`): Cardano cancels to 0 there
+    /// (a field of infinite range and NaN commands); the root still solves qρ³ + ρ = 1
+    /// in (0, 1], on both sides of the switch to Newton.
+    #[test]
+    fn the_hold_ratio_of_a_tiny_force_is_the_root() {
+        for force in [3.2e-98, 1e-300, 1e-12, 1.4e-3, 1.6e-3, 1e-2] {
+            let k_r = 15.0;
+            let rho = hold_ratio(force, k_r);
+            let q = force / k_r;
+            assert!(rho > 0.0 && rho <= 1.0, "{force}: {rho}");
+            assert!((q * rho * rho * rho + rho - 1.0).abs() < 1e-14, "{force}: {rho}");
+        }
     }
 
     #[test]

@@ -5,6 +5,7 @@
 //! - [`robust`]: the margins of imperfect information and their robust half-spaces
 //!   (docs/method.md §7);
 //! - [`drone`]: one drone's filter on plain partner data;
+//! - [`goals`]: final targets closer than the separation the filter keeps;
 //! - [`step`]: the stage of the simulation step, and [`FilterParams`].
 //!
 //! # When the guarantee holds
@@ -19,11 +20,13 @@
 
 pub mod barrier;
 pub mod drone;
+pub mod goals;
 pub mod robust;
 pub mod solver;
 pub mod step;
 
-pub use drone::{filter_drone, DroneLimits, Filtered, Partner, Surface};
+pub use drone::{filter_drone, half_spaces, DroneLimits, Filtered, Partner, Surface};
+pub use goals::{unreachable_goals, TooClose};
 pub use robust::{Margins, Uncertainty};
 pub use solver::{solve, solve_with, HalfSpace, Scratch, Solution};
 pub use step::{FilterParams, StepFilter};
