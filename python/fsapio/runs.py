@@ -16,9 +16,11 @@ from fsapio._arrays import as_float_array
 from fsapio._atomic import atomic_open
 from fsapio._limits import MAX_SEED
 from fsapio._progress import ProgressArg, check_progress, step_progress
+from fsapio._trajectory_table import trajectory_table
 from fsapio.orca import simulate_orca
 from fsapio.safety import SafetyModel
 from fsapio.scenario import Scenario
+from fsapio.simulation import warn_unreachable_goals
 
 CONTROLLER_NAMES: tuple[str, ...] = (*_fsapio.CONTROLLER_NAMES, "orca")
 """The controllers :func:`simulate` knows (``"orca"`` needs the optional pyrvo
@@ -111,8 +113,6 @@ class SimResult:
         (and velocity) columns form a flight log that ``fsapio.flight_log`` and
         ``fsapio score`` read (``score`` and ``zone`` they ignore; select the columns
         before writing, as other names are refused)."""
-        from fsapio._trajectory_table import trajectory_table
-
         return trajectory_table(self)
 
     def to_pandas(self) -> Any:
@@ -423,6 +423,7 @@ def simulate(
         return SimResult(
             thinned, result.metrics, result.safety_model, scenario, "orca", int(seed), every
         )
+    warn_unreachable_goals(scenario, controller)
     native_model = None if safety_model is None else safety_model._native
     with step_progress(progress, f"{scenario.name} · {controller}") as report:
         arrays, metrics, model = _fsapio.simulate(

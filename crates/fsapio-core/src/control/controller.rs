@@ -9,6 +9,7 @@
 
 use crate::control::apf::{ApfParams, DroneState, FieldLimits, Gains};
 use crate::control::field::apf_acceleration;
+use crate::filter::FilterParams;
 use crate::math::Vector;
 use crate::parallel::for_each_drone;
 use crate::safety::indicators::IndicatorParams;
@@ -52,6 +53,13 @@ pub struct StepContext<'a> {
     /// The separations asked for (the passing field's margins, the optimisers'
     /// trigger and look-ahead).
     pub separation: &'a Separation,
+    /// Body radius r_i of every drone, m (the scenario's; empty: every drone
+    /// `metrics.body_radius`), indexed by drone (rows map through [`Self::drone_of`]).
+    pub radii: &'a [f64],
+    /// The safety filter's parameters when this step's commands go through the filter
+    /// (`filter.cbf`, or a controller that is always filtered), else `None`: what the
+    /// optimiser plans against (docs/method.md §4b).
+    pub filter: Option<FilterParams>,
     /// Under imperfect information (docs/method.md §7), what the rows of the per-drone
     /// slices are: then `positions`, `velocities`, `targets` and `target_velocities`
     /// hold N + E rows — each drone's estimate of itself, then every drone's beliefs
@@ -88,6 +96,12 @@ impl StepContext<'_> {
         self.beliefs.map_or(0.0, |b| b.ages[row])
     }
 
+    /// The body radius r, m, of the drone that row `row` of the per-drone slices
+    /// describes.
+    pub fn radius(&self, row: usize) -> f64 {
+        self.radii.get(self.drone_of(row)).copied().unwrap_or(self.separation.body_radius)
+    }
+
     /// Drone i's state for the potential field.
     pub fn drone(&self, index: usize) -> DroneState<'_> {
         DroneState {
@@ -97,6 +111,10 @@ impl StepContext<'_> {
             targets: self.targets,
             target_velocities: self.target_velocities,
             limits: FieldLimits::new(self.limits, self.separation),
+            // The field indexes its radii by row; under imperfect information the rows
+            // are beliefs, not drones, and the field takes `metrics.body_radius` for
+            // every drone (the filter and the safe set still take each drone's own).
+            radii: if self.beliefs.is_some() { &[] } else { self.radii },
             velocity: self.velocities[index],
             target: self.targets[index],
             target_velocity: self.target_velocities[index],
