@@ -29,7 +29,12 @@ allocated (a :class:`fsapio.TooLargeError` naming the argument beyond them):
 about 1.8 GB of neighbour lists: 20 000 drones within R of one another would need
 4·10⁸), checked by :func:`fsapio.indicators`, :func:`fsapio.evaluate` and every
 simulation step before the lists are built — ``max_neighbors`` / ``safety.max_neighbors``
-= k keeps any swarm under it (at most N·k pairs). A
+= k keeps any swarm under it (at most N·k pairs); ``steps`` = round(sim.duration /
+sim.dt) of one flight (10 000 000, checked in floating point wherever a scenario is
+built or loaded: a tiny ``sim.dt`` is refused naming it) and
+``calibration_drone_steps`` = N · steps of one calibration flight (100 000 000: the
+danger labels keep about 2 bytes each; refused before anything flies, naming
+``sim.duration``; pass a frame instead). A
 recording is limited by its byte budget (``max_recording_bytes``) instead, and memory
 the system refuses for it is a ``MemoryError``."""
 

@@ -32,7 +32,8 @@ class Simulation:
 
     Without ``safety_model`` the constructor first calibrates the frame: plain-APF
     calibration flights of the whole scenario (up to 8 of them, at most 4 million
-    drone-steps in all; docs/zones.md), which cost about as much as flying the scenario
+    drone-steps in all but at least one whole flight; one flight beyond
+    ``SIZE_LIMITS["calibration_drone_steps"]`` is refused; docs/zones.md), which cost about as much as flying the scenario
     once or a few times — seconds for the paper scenario, many minutes for thousands
     of drones. Pass a frame (e.g. ``fsapio.runs.calibrated_frame(scenario)`` saved
     once) to skip it. Ctrl-C interrupts the calibration and :meth:`step` within about

@@ -95,6 +95,16 @@ pub enum FsapioError {
         /// What is counted and why it is limited.
         what: &'static str,
     },
+    /// A size derived from several arguments (a flight's steps, a calibration's
+    /// drone-steps) beyond its stated limit (`limits.rs`): refused before anything is
+    /// allocated or flown; `problem` gives the numbers and what to change.
+    #[error("{name}: {problem}")]
+    BeyondLimit {
+        /// The argument to change.
+        name: &'static str,
+        /// The sizes and the limit.
+        problem: String,
+    },
     /// Memory sized by the input that could not be reserved (the allocation failed, or
     /// its size overflows): refused instead of aborting the process.
     #[error("{name}: cannot allocate {bytes} bytes for {what}")]

@@ -36,6 +36,60 @@ pub const MAX_NEIGHBOR_ENTRIES: usize = 50_000_000;
 /// stored neighbour (16) and its slot (4).
 pub const NEIGHBOR_ENTRY_BYTES: u64 = 36;
 
+/// The most steps one flight takes, round(`sim.duration` / `sim.dt`): a run, a
+/// calibration flight, an environment's episode (10⁷, e.g. Δt = 10 µs for 100 s; the
+/// paper flies 4 000). A time step so small that a flight would take more is refused
+/// naming `sim.dt` before anything is allocated or flown; a step count computed in
+/// floating point beyond it is never converted to an integer (it would saturate at
+/// 2⁶⁴ − 1 and wrap the estimates made from it).
+pub const MAX_STEPS: u64 = 10_000_000;
+
+/// The most drone-steps, N · round(`sim.duration` / `sim.dt`), of one calibration
+/// flight (10⁸): the danger labels keep about 2 bytes per drone-step (200 MB here), and
+/// a flight at 1 µs per drone-step takes minutes. The calibration flies at most
+/// `FLIGHT_BUDGET` = 4·10⁶ drone-steps in all, but never less than one whole flight;
+/// a scenario whose one flight is beyond this limit is refused before anything flies
+/// (pass a frame instead).
+pub const MAX_CALIBRATION_DRONE_STEPS: u64 = 100_000_000;
+
+/// The steps of a flight of `duration` s at `dt` s, round(duration/dt): `Err` naming
+/// `sim.dt` when that is not finite or beyond [`MAX_STEPS`] (checked in floating point,
+/// before any conversion to an integer).
+pub fn flight_steps(duration: f64, dt: f64) -> Result<usize> {
+    let steps = (duration / dt).round();
+    if steps.is_finite() && steps <= MAX_STEPS as f64 {
+        return Ok(steps.max(0.0) as usize);
+    }
+    Err(FsapioError::BeyondLimit {
+        name: "sim.dt",
+        problem: format!(
+            "a flight of sim.duration = {} s at sim.dt = {} s takes round(duration/dt) = {steps:.3e} \
+             steps, beyond the limit of {MAX_STEPS} steps per flight; raise sim.dt or shorten sim.duration",
+            crate::error::shown(&duration),
+            crate::error::shown(&dt),
+        ),
+    })
+}
+
+/// Checks that one calibration flight of `drones` drones and `steps` steps stays within
+/// [`MAX_CALIBRATION_DRONE_STEPS`] (in checked arithmetic).
+pub fn require_calibration_size(drones: usize, steps: usize) -> Result<()> {
+    let drone_steps = (drones as u64).checked_mul(steps as u64);
+    if drone_steps.is_some_and(|d| d <= MAX_CALIBRATION_DRONE_STEPS) {
+        return Ok(());
+    }
+    Err(FsapioError::BeyondLimit {
+        name: "sim.duration",
+        problem: format!(
+            "calibrating the frame would fly {drones} drones × {steps} steps = {} drone-steps in \
+             one flight, beyond the limit of {MAX_CALIBRATION_DRONE_STEPS} drone-steps of a \
+             calibration; pass a frame (safety_model=, e.g. one calibrated on a shorter \
+             scenario) or shorten sim.duration",
+            drone_steps.map_or_else(|| "more than 2^64".to_string(), |d| d.to_string()),
+        ),
+    })
+}
+
 /// The refusal of neighbour lists beyond [`MAX_NEIGHBOR_ENTRIES`]: `drones` drones
 /// whose lists within `radius` (m, the parameter `radius_name`) would hold `entries`
 /// entries, [`NEIGHBOR_ENTRY_BYTES`] each; `advice` says what to set instead.
@@ -93,5 +147,21 @@ mod tests {
         let err = require_optimiser_size(20, 3, &[("landmark_iters", usize::MAX)]).unwrap_err();
         assert!(err.to_string().starts_with("landmark_iters = "), "{err}");
         assert!(require_optimiser_size(1_000_000, 101, &[]).is_err());
+    }
+
+    #[test]
+    fn step_counts_are_checked_before_any_conversion() {
+        assert_eq!(flight_steps(200.0, 0.05).unwrap(), 4000);
+        assert_eq!(flight_steps(MAX_STEPS as f64, 1.0).unwrap(), MAX_STEPS as usize);
+        for dt in [1e-300, 5e-324, 1e-5 / 2.0] {
+            let err = flight_steps(100.0, dt).unwrap_err().to_string();
+            assert!(err.starts_with("sim.dt: a flight of sim.duration = 100 s"), "{err}");
+            assert!(err.contains("beyond the limit of 10000000 steps"), "{err}");
+        }
+        assert!(flight_steps(f64::MAX, 1e-300).is_err());
+        assert!(require_calibration_size(10_000, 4_000).is_ok());
+        let err = require_calibration_size(10_000, 10_001).unwrap_err().to_string();
+        assert!(err.contains("10000 drones × 10001 steps = 100010000 drone-steps"), "{err}");
+        assert!(require_calibration_size(usize::MAX, usize::MAX).unwrap_err().to_string().contains("2^64"));
     }
 }

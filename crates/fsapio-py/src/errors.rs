@@ -168,7 +168,7 @@ pub(crate) fn to_py(error: CoreError) -> PyErr {
         CoreError::Invalid { .. } => InvalidArgumentError::new_err(message),
         CoreError::Eigen(_) => EigenError::new_err(message),
         CoreError::ModelJson(_) => SafetyModelJsonError::new_err(message),
-        CoreError::TooMany { .. } => TooLargeError::new_err(message),
+        CoreError::TooMany { .. } | CoreError::BeyondLimit { .. } => TooLargeError::new_err(message),
         CoreError::Allocation { .. } => PyMemoryError::new_err(message),
         CoreError::TooManyNeighbors { .. } => TooLargeError::new_err(message),
         CoreError::Interrupted => PyKeyboardInterrupt::new_err(message),

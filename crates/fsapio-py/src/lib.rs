@@ -38,6 +38,8 @@ fn _fsapio(m: &Bound<'_, PyModule>) -> PyResult<()> {
     ] {
         sizes.set_item(name, limit)?;
     }
+    sizes.set_item("steps", fsapio_core::limits::MAX_STEPS)?;
+    sizes.set_item("calibration_drone_steps", fsapio_core::limits::MAX_CALIBRATION_DRONE_STEPS)?;
     m.add("SIZE_LIMITS", sizes)?;
     assessment::register(m)?;
     errors::register(m)?;

@@ -41,7 +41,7 @@ fn simulate<'py>(
     let model = safety_model.map(|m| m.inner);
     let n = scenario.positions.len();
     let options = record_options(record_every, record.as_deref(), max_recording_bytes)?;
-    let (steps, _) = recording_shape(&scenario);
+    let (steps, _) = recording_shape(&scenario)?;
     // `run` refuses an invalid scenario, a recording beyond the budget and a frame that
     // does not fit before anything runs (the calibration included).
     let calibration = if model.is_none() { calibration_steps(&scenario) } else { 0 };
@@ -76,9 +76,9 @@ fn record_options(
 }
 
 /// The number of steps and of indicator columns of a scenario's run.
-fn recording_shape(scenario: &fsapio_core::scenario::Scenario) -> (usize, usize) {
+fn recording_shape(scenario: &fsapio_core::scenario::Scenario) -> PyResult<(usize, usize)> {
     let m = fsapio_core::safety::rows::row_width(!scenario.obstacles.is_empty());
-    ((scenario.sim.duration / scenario.sim.dt).round() as usize, m)
+    Ok((scenario.sim.steps().map_err(to_py)?, m))
 }
 
 /// The exact size in bytes of a run's recording (see `fsapio_core::simulation::recording`).
@@ -86,7 +86,7 @@ fn recording_shape(scenario: &fsapio_core::scenario::Scenario) -> (usize, usize)
 #[pyo3(signature = (scenario, record_every, record=None))]
 fn recording_bytes(scenario: &PyScenario, record_every: usize, record: Option<Vec<String>>) -> PyResult<u64> {
     let options = record_options(record_every, record.as_deref(), None)?;
-    let (steps, m) = recording_shape(&scenario.inner);
+    let (steps, m) = recording_shape(&scenario.inner)?;
     Ok(options.estimate_bytes(steps, scenario.inner.positions.len(), m))
 }
 

@@ -355,9 +355,10 @@ impl<'c> Simulation<'c> {
         Ok(())
     }
 
-    /// Number of steps of the scenario's duration.
+    /// Number of steps of the scenario's duration (the scenario was validated: at most
+    /// [`crate::limits::MAX_STEPS`]).
     pub fn total_steps(&self) -> usize {
-        (self.scenario.sim.duration / self.scenario.sim.dt).round() as usize
+        self.scenario.sim.steps().unwrap_or(crate::limits::MAX_STEPS as usize)
     }
 
     /// The body radius of each drone, m (the scenario's, or those of [`Self::set_radii`]).

@@ -113,7 +113,7 @@ impl RecordOptions {
 
     /// Number of snapshots of a run of `steps` steps: `⌊steps/every⌋ + 1`.
     pub fn snapshots(&self, steps: usize) -> usize {
-        steps / self.every.max(1) + 1
+        (steps / self.every.max(1)).saturating_add(1)
     }
 
     /// The exact size of the recording of a run of `steps` steps, N drones, M columns.

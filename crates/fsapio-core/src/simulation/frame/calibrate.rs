@@ -63,8 +63,8 @@ pub const ROW_BUDGET: usize = 400_000;
 /// obstacle is left out.
 pub fn calibration_flights(scenario: &Scenario) -> Vec<Scenario> {
     let n = scenario.positions.len();
-    let steps = (scenario.sim.duration / scenario.sim.dt).round().max(1.0) as usize;
-    let count = (FLIGHT_BUDGET / (n * steps).max(1)).clamp(1, MAX_FLIGHTS);
+    let steps = scenario.sim.steps().unwrap_or(usize::MAX).max(1);
+    let count = (FLIGHT_BUDGET / n.saturating_mul(steps).max(1)).clamp(1, MAX_FLIGHTS);
     let amplitude = scenario.metrics.conflict_distance;
     let mut flights = vec![scenario.clone()];
     for k in 1..count as u64 {
@@ -84,8 +84,12 @@ pub fn calibration_flights(scenario: &Scenario) -> Vec<Scenario> {
 /// Fits the scenario's frozen frame as `safety.calibration` says (module docs), calling
 /// `options.before_step()` before every step of every flight ([`calibration_steps`] in
 /// all).
+///
+/// Refused before anything flies when one flight of the scenario is beyond
+/// [`crate::limits::MAX_CALIBRATION_DRONE_STEPS`] drone-steps.
 pub fn calibrate(scenario: &Scenario, options: &RunOptions<'_>) -> Result<SafetyModel> {
     scenario.validate()?;
+    crate::limits::require_calibration_size(scenario.positions.len(), scenario.sim.steps()?)?;
     let model = match scenario.safety.calibration {
         calibration @ (Calibration::DangerWeighted | Calibration::DangerAnchored) => {
             calibrate_on(&calibration_flights(scenario), calibration, options)
@@ -110,7 +114,7 @@ pub fn calibration_steps(scenario: &Scenario) -> u64 {
     if scenario.validate().is_err() {
         return 0;
     }
-    let steps = |s: &Scenario| (s.sim.duration / s.sim.dt).round() as u64;
+    let steps = |s: &Scenario| s.sim.steps().unwrap_or(0) as u64;
     match scenario.safety.calibration {
         Calibration::DangerWeighted | Calibration::DangerAnchored => {
             calibration_flights(scenario).iter().map(steps).sum()
@@ -149,10 +153,13 @@ pub fn calibrate_on(
     let first = flights
         .first()
         .ok_or_else(|| FsapioError::Invalid { name: "scenarios", problem: "none given".into() })?;
-    let total: usize = flights
-        .iter()
-        .map(|s| s.positions.len() * ((s.sim.duration / s.sim.dt).round().max(0.0) as usize + 1))
-        .sum();
+    let mut total: usize = 0;
+    for s in flights {
+        s.validate()?;
+        let steps = s.sim.steps()?;
+        crate::limits::require_calibration_size(s.positions.len(), steps)?;
+        total = total.saturating_add(s.positions.len().saturating_mul(steps + 1));
+    }
     let stride = total.div_ceil(ROW_BUDGET).max(1);
     let flown: Vec<ApfFlight> =
         flights.par_iter().map(|s| fly_apf(s, stride, None, true, options)).collect::<Result<_>>()?;

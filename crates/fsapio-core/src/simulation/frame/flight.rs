@@ -53,7 +53,8 @@ pub fn reference_scenario(scenario: &Scenario) -> Scenario {
 /// duration when `None`), keeping the indicator rows of every `every`-th step (the
 /// initial state included) and, with `labels`, their danger labels
 /// ([`DangerEvent::InConflict`], T_c = [`DANGER_HORIZON`]; the conflicts are tracked at
-/// every step). Calls `options.before_step()` before every step.
+/// every step). Calls `options.before_step()` before every step. Refused before the
+/// first step beyond [`crate::limits::MAX_CALIBRATION_DRONE_STEPS`] drone-steps.
 pub fn fly_apf(
     scenario: &Scenario,
     every: usize,
@@ -70,6 +71,7 @@ pub fn fly_apf(
     let apf = Apf { params: scenario.apf };
     let mut sim = Simulation::new(scenario, &apf, placeholder, 0)?;
     let total = steps.unwrap_or_else(|| sim.total_steps()).min(sim.total_steps());
+    crate::limits::require_calibration_size(n, total)?;
     let mut tracker = labels.then(|| DangerTracker::new(n, scenario.metrics));
     let mut kept_steps = Vec::new();
     let mut rows = Vec::new();
