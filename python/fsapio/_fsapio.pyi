@@ -372,6 +372,11 @@ def recording_bytes(
     scenario: Scenario, record_every: int, record: list[str] | None = None
 ) -> int: ...
 
+def first_overlap(
+    positions: NDArray[np.float64], radii: NDArray[np.float64]
+) -> tuple[int, int, float, float] | None:
+    """The first pair (i, j, distance, r_i + r_j) of overlapping bodies, or None."""
+
 @final
 class Simulation:
     def __new__(

@@ -20,7 +20,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from fsapio import _fsapio
 from fsapio._arrays import as_float, as_float_array
-from fsapio._fsapio import COORDINATE_LIMIT, ConfigError
+from fsapio._fsapio import COORDINATE_LIMIT, ConfigError, InvalidArgumentError
 from fsapio._limits import MAX_SEED
 from fsapio._parameters import CHOICE_NAMES as CHOICE_NAMES
 from fsapio._parameters import CHOICE_VALUES as CHOICE_VALUES
@@ -128,6 +128,14 @@ class Formation:
         self.goal = np.array(_vector3(goal, "goal"))
         self.cruise_speed = as_float(cruise_speed, "cruise_speed")
         self.radii = None if radii is None else _radii(radii, len(self.slots), "radii")
+        if self.radii is not None:
+            overlap = _fsapio.first_overlap(self.slots, self.radii)
+            if overlap is not None:
+                i, j, distance, contact = overlap
+                raise InvalidArgumentError(
+                    f"slots: member {j} sits {distance:g} m from member {i}, closer than "
+                    f"their body radii radii[{i}] + radii[{j}] ({contact:g} m)"
+                )
 
     def initial_positions(self) -> NDArray[np.float64]:
         """(K, 3) slot positions at t = 0."""

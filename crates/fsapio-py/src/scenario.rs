@@ -225,6 +225,24 @@ impl PyScenario {
     }
 }
 
+/// The first pair (i, j, distance, r_i + r_j) whose bodies overlap at the start, or
+/// `None`: the start-geometry check of every scenario (`Scenario::validate`), for
+/// checks before a scenario exists (`fsapio.Formation`).
+#[pyfunction]
+fn first_overlap(
+    positions: PyReadonlyArrayDyn<'_, f64>,
+    radii: PyReadonlyArrayDyn<'_, f64>,
+) -> PyResult<Option<(usize, usize, f64, f64)>> {
+    let positions = vectors("positions", &positions)?;
+    let radii = crate::arrays::vector("radii", &radii)?;
+    if radii.len() != positions.len() {
+        return Err(pyo3::exceptions::PyValueError::new_err("radii must have one value per position"));
+    }
+    Ok(fsapio_core::scenario::validate::first_overlap(&positions, &radii)
+        .map(|o| (o.i, o.j, o.distance, o.contact)))
+}
+
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(first_overlap, m)?)?;
     m.add_class::<PyScenario>()
 }

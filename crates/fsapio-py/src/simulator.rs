@@ -78,7 +78,7 @@ fn record_options(
 /// The number of steps and of indicator columns of a scenario's run.
 fn recording_shape(scenario: &fsapio_core::scenario::Scenario) -> PyResult<(usize, usize)> {
     let m = fsapio_core::safety::rows::row_width(!scenario.obstacles.is_empty());
-    Ok((scenario.sim.steps().map_err(to_py)?, m))
+    Ok((scenario.flight_steps().map_err(to_py)?, m))
 }
 
 /// The exact size in bytes of a run's recording (see `fsapio_core::simulation::recording`).

@@ -153,13 +153,36 @@ impl Scenario {
     /// spacing (one per 625 m², side 25√n m) at 60 m altitude, at rest, each bound for
     /// its mirror image through the centre at 10 m/s, R = 60 m (≈ 18 drones within R)
     /// and the 10 nearest kept (ORCA's maxNeighbors). `benchmarks/bench_swarm.py` builds
-    /// the same geometry from NumPy's generator.
+    /// the same geometry from NumPy's generator. A drone drawn closer than two body
+    /// radii to an earlier one (about one in a hundred) is drawn again, from a second
+    /// stream of the seed, so that no two bodies overlap at the start and the other
+    /// drones keep the first stream's draws.
     pub fn dense_crossing(n: usize, seed: u64) -> Self {
         let side = 25.0 * (n as f64).sqrt();
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
-        let positions: Vec<Vector> = (0..n)
-            .map(|_| Vector::new(rng.random_range(0.0..side), rng.random_range(0.0..side), 60.0))
-            .collect();
+        let mut redraw = ChaCha8Rng::seed_from_u64(seed);
+        redraw.set_stream(1);
+        let contact = 2.0 * crate::world::separation::Separation::default().body_radius;
+        let mut grid: std::collections::HashMap<(i64, i64), Vec<Vector>> = std::collections::HashMap::new();
+        let cell = |p: &Vector| ((p.x / contact).floor() as i64, (p.y / contact).floor() as i64);
+        let mut positions: Vec<Vector> = Vec::with_capacity(n);
+        for _ in 0..n {
+            let mut p = Vector::new(rng.random_range(0.0..side), rng.random_range(0.0..side), 60.0);
+            let overlaps = |p: &Vector, grid: &std::collections::HashMap<(i64, i64), Vec<Vector>>| {
+                let (x, y) = cell(p);
+                (-1..=1).any(|dx| {
+                    (-1..=1).any(|dy| {
+                        grid.get(&(x + dx, y + dy))
+                            .is_some_and(|cell| cell.iter().any(|q| (p - q).norm() < contact))
+                    })
+                })
+            };
+            while overlaps(&p, &grid) {
+                p = Vector::new(redraw.random_range(0.0..side), redraw.random_range(0.0..side), 60.0);
+            }
+            grid.entry(cell(&p)).or_default().push(p);
+            positions.push(p);
+        }
         let centre = Vector::new(side / 2.0, side / 2.0, 60.0);
         let groups = positions
             .iter()
@@ -324,6 +347,19 @@ fn validated(scenario: Scenario) -> Result<Scenario> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_dense_crossing_never_starts_two_bodies_overlapping() {
+        for seed in 0..3 {
+            let s = Scenario::dense_crossing(3000, seed);
+            let p = &s.positions;
+            let closest = (0..p.len())
+                .flat_map(|j| (0..j).map(move |i| (p[i] - p[j]).norm()))
+                .fold(f64::INFINITY, f64::min);
+            assert!(closest >= 2.0, "seed {seed}: {closest}");
+            assert!(s.validate().is_ok());
+        }
+    }
 
     #[test]
     fn nonsense_arguments_are_refused_by_name() {

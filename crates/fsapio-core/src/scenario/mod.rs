@@ -10,7 +10,7 @@
 pub mod builtin;
 pub mod file;
 pub mod parameters;
-mod validate;
+pub mod validate;
 
 use crate::control::apf::ApfParams;
 use crate::control::optimiser_params::OptimiserParams;

@@ -1,6 +1,7 @@
 //! [`Scenario::validate`]: the parameter structs check themselves (each `validate()`
 //! sits beside its fields and names the dotted parameter), the scenario checks what
-//! spans them: drones, groups and where the drones start.
+//! spans them: drones, groups and where the drones start (no two bodies overlapping,
+//! [`first_overlap`]; none inside an obstacle).
 
 use crate::error::{FsapioError, Result};
 use crate::safety::indicators::require_bounded_vectors;
@@ -34,7 +35,16 @@ impl Scenario {
         self.validate_parameters()?;
         self.validate_radii()?;
         self.validate_groups()?;
+        self.validate_separation()?;
         self.validate_starts()
+    }
+
+    /// No two bodies overlap at the start: |x_i − x_j| ≥ r_i + r_j ([`first_overlap`]).
+    fn validate_separation(&self) -> Result<()> {
+        match first_overlap(&self.positions, &self.radii()) {
+            None => Ok(()),
+            Some(overlap) => Err(invalid("positions", overlap.to_string())),
+        }
     }
 
     /// Checks every parameter against its declaration ([`PARAMETERS`]: at most
@@ -46,7 +56,15 @@ impl Scenario {
             parameter.check(self)?;
         }
         self.sim.validate()?;
+        self.flight_steps()?;
         self.safety.validate()
+    }
+
+    /// The steps of one flight, round(`sim.duration` / `sim.dt`), at most
+    /// [`crate::limits::MAX_STEPS`] ([`crate::limits::flight_steps`]: the error names
+    /// `sim.dt`; checked in floating point before any conversion).
+    pub fn flight_steps(&self) -> Result<usize> {
+        crate::limits::flight_steps(self.sim.duration, self.sim.dt)
     }
 
     /// Every group consistent (one slot per member, bounded route and slots, a cruise
@@ -134,6 +152,74 @@ impl Scenario {
         }
         Ok(())
     }
+}
+
+/// Two drones whose bodies overlap at the start (`i < j`), as [`first_overlap`] finds them.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Overlap {
+    /// The lower index.
+    pub i: usize,
+    /// The higher index.
+    pub j: usize,
+    /// |x_i − x_j|, m.
+    pub distance: f64,
+    /// r_i + r_j, m.
+    pub contact: f64,
+}
+
+impl std::fmt::Display for Overlap {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let Overlap { i, j, distance, contact } = *self;
+        write!(
+            f,
+            "drone {j} starts {distance} m from drone {i}, closer than their body radii r_{i} + r_{j} ({contact} m)"
+        )
+    }
+}
+
+/// The start-geometry check every entry shares (constructors, builders, sweeps, files):
+/// the first pair with |x_i − x_j| < r_i + r_j — the lowest j, then the lowest i < j,
+/// as a loop over all pairs in that order finds it — or `None`. A hash grid of cells
+/// 2·max r wide: each drone is compared with those in its own and the 26 adjacent
+/// cells only, O(N) for bodies that do not overlap (a cell then holds a bounded number
+/// of them when the radii are alike).
+pub fn first_overlap(positions: &[crate::math::Vector], radii: &[f64]) -> Option<Overlap> {
+    let r_max = radii.iter().copied().fold(0.0, f64::max);
+    if positions.len() < 2 || !(r_max > 0.0 && r_max.is_finite()) {
+        return None;
+    }
+    let cell = 2.0 * r_max;
+    let key = |p: &crate::math::Vector| {
+        [p.x, p.y, p.z].map(|c| (c / cell).floor().clamp(i64::MIN as f64, i64::MAX as f64) as i64)
+    };
+    let mut grid: std::collections::HashMap<[i64; 3], Vec<usize>> = std::collections::HashMap::new();
+    for (i, p) in positions.iter().enumerate() {
+        grid.entry(key(p)).or_default().push(i);
+    }
+    for (j, p) in positions.iter().enumerate() {
+        let [x, y, z] = key(p);
+        let mut lowest: Option<Overlap> = None;
+        for dx in -1..=1 {
+            for dy in -1..=1 {
+                for dz in -1..=1 {
+                    let at = [x.saturating_add(dx), y.saturating_add(dy), z.saturating_add(dz)];
+                    for &i in grid.get(&at).map_or(&[][..], Vec::as_slice) {
+                        if i >= j || lowest.is_some_and(|o| o.i < i) {
+                            continue;
+                        }
+                        let (distance, contact) = ((p - positions[i]).norm(), radii[i] + radii[j]);
+                        if distance < contact {
+                            lowest = Some(Overlap { i, j, distance, contact });
+                        }
+                    }
+                }
+            }
+        }
+        if lowest.is_some() {
+            return lowest;
+        }
+    }
+    None
 }
 
 impl SafetyParams {

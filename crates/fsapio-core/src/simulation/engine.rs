@@ -358,7 +358,7 @@ impl<'c> Simulation<'c> {
     /// Number of steps of the scenario's duration (the scenario was validated: at most
     /// [`crate::limits::MAX_STEPS`]).
     pub fn total_steps(&self) -> usize {
-        self.scenario.sim.steps().unwrap_or(crate::limits::MAX_STEPS as usize)
+        self.scenario.flight_steps().unwrap_or(crate::limits::MAX_STEPS as usize)
     }
 
     /// The body radius of each drone, m (the scenario's, or those of [`Self::set_radii`]).

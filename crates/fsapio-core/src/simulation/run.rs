@@ -66,7 +66,7 @@ pub fn run(
     options: &RunOptions<'_>,
 ) -> Result<SimOutput> {
     scenario.validate()?;
-    let steps = scenario.sim.steps()?;
+    let steps = scenario.flight_steps()?;
     let m = row_width(!scenario.obstacles.is_empty());
     options.record.check_budget(steps, scenario.positions.len(), m)?;
     if let Some(frame) = &frame {

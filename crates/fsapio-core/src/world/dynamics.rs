@@ -61,16 +61,10 @@ impl SimParams {
         Limits { v_max: self.v_max, a_max: self.a_max }
     }
 
-    /// The steps of a flight, round(T/Δt), at most [`crate::limits::MAX_STEPS`]
-    /// ([`crate::limits::flight_steps`]: the error names `sim.dt`).
-    pub fn steps(&self) -> Result<usize> {
-        crate::limits::flight_steps(self.duration, self.dt)
-    }
-
     /// Checks Δt ≤ T (each value's own range is checked by the parameter table): a run
     /// takes round(T/Δt) steps, so a Δt above T gives at most one step, and beyond 2T
-    /// none (a run that reports its arrival time as 0 s); and round(T/Δt) at most
-    /// [`crate::limits::MAX_STEPS`].
+    /// none (a run that reports its arrival time as 0 s). (The scenario checks
+    /// round(T/Δt) against the step limit, `Scenario::flight_steps`.)
     pub fn validate(&self) -> Result<()> {
         if self.dt > self.duration {
             return Err(FsapioError::Invalid {
@@ -81,7 +75,7 @@ impl SimParams {
                 ),
             });
         }
-        self.steps().map(|_| ())
+        Ok(())
     }
 }
 

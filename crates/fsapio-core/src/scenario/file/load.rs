@@ -35,19 +35,8 @@ fn position_key(scenario: &Scenario, explicit: usize, i: usize) -> String {
 fn check_geometry(scenario: &Scenario, explicit: usize) -> FileResult<()> {
     let radii = scenario.radii();
     let p = &scenario.positions;
-    for j in 0..p.len() {
-        for i in 0..j {
-            let distance = (p[j] - p[i]).norm();
-            let contact = radii[i] + radii[j];
-            if distance < contact {
-                return Err(at(
-                    position_key(scenario, explicit, j),
-                    format!(
-                        "drone {j} starts {distance} m from drone {i}, closer than their body radii r_{i} + r_{j} ({contact} m)"
-                    ),
-                ));
-            }
-        }
+    if let Some(overlap) = crate::scenario::validate::first_overlap(p, &radii) {
+        return Err(at(position_key(scenario, explicit, overlap.j), overlap.to_string()));
     }
     let obstacles =
         scenario.obstacle_list().map_err(|e| ScenarioFileError { key: None, problem: e.to_string() })?;

@@ -63,7 +63,7 @@ pub const ROW_BUDGET: usize = 400_000;
 /// obstacle is left out.
 pub fn calibration_flights(scenario: &Scenario) -> Vec<Scenario> {
     let n = scenario.positions.len();
-    let steps = scenario.sim.steps().unwrap_or(usize::MAX).max(1);
+    let steps = scenario.flight_steps().unwrap_or(usize::MAX).max(1);
     let count = (FLIGHT_BUDGET / n.saturating_mul(steps).max(1)).clamp(1, MAX_FLIGHTS);
     let amplitude = scenario.metrics.conflict_distance;
     let mut flights = vec![scenario.clone()];
@@ -89,7 +89,7 @@ pub fn calibration_flights(scenario: &Scenario) -> Vec<Scenario> {
 /// [`crate::limits::MAX_CALIBRATION_DRONE_STEPS`] drone-steps.
 pub fn calibrate(scenario: &Scenario, options: &RunOptions<'_>) -> Result<SafetyModel> {
     scenario.validate()?;
-    crate::limits::require_calibration_size(scenario.positions.len(), scenario.sim.steps()?)?;
+    crate::limits::require_calibration_size(scenario.positions.len(), scenario.flight_steps()?)?;
     let model = match scenario.safety.calibration {
         calibration @ (Calibration::DangerWeighted | Calibration::DangerAnchored) => {
             calibrate_on(&calibration_flights(scenario), calibration, options)
@@ -114,7 +114,7 @@ pub fn calibration_steps(scenario: &Scenario) -> u64 {
     if scenario.validate().is_err() {
         return 0;
     }
-    let steps = |s: &Scenario| s.sim.steps().unwrap_or(0) as u64;
+    let steps = |s: &Scenario| s.flight_steps().unwrap_or(0) as u64;
     match scenario.safety.calibration {
         Calibration::DangerWeighted | Calibration::DangerAnchored => {
             calibration_flights(scenario).iter().map(steps).sum()
@@ -156,7 +156,7 @@ pub fn calibrate_on(
     let mut total: usize = 0;
     for s in flights {
         s.validate()?;
-        let steps = s.sim.steps()?;
+        let steps = s.flight_steps()?;
         crate::limits::require_calibration_size(s.positions.len(), steps)?;
         total = total.saturating_add(s.positions.len().saturating_mul(steps + 1));
     }

@@ -227,7 +227,8 @@ mod table {
     }
 
     /// The rules across fields (the parameter structs' `validate`).
-    const CROSS_FIELD: [&str; 2] = ["safety.theta1: must be below", "sim.dt: must be at most sim.duration"];
+    const CROSS_FIELD: [&str; 3] =
+        ["safety.theta1: must be below", "sim.dt: must be at most sim.duration", "sim.dt: a flight of"];
 
     #[test]
     fn every_declared_range_is_what_validation_refuses_and_accepts() {

@@ -80,9 +80,16 @@ fn a_large_drone_may_not_start_touching_a_cylinder() {
 
 #[test]
 fn the_engine_and_its_collision_metric_take_the_scenarios_radii() {
-    // 8 m apart at rest: 1 m drones are 6 m clear; 5 m drones overlap by 2 m.
+    // 8 m apart at rest: 1 m drones are 6 m clear, 3.9 m drones 0.2 m; 5 m drones
+    // would overlap by 2 m, which no scenario may start with.
     let apf_of = |s: &Scenario| Apf { params: s.apf };
-    for (radius, collisions) in [(1.0, 0.0), (5.0, 1.0)] {
+    let mut overlapping = pair(8.0);
+    overlapping.radii = vec![Some(5.0); 2];
+    assert_eq!(
+        overlapping.validate().unwrap_err().to_string(),
+        "positions: drone 1 starts 8 m from drone 0, closer than their body radii r_0 + r_1 (10 m)"
+    );
+    for (radius, collisions) in [(1.0, 0.0), (3.9, 0.0)] {
         let mut s = pair(8.0);
         s.radii = vec![Some(radius); 2];
         let apf = apf_of(&s);
@@ -167,8 +174,14 @@ fn bad_radii_in_files_name_the_key() {
 fn the_learning_worlds_collided_signal_uses_the_radii() {
     use fsapio_core::simulation::observation::ObservationLayout;
     use fsapio_core::simulation::worlds::World;
-    // 8 m apart: 5 m drones touch (8 < 10), 1 m and 4 m drones do not (8 > 5).
-    for (radii, collided) in [(vec![Some(5.0); 2], true), (vec![None, Some(4.0)], false)] {
+    // 8 m apart: 1 m and 4 m drones do not touch (8 > 5); 5 m drones would (8 < 10),
+    // which no world may start with (the start-geometry check of Scenario::validate).
+    let mut s = pair(8.0);
+    s.radii = vec![Some(5.0); 2];
+    let controller = std::sync::Arc::new(Apf { params: s.apf });
+    let model = fsapio_core::simulation::frame::calibrate::snapshot_frame(&pair(8.0)).unwrap();
+    assert!(World::new(&s, controller, model, 0, &ObservationLayout { k: 1, m: 8 }).is_err());
+    for (radii, collided) in [(vec![None, Some(3.9)], false), (vec![None, Some(4.0)], false)] {
         let mut s = pair(8.0);
         s.radii = radii;
         let controller = std::sync::Arc::new(Apf { params: s.apf });
