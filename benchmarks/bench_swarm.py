@@ -48,6 +48,10 @@ def swarm(kind: str, n: int) -> fsapio.Scenario:
         side = 25.0 * np.sqrt(n)
         rng = np.random.default_rng(1)
         positions = np.column_stack([rng.uniform(0, side, (n, 2)), np.full(n, 60.0)])
+        # as Scenario::dense_crossing: a drone within two body radii (2 m) of an earlier
+        # one is drawn again (no scenario may start with bodies overlapping)
+        while (overlap := fsapio._fsapio.first_overlap(positions, np.ones(n))) is not None:
+            positions[overlap[1], :2] = rng.uniform(0, side, 2)
         goals = 2 * np.array([side / 2, side / 2, 60.0]) - positions
         scenario = fsapio.Scenario(positions, goals=goals, name="crossing")
         radius = 60.0
