@@ -90,45 +90,46 @@ PSO_DEFAULTS: dict[str, float | int]
 """The core's defaults of PSO's parameters (``PsoParams::default()``)."""
 INDICATOR_NAMES: list[str]
 
-class InternalError(RuntimeError):
+class FsapioError(Exception):
+    """The base class of every error fsapio raises: the argument and input-file errors
+    (each also a ValueError), InternalError and EnvInUseError."""
+
+class InternalError(FsapioError):
     """A broken invariant inside the Rust core (a bug, never bad input: bad input is a
     ValueError or :class:`fsapio.ConfigError` naming the argument)."""
 
-class FsapioError(ValueError):
-    """Invalid input to fsapio: the base class of its argument errors (a ValueError)."""
-
-class ShapeError(FsapioError):
+class ShapeError(FsapioError, ValueError):
     """An array with the wrong shape; the message names the argument, its shape and the
     expected one."""
 
-class NonFiniteError(FsapioError):
+class NonFiniteError(FsapioError, ValueError):
     """A NaN or infinity where a finite number is required; the message names the
     argument, row and column."""
 
-class TooLargeError(FsapioError):
+class TooLargeError(FsapioError, ValueError):
     """A coordinate (m) or velocity component (m/s) beyond fsapio.COORDINATE_LIMIT, or a
     count (drones, obstacles, optimiser iterations or population) beyond its limit in
     fsapio.SIZE_LIMITS."""
 
-class OutOfRangeError(FsapioError):
+class OutOfRangeError(FsapioError, ValueError):
     """A scalar parameter outside its allowed range; the message names the parameter and
     the range."""
 
-class InvalidArgumentError(FsapioError):
+class InvalidArgumentError(FsapioError, ValueError):
     """An argument that is invalid for another reason (unknown name, inconsistent
     lengths, …)."""
 
-class EigenError(FsapioError):
+class EigenError(FsapioError, ValueError):
     """The eigendecomposition of the indicator covariance failed."""
 
-class SafetyModelJsonError(FsapioError):
+class SafetyModelJsonError(FsapioError, ValueError):
     """A safety model's JSON that does not parse or is inconsistent."""
 
 class EnvInUseError(FsapioError, RuntimeError):
     """A call on a fsapio environment (or its native Worlds) while another thread's call
     on it runs: an environment is not thread-safe."""
 
-class ConfigError(ValueError):
+class ConfigError(FsapioError, ValueError):
     """ConfigError(file, key, problem): a problem in an input file (scenario TOML, sweep
     TOML, flight log). ``str(err)`` is ``"FILE: KEY: PROBLEM"`` (KEY a dotted path such
     as ``drones.positions[2]``), or ``"FILE: PROBLEM"`` when key is None; the parts are
@@ -371,7 +372,6 @@ def run_batch_metrics(
 def recording_bytes(
     scenario: Scenario, record_every: int, record: list[str] | None = None
 ) -> int: ...
-
 def first_overlap(
     positions: NDArray[np.float64], radii: NDArray[np.float64]
 ) -> tuple[int, int, float, float] | None:

@@ -59,7 +59,9 @@ def check_seed(value: object, name: str = "seed") -> int:
     if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)):
         raise TypeError(f"{name} must be an int in [0, 2**64 - 1]; got {type(value).__name__}")
     if not 0 <= value <= MAX_SEED:
-        raise ValueError(f"{name} must be in [0, 2**64 - 1 = {MAX_SEED}]; got {value}")
+        raise _fsapio.InvalidArgumentError(
+            f"{name} must be in [0, 2**64 - 1 = {MAX_SEED}]; got {value}"
+        )
     return int(value)
 
 
@@ -68,10 +70,10 @@ def check_runs(runs: object, controllers: int = 1, name: str = "runs") -> int:
     :data:`MAX_COMPARE_RUNS`; a ``ValueError`` naming ``name`` and the
     limit otherwise (checked before anything is built or flown)."""
     if isinstance(runs, bool) or not isinstance(runs, (int, np.integer)) or runs < 1:
-        raise ValueError(f"{name} must be a positive int; got {runs!r}")
+        raise _fsapio.InvalidArgumentError(f"{name} must be a positive int; got {runs!r}")
     if runs * controllers > MAX_COMPARE_RUNS:
         each = f" × {controllers} controllers = {runs * controllers}" if controllers > 1 else ""
-        raise ValueError(
+        raise _fsapio.TooLargeError(
             f"{name} = {runs}{each} runs is beyond the limit of {MAX_COMPARE_RUNS} runs in "
             "one call (every run holds a scenario and a row of metrics in memory, and each "
             "metric's bootstrap grows with the runs); split it into calls with fewer runs "

@@ -32,6 +32,7 @@ from collections.abc import Iterator, Mapping
 from pathlib import Path
 from typing import Any
 
+from fsapio import _fsapio
 from fsapio._uninterrupted import uninterrupted
 
 #: The sidecar naming the run of every file in a result folder.
@@ -41,7 +42,7 @@ MANIFEST_FORMAT = "fsapio.results/1"
 _SIBLING = re.compile(r"\.(?:partial|old)-(\d+)-[0-9a-f]{8}$")
 
 
-class ResultDirError(ValueError):
+class ResultDirError(_fsapio.FsapioError, ValueError):
     """A result folder that cannot be written (named in the message)."""
 
 

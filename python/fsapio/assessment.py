@@ -103,7 +103,7 @@ class FrameAssessment:
 def _instances(scenario: Scenario | str, runs: int, seed: int, options: dict[str, Any]):
     if isinstance(scenario, str):
         if scenario not in SCENARIO_NAMES:
-            raise ValueError(
+            raise _fsapio.InvalidArgumentError(
                 f"unknown scenario {scenario!r}; the built-in scenarios are "
                 f"{', '.join(SCENARIO_NAMES)}"
             )
@@ -140,7 +140,7 @@ def assess_frame(
     """
     runs = check_runs(runs)  # the limit of compare's, before any instance is built
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
-        raise ValueError(f"seed must be a non-negative int; got {seed!r}")
+        raise _fsapio.InvalidArgumentError(f"seed must be a non-negative int; got {seed!r}")
     name, nominal, tests = _instances(scenario, int(runs), int(seed), scenario_options)
     if calibration is not None:
         nominal = nominal.with_parameters({"safety.calibration": calibration})

@@ -82,11 +82,11 @@ class Comparison:
         frame: Mapping[str, Any] | None = None,
     ) -> None:
         if interval not in INTERVAL_METHODS:
-            raise ValueError(
+            raise _fsapio.InvalidArgumentError(
                 f"interval must be one of {', '.join(INTERVAL_METHODS)}; got {interval!r}"
             )
         if baseline is not None and baseline not in per_run:
-            raise ValueError(
+            raise _fsapio.InvalidArgumentError(
                 f"baseline {baseline!r} is not one of the compared controllers {', '.join(per_run)}"
             )
         self.scenario = scenario
@@ -386,29 +386,33 @@ def compare(
         controllers = (controllers,)
     for controller in controllers:
         if controller not in CONTROLLER_NAMES:
-            raise ValueError(
+            raise _fsapio.InvalidArgumentError(
                 f"unknown controller {controller!r}; the controllers are "
                 f"{', '.join(CONTROLLER_NAMES)}"
             )
     if len(set(controllers)) != len(controllers) or not controllers:
-        raise ValueError(f"controllers must be distinct and non-empty; got {tuple(controllers)}")
+        raise _fsapio.InvalidArgumentError(
+            f"controllers must be distinct and non-empty; got {tuple(controllers)}"
+        )
     if interval not in INTERVAL_METHODS:
-        raise ValueError(f"interval must be one of {', '.join(INTERVAL_METHODS)}; got {interval!r}")
+        raise _fsapio.InvalidArgumentError(
+            f"interval must be one of {', '.join(INTERVAL_METHODS)}; got {interval!r}"
+        )
     if baseline is not None and baseline not in controllers:
-        raise ValueError(
+        raise _fsapio.InvalidArgumentError(
             f"baseline {baseline!r} must be one of the controllers {', '.join(controllers)}"
         )
     runs = check_runs(runs, len(controllers))
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
-        raise ValueError(f"seed must be a non-negative int; got {seed!r}")
+        raise _fsapio.InvalidArgumentError(f"seed must be a non-negative int; got {seed!r}")
     if seed + runs - 1 > MAX_SEED:
-        raise ValueError(
+        raise _fsapio.InvalidArgumentError(
             f"seed + runs - 1 = {seed + runs - 1} is beyond 2**64 - 1 = {MAX_SEED} "
             "(run k uses seed + k); give a smaller seed or fewer runs"
         )
     if isinstance(scenario, str):
         if scenario not in SCENARIO_NAMES:
-            raise ValueError(
+            raise _fsapio.InvalidArgumentError(
                 f"unknown scenario {scenario!r}; the built-in scenarios are "
                 f"{', '.join(SCENARIO_NAMES)}"
             )

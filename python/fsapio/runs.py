@@ -106,7 +106,7 @@ def recorded(result: SimResult, name: str) -> NDArray[Any]:
     ``ValueError`` naming it if the run left it out of its recording."""
     array = getattr(result, name)
     if array is None:
-        raise ValueError(
+        raise _fsapio.InvalidArgumentError(
             f"the run did not record {name} (recorded: {', '.join(result.record) or 'nothing'}); "
             f"simulate it with record including {name!r}"
         )
@@ -134,7 +134,7 @@ def load(path: str | os.PathLike[str]) -> SimResult:
             # offset the damaged directory names: OSError), zlib, the .npy header
             # parser (tokenize.TokenError, SyntaxError), json, the metadata keys...
             problem = f"{type(error).__name__}: {error}"
-    raise ValueError(
+    raise _fsapio.InvalidArgumentError(
         f"{path}: not a readable fsapio result (an .npz written by SimResult.save); the "
         f"file is truncated, corrupt or of another kind ({' '.join(problem.split())})"
     ) from None
@@ -144,7 +144,7 @@ def _load(path: str | os.PathLike[str], handle: BinaryIO) -> SimResult:
     # np.load reads anything that is neither a zip nor an .npy as a pickle and then
     # advises allow_pickle, which is unsafe; every .npz begins with a zip header.
     if handle.read(2) != b"PK":
-        raise ValueError("not a zip archive, which every .npz is")
+        raise _fsapio.InvalidArgumentError("not a zip archive, which every .npz is")
     handle.seek(0)
     return _load_archive(path, handle)
 
@@ -152,14 +152,14 @@ def _load(path: str | os.PathLike[str], handle: BinaryIO) -> SimResult:
 def _load_archive(path: str | os.PathLike[str], handle: BinaryIO) -> SimResult:
     with np.load(handle, allow_pickle=False) as data:
         if "metadata" not in data.files:
-            raise ValueError(f"{path}: not a fsapio result (no metadata)")
+            raise _fsapio.InvalidArgumentError(f"{path}: not a fsapio result (no metadata)")
         metadata = json.loads(str(data["metadata"]))
         if metadata.get("format") != _FORMAT:
-            raise ValueError(f"{path}: unknown format {metadata.get('format')!r}")
+            raise _fsapio.InvalidArgumentError(f"{path}: unknown format {metadata.get('format')!r}")
         recorded = ("times", *metadata.get("record", RECORDED_ARRAYS))
         missing = [name for name in recorded if name not in data.files]
         if missing:
-            raise ValueError(f"{path}: missing arrays {missing}")
+            raise _fsapio.InvalidArgumentError(f"{path}: missing arrays {missing}")
         arrays = {name: data[name] for name in recorded}
     return SimResult(
         arrays,
@@ -220,7 +220,7 @@ def _record_names(record: str | Iterable[str]) -> list[str]:
         ) from None
     for name in names:
         if name not in RECORDED_ARRAYS:
-            raise ValueError(
+            raise _fsapio.InvalidArgumentError(
                 f"record: unknown array {name!r}; the arrays are {', '.join(RECORDED_ARRAYS)}"
             )
     return names
@@ -242,7 +242,7 @@ def _check_record_every(record_every: object) -> int:
     if isinstance(record_every, bool) or not isinstance(record_every, (int, np.integer)):
         raise TypeError(f"record_every must be an int; got {type(record_every).__name__}")
     if record_every < 1:
-        raise ValueError(f"record_every must be at least 1; got {record_every}")
+        raise _fsapio.InvalidArgumentError(f"record_every must be at least 1; got {record_every}")
     return int(record_every)
 
 
@@ -297,9 +297,11 @@ def simulate(
             f"unknown controller {controller!r}; the controllers are {', '.join(CONTROLLER_NAMES)}"
         )
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
-        raise ValueError(f"seed must be a non-negative int; got {seed!r}")
+        raise _fsapio.InvalidArgumentError(f"seed must be a non-negative int; got {seed!r}")
     if seed > MAX_SEED:
-        raise ValueError(f"seed must be in [0, 2**64 - 1 = {MAX_SEED}]; got {seed}")
+        raise _fsapio.InvalidArgumentError(
+            f"seed must be in [0, 2**64 - 1 = {MAX_SEED}]; got {seed}"
+        )
     every = _check_record_every(record_every)
     if safety_model is not None and not isinstance(safety_model, SafetyModel):
         raise TypeError("safety_model must be a fsapio.SafetyModel")
@@ -311,12 +313,14 @@ def simulate(
             f"max_recording_bytes must be an int; got {type(max_recording_bytes).__name__}"
         )
     if max_recording_bytes < 0:
-        raise ValueError(f"max_recording_bytes must be >= 0; got {max_recording_bytes}")
+        raise _fsapio.InvalidArgumentError(
+            f"max_recording_bytes must be >= 0; got {max_recording_bytes}"
+        )
     budget = min(int(max_recording_bytes), 2**64 - 1)
     if controller == "orca":
         estimate = recording_bytes(scenario, every, names)
         if estimate > budget:
-            raise ValueError(
+            raise _fsapio.InvalidArgumentError(
                 f"max_recording_bytes: the recording would take {estimate} bytes but the "
                 f"budget is {budget} bytes; record fewer arrays, raise record_every, "
                 "or raise max_recording_bytes"

@@ -327,7 +327,7 @@ class Scenario:
         """A built-in scenario by name (:data:`SCENARIO_NAMES`), with its constructor's
         keyword options, e.g. ``Scenario.named("antipodal", n=20)``."""
         if not isinstance(name, str) or name not in SCENARIO_NAMES:
-            raise ValueError(
+            raise InvalidArgumentError(
                 f"unknown scenario {name!r}; the built-in scenarios are {', '.join(SCENARIO_NAMES)}"
             )
         return getattr(cls, name)(**options)

@@ -33,10 +33,10 @@ class Simulation:
     Without ``safety_model`` the constructor first calibrates the frame: plain-APF
     calibration flights of the whole scenario (up to 8 of them, at most 4 million
     drone-steps in all but at least one whole flight; one flight beyond
-    ``SIZE_LIMITS["calibration_drone_steps"]`` is refused; docs/zones.md), which cost about as much as flying the scenario
-    once or a few times — seconds for the paper scenario, many minutes for thousands
-    of drones. Pass a frame (e.g. ``fsapio.runs.calibrated_frame(scenario)`` saved
-    once) to skip it. Ctrl-C interrupts the calibration and :meth:`step` within about
+    ``SIZE_LIMITS["calibration_drone_steps"]`` is refused; docs/zones.md), which cost
+    about as much as flying the scenario once or a few times — seconds for the paper
+    scenario, many minutes for thousands of drones. Pass a frame (e.g.
+    ``fsapio.runs.calibrated_frame(scenario)`` saved once) to skip it. Ctrl-C interrupts the calibration and :meth:`step` within about
     50 ms (``KeyboardInterrupt``); an interrupted ``step(n)`` leaves the simulation at
     the last step it finished (:attr:`step_index`). ``progress`` reports the
     calibration's steps as :func:`fsapio.simulate` does (by default a bar on a terminal
@@ -70,14 +70,16 @@ class Simulation:
                 f"got {type(scenario).__name__}"
             )
         if not isinstance(controller, str) or controller not in _fsapio.CONTROLLER_NAMES:
-            raise ValueError(
+            raise _fsapio.InvalidArgumentError(
                 f"unknown controller {controller!r} for Simulation; the controllers are "
                 f"{', '.join(_fsapio.CONTROLLER_NAMES)}"
             )
         if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
-            raise ValueError(f"seed must be a non-negative int; got {seed!r}")
+            raise _fsapio.InvalidArgumentError(f"seed must be a non-negative int; got {seed!r}")
         if seed > MAX_SEED:
-            raise ValueError(f"seed must be in [0, 2**64 - 1 = {MAX_SEED}]; got {seed}")
+            raise _fsapio.InvalidArgumentError(
+                f"seed must be in [0, 2**64 - 1 = {MAX_SEED}]; got {seed}"
+            )
         if safety_model is not None and not isinstance(safety_model, SafetyModel):
             raise TypeError("safety_model must be a fsapio.SafetyModel")
         check_progress(progress)
@@ -102,7 +104,7 @@ class Simulation:
         if isinstance(n, bool) or not isinstance(n, (int, np.integer)):
             raise TypeError(f"n must be an int; got {type(n).__name__}")
         if n < 0:
-            raise ValueError(f"n must be >= 0; got {n}")
+            raise _fsapio.InvalidArgumentError(f"n must be >= 0; got {n}")
         with self._lock:
             self._native.step(int(n))
 
@@ -120,7 +122,9 @@ class Simulation:
         a = as_float_array(accelerations, "accelerations")
         if a.ndim != 2 or a.shape[1] != 3 or a.shape[0] != self.n_drones:
             shape = "(" + ", ".join(str(d) for d in a.shape) + ("," if a.ndim == 1 else "") + ")"
-            raise ValueError(f"accelerations has shape {shape}; expected ({self.n_drones}, 3)")
+            raise _fsapio.InvalidArgumentError(
+                f"accelerations has shape {shape}; expected ({self.n_drones}, 3)"
+            )
         if not isinstance(filter, (bool, np.bool_)):
             raise TypeError(f"filter must be a bool; got {type(filter).__name__}")
         with self._lock:

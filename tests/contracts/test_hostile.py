@@ -307,11 +307,16 @@ def test_a_duration_too_long_to_record_names_the_options_the_cli_has(
     capsys: pytest.CaptureFixture[str], tmp_path: Path
 ) -> None:
     out = tmp_path / "d"
-    status, err = cli(capsys, "run", "antipodal", "--duration", "1e9", "--out", out, "--quiet")
+    status, err = cli(capsys, "run", "antipodal", "--duration", "4e5", "--out", out, "--quiet")
     assert status == 2
-    assert err.startswith("fsapio: error: --duration 1e+09 s: the recording would take ")
+    assert err.startswith("fsapio: error: --duration 400000 s: the recording would take ")
     assert "give a shorter --duration, or a larger sim.dt than 0.05 s in a scenario file" in err
     assert "record_every" not in err and "max_recording_bytes" not in err
+    # beyond the step limit (10^7 steps of a flight) the same options are named
+    status, err = cli(capsys, "run", "antipodal", "--duration", "1e9", "--out", out, "--quiet")
+    assert status == 2
+    assert err.startswith("fsapio: error: --duration 1e+09 s: a flight of sim.duration = ")
+    assert "beyond the limit of 10000000 steps per flight; give a shorter --duration" in err
     assert list(tmp_path.iterdir()) == []
 
 

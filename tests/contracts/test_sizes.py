@@ -59,21 +59,23 @@ CASES = {
         "give max_neighbors",
     ),
     "Simulation-dense": (
-        DENSE + "fsapio.Simulation(fsapio.Scenario(p, np.zeros_like(p), goals=p), "
+        DENSE + "fsapio.Simulation(fsapio.Scenario(p, np.zeros_like(p), goals=p, "
+        "parameters={'metrics.body_radius': 1e-6}), "
         "safety_model=fsapio.SafetyModel.fit(np.eye(8)[:4] + 1))",
         "TooLargeError",
         "positions: 20000 drones have 399980000 neighbours in all within "
         "safety.perception_radius = 300 m",
     ),
     "evaluate-dense": (
-        DENSE + "s = fsapio.Scenario(p, np.zeros_like(p), goals=p)\n"
+        DENSE + "s = fsapio.Scenario(p, np.zeros_like(p), goals=p, "
+        "parameters={'metrics.body_radius': 1e-6})\n"
         "fsapio.evaluate(s, [0.0], p[None], np.zeros_like(p)[None], "
         "fsapio.SafetyModel.fit(np.eye(8)[:4] + 1))",
         "TooLargeError",
         "neighbours in all within safety.perception_radius",
     ),
     "recording-beyond-memory": (
-        "s = fsapio.Scenario.antipodal(3).with_parameters({'sim.duration': 1e8})\n"
+        "s = fsapio.Scenario.antipodal(300).with_parameters({'sim.duration': 5e5})\n"
         "fsapio.simulate(s, 'apf', safety_model=fsapio.SafetyModel.fit(np.eye(8)[:4] + 1),"
         " max_recording_bytes=2**64 - 1)",
         "MemoryError",

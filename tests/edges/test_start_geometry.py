@@ -23,7 +23,10 @@ def two(gap: float, **options: object) -> fsapio.Scenario:
 
 def test_arrays_with_touching_bodies_are_refused_and_apart_accepted() -> None:
     assert len(two(2.0).positions) == 2  # r_0 + r_1 = 2 m exactly: touching is allowed
-    with pytest.raises(fsapio.InvalidArgumentError, match=rf"^positions: drone 1 starts 1.5 m from drone 0, {OVERLAP} r_0 \+ r_1 \(2 m\)"):
+    with pytest.raises(
+        fsapio.InvalidArgumentError,
+        match=rf"^positions: drone 1 starts 1.5 m from drone 0, {OVERLAP} r_0 \+ r_1 \(2 m\)",
+    ):
         two(1.5)
     with pytest.raises(fsapio.InvalidArgumentError, match=OVERLAP):
         two(8.0, radii=[5.0, 4.0])
@@ -39,7 +42,9 @@ def test_a_parameter_change_that_makes_bodies_overlap_is_refused() -> None:
 
 def test_formations_refuse_their_own_overlapping_radii_and_scenarios_the_default_radius() -> None:
     slots = [[0.0, 0.0, 0.0], [0.0, 3.0, 0.0]]
-    with pytest.raises(fsapio.InvalidArgumentError, match=r"^slots: member 1 sits 3 m from member 0"):
+    with pytest.raises(
+        fsapio.InvalidArgumentError, match=r"^slots: member 1 sits 3 m from member 0"
+    ):
         fsapio.Formation(slots, [0, 0, 60], [500, 0, 60], radii=[2.0, 2.0])
     tight = fsapio.Formation([[0.0, 0.0, 0.0], [0.0, 1.0, 0.0]], [0, 0, 60], [500, 0, 60])
     with pytest.raises(fsapio.InvalidArgumentError, match=OVERLAP):
@@ -53,8 +58,13 @@ def test_builders_refuse_a_circle_too_small_for_its_drones(radius: float) -> Non
 
 
 def test_a_sweep_over_the_circle_radius_is_refused_at_the_bad_value(tmp_path: Path) -> None:
-    spec = {"scenario": "antipodal", "controllers": ["apf"], "seeds": 1, "grid": {"swarm.radius": [200.0, 1.0]}}
-    with pytest.raises(fsapio.ConfigError, match=rf"swarm\.radius = 1.0: .*{OVERLAP}"):
+    spec = {
+        "scenario": "antipodal",
+        "controllers": ["apf"],
+        "seeds": 1,
+        "grid": {"swarm.radius": [200.0, 1.0]},
+    }
+    with pytest.raises(fsapio.FsapioError, match=rf"swarm\.radius = 1.0: .*{OVERLAP}"):
         fsapio.sweep(spec, out=tmp_path / "s")
 
 

@@ -15,7 +15,10 @@ import pytest
 
 import fsapio
 
-REFUSED = r"^sim\.dt: a flight of sim\.duration = 200 s at sim\.dt = 1e-300 s takes .* beyond the limit of 10000000 steps"
+REFUSED = (
+    r"^sim\.dt: a flight of sim\.duration = 200 s at sim\.dt = 1e-300 s takes .* "
+    r"beyond the limit of 10000000 steps"
+)
 
 
 def test_the_limits_are_published_with_the_others() -> None:
@@ -41,8 +44,13 @@ def test_compare_refuses_a_tiny_step_given_as_a_parameter() -> None:
 
 def test_a_calibration_beyond_its_drone_steps_is_refused_with_the_number() -> None:
     # 11 drones × 9 990 000 steps: each within its own limit, the product beyond 1e8
-    big = fsapio.Scenario.antipodal(11, 400.0).with_parameters({"sim.dt": 1e-4, "sim.duration": 999.0})
-    numbers = r"^sim\.duration: calibrating the frame would fly 11 drones × 9990000 steps = 109890000 drone-steps"
+    big = fsapio.Scenario.antipodal(11, 400.0).with_parameters(
+        {"sim.dt": 1e-4, "sim.duration": 999.0}
+    )
+    numbers = (
+        r"^sim\.duration: calibrating the frame would fly 11 drones × 9990000 steps "
+        r"= 109890000 drone-steps"
+    )
     with pytest.raises(fsapio.TooLargeError, match=numbers):
         fsapio.Simulation(big, "apf")
     with pytest.raises(fsapio.TooLargeError, match="pass a frame"):
@@ -53,7 +61,10 @@ def test_a_calibration_beyond_its_drone_steps_is_refused_with_the_number() -> No
 
 def test_a_scenario_file_with_a_tiny_step_is_refused_with_the_key(tmp_path: Path) -> None:
     path = tmp_path / "tiny.toml"
-    path.write_text('format = 1\nname = "tiny"\n[sim]\ndt = 1e-300\n[[drones]]\nposition = [0, 0, 50]\ngoal = [100, 0, 50]\n')
+    path.write_text(
+        'format = 1\nname = "tiny"\n[sim]\ndt = 1e-300\n'
+        "[[drones]]\nposition = [0, 0, 50]\ngoal = [100, 0, 50]\n"
+    )
     with pytest.raises(fsapio.ConfigError, match=r"tiny\.toml: sim\.dt: a flight"):
         fsapio.Scenario.load(path)
     done = subprocess.run(
@@ -68,7 +79,12 @@ def test_a_scenario_file_with_a_tiny_step_is_refused_with_the_key(tmp_path: Path
 
 
 def test_a_sweep_over_a_tiny_step_is_refused_before_any_run(tmp_path: Path) -> None:
-    spec = {"scenario": "paper", "controllers": ["apf"], "seeds": 1, "grid": {"sim.dt": [0.05, 1e-300]}}
+    spec = {
+        "scenario": "paper",
+        "controllers": ["apf"],
+        "seeds": 1,
+        "grid": {"sim.dt": [0.05, 1e-300]},
+    }
     with pytest.raises(fsapio.ConfigError, match=r"grid\.sim\.dt\[1\]: a flight"):
         fsapio.sweep(spec, out=tmp_path / "s")
     assert not (tmp_path / "s" / "runs.parquet").exists()

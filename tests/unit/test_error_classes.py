@@ -26,10 +26,42 @@ def test_every_core_error_is_an_fsapio_error_and_a_value_error(cls):
     assert getattr(_fsapio, cls.__name__) is cls
 
 
-def test_config_error_is_a_value_error_but_not_an_argument_error():
+def test_config_error_is_a_value_error_and_an_fsapio_error():
     assert issubclass(fsapio.ConfigError, ValueError)
-    assert not issubclass(fsapio.ConfigError, fsapio.FsapioError)
+    assert issubclass(fsapio.ConfigError, fsapio.FsapioError)
     assert _fsapio.ConfigError is fsapio.ConfigError
+
+
+def test_one_tree_under_fsapio_error():
+    import fsapio.envs
+
+    assert fsapio.FsapioError.__bases__ == (Exception,)
+    assert issubclass(fsapio.InternalError, fsapio.FsapioError)
+    assert not issubclass(fsapio.InternalError, (ValueError, RuntimeError))
+    assert issubclass(fsapio.SweepError, fsapio.FsapioError)
+    assert issubclass(fsapio.envs.EnvInUseError, fsapio.FsapioError)
+    from fsapio._result_dir import ResultDirError
+
+    assert issubclass(ResultDirError, fsapio.FsapioError) and issubclass(ResultDirError, ValueError)
+
+
+@pytest.mark.parametrize(
+    ("call", "cls"),
+    [
+        (lambda: fsapio.simulate("nosuch"), fsapio.InvalidArgumentError),
+        (lambda: fsapio.compare("paper", runs=0), fsapio.InvalidArgumentError),
+        (lambda: fsapio.compare("paper", ["apf"], runs=10**6), fsapio.TooLargeError),
+        (
+            lambda: fsapio.compare("paper", ["apf"], runs=2, baseline="pso"),
+            fsapio.InvalidArgumentError,
+        ),
+        (lambda: fsapio.simulate("paper", record_every=0), fsapio.InvalidArgumentError),
+    ],
+)
+def test_the_library_raises_its_own_errors_which_stay_value_errors(call, cls):
+    with pytest.raises(cls) as info:
+        call()
+    assert isinstance(info.value, ValueError)
 
 
 def test_shape_error_names_the_argument():

@@ -1,17 +1,17 @@
 //! From core errors to Python exceptions, and the guard that keeps Rust panics from
 //! crossing the boundary.
 //!
-//! Every [`CoreError`] variant has its own Python class, a subclass of
-//! `fsapio.FsapioError`, itself a `ValueError` (so `except ValueError` keeps working);
-//! the message names the argument. Bad input files raise `fsapio.ConfigError(file, key,
-//! problem)`, also a `ValueError`. A panic (a bug, never a reaction to bad input)
-//! becomes `fsapio.InternalError`, a `RuntimeError` subclass whose message says so and
-//! describes the call.
+//! One tree under `fsapio.FsapioError` (an `Exception`; docs/api.md, "Errors"): every
+//! [`CoreError`] variant has its own class, a subclass of `FsapioError` and of
+//! `ValueError` (so `except ValueError` keeps working); the message names the argument.
+//! Bad input files raise `fsapio.ConfigError(file, key, problem)`, also both. A panic
+//! (a bug, never a reaction to bad input) becomes `fsapio.InternalError`, a
+//! `FsapioError` only, whose message says so and describes the call.
 
 use fsapio_core::simulation::options::RunOptions;
 use fsapio_core::Cancel;
 use fsapio_core::FsapioError as CoreError;
-use pyo3::exceptions::{PyKeyboardInterrupt, PyMemoryError, PyRuntimeError, PyTypeError, PyValueError};
+use pyo3::exceptions::{PyException, PyKeyboardInterrupt, PyMemoryError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyCFunction, PyDict, PyTuple};
 use std::any::Any;
@@ -25,8 +25,10 @@ use std::time::{Duration, Instant};
 pyo3::create_exception!(
     fsapio,
     FsapioError,
-    PyValueError,
-    "Invalid input to fsapio: the base class of its argument errors (a ValueError)."
+    PyException,
+    "The base class of every error fsapio raises (docs/api.md, \"Errors\"): the argument and \
+input-file errors (each also a ValueError), InternalError (a bug) and the environments' \
+EnvInUseError (also a RuntimeError)."
 );
 pyo3::create_exception!(
     fsapio,
@@ -73,7 +75,7 @@ pyo3::create_exception!(
 pyo3::create_exception!(
     fsapio,
     ConfigError,
-    PyValueError,
+    FsapioError,
     "ConfigError(file, key, problem): a problem in an input file (scenario TOML, sweep TOML, \
 flight log). str(err) is \"FILE: KEY: PROBLEM\" (KEY a dotted path such as \
 drones.positions[2]), or \"FILE: PROBLEM\" when key is None; the parts are the attributes \
@@ -81,10 +83,12 @@ file, key and problem."
 );
 
 pyo3::create_exception!(
-    _fsapio,
+    fsapio,
     InternalError,
-    PyRuntimeError,
-    "A bug in fsapio (a Rust panic caught at the boundary); please report it with the message."
+    FsapioError,
+    "A bug in fsapio (a Rust panic caught at the boundary, or a broken invariant): never a \
+reaction to bad input, so neither a ValueError nor a RuntimeError; please report it with \
+the message."
 );
 
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -98,6 +102,23 @@ pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("InvalidArgumentError", py.get_type::<InvalidArgumentError>())?;
     m.add("EigenError", py.get_type::<EigenError>())?;
     m.add("SafetyModelJsonError", py.get_type::<SafetyModelJsonError>())?;
+    // The argument and input-file errors are ValueErrors too (`except ValueError` keeps
+    // working): (FsapioError, ValueError), which `create_exception!`'s one base cannot
+    // say; their instance layout is BaseException's, so the bases may be reassigned.
+    let value_error = py.get_type::<PyValueError>();
+    for class in [
+        py.get_type::<ShapeError>(),
+        py.get_type::<NonFiniteError>(),
+        py.get_type::<TooLargeError>(),
+        py.get_type::<OutOfRangeError>(),
+        py.get_type::<InvalidArgumentError>(),
+        py.get_type::<EigenError>(),
+        py.get_type::<SafetyModelJsonError>(),
+        py.get_type::<ConfigError>(),
+    ] {
+        let base = class.getattr("__base__")?;
+        class.setattr("__bases__", PyTuple::new(py, [base, value_error.clone().into_any()])?)?;
+    }
     let config_error = py.get_type::<ConfigError>();
     // A builtin function does not bind to an instance; partialmethod makes it a method.
     let init = PyCFunction::new_closure(py, Some(c"__init__"), None, config_error_init)?;

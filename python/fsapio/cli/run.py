@@ -36,6 +36,7 @@ from pathlib import Path
 from typing import Any
 
 from fsapio._atomic import atomic_open
+from fsapio._fsapio import TooLargeError
 from fsapio._progress import progress
 from fsapio._result_dir import MANIFEST_NAME, check_out, result_folder
 from fsapio.cli._common import (
@@ -173,7 +174,16 @@ def handle(args: argparse.Namespace) -> int:
     """Runs ``fsapio run``."""
     scenario, _ = resolve_scenario(args.scenario, args.seed)
     if args.duration is not None:
-        scenario = scenario.with_parameters({"sim.duration": args.duration})
+        try:
+            scenario = scenario.with_parameters({"sim.duration": args.duration})
+        except TooLargeError as error:  # the step limit (SIZE_LIMITS["steps"])
+            problem = str(error).removeprefix("sim.dt: ").split(";")[0]
+            dt = scenario.parameters()["sim.dt"]
+            raise TooLargeError(
+                f"--duration {args.duration:g} s: {problem}; give a shorter --duration, or a "
+                f"larger sim.dt than {dt:g} s in a scenario file (fsapio show {args.scenario} > "
+                "my.toml, edit, fsapio run my.toml)"
+            ) from None
     out = args.out or Path("out") / f"{slug(scenario.name)}-{args.controller}-seed{args.seed}"
     check_out(out, args.overwrite)  # before the flight, not after it
     identity = {"scenario": scenario.name, "controller": args.controller, "seed": args.seed}

@@ -31,6 +31,7 @@ from pathlib import Path
 from typing import Any
 
 from fsapio._atomic import atomic_open, atomic_path
+from fsapio._fsapio import FsapioError
 from fsapio._uninterrupted import uninterrupted
 
 FORMATS = ("parquet", "csv")
@@ -38,7 +39,7 @@ _META = "sweep.json"
 _PARTS = "parts"
 
 
-class SweepError(Exception):
+class SweepError(FsapioError):
     """A sweep that cannot start or continue: its output directory belongs to another
     sweep or is in use, the scheduler is unreachable, a dependency is missing. The
     command line prints it on one line and exits with status 2."""
