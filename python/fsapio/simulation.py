@@ -36,11 +36,12 @@ class Simulation:
     ``SIZE_LIMITS["calibration_drone_steps"]`` is refused; docs/zones.md), which cost
     about as much as flying the scenario once or a few times — seconds for the paper
     scenario, many minutes for thousands of drones. Pass a frame (e.g.
-    ``fsapio.runs.calibrated_frame(scenario)`` saved once) to skip it. Ctrl-C
-    interrupts the calibration and :meth:`step` within about 50 ms (``KeyboardInterrupt``); an interrupted ``step(n)`` leaves the simulation at
-    the last step it finished (:attr:`step_index`). ``progress`` reports the
-    calibration's steps as :func:`fsapio.simulate` does (by default a bar on a terminal
-    once it has lasted 2 s).
+    ``fsapio.runs.calibrated_frame(scenario)`` saved once) to skip it. Ctrl-C interrupts
+    the calibration and :meth:`step` within about 50 ms (``KeyboardInterrupt``); an
+    interrupted ``step(n)`` leaves the simulation at the last step it finished
+    (:attr:`step_index`). ``progress`` reports the calibration's steps as
+    :func:`fsapio.simulate` does (by default a bar on a terminal once it has lasted 2
+    s).
 
     A ``safety_model`` must have the width of the scenario's indicator rows (8, or 10
     with obstacles): another is a ``ValueError`` naming ``safety_model``.
