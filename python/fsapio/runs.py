@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import json
 import os
-from collections.abc import Iterable
+from collections.abc import Iterable, Mapping
 from pathlib import Path
 from typing import Any, BinaryIO
 
@@ -140,6 +140,46 @@ def load(path: str | os.PathLike[str]) -> SimResult:
     ) from None
 
 
+#: The shape of each recorded array: T snapshots, N drones (the scenario's), M columns.
+_SHAPES = {
+    "times": ("T",),
+    "positions": ("T", "N", 3),
+    "velocities": ("T", "N", 3),
+    "scores": ("T", "N"),
+    "zones": ("T", "N"),
+    "indicators": ("T", "N", "M"),
+}
+
+
+def _require_consistent_shapes(
+    path: str | os.PathLike[str], arrays: Mapping[str, np.ndarray], n: int
+) -> None:
+    """Every array of a saved result agrees on T (the snapshots) and on N = ``n`` (the
+    scenario's drones): an ``InvalidArgumentError`` naming the file and the array
+    otherwise (a file cut or edited by hand)."""
+    sizes: dict[str, int] = {"N": n}
+    for name, array in arrays.items():
+        expected = _SHAPES.get(name)
+        if expected is None:
+            continue
+        problem = array.ndim != len(expected)
+        for axis, size in enumerate(expected):
+            if problem:
+                break
+            if isinstance(size, int):
+                problem = array.shape[axis] != size
+            else:
+                problem = sizes.setdefault(size, array.shape[axis]) != array.shape[axis]
+        if problem:
+            want = ", ".join(
+                str(sizes.get(x, x)) if isinstance(x, str) else str(x) for x in expected
+            )
+            raise _fsapio.InvalidArgumentError(
+                f"{path}: {name} has shape {array.shape}; expected ({want}) to match the "
+                f"other arrays and the scenario's {n} drones (the file was cut or edited)"
+            )
+
+
 def _load(path: str | os.PathLike[str], handle: BinaryIO) -> SimResult:
     # np.load reads anything that is neither a zip nor an .npy as a pickle and then
     # advises allow_pickle, which is unsafe; every .npz begins with a zip header.
@@ -161,11 +201,13 @@ def _load_archive(path: str | os.PathLike[str], handle: BinaryIO) -> SimResult:
         if missing:
             raise _fsapio.InvalidArgumentError(f"{path}: missing arrays {missing}")
         arrays = {name: data[name] for name in recorded}
+    scenario = Scenario.from_dict(metadata["scenario"])
+    _require_consistent_shapes(path, arrays, len(scenario.positions))
     return SimResult(
         arrays,
         metadata["metrics"],
         SafetyModel.from_json(metadata["safety_model"]),
-        Scenario.from_dict(metadata["scenario"]),
+        scenario,
         metadata["controller"],
         int(metadata["seed"]),
         int(metadata["record_every"]),

@@ -343,6 +343,22 @@ impl SafetyModel {
                 }
             }
         }
+        // A column the fit found constant (std ≤ 1e-12·|mean|) is standardised to 0, so no
+        // kept loading with γ > 0 weighs it; one that does belongs to a frame whose std
+        // was edited (a std set to 0 silently drops that indicator from every score).
+        for j in (0..m).filter(|&j| !crate::safety::pca::informative(self.means[j], self.stds[j])) {
+            let weighs = |k: &usize| {
+                ratios.get(*k).is_some_and(|g| *g > 0.0)
+                    && self.loadings[*k][j].abs() > CONSTANT_WEIGHT_TOLERANCE
+            };
+            if let Some(k) = (0..self.loadings.len()).find(weighs) {
+                return bad(format!(
+                    "stds[{j}] = {} makes column {j} constant (standardised to 0), but loadings[{k}][{j}] = {} \
+                     weighs it; a fitted frame gives a constant column no weight",
+                    self.stds[j], self.loadings[k][j]
+                ));
+            }
+        }
         let (low, high) = (self.score_min, self.score_max);
         if !(low.is_finite() && high.is_finite() && low <= high && (high - low).is_finite()) {
             return bad(format!(
@@ -372,6 +388,10 @@ impl SafetyModel {
 /// Tolerance on Σγ = 1 for a frame read from JSON (a fit's ratios sum to 1 within
 /// M·2⁻⁵², a hand-edited file written with six decimals within 1e-6·M).
 pub const RATIO_SUM_TOLERANCE: f64 = 1e-5;
+/// The largest weight a loading of a frame read from JSON may give a constant column
+/// (a fit's is ~1e-16: the standardised column is exactly 0).
+const CONSTANT_WEIGHT_TOLERANCE: f64 = 1e-6;
+
 /// Tolerance on |v| = 1 and vᵢ·vⱼ = 0 of the loadings of a frame read from JSON.
 pub const LOADING_TOLERANCE: f64 = 1e-6;
 /// The largest danger weight a frame read from JSON may hold: the weights multiply
