@@ -234,6 +234,8 @@ class Scenario:
                 raise ValueError("positions are required with goals")
             p = as_float_array(positions, "positions")
             g = as_float_array(goals, "goals")
+            if p.ndim != 2 or p.shape[1] != 3:
+                raise _fsapio.ShapeError(f"positions has shape {p.shape}; expected (N, 3)")
             if g.shape != p.shape:
                 raise ValueError(
                     f"goals has shape {g.shape}; expected {p.shape} to match positions"

@@ -106,6 +106,8 @@ class Simulation:
             raise TypeError(f"n must be an int; got {type(n).__name__}")
         if n < 0:
             raise _fsapio.InvalidArgumentError(f"n must be >= 0; got {n}")
+        if n > 2**63 - 1:  # the native count is 64-bit; no run could reach it anyway
+            raise _fsapio.TooLargeError(f"n = {n} is beyond the limit of 2**63 - 1 steps")
         with self._lock:
             self._native.step(int(n))
 

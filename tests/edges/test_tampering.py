@@ -73,3 +73,17 @@ def test_a_saved_result_whose_arrays_disagree_is_refused_naming_the_array(
         fsapio.InvalidArgumentError, match=r"bad\.npz: .* has shape .*the file was cut or edited"
     ):
         fsapio.load(bad)
+
+
+def test_messages_name_the_argument_at_fault() -> None:
+    with pytest.raises(
+        fsapio.ShapeError, match=r"^positions has shape \(3, 2\); expected \(N, 3\)"
+    ):
+        fsapio.Scenario(np.zeros((3, 2)), goals=np.zeros((3, 3)))
+    sim = fsapio.Simulation(
+        fsapio.Scenario.antipodal(4), "apf", safety_model=fsapio.SafetyModel.fit(np.eye(8)[:4] + 1)
+    )
+    for n in (2**64, 2**63):
+        with pytest.raises(fsapio.TooLargeError, match=rf"^n = {n} is beyond the limit"):
+            sim.step(n)
+    assert sim.step_index == 0
