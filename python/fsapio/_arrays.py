@@ -8,6 +8,7 @@ import operator
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from fsapio._fsapio import InvalidArgumentError
 from fsapio._limits import MAX_SEED
 
 
@@ -44,5 +45,5 @@ def as_seed(value: object) -> int:
     """``value`` as a seed in [0, 2⁶⁴ − 1]."""
     seed = as_int(value, "seed")
     if not 0 <= seed <= MAX_SEED:
-        raise ValueError(f"seed must be in [0, 2**64 - 1]; got {seed}")
+        raise InvalidArgumentError(f"seed must be in [0, 2**64 - 1]; got {seed}")
     return seed

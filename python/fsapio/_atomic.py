@@ -24,6 +24,8 @@ from collections.abc import Iterator
 from pathlib import Path
 from typing import IO
 
+from fsapio._fsapio import InvalidArgumentError
+
 
 def _process_gone(pid: int) -> bool:
     """Whether no process ``pid`` runs here (POSIX ``kill(pid, 0)``; on Windows, where
@@ -93,7 +95,7 @@ def atomic_open(
     """``open(path, mode)`` whose content appears under ``path`` only once the block
     finishes without an exception. ``mode`` is ``"w"`` (text) or ``"wb"`` (binary)."""
     if mode not in ("w", "wb"):
-        raise ValueError(f"mode must be 'w' or 'wb'; got {mode!r}")
+        raise InvalidArgumentError(f"mode must be 'w' or 'wb'; got {mode!r}")
     with atomic_path(path) as tmp:
         text = mode == "w"
         with open(

@@ -11,6 +11,7 @@ import re
 import textwrap
 from typing import TYPE_CHECKING
 
+from fsapio._fsapio import InvalidArgumentError
 from fsapio.statistics import Interval, PairedTest, format_p, min_bootstrap_runs
 
 if TYPE_CHECKING:
@@ -240,7 +241,7 @@ def notes(comparison: Comparison) -> list[str]:
 def terminal_text(comparison: Comparison, width: int = 100) -> str:
     """:meth:`Comparison.to_text`."""
     if isinstance(width, bool) or not isinstance(width, int) or width < MIN_WIDTH:
-        raise ValueError(f"width must be an int >= {MIN_WIDTH}; got {width!r}")
+        raise InvalidArgumentError(f"width must be an int >= {MIN_WIDTH}; got {width!r}")
     labels = _label(comparison)
     metrics = _metrics(comparison)
     first, last = comparison.seed, comparison.seed + comparison.runs - 1

@@ -9,6 +9,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from fsapio import _fsapio
 from fsapio._arrays import as_float, as_float_array
+from fsapio._fsapio import InvalidArgumentError
 from fsapio._parameters import default_count, default_real
 from fsapio.obstacles import Cylinder, cylinder_tuples
 
@@ -138,7 +139,9 @@ def indicators(
                 f"max_neighbors must be an int or None; got {type(max_neighbors).__name__}"
             )
         if max_neighbors < 1:
-            raise ValueError(f"max_neighbors must be at least 1 (or None); got {max_neighbors}")
+            raise InvalidArgumentError(
+                f"max_neighbors must be at least 1 (or None); got {max_neighbors}"
+            )
     columns, max_potential_energy, mean_clustering = _fsapio.indicators(
         as_float_array(positions, "positions"),
         as_float_array(velocities, "velocities"),

@@ -17,6 +17,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from fsapio import _fsapio
 from fsapio._arrays import as_float, as_float_array, as_int, as_seed
+from fsapio._fsapio import InvalidArgumentError
 from fsapio._parameters import default_real
 from fsapio.obstacles import Cylinder, cylinder_tuples
 from fsapio.optimizers import PIO_VARIANTS, require_variant
@@ -163,7 +164,7 @@ def _common(
         )
     drone = as_int(index, "index")
     if drone < 0:
-        raise ValueError(f"index must be a non-negative drone index; got {drone}")
+        raise InvalidArgumentError(f"index must be a non-negative drone index; got {drone}")
     return (
         as_float_array(positions, "positions"),
         as_float_array(velocities, "velocities"),

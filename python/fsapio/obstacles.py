@@ -7,6 +7,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from fsapio._arrays import as_float
+from fsapio._fsapio import InvalidArgumentError
 
 
 class Cylinder:
@@ -22,11 +23,11 @@ class Cylinder:
         self.height = as_float(height, "height")
         for name in ("center_x", "center_y", "radius", "height"):
             if not np.isfinite(getattr(self, name)):
-                raise ValueError(f"{name} must be finite; got {getattr(self, name)}")
+                raise InvalidArgumentError(f"{name} must be finite; got {getattr(self, name)}")
         if self.radius <= 0:
-            raise ValueError(f"radius must be > 0; got {self.radius}")
+            raise InvalidArgumentError(f"radius must be > 0; got {self.radius}")
         if self.height <= 0:
-            raise ValueError(f"height must be > 0; got {self.height}")
+            raise InvalidArgumentError(f"height must be > 0; got {self.height}")
 
     def as_tuple(self) -> tuple[float, float, float, float]:
         """``(center_x, center_y, radius, height)``."""

@@ -17,6 +17,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from fsapio import _fsapio
 from fsapio._arrays import as_float, as_float_array, as_int, as_seed
+from fsapio._fsapio import InvalidArgumentError
 
 PIO_VARIANTS: tuple[str, ...] = tuple(_fsapio.PIO_VARIANTS)
 """The PIO variants :func:`pio_minimize` accepts: ``"improved"`` (the paper's) and
@@ -31,7 +32,7 @@ def require_variant(variant: object) -> None:
     """Raises ValueError unless ``variant`` is one of :data:`PIO_VARIANTS`."""
     if not isinstance(variant, str) or variant not in PIO_VARIANTS:
         allowed = " or ".join(repr(v) for v in PIO_VARIANTS)
-        raise ValueError(f"variant must be {allowed}; got {variant!r}")
+        raise InvalidArgumentError(f"variant must be {allowed}; got {variant!r}")
 
 
 @dataclass(frozen=True, eq=False)
@@ -177,7 +178,7 @@ def _require_callable(fun: object) -> None:
 def _as_count(value: object, name: str, minimum: int = 0) -> int:
     count = as_int(value, name)
     if count < minimum:
-        raise ValueError(f"{name} must be >= {minimum}; got {count}")
+        raise InvalidArgumentError(f"{name} must be >= {minimum}; got {count}")
     return count
 
 
@@ -190,12 +191,14 @@ def _as_bool(value: object, name: str) -> bool:
 def _as_start(x0: ArrayLike) -> NDArray[np.float64]:
     start = as_float_array(x0, "x0")
     if np.ndim(x0) != 1:  # np.ascontiguousarray makes a scalar 1-D: ask the input
-        raise ValueError(f"x0 has shape {np.shape(x0)}; expected (n,)")
+        raise InvalidArgumentError(f"x0 has shape {np.shape(x0)}; expected (n,)")
     if start.size == 0:
-        raise ValueError("x0 must have at least one component; got an empty array")
+        raise InvalidArgumentError("x0 must have at least one component; got an empty array")
     bad = np.flatnonzero(~np.isfinite(start))
     if bad.size:
-        raise ValueError(f"x0 contains a non-finite value ({start[bad[0]]}) at index {bad[0]}")
+        raise InvalidArgumentError(
+            f"x0 contains a non-finite value ({start[bad[0]]}) at index {bad[0]}"
+        )
     return start
 
 
@@ -206,7 +209,7 @@ def _as_bounds(
         return None
     pairs = as_float_array(bounds, "bounds")
     if np.shape(bounds) != (n, 2):
-        raise ValueError(
+        raise InvalidArgumentError(
             f"bounds has shape {np.shape(bounds)}; expected ({n}, 2), "
             "one (low, high) pair per component of x0"
         )
@@ -215,7 +218,7 @@ def _as_bounds(
         row, column = bad[0]
         given = np.asarray(bounds, dtype=object)[row, column]
         shown = "None" if given is None else repr(float(pairs[row, column]))
-        raise ValueError(
+        raise InvalidArgumentError(
             f"bounds must be finite; pair {row} has {('low', 'high')[column]} = {shown} "
             "(for no bound on a component, give a wide finite pair)"
         )

@@ -33,6 +33,7 @@ import math
 
 import numpy as np
 
+from fsapio._fsapio import InvalidArgumentError
 from fsapio.scenario import Scenario
 
 PREFERRED_VELOCITY_TIME = 2.0
@@ -54,7 +55,7 @@ def require_planar(scenario: Scenario) -> float:
     for start, goal, _, _, slots in scenario._native.groups:
         z = np.concatenate([z, [start[2], goal[2]], np.asarray(slots)[:, 2] + start[2]])
     if np.ptp(z) > 1e-9 or np.any(np.abs(scenario.velocities[:, 2]) > 1e-12):
-        raise ValueError(
+        raise InvalidArgumentError(
             f"controller 'orca' is 2-D: scenario {scenario.name!r} is not planar "
             "(drones, routes or slots at different altitudes, or vertical velocities)"
         )
@@ -65,11 +66,11 @@ def _orca_radii(bodies: np.ndarray, body_radius: float, radius: float) -> np.nda
     """Every agent's ORCA radius: ``radius`` for a drone of the default body radius,
     ``r_i + (radius − body_radius)`` for the others (see the module docs)."""
     if not (math.isfinite(radius) and radius > 0):
-        raise ValueError(f"radius must be finite and > 0; got {radius}")
+        raise InvalidArgumentError(f"radius must be finite and > 0; got {radius}")
     radii = np.where(bodies == body_radius, radius, bodies + (radius - body_radius))
     if np.any(radii <= 0):
         k = int(np.argmax(radii <= 0))
-        raise ValueError(
+        raise InvalidArgumentError(
             f"radius {radius} m leaves drone {k} (body radius {bodies[k]} m) an ORCA radius "
             f"of {radii[k]} m; give radius > {body_radius - bodies[k]} m or radii"
         )
@@ -112,7 +113,7 @@ def simulate_orca(
     )
     radii = np.asarray(radii, dtype=float)
     if radii.shape != (scenario.n_drones,) or not np.all(np.isfinite(radii) & (radii > 0)):
-        raise ValueError(
+        raise InvalidArgumentError(
             f"radii must be {scenario.n_drones} finite radii > 0; got shape {radii.shape}"
         )
     for position, velocity in zip(scenario.positions, scenario.velocities, strict=True):

@@ -49,16 +49,16 @@ def _as_count(value: object, name: str) -> int:
     if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
         raise TypeError(f"{name} must be an int; got {type(value).__name__}")
     if value < 0:
-        raise ValueError(f"{name} must be >= 0; got {value}")
+        raise InvalidArgumentError(f"{name} must be >= 0; got {value}")
     if value > MAX_SEED:  # a u64 (seed) or usize (count) in the native core
-        raise ValueError(f"{name} must be <= 2**64 - 1 = {MAX_SEED}; got {value}")
+        raise InvalidArgumentError(f"{name} must be <= 2**64 - 1 = {MAX_SEED}; got {value}")
     return int(value)
 
 
 def _vector3(value: ArrayLike, name: str) -> list[float]:
     array = as_float_array(value, name)
     if array.shape != (3,):
-        raise ValueError(f"{name} has shape {array.shape}; expected (3,)")
+        raise InvalidArgumentError(f"{name} has shape {array.shape}; expected (3,)")
     return array.tolist()
 
 
@@ -67,11 +67,13 @@ def _radii(value: ArrayLike, n: int, name: str) -> NDArray[np.float64]:
     ``name`` and the first bad entry (``radii[3]``)."""
     radii = as_float_array(value, name)
     if radii.shape != (n,):
-        raise ValueError(f"{name} has shape {radii.shape}; expected ({n},), one per drone")
+        raise InvalidArgumentError(
+            f"{name} has shape {radii.shape}; expected ({n},), one per drone"
+        )
     bad = ~(np.isfinite(radii) & (radii > 0) & (radii <= COORDINATE_LIMIT))
     if bad.any():
         k = int(np.argmax(bad))
-        raise ValueError(
+        raise InvalidArgumentError(
             f"{name}[{k}] must be a body radius: finite, > 0 and at most 1e9 m; got {radii[k]}"
         )
     return radii
@@ -123,7 +125,9 @@ class Formation:
     ) -> None:
         self.slots = as_float_array(slots, "slots")
         if self.slots.ndim != 2 or self.slots.shape[1] != 3 or len(self.slots) == 0:
-            raise ValueError(f"slots has shape {self.slots.shape}; expected (K, 3) with K >= 1")
+            raise InvalidArgumentError(
+                f"slots has shape {self.slots.shape}; expected (K, 3) with K >= 1"
+            )
         self.start = np.array(_vector3(start, "start"))
         self.goal = np.array(_vector3(goal, "goal"))
         self.cruise_speed = as_float(cruise_speed, "cruise_speed")
@@ -189,7 +193,7 @@ class Scenario:
         radii: ArrayLike | None = None,
     ) -> None:
         if (goals is None) == (formations is None):
-            raise ValueError("give exactly one of goals (one per drone) or formations")
+            raise InvalidArgumentError("give exactly one of goals (one per drone) or formations")
         groups = []
         own_radii: list[float | None] = []
         if formations is not None:
@@ -199,7 +203,9 @@ class Scenario:
                     f"{type(formations).__name__}"
                 )
             if len(formations) == 0:
-                raise ValueError("formations is empty; give at least one fsapio.Formation")
+                raise InvalidArgumentError(
+                    "formations is empty; give at least one fsapio.Formation"
+                )
             first = 0
             member_radii: list[float | None] = []
             for k, formation in enumerate(formations):
@@ -221,7 +227,7 @@ class Scenario:
                 )
             if any(r is not None for r in member_radii):
                 if radii is not None:
-                    raise ValueError(
+                    raise InvalidArgumentError(
                         "give the body radii either as radii or as the formations' radii, not both"
                     )
                 own_radii = member_radii
@@ -231,13 +237,13 @@ class Scenario:
                 velocities = np.concatenate([f.initial_velocities() for f in formations])
         else:
             if positions is None or goals is None:  # goals: given, checked above
-                raise ValueError("positions are required with goals")
+                raise InvalidArgumentError("positions are required with goals")
             p = as_float_array(positions, "positions")
             g = as_float_array(goals, "goals")
             if p.ndim != 2 or p.shape[1] != 3:
                 raise _fsapio.ShapeError(f"positions has shape {p.shape}; expected (N, 3)")
             if g.shape != p.shape:
-                raise ValueError(
+                raise InvalidArgumentError(
                     f"goals has shape {g.shape}; expected {p.shape} to match positions"
                 )
             speed = as_float(cruise_speed, "cruise_speed")

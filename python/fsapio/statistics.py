@@ -56,6 +56,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from fsapio._fsapio import InvalidArgumentError
 from fsapio._uninterrupted import uninterrupted
 
 #: The interval methods: ``"bca"`` (default, BCa bootstrap), ``"percentile"``
@@ -136,17 +137,19 @@ class PairedTest:
 
 def _check(method: str, confidence: float) -> None:
     if method not in INTERVAL_METHODS:
-        raise ValueError(f"interval must be one of {', '.join(INTERVAL_METHODS)}; got {method!r}")
+        raise InvalidArgumentError(
+            f"interval must be one of {', '.join(INTERVAL_METHODS)}; got {method!r}"
+        )
     if isinstance(confidence, bool) or not 0.0 < float(confidence) < 1.0:
-        raise ValueError(f"confidence must be in (0, 1); got {confidence!r}")
+        raise InvalidArgumentError(f"confidence must be in (0, 1); got {confidence!r}")
 
 
 def _sample(values: ArrayLike, name: str) -> NDArray[np.float64]:
     array = np.asarray(values, dtype=float)
     if array.ndim != 1:
-        raise ValueError(f"{name} must be one-dimensional; got shape {array.shape}")
+        raise InvalidArgumentError(f"{name} must be one-dimensional; got shape {array.shape}")
     if not np.isfinite(array).all():
-        raise ValueError(f"{name} must be finite; got {array[~np.isfinite(array)][0]!r}")
+        raise InvalidArgumentError(f"{name} must be finite; got {array[~np.isfinite(array)][0]!r}")
     return array
 
 
@@ -240,7 +243,7 @@ def paired(
     a = _sample(values, "values")
     b = _sample(baseline, "baseline")
     if a.shape != b.shape:
-        raise ValueError(
+        raise InvalidArgumentError(
             f"values and baseline must pair up seed by seed; got {len(a)} and {len(b)} values"
         )
     differences = a - b
@@ -301,11 +304,11 @@ def holm(p_values: ArrayLike) -> NDArray[np.float64]:
     Benjamini–Hochberg's, which controls the false discovery rate instead.)"""
     p = np.asarray(p_values, dtype=float)
     if p.ndim != 1:
-        raise ValueError(f"p_values must be one-dimensional; got shape {p.shape}")
+        raise InvalidArgumentError(f"p_values must be one-dimensional; got shape {p.shape}")
     defined = ~np.isnan(p)
     outside = defined & ((p < 0.0) | (p > 1.0))
     if outside.any():
-        raise ValueError(f"p_values must lie in [0, 1]; got {float(p[outside][0])!r}")
+        raise InvalidArgumentError(f"p_values must lie in [0, 1]; got {float(p[outside][0])!r}")
     adjusted = np.full(p.shape, math.nan)
     q = p[defined]
     m = len(q)

@@ -11,6 +11,7 @@ from pathlib import Path
 from typing import Any
 
 from fsapio._atomic import atomic_open
+from fsapio._fsapio import InvalidArgumentError
 from fsapio._limits import MAX_SEED
 from fsapio._uninterrupted import uninterrupted
 from fsapio.runs import CONTROLLER_NAMES
@@ -128,7 +129,7 @@ def resolve_scenario(spec: str, seed: int) -> tuple[Scenario, bool]:
         return Scenario.named(spec, seed=seed), True
     path = Path(spec)
     if not path.exists() and path.suffix.lower() != ".toml":
-        raise ValueError(
+        raise InvalidArgumentError(
             f"unknown scenario {spec!r}: neither a built-in ({', '.join(SCENARIO_NAMES)}) "
             "nor an existing file"
         )

@@ -36,7 +36,7 @@ from pathlib import Path
 from typing import Any
 
 from fsapio._atomic import atomic_open
-from fsapio._fsapio import TooLargeError
+from fsapio._fsapio import InvalidArgumentError, TooLargeError
 from fsapio._progress import progress
 from fsapio._result_dir import MANIFEST_NAME, check_out, result_folder
 from fsapio.cli._common import (
@@ -163,7 +163,7 @@ def _simulate(scenario: Scenario, args: argparse.Namespace, bar: Any) -> SimResu
         size = text.removeprefix("max_recording_bytes:").split(";")[0].strip()
         dt = scenario.parameters()["sim.dt"]
         where = "--duration" if args.duration is not None else "sim.duration"
-        raise ValueError(
+        raise InvalidArgumentError(
             f"{where} {scenario.parameters()['sim.duration']:g} s: {size}; give a shorter "
             f"--duration, or a larger sim.dt than {dt:g} s in a scenario file "
             f"(fsapio show {args.scenario} > my.toml, edit, fsapio run my.toml)"

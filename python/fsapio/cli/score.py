@@ -44,7 +44,7 @@ from typing import Any
 import numpy as np
 
 from fsapio._atomic import atomic_open
-from fsapio._fsapio import ConfigError
+from fsapio._fsapio import ConfigError, InvalidArgumentError
 from fsapio._parameters import default_real
 from fsapio._result_dir import MANIFEST_NAME, check_out, result_folder
 from fsapio._uninterrupted import uninterrupted
@@ -493,7 +493,7 @@ def handle(args: argparse.Namespace) -> int:
     theta1 = parameters.get("safety.theta1", default_real("safety.theta1"))
     theta2 = parameters.get("safety.theta2", default_real("safety.theta2"))
     if theta1 >= theta2:
-        raise ValueError(f"theta1 ({theta1}) must be below theta2 ({theta2})")
+        raise InvalidArgumentError(f"theta1 ({theta1}) must be below theta2 ({theta2})")
     out = args.out or Path("out") / f"{slug(args.log.stem)}-scores"
     check_out(out, args.overwrite)
     check_log_memory(args.log, args.max_memory)

@@ -30,6 +30,7 @@ from typing import Any
 
 import gymnasium
 
+from fsapio._fsapio import InvalidArgumentError
 from fsapio.envs.parallel import FsapioParallelEnv
 from fsapio.scenario import SCENARIO_NAMES
 
@@ -61,7 +62,7 @@ def scenario_constructors(scenario: str) -> tuple[Callable[..., Any], Callable[.
     """``(parallel_env, env)`` of a built-in scenario, as a PettingZoo environment
     module has them (see the module docs)."""
     if scenario not in SCENARIO_NAMES:
-        raise ValueError(f"unknown scenario {scenario!r}")
+        raise InvalidArgumentError(f"unknown scenario {scenario!r}")
 
     def parallel_env(**options: Any) -> Any:
         return FsapioParallelEnv(scenario, **options)

@@ -15,6 +15,7 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 
 from fsapio._atomic import atomic_path
+from fsapio._fsapio import InvalidArgumentError
 from fsapio.figures._common import (
     ZONE_COLORS,
     ZONE_LABELS,
@@ -40,7 +41,7 @@ def _check_positive(value: object, name: str, integer: bool) -> float:
         kind = "an int" if integer else "a number"
         raise TypeError(f"{name} must be {kind}; got {type(value).__name__}")
     if not (np.isfinite(value) and value > 0):
-        raise ValueError(f"{name} must be > 0; got {value!r}")
+        raise InvalidArgumentError(f"{name} must be > 0; got {value!r}")
     return float(value)
 
 
@@ -104,7 +105,9 @@ def _write_mp4(path: Path, frames: Iterable[np.ndarray], fps: float) -> None:
         if process is not None:
             _, errors = process.communicate()
             if process.returncode != 0:
-                raise ValueError(f"ffmpeg failed: {errors.decode(errors='replace').strip()}")
+                raise InvalidArgumentError(
+                    f"ffmpeg failed: {errors.decode(errors='replace').strip()}"
+                )
 
 
 def _extent(result: SimResult) -> tuple[np.ndarray, np.ndarray]:
@@ -143,11 +146,13 @@ def animate(
     path = Path(path)
     suffix = path.suffix.lower()
     if suffix not in ANIMATION_SUFFIXES:
-        raise ValueError(f"path must end in .gif or .mp4; got {path.name!r}")
+        raise InvalidArgumentError(f"path must end in .gif or .mp4; got {path.name!r}")
     fps = _check_positive(fps, "fps", integer=False)
     max_frames = int(_check_positive(max_frames, "max_frames", integer=True))
     if suffix == ".mp4" and shutil.which("ffmpeg") is None:
-        raise ValueError(f"{path.name}: writing .mp4 needs ffmpeg on PATH; write a .gif instead")
+        raise InvalidArgumentError(
+            f"{path.name}: writing .mp4 needs ffmpeg on PATH; write a .gif instead"
+        )
 
     every = drawn_drones(recorded(result, "positions").shape[1], MAX_ANIMATED_DRONES)
     positions, zones = (

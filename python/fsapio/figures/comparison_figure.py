@@ -11,6 +11,7 @@ import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
+from fsapio._fsapio import InvalidArgumentError
 from fsapio.comparison import TABLE3_METRICS, Comparison, metric_unit
 from fsapio.figures._common import drone_colors
 
@@ -26,11 +27,11 @@ def _comparison_metrics(comparison: Comparison, metrics: Sequence[str] | None) -
         raise TypeError("metrics must be a sequence of metric names (str) or None")
     unknown = [m for m in metrics if m not in available]
     if unknown:
-        raise ValueError(
+        raise InvalidArgumentError(
             f"unknown metrics {unknown}; the comparison has {', '.join(sorted(available))}"
         )
     if not metrics:
-        raise ValueError("metrics must name at least one metric")
+        raise InvalidArgumentError("metrics must name at least one metric")
     return list(metrics)
 
 
@@ -109,11 +110,15 @@ def plot_comparison(
     if not isinstance(comparison, Comparison):
         raise TypeError(f"comparison must be a fsapio.Comparison; got {type(comparison).__name__}")
     if kind not in COMPARISON_KINDS:
-        raise ValueError(f"kind must be one of {', '.join(COMPARISON_KINDS)}; got {kind!r}")
+        raise InvalidArgumentError(
+            f"kind must be one of {', '.join(COMPARISON_KINDS)}; got {kind!r}"
+        )
     if kind == "auto":
         kind = "differences" if comparison.paired else "means"
     if kind == "differences" and not comparison.paired:
-        raise ValueError('kind="differences" needs a comparison with a baseline (baseline=...)')
+        raise InvalidArgumentError(
+            'kind="differences" needs a comparison with a baseline (baseline=...)'
+        )
     names = _comparison_metrics(comparison, metrics)
     labels = dict(TABLE3_METRICS)
     columns = min(4, len(names))

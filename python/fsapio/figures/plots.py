@@ -26,6 +26,7 @@ from pathlib import Path
 from matplotlib.figure import Figure
 
 from fsapio._atomic import atomic_path
+from fsapio._fsapio import InvalidArgumentError
 from fsapio.comparison import Comparison
 from fsapio.figures._common import (
     FIGSIZE,
@@ -73,7 +74,9 @@ def _check_fmt(fmt: object) -> str:
     if not isinstance(fmt, str):
         raise TypeError(f"fmt must be a str; got {type(fmt).__name__}")
     if fmt not in FORMATS:
-        raise ValueError(f"fmt must be one of {', '.join(map(repr, FORMATS))}; got {fmt!r}")
+        raise InvalidArgumentError(
+            f"fmt must be one of {', '.join(map(repr, FORMATS))}; got {fmt!r}"
+        )
     return fmt
 
 
@@ -138,7 +141,7 @@ def save_comparison_figure(comparison: Comparison, path: str | os.PathLike[str])
     path = Path(path)
     fmt = path.suffix.lower().lstrip(".")
     if fmt not in FORMATS:
-        raise ValueError(
+        raise InvalidArgumentError(
             f"path must end in {' or '.join('.' + f for f in FORMATS)}; got {path.name!r}"
         )
     figure = Figure(layout="constrained")

@@ -32,6 +32,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from fsapio import _fsapio
+from fsapio._fsapio import InvalidArgumentError
 from fsapio.figures._common import threshold
 from fsapio.obstacles import Cylinder
 
@@ -50,7 +51,7 @@ def cylinder_clearance(points: NDArray[np.float64], obstacles: list[Cylinder]) -
     nearest face (side, top or ground)."""
     points = _positions(points)
     if points.ndim == 0 or points.shape[-1] != 3:
-        raise ValueError(f"points has shape {points.shape}; expected (..., 3)")
+        raise InvalidArgumentError(f"points has shape {points.shape}; expected (..., 3)")
     flat = _fsapio.cylinder_clearance(points.reshape(-1, 3), _cylinders(obstacles))
     return flat.reshape(*points.shape[:-1], len(obstacles))
 

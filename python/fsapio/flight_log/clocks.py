@@ -9,6 +9,8 @@ import math
 import numpy as np
 from numpy.typing import NDArray
 
+from fsapio._fsapio import InvalidArgumentError
+
 #: The default ``time_tolerance`` as a fraction of the log's sampling interval (the
 #: smallest, over the drones, of the median interval between a drone's consecutive
 #: rows). A quarter: an offset clock is matched up to a quarter of a step, while two
@@ -81,7 +83,7 @@ def checked_tolerance(time_tolerance: float | None) -> float | None:
         )
     tolerance = float(time_tolerance)
     if not (math.isfinite(tolerance) and tolerance >= 0.0):
-        raise ValueError(
+        raise InvalidArgumentError(
             f"time_tolerance must be a finite number of seconds >= 0; got {time_tolerance!r}"
         )
     return tolerance

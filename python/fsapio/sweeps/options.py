@@ -9,6 +9,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from fsapio import _fsapio
+from fsapio._fsapio import InvalidArgumentError
 from fsapio.scenario import CHOICE_NAMES, NOMINAL_OPTIONS, PARAMETER_NAMES, Scenario
 
 
@@ -89,7 +90,7 @@ def build_scenario(
                 count = round(value * forest_area_km2(n))
                 limit = COUNT_LIMITS["world.n_obstacles"]
                 if count > limit:
-                    raise ValueError(
+                    raise InvalidArgumentError(
                         f"world.obstacle_density {value:g} per km² gives {count} cylinders, "
                         f"beyond the limit of {limit} for a sweep"
                     )

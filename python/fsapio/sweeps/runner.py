@@ -37,7 +37,7 @@ from pathlib import Path
 from typing import Any
 
 from fsapio import _fsapio, runs
-from fsapio._fsapio import __version__
+from fsapio._fsapio import InvalidArgumentError, __version__
 from fsapio.safety import SafetyModel
 from fsapio.sweeps.options import build_scenario
 from fsapio.sweeps.spec import SweepSpec, load_sweep
@@ -335,11 +335,13 @@ def sweep(
     if workers is not None and (
         isinstance(workers, bool) or int(workers) != workers or workers < 1
     ):
-        raise ValueError(f"workers must be a positive int; got {workers!r}")
+        raise InvalidArgumentError(f"workers must be a positive int; got {workers!r}")
     if workers is not None and client is not None:
-        raise ValueError("workers is for local sweeps; a Dask cluster's size is set where it runs")
+        raise InvalidArgumentError(
+            "workers is for local sweeps; a Dask cluster's size is set where it runs"
+        )
     if batch_size < 1 or flush_seconds < 0:
-        raise ValueError("batch_size must be >= 1 and flush_seconds >= 0")
+        raise InvalidArgumentError("batch_size must be >= 1 and flush_seconds >= 0")
     owned = None
     if not isinstance(client, str) and hasattr(client, "scheduler_address"):
         client = client.scheduler_address  # a cluster object (LocalCluster, SLURMCluster)

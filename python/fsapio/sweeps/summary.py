@@ -26,6 +26,7 @@ from typing import Any
 import numpy as np
 
 from fsapio._atomic import atomic_open, atomic_path
+from fsapio._fsapio import InvalidArgumentError
 from fsapio._uninterrupted import uninterrupted
 from fsapio.statistics import INTERVAL_METHODS, PairedTest, format_p, mean_interval, paired
 from fsapio.sweeps.store import load_results
@@ -43,9 +44,11 @@ def summarize(
     on the seeds both flew at that point (empty for the baseline itself)."""
     spec = meta["spec"]
     if interval not in INTERVAL_METHODS:
-        raise ValueError(f"interval must be one of {', '.join(INTERVAL_METHODS)}; got {interval!r}")
+        raise InvalidArgumentError(
+            f"interval must be one of {', '.join(INTERVAL_METHODS)}; got {interval!r}"
+        )
     if baseline is not None and baseline not in spec["controllers"]:
-        raise ValueError(
+        raise InvalidArgumentError(
             f"baseline {baseline!r} is not a controller of this sweep "
             f"({', '.join(spec['controllers'])})"
         )
