@@ -8,7 +8,6 @@ parent reports as an abort."""
 from __future__ import annotations
 
 import base64
-import io
 import json
 import resource
 import sys
@@ -122,7 +121,7 @@ def main() -> None:
         try:
             call(request["kind"], request["args"])
             answer: dict[str, Any] = {"outcome": "ok"}
-        except Exception as error:  # noqa: BLE001 - classified by the parent
+        except Exception as error:
             answer = {
                 "outcome": "error",
                 "type": type(error).__name__,

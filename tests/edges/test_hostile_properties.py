@@ -249,6 +249,6 @@ def test_saved_results(
 @SETTINGS
 @given(runs=st.one_of(HOSTILE_INTS, HOSTILE_FLOATS), seed=HOSTILE_INTS)
 def test_compare(worker: Worker, runs: Any, seed: int) -> None:
-    if isinstance(runs, int) and 0 < runs <= 60 or isinstance(runs, float):
+    if (isinstance(runs, int) and 0 < runs <= 60) or isinstance(runs, float):
         runs = runs if isinstance(runs, float) else min(runs, 3)
     check(worker, "compare", {"runs": runs, "seed": seed})
