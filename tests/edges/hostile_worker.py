@@ -130,7 +130,6 @@ def main() -> None:
                 "message": str(error)[:300],
             }
         print(json.dumps(answer), flush=True)
-    del io
 
 
 if __name__ == "__main__":
