@@ -35,8 +35,38 @@ impl Scenario {
         self.validate_parameters()?;
         self.validate_radii()?;
         self.validate_groups()?;
+        self.validate_filter_range()?;
         self.validate_separation()?;
         self.validate_starts()
+    }
+
+    /// A `filter.range` > 0 (it replaces both derived partner ranges, docs/method.md
+    /// §4b) must be at least both at the fastest closing speeds the scenario allows
+    /// (u = v_max: `2 r_max + margin + v_c²/(4α) + v_c Δt`, v_c = 2 (v_max + a_max Δt),
+    /// and the surfaces' `r_max + obstacle_margin + u_c²/(2α) + u_c Δt`): a shorter
+    /// range hides a pair that can no longer brake before D_s (a head-on `cbf` pair
+    /// then collides).
+    fn validate_filter_range(&self) -> Result<()> {
+        let range = self.filter.range;
+        if range <= 0.0 {
+            return Ok(());
+        }
+        let derived = crate::filter::step::FilterParams { range: 0.0, ..self.filter };
+        let r_max = self.radii().into_iter().fold(0.0, f64::max);
+        let v = self.sim.v_max;
+        let bound = derived.neighbor_range(r_max, v, &self.sim).max(derived.obstacle_range(r_max, v, &self.sim));
+        if range < bound {
+            return Err(invalid(
+                "filter.range",
+                format!(
+                    "must be 0 (derived) or at least the braking range at the closing speeds this \
+                     scenario allows, {bound:.3} m (2 r_max + filter.margin + v_c²/(4α) + v_c Δt, \
+                     v_c = 2 (sim.v_max + sim.a_max Δt)); got {}",
+                    crate::error::shown(&range)
+                ),
+            ));
+        }
+        Ok(())
     }
 
     /// No two bodies overlap at the start: |x_i − x_j| ≥ r_i + r_j ([`first_overlap`]).
