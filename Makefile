@@ -36,7 +36,7 @@ build: $(VENV_ABS)/.native-built ## Build the Rust extension (release) into .ven
 
 # The wheel reuses the release build of `make build` (same profile, features and
 # interpreter: cargo finds the compiled crates up to date and only links and packs).
-dist/.built: $(VENV_ABS)/.native-built $(shell find python -name '*.py' -o -name '*.pyi' -o -name py.typed) README.md
+dist/.built: $(VENV_ABS)/.native-built $(shell find python -name '*.py' -o -name '*.pyi' -o -name py.typed) $(shell find python/fsapio/_examples -type f) README.md
 	rm -rf dist
 	VIRTUAL_ENV=$(VENV_ABS) PATH=$(VENV_ABS)/bin:$$PATH $(VENV_ABS)/bin/maturin build --release --locked --quiet --out dist
 	$(VENV_ABS)/bin/maturin sdist --out dist
@@ -75,8 +75,9 @@ lint: build docs ## rustfmt, clippy (-D warnings), ruff, mypy (python/fsapio, [t
 	$(VENV_ABS)/bin/mypy
 	$(PY) -m mypy.stubtest fsapio._fsapio
 
-docs: $(STAMP) ## The documentation site in site/ (mkdocs + mkdocstrings): pages and the API reference from the docstrings; any warning fails
+docs: $(STAMP) ## The documentation site in site/ (mkdocs + mkdocstrings) and the crates' rustdoc: pages and the API reference from the docstrings; any warning fails
 	NO_MKDOCS_2_WARNING=1 $(VENV_ABS)/bin/mkdocs build --strict --quiet
+	RUSTDOCFLAGS="-D warnings" $(CARGO) doc --workspace --no-deps --locked --quiet
 
 fmt: $(STAMP) ## Format Rust and Python sources in place
 	$(CARGO) fmt --all

@@ -43,13 +43,15 @@ def test_the_bound_follows_the_speed_limit() -> None:
     slow = {"sim.v_max": 5.0, "filter.range": 30.0}
     s = fsapio.Scenario.antipodal(4).with_parameters(slow)
     assert s.parameters()["filter.range"] == 30.0
-    with pytest.raises(fsapio.InvalidArgumentError, match="filter.range"):
+    with pytest.raises(fsapio.InvalidArgumentError, match=r"^filter\.range: "):
         s.with_parameters({"sim.v_max": 15.0})
 
 
 @pytest.mark.parametrize("range_m", [0.0, BOUND, 1.5 * BOUND, 400.0])
 @pytest.mark.parametrize("offset", [0.0, 3.0])
-def test_a_head_on_cbf_pair_never_closes_below_the_separation(range_m: float, offset: float) -> None:
+def test_a_head_on_cbf_pair_never_closes_below_the_separation(
+    range_m: float, offset: float
+) -> None:
     result = fsapio.simulate(head_on(range_m, offset), "cbf", record=("positions",))
     d = ((result.positions[:, 0] - result.positions[:, 1]) ** 2).sum(axis=1) ** 0.5
     assert d.min() >= 15.0 - DELTA, f"range {range_m}: {d.min():.3f} m"
