@@ -54,7 +54,8 @@ impl Scenario {
         let derived = crate::filter::step::FilterParams { range: 0.0, ..self.filter };
         let r_max = self.radii().into_iter().fold(0.0, f64::max);
         let v = self.sim.v_max;
-        let bound = derived.neighbor_range(r_max, v, &self.sim).max(derived.obstacle_range(r_max, v, &self.sim));
+        let bound =
+            derived.neighbor_range(r_max, v, &self.sim).max(derived.obstacle_range(r_max, v, &self.sim));
         if range < bound {
             return Err(invalid(
                 "filter.range",
