@@ -51,6 +51,7 @@ __all__ = [
     "cylinder_clearance",
     "danger_labels",
     "evaluate",
+    "first_overlap",
     "indicators",
     "lookahead_cost",
     "min_clearance_per_step",
