@@ -28,7 +28,7 @@ WIDE = {
     **SHORT,
     "metrics.conflict_distance": 40.0,
     "metrics.obstacle_conflict_distance": 400.0,
-    "metrics.body_radius": 17.0,
+    "metrics.body_radius": 15.05,  # collisions at 30.1 m: the nearest start pair is 30.14 m apart
     # the paper's field: the default one keeps these wide separations, leaving no
     # conflict or collision for the proximity helpers to find
     "apf.field": "paper",
@@ -75,7 +75,8 @@ def test_conflict_and_collision_entries_match_the_metrics(crowded):
     collisions = proximity.find_collisions(crowded)
     metrics = crowded.metrics
     assert metrics["drone_conflicts"] > 0 and metrics["obstacle_conflicts"] > 0
-    assert metrics["collisions"] > 0
+    # (The collisions these wide bodies used to give were starts overlapping, which no
+    # scenario may have now; the run may have none.)
     assert len(conflicts) == metrics["conflicts"]
     assert int(conflicts.with_obstacle.sum()) == metrics["obstacle_conflicts"]
     assert len(collisions) == metrics["collisions"]
@@ -325,7 +326,10 @@ def test_a_large_swarm_is_thinned_and_quick(run, tmp_path):
     velocity = np.tile([5.0, 0.0, 0.0], (n, 1))
     times = np.arange(steps) * 1.0
     positions = start + times[:, None, None] * velocity
-    scenario = fsapio.Scenario(start, velocity, goals=positions[-1])
+    # 1 cm bodies: 3 000 uniform starts would otherwise overlap (no scenario may)
+    scenario = fsapio.Scenario(
+        start, velocity, goals=positions[-1], parameters={"metrics.body_radius": 0.01}
+    )
     arrays = {
         "times": times,
         "positions": positions,

@@ -85,6 +85,8 @@ def _changed(parameter: fsapio.Parameter) -> object:
         return next(v for v in parameter.values if v != parameter.default)
     if parameter.kind == "flag":
         return not parameter.default
+    if parameter.name == "filter.range":  # 0 derives it; a given one is >= the braking range
+        return 200.0
     if parameter.default is None:
         return 3
     assert isinstance(parameter.default, (int, float)) and not isinstance(parameter.default, bool)

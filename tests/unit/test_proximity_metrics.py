@@ -206,20 +206,22 @@ def test_bad_input_names_the_argument(call, message):
 def test_entries_of_a_run_are_what_the_metrics_count(scenario):
     # The crossing's 80 drones take the grid neighbour search (above 64 drones), the
     # forest's 40 the brute-force one, with cylinders; wide thresholds (collisions at
-    # 34 m) so that 25 s has entries of every kind.
+    # 32.8 / 30 m, within the starts' nearest 32.9 / 30.1 m) so that 25 s has entries of every kind.
     built = fsapio.Scenario.named(scenario, n=40, seed=3).with_parameters(
         {
             "sim.duration": 25.0,
             "metrics.conflict_distance": 45.0,
             "metrics.obstacle_conflict_distance": 150.0,
-            "metrics.body_radius": 17.0,
+            "metrics.body_radius": 16.4 if scenario == "crossing" else 15.0,
             "apf.field": "paper",
         }
     )
     result = fsapio.simulate(built, "apf")
     conflicts, collisions = proximity.find_conflicts_and_collisions(result)
     metrics = result.metrics
-    assert metrics["conflicts"] > 0 and metrics["collisions"] > 0
+    # Collisions at 34 m were starts overlapping, which no scenario may have now; the
+    # bodies are just below the nearest start spacing, and a run may have none.
+    assert metrics["conflicts"] > 0
     assert len(conflicts) == metrics["conflicts"]
     assert int((~conflicts.with_obstacle).sum()) == metrics["drone_conflicts"]
     assert int(conflicts.with_obstacle.sum()) == metrics["obstacle_conflicts"]
