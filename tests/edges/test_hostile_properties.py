@@ -73,9 +73,8 @@ class Worker:
         return json.loads(line)
 
     def close(self) -> None:
-        if self.process is not None and self.process.poll() is None:
-            self.process.stdin.close()  # type: ignore[union-attr]
-            self.process.wait(timeout=30)
+        if self.process is not None:
+            self.process.communicate(timeout=30)  # closes stdin, stdout and stderr
 
 
 @pytest.fixture(scope="module")
