@@ -109,7 +109,7 @@ def _instances(
 ):
     if isinstance(scenario, str):
         if scenario not in SCENARIO_NAMES:
-            raise ValueError(
+            raise _fsapio.InvalidArgumentError(
                 f"unknown scenario {scenario!r}; the built-in scenarios are "
                 f"{', '.join(SCENARIO_NAMES)}"
             )
@@ -162,7 +162,7 @@ def assess_frame(
     """
     runs = check_runs(runs)  # the limit of compare's, before any instance is built
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
-        raise ValueError(f"seed must be a non-negative int; got {seed!r}")
+        raise _fsapio.InvalidArgumentError(f"seed must be a non-negative int; got {seed!r}")
     name, nominal, tests = _instances(scenario, int(runs), int(seed), scenario_options)
     if safety_model is None:
         if calibration is not None:

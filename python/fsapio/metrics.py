@@ -34,6 +34,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from fsapio import _fsapio
+from fsapio._fsapio import InvalidArgumentError
 from fsapio.obstacles import Cylinder
 
 
@@ -51,7 +52,7 @@ def cylinder_clearance(points: NDArray[np.float64], obstacles: list[Cylinder]) -
     nearest face (side, top or ground)."""
     points = _positions(points)
     if points.ndim == 0 or points.shape[-1] != 3:
-        raise ValueError(f"points has shape {points.shape}; expected (..., 3)")
+        raise InvalidArgumentError(f"points has shape {points.shape}; expected (..., 3)")
     flat = _fsapio.cylinder_clearance(points.reshape(-1, 3), _cylinders(obstacles))
     return flat.reshape(*points.shape[:-1], len(obstacles))
 
@@ -76,7 +77,7 @@ def per_present_drones(
     coordinates is left in, so ``per_step`` refuses it by name."""
     positions = np.asarray(positions, dtype=np.float64)
     if positions.ndim != 3 or positions.shape[-1] != 3:
-        raise ValueError(f"positions has shape {positions.shape}; expected (T, N, 3)")
+        raise InvalidArgumentError(f"positions has shape {positions.shape}; expected (T, N, 3)")
     present = np.logical_not(np.isnan(positions).all(axis=2))
     if present.all():
         return per_step(positions)

@@ -63,7 +63,8 @@ class Simulation:
     general frame shipped with fsapio (nothing to calibrate), or, with ``safety.frame =
     "scenario"`` or parameters the general frame was not fitted for, a frame calibrated
     first on plain-APF flights of the whole scenario (up to 8 of them, at most 4
-    million drone-steps in all; docs/zones.md) — seconds for the paper scenario, many
+    million drone-steps in all but at least one whole flight; one flight beyond
+    ``SIZE_LIMITS["calibration_drone_steps"]`` is refused; docs/zones.md) — seconds for the paper scenario, many
     minutes for thousands of drones (pass a saved frame to skip it). Ctrl-C interrupts
     the calibration and :meth:`step` within about 50 ms (``KeyboardInterrupt``); an
     interrupted ``step(n)`` leaves the simulation at the last step it finished
@@ -100,14 +101,16 @@ class Simulation:
                 f"got {type(scenario).__name__}"
             )
         if not isinstance(controller, str) or controller not in _fsapio.CONTROLLER_NAMES:
-            raise ValueError(
+            raise _fsapio.InvalidArgumentError(
                 f"unknown controller {controller!r} for Simulation; the controllers are "
                 f"{', '.join(_fsapio.CONTROLLER_NAMES)}"
             )
         if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
-            raise ValueError(f"seed must be a non-negative int; got {seed!r}")
+            raise _fsapio.InvalidArgumentError(f"seed must be a non-negative int; got {seed!r}")
         if seed > MAX_SEED:
-            raise ValueError(f"seed must be in [0, 2**64 - 1 = {MAX_SEED}]; got {seed}")
+            raise _fsapio.InvalidArgumentError(
+                f"seed must be in [0, 2**64 - 1 = {MAX_SEED}]; got {seed}"
+            )
         if safety_model is not None and not isinstance(safety_model, SafetyModel):
             raise TypeError("safety_model must be a fsapio.SafetyModel")
         check_progress(progress)
@@ -133,7 +136,9 @@ class Simulation:
         if isinstance(n, bool) or not isinstance(n, (int, np.integer)):
             raise TypeError(f"n must be an int; got {type(n).__name__}")
         if n < 0:
-            raise ValueError(f"n must be >= 0; got {n}")
+            raise _fsapio.InvalidArgumentError(f"n must be >= 0; got {n}")
+        if n > 2**63 - 1:  # the native count is 64-bit; no run could reach it anyway
+            raise _fsapio.TooLargeError(f"n = {n} is beyond the limit of 2**63 - 1 steps")
         with self._lock:
             self._native.step(int(n))
 
@@ -151,7 +156,9 @@ class Simulation:
         a = as_float_array(accelerations, "accelerations")
         if a.ndim != 2 or a.shape[1] != 3 or a.shape[0] != self.n_drones:
             shape = "(" + ", ".join(str(d) for d in a.shape) + ("," if a.ndim == 1 else "") + ")"
-            raise ValueError(f"accelerations has shape {shape}; expected ({self.n_drones}, 3)")
+            raise _fsapio.InvalidArgumentError(
+                f"accelerations has shape {shape}; expected ({self.n_drones}, 3)"
+            )
         if not isinstance(filter, (bool, np.bool_)):
             raise TypeError(f"filter must be a bool; got {type(filter).__name__}")
         with self._lock:

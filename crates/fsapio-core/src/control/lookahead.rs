@@ -25,8 +25,8 @@ use crate::control::safe_set::{violation, INSIDE_TOLERANCE};
 use crate::filter::HalfSpace;
 use crate::math::{clip_norm, Vector};
 use crate::safety::indicators::{drone_row, DroneRow};
-use crate::safety::rows::fill_row_tail;
 use crate::safety::model::SafetyModel;
+use crate::safety::rows::fill_row_tail;
 use crate::safety::score_scale::apply_knots;
 use crate::world::neighbors::{Neighbor, NeighborLists};
 

@@ -1,6 +1,7 @@
 //! [`Scenario::validate`]: the parameter structs check themselves (each `validate()`
 //! sits beside its fields and names the dotted parameter), the scenario checks what
-//! spans them: drones, groups and where the drones start.
+//! spans them: drones, groups and where the drones start (no two bodies overlapping,
+//! [`first_overlap`]; none inside an obstacle).
 
 use crate::error::{FsapioError, Result};
 use crate::safety::indicators::require_bounded_vectors;
@@ -35,6 +36,8 @@ impl Scenario {
         self.validate_radii()?;
         self.validate_cooperative()?;
         self.validate_groups()?;
+        self.validate_filter_range()?;
+        self.validate_separation()?;
         self.validate_starts()?;
         self.validate_planar()
     }
@@ -99,6 +102,44 @@ impl Scenario {
         ))
     }
 
+    /// A `filter.range` > 0 (it replaces both derived partner ranges, docs/method.md
+    /// §4b) must be at least both at the fastest closing speeds the scenario allows
+    /// (u = v_max: `2 r_max + margin + v_c²/(4α) + v_c Δt`, v_c = 2 (v_max + a_max Δt),
+    /// and the surfaces' `r_max + obstacle_margin + u_c²/(2α) + u_c Δt`): a shorter
+    /// range hides a pair that can no longer brake before D_s (a head-on `cbf` pair
+    /// then collides).
+    fn validate_filter_range(&self) -> Result<()> {
+        let range = self.filter.range;
+        if range <= 0.0 {
+            return Ok(());
+        }
+        let derived = crate::filter::step::FilterParams { range: 0.0, ..self.filter };
+        let r_max = self.radii().into_iter().fold(0.0, f64::max);
+        let v = self.sim.v_max;
+        let bound =
+            derived.neighbor_range(r_max, v, &self.sim).max(derived.obstacle_range(r_max, v, &self.sim));
+        if range < bound {
+            return Err(invalid(
+                "filter.range",
+                format!(
+                    "must be 0 (derived) or at least the braking range at the closing speeds this \
+                     scenario allows, {bound:.3} m (2 r_max + filter.margin + v_c²/(4α) + v_c Δt, \
+                     v_c = 2 (sim.v_max + sim.a_max Δt)); got {}",
+                    crate::error::shown(&range)
+                ),
+            ));
+        }
+        Ok(())
+    }
+
+    /// No two bodies overlap at the start: |x_i − x_j| ≥ r_i + r_j ([`first_overlap`]).
+    fn validate_separation(&self) -> Result<()> {
+        match first_overlap(&self.positions, &self.radii()) {
+            None => Ok(()),
+            Some(overlap) => Err(invalid("positions", overlap.to_string())),
+        }
+    }
+
     /// Checks every parameter against its declaration ([`PARAMETERS`]: at most
     /// [`crate::math::COORDINATE_LIMIT`] in magnitude, in its range), then what spans
     /// several fields (Δt ≤ T, θ1 < θ2); the error names the dotted parameter (`sim.dt`,
@@ -108,7 +149,15 @@ impl Scenario {
             parameter.check(self)?;
         }
         self.sim.validate()?;
+        self.flight_steps()?;
         self.safety.validate()
+    }
+
+    /// The steps of one flight, round(`sim.duration` / `sim.dt`), at most
+    /// [`crate::limits::MAX_STEPS`] ([`crate::limits::flight_steps`]: the error names
+    /// `sim.dt`; checked in floating point before any conversion).
+    pub fn flight_steps(&self) -> Result<usize> {
+        crate::limits::flight_steps(self.sim.duration, self.sim.dt)
     }
 
     /// Every group consistent (one slot per member, bounded route and slots, a cruise
@@ -196,6 +245,74 @@ impl Scenario {
         }
         Ok(())
     }
+}
+
+/// Two drones whose bodies overlap at the start (`i < j`), as [`first_overlap`] finds them.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Overlap {
+    /// The lower index.
+    pub i: usize,
+    /// The higher index.
+    pub j: usize,
+    /// |x_i − x_j|, m.
+    pub distance: f64,
+    /// r_i + r_j, m.
+    pub contact: f64,
+}
+
+impl std::fmt::Display for Overlap {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let Overlap { i, j, distance, contact } = *self;
+        write!(
+            f,
+            "drone {j} starts {distance} m from drone {i}, closer than their body radii r_{i} + r_{j} ({contact} m)"
+        )
+    }
+}
+
+/// The start-geometry check every entry shares (constructors, builders, sweeps, files):
+/// the first pair with |x_i − x_j| < r_i + r_j — the lowest j, then the lowest i < j,
+/// as a loop over all pairs in that order finds it — or `None`. A hash grid of cells
+/// 2·max r wide: each drone is compared with those in its own and the 26 adjacent
+/// cells only, O(N) for bodies that do not overlap (a cell then holds a bounded number
+/// of them when the radii are alike).
+pub fn first_overlap(positions: &[crate::math::Vector], radii: &[f64]) -> Option<Overlap> {
+    let r_max = radii.iter().copied().fold(0.0, f64::max);
+    if positions.len() < 2 || !(r_max > 0.0 && r_max.is_finite()) {
+        return None;
+    }
+    let cell = 2.0 * r_max;
+    let key = |p: &crate::math::Vector| {
+        [p.x, p.y, p.z].map(|c| (c / cell).floor().clamp(i64::MIN as f64, i64::MAX as f64) as i64)
+    };
+    let mut grid: std::collections::HashMap<[i64; 3], Vec<usize>> = std::collections::HashMap::new();
+    for (i, p) in positions.iter().enumerate() {
+        grid.entry(key(p)).or_default().push(i);
+    }
+    for (j, p) in positions.iter().enumerate() {
+        let [x, y, z] = key(p);
+        let mut lowest: Option<Overlap> = None;
+        for dx in -1..=1 {
+            for dy in -1..=1 {
+                for dz in -1..=1 {
+                    let at = [x.saturating_add(dx), y.saturating_add(dy), z.saturating_add(dz)];
+                    for &i in grid.get(&at).map_or(&[][..], Vec::as_slice) {
+                        if i >= j || lowest.is_some_and(|o| o.i < i) {
+                            continue;
+                        }
+                        let (distance, contact) = ((p - positions[i]).norm(), radii[i] + radii[j]);
+                        if distance < contact {
+                            lowest = Some(Overlap { i, j, distance, contact });
+                        }
+                    }
+                }
+            }
+        }
+        if lowest.is_some() {
+            return lowest;
+        }
+    }
+    None
 }
 
 impl SafetyParams {

@@ -113,7 +113,8 @@ impl SimParams {
 
     /// Checks Δt ≤ T (each value's own range is checked by the parameter table): a run
     /// takes round(T/Δt) steps, so a Δt above T gives at most one step, and beyond 2T
-    /// none (a run that reports its arrival time as 0 s).
+    /// none (a run that reports its arrival time as 0 s). (The scenario checks
+    /// round(T/Δt) against the step limit, `Scenario::flight_steps`.)
     pub fn validate(&self) -> Result<()> {
         if self.dt > self.duration {
             return Err(FsapioError::Invalid {
