@@ -64,8 +64,9 @@ class Simulation:
     "scenario"`` or parameters the general frame was not fitted for, a frame calibrated
     first on plain-APF flights of the whole scenario (up to 8 of them, at most 4
     million drone-steps in all but at least one whole flight; one flight beyond
-    ``SIZE_LIMITS["calibration_drone_steps"]`` is refused; docs/zones.md) — seconds for the paper scenario, many
-    minutes for thousands of drones (pass a saved frame to skip it). Ctrl-C interrupts
+    ``SIZE_LIMITS["calibration_drone_steps"]`` is refused; docs/zones.md) — seconds
+    for the paper scenario, many minutes for thousands of drones (pass a saved frame to
+    skip it). Ctrl-C interrupts
     the calibration and :meth:`step` within about 50 ms (``KeyboardInterrupt``); an
     interrupted ``step(n)`` leaves the simulation at the last step it finished
     (:attr:`step_index`). ``progress`` reports the calibration's steps as
