@@ -230,6 +230,28 @@ def test_entries_of_a_run_are_what_the_metrics_count(scenario):
         assert metrics["obstacle_conflicts"] > 0
 
 
+def test_collision_entries_of_a_run_are_what_the_metrics_count() -> None:
+    """Genuine collisions (no scenario may start overlapping): three non-cooperative
+    drones fly their routes through one another, a head-on pair and a crosser, so every
+    pair enters collision once; the entries found from the recording are those the
+    run's metrics count."""
+    positions = np.array([[-60.0, 0.0, 50.0], [60.0, 0.0, 50.0], [0.0, -60.0, 50.0]])
+    goals = np.array([[60.0, 0.0, 50.0], [-60.0, 0.0, 50.0], [0.0, 60.0, 50.0]])
+    scenario = fsapio.Scenario(
+        positions,
+        np.zeros_like(positions),
+        goals=goals,
+        radii=[2.0, 3.0, 4.0],
+        cooperative=[False, False, False],
+        parameters={"sim.duration": 30.0},
+    )
+    result = fsapio.simulate(scenario, "apf")
+    conflicts, collisions = proximity.find_conflicts_and_collisions(result)
+    assert result.metrics["collisions"] > 0
+    assert len(collisions) == result.metrics["collisions"]
+    assert len(conflicts) == result.metrics["conflicts"]
+
+
 def test_absent_drones_are_left_out_of_their_steps() -> None:
     """A flight log's absent drone (an all-NaN row) does not count at the steps it is
     absent: the result equals that of the same steps without it; a partly NaN row is
