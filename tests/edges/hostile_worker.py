@@ -17,7 +17,7 @@ import numpy as np
 
 import fsapio
 
-FRAME = fsapio.SafetyModel.fit(np.random.default_rng(0).random((20, 8)))
+FRAME = fsapio.SafetyModel.fit(np.random.default_rng(0).random((20, 9)))
 MAX_FLOWN_STEPS = 400  # a call that would fly longer is built, not flown (time bound)
 
 

@@ -15,7 +15,8 @@ import fsapio
 DT, A_MAX, V_MAX = 0.05, 10.0, 15.0
 ALPHA = A_MAX / 3
 CLOSING = 2 * (V_MAX + A_MAX * DT)
-BOUND = 2 * 1.0 + 13.0 + CLOSING**2 / (4 * ALPHA) + CLOSING * DT  # 88.625 m at the defaults
+MARGIN = float(fsapio.PARAMETERS["filter.margin"].default)
+BOUND = 2 * 1.0 + MARGIN + CLOSING**2 / (4 * ALPHA) + CLOSING * DT  # 77.625 m at the defaults
 DELTA = (2 * A_MAX * DT) ** 2 / (4 * ALPHA) + 2 * A_MAX * DT**2
 
 
@@ -29,7 +30,7 @@ def head_on(range_m: float, offset: float = 0.0) -> fsapio.Scenario:
     )
 
 
-@pytest.mark.parametrize("range_m", [0.5, 5.0, 20.0, 88.0])
+@pytest.mark.parametrize("range_m", [0.5, 5.0, 20.0, 77.0])
 def test_a_range_below_the_braking_range_is_refused_with_the_bound(range_m: float) -> None:
     with pytest.raises(fsapio.InvalidArgumentError) as info:
         head_on(range_m)

@@ -49,7 +49,11 @@ class Worker:
             cwd=root,
         )
         assert process.stdout is not None
-        assert json.loads(process.stdout.readline()) == {"ready": True}
+        first = process.stdout.readline()
+        if first.strip() != json.dumps({"ready": True}):
+            process.kill()
+            _, err = process.communicate()  # closes the pipes: no leak into later tests
+            raise AssertionError(f"the worker did not start: {first!r}, stderr {err[-2000:]!r}")
         return process
 
     def call(self, kind: str, args: dict[str, Any]) -> dict[str, Any]:
@@ -70,7 +74,13 @@ class Worker:
             _, err = process.communicate()
             self.process = None
             return {"outcome": "died", "status": process.returncode, "stderr": err[-2000:]}
-        return json.loads(line)
+        try:
+            return json.loads(line)
+        except json.JSONDecodeError:
+            process.kill()
+            _, err = process.communicate()
+            self.process = None
+            return {"outcome": "garbled", "line": line[:2000], "stderr": err[-2000:]}
 
     def close(self) -> None:
         if self.process is not None:

@@ -27,7 +27,7 @@ SCRIPT = """
 import sys, time, numpy as np, fsapio
 n, controller = {n}, {controller!r}
 s = fsapio.Scenario.antipodal(n, max(200.0, 2.0 * n))
-frame = fsapio.SafetyModel.fit(np.random.default_rng(0).random((20, 8)))
+frame = fsapio.SafetyModel.fit(np.random.default_rng(0).random((20, 9)))
 sim = fsapio.Simulation(s, controller, safety_model=frame)
 sim.step(2)
 print("ready", flush=True)

@@ -43,9 +43,10 @@ def test_compare_refuses_a_tiny_step_given_as_a_parameter() -> None:
 
 
 def test_a_calibration_beyond_its_drone_steps_is_refused_with_the_number() -> None:
-    # 11 drones × 9 990 000 steps: each within its own limit, the product beyond 1e8
+    # 11 drones × 9 990 000 steps: each within its own limit, the product beyond 1e8;
+    # a frame calibrated on the scenario (the general frame flies nothing)
     big = fsapio.Scenario.antipodal(11, 400.0).with_parameters(
-        {"sim.dt": 1e-4, "sim.duration": 999.0}
+        {"sim.dt": 1e-4, "sim.duration": 999.0, "safety.frame": "scenario"}
     )
     numbers = (
         r"^sim\.duration: calibrating the frame would fly 11 drones × 9990000 steps "

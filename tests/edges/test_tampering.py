@@ -81,7 +81,7 @@ def test_messages_name_the_argument_at_fault() -> None:
     ):
         fsapio.Scenario(np.zeros((3, 2)), goals=np.zeros((3, 3)))
     sim = fsapio.Simulation(
-        fsapio.Scenario.antipodal(4), "apf", safety_model=fsapio.SafetyModel.fit(np.eye(8)[:4] + 1)
+        fsapio.Scenario.antipodal(4), "apf", safety_model=fsapio.SafetyModel.fit(np.eye(9)[:4] + 1)
     )
     for n in (2**64, 2**63):
         with pytest.raises(fsapio.TooLargeError, match=rf"^n = {n} is beyond the limit"):

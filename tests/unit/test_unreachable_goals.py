@@ -26,9 +26,9 @@ def _pairs_scenario(margin: float | None = None) -> fsapio.Scenario:
 def test_the_pairs_are_the_brute_force_ones() -> None:
     rng = np.random.default_rng(3)
     for margin in (0.5, 2.0, 13.0):
-        starts = np.column_stack(
-            [rng.uniform(0, 400, 40), rng.uniform(0, 400, 40), np.full(40, 50.0)]
-        )
+        # starts on a 60 m grid (no two bodies may start overlapping), goals random
+        grid = np.stack(np.meshgrid(np.arange(8), np.arange(5)), -1).reshape(40, 2) * 60.0
+        starts = np.column_stack([grid, np.full(40, 50.0)])
         goals = np.column_stack(
             [rng.uniform(0, 120, 40), rng.uniform(0, 120, 40), np.full(40, 50.0)]
         )
