@@ -70,19 +70,20 @@ test: build test-rust test-python test-wheel ## Build everything and run every R
 lint: build docs ## rustfmt, clippy (-D warnings), ruff, mypy (python/fsapio, [tool.mypy] of pyproject.toml), the stub checked against the built module (mypy.stubtest), the docs built with warnings as errors
 	$(CARGO) fmt --all --check
 	$(CARGO) clippy --workspace --all-targets --locked -- -D warnings
-	$(VENV_ABS)/bin/ruff check python tests benchmarks examples
-	$(VENV_ABS)/bin/ruff format --check python tests benchmarks examples
+	$(VENV_ABS)/bin/ruff check python tests benchmarks examples tools
+	$(VENV_ABS)/bin/ruff format --check python tests benchmarks examples tools
 	$(VENV_ABS)/bin/mypy
 	$(PY) -m mypy.stubtest fsapio._fsapio
 
-docs: $(STAMP) ## The documentation site in site/ (mkdocs + mkdocstrings) and the crates' rustdoc: pages and the API reference from the docstrings; any warning fails
+docs: $(STAMP) ## The documentation site in site/ (mkdocs + mkdocstrings) and the crates' rustdoc: pages and the API reference from the docstrings; any warning, Sphinx role left or undocumented parameter fails (tools/check_api_docs.py)
 	NO_MKDOCS_2_WARNING=1 $(VENV_ABS)/bin/mkdocs build --strict --quiet
+	$(PY) tools/check_api_docs.py --site site --src python
 	RUSTDOCFLAGS="-D warnings" $(CARGO) doc --workspace --no-deps --locked --quiet
 
 fmt: $(STAMP) ## Format Rust and Python sources in place
 	$(CARGO) fmt --all
-	$(VENV_ABS)/bin/ruff format python tests benchmarks examples
-	$(VENV_ABS)/bin/ruff check --fix python tests benchmarks examples
+	$(VENV_ABS)/bin/ruff format python tests benchmarks examples tools
+	$(VENV_ABS)/bin/ruff check --fix python tests benchmarks examples tools
 
 bench: build ## Every benchmark side by side (criterion; fsapio vs NumPy, vs ORCA, vs Dask); ratios printed, all written to benchmarks/RESULTS.md
 	$(PY) benchmarks/results.py --cargo $(CARGO) --out benchmarks/RESULTS.md

@@ -1,18 +1,19 @@
 """fsapio — safety-assessment-driven collision avoidance for drone formations (FSA-PIO).
 
 The method (``docs/method.md``): eight per-drone collision-risk indicators
-(:func:`indicators`) are folded by PCA into one safety score in [0, 1]
-(:func:`pca_score`, :class:`SafetyModel`), which puts each drone in a safe, alert or
-high-risk zone (:func:`zones`). High-risk drones refine their direction with
-pigeon-inspired optimisation (:func:`pio_minimize`; :func:`pso_minimize` is the
-baseline), which works on any function of a vector; :func:`optimise_direction` runs
-the controllers' PIO refinement of one drone's direction on a snapshot, with the
-look-ahead cost :func:`lookahead_cost`. :func:`sweep` runs parameter sweeps and
-Monte-Carlo studies, locally or on a Dask cluster.
+([`indicators`][fsapio.indicators]) are folded by PCA into one safety score in [0, 1]
+([`pca_score`][fsapio.pca_score], [`SafetyModel`][fsapio.SafetyModel]), which puts each drone in a
+safe, alert or high-risk zone ([`zones`][fsapio.zones]). High-risk drones refine their direction
+with pigeon-inspired optimisation ([`pio_minimize`][fsapio.pio_minimize];
+[`pso_minimize`][fsapio.pso_minimize] is the baseline), which works on any function of a vector;
+[`optimise_direction`][fsapio.optimise_direction] runs the controllers' PIO refinement of one
+drone's direction on a snapshot, with the look-ahead cost [`lookahead_cost`][fsapio.lookahead_cost].
+[`sweep`][fsapio.sweep] runs parameter sweeps and Monte-Carlo studies, locally or on a Dask cluster.
 
 Units throughout: metres, seconds, m/s. Coordinates and velocity components must be
-finite and within ±:data:`COORDINATE_LIMIT` (1e9), and so must every gain and range
-(``k_r``, ``d0``, ``perception_radius``, every scenario parameter), so that no metric overflows.
+finite and within ±[`COORDINATE_LIMIT`][fsapio.COORDINATE_LIMIT] (1e9), and so must every gain and
+range (``k_r``, ``d0``, ``perception_radius``, every scenario parameter), so that no metric
+overflows.
 """
 
 from fsapio import _numpy_api, scenario_file  # noqa: F401  (_numpy_api: see its docs)

@@ -1,4 +1,4 @@
-"""``python -m fsapio``: the command line (:mod:`fsapio.cli`)."""
+"""``python -m fsapio``: the command line (``fsapio.cli``)."""
 
 import sys
 

@@ -1,8 +1,8 @@
-"""The text of a :class:`~fsapio.Comparison`: the metrics' labels and units, the
+"""The text of a [`Comparison`][fsapio.Comparison]: the metrics' labels and units, the
 terminal table (metrics as rows with their units, controllers as columns, no line
 wider than asked) and the Markdown of the paper's Table 3 layout, with the notes both
 share: the frame, what each missing interval means, p-values at their floor for n, and
-Holm's adjustment. (:mod:`fsapio.comparison` re-exports the labels and units.)"""
+Holm's adjustment. (``fsapio.comparison`` re-exports the labels and units.)"""
 
 from __future__ import annotations
 
@@ -30,8 +30,8 @@ TABLE3_METRICS: tuple[tuple[str, str], ...] = (
     ("arrival_time", "Arrival time (s)"),
     ("formation_error", "Formation error (m)"),
 )
-"""The columns of :meth:`Comparison.to_markdown`, as ``(metric, label)`` pairs: the
-paper's Table 3, then the rest; the labels carry the units."""
+"""The columns of [`Comparison.to_markdown`][fsapio.Comparison.to_markdown], as ``(metric, label)``
+pairs: the paper's Table 3, then the rest; the labels carry the units."""
 
 METRIC_UNITS: dict[str, str] = {
     "algebraic_connectivity": "1",
@@ -69,7 +69,7 @@ events, ``share`` of drone-steps, drones or samples in [0, 1], ``1`` dimensionle
 
 
 def metric_unit(metric: str) -> str:
-    """The unit of ``metric`` (:data:`METRIC_UNITS`; ``""`` for a name it does not
+    """The unit of ``metric`` (``METRIC_UNITS``; ``""`` for a name it does not
     list)."""
     return METRIC_UNITS.get(metric, "")
 
@@ -81,7 +81,8 @@ GAP = "  "
 #: beside the widest cell (a paired difference and its interval, under 30).
 MIN_WIDTH = 72
 
-#: What each note of a missing interval means (:attr:`fsapio.statistics.Interval.note`).
+#: What each note of a missing interval means
+#: ([`fsapio.statistics.Interval.note`][fsapio.statistics.Interval.note]).
 NOTE_MEANINGS = {
     "no runs": "no run reported the metric",
     "1 run": "one run has no interval",
@@ -238,7 +239,7 @@ def notes(comparison: Comparison) -> list[str]:
 
 
 def terminal_text(comparison: Comparison, width: int = 100) -> str:
-    """:meth:`Comparison.to_text`."""
+    """[`Comparison.to_text`][fsapio.Comparison.to_text]."""
     if isinstance(width, bool) or not isinstance(width, int) or width < MIN_WIDTH:
         raise ValueError(f"width must be an int >= {MIN_WIDTH}; got {width!r}")
     labels = _label(comparison)
@@ -308,7 +309,7 @@ def terminal_text(comparison: Comparison, width: int = 100) -> str:
 
 
 def markdown_text(comparison: Comparison) -> str:
-    """:meth:`Comparison.to_markdown`."""
+    """[`Comparison.to_markdown`][fsapio.Comparison.to_markdown]."""
     header = "| Method | " + " | ".join(label for _, label in TABLE3_METRICS) + " |"
     rule = "|---|" + "---|" * len(TABLE3_METRICS)
     rows = [header, rule]

@@ -1,5 +1,5 @@
 """Type stubs of the native module ``fsapio._fsapio``. Users call the wrappers in
-:mod:`fsapio`, which convert, validate and document."""
+``fsapio``, which convert, validate and document."""
 
 from collections.abc import Callable
 from typing import Any, Literal, final
@@ -92,7 +92,7 @@ INDICATOR_NAMES: list[str]
 
 class InternalError(RuntimeError):
     """A broken invariant inside the Rust core (a bug, never bad input: bad input is a
-    ValueError or :class:`fsapio.ConfigError` naming the argument)."""
+    ValueError or [`fsapio.ConfigError`][fsapio.ConfigError] naming the argument)."""
 
 class FsapioError(ValueError):
     """Invalid input to fsapio: the base class of its argument errors (a ValueError)."""

@@ -1,13 +1,14 @@
 """The limits of user-given sizes and seeds, checked before anything is allocated: the
-one home of :data:`MAX_SEED` in Python (the CLI, the array helpers and every entry point
+one home of ``MAX_SEED`` in Python (the CLI, the array helpers and every entry point
 import it from here; its value comes from the native core's ``limits::MAX_SEED``).
 
 Seeds are unsigned 64-bit integers in the native core: every entry point takes
 ``0 <= seed <= 2**64 - 1`` and refuses anything else with a ``ValueError`` naming the
 argument and the range (rather than the binding's ``OverflowError: int too big to
 convert``, which names nothing). Counts that size native memory (drones, obstacles,
-optimiser iterations and population) have the limits of :data:`SIZE_LIMITS`, enforced
-by the native core with a :class:`fsapio.TooLargeError` naming the argument.
+optimiser iterations and population) have the limits of [`SIZE_LIMITS`][fsapio.SIZE_LIMITS],
+enforced by the native core with a [`fsapio.TooLargeError`][fsapio.TooLargeError] naming the
+argument.
 """
 
 from __future__ import annotations
@@ -21,30 +22,29 @@ MAX_SEED: int = int(_fsapio.MAX_SEED)
 
 SIZE_LIMITS: dict[str, int] = dict(_fsapio.SIZE_LIMITS)
 """The largest counts the native core builds or runs, checked before anything is
-allocated (a :class:`fsapio.TooLargeError` naming the argument beyond them):
+allocated (a [`fsapio.TooLargeError`][fsapio.TooLargeError] naming the argument beyond them):
 ``drones`` (1 000 000) and ``obstacles`` (1 000 000) of a built-in scenario, optimiser
 ``iterations`` per phase (10 000 000: one history entry each) and ``population``
 (1 000 000), ``swarm_floats`` = population × len(x0) (100 000 000, 800 MB), and
 ``neighbor_entries`` = Σᵢ |Nᵢ|, the drone–neighbour pairs of one snapshot (50 000 000,
 about 1.8 GB of neighbour lists: 20 000 drones within R of one another would need
-4·10⁸), checked by :func:`fsapio.indicators`, :func:`fsapio.evaluate` and every
-simulation step before the lists are built — ``max_neighbors`` / ``safety.max_neighbors``
-= k keeps any swarm under it (at most N·k pairs). A
-recording is limited by its byte budget (``max_recording_bytes``) instead, and memory
-the system refuses for it is a ``MemoryError``."""
+4·10⁸), checked by [`fsapio.indicators`][fsapio.indicators], [`fsapio.evaluate`][fsapio.evaluate]
+and every simulation step before the lists are built — ``max_neighbors`` / ``safety.max_neighbors``
+= k keeps any swarm under it (at most N·k pairs). A recording is limited by its byte budget
+(``max_recording_bytes``) instead, and memory the system refuses for it is a ``MemoryError``."""
 
-#: The largest sweep (grid points × controllers × seeds) :func:`fsapio.sweep` expands.
+#: The largest sweep (grid points × controllers × seeds) [`fsapio.sweep`][fsapio.sweep] expands.
 #: Every run becomes a task and a row held in memory (about 2 kB each with its
 #: identity and values), so ten million runs take some 20 GB before the first flight;
 #: beyond this a sweep is refused while its file is read, before any list is built.
 MAX_SWEEP_RUNS: int = 1_000_000
 
-#: The most Monte-Carlo runs one :func:`fsapio.compare` (runs × controllers) or
-#: :func:`fsapio.assess_frame` (runs) flies. Each run holds its scenario and a row of
-#: metrics in memory (about 4 kB), and the bootstrap interval of each metric over n
-#: runs costs about 10⁴·n operations plus BCa's jackknife, n² (42 s for one metric at
-#: n = 10⁵): beyond this a call is refused, naming ``runs``, before anything is built.
-#: Larger studies are several calls with consecutive seeds (or a sweep).
+#: The most Monte-Carlo runs one [`fsapio.compare`][fsapio.compare] (runs × controllers) or
+#: [`fsapio.assess_frame`][fsapio.assess_frame] (runs) flies. Each run holds its scenario and a row
+#: of metrics in memory (about 4 kB), and the bootstrap interval of each metric over n runs costs
+#: about 10⁴·n operations plus BCa's jackknife, n² (42 s for one metric at n = 10⁵): beyond this a
+#: call is refused, naming ``runs``, before anything is built. Larger studies are several calls with
+#: consecutive seeds (or a sweep).
 MAX_COMPARE_RUNS: int = 100_000
 
 
@@ -60,7 +60,7 @@ def check_seed(value: object, name: str = "seed") -> int:
 
 def check_runs(runs: object, controllers: int = 1, name: str = "runs") -> int:
     """``runs`` as a positive int with ``runs × controllers`` at most
-    :data:`MAX_COMPARE_RUNS`; a ``ValueError`` naming ``name`` and the
+    ``MAX_COMPARE_RUNS``; a ``ValueError`` naming ``name`` and the
     limit otherwise (checked before anything is built or flown)."""
     if isinstance(runs, bool) or not isinstance(runs, (int, np.integer)) or runs < 1:
         raise ValueError(f"{name} must be a positive int; got {runs!r}")

@@ -1,5 +1,5 @@
 """The parameter tables of ``docs/scenario-format.md``, rendered from the core's one
-declaration of every parameter (:data:`fsapio.PARAMETERS`).
+declaration of every parameter ([`fsapio.PARAMETERS`][fsapio.PARAMETERS]).
 
 ``python -m fsapio._parameter_docs`` rewrites the part of the page between the two
 markers; ``--check`` only says whether it is up to date (exit status 1 if not). A test
@@ -61,7 +61,7 @@ def render() -> str:
 
 
 def updated(page: str) -> str:
-    """``page`` with its generated part replaced by :func:`render`."""
+    """``page`` with its generated part replaced by ``render``."""
     start, end = page.index(BEGIN), page.index(END) + len(END)
     return page[:start] + render() + page[end:]
 

@@ -1,8 +1,8 @@
 """Every scenario parameter as the core declares it once (``fsapio-core``'s
 ``scenario/parameters/table.rs``, bound as ``_fsapio.PARAMETERS``): the name lists, the
 defaults of the keyword arguments that mirror a parameter, and what
-:meth:`fsapio.Scenario.with_parameters` and the sweeps accept. A parameter added to the
-table appears here without an edit."""
+[`fsapio.Scenario.with_parameters`][fsapio.Scenario.with_parameters] and the sweeps accept. A
+parameter added to the table appears here without an edit."""
 
 from __future__ import annotations
 
@@ -23,10 +23,10 @@ class Parameter:
     #: ``[filter] margin``).
     name: str
     #: ``"real"`` (a float), ``"count"`` (an int ≥ 0), ``"flag"`` (a bool) or
-    #: ``"choice"`` (a str, one of :attr:`values`).
+    #: ``"choice"`` (a str, one of ``values``).
     kind: Kind
     #: The default (the paper's value, or fsapio's where the paper gives none); None for
-    #: a count whose 0 means none (:attr:`none`).
+    #: a count whose 0 means none (``none``).
     default: float | int | bool | str | None
     #: The unit (``"m"``, ``"s"``, ``"m/s²"``, …); empty for a pure number.
     unit: str
@@ -78,7 +78,8 @@ apf, metrics, guidance, optimiser, filter): kind, default, unit, range and meani
 
 PARAMETER_NAMES: tuple[str, ...] = tuple(n for n, p in PARAMETERS.items() if p.kind != "choice")
 """Every numeric scenario parameter's dotted name (``"apf.k_r"``, ``"sim.duration"``, …),
-as accepted by :meth:`fsapio.Scenario.with_parameters`; units in :data:`PARAMETERS`."""
+as accepted by [`fsapio.Scenario.with_parameters`][fsapio.Scenario.with_parameters]; units in
+[`PARAMETERS`][fsapio.PARAMETERS]."""
 
 CHOICE_NAMES: tuple[str, ...] = tuple(n for n, p in PARAMETERS.items() if p.kind == "choice")
 """The dotted names of the named-choice (str-valued) parameters."""

@@ -15,7 +15,7 @@ if TYPE_CHECKING:
     from tqdm import tqdm
 
 #: What ``simulate(..., progress=)`` and ``Simulation(..., progress=)`` accept: ``None``
-#: (a bar on a terminal, see :func:`step_progress`), a bool, or ``report(done, total)``.
+#: (a bar on a terminal, see ``step_progress``), a bool, or ``report(done, total)``.
 ProgressArg = bool | Callable[[int, int], object] | None
 
 #: Seconds a long call runs before its default bar appears.
@@ -49,7 +49,7 @@ def step_progress(
     """The ``report(done, total)`` to hand a native call for ``progress=value``, counted
     in steps: ``False`` nothing; a callable itself; ``True`` a bar on standard error;
     ``None`` (the default) the same bar, but only when standard error is a terminal and
-    only once the call has lasted :data:`BAR_DELAY` s — so scripts, pipes, notebooks
+    only once the call has lasted ``BAR_DELAY`` s — so scripts, pipes, notebooks
     and short calls print nothing. The bar is removed when the block ends."""
     value = check_progress(value)
     if value is False:

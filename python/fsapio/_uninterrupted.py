@@ -10,14 +10,14 @@ Two kinds of section need it:
   the current Python thread state is NULL") — after the command has already reported
   its interrupt, so the exit status is lost.
 * **Renames that must happen together** (the two renames of an overwrite in
-  :mod:`fsapio._result_dir`).
+  ``fsapio._result_dir``).
 
 Why handlers and not ``pthread_sigmask``: a signal mask is per thread, and a process
 directs SIGINT and SIGTERM to any thread that does not block them — rayon's workers,
 once a native call has started them. Python then runs its handler in the main thread at
-the next bytecode, inside the section. So :func:`uninterrupted` swaps the handlers
+the next bytecode, inside the section. So ``uninterrupted`` swaps the handlers
 themselves for one that only records the signal, and on leaving restores them and
-re-raises each recorded signal with :func:`signal.raise_signal`: the restored handler
+re-raises each recorded signal with ``signal.raise_signal``: the restored handler
 (Python's, fsapio's CLI one, or the default action) runs as if the signal had come
 then. Delay: at most the section's length (an import: ~0.5 s for matplotlib).
 

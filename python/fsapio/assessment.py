@@ -3,10 +3,10 @@
 A drone-step is **danger** when the drone is in a conflict (another drone closer than
 ``metrics.conflict_distance``, or an obstacle clearance below
 ``metrics.obstacle_conflict_distance``) at some step within the next
-:data:`DANGER_HORIZON` = 3 s. The test of a frame: on Monte-Carlo plain-APF runs not
-used to fit it, the high-risk zone (score ≥ θ2) must catch at least 90% of danger
-drone-steps (recall) while holding at most 10% of all drone-steps (share);
-:func:`assess_frame` reports recall, precision, share and the raw score's ROC AUC.
+[`DANGER_HORIZON`][fsapio.DANGER_HORIZON] = 3 s. The test of a frame: on Monte-Carlo plain-APF runs
+not used to fit it, the high-risk zone (score ≥ θ2) must catch at least 90% of danger drone-steps
+(recall) while holding at most 10% of all drone-steps (share); [`assess_frame`][fsapio.assess_frame]
+reports recall, precision, share and the raw score's ROC AUC.
 """
 
 from __future__ import annotations
@@ -133,10 +133,10 @@ def assess_frame(
 
     For a built-in name, run k is ``Scenario.named(name, seed=seed + k,
     **scenario_options)``; by default the frame is calibrated on the nominal geometry
-    with seed 0 (as :func:`fsapio.compare` does; for ``forest``, whose geometry is the
+    with seed 0 (as [`fsapio.compare`][fsapio.compare] does; for ``forest``, whose geometry is the
     seed, the seed-0 forest), so with ``seed ≥ 1`` no test run was used to fit it.
     ``calibration`` overrides ``safety.calibration`` for that fit. A given
-    :class:`Scenario` is flown once, as is. Runs in parallel in Rust (GIL released).
+    [`Scenario`][fsapio.Scenario] is flown once, as is. Runs in parallel in Rust (GIL released).
     """
     runs = check_runs(runs)  # the limit of compare's, before any instance is built
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:

@@ -1,16 +1,16 @@
-"""Monte-Carlo comparison of controllers on one scenario: :func:`compare`.
+"""Monte-Carlo comparison of controllers on one scenario: [`compare`][fsapio.compare].
 
 Every controller flies the same ``runs`` Monte-Carlo instances (for a built-in
-scenario, instance k is built with seed ``seed + k``; a given :class:`Scenario` is
+scenario, instance k is built with seed ``seed + k``; a given [`Scenario`][fsapio.Scenario] is
 flown as is, and only the controllers' random streams change with k). All runs are
 scored in one frozen safety frame, fitted on plain-APF flights of the nominal geometry
 (perturbation 0; for ``forest``, whose geometry *is* the seed, the first instance), so
 the safety columns of different controllers are comparable. ``fsapio run NAME --seed
 k`` calibrates on instance k itself instead: its scores differ, and so do the flights
-of the controllers the score steers (``fsa-*``); :attr:`Comparison.frame` says which
+of the controllers the score steers (``fsa-*``); ``Comparison.frame`` says which
 frame a comparison used. The runs execute in parallel in Rust with the GIL released.
 The statistics (bootstrap CIs, paired tests against a baseline, Holm's adjustment
-across metrics) are those of :mod:`fsapio.statistics`.
+across metrics) are those of [`fsapio.statistics`][fsapio.statistics].
 """
 
 from __future__ import annotations
@@ -49,11 +49,13 @@ from fsapio.statistics import (
 from fsapio.statistics import t_critical as t_critical  # re-exported: it lived here
 
 PAIRED_TEST = "two-sided Wilcoxon signed-rank (zero differences dropped)"
-"""The paired test of :class:`Comparison` (:func:`fsapio.statistics.wilcoxon_p`)."""
+"""The paired test of [`Comparison`][fsapio.Comparison]
+([`fsapio.statistics.wilcoxon_p`][fsapio.statistics.wilcoxon_p])."""
 
 MULTIPLICITY = "Holm across the metrics of each controller"
-"""The family of :func:`fsapio.statistics.holm` in a :class:`Comparison`: for each
-controller, its tests against the baseline over the metrics both report."""
+"""The family of [`fsapio.statistics.holm`][fsapio.statistics.holm] in a
+[`Comparison`][fsapio.Comparison]: for each controller, its tests against the baseline over the
+metrics both report."""
 
 _INTERVAL_NAMES = {"bca": "BCa bootstrap", "percentile": "percentile bootstrap", "t": "Student t"}
 
@@ -61,13 +63,14 @@ _INTERVAL_NAMES = {"bca": "BCa bootstrap", "percentile": "percentile bootstrap",
 class Comparison:
     """Per controller, the mean and confidence interval of every metric over the runs
     (BCa bootstrap by default, ``interval="t"`` for Student t; see
-    :mod:`fsapio.statistics`), and, with a ``baseline`` controller, every other
+    [`fsapio.statistics`][fsapio.statistics]), and, with a ``baseline`` controller, every other
     controller paired against it on the shared seeds (mean difference with its CI,
     Wilcoxon signed-rank p-value, its floor for n, and Holm's adjustment across the
-    metrics). ``per_run`` keeps the raw metrics of every run (:meth:`to_arrow` as a
-    table); run k of every controller used seed ``seed + k``; ``runs`` is the number
-    of runs per controller. ``frame`` describes the safety frame the runs were scored
-    in (``source``, ``calibration``, ``fitted_on``; None when not known)."""
+    metrics). ``per_run`` keeps the raw metrics of every run
+    ([`to_arrow`][fsapio.Comparison.to_arrow] as a table); run k of every controller used seed
+    ``seed + k``; ``runs`` is the number of runs per controller. ``frame`` describes the safety
+    frame the runs were scored in (``source``, ``calibration``, ``fitted_on``; None when not known).
+    """
 
     def __init__(
         self,
@@ -151,7 +154,7 @@ class Comparison:
 
     def ci95(self, controller: str, metric: str) -> float:
         """The 95% Student-t half-width ``t_{0.975, n−1} · s / √n`` of ``metric`` for
-        ``controller`` whatever :attr:`interval` is (NaN for fewer than 2 runs or no
+        ``controller`` whatever ``interval`` is (NaN for fewer than 2 runs or no
         spread)."""
         found = mean_interval(self._values(controller, metric), "t", 0.95)
         return 0.5 * (found.high - found.low)
@@ -164,7 +167,7 @@ class Comparison:
     @property
     def frame_label(self) -> str:
         """One line naming the frame the runs were scored in and how it was calibrated
-        (``frame: unknown`` when :attr:`frame` is None)."""
+        (``frame: unknown`` when ``frame`` is None)."""
         if self.frame is None:
             return "frame: unknown (the per-run metrics were given without one)"
         return f"frame: {self.frame['fitted_on']}, calibration {self.frame['calibration']}" + (
@@ -184,7 +187,8 @@ class Comparison:
         and formation error): one row per controller, ``mean [low, high]`` cells
         (``mean (no spread)``, ``(1 run)`` or ``(n < 6)`` without an interval); with a
         baseline, a second table of the paired differences against it with their raw
-        and Holm-adjusted Wilcoxon p-values; then the notes of :meth:`to_text`."""
+        and Holm-adjusted Wilcoxon p-values; then the notes of
+        [`to_text`][fsapio.Comparison.to_text]."""
         return markdown_text(self)
 
     def to_dict(self) -> dict[str, Any]:
@@ -254,7 +258,7 @@ class Comparison:
         }
 
     def to_json(self) -> str:
-        """:meth:`to_dict` as JSON (strict: NaN written as ``null``)."""
+        """[`to_dict`][fsapio.Comparison.to_dict] as JSON (strict: NaN written as ``null``)."""
         return json.dumps(self.to_dict(), indent=2, sort_keys=True, allow_nan=False)
 
     def to_csv(self, path: str | os.PathLike[str]) -> Path:
@@ -307,8 +311,8 @@ class Comparison:
         return pa.table(columns)
 
     def to_pandas(self) -> Any:
-        """:meth:`to_arrow` as a ``pandas.DataFrame`` (pandas is optional: an
-        ``ImportError`` saying so without it)."""
+        """[`to_arrow`][fsapio.Comparison.to_arrow] as a ``pandas.DataFrame`` (pandas is optional:
+        an ``ImportError`` saying so without it)."""
         import importlib.util
 
         if importlib.util.find_spec("pandas") is None:
@@ -329,7 +333,7 @@ class Comparison:
 def frame_of(
     model: SafetyModel, nominal: Scenario, name: str, seed: int, given: bool
 ) -> dict[str, Any]:
-    """The description :attr:`Comparison.frame` holds: ``source`` (``"calibrated"``
+    """The description ``Comparison.frame`` holds: ``source`` (``"calibrated"``
     here, or ``"given"``), ``calibration`` (``SafetyModel.calibration``),
     ``fitted_on`` and ``note`` (how it differs from ``fsapio run``'s)."""
     if given:
@@ -369,12 +373,12 @@ def compare(
 ) -> Comparison:
     """Runs every controller on the same ``runs`` Monte-Carlo instances (see the module
     docs) and summarises every metric: means with ``interval`` CIs (``"bca"``,
-    ``"percentile"`` or ``"t"``, :mod:`fsapio.statistics`) and, with ``baseline`` (one
-    of ``controllers``, e.g. ``"apf"``), paired differences and Wilcoxon p-values
-    against it. ``scenario_options`` go to the built-in scenario's constructor (e.g.
-    ``compare("antipodal", n=20)``); ``parameters`` (dotted names, as for
-    :meth:`Scenario.with_parameters`) are set on every run's scenario and on the one the
-    frame is calibrated on, e.g. ``parameters={"filter.cbf": True}`` flies every
+    ``"percentile"`` or ``"t"``, [`fsapio.statistics`][fsapio.statistics]) and, with ``baseline``
+    (one of ``controllers``, e.g. ``"apf"``), paired differences and Wilcoxon p-values against it.
+    ``scenario_options`` go to the built-in scenario's constructor (e.g. ``compare("antipodal",
+    n=20)``); ``parameters`` (dotted names, as for
+    [`Scenario.with_parameters`][fsapio.Scenario.with_parameters]) are set on every run's scenario
+    and on the one the frame is calibrated on, e.g. ``parameters={"filter.cbf": True}`` flies every
     controller with the safety filter.
 
     Without ``safety_model`` the frame is calibrated first on the nominal geometry

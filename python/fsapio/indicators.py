@@ -14,23 +14,23 @@ from fsapio.obstacles import Cylinder, cylinder_tuples
 
 INDICATOR_NAMES: tuple[str, ...] = tuple(_fsapio.INDICATOR_NAMES)
 """The eight indicator names in column order (the columns of
-:meth:`Indicators.matrix`, docs/method.md §1): ``approach_rate`` (m/s), ``potential_energy``
-(1/m², ``Σ (1/d − 1/R)²``), ``repulsive_force`` and ``max_repulsive_force`` (``k_r``
-times 1/m³), ``degree`` (a count), ``weighted_degree`` and ``strength`` (1/m),
-``clustering`` (dimensionless, 0–1)."""
+[`Indicators.matrix`][fsapio.indicators.Indicators.matrix], docs/method.md §1): ``approach_rate``
+(m/s), ``potential_energy`` (1/m², ``Σ (1/d − 1/R)²``), ``repulsive_force`` and
+``max_repulsive_force`` (``k_r`` times 1/m³), ``degree`` (a count), ``weighted_degree`` and
+``strength`` (1/m), ``clustering`` (dimensionless, 0–1)."""
 OBSTACLE_INDICATOR_NAMES: tuple[str, ...] = tuple(_fsapio.OBSTACLE_INDICATOR_NAMES)
 """The two extra indicator columns computed when obstacles are given (docs/method.md §1,
-Obstacles), after :data:`INDICATOR_NAMES`."""
+Obstacles), after [`INDICATOR_NAMES`][fsapio.indicators.INDICATOR_NAMES]."""
 
 
 class Indicators:
     """The indicators of one snapshot of N drones.
 
-    Each name in :data:`INDICATOR_NAMES` is an attribute holding an (N,) float64 array
-    (also reachable as ``ind["name"]``); larger means more dangerous. When obstacles
-    were given, :data:`OBSTACLE_INDICATOR_NAMES` follow as two more columns.
-    ``max_potential_energy`` and ``mean_clustering`` are the formation-level values
-    (constant across drones, hence not PCA columns).
+    Each name in [`INDICATOR_NAMES`][fsapio.indicators.INDICATOR_NAMES] is an attribute holding an
+    (N,) float64 array (also reachable as ``ind["name"]``); larger means more dangerous. When
+    obstacles were given, [`OBSTACLE_INDICATOR_NAMES`][fsapio.indicators.OBSTACLE_INDICATOR_NAMES]
+    follow as two more columns. ``max_potential_energy`` and ``mean_clustering`` are the
+    formation-level values (constant across drones, hence not PCA columns).
     """
 
     __slots__ = ("_columns", "max_potential_energy", "mean_clustering")
@@ -48,7 +48,8 @@ class Indicators:
 
     @property
     def names(self) -> tuple[str, ...]:
-        """The column names: :data:`INDICATOR_NAMES`, then the obstacle columns if any."""
+        """The column names: [`INDICATOR_NAMES`][fsapio.indicators.INDICATOR_NAMES], then the
+        obstacle columns if any."""
         return tuple(self._columns)
 
     def __getattr__(self, name: str) -> NDArray[np.float64]:
@@ -75,8 +76,8 @@ class Indicators:
         return f"Indicators(N={len(self)}, names={self.names})"
 
     def matrix(self) -> NDArray[np.float64]:
-        """The (N, M) indicator matrix, columns in :attr:`names` order (M = 8, or 10
-        with obstacles)."""
+        """The (N, M) indicator matrix, columns in [`names`][fsapio.indicators.Indicators.names]
+        order (M = 8, or 10 with obstacles)."""
         return np.column_stack([self._columns[name] for name in self.names]).reshape(
             len(self), len(self.names)
         )
@@ -116,7 +117,7 @@ def indicators(
         maxima then run over the kept neighbours only and ``degree ≤ max_neighbors``;
         clustering counts triangles within the capped lists. ``None``: no cap.
     obstacles:
-        :class:`fsapio.Cylinder` obstacles. When given, two columns are appended:
+        [`fsapio.Cylinder`][fsapio.Cylinder] obstacles. When given, two columns are appended:
         ``obstacle_potential_energy = Σ_{c ≤ R} (1/ĉ − 1/R)^τ`` and
         ``obstacle_repulsive_force = |Σ_{c < d0} k_r (1/ĉ − 1/d0)/ĉ² n̂|`` over the
         clearances c to the cylinder surfaces (parry3d; ĉ floored at 0.1 m, n̂ the
@@ -129,7 +130,7 @@ def indicators(
     A swarm so dense that its neighbour lists would hold more than
     ``fsapio.SIZE_LIMITS["neighbor_entries"]`` (50 000 000) drone–neighbour pairs in all
     (20 000 drones within R of one another: 4·10⁸, some 14 GB) is refused before the
-    lists are built, with a :class:`fsapio.TooLargeError` naming ``positions``, the
+    lists are built, with a [`fsapio.TooLargeError`][fsapio.TooLargeError] naming ``positions``, the
     pairs and their size; ``max_neighbors`` bounds them by N·max_neighbors.
     """
     if max_neighbors is not None:

@@ -1,9 +1,10 @@
 """The optimisers' look-ahead cost and one PIO refinement of a drone's direction, on one
 snapshot of a swarm (docs/method.md §4), outside any simulation.
 
-:func:`lookahead_cost` is the cost ``f_i(a)`` the optimiser-based controllers minimise;
-:func:`optimise_direction` is the refinement they apply to a triggered drone, the very
-Rust function the simulator calls (``fsapio_core::optimised::optimise_direction``).
+[`lookahead_cost`][fsapio.lookahead_cost] is the cost ``f_i(a)`` the optimiser-based controllers
+minimise; [`optimise_direction`][fsapio.optimise_direction] is the refinement they apply to a
+triggered drone, the very Rust function the simulator calls
+(``fsapio_core::optimised::optimise_direction``).
 """
 
 from __future__ import annotations
@@ -25,7 +26,7 @@ from fsapio.safety import SafetyModel
 
 @dataclass(frozen=True, eq=False)
 class Refinement:
-    """What :func:`optimise_direction` returns."""
+    """What [`optimise_direction`][fsapio.optimise_direction] returns."""
 
     #: (3,) the fused command: ``|a| u_best`` if ``best_cost < apf_cost``, else ``a``
     #: (not clipped to ``a_max``; the simulator clips every command).
@@ -118,11 +119,11 @@ def optimise_direction(
     to within 1e-3 or its best direction has moved less than that in 10 iterations)
     searches the unit direction u, starting from ``acceleration/|acceleration|``
     and seeded by ``seed``, minimising ``f(u) = lookahead_cost(|acceleration|·u)`` (see
-    :func:`lookahead_cost` for the cost and the other arguments). Fusion: the result's
-    ``acceleration`` is ``|acceleration|·u_best`` if that lowers the cost below the APF
-    command's, else ``acceleration`` unchanged. A zero ``acceleration`` has no direction
-    to refine: PIO does not run (``nfev = 0``). The same seed gives the same result; the
-    GIL is released during the run.
+    [`lookahead_cost`][fsapio.lookahead_cost] for the cost and the other arguments). Fusion: the
+    result's ``acceleration`` is ``|acceleration|·u_best`` if that lowers the cost below the APF
+    command's, else ``acceleration`` unchanged. A zero ``acceleration`` has no direction to refine:
+    PIO does not run (``nfev = 0``). The same seed gives the same result; the GIL is released during
+    the run.
     """
     require_variant(variant)
     args = _common(positions, velocities, index, acceleration, safety_model)

@@ -1,7 +1,7 @@
 """How close the drones came, from recorded positions: separations, obstacle
 clearances, and the conflict and collision entries the run's metrics count.
 
-The figures (:mod:`fsapio.figures.plots`) need these per recorded step; the run's
+The figures (``fsapio.figures.plots``) need these per recorded step; the run's
 ``metrics`` dict only keeps run-level totals. The core computes them
 (``metrics/proximity.rs``), with the contact rule and rising edges the metrics use
 (``metrics/contacts.rs``, docs/method.md §6), so the entries marked are by construction the ones
@@ -69,11 +69,11 @@ def per_present_drones(
     empty: float = np.inf,
 ) -> NDArray[np.float64]:
     """(T,) ``per_step`` (a function of (T', N', 3) positions giving (T',) values, such
-    as :func:`min_separation_per_step`) with the drones absent at a step left out of
-    that step: a drone whose row at a step is NaN in all three coordinates (a flight log
-    that lost it there). Called once per run of consecutive steps with the same drones
-    present; a step with no drone present gives ``empty``. A row with only some NaN
-    coordinates is left in, so ``per_step`` refuses it by name."""
+    as [`min_separation_per_step`][fsapio.metrics.min_separation_per_step]) with the drones absent
+    at a step left out of that step: a drone whose row at a step is NaN in all three coordinates (a
+    flight log that lost it there). Called once per run of consecutive steps with the same drones
+    present; a step with no drone present gives ``empty``. A row with only some NaN coordinates is
+    left in, so ``per_step`` refuses it by name."""
     positions = np.asarray(positions, dtype=np.float64)
     if positions.ndim != 3 or positions.shape[-1] != 3:
         raise ValueError(f"positions has shape {positions.shape}; expected (T, N, 3)")
@@ -95,7 +95,7 @@ def min_separation_per_step(positions: NDArray[np.float64], start_distance: floa
     drones). Exact, whatever the swarm's spread (a sweep along its longest axis).
     ``start_distance`` is accepted for callers of the earlier grid search, which it
     seeded; the result does not depend on it. NaN is refused (for a flight log's absent
-    drones, :func:`per_present_drones`)."""
+    drones, [`per_present_drones`][fsapio.metrics.per_present_drones])."""
     del start_distance
     return _fsapio.min_separation_per_step(_positions(positions))
 
@@ -150,8 +150,9 @@ def _events(result, columns) -> ProximityEvents:
 
 
 def find_conflicts_and_collisions(result) -> tuple[ProximityEvents, ProximityEvents]:
-    """:func:`find_conflicts` and :func:`find_collisions` from one search (what the top
-    view draws)."""
+    """[`find_conflicts`][fsapio.metrics.find_conflicts] and
+    [`find_collisions`][fsapio.metrics.find_collisions] from one search (what the top view draws).
+    """
     positions = _positions(result.positions)
     radii = np.asarray(result.scenario.radii, dtype=float)
     collisions, conflicts = _fsapio.contact_entries(
@@ -167,7 +168,7 @@ def find_conflicts_and_collisions(result) -> tuple[ProximityEvents, ProximityEve
 
 
 def find_conflicts(result) -> ProximityEvents:
-    """The conflict entries of ``result`` (a :class:`fsapio.SimResult`): separation <
+    """The conflict entries of ``result`` (a [`fsapio.SimResult`][fsapio.SimResult]): separation <
     ``metrics.conflict_distance`` or clearance < ``metrics.obstacle_conflict_distance``.
     With ``record_every = 1`` there are ``result.metrics["conflicts"]`` of them."""
     return find_conflicts_and_collisions(result)[0]

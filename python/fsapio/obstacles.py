@@ -47,7 +47,7 @@ class Cylinder:
 
 def cylinder_tuples(obstacles: Sequence[Cylinder]) -> list[tuple[float, float, float, float]]:
     """``obstacles`` as (center_x, center_y, radius, height) tuples for the native module;
-    a ``TypeError`` naming the index of anything that is not a :class:`Cylinder`."""
+    a ``TypeError`` naming the index of anything that is not a [`Cylinder`][fsapio.Cylinder]."""
     if isinstance(obstacles, Cylinder):
         obstacles = [obstacles]
     out = []

@@ -19,7 +19,7 @@ from fsapio import _fsapio
 from fsapio._arrays import as_float, as_float_array, as_int, as_seed
 
 PIO_VARIANTS: tuple[str, ...] = tuple(_fsapio.PIO_VARIANTS)
-"""The PIO variants :func:`pio_minimize` accepts: ``"improved"`` (the paper's) and
+"""The PIO variants [`pio_minimize`][fsapio.pio_minimize] accepts: ``"improved"`` (the paper's) and
 ``"canonical"`` (Duan and Qiao's)."""
 
 #: The core's defaults of PIO's and PSO's parameters (``PioParams``, ``PsoParams``).
@@ -28,7 +28,7 @@ _PSO = _fsapio.PSO_DEFAULTS
 
 
 def require_variant(variant: object) -> None:
-    """Raises ValueError unless ``variant`` is one of :data:`PIO_VARIANTS`."""
+    """Raises ValueError unless ``variant`` is one of [`PIO_VARIANTS`][fsapio.PIO_VARIANTS]."""
     if not isinstance(variant, str) or variant not in PIO_VARIANTS:
         allowed = " or ".join(repr(v) for v in PIO_VARIANTS)
         raise ValueError(f"variant must be {allowed}; got {variant!r}")
@@ -36,7 +36,7 @@ def require_variant(variant: object) -> None:
 
 @dataclass(frozen=True, eq=False)
 class OptimizeResult:
-    """What :func:`pio_minimize` and :func:`pso_minimize` return."""
+    """What [`pio_minimize`][fsapio.pio_minimize] and [`pso_minimize`][fsapio.pso_minimize] return."""
 
     #: (n,) the best point ever evaluated.
     x: NDArray[np.float64]
@@ -135,13 +135,13 @@ def pso_minimize(
 ) -> OptimizeResult:
     """Minimises ``fun`` from ``x0`` by global-best PSO with Clerc–Kennedy constriction.
 
-    Initialised like :func:`pio_minimize` (particle 0 at ``x0``, velocities 0); each
-    iteration, per component, with r1, r2 uniform [0, 1)::
+    Initialised like [`pio_minimize`][fsapio.pio_minimize] (particle 0 at ``x0``, velocities 0);
+    each iteration, per component, with r1, r2 uniform [0, 1)::
 
         v ← 0.7298·v + 1.49618·r1·(p − x) + 1.49618·r2·(g − x),   x ← P(x + v)
 
     (p the particle's best, g the swarm's best). ``P``, ``bounds`` and ``unit_sphere``
-    are as for :func:`pio_minimize`; the velocity is not changed by the clip. A run
+    are as for [`pio_minimize`][fsapio.pio_minimize]; the velocity is not changed by the clip. A run
     evaluates ``fun`` ``population·(1 + iters)`` times (3 620 with the defaults).
     """
     population = _as_count(population, "population", minimum=1)

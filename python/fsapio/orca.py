@@ -2,10 +2,10 @@
 
 ``fsapio.simulate(scenario, controller="orca")`` flies a planar scenario with ORCA and
 scores its trajectory with the same indicators, frozen frame and metrics as every
-fsapio controller (:func:`fsapio.evaluate`); the metrics cover every step. Install
+fsapio controller ([`fsapio.evaluate`][fsapio.evaluate]); the metrics cover every step. Install
 with ``pip install fsapio[orca]``.
 
-Choices (documented, settable through :func:`simulate_orca`):
+Choices (documented, settable through ``simulate_orca``):
 
 * planar only: every drone, route and slot at one altitude and no vertical velocity;
   otherwise a ``ValueError`` (ORCA is 2-D);
@@ -17,7 +17,7 @@ Choices (documented, settable through :func:`simulate_orca`):
   agents held at contact — ORCA's deadlock on the circle — dip below 15 m by rounding
   and count thousands of conflicts); neighbour distance = the perception radius R,
   max neighbours 10, time horizons 5 s;
-* mixed body sizes (:attr:`fsapio.Scenario.radii`): drone i's ORCA radius is
+* mixed body sizes ([`fsapio.Scenario.radii`][fsapio.Scenario.radii]): drone i's ORCA radius is
   ``r_i + (radius − metrics.body_radius)``, its body radius plus the margin the
   default radius keeps over the default body (7.25 m by default), so two drones are
   held at least r_i + r_j + 2 × margin apart; a drone of the default size gets
@@ -90,7 +90,7 @@ def simulate_orca(
 
     ``radius``, m: the ORCA radius of a drone of the default body radius (default 0.55 ×
     the conflict distance); every other drone gets its body radius r_i
-    (:attr:`fsapio.Scenario.radii`) plus the same margin, ``r_i + radius −
+    ([`fsapio.Scenario.radii`][fsapio.Scenario.radii]) plus the same margin, ``r_i + radius −
     metrics.body_radius``. ``radii`` (N,), m: the ORCA radius of every agent, as given
     (overrides both)."""
     pyrvo = _import_pyrvo()

@@ -1,5 +1,5 @@
 """``fsapio.plots``, the figures' first home: the same module as
-:mod:`fsapio.figures.plots` (``sys.modules`` holds one object under both names), so
+``fsapio.figures.plots`` (``sys.modules`` holds one object under both names), so
 code written as ``from fsapio import plots`` keeps running unchanged."""
 
 import sys

@@ -1,4 +1,5 @@
-"""Running a scenario: :func:`simulate`, its :class:`SimResult`, and :func:`load`."""
+"""Running a scenario: [`simulate`][fsapio.simulate], its [`SimResult`][fsapio.SimResult], and
+[`load`][fsapio.load]."""
 
 from __future__ import annotations
 
@@ -21,7 +22,7 @@ from fsapio.safety import SafetyModel
 from fsapio.scenario import Scenario
 
 CONTROLLER_NAMES: tuple[str, ...] = (*_fsapio.CONTROLLER_NAMES, "orca")
-"""The controllers :func:`simulate` knows (``"orca"`` needs the optional pyrvo
+"""The controllers [`simulate`][fsapio.simulate] knows (``"orca"`` needs the optional pyrvo
 package: ``pip install fsapio[orca]``)."""
 
 _ARRAYS = ("times", "positions", "velocities", "scores", "zones", "indicators")
@@ -31,7 +32,7 @@ RECORDED_ARRAYS: tuple[str, ...] = tuple(_fsapio.RECORDED_ARRAYS)
 """The per-drone arrays a run can record (``simulate(..., record=...)``); ``times``
 (s) is always recorded."""
 DEFAULT_MAX_RECORDING_BYTES: int = int(_fsapio.DEFAULT_MAX_RECORDING_BYTES)
-"""The default recording budget of :func:`simulate`, in bytes (2 GiB)."""
+"""The default recording budget of [`simulate`][fsapio.simulate], in bytes (2 GiB)."""
 
 
 class SimResult:
@@ -73,9 +74,9 @@ class SimResult:
 
     def save(self, path: str | os.PathLike[str]) -> Path:
         """Writes the run to an ``.npz`` file: the arrays, and as JSON the metrics,
-        the scenario (:meth:`Scenario.to_dict`), controller, seed, ``record_every``, the
-        safety frame and the fsapio version. The file is written under a temporary
-        name and renamed, so an interrupted save never leaves a truncated file."""
+        the scenario ([`Scenario.to_dict`][fsapio.Scenario.to_dict]), controller, seed,
+        ``record_every``, the safety frame and the fsapio version. The file is written under a
+        temporary name and renamed, so an interrupted save never leaves a truncated file."""
         path = Path(path)
         metadata = {
             "format": _FORMAT,
@@ -102,8 +103,8 @@ class SimResult:
 
 
 def recorded(result: SimResult, name: str) -> NDArray[Any]:
-    """The per-drone array ``name`` (one of :data:`RECORDED_ARRAYS`) of ``result``; a
-    ``ValueError`` naming it if the run left it out of its recording."""
+    """The per-drone array ``name`` (one of [`RECORDED_ARRAYS`][fsapio.RECORDED_ARRAYS]) of
+    ``result``; a ``ValueError`` naming it if the run left it out of its recording."""
     array = getattr(result, name)
     if array is None:
         raise ValueError(
@@ -114,10 +115,9 @@ def recorded(result: SimResult, name: str) -> NDArray[Any]:
 
 
 def load(path: str | os.PathLike[str]) -> SimResult:
-    """Reads a run written by :meth:`SimResult.save`. A file that is not such a run —
-    truncated, corrupt, empty, another format — is a ``ValueError`` naming the file
-    (a file that cannot be opened stays the ``OSError`` of ``open``: missing,
-    unreadable, a directory)."""
+    """Reads a run written by [`SimResult.save`][fsapio.SimResult.save]. A file that is not such a
+    run — truncated, corrupt, empty, another format — is a ``ValueError`` naming the file (a file
+    that cannot be opened stays the ``OSError`` of ``open``: missing, unreadable, a directory)."""
     # The file is opened here, not by np.load: np.load leaks its handle when the zip
     # directory is unreadable (a truncated file), a ResourceWarning per bad file.
     with open(path, "rb") as handle:  # the file system's own words if it cannot
@@ -189,9 +189,9 @@ def evaluate(
     """Scores a trajectory fsapio did not fly (an outside method, a recorded flight):
     ``times`` (T,) strictly increasing, ``positions`` and ``velocities`` (T, N, 3) for
     the N drones of ``scenario``, which supplies the obstacles, targets, body radii
-    (:attr:`Scenario.radii`: the collisions count pairs closer than r_i + r_j),
-    thresholds and parameters. Returns a :class:`SimResult` (controller "external") with the
-    indicators, scores and zones of every step and the metrics of docs/method.md §6, in
+    ([`Scenario.radii`][fsapio.Scenario.radii]: the collisions count pairs closer than r_i + r_j),
+    thresholds and parameters. Returns a [`SimResult`][fsapio.SimResult] (controller "external")
+    with the indicators, scores and zones of every step and the metrics of docs/method.md §6, in
     ``safety_model`` (default: the scenario's calibrated frame)."""
     if not isinstance(scenario, Scenario):
         raise TypeError(f"scenario must be a fsapio.Scenario; got {type(scenario).__name__}")
@@ -207,7 +207,8 @@ def evaluate(
 
 
 def _record_names(record: str | Iterable[str]) -> list[str]:
-    """The array names of ``record`` ("all", or names from :data:`RECORDED_ARRAYS`)."""
+    """The array names of ``record`` ("all", or names from
+    [`RECORDED_ARRAYS`][fsapio.RECORDED_ARRAYS])."""
     if isinstance(record, str):
         if record == "all":
             return list(RECORDED_ARRAYS)
@@ -229,7 +230,7 @@ def _record_names(record: str | Iterable[str]) -> list[str]:
 def recording_bytes(
     scenario: Scenario | str, record_every: int = 1, record: str | Iterable[str] = "all"
 ) -> int:
-    """The exact size in bytes of the arrays :func:`simulate` would record:
+    """The exact size in bytes of the arrays [`simulate`][fsapio.simulate] would record:
     ``(⌊steps/record_every⌋ + 1) · (8 + N·(24 p + 24 v + 8 s + 1 z + 8 M i))`` for the
     arrays kept (M = 8, or 10 with obstacles)."""
     if isinstance(scenario, str):
@@ -257,8 +258,8 @@ def simulate(
     max_recording_bytes: int = DEFAULT_MAX_RECORDING_BYTES,
     progress: ProgressArg = None,
 ) -> SimResult:
-    """Simulates ``scenario`` (a :class:`Scenario`, or a built-in name with its default
-    options) under ``controller`` (one of :data:`CONTROLLER_NAMES`).
+    """Simulates ``scenario`` (a [`Scenario`][fsapio.Scenario], or a built-in name with its default
+    options) under ``controller`` (one of [`CONTROLLER_NAMES`][fsapio.CONTROLLER_NAMES]).
 
     ``seed`` seeds the controller's random stream (the scenario's own perturbations are
     fixed when the scenario is built). ``safety_model`` is the frozen frame for the
@@ -272,11 +273,12 @@ def simulate(
 
     Recording: every ``record_every``-th step is recorded (steps 0, k, 2k, …; the
     metrics always cover every step). ``record`` is ``"all"`` or the names of the
-    per-drone arrays to keep, from :data:`RECORDED_ARRAYS` (``times`` always; the others
-    are ``None`` in the result), e.g. ``record=("positions",)`` for a big swarm. The
-    recording's exact size (:func:`recording_bytes`) is checked against
-    ``max_recording_bytes`` (default :data:`DEFAULT_MAX_RECORDING_BYTES`, 2 GiB)
-    before anything runs: a ``ValueError`` states the estimate and the budget.
+    per-drone arrays to keep, from [`RECORDED_ARRAYS`][fsapio.RECORDED_ARRAYS] (``times`` always;
+    the others are ``None`` in the result), e.g. ``record=("positions",)`` for a big swarm. The
+    recording's exact size ([`recording_bytes`][fsapio.recording_bytes]) is checked against
+    ``max_recording_bytes`` (default
+    [`DEFAULT_MAX_RECORDING_BYTES`][fsapio.DEFAULT_MAX_RECORDING_BYTES], 2 GiB) before anything
+    runs: a ``ValueError`` states the estimate and the budget.
 
     Progress, in steps of the calibration flights and of the run: by default a bar on
     standard error once the call has lasted 2 s, and only when standard error is a

@@ -11,7 +11,7 @@ from fsapio import _fsapio
 from fsapio._arrays import as_float, as_float_array
 from fsapio.indicators import INDICATOR_NAMES, OBSTACLE_INDICATOR_NAMES
 
-#: Zone codes returned by :func:`zones`.
+#: Zone codes returned by [`zones`][fsapio.zones].
 SAFE, ALERT, HIGH_RISK = 0, 1, 2
 
 
@@ -25,7 +25,7 @@ def pca_score(matrix: ArrayLike, variance_threshold: float = 0.9) -> NDArray[np.
     and min–max the result to [0, 1].
 
     With two or more distinct rows one row always scores 0 and one 1; use
-    :class:`SafetyModel` to score snapshots in a common, frozen frame. K = 1 scores
+    [`SafetyModel`][fsapio.SafetyModel] to score snapshots in a common, frozen frame. K = 1 scores
     ``[0.0]`` and K = 0 gives an empty array.
     """
     return _fsapio.pca_score(
@@ -42,8 +42,9 @@ class SafetyModel:
     is the γ-weighted projection in the fitted frame and ``score_min`` / ``score_max``
     are the extreme raw scores of the fitted rows. A frame calibrated on danger
     (``safety.calibration``, docs/zones.md) replaces the min–max by a monotone
-    :attr:`score_map` and, for ``"danger-weighted"``, the projection by
-    :attr:`danger_weights`; :meth:`describe` prints all of it.
+    [`score_map`][fsapio.SafetyModel.score_map] and, for ``"danger-weighted"``, the projection by
+    [`danger_weights`][fsapio.SafetyModel.danger_weights]; [`describe`][fsapio.SafetyModel.describe]
+    prints all of it.
     """
 
     __slots__ = ("_native",)
@@ -62,9 +63,10 @@ class SafetyModel:
         feature_names: Sequence[str] | None = None,
     ) -> SafetyModel:
         """Fits the frame on a (K, M) matrix with K ≥ 2 finite rows. ``feature_names``
-        (M distinct non-empty strings, e.g. :data:`fsapio.INDICATOR_NAMES` for rows of
-        :func:`fsapio.indicators`) is stored in the frame (:attr:`feature_names`, the
-        JSON) and checked wherever the frame is used; without it only the width is."""
+        (M distinct non-empty strings, e.g. [`fsapio.INDICATOR_NAMES`][fsapio.INDICATOR_NAMES] for
+        rows of [`fsapio.indicators`][fsapio.indicators]) is stored in the frame
+        ([`feature_names`][fsapio.SafetyModel.feature_names], the JSON) and checked wherever the
+        frame is used; without it only the width is."""
         names = None if feature_names is None else _feature_names(feature_names)
         return cls(
             _fsapio.SafetyModel.fit(
@@ -79,12 +81,13 @@ class SafetyModel:
         return self._native.score(as_float_array(matrix, "matrix"))
 
     def to_json(self) -> str:
-        """The frame as JSON; :meth:`from_json` reads it back exactly."""
+        """The frame as JSON; [`from_json`][fsapio.SafetyModel.from_json] reads it back exactly."""
         return self._native.to_json()
 
     @classmethod
     def from_json(cls, text: str) -> SafetyModel:
-        """Reads a frame written by :meth:`to_json` (checked for consistency)."""
+        """Reads a frame written by [`to_json`][fsapio.SafetyModel.to_json] (checked for
+        consistency)."""
         if not isinstance(text, str):
             raise TypeError(f"text must be a str; got {type(text).__name__}")
         return cls(_fsapio.SafetyModel.from_json(text))
@@ -136,20 +139,19 @@ class SafetyModel:
 
     @property
     def calibration(self) -> str:
-        """How the score scale was set: ``"min-max"`` (:meth:`fit`, and frames written
-        before calibrations had names), ``"apf-range"``, ``"danger-anchored"`` or
+        """How the score scale was set: ``"min-max"`` ([`fit`][fsapio.SafetyModel.fit], and frames
+        written before calibrations had names), ``"apf-range"``, ``"danger-anchored"`` or
         ``"danger-weighted"`` (``safety.calibration``; docs/zones.md)."""
         return self._native.calibration
 
     @property
     def feature_names(self) -> tuple[str, ...]:
         """The names of the columns the frame was fitted on, in order — for the frames
-        fsapio calibrates, :data:`fsapio.INDICATOR_NAMES` and, with obstacles, the two
-        obstacle columns — or ``()`` when unknown (a frame fitted on a bare matrix, or
-        written before frames stored names). When present, every simulation,
-        evaluation and frame assessment checks them against its scenario's columns (an
-        ``InvalidArgumentError`` naming ``safety_model``); otherwise only the width is
-        checked."""
+        fsapio calibrates, [`fsapio.INDICATOR_NAMES`][fsapio.INDICATOR_NAMES] and, with obstacles,
+        the two obstacle columns — or ``()`` when unknown (a frame fitted on a bare matrix, or
+        written before frames stored names). When present, every simulation, evaluation and frame
+        assessment checks them against its scenario's columns (an ``InvalidArgumentError`` naming
+        ``safety_model``); otherwise only the width is checked."""
         return tuple(self._native.feature_names)
 
     @property

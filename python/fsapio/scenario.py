@@ -2,10 +2,10 @@
 
 The built-in geometries are documented in ``fsapio-core``'s ``scenario/builtin.rs`` and in the
 README. All lengths are metres, speeds m/s, times s. Parameters are named by dotted
-names (:data:`PARAMETER_NAMES`: ``"sim.dt"``, ``"apf.k_r"``, ``"safety.theta2"``, …;
-kinds, defaults, units and ranges in :data:`PARAMETERS`); the named choices
-(:data:`CHOICE_NAMES`, e.g. ``"apf.field"``) take a str, one of :data:`CHOICE_VALUES`,
-wherever a parameter is accepted.
+names ([`PARAMETER_NAMES`][fsapio.PARAMETER_NAMES]: ``"sim.dt"``, ``"apf.k_r"``,
+``"safety.theta2"``, …; kinds, defaults, units and ranges in [`PARAMETERS`][fsapio.PARAMETERS]); the
+named choices ([`CHOICE_NAMES`][fsapio.CHOICE_NAMES], e.g. ``"apf.field"``) take a str, one of
+[`CHOICE_VALUES`][fsapio.CHOICE_VALUES], wherever a parameter is accepted.
 """
 
 from __future__ import annotations
@@ -31,10 +31,10 @@ from fsapio._parameters import default_real
 from fsapio.obstacles import Cylinder, cylinder_tuples
 
 SCENARIO_NAMES: tuple[str, ...] = ("paper", "antipodal", "crossing", "forest", "corridor")
-"""The built-in scenarios, by :meth:`Scenario.named` name."""
+"""The built-in scenarios, by [`Scenario.named`][fsapio.Scenario.named] name."""
 
-#: The :meth:`Scenario.named` options that turn a built-in scenario's random
-#: perturbation off: its nominal geometry, on which :func:`fsapio.compare` and the
+#: The [`Scenario.named`][fsapio.Scenario.named] options that turn a built-in scenario's random
+#: perturbation off: its nominal geometry, on which [`fsapio.compare`][fsapio.compare] and the
 #: sweeps fit a frozen safety frame. The forest has none (its cylinders are the
 #: geometry).
 NOMINAL_OPTIONS: dict[str, dict[str, float]] = {
@@ -148,8 +148,9 @@ class Formation:
 class Scenario:
     """A scenario: drones, their targets, obstacles and parameters.
 
-    Build one with a named constructor (:meth:`paper`, :meth:`antipodal`,
-    :meth:`crossing`, :meth:`forest`, :meth:`corridor`) or from arrays::
+    Build one with a named constructor ([`paper`][fsapio.Scenario.paper],
+    [`antipodal`][fsapio.Scenario.antipodal], [`crossing`][fsapio.Scenario.crossing],
+    [`forest`][fsapio.Scenario.forest], [`corridor`][fsapio.Scenario.corridor]) or from arrays::
 
         Scenario(positions, velocities, goals=goals, obstacles=[Cylinder(...)])
         Scenario(formations=[Formation(slots, start, goal)], parameters={"apf.k_r": 20})
@@ -158,11 +159,11 @@ class Scenario:
     its goal at ``cruise_speed``. With ``formations`` the drones are the formations'
     members in order; ``positions`` and ``velocities`` then default to the slots at
     t = 0 flying at cruise speed. ``radii`` (N,), m: the drones' body radii (default
-    ``metrics.body_radius`` each; or per formation, :class:`Formation` ``radii``): a pair
-    collides closer than r_i + r_j, a drone and a cylinder at a clearance below r_i, and
-    the safety filter keeps r_i + r_j + ``filter.margin``. ``parameters`` maps dotted
-    names to values (:data:`PARAMETER_NAMES`, numbers; :data:`CHOICE_NAMES`, str such as
-    ``{"apf.field": "paper"}``); everything not given keeps its default.
+    ``metrics.body_radius`` each; or per formation, [`Formation`][fsapio.Formation] ``radii``): a
+    pair collides closer than r_i + r_j, a drone and a cylinder at a clearance below r_i, and the
+    safety filter keeps r_i + r_j + ``filter.margin``. ``parameters`` maps dotted names to values
+    ([`PARAMETER_NAMES`][fsapio.PARAMETER_NAMES], numbers; [`CHOICE_NAMES`][fsapio.CHOICE_NAMES],
+    str such as ``{"apf.field": "paper"}``); everything not given keeps its default.
     """
 
     __slots__ = ("_native",)
@@ -316,8 +317,8 @@ class Scenario:
 
     @classmethod
     def named(cls, name: str, **options: Any) -> Scenario:
-        """A built-in scenario by name (:data:`SCENARIO_NAMES`), with its constructor's
-        keyword options, e.g. ``Scenario.named("antipodal", n=20)``."""
+        """A built-in scenario by name ([`SCENARIO_NAMES`][fsapio.SCENARIO_NAMES]), with its
+        constructor's keyword options, e.g. ``Scenario.named("antipodal", n=20)``."""
         if not isinstance(name, str) or name not in SCENARIO_NAMES:
             raise ValueError(
                 f"unknown scenario {name!r}; the built-in scenarios are {', '.join(SCENARIO_NAMES)}"
@@ -326,11 +327,13 @@ class Scenario:
 
     @classmethod
     def load(cls, path: str | os.PathLike[str]) -> Scenario:
-        """Reads a scenario file (TOML; :func:`fsapio.scenario_file.load_scenario`)."""
+        """Reads a scenario file (TOML;
+        [`fsapio.scenario_file.load_scenario`][fsapio.scenario_file.load_scenario])."""
         return load_scenario(path)
 
     def to_toml(self) -> str:
-        """The scenario as a scenario file (:func:`fsapio.scenario_file.dumps_scenario`)."""
+        """The scenario as a scenario file
+        ([`fsapio.scenario_file.dumps_scenario`][fsapio.scenario_file.dumps_scenario])."""
         return dumps_scenario(self)
 
     def with_parameters(self, parameters: Mapping[str, Any]) -> Scenario:
@@ -338,9 +341,9 @@ class Scenario:
         return Scenario._wrap(self._native.with_parameters(_parameter_pairs(parameters)))
 
     def parameters(self) -> dict[str, Any]:
-        """Every parameter by dotted name (:data:`PARAMETER_NAMES`: a float; a flag such
-        as ``filter.cbf`` a bool; a count whose 0 means none, ``safety.max_neighbors``,
-        an int or None), then every named choice (a str)."""
+        """Every parameter by dotted name ([`PARAMETER_NAMES`][fsapio.PARAMETER_NAMES]: a float; a
+        flag such as ``filter.cbf`` a bool; a count whose 0 means none, ``safety.max_neighbors``, an
+        int or None), then every named choice (a str)."""
         out: dict[str, Any] = dict(self._native.parameters())
         for name, value in out.items():
             parameter = PARAMETERS[name]
@@ -353,8 +356,8 @@ class Scenario:
 
     def to_dict(self) -> dict[str, Any]:
         """Everything that defines the scenario, as plain Python data (JSON-ready);
-        :meth:`from_dict` rebuilds it exactly. ``"radii"`` (one per drone, None for the
-        default) is present only when some drone has a radius of its own."""
+        [`from_dict`][fsapio.Scenario.from_dict] rebuilds it exactly. ``"radii"`` (one per drone,
+        None for the default) is present only when some drone has a radius of its own."""
         return {
             "name": self.name,
             "positions": self.positions.tolist(),
@@ -375,7 +378,7 @@ class Scenario:
 
     @classmethod
     def from_dict(cls, data: Mapping[str, Any]) -> Scenario:
-        """The scenario written by :meth:`to_dict`."""
+        """The scenario written by [`to_dict`][fsapio.Scenario.to_dict]."""
         groups = [
             (
                 list(g["start"]),
@@ -456,7 +459,7 @@ def loads_scenario(text: str, source: str = "<string>") -> Scenario:
 
 def load_scenario(path: str | os.PathLike[str]) -> Scenario:
     """Reads a scenario file. A file that cannot be read or decoded (UTF-8) is a
-    :class:`ConfigError` too."""
+    [`ConfigError`][fsapio.ConfigError] too."""
     try:
         text = Path(path).read_text(encoding="utf-8")
     except UnicodeDecodeError as error:

@@ -1,4 +1,4 @@
-"""Stepping a simulation from Python: :class:`Simulation`, for users who couple fsapio
+"""Stepping a simulation from Python: [`Simulation`][fsapio.Simulation], for users who couple fsapio
 to other code (reinforcement learning, their own controllers)."""
 
 from __future__ import annotations
@@ -17,37 +17,39 @@ from fsapio.scenario import Scenario, loads_scenario
 
 
 class Simulation:
-    """A simulation advanced step by step; the same engine as :func:`fsapio.simulate`.
+    """A simulation advanced step by step; the same engine as [`fsapio.simulate`][fsapio.simulate].
 
     ``Simulation(scenario, controller="fsa-apf", seed=0, safety_model=None)`` starts at
     the scenario's initial state (time 0) with the same frozen frame, controller and
-    random stream that :func:`fsapio.simulate` would use, so ``step()`` called k times
+    random stream that [`fsapio.simulate`][fsapio.simulate] would use, so ``step()`` called k times
     reaches exactly (bit for bit) the state ``simulate`` records at step k.
-    ``controller`` is one of :data:`fsapio.CONTROLLER_NAMES` except ``"orca"``.
+    ``controller`` is one of [`fsapio.CONTROLLER_NAMES`][fsapio.CONTROLLER_NAMES] except ``"orca"``.
 
-    The state properties (:attr:`positions`, :attr:`velocities`, :attr:`accelerations`,
-    :attr:`scores`, :attr:`zones`, :attr:`indicators`) return fresh numpy arrays:
-    copies, which later steps do not change and whose changes do not reach the
-    simulation. Use :meth:`set_accelerations` to act on it.
+    The state properties ([`positions`][fsapio.Simulation.positions],
+    [`velocities`][fsapio.Simulation.velocities],
+    [`accelerations`][fsapio.Simulation.accelerations], [`scores`][fsapio.Simulation.scores],
+    [`zones`][fsapio.Simulation.zones], [`indicators`][fsapio.Simulation.indicators]) return fresh
+    numpy arrays: copies, which later steps do not change and whose changes do not reach the
+    simulation. Use [`set_accelerations`][fsapio.Simulation.set_accelerations] to act on it.
 
     Without ``safety_model`` the constructor first calibrates the frame: plain-APF
     calibration flights of the whole scenario (up to 8 of them, at most 4 million
     drone-steps in all; docs/zones.md), which cost about as much as flying the scenario
     once or a few times — seconds for the paper scenario, many minutes for thousands
     of drones. Pass a frame (e.g. ``fsapio.runs.calibrated_frame(scenario)`` saved
-    once) to skip it. Ctrl-C interrupts the calibration and :meth:`step` within about
-    50 ms (``KeyboardInterrupt``); an interrupted ``step(n)`` leaves the simulation at
-    the last step it finished (:attr:`step_index`). ``progress`` reports the
-    calibration's steps as :func:`fsapio.simulate` does (by default a bar on a terminal
+    once) to skip it. Ctrl-C interrupts the calibration and [`step`][fsapio.Simulation.step] within
+    about 50 ms (``KeyboardInterrupt``); an interrupted ``step(n)`` leaves the simulation at the
+    last step it finished ([`step_index`][fsapio.Simulation.step_index]). ``progress`` reports the
+    calibration's steps as [`fsapio.simulate`][fsapio.simulate] does (by default a bar on a terminal
     once it has lasted 2 s).
 
     A ``safety_model`` must have the width of the scenario's indicator rows (8, or 10
     with obstacles): another is a ``ValueError`` naming ``safety_model``.
 
     Threads: calls on one simulation are serialised by a lock, so a second thread that
-    reads :attr:`positions` while another steps waits for that step to finish (the
-    GIL is released meanwhile); to step in parallel, give each thread its own
-    simulation (:meth:`copy`).
+    reads [`positions`][fsapio.Simulation.positions] while another steps waits for that step to
+    finish (the GIL is released meanwhile); to step in parallel, give each thread its own simulation
+    ([`copy`][fsapio.Simulation.copy]).
     """
 
     __slots__ = ("_lock", "_native", "controller", "scenario", "seed")
@@ -111,7 +113,7 @@ class Simulation:
         as every step — ``a ← a·min(1, a_max/|a|)``, ``v ← clip(v + aΔt, v_max)`` — and
         does not call the controller (its random stream does not advance); the step
         after it uses the controller again. A second call before the step replaces the
-        first. Call it before every :meth:`step` to drive the drones yourself.
+        first. Call it before every [`step`][fsapio.Simulation.step] to drive the drones yourself.
 
         ``filter=True`` passes the commands through the safety filter of docs/method.md §4b
         (``filter.*`` parameters, whatever ``filter.cbf`` says): a shield for your own
@@ -135,7 +137,7 @@ class Simulation:
 
     def metrics(self) -> dict[str, float]:
         """The metrics of the steps taken so far (the initial state included), as
-        :func:`fsapio.simulate` reports them for a whole run."""
+        [`fsapio.simulate`][fsapio.simulate] reports them for a whole run."""
         with self._lock:
             return dict(self._native.metrics())
 
@@ -158,7 +160,7 @@ class Simulation:
 
     @property
     def total_steps(self) -> int:
-        """Steps of the scenario's duration (what :func:`fsapio.simulate` runs)."""
+        """Steps of the scenario's duration (what [`fsapio.simulate`][fsapio.simulate] runs)."""
         with self._lock:
             return int(self._native.total_steps)
 
@@ -207,11 +209,10 @@ class Simulation:
 
     def controller_command(self) -> NDArray[np.float64]:
         """(N, 3) the controller's command for the current state, m/s² (before the a_max
-        clip and unfiltered), computed as the next :meth:`step` would; the controller's
-        random stream advances as that step would advance it. To fly a correction on
-        top of it: ``sim.set_accelerations(sim.controller_command() + correction)`` —
-        with a zero correction the step is the controller's own (for a controller that
-        is not filtered)."""
+        clip and unfiltered), computed as the next [`step`][fsapio.Simulation.step] would; the
+        controller's random stream advances as that step would advance it. To fly a correction on
+        top of it: ``sim.set_accelerations(sim.controller_command() + correction)`` — with a zero
+        correction the step is the controller's own (for a controller that is not filtered)."""
         with self._lock:
             return self._native.controller_command()
 
@@ -219,16 +220,16 @@ class Simulation:
         """The state every future step depends on, as JSON text: positions, velocities,
         the last accelerations, the step index, the controller's random stream, the
         commands set for the next step, the body radii and the safety filter's flags
-        and counters. :meth:`set_state` on a simulation of the same scenario,
-        controller and frame then steps bit for bit as this one. The run metrics
+        and counters. [`set_state`][fsapio.Simulation.set_state] on a simulation of the same
+        scenario, controller and frame then steps bit for bit as this one. The run metrics
         accumulated so far are not part of it (a restored simulation's
-        :meth:`metrics` count from the restored state on)."""
+        [`metrics`][fsapio.Simulation.metrics] count from the restored state on)."""
         with self._lock:
             return self._native.get_state()
 
     def set_state(self, state: str) -> None:
-        """Puts the simulation in ``state`` (from :meth:`get_state` of a simulation of
-        the same scenario, controller and frame); a malformed or inconsistent state
+        """Puts the simulation in ``state`` (from [`get_state`][fsapio.Simulation.get_state] of a
+        simulation of the same scenario, controller and frame); a malformed or inconsistent state
         raises an error naming the field and changes nothing."""
         if not isinstance(state, str):
             raise TypeError(f"state must be the str of get_state(); got {type(state).__name__}")

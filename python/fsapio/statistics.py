@@ -1,19 +1,18 @@
 """Confidence intervals and paired tests for Monte-Carlo metrics.
 
-The metrics of :func:`fsapio.compare` and of sweeps are small samples (tens of runs)
+The metrics of [`fsapio.compare`][fsapio.compare] and of sweeps are small samples (tens of runs)
 of skewed quantities: conflicts and collisions are counts, mostly zero. The Student-t
 interval ``x̄ ± t_{(1+c)/2, n−1} · s / √n`` assumes a roughly normal mean and can
 reach below zero for a non-negative count; the default here is therefore the
 bias-corrected and accelerated (BCa) bootstrap of the mean
-(:func:`scipy.stats.bootstrap`, Efron 1987), with a fixed seed so that every table is
+(``scipy.stats.bootstrap``, Efron 1987), with a fixed seed so that every table is
 reproducible bit for bit. The t interval stays available as ``interval="t"``.
 
 Controllers of one comparison fly the same seeds, so their runs pair up.
-:func:`paired` compares a controller with a baseline on the shared seeds: the mean
-of the differences ``d_k = a_k − b_k`` with its bootstrap CI, and the two-sided
-Wilcoxon signed-rank p-value (:func:`scipy.stats.wilcoxon`; zero differences dropped,
-exact distribution for small samples without ties, the normal approximation
-otherwise).
+[`paired`][fsapio.statistics.paired] compares a controller with a baseline on the shared seeds: the
+mean of the differences ``d_k = a_k − b_k`` with its bootstrap CI, and the two-sided Wilcoxon
+signed-rank p-value (``scipy.stats.wilcoxon``; zero differences dropped, exact distribution for
+small samples without ties, the normal approximation otherwise).
 
 Degenerate samples get no interval rather than a false "± 0": with fewer than 2
 values, or when every value is the same (an all-zero count), ``low`` and ``high`` are
@@ -25,26 +24,24 @@ as ``nan``.
 ``[min, max]`` (every resampled mean lies in it); at n = 2 the 95% BCa or percentile
 interval *is* the range of the two runs. The range holds the population median with
 probability ``1 − 2^(1−n)`` only (each value falls on either side of it with
-probability ½), so below :func:`min_bootstrap_runs` ``= ⌈1 + log₂(1/(1 − c))⌉`` runs
-(6 at c = 0.95, 8 at 0.99) a bootstrap interval cannot reach its confidence even for a
-symmetric distribution: it is reported as n/a (note ``n < 6``). The Student-t
-interval is exact for normal runs at any n ≥ 2 and stays reported (wide: t₀.₉₇₅,₁ =
-12.7). From that n on, a bootstrap interval is still approximate (BCa undercovers a
-little at n = 25; tested).
+probability ½), so below [`min_bootstrap_runs`][fsapio.statistics.min_bootstrap_runs] ``= ⌈1 +
+log₂(1/(1 − c))⌉`` runs (6 at c = 0.95, 8 at 0.99) a bootstrap interval cannot reach its confidence
+even for a symmetric distribution: it is reported as n/a (note ``n < 6``). The Student-t interval is
+exact for normal runs at any n ≥ 2 and stays reported (wide: t₀.₉₇₅,₁ = 12.7). From that n on, a
+bootstrap interval is still approximate (BCa undercovers a little at n = 25; tested).
 
 A Wilcoxon p-value is never below its **floor**, the p-value of the most extreme
 signs the non-zero differences could have (all one way): ``2/2^n`` for the exact test
 (n non-zero differences, no ties: 0.5 at n = 2, 0.0625 at n = 5, 0.002 at n = 10),
-computed by scipy for the normal approximation. :class:`PairedTest` reports it
-(``p_floor``); tables mark a p-value at its floor, and a floor above ``1 − c`` means
-no result of this many runs could be significant at that level.
+computed by scipy for the normal approximation. [`PairedTest`][fsapio.statistics.PairedTest] reports
+it (``p_floor``); tables mark a p-value at its floor, and a floor above ``1 − c`` means no result of
+this many runs could be significant at that level.
 
 **Several metrics.** Each metric's test is one hypothesis; the chance that one of
-m true nulls gives p < α grows to about m·α. :func:`holm` adjusts p-values for the
-family (Holm 1979, step-down: never below the raw p-value, never above 1, and
-rejecting at α exactly the hypotheses Holm's procedure rejects); a
-:class:`~fsapio.Comparison` reports both, the family being the metrics tested for
-one controller against the baseline.
+m true nulls gives p < α grows to about m·α. [`holm`][fsapio.statistics.holm] adjusts p-values for
+the family (Holm 1979, step-down: never below the raw p-value, never above 1, and rejecting at α
+exactly the hypotheses Holm's procedure rejects); a [`Comparison`][fsapio.Comparison] reports both,
+the family being the metrics tested for one controller against the baseline.
 """
 
 from __future__ import annotations
@@ -75,7 +72,7 @@ BOOTSTRAP_BATCH_VALUES = 1 << 22
 @dataclass(frozen=True)
 class Interval:
     """A sample's mean and its confidence interval ``[low, high]`` (the sample's
-    units); ``n`` values; ``method`` one of :data:`INTERVAL_METHODS`; ``low`` and
+    units); ``n`` values; ``method`` one of ``INTERVAL_METHODS``; ``low`` and
     ``high`` are NaN for a degenerate sample (see the module docs)."""
 
     mean: float
@@ -87,7 +84,8 @@ class Interval:
     note: str = ""
     """Why there is no interval: ``"no runs"``, ``"1 run"``, ``"no spread"`` (every
     value the same) or ``"n < K"`` (a bootstrap of fewer than
-    :func:`min_bootstrap_runs` values); empty when there is one."""
+    [`min_bootstrap_runs`][fsapio.statistics.min_bootstrap_runs] values); empty when there is one.
+    """
 
     @property
     def defined(self) -> bool:
@@ -123,10 +121,11 @@ class PairedTest:
     n_nonzero: int = 0
     """The pairs that differ (the Wilcoxon test drops zero differences)."""
     note: str = ""
-    """Why the difference has no interval (see :attr:`Interval.note`)."""
+    """Why the difference has no interval (see [`Interval.note`][fsapio.statistics.Interval.note]).
+    """
     p_holm: float = math.nan
-    """The p-value adjusted by :func:`holm` over the family it was tested in (set by
-    :class:`~fsapio.Comparison`; NaN outside one)."""
+    """The p-value adjusted by [`holm`][fsapio.statistics.holm] over the family it was tested in
+    (set by [`Comparison`][fsapio.Comparison]; NaN outside one)."""
 
     @property
     def at_floor(self) -> bool:
@@ -175,7 +174,7 @@ def mean_interval(
     seed: int = BOOTSTRAP_SEED,
 ) -> Interval:
     """The mean of ``values`` and its ``confidence`` interval by ``interval`` (see
-    :data:`INTERVAL_METHODS`); bootstrap intervals are seeded (``seed``) and so
+    ``INTERVAL_METHODS``); bootstrap intervals are seeded (``seed``) and so
     deterministic. Degenerate samples give NaN bounds (module docs)."""
     _check(interval, confidence)
     array = _sample(values, "values")
@@ -235,8 +234,8 @@ def paired(
     seed: int = BOOTSTRAP_SEED,
 ) -> PairedTest:
     """``values`` against ``baseline``, element k of each from the same seed: the mean
-    difference ``values − baseline`` with its CI (:func:`mean_interval` of the
-    differences) and the Wilcoxon signed-rank p-value (module docs)."""
+    difference ``values − baseline`` with its CI ([`mean_interval`][fsapio.statistics.mean_interval]
+    of the differences) and the Wilcoxon signed-rank p-value (module docs)."""
     a = _sample(values, "values")
     b = _sample(baseline, "baseline")
     if a.shape != b.shape:
@@ -269,10 +268,10 @@ def wilcoxon_p(differences: ArrayLike) -> float:
 
 
 def wilcoxon_floor(differences: ArrayLike) -> float:
-    """The smallest p-value :func:`wilcoxon_p` can give for differences of these
-    magnitudes: that of every non-zero difference taking one sign (``2/2^n`` for n
-    non-zero differences without ties, the exact test's; scipy's own for ties and
-    large n); NaN when none is non-zero."""
+    """The smallest p-value [`wilcoxon_p`][fsapio.statistics.wilcoxon_p] can give for differences of
+    these magnitudes: that of every non-zero difference taking one sign (``2/2^n`` for n non-zero
+    differences without ties, the exact test's; scipy's own for ties and large n); NaN when none is
+    non-zero."""
     d = _sample(differences, "differences")
     if not np.any(d != 0.0):
         return math.nan

@@ -4,12 +4,12 @@
 Each command lives in its own module of this package, which exposes
 ``register(subparsers)``; the parser it adds sets ``func=handler`` with
 ``handler(args) -> int`` (the exit status). A new command is one more module name in
-:data:`COMMAND_MODULES`.
+``COMMAND_MODULES``.
 
 Exit status: 0 on success; 2 for a bad argument, a bad value or a bad input file (one
 line ``fsapio: error: ...`` on standard error, no traceback); 130 after Ctrl-C (SIGINT)
 and 143 after SIGTERM, with one line naming the signal (a result folder is written
-whole or not at all, :mod:`fsapio._result_dir`); 1 for an unexpected internal error
+whole or not at all, ``fsapio._result_dir``); 1 for an unexpected internal error
 (``FSAPIO_DEBUG=1`` shows its traceback).
 """
 
@@ -24,7 +24,7 @@ from collections.abc import Sequence
 from fsapio._fsapio import ConfigError, __version__
 from fsapio.cli import _signals
 
-#: The modules of :mod:`fsapio.cli` that add a command, in ``--help`` order.
+#: The modules of ``fsapio.cli`` that add a command, in ``--help`` order.
 COMMAND_MODULES: tuple[str, ...] = ("run", "compare", "score", "scenarios", "sweep", "examples")
 
 
@@ -33,7 +33,7 @@ class UsageError(Exception):
 
 
 class Parser(argparse.ArgumentParser):
-    """An ``ArgumentParser`` whose errors become :class:`UsageError` (one line, exit 2)."""
+    """An ``ArgumentParser`` whose errors become ``UsageError`` (one line, exit 2)."""
 
     def error(self, message: str) -> None:  # type: ignore[override]
         command = self.prog.removeprefix("fsapio").strip()

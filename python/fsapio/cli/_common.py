@@ -86,7 +86,7 @@ def positive_float(text: str) -> float:
 
 
 def controller_name(text: str) -> str:
-    """argparse type: one of :data:`fsapio.CONTROLLER_NAMES`."""
+    """argparse type: one of [`fsapio.CONTROLLER_NAMES`][fsapio.CONTROLLER_NAMES]."""
     if text not in CONTROLLER_NAMES:
         raise argparse.ArgumentTypeError(
             f"unknown controller {text!r}; the controllers are {', '.join(CONTROLLER_NAMES)}"
@@ -175,7 +175,7 @@ def format_value(value: float) -> str:
 
 
 def plots_module() -> Any:
-    """:mod:`fsapio.figures.plots`, imported only when figures are written (matplotlib is slow
+    """``fsapio.figures.plots``, imported only when figures are written (matplotlib is slow
     to import)."""
     with uninterrupted():  # see fsapio._uninterrupted: a cut import can abort at exit
         import fsapio.figures.plots

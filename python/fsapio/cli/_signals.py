@@ -1,7 +1,7 @@
 """SIGINT and SIGTERM stop every command the same way.
 
-While a command runs, both signals raise :class:`Interrupted` (a ``KeyboardInterrupt``)
-in the main thread, and the signal is remembered: :func:`fsapio.cli.main` prints one
+While a command runs, both signals raise ``Interrupted`` (a ``KeyboardInterrupt``)
+in the main thread, and the signal is remembered: ``fsapio.cli.main`` prints one
 line naming it and exits with ``128 + signal number`` (130 for SIGINT, 143 for SIGTERM,
 the shell's convention). Only the first signal raises; later ones while the command
 unwinds (removing its partial folder) are noted and ignored, so that cleanup finishes.
@@ -42,7 +42,7 @@ def _handler(signum: int, frame: FrameType | None) -> None:
 
 
 def received() -> int | None:
-    """The first signal received since :func:`handled` was entered, or None."""
+    """The first signal received since ``handled`` was entered, or None."""
     return _received[0] if _received else None
 
 
@@ -64,13 +64,13 @@ def name(error: BaseException | None = None) -> str:
 
 def raise_interrupt(signum: int, frame: FrameType | None) -> None:
     """A signal handler for code that installs its own (``fsapio sweep``): the same
-    as the one :func:`handled` installs."""
+    as the one ``handled`` installs."""
     _handler(signum, frame)
 
 
 @contextlib.contextmanager
 def handled(final: bool = False) -> Iterator[None]:
-    """SIGINT and SIGTERM raise :class:`Interrupted` inside the block (main thread
+    """SIGINT and SIGTERM raise ``Interrupted`` inside the block (main thread
     only: elsewhere handlers cannot be set and the block runs unchanged).
 
     ``final``: the process exits right after the block (the ``fsapio`` program). Both

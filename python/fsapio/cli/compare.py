@@ -1,13 +1,13 @@
 """``fsapio compare``: several controllers on the same Monte-Carlo instances.
 
-The numbers are exactly those of :func:`fsapio.compare` (instance k built with seed
+The numbers are exactly those of [`fsapio.compare`][fsapio.compare] (instance k built with seed
 ``S + k`` for a built-in scenario; a scenario file flown as is with controller seeds
 ``S + k``; every run scored in one frame fitted on plain-APF flights of the nominal
 geometry, which the output names). The runs go to Rust in chunks, so the progress bar
-moves and Ctrl-C stops within a chunk. Prints :meth:`fsapio.Comparison.to_text` (at
-most 100 columns) and writes ``table.md``, ``table.csv``, ``table.json``,
-``safety_model.json`` (the frame), ``comparison.png`` and ``manifest.json``
-(scenario, controllers, runs, seed, interval, baseline, frame) into ``--out``
+moves and Ctrl-C stops within a chunk. Prints
+[`fsapio.Comparison.to_text`][fsapio.Comparison.to_text] (at most 100 columns) and writes
+``table.md``, ``table.csv``, ``table.json``, ``safety_model.json`` (the frame), ``comparison.png``
+and ``manifest.json`` (scenario, controllers, runs, seed, interval, baseline, frame) into ``--out``
 (default ``out/<scenario>-compare-seed<S>``), whole or not at all.
 """
 
@@ -113,7 +113,7 @@ def run_comparison(
     interval: str = "bca",
     baseline: str | None = None,
 ) -> tuple[Comparison, SafetyModel]:
-    """:func:`fsapio.compare` in chunks of runs, with a progress bar; same numbers.
+    """[`fsapio.compare`][fsapio.compare] in chunks of runs, with a progress bar; same numbers.
     Returns the comparison and the frame it was scored in."""
     if spec in NOMINAL_OPTIONS:
         nominal: Scenario = Scenario.named(spec, seed=seed, **NOMINAL_OPTIONS[spec])

@@ -9,7 +9,7 @@ run from an installed wheel, with no source checkout.
     DIR/sweep.toml                 # a parameter sweep of the paper scenario
     DIR/flight-logs/crossing.csv   # a synthetic log for `fsapio score`
 
-``DIR`` appears whole or not at all (:mod:`fsapio._result_dir`, with its
+``DIR`` appears whole or not at all (``fsapio._result_dir``, with its
 ``manifest.json``) and a folder that already holds files is refused without
 ``--overwrite``.
 """
@@ -35,7 +35,7 @@ EXAMPLE_FILES: tuple[str, ...] = (
 
 
 def example_file(name: str) -> Traversable:
-    """The shipped example ``name`` (one of :data:`EXAMPLE_FILES`)."""
+    """The shipped example ``name`` (one of ``EXAMPLE_FILES``)."""
     if name not in EXAMPLE_FILES:
         raise ValueError(f"name: no example {name!r}; the examples are {', '.join(EXAMPLE_FILES)}")
     return resources.files("fsapio").joinpath("_examples", *name.split("/"))

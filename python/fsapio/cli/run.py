@@ -2,7 +2,7 @@
 
 Writes into ``--out`` (default ``out/<scenario>-<controller>-seed<S>``), whole or not at
 all: the files are written into a partial sibling folder that is renamed to ``--out``
-once complete (:mod:`fsapio._result_dir`); a folder that already holds files is refused
+once complete (``fsapio._result_dir``); a folder that already holds files is refused
 unless ``--overwrite`` is given:
 
 * ``manifest.json`` — the scenario, controller and seed that made every file of the
@@ -10,16 +10,16 @@ unless ``--overwrite`` is given:
 
 * ``metrics.json`` — ``{"scenario", "controller", "seed", "metrics": {...}}``
   (non-finite metrics as ``null``);
-* ``trajectory.npz`` — the whole run (:meth:`fsapio.SimResult.save`, read back by
-  :func:`fsapio.load`);
+* ``trajectory.npz`` — the whole run ([`fsapio.SimResult.save`][fsapio.SimResult.save], read back by
+  [`fsapio.load`][fsapio.load]);
 * ``trajectory.csv`` — one row per drone per recorded step:
   ``t,id,x,y,z,vx,vy,vz,score,zone`` (floats shortest-round-trip, ``zone`` one of
   ``safe``, ``alert``, ``high-risk``) — the layout ``fsapio score`` reads;
 * ``safety_model.json`` — the frozen frame the scores are in (``fsapio score --model``);
 * ``scenario.toml`` — the scenario as flown (``fsapio run DIR/scenario.toml --seed S``
   reproduces the run);
-* the figures of :func:`fsapio.figures.plots.save_run_figures`, and with ``--animate``
-  ``animation.mp4`` (``ffmpeg`` on PATH) or ``animation.gif``.
+* the figures of [`fsapio.figures.plots.save_run_figures`][fsapio.figures.save_run_figures], and
+  with ``--animate`` ``animation.mp4`` (``ffmpeg`` on PATH) or ``animation.gif``.
 
 ``--seed`` seeds the controller; for a built-in scenario it also picks the Monte-Carlo
 instance (``Scenario.named(name, seed=S)``), as in ``fsapio compare``. A scenario file's
@@ -144,7 +144,7 @@ def animation_path(out: Path) -> Path:
 
 def _simulate(scenario: Scenario, args: argparse.Namespace, bar: Any) -> SimResult:
     """The run, its steps (calibration flights included) shown after the stage bar
-    ``bar`` when that is shown; a recording beyond :func:`simulate`'s memory budget is
+    ``bar`` when that is shown; a recording beyond [`simulate`][fsapio.simulate]'s memory budget is
     refused with the advice this command can follow (its API advice names
     ``simulate``'s arguments)."""
 

@@ -1,15 +1,15 @@
 """``fsapio score``: the safety assessment applied to recorded flights.
 
-Reads a flight log (:mod:`fsapio.flight_log`: the CSV layout of ``fsapio run``, or
+Reads a flight log ([`fsapio.flight_log`][fsapio.flight_log]: the CSV layout of ``fsapio run``, or
 the same columns in a Parquet file),
 computes the eight indicators, the safety score and the zone of every drone at every
-timestamp with :func:`fsapio.evaluate`, on a minimal scenario built from the log: the
+timestamp with [`fsapio.evaluate`][fsapio.evaluate], on a minimal scenario built from the log: the
 log's drones, each drone's last position as its goal, no obstacles and the paper's
 parameters — or, with ``--scenario SCENARIO``, that scenario's cylinders (two more
 indicator columns) and parameters — with ``safety.perception_radius``,
 ``safety.theta1`` and ``safety.theta2`` from the options when given.
 
-The frozen frame: ``--model MODEL.json`` (a :class:`fsapio.SafetyModel`, e.g. the
+The frozen frame: ``--model MODEL.json`` (a [`fsapio.SafetyModel`][fsapio.SafetyModel], e.g. the
 ``safety_model.json`` of ``fsapio run``; 8 features, or 10 with ``--scenario`` of a
 scenario with cylinders: ``fsapio score DIR/trajectory.csv --scenario DIR/scenario.toml
 --model DIR/safety_model.json`` reproduces the scores of the run in ``DIR``);
@@ -18,17 +18,17 @@ timestamp (variance threshold 0.9), and written to ``safety_model.json`` so that
 logs can be scored in the same frame.
 
 Rows are matched into instants within ``--time-tolerance`` seconds (default a
-quarter of the log's sampling interval; :func:`fsapio.flight_log.match_timestamps`),
-so a drone whose clock is off by a millisecond is still scored with the others; rows
-that match no other drone are counted in a warning on standard error. A drone absent
-at some timestamps is scored only where present (the indicators of a timestamp are
-computed among the drones present at it). Writes into ``--out`` (default
-``out/<log name>-scores``): ``scores.csv`` (``t,id,score,zone`` and the indicators,
-one row per drone present per timestamp), ``safety_model.json``, ``manifest.json``
-(the log, scenario and model that made the folder's files), ``metrics.json``
-(only when every drone is present at every timestamp: the metrics of docs/method.md §6 over
-the log; arrival and formation error then refer to the last positions) and the
-timeline figures of :func:`fsapio.figures.plots.save_score_figures`.
+quarter of the log's sampling interval;
+[`fsapio.flight_log.match_timestamps`][fsapio.flight_log.match_timestamps]), so a drone whose clock
+is off by a millisecond is still scored with the others; rows that match no other drone are counted
+in a warning on standard error. A drone absent at some timestamps is scored only where present (the
+indicators of a timestamp are computed among the drones present at it). Writes into ``--out``
+(default ``out/<log name>-scores``): ``scores.csv`` (``t,id,score,zone`` and the indicators, one row
+per drone present per timestamp), ``safety_model.json``, ``manifest.json`` (the log, scenario and
+model that made the folder's files), ``metrics.json`` (only when every drone is present at every
+timestamp: the metrics of docs/method.md §6 over the log; arrival and formation error then refer to
+the last positions) and the timeline figures of
+[`fsapio.figures.plots.save_score_figures`][fsapio.figures.save_score_figures].
 """
 
 from __future__ import annotations
@@ -235,7 +235,7 @@ def segments(present: np.ndarray) -> list[np.ndarray]:
 SCORE_METRICS: tuple[str, ...] = ("safety_score", "zone_safe", "zone_alert", "zone_high_risk")
 """The metrics of docs/method.md §6 that depend on the frame: per step, the mean score
 and the share of drones in each zone, averaged over the steps. A frame fitted on the
-log is known only after the indicators, so :func:`score_log` scores the indicator rows
+log is known only after the indicators, so ``score_log`` scores the indicator rows
 again in it and recomputes these (in the core's order of summation: the same bits)."""
 
 #: Bytes per logged row ``fsapio score`` may need beyond the interpreter and its
@@ -261,7 +261,7 @@ def _sequential_mean(values: np.ndarray) -> float:
 
 def rescored(result: SimResult, model: SafetyModel, theta1: float, theta2: float) -> SimResult:
     """``result`` with its indicator rows scored in ``model`` (the scores and zones
-    :func:`fsapio.evaluate` would give in it) and the :data:`SCORE_METRICS` of a
+    [`fsapio.evaluate`][fsapio.evaluate] would give in it) and the ``SCORE_METRICS`` of a
     result with metrics recomputed to match."""
     indicators = recorded(result, "indicators")
     t, n, m = indicators.shape
@@ -300,7 +300,7 @@ def score_log(
     none); absent entries are NaN (score, indicators, positions) and -1 (zone). Returns
     the result and the frame used: ``model``, or (None) a frame fitted on the log's
     own indicator rows (variance threshold ``safety.variance_threshold``, default 0.9).
-    The indicators are computed once (one :func:`fsapio.evaluate` per run of
+    The indicators are computed once (one [`fsapio.evaluate`][fsapio.evaluate] per run of
     timestamps with the same drones present); a fitted frame then scores them."""
     obstacles = list(obstacles or [])
     t, n = log.present.shape
@@ -368,7 +368,7 @@ def write_scores_csv(log: FlightLog, result: SimResult, path: Path) -> Path:
     """``t,id,score,zone`` + the indicators (8, or 10 with obstacles), one row per drone
     present per timestamp, in time order then the log's drone order; floats in their
     shortest round-trip form (Arrow's CSV writer), written block by block
-    (:data:`WRITE_BLOCK_ROWS`) so the text is never held whole."""
+    (``WRITE_BLOCK_ROWS``) so the text is never held whole."""
     with uninterrupted():  # see fsapio._uninterrupted
         import pyarrow as pa
         import pyarrow.csv as pacsv
@@ -429,7 +429,7 @@ def frame_description(model: SafetyModel, model_path: Path | None, rows: int) ->
 
 
 def frame_sentence(frame: dict[str, Any]) -> str:
-    """The summary's line on the frame (see :func:`frame_description`)."""
+    """The summary's line on the frame (see ``frame_description``)."""
     shape = (
         f"calibration {frame['calibration']}, {frame['components']} of {frame['features']} "
         "components"
@@ -447,7 +447,7 @@ def frame_sentence(frame: dict[str, Any]) -> str:
 def check_log_memory(path: Path, budget: int | None) -> None:
     """Refuses, before reading, a log whose scoring would need more memory than
     ``budget`` bytes (None: what the process can still allocate): about
-    :data:`SCORE_BYTES_PER_ROW` per row of :func:`estimated_rows`."""
+    ``SCORE_BYTES_PER_ROW`` per row of ``estimated_rows``."""
     try:
         rows = estimated_rows(path)
     except OSError:

@@ -101,7 +101,7 @@ def _terminate_as_interrupt() -> Any:
 
 def handler(args: argparse.Namespace) -> int:
     """Runs ``fsapio sweep`` for parsed ``args``; returns the exit status. A
-    :class:`fsapio.ConfigError` propagates (the entry point prints it, exit 2)."""
+    [`fsapio.ConfigError`][fsapio.ConfigError] propagates (the entry point prints it, exit 2)."""
     if args.summary is not None:
         if args.spec is not None or args.scheduler is not None:
             return _fail("--summary DIR takes no sweep file and no --scheduler")
@@ -173,7 +173,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """``fsapio sweep ARGS`` (``argv`` without the command name; default
-    ``sys.argv[1:]``): the exit status, errors handled as by :func:`fsapio.cli.main`."""
+    ``sys.argv[1:]``): the exit status, errors handled as by ``fsapio.cli.main``."""
     return fsapio_main(["sweep", *(sys.argv[1:] if argv is None else argv)])
 
 

@@ -1,30 +1,29 @@
 """Learning environments over fsapio's swarms: a PettingZoo ``ParallelEnv``
-(:func:`parallel_env`), a Gymnasium ``VectorEnv`` of many worlds stepped in one
-native call (:func:`vector_env`) and a single-agent Gymnasium ``Env`` of one world
-(:class:`FsapioEnv`), with the safety assessment in the observation and the CBF safety
-filter as an optional shield. Needs the ``rl`` extra (``pip install fsapio[rl]``:
+([`parallel_env`][fsapio.envs.parallel_env]), a Gymnasium ``VectorEnv`` of many worlds stepped in
+one native call ([`vector_env`][fsapio.envs.vector_env]) and a single-agent Gymnasium ``Env`` of one
+world ([`FsapioEnv`][fsapio.envs.FsapioEnv]), with the safety assessment in the observation and the
+CBF safety filter as an optional shield. Needs the ``rl`` extra (``pip install fsapio[rl]``:
 gymnasium, pettingzoo). See ``docs/envs.md``.
 
 Importing this module registers the Gymnasium ids ``fsapio/<scenario>-v0``
-(:mod:`fsapio.envs.registration`): ``gymnasium.make_vec("fsapio/antipodal-v0",
+(``fsapio.envs.registration``): ``gymnasium.make_vec("fsapio/antipodal-v0",
 num_envs=8)``. PettingZoo-style modules: ``fsapio.envs.antipodal_v0.parallel_env()``
-and ``.env()``, one per built-in scenario. Stable-Baselines3: :mod:`fsapio.envs.sb3`.
+and ``.env()``, one per built-in scenario. Stable-Baselines3: [`fsapio.envs.sb3`][fsapio.envs.sb3].
 
 The environments take the same options:
 
 - ``scenario``: a built-in name (episode seed s → ``Scenario.named(name, seed=s,
-  **scenario_options)``), a scenario file or a :class:`fsapio.Scenario`;
+  **scenario_options)``), a scenario file or a [`fsapio.Scenario`][fsapio.Scenario];
 - ``controller`` (default ``"fsa-apf"``): the scenario controller that gives the
   residual mode its base command and flies drones whose episode has ended;
 - ``action``: ``"absolute"`` (the policy's acceleration is flown) or ``"residual"``
   (added to the controller's command for the current state);
 - ``shield``: ``"cbf"`` (every command goes through the safety filter of docs/method.md §4b
   before it flies) or None;
-- ``k`` (default 4): neighbours observed; ``reward``: :class:`RewardWeights` or a
-  mapping of some of its fields; ``max_steps``: episode length (default: the
-  scenario's duration); ``safety_model``: the frozen frame (default: calibrated on
-  the nominal instance); ``render_mode``: None or ``"rgb_array"``
-  (:mod:`fsapio.envs.rendering`).
+- ``k`` (default 4): neighbours observed; ``reward``: [`RewardWeights`][fsapio.envs.RewardWeights]
+  or a mapping of some of its fields; ``max_steps``: episode length (default: the scenario's
+  duration); ``safety_model``: the frozen frame (default: calibrated on the nominal instance);
+  ``render_mode``: None or ``"rgb_array"`` ([`fsapio.envs.rendering`][fsapio.envs.rendering]).
 """
 
 from __future__ import annotations
@@ -60,7 +59,7 @@ __all__ = [
 
 def parallel_env(scenario: str | os.PathLike[str] | Scenario, **options: Any) -> FsapioParallelEnv:
     """A PettingZoo ``ParallelEnv`` whose agents are the drones of ``scenario`` (the
-    options: see :mod:`fsapio.envs`)."""
+    options: see [`fsapio.envs`][fsapio.envs])."""
     return FsapioParallelEnv(scenario, **options)
 
 
@@ -70,5 +69,5 @@ def vector_env(
     **options: Any,
 ) -> FsapioVectorEnv:
     """A Gymnasium ``VectorEnv`` of ``num_envs`` worlds of ``scenario``, stepped
-    together in one native call (the options: see :mod:`fsapio.envs`)."""
+    together in one native call (the options: see [`fsapio.envs`][fsapio.envs])."""
     return FsapioVectorEnv(scenario, num_envs, **options)

@@ -3,12 +3,12 @@
 - **One at a time.** An environment is not thread-safe (its native worlds are stepped
   with the GIL released). A call (``reset``, ``step``, ``render``, …) that finds
   another thread's call on the same environment running raises
-  :class:`EnvInUseError` at once, naming both calls; it never waits, since two
+  ``EnvInUseError`` at once, naming both calls; it never waits, since two
   threads taking turns on one environment would interleave their episodes without a
   word. Give each thread its own environment.
 - **All or nothing.** ``reset`` and ``step`` make their change inside
-  :func:`all_or_nothing`: SIGINT and SIGTERM are held back while it runs
-  (:mod:`fsapio._uninterrupted`) and delivered when it ends; if the block raises, or
+  ``all_or_nothing``: SIGINT and SIGTERM are held back while it runs
+  (``fsapio._uninterrupted``) and delivered when it ends; if the block raises, or
   the delivered signal's handler does (Ctrl-C's ``KeyboardInterrupt``), the block's
   undos run and the exception propagates. So ``step()`` either returns its result or
   raises with the environment as before the call. One window is left, as for any
@@ -27,7 +27,7 @@ from fsapio import _fsapio
 from fsapio._uninterrupted import uninterrupted
 
 #: Raised by a call on an environment while another thread's call on it runs (a
-#: :class:`fsapio.FsapioError` and a ``RuntimeError``).
+#: [`fsapio.FsapioError`][fsapio.FsapioError] and a ``RuntimeError``).
 EnvInUseError = _fsapio.EnvInUseError
 
 
@@ -41,7 +41,7 @@ class CallGuard:
 
     @contextlib.contextmanager
     def exclusive(self, call: str) -> Iterator[None]:
-        """Runs the block as ``call``, or raises :class:`EnvInUseError` if another call
+        """Runs the block as ``call``, or raises ``EnvInUseError`` if another call
         on the environment is running."""
         if not self._lock.acquire(blocking=False):
             raise EnvInUseError(

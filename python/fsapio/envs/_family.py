@@ -30,14 +30,14 @@ SHIELDS = ("cbf", None)
 class ScenarioFamily:
     """Where an episode's scenario comes from.
 
-    - a built-in name (:data:`fsapio.SCENARIO_NAMES`, with ``scenario_options`` for its
-      constructor): episode seed s gives the Monte-Carlo instance
-      ``Scenario.named(name, seed=s, **scenario_options)``, flown with controller seed s;
-    - a scenario file or a :class:`fsapio.Scenario`: one fixed geometry, the seed
+    - a built-in name ([`fsapio.SCENARIO_NAMES`][fsapio.SCENARIO_NAMES], with ``scenario_options``
+      for its constructor): episode seed s gives the Monte-Carlo instance ``Scenario.named(name,
+      seed=s, **scenario_options)``, flown with controller seed s;
+    - a scenario file or a [`fsapio.Scenario`][fsapio.Scenario]: one fixed geometry, the seed
       seeds the controller's random stream only.
 
     Every instance is scored in one frozen frame: ``safety_model`` if given, else the
-    one calibrated on the nominal instance (as :func:`fsapio.compare` does), so scores
+    one calibrated on the nominal instance (as [`fsapio.compare`][fsapio.compare] does), so scores
     mean the same across episodes."""
 
     def __init__(
@@ -95,8 +95,8 @@ class ScenarioFamily:
 
 @dataclass(frozen=True)
 class EnvOptions:
-    """The options of :func:`fsapio.envs.parallel_env` and :func:`fsapio.envs.vector_env`
-    (documented there), checked."""
+    """The options of [`fsapio.envs.parallel_env`][fsapio.envs.parallel_env] and
+    [`fsapio.envs.vector_env`][fsapio.envs.vector_env] (documented there), checked."""
 
     controller: str
     action: str

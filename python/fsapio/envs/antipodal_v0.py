@@ -1,6 +1,6 @@
 """The ``antipodal`` scenario family (``Scenario.named("antipodal", ...)``) as PettingZoo's own
 environments are exposed: ``parallel_env(**options)`` and ``env(**options)`` (AEC);
-the options are those of :func:`fsapio.envs.parallel_env`."""
+the options are those of [`fsapio.envs.parallel_env`][fsapio.envs.parallel_env]."""
 
 from fsapio.envs.registration import scenario_constructors
 

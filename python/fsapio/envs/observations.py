@@ -17,10 +17,10 @@ field                    columns content
 ======================== ======= ==========================================================
 
 The layout is the native module's (``fsapio_core::simulation::observation``);
-:func:`observation_fields` gives each field's columns. The Box bounds are finite where
-the quantity is bounded by construction (relative positions within R, mask, direction,
-score, zone) and infinite elsewhere: velocities may start above v_max in a scenario
-file, targets and indicators are unbounded.
+[`observation_fields`][fsapio.envs.observation_fields] gives each field's columns. The Box bounds
+are finite where the quantity is bounded by construction (relative positions within R, mask,
+direction, score, zone) and infinite elsewhere: velocities may start above v_max in a scenario file,
+targets and indicators are unbounded.
 """
 
 from __future__ import annotations
@@ -40,7 +40,7 @@ MAX_NEIGHBORS = 64
 
 
 def observation_fields(k: int, n_indicators: int) -> dict[str, slice]:
-    """Each field's columns in a row, for k neighbours (0 … :data:`MAX_NEIGHBORS`) and
+    """Each field's columns in a row, for k neighbours (0 … ``MAX_NEIGHBORS``) and
     M = ``n_indicators`` (≥ 1: a safety model's ``n_features``); a ``TypeError`` or an
     ``OutOfRangeError`` naming the argument otherwise."""
     k = as_int(k, "k")

@@ -48,7 +48,7 @@ INFO_KEYS = ("progress", "collided", "conflict", "arrived", "shield_active", "sh
 
 class FsapioParallelEnv(ParallelEnv[str, NDArray[np.float32], NDArray[np.float32]]):
     """Drones of an fsapio scenario as PettingZoo agents (see
-    :func:`fsapio.envs.parallel_env` for the options and ``docs/envs.md``).
+    [`fsapio.envs.parallel_env`][fsapio.envs.parallel_env] for the options and ``docs/envs.md``).
 
     Agents ``"drone_0"`` … ``"drone_{N-1}"``. A drone terminates when it arrives
     (within ``metrics.arrival_tolerance`` of its final target) or collides; every
@@ -66,12 +66,12 @@ class FsapioParallelEnv(ParallelEnv[str, NDArray[np.float32], NDArray[np.float32
     what lets SuperSuit's ``black_death_v3`` end the episode, whose own test of "every
     agent done" is then true; ``reset()`` starts the next one.
 
-    ``render_mode="rgb_array"``: :meth:`render` returns the top view as an (H, W, 3)
-    uint8 frame (:mod:`fsapio.envs.rendering`). An environment is used by one thread
-    at a time (:class:`fsapio.envs.EnvInUseError` otherwise); ``reset`` and ``step`` are
-    all or nothing under Ctrl-C (:mod:`fsapio.envs._calls`). A pickled or copied
-    environment keeps its options and generator, not its episode: reset it before
-    stepping (as SuperSuit's ``concat_vec_envs_v1`` does with its copies)."""
+    ``render_mode="rgb_array"``: [`render`][fsapio.envs.FsapioParallelEnv.render] returns the top
+    view as an (H, W, 3) uint8 frame ([`fsapio.envs.rendering`][fsapio.envs.rendering]). An
+    environment is used by one thread at a time (``fsapio.envs.EnvInUseError`` otherwise); ``reset``
+    and ``step`` are all or nothing under Ctrl-C (``fsapio.envs._calls``). A pickled or copied
+    environment keeps its options and generator, not its episode: reset it before stepping (as
+    SuperSuit's ``concat_vec_envs_v1`` does with its copies)."""
 
     # A class attribute, as every Farama environment declares it.
     metadata: dict[str, Any] = {  # noqa: RUF012
@@ -172,8 +172,9 @@ class FsapioParallelEnv(ParallelEnv[str, NDArray[np.float32], NDArray[np.float32
             }
 
     def _saved(self, generator: bool = False) -> dict[str, Any]:
-        """What :meth:`reset` and :meth:`step` change, for an undo (lists and arrays
-        copied; the generator's state too when ``generator``: only a reset draws from it)."""
+        """What [`reset`][fsapio.envs.FsapioParallelEnv.reset] and
+        [`step`][fsapio.envs.FsapioParallelEnv.step] change, for an undo (lists and arrays copied;
+        the generator's state too when ``generator``: only a reset draws from it)."""
         saved = {name: self.__dict__[name] for name in _EPISODE}
         saved["agents"] = list(self.agents)
         saved["_active"] = self._active.copy()
@@ -182,7 +183,7 @@ class FsapioParallelEnv(ParallelEnv[str, NDArray[np.float32], NDArray[np.float32
         return saved
 
     def _restore(self, saved: dict[str, Any]) -> None:
-        """Puts back what :meth:`_saved` saved (the generator's state too, if saved)."""
+        """Puts back what ``_saved`` saved (the generator's state too, if saved)."""
         self.__dict__.update({k: v for k, v in saved.items() if k != _GENERATOR_STATE})
         if _GENERATOR_STATE in saved:
             self._np_random.bit_generator.state = saved[_GENERATOR_STATE]
@@ -257,7 +258,8 @@ class FsapioParallelEnv(ParallelEnv[str, NDArray[np.float32], NDArray[np.float32
         return rows
 
     def world_state(self) -> str:
-        """The current simulation state as JSON (:meth:`fsapio.Simulation.get_state`)."""
+        """The current simulation state as JSON
+        ([`fsapio.Simulation.get_state`][fsapio.Simulation.get_state])."""
         with self._guard.exclusive("world_state"):
             if self._worlds is None:
                 raise _fsapio.InvalidArgumentError("world_state: call reset() first")
@@ -265,7 +267,8 @@ class FsapioParallelEnv(ParallelEnv[str, NDArray[np.float32], NDArray[np.float32
 
     def render(self) -> NDArray[np.uint8] | None:
         """With ``render_mode="rgb_array"``, the world seen from above as an (H, W, 3)
-        uint8 frame (:mod:`fsapio.envs.rendering`); None without a render mode."""
+        uint8 frame ([`fsapio.envs.rendering`][fsapio.envs.rendering]); None without a render mode.
+        """
         with self._guard.exclusive("render"):
             if self.render_mode is None:
                 return None

@@ -1,16 +1,16 @@
 """The environments by name: Gymnasium ids and PettingZoo-style constructors.
 
-Importing :mod:`fsapio.envs` registers, for every built-in scenario name s
-(:data:`fsapio.SCENARIO_NAMES`), the Gymnasium id ``fsapio/<s>-v0``:
+Importing [`fsapio.envs`][fsapio.envs] registers, for every built-in scenario name s
+([`fsapio.SCENARIO_NAMES`][fsapio.SCENARIO_NAMES]), the Gymnasium id ``fsapio/<s>-v0``:
 
 - ``gymnasium.make_vec("fsapio/<s>-v0", num_envs=W, **options)``: the
-  :class:`~fsapio.envs.FsapioVectorEnv` of W worlds (its ``vector_entry_point``, the
+  [`FsapioVectorEnv`][fsapio.envs.FsapioVectorEnv] of W worlds (its ``vector_entry_point``, the
   default mode); ``vectorization_mode="sync"`` or ``"async"`` builds Gymnasium's own
   vector env of W single-agent envs instead;
 - ``gymnasium.make("fsapio/<s>-v0", **options)``: the single-agent
-  :class:`~fsapio.envs.FsapioEnv` (one world, all its drones commanded together).
+  [`FsapioEnv`][fsapio.envs.FsapioEnv] (one world, all its drones commanded together).
 
-``options`` are those of :func:`fsapio.envs.vector_env` (``scenario_options``,
+``options`` are those of [`fsapio.envs.vector_env`][fsapio.envs.vector_env] (``scenario_options``,
 ``controller``, ``shield``, ``render_mode``, …). Without importing fsapio first,
 Gymnasium's ``"module:id"`` form imports it: ``gymnasium.make_vec("fsapio.envs:fsapio/
 antipodal-v0")``.
@@ -18,7 +18,7 @@ antipodal-v0")``.
 PettingZoo's own environments are modules with constructor functions
 (``pistonball_v6.parallel_env()``, ``.env()``); so are fsapio's:
 ``fsapio.envs.antipodal_v0.parallel_env(**options)`` (the
-:class:`~fsapio.envs.FsapioParallelEnv`) and ``.env(**options)`` (the same as an AEC
+[`FsapioParallelEnv`][fsapio.envs.FsapioParallelEnv]) and ``.env(**options)`` (the same as an AEC
 environment, through PettingZoo's ``parallel_to_aec``), one module per scenario name
 (``paper_v0``, ``antipodal_v0``, ``crossing_v0``, ``forest_v0``, ``corridor_v0``).
 """

@@ -1,12 +1,12 @@
 """The ``rgb_array`` render mode: one world seen from above, as an (H, W, 3) uint8 frame.
 
-The picture is that of :func:`fsapio.figures.animate`: x, y in m at equal aspect, the
-cylinders to scale (grey discs of their radius), the final targets as gold stars, the
-drones as dots coloured by their zone (safe green, alert orange, high-risk red, the
-zone of the observation's one-hot) and, once their episode has ended, drawn hollow
-(they still fly, under the scenario's controller). The title gives the step, the time
-and the zone counts. The view is fitted to the episode's start positions, targets and
-cylinders (5% margin and 5 m); a drone that leaves it is not drawn.
+The picture is that of [`fsapio.figures.animate`][fsapio.figures.animate]: x, y in m at equal
+aspect, the cylinders to scale (grey discs of their radius), the final targets as gold stars, the
+drones as dots coloured by their zone (safe green, alert orange, high-risk red, the zone of the
+observation's one-hot) and, once their episode has ended, drawn hollow (they still fly, under the
+scenario's controller). The title gives the step, the time and the zone counts. The view is fitted
+to the episode's start positions, targets and cylinders (5% margin and 5 m); a drone that leaves it
+is not drawn.
 
 Frames are drawn with matplotlib's Agg canvas (no display needed): the static part once
 per episode, then only the dots and the title per frame.
@@ -30,7 +30,7 @@ FRAME_INCHES, FRAME_DPI = (8.0, 6.0), 80
 
 
 def check_render_mode(render_mode: object) -> str | None:
-    """``render_mode`` if it is None or one of :data:`RENDER_MODES`, else an error naming it."""
+    """``render_mode`` if it is None or one of ``RENDER_MODES``, else an error naming it."""
     if render_mode is not None and render_mode not in RENDER_MODES:
         raise _fsapio.InvalidArgumentError(
             f"render_mode: {render_mode!r}; None or one of {', '.join(RENDER_MODES)}"

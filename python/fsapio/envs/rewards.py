@@ -1,6 +1,6 @@
 """The reward of the learning environments: a weighted sum of per-drone step signals.
 
-For drone i after a step (the signals of :mod:`fsapio.envs`; see ``docs/envs.md``)::
+For drone i after a step (the signals of [`fsapio.envs`][fsapio.envs]; see ``docs/envs.md``)::
 
     rᵢ = w_progress · progressᵢ          progress: distance closed to the target, m
        + w_arrival  · arrivedᵢ           1 on the step the drone arrives (it then terminates)

@@ -25,7 +25,7 @@ acceleration (3,), m/s², its reward the drone's reward. SB3's conventions:
   ``infos[slot]["black"]`` True, no ``"episode"``) and every slot of the world starts
   the new episode in the same step (the vector env runs in ``SAME_STEP`` mode).
 - ``seed(s)`` (or ``PPO(seed=s)``) seeds the next reset: world w gets episode seed
-  s + w, as :meth:`fsapio.envs.FsapioVectorEnv.reset` gives it.
+  s + w, as [`fsapio.envs.FsapioVectorEnv.reset`][fsapio.envs.FsapioVectorEnv.reset] gives it.
 """
 
 from __future__ import annotations
@@ -50,7 +50,7 @@ def sb3_vec_env(
     scenario: str | os.PathLike[str] | Scenario, num_worlds: int, **options: Any
 ) -> FsapioSB3VecEnv:
     """An SB3 ``VecEnv`` of the drones of ``num_worlds`` worlds of ``scenario`` (the
-    options: those of :func:`fsapio.envs.vector_env` but ``autoreset_mode``)."""
+    options: those of [`fsapio.envs.vector_env`][fsapio.envs.vector_env] but ``autoreset_mode``)."""
     if "autoreset_mode" in options:
         raise _fsapio.InvalidArgumentError(
             "autoreset_mode: an SB3 VecEnv resets in the same step; leave it out"
@@ -62,8 +62,8 @@ def sb3_vec_env(
 
 
 class FsapioSB3VecEnv(VecEnv):
-    """The drones of a :class:`fsapio.envs.FsapioVectorEnv` in ``SAME_STEP`` mode as
-    the environments of an SB3 ``VecEnv`` (see the module docs)."""
+    """The drones of a [`fsapio.envs.FsapioVectorEnv`][fsapio.envs.FsapioVectorEnv] in ``SAME_STEP``
+    mode as the environments of an SB3 ``VecEnv`` (see the module docs)."""
 
     def __init__(self, vector: FsapioVectorEnv) -> None:
         if not isinstance(vector, FsapioVectorEnv):
@@ -92,7 +92,7 @@ class FsapioSB3VecEnv(VecEnv):
         self.agent_steps = 0
 
     def reset(self) -> NDArray[np.float32]:
-        """Resets every world (with the seeds of :meth:`seed`, if any); the drones'
+        """Resets every world (with the seeds of ``seed``, if any); the drones'
         observations (num_envs, D)."""
         seed = self._seeds[0]
         observations, _ = self.vector.reset(seed=seed)
@@ -106,7 +106,8 @@ class FsapioSB3VecEnv(VecEnv):
         return observations.reshape(self.num_envs, -1)
 
     def step_async(self, actions: NDArray[Any]) -> None:
-        """Stores the actions (num_envs, 3), m/s², for :meth:`step_wait`."""
+        """Stores the actions (num_envs, 3), m/s², for
+        [`step_wait`][fsapio.envs.sb3.FsapioSB3VecEnv.step_wait]."""
         rows = np.asarray(actions, dtype=np.float64)
         if rows.shape != (self.num_envs, 3):
             raise _fsapio.ShapeError(

@@ -28,10 +28,10 @@ class FsapioEnv(gymnasium.Env[NDArray[np.float32], NDArray[np.float32]]):
     holds the per-drone arrays (N,) of the vector env's infos (``drone_rewards``,
     ``active``, ``progress``, …).
 
-    It is world 0 of a one-world :class:`fsapio.envs.FsapioVectorEnv` (the same
-    options, seeds, rendering, thread and Ctrl-C rules). A step after the episode has
-    ended raises an ``InvalidArgumentError`` saying to reset (Gymnasium leaves it
-    undefined; its vector envs and Stable-Baselines3 reset first).
+    It is world 0 of a one-world [`fsapio.envs.FsapioVectorEnv`][fsapio.envs.FsapioVectorEnv] (the
+    same options, seeds, rendering, thread and Ctrl-C rules). A step after the episode has ended
+    raises an ``InvalidArgumentError`` saying to reset (Gymnasium leaves it undefined; its vector
+    envs and Stable-Baselines3 reset first).
 
     One policy for all N drones (a joint action of 3N numbers) learns the formation
     as one system and does not carry over to another N; to share one per-drone policy
@@ -95,7 +95,8 @@ class FsapioEnv(gymnasium.Env[NDArray[np.float32], NDArray[np.float32]]):
         return None if frames is None else frames[0]
 
     def world_state(self) -> str:
-        """The simulation state as JSON (:meth:`fsapio.Simulation.get_state`)."""
+        """The simulation state as JSON
+        ([`fsapio.Simulation.get_state`][fsapio.Simulation.get_state])."""
         return self.vector.world_state(0)
 
     def close(self) -> None:

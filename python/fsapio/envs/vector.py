@@ -47,7 +47,7 @@ _EPISODE = ("_worlds", "_scenarios", "_views", "_active", "_done", "_np_random",
 
 
 def checked_autoreset_mode(mode: object) -> AutoresetMode:
-    """``mode`` (an ``AutoresetMode`` of :data:`AUTORESET_MODES`, its value such as
+    """``mode`` (an ``AutoresetMode`` of ``AUTORESET_MODES``, its value such as
     ``"SameStep"``, or its name such as ``"same_step"``) as an ``AutoresetMode``; an
     error naming ``autoreset_mode`` otherwise."""
     found = None
@@ -67,9 +67,9 @@ def checked_autoreset_mode(mode: object) -> AutoresetMode:
 
 class FsapioVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], NDArray[Any]]):
     """``num_envs`` worlds of one scenario family; sub-environment w is world w with N
-    drones (see :func:`fsapio.envs.vector_env` and ``docs/envs.md``).
+    drones (see [`fsapio.envs.vector_env`][fsapio.envs.vector_env] and ``docs/envs.md``).
 
-    - observations (num_envs, N, D) float32, the rows of :mod:`fsapio.envs.observations`;
+    - observations (num_envs, N, D) float32, the rows of ``fsapio.envs.observations``;
     - actions (num_envs, N, 3), m/s², absolute or residual as for the parallel env;
     - rewards (num_envs,): the sum of the drone rewards of the drones still flying at
       the start of the step; terminations: every drone of the world has terminated
@@ -92,11 +92,11 @@ class FsapioVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], NDArra
 
     A reset world's episode seed is drawn from the environment's generator. All worlds
     step (or reset) in one native call, in parallel across worlds with the GIL
-    released. ``render_mode="rgb_array"``: :meth:`render` returns one top-view frame
-    per world (:mod:`fsapio.envs.rendering`). One thread at a time
-    (:class:`fsapio.envs.EnvInUseError` otherwise); ``reset`` and ``step`` are all or
-    nothing under Ctrl-C (:mod:`fsapio.envs._calls`); a pickled or copied env keeps
-    its options and generator, not its episode."""
+    released. ``render_mode="rgb_array"``: [`render`][fsapio.envs.FsapioVectorEnv.render] returns
+    one top-view frame per world ([`fsapio.envs.rendering`][fsapio.envs.rendering]). One thread at a
+    time (``fsapio.envs.EnvInUseError`` otherwise); ``reset`` and ``step`` are all or nothing under
+    Ctrl-C (``fsapio.envs._calls``); a pickled or copied env keeps its options and generator, not
+    its episode."""
 
     # A class attribute, as every Farama environment declares it (an instance's own
     # says its mode).
@@ -169,8 +169,9 @@ class FsapioVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], NDArra
         return (o.controller, native_model, o.k, o.action == "residual", o.shield == "cbf")
 
     def _saved(self, generator: bool) -> dict[str, Any]:
-        """What :meth:`reset` and :meth:`step` change, for an undo (lists and arrays
-        copied; the generator's state too when ``generator``)."""
+        """What [`reset`][fsapio.envs.FsapioVectorEnv.reset] and
+        [`step`][fsapio.envs.FsapioVectorEnv.step] change, for an undo (lists and arrays copied; the
+        generator's state too when ``generator``)."""
         saved = {name: self.__dict__[name] for name in _EPISODE}
         for name in ("_scenarios", "_views"):
             saved[name] = list(saved[name])
@@ -181,13 +182,14 @@ class FsapioVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], NDArra
         return saved
 
     def _restore(self, saved: dict[str, Any]) -> None:
-        """Puts back what :meth:`_saved` saved (the generator's state too, if saved)."""
+        """Puts back what ``_saved`` saved (the generator's state too, if saved)."""
         self.__dict__.update({k: v for k, v in saved.items() if k != _GENERATOR_STATE})
         if _GENERATOR_STATE in saved:
             self.np_random.bit_generator.state = saved[_GENERATOR_STATE]
 
     def _episode_seeds(self, seed: int | Sequence[int] | None) -> list[int]:
-        """Each world's episode seed for :meth:`reset` (reseeding the generator)."""
+        """Each world's episode seed for [`reset`][fsapio.envs.FsapioVectorEnv.reset] (reseeding the
+        generator)."""
         if seed is None:
             return [episode_seed(self.np_random) for _ in range(self.num_envs)]
         if isinstance(seed, Sequence):
@@ -338,8 +340,8 @@ class FsapioVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], NDArra
 
     def render(self) -> tuple[NDArray[np.uint8], ...] | None:
         """With ``render_mode="rgb_array"``, every world seen from above: one (H, W, 3)
-        uint8 frame per world (:mod:`fsapio.envs.rendering`); None without a render
-        mode."""
+        uint8 frame per world ([`fsapio.envs.rendering`][fsapio.envs.rendering]); None without a
+        render mode."""
         with self._guard.exclusive("render"):
             if self.render_mode is None:
                 return None
@@ -361,7 +363,8 @@ class FsapioVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], NDArra
             return tuple(frames)
 
     def world_state(self, index: int) -> str:
-        """World ``index``'s simulation state as JSON (:meth:`fsapio.Simulation.get_state`)."""
+        """World ``index``'s simulation state as JSON
+        ([`fsapio.Simulation.get_state`][fsapio.Simulation.get_state])."""
         with self._guard.exclusive("world_state"):
             if self._worlds is None:
                 raise _fsapio.InvalidArgumentError("world_state: call reset() first")

@@ -1,6 +1,6 @@
 """Figures of a run and of a comparison (matplotlib).
 
-:mod:`fsapio.figures.plots` gathers the drawing modules and writes the files; its
+``fsapio.figures.plots`` gathers the drawing modules and writes the files; its
 public names are re-exported here, so ``fsapio.figures.save_run_figures`` is
 ``fsapio.figures.plots.save_run_figures``. ``docs/figures.md`` shows each figure.
 """

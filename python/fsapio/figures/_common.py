@@ -29,7 +29,7 @@ ZONE_LABELS = ("safe", "alert", "high-risk")
 
 
 def check_result(result: object) -> SimResult:
-    """``result`` if it is a :class:`fsapio.SimResult`, else a ``TypeError``."""
+    """``result`` if it is a [`fsapio.SimResult`][fsapio.SimResult], else a ``TypeError``."""
     if not isinstance(result, SimResult):
         raise TypeError(f"result must be a fsapio.SimResult; got {type(result).__name__}")
     return result
@@ -42,7 +42,7 @@ def title(result: SimResult, what: str) -> str:
 
 def drawn_drones(n: int, limit: int | None = None) -> np.ndarray:
     """Indices of the drones drawn: all up to ``limit`` (default
-    :data:`MAX_DRAWN_DRONES`), else that many chosen at random with a fixed seed (an
+    ``MAX_DRAWN_DRONES``), else that many chosen at random with a fixed seed (an
     index stride would alias with a lattice formation), in increasing order."""
     limit = MAX_DRAWN_DRONES if limit is None else limit
     if n <= limit:
@@ -52,7 +52,7 @@ def drawn_drones(n: int, limit: int | None = None) -> np.ndarray:
 
 def drawn_steps(t_count: int, limit: int | None = None) -> np.ndarray:
     """Indices of the recorded steps drawn: at most ``limit`` (default
-    :data:`MAX_DRAWN_STEPS`), evenly spaced, first and last included."""
+    ``MAX_DRAWN_STEPS``), evenly spaced, first and last included."""
     limit = MAX_DRAWN_STEPS if limit is None else limit
     if t_count <= limit:
         return np.arange(t_count)

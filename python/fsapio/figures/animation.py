@@ -1,4 +1,5 @@
-"""An animation of a run seen from above: :func:`animate` (also ``fsapio.figures.animate``)."""
+"""An animation of a run seen from above: [`animate`][fsapio.figures.animate] (also
+``fsapio.figures.animate``)."""
 
 from __future__ import annotations
 
@@ -26,7 +27,7 @@ from fsapio.figures._common import (
 )
 from fsapio.runs import SimResult, recorded
 
-#: Suffixes :func:`animate` writes: GIF (pillow) and MP4 (needs ffmpeg on PATH).
+#: Suffixes [`animate`][fsapio.figures.animate] writes: GIF (pillow) and MP4 (needs ffmpeg on PATH).
 ANIMATION_SUFFIXES = (".gif", ".mp4")
 #: Above this many drones, a fixed-seed random subset of them is animated.
 MAX_ANIMATED_DRONES = 2000
@@ -131,7 +132,7 @@ def animate(
     drones as dots coloured by zone (safe, alert, high-risk) over their faint
     trajectories and the cylinders (to scale), the time in the title. At most
     ``max_frames`` evenly spaced recorded steps are shown (first and last included),
-    at ``fps`` frames per second; at most :data:`MAX_ANIMATED_DRONES` drones (a fixed-seed random
+    at ``fps`` frames per second; at most ``MAX_ANIMATED_DRONES`` drones (a fixed-seed random
     subset) and ``MAX_DRAWN_DRONES`` faint trajectories.
 
     ``path`` ending in ``.gif`` is written with pillow; ``.mp4`` needs ``ffmpeg`` on

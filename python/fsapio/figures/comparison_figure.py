@@ -1,4 +1,5 @@
-"""The comparison chart: :func:`plot_comparison` (re-exported by :mod:`fsapio.figures.plots`)."""
+"""The comparison chart: [`plot_comparison`][fsapio.figures.plot_comparison] (re-exported by
+``fsapio.figures.plots``)."""
 
 from __future__ import annotations
 
@@ -14,7 +15,7 @@ from matplotlib.figure import Figure
 from fsapio.comparison import TABLE3_METRICS, Comparison, metric_unit
 from fsapio.figures._common import drone_colors
 
-#: The kinds of :func:`plot_comparison`.
+#: The kinds of [`plot_comparison`][fsapio.figures.plot_comparison].
 COMPARISON_KINDS: tuple[str, ...] = ("auto", "means", "differences")
 
 
@@ -95,7 +96,8 @@ def plot_comparison(
     *,
     kind: str = "auto",
 ) -> Figure:
-    """One small panel per metric (default: the Table 3 columns, :data:`TABLE3_METRICS`).
+    """One small panel per metric (default: the Table 3 columns,
+    [`TABLE3_METRICS`][fsapio.TABLE3_METRICS]).
 
     ``kind="means"``: per controller, the mean over the runs with its confidence
     interval (an error bar) over the runs themselves (faint dots). ``"differences"``
@@ -104,8 +106,9 @@ def plot_comparison(
     (default): differences with a baseline, means without. Each panel's axis spans
     its data, not from zero (a bar from zero would hide differences a few percent
     wide); a sample without an interval is a hollow dot labelled with the reason
-    (``no spread``, ``n < 6``). The numbers are in :meth:`Comparison.to_text`. Draws
-    on ``figure`` when given, else a new pyplot figure."""
+    (``no spread``, ``n < 6``). The numbers are in
+    [`Comparison.to_text`][fsapio.Comparison.to_text]. Draws on ``figure`` when given, else a new
+    pyplot figure."""
     if not isinstance(comparison, Comparison):
         raise TypeError(f"comparison must be a fsapio.Comparison; got {type(comparison).__name__}")
     if kind not in COMPARISON_KINDS:

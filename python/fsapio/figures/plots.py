@@ -1,18 +1,22 @@
 """Figures of a run and of a comparison (matplotlib); ``docs/figures.md`` shows each.
 
 Axes-level functions take ``ax=None`` (a new pyplot figure) and return what they drew
-on, for notebooks: :func:`plot_top_view`, :func:`plot_3d`, :func:`plot_scores`,
-:func:`plot_zone_timeline`, :func:`plot_separation`; :func:`plot_comparison` returns a
-Figure. File-level functions build figures without pyplot (no global state, nothing
-left open), write each file atomically and return the paths: :func:`save_run_figures`,
-:func:`save_score_figures`, :func:`save_comparison_figure`; :func:`animate` (from
-:mod:`fsapio.figures.animation`) writes a GIF or MP4. The drawing lives in
-:mod:`fsapio.figures.spatial_figures`, :mod:`fsapio.figures.time_figures` and
-:mod:`fsapio.figures.comparison_figure`; this module gathers them and writes the files.
+on, for notebooks: [`plot_top_view`][fsapio.figures.plot_top_view],
+[`plot_3d`][fsapio.figures.plot_3d], [`plot_scores`][fsapio.figures.plot_scores],
+[`plot_zone_timeline`][fsapio.figures.plot_zone_timeline],
+[`plot_separation`][fsapio.figures.plot_separation];
+[`plot_comparison`][fsapio.figures.plot_comparison] returns a Figure. File-level functions build
+figures without pyplot (no global state, nothing left open), write each file atomically and return
+the paths: [`save_run_figures`][fsapio.figures.save_run_figures],
+[`save_score_figures`][fsapio.figures.save_score_figures],
+[`save_comparison_figure`][fsapio.figures.save_comparison_figure];
+[`animate`][fsapio.figures.animate] (from ``fsapio.figures.animation``) writes a GIF or MP4. The
+drawing lives in ``fsapio.figures.spatial_figures``, ``fsapio.figures.time_figures`` and
+``fsapio.figures.comparison_figure``; this module gathers them and writes the files.
 
-Large swarms: at most :data:`MAX_DRAWN_DRONES` trajectories (a fixed-seed random subset) and
-:data:`MAX_DRAWN_STEPS` points per curve are drawn; separations and conflict points are
-computed from every recorded step of every drone (:mod:`fsapio.metrics`). Units:
+Large swarms: at most ``MAX_DRAWN_DRONES`` trajectories (a fixed-seed random subset) and
+``MAX_DRAWN_STEPS`` points per curve are drawn; separations and conflict points are
+computed from every recorded step of every drone ([`fsapio.metrics`][fsapio.metrics]). Units:
 metres, seconds.
 """
 
@@ -117,7 +121,7 @@ def save_run_figures(
     result: SimResult, out_dir: str | os.PathLike[str], fmt: str = "png"
 ) -> list[Path]:
     """Writes ``top_view``, ``view_3d``, ``scores``, ``zones`` and ``separation`` (each
-    ``.png`` at :data:`FIGURE_DPI` or ``.svg``) into ``out_dir`` (created if needed);
+    ``.png`` at ``FIGURE_DPI`` or ``.svg``) into ``out_dir`` (created if needed);
     returns their paths in that order."""
     return _save_figures(result, out_dir, fmt, list(_RUN_FIGURES))
 
@@ -125,14 +129,14 @@ def save_run_figures(
 def save_score_figures(
     result: SimResult, out_dir: str | os.PathLike[str], fmt: str = "png"
 ) -> list[Path]:
-    """For a scored flight log (:func:`fsapio.evaluate`; obstacles optional): writes
+    """For a scored flight log ([`fsapio.evaluate`][fsapio.evaluate]; obstacles optional): writes
     ``scores``, ``zones`` and ``separation`` into ``out_dir``; returns their paths."""
     return _save_figures(result, out_dir, fmt, ["scores", "zones", "separation"])
 
 
 def save_comparison_figure(comparison: Comparison, path: str | os.PathLike[str]) -> Path:
-    """Writes :func:`plot_comparison` to ``path``; the suffix (``.png`` or ``.svg``)
-    picks the format."""
+    """Writes [`plot_comparison`][fsapio.figures.plot_comparison] to ``path``; the suffix (``.png``
+    or ``.svg``) picks the format."""
     if not isinstance(path, (str, os.PathLike)):
         raise TypeError(f"path must be a str or os.PathLike; got {type(path).__name__}")
     path = Path(path)

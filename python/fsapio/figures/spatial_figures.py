@@ -1,5 +1,5 @@
-"""Figures of where the drones flew: :func:`plot_top_view` and :func:`plot_3d`
-(re-exported by :mod:`fsapio.figures.plots`). Lengths in m."""
+"""Figures of where the drones flew: [`plot_top_view`][fsapio.figures.plot_top_view] and
+[`plot_3d`][fsapio.figures.plot_3d] (re-exported by ``fsapio.figures.plots``). Lengths in m."""
 
 from __future__ import annotations
 
@@ -36,7 +36,7 @@ def plot_top_view(result: SimResult, ax: Axes | None = None) -> Axes:
     cylinders drawn to scale as grey discs, starts (○) and goals (★) marked, and the
     points where a pair entered conflict (orange ×) or collision (red ✖) — the
     pair's midpoint, or the drone for a cylinder
-    (:func:`fsapio.metrics.find_conflicts`)."""
+    ([`fsapio.metrics.find_conflicts`][fsapio.metrics.find_conflicts])."""
     result = check_result(result)
     ax = axes_for(ax, figsize=top_view_size(result))
     positions = recorded(result, "positions")

@@ -1,5 +1,7 @@
-"""Figures of the run over time: :func:`plot_scores`, :func:`plot_zone_timeline`,
-:func:`plot_separation` (re-exported by :mod:`fsapio.figures.plots`). Times in s, lengths in m."""
+"""Figures of the run over time: [`plot_scores`][fsapio.figures.plot_scores],
+[`plot_zone_timeline`][fsapio.figures.plot_zone_timeline],
+[`plot_separation`][fsapio.figures.plot_separation] (re-exported by ``fsapio.figures.plots``). Times
+in s, lengths in m."""
 
 from __future__ import annotations
 

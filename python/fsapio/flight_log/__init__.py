@@ -10,23 +10,24 @@ first) instead of lines. Columns, in any order:
   otherwise as text), ``x``, ``y``, ``z`` (m) — required;
 * ``vx``, ``vy``, ``vz`` (m/s) — optional, all three or none. Without them the
   velocities are derived from the positions, drone by drone, by finite differences in
-  time (:func:`numpy.gradient`: second-order central differences between samples,
+  time (``numpy.gradient``: second-order central differences between samples,
   first-order one-sided differences at the first and last sample of each run of
   consecutive timestamps where the drone is present; 0 for a lone sample);
 * ``score``, ``zone`` — accepted (``run`` writes them) and ignored.
 
 Any other column, a missing required one, or a row with the wrong number of cells is
-a :class:`~fsapio.ConfigError`. Faults handled, and how:
+a [`ConfigError`][fsapio.ConfigError]. Faults handled, and how:
 
 * rows out of time order are sorted (stable, by ``t``);
 * clocks that disagree slightly: rows are matched into *frames* (the instants at which
   the drones are scored together) within ``time_tolerance`` seconds — see
-  :func:`match_timestamps`. The default is :data:`TOLERANCE_FRACTION` (a quarter) of
-  the log's own sampling interval; ``time_tolerance=0`` asks for exact equality. A row
-  that shares its frame with no other drone (its drone's clock is off by more than the
-  tolerance, or the others are absent) is scored as if that drone flew alone — degree
-  0, no neighbours — so the readers count such rows and warn
-  (:class:`UnmatchedRowsWarning`; ``fsapio score`` prints the count);
+  [`match_timestamps`][fsapio.flight_log.match_timestamps]. The default is ``TOLERANCE_FRACTION`` (a
+  quarter) of the log's own sampling interval; ``time_tolerance=0`` asks for exact equality. A row
+  that shares its frame with no other drone (its drone's clock is off by more than the tolerance, or
+  the others are absent) is scored as if that drone flew alone — degree 0, no neighbours — so the
+  readers count such rows and warn
+  ([`UnmatchedRowsWarning`][fsapio.flight_log.UnmatchedRowsWarning]; ``fsapio score`` prints the
+  count);
 * a drone absent at some frames (it disappeared and reappeared, or rows are missing)
   is scored only where present: the indicators of a frame are computed among the
   drones present at it;
@@ -37,17 +38,17 @@ a :class:`~fsapio.ConfigError`. Faults handled, and how:
   not a number at all is a ConfigError naming the line and column; blank lines are
   ignored.
 
-The file is read in blocks of :data:`BLOCK_BYTES` (``pyarrow.csv.open_csv``, Parquet
+The file is read in blocks of ``BLOCK_BYTES`` (``pyarrow.csv.open_csv``, Parquet
 row batches) and each block is reduced to NumPy arrays at once, so the memory held is
 the result plus one block, not the text. Cells that Arrow's number parser rejects but
 Python's ``float`` accepts (``1_000``, non-ASCII digits), and every error, go to an
-exact line-by-line reader (:func:`read_flight_log_python`, also streamed), which
-decides the result or the message: the two readers give the same arrays and the same
-errors.
+exact line-by-line reader ([`read_flight_log_python`][fsapio.flight_log.read_flight_log_python],
+also streamed), which decides the result or the message: the two readers give the same arrays and
+the same errors.
 
-The package's modules, by concept: ``log`` (the layout, and the :class:`FlightLog`
-assembled from rows), ``clocks`` (the sampling interval, frames, derived velocities),
-``text`` (the exact reader) and ``arrow`` (the block reader).
+The package's modules, by concept: ``log`` (the layout, and the
+[`FlightLog`][fsapio.flight_log.FlightLog] assembled from rows), ``clocks`` (the sampling interval,
+frames, derived velocities), ``text`` (the exact reader) and ``arrow`` (the block reader).
 """
 
 from __future__ import annotations

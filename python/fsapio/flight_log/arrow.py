@@ -1,6 +1,6 @@
 """The block flight-log reader: CSV through ``pyarrow.csv.open_csv`` and Parquet row
 batches, each block reduced to NumPy arrays at once (memory: the result plus one
-block). What Arrow cannot settle goes to the exact reader (:mod:`fsapio.flight_log.text`)."""
+block). What Arrow cannot settle goes to the exact reader (``fsapio.flight_log.text``)."""
 
 from __future__ import annotations
 
@@ -45,9 +45,9 @@ def read_flight_log(path: str | os.PathLike[str], time_tolerance: float | None =
     faults handled and the memory held).
 
     ``time_tolerance``: s; rows whose timestamps lie this close are one frame
-    (:func:`match_timestamps`); None (default): a quarter of the log's sampling interval;
+    (``match_timestamps``); None (default): a quarter of the log's sampling interval;
     0: exact equality. Rows that share their frame with no other drone are counted in
-    ``unmatched_rows`` and reported by an :class:`UnmatchedRowsWarning`."""
+    ``unmatched_rows`` and reported by an ``UnmatchedRowsWarning``."""
     try:
         log = _read(path, checked_tolerance(time_tolerance))
     finally:

@@ -20,7 +20,7 @@ TOLERANCE_FRACTION = 0.25
 def derive_velocities(
     times: NDArray[np.float64], positions: NDArray[np.float64], present: NDArray[np.bool_]
 ) -> NDArray[np.float64]:
-    """Velocities (T, N, 3) from positions by :func:`numpy.gradient` over each run of
+    """Velocities (T, N, 3) from positions by ``numpy.gradient`` over each run of
     consecutive present timestamps of each drone (see the module docs); NaN where
     absent."""
     velocities = np.full_like(positions, np.nan)
@@ -102,8 +102,9 @@ def match_timestamps(
     15 m/s).
 
     ``time_tolerance``: s, finite and ≥ 0 (0: exact equality, the behaviour of earlier
-    versions); None: :data:`TOLERANCE_FRACTION` × :func:`sampling_interval` (0 when the
-    interval is unknown: no drone has two timestamps)."""
+    versions); None: ``TOLERANCE_FRACTION`` ×
+    [`sampling_interval`][fsapio.flight_log.sampling_interval] (0 when the interval is unknown: no
+    drone has two timestamps)."""
     checked = checked_tolerance(time_tolerance)
     if checked is None:
         interval = sampling_interval(t, drone)

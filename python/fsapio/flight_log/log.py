@@ -1,6 +1,6 @@
 """A flight log's layout (its columns) and its assembly from the rows the readers
-gather: the :class:`FlightLog`, its duplicate and coordinate checks, and the warning for
-rows that match no other drone."""
+gather: the [`FlightLog`][fsapio.flight_log.FlightLog], its duplicate and coordinate checks, and the
+warning for rows that match no other drone."""
 
 from __future__ import annotations
 
@@ -108,7 +108,7 @@ def check_header(source: str, header: list[str], where: str = "column") -> list[
 
 def open_text(path: str | os.PathLike[str], source: str) -> Any:
     """``path`` opened as UTF-8 text (a byte-order mark skipped, line ends kept for
-    :mod:`csv`); a :class:`~fsapio.ConfigError` naming ``source`` when it cannot be."""
+    ``csv``); a [`ConfigError`][fsapio.ConfigError] naming ``source`` when it cannot be."""
     try:
         return open(path, newline="", encoding="utf-8-sig")
     except OSError as error:
@@ -126,8 +126,8 @@ def assemble(
     """The log from the usable rows gathered in ``rows`` (in file order: times, drone
     codes, data (rows, 3 or 6) and, ``with_lines``, each row's line number; else row
     numbers are the 1-based positions), matched into frames within ``time_tolerance``
-    (:func:`match_timestamps`). ``rows`` is emptied as its arrays are placed in the
-    grids, so the peak memory is the grids plus about one copy of the rows."""
+    ([`match_timestamps`][fsapio.flight_log.match_timestamps]). ``rows`` is emptied as its arrays
+    are placed in the grids, so the peak memory is the grids plus about one copy of the rows."""
     t, drone, data, lines = rows.take(with_lines)
     names = list(rows.codes)
     if len(t) == 0:
@@ -257,8 +257,8 @@ def _grid(
 
 
 def warn_unmatched(log: FlightLog, stacklevel: int = 2) -> None:
-    """Issues the :class:`UnmatchedRowsWarning` of ``log`` (nothing when every row
-    shares its frame with another drone)."""
+    """Issues the [`UnmatchedRowsWarning`][fsapio.flight_log.UnmatchedRowsWarning] of ``log``
+    (nothing when every row shares its frame with another drone)."""
     if log.unmatched_rows:
         warnings.warn(unmatched_message(log), UnmatchedRowsWarning, stacklevel=stacklevel + 1)
 

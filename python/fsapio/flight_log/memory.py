@@ -66,7 +66,7 @@ def _fields(path: str) -> dict[str, int]:
 
 def estimated_rows(path: str | os.PathLike[str]) -> int:
     """The rows of a log: a Parquet file's own count, else the file's size divided by
-    the mean length of the lines in its first :data:`SAMPLE_BYTES` (at least 1)."""
+    the mean length of the lines in its first ``SAMPLE_BYTES`` (at least 1)."""
     with open(path, "rb") as handle:
         sample = handle.read(SAMPLE_BYTES)
         if sample[:4] == b"PAR1":
@@ -92,8 +92,8 @@ def format_bytes(count: float) -> str:
 
 
 def require_memory(source: str, needed: int, what: str, budget: int | None, advice: str) -> None:
-    """Refuses (:class:`~fsapio.ConfigError` naming ``source``) when ``needed`` bytes
-    exceed ``budget`` (None: :func:`available_memory`; unknown: no check)."""
+    """Refuses ([`ConfigError`][fsapio.ConfigError] naming ``source``) when ``needed`` bytes
+    exceed ``budget`` (None: ``available_memory``; unknown: no check)."""
     if budget is None:
         budget = available_memory()
     if budget is not None and needed > budget:

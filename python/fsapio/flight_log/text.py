@@ -1,6 +1,6 @@
-"""The exact flight-log reader: line by line with :mod:`csv`, streamed. It decides every
+"""The exact flight-log reader: line by line with ``csv``, streamed. It decides every
 cell Python's ``float`` accepts and words every error (line and column); the block
-reader (:mod:`fsapio.flight_log.arrow`) falls back to it."""
+reader (``fsapio.flight_log.arrow``) falls back to it."""
 
 from __future__ import annotations
 
@@ -24,18 +24,19 @@ from fsapio.flight_log.log import (
 def read_flight_log_python(
     path: str | os.PathLike[str], time_tolerance: float | None = None
 ) -> FlightLog:
-    """Reads a log line by line with :mod:`csv` (see the module docs): the exact
+    """Reads a log line by line with ``csv`` (see the module docs): the exact
     reference for every cell Python's ``float`` accepts, and the source of every error
-    message (line and column). Slower than :func:`read_flight_log`, same result (and the
-    same ``time_tolerance`` and :class:`UnmatchedRowsWarning`)."""
+    message (line and column). Slower than ``read_flight_log``, same result (and the
+    same ``time_tolerance`` and ``UnmatchedRowsWarning``)."""
     log = read_lines(path, checked_tolerance(time_tolerance))
     warn_unmatched(log)
     return log
 
 
 def read_lines(path: str | os.PathLike[str], time_tolerance: float | None) -> FlightLog:
-    """The log read line by line (the work of :func:`read_flight_log_python`), with
-    ``time_tolerance`` already checked and no warning issued."""
+    """The log read line by line (the work of
+    [`read_flight_log_python`][fsapio.flight_log.read_flight_log_python]), with ``time_tolerance``
+    already checked and no warning issued."""
     source = str(path)
     handle = open_text(path, source)
     with handle:

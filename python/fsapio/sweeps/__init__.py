@@ -1,9 +1,9 @@
 """Parameter sweeps and Monte-Carlo studies (``docs/sweeps.md``).
 
-:mod:`~fsapio.sweeps.spec` is what a sweep runs (:class:`SweepSpec`, :func:`load_sweep`),
-:mod:`~fsapio.sweeps.load` checks a sweep file's content, :mod:`~fsapio.sweeps.runner`
-runs it locally or on Dask (:func:`sweep`), :mod:`~fsapio.sweeps.store` writes and
-reads the results, :mod:`~fsapio.sweeps.summary` tabulates and plots them.
+``spec`` is what a sweep runs ([`SweepSpec`][fsapio.SweepSpec], [`load_sweep`][fsapio.load_sweep]),
+``load`` checks a sweep file's content, ``runner``
+runs it locally or on Dask ([`sweep`][fsapio.sweep]), ``store`` writes and
+reads the results, [`summary`][fsapio.sweeps.summary] tabulates and plots them.
 """
 
 from fsapio.sweeps.runner import SweepResult, sweep

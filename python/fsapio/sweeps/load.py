@@ -1,7 +1,7 @@
-"""Reading and validation of sweep files (:func:`fsapio.load_sweep`,
-:meth:`fsapio.SweepSpec.from_dict`): every problem is a :class:`fsapio.ConfigError`
-naming the file and the key. :func:`validate_sweep` returns the checked fields of a
-:class:`~fsapio.SweepSpec`, which builds itself from them."""
+"""Reading and validation of sweep files ([`fsapio.load_sweep`][fsapio.load_sweep],
+[`fsapio.SweepSpec.from_dict`][fsapio.SweepSpec.from_dict]): every problem is a
+[`fsapio.ConfigError`][fsapio.ConfigError] naming the file and the key. ``validate_sweep`` returns
+the checked fields of a [`SweepSpec`][fsapio.SweepSpec], which builds itself from them."""
 
 from __future__ import annotations
 
@@ -67,8 +67,8 @@ def validate_sweep(
     data: Mapping[str, Any], file: str, base_dir: Path, quiet: bool = True
 ) -> dict[str, Any]:
     """The checked fields of the sweep described by ``data`` (the keyword arguments of
-    :class:`~fsapio.SweepSpec`); relative scenario paths resolved against ``base_dir``.
-    At most :data:`~fsapio._limits.MAX_SWEEP_RUNS` runs, checked before the grid is
+    [`SweepSpec`][fsapio.SweepSpec]); relative scenario paths resolved against ``base_dir``.
+    At most ``MAX_SWEEP_RUNS`` runs, checked before the grid is
     expanded; ``quiet=False`` shows a progress bar while a large grid's points are
     checked."""
     return Validator(file, base_dir, quiet).fields(data)
@@ -440,10 +440,10 @@ class Validator:
         seed: int,
         listed: bool,
     ) -> None:
-        """Builds every point's scenario once (``ref`` as :meth:`SweepSpec.scenario_ref`):
-        catches combinations that are invalid together (``safety.theta1`` above
-        ``safety.theta2``, ...). A grid of :data:`_PROGRESS_POINTS` points or more
-        shows a progress bar unless the validator is quiet."""
+        """Builds every point's scenario once (``ref`` as
+        [`SweepSpec.scenario_ref`][fsapio.SweepSpec.scenario_ref]): catches combinations that are
+        invalid together (``safety.theta1`` above ``safety.theta2``, ...). A grid of
+        ``_PROGRESS_POINTS`` points or more shows a progress bar unless the validator is quiet."""
         from fsapio._progress import progress  # tqdm: imported only when a sweep is read
 
         quiet = self.quiet or len(points) < _PROGRESS_POINTS

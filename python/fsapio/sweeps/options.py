@@ -1,6 +1,6 @@
 """What a sweep may vary besides the scenario parameters: the construction options of
-the built-in scenarios (:data:`SCENARIO_OPTIONS`), how one run's scenario is built from
-its values (:func:`build_scenario`), and the metric names a run reports."""
+the built-in scenarios (``SCENARIO_OPTIONS``), how one run's scenario is built from
+its values (``build_scenario``), and the metric names a run reports."""
 
 from __future__ import annotations
 
@@ -25,7 +25,7 @@ class ScenarioOption:
 
 
 #: Construction options of the built-in scenarios, by dotted name: they change the
-#: geometry (so they are given to :meth:`Scenario.named`), not a parameter.
+#: geometry (so they are given to [`Scenario.named`][fsapio.Scenario.named]), not a parameter.
 SCENARIO_OPTIONS: dict[str, ScenarioOption] = {
     "swarm.n": ScenarioOption(
         "n", int, ("antipodal", "crossing", "forest", "corridor"), 1, False, "number of drones"
@@ -74,7 +74,7 @@ def build_scenario(
     ref: tuple[str, Any], values: Mapping[str, Any], seed: int, nominal: bool = False
 ) -> Scenario:
     """The scenario of one run: a built-in one built with ``seed`` and the values'
-    construction options (``nominal``: perturbations off, as :func:`fsapio.compare`
+    construction options (``nominal``: perturbations off, as [`fsapio.compare`][fsapio.compare]
     fits its frame), or the scenario file's; then the values' parameters applied."""
     kind, what = ref
     parameters = {k: v for k, v in values.items() if k in PARAMETER_NAMES or k in CHOICE_NAMES}

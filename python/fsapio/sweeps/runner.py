@@ -1,18 +1,18 @@
-"""Parameter sweeps and Monte-Carlo studies: :func:`sweep`.
+"""Parameter sweeps and Monte-Carlo studies: [`sweep`][fsapio.sweep].
 
-A sweep (:mod:`fsapio.sweeps.spec`) expands into runs — one per (grid point,
+A sweep (``fsapio.sweeps.spec``) expands into runs — one per (grid point,
 controller, seed) — and each run becomes one row: its values, seed, controller, the
 kept metrics, its wall time and the worker that ran it. Runs execute
 
 - on this machine by default: a thread pool with one thread per core (``workers``);
-  :func:`fsapio.simulate` releases the GIL, so threads run in parallel with no
+  [`fsapio.simulate`][fsapio.simulate] releases the GIL, so threads run in parallel with no
   cluster to start;
 - on a Dask cluster when given a scheduler address (``"tcp://host:8786"``) or a
-  :class:`distributed.Client`: one task per run, retried elsewhere when its worker
+  ``distributed.Client``: one task per run, retried elsewhere when its worker
   dies, consumed with ``as_completed``. Any cluster dask.distributed reaches works
   (``dask scheduler`` / ``dask worker``, dask-jobqueue on Slurm or PBS, Kubernetes).
 
-Rows stream to ``out`` as they finish (:mod:`fsapio.sweeps.store`); running the same
+Rows stream to ``out`` as they finish (``fsapio.sweeps.store``); running the same
 sweep again with the same ``out`` skips the runs already written. A run whose
 simulation raises is a *failure*: reported, listed in ``failures.json``, not written,
 and so tried again by the next session.
@@ -59,7 +59,7 @@ def _point_frame(
     ref: tuple[str, Any], identity: str, values: Mapping[str, Any], seed: int
 ) -> SafetyModel:
     """The frozen frame of a grid point: fitted on a plain-APF run of its nominal
-    geometry (as :func:`fsapio.compare` does), cached per process (256 points)."""
+    geometry (as [`fsapio.compare`][fsapio.compare] does), cached per process (256 points)."""
     key = json.dumps([identity, values, seed], sort_keys=True)
     with _frames_lock:
         if key in _frames:
@@ -317,16 +317,16 @@ def sweep(
 ) -> SweepResult:
     """Runs a sweep and streams its rows to ``out`` (see the module docs).
 
-    ``spec``: a sweep file's path, its content as a mapping, or a :class:`SweepSpec`.
+    ``spec``: a sweep file's path, its content as a mapping, or a [`SweepSpec`][fsapio.SweepSpec].
     ``client``: ``None`` (this machine, ``workers`` threads, default one per core), a
-    scheduler address, a :class:`distributed.Client` (not closed here) or a cluster
+    scheduler address, a ``distributed.Client`` (not closed here) or a cluster
     object (``LocalCluster``, dask-jobqueue's ``SLURMCluster``, …).
     ``format``: ``"parquet"`` or ``"csv"`` for new parts. Rerunning with the same
-    ``out`` resumes; an ``out`` holding another sweep is a :class:`SweepError`, as is
+    ``out`` resumes; an ``out`` holding another sweep is a [`SweepError`][fsapio.SweepError], as is
     an unreachable scheduler (after ``connect_timeout`` s, before anything is
     written). ``summary``: write ``out/summary`` at the end, with ``interval`` CIs and,
     given a ``baseline`` controller, paired tests against it
-    (:func:`fsapio.sweeps.summary.write_summary`)."""
+    ([`fsapio.sweeps.summary.write_summary`][fsapio.sweeps.summary.write_summary])."""
     from fsapio._progress import progress  # tqdm: imported when a sweep runs
 
     started = time.perf_counter()

@@ -22,12 +22,12 @@ one simulation and keeps its metrics. The file (``docs/sweeps.md``)::
     # [[points]]
     # apf.k_r = 10.0
 
-Names are dotted: a scenario parameter (:data:`fsapio.PARAMETER_NAMES` and the named
-choices :data:`fsapio.CHOICE_NAMES`, applied with
-:meth:`Scenario.with_parameters`) or a construction option of a built-in scenario
-(:data:`~fsapio.sweeps.options.SCENARIO_OPTIONS`). Every problem is a
-:class:`fsapio.ConfigError` naming the file and the key, e.g.
-``sweep.toml: grid.apf.k_x: unknown parameter (known: ...)``.
+Names are dotted: a scenario parameter ([`fsapio.PARAMETER_NAMES`][fsapio.PARAMETER_NAMES] and the
+named choices [`fsapio.CHOICE_NAMES`][fsapio.CHOICE_NAMES], applied with
+[`Scenario.with_parameters`][fsapio.Scenario.with_parameters]) or a construction option of a
+built-in scenario (``SCENARIO_OPTIONS``). Every problem is a
+[`fsapio.ConfigError`][fsapio.ConfigError] naming the file and the key, e.g. ``sweep.toml:
+grid.apf.k_x: unknown parameter (known: ...)``.
 """
 
 from __future__ import annotations
@@ -63,13 +63,14 @@ class Run:
 
 @dataclass(frozen=True)
 class SweepSpec:
-    """A validated sweep (build it with :meth:`from_dict` or :func:`load_sweep`).
+    """A validated sweep (build it with [`from_dict`][fsapio.SweepSpec.from_dict] or
+    [`load_sweep`][fsapio.load_sweep]).
 
     ``points`` holds only the swept names (``swept``); ``fixed`` the values shared by
     every run; ``metrics`` the kept metric names; ``plot`` those the summary plots;
     ``frame`` is ``"point"`` (one frozen safety frame per grid point, fitted on a
-    plain-APF run of its nominal geometry, as :func:`fsapio.compare` does) or
-    ``"run"`` (each run calibrated on its own scenario, :func:`fsapio.simulate`'s
+    plain-APF run of its nominal geometry, as [`fsapio.compare`][fsapio.compare] does) or
+    ``"run"`` (each run calibrated on its own scenario, [`fsapio.simulate`][fsapio.simulate]'s
     default)."""
 
     scenario: str
@@ -97,7 +98,7 @@ class SweepSpec:
     ) -> SweepSpec:
         """Validates the content of a sweep file (as parsed TOML, or the same shape in
         Python); relative scenario paths are resolved against ``base_dir``. A sweep is
-        at most :data:`fsapio._limits.MAX_SWEEP_RUNS` runs (checked before the grid is
+        at most ``fsapio._limits.MAX_SWEEP_RUNS`` runs (checked before the grid is
         expanded); ``quiet=False`` shows a progress bar while the points of a large
         grid are checked (each point's scenario is built once)."""
         return cls(**validate_sweep(data, str(file), base_dir or Path.cwd(), quiet))
@@ -177,8 +178,8 @@ class SweepSpec:
         }
 
     def digest(self) -> str:
-        """A hash of :meth:`to_dict`: equal for two files that describe the same sweep
-        (comments, layout and key order do not matter)."""
+        """A hash of [`to_dict`][fsapio.SweepSpec.to_dict]: equal for two files that describe the
+        same sweep (comments, layout and key order do not matter)."""
         return _digest(self.to_dict())
 
     def columns(self) -> list[tuple[str, str]]:

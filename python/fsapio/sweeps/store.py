@@ -10,12 +10,12 @@ Layout of ``DIR``::
     summary/          summary.md, summary.csv, plots/*.png (``fsapio.sweeps.summary``)
 
 Every file is written under a temporary name, flushed to disk and renamed
-(:mod:`fsapio._atomic`): a kill leaves either a whole part or none, never a corrupt
+(``fsapio._atomic``): a kill leaves either a whole part or none, never a corrupt
 one. A row is written once: a session skips the run ids already present in
 ``parts/``, within a session every run is collected once, and a part's name is a hash
 of its run ids (rewriting a batch after an interrupt replaces it); readers also keep
 only the first copy of a run id. The parts are the
-record; ``results.*`` is a convenience copy. ``DIR/.lock`` (:mod:`filelock`, any OS) keeps two
+record; ``results.*`` is a convenience copy. ``DIR/.lock`` (``filelock``, any OS) keeps two
 sweeps from writing into one directory at the same time.
 """
 
@@ -127,8 +127,9 @@ class ResultStore:
         return store
 
     def _acquire_lock(self) -> None:
-        """Takes ``DIR/.lock`` without waiting (:class:`filelock.FileLock`: ``flock`` on
-        POSIX, ``msvcrt.locking`` on Windows); a held lock is a :class:`SweepError`."""
+        """Takes ``DIR/.lock`` without waiting (``filelock.FileLock``: ``flock`` on
+        POSIX, ``msvcrt.locking`` on Windows); a held lock is a [`SweepError`][fsapio.SweepError].
+        """
         from filelock import FileLock, Timeout
 
         lock = FileLock(self.out / ".lock", timeout=0, thread_local=False, is_singleton=False)

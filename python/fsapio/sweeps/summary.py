@@ -1,8 +1,9 @@
-"""A sweep's summary, rebuilt from its output directory alone: :func:`write_summary`.
+"""A sweep's summary, rebuilt from its output directory alone:
+[`write_summary`][fsapio.sweeps.summary.write_summary].
 
 Per grid point and controller, every kept metric's mean and 95% confidence interval
 over the seeds (BCa bootstrap by default, Student t with ``interval="t"``; no interval
-for a single seed or a sample without spread: :mod:`fsapio.statistics`), and, with a
+for a single seed or a sample without spread: [`fsapio.statistics`][fsapio.statistics]), and, with a
 ``baseline`` controller, every other controller paired with it seed by seed at the
 same point (mean difference with its CI, Wilcoxon signed-rank p-value). Written to
 ``DIR/summary/summary.csv`` (long form: one row per point, controller and metric) and
