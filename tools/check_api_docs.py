@@ -87,7 +87,9 @@ def undocumented_parameters(obj: griffe.Object) -> list[str]:
 
 def roles_in(text: str) -> list[str]:
     """Every Sphinx role left in ``text`` (a docstring), as written."""
-    return [match.group(0) + text[match.end() :].split("`", 1)[0] + "`" for match in ROLE.finditer(text)]
+    return [
+        match.group(0) + text[match.end() :].split("`", 1)[0] + "`" for match in ROLE.finditer(text)
+    ]
 
 
 def _own_members(obj: griffe.Object) -> Iterator[griffe.Object]:
@@ -119,15 +121,22 @@ def rendered_paths(site: Path) -> list[str]:
     return list(seen)
 
 
+def roles_in_html(text: str) -> list[str]:
+    """Every Sphinx role left visible in a built page's HTML, as the reader sees it."""
+    roles = []
+    for match in RENDERED_ROLE.finditer(text):
+        shown = re.sub(r"<[^>]+>", "", text[match.start() : match.end() + 120])
+        roles.append(html.unescape(shown).split()[0])
+    return roles
+
+
 def rendered_roles(site: Path) -> list[str]:
     """``page: role`` for every Sphinx role still visible on a built page."""
-    problems = []
-    for page in sorted(site.rglob("*.html")):
-        text = page.read_text(encoding="utf-8")
-        for match in RENDERED_ROLE.finditer(text):
-            tail = html.unescape(re.sub(r"<[^>]+>", "", text[match.end() : match.end() + 120]))
-            problems.append(f"{page.relative_to(site)}: {match.group(0)}{tail.split()[0] if tail.split() else ''}")
-    return problems
+    return [
+        f"{page.relative_to(site)}: {role}"
+        for page in sorted(site.rglob("*.html"))
+        for role in roles_in_html(page.read_text(encoding="utf-8"))
+    ]
 
 
 def check_objects(objects: Iterable[griffe.Object]) -> list[str]:
@@ -143,19 +152,28 @@ def check_objects(objects: Iterable[griffe.Object]) -> list[str]:
         done.add(obj.path)
         if obj.docstring is None:
             if not rendered and (obj.is_function or obj.is_class):
-                problems.append(f"{obj.path}: public {obj.kind.value} without a docstring (hidden from the reference)")
+                hidden = "without a docstring (hidden from the reference)"
+                problems.append(f"{obj.path}: public {obj.kind.value} {hidden}")
             return
         for role in roles_in(obj.docstring.value):
-            problems.append(f"{obj.path}: Sphinx role {role} (write [`name`][fsapio.path] or `name`)")
+            problems.append(
+                f"{obj.path}: Sphinx role {role} (write [`name`][fsapio.path] or `name`)"
+            )
         missing = undocumented_parameters(obj)
         if missing:
-            problems.append(f"{obj.path}: parameters not in its Parameters section: {', '.join(missing)}")
+            problems.append(
+                f"{obj.path}: parameters not in its Parameters section: {', '.join(missing)}"
+            )
         if obj.is_module or obj.is_class:
             for member in _own_members(obj):
                 visit(member, rendered=False)
             if obj.is_class:
                 for name, member in obj.members.items():
-                    if member.is_attribute and not name.startswith("_") and member.docstring is not None:
+                    if (
+                        member.is_attribute
+                        and not name.startswith("_")
+                        and member.docstring is not None
+                    ):
                         for role in roles_in(member.docstring.value):
                             problems.append(f"{member.path}: Sphinx role {role}")
 
@@ -176,7 +194,9 @@ def main(argv: list[str] | None = None) -> int:
     assert isinstance(package, griffe.Module)
     paths = [path for path in rendered_paths(args.site) if path.split(".")[0] == args.package]
     if not paths:
-        print(f"check_api_docs: no rendered {args.package} object under {args.site}/", file=sys.stderr)
+        print(
+            f"check_api_docs: no rendered {args.package} object under {args.site}/", file=sys.stderr
+        )
         return 1
     objects = []
     problems = rendered_roles(args.site)
@@ -192,7 +212,9 @@ def main(argv: list[str] | None = None) -> int:
         for problem in problems:
             print(f"  {problem}", file=sys.stderr)
         return 1
-    print(f"check_api_docs: {len(paths)} rendered objects, no role left, every parameter documented")
+    print(
+        f"check_api_docs: {len(paths)} rendered objects, no role left, every parameter documented"
+    )
     return 0
 
 

@@ -129,10 +129,21 @@ class EnvInUseError(FsapioError, RuntimeError):
     on it runs: an environment is not thread-safe."""
 
 class ConfigError(ValueError):
-    """ConfigError(file, key, problem): a problem in an input file (scenario TOML, sweep
-    TOML, flight log). ``str(err)`` is ``"FILE: KEY: PROBLEM"`` (KEY a dotted path such
-    as ``drones.positions[2]``), or ``"FILE: PROBLEM"`` when key is None; the parts are
-    the attributes ``file``, ``key`` and ``problem``."""
+    """A problem in an input file (scenario TOML, sweep TOML, flight log).
+
+    ``str(err)`` is ``"FILE: KEY: PROBLEM"`` (KEY a dotted path such as
+    ``drones.positions[2]``), or ``"FILE: PROBLEM"`` when key is None; the parts are the
+    attributes ``file``, ``key`` and ``problem``.
+
+    Parameters
+    ----------
+    file
+        The file's name.
+    key
+        The dotted path of the key, or None.
+    problem
+        What is wrong.
+    """
 
     file: str
     key: str | None

@@ -17,30 +17,43 @@ Kind = Literal["real", "count", "flag", "choice"]
 
 @dataclass(frozen=True)
 class Parameter:
-    """One scenario parameter, as ``fsapio-core`` declares it."""
+    """One scenario parameter, as ``fsapio-core`` declares it.
 
-    #: The dotted name, ``section.key`` (``"filter.margin"``; a scenario file's
-    #: ``[filter] margin``).
+    Parameters
+    ----------
+    name
+        The dotted name, ``section.key`` (``"filter.margin"``; a scenario file's ``[filter]
+        margin``).
+    kind
+        ``"real"`` (a float), ``"count"`` (an int ≥ 0), ``"flag"`` (a bool) or ``"choice"`` (a str,
+        one of ``values``).
+    default
+        The default (the paper's value, or fsapio's where the paper gives none); None for a count
+        whose 0 means none (``none``).
+    unit
+        The unit (``"m"``, ``"s"``, ``"m/s²"``, …); empty for a pure number.
+    doc
+        What it is, in one line.
+    range
+        The interval a number must lie in (``"> 0"``, ``"(0, 100]"``, ``"[0, 1]"``); empty for flags
+        and choices.
+    values
+        A choice's allowed values; empty for the others.
+    none
+        What 0 means for a count that allows none (``"no cap"``); None otherwise.
+    in_file
+        Whether scenario files hold it in its ``[section]`` (``guidance.cruise_speed`` is per group
+        instead).
+    """
+
     name: str
-    #: ``"real"`` (a float), ``"count"`` (an int ≥ 0), ``"flag"`` (a bool) or
-    #: ``"choice"`` (a str, one of ``values``).
     kind: Kind
-    #: The default (the paper's value, or fsapio's where the paper gives none); None for
-    #: a count whose 0 means none (``none``).
     default: float | int | bool | str | None
-    #: The unit (``"m"``, ``"s"``, ``"m/s²"``, …); empty for a pure number.
     unit: str
-    #: What it is, in one line.
     doc: str
-    #: The interval a number must lie in (``"> 0"``, ``"(0, 100]"``, ``"[0, 1]"``); empty
-    #: for flags and choices.
     range: str
-    #: A choice's allowed values; empty for the others.
     values: tuple[str, ...]
-    #: What 0 means for a count that allows none (``"no cap"``); None otherwise.
     none: str | None
-    #: Whether scenario files hold it in its ``[section]`` (``guidance.cruise_speed`` is
-    #: per group instead).
     in_file: bool
 
     @property

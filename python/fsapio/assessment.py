@@ -45,10 +45,30 @@ def danger_labels(
     event: str = "in-conflict",
     horizon: float = DANGER_HORIZON,
 ) -> NDArray[np.bool_]:
-    """(T, N) danger labels of a recorded trajectory (``times`` (T,) strictly
-    increasing, s; ``positions`` (T, N, 3), m) in ``scenario``'s obstacles and conflict
-    thresholds. ``event="entry"`` counts only a pair's entry into conflict (a rising
-    edge, as the ``conflicts`` metric does) instead of being in one."""
+    """(T, N) danger labels of a recorded trajectory in ``scenario``'s obstacles and
+    conflict thresholds (docs/method.md §2a).
+
+    Parameters
+    ----------
+    scenario
+        Supplies the obstacles and the conflict thresholds.
+    times
+        (T,) strictly increasing, s.
+    positions
+        (T, N, 3), m.
+    event
+        ``"in-conflict"``: a drone-step is danger when the drone is in a conflict within
+        the next ``horizon``; ``"entry"`` counts only a pair's entry into conflict (a
+        rising edge, as the ``conflicts`` metric does) instead of being in one.
+    horizon
+        T_c, s: the look-ahead of the label (default
+        [`DANGER_HORIZON`][fsapio.DANGER_HORIZON]).
+
+    Returns
+    -------
+    numpy.ndarray
+        (T, N) bool.
+    """
     if not isinstance(scenario, Scenario):
         raise TypeError(f"scenario must be a fsapio.Scenario; got {type(scenario).__name__}")
     return _fsapio.danger_labels(
@@ -61,9 +81,23 @@ def danger_labels(
 
 
 class FrameAssessment:
-    """The test of a frame on plain-APF runs: ``auc`` (raw score vs danger),
-    ``recall``, ``precision``, ``share`` (of the high-risk zone), ``danger_safe``
-    (danger drone-steps scored ≤ θ1), the counts, and ``passes``."""
+    """The test of a frame on plain-APF runs.
+
+    ``values`` holds ``auc`` (raw score vs danger), ``recall``, ``precision``, ``share``
+    (of the high-risk zone), ``danger_safe`` (danger drone-steps scored ≤ θ1), the counts,
+    and ``passes``.
+
+    Parameters
+    ----------
+    scenario
+        The scenario's name.
+    runs
+        The number of runs the measures pool.
+    calibration
+        How the frame was calibrated.
+    values
+        The measures, by name.
+    """
 
     def __init__(self, scenario: str, runs: int, calibration: str, values: dict[str, Any]) -> None:
         self.scenario = scenario
@@ -131,12 +165,31 @@ def assess_frame(
 ) -> FrameAssessment:
     """The test of docs/method.md §2a of a frame on ``runs`` plain-APF Monte-Carlo runs.
 
-    For a built-in name, run k is ``Scenario.named(name, seed=seed + k,
-    **scenario_options)``; by default the frame is calibrated on the nominal geometry
-    with seed 0 (as [`fsapio.compare`][fsapio.compare] does; for ``forest``, whose geometry is the
-    seed, the seed-0 forest), so with ``seed ≥ 1`` no test run was used to fit it.
-    ``calibration`` overrides ``safety.calibration`` for that fit. A given
-    [`Scenario`][fsapio.Scenario] is flown once, as is. Runs in parallel in Rust (GIL released).
+    Runs in parallel in Rust (GIL released).
+
+    Parameters
+    ----------
+    scenario
+        A built-in name: run k is ``Scenario.named(name, seed=seed + k,
+        **scenario_options)``. A given [`Scenario`][fsapio.Scenario] is flown once, as is.
+    safety_model
+        The frame to test. By default it is calibrated on the nominal geometry with seed 0
+        (as [`fsapio.compare`][fsapio.compare] does; for ``forest``, whose geometry is the
+        seed, the seed-0 forest), so with ``seed ≥ 1`` no test run was used to fit it.
+    runs
+        The number of Monte-Carlo runs.
+    seed
+        The seed of the first run.
+    calibration
+        Overrides ``safety.calibration`` for the default frame's fit (one of
+        [`CALIBRATION_NAMES`][fsapio.CALIBRATION_NAMES]).
+    **scenario_options
+        Options of the built-in scenario (``n``, ``perturbation``, …).
+
+    Returns
+    -------
+    FrameAssessment
+        The measures and whether the frame passes.
     """
     runs = check_runs(runs)  # the limit of compare's, before any instance is built
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
@@ -155,9 +208,27 @@ def assess_frame(
 def calibrate_on(
     scenarios: Sequence[Scenario], calibration: str = CALIBRATION_NAMES[0]
 ) -> SafetyModel:
-    """A frame fitted on plain-APF flights of the given scenarios (``"danger-weighted"``
-    or ``"danger-anchored"``; docs/zones.md), e.g. on Monte-Carlo instances of a
-    scenario instead of the jittered copies ``safety.calibration`` flies."""
+    """A frame fitted on plain-APF flights of the given scenarios, e.g. on Monte-Carlo
+    instances of a scenario instead of the jittered copies ``safety.calibration`` flies.
+
+    Parameters
+    ----------
+    scenarios
+        A non-empty sequence of [`Scenario`][fsapio.Scenario].
+    calibration
+        ``"danger-weighted"`` or ``"danger-anchored"`` (docs/zones.md); one of
+        [`CALIBRATION_NAMES`][fsapio.CALIBRATION_NAMES].
+
+    Returns
+    -------
+    SafetyModel
+        The calibrated frame.
+
+    Raises
+    ------
+    TypeError
+        ``scenarios`` is empty or holds something else than scenarios.
+    """
     scenarios = list(scenarios)
     if not scenarios or not all(isinstance(s, Scenario) for s in scenarios):
         raise TypeError("scenarios must be a non-empty sequence of fsapio.Scenario")

@@ -61,15 +61,34 @@ _INTERVAL_NAMES = {"bca": "BCa bootstrap", "percentile": "percentile bootstrap",
 
 
 class Comparison:
-    """Per controller, the mean and confidence interval of every metric over the runs
-    (BCa bootstrap by default, ``interval="t"`` for Student t; see
-    [`fsapio.statistics`][fsapio.statistics]), and, with a ``baseline`` controller, every other
-    controller paired against it on the shared seeds (mean difference with its CI,
-    Wilcoxon signed-rank p-value, its floor for n, and Holm's adjustment across the
-    metrics). ``per_run`` keeps the raw metrics of every run
-    ([`to_arrow`][fsapio.Comparison.to_arrow] as a table); run k of every controller used seed
-    ``seed + k``; ``runs`` is the number of runs per controller. ``frame`` describes the safety
-    frame the runs were scored in (``source``, ``calibration``, ``fitted_on``; None when not known).
+    """Per controller, the mean and confidence interval of every metric over the runs, and,
+    with a ``baseline`` controller, every other controller paired against it.
+
+    Intervals are BCa bootstrap by default (``interval="t"`` for Student t; see
+    [`fsapio.statistics`][fsapio.statistics]); the pairing is on the shared seeds (mean
+    difference with its CI, Wilcoxon signed-rank p-value, its floor for n, and Holm's
+    adjustment across the metrics). Built by [`compare`][fsapio.compare].
+
+    Parameters
+    ----------
+    scenario
+        The scenario's name.
+    runs
+        The number of runs per controller.
+    seed
+        Run k of every controller used seed ``seed + k``.
+    per_run
+        The raw metrics of every run, per controller
+        ([`to_arrow`][fsapio.Comparison.to_arrow] as a table).
+    interval
+        The interval method (``"bca"``, ``"percentile"`` or ``"t"``).
+    baseline
+        The controller the others are paired against, or None.
+    confidence
+        The intervals' confidence level.
+    frame
+        The safety frame the runs were scored in (``source``, ``calibration``,
+        ``fitted_on``; None when not known).
     """
 
     def __init__(
@@ -143,19 +162,56 @@ class Comparison:
         }
 
     def mean(self, controller: str, metric: str) -> float:
-        """The mean of ``metric`` over the runs of ``controller`` (the metric's units)."""
+        """The mean of ``metric`` over the runs of ``controller`` (the metric's units).
+
+        Parameters
+        ----------
+        controller
+            One of the compared controllers.
+        metric
+            A metric name (docs/method.md §6).
+
+        Returns
+        -------
+        float
+            The mean.
+        """
         return self.intervals[controller][metric].mean
 
     def interval_of(self, controller: str, metric: str) -> tuple[float, float]:
-        """The confidence interval ``(low, high)`` of the mean of ``metric`` for
-        ``controller`` (NaN, NaN for a degenerate sample)."""
+        """The confidence interval ``(low, high)`` of the mean of ``metric`` for ``controller``.
+
+        Parameters
+        ----------
+        controller
+            One of the compared controllers.
+        metric
+            A metric name (docs/method.md §6).
+
+        Returns
+        -------
+        tuple of float
+            ``(low, high)``; (NaN, NaN) for a degenerate sample.
+        """
         found = self.intervals[controller][metric]
         return found.low, found.high
 
     def ci95(self, controller: str, metric: str) -> float:
         """The 95% Student-t half-width ``t_{0.975, n−1} · s / √n`` of ``metric`` for
-        ``controller`` whatever ``interval`` is (NaN for fewer than 2 runs or no
-        spread)."""
+        ``controller``, whatever ``interval`` is.
+
+        Parameters
+        ----------
+        controller
+            One of the compared controllers.
+        metric
+            A metric name (docs/method.md §6).
+
+        Returns
+        -------
+        float
+            The half-width; NaN for fewer than 2 runs or no spread.
+        """
         found = mean_interval(self._values(controller, metric), "t", 0.95)
         return 0.5 * (found.high - found.low)
 
@@ -175,11 +231,23 @@ class Comparison:
         )
 
     def to_text(self, width: int = 100) -> str:
-        """The comparison for a terminal: metrics as rows (with their units),
-        controllers as columns, no line longer than ``width`` characters (controllers
-        that do not fit go to a further block); then, with a baseline, the paired
-        differences, raw and Holm-adjusted p-values; then the notes (the frame, what
-        each ``n/a`` means, p-values at their floor)."""
+        """The comparison for a terminal.
+
+        Metrics as rows (with their units), controllers as columns (controllers that do not fit
+        go to a further block); then, with a baseline, the paired differences, raw and
+        Holm-adjusted p-values; then the notes (the frame, what each ``n/a`` means, p-values at
+        their floor).
+
+        Parameters
+        ----------
+        width
+            No line is longer than ``width`` characters.
+
+        Returns
+        -------
+        str
+            The text.
+        """
         return terminal_text(self, width)
 
     def to_markdown(self) -> str:
@@ -262,10 +330,22 @@ class Comparison:
         return json.dumps(self.to_dict(), indent=2, sort_keys=True, allow_nan=False)
 
     def to_csv(self, path: str | os.PathLike[str]) -> Path:
-        """One row per controller and metric: controller, metric, mean, low, high,
-        interval, runs, then baseline, difference, difference_low, difference_high,
-        p_value (empty baseline and ``nan`` for the baseline itself or without one);
-        written to a temporary name and renamed."""
+        """Writes one row per controller and metric.
+
+        The columns: controller, metric, mean, low, high, interval, runs, then baseline,
+        difference, difference_low, difference_high, p_value (empty baseline and ``nan`` for the
+        baseline itself or without one). Written to a temporary name and renamed.
+
+        Parameters
+        ----------
+        path
+            The CSV file to write.
+
+        Returns
+        -------
+        Path
+            ``path``.
+        """
         path = Path(path)
         temporary = path.with_name(path.name + ".part")
         with open(temporary, "w", newline="") as handle:
@@ -371,21 +451,53 @@ def compare(
     parameters: Mapping[str, Any] | None = None,
     **scenario_options: Any,
 ) -> Comparison:
-    """Runs every controller on the same ``runs`` Monte-Carlo instances (see the module
-    docs) and summarises every metric: means with ``interval`` CIs (``"bca"``,
-    ``"percentile"`` or ``"t"``, [`fsapio.statistics`][fsapio.statistics]) and, with ``baseline``
-    (one of ``controllers``, e.g. ``"apf"``), paired differences and Wilcoxon p-values against it.
-    ``scenario_options`` go to the built-in scenario's constructor (e.g. ``compare("antipodal",
-    n=20)``); ``parameters`` (dotted names, as for
-    [`Scenario.with_parameters`][fsapio.Scenario.with_parameters]) are set on every run's scenario
-    and on the one the frame is calibrated on, e.g. ``parameters={"filter.cbf": True}`` flies every
-    controller with the safety filter.
+    """Runs every controller on the same ``runs`` Monte-Carlo instances (see the module docs)
+    and summarises every metric.
 
-    Without ``safety_model`` the frame is calibrated first on the nominal geometry
-    (plain-APF flights of it, at most 4 million drone-steps: about the cost of one to a
-    few runs). A given frame must fit the scenario's indicator rows (8 columns, 10 with
-    obstacles): another is a ``ValueError`` naming ``safety_model``. Ctrl-C stops the
-    runs within about 50 ms (``KeyboardInterrupt``)."""
+    Per controller: means with ``interval`` confidence intervals and, with ``baseline``,
+    paired differences and Wilcoxon p-values against it. Without ``safety_model`` the frame
+    is calibrated first on the nominal geometry (plain-APF flights of it, at most 4 million
+    drone-steps: about the cost of one to a few runs). Ctrl-C stops the runs within about
+    50 ms (``KeyboardInterrupt``).
+
+    Parameters
+    ----------
+    scenario
+        A built-in name (run k is its instance of seed ``seed + k``) or a
+        [`Scenario`][fsapio.Scenario].
+    controllers
+        The controllers compared, from [`CONTROLLER_NAMES`][fsapio.CONTROLLER_NAMES].
+    runs
+        The number of runs per controller.
+    seed
+        The seed of run 0.
+    safety_model
+        The frame every run is scored in; it must fit the scenario's indicator rows (8
+        columns, 10 with obstacles).
+    interval
+        ``"bca"``, ``"percentile"`` or ``"t"`` ([`fsapio.statistics`][fsapio.statistics]).
+    baseline
+        One of ``controllers`` (e.g. ``"apf"``) every other one is paired against, or None.
+    parameters
+        Dotted names, as for [`Scenario.with_parameters`][fsapio.Scenario.with_parameters],
+        set on every run's scenario and on the one the frame is calibrated on, e.g.
+        ``parameters={"filter.cbf": True}`` flies every controller with the safety filter.
+    **scenario_options
+        Go to the built-in scenario's constructor (e.g. ``compare("antipodal", n=20)``).
+
+    Returns
+    -------
+    Comparison
+        The summaries, the per-run metrics and the frame used.
+
+    Raises
+    ------
+    ValueError
+        An unknown controller or baseline, ``runs`` out of range, or a ``safety_model`` that
+        does not fit (naming ``safety_model``).
+    KeyboardInterrupt
+        Ctrl-C during the runs.
+    """
     if isinstance(controllers, str):
         controllers = (controllers,)
     for controller in controllers:

@@ -26,11 +26,20 @@ Obstacles), after [`INDICATOR_NAMES`][fsapio.indicators.INDICATOR_NAMES]."""
 class Indicators:
     """The indicators of one snapshot of N drones.
 
-    Each name in [`INDICATOR_NAMES`][fsapio.indicators.INDICATOR_NAMES] is an attribute holding an
-    (N,) float64 array (also reachable as ``ind["name"]``); larger means more dangerous. When
-    obstacles were given, [`OBSTACLE_INDICATOR_NAMES`][fsapio.indicators.OBSTACLE_INDICATOR_NAMES]
-    follow as two more columns. ``max_potential_energy`` and ``mean_clustering`` are the
-    formation-level values (constant across drones, hence not PCA columns).
+    Each name in [`INDICATOR_NAMES`][fsapio.indicators.INDICATOR_NAMES] is an attribute
+    holding an (N,) float64 array (also reachable as ``ind["name"]``); larger means more
+    dangerous. When obstacles were given,
+    [`OBSTACLE_INDICATOR_NAMES`][fsapio.indicators.OBSTACLE_INDICATOR_NAMES] follow as two
+    more columns.
+
+    Parameters
+    ----------
+    columns
+        The (N,) columns, by indicator name.
+    max_potential_energy
+        Formation-level: constant across drones, hence not a PCA column.
+    mean_clustering
+        Formation-level: constant across drones, hence not a PCA column.
     """
 
     __slots__ = ("_columns", "max_potential_energy", "mean_clustering")
@@ -96,42 +105,64 @@ def indicators(
 ) -> Indicators:
     """The safety indicators of every drone in one snapshot.
 
+    Distances below 0.1 m are floored in every ``1/d``; a drone with no neighbour has every
+    indicator 0. Neighbour search uses a uniform grid (cell = R), so the cost is O(N k), not
+    O(N²). The GIL is released during the computation.
+
     Parameters
     ----------
-    positions, velocities:
+    positions, velocities
         (N, 3) arrays in m and m/s (anything convertible to float64); finite.
-    perception_radius:
+    perception_radius
         R in m: drone j is a neighbour of i when ``|p_i − p_j| ≤ R``. > 0.
-    tau:
+    tau
         Exponent of the local potential energy ``Σ (1/d − 1/R)^τ``. In (0, 100]: each term is
         at most ``10^τ`` at the 0.1 m distance floor, and must stay finite.
-    k_r:
+    k_r
         Repulsion coefficient. ≥ 0.
-    d0:
-        Repulsion range in m: the repulsion terms use neighbours with ``d < d0``.
-        Must exceed the 0.1 m distance floor (below it the Khatib factor
-        ``1/d̂ − 1/d0`` would turn repulsion into attraction).
-    max_neighbors:
-        Keep only the nearest ``max_neighbors`` neighbours of each drone (ties to the
-        lower index), as in ORCA's and SwarmLab's topological interaction. Sums and
-        maxima then run over the kept neighbours only and ``degree ≤ max_neighbors``;
-        clustering counts triangles within the capped lists. ``None``: no cap.
-    obstacles:
+    d0
+        Repulsion range in m: the repulsion terms use neighbours with ``d < d0``. Must
+        exceed the 0.1 m distance floor (below it the Khatib factor ``1/d̂ − 1/d0`` would
+        turn repulsion into attraction).
+    max_neighbors
+        Keep only the nearest ``max_neighbors`` neighbours of each drone (ties to the lower
+        index), as in ORCA's and SwarmLab's topological interaction. Sums and maxima then
+        run over the kept neighbours only and ``degree ≤ max_neighbors``; clustering counts
+        triangles within the capped lists. ``None``: no cap.
+    obstacles
         [`fsapio.Cylinder`][fsapio.Cylinder] obstacles. When given, two columns are appended:
         ``obstacle_potential_energy = Σ_{c ≤ R} (1/ĉ − 1/R)^τ`` and
         ``obstacle_repulsive_force = |Σ_{c < d0} k_r (1/ĉ − 1/d0)/ĉ² n̂|`` over the
-        clearances c to the cylinder surfaces (parry3d; ĉ floored at 0.1 m, n̂ the
-        outward normal).
+        clearances c to the cylinder surfaces (parry3d; ĉ floored at 0.1 m, n̂ the outward
+        normal).
 
-    Distances below 0.1 m are floored in every ``1/d``; a drone with no neighbour has
-    every indicator 0. Neighbour search uses a uniform grid (cell = R), so the cost is
-    O(N k), not O(N²). The GIL is released during the computation.
+    Returns
+    -------
+    Indicators
+        The (N,) columns of [`INDICATOR_NAMES`][fsapio.INDICATOR_NAMES] (and of
+        [`OBSTACLE_INDICATOR_NAMES`][fsapio.OBSTACLE_INDICATOR_NAMES] with obstacles) and
+        the formation-level values.
 
-    A swarm so dense that its neighbour lists would hold more than
-    ``fsapio.SIZE_LIMITS["neighbor_entries"]`` (50 000 000) drone–neighbour pairs in all
-    (20 000 drones within R of one another: 4·10⁸, some 14 GB) is refused before the
-    lists are built, with a [`fsapio.TooLargeError`][fsapio.TooLargeError] naming ``positions``, the
-    pairs and their size; ``max_neighbors`` bounds them by N·max_neighbors.
+    Raises
+    ------
+    TooLargeError
+        A swarm so dense that its neighbour lists would hold more than
+        ``fsapio.SIZE_LIMITS["neighbor_entries"]`` (50 000 000) drone–neighbour pairs in all
+        (20 000 drones within R of one another: 4·10⁸, some 14 GB) is refused before the
+        lists are built, naming ``positions``, the pairs and their size; ``max_neighbors``
+        bounds them by N·max_neighbors.
+    ValueError
+        Arrays of the wrong shape or not finite, or a parameter out of its range, naming it.
+
+    Examples
+    --------
+    >>> import numpy as np, fsapio
+    >>> positions = np.array([[0.0, 0.0, 10.0], [5.0, 0.0, 10.0], [100.0, 0.0, 10.0]])
+    >>> ind = fsapio.indicators(positions, np.zeros((3, 3)), perception_radius=20.0)
+    >>> ind.matrix().shape
+    (3, 8)
+    >>> ind.degree.tolist()
+    [1.0, 1.0, 0.0]
     """
     if max_neighbors is not None:
         if isinstance(max_neighbors, bool) or not isinstance(max_neighbors, (int, np.integer)):

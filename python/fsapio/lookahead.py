@@ -26,21 +26,29 @@ from fsapio.safety import SafetyModel
 
 @dataclass(frozen=True, eq=False)
 class Refinement:
-    """What [`optimise_direction`][fsapio.optimise_direction] returns."""
+    """What [`optimise_direction`][fsapio.optimise_direction] returns.
 
-    #: (3,) the fused command: ``|a| u_best`` if ``best_cost < apf_cost``, else ``a``
-    #: (not clipped to ``a_max``; the simulator clips every command).
+    Parameters
+    ----------
+    acceleration
+        (3,) the fused command: ``|a| u_best`` if ``best_cost < apf_cost``, else ``a`` (not clipped
+        to ``a_max``; the simulator clips every command).
+    u_best
+        (3,) the best unit direction evaluated (zeros when ``a = 0``: nothing to search).
+    best_cost
+        ``f_i(|a| u_best)``.
+    apf_cost
+        ``f_i(a)``, the cost of the APF command itself.
+    nfev
+        Cost evaluations made by PIO: at most 2 269 (improved) or 2 116 (canonical), fewer when the
+        flock converges or its best stops moving (the controllers' stops: tolerance 1e-3, stall
+        window 10 iterations); 0 when ``a = 0``. The evaluation of ``apf_cost`` is not counted.
+    """
+
     acceleration: NDArray[np.float64]
-    #: (3,) the best unit direction evaluated (zeros when ``a = 0``: nothing to search).
     u_best: NDArray[np.float64]
-    #: ``f_i(|a| u_best)``.
     best_cost: float
-    #: ``f_i(a)``, the cost of the APF command itself.
     apf_cost: float
-    #: Cost evaluations made by PIO: at most 2 269 (improved) or 2 116 (canonical), fewer
-    #: when the flock converges or its best stops moving (the controllers' stops:
-    #: tolerance 1e-3, stall window 10 iterations); 0 when ``a = 0``. The evaluation of
-    #: ``apf_cost`` is not counted.
     nfev: int
 
     @property
@@ -71,19 +79,57 @@ def lookahead_cost(
     a_max: float = default_real("sim.a_max"),
     obstacles: Sequence[Cylinder] = (),
 ) -> float:
-    """The look-ahead cost ``f_i(a)``: drone ``index``'s score in ``safety_model`` at the
-    state it reaches by applying ``acceleration`` for ``horizon`` seconds.
+    """The look-ahead cost ``f_i(a)``: drone ``index``'s score in ``safety_model`` at the state
+    it reaches by applying ``acceleration`` for ``horizon`` seconds.
 
     ``a ← a·min(1, a_max/|a|)``, ``v' = clip(v + a·H, v_max)``, ``p' = p + ½(v + v')·H``;
     every neighbour (within ``perception_radius`` now) moves at constant velocity,
-    ``p_j' = p_j + v_j·H``; the indicator row of the drone is computed over that
-    predicted neighbourhood (those within R of p'), plus the two obstacle columns at p'
-    when ``obstacles`` are given, and scored in the frozen frame (clipped to [0, 1]).
-    At ``horizon = 0`` it is the drone's current score.
+    ``p_j' = p_j + v_j·H``; the indicator row of the drone is computed over that predicted
+    neighbourhood (those within R of p'), plus the two obstacle columns at p' when
+    ``obstacles`` are given, and scored in the frozen frame (clipped to [0, 1]). At
+    ``horizon = 0`` it is the drone's current score. The GIL is released during the
+    computation. The defaults are the scenario parameters named.
 
-    ``positions`` and ``velocities`` are (N, 3) and finite, ``acceleration`` (3,);
-    ``safety_model`` must have 8 features without obstacles and 10 with them. The GIL is
-    released during the computation.
+    Parameters
+    ----------
+    positions
+        (N, 3), m, finite: the snapshot.
+    velocities
+        (N, 3), m/s, finite.
+    index
+        The drone whose command is scored, 0 ≤ index < N.
+    acceleration
+        (3,), m/s²: the command (for [`optimise_direction`][fsapio.optimise_direction], the
+        APF command to refine).
+    safety_model
+        The frozen frame: 8 features without obstacles, 10 with them.
+    perception_radius
+        R, m: the neighbourhood (``safety.perception_radius``).
+    tau
+        τ, the exponent of the local potential energy (``safety.tau``).
+    k_r
+        The repulsion coefficient k_r of the indicators (``safety.k_r``).
+    d0
+        The repulsion range d0 of the indicators, m (``safety.d0``).
+    horizon
+        H, s: how far ahead the state is predicted (``optimiser.horizon``).
+    v_max
+        The speed limit, m/s (``sim.v_max``).
+    a_max
+        The acceleration limit, m/s² (``sim.a_max``).
+    obstacles
+        The cylinders of the two obstacle columns (none: 8 columns).
+
+    Returns
+    -------
+    float
+        The score in [0, 1].
+
+    Raises
+    ------
+    ValueError
+        Arrays of the wrong shape or not finite, ``index`` out of range, or a frame of the
+        wrong width; each names the argument.
     """
     args = _common(positions, velocities, index, acceleration, safety_model)
     return _fsapio.lookahead_cost(
@@ -113,17 +159,61 @@ def optimise_direction(
     """One PIO refinement of drone ``index``'s direction, exactly as the optimiser-based
     controllers refine a triggered drone's APF command ``acceleration``.
 
-    PIO (``variant`` "improved" as in ``fsa-pio``, or "canonical" as in ``pio``; the
-    paper's population 20, at most 100 map-and-compass iterations with r = 0.02 and 80
-    landmark iterations, the repaired operators, stopping once the flock has collapsed
-    to within 1e-3 or its best direction has moved less than that in 10 iterations)
-    searches the unit direction u, starting from ``acceleration/|acceleration|``
-    and seeded by ``seed``, minimising ``f(u) = lookahead_cost(|acceleration|·u)`` (see
-    [`lookahead_cost`][fsapio.lookahead_cost] for the cost and the other arguments). Fusion: the
-    result's ``acceleration`` is ``|acceleration|·u_best`` if that lowers the cost below the APF
-    command's, else ``acceleration`` unchanged. A zero ``acceleration`` has no direction to refine:
-    PIO does not run (``nfev = 0``). The same seed gives the same result; the GIL is released during
-    the run.
+    PIO (the paper's population 20, at most 100 map-and-compass iterations with r = 0.02 and
+    80 landmark iterations, the repaired operators, stopping once the flock has collapsed to
+    within 1e-3 or its best direction has moved less than that in 10 iterations) searches
+    the unit direction u, starting from ``acceleration/|acceleration|`` and seeded by
+    ``seed``, minimising ``f(u) = lookahead_cost(|acceleration|·u)`` (see
+    [`lookahead_cost`][fsapio.lookahead_cost] for the cost). Fusion: the result's
+    ``acceleration`` is ``|acceleration|·u_best`` if that lowers the cost below the APF
+    command's, else ``acceleration`` unchanged. A zero ``acceleration`` has no direction to
+    refine: PIO does not run (``nfev = 0``). The same seed gives the same result; the GIL is
+    released during the run.
+
+    Parameters
+    ----------
+    positions
+        (N, 3), m, finite: the snapshot.
+    velocities
+        (N, 3), m/s, finite.
+    index
+        The drone whose command is scored, 0 ≤ index < N.
+    acceleration
+        (3,), m/s²: the command (for [`optimise_direction`][fsapio.optimise_direction], the
+        APF command to refine).
+    safety_model
+        The frozen frame: 8 features without obstacles, 10 with them.
+    perception_radius
+        R, m: the neighbourhood (``safety.perception_radius``).
+    tau
+        τ, the exponent of the local potential energy (``safety.tau``).
+    k_r
+        The repulsion coefficient k_r of the indicators (``safety.k_r``).
+    d0
+        The repulsion range d0 of the indicators, m (``safety.d0``).
+    horizon
+        H, s: how far ahead the state is predicted (``optimiser.horizon``).
+    v_max
+        The speed limit, m/s (``sim.v_max``).
+    a_max
+        The acceleration limit, m/s² (``sim.a_max``).
+    variant
+        ``"improved"`` as in ``fsa-pio``, or ``"canonical"`` as in ``pio``
+        ([`PIO_VARIANTS`][fsapio.PIO_VARIANTS]).
+    seed
+        Seeds PIO's random numbers.
+    obstacles
+        The cylinders of the two obstacle columns (none: 8 columns).
+
+    Returns
+    -------
+    Refinement
+        The fused command, the best direction and the costs.
+
+    Raises
+    ------
+    ValueError
+        As for [`lookahead_cost`][fsapio.lookahead_cost], or an unknown ``variant``.
     """
     require_variant(variant)
     args = _common(positions, velocities, index, acceleration, safety_model)

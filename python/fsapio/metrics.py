@@ -46,9 +46,23 @@ def _cylinders(obstacles: list[Cylinder]) -> list[tuple[float, float, float, flo
 
 
 def cylinder_clearance(points: NDArray[np.float64], obstacles: list[Cylinder]) -> NDArray:
-    """Signed clearance (m) of ``points`` (..., 3) to each cylinder: (..., K). Outside
-    it is the distance to the solid cylinder; inside, minus the distance to the
-    nearest face (side, top or ground)."""
+    """Signed clearance (m) of ``points`` to each cylinder.
+
+    Outside it is the distance to the solid cylinder; inside, minus the distance to the
+    nearest face (side, top or ground).
+
+    Parameters
+    ----------
+    points
+        (..., 3), m.
+    obstacles
+        K cylinders.
+
+    Returns
+    -------
+    numpy.ndarray
+        (..., K), m.
+    """
     points = _positions(points)
     if points.ndim == 0 or points.shape[-1] != 3:
         raise ValueError(f"points has shape {points.shape}; expected (..., 3)")
@@ -57,9 +71,20 @@ def cylinder_clearance(points: NDArray[np.float64], obstacles: list[Cylinder]) -
 
 
 def close_pairs(positions: NDArray[np.float64], distance: float):
-    """Every drone pair closer than ``distance`` (m) at every step of ``positions``
-    (T, N, 3): four arrays ``(step, i, j, separation)`` with i < j, sorted by step,
-    then i, then j."""
+    """Every drone pair closer than ``distance`` at every step of ``positions``.
+
+    Parameters
+    ----------
+    positions
+        (T, N, 3), m.
+    distance
+        m.
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        Four arrays ``(step, i, j, separation)`` with i < j, sorted by step, then i, then j.
+    """
     return _fsapio.close_pairs(_positions(positions), float(distance))
 
 
@@ -68,12 +93,28 @@ def per_present_drones(
     per_step: Callable[[NDArray[np.float64]], NDArray[np.float64]],
     empty: float = np.inf,
 ) -> NDArray[np.float64]:
-    """(T,) ``per_step`` (a function of (T', N', 3) positions giving (T',) values, such
-    as [`min_separation_per_step`][fsapio.metrics.min_separation_per_step]) with the drones absent
-    at a step left out of that step: a drone whose row at a step is NaN in all three coordinates (a
-    flight log that lost it there). Called once per run of consecutive steps with the same drones
-    present; a step with no drone present gives ``empty``. A row with only some NaN coordinates is
-    left in, so ``per_step`` refuses it by name."""
+    """(T,) ``per_step`` with the drones absent at a step left out of that step.
+
+    A drone is absent at a step when its row there is NaN in all three coordinates (a
+    flight log that lost it there). ``per_step`` is called once per run of consecutive steps
+    with the same drones present. A row with only some NaN coordinates is left in, so
+    ``per_step`` refuses it by name.
+
+    Parameters
+    ----------
+    positions
+        (T, N, 3), m, NaN rows for absent drones.
+    per_step
+        A function of (T', N', 3) positions giving (T',) values, such as
+        [`min_separation_per_step`][fsapio.metrics.min_separation_per_step].
+    empty
+        The value of a step with no drone present.
+
+    Returns
+    -------
+    numpy.ndarray
+        (T,) values.
+    """
     positions = np.asarray(positions, dtype=np.float64)
     if positions.ndim != 3 or positions.shape[-1] != 3:
         raise ValueError(f"positions has shape {positions.shape}; expected (T, N, 3)")
@@ -91,29 +132,67 @@ def per_present_drones(
 
 
 def min_separation_per_step(positions: NDArray[np.float64], start_distance: float = 15.0):
-    """(T,) smallest drone–drone separation at each step, m (inf with fewer than two
-    drones). Exact, whatever the swarm's spread (a sweep along its longest axis).
-    ``start_distance`` is accepted for callers of the earlier grid search, which it
-    seeded; the result does not depend on it. NaN is refused (for a flight log's absent
-    drones, [`per_present_drones`][fsapio.metrics.per_present_drones])."""
+    """(T,) smallest drone–drone separation at each step, m (inf with fewer than two drones).
+
+    Exact, whatever the swarm's spread (a sweep along its longest axis). NaN is refused (for
+    a flight log's absent drones, [`per_present_drones`][fsapio.metrics.per_present_drones]).
+
+    Parameters
+    ----------
+    positions
+        (T, N, 3), m, finite.
+    start_distance
+        Accepted for callers of the earlier grid search, which it seeded; the result does
+        not depend on it.
+
+    Returns
+    -------
+    numpy.ndarray
+        (T,) m.
+    """
     del start_distance
     return _fsapio.min_separation_per_step(_positions(positions))
 
 
 def min_clearance_per_step(positions: NDArray[np.float64], obstacles: list[Cylinder]):
-    """(T,) smallest drone–cylinder clearance at each step, m (inf without obstacles)."""
+    """(T,) smallest drone–cylinder clearance at each step, m (inf without obstacles).
+
+    Parameters
+    ----------
+    positions
+        (T, N, 3), m.
+    obstacles
+        The cylinders.
+
+    Returns
+    -------
+    numpy.ndarray
+        (T,) m.
+    """
     return _fsapio.min_clearance_per_step(_positions(positions), _cylinders(obstacles))
 
 
 @dataclass(frozen=True)
 class ProximityEvents:
-    """Entries of pairs into conflict (or collision), one row per entry.
+    """Entries of pairs into conflict (or collision), one row per entry (E entries).
 
-    ``step`` recorded step index; ``time`` s; ``drone`` the drone (the lower index of
-    a drone pair); ``other`` the second drone, or the cylinder's index in
-    ``scenario.obstacles`` when ``with_obstacle``; ``position`` (E, 3) m, the pair's
-    midpoint (drone pair) or the drone (obstacle); ``distance`` the separation or
-    clearance at entry, m.
+    Parameters
+    ----------
+    step
+        (E,) the recorded step index.
+    time
+        (E,) s.
+    drone
+        (E,) the drone (the lower index of a drone pair).
+    other
+        (E,) the second drone, or the cylinder's index in ``scenario.obstacles`` when
+        ``with_obstacle``.
+    with_obstacle
+        (E,) bool: a drone–cylinder entry.
+    position
+        (E, 3) m: the pair's midpoint (drone pair) or the drone (obstacle).
+    distance
+        (E,) the separation or clearance at entry, m.
     """
 
     step: NDArray[np.int64]
@@ -151,7 +230,18 @@ def _events(result, columns) -> ProximityEvents:
 
 def find_conflicts_and_collisions(result) -> tuple[ProximityEvents, ProximityEvents]:
     """[`find_conflicts`][fsapio.metrics.find_conflicts] and
-    [`find_collisions`][fsapio.metrics.find_collisions] from one search (what the top view draws).
+    [`find_collisions`][fsapio.metrics.find_collisions] from one search (what the top view
+    draws).
+
+    Parameters
+    ----------
+    result
+        A [`fsapio.SimResult`][fsapio.SimResult] with positions recorded.
+
+    Returns
+    -------
+    tuple of ProximityEvents
+        ``(conflicts, collisions)``.
     """
     positions = _positions(result.positions)
     radii = np.asarray(result.scenario.radii, dtype=float)
@@ -168,14 +258,34 @@ def find_conflicts_and_collisions(result) -> tuple[ProximityEvents, ProximityEve
 
 
 def find_conflicts(result) -> ProximityEvents:
-    """The conflict entries of ``result`` (a [`fsapio.SimResult`][fsapio.SimResult]): separation <
-    ``metrics.conflict_distance`` or clearance < ``metrics.obstacle_conflict_distance``.
-    With ``record_every = 1`` there are ``result.metrics["conflicts"]`` of them."""
+    """The conflict entries of ``result``: separation < ``metrics.conflict_distance`` or
+    clearance < ``metrics.obstacle_conflict_distance``.
+
+    Parameters
+    ----------
+    result
+        A [`fsapio.SimResult`][fsapio.SimResult] with positions recorded.
+
+    Returns
+    -------
+    ProximityEvents
+        ``result.metrics["conflicts"]`` of them with ``record_every = 1``.
+    """
     return find_conflicts_and_collisions(result)[0]
 
 
 def find_collisions(result) -> ProximityEvents:
-    """The collision entries of ``result``: separation < r_i + r_j or clearance < r_i
-    (r the scenario's body ``radii``); ``result.metrics["collisions"]`` of them with
-    ``record_every = 1``."""
+    """The collision entries of ``result``: separation < r_i + r_j or clearance < r_i (r the
+    scenario's body ``radii``).
+
+    Parameters
+    ----------
+    result
+        A [`fsapio.SimResult`][fsapio.SimResult] with positions recorded.
+
+    Returns
+    -------
+    ProximityEvents
+        ``result.metrics["collisions"]`` of them with ``record_every = 1``.
+    """
     return find_conflicts_and_collisions(result)[1]

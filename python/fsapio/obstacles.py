@@ -10,8 +10,19 @@ from fsapio._arrays import as_float
 
 
 class Cylinder:
-    """A vertical cylinder standing on the ground: centre (x, y) in m, ``radius`` and
-    ``height`` in m (it spans 0 ≤ z ≤ height)."""
+    """A vertical cylinder standing on the ground (it spans 0 ≤ z ≤ height).
+
+    Parameters
+    ----------
+    center_x
+        The centre's x, m.
+    center_y
+        The centre's y, m.
+    radius
+        m, > 0.
+    height
+        m, > 0.
+    """
 
     __slots__ = ("center_x", "center_y", "height", "radius")
 

@@ -36,17 +36,26 @@ def require_variant(variant: object) -> None:
 
 @dataclass(frozen=True, eq=False)
 class OptimizeResult:
-    """What [`pio_minimize`][fsapio.pio_minimize] and [`pso_minimize`][fsapio.pso_minimize] return."""
+    """What [`pio_minimize`][fsapio.pio_minimize] and [`pso_minimize`][fsapio.pso_minimize] return.
 
-    #: (n,) the best point ever evaluated.
+    Parameters
+    ----------
+    x
+        (n,) the best point ever evaluated.
+    fun
+        Its cost.
+    nfev
+        Number of evaluations of ``fun``.
+    history
+        (nit,) the best cost so far after each iteration.
+    nit
+        Number of iterations (the evaluation of the initial swarm not counted).
+    """
+
     x: NDArray[np.float64]
-    #: Its cost.
     fun: float
-    #: Number of evaluations of ``fun``.
     nfev: int
-    #: (nit,) the best cost so far after each iteration.
     history: NDArray[np.float64]
-    #: Number of iterations (the evaluation of the initial swarm not counted).
     nit: int
 
     def __repr__(self) -> str:
@@ -72,14 +81,14 @@ def pio_minimize(
     """Minimises ``fun`` from ``x0`` by pigeon-inspired optimisation.
 
     ``operators="repaired"`` (default, docs/method.md §4 "Repairs"): with ``bounds`` the flock
-    starts uniformly in the box (pigeon 0 at ``x0``); the map-and-compass pull goes,
-    per component, toward both the pigeon's remembered best and ``x_best``, and the
-    landmark phase starts from the remembered places; a pigeon that did not move is not
-    re-evaluated, and a flock within ``tolerance`` of ``x_best`` stops (0: never).
-    ``operators="literal"`` is the paper's operators exactly as described below.
+    starts uniformly in the box (pigeon 0 at ``x0``); the map-and-compass pull goes, per
+    component, toward both the pigeon's remembered best and ``x_best``, and the landmark
+    phase starts from the remembered places; a pigeon that did not move is not re-evaluated,
+    and a flock within ``tolerance`` of ``x_best`` stops (0: never). ``operators="literal"``
+    is the paper's operators exactly as described below.
 
-    Pigeon 0 starts at ``x0``, the others at ``x0 + init_spread·ξ`` (ξ standard
-    normal); velocities 0. Map and compass, ``t = 1 … map_compass_iters``::
+    Pigeon 0 starts at ``x0``, the others at ``x0 + init_spread·ξ`` (ξ standard normal);
+    velocities 0. Map and compass, ``t = 1 … map_compass_iters``::
 
         V ← V·exp(−r·t) + rand·(x_best − x),   x ← P(x + V)     (r = map_compass_factor)
 
@@ -88,14 +97,61 @@ def pio_minimize(
     (ε = 1e-12) and move each toward a weighted centre, ``x ← P(x + rand·(c − x))``.
     ``variant="improved"`` (docs/method.md §4): ring centres over the three neighbours
     ``k−1, k, k+1`` in sorted order, ``n_min = 3`` (so ``population >= 3``);
-    ``"canonical"`` (basic PIO): one global centre, ``n_min = 1``. ``rand`` is one
-    uniform [0, 1) number per pigeon per iteration. ``P`` normalises to ``|x| = 1``
-    when ``unit_sphere`` (the zero vector becomes (1, 0, …)), then clips to ``bounds``
-    (a sequence of ``(low, high)`` pairs, one per component, like SciPy's); ``x0`` is
+    ``"canonical"`` (basic PIO): one global centre, ``n_min = 1``. ``rand`` is one uniform
+    [0, 1) number per pigeon per iteration. ``P`` normalises to ``|x| = 1`` when
+    ``unit_sphere`` (the zero vector becomes (1, 0, …)), then clips to ``bounds``; ``x0`` is
     clipped too.
 
-    With the defaults a run evaluates ``fun`` 20 + 100·20 + 249 = 2 269 times (improved)
-    or 2 116 times (canonical).
+    With the defaults a run evaluates ``fun`` 20 + 100·20 + 249 = 2 269 times (improved) or
+    2 116 times (canonical).
+
+    Parameters
+    ----------
+    fun
+        The cost of a point, ``fun(x) -> float`` (x an (n,) float64 array).
+    x0
+        (n,) the start.
+    population
+        The number of pigeons.
+    map_compass_iters
+        The map-and-compass iterations.
+    landmark_iters
+        The landmark iterations.
+    map_compass_factor
+        r, the map-and-compass factor.
+    variant
+        ``"improved"`` or ``"canonical"`` ([`PIO_VARIANTS`][fsapio.PIO_VARIANTS]).
+    bounds
+        A sequence of ``(low, high)`` pairs, one per component, like SciPy's; None: unbounded.
+    seed
+        Seeds the random numbers.
+    init_spread
+        The standard deviation of the initial flock around ``x0``.
+    unit_sphere
+        Keep every point on the unit sphere (a direction search).
+    operators
+        ``"repaired"`` or ``"literal"`` (above).
+    tolerance
+        The flock's collapse radius that stops a repaired run (0: never).
+
+    Returns
+    -------
+    OptimizeResult
+        The best point, its cost, the evaluations and the history.
+
+    Raises
+    ------
+    ValueError
+        A parameter out of range (e.g. ``population < 3`` with ``"improved"``) or bounds
+        that do not match ``x0``, naming it.
+
+    Examples
+    --------
+    >>> import numpy as np, fsapio
+    >>> result = fsapio.pio_minimize(lambda x: float(np.sum((x - 1.0) ** 2)), np.zeros(2),
+    ...                              bounds=[(-5, 5), (-5, 5)])
+    >>> bool(result.fun < 1e-3)
+    True
     """
     population = _as_count(population, "population", minimum=1)
     map_compass_iters = _as_count(map_compass_iters, "map_compass_iters")
@@ -135,14 +191,42 @@ def pso_minimize(
 ) -> OptimizeResult:
     """Minimises ``fun`` from ``x0`` by global-best PSO with Clerc–Kennedy constriction.
 
-    Initialised like [`pio_minimize`][fsapio.pio_minimize] (particle 0 at ``x0``, velocities 0);
-    each iteration, per component, with r1, r2 uniform [0, 1)::
+    Initialised like [`pio_minimize`][fsapio.pio_minimize] (particle 0 at ``x0``, velocities
+    0); each iteration, per component, with r1, r2 uniform [0, 1)::
 
         v ← 0.7298·v + 1.49618·r1·(p − x) + 1.49618·r2·(g − x),   x ← P(x + v)
 
-    (p the particle's best, g the swarm's best). ``P``, ``bounds`` and ``unit_sphere``
-    are as for [`pio_minimize`][fsapio.pio_minimize]; the velocity is not changed by the clip. A run
-    evaluates ``fun`` ``population·(1 + iters)`` times (3 620 with the defaults).
+    (p the particle's best, g the swarm's best). The velocity is not changed by the clip. A
+    run evaluates ``fun`` ``population·(1 + iters)`` times (3 620 with the defaults).
+
+    Parameters
+    ----------
+    fun
+        The cost of a point, ``fun(x) -> float`` (x an (n,) float64 array).
+    x0
+        (n,) the start.
+    population
+        The number of particles.
+    iters
+        The iterations.
+    bounds
+        As for [`pio_minimize`][fsapio.pio_minimize].
+    seed
+        Seeds the random numbers.
+    init_spread
+        The standard deviation of the initial swarm around ``x0``.
+    unit_sphere
+        As for [`pio_minimize`][fsapio.pio_minimize] (``P``).
+
+    Returns
+    -------
+    OptimizeResult
+        The best point, its cost, the evaluations and the history.
+
+    Raises
+    ------
+    ValueError
+        A parameter out of range or bounds that do not match ``x0``, naming it.
     """
     population = _as_count(population, "population", minimum=1)
     iters = _as_count(iters, "iters")

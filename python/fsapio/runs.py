@@ -36,16 +36,34 @@ DEFAULT_MAX_RECORDING_BYTES: int = int(_fsapio.DEFAULT_MAX_RECORDING_BYTES)
 
 
 class SimResult:
-    """A run: recorded arrays (every ``record_every``-th step, the initial state
-    included) and the run's metrics.
+    """A run: recorded arrays (every ``record_every``-th step, the initial state included)
+    and the run's metrics.
 
-    ``times`` (T,) s; ``positions``, ``velocities`` (T, N, 3); ``scores`` (T, N) in
-    [0, 1]; ``zones`` (T, N) int8; ``indicators`` (T, N, M) with M = 8, or 10 with the
-    two obstacle columns when the scenario has obstacles; ``metrics`` a dict of floats;
-    ``safety_model`` the frozen frame the scores were computed in; ``scenario``,
-    ``controller``, ``seed`` and ``record_every`` what reproduces the run; ``record``
-    the names of the per-drone arrays recorded — an array left out of the recording
-    (``simulate(..., record=("positions",))``) is ``None``.
+    Built by [`simulate`][fsapio.simulate], [`evaluate`][fsapio.evaluate] and
+    [`load`][fsapio.load]; its attributes are ``times`` (T,) s; ``positions``,
+    ``velocities`` (T, N, 3) m and m/s; ``scores`` (T, N) in [0, 1]; ``zones`` (T, N)
+    int8; ``indicators`` (T, N, M) with M = 8, or 10 with the two obstacle columns when
+    the scenario has obstacles; ``metrics``; ``safety_model``; ``scenario``,
+    ``controller``, ``seed`` and ``record_every``, what reproduces the run; and
+    ``record``, the names of the per-drone arrays recorded — an array left out of the
+    recording (``simulate(..., record=("positions",))``) is ``None``.
+
+    Parameters
+    ----------
+    arrays
+        ``"times"`` and the recorded per-drone arrays, by name.
+    metrics
+        The run's metrics (docs/method.md §6), floats by name.
+    safety_model
+        The frozen frame the scores were computed in.
+    scenario
+        The scenario flown.
+    controller
+        The controller's name (``"external"`` for [`evaluate`][fsapio.evaluate]).
+    seed
+        The controller's seed.
+    record_every
+        The recording interval, in steps.
     """
 
     def __init__(
@@ -73,10 +91,23 @@ class SimResult:
         self.record_every = record_every
 
     def save(self, path: str | os.PathLike[str]) -> Path:
-        """Writes the run to an ``.npz`` file: the arrays, and as JSON the metrics,
-        the scenario ([`Scenario.to_dict`][fsapio.Scenario.to_dict]), controller, seed,
-        ``record_every``, the safety frame and the fsapio version. The file is written under a
-        temporary name and renamed, so an interrupted save never leaves a truncated file."""
+        """Writes the run to an ``.npz`` file.
+
+        The file holds the arrays, and as JSON the metrics, the scenario
+        ([`Scenario.to_dict`][fsapio.Scenario.to_dict]), controller, seed, ``record_every``,
+        the safety frame and the fsapio version. It is written under a temporary name and
+        renamed, so an interrupted save never leaves a truncated file.
+
+        Parameters
+        ----------
+        path
+            The file to write (replaced if it exists).
+
+        Returns
+        -------
+        Path
+            ``path``.
+        """
         path = Path(path)
         metadata = {
             "format": _FORMAT,
@@ -115,9 +146,26 @@ def recorded(result: SimResult, name: str) -> NDArray[Any]:
 
 
 def load(path: str | os.PathLike[str]) -> SimResult:
-    """Reads a run written by [`SimResult.save`][fsapio.SimResult.save]. A file that is not such a
-    run — truncated, corrupt, empty, another format — is a ``ValueError`` naming the file (a file
-    that cannot be opened stays the ``OSError`` of ``open``: missing, unreadable, a directory)."""
+    """Reads a run written by [`SimResult.save`][fsapio.SimResult.save].
+
+    Parameters
+    ----------
+    path
+        The ``.npz`` file.
+
+    Returns
+    -------
+    SimResult
+        The run as it was saved.
+
+    Raises
+    ------
+    ValueError
+        The file is not such a run — truncated, corrupt, empty, another format — naming
+        the file.
+    OSError
+        The file cannot be opened (missing, unreadable, a directory): ``open``'s own error.
+    """
     # The file is opened here, not by np.load: np.load leaks its handle when the zip
     # directory is unreadable (a truncated file), a ResourceWarning per bad file.
     with open(path, "rb") as handle:  # the file system's own words if it cannot
@@ -186,13 +234,39 @@ def evaluate(
     velocities: ArrayLike,
     safety_model: SafetyModel | None = None,
 ) -> SimResult:
-    """Scores a trajectory fsapio did not fly (an outside method, a recorded flight):
-    ``times`` (T,) strictly increasing, ``positions`` and ``velocities`` (T, N, 3) for
-    the N drones of ``scenario``, which supplies the obstacles, targets, body radii
-    ([`Scenario.radii`][fsapio.Scenario.radii]: the collisions count pairs closer than r_i + r_j),
-    thresholds and parameters. Returns a [`SimResult`][fsapio.SimResult] (controller "external")
-    with the indicators, scores and zones of every step and the metrics of docs/method.md §6, in
-    ``safety_model`` (default: the scenario's calibrated frame)."""
+    """Scores a trajectory fsapio did not fly (an outside method, a recorded flight).
+
+    The indicators, scores and zones of every step and the metrics of docs/method.md §6
+    are computed as for a run of fsapio's own.
+
+    Parameters
+    ----------
+    scenario
+        Supplies the obstacles, targets, body radii
+        ([`Scenario.radii`][fsapio.Scenario.radii]: the collisions count pairs closer
+        than r_i + r_j), thresholds and parameters for its N drones.
+    times
+        (T,) strictly increasing, s.
+    positions
+        (T, N, 3), m.
+    velocities
+        (T, N, 3), m/s.
+    safety_model
+        The frame of the scores (default: the scenario's calibrated frame).
+
+    Returns
+    -------
+    SimResult
+        Controller ``"external"``, seed 0, every step recorded.
+
+    Raises
+    ------
+    TypeError
+        ``scenario`` is not a [`Scenario`][fsapio.Scenario].
+    ValueError
+        Arrays of the wrong shape or with non-finite values, ``times`` not strictly
+        increasing, or a ``safety_model`` of the wrong width; each names the argument.
+    """
     if not isinstance(scenario, Scenario):
         raise TypeError(f"scenario must be a fsapio.Scenario; got {type(scenario).__name__}")
     model = calibrated_frame(scenario) if safety_model is None else safety_model
@@ -230,9 +304,26 @@ def _record_names(record: str | Iterable[str]) -> list[str]:
 def recording_bytes(
     scenario: Scenario | str, record_every: int = 1, record: str | Iterable[str] = "all"
 ) -> int:
-    """The exact size in bytes of the arrays [`simulate`][fsapio.simulate] would record:
+    """The exact size in bytes of the arrays [`simulate`][fsapio.simulate] would record.
+
     ``(⌊steps/record_every⌋ + 1) · (8 + N·(24 p + 24 v + 8 s + 1 z + 8 M i))`` for the
-    arrays kept (M = 8, or 10 with obstacles)."""
+    arrays kept (p, v, s, z, i are 1 when positions, velocities, scores, zones,
+    indicators are recorded; M = 8, or 10 with obstacles).
+
+    Parameters
+    ----------
+    scenario
+        A [`Scenario`][fsapio.Scenario] or a built-in name.
+    record_every
+        As for [`simulate`][fsapio.simulate].
+    record
+        As for [`simulate`][fsapio.simulate].
+
+    Returns
+    -------
+    int
+        Bytes.
+    """
     if isinstance(scenario, str):
         scenario = Scenario.named(scenario)
     every = _check_record_every(record_every)
@@ -258,34 +349,69 @@ def simulate(
     max_recording_bytes: int = DEFAULT_MAX_RECORDING_BYTES,
     progress: ProgressArg = None,
 ) -> SimResult:
-    """Simulates ``scenario`` (a [`Scenario`][fsapio.Scenario], or a built-in name with its default
-    options) under ``controller`` (one of [`CONTROLLER_NAMES`][fsapio.CONTROLLER_NAMES]).
+    """Simulates ``scenario`` under ``controller`` and records the run.
 
-    ``seed`` seeds the controller's random stream (the scenario's own perturbations are
-    fixed when the scenario is built). ``safety_model`` is the frozen frame for the
-    scores; by default it is calibrated on a plain-APF run of the same scenario, so
-    that runs of different controllers on one scenario are scored alike — a
-    calibration that flies the scenario with plain APF once or a few times first
-    (at most 4 million drone-steps; pass a saved frame to skip it). A given frame must
-    have the width of the scenario's indicator rows (8, or 10 with obstacles), else a
-    ``ValueError`` names ``safety_model``. The GIL is released while Rust simulates;
-    Ctrl-C (during the calibration too) raises ``KeyboardInterrupt`` within about 50 ms.
+    The GIL is released while Rust simulates; Ctrl-C (during the calibration too) raises
+    ``KeyboardInterrupt`` within about 50 ms. ``"orca"`` runs in pyrvo and reports no
+    progress.
 
-    Recording: every ``record_every``-th step is recorded (steps 0, k, 2k, …; the
-    metrics always cover every step). ``record`` is ``"all"`` or the names of the
-    per-drone arrays to keep, from [`RECORDED_ARRAYS`][fsapio.RECORDED_ARRAYS] (``times`` always;
-    the others are ``None`` in the result), e.g. ``record=("positions",)`` for a big swarm. The
-    recording's exact size ([`recording_bytes`][fsapio.recording_bytes]) is checked against
-    ``max_recording_bytes`` (default
-    [`DEFAULT_MAX_RECORDING_BYTES`][fsapio.DEFAULT_MAX_RECORDING_BYTES], 2 GiB) before anything
-    runs: a ``ValueError`` states the estimate and the budget.
+    Parameters
+    ----------
+    scenario
+        A [`Scenario`][fsapio.Scenario], or a built-in name (one of
+        [`SCENARIO_NAMES`][fsapio.SCENARIO_NAMES]) with its default options.
+    controller
+        One of [`CONTROLLER_NAMES`][fsapio.CONTROLLER_NAMES].
+    seed
+        Seeds the controller's random stream (the scenario's own perturbations are fixed
+        when the scenario is built).
+    record_every
+        Every ``record_every``-th step is recorded (steps 0, k, 2k, …); the metrics always
+        cover every step.
+    safety_model
+        The frozen frame for the scores. By default it is calibrated on plain-APF flights
+        of the same scenario, so that runs of different controllers on one scenario are
+        scored alike — a calibration that flies the scenario with plain APF once or a few
+        times first (at most 4 million drone-steps; pass a saved frame to skip it). It must
+        have the width of the scenario's indicator rows (8, or 10 with obstacles).
+    record
+        ``"all"`` or the names of the per-drone arrays to keep, from
+        [`RECORDED_ARRAYS`][fsapio.RECORDED_ARRAYS] (``times`` always; the others are
+        ``None`` in the result), e.g. ``record=("positions",)`` for a big swarm.
+    max_recording_bytes
+        The budget, in bytes, the recording's exact size
+        ([`recording_bytes`][fsapio.recording_bytes]) is checked against before anything
+        runs (default [`DEFAULT_MAX_RECORDING_BYTES`][fsapio.DEFAULT_MAX_RECORDING_BYTES],
+        2 GiB).
+    progress
+        Progress in steps of the calibration flights and of the run: by default (None) a
+        bar on standard error once the call has lasted 2 s, and only when standard error
+        is a terminal; ``False`` never, ``True`` always, or a callable
+        ``report(done, total)`` called from this thread about every 50 ms and once at the
+        end (an exception it raises stops the run and is raised here).
 
-    Progress, in steps of the calibration flights and of the run: by default a bar on
-    standard error once the call has lasted 2 s, and only when standard error is a
-    terminal; ``progress=False`` never, ``True`` always, or a callable
-    ``report(done, total)`` called from this thread about every 50 ms and once at the
-    end (an exception it raises stops the run and is raised here). ``"orca"`` runs in
-    pyrvo and reports nothing.
+    Returns
+    -------
+    SimResult
+        The recorded arrays, the metrics of docs/method.md §6 and what reproduces the run.
+
+    Raises
+    ------
+    ValueError
+        An unknown scenario name or controller, a ``safety_model`` of the wrong width
+        (naming ``safety_model``), or a recording larger than ``max_recording_bytes``
+        (stating the estimate and the budget).
+    KeyboardInterrupt
+        Ctrl-C during the calibration or the run.
+
+    Examples
+    --------
+    >>> import fsapio
+    >>> result = fsapio.simulate(fsapio.Scenario.antipodal(n=4), controller="fsa-pio")
+    >>> result.positions.shape[1:]
+    (4, 3)
+    >>> sorted(result.metrics)[:3]
+    ['arrival_time', 'collisions', 'conflict_steps']
     """
     check_progress(progress)
     if isinstance(scenario, str):

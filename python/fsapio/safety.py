@@ -20,13 +20,37 @@ def pca_score(matrix: ArrayLike, variance_threshold: float = 0.9) -> NDArray[np.
 
     docs/method.md §2 steps 1–6 on ``matrix`` itself: standardise (ddof = 1; constant columns
     to 0), eigen-decompose the covariance, keep the smallest number of components whose
-    explained variance reaches ``variance_threshold``, orient them so that a higher
-    score means more danger, project all M columns, weight by the explained variance,
-    and min–max the result to [0, 1].
+    explained variance reaches ``variance_threshold``, orient them so that a higher score
+    means more danger, project all M columns, weight by the explained variance, and min–max
+    the result to [0, 1].
 
     With two or more distinct rows one row always scores 0 and one 1; use
-    [`SafetyModel`][fsapio.SafetyModel] to score snapshots in a common, frozen frame. K = 1 scores
-    ``[0.0]`` and K = 0 gives an empty array.
+    [`SafetyModel`][fsapio.SafetyModel] to score snapshots in a common, frozen frame.
+
+    Parameters
+    ----------
+    matrix
+        (K, M) indicator rows, finite.
+    variance_threshold
+        The share of the variance the kept components explain, in (0, 1].
+
+    Returns
+    -------
+    numpy.ndarray
+        (K,) scores in [0, 1]; K = 1 scores ``[0.0]`` and K = 0 gives an empty array.
+
+    Raises
+    ------
+    ValueError
+        A matrix that is not 2-D or not finite, or a threshold out of range, naming it.
+
+    Examples
+    --------
+    >>> import numpy as np, fsapio
+    >>> rows = np.random.default_rng(0).random((50, 8))
+    >>> scores = fsapio.pca_score(rows)
+    >>> float(scores.min()), float(scores.max())
+    (0.0, 1.0)
     """
     return _fsapio.pca_score(
         as_float_array(matrix, "matrix"),
@@ -35,16 +59,35 @@ def pca_score(matrix: ArrayLike, variance_threshold: float = 0.9) -> NDArray[np.
 
 
 class SafetyModel:
-    """A frozen PCA frame: fitted once on pooled indicator rows, then used to score new
-    rows on a common scale (docs/method.md §2, "why both").
+    """A frozen PCA frame: fitted once on pooled indicator rows, then used to score new rows
+    on a common scale (docs/method.md §2, "why both").
 
-    ``score = clip((raw − score_min) / (score_max − score_min), 0, 1)`` where ``raw``
-    is the γ-weighted projection in the fitted frame and ``score_min`` / ``score_max``
-    are the extreme raw scores of the fitted rows. A frame calibrated on danger
+    ``score = clip((raw − score_min) / (score_max − score_min), 0, 1)`` where ``raw`` is the
+    γ-weighted projection in the fitted frame and ``score_min`` / ``score_max`` are the
+    extreme raw scores of the fitted rows. A frame calibrated on danger
     (``safety.calibration``, docs/zones.md) replaces the min–max by a monotone
-    [`score_map`][fsapio.SafetyModel.score_map] and, for ``"danger-weighted"``, the projection by
-    [`danger_weights`][fsapio.SafetyModel.danger_weights]; [`describe`][fsapio.SafetyModel.describe]
-    prints all of it.
+    [`score_map`][fsapio.SafetyModel.score_map] and, for ``"danger-weighted"``, the
+    projection by [`danger_weights`][fsapio.SafetyModel.danger_weights];
+    [`describe`][fsapio.SafetyModel.describe] prints all of it.
+
+    Build one with [`fit`][fsapio.SafetyModel.fit] or
+    [`from_json`][fsapio.SafetyModel.from_json], or take a run's
+    (``SimResult.safety_model``).
+
+    Parameters
+    ----------
+    native
+        The compiled frame (``fsapio._fsapio.SafetyModel``) this object wraps.
+
+    Examples
+    --------
+    >>> import numpy as np, fsapio
+    >>> rows = np.random.default_rng(0).random((50, 8))
+    >>> frame = fsapio.SafetyModel.fit(rows, feature_names=fsapio.INDICATOR_NAMES)
+    >>> frame.score(rows[:3]).shape
+    (3,)
+    >>> fsapio.SafetyModel.from_json(frame.to_json()).feature_names == frame.feature_names
+    True
     """
 
     __slots__ = ("_native",)
@@ -62,11 +105,31 @@ class SafetyModel:
         *,
         feature_names: Sequence[str] | None = None,
     ) -> SafetyModel:
-        """Fits the frame on a (K, M) matrix with K ≥ 2 finite rows. ``feature_names``
-        (M distinct non-empty strings, e.g. [`fsapio.INDICATOR_NAMES`][fsapio.INDICATOR_NAMES] for
-        rows of [`fsapio.indicators`][fsapio.indicators]) is stored in the frame
-        ([`feature_names`][fsapio.SafetyModel.feature_names], the JSON) and checked wherever the
-        frame is used; without it only the width is."""
+        """Fits the frame on a (K, M) matrix with K ≥ 2 finite rows.
+
+        Parameters
+        ----------
+        matrix
+            (K, M) indicator rows, K ≥ 2, finite.
+        variance_threshold
+            The share of the variance the kept components explain, in (0, 1].
+        feature_names
+            M distinct non-empty strings, e.g. [`fsapio.INDICATOR_NAMES`][fsapio.INDICATOR_NAMES]
+            for rows of [`fsapio.indicators`][fsapio.indicators]: stored in the frame
+            ([`feature_names`][fsapio.SafetyModel.feature_names], the JSON) and checked wherever
+            the frame is used; without it only the width is.
+
+        Returns
+        -------
+        SafetyModel
+            The fitted frame.
+
+        Raises
+        ------
+        ValueError
+            Fewer than 2 rows, non-finite values, a threshold out of range or names that do
+            not match the width; each names the argument.
+        """
         names = None if feature_names is None else _feature_names(feature_names)
         return cls(
             _fsapio.SafetyModel.fit(
@@ -77,7 +140,18 @@ class SafetyModel:
         )
 
     def score(self, matrix: ArrayLike) -> NDArray[np.float64]:
-        """Scores the rows of a (K, M) matrix in the frozen frame, clipped to [0, 1]."""
+        """Scores the rows of a (K, M) matrix in the frozen frame, clipped to [0, 1].
+
+        Parameters
+        ----------
+        matrix
+            (K, M) indicator rows of the frame's width M, finite.
+
+        Returns
+        -------
+        numpy.ndarray
+            (K,) scores in [0, 1].
+        """
         return self._native.score(as_float_array(matrix, "matrix"))
 
     def to_json(self) -> str:
@@ -87,7 +161,24 @@ class SafetyModel:
     @classmethod
     def from_json(cls, text: str) -> SafetyModel:
         """Reads a frame written by [`to_json`][fsapio.SafetyModel.to_json] (checked for
-        consistency)."""
+        consistency).
+
+        Parameters
+        ----------
+        text
+            The JSON text.
+
+        Returns
+        -------
+        SafetyModel
+            The frame.
+
+        Raises
+        ------
+        SafetyModelJsonError
+            Text that does not parse or a field that is inconsistent, naming
+            ``safety_model.FIELD``.
+        """
         if not isinstance(text, str):
             raise TypeError(f"text must be a str; got {type(text).__name__}")
         return cls(_fsapio.SafetyModel.from_json(text))
@@ -167,7 +258,18 @@ class SafetyModel:
         return self._native.danger_weights
 
     def raw_score(self, matrix: ArrayLike) -> NDArray[np.float64]:
-        """The raw (un-normalised) scores of the rows of a (K, M) matrix."""
+        """The raw (un-normalised) scores of the rows of a (K, M) matrix.
+
+        Parameters
+        ----------
+        matrix
+            (K, M) indicator rows of the frame's width M, finite.
+
+        Returns
+        -------
+        numpy.ndarray
+            (K,) raw scores (before the min–max or the score map).
+        """
         return self._native.raw_score(as_float_array(matrix, "matrix"))
 
     def describe(self) -> str:
@@ -213,7 +315,33 @@ class SafetyModel:
 
 def zones(scores: ArrayLike, theta1: float = 0.3, theta2: float = 0.7) -> NDArray[np.int8]:
     """Zone codes of 1-D safety scores: 0 safe (score ≤ θ1), 1 alert, 2 high-risk
-    (score ≥ θ2). Requires 0 ≤ θ1 < θ2 ≤ 1; a NaN score is a ``ValueError``."""
+    (score ≥ θ2).
+
+    Parameters
+    ----------
+    scores
+        (K,) safety scores.
+    theta1
+        θ1, the safe zone's upper bound; 0 ≤ θ1 < θ2.
+    theta2
+        θ2, the high-risk zone's lower bound; θ2 ≤ 1.
+
+    Returns
+    -------
+    numpy.ndarray
+        (K,) int8 zone codes.
+
+    Raises
+    ------
+    ValueError
+        A NaN score, or thresholds out of order or out of [0, 1].
+
+    Examples
+    --------
+    >>> import fsapio
+    >>> fsapio.zones([0.1, 0.3, 0.5, 0.7, 0.9]).tolist()
+    [0, 0, 1, 2, 2]
+    """
     return _fsapio.zones(
         as_float_array(scores, "scores"),
         as_float(theta1, "theta1"),

@@ -105,10 +105,21 @@ def _parameter_pairs(parameters: Mapping[str, Any] | None) -> list[tuple[str, fl
 class Formation:
     """A group flying in formation behind a virtual leader.
 
-    The leader flies from ``start`` to ``goal`` (m) at ``cruise_speed`` (m/s) and stops;
-    member k's target is ``leader + Rot_z(heading) slots[k]``, with the (K, 3) ``slots``
-    given in the leader's frame (x forward, y left, z up). ``radii`` (K,), m: the
-    members' body radii (None: each has ``metrics.body_radius``).
+    The leader flies from ``start`` to ``goal`` at ``cruise_speed`` and stops; member k's
+    target is ``leader + Rot_z(heading) slots[k]``.
+
+    Parameters
+    ----------
+    slots
+        (K, 3), m, in the leader's frame (x forward, y left, z up).
+    start
+        (3,), m: the leader's start.
+    goal
+        (3,), m: the leader's goal.
+    cruise_speed
+        The leader's speed, m/s (``guidance.cruise_speed``).
+    radii
+        (K,), m: the members' body radii (None: each has ``metrics.body_radius``).
     """
 
     __slots__ = ("cruise_speed", "goal", "radii", "slots", "start")
@@ -150,20 +161,54 @@ class Scenario:
 
     Build one with a named constructor ([`paper`][fsapio.Scenario.paper],
     [`antipodal`][fsapio.Scenario.antipodal], [`crossing`][fsapio.Scenario.crossing],
-    [`forest`][fsapio.Scenario.forest], [`corridor`][fsapio.Scenario.corridor]) or from arrays::
+    [`forest`][fsapio.Scenario.forest], [`corridor`][fsapio.Scenario.corridor]) or from
+    arrays::
 
         Scenario(positions, velocities, goals=goals, obstacles=[Cylinder(...)])
         Scenario(formations=[Formation(slots, start, goal)], parameters={"apf.k_r": 20})
 
-    With ``goals`` each drone has its own target, which moves from the drone's start to
-    its goal at ``cruise_speed``. With ``formations`` the drones are the formations'
-    members in order; ``positions`` and ``velocities`` then default to the slots at
-    t = 0 flying at cruise speed. ``radii`` (N,), m: the drones' body radii (default
-    ``metrics.body_radius`` each; or per formation, [`Formation`][fsapio.Formation] ``radii``): a
-    pair collides closer than r_i + r_j, a drone and a cylinder at a clearance below r_i, and the
-    safety filter keeps r_i + r_j + ``filter.margin``. ``parameters`` maps dotted names to values
-    ([`PARAMETER_NAMES`][fsapio.PARAMETER_NAMES], numbers; [`CHOICE_NAMES`][fsapio.CHOICE_NAMES],
-    str such as ``{"apf.field": "paper"}``); everything not given keeps its default.
+    Parameters
+    ----------
+    positions
+        (N, 3) start positions, m. With ``formations``: default the slots at t = 0.
+    velocities
+        (N, 3) start velocities, m/s. With ``formations``: default the slots' flying at
+        cruise speed.
+    goals
+        (N, 3), m: each drone has its own target, which moves from the drone's start to its
+        goal at ``cruise_speed``.
+    formations
+        The drones are the formations' members in order (instead of ``goals``).
+    obstacles
+        The cylinders.
+    cruise_speed
+        m/s, the targets' speed (``guidance.cruise_speed``).
+    parameters
+        Dotted names to values ([`PARAMETER_NAMES`][fsapio.PARAMETER_NAMES], numbers;
+        [`CHOICE_NAMES`][fsapio.CHOICE_NAMES], str such as ``{"apf.field": "paper"}``);
+        everything not given keeps its default.
+    name
+        The scenario's name (in titles, results and files).
+    radii
+        (N,), m: the drones' body radii (default ``metrics.body_radius`` each; or per
+        formation, [`Formation`][fsapio.Formation] ``radii``): a pair collides closer than
+        r_i + r_j, a drone and a cylinder at a clearance below r_i, and the safety filter
+        keeps r_i + r_j + ``filter.margin``.
+
+    Raises
+    ------
+    ValueError
+        Arrays of inconsistent shapes, non-finite values, an unknown parameter or a value
+        out of its range; each names the argument.
+
+    Examples
+    --------
+    >>> import numpy as np, fsapio
+    >>> start = np.array([[0.0, 0.0, 50.0], [100.0, 0.0, 50.0]])
+    >>> scenario = fsapio.Scenario(start, np.zeros((2, 3)), goals=start[::-1].copy(),
+    ...                            parameters={"sim.duration": 20.0})
+    >>> scenario.n_drones, scenario.parameters["sim.duration"]
+    (2, 20.0)
     """
 
     __slots__ = ("_native",)
@@ -261,9 +306,21 @@ class Scenario:
 
     @classmethod
     def paper(cls, seed: int = 0, perturbation: float = 1.0) -> Scenario:
-        """The paper's scenario: a V formation of 5 through two gates and a splitting
-        cylinder, with 3 drones of cross traffic (8 drones). ``perturbation`` scales the
-        Monte-Carlo shifts drawn from ``seed`` (0: the nominal geometry)."""
+        """The paper's scenario: a V formation of 5 through two gates and a splitting cylinder,
+        with 3 drones of cross traffic (8 drones).
+
+        Parameters
+        ----------
+        seed
+            Seeds the Monte-Carlo shifts.
+        perturbation
+            Scales the Monte-Carlo shifts drawn from ``seed`` (0: the nominal geometry).
+
+        Returns
+        -------
+        Scenario
+            8 drones, named ``"paper"``.
+        """
         return cls._wrap(
             _fsapio.Scenario.paper(_as_count(seed, "seed"), as_float(perturbation, "perturbation"))
         )
@@ -272,8 +329,24 @@ class Scenario:
     def antipodal(
         cls, n: int = 10, radius: float = 200.0, seed: int = 0, noise: float = 0.0
     ) -> Scenario:
-        """``n`` drones on a circle of ``radius`` m swap to the opposite points; starts
-        jittered by up to ±0.5 m × ``noise`` (0: exactly symmetric)."""
+        """``n`` drones on a circle swap to the opposite points.
+
+        Parameters
+        ----------
+        n
+            The number of drones.
+        radius
+            The circle's radius, m.
+        seed
+            Seeds the jitter.
+        noise
+            Starts jittered by up to ±0.5 m × ``noise`` (0: exactly symmetric).
+
+        Returns
+        -------
+        Scenario
+            Named ``"antipodal"``.
+        """
         return cls._wrap(
             _fsapio.Scenario.antipodal(
                 _as_count(n, "n"),
@@ -285,7 +358,22 @@ class Scenario:
 
     @classmethod
     def crossing(cls, n: int = 5, seed: int = 0, perturbation: float = 1.0) -> Scenario:
-        """Two V formations of ``n`` drones meeting head-on."""
+        """Two V formations of ``n`` drones meeting head-on.
+
+        Parameters
+        ----------
+        n
+            Drones per formation.
+        seed
+            Seeds the Monte-Carlo shifts.
+        perturbation
+            Scales them (0: the nominal geometry).
+
+        Returns
+        -------
+        Scenario
+            Named ``"crossing"``.
+        """
         return cls._wrap(
             _fsapio.Scenario.crossing(
                 _as_count(n, "n"), _as_count(seed, "seed"), as_float(perturbation, "perturbation")
@@ -294,7 +382,22 @@ class Scenario:
 
     @classmethod
     def forest(cls, n: int = 10, n_obstacles: int = 40, seed: int = 0) -> Scenario:
-        """``n`` drones abreast through ``n_obstacles`` random cylinders."""
+        """``n`` drones abreast through ``n_obstacles`` random cylinders.
+
+        Parameters
+        ----------
+        n
+            The number of drones.
+        n_obstacles
+            The number of cylinders.
+        seed
+            Seeds the forest (the geometry is the seed).
+
+        Returns
+        -------
+        Scenario
+            Named ``"forest"``.
+        """
         return cls._wrap(
             _fsapio.Scenario.forest(
                 _as_count(n, "n"), _as_count(n_obstacles, "n_obstacles"), _as_count(seed, "seed")
@@ -305,7 +408,24 @@ class Scenario:
     def corridor(
         cls, n: int = 5, gap: float = 200.0, seed: int = 0, perturbation: float = 1.0
     ) -> Scenario:
-        """A V formation of ``n`` through a corridor ``gap`` m wide."""
+        """A V formation of ``n`` through a corridor ``gap`` m wide.
+
+        Parameters
+        ----------
+        n
+            The number of drones.
+        gap
+            The corridor's width, m.
+        seed
+            Seeds the Monte-Carlo shifts.
+        perturbation
+            Scales them (0: the nominal geometry).
+
+        Returns
+        -------
+        Scenario
+            Named ``"corridor"``.
+        """
         return cls._wrap(
             _fsapio.Scenario.corridor(
                 _as_count(n, "n"),
@@ -317,8 +437,31 @@ class Scenario:
 
     @classmethod
     def named(cls, name: str, **options: Any) -> Scenario:
-        """A built-in scenario by name ([`SCENARIO_NAMES`][fsapio.SCENARIO_NAMES]), with its
-        constructor's keyword options, e.g. ``Scenario.named("antipodal", n=20)``."""
+        """A built-in scenario by name, with its constructor's keyword options.
+
+        Parameters
+        ----------
+        name
+            One of [`SCENARIO_NAMES`][fsapio.SCENARIO_NAMES].
+        **options
+            The keyword options of its constructor, e.g. ``Scenario.named("antipodal", n=20)``.
+
+        Returns
+        -------
+        Scenario
+            The scenario.
+
+        Raises
+        ------
+        ValueError
+            An unknown name or option.
+
+        Examples
+        --------
+        >>> import fsapio
+        >>> fsapio.Scenario.named("antipodal", n=20).n_drones
+        20
+        """
         if not isinstance(name, str) or name not in SCENARIO_NAMES:
             raise ValueError(
                 f"unknown scenario {name!r}; the built-in scenarios are {', '.join(SCENARIO_NAMES)}"
@@ -327,8 +470,23 @@ class Scenario:
 
     @classmethod
     def load(cls, path: str | os.PathLike[str]) -> Scenario:
-        """Reads a scenario file (TOML;
-        [`fsapio.scenario_file.load_scenario`][fsapio.scenario_file.load_scenario])."""
+        """Reads a scenario file (TOML; [`fsapio.scenario_file.load_scenario`][fsapio.scenario_file.load_scenario]).
+
+        Parameters
+        ----------
+        path
+            The file.
+
+        Returns
+        -------
+        Scenario
+            The scenario it describes.
+
+        Raises
+        ------
+        ConfigError
+            A file that cannot be read or decoded, or a problem in it, naming the key.
+        """
         return load_scenario(path)
 
     def to_toml(self) -> str:
@@ -337,7 +495,24 @@ class Scenario:
         return dumps_scenario(self)
 
     def with_parameters(self, parameters: Mapping[str, Any]) -> Scenario:
-        """A copy with the given parameters (dotted names) changed; validated."""
+        """A copy with the given parameters changed; validated.
+
+        Parameters
+        ----------
+        parameters
+            Dotted names ([`PARAMETER_NAMES`][fsapio.PARAMETER_NAMES],
+            [`CHOICE_NAMES`][fsapio.CHOICE_NAMES]) to values.
+
+        Returns
+        -------
+        Scenario
+            The copy.
+
+        Raises
+        ------
+        ValueError
+            An unknown name or a value out of its range.
+        """
         return Scenario._wrap(self._native.with_parameters(_parameter_pairs(parameters)))
 
     def parameters(self) -> dict[str, Any]:
@@ -378,7 +553,18 @@ class Scenario:
 
     @classmethod
     def from_dict(cls, data: Mapping[str, Any]) -> Scenario:
-        """The scenario written by [`to_dict`][fsapio.Scenario.to_dict]."""
+        """The scenario written by [`to_dict`][fsapio.Scenario.to_dict].
+
+        Parameters
+        ----------
+        data
+            The dictionary.
+
+        Returns
+        -------
+        Scenario
+            The scenario.
+        """
         groups = [
             (
                 list(g["start"]),
@@ -451,15 +637,48 @@ class Scenario:
 
 # ------------------------------------------------------------------ scenario files
 def loads_scenario(text: str, source: str = "<string>") -> Scenario:
-    """The scenario described by the TOML ``text``; ``source`` names it in errors."""
+    """The scenario described by the TOML ``text``.
+
+    Parameters
+    ----------
+    text
+        A scenario file's text.
+    source
+        Names it in errors.
+
+    Returns
+    -------
+    Scenario
+        The scenario.
+
+    Raises
+    ------
+    ConfigError
+        A problem in the text, naming ``source`` and the key.
+    """
     if not isinstance(text, str):
         raise TypeError(f"text must be a str; got {type(text).__name__}")
     return Scenario._wrap(_fsapio.scenario_from_toml(text, str(source)))
 
 
 def load_scenario(path: str | os.PathLike[str]) -> Scenario:
-    """Reads a scenario file. A file that cannot be read or decoded (UTF-8) is a
-    [`ConfigError`][fsapio.ConfigError] too."""
+    """Reads a scenario file.
+
+    Parameters
+    ----------
+    path
+        The TOML file.
+
+    Returns
+    -------
+    Scenario
+        The scenario it describes.
+
+    Raises
+    ------
+    ConfigError
+        A problem in the file, or a file that cannot be read or decoded (UTF-8).
+    """
     try:
         text = Path(path).read_text(encoding="utf-8")
     except UnicodeDecodeError as error:
@@ -470,8 +689,19 @@ def load_scenario(path: str | os.PathLike[str]) -> Scenario:
 
 
 def dumps_scenario(scenario: Scenario) -> str:
-    """``scenario`` as a scenario file (TOML): every parameter with its unit as a
-    comment, every drone, group and cylinder."""
+    """``scenario`` as a scenario file (TOML): every parameter with its unit as a comment,
+    every drone, group and cylinder.
+
+    Parameters
+    ----------
+    scenario
+        The scenario.
+
+    Returns
+    -------
+    str
+        The TOML text ([`load_scenario`][fsapio.scenario_file.load_scenario] reads it back).
+    """
     if not isinstance(scenario, Scenario):
         raise TypeError(f"scenario must be a fsapio.Scenario; got {type(scenario).__name__}")
     return _fsapio.scenario_to_toml(scenario._native)

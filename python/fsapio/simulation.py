@@ -19,37 +19,64 @@ from fsapio.scenario import Scenario, loads_scenario
 class Simulation:
     """A simulation advanced step by step; the same engine as [`fsapio.simulate`][fsapio.simulate].
 
-    ``Simulation(scenario, controller="fsa-apf", seed=0, safety_model=None)`` starts at
-    the scenario's initial state (time 0) with the same frozen frame, controller and
-    random stream that [`fsapio.simulate`][fsapio.simulate] would use, so ``step()`` called k times
-    reaches exactly (bit for bit) the state ``simulate`` records at step k.
-    ``controller`` is one of [`fsapio.CONTROLLER_NAMES`][fsapio.CONTROLLER_NAMES] except ``"orca"``.
+    It starts at the scenario's initial state (time 0) with the same frozen frame,
+    controller and random stream that [`fsapio.simulate`][fsapio.simulate] would use, so
+    ``step()`` called k times reaches exactly (bit for bit) the state ``simulate`` records
+    at step k.
 
     The state properties ([`positions`][fsapio.Simulation.positions],
     [`velocities`][fsapio.Simulation.velocities],
     [`accelerations`][fsapio.Simulation.accelerations], [`scores`][fsapio.Simulation.scores],
-    [`zones`][fsapio.Simulation.zones], [`indicators`][fsapio.Simulation.indicators]) return fresh
-    numpy arrays: copies, which later steps do not change and whose changes do not reach the
-    simulation. Use [`set_accelerations`][fsapio.Simulation.set_accelerations] to act on it.
+    [`zones`][fsapio.Simulation.zones], [`indicators`][fsapio.Simulation.indicators]) return
+    fresh numpy arrays: copies, which later steps do not change and whose changes do not
+    reach the simulation. Use [`set_accelerations`][fsapio.Simulation.set_accelerations] to
+    act on it.
 
-    Without ``safety_model`` the constructor first calibrates the frame: plain-APF
-    calibration flights of the whole scenario (up to 8 of them, at most 4 million
-    drone-steps in all; docs/zones.md), which cost about as much as flying the scenario
-    once or a few times — seconds for the paper scenario, many minutes for thousands
-    of drones. Pass a frame (e.g. ``fsapio.runs.calibrated_frame(scenario)`` saved
-    once) to skip it. Ctrl-C interrupts the calibration and [`step`][fsapio.Simulation.step] within
-    about 50 ms (``KeyboardInterrupt``); an interrupted ``step(n)`` leaves the simulation at the
-    last step it finished ([`step_index`][fsapio.Simulation.step_index]). ``progress`` reports the
-    calibration's steps as [`fsapio.simulate`][fsapio.simulate] does (by default a bar on a terminal
-    once it has lasted 2 s).
-
-    A ``safety_model`` must have the width of the scenario's indicator rows (8, or 10
-    with obstacles): another is a ``ValueError`` naming ``safety_model``.
+    Ctrl-C interrupts the calibration and [`step`][fsapio.Simulation.step] within about 50 ms
+    (``KeyboardInterrupt``); an interrupted ``step(n)`` leaves the simulation at the last
+    step it finished ([`step_index`][fsapio.Simulation.step_index]).
 
     Threads: calls on one simulation are serialised by a lock, so a second thread that
-    reads [`positions`][fsapio.Simulation.positions] while another steps waits for that step to
-    finish (the GIL is released meanwhile); to step in parallel, give each thread its own simulation
-    ([`copy`][fsapio.Simulation.copy]).
+    reads [`positions`][fsapio.Simulation.positions] while another steps waits for that
+    step to finish (the GIL is released meanwhile); to step in parallel, give each thread
+    its own simulation ([`copy`][fsapio.Simulation.copy]).
+
+    Parameters
+    ----------
+    scenario
+        A [`Scenario`][fsapio.Scenario] or a built-in name.
+    controller
+        One of [`fsapio.CONTROLLER_NAMES`][fsapio.CONTROLLER_NAMES] except ``"orca"``.
+    seed
+        Seeds the controller's random stream.
+    safety_model
+        The frozen frame; it must have the width of the scenario's indicator rows (8, or
+        10 with obstacles). Without it the constructor first calibrates the frame:
+        plain-APF calibration flights of the whole scenario (up to 8 of them, at most 4
+        million drone-steps in all; docs/zones.md), which cost about as much as flying the
+        scenario once or a few times — seconds for the paper scenario, many minutes for
+        thousands of drones. Pass a frame (e.g. ``fsapio.runs.calibrated_frame(scenario)``
+        saved once) to skip it.
+    progress
+        Reports the calibration's steps as [`fsapio.simulate`][fsapio.simulate] does (by
+        default a bar on a terminal once it has lasted 2 s).
+
+    Raises
+    ------
+    ValueError
+        An unknown controller (or ``"orca"``), or a ``safety_model`` of the wrong width
+        (naming ``safety_model``).
+
+    Examples
+    --------
+    >>> import fsapio
+    >>> scenario = fsapio.Scenario.antipodal(n=4)
+    >>> sim = fsapio.Simulation(scenario, controller="fsa-pio")
+    >>> sim.step(10)
+    >>> sim.step_index, sim.positions.shape
+    (10, (4, 3))
+    >>> bool((sim.positions == fsapio.simulate(scenario, "fsa-pio").positions[10]).all())
+    True
     """
 
     __slots__ = ("_lock", "_native", "controller", "scenario", "seed")
@@ -96,10 +123,20 @@ class Simulation:
         self.seed = int(seed)
 
     def step(self, n: int = 1) -> None:
-        """Advances ``n`` ≥ 0 time steps of ``sim.dt`` (the GIL is released meanwhile).
+        """Advances ``n`` time steps of ``sim.dt`` (the GIL is released meanwhile).
+
         Steps beyond the scenario's duration are allowed: the simulation goes on.
-        Ctrl-C stops it between two steps with ``KeyboardInterrupt``, the simulation
-        left at the last step finished."""
+
+        Parameters
+        ----------
+        n
+            The number of steps, ≥ 0.
+
+        Raises
+        ------
+        KeyboardInterrupt
+            Ctrl-C, between two steps; the simulation is left at the last step finished.
+        """
         if isinstance(n, bool) or not isinstance(n, (int, np.integer)):
             raise TypeError(f"n must be an int; got {type(n).__name__}")
         if n < 0:
@@ -108,16 +145,28 @@ class Simulation:
             self._native.step(int(n))
 
     def set_accelerations(self, accelerations: ArrayLike, filter: bool = False) -> None:
-        """Replaces the controller's output for the **next step only** with
-        ``accelerations`` ((N, 3), m/s², finite). That step then applies the same limits
-        as every step — ``a ← a·min(1, a_max/|a|)``, ``v ← clip(v + aΔt, v_max)`` — and
-        does not call the controller (its random stream does not advance); the step
-        after it uses the controller again. A second call before the step replaces the
-        first. Call it before every [`step`][fsapio.Simulation.step] to drive the drones yourself.
+        """Replaces the controller's output for the **next step only**.
 
-        ``filter=True`` passes the commands through the safety filter of docs/method.md §4b
-        (``filter.*`` parameters, whatever ``filter.cbf`` says): a shield for your own
-        controller or a learned policy. The default leaves them as given."""
+        That step then applies the same limits as every step — ``a ← a·min(1, a_max/|a|)``,
+        ``v ← clip(v + aΔt, v_max)`` — and does not call the controller (its random stream
+        does not advance); the step after it uses the controller again. A second call before
+        the step replaces the first. Call it before every [`step`][fsapio.Simulation.step] to
+        drive the drones yourself.
+
+        Parameters
+        ----------
+        accelerations
+            (N, 3), m/s², finite.
+        filter
+            ``True`` passes the commands through the safety filter of docs/method.md §4b
+            (``filter.*`` parameters, whatever ``filter.cbf`` says): a shield for your own
+            controller or a learned policy. The default leaves them as given.
+
+        Raises
+        ------
+        ValueError
+            ``accelerations`` of the wrong shape or not finite, naming it.
+        """
         a = as_float_array(accelerations, "accelerations")
         if a.ndim != 2 or a.shape[1] != 3 or a.shape[0] != self.n_drones:
             shape = "(" + ", ".join(str(d) for d in a.shape) + ("," if a.ndim == 1 else "") + ")"
@@ -228,9 +277,19 @@ class Simulation:
             return self._native.get_state()
 
     def set_state(self, state: str) -> None:
-        """Puts the simulation in ``state`` (from [`get_state`][fsapio.Simulation.get_state] of a
-        simulation of the same scenario, controller and frame); a malformed or inconsistent state
-        raises an error naming the field and changes nothing."""
+        """Puts the simulation in ``state``.
+
+        Parameters
+        ----------
+        state
+            JSON text from [`get_state`][fsapio.Simulation.get_state] of a simulation of the
+            same scenario, controller and frame.
+
+        Raises
+        ------
+        ValueError
+            A malformed or inconsistent state, naming the field; the simulation is unchanged.
+        """
         if not isinstance(state, str):
             raise TypeError(f"state must be the str of get_state(); got {type(state).__name__}")
         with self._lock:

@@ -55,15 +55,15 @@ from numpy.typing import ArrayLike, NDArray
 
 from fsapio._uninterrupted import uninterrupted
 
-#: The interval methods: ``"bca"`` (default, BCa bootstrap), ``"percentile"``
-#: (percentile bootstrap) and ``"t"`` (Student t).
 INTERVAL_METHODS: tuple[str, ...] = ("bca", "percentile", "t")
+"""The interval methods: ``"bca"`` (default, BCa bootstrap), ``"percentile"``
+(percentile bootstrap) and ``"t"`` (Student t)."""
 
-#: Bootstrap resamples (scipy's default).
 N_RESAMPLES = 9999
+"""Bootstrap resamples (scipy's default)."""
 
-#: The seed of every bootstrap: tables are deterministic.
 BOOTSTRAP_SEED = 0
+"""The seed of every bootstrap: tables are deterministic."""
 
 #: Resampled values drawn at once by a bootstrap (resamples × n): 32 MB of floats.
 BOOTSTRAP_BATCH_VALUES = 1 << 22
@@ -71,9 +71,27 @@ BOOTSTRAP_BATCH_VALUES = 1 << 22
 
 @dataclass(frozen=True)
 class Interval:
-    """A sample's mean and its confidence interval ``[low, high]`` (the sample's
-    units); ``n`` values; ``method`` one of ``INTERVAL_METHODS``; ``low`` and
-    ``high`` are NaN for a degenerate sample (see the module docs)."""
+    """A sample's mean and its confidence interval ``[low, high]`` (the sample's units).
+
+    ``low`` and ``high`` are NaN for a degenerate sample (see the module docs).
+
+    Parameters
+    ----------
+    mean
+        The sample's mean.
+    low
+        The interval's lower bound (NaN: none).
+    high
+        The interval's upper bound (NaN: none).
+    n
+        The number of values.
+    method
+        One of [`INTERVAL_METHODS`][fsapio.statistics.INTERVAL_METHODS].
+    confidence
+        The confidence level.
+    note
+        Why there is no interval ([`note`][fsapio.statistics.Interval.note]).
+    """
 
     mean: float
     low: float
@@ -93,8 +111,19 @@ class Interval:
         return not (math.isnan(self.low) or math.isnan(self.high))
 
     def format(self, digits: int = 4) -> str:
-        """``mean [low, high]``, or ``mean (note)`` without an interval (``0 (no
-        spread)``, ``3 (1 run)``, ``1.2 (n < 6)``), ``n/a`` for an empty sample."""
+        """``mean [low, high]``, or ``mean (note)`` without an interval (``0 (no spread)``,
+        ``3 (1 run)``, ``1.2 (n < 6)``), ``n/a`` for an empty sample.
+
+        Parameters
+        ----------
+        digits
+            Significant digits.
+
+        Returns
+        -------
+        str
+            The text.
+        """
         if math.isnan(self.mean):
             return "n/a"
         if not self.defined:
@@ -104,9 +133,33 @@ class Interval:
 
 @dataclass(frozen=True)
 class PairedTest:
-    """A controller against a baseline on ``n`` shared seeds: ``difference`` the mean
-    of ``a − b`` (the metric's units) with its CI ``[low, high]``, and ``p_value`` the
-    two-sided Wilcoxon signed-rank p-value (NaN when no pair differs)."""
+    """A controller against a baseline on ``n`` shared seeds.
+
+    Parameters
+    ----------
+    difference
+        The mean of ``a − b`` (the metric's units).
+    low
+        The lower bound of its confidence interval.
+    high
+        The upper bound of its confidence interval.
+    p_value
+        The two-sided Wilcoxon signed-rank p-value (NaN when no pair differs).
+    n
+        The number of pairs.
+    method
+        The interval method (one of [`INTERVAL_METHODS`][fsapio.statistics.INTERVAL_METHODS]).
+    confidence
+        The confidence level.
+    p_floor
+        The smallest p-value the test can give ([`p_floor`][fsapio.statistics.PairedTest.p_floor]).
+    n_nonzero
+        The pairs that differ.
+    note
+        Why the difference has no interval.
+    p_holm
+        The Holm-adjusted p-value ([`p_holm`][fsapio.statistics.PairedTest.p_holm]).
+    """
 
     difference: float
     low: float
@@ -151,14 +204,49 @@ def _sample(values: ArrayLike, name: str) -> NDArray[np.float64]:
 
 def min_bootstrap_runs(confidence: float = 0.95) -> int:
     """The fewest values a bootstrap interval at ``confidence`` is reported for:
-    ``⌈1 + log₂(1/(1 − c))⌉`` (6 at 0.95, 8 at 0.99; module docs, "Small samples")."""
+    ``⌈1 + log₂(1/(1 − c))⌉`` (6 at 0.95, 8 at 0.99; module docs, "Small samples").
+
+    Parameters
+    ----------
+    confidence
+        c, in (0, 1).
+
+    Returns
+    -------
+    int
+        The number of values.
+
+    Examples
+    --------
+    >>> from fsapio.statistics import min_bootstrap_runs
+    >>> min_bootstrap_runs(0.95), min_bootstrap_runs(0.99)
+    (6, 8)
+    """
     _check("bca", confidence)
     return max(2, math.ceil(1.0 + math.log2(1.0 / (1.0 - float(confidence))) - 1e-9))
 
 
 def t_critical(df: int, confidence: float = 0.95) -> float:
-    """The two-sided Student-t critical value ``t_{(1+c)/2, df}``; e.g. 2.093 for df
-    19 at c = 0.95."""
+    """The two-sided Student-t critical value ``t_{(1+c)/2, df}``.
+
+    Parameters
+    ----------
+    df
+        Degrees of freedom, ≥ 1.
+    confidence
+        c, in (0, 1).
+
+    Returns
+    -------
+    float
+        The critical value.
+
+    Examples
+    --------
+    >>> from fsapio.statistics import t_critical
+    >>> round(t_critical(19), 3)
+    2.093
+    """
     with uninterrupted():
         from scipy.stats import t
 
@@ -173,9 +261,35 @@ def mean_interval(
     n_resamples: int = N_RESAMPLES,
     seed: int = BOOTSTRAP_SEED,
 ) -> Interval:
-    """The mean of ``values`` and its ``confidence`` interval by ``interval`` (see
-    ``INTERVAL_METHODS``); bootstrap intervals are seeded (``seed``) and so
-    deterministic. Degenerate samples give NaN bounds (module docs)."""
+    """The mean of ``values`` and its ``confidence`` interval by ``interval``.
+
+    Bootstrap intervals are seeded (``seed``) and so deterministic. Degenerate samples give
+    NaN bounds (module docs).
+
+    Parameters
+    ----------
+    values
+        (n,) the sample.
+    interval
+        One of [`INTERVAL_METHODS`][fsapio.statistics.INTERVAL_METHODS]: ``"bca"``,
+        ``"percentile"`` or ``"t"``.
+    confidence
+        The confidence level, in (0, 1).
+    n_resamples
+        Bootstrap resamples.
+    seed
+        Seeds the bootstrap.
+
+    Returns
+    -------
+    Interval
+        The mean and the interval.
+
+    Raises
+    ------
+    ValueError
+        An unknown ``interval`` or a confidence out of (0, 1).
+    """
     _check(interval, confidence)
     array = _sample(values, "values")
     n = len(array)
@@ -233,9 +347,38 @@ def paired(
     n_resamples: int = N_RESAMPLES,
     seed: int = BOOTSTRAP_SEED,
 ) -> PairedTest:
-    """``values`` against ``baseline``, element k of each from the same seed: the mean
-    difference ``values − baseline`` with its CI ([`mean_interval`][fsapio.statistics.mean_interval]
-    of the differences) and the Wilcoxon signed-rank p-value (module docs)."""
+    """``values`` against ``baseline``, element k of each from the same seed.
+
+    The mean difference ``values − baseline`` with its CI
+    ([`mean_interval`][fsapio.statistics.mean_interval] of the differences) and the Wilcoxon
+    signed-rank p-value (module docs).
+
+    Parameters
+    ----------
+    values
+        (n,) the controller's values.
+    baseline
+        (n,) the baseline's values, paired with ``values``.
+    interval
+        As for [`mean_interval`][fsapio.statistics.mean_interval].
+    confidence
+        The confidence level, in (0, 1).
+    n_resamples
+        Bootstrap resamples.
+    seed
+        Seeds the bootstrap.
+
+    Returns
+    -------
+    PairedTest
+        The difference, its interval and the p-value.
+
+    Raises
+    ------
+    ValueError
+        ``values`` and ``baseline`` of different lengths, or as for
+        [`mean_interval`][fsapio.statistics.mean_interval].
+    """
     a = _sample(values, "values")
     b = _sample(baseline, "baseline")
     if a.shape != b.shape:
@@ -259,8 +402,18 @@ def paired(
 
 
 def wilcoxon_p(differences: ArrayLike) -> float:
-    """The two-sided Wilcoxon signed-rank p-value of paired ``differences`` (zeros
-    dropped); NaN when none is non-zero."""
+    """The two-sided Wilcoxon signed-rank p-value of paired ``differences`` (zeros dropped).
+
+    Parameters
+    ----------
+    differences
+        (n,) paired differences.
+
+    Returns
+    -------
+    float
+        The p-value; NaN when none is non-zero.
+    """
     d = _sample(differences, "differences")
     if not np.any(d != 0.0):
         return math.nan
@@ -268,10 +421,27 @@ def wilcoxon_p(differences: ArrayLike) -> float:
 
 
 def wilcoxon_floor(differences: ArrayLike) -> float:
-    """The smallest p-value [`wilcoxon_p`][fsapio.statistics.wilcoxon_p] can give for differences of
-    these magnitudes: that of every non-zero difference taking one sign (``2/2^n`` for n non-zero
-    differences without ties, the exact test's; scipy's own for ties and large n); NaN when none is
-    non-zero."""
+    """The smallest p-value [`wilcoxon_p`][fsapio.statistics.wilcoxon_p] can give for
+    differences of these magnitudes: that of every non-zero difference taking one sign
+    (``2/2^n`` for n non-zero differences without ties, the exact test's; scipy's own for
+    ties and large n).
+
+    Parameters
+    ----------
+    differences
+        (n,) paired differences.
+
+    Returns
+    -------
+    float
+        The floor; NaN when none is non-zero.
+
+    Examples
+    --------
+    >>> from fsapio.statistics import wilcoxon_floor
+    >>> wilcoxon_floor([1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0, 10.0]) == 2 / 2**10
+    True
+    """
     d = _sample(differences, "differences")
     if not np.any(d != 0.0):
         return math.nan
@@ -290,14 +460,31 @@ def _wilcoxon(d: NDArray[np.float64]) -> float:
 
 
 def holm(p_values: ArrayLike) -> NDArray[np.float64]:
-    """Holm's step-down adjustment of a family of p-values (Holm 1979): with the m
-    defined p-values sorted, ``p₍₁₎ ≤ … ≤ p₍ₘ₎``, the adjusted
-    ``p̃₍ᵢ₎ = min(1, max_{j ≤ i} (m − j + 1)·p₍ⱼ₎)``, back in the given order. A
-    hypothesis is rejected at α by Holm's procedure exactly when ``p̃ ≤ α``, which
-    controls the chance of any false rejection in the family at α for any
-    dependence between the tests. NaN entries (no test) stay NaN and are not counted
-    in m. (scipy has no Holm adjustment: ``false_discovery_control`` is
-    Benjamini–Hochberg's, which controls the false discovery rate instead.)"""
+    """Holm's step-down adjustment of a family of p-values (Holm 1979).
+
+    With the m defined p-values sorted, ``p₍₁₎ ≤ … ≤ p₍ₘ₎``, the adjusted
+    ``p̃₍ᵢ₎ = min(1, max_{j ≤ i} (m − j + 1)·p₍ⱼ₎)``, back in the given order. A hypothesis
+    is rejected at α by Holm's procedure exactly when ``p̃ ≤ α``, which controls the chance
+    of any false rejection in the family at α for any dependence between the tests. (scipy
+    has no Holm adjustment: ``false_discovery_control`` is Benjamini–Hochberg's, which
+    controls the false discovery rate instead.)
+
+    Parameters
+    ----------
+    p_values
+        (m,) p-values; NaN entries (no test) stay NaN and are not counted in m.
+
+    Returns
+    -------
+    numpy.ndarray
+        (m,) the adjusted p-values, in the given order.
+
+    Examples
+    --------
+    >>> from fsapio.statistics import holm
+    >>> holm([0.01, 0.04, 0.03]).tolist()
+    [0.03, 0.06, 0.06]
+    """
     p = np.asarray(p_values, dtype=float)
     if p.ndim != 1:
         raise ValueError(f"p_values must be one-dimensional; got shape {p.shape}")
@@ -318,13 +505,35 @@ def holm(p_values: ArrayLike) -> NDArray[np.float64]:
 
 
 def nan_to_none(value: float) -> float | None:
-    """``None`` for NaN (JSON has no NaN), the value otherwise."""
+    """``None`` for NaN (JSON has no NaN), the value otherwise.
+
+    Parameters
+    ----------
+    value
+        A float.
+
+    Returns
+    -------
+    float or None
+        ``value``, or None for NaN.
+    """
     return None if isinstance(value, float) and math.isnan(value) else value
 
 
 def format_p(p: float) -> str:
     """A p-value for a table: ``n/a`` for NaN, ``<0.001`` below 0.001, else 3 digits
-    (2 significant below 0.01: 0.0039, not 0.004)."""
+    (2 significant below 0.01: 0.0039, not 0.004).
+
+    Parameters
+    ----------
+    p
+        The p-value.
+
+    Returns
+    -------
+    str
+        The text.
+    """
     if math.isnan(p):
         return "n/a"
     if p < 0.001:

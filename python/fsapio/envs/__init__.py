@@ -58,8 +58,30 @@ __all__ = [
 
 
 def parallel_env(scenario: str | os.PathLike[str] | Scenario, **options: Any) -> FsapioParallelEnv:
-    """A PettingZoo ``ParallelEnv`` whose agents are the drones of ``scenario`` (the
-    options: see [`fsapio.envs`][fsapio.envs])."""
+    """A PettingZoo ``ParallelEnv`` whose agents are the drones of ``scenario``.
+
+    Parameters
+    ----------
+    scenario
+        A built-in name, a scenario file or a [`fsapio.Scenario`][fsapio.Scenario].
+    **options
+        Those of [`FsapioParallelEnv`][fsapio.envs.FsapioParallelEnv] (``controller``,
+        ``action``, ``shield``, ``k``, ``reward``, ``max_steps``, ``scenario_options``,
+        ``safety_model``, ``render_mode``).
+
+    Returns
+    -------
+    FsapioParallelEnv
+        The environment.
+
+    Examples
+    --------
+    >>> import fsapio.envs
+    >>> env = fsapio.envs.parallel_env("antipodal", scenario_options={"n": 4})
+    >>> observations, infos = env.reset(seed=0)
+    >>> sorted(observations)
+    ['drone_0', 'drone_1', 'drone_2', 'drone_3']
+    """
     return FsapioParallelEnv(scenario, **options)
 
 
@@ -68,6 +90,30 @@ def vector_env(
     num_envs: int,
     **options: Any,
 ) -> FsapioVectorEnv:
-    """A Gymnasium ``VectorEnv`` of ``num_envs`` worlds of ``scenario``, stepped
-    together in one native call (the options: see [`fsapio.envs`][fsapio.envs])."""
+    """A Gymnasium ``VectorEnv`` of ``num_envs`` worlds of ``scenario``, stepped together in
+    one native call.
+
+    Parameters
+    ----------
+    scenario
+        A built-in name, a scenario file or a [`fsapio.Scenario`][fsapio.Scenario].
+    num_envs
+        The number of worlds.
+    **options
+        Those of [`FsapioVectorEnv`][fsapio.envs.FsapioVectorEnv] (those of
+        [`parallel_env`][fsapio.envs.parallel_env] and ``autoreset_mode``).
+
+    Returns
+    -------
+    FsapioVectorEnv
+        The environment.
+
+    Examples
+    --------
+    >>> import fsapio.envs
+    >>> envs = fsapio.envs.vector_env("antipodal", 2, scenario_options={"n": 4})
+    >>> observations, infos = envs.reset(seed=0)
+    >>> observations.shape[:2]
+    (2, 4)
+    """
     return FsapioVectorEnv(scenario, num_envs, **options)

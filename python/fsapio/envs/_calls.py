@@ -26,9 +26,9 @@ from typing import Any
 from fsapio import _fsapio
 from fsapio._uninterrupted import uninterrupted
 
-#: Raised by a call on an environment while another thread's call on it runs (a
-#: [`fsapio.FsapioError`][fsapio.FsapioError] and a ``RuntimeError``).
 EnvInUseError = _fsapio.EnvInUseError
+"""Raised by a call on an environment while another thread's call on it runs (a
+[`fsapio.FsapioError`][fsapio.FsapioError] and a ``RuntimeError``)."""
 
 
 class CallGuard:

@@ -40,9 +40,27 @@ MAX_NEIGHBORS = 64
 
 
 def observation_fields(k: int, n_indicators: int) -> dict[str, slice]:
-    """Each field's columns in a row, for k neighbours (0 … ``MAX_NEIGHBORS``) and
-    M = ``n_indicators`` (≥ 1: a safety model's ``n_features``); a ``TypeError`` or an
-    ``OutOfRangeError`` naming the argument otherwise."""
+    """Each field's columns in an observation row.
+
+    Parameters
+    ----------
+    k
+        Neighbours observed, 0 … ``MAX_NEIGHBORS``.
+    n_indicators
+        M, ≥ 1: a safety model's ``n_features``.
+
+    Returns
+    -------
+    dict of slice
+        The columns of each field, by name, in row order.
+
+    Raises
+    ------
+    TypeError
+        ``k`` or ``n_indicators`` not an int.
+    OutOfRangeError
+        ``k`` or ``n_indicators`` out of range, naming it.
+    """
     k = as_int(k, "k")
     if not 0 <= k <= MAX_NEIGHBORS:
         raise _fsapio.OutOfRangeError(f"k must be in [0, {MAX_NEIGHBORS}] neighbours; got {k}")

@@ -47,31 +47,59 @@ INFO_KEYS = ("progress", "collided", "conflict", "arrived", "shield_active", "sh
 
 
 class FsapioParallelEnv(ParallelEnv[str, NDArray[np.float32], NDArray[np.float32]]):
-    """Drones of an fsapio scenario as PettingZoo agents (see
-    [`fsapio.envs.parallel_env`][fsapio.envs.parallel_env] for the options and ``docs/envs.md``).
+    """Drones of an fsapio scenario as PettingZoo agents (``docs/envs.md``).
 
-    Agents ``"drone_0"`` … ``"drone_{N-1}"``. A drone terminates when it arrives
-    (within ``metrics.arrival_tolerance`` of its final target) or collides; every
-    drone still flying is truncated at the scenario's duration (or ``max_steps``). A
-    drone whose episode ended stays in the world, flown by the scenario's controller,
-    so the others still have to avoid it.
+    Agents ``"drone_0"`` … ``"drone_{N-1}"``. A drone terminates when it arrives (within
+    ``metrics.arrival_tolerance`` of its final target) or collides; every drone still flying
+    is truncated at the scenario's duration (or ``max_steps``). A drone whose episode ended
+    stays in the world, flown by the scenario's controller, so the others still have to
+    avoid it.
 
     ``infos[agent]`` after a step: ``progress`` (m), ``collided``, ``conflict``,
-    ``arrived``, ``shield_active`` (the shield changed the action) and
-    ``shield_correction`` (‖a_flown − a_requested‖, m/s², 0 without the shield).
+    ``arrived``, ``shield_active`` (the shield changed the action) and ``shield_correction``
+    (‖a_flown − a_requested‖, m/s², 0 without the shield).
 
     **After every drone has finished** (``agents`` empty), ``step({})`` is a no-op that
-    returns five empty dicts and leaves the world as it is, as PettingZoo's own
-    environments do (an AEC environment converted with ``aec_to_parallel``). That is
-    what lets SuperSuit's ``black_death_v3`` end the episode, whose own test of "every
-    agent done" is then true; ``reset()`` starts the next one.
+    returns five empty dicts and leaves the world as it is, as PettingZoo's own environments
+    do (an AEC environment converted with ``aec_to_parallel``). That is what lets
+    SuperSuit's ``black_death_v3`` end the episode, whose own test of "every agent done" is
+    then true; ``reset()`` starts the next one.
 
-    ``render_mode="rgb_array"``: [`render`][fsapio.envs.FsapioParallelEnv.render] returns the top
-    view as an (H, W, 3) uint8 frame ([`fsapio.envs.rendering`][fsapio.envs.rendering]). An
-    environment is used by one thread at a time (``fsapio.envs.EnvInUseError`` otherwise); ``reset``
-    and ``step`` are all or nothing under Ctrl-C (``fsapio.envs._calls``). A pickled or copied
-    environment keeps its options and generator, not its episode: reset it before stepping (as
-    SuperSuit's ``concat_vec_envs_v1`` does with its copies)."""
+    ``render_mode="rgb_array"``: [`render`][fsapio.envs.FsapioParallelEnv.render] returns the
+    top view as an (H, W, 3) uint8 frame ([`fsapio.envs.rendering`][fsapio.envs.rendering]).
+    An environment is used by one thread at a time
+    ([`fsapio.envs.EnvInUseError`][fsapio.envs.EnvInUseError] otherwise); ``reset`` and
+    ``step`` are all or nothing under Ctrl-C (``fsapio.envs._calls``). A pickled or copied
+    environment keeps its options and generator, not its episode: reset it before stepping
+    (as SuperSuit's ``concat_vec_envs_v1`` does with its copies).
+
+    Parameters
+    ----------
+    scenario
+        A built-in name (episode seed s → ``Scenario.named(name, seed=s,
+        **scenario_options)``), a scenario file or a [`fsapio.Scenario`][fsapio.Scenario].
+    controller
+        The scenario controller that gives the residual mode its base command and flies
+        drones whose episode has ended.
+    action
+        ``"absolute"`` (the policy's acceleration is flown) or ``"residual"`` (added to the
+        controller's command for the current state).
+    shield
+        ``"cbf"`` (every command goes through the safety filter of docs/method.md §4b before
+        it flies) or None.
+    k
+        Neighbours observed.
+    reward
+        [`RewardWeights`][fsapio.envs.RewardWeights] or a mapping of some of its fields.
+    max_steps
+        Episode length (default: the scenario's duration).
+    scenario_options
+        Options of a built-in scenario's constructor (``n``, ``perturbation``, …).
+    safety_model
+        The frozen frame (default: calibrated on the nominal instance).
+    render_mode
+        None or ``"rgb_array"`` ([`fsapio.envs.rendering`][fsapio.envs.rendering]).
+    """
 
     # A class attribute, as every Farama environment declares it.
     metadata: dict[str, Any] = {  # noqa: RUF012
@@ -124,21 +152,55 @@ class FsapioParallelEnv(ParallelEnv[str, NDArray[np.float32], NDArray[np.float32
         return state
 
     def observation_space(self, agent: str) -> spaces.Space[Any]:
-        """The Box of a drone's observation row (``docs/envs.md``); the same object on
-        every call, as PettingZoo asks."""
+        """The Box of a drone's observation row (``docs/envs.md``); the same object on every call,
+        as PettingZoo asks.
+
+        Parameters
+        ----------
+        agent
+            An agent name, ``"drone_<i>"``.
+
+        Returns
+        -------
+        gymnasium.spaces.Box
+            (D,) float32.
+        """
         return self._observation_spaces[agent]
 
     def action_space(self, agent: str) -> spaces.Space[Any]:
-        """The Box of a drone's acceleration, m/s², components within ±a_max."""
+        """The Box of a drone's acceleration, m/s², components within ±a_max.
+
+        Parameters
+        ----------
+        agent
+            An agent name, ``"drone_<i>"``.
+
+        Returns
+        -------
+        gymnasium.spaces.Box
+            (3,) float32.
+        """
         return self._action_spaces[agent]
 
     def reset(
         self, seed: int | None = None, options: dict[str, Any] | None = None
     ) -> tuple[dict[str, NDArray[np.float32]], dict[str, dict[str, Any]]]:
-        """Starts an episode. ``seed`` (an int in [0, 2⁶⁴ − 1]) reseeds the
-        environment's generator and is the episode's seed (Monte-Carlo instance and
-        controller stream); without one the next episode seed is drawn from the
-        generator. ``options`` are not used."""
+        """Starts an episode.
+
+        Parameters
+        ----------
+        seed
+            An int in [0, 2⁶⁴ − 1]: reseeds the environment's generator and is the episode's
+            seed (Monte-Carlo instance and controller stream); without one the next episode seed
+            is drawn from the generator.
+        options
+            Not used.
+
+        Returns
+        -------
+        tuple
+            ``(observations, infos)``, dicts by agent.
+        """
         with self._guard.exclusive("reset"):
             saved = self._saved(generator=True)
             with all_or_nothing() as undos:
@@ -197,10 +259,22 @@ class FsapioParallelEnv(ParallelEnv[str, NDArray[np.float32], NDArray[np.float32
         dict[str, bool],
         dict[str, dict[str, Any]],
     ]:
-        """Flies one step Δt with an acceleration (3,) per live agent (m/s²; absolute,
-        or added to the controller's command with ``action="residual"``). Once every
-        agent has finished, ``step({})`` returns five empty dicts and changes nothing
-        (see the class docs)."""
+        """Flies one step Δt.
+
+        Once every agent has finished, ``step({})`` returns five empty dicts and changes nothing
+        (see the class docs).
+
+        Parameters
+        ----------
+        actions
+            An acceleration (3,) per live agent, m/s²: absolute, or added to the controller's
+            command with ``action="residual"``.
+
+        Returns
+        -------
+        tuple
+            ``(observations, rewards, terminations, truncations, infos)``, dicts by agent.
+        """
         with self._guard.exclusive("step"):
             worlds = self._worlds
             if worlds is None:

@@ -38,7 +38,24 @@ NAMESPACE, VERSION = "fsapio", 0
 
 
 def gymnasium_id(scenario: str) -> str:
-    """``"fsapio/<scenario>-v0"``."""
+    """The Gymnasium id of a built-in scenario, ``"fsapio/<scenario>-v0"``.
+
+    Parameters
+    ----------
+    scenario
+        A built-in name.
+
+    Returns
+    -------
+    str
+        The id.
+
+    Examples
+    --------
+    >>> from fsapio.envs import gymnasium_id
+    >>> gymnasium_id("antipodal")
+    'fsapio/antipodal-v0'
+    """
     return f"{NAMESPACE}/{scenario}-v{VERSION}"
 
 

@@ -30,7 +30,23 @@ FRAME_INCHES, FRAME_DPI = (8.0, 6.0), 80
 
 
 def check_render_mode(render_mode: object) -> str | None:
-    """``render_mode`` if it is None or one of ``RENDER_MODES``, else an error naming it."""
+    """``render_mode`` if it is None or one of ``RENDER_MODES``, else an error naming it.
+
+    Parameters
+    ----------
+    render_mode
+        The value given.
+
+    Returns
+    -------
+    str or None
+        ``render_mode``.
+
+    Raises
+    ------
+    InvalidArgumentError
+        Another value, naming ``render_mode``.
+    """
     if render_mode is not None and render_mode not in RENDER_MODES:
         raise _fsapio.InvalidArgumentError(
             f"render_mode: {render_mode!r}; None or one of {', '.join(RENDER_MODES)}"
@@ -39,7 +55,18 @@ def check_render_mode(render_mode: object) -> str | None:
 
 
 def view_extent(scenario: Scenario) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    """(low, high) corners (x, y) in m of the view of ``scenario``'s episode."""
+    """(low, high) corners (x, y) in m of the view of ``scenario``'s episode.
+
+    Parameters
+    ----------
+    scenario
+        The episode's scenario.
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        ``(low, high)``, each (2,), m.
+    """
     points = [scenario.positions[:, :2], scenario.goals[:, :2]]
     points += [
         np.array(
@@ -57,7 +84,17 @@ def view_extent(scenario: Scenario) -> tuple[NDArray[np.float64], NDArray[np.flo
 
 
 class TopView:
-    """The frames of one episode of one world (see the module docs)."""
+    """The frames of one episode of one world (see the module docs).
+
+    Parameters
+    ----------
+    scenario
+        The episode's scenario (its extent, obstacles and targets).
+    dt
+        The time step, s (the caption's time is step · dt).
+    heading
+        The caption's first line.
+    """
 
     def __init__(self, scenario: Scenario, dt: float, heading: str) -> None:
         with uninterrupted():  # see fsapio._uninterrupted: a cut import can abort at exit
@@ -113,8 +150,24 @@ class TopView:
     def frame(
         self, positions: NDArray[Any], zones: NDArray[Any], active: NDArray[np.bool_], step: int
     ) -> NDArray[np.uint8]:
-        """The (H, W, 3) uint8 frame of drones at ``positions`` (N, 3), m, in ``zones``
-        (N,) codes 0, 1, 2, ``active`` (N,) still flying their episode, at ``step``."""
+        """The frame of the drones at one step.
+
+        Parameters
+        ----------
+        positions
+            (N, 3), m.
+        zones
+            (N,) codes 0, 1, 2.
+        active
+            (N,) bool: still flying their episode.
+        step
+            The step index.
+
+        Returns
+        -------
+        numpy.ndarray
+            (H, W, 3) uint8.
+        """
         colors = self._palette[np.asarray(zones, dtype=np.intp)]
         faces = colors.copy()
         faces[~active, 3] = 0.0  # hollow once the episode has ended
@@ -134,7 +187,20 @@ class TopView:
         return np.asarray(self._canvas.buffer_rgba())[..., :3].copy()
 
     def pixel_of(self, x: float, y: float) -> tuple[int, int]:
-        """(row, column) of the frame's pixel at (x, y), m."""
+        """(row, column) of the frame's pixel at (x, y), m.
+
+        Parameters
+        ----------
+        x
+            m.
+        y
+            m.
+
+        Returns
+        -------
+        tuple of int
+            ``(row, column)``.
+        """
         column, up = self._ax.transData.transform((x, y))
         return int(self._canvas.get_width_height()[1] - up), int(column)
 
@@ -167,5 +233,18 @@ def _rgba(color: str) -> tuple[float, float, float, float]:
 
 
 def zones_of(observations: NDArray[Any], zone_columns: slice) -> NDArray[np.intp]:
-    """Zone codes (N,) from observation rows (N, D): the argmax of the zone one-hot."""
+    """Zone codes from observation rows: the argmax of the zone one-hot.
+
+    Parameters
+    ----------
+    observations
+        (N, D) observation rows.
+    zone_columns
+        The columns of the zone one-hot.
+
+    Returns
+    -------
+    numpy.ndarray
+        (N,) codes 0, 1, 2.
+    """
     return np.argmax(observations[:, zone_columns], axis=1)

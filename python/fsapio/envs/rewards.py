@@ -32,7 +32,30 @@ from fsapio import _fsapio
 
 @dataclass(frozen=True)
 class RewardWeights:
-    """The weights of the reward (see the module docs); any may be 0 or negative."""
+    """The weights of the reward (see the module docs); any may be 0 or negative.
+
+    Parameters
+    ----------
+    progress
+        w_progress, per metre closed to the target.
+    arrival
+        w_arrival, on the step the drone arrives.
+    collision
+        w_collision, on the step it collides.
+    conflict
+        w_conflict, on every step within conflict distance.
+    effort
+        w_effort, per m²/s³ of ``‖clip(a)‖² Δt``.
+    shield
+        w_shield, per m/s² of ``‖a_flown − a_requested‖``.
+
+    Raises
+    ------
+    TypeError
+        A weight that is not a real number, naming ``reward.<field>``.
+    NonFiniteError
+        A weight that is not finite, naming ``reward.<field>``.
+    """
 
     progress: float = 1.0
     arrival: float = 10.0
@@ -51,7 +74,23 @@ class RewardWeights:
 
     @classmethod
     def from_mapping(cls, weights: Mapping[str, float]) -> RewardWeights:
-        """Weights from a mapping of some of the field names (the others default)."""
+        """Weights from a mapping of some of the field names (the others default).
+
+        Parameters
+        ----------
+        weights
+            Field names to weights.
+
+        Returns
+        -------
+        RewardWeights
+            The weights.
+
+        Raises
+        ------
+        ValueError
+            An unknown name or a non-finite weight.
+        """
         known = {f.name for f in dataclasses.fields(cls)}
         unknown = sorted(set(weights) - known)
         if unknown:
@@ -64,7 +103,21 @@ class RewardWeights:
 def drone_rewards(
     weights: RewardWeights, signals: Mapping[str, NDArray[Any]]
 ) -> NDArray[np.float64]:
-    """rᵢ of every drone (the shape of the signal arrays) from a step's ``signals``."""
+    """rᵢ of every drone from a step's ``signals``.
+
+    Parameters
+    ----------
+    weights
+        The weights.
+    signals
+        The step's signals by name (``progress``, ``arrived``, ``collided``,
+        ``conflict``, ``effort``, ``shield_correction``), arrays of one shape.
+
+    Returns
+    -------
+    numpy.ndarray
+        The rewards, in the shape of the signal arrays.
+    """
 
     def signal(name: str) -> NDArray[np.float64]:
         return np.asarray(signals[name], dtype=np.float64)

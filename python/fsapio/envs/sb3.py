@@ -49,8 +49,22 @@ from fsapio.scenario import Scenario
 def sb3_vec_env(
     scenario: str | os.PathLike[str] | Scenario, num_worlds: int, **options: Any
 ) -> FsapioSB3VecEnv:
-    """An SB3 ``VecEnv`` of the drones of ``num_worlds`` worlds of ``scenario`` (the
-    options: those of [`fsapio.envs.vector_env`][fsapio.envs.vector_env] but ``autoreset_mode``)."""
+    """An SB3 ``VecEnv`` of the drones of ``num_worlds`` worlds of ``scenario``.
+
+    Parameters
+    ----------
+    scenario
+        A built-in name, a scenario file or a [`fsapio.Scenario`][fsapio.Scenario].
+    num_worlds
+        The number of worlds; the ``VecEnv`` has ``num_worlds · N`` environments.
+    **options
+        Those of [`fsapio.envs.vector_env`][fsapio.envs.vector_env] but ``autoreset_mode``.
+
+    Returns
+    -------
+    FsapioSB3VecEnv
+        The ``VecEnv``.
+    """
     if "autoreset_mode" in options:
         raise _fsapio.InvalidArgumentError(
             "autoreset_mode: an SB3 VecEnv resets in the same step; leave it out"
@@ -62,8 +76,14 @@ def sb3_vec_env(
 
 
 class FsapioSB3VecEnv(VecEnv):
-    """The drones of a [`fsapio.envs.FsapioVectorEnv`][fsapio.envs.FsapioVectorEnv] in ``SAME_STEP``
-    mode as the environments of an SB3 ``VecEnv`` (see the module docs)."""
+    """The drones of a [`fsapio.envs.FsapioVectorEnv`][fsapio.envs.FsapioVectorEnv] in
+    ``SAME_STEP`` mode as the environments of an SB3 ``VecEnv`` (see the module docs).
+
+    Parameters
+    ----------
+    vector
+        The vector env, in ``SAME_STEP`` mode.
+    """
 
     def __init__(self, vector: FsapioVectorEnv) -> None:
         if not isinstance(vector, FsapioVectorEnv):
@@ -106,8 +126,13 @@ class FsapioSB3VecEnv(VecEnv):
         return observations.reshape(self.num_envs, -1)
 
     def step_async(self, actions: NDArray[Any]) -> None:
-        """Stores the actions (num_envs, 3), m/s², for
-        [`step_wait`][fsapio.envs.sb3.FsapioSB3VecEnv.step_wait]."""
+        """Stores the actions for [`step_wait`][fsapio.envs.sb3.FsapioSB3VecEnv.step_wait].
+
+        Parameters
+        ----------
+        actions
+            (num_envs, 3), m/s².
+        """
         rows = np.asarray(actions, dtype=np.float64)
         if rows.shape != (self.num_envs, 3):
             raise _fsapio.ShapeError(
@@ -183,12 +208,35 @@ class FsapioSB3VecEnv(VecEnv):
         return list(self._get_indices(indices))
 
     def get_attr(self, attr_name: str, indices: VecEnvIndices = None) -> list[Any]:
-        """The vector env's attribute, once per slot asked for."""
+        """The vector env's attribute, once per slot asked for.
+
+        Parameters
+        ----------
+        attr_name
+            The attribute.
+        indices
+            The slots (None: all).
+
+        Returns
+        -------
+        list
+            One value per slot.
+        """
         value = getattr(self.vector, attr_name)
         return [value for _ in self._slots(indices)]
 
     def set_attr(self, attr_name: str, value: Any, indices: VecEnvIndices = None) -> None:
-        """Sets the vector env's attribute (shared by every slot)."""
+        """Sets the vector env's attribute (shared by every slot).
+
+        Parameters
+        ----------
+        attr_name
+            The attribute.
+        value
+            Its value.
+        indices
+            Ignored: the attribute is shared.
+        """
         setattr(self.vector, attr_name, value)
 
     def env_method(
@@ -198,10 +246,40 @@ class FsapioSB3VecEnv(VecEnv):
         indices: VecEnvIndices = None,
         **method_kwargs: Any,
     ) -> list[Any]:
-        """Calls the vector env's method once; its result for every slot asked for."""
+        """Calls the vector env's method once; its result for every slot asked for.
+
+        Parameters
+        ----------
+        method_name
+            The method.
+        *method_args
+            Its positional arguments.
+        indices
+            The slots (None: all).
+        **method_kwargs
+            Its keyword arguments.
+
+        Returns
+        -------
+        list
+            The result, once per slot.
+        """
         result = getattr(self.vector, method_name)(*method_args, **method_kwargs)
         return [result for _ in self._slots(indices)]
 
     def env_is_wrapped(self, wrapper_class: type, indices: VecEnvIndices = None) -> list[bool]:
-        """False for every slot: the drones are not Gymnasium envs, nothing wraps them."""
+        """False for every slot: the drones are not Gymnasium envs, nothing wraps them.
+
+        Parameters
+        ----------
+        wrapper_class
+            Ignored.
+        indices
+            The slots (None: all).
+
+        Returns
+        -------
+        list of bool
+            False per slot.
+        """
         return [False for _ in self._slots(indices)]

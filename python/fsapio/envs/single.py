@@ -20,22 +20,33 @@ from fsapio.scenario import Scenario
 
 
 class FsapioEnv(gymnasium.Env[NDArray[np.float32], NDArray[np.float32]]):
-    """One world of a scenario family flown by one agent that commands every drone: the
-    observation is the (N, D) float32 stack of the drones' rows, the action an (N, 3)
+    """One world of a scenario family flown by one agent that commands every drone.
+
+    The observation is the (N, D) float32 stack of the drones' rows, the action an (N, 3)
     acceleration per drone (m/s²), the reward the sum of the rewards of the drones still
-    flying; the episode terminates when every drone has terminated (arrived or
-    collided) and is truncated at the scenario's duration (or ``max_steps``). ``info``
-    holds the per-drone arrays (N,) of the vector env's infos (``drone_rewards``,
-    ``active``, ``progress``, …).
+    flying; the episode terminates when every drone has terminated (arrived or collided)
+    and is truncated at the scenario's duration (or ``max_steps``). ``info`` holds the
+    per-drone arrays (N,) of the vector env's infos (``drone_rewards``, ``active``,
+    ``progress``, …).
 
-    It is world 0 of a one-world [`fsapio.envs.FsapioVectorEnv`][fsapio.envs.FsapioVectorEnv] (the
-    same options, seeds, rendering, thread and Ctrl-C rules). A step after the episode has ended
-    raises an ``InvalidArgumentError`` saying to reset (Gymnasium leaves it undefined; its vector
-    envs and Stable-Baselines3 reset first).
+    It is world 0 of a one-world [`fsapio.envs.FsapioVectorEnv`][fsapio.envs.FsapioVectorEnv]
+    (the same options, seeds, rendering, thread and Ctrl-C rules). A step after the episode
+    has ended raises an ``InvalidArgumentError`` saying to reset (Gymnasium leaves it
+    undefined; its vector envs and Stable-Baselines3 reset first).
 
-    One policy for all N drones (a joint action of 3N numbers) learns the formation
-    as one system and does not carry over to another N; to share one per-drone policy
-    across drones (and drone counts), use the parallel env or the vector env."""
+    One policy for all N drones (a joint action of 3N numbers) learns the formation as one
+    system and does not carry over to another N; to share one per-drone policy across
+    drones (and drone counts), use the parallel env or the vector env.
+
+    Parameters
+    ----------
+    scenario
+        A built-in name, a scenario file or a [`fsapio.Scenario`][fsapio.Scenario].
+    **options
+        Those of [`FsapioVectorEnv`][fsapio.envs.FsapioVectorEnv] (``controller``,
+        ``action``, ``shield``, ``k``, ``reward``, ``max_steps``, ``scenario_options``,
+        ``safety_model``, ``render_mode``, ``autoreset_mode``).
+    """
 
     metadata: dict[str, Any] = {"render_modes": list(RENDER_MODES), "render_fps": 10}  # noqa: RUF012
 
@@ -60,16 +71,44 @@ class FsapioEnv(gymnasium.Env[NDArray[np.float32], NDArray[np.float32]]):
     def reset(
         self, *, seed: int | None = None, options: dict[str, Any] | None = None
     ) -> tuple[NDArray[np.float32], dict[str, Any]]:
-        """Starts an episode; ``seed`` as for the parallel env (the episode's seed, and
-        the generator's); ``options`` are not used."""
+        """Starts an episode.
+
+        Parameters
+        ----------
+        seed
+            As for the parallel env: the episode's seed, and the generator's.
+        options
+            Not used.
+
+        Returns
+        -------
+        tuple
+            ``(observation, info)``: (N, D) float32 and the info.
+        """
         observations, infos = self.vector.reset(seed=seed, options=options)
         return observations[0], _world(infos)
 
     def step(
         self, action: NDArray[Any]
     ) -> tuple[NDArray[np.float32], float, bool, bool, dict[str, Any]]:
-        """Flies one step with ``action`` (N, 3), m/s², one row per drone (rows of
-        drones whose episode has ended are not flown: the controller flies them)."""
+        """Flies one step.
+
+        Parameters
+        ----------
+        action
+            (N, 3), m/s², one row per drone (rows of drones whose episode has ended are not
+            flown: the controller flies them).
+
+        Returns
+        -------
+        tuple
+            ``(observation, reward, terminated, truncated, info)``.
+
+        Raises
+        ------
+        InvalidArgumentError
+            A step after the episode has ended (reset first).
+        """
         if self.vector.finished[0]:
             raise _fsapio.InvalidArgumentError(
                 "action: the episode has ended (terminated or truncated); call reset()"

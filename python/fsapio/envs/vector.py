@@ -66,37 +66,66 @@ def checked_autoreset_mode(mode: object) -> AutoresetMode:
 
 
 class FsapioVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], NDArray[Any]]):
-    """``num_envs`` worlds of one scenario family; sub-environment w is world w with N
-    drones (see [`fsapio.envs.vector_env`][fsapio.envs.vector_env] and ``docs/envs.md``).
+    """``num_envs`` worlds of one scenario family; sub-environment w is world w with N drones
+    (``docs/envs.md``).
 
     - observations (num_envs, N, D) float32, the rows of ``fsapio.envs.observations``;
     - actions (num_envs, N, 3), m/s², absolute or residual as for the parallel env;
-    - rewards (num_envs,): the sum of the drone rewards of the drones still flying at
-      the start of the step; terminations: every drone of the world has terminated
-      (arrived or collided); truncations: the scenario's duration (or ``max_steps``);
-    - ``infos``: per drone (num_envs, N) ``drone_rewards``, ``active`` (still flying
-      after the step) and the signals ``progress``, ``collided``, ``conflict``,
-      ``arrived``, ``shield_active``, ``shield_correction``; each with its
-      ``"_key"`` mask (all True), as Gymnasium's vector infos have.
+    - rewards (num_envs,): the sum of the drone rewards of the drones still flying at the
+      start of the step; terminations: every drone of the world has terminated (arrived or
+      collided); truncations: the scenario's duration (or ``max_steps``);
+    - ``infos``: per drone (num_envs, N) ``drone_rewards``, ``active`` (still flying after
+      the step) and the signals ``progress``, ``collided``, ``conflict``, ``arrived``,
+      ``shield_active``, ``shield_correction``; each with its ``"_key"`` mask (all True), as
+      Gymnasium's vector infos have.
 
-    ``autoreset_mode`` (``metadata["autoreset_mode"]``, a Gymnasium ``AutoresetMode``):
+    A reset world's episode seed is drawn from the environment's generator. All worlds step
+    (or reset) in one native call, in parallel across worlds with the GIL released.
+    ``render_mode="rgb_array"``: [`render`][fsapio.envs.FsapioVectorEnv.render] returns one
+    top-view frame per world ([`fsapio.envs.rendering`][fsapio.envs.rendering]). One thread
+    at a time ([`fsapio.envs.EnvInUseError`][fsapio.envs.EnvInUseError] otherwise); ``reset``
+    and ``step`` are all or nothing under Ctrl-C (``fsapio.envs._calls``); a pickled or
+    copied env keeps its options and generator, not its episode.
 
-    - ``NEXT_STEP`` (default): the step after a world terminates or truncates resets
-      it (its action is ignored, its reward 0, nothing terminates);
-    - ``SAME_STEP``: a world that terminates or truncates is reset in the same call;
-      the observations are the new episode's first ones, and ``infos["final_obs"]``
-      (an object array, the last (N, D) observation of each finished world, None
-      elsewhere) and ``infos["final_info"]`` (that step's infos) hold what it ended
-      with, masked by ``infos["_final_obs"]`` and ``infos["_final_info"]`` (as
-      Gymnasium's ``SyncVectorEnv`` in that mode).
-
-    A reset world's episode seed is drawn from the environment's generator. All worlds
-    step (or reset) in one native call, in parallel across worlds with the GIL
-    released. ``render_mode="rgb_array"``: [`render`][fsapio.envs.FsapioVectorEnv.render] returns
-    one top-view frame per world ([`fsapio.envs.rendering`][fsapio.envs.rendering]). One thread at a
-    time (``fsapio.envs.EnvInUseError`` otherwise); ``reset`` and ``step`` are all or nothing under
-    Ctrl-C (``fsapio.envs._calls``); a pickled or copied env keeps its options and generator, not
-    its episode."""
+    Parameters
+    ----------
+    scenario
+        A built-in name (episode seed s → ``Scenario.named(name, seed=s,
+        **scenario_options)``), a scenario file or a [`fsapio.Scenario`][fsapio.Scenario].
+    num_envs
+        The number of worlds.
+    controller
+        The scenario controller that gives the residual mode its base command and flies
+        drones whose episode has ended.
+    action
+        ``"absolute"`` (the policy's acceleration is flown) or ``"residual"`` (added to the
+        controller's command for the current state).
+    shield
+        ``"cbf"`` (every command goes through the safety filter of docs/method.md §4b before
+        it flies) or None.
+    k
+        Neighbours observed.
+    reward
+        [`RewardWeights`][fsapio.envs.RewardWeights] or a mapping of some of its fields.
+    max_steps
+        Episode length (default: the scenario's duration).
+    scenario_options
+        Options of a built-in scenario's constructor (``n``, ``perturbation``, …).
+    safety_model
+        The frozen frame (default: calibrated on the nominal instance).
+    render_mode
+        None or ``"rgb_array"`` ([`fsapio.envs.rendering`][fsapio.envs.rendering]).
+    autoreset_mode
+        ``metadata["autoreset_mode"]``, a Gymnasium ``AutoresetMode`` (or its name).
+        ``NEXT_STEP`` (default): the step after a world terminates or truncates resets it
+        (its action is ignored, its reward 0, nothing terminates). ``SAME_STEP``: a world
+        that terminates or truncates is reset in the same call; the observations are the
+        new episode's first ones, and ``infos["final_obs"]`` (an object array, the last
+        (N, D) observation of each finished world, None elsewhere) and
+        ``infos["final_info"]`` (that step's infos) hold what it ended with, masked by
+        ``infos["_final_obs"]`` and ``infos["_final_info"]`` (as Gymnasium's
+        ``SyncVectorEnv`` in that mode).
+    """
 
     # A class attribute, as every Farama environment declares it (an instance's own
     # says its mode).
@@ -212,11 +241,23 @@ class FsapioVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], NDArra
     def reset(
         self, *, seed: int | Sequence[int] | None = None, options: dict[str, Any] | None = None
     ) -> tuple[NDArray[np.float32], dict[str, Any]]:
-        """Resets every world. ``seed`` (int s in [0, 2⁶⁴ − 1]): world w gets episode
-        seed s + w (as Gymnasium's vector envs seed their copies) and the generator is
-        reseeded with s; a sequence gives each world's seed (and seeds the generator
-        with all of them); None draws them from the generator. ``options`` are not
-        used."""
+        """Resets every world.
+
+        Parameters
+        ----------
+        seed
+            An int s in [0, 2⁶⁴ − 1]: world w gets episode seed s + w (as Gymnasium's vector
+            envs seed their copies) and the generator is reseeded with s; a sequence gives each
+            world's seed (and seeds the generator with all of them); None draws them from the
+            generator.
+        options
+            Not used.
+
+        Returns
+        -------
+        tuple
+            ``(observations, infos)``: (num_envs, N, D) float32 and the infos.
+        """
         with self._guard.exclusive("reset"):
             saved = self._saved(generator=True)
             with all_or_nothing() as undos:
@@ -255,9 +296,21 @@ class FsapioVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], NDArra
         NDArray[np.bool_],
         dict[str, Any],
     ]:
-        """Steps every world with ``actions`` (num_envs, N, 3), m/s², in one native
-        call; in ``NEXT_STEP`` mode the worlds that finished on the last step are reset
-        instead, in ``SAME_STEP`` mode the worlds that finish now are reset after it."""
+        """Steps every world in one native call.
+
+        In ``NEXT_STEP`` mode the worlds that finished on the last step are reset instead, in
+        ``SAME_STEP`` mode the worlds that finish now are reset after it.
+
+        Parameters
+        ----------
+        actions
+            (num_envs, N, 3), m/s².
+
+        Returns
+        -------
+        tuple
+            ``(observations, rewards, terminations, truncations, infos)``.
+        """
         with self._guard.exclusive("step"):
             worlds = self._worlds
             if worlds is None:
@@ -364,14 +417,31 @@ class FsapioVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], NDArra
 
     def world_state(self, index: int) -> str:
         """World ``index``'s simulation state as JSON
-        ([`fsapio.Simulation.get_state`][fsapio.Simulation.get_state])."""
+        ([`fsapio.Simulation.get_state`][fsapio.Simulation.get_state]).
+
+        Parameters
+        ----------
+        index
+            The world, 0 ≤ index < num_envs.
+
+        Returns
+        -------
+        str
+            The JSON state.
+        """
         with self._guard.exclusive("world_state"):
             if self._worlds is None:
                 raise _fsapio.InvalidArgumentError("world_state: call reset() first")
             return self._worlds.world_state(as_int(index, "index"))
 
     def close_extras(self, **kwargs: Any) -> None:
-        """Frees the worlds."""
+        """Frees the worlds.
+
+        Parameters
+        ----------
+        **kwargs
+            Gymnasium's ``close`` keywords; not used.
+        """
         if "_guard" not in self.__dict__:  # a constructor that raised (from __del__)
             return
         with self._guard.exclusive("close"):

@@ -128,15 +128,34 @@ def _extent(result: SimResult) -> tuple[np.ndarray, np.ndarray]:
 def animate(
     result: SimResult, path: str | os.PathLike[str], fps: float = 20, max_frames: int = 400
 ) -> Path:
-    """Writes an animation of ``result`` seen from above (x, y in m, equal aspect): the
-    drones as dots coloured by zone (safe, alert, high-risk) over their faint
-    trajectories and the cylinders (to scale), the time in the title. At most
-    ``max_frames`` evenly spaced recorded steps are shown (first and last included),
-    at ``fps`` frames per second; at most ``MAX_ANIMATED_DRONES`` drones (a fixed-seed random
-    subset) and ``MAX_DRAWN_DRONES`` faint trajectories.
+    """Writes an animation of ``result`` seen from above (x, y in m, equal aspect).
 
-    ``path`` ending in ``.gif`` is written with pillow; ``.mp4`` needs ``ffmpeg`` on
-    PATH (a ``ValueError`` says so otherwise). The file appears only once complete.
+    The drones are dots coloured by zone (safe, alert, high-risk) over their faint
+    trajectories and the cylinders (to scale), the time in the title. At most
+    ``MAX_ANIMATED_DRONES`` drones (a fixed-seed random subset) and ``MAX_DRAWN_DRONES``
+    faint trajectories are drawn. The file appears only once complete.
+
+    Parameters
+    ----------
+    result
+        A run with positions and zones recorded.
+    path
+        Ending in ``.gif`` (written with pillow) or ``.mp4`` (needs ``ffmpeg`` on PATH).
+    fps
+        Frames per second.
+    max_frames
+        At most this many evenly spaced recorded steps are shown (first and last
+        included).
+
+    Returns
+    -------
+    Path
+        ``path``.
+
+    Raises
+    ------
+    ValueError
+        ``.mp4`` without ``ffmpeg`` on PATH, or another suffix.
     """
     result = check_result(result)
     if not isinstance(path, (str, os.PathLike)):

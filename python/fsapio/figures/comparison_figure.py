@@ -96,19 +96,34 @@ def plot_comparison(
     *,
     kind: str = "auto",
 ) -> Figure:
-    """One small panel per metric (default: the Table 3 columns,
-    [`TABLE3_METRICS`][fsapio.TABLE3_METRICS]).
+    """One small panel per metric of a comparison.
 
-    ``kind="means"``: per controller, the mean over the runs with its confidence
-    interval (an error bar) over the runs themselves (faint dots). ``"differences"``
-    (needs a baseline): per controller, the mean paired difference to the baseline
-    with its interval over the per-seed differences, a dashed line at 0. ``"auto"``
-    (default): differences with a baseline, means without. Each panel's axis spans
-    its data, not from zero (a bar from zero would hide differences a few percent
-    wide); a sample without an interval is a hollow dot labelled with the reason
-    (``no spread``, ``n < 6``). The numbers are in
-    [`Comparison.to_text`][fsapio.Comparison.to_text]. Draws on ``figure`` when given, else a new
-    pyplot figure."""
+    Each panel's axis spans its data, not from zero (a bar from zero would hide differences
+    a few percent wide); a sample without an interval is a hollow dot labelled with the
+    reason (``no spread``, ``n < 6``). The numbers are in
+    [`Comparison.to_text`][fsapio.Comparison.to_text].
+
+    Parameters
+    ----------
+    comparison
+        From [`fsapio.compare`][fsapio.compare].
+    metrics
+        The metrics drawn (default: the Table 3 columns,
+        [`TABLE3_METRICS`][fsapio.TABLE3_METRICS]).
+    figure
+        Draws on it when given, else on a new pyplot figure.
+    kind
+        ``"means"``: per controller, the mean over the runs with its confidence interval (an
+        error bar) over the runs themselves (faint dots). ``"differences"`` (needs a
+        baseline): per controller, the mean paired difference to the baseline with its
+        interval over the per-seed differences, a dashed line at 0. ``"auto"`` (default):
+        differences with a baseline, means without.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure drawn on.
+    """
     if not isinstance(comparison, Comparison):
         raise TypeError(f"comparison must be a fsapio.Comparison; got {type(comparison).__name__}")
     if kind not in COMPARISON_KINDS:

@@ -120,23 +120,64 @@ def _save_figures(result: object, out_dir: object, fmt: object, stems: Sequence[
 def save_run_figures(
     result: SimResult, out_dir: str | os.PathLike[str], fmt: str = "png"
 ) -> list[Path]:
-    """Writes ``top_view``, ``view_3d``, ``scores``, ``zones`` and ``separation`` (each
-    ``.png`` at ``FIGURE_DPI`` or ``.svg``) into ``out_dir`` (created if needed);
-    returns their paths in that order."""
+    """Writes ``top_view``, ``view_3d``, ``scores``, ``zones`` and ``separation`` into
+    ``out_dir``.
+
+    Parameters
+    ----------
+    result
+        A run (positions, scores and zones recorded).
+    out_dir
+        Created if needed.
+    fmt
+        ``"png"`` (at ``FIGURE_DPI``) or ``"svg"``.
+
+    Returns
+    -------
+    list of Path
+        The files, in that order.
+    """
     return _save_figures(result, out_dir, fmt, list(_RUN_FIGURES))
 
 
 def save_score_figures(
     result: SimResult, out_dir: str | os.PathLike[str], fmt: str = "png"
 ) -> list[Path]:
-    """For a scored flight log ([`fsapio.evaluate`][fsapio.evaluate]; obstacles optional): writes
-    ``scores``, ``zones`` and ``separation`` into ``out_dir``; returns their paths."""
+    """For a scored flight log: writes ``scores``, ``zones`` and ``separation`` into
+    ``out_dir``.
+
+    Parameters
+    ----------
+    result
+        From [`fsapio.evaluate`][fsapio.evaluate] (obstacles optional).
+    out_dir
+        Created if needed.
+    fmt
+        ``"png"`` or ``"svg"``.
+
+    Returns
+    -------
+    list of Path
+        The files, in that order.
+    """
     return _save_figures(result, out_dir, fmt, ["scores", "zones", "separation"])
 
 
 def save_comparison_figure(comparison: Comparison, path: str | os.PathLike[str]) -> Path:
-    """Writes [`plot_comparison`][fsapio.figures.plot_comparison] to ``path``; the suffix (``.png``
-    or ``.svg``) picks the format."""
+    """Writes [`plot_comparison`][fsapio.figures.plot_comparison] to ``path``.
+
+    Parameters
+    ----------
+    comparison
+        From [`fsapio.compare`][fsapio.compare].
+    path
+        The suffix (``.png`` or ``.svg``) picks the format.
+
+    Returns
+    -------
+    Path
+        ``path``.
+    """
     if not isinstance(path, (str, os.PathLike)):
         raise TypeError(f"path must be a str or os.PathLike; got {type(path).__name__}")
     path = Path(path)

@@ -32,11 +32,25 @@ _FEW_EVENTS = 100
 
 # ---------------------------------------------------------------- spatial views
 def plot_top_view(result: SimResult, ax: Axes | None = None) -> Axes:
-    """Trajectories seen from above (x, y in m, equal aspect): one line per drone,
-    cylinders drawn to scale as grey discs, starts (○) and goals (★) marked, and the
-    points where a pair entered conflict (orange ×) or collision (red ✖) — the
-    pair's midpoint, or the drone for a cylinder
-    ([`fsapio.metrics.find_conflicts`][fsapio.metrics.find_conflicts])."""
+    """Trajectories seen from above (x, y in m, equal aspect).
+
+    One line per drone, cylinders drawn to scale as grey discs, starts (○) and goals (★)
+    marked, and the points where a pair entered conflict (orange ×) or collision (red ✖) —
+    the pair's midpoint, or the drone for a cylinder
+    ([`fsapio.metrics.find_conflicts`][fsapio.metrics.find_conflicts]).
+
+    Parameters
+    ----------
+    result
+        A run with positions recorded.
+    ax
+        The Axes to draw on; None: a new figure's.
+
+    Returns
+    -------
+    Axes
+        The Axes drawn on.
+    """
     result = check_result(result)
     ax = axes_for(ax, figsize=top_view_size(result))
     positions = recorded(result, "positions")
@@ -121,9 +135,21 @@ def _cylinder_surface(ax: Any, cyl, first: bool) -> None:
 
 
 def plot_3d(result: SimResult, ax: Axes | None = None) -> Axes:
-    """3-D trajectories (x, y, z in m, equal scale on the three axes), cylinders as
-    translucent vertical surfaces with their top rim, starts and goals marked.
-    ``ax`` must be a 3-D Axes when given."""
+    """3-D trajectories (x, y, z in m, equal scale on the three axes), cylinders as translucent
+    vertical surfaces with their top rim, starts and goals marked.
+
+    Parameters
+    ----------
+    result
+        A run with positions recorded.
+    ax
+        A 3-D Axes to draw on; None: a new figure's.
+
+    Returns
+    -------
+    Axes
+        The Axes drawn on.
+    """
     from mpl_toolkits.mplot3d.art3d import Line3DCollection
 
     result = check_result(result)

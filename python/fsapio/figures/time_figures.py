@@ -36,10 +36,24 @@ from fsapio.runs import SimResult, recorded
 
 # ---------------------------------------------------------------- safety over time
 def plot_scores(result: SimResult, ax: Axes | None = None) -> Axes:
-    """Safety score (0 = safest, 1 = riskiest in the run's frozen frame) of each drone
-    against time (s), over the zone bands: safe (score ≤ θ1), alert, high-risk
-    (score ≥ θ2). Up to 10 drones each get a coloured curve; more are drawn as thin
-    grey curves with the mean and the maximum over all drones on top."""
+    """Safety score (0 = safest, 1 = riskiest in the run's frozen frame) of each drone against
+    time (s), over the zone bands: safe (score ≤ θ1), alert, high-risk (score ≥ θ2).
+
+    Up to 10 drones each get a coloured curve; more are drawn as thin grey curves with the
+    mean and the maximum over all drones on top.
+
+    Parameters
+    ----------
+    result
+        A run with scores recorded.
+    ax
+        The Axes to draw on; None: a new figure's.
+
+    Returns
+    -------
+    Axes
+        The Axes drawn on.
+    """
     result = check_result(result)
     ax = axes_for(ax)
     theta1 = threshold(result, "safety.theta1")
@@ -113,10 +127,24 @@ def _block_max(zones: np.ndarray, axis: int, limit: int) -> np.ndarray:
 
 
 def plot_zone_timeline(result: SimResult, ax: Axes | None = None) -> Axes:
-    """Drone × time (s) raster coloured by zone (safe, alert, high-risk), with each
-    zone's share of drone-steps in the legend. A large run is shown in blocks of
-    steps / drones, each coloured by its worst zone, so brief high-risk spells stay
-    visible."""
+    """Drone × time (s) raster coloured by zone (safe, alert, high-risk), with each zone's
+    share of drone-steps in the legend.
+
+    A large run is shown in blocks of steps / drones, each coloured by its worst zone, so
+    brief high-risk spells stay visible.
+
+    Parameters
+    ----------
+    result
+        A run with zones recorded.
+    ax
+        The Axes to draw on; None: a new figure's.
+
+    Returns
+    -------
+    Axes
+        The Axes drawn on.
+    """
     result = check_result(result)
     ax = axes_for(ax)
     zones = np.asarray(recorded(result, "zones"), dtype=np.int8)
@@ -153,11 +181,25 @@ def plot_zone_timeline(result: SimResult, ax: Axes | None = None) -> Axes:
 
 
 def plot_separation(result: SimResult, ax: Axes | None = None) -> Axes:
-    """Smallest drone–drone separation and smallest drone–cylinder clearance at each
-    recorded step (m, log scale; values below 0.1 m drawn at 0.1 m) against time
-    (s), with the thresholds of the metrics: collision (2 r_body between drones,
-    r_body to a cylinder) and conflict (``metrics.conflict_distance``,
-    ``metrics.obstacle_conflict_distance``)."""
+    """Smallest drone–drone separation and smallest drone–cylinder clearance at each recorded
+    step (m, log scale; values below 0.1 m drawn at 0.1 m) against time (s).
+
+    With the thresholds of the metrics: collision (2 r_body between drones, r_body to a
+    cylinder) and conflict (``metrics.conflict_distance``,
+    ``metrics.obstacle_conflict_distance``).
+
+    Parameters
+    ----------
+    result
+        A run with positions recorded.
+    ax
+        The Axes to draw on; None: a new figure's.
+
+    Returns
+    -------
+    Axes
+        The Axes drawn on.
+    """
     result = check_result(result)
     ax = axes_for(ax)
     body = threshold(result, "metrics.body_radius")

@@ -41,13 +41,34 @@ def _is_parquet(path: str | os.PathLike[str]) -> bool:
 
 
 def read_flight_log(path: str | os.PathLike[str], time_tolerance: float | None = None) -> FlightLog:
-    """Reads a CSV or Parquet log in blocks (see the module docs for the layout, the
-    faults handled and the memory held).
+    """Reads a CSV or Parquet log in blocks (see the module docs for the layout, the faults
+    handled and the memory held).
 
-    ``time_tolerance``: s; rows whose timestamps lie this close are one frame
-    (``match_timestamps``); None (default): a quarter of the log's sampling interval;
-    0: exact equality. Rows that share their frame with no other drone are counted in
-    ``unmatched_rows`` and reported by an ``UnmatchedRowsWarning``."""
+    Parameters
+    ----------
+    path
+        The ``.csv`` or ``.parquet`` file.
+    time_tolerance
+        s: rows whose timestamps lie this close are one frame
+        ([`match_timestamps`][fsapio.flight_log.match_timestamps]); None (default): a quarter
+        of the log's sampling interval; 0: exact equality.
+
+    Returns
+    -------
+    FlightLog
+        The log.
+
+    Raises
+    ------
+    ConfigError
+        A problem in the file (a missing column, a bad cell, inconsistent rows), naming the
+        file, the row and the column.
+
+    Warns
+    -----
+    UnmatchedRowsWarning
+        Rows that share their frame with no other drone (counted in ``unmatched_rows``).
+    """
     try:
         log = _read(path, checked_tolerance(time_tolerance))
     finally:

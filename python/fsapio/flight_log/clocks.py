@@ -20,9 +20,23 @@ TOLERANCE_FRACTION = 0.25
 def derive_velocities(
     times: NDArray[np.float64], positions: NDArray[np.float64], present: NDArray[np.bool_]
 ) -> NDArray[np.float64]:
-    """Velocities (T, N, 3) from positions by ``numpy.gradient`` over each run of
-    consecutive present timestamps of each drone (see the module docs); NaN where
-    absent."""
+    """Velocities from positions by ``numpy.gradient`` over each run of consecutive present
+    timestamps of each drone (see the module docs).
+
+    Parameters
+    ----------
+    times
+        (T,) strictly increasing, s.
+    positions
+        (T, N, 3), m.
+    present
+        (T, N) bool.
+
+    Returns
+    -------
+    numpy.ndarray
+        (T, N, 3), m/s; NaN where absent.
+    """
     velocities = np.full_like(positions, np.nan)
     always = present.all(axis=0)
     if len(times) > 1 and always.any():
@@ -52,12 +66,25 @@ def derive_velocities(
 
 
 def sampling_interval(t: NDArray[np.float64], drone: NDArray[np.intp]) -> float | None:
-    """The log's sampling interval, s: the smallest, over the drones, of the median
-    positive interval between one drone's consecutive rows (``t`` the rows' times,
-    ``drone`` their drone codes). A drone's own rows are spaced by its logging period
-    whatever its clock's offset, so the offset does not bias this; the median ignores a
-    few lost or jittered rows, and the smallest drone keeps a fast-logging drone's
-    consecutive samples out of one frame. None when no drone has two distinct times."""
+    """The log's sampling interval, s: the smallest, over the drones, of the median positive
+    interval between one drone's consecutive rows.
+
+    A drone's own rows are spaced by its logging period whatever its clock's offset, so the
+    offset does not bias this; the median ignores a few lost or jittered rows, and the
+    smallest drone keeps a fast-logging drone's consecutive samples out of one frame.
+
+    Parameters
+    ----------
+    t
+        (rows,) the rows' times, s.
+    drone
+        (rows,) their drone codes.
+
+    Returns
+    -------
+    float or None
+        s; None when no drone has two distinct times.
+    """
     order = np.lexsort((t, drone))
     ts, ds = t[order], drone[order]
     same = ds[1:] == ds[:-1]
@@ -90,21 +117,32 @@ def checked_tolerance(time_tolerance: float | None) -> float | None:
 def match_timestamps(
     t: NDArray[np.float64], drone: NDArray[np.intp], time_tolerance: float | None = None
 ) -> tuple[NDArray[np.float64], NDArray[np.intp], float]:
-    """Groups rows into frames: ``(times, frame_of_row, tolerance)``.
+    """Groups rows into frames.
 
-    ``t`` (rows,) the rows' timestamps, s; ``drone`` their drone codes (for the default
-    tolerance only). The distinct timestamps are taken in increasing order and each
-    frame gathers those within ``tolerance`` of its earliest one (so a frame spans at
-    most ``tolerance`` s); its time is the timestamp most of its rows carry (the
-    earliest on a tie), so an exactly synchronous log keeps its times unchanged and a
-    drone with an offset clock takes the others' times. Positions are not moved: a row
-    matched to a frame δ s from its own time is off by |v|·δ (1.5 cm for 1 ms at
-    15 m/s).
+    The distinct timestamps are taken in increasing order and each frame gathers those
+    within ``tolerance`` of its earliest one (so a frame spans at most ``tolerance`` s); its
+    time is the timestamp most of its rows carry (the earliest on a tie), so an exactly
+    synchronous log keeps its times unchanged and a drone with an offset clock takes the
+    others' times. Positions are not moved: a row matched to a frame δ s from its own time
+    is off by |v|·δ (1.5 cm for 1 ms at 15 m/s).
 
-    ``time_tolerance``: s, finite and ≥ 0 (0: exact equality, the behaviour of earlier
-    versions); None: ``TOLERANCE_FRACTION`` ×
-    [`sampling_interval`][fsapio.flight_log.sampling_interval] (0 when the interval is unknown: no
-    drone has two timestamps)."""
+    Parameters
+    ----------
+    t
+        (rows,) the rows' timestamps, s.
+    drone
+        (rows,) their drone codes (for the default tolerance only).
+    time_tolerance
+        s, finite and ≥ 0 (0: exact equality, the behaviour of earlier versions); None:
+        ``TOLERANCE_FRACTION`` × [`sampling_interval`][fsapio.flight_log.sampling_interval]
+        (0 when the interval is unknown: no drone has two timestamps).
+
+    Returns
+    -------
+    tuple
+        ``(times, frame_of_row, tolerance)``: the (T,) frame times, s, the (rows,) frame of
+        each row and the tolerance used, s.
+    """
     checked = checked_tolerance(time_tolerance)
     if checked is None:
         interval = sampling_interval(t, drone)

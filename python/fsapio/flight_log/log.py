@@ -34,15 +34,32 @@ class UnmatchedRowsWarning(UserWarning):
 class FlightLog:
     """A log of N drones at T frames (instants matched within ``time_tolerance``).
 
-    ``times`` (T,) strictly increasing, s; ``ids`` the N drone ids; ``positions`` and
-    ``velocities`` (T, N, 3), NaN where a drone is absent; ``present`` (T, N) bool;
-    ``derived_velocities`` whether velocities came from finite differences;
-    ``skipped_rows`` rows dropped for an empty or non-finite number; ``duplicate_rows``
-    identical repeated rows dropped; ``source`` the file name; ``time_tolerance`` the
-    tolerance the rows were matched into frames with (s); ``aligned_rows`` the rows
-    whose own ``t`` differed from their frame's (and was replaced by it);
-    ``unmatched_rows`` the rows that share their frame with no other drone (always 0
-    for a single drone).
+    Parameters
+    ----------
+    times
+        (T,) strictly increasing, s.
+    ids
+        The N drone ids.
+    positions
+        (T, N, 3), m; NaN where a drone is absent.
+    velocities
+        (T, N, 3), m/s; NaN where a drone is absent.
+    present
+        (T, N) bool.
+    derived_velocities
+        Whether velocities came from finite differences.
+    skipped_rows
+        Rows dropped for an empty or non-finite number.
+    duplicate_rows
+        Identical repeated rows dropped.
+    source
+        The file name.
+    time_tolerance
+        The tolerance the rows were matched into frames with, s.
+    aligned_rows
+        The rows whose own ``t`` differed from their frame's (and was replaced by it).
+    unmatched_rows
+        The rows that share their frame with no other drone (always 0 for a single drone).
     """
 
     times: NDArray[np.float64]
@@ -258,13 +275,32 @@ def _grid(
 
 def warn_unmatched(log: FlightLog, stacklevel: int = 2) -> None:
     """Issues the [`UnmatchedRowsWarning`][fsapio.flight_log.UnmatchedRowsWarning] of ``log``
-    (nothing when every row shares its frame with another drone)."""
+    (nothing when every row shares its frame with another drone).
+
+    Parameters
+    ----------
+    log
+        The log.
+    stacklevel
+        As for ``warnings.warn``.
+    """
     if log.unmatched_rows:
         warnings.warn(unmatched_message(log), UnmatchedRowsWarning, stacklevel=stacklevel + 1)
 
 
 def unmatched_message(log: FlightLog) -> str:
-    """The sentence that reports ``log.unmatched_rows``: count, drones, tolerance."""
+    """The sentence that reports ``log.unmatched_rows``: count, drones, tolerance.
+
+    Parameters
+    ----------
+    log
+        The log.
+
+    Returns
+    -------
+    str
+        The sentence.
+    """
     alone = log.present & (log.present.sum(axis=1) == 1)[:, None]
     per_drone = alone.sum(axis=0)
     worst = np.argsort(-per_drone, kind="stable")[: min(3, int((per_drone > 0).sum()))]

@@ -24,10 +24,30 @@ from fsapio.flight_log.log import (
 def read_flight_log_python(
     path: str | os.PathLike[str], time_tolerance: float | None = None
 ) -> FlightLog:
-    """Reads a log line by line with ``csv`` (see the module docs): the exact
-    reference for every cell Python's ``float`` accepts, and the source of every error
-    message (line and column). Slower than ``read_flight_log``, same result (and the
-    same ``time_tolerance`` and ``UnmatchedRowsWarning``)."""
+    """Reads a log line by line with ``csv`` (see the module docs): the exact reference for
+    every cell Python's ``float`` accepts, and the source of every error message (line and
+    column).
+
+    Slower than [`read_flight_log`][fsapio.flight_log.read_flight_log], same result (and the
+    same ``time_tolerance`` and ``UnmatchedRowsWarning``).
+
+    Parameters
+    ----------
+    path
+        The CSV file.
+    time_tolerance
+        As for [`read_flight_log`][fsapio.flight_log.read_flight_log].
+
+    Returns
+    -------
+    FlightLog
+        The log.
+
+    Raises
+    ------
+    ConfigError
+        A problem in the file, naming its line and column.
+    """
     log = read_lines(path, checked_tolerance(time_tolerance))
     warn_unmatched(log)
     return log

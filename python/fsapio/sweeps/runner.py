@@ -260,10 +260,27 @@ class _Collector:
 # ----------------------------------------------------------------------- result
 @dataclass
 class SweepResult:
-    """What a sweep did: ``rows`` (every row in ``out``, in run order), ``total`` runs,
-    ``skipped`` (already written by an earlier session), ``ran`` (written now),
-    ``failures`` (rows ``{run_id, point, controller, seed, error}``), and the
-    ``summary`` files written (empty when ``summary=False``)."""
+    """What a sweep did.
+
+    Parameters
+    ----------
+    out
+        The result folder.
+    rows
+        Every row in ``out``, in run order.
+    total
+        The sweep's runs.
+    skipped
+        Runs already written by an earlier session.
+    ran
+        Runs written now.
+    failures
+        Rows ``{run_id, point, controller, seed, error}``.
+    wall_time
+        s.
+    summary
+        The summary files written (empty when ``summary=False``).
+    """
 
     out: Path
     rows: list[dict[str, Any]]
@@ -317,16 +334,58 @@ def sweep(
 ) -> SweepResult:
     """Runs a sweep and streams its rows to ``out`` (see the module docs).
 
-    ``spec``: a sweep file's path, its content as a mapping, or a [`SweepSpec`][fsapio.SweepSpec].
-    ``client``: ``None`` (this machine, ``workers`` threads, default one per core), a
-    scheduler address, a ``distributed.Client`` (not closed here) or a cluster
-    object (``LocalCluster``, dask-jobqueue's ``SLURMCluster``, …).
-    ``format``: ``"parquet"`` or ``"csv"`` for new parts. Rerunning with the same
-    ``out`` resumes; an ``out`` holding another sweep is a [`SweepError`][fsapio.SweepError], as is
-    an unreachable scheduler (after ``connect_timeout`` s, before anything is
-    written). ``summary``: write ``out/summary`` at the end, with ``interval`` CIs and,
-    given a ``baseline`` controller, paired tests against it
-    ([`fsapio.sweeps.summary.write_summary`][fsapio.sweeps.summary.write_summary])."""
+    Rerunning with the same ``out`` resumes.
+
+    Parameters
+    ----------
+    spec
+        A sweep file's path, its content as a mapping, or a [`SweepSpec`][fsapio.SweepSpec].
+    client
+        ``None`` (this machine, ``workers`` threads), a scheduler address, a
+        ``distributed.Client`` (not closed here) or a cluster object (``LocalCluster``,
+        dask-jobqueue's ``SLURMCluster``, …).
+    out
+        The result folder (None: ``<sweep file stem>-results`` in the current directory,
+        ``sweep-results`` for a spec not read from a file).
+    workers
+        Threads on this machine (default one per core); only without ``client``.
+    format
+        ``"parquet"`` or ``"csv"`` for new parts.
+    quiet
+        ``False`` shows progress.
+    summary
+        Write ``out/summary`` at the end
+        ([`fsapio.sweeps.summary.write_summary`][fsapio.sweeps.summary.write_summary]).
+    batch_size
+        Finished rows are written as one part per ``batch_size`` rows (≥ 1) or
+    flush_seconds
+        per ``flush_seconds`` s (≥ 0), whichever comes first.
+    retries
+        On a Dask cluster: how often a task that erred on a worker, or that the cluster
+        failed (a lost worker, a lost result), is submitted again.
+    connect_timeout
+        How long to wait for the scheduler, s.
+    interval
+        The summary's interval method (``"bca"``, ``"percentile"`` or ``"t"``).
+    baseline
+        A controller the summary pairs the others against, or None.
+
+    Returns
+    -------
+    SweepResult
+        The rows, counts, failures and summary files.
+
+    Raises
+    ------
+    ValueError
+        ``workers`` not a positive int or given with ``client``, ``batch_size < 1`` or
+        ``flush_seconds < 0``.
+    SweepError
+        An ``out`` holding another sweep, or an unreachable scheduler (after
+        ``connect_timeout`` s, before anything is written).
+    ConfigError
+        A problem in the sweep file.
+    """
     from fsapio._progress import progress  # tqdm: imported when a sweep runs
 
     started = time.perf_counter()

@@ -66,12 +66,35 @@ class SweepSpec:
     """A validated sweep (build it with [`from_dict`][fsapio.SweepSpec.from_dict] or
     [`load_sweep`][fsapio.load_sweep]).
 
-    ``points`` holds only the swept names (``swept``); ``fixed`` the values shared by
-    every run; ``metrics`` the kept metric names; ``plot`` those the summary plots;
-    ``frame`` is ``"point"`` (one frozen safety frame per grid point, fitted on a
-    plain-APF run of its nominal geometry, as [`fsapio.compare`][fsapio.compare] does) or
-    ``"run"`` (each run calibrated on its own scenario, [`fsapio.simulate`][fsapio.simulate]'s
-    default)."""
+    Parameters
+    ----------
+    scenario
+        A built-in scenario name or a scenario file.
+    controllers
+        The controllers flown.
+    seeds
+        The seeds flown at every point.
+    fixed
+        The values shared by every run.
+    swept
+        The swept names.
+    points
+        The grid points; each holds only the swept names.
+    metrics
+        The kept metric names.
+    plot
+        The metrics the summary plots.
+    frame
+        ``"point"`` (one frozen safety frame per grid point, fitted on a plain-APF run of
+        its nominal geometry, as [`fsapio.compare`][fsapio.compare] does) or ``"run"`` (each
+        run calibrated on its own scenario, [`fsapio.simulate`][fsapio.simulate]'s default).
+    description
+        Free text.
+    file
+        The sweep file's name (in errors).
+    scenario_data
+        For a scenario file: the loaded scenario's ``to_dict()`` (shipped to workers).
+    """
 
     scenario: str
     controllers: tuple[str, ...]
@@ -96,11 +119,33 @@ class SweepSpec:
         base_dir: Path | None = None,
         quiet: bool = True,
     ) -> SweepSpec:
-        """Validates the content of a sweep file (as parsed TOML, or the same shape in
-        Python); relative scenario paths are resolved against ``base_dir``. A sweep is
-        at most ``fsapio._limits.MAX_SWEEP_RUNS`` runs (checked before the grid is
-        expanded); ``quiet=False`` shows a progress bar while the points of a large
-        grid are checked (each point's scenario is built once)."""
+        """Validates the content of a sweep file (as parsed TOML, or the same shape in Python).
+
+        A sweep is at most ``fsapio._limits.MAX_SWEEP_RUNS`` runs (checked before the grid is
+        expanded).
+
+        Parameters
+        ----------
+        data
+            The file's content.
+        file
+            Names it in errors.
+        base_dir
+            Relative scenario paths are resolved against it.
+        quiet
+            ``False`` shows a progress bar while the points of a large grid are checked (each
+            point's scenario is built once).
+
+        Returns
+        -------
+        SweepSpec
+            The validated sweep.
+
+        Raises
+        ------
+        ConfigError
+            A problem in ``data``, naming ``file`` and the key.
+        """
         return cls(**validate_sweep(data, str(file), base_dir or Path.cwd(), quiet))
 
     # ------------------------------------------------------------------- expansion
@@ -110,8 +155,18 @@ class SweepSpec:
         return self.scenario_data is None
 
     def runs(self, bar: Any = None) -> list[Run]:
-        """Every run, in order: points, then controllers, then seeds (``bar``: a
-        progress bar advanced once per point, or None)."""
+        """Every run, in order: points, then controllers, then seeds.
+
+        Parameters
+        ----------
+        bar
+            A progress bar advanced once per point, or None.
+
+        Returns
+        -------
+        list of Run
+            The runs.
+        """
         out: list[Run] = []
         for p, point in enumerate(self.points):
             if bar is not None:
@@ -149,7 +204,22 @@ class SweepSpec:
         return "file:" + _digest(self.scenario_data)
 
     def run_id(self, values: Mapping[str, Any], controller: str, seed: int) -> str:
-        """The stable id of one run (16 hex digits)."""
+        """The stable id of one run (16 hex digits).
+
+        Parameters
+        ----------
+        values
+            The point's swept values.
+        controller
+            The controller.
+        seed
+            The seed.
+
+        Returns
+        -------
+        str
+            The id.
+        """
         return _digest(
             {
                 "format": SPEC_FORMAT,
@@ -217,6 +287,24 @@ def _digest(data: Any) -> str:
 
 def load_sweep(path: str | os.PathLike[str], quiet: bool = True) -> SweepSpec:
     """Reads and validates a sweep file (TOML; a UTF-8 byte-order mark at its start, as
-    spreadsheet programs and Windows editors write, is accepted as in scenario files)."""
+    spreadsheet programs and Windows editors write, is accepted as in scenario files).
+
+    Parameters
+    ----------
+    path
+        The file.
+    quiet
+        As for [`SweepSpec.from_dict`][fsapio.SweepSpec.from_dict].
+
+    Returns
+    -------
+    SweepSpec
+        The validated sweep.
+
+    Raises
+    ------
+    ConfigError
+        A problem in the file, naming the key.
+    """
     data, label, base_dir = read_sweep_file(path)
     return SweepSpec.from_dict(data, label, base_dir, quiet)

@@ -38,10 +38,26 @@ def summarize(
     interval: str = "bca",
     baseline: str | None = None,
 ) -> list[dict[str, Any]]:
-    """One record per (point, controller) present in ``rows``, in run order:
-    ``point``, the swept values, ``controller``, ``n``, ``stats``
-    ``{metric: Interval}`` and, with ``baseline``, ``paired`` ``{metric: PairedTest}``
-    on the seeds both flew at that point (empty for the baseline itself)."""
+    """One record per (point, controller) present in ``rows``, in run order.
+
+    Parameters
+    ----------
+    meta
+        The sweep's metadata (``out/sweep.json``).
+    rows
+        The sweep's rows.
+    interval
+        The interval method (``"bca"``, ``"percentile"`` or ``"t"``).
+    baseline
+        A controller the others are paired against, or None.
+
+    Returns
+    -------
+    list of dict
+        ``point``, the swept values, ``controller``, ``n``, ``stats``
+        ``{metric: Interval}`` and, with ``baseline``, ``paired`` ``{metric: PairedTest}``
+        on the seeds both flew at that point (empty for the baseline itself).
+    """
     spec = meta["spec"]
     if interval not in INTERVAL_METHODS:
         raise ValueError(f"interval must be one of {', '.join(INTERVAL_METHODS)}; got {interval!r}")
@@ -104,8 +120,21 @@ def _paired_cell(test: PairedTest) -> str:
 
 
 def to_markdown(meta: Mapping[str, Any], records: Sequence[Mapping[str, Any]]) -> str:
-    """The summary as a markdown table (``n/a`` where a sample has no interval), and
-    with a baseline a second table of the paired differences."""
+    """The summary as a markdown table (``n/a`` where a sample has no interval), and with a
+    baseline a second table of the paired differences.
+
+    Parameters
+    ----------
+    meta
+        The sweep's metadata.
+    records
+        From [`summarize`][fsapio.sweeps.summary.summarize].
+
+    Returns
+    -------
+    str
+        The markdown.
+    """
     spec = meta["spec"]
     total = meta["total"]
     done = sum(r["n"] for r in records)
@@ -268,9 +297,22 @@ def _plot(
 def write_summary(
     out: str | os.PathLike[str], interval: str = "bca", baseline: str | None = None
 ) -> list[Path]:
-    """Writes ``out/summary`` from ``out``'s rows alone (see the module docs), with
-    ``interval`` CIs and, given a ``baseline`` controller, the paired tests against
-    it; returns the files written."""
+    """Writes ``out/summary`` from ``out``'s rows alone (see the module docs).
+
+    Parameters
+    ----------
+    out
+        A sweep's result folder.
+    interval
+        The interval method (``"bca"``, ``"percentile"`` or ``"t"``).
+    baseline
+        A controller the others are paired against, or None.
+
+    Returns
+    -------
+    list of Path
+        The files written.
+    """
     out = Path(out)
     meta, rows = load_results(out)
     records = summarize(meta, rows, interval, baseline)
