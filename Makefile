@@ -16,7 +16,7 @@ CARGO ?= cargo
 # Sources whose change requires rebuilding the extension.
 NATIVE_SOURCES := $(shell find crates -name '*.rs' -o -name Cargo.toml) Cargo.toml Cargo.lock pyproject.toml
 
-.PHONY: help venv build wheel run test test-rust test-python test-wheel lint docs fmt bench fuzz soak clean
+.PHONY: help venv build wheel run test test-rust test-python test-wheel lint docs docs-figures fmt bench fuzz soak clean
 
 help: ## List the targets
 	@grep -hE '^[a-zA-Z_-]+:.*## ' $(MAKEFILE_LIST) | awk -F ':.*## ' '{printf "  make %-12s %s\n", $$1, $$2}'
@@ -79,6 +79,9 @@ docs: $(STAMP) ## The documentation site in site/ (mkdocs + mkdocstrings) and th
 	NO_MKDOCS_2_WARNING=1 $(VENV_ABS)/bin/mkdocs build --strict --quiet
 	$(PY) tools/check_api_docs.py --site site --src python
 	RUSTDOCFLAGS="-D warnings" $(CARGO) doc --workspace --no-deps --locked --quiet
+
+docs-figures: build ## Redraw the figures of the method, zones, scenario-file, envs and benchmark pages into docs/figures/ (tools/doc_figures.py; by hand, not by make test)
+	$(PY) tools/doc_figures.py --out docs/figures
 
 fmt: $(STAMP) ## Format Rust and Python sources in place
 	$(CARGO) fmt --all
