@@ -83,9 +83,9 @@ def danger_labels(
 class FrameAssessment:
     """The test of a frame on plain-APF runs.
 
-    ``values`` holds ``auc`` (raw score vs danger), ``recall``, ``precision``, ``share``
-    (of the high-risk zone), ``danger_safe`` (danger drone-steps scored ≤ θ1), the counts,
-    and ``passes``.
+    Its attributes: ``auc`` (raw score vs danger), ``recall``, ``precision``, ``share``
+    (of the high-risk zone), ``danger_safe`` (danger drone-steps scored ≤ θ1), the counts
+    ``drone_steps``, ``danger_steps`` and ``high_risk_steps``, and ``passes``.
 
     Parameters
     ----------
@@ -96,7 +96,7 @@ class FrameAssessment:
     calibration
         How the frame was calibrated.
     values
-        The measures, by name.
+        The measures, by attribute name.
     """
 
     def __init__(self, scenario: str, runs: int, calibration: str, values: dict[str, Any]) -> None:

@@ -410,8 +410,8 @@ def simulate(
     >>> result = fsapio.simulate(fsapio.Scenario.antipodal(n=4), controller="fsa-pio")
     >>> result.positions.shape[1:]
     (4, 3)
-    >>> sorted(result.metrics)[:3]
-    ['arrival_time', 'collisions', 'conflict_steps']
+    >>> result.metrics["collisions"]
+    0.0
     """
     check_progress(progress)
     if isinstance(scenario, str):

@@ -207,7 +207,7 @@ class Scenario:
     >>> start = np.array([[0.0, 0.0, 50.0], [100.0, 0.0, 50.0]])
     >>> scenario = fsapio.Scenario(start, np.zeros((2, 3)), goals=start[::-1].copy(),
     ...                            parameters={"sim.duration": 20.0})
-    >>> scenario.n_drones, scenario.parameters["sim.duration"]
+    >>> scenario.n_drones, scenario.parameters()["sim.duration"]
     (2, 20.0)
     """
 
@@ -470,7 +470,8 @@ class Scenario:
 
     @classmethod
     def load(cls, path: str | os.PathLike[str]) -> Scenario:
-        """Reads a scenario file (TOML; [`fsapio.scenario_file.load_scenario`][fsapio.scenario_file.load_scenario]).
+        """Reads a scenario file (TOML;
+        [`fsapio.scenario_file.load_scenario`][fsapio.scenario_file.load_scenario]).
 
         Parameters
         ----------
