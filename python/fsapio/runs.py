@@ -126,21 +126,38 @@ class SimResult:
         return path
 
     def to_arrow(self) -> Any:
-        """The recorded arrays as a ``pyarrow.Table`` in long form: one row per recorded
-        step and drone (step-major), columns ``t`` (s), ``id`` (the drone's index), then
-        what the run recorded: ``x``, ``y``, ``z`` (m), ``vx``, ``vy``, ``vz`` (m/s),
-        ``score``, ``zone`` (0 safe, 1 alert, 2 high-risk) and one column per indicator
-        (``fsapio.INDICATOR_NAMES``, then the obstacle columns). Its ``t, id, x, y, z``
-        (and velocity) columns form a flight log that ``fsapio.flight_log`` and
-        ``fsapio score`` read (``score`` and ``zone`` they ignore; select the columns
-        before writing, as other names are refused)."""
+        """The recorded arrays as a ``pyarrow.Table`` in long form.
+
+        One row per recorded step and drone (step-major), columns ``t`` (s), ``id`` (the drone's
+        index), then what the run recorded: ``x``, ``y``, ``z`` (m), ``vx``, ``vy``, ``vz``
+        (m/s), ``score``, ``zone`` (0 safe, 1 alert, 2 high-risk) and one column per indicator
+        ([`fsapio.INDICATOR_NAMES`][fsapio.INDICATOR_NAMES], then the obstacle columns). Its
+        ``t, id, x, y, z`` (and velocity) columns form a flight log that
+        [`fsapio.flight_log`][fsapio.flight_log] and ``fsapio score`` read (``score`` and
+        ``zone`` they ignore; select the columns before writing, as other names are refused).
+
+        Returns
+        -------
+        pyarrow.Table
+            T·N rows.
+        """
         from fsapio._trajectory_table import trajectory_table
 
         return trajectory_table(self)
 
     def to_pandas(self) -> Any:
-        """:meth:`to_arrow` as a ``pandas.DataFrame`` (pandas is optional: an
-        ``ImportError`` saying so without it)."""
+        """[`to_arrow`][fsapio.SimResult.to_arrow] as a ``pandas.DataFrame``.
+
+        Returns
+        -------
+        pandas.DataFrame
+            T·N rows.
+
+        Raises
+        ------
+        ImportError
+            Without pandas (it is optional), saying so.
+        """
         import importlib.util
 
         if importlib.util.find_spec("pandas") is None:
