@@ -9,6 +9,8 @@ It fails (exit status 1, every problem listed) when
 - a function, method or class the reference renders has a signature parameter that its
   numpy ``Parameters`` (or ``Other Parameters``) section does not name (a class's
   parameters are its constructor's: named in the class docstring or in ``__init__``'s);
+- a function or method (not a property) that is annotated to return something has no
+  ``Returns`` (or ``Yields``) section;
 - a public function or class of a rendered module or class has no docstring, which
   hides it from the reference (mkdocstrings skips objects without one).
 
@@ -85,6 +87,19 @@ def undocumented_parameters(obj: griffe.Object) -> list[str]:
     return [name for name in signature_parameters(obj) if name not in names]
 
 
+def lacks_returns(obj: griffe.Object) -> bool:
+    """Whether ``obj`` is a function or method (not a property) annotated to return
+    something other than None whose numpy docstring has no ``Returns`` or ``Yields``
+    section. An unannotated return is not judged."""
+    if not obj.is_function or "property" in obj.labels or obj.docstring is None:
+        return False
+    returns = obj.returns  # type: ignore[attr-defined]
+    if returns is None or str(returns) in ("None", "NoReturn", "Never"):
+        return False
+    kinds = {section.kind for section in obj.docstring.parse("numpy")}
+    return not kinds & {griffe.DocstringSectionKind.returns, griffe.DocstringSectionKind.yields}
+
+
 def roles_in(text: str) -> list[str]:
     """Every Sphinx role left in ``text`` (a docstring), as written."""
     return [
@@ -159,6 +174,8 @@ def check_objects(objects: Iterable[griffe.Object]) -> list[str]:
             problems.append(
                 f"{obj.path}: Sphinx role {role} (write [`name`][fsapio.path] or `name`)"
             )
+        if lacks_returns(obj):
+            problems.append(f"{obj.path}: returns {obj.returns} but has no Returns section")
         missing = undocumented_parameters(obj)
         if missing:
             problems.append(
@@ -213,7 +230,8 @@ def main(argv: list[str] | None = None) -> int:
             print(f"  {problem}", file=sys.stderr)
         return 1
     print(
-        f"check_api_docs: {len(paths)} rendered objects, no role left, every parameter documented"
+        f"check_api_docs: {len(paths)} rendered objects, no role left, every parameter and "
+        "return value documented"
     )
     return 0
 

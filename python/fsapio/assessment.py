@@ -114,7 +114,13 @@ class FrameAssessment:
         self.passes: bool = values["passes"]
 
     def as_dict(self) -> dict[str, Any]:
-        """Everything as plain data."""
+        """Everything as plain data.
+
+        Returns
+        -------
+        dict
+            The attributes by name.
+        """
         return dict(vars(self))
 
     def __str__(self) -> str:

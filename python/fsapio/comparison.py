@@ -256,7 +256,13 @@ class Comparison:
         (``mean (no spread)``, ``(1 run)`` or ``(n < 6)`` without an interval); with a
         baseline, a second table of the paired differences against it with their raw
         and Holm-adjusted Wilcoxon p-values; then the notes of
-        [`to_text`][fsapio.Comparison.to_text]."""
+        [`to_text`][fsapio.Comparison.to_text].
+
+        Returns
+        -------
+        str
+            Markdown.
+        """
         return markdown_text(self)
 
     def to_dict(self) -> dict[str, Any]:
@@ -269,7 +275,13 @@ class Comparison:
         ``multiplicity`` and ``paired``: ``{name: {metric: {"difference", "low",
         "high", "note", "p_value", "p_floor", "at_floor", "p_holm", "n",
         "n_nonzero"}}}``; ``per_run``: ``{name: [{metric: value}, …]}``, run k at
-        index k."""
+        index k.
+
+        Returns
+        -------
+        dict
+            JSON-ready data.
+        """
         metrics = sorted({m for stats in self.intervals.values() for m in stats})
         return {
             "scenario": self.scenario,
@@ -326,7 +338,13 @@ class Comparison:
         }
 
     def to_json(self) -> str:
-        """[`to_dict`][fsapio.Comparison.to_dict] as JSON (strict: NaN written as ``null``)."""
+        """[`to_dict`][fsapio.Comparison.to_dict] as JSON (strict: NaN written as ``null``).
+
+        Returns
+        -------
+        str
+            JSON text.
+        """
         return json.dumps(self.to_dict(), indent=2, sort_keys=True, allow_nan=False)
 
     def to_csv(self, path: str | os.PathLike[str]) -> Path:
@@ -376,7 +394,13 @@ class Comparison:
         """The runs as a ``pyarrow.Table``: one row per controller and run, columns
         ``controller``, ``run`` (k), ``seed`` (the seed of run k: ``seed + k``), then
         every metric (float64; null where a controller does not report it, e.g. the
-        filter's shares)."""
+        filter's shares).
+
+        Returns
+        -------
+        pyarrow.Table
+            One row per controller and run.
+        """
         import pyarrow as pa
 
         metrics = sorted({m for runs in self.per_run.values() for run in runs for m in run})
@@ -392,7 +416,18 @@ class Comparison:
 
     def to_pandas(self) -> Any:
         """[`to_arrow`][fsapio.Comparison.to_arrow] as a ``pandas.DataFrame`` (pandas is optional:
-        an ``ImportError`` saying so without it)."""
+        an ``ImportError`` saying so without it).
+
+        Returns
+        -------
+        pandas.DataFrame
+            One row per controller and run.
+
+        Raises
+        ------
+        ImportError
+            Without pandas, saying so.
+        """
         import importlib.util
 
         if importlib.util.find_spec("pandas") is None:

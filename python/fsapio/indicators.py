@@ -86,7 +86,13 @@ class Indicators:
 
     def matrix(self) -> NDArray[np.float64]:
         """The (N, M) indicator matrix, columns in [`names`][fsapio.indicators.Indicators.names]
-        order (M = 8, or 10 with obstacles)."""
+        order (M = 8, or 10 with obstacles).
+
+        Returns
+        -------
+        numpy.ndarray
+            (N, M) float64.
+        """
         return np.column_stack([self._columns[name] for name in self.names]).reshape(
             len(self), len(self.names)
         )

@@ -40,7 +40,13 @@ class Cylinder:
             raise ValueError(f"height must be > 0; got {self.height}")
 
     def as_tuple(self) -> tuple[float, float, float, float]:
-        """``(center_x, center_y, radius, height)``."""
+        """``(center_x, center_y, radius, height)``.
+
+        Returns
+        -------
+        tuple of float
+            m each.
+        """
         return (self.center_x, self.center_y, self.radius, self.height)
 
     def __repr__(self) -> str:

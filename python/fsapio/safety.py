@@ -155,7 +155,13 @@ class SafetyModel:
         return self._native.score(as_float_array(matrix, "matrix"))
 
     def to_json(self) -> str:
-        """The frame as JSON; [`from_json`][fsapio.SafetyModel.from_json] reads it back exactly."""
+        """The frame as JSON; [`from_json`][fsapio.SafetyModel.from_json] reads it back exactly.
+
+        Returns
+        -------
+        str
+            JSON text.
+        """
         return self._native.to_json()
 
     @classmethod
@@ -274,7 +280,13 @@ class SafetyModel:
 
     def describe(self) -> str:
         """A few lines for a person: calibration, components, explained variance, the
-        weight of each indicator in the raw score, and the map's knots."""
+        weight of each indicator in the raw score, and the map's knots.
+
+        Returns
+        -------
+        str
+            The text, one item a line.
+        """
         names = [*INDICATOR_NAMES, *OBSTACLE_INDICATOR_NAMES][: self.n_features]
         gamma = self.explained_variance_ratio
         if len(self.danger_weights):

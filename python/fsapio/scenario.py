@@ -141,7 +141,13 @@ class Formation:
         self.radii = None if radii is None else _radii(radii, len(self.slots), "radii")
 
     def initial_positions(self) -> NDArray[np.float64]:
-        """(K, 3) slot positions at t = 0."""
+        """(K, 3) slot positions at t = 0.
+
+        Returns
+        -------
+        numpy.ndarray
+            (K, 3), m.
+        """
         route = self.goal - self.start
         heading = np.arctan2(route[1], route[0]) if np.hypot(route[0], route[1]) > 0 else 0.0
         c, s = np.cos(heading), np.sin(heading)
@@ -149,7 +155,13 @@ class Formation:
         return self.start + self.slots @ rotation.T
 
     def initial_velocities(self) -> NDArray[np.float64]:
-        """(K, 3): every member flying along the route at cruise speed."""
+        """(K, 3): every member flying along the route at cruise speed.
+
+        Returns
+        -------
+        numpy.ndarray
+            (K, 3), m/s.
+        """
         route = self.goal - self.start
         length = np.linalg.norm(route)
         direction = route / length if length > 0 else np.zeros(3)
@@ -492,7 +504,13 @@ class Scenario:
 
     def to_toml(self) -> str:
         """The scenario as a scenario file
-        ([`fsapio.scenario_file.dumps_scenario`][fsapio.scenario_file.dumps_scenario])."""
+        ([`fsapio.scenario_file.dumps_scenario`][fsapio.scenario_file.dumps_scenario]).
+
+        Returns
+        -------
+        str
+            The TOML text.
+        """
         return dumps_scenario(self)
 
     def with_parameters(self, parameters: Mapping[str, Any]) -> Scenario:
@@ -519,7 +537,13 @@ class Scenario:
     def parameters(self) -> dict[str, Any]:
         """Every parameter by dotted name ([`PARAMETER_NAMES`][fsapio.PARAMETER_NAMES]: a float; a
         flag such as ``filter.cbf`` a bool; a count whose 0 means none, ``safety.max_neighbors``, an
-        int or None), then every named choice (a str)."""
+        int or None), then every named choice (a str).
+
+        Returns
+        -------
+        dict
+            Values by dotted name.
+        """
         out: dict[str, Any] = dict(self._native.parameters())
         for name, value in out.items():
             parameter = PARAMETERS[name]
@@ -533,7 +557,13 @@ class Scenario:
     def to_dict(self) -> dict[str, Any]:
         """Everything that defines the scenario, as plain Python data (JSON-ready);
         [`from_dict`][fsapio.Scenario.from_dict] rebuilds it exactly. ``"radii"`` (one per drone,
-        None for the default) is present only when some drone has a radius of its own."""
+        None for the default) is present only when some drone has a radius of its own.
+
+        Returns
+        -------
+        dict
+            JSON-ready data.
+        """
         return {
             "name": self.name,
             "positions": self.positions.tolist(),

@@ -186,7 +186,13 @@ class Simulation:
 
     def metrics(self) -> dict[str, float]:
         """The metrics of the steps taken so far (the initial state included), as
-        [`fsapio.simulate`][fsapio.simulate] reports them for a whole run."""
+        [`fsapio.simulate`][fsapio.simulate] reports them for a whole run.
+
+        Returns
+        -------
+        dict of float
+            The metrics by name (docs/method.md §6).
+        """
         with self._lock:
             return dict(self._native.metrics())
 
@@ -261,7 +267,13 @@ class Simulation:
         clip and unfiltered), computed as the next [`step`][fsapio.Simulation.step] would; the
         controller's random stream advances as that step would advance it. To fly a correction on
         top of it: ``sim.set_accelerations(sim.controller_command() + correction)`` — with a zero
-        correction the step is the controller's own (for a controller that is not filtered)."""
+        correction the step is the controller's own (for a controller that is not filtered).
+
+        Returns
+        -------
+        numpy.ndarray
+            (N, 3), m/s².
+        """
         with self._lock:
             return self._native.controller_command()
 
@@ -272,7 +284,13 @@ class Simulation:
         and counters. [`set_state`][fsapio.Simulation.set_state] on a simulation of the same
         scenario, controller and frame then steps bit for bit as this one. The run metrics
         accumulated so far are not part of it (a restored simulation's
-        [`metrics`][fsapio.Simulation.metrics] count from the restored state on)."""
+        [`metrics`][fsapio.Simulation.metrics] count from the restored state on).
+
+        Returns
+        -------
+        str
+            JSON text.
+        """
         with self._lock:
             return self._native.get_state()
 
@@ -296,7 +314,13 @@ class Simulation:
             self._native.set_state(state)
 
     def copy(self) -> Simulation:
-        """An independent copy of the whole simulation (metrics included)."""
+        """An independent copy of the whole simulation (metrics included).
+
+        Returns
+        -------
+        Simulation
+            The copy.
+        """
         clone = Simulation.__new__(Simulation)
         clone._lock = threading.RLock()
         with self._lock:

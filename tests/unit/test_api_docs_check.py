@@ -63,6 +63,31 @@ def no_docstring(x):
     pass
 
 
+def returns_undocumented(x: int) -> int:
+    """Returns something, in no Returns section.
+
+    Parameters
+    ----------
+    x
+        A number.
+    """
+
+
+def returns_documented(x: int) -> int:
+    """Returns something.
+
+    Parameters
+    ----------
+    x
+        A number.
+
+    Returns
+    -------
+    int
+        ``x``.
+    """
+
+
 class Thing:
     """A class whose constructor takes x and y; y is missing.
 
@@ -120,6 +145,14 @@ def test_undocumented_parameters_are_named(checker, fake):
     assert checker.undocumented_parameters(package["Documented"]) == []
 
 
+def test_a_missing_returns_section_is_found(checker, fake):
+    _, package = fake
+    assert checker.lacks_returns(package["returns_undocumented"])
+    assert not checker.lacks_returns(package["returns_documented"])
+    assert not checker.lacks_returns(package["documented"])  # unannotated: not judged
+    assert not checker.lacks_returns(package["Thing.method"])
+
+
 def test_roles_are_found_in_docstrings_and_pages(checker):
     assert checker.roles_in("See :class:`Thing` and :py:func:`~pkg.f`.") == [
         ":class:`Thing`",
@@ -156,6 +189,8 @@ def test_the_whole_check_fails_on_a_fake_site(checker, fake, tmp_path, capsys):
     # Not rendered themselves, but public functions of a rendered module: checked too.
     assert "fakepkg.prose_only: parameters not in its Parameters section: x" in report
     assert "fakepkg.no_docstring: public function without a docstring" in report
+    assert "fakepkg.returns_undocumented: returns int but has no Returns section" in report
+    assert "fakepkg.returns_documented:" not in report
     assert "_private" not in report
 
 

@@ -333,7 +333,13 @@ class FsapioParallelEnv(ParallelEnv[str, NDArray[np.float32], NDArray[np.float32
 
     def world_state(self) -> str:
         """The current simulation state as JSON
-        ([`fsapio.Simulation.get_state`][fsapio.Simulation.get_state])."""
+        ([`fsapio.Simulation.get_state`][fsapio.Simulation.get_state]).
+
+        Returns
+        -------
+        str
+            JSON text.
+        """
         with self._guard.exclusive("world_state"):
             if self._worlds is None:
                 raise _fsapio.InvalidArgumentError("world_state: call reset() first")
@@ -342,6 +348,11 @@ class FsapioParallelEnv(ParallelEnv[str, NDArray[np.float32], NDArray[np.float32
     def render(self) -> NDArray[np.uint8] | None:
         """With ``render_mode="rgb_array"``, the world seen from above as an (H, W, 3)
         uint8 frame ([`fsapio.envs.rendering`][fsapio.envs.rendering]); None without a render mode.
+
+        Returns
+        -------
+        numpy.ndarray or None
+            (H, W, 3) uint8, or None.
         """
         with self._guard.exclusive("render"):
             if self.render_mode is None:

@@ -113,7 +113,13 @@ class FsapioSB3VecEnv(VecEnv):
 
     def reset(self) -> NDArray[np.float32]:
         """Resets every world (with the seeds of ``seed``, if any); the drones'
-        observations (num_envs, D)."""
+        observations (num_envs, D).
+
+        Returns
+        -------
+        numpy.ndarray
+            (num_envs, D) float32.
+        """
         seed = self._seeds[0]
         observations, _ = self.vector.reset(seed=seed)
         self._reset_seeds()
@@ -145,7 +151,14 @@ class FsapioSB3VecEnv(VecEnv):
         self,
     ) -> tuple[NDArray[np.float32], NDArray[np.float32], NDArray[np.bool_], list[dict[str, Any]]]:
         """Steps every world; (observations, rewards, dones, infos) per slot (see the
-        module docs)."""
+        module docs).
+
+        Returns
+        -------
+        tuple
+            ``(observations, rewards, dones, infos)``: (num_envs, D), (num_envs,),
+            (num_envs,) and a list of num_envs dicts.
+        """
         if self._actions is None:
             raise _fsapio.InvalidArgumentError("actions: call step_async() before step_wait()")
         actions, self._actions = self._actions, None
@@ -200,7 +213,13 @@ class FsapioSB3VecEnv(VecEnv):
 
     def get_images(self) -> Sequence[NDArray[np.uint8] | None]:
         """One top-view frame per world (not per drone slot), with
-        ``render_mode="rgb_array"``; SB3's ``render()`` tiles them."""
+        ``render_mode="rgb_array"``; SB3's ``render()`` tiles them.
+
+        Returns
+        -------
+        sequence of numpy.ndarray or None
+            One (H, W, 3) uint8 frame per world, or None without a render mode.
+        """
         frames = self.vector.render()
         return [None] * self.worlds if frames is None else list(frames)
 

@@ -129,13 +129,25 @@ class FsapioEnv(gymnasium.Env[NDArray[np.float32], NDArray[np.float32]]):
         )
 
     def render(self) -> NDArray[np.uint8] | None:
-        """With ``render_mode="rgb_array"``, the top view as an (H, W, 3) uint8 frame."""
+        """With ``render_mode="rgb_array"``, the top view as an (H, W, 3) uint8 frame.
+
+        Returns
+        -------
+        numpy.ndarray or None
+            (H, W, 3) uint8, or None without a render mode.
+        """
         frames = self.vector.render()
         return None if frames is None else frames[0]
 
     def world_state(self) -> str:
         """The simulation state as JSON
-        ([`fsapio.Simulation.get_state`][fsapio.Simulation.get_state])."""
+        ([`fsapio.Simulation.get_state`][fsapio.Simulation.get_state]).
+
+        Returns
+        -------
+        str
+            JSON text.
+        """
         return self.vector.world_state(0)
 
     def close(self) -> None:

@@ -394,7 +394,13 @@ class FsapioVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], NDArra
     def render(self) -> tuple[NDArray[np.uint8], ...] | None:
         """With ``render_mode="rgb_array"``, every world seen from above: one (H, W, 3)
         uint8 frame per world ([`fsapio.envs.rendering`][fsapio.envs.rendering]); None without a
-        render mode."""
+        render mode.
+
+        Returns
+        -------
+        tuple of numpy.ndarray, or None
+            One (H, W, 3) uint8 frame per world, or None.
+        """
         with self._guard.exclusive("render"):
             if self.render_mode is None:
                 return None

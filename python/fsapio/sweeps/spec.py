@@ -188,13 +188,25 @@ class SweepSpec:
 
     def scenario_ref(self) -> tuple[str, Any]:
         """What a worker needs to rebuild the scenario: ``("builtin", name)`` or
-        ``("data", scenario.to_dict())`` (workers need not see the scenario file)."""
+        ``("data", scenario.to_dict())`` (workers need not see the scenario file).
+
+        Returns
+        -------
+        tuple
+            ``(kind, value)``.
+        """
         if self.scenario_data is None:
             return ("builtin", self.scenario)
         return ("data", self.scenario_data)
 
     def scenario_identity(self) -> str:
-        """The scenario's name, or a hash of a scenario file's content."""
+        """The scenario's name, or a hash of a scenario file's content.
+
+        Returns
+        -------
+        str
+            The name or the hash.
+        """
         return self._scenario_identity
 
     @cached_property
@@ -232,7 +244,13 @@ class SweepSpec:
         )
 
     def to_dict(self) -> dict[str, Any]:
-        """The normalised spec (JSON-ready); its hash identifies the sweep."""
+        """The normalised spec (JSON-ready); its hash identifies the sweep.
+
+        Returns
+        -------
+        dict
+            JSON-ready data.
+        """
         return {
             "format": SPEC_FORMAT,
             "scenario": self.scenario,
@@ -249,14 +267,26 @@ class SweepSpec:
 
     def digest(self) -> str:
         """A hash of [`to_dict`][fsapio.SweepSpec.to_dict]: equal for two files that describe the
-        same sweep (comments, layout and key order do not matter)."""
+        same sweep (comments, layout and key order do not matter).
+
+        Returns
+        -------
+        str
+            Hex digits.
+        """
         return _digest(self.to_dict())
 
     def columns(self) -> list[tuple[str, str]]:
         """The result columns and their types (``"str"``, ``"int"``, ``"uint"``,
         ``"float"``, ``"bool"``), in order. ``seed`` is ``"uint"`` (unsigned 64-bit,
         as the seeds of the native core) when a seed is beyond 2**63 - 1, which a
-        signed 64-bit Parquet column cannot hold."""
+        signed 64-bit Parquet column cannot hold.
+
+        Returns
+        -------
+        list of tuple
+            ``(name, type)`` pairs.
+        """
         values = {**self.fixed, **(self.points[0] if self.points else {})}
         seed_kind = "uint" if max(self.seeds, default=0) > 2**63 - 1 else "int"
         cols = [("run_id", "str"), ("point", "int"), ("controller", "str"), ("seed", seed_kind)]
