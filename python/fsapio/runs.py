@@ -207,6 +207,15 @@ def load(path: str | os.PathLike[str]) -> SimResult:
         the file.
     OSError
         The file cannot be opened (missing, unreadable, a directory): ``open``'s own error.
+
+    Examples
+    --------
+    >>> import os, tempfile, numpy as np, fsapio
+    >>> run = fsapio.simulate(fsapio.Scenario.antipodal(n=4))
+    >>> with tempfile.TemporaryDirectory() as folder:
+    ...     again = fsapio.load(run.save(os.path.join(folder, "run.npz")))
+    >>> bool(np.array_equal(again.positions, run.positions))
+    True
     """
     # The file is opened here, not by np.load: np.load leaks its handle when the zip
     # directory is unreadable (a truncated file), a ResourceWarning per bad file.
@@ -308,6 +317,18 @@ def evaluate(
     ValueError
         Arrays of the wrong shape or with non-finite values, ``times`` not strictly
         increasing, or a ``safety_model`` of the wrong width; each names the argument.
+
+    Examples
+    --------
+    A run fsapio flew, scored again from its trajectory alone, in its own frame:
+
+    >>> import numpy as np, fsapio
+    >>> scenario = fsapio.Scenario.antipodal(n=4)
+    >>> run = fsapio.simulate(scenario)
+    >>> scored = fsapio.evaluate(scenario, run.times, run.positions, run.velocities,
+    ...                          safety_model=run.safety_model)
+    >>> scored.controller, bool(np.array_equal(scored.scores, run.scores))
+    ('external', True)
     """
     if not isinstance(scenario, Scenario):
         raise TypeError(f"scenario must be a fsapio.Scenario; got {type(scenario).__name__}")

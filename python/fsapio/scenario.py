@@ -732,6 +732,14 @@ def dumps_scenario(scenario: Scenario) -> str:
     -------
     str
         The TOML text ([`load_scenario`][fsapio.scenario_file.load_scenario] reads it back).
+
+    Examples
+    --------
+    >>> import fsapio
+    >>> from fsapio.scenario_file import dumps_scenario, loads_scenario
+    >>> scenario = fsapio.Scenario.named("paper")
+    >>> loads_scenario(dumps_scenario(scenario)) == scenario
+    True
     """
     if not isinstance(scenario, Scenario):
         raise TypeError(f"scenario must be a fsapio.Scenario; got {type(scenario).__name__}")
