@@ -12,7 +12,10 @@ It fails (exit status 1, every problem listed) when
 - a function or method (not a property) that is annotated to return something has no
   ``Returns`` (or ``Yields``) section;
 - a public function or class of a rendered module or class has no docstring, which
-  hides it from the reference (mkdocstrings skips objects without one).
+  hides it from the reference (mkdocstrings skips objects without one);
+- a name the package or a rendered module exports (``__all__``) is not rendered: a new
+  public name needs its ``:::`` line in ``docs/api.md`` (and a docstring, or
+  mkdocstrings leaves it out).
 
 The rendered objects are read from the built pages themselves (every mkdocstrings
 heading carries its object's path as its ``id``), so the check covers exactly what
@@ -127,6 +130,17 @@ def _resolve(package: griffe.Module, path: str) -> griffe.Object | None:
         return None
 
 
+def unrendered_exports(module: griffe.Module, rendered: set[str]) -> list[str]:
+    """The public names in ``module``'s ``__all__`` whose ``module.name`` path is not
+    among the ``rendered`` paths (a module without ``__all__`` exports nothing)."""
+    names = [e if isinstance(e, str) else e.name for e in (module.exports or ())]
+    return [
+        f"{module.path}.{name}"
+        for name in names
+        if not name.startswith("_") and f"{module.path}.{name}" not in rendered
+    ]
+
+
 def rendered_paths(site: Path) -> list[str]:
     """The paths of the objects the built API pages render, in page order."""
     seen: dict[str, None] = {}
@@ -224,6 +238,10 @@ def main(argv: list[str] | None = None) -> int:
         else:
             objects.append(obj)
     problems += check_objects(objects)
+    rendered = set(paths)
+    for module in [package, *(obj for obj in objects if obj.is_module and obj is not package)]:
+        for path in unrendered_exports(module, rendered):
+            problems.append(f"{path}: exported but not rendered (no ::: line, or no docstring)")
     if problems:
         print(f"check_api_docs: {len(problems)} problem(s) in the API reference:", file=sys.stderr)
         for problem in problems:
@@ -231,7 +249,7 @@ def main(argv: list[str] | None = None) -> int:
         return 1
     print(
         f"check_api_docs: {len(paths)} rendered objects, no role left, every parameter and "
-        "return value documented"
+        "return value documented, every export rendered"
     )
     return 0
 

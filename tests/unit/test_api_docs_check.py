@@ -28,6 +28,11 @@ def checker():
 FAKE = '''
 """A fake package."""
 
+__all__ = ["LIMIT", "Thing", "documented", "half_documented"]
+
+LIMIT = 3
+"""An exported constant the fake site does not render."""
+
 
 def documented(a, b=1, *args, c, **kwargs):
     """Fine.
@@ -192,6 +197,8 @@ def test_the_whole_check_fails_on_a_fake_site(checker, fake, tmp_path, capsys):
     assert "fakepkg.returns_undocumented: returns int but has no Returns section" in report
     assert "fakepkg.returns_documented:" not in report
     assert "_private" not in report
+    assert "fakepkg.LIMIT: exported but not rendered" in report
+    assert "fakepkg.Thing: exported but not rendered" not in report
 
 
 def test_a_site_without_the_package_fails(checker, fake, tmp_path):

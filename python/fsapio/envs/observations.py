@@ -31,8 +31,8 @@ from gymnasium import spaces
 from fsapio import _fsapio
 from fsapio._arrays import as_int
 
-#: The observation fields, in row order.
 OBSERVATION_FIELDS: tuple[str, ...] = tuple(_fsapio.OBSERVATION_FIELDS)
+"""The observation fields, in row order."""
 
 
 #: The most neighbours an observation row holds (the ``k`` option's bound).

@@ -9,23 +9,24 @@ from matplotlib.patches import Circle
 
 from fsapio.runs import SimResult
 
-#: Above this many drones, a fixed-seed random subset of trajectories / score curves is drawn.
 MAX_DRAWN_DRONES = 200
-#: Curves are drawn through at most this many evenly spaced recorded steps.
+"""Above this many drones, a fixed-seed random subset of trajectories / score curves is drawn."""
 MAX_DRAWN_STEPS = 2000
-#: The file formats of the save functions.
+"""Curves are drawn through at most this many evenly spaced recorded steps."""
 FORMATS = ("png", "svg")
-#: Resolution of saved PNG figures, dots per inch.
+"""The file formats of the save functions."""
 FIGURE_DPI = 100
+"""Resolution of saved PNG figures, dots per inch."""
 #: Size of the run figures but the top view and the 3-D view, inches.
 FIGSIZE = (9.0, 4.5)
 #: Size of the 3-D view, inches.
 VIEW_3D_FIGSIZE = (9.0, 6.0)
 #: Markers and threshold lines of collisions and conflicts.
 COLLISION_COLOR, CONFLICT_COLOR = "#d62728", "#ff7f0e"
-#: Safe, alert, high-risk (zone codes 0, 1, 2).
 ZONE_COLORS = ("#2ca02c", "#ff9f1c", "#d62728")
+"""The colours of the safe, alert and high-risk zones (zone codes 0, 1, 2)."""
 ZONE_LABELS = ("safe", "alert", "high-risk")
+"""The names of the zones, by zone code."""
 
 
 def check_result(result: object) -> SimResult:

@@ -24,8 +24,8 @@ from fsapio.flight_log.log import (
 )
 from fsapio.flight_log.text import read_lines
 
-#: Bytes of CSV text parsed per block (rows per Parquet batch: this divided by 64).
 BLOCK_BYTES = 1 << 23
+"""Bytes of CSV text parsed per block (rows per Parquet batch: this divided by 64)."""
 
 
 class _Fallback(Exception):

@@ -9,12 +9,12 @@ import math
 import numpy as np
 from numpy.typing import NDArray
 
-#: The default ``time_tolerance`` as a fraction of the log's sampling interval (the
-#: smallest, over the drones, of the median interval between a drone's consecutive
-#: rows). A quarter: an offset clock is matched up to a quarter of a step, while two
-#: consecutive samples of one drone (a step apart) can never fall into one frame, and a
-#: row half-way between two frames (ambiguous) is never forced into either.
 TOLERANCE_FRACTION = 0.25
+"""The default ``time_tolerance`` as a fraction of the log's sampling interval (the smallest, over
+the drones, of the median interval between a drone's consecutive rows). A quarter: an offset
+clock is matched up to a quarter of a step, while two consecutive samples of one drone (a step
+apart) can never fall into one frame, and a row half-way between two frames (ambiguous) is never
+forced into either."""
 
 
 def derive_velocities(

@@ -18,9 +18,13 @@ from fsapio.flight_log.clocks import derive_velocities, match_timestamps
 from fsapio.flight_log.memory import GRID_BYTES_PER_CELL, require_memory
 
 REQUIRED_COLUMNS: tuple[str, ...] = ("t", "id", "x", "y", "z")
+"""The columns every log has: time (s), drone id, position (m)."""
 VELOCITY_COLUMNS: tuple[str, ...] = ("vx", "vy", "vz")
+"""The optional velocity columns, m/s (derived from the positions when absent)."""
 IGNORED_COLUMNS: tuple[str, ...] = ("score", "zone")
+"""Columns a log may carry and the reader ignores (``fsapio run`` writes them)."""
 KNOWN_COLUMNS: tuple[str, ...] = REQUIRED_COLUMNS + VELOCITY_COLUMNS + IGNORED_COLUMNS
+"""Every column name a log may have; any other is refused."""
 
 
 class UnmatchedRowsWarning(UserWarning):
