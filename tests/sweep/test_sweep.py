@@ -620,7 +620,9 @@ def test_parts_are_deduplicated_on_read(tmp_path: Path, reference: dict) -> None
 
 
 def test_the_shipped_example_is_valid() -> None:
-    spec = load_sweep(Path(__file__).resolve().parents[2] / "examples" / "sweep.toml")
+    spec = load_sweep(
+        Path(__file__).resolve().parents[2] / "python" / "fsapio" / "_examples" / "sweep.toml"
+    )
     assert len(spec) == 3 * 3 * 3 * 10
     assert spec.swept == ("apf.k_r", "safety.theta2")
 

@@ -18,6 +18,7 @@ LAZY = {
     ("sweeps/runner.py", "fsapio._progress"): "tqdm, only when a sweep runs",
     ("sweeps/load.py", "fsapio._progress"): "tqdm, only when a sweep is read",
     ("envs/rendering.py", "fsapio.figures._common"): "matplotlib, only when an env renders",
+    ("runs.py", "fsapio._trajectory_table"): "pyarrow, only when a run is exported as a table",
 }
 
 

@@ -11,7 +11,7 @@ import pytest
 import fsapio
 from fsapio.scenario_file import dumps_scenario, load_scenario, loads_scenario
 
-EXAMPLES = Path(__file__).resolve().parents[2] / "examples" / "scenarios"
+EXAMPLES = Path(__file__).resolve().parents[2] / "python" / "fsapio" / "_examples" / "scenarios"
 
 
 @pytest.mark.parametrize("name", fsapio.SCENARIO_NAMES)
