@@ -62,8 +62,8 @@ def draw_cylinders(ax: plt.Axes, scenario: fsapio.Scenario) -> None:
 
 
 def method_score_zones(out: Path) -> Path:
-    """The paper scenario under fsa-pio, Monte-Carlo instance 1 (its own calibrated frame,
-    as ``fsapio.simulate`` does by default; instance 0 stays in the safe zone throughout):
+    """The paper scenario under fsa-pio, Monte-Carlo instance 1, in the frame
+    ``fsapio.simulate`` picks by default (the title names it):
     where each drone was in each zone (top view), its score against time over the zone
     bands, and the zone timeline."""
     result = fsapio.simulate(fsapio.Scenario.paper(seed=1), controller="fsa-pio", seed=1)
