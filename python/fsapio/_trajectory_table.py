@@ -22,7 +22,7 @@ def indicator_columns(width: int) -> tuple[str, ...]:
 
 
 def trajectory_table(result: SimResult) -> Any:
-    """The ``pyarrow.Table`` of :meth:`fsapio.SimResult.to_arrow`."""
+    """The ``pyarrow.Table`` of [`fsapio.SimResult.to_arrow`][fsapio.SimResult.to_arrow]."""
     import pyarrow as pa
 
     steps, drones = len(result.times), result.scenario.n_drones
