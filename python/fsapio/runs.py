@@ -17,6 +17,7 @@ from fsapio._arrays import as_float_array
 from fsapio._atomic import atomic_open
 from fsapio._limits import MAX_SEED
 from fsapio._progress import ProgressArg, check_progress, step_progress
+from fsapio._trajectory_table import trajectory_table
 from fsapio.orca import simulate_orca
 from fsapio.safety import SafetyModel
 from fsapio.scenario import Scenario
@@ -141,8 +142,6 @@ class SimResult:
         pyarrow.Table
             T·N rows.
         """
-        from fsapio._trajectory_table import trajectory_table
-
         return trajectory_table(self)
 
     def to_pandas(self) -> Any:
