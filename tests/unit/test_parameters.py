@@ -130,7 +130,7 @@ def test_a_count_set_by_number_must_be_whole() -> None:
 def test_the_scenario_file_comment_is_the_declaration() -> None:
     text = _plain().to_toml()
     margin = fsapio.PARAMETERS["filter.margin"]
-    assert f"\nmargin = 13.0  # {margin.doc}, {margin.unit}\n" in text
+    assert f"\nmargin = 2.0  # {margin.doc}, {margin.unit}\n" in text
     assert "\nmax_neighbors = 0  # keep the k nearest neighbours of each drone; 0: no cap\n" in text
 
 

@@ -50,6 +50,7 @@ mod tests {
                     targets: &[target],
                     target_velocities: &[Vector::zeros()],
                     limits: FieldLimits::default(),
+                    radii: &[],
                     velocity: v,
                     target,
                     target_velocity: Vector::zeros(),

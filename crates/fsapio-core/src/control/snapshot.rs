@@ -134,6 +134,8 @@ impl Snapshot {
             indicator_params: &self.indicator_params,
             limits: self.limits,
             separation: &self.separation,
+            radii: &[],
+            filter: None,
             beliefs: None,
         }
     }
