@@ -18,17 +18,29 @@ from fsapio.scenario import Scenario, loads_scenario
 
 
 def unreachable_goals(scenario: Scenario) -> list[tuple[int, int, float, float]]:
-    """The pairs of drones whose final targets (goals or formation slots) lie closer
-    together than the separation the safety filter keeps, D_s = r_i + r_j +
-    ``filter.margin``: with the filter on, they cannot both reach their targets (one parks
-    short, by up to D_s − distance). ``(i, j, distance, D_s)`` in m, i < j, in pair order
-    (the run reports their count as the metric ``filter_unreachable_goals``)."""
+    """The pairs of drones whose final targets (goals or formation slots) lie closer together
+    than the separation the safety filter keeps, D_s = r_i + r_j + ``filter.margin``.
+
+    With the filter on, they cannot both reach their targets (one parks short, by up to
+    D_s − distance); the run reports their count as the metric ``filter_unreachable_goals``.
+
+    Parameters
+    ----------
+    scenario
+        The scenario whose targets are checked.
+
+    Returns
+    -------
+    list of tuple
+        ``(i, j, distance, D_s)`` in m, i < j, in pair order.
+    """
     return list(scenario._native.unreachable_goals())
 
 
 def warn_unreachable_goals(scenario: Scenario, controller: str) -> None:
-    """A ``UserWarning`` naming the drones and distances of :func:`unreachable_goals`
-    when ``controller`` flies through the safety filter (``cbf``, or ``filter.cbf``)."""
+    """A ``UserWarning`` naming the drones and distances of
+    [`unreachable_goals`][fsapio.unreachable_goals] when ``controller`` flies through the safety
+    filter (``cbf``, or ``filter.cbf``)."""
     if controller != "cbf" and not scenario.parameters()["filter.cbf"]:
         return
     pairs = unreachable_goals(scenario)
