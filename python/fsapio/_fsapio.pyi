@@ -11,10 +11,12 @@ from numpy.typing import NDArray
 # checks this list against it).
 __all__ = [
     "CALIBRATION_NAMES",
+    "CLOSEST_APPROACH_NAMES",
     "CONTROLLER_NAMES",
     "COORDINATE_LIMIT",
     "DANGER_HORIZON",
     "DEFAULT_MAX_RECORDING_BYTES",
+    "GENERAL_FRAMES_JSON",
     "INDICATOR_NAMES",
     "MAX_SEED",
     "METRIC_NAMES",
@@ -51,7 +53,11 @@ __all__ = [
     "contact_entries",
     "cylinder_clearance",
     "danger_labels",
+    "default_frame",
     "evaluate",
+    "general_frame",
+    "general_frame_mismatch",
+    "indicator_row_names",
     "indicators",
     "lookahead_cost",
     "min_clearance_per_step",
@@ -151,6 +157,7 @@ class ConfigError(ValueError):
     problem: str
     def __init__(self, file: str, key: str | None, problem: str) -> None: ...
 
+def indicator_row_names(columns: str, obstacles: bool) -> list[str]: ...
 def indicators(
     positions: NDArray[np.float64],
     velocities: NDArray[np.float64],
@@ -270,6 +277,9 @@ class SafetyModel:
     @property
     def feature_names(self) -> list[str]: ...
     @property
+    def name(self) -> str: ...
+    def with_name(self, name: str) -> SafetyModel: ...
+    @property
     def score_map(self) -> NDArray[np.float64]: ...
     @property
     def danger_weights(self) -> NDArray[np.float64]: ...
@@ -296,6 +306,7 @@ class SafetyModel:
     def score_max(self) -> float: ...
 
 OBSTACLE_INDICATOR_NAMES: list[str]
+CLOSEST_APPROACH_NAMES: list[str]
 CONTROLLER_NAMES: list[str]
 
 _Group = tuple[list[float], list[float], float, list[int], list[list[float]]]
@@ -331,6 +342,8 @@ class Scenario:
     def groups(self) -> list[_Group]: ...
     @property
     def name(self) -> str: ...
+    @property
+    def indicator_names(self) -> list[str]: ...
     @property
     def n_drones(self) -> int: ...
     @property
@@ -485,6 +498,13 @@ def calibrate(
     scenario: Scenario, progress: Callable[[int, int], object] | None = None
 ) -> SafetyModel: ...
 def calibrate_on(scenarios: list[Scenario], calibration: str) -> SafetyModel: ...
+def default_frame(
+    scenario: Scenario, progress: Callable[[int, int], object] | None = None
+) -> SafetyModel: ...
+def general_frame(scenario: Scenario) -> SafetyModel | None: ...
+def general_frame_mismatch(scenario: Scenario) -> tuple[str, str, str] | None: ...
+
+GENERAL_FRAMES_JSON: str
 
 @final
 class CancelScope:

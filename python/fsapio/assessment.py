@@ -21,7 +21,7 @@ from numpy.typing import ArrayLike, NDArray
 from fsapio import _fsapio
 from fsapio._arrays import as_float, as_float_array
 from fsapio._limits import check_runs
-from fsapio.runs import calibrated_frame
+from fsapio.runs import calibrate, default_frame
 from fsapio.safety import SafetyModel
 from fsapio.scenario import NOMINAL_OPTIONS, SCENARIO_NAMES, Scenario
 
@@ -85,7 +85,8 @@ class FrameAssessment:
 
     Its attributes: ``auc`` (raw score vs danger), ``recall``, ``precision``, ``share``
     (of the high-risk zone), ``danger_safe`` (danger drone-steps scored ≤ θ1), the counts
-    ``drone_steps``, ``danger_steps`` and ``high_risk_steps``, and ``passes``.
+    ``drone_steps``, ``danger_steps`` and ``high_risk_steps``, and ``passes``; ``frame``
+    and ``calibration`` name the frame tested ([`SafetyModel.name`][fsapio.SafetyModel.name]).
 
     Parameters
     ----------
@@ -93,16 +94,19 @@ class FrameAssessment:
         The scenario's name.
     runs
         The number of runs the measures pool.
-    calibration
-        How the frame was calibrated.
+    frame
+        The frame tested.
     values
         The measures, by attribute name.
     """
 
-    def __init__(self, scenario: str, runs: int, calibration: str, values: dict[str, Any]) -> None:
+    def __init__(
+        self, scenario: str, runs: int, frame: SafetyModel, values: dict[str, Any]
+    ) -> None:
         self.scenario = scenario
         self.runs = runs
-        self.calibration = calibration
+        self.frame: str = frame.name
+        self.calibration: str = frame.calibration
         self.auc: float = values["auc"]
         self.recall: float = values["recall"]
         self.precision: float = values["precision"]
@@ -130,7 +134,7 @@ class FrameAssessment:
         auc = "–" if math.isnan(self.auc) else f"{self.auc:.3f}"
         verdict = "passes" if self.passes else "fails"
         return (
-            f"{self.scenario} ({self.calibration}, {self.runs} runs): AUC {auc}, "
+            f"{self.scenario} ({self.frame}, {self.calibration}, {self.runs} runs): AUC {auc}, "
             f"recall {pct(self.recall)}, precision {pct(self.precision)}, "
             f"share {pct(self.share)}, danger called safe {pct(self.danger_safe)} "
             f"({self.danger_steps} danger of {self.drone_steps} drone-steps) — {verdict}"
@@ -140,7 +144,9 @@ class FrameAssessment:
         return f"FrameAssessment({self})"
 
 
-def _instances(scenario: Scenario | str, runs: int, seed: int, options: dict[str, Any]):
+def _instances(
+    scenario: Scenario | Sequence[Scenario] | str, runs: int, seed: int, options: dict[str, Any]
+):
     if isinstance(scenario, str):
         if scenario not in SCENARIO_NAMES:
             raise ValueError(
@@ -155,13 +161,23 @@ def _instances(scenario: Scenario | str, runs: int, seed: int, options: dict[str
         if options:
             raise TypeError("scenario options are only for built-in scenario names")
         return scenario.name, scenario, [scenario]
+    if (
+        isinstance(scenario, Sequence)
+        and scenario
+        and all(isinstance(s, Scenario) for s in scenario)
+    ):
+        if options:
+            raise TypeError("scenario options are only for built-in scenario names")
+        instances = [s for s in scenario if isinstance(s, Scenario)]
+        return instances[0].name, instances[0], instances
     raise TypeError(
-        f"scenario must be a fsapio.Scenario or a built-in name; got {type(scenario).__name__}"
+        "scenario must be a fsapio.Scenario, a non-empty sequence of them or a built-in name; "
+        f"got {type(scenario).__name__}"
     )
 
 
 def assess_frame(
-    scenario: Scenario | str,
+    scenario: Scenario | Sequence[Scenario] | str,
     safety_model: SafetyModel | None = None,
     *,
     runs: int = 10,
@@ -171,24 +187,31 @@ def assess_frame(
 ) -> FrameAssessment:
     """The test of docs/method.md §2a of a frame on ``runs`` plain-APF Monte-Carlo runs.
 
-    Runs in parallel in Rust (GIL released).
+    For a built-in name, run k is ``Scenario.named(name, seed=seed + k,
+    **scenario_options)``. Runs in parallel in Rust (GIL released).
 
     Parameters
     ----------
     scenario
-        A built-in name: run k is ``Scenario.named(name, seed=seed + k,
-        **scenario_options)``. A given [`Scenario`][fsapio.Scenario] is flown once, as is.
+        A built-in name (run k as above); a given [`Scenario`][fsapio.Scenario] is flown
+        once, as is, and a sequence of them each once.
     safety_model
-        The frame to test. By default it is calibrated on the nominal geometry with seed 0
-        (as [`fsapio.compare`][fsapio.compare] does; for ``forest``, whose geometry is the
-        seed, the seed-0 forest), so with ``seed ≥ 1`` no test run was used to fit it.
+        The frame to test. Without it, the frame those runs would score in
+        ([`fsapio.default_frame`][fsapio.default_frame] of the nominal geometry, seed 0, as
+        [`fsapio.compare`][fsapio.compare] picks it): the general frame, which no built-in scenario
+        was used to fit, or — with ``safety.frame = "scenario"`` in the scenario options'
+        parameters, or with ``calibration`` given — a frame calibrated on the nominal
+        geometry (for ``forest``, whose geometry is the seed, the seed-0 forest), so with
+        ``seed ≥ 1`` no test run was used to fit it. For a sequence of scenarios, the
+        first one's default frame: give ``safety_model`` to test a frame fitted
+        elsewhere.
     runs
         The number of Monte-Carlo runs.
     seed
         The seed of the first run.
     calibration
-        Overrides ``safety.calibration`` for the default frame's fit (one of
-        [`CALIBRATION_NAMES`][fsapio.CALIBRATION_NAMES]).
+        One of [`CALIBRATION_NAMES`][fsapio.CALIBRATION_NAMES]: asks for the per-scenario
+        calibration with it.
     **scenario_options
         Options of the built-in scenario (``n``, ``perturbation``, …).
 
@@ -201,14 +224,15 @@ def assess_frame(
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
         raise ValueError(f"seed must be a non-negative int; got {seed!r}")
     name, nominal, tests = _instances(scenario, int(runs), int(seed), scenario_options)
-    if calibration is not None:
-        nominal = nominal.with_parameters({"safety.calibration": calibration})
     if safety_model is None:
-        safety_model = calibrated_frame(nominal)
+        if calibration is not None:
+            safety_model = calibrate(nominal, calibration=calibration)
+        else:
+            safety_model = default_frame(nominal)
     elif not isinstance(safety_model, SafetyModel):
         raise TypeError("safety_model must be a fsapio.SafetyModel")
     values = _fsapio.assess_frame([t._native for t in tests], safety_model._native)
-    return FrameAssessment(name, len(tests), safety_model.calibration, values)
+    return FrameAssessment(name, len(tests), safety_model, values)
 
 
 def calibrate_on(

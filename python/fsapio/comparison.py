@@ -2,12 +2,14 @@
 
 Every controller flies the same ``runs`` Monte-Carlo instances (for a built-in
 scenario, instance k is built with seed ``seed + k``; a given [`Scenario`][fsapio.Scenario] is
-flown as is, and only the controllers' random streams change with k). All runs are
-scored in one frozen safety frame, fitted on plain-APF flights of the nominal geometry
-(perturbation 0; for ``forest``, whose geometry *is* the seed, the first instance), so
-the safety columns of different controllers are comparable. ``fsapio run NAME --seed
-k`` calibrates on instance k itself instead: its scores differ, and so do the flights
-of the controllers the score steers (``fsa-*``); ``Comparison.frame`` says which
+flown as is, and only the controllers' random streams change with k; a sequence of
+scenarios flies the k-th in run k). All runs are scored in one frozen safety frame:
+the default frame of the nominal geometry (perturbation 0; for ``forest``, whose
+geometry *is* the seed, the first instance) — the general frame unless the
+parameters ask otherwise — so the safety columns of different controllers are
+comparable. With ``safety.frame = "scenario"``, ``fsapio run NAME --seed k``
+calibrates on instance k itself instead: its scores differ, and so do the flights of
+the controllers the score steers (``fsa-*``); ``Comparison.frame`` says which
 frame a comparison used. The runs execute in parallel in Rust with the GIL released.
 The statistics (bootstrap CIs, paired tests against a baseline, Holm's adjustment
 across metrics) are those of [`fsapio.statistics`][fsapio.statistics].
@@ -31,7 +33,7 @@ from fsapio._comparison_text import METRIC_UNITS as METRIC_UNITS  # re-exported
 from fsapio._comparison_text import TABLE3_METRICS as TABLE3_METRICS  # re-exported
 from fsapio._comparison_text import markdown_text, metric_unit, terminal_text
 from fsapio._limits import MAX_SEED, check_runs
-from fsapio.runs import CONTROLLER_NAMES, calibrated_frame, simulate
+from fsapio.runs import CONTROLLER_NAMES, default_frame, simulate
 from fsapio.safety import SafetyModel
 from fsapio.scenario import NOMINAL_OPTIONS, SCENARIO_NAMES, Scenario
 from fsapio.statistics import (
@@ -448,14 +450,26 @@ class Comparison:
 def frame_of(
     model: SafetyModel, nominal: Scenario, name: str, seed: int, given: bool
 ) -> dict[str, Any]:
-    """The description ``Comparison.frame`` holds: ``source`` (``"calibrated"``
-    here, or ``"given"``), ``calibration`` (``SafetyModel.calibration``),
-    ``fitted_on`` and ``note`` (how it differs from ``fsapio run``'s)."""
+    """The description ``Comparison.frame`` holds: ``source`` (``"general"``: the
+    shipped general frame; ``"calibrated"``: calibrated on the nominal geometry;
+    ``"given"``), ``name`` ([`SafetyModel.name`][fsapio.SafetyModel.name]), ``calibration``
+    (``SafetyModel.calibration``), ``fitted_on`` and ``note`` (how it differs from
+    ``fsapio run``'s)."""
     if given:
         return {
             "source": "given",
+            "name": model.name,
             "calibration": model.calibration,
             "fitted_on": "given by the caller (safety_model=)",
+            "note": "",
+        }
+    if not model.name.startswith("scenario:"):
+        return {
+            "source": "general",
+            "name": model.name,
+            "calibration": model.calibration,
+            "fitted_on": f"the general frame {model.name} (fitted once on a library of "
+            "generated scenarios, docs/method.md §2a)",
             "note": "",
         }
     if name in NOMINAL_OPTIONS:
@@ -467,6 +481,7 @@ def frame_of(
         where = f"the scenario {nominal.name!r} as given"
     return {
         "source": "calibrated",
+        "name": model.name,
         "calibration": model.calibration,
         "fitted_on": f"calibrated on plain-APF flights of {where}",
         "note": "fsapio run calibrates on each instance instead, so its scores, and the "
@@ -475,7 +490,7 @@ def frame_of(
 
 
 def compare(
-    scenario: Scenario | str,
+    scenario: Scenario | Sequence[Scenario] | str,
     controllers: Sequence[str] = ("apf", "pso", "pio", "fsa-pio"),
     runs: int = 20,
     seed: int = 0,
@@ -490,16 +505,15 @@ def compare(
     and summarises every metric.
 
     Per controller: means with ``interval`` confidence intervals and, with ``baseline``,
-    paired differences and Wilcoxon p-values against it. Without ``safety_model`` the frame
-    is calibrated first on the nominal geometry (plain-APF flights of it, at most 4 million
-    drone-steps: about the cost of one to a few runs). Ctrl-C stops the runs within about
-    50 ms (``KeyboardInterrupt``).
+    paired differences and Wilcoxon p-values against it. Ctrl-C stops the runs within
+    about 50 ms (``KeyboardInterrupt``).
 
     Parameters
     ----------
     scenario
-        A built-in name (run k is its instance of seed ``seed + k``) or a
-        [`Scenario`][fsapio.Scenario].
+        A built-in name (run k is its instance of seed ``seed + k``), a
+        [`Scenario`][fsapio.Scenario] (flown as is in every run), or a sequence of
+        scenarios (the k-th flown in run k).
     controllers
         The controllers compared, from [`CONTROLLER_NAMES`][fsapio.CONTROLLER_NAMES].
     runs
@@ -507,8 +521,12 @@ def compare(
     seed
         The seed of run 0.
     safety_model
-        The frame every run is scored in; it must fit the scenario's indicator rows (8
-        columns, 10 with obstacles).
+        The frame every run is scored in; it must fit the scenario's indicator rows
+        (``safety_model.feature_names``). Without it every run is scored in
+        [`fsapio.default_frame`][fsapio.default_frame] of the nominal geometry: the general frame,
+        or — with ``safety.frame = "scenario"`` in ``parameters``, or parameters it was not fitted
+        for — a frame calibrated first on the nominal geometry (plain-APF flights of it, at most 4
+        million drone-steps: about the cost of one to a few runs).
     interval
         ``"bca"``, ``"percentile"`` or ``"t"`` ([`fsapio.statistics`][fsapio.statistics]).
     baseline
@@ -576,16 +594,32 @@ def compare(
         name = scenario.name
         instances = [scenario] * runs
         nominal = scenario
+    elif (
+        isinstance(scenario, Sequence)
+        and scenario
+        and all(isinstance(s, Scenario) for s in scenario)
+    ):
+        if scenario_options:
+            raise TypeError("scenario options are only for built-in scenario names")
+        if runs > len(scenario):
+            raise ValueError(
+                f"runs = {runs} but only {len(scenario)} scenarios were given (run k flies "
+                "the k-th)"
+            )
+        instances = [s for s in scenario if isinstance(s, Scenario)][:runs]
+        name = instances[0].name
+        nominal = instances[0]
     else:
         raise TypeError(
-            f"scenario must be a fsapio.Scenario or a built-in name; got {type(scenario).__name__}"
+            "scenario must be a fsapio.Scenario, a non-empty sequence of them or a built-in "
+            f"name; got {type(scenario).__name__}"
         )
     if parameters:
         instances = [instance.with_parameters(parameters) for instance in instances]
         nominal = nominal.with_parameters(parameters)
     given = safety_model is not None
     if safety_model is None:
-        safety_model = calibrated_frame(nominal)
+        safety_model = default_frame(nominal)
     frame = frame_of(safety_model, nominal, name, int(seed), given)
     native = [c for c in controllers if c != "orca"]
     jobs = [

@@ -44,11 +44,13 @@ class SimResult:
     Built by [`simulate`][fsapio.simulate], [`evaluate`][fsapio.evaluate] and
     [`load`][fsapio.load]; its attributes are ``times`` (T,) s; ``positions``,
     ``velocities`` (T, N, 3) m and m/s; ``scores`` (T, N) in [0, 1]; ``zones`` (T, N)
-    int8; ``indicators`` (T, N, M) with M = 8, or 10 with the two obstacle columns when
-    the scenario has obstacles; ``metrics``; ``safety_model``; ``scenario``,
-    ``controller``, ``seed`` and ``record_every``, what reproduces the run; and
-    ``record``, the names of the per-drone arrays recorded — an array left out of the
-    recording (``simulate(..., record=("positions",))``) is ``None``.
+    int8; ``indicators`` (T, N, M), the columns of ``safety_model.feature_names`` (the
+    eight indicators, the two obstacle columns when the scenario has obstacles, then the
+    closest-approach columns of ``safety.columns``); ``metrics``; ``safety_model`` (its
+    name: [`frame`][fsapio.SimResult.frame]); ``scenario``, ``controller``, ``seed`` and
+    ``record_every``, what reproduces the run; and ``record``, the names of the per-drone arrays
+    recorded — an array left out of the recording (``simulate(..., record=("positions",))``) is
+    ``None``.
 
     Parameters
     ----------
@@ -92,6 +94,12 @@ class SimResult:
         self.seed = seed
         self.record_every = record_every
 
+    @property
+    def frame(self) -> str:
+        """The name of the frame the scores are in ([`SafetyModel.name`][fsapio.SafetyModel.name]:
+        ``"general-1"``, ``"scenario:paper"``, …)."""
+        return self.safety_model.name
+
     def save(self, path: str | os.PathLike[str]) -> Path:
         """Writes the run to an ``.npz`` file.
 
@@ -120,6 +128,7 @@ class SimResult:
             "record_every": self.record_every,
             "record": list(self.record),
             "metrics": self.metrics,
+            "frame": self.frame,
             "safety_model": self.safety_model.to_json(),
         }
         arrays = {name: getattr(self, name) for name in ("times", *self.record)}
@@ -271,11 +280,141 @@ def _load_archive(path: str | os.PathLike[str], handle: BinaryIO) -> SimResult:
     )
 
 
-def calibrated_frame(scenario: Scenario) -> SafetyModel:
-    """The scenario's default frozen frame: fitted on plain-APF flights of it, as its
-    ``safety.calibration`` says."""
-    with step_progress(None, f"{scenario.name} · calibration") as report:
+def calibrate(
+    scenario: Scenario, *, calibration: str | None = None, progress: ProgressArg = None
+) -> SafetyModel:
+    """The frozen frame calibrated on ``scenario`` itself (docs/method.md §2a).
+
+    Fitted on plain-APF calibration flights of it (the paper's field, no filter; the
+    scenario and up to 7 copies with jittered starts, at most 4 million drone-steps). The
+    frame is named ``"scenario:NAME"`` ([`SafetyModel.name`][fsapio.SafetyModel.name]). This
+    is what a run scores in with ``safety.frame = "scenario"``, or when the general frame
+    does not fit ([`default_frame`][fsapio.default_frame]).
+
+    Parameters
+    ----------
+    scenario
+        The scenario flown.
+    calibration
+        One of [`fsapio.CALIBRATION_NAMES`][fsapio.CALIBRATION_NAMES]; None: the scenario's
+        ``safety.calibration``.
+    progress
+        Reports the flights' steps as [`simulate`][fsapio.simulate] does (by default a bar on
+        a terminal once it has lasted 2 s).
+
+    Returns
+    -------
+    SafetyModel
+        The calibrated frame.
+
+    Raises
+    ------
+    TypeError
+        ``scenario`` is not a [`Scenario`][fsapio.Scenario].
+    KeyboardInterrupt
+        Ctrl-C, within about 50 ms.
+    """
+    check_progress(progress)
+    if not isinstance(scenario, Scenario):
+        raise TypeError(f"scenario must be a fsapio.Scenario; got {type(scenario).__name__}")
+    if calibration is not None:
+        scenario = scenario.with_parameters({"safety.calibration": calibration})
+    with step_progress(progress, f"{scenario.name} · calibration") as report:
         return SafetyModel(_fsapio.calibrate(scenario._native, report))
+
+
+def calibrated_frame(scenario: Scenario) -> SafetyModel:
+    """[`calibrate`][fsapio.calibrate] with the scenario's own ``safety.calibration`` (the name the
+    scripts of ``benchmarks/`` and ``examples/`` use)."""
+    return calibrate(scenario)
+
+
+def general_frame(scenario: Scenario) -> SafetyModel | None:
+    """The general frame shipped with fsapio for ``scenario``'s indicator rows.
+
+    docs/method.md §2a "The general frame": fitted once by
+    ``benchmarks/fit_general_frame.py`` on a library of generated scenarios, one frame per
+    row layout. It does not fit when ``safety.columns`` and the obstacles give a layout it
+    has no frame for, or when a parameter its meaning rests on (the indicators' constants,
+    θ1, θ2, the conflict distances, ``safety.calibration``) differs from the value it was
+    fitted with ([`general_frame_mismatch`][fsapio.general_frame_mismatch] names it).
+
+    Parameters
+    ----------
+    scenario
+        The scenario whose rows are scored.
+
+    Returns
+    -------
+    SafetyModel or None
+        The frame, or None when it does not fit.
+
+    Raises
+    ------
+    TypeError
+        ``scenario`` is not a [`Scenario`][fsapio.Scenario].
+    """
+    if not isinstance(scenario, Scenario):
+        raise TypeError(f"scenario must be a fsapio.Scenario; got {type(scenario).__name__}")
+    native = _fsapio.general_frame(scenario._native)
+    return None if native is None else SafetyModel(native)
+
+
+def general_frame_mismatch(scenario: Scenario) -> tuple[str, str, str] | None:
+    """The first parameter that keeps the general frame from ``scenario``.
+
+    Parameters
+    ----------
+    scenario
+        The scenario.
+
+    Returns
+    -------
+    tuple of str, or None
+        ``(name, value the frame was fitted with, scenario's value)``, or None when the
+        general frame fits.
+
+    Raises
+    ------
+    TypeError
+        ``scenario`` is not a [`Scenario`][fsapio.Scenario].
+    """
+    if not isinstance(scenario, Scenario):
+        raise TypeError(f"scenario must be a fsapio.Scenario; got {type(scenario).__name__}")
+    return _fsapio.general_frame_mismatch(scenario._native)
+
+
+def default_frame(scenario: Scenario, *, progress: ProgressArg = None) -> SafetyModel:
+    """The frame a run of ``scenario`` scores in when it is given none.
+
+    What [`simulate`][fsapio.simulate], [`fsapio.Simulation`][fsapio.Simulation],
+    [`evaluate`][fsapio.evaluate], [`fsapio.compare`][fsapio.compare] and the environments
+    use: the general frame ([`general_frame`][fsapio.general_frame]) when ``safety.frame =
+    "general"`` (the default) and it fits, else [`calibrate`][fsapio.calibrate] on the
+    scenario. [`SafetyModel.name`][fsapio.SafetyModel.name] says which.
+
+    Parameters
+    ----------
+    scenario
+        The scenario.
+    progress
+        Reports a calibration's steps as [`simulate`][fsapio.simulate] does.
+
+    Returns
+    -------
+    SafetyModel
+        The frame.
+
+    Raises
+    ------
+    TypeError
+        ``scenario`` is not a [`Scenario`][fsapio.Scenario].
+    """
+    check_progress(progress)
+    if not isinstance(scenario, Scenario):
+        raise TypeError(f"scenario must be a fsapio.Scenario; got {type(scenario).__name__}")
+    with step_progress(progress, f"{scenario.name} · calibration") as report:
+        return SafetyModel(_fsapio.default_frame(scenario._native, report))
 
 
 def evaluate(
@@ -303,7 +442,8 @@ def evaluate(
     velocities
         (T, N, 3), m/s.
     safety_model
-        The frame of the scores (default: the scenario's calibrated frame).
+        The frame of the scores (default: [`default_frame`][fsapio.default_frame], the general frame
+        unless the scenario asks otherwise — never a frame fitted on the trajectory itself).
 
     Returns
     -------
@@ -316,7 +456,7 @@ def evaluate(
         ``scenario`` is not a [`Scenario`][fsapio.Scenario].
     ValueError
         Arrays of the wrong shape or with non-finite values, ``times`` not strictly
-        increasing, or a ``safety_model`` of the wrong width; each names the argument.
+        increasing, or a ``safety_model`` that does not fit; each names the argument.
 
     Examples
     --------
@@ -332,7 +472,7 @@ def evaluate(
     """
     if not isinstance(scenario, Scenario):
         raise TypeError(f"scenario must be a fsapio.Scenario; got {type(scenario).__name__}")
-    model = calibrated_frame(scenario) if safety_model is None else safety_model
+    model = default_frame(scenario) if safety_model is None else safety_model
     arrays, metrics = _fsapio.evaluate(
         scenario._native,
         model._native,
@@ -371,7 +511,8 @@ def recording_bytes(
 
     ``(⌊steps/record_every⌋ + 1) · (8 + N·(24 p + 24 v + 8 s + 1 z + 8 M i))`` for the
     arrays kept (p, v, s, z, i are 1 when positions, velocities, scores, zones,
-    indicators are recorded; M = 8, or 10 with obstacles).
+    indicators are recorded; M the width of the scenario's indicator rows: 8 or 10, 9 or
+    12 with the closest-approach columns).
 
     Parameters
     ----------
@@ -432,11 +573,13 @@ def simulate(
         Every ``record_every``-th step is recorded (steps 0, k, 2k, …); the metrics always
         cover every step.
     safety_model
-        The frozen frame for the scores. By default it is calibrated on plain-APF flights
-        of the same scenario, so that runs of different controllers on one scenario are
-        scored alike — a calibration that flies the scenario with plain APF once or a few
-        times first (at most 4 million drone-steps; pass a saved frame to skip it). It must
-        have the width of the scenario's indicator rows (8, or 10 with obstacles).
+        The frozen frame for the scores; by default [`default_frame`][fsapio.default_frame]: the
+        general frame shipped with fsapio (no calibration flight), or — with ``safety.frame =
+        "scenario"``, or parameters the general frame was not fitted for — a calibration on
+        plain-APF flights of the scenario first ([`calibrate`][fsapio.calibrate], at most 4 million
+        drone-steps). The result's [`SimResult.frame`][fsapio.SimResult.frame] names the frame used.
+        A given frame must have the columns of the scenario's indicator rows (8 or 10 with the
+        paper's columns, 9 or 12 with the closest-approach columns; ``safety.columns``).
     record
         ``"all"`` or the names of the per-drone arrays to keep, from
         [`RECORDED_ARRAYS`][fsapio.RECORDED_ARRAYS] (``times`` always; the others are

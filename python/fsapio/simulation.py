@@ -91,13 +91,14 @@ class Simulation:
     seed
         Seeds the controller's random stream.
     safety_model
-        The frozen frame; it must have the width of the scenario's indicator rows (8, or
-        10 with obstacles). Without it the constructor first calibrates the frame:
-        plain-APF calibration flights of the whole scenario (up to 8 of them, at most 4
-        million drone-steps in all; docs/zones.md), which cost about as much as flying the
-        scenario once or a few times — seconds for the paper scenario, many minutes for
-        thousands of drones. Pass a frame (e.g. ``fsapio.runs.calibrated_frame(scenario)``
-        saved once) to skip it.
+        The frozen frame; it must have the columns of the scenario's indicator rows (8 or
+        10, 9 or 12 with the closest-approach columns of ``safety.columns``). Without it
+        the simulation scores in [`fsapio.default_frame`][fsapio.default_frame]: the general frame
+        shipped with fsapio (nothing to calibrate), or, with ``safety.frame = "scenario"`` or
+        parameters the general frame was not fitted for, a frame calibrated first on plain-APF
+        flights of the whole scenario (up to 8 of them, at most 4 million drone-steps in all;
+        docs/zones.md) — seconds for the paper scenario, many minutes for thousands of drones (pass
+        a saved frame to skip it).
     progress
         Reports the calibration's steps as [`fsapio.simulate`][fsapio.simulate] does (by
         default a bar on a terminal once it has lasted 2 s).

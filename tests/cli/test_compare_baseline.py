@@ -20,7 +20,7 @@ def test_compare_with_a_baseline_writes_paired_tests(tmp_path: Path, capsys) -> 
     assert "Paired against apf" in printed and "95% CI, Student t" in printed
     table = printed.split("\nwrote ")[0]  # the last line names the folder: any length
     assert max(len(line) for line in table.splitlines()) <= 100
-    assert "frame: calibrated on plain-APF flights of the nominal geometry of 'paper'" in printed
+    assert "frame: the general frame general-1" in printed
     data = json.loads((out / "table.json").read_text())
     assert data["baseline"] == "apf" and data["interval"] == "t"
     assert data["interval_name"] == "Student t"

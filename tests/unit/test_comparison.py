@@ -98,9 +98,9 @@ def test_exports(paper10, tmp_path):
     assert data["units"]["min_separation"] == "m" and data["units"]["conflicts"] == "count"
     assert data["paired_test"] is None and data["paired"] == {}
     assert data["per_run"]["fsa-apf"] == paper10.per_run["fsa-apf"]  # run k at index k
-    assert data["frame"]["source"] == "calibrated"
+    assert data["frame"]["source"] == "general" and data["frame"]["name"] == "general-1"
     assert data["frame"]["calibration"] == "danger-weighted"
-    assert "nominal geometry of 'paper' (perturbation=0, seed 3)" in data["frame"]["fitted_on"]
+    assert "the general frame general-1" in data["frame"]["fitted_on"]
     path = paper10.to_csv(tmp_path / "table.csv")
     with open(path) as handle:
         rows = list(csv.DictReader(handle))
@@ -150,8 +150,9 @@ def test_parameters_are_set_on_every_run():
     assert not any("filter_active" in m for m in plain.per_run["apf"])
     # and each run is the single simulation of its seed with the parameter set
     scenario = fsapio.Scenario.paper(seed=6).with_parameters({"filter.cbf": True})
-    frame = fsapio.runs.calibrated_frame(
+    frame = fsapio.default_frame(
         fsapio.Scenario.paper(seed=5, perturbation=0.0).with_parameters({"filter.cbf": True})
     )
+    assert frame.name == "general-1"
     single = fsapio.simulate(scenario, "apf", seed=6, record_every=4000, safety_model=frame)
     assert filtered.per_run["apf"][1] == single.metrics

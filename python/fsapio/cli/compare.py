@@ -35,7 +35,7 @@ from fsapio.cli._common import (
     write_text,
 )
 from fsapio.comparison import Comparison, compare, frame_of
-from fsapio.runs import CONTROLLER_NAMES, calibrated_frame
+from fsapio.runs import CONTROLLER_NAMES, default_frame
 from fsapio.safety import SafetyModel
 from fsapio.scenario import NOMINAL_OPTIONS, SCENARIO_NAMES, Scenario
 from fsapio.statistics import INTERVAL_METHODS
@@ -121,7 +121,7 @@ def run_comparison(
     else:
         scenario, built_in = resolve_scenario(spec, seed)
         nominal, target = scenario, (spec if built_in else scenario)
-    frame = calibrated_frame(nominal)
+    frame = default_frame(nominal)
     name = target if isinstance(target, str) else target.name
     described = frame_of(frame, nominal, name, seed, given=False)
     chunk = 2 * (os.cpu_count() or 1)

@@ -85,9 +85,9 @@ class SweepSpec:
     plot
         The metrics the summary plots.
     frame
-        ``"point"`` (one frozen safety frame per grid point, fitted on a plain-APF run of
-        its nominal geometry, as [`fsapio.compare`][fsapio.compare] does) or ``"run"`` (each
-        run calibrated on its own scenario, [`fsapio.simulate`][fsapio.simulate]'s default).
+        ``"point"`` (one frozen safety frame per grid point, the default frame of its
+        nominal geometry, as [`fsapio.compare`][fsapio.compare] picks it) or ``"run"`` (each run's
+        own default frame, as [`fsapio.simulate`][fsapio.simulate] picks it).
     description
         Free text.
     file

@@ -18,8 +18,9 @@
 //! # The perceived assessment
 //! Each drone's indicator row is computed from its own beliefs: its own estimate and its
 //! beliefs about its neighbours (the eight columns of docs/method.md §1 over them, the
-//! obstacle columns at its own estimate). Barrat's clustering needs to know which of its
-//! neighbours are neighbours of each other: drone i decides that from its beliefs, h
+//! obstacle columns at its own estimate, the closest-approach columns over the same
+//! beliefs). Barrat's clustering needs to know which of its neighbours are neighbours
+//! of each other: drone i decides that from its beliefs, h
 //! neighbour of j when ‖p̃_j − p̃_h‖ ≤ R (uncapped, among i's perceived neighbours).
 //! The row is scored in the frozen frame and zoned: those are the scores and zones the
 //! controllers act on. The recorded scores and zones, the danger labels and every
@@ -31,7 +32,7 @@ use crate::math::Vector;
 use crate::parallel::Parallelism;
 use crate::safety::indicators::{DroneRow, IndicatorParams};
 use crate::safety::model::SafetyModel;
-use crate::safety::obstacle_indicators::obstacle_row;
+use crate::safety::rows::fill_row_tail;
 use crate::safety::zones::{Zone, ZoneThresholds};
 use crate::world::neighbors::NeighborLists;
 use crate::world::obstacles::ObstacleField;
@@ -215,9 +216,9 @@ impl PerceivedSwarm {
             let base = drone.finish(clustering, n);
             row[..base.len()].copy_from_slice(&base);
             if m > base.len() {
-                let (energy, force) = obstacle_row(&p, field, params);
-                row[base.len()] = energy;
-                row[base.len() + 1] = force;
+                // the obstacle and closest-approach columns, over the perceived neighbours
+                let neighbours = list.iter().map(|nb| (positions[nb.index], velocities[nb.index]));
+                fill_row_tail(&mut row[base.len()..], (&p, &v), neighbours, field, params);
             }
         };
         self.rows.resize(n * m, 0.0);
