@@ -32,7 +32,6 @@ from PIL import Image
 import fsapio
 from fsapio import envs
 from fsapio.figures import ZONE_COLORS, ZONE_LABELS, plot_scores, plot_zone_timeline
-from fsapio.runs import calibrated_frame
 
 ROOT = Path(__file__).resolve().parents[1]
 DPI = 100
@@ -67,6 +66,7 @@ def method_score_zones(out: Path) -> Path:
     where each drone was in each zone (top view), its score against time over the zone
     bands, and the zone timeline."""
     result = fsapio.simulate(fsapio.Scenario.paper(seed=1), controller="fsa-pio", seed=1)
+    figure_title = f"paper scenario, instance 1, fsa-pio, frame {result.frame!r}"
     figure = plt.figure(figsize=(12, 7.2))
     grid = figure.add_gridspec(2, 2, height_ratios=(1, 1.25))
     top = figure.add_subplot(grid[0, :])
@@ -91,19 +91,20 @@ def method_score_zones(out: Path) -> Path:
     top.legend(loc="upper right", fontsize=8, markerscale=2)
     plot_scores(result, ax=figure.add_subplot(grid[1, 0]))
     plot_zone_timeline(result, ax=figure.add_subplot(grid[1, 1]))
+    figure.suptitle(figure_title)
     figure.tight_layout()
     return save(figure, out / "method_score_zones.png")
 
 
 def zones_danger(out: Path) -> Path:
     """What the zones mean (docs/method.md §2a): the frozen frame's score of danger and
-    other drone-steps on plain-APF Monte-Carlo runs of the paper scenario that were not
-    used to fit it (seeds 1–10; the frame calibrated on the nominal geometry,
-    ``perturbation=0``, as ``fsapio.assess_frame`` does: the same numbers as its test). Plain APF is
-    the paper's literal field (``apf.field = "paper"``), the flight every frame is calibrated and
-    tested on."""
+    other drone-steps on plain-APF Monte-Carlo runs of the paper scenario (seeds 1–10),
+    in the frame ``fsapio.assess_frame`` tests by default (``fsapio.default_frame`` of
+    the nominal geometry, ``perturbation=0``; its name is in the title): the same
+    numbers as that test. Plain APF is the paper's literal field (``apf.field =
+    "paper"``), the flight every frame is calibrated and tested on."""
     nominal = fsapio.Scenario.paper(perturbation=0.0)
-    frame = calibrated_frame(nominal)
+    frame = fsapio.default_frame(nominal)
     theta1 = float(nominal.parameters()["safety.theta1"])
     theta2 = float(nominal.parameters()["safety.theta2"])
     danger_scores, other_scores = [], []
@@ -142,7 +143,7 @@ def zones_danger(out: Path) -> Path:
     ax.set_xlabel("safety score in the frozen frame (0 safest, 1 riskiest)")
     ax.set_ylabel("drone-steps (log)")
     ax.set_title(
-        "plain APF, paper scenario, seeds 1–10, frame fitted on the nominal geometry:\n"
+        f"plain APF, paper scenario, seeds 1–10, frame {frame.name!r}:\n"
         f"the high-risk zone (≥ θ2) holds {100 * recall:.1f}% of the danger drone-steps "
         f"and {100 * share:.1f}% of all",
         fontsize=10,
