@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import json
 import os
-from collections.abc import Iterable
+from collections.abc import Iterable, Mapping
 from pathlib import Path
 from typing import Any, BinaryIO
 
@@ -189,7 +189,7 @@ def recorded(result: SimResult, name: str) -> NDArray[Any]:
     ``result``; a ``ValueError`` naming it if the run left it out of its recording."""
     array = getattr(result, name)
     if array is None:
-        raise ValueError(
+        raise _fsapio.InvalidArgumentError(
             f"the run did not record {name} (recorded: {', '.join(result.record) or 'nothing'}); "
             f"simulate it with record including {name!r}"
         )
@@ -242,17 +242,57 @@ def load(path: str | os.PathLike[str]) -> SimResult:
             # offset the damaged directory names: OSError), zlib, the .npy header
             # parser (tokenize.TokenError, SyntaxError), json, the metadata keys...
             problem = f"{type(error).__name__}: {error}"
-    raise ValueError(
+    raise _fsapio.InvalidArgumentError(
         f"{path}: not a readable fsapio result (an .npz written by SimResult.save); the "
         f"file is truncated, corrupt or of another kind ({' '.join(problem.split())})"
     ) from None
+
+
+#: The shape of each recorded array: T snapshots, N drones (the scenario's), M columns.
+_SHAPES = {
+    "times": ("T",),
+    "positions": ("T", "N", 3),
+    "velocities": ("T", "N", 3),
+    "scores": ("T", "N"),
+    "zones": ("T", "N"),
+    "indicators": ("T", "N", "M"),
+}
+
+
+def _require_consistent_shapes(
+    path: str | os.PathLike[str], arrays: Mapping[str, np.ndarray], n: int
+) -> None:
+    """Every array of a saved result agrees on T (the snapshots) and on N = ``n`` (the
+    scenario's drones): an ``InvalidArgumentError`` naming the file and the array
+    otherwise (a file cut or edited by hand)."""
+    sizes: dict[str, int] = {"N": n}
+    for name, array in arrays.items():
+        expected = _SHAPES.get(name)
+        if expected is None:
+            continue
+        problem = array.ndim != len(expected)
+        for axis, size in enumerate(expected):
+            if problem:
+                break
+            if isinstance(size, int):
+                problem = array.shape[axis] != size
+            else:
+                problem = sizes.setdefault(size, array.shape[axis]) != array.shape[axis]
+        if problem:
+            want = ", ".join(
+                str(sizes.get(x, x)) if isinstance(x, str) else str(x) for x in expected
+            )
+            raise _fsapio.InvalidArgumentError(
+                f"{path}: {name} has shape {array.shape}; expected ({want}) to match the "
+                f"other arrays and the scenario's {n} drones (the file was cut or edited)"
+            )
 
 
 def _load(path: str | os.PathLike[str], handle: BinaryIO) -> SimResult:
     # np.load reads anything that is neither a zip nor an .npy as a pickle and then
     # advises allow_pickle, which is unsafe; every .npz begins with a zip header.
     if handle.read(2) != b"PK":
-        raise ValueError("not a zip archive, which every .npz is")
+        raise _fsapio.InvalidArgumentError("not a zip archive, which every .npz is")
     handle.seek(0)
     return _load_archive(path, handle)
 
@@ -260,20 +300,22 @@ def _load(path: str | os.PathLike[str], handle: BinaryIO) -> SimResult:
 def _load_archive(path: str | os.PathLike[str], handle: BinaryIO) -> SimResult:
     with np.load(handle, allow_pickle=False) as data:
         if "metadata" not in data.files:
-            raise ValueError(f"{path}: not a fsapio result (no metadata)")
+            raise _fsapio.InvalidArgumentError(f"{path}: not a fsapio result (no metadata)")
         metadata = json.loads(str(data["metadata"]))
         if metadata.get("format") != _FORMAT:
-            raise ValueError(f"{path}: unknown format {metadata.get('format')!r}")
+            raise _fsapio.InvalidArgumentError(f"{path}: unknown format {metadata.get('format')!r}")
         recorded = ("times", *metadata.get("record", RECORDED_ARRAYS))
         missing = [name for name in recorded if name not in data.files]
         if missing:
-            raise ValueError(f"{path}: missing arrays {missing}")
+            raise _fsapio.InvalidArgumentError(f"{path}: missing arrays {missing}")
         arrays = {name: data[name] for name in recorded}
+    scenario = Scenario.from_dict(metadata["scenario"])
+    _require_consistent_shapes(path, arrays, len(scenario.positions))
     return SimResult(
         arrays,
         metadata["metrics"],
         SafetyModel.from_json(metadata["safety_model"]),
-        Scenario.from_dict(metadata["scenario"]),
+        scenario,
         metadata["controller"],
         int(metadata["seed"]),
         int(metadata["record_every"]),
@@ -498,7 +540,7 @@ def _record_names(record: str | Iterable[str]) -> list[str]:
         ) from None
     for name in names:
         if name not in RECORDED_ARRAYS:
-            raise ValueError(
+            raise _fsapio.InvalidArgumentError(
                 f"record: unknown array {name!r}; the arrays are {', '.join(RECORDED_ARRAYS)}"
             )
     return names
@@ -538,7 +580,7 @@ def _check_record_every(record_every: object) -> int:
     if isinstance(record_every, bool) or not isinstance(record_every, (int, np.integer)):
         raise TypeError(f"record_every must be an int; got {type(record_every).__name__}")
     if record_every < 1:
-        raise ValueError(f"record_every must be at least 1; got {record_every}")
+        raise _fsapio.InvalidArgumentError(f"record_every must be at least 1; got {record_every}")
     return int(record_every)
 
 
@@ -631,9 +673,11 @@ def simulate(
             f"unknown controller {controller!r}; the controllers are {', '.join(CONTROLLER_NAMES)}"
         )
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
-        raise ValueError(f"seed must be a non-negative int; got {seed!r}")
+        raise _fsapio.InvalidArgumentError(f"seed must be a non-negative int; got {seed!r}")
     if seed > MAX_SEED:
-        raise ValueError(f"seed must be in [0, 2**64 - 1 = {MAX_SEED}]; got {seed}")
+        raise _fsapio.InvalidArgumentError(
+            f"seed must be in [0, 2**64 - 1 = {MAX_SEED}]; got {seed}"
+        )
     every = _check_record_every(record_every)
     if safety_model is not None and not isinstance(safety_model, SafetyModel):
         raise TypeError("safety_model must be a fsapio.SafetyModel")
@@ -645,12 +689,14 @@ def simulate(
             f"max_recording_bytes must be an int; got {type(max_recording_bytes).__name__}"
         )
     if max_recording_bytes < 0:
-        raise ValueError(f"max_recording_bytes must be >= 0; got {max_recording_bytes}")
+        raise _fsapio.InvalidArgumentError(
+            f"max_recording_bytes must be >= 0; got {max_recording_bytes}"
+        )
     budget = min(int(max_recording_bytes), 2**64 - 1)
     if controller == "orca":
         estimate = recording_bytes(scenario, every, names)
         if estimate > budget:
-            raise ValueError(
+            raise _fsapio.InvalidArgumentError(
                 f"max_recording_bytes: the recording would take {estimate} bytes but the "
                 f"budget is {budget} bytes; record fewer arrays, raise record_every, "
                 "or raise max_recording_bytes"
