@@ -1,5 +1,5 @@
 """Type stubs of the native module ``fsapio._fsapio``. Users call the wrappers in
-:mod:`fsapio`, which convert, validate and document."""
+``fsapio``, which convert, validate and document."""
 
 from collections.abc import Callable
 from typing import Any, Literal, final
@@ -104,7 +104,7 @@ class FsapioError(Exception):
 
 class InternalError(FsapioError):
     """A broken invariant inside the Rust core (a bug, never bad input: bad input is a
-    ValueError or :class:`fsapio.ConfigError` naming the argument)."""
+    ValueError or [`fsapio.ConfigError`][fsapio.ConfigError] naming the argument)."""
 
 class ShapeError(FsapioError, ValueError):
     """An array with the wrong shape; the message names the argument, its shape and the
@@ -138,10 +138,21 @@ class EnvInUseError(FsapioError, RuntimeError):
     on it runs: an environment is not thread-safe."""
 
 class ConfigError(FsapioError, ValueError):
-    """ConfigError(file, key, problem): a problem in an input file (scenario TOML, sweep
-    TOML, flight log). ``str(err)`` is ``"FILE: KEY: PROBLEM"`` (KEY a dotted path such
-    as ``drones.positions[2]``), or ``"FILE: PROBLEM"`` when key is None; the parts are
-    the attributes ``file``, ``key`` and ``problem``."""
+    """A problem in an input file (scenario TOML, sweep TOML, flight log).
+
+    ``str(err)`` is ``"FILE: KEY: PROBLEM"`` (KEY a dotted path such as
+    ``drones.positions[2]``), or ``"FILE: PROBLEM"`` when key is None; the parts are the
+    attributes ``file``, ``key`` and ``problem``.
+
+    Parameters
+    ----------
+    file
+        The file's name.
+    key
+        The dotted path of the key, or None.
+    problem
+        What is wrong.
+    """
 
     file: str
     key: str | None

@@ -14,8 +14,8 @@ if TYPE_CHECKING:
 
 def indicator_columns(width: int, names: tuple[str, ...] = ()) -> tuple[str, ...]:
     """The column names of an indicator row of ``width`` columns: ``names`` (the
-    scenario's :attr:`Scenario.indicator_names`) when given, else the eight indicators,
-    then the two obstacle columns when there are ten."""
+    scenario's [`Scenario.indicator_names`][fsapio.Scenario.indicator_names]) when given, else the
+    eight indicators, then the two obstacle columns when there are ten."""
     if not names:
         names = INDICATOR_NAMES + (OBSTACLE_INDICATOR_NAMES if width > len(INDICATOR_NAMES) else ())
     if len(names) != width:
@@ -24,7 +24,7 @@ def indicator_columns(width: int, names: tuple[str, ...] = ()) -> tuple[str, ...
 
 
 def trajectory_table(result: SimResult) -> Any:
-    """The ``pyarrow.Table`` of :meth:`fsapio.SimResult.to_arrow`."""
+    """The ``pyarrow.Table`` of [`fsapio.SimResult.to_arrow`][fsapio.SimResult.to_arrow]."""
     import pyarrow as pa
 
     steps, drones = len(result.times), result.scenario.n_drones

@@ -3,10 +3,10 @@
 A drone-step is **danger** when the drone is in a conflict (another drone closer than
 ``metrics.conflict_distance``, or an obstacle clearance below
 ``metrics.obstacle_conflict_distance``) at some step within the next
-:data:`DANGER_HORIZON` = 3 s. The test of a frame: on Monte-Carlo plain-APF runs not
-used to fit it, the high-risk zone (score ≥ θ2) must catch at least 90% of danger
-drone-steps (recall) while holding at most 10% of all drone-steps (share);
-:func:`assess_frame` reports recall, precision, share and the raw score's ROC AUC.
+[`DANGER_HORIZON`][fsapio.DANGER_HORIZON] = 3 s. The test of a frame: on Monte-Carlo plain-APF runs
+not used to fit it, the high-risk zone (score ≥ θ2) must catch at least 90% of danger drone-steps
+(recall) while holding at most 10% of all drone-steps (share); [`assess_frame`][fsapio.assess_frame]
+reports recall, precision, share and the raw score's ROC AUC.
 """
 
 from __future__ import annotations
@@ -45,10 +45,30 @@ def danger_labels(
     event: str = "in-conflict",
     horizon: float = DANGER_HORIZON,
 ) -> NDArray[np.bool_]:
-    """(T, N) danger labels of a recorded trajectory (``times`` (T,) strictly
-    increasing, s; ``positions`` (T, N, 3), m) in ``scenario``'s obstacles and conflict
-    thresholds. ``event="entry"`` counts only a pair's entry into conflict (a rising
-    edge, as the ``conflicts`` metric does) instead of being in one."""
+    """(T, N) danger labels of a recorded trajectory in ``scenario``'s obstacles and
+    conflict thresholds (docs/method.md §2a).
+
+    Parameters
+    ----------
+    scenario
+        Supplies the obstacles and the conflict thresholds.
+    times
+        (T,) strictly increasing, s.
+    positions
+        (T, N, 3), m.
+    event
+        ``"in-conflict"``: a drone-step is danger when the drone is in a conflict within
+        the next ``horizon``; ``"entry"`` counts only a pair's entry into conflict (a
+        rising edge, as the ``conflicts`` metric does) instead of being in one.
+    horizon
+        T_c, s: the look-ahead of the label (default
+        [`DANGER_HORIZON`][fsapio.DANGER_HORIZON]).
+
+    Returns
+    -------
+    numpy.ndarray
+        (T, N) bool.
+    """
     if not isinstance(scenario, Scenario):
         raise TypeError(f"scenario must be a fsapio.Scenario; got {type(scenario).__name__}")
     return _fsapio.danger_labels(
@@ -61,10 +81,24 @@ def danger_labels(
 
 
 class FrameAssessment:
-    """The test of a frame on plain-APF runs: ``auc`` (raw score vs danger),
-    ``recall``, ``precision``, ``share`` (of the high-risk zone), ``danger_safe``
-    (danger drone-steps scored ≤ θ1), the counts, and ``passes``; ``frame`` and
-    ``calibration`` name the frame tested (:attr:`SafetyModel.name`)."""
+    """The test of a frame on plain-APF runs.
+
+    Its attributes: ``auc`` (raw score vs danger), ``recall``, ``precision``, ``share``
+    (of the high-risk zone), ``danger_safe`` (danger drone-steps scored ≤ θ1), the counts
+    ``drone_steps``, ``danger_steps`` and ``high_risk_steps``, and ``passes``; ``frame``
+    and ``calibration`` name the frame tested ([`SafetyModel.name`][fsapio.SafetyModel.name]).
+
+    Parameters
+    ----------
+    scenario
+        The scenario's name.
+    runs
+        The number of runs the measures pool.
+    frame
+        The frame tested.
+    values
+        The measures, by attribute name.
+    """
 
     def __init__(
         self, scenario: str, runs: int, frame: SafetyModel, values: dict[str, Any]
@@ -84,7 +118,13 @@ class FrameAssessment:
         self.passes: bool = values["passes"]
 
     def as_dict(self) -> dict[str, Any]:
-        """Everything as plain data."""
+        """Everything as plain data.
+
+        Returns
+        -------
+        dict
+            The attributes by name.
+        """
         return dict(vars(self))
 
     def __str__(self) -> str:
@@ -148,17 +188,37 @@ def assess_frame(
     """The test of docs/method.md §2a of a frame on ``runs`` plain-APF Monte-Carlo runs.
 
     For a built-in name, run k is ``Scenario.named(name, seed=seed + k,
-    **scenario_options)``. Without ``safety_model`` the frame is the one those runs
-    would score in (:func:`fsapio.default_frame` of the nominal geometry, seed 0, as
-    :func:`fsapio.compare` picks it): the general frame, which no built-in scenario was
-    used to fit, or — with ``safety.frame = "scenario"`` in the scenario options'
-    parameters, or with ``calibration`` given — a frame calibrated on the nominal
-    geometry (for ``forest``, whose geometry is the seed, the seed-0 forest), so with
-    ``seed ≥ 1`` no test run was used to fit it. ``calibration`` (one of
-    :data:`CALIBRATION_NAMES`) asks for that per-scenario calibration with it. A given
-    :class:`Scenario` is flown once, as is, and a sequence of them each once (the
-    frame by default the first one's default frame: give ``safety_model`` to test a
-    frame fitted elsewhere). Runs in parallel in Rust (GIL released).
+    **scenario_options)``. Runs in parallel in Rust (GIL released).
+
+    Parameters
+    ----------
+    scenario
+        A built-in name (run k as above); a given [`Scenario`][fsapio.Scenario] is flown
+        once, as is, and a sequence of them each once.
+    safety_model
+        The frame to test. Without it, the frame those runs would score in
+        ([`fsapio.default_frame`][fsapio.default_frame] of the nominal geometry, seed 0, as
+        [`fsapio.compare`][fsapio.compare] picks it): the general frame, which no built-in scenario
+        was used to fit, or — with ``safety.frame = "scenario"`` in the scenario options'
+        parameters, or with ``calibration`` given — a frame calibrated on the nominal
+        geometry (for ``forest``, whose geometry is the seed, the seed-0 forest), so with
+        ``seed ≥ 1`` no test run was used to fit it. For a sequence of scenarios, the
+        first one's default frame: give ``safety_model`` to test a frame fitted
+        elsewhere.
+    runs
+        The number of Monte-Carlo runs.
+    seed
+        The seed of the first run.
+    calibration
+        One of [`CALIBRATION_NAMES`][fsapio.CALIBRATION_NAMES]: asks for the per-scenario
+        calibration with it.
+    **scenario_options
+        Options of the built-in scenario (``n``, ``perturbation``, …).
+
+    Returns
+    -------
+    FrameAssessment
+        The measures and whether the frame passes.
     """
     runs = check_runs(runs)  # the limit of compare's, before any instance is built
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
@@ -178,9 +238,27 @@ def assess_frame(
 def calibrate_on(
     scenarios: Sequence[Scenario], calibration: str = CALIBRATION_NAMES[0]
 ) -> SafetyModel:
-    """A frame fitted on plain-APF flights of the given scenarios (``"danger-weighted"``
-    or ``"danger-anchored"``; docs/zones.md), e.g. on Monte-Carlo instances of a
-    scenario instead of the jittered copies ``safety.calibration`` flies."""
+    """A frame fitted on plain-APF flights of the given scenarios, e.g. on Monte-Carlo
+    instances of a scenario instead of the jittered copies ``safety.calibration`` flies.
+
+    Parameters
+    ----------
+    scenarios
+        A non-empty sequence of [`Scenario`][fsapio.Scenario].
+    calibration
+        ``"danger-weighted"`` or ``"danger-anchored"`` (docs/zones.md); one of
+        [`CALIBRATION_NAMES`][fsapio.CALIBRATION_NAMES].
+
+    Returns
+    -------
+    SafetyModel
+        The calibrated frame.
+
+    Raises
+    ------
+    TypeError
+        ``scenarios`` is empty or holds something else than scenarios.
+    """
     scenarios = list(scenarios)
     if not scenarios or not all(isinstance(s, Scenario) for s in scenarios):
         raise TypeError("scenarios must be a non-empty sequence of fsapio.Scenario")

@@ -1,7 +1,7 @@
-"""Monte-Carlo comparison of controllers on one scenario: :func:`compare`.
+"""Monte-Carlo comparison of controllers on one scenario: [`compare`][fsapio.compare].
 
 Every controller flies the same ``runs`` Monte-Carlo instances (for a built-in
-scenario, instance k is built with seed ``seed + k``; a given :class:`Scenario` is
+scenario, instance k is built with seed ``seed + k``; a given [`Scenario`][fsapio.Scenario] is
 flown as is, and only the controllers' random streams change with k; a sequence of
 scenarios flies the k-th in run k). All runs are scored in one frozen safety frame:
 the default frame of the nominal geometry (perturbation 0; for ``forest``, whose
@@ -9,10 +9,10 @@ geometry *is* the seed, the first instance) — the general frame unless the
 parameters ask otherwise — so the safety columns of different controllers are
 comparable. With ``safety.frame = "scenario"``, ``fsapio run NAME --seed k``
 calibrates on instance k itself instead: its scores differ, and so do the flights of
-the controllers the score steers (``fsa-*``); :attr:`Comparison.frame` says which
+the controllers the score steers (``fsa-*``); ``Comparison.frame`` says which
 frame a comparison used. The runs execute in parallel in Rust with the GIL released.
 The statistics (bootstrap CIs, paired tests against a baseline, Holm's adjustment
-across metrics) are those of :mod:`fsapio.statistics`.
+across metrics) are those of [`fsapio.statistics`][fsapio.statistics].
 """
 
 from __future__ import annotations
@@ -51,25 +51,47 @@ from fsapio.statistics import (
 from fsapio.statistics import t_critical as t_critical  # re-exported: it lived here
 
 PAIRED_TEST = "two-sided Wilcoxon signed-rank (zero differences dropped)"
-"""The paired test of :class:`Comparison` (:func:`fsapio.statistics.wilcoxon_p`)."""
+"""The paired test of [`Comparison`][fsapio.Comparison]
+([`fsapio.statistics.wilcoxon_p`][fsapio.statistics.wilcoxon_p])."""
 
 MULTIPLICITY = "Holm across the metrics of each controller"
-"""The family of :func:`fsapio.statistics.holm` in a :class:`Comparison`: for each
-controller, its tests against the baseline over the metrics both report."""
+"""The family of [`fsapio.statistics.holm`][fsapio.statistics.holm] in a
+[`Comparison`][fsapio.Comparison]: for each controller, its tests against the baseline over the
+metrics both report."""
 
 _INTERVAL_NAMES = {"bca": "BCa bootstrap", "percentile": "percentile bootstrap", "t": "Student t"}
 
 
 class Comparison:
-    """Per controller, the mean and confidence interval of every metric over the runs
-    (BCa bootstrap by default, ``interval="t"`` for Student t; see
-    :mod:`fsapio.statistics`), and, with a ``baseline`` controller, every other
-    controller paired against it on the shared seeds (mean difference with its CI,
-    Wilcoxon signed-rank p-value, its floor for n, and Holm's adjustment across the
-    metrics). ``per_run`` keeps the raw metrics of every run (:meth:`to_arrow` as a
-    table); run k of every controller used seed ``seed + k``; ``runs`` is the number
-    of runs per controller. ``frame`` describes the safety frame the runs were scored
-    in (``source``, ``calibration``, ``fitted_on``; None when not known)."""
+    """Per controller, the mean and confidence interval of every metric over the runs, and,
+    with a ``baseline`` controller, every other controller paired against it.
+
+    Intervals are BCa bootstrap by default (``interval="t"`` for Student t; see
+    [`fsapio.statistics`][fsapio.statistics]); the pairing is on the shared seeds (mean
+    difference with its CI, Wilcoxon signed-rank p-value, its floor for n, and Holm's
+    adjustment across the metrics). Built by [`compare`][fsapio.compare].
+
+    Parameters
+    ----------
+    scenario
+        The scenario's name.
+    runs
+        The number of runs per controller.
+    seed
+        Run k of every controller used seed ``seed + k``.
+    per_run
+        The raw metrics of every run, per controller
+        ([`to_arrow`][fsapio.Comparison.to_arrow] as a table).
+    interval
+        The interval method (``"bca"``, ``"percentile"`` or ``"t"``).
+    baseline
+        The controller the others are paired against, or None.
+    confidence
+        The intervals' confidence level.
+    frame
+        The safety frame the runs were scored in (``source``, ``calibration``,
+        ``fitted_on``; None when not known).
+    """
 
     def __init__(
         self,
@@ -142,19 +164,56 @@ class Comparison:
         }
 
     def mean(self, controller: str, metric: str) -> float:
-        """The mean of ``metric`` over the runs of ``controller`` (the metric's units)."""
+        """The mean of ``metric`` over the runs of ``controller`` (the metric's units).
+
+        Parameters
+        ----------
+        controller
+            One of the compared controllers.
+        metric
+            A metric name (docs/method.md §6).
+
+        Returns
+        -------
+        float
+            The mean.
+        """
         return self.intervals[controller][metric].mean
 
     def interval_of(self, controller: str, metric: str) -> tuple[float, float]:
-        """The confidence interval ``(low, high)`` of the mean of ``metric`` for
-        ``controller`` (NaN, NaN for a degenerate sample)."""
+        """The confidence interval ``(low, high)`` of the mean of ``metric`` for ``controller``.
+
+        Parameters
+        ----------
+        controller
+            One of the compared controllers.
+        metric
+            A metric name (docs/method.md §6).
+
+        Returns
+        -------
+        tuple of float
+            ``(low, high)``; (NaN, NaN) for a degenerate sample.
+        """
         found = self.intervals[controller][metric]
         return found.low, found.high
 
     def ci95(self, controller: str, metric: str) -> float:
         """The 95% Student-t half-width ``t_{0.975, n−1} · s / √n`` of ``metric`` for
-        ``controller`` whatever :attr:`interval` is (NaN for fewer than 2 runs or no
-        spread)."""
+        ``controller``, whatever ``interval`` is.
+
+        Parameters
+        ----------
+        controller
+            One of the compared controllers.
+        metric
+            A metric name (docs/method.md §6).
+
+        Returns
+        -------
+        float
+            The half-width; NaN for fewer than 2 runs or no spread.
+        """
         found = mean_interval(self._values(controller, metric), "t", 0.95)
         return 0.5 * (found.high - found.low)
 
@@ -166,7 +225,7 @@ class Comparison:
     @property
     def frame_label(self) -> str:
         """One line naming the frame the runs were scored in and how it was calibrated
-        (``frame: unknown`` when :attr:`frame` is None)."""
+        (``frame: unknown`` when ``frame`` is None)."""
         if self.frame is None:
             return "frame: unknown (the per-run metrics were given without one)"
         return f"frame: {self.frame['fitted_on']}, calibration {self.frame['calibration']}" + (
@@ -174,11 +233,23 @@ class Comparison:
         )
 
     def to_text(self, width: int = 100) -> str:
-        """The comparison for a terminal: metrics as rows (with their units),
-        controllers as columns, no line longer than ``width`` characters (controllers
-        that do not fit go to a further block); then, with a baseline, the paired
-        differences, raw and Holm-adjusted p-values; then the notes (the frame, what
-        each ``n/a`` means, p-values at their floor)."""
+        """The comparison for a terminal.
+
+        Metrics as rows (with their units), controllers as columns (controllers that do not fit
+        go to a further block); then, with a baseline, the paired differences, raw and
+        Holm-adjusted p-values; then the notes (the frame, what each ``n/a`` means, p-values at
+        their floor).
+
+        Parameters
+        ----------
+        width
+            No line is longer than ``width`` characters.
+
+        Returns
+        -------
+        str
+            The text.
+        """
         return terminal_text(self, width)
 
     def to_markdown(self) -> str:
@@ -186,7 +257,14 @@ class Comparison:
         and formation error): one row per controller, ``mean [low, high]`` cells
         (``mean (no spread)``, ``(1 run)`` or ``(n < 6)`` without an interval); with a
         baseline, a second table of the paired differences against it with their raw
-        and Holm-adjusted Wilcoxon p-values; then the notes of :meth:`to_text`."""
+        and Holm-adjusted Wilcoxon p-values; then the notes of
+        [`to_text`][fsapio.Comparison.to_text].
+
+        Returns
+        -------
+        str
+            Markdown.
+        """
         return markdown_text(self)
 
     def to_dict(self) -> dict[str, Any]:
@@ -199,7 +277,13 @@ class Comparison:
         ``multiplicity`` and ``paired``: ``{name: {metric: {"difference", "low",
         "high", "note", "p_value", "p_floor", "at_floor", "p_holm", "n",
         "n_nonzero"}}}``; ``per_run``: ``{name: [{metric: value}, …]}``, run k at
-        index k."""
+        index k.
+
+        Returns
+        -------
+        dict
+            JSON-ready data.
+        """
         metrics = sorted({m for stats in self.intervals.values() for m in stats})
         return {
             "scenario": self.scenario,
@@ -256,14 +340,32 @@ class Comparison:
         }
 
     def to_json(self) -> str:
-        """:meth:`to_dict` as JSON (strict: NaN written as ``null``)."""
+        """[`to_dict`][fsapio.Comparison.to_dict] as JSON (strict: NaN written as ``null``).
+
+        Returns
+        -------
+        str
+            JSON text.
+        """
         return json.dumps(self.to_dict(), indent=2, sort_keys=True, allow_nan=False)
 
     def to_csv(self, path: str | os.PathLike[str]) -> Path:
-        """One row per controller and metric: controller, metric, mean, low, high,
-        interval, runs, then baseline, difference, difference_low, difference_high,
-        p_value (empty baseline and ``nan`` for the baseline itself or without one);
-        written to a temporary name and renamed."""
+        """Writes one row per controller and metric.
+
+        The columns: controller, metric, mean, low, high, interval, runs, then baseline,
+        difference, difference_low, difference_high, p_value (empty baseline and ``nan`` for the
+        baseline itself or without one). Written to a temporary name and renamed.
+
+        Parameters
+        ----------
+        path
+            The CSV file to write.
+
+        Returns
+        -------
+        Path
+            ``path``.
+        """
         path = Path(path)
         temporary = path.with_name(path.name + ".part")
         with open(temporary, "w", newline="") as handle:
@@ -294,7 +396,13 @@ class Comparison:
         """The runs as a ``pyarrow.Table``: one row per controller and run, columns
         ``controller``, ``run`` (k), ``seed`` (the seed of run k: ``seed + k``), then
         every metric (float64; null where a controller does not report it, e.g. the
-        filter's shares)."""
+        filter's shares).
+
+        Returns
+        -------
+        pyarrow.Table
+            One row per controller and run.
+        """
         import pyarrow as pa
 
         metrics = sorted({m for runs in self.per_run.values() for run in runs for m in run})
@@ -309,8 +417,19 @@ class Comparison:
         return pa.table(columns)
 
     def to_pandas(self) -> Any:
-        """:meth:`to_arrow` as a ``pandas.DataFrame`` (pandas is optional: an
-        ``ImportError`` saying so without it)."""
+        """[`to_arrow`][fsapio.Comparison.to_arrow] as a ``pandas.DataFrame`` (pandas is optional:
+        an ``ImportError`` saying so without it).
+
+        Returns
+        -------
+        pandas.DataFrame
+            One row per controller and run.
+
+        Raises
+        ------
+        ImportError
+            Without pandas, saying so.
+        """
         import importlib.util
 
         if importlib.util.find_spec("pandas") is None:
@@ -331,9 +450,9 @@ class Comparison:
 def frame_of(
     model: SafetyModel, nominal: Scenario, name: str, seed: int, given: bool
 ) -> dict[str, Any]:
-    """The description :attr:`Comparison.frame` holds: ``source`` (``"general"``: the
+    """The description ``Comparison.frame`` holds: ``source`` (``"general"``: the
     shipped general frame; ``"calibrated"``: calibrated on the nominal geometry;
-    ``"given"``), ``name`` (:attr:`SafetyModel.name`), ``calibration``
+    ``"given"``), ``name`` ([`SafetyModel.name`][fsapio.SafetyModel.name]), ``calibration``
     (``SafetyModel.calibration``), ``fitted_on`` and ``note`` (how it differs from
     ``fsapio run``'s)."""
     if given:
@@ -382,24 +501,56 @@ def compare(
     parameters: Mapping[str, Any] | None = None,
     **scenario_options: Any,
 ) -> Comparison:
-    """Runs every controller on the same ``runs`` Monte-Carlo instances (see the module
-    docs) and summarises every metric: means with ``interval`` CIs (``"bca"``,
-    ``"percentile"`` or ``"t"``, :mod:`fsapio.statistics`) and, with ``baseline`` (one
-    of ``controllers``, e.g. ``"apf"``), paired differences and Wilcoxon p-values
-    against it. ``scenario_options`` go to the built-in scenario's constructor (e.g.
-    ``compare("antipodal", n=20)``); ``parameters`` (dotted names, as for
-    :meth:`Scenario.with_parameters`) are set on every run's scenario and on the one the
-    frame is calibrated on, e.g. ``parameters={"filter.cbf": True}`` flies every
-    controller with the safety filter.
+    """Runs every controller on the same ``runs`` Monte-Carlo instances (see the module docs)
+    and summarises every metric.
 
-    Without ``safety_model`` every run is scored in :func:`fsapio.default_frame` of the
-    nominal geometry: the general frame, or — with ``safety.frame = "scenario"`` in
-    ``parameters``, or parameters it was not fitted for — a frame calibrated first on
-    the nominal geometry (plain-APF flights of it, at most 4 million drone-steps: about
-    the cost of one to a few runs). A given frame must fit the scenario's indicator
-    rows (``safety_model.feature_names``): another is a ``ValueError`` naming
-    ``safety_model``. Ctrl-C stops the
-    runs within about 50 ms (``KeyboardInterrupt``)."""
+    Per controller: means with ``interval`` confidence intervals and, with ``baseline``,
+    paired differences and Wilcoxon p-values against it. Ctrl-C stops the runs within
+    about 50 ms (``KeyboardInterrupt``).
+
+    Parameters
+    ----------
+    scenario
+        A built-in name (run k is its instance of seed ``seed + k``), a
+        [`Scenario`][fsapio.Scenario] (flown as is in every run), or a sequence of
+        scenarios (the k-th flown in run k).
+    controllers
+        The controllers compared, from [`CONTROLLER_NAMES`][fsapio.CONTROLLER_NAMES].
+    runs
+        The number of runs per controller.
+    seed
+        The seed of run 0.
+    safety_model
+        The frame every run is scored in; it must fit the scenario's indicator rows
+        (``safety_model.feature_names``). Without it every run is scored in
+        [`fsapio.default_frame`][fsapio.default_frame] of the nominal geometry: the general frame,
+        or — with ``safety.frame = "scenario"`` in ``parameters``, or parameters it was not fitted
+        for — a frame calibrated first on the nominal geometry (plain-APF flights of it, at most 4
+        million drone-steps: about the cost of one to a few runs).
+    interval
+        ``"bca"``, ``"percentile"`` or ``"t"`` ([`fsapio.statistics`][fsapio.statistics]).
+    baseline
+        One of ``controllers`` (e.g. ``"apf"``) every other one is paired against, or None.
+    parameters
+        Dotted names, as for [`Scenario.with_parameters`][fsapio.Scenario.with_parameters],
+        set on every run's scenario and on the one the frame is calibrated on, e.g.
+        ``parameters={"filter.cbf": True}`` flies every controller with the safety filter.
+    **scenario_options
+        Go to the built-in scenario's constructor (e.g. ``compare("antipodal", n=20)``).
+
+    Returns
+    -------
+    Comparison
+        The summaries, the per-run metrics and the frame used.
+
+    Raises
+    ------
+    ValueError
+        An unknown controller or baseline, ``runs`` out of range, or a ``safety_model`` that
+        does not fit (naming ``safety_model``).
+    KeyboardInterrupt
+        Ctrl-C during the runs.
+    """
     if isinstance(controllers, str):
         controllers = (controllers,)
     for controller in controllers:

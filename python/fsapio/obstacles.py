@@ -11,8 +11,19 @@ from fsapio._fsapio import InvalidArgumentError
 
 
 class Cylinder:
-    """A vertical cylinder standing on the ground: centre (x, y) in m, ``radius`` and
-    ``height`` in m (it spans 0 ≤ z ≤ height)."""
+    """A vertical cylinder standing on the ground (it spans 0 ≤ z ≤ height).
+
+    Parameters
+    ----------
+    center_x
+        The centre's x, m.
+    center_y
+        The centre's y, m.
+    radius
+        m, > 0.
+    height
+        m, > 0.
+    """
 
     __slots__ = ("center_x", "center_y", "height", "radius")
 
@@ -30,7 +41,13 @@ class Cylinder:
             raise InvalidArgumentError(f"height must be > 0; got {self.height}")
 
     def as_tuple(self) -> tuple[float, float, float, float]:
-        """``(center_x, center_y, radius, height)``."""
+        """``(center_x, center_y, radius, height)``.
+
+        Returns
+        -------
+        tuple of float
+            m each.
+        """
         return (self.center_x, self.center_y, self.radius, self.height)
 
     def __repr__(self) -> str:
@@ -48,7 +65,7 @@ class Cylinder:
 
 def cylinder_tuples(obstacles: Sequence[Cylinder]) -> list[tuple[float, float, float, float]]:
     """``obstacles`` as (center_x, center_y, radius, height) tuples for the native module;
-    a ``TypeError`` naming the index of anything that is not a :class:`Cylinder`."""
+    a ``TypeError`` naming the index of anything that is not a [`Cylinder`][fsapio.Cylinder]."""
     if isinstance(obstacles, Cylinder):
         obstacles = [obstacles]
     out = []

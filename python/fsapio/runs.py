@@ -1,4 +1,5 @@
-"""Running a scenario: :func:`simulate`, its :class:`SimResult`, and :func:`load`."""
+"""Running a scenario: [`simulate`][fsapio.simulate], its [`SimResult`][fsapio.SimResult], and
+[`load`][fsapio.load]."""
 
 from __future__ import annotations
 
@@ -23,7 +24,7 @@ from fsapio.scenario import Scenario
 from fsapio.simulation import warn_unreachable_goals
 
 CONTROLLER_NAMES: tuple[str, ...] = (*_fsapio.CONTROLLER_NAMES, "orca")
-"""The controllers :func:`simulate` knows (``"orca"`` needs the optional pyrvo
+"""The controllers [`simulate`][fsapio.simulate] knows (``"orca"`` needs the optional pyrvo
 package: ``pip install fsapio[orca]``)."""
 
 _ARRAYS = ("times", "positions", "velocities", "scores", "zones", "indicators")
@@ -33,22 +34,40 @@ RECORDED_ARRAYS: tuple[str, ...] = tuple(_fsapio.RECORDED_ARRAYS)
 """The per-drone arrays a run can record (``simulate(..., record=...)``); ``times``
 (s) is always recorded."""
 DEFAULT_MAX_RECORDING_BYTES: int = int(_fsapio.DEFAULT_MAX_RECORDING_BYTES)
-"""The default recording budget of :func:`simulate`, in bytes (2 GiB)."""
+"""The default recording budget of [`simulate`][fsapio.simulate], in bytes (2 GiB)."""
 
 
 class SimResult:
-    """A run: recorded arrays (every ``record_every``-th step, the initial state
-    included) and the run's metrics.
+    """A run: recorded arrays (every ``record_every``-th step, the initial state included)
+    and the run's metrics.
 
-    ``times`` (T,) s; ``positions``, ``velocities`` (T, N, 3); ``scores`` (T, N) in
-    [0, 1]; ``zones`` (T, N) int8; ``indicators`` (T, N, M), the columns of
-    ``safety_model.feature_names`` (the eight indicators, the two obstacle columns when
-    the scenario has obstacles, then the closest-approach columns of
-    ``safety.columns``); ``metrics`` a dict of floats; ``safety_model`` the frozen frame
-    the scores were computed in (its name: :attr:`frame`); ``scenario``,
-    ``controller``, ``seed`` and ``record_every`` what reproduces the run; ``record``
-    the names of the per-drone arrays recorded — an array left out of the recording
-    (``simulate(..., record=("positions",))``) is ``None``.
+    Built by [`simulate`][fsapio.simulate], [`evaluate`][fsapio.evaluate] and
+    [`load`][fsapio.load]; its attributes are ``times`` (T,) s; ``positions``,
+    ``velocities`` (T, N, 3) m and m/s; ``scores`` (T, N) in [0, 1]; ``zones`` (T, N)
+    int8; ``indicators`` (T, N, M), the columns of ``safety_model.feature_names`` (the
+    eight indicators, the two obstacle columns when the scenario has obstacles, then the
+    closest-approach columns of ``safety.columns``); ``metrics``; ``safety_model`` (its
+    name: [`frame`][fsapio.SimResult.frame]); ``scenario``, ``controller``, ``seed`` and
+    ``record_every``, what reproduces the run; and ``record``, the names of the per-drone arrays
+    recorded — an array left out of the recording (``simulate(..., record=("positions",))``) is
+    ``None``.
+
+    Parameters
+    ----------
+    arrays
+        ``"times"`` and the recorded per-drone arrays, by name.
+    metrics
+        The run's metrics (docs/method.md §6), floats by name.
+    safety_model
+        The frozen frame the scores were computed in.
+    scenario
+        The scenario flown.
+    controller
+        The controller's name (``"external"`` for [`evaluate`][fsapio.evaluate]).
+    seed
+        The controller's seed.
+    record_every
+        The recording interval, in steps.
     """
 
     def __init__(
@@ -77,15 +96,28 @@ class SimResult:
 
     @property
     def frame(self) -> str:
-        """The name of the frame the scores are in (:attr:`SafetyModel.name`:
+        """The name of the frame the scores are in ([`SafetyModel.name`][fsapio.SafetyModel.name]:
         ``"general-1"``, ``"scenario:paper"``, …)."""
         return self.safety_model.name
 
     def save(self, path: str | os.PathLike[str]) -> Path:
-        """Writes the run to an ``.npz`` file: the arrays, and as JSON the metrics,
-        the scenario (:meth:`Scenario.to_dict`), controller, seed, ``record_every``, the
-        safety frame and the fsapio version. The file is written under a temporary
-        name and renamed, so an interrupted save never leaves a truncated file."""
+        """Writes the run to an ``.npz`` file.
+
+        The file holds the arrays, and as JSON the metrics, the scenario
+        ([`Scenario.to_dict`][fsapio.Scenario.to_dict]), controller, seed, ``record_every``,
+        the safety frame and the fsapio version. It is written under a temporary name and
+        renamed, so an interrupted save never leaves a truncated file.
+
+        Parameters
+        ----------
+        path
+            The file to write (replaced if it exists).
+
+        Returns
+        -------
+        Path
+            ``path``.
+        """
         path = Path(path)
         metadata = {
             "format": _FORMAT,
@@ -105,19 +137,36 @@ class SimResult:
         return path
 
     def to_arrow(self) -> Any:
-        """The recorded arrays as a ``pyarrow.Table`` in long form: one row per recorded
-        step and drone (step-major), columns ``t`` (s), ``id`` (the drone's index), then
-        what the run recorded: ``x``, ``y``, ``z`` (m), ``vx``, ``vy``, ``vz`` (m/s),
-        ``score``, ``zone`` (0 safe, 1 alert, 2 high-risk) and one column per indicator
-        (``fsapio.INDICATOR_NAMES``, then the obstacle columns). Its ``t, id, x, y, z``
-        (and velocity) columns form a flight log that ``fsapio.flight_log`` and
-        ``fsapio score`` read (``score`` and ``zone`` they ignore; select the columns
-        before writing, as other names are refused)."""
+        """The recorded arrays as a ``pyarrow.Table`` in long form.
+
+        One row per recorded step and drone (step-major), columns ``t`` (s), ``id`` (the drone's
+        index), then what the run recorded: ``x``, ``y``, ``z`` (m), ``vx``, ``vy``, ``vz``
+        (m/s), ``score``, ``zone`` (0 safe, 1 alert, 2 high-risk) and one column per indicator
+        ([`fsapio.INDICATOR_NAMES`][fsapio.INDICATOR_NAMES], then the obstacle columns). Its
+        ``t, id, x, y, z`` (and velocity) columns form a flight log that
+        [`fsapio.flight_log`][fsapio.flight_log] and ``fsapio score`` read (``score`` and
+        ``zone`` they ignore; select the columns before writing, as other names are refused).
+
+        Returns
+        -------
+        pyarrow.Table
+            T·N rows.
+        """
         return trajectory_table(self)
 
     def to_pandas(self) -> Any:
-        """:meth:`to_arrow` as a ``pandas.DataFrame`` (pandas is optional: an
-        ``ImportError`` saying so without it)."""
+        """[`to_arrow`][fsapio.SimResult.to_arrow] as a ``pandas.DataFrame``.
+
+        Returns
+        -------
+        pandas.DataFrame
+            T·N rows.
+
+        Raises
+        ------
+        ImportError
+            Without pandas (it is optional), saying so.
+        """
         import importlib.util
 
         if importlib.util.find_spec("pandas") is None:
@@ -136,8 +185,8 @@ class SimResult:
 
 
 def recorded(result: SimResult, name: str) -> NDArray[Any]:
-    """The per-drone array ``name`` (one of :data:`RECORDED_ARRAYS`) of ``result``; a
-    ``ValueError`` naming it if the run left it out of its recording."""
+    """The per-drone array ``name`` (one of [`RECORDED_ARRAYS`][fsapio.RECORDED_ARRAYS]) of
+    ``result``; a ``ValueError`` naming it if the run left it out of its recording."""
     array = getattr(result, name)
     if array is None:
         raise _fsapio.InvalidArgumentError(
@@ -148,10 +197,35 @@ def recorded(result: SimResult, name: str) -> NDArray[Any]:
 
 
 def load(path: str | os.PathLike[str]) -> SimResult:
-    """Reads a run written by :meth:`SimResult.save`. A file that is not such a run —
-    truncated, corrupt, empty, another format — is a ``ValueError`` naming the file
-    (a file that cannot be opened stays the ``OSError`` of ``open``: missing,
-    unreadable, a directory)."""
+    """Reads a run written by [`SimResult.save`][fsapio.SimResult.save].
+
+    Parameters
+    ----------
+    path
+        The ``.npz`` file.
+
+    Returns
+    -------
+    SimResult
+        The run as it was saved.
+
+    Raises
+    ------
+    ValueError
+        The file is not such a run — truncated, corrupt, empty, another format — naming
+        the file.
+    OSError
+        The file cannot be opened (missing, unreadable, a directory): ``open``'s own error.
+
+    Examples
+    --------
+    >>> import os, tempfile, numpy as np, fsapio
+    >>> run = fsapio.simulate(fsapio.Scenario.antipodal(n=4))
+    >>> with tempfile.TemporaryDirectory() as folder:
+    ...     again = fsapio.load(run.save(os.path.join(folder, "run.npz")))
+    >>> bool(np.array_equal(again.positions, run.positions))
+    True
+    """
     # The file is opened here, not by np.load: np.load leaks its handle when the zip
     # directory is unreadable (a truncated file), a ResourceWarning per bad file.
     with open(path, "rb") as handle:  # the file system's own words if it cannot
@@ -251,17 +325,37 @@ def _load_archive(path: str | os.PathLike[str], handle: BinaryIO) -> SimResult:
 def calibrate(
     scenario: Scenario, *, calibration: str | None = None, progress: ProgressArg = None
 ) -> SafetyModel:
-    """The frozen frame calibrated on ``scenario`` itself (docs/method.md §2a): fitted on
-    plain-APF calibration flights of it (the paper's field, no filter; the scenario and
-    up to 7 copies with jittered starts, at most 4 million drone-steps), as its
-    ``safety.calibration`` says — or as ``calibration`` says (one of
-    :data:`fsapio.CALIBRATION_NAMES`). The frame is named ``"scenario:NAME"``
-    (:attr:`SafetyModel.name`). This is what a run scores in with ``safety.frame =
-    "scenario"``, or when the general frame does not fit (:func:`default_frame`).
+    """The frozen frame calibrated on ``scenario`` itself (docs/method.md §2a).
 
-    ``progress`` reports the flights' steps as :func:`simulate` does (by default a bar
-    on a terminal once it has lasted 2 s). Ctrl-C raises ``KeyboardInterrupt`` within
-    about 50 ms."""
+    Fitted on plain-APF calibration flights of it (the paper's field, no filter; the
+    scenario and up to 7 copies with jittered starts, at most 4 million drone-steps). The
+    frame is named ``"scenario:NAME"`` ([`SafetyModel.name`][fsapio.SafetyModel.name]). This
+    is what a run scores in with ``safety.frame = "scenario"``, or when the general frame
+    does not fit ([`default_frame`][fsapio.default_frame]).
+
+    Parameters
+    ----------
+    scenario
+        The scenario flown.
+    calibration
+        One of [`fsapio.CALIBRATION_NAMES`][fsapio.CALIBRATION_NAMES]; None: the scenario's
+        ``safety.calibration``.
+    progress
+        Reports the flights' steps as [`simulate`][fsapio.simulate] does (by default a bar on
+        a terminal once it has lasted 2 s).
+
+    Returns
+    -------
+    SafetyModel
+        The calibrated frame.
+
+    Raises
+    ------
+    TypeError
+        ``scenario`` is not a [`Scenario`][fsapio.Scenario].
+    KeyboardInterrupt
+        Ctrl-C, within about 50 ms.
+    """
     check_progress(progress)
     if not isinstance(scenario, Scenario):
         raise TypeError(f"scenario must be a fsapio.Scenario; got {type(scenario).__name__}")
@@ -272,20 +366,36 @@ def calibrate(
 
 
 def calibrated_frame(scenario: Scenario) -> SafetyModel:
-    """:func:`calibrate` with the scenario's own ``safety.calibration`` (the name the
+    """[`calibrate`][fsapio.calibrate] with the scenario's own ``safety.calibration`` (the name the
     scripts of ``benchmarks/`` and ``examples/`` use)."""
     return calibrate(scenario)
 
 
 def general_frame(scenario: Scenario) -> SafetyModel | None:
-    """The general frame shipped with fsapio for ``scenario``'s indicator rows
-    (docs/method.md §2a "The general frame"; fitted once by
-    ``benchmarks/fit_general_frame.py`` on a library of generated scenarios, one frame
-    per row layout), or ``None`` when it does not fit: ``safety.columns`` and the
-    obstacles give a layout it has no frame for, or a parameter its meaning rests on
-    (the indicators' constants, θ1, θ2, the conflict distances, ``safety.calibration``)
-    differs from the value it was fitted with (:func:`general_frame_mismatch` names
-    it)."""
+    """The general frame shipped with fsapio for ``scenario``'s indicator rows.
+
+    docs/method.md §2a "The general frame": fitted once by
+    ``benchmarks/fit_general_frame.py`` on a library of generated scenarios, one frame per
+    row layout. It does not fit when ``safety.columns`` and the obstacles give a layout it
+    has no frame for, or when a parameter its meaning rests on (the indicators' constants,
+    θ1, θ2, the conflict distances, ``safety.calibration``) differs from the value it was
+    fitted with ([`general_frame_mismatch`][fsapio.general_frame_mismatch] names it).
+
+    Parameters
+    ----------
+    scenario
+        The scenario whose rows are scored.
+
+    Returns
+    -------
+    SafetyModel or None
+        The frame, or None when it does not fit.
+
+    Raises
+    ------
+    TypeError
+        ``scenario`` is not a [`Scenario`][fsapio.Scenario].
+    """
     if not isinstance(scenario, Scenario):
         raise TypeError(f"scenario must be a fsapio.Scenario; got {type(scenario).__name__}")
     native = _fsapio.general_frame(scenario._native)
@@ -293,19 +403,55 @@ def general_frame(scenario: Scenario) -> SafetyModel | None:
 
 
 def general_frame_mismatch(scenario: Scenario) -> tuple[str, str, str] | None:
-    """The first parameter that keeps the general frame from ``scenario``, as ``(name,
-    value the frame was fitted with, scenario's value)``, or ``None``."""
+    """The first parameter that keeps the general frame from ``scenario``.
+
+    Parameters
+    ----------
+    scenario
+        The scenario.
+
+    Returns
+    -------
+    tuple of str, or None
+        ``(name, value the frame was fitted with, scenario's value)``, or None when the
+        general frame fits.
+
+    Raises
+    ------
+    TypeError
+        ``scenario`` is not a [`Scenario`][fsapio.Scenario].
+    """
     if not isinstance(scenario, Scenario):
         raise TypeError(f"scenario must be a fsapio.Scenario; got {type(scenario).__name__}")
     return _fsapio.general_frame_mismatch(scenario._native)
 
 
 def default_frame(scenario: Scenario, *, progress: ProgressArg = None) -> SafetyModel:
-    """The frame a run of ``scenario`` scores in when it is given none — what
-    :func:`simulate`, :class:`fsapio.Simulation`, :func:`evaluate`,
-    :func:`fsapio.compare` and the environments use: the general frame
-    (:func:`general_frame`) when ``safety.frame = "general"`` (the default) and it fits,
-    else :func:`calibrate` on the scenario. :attr:`SafetyModel.name` says which."""
+    """The frame a run of ``scenario`` scores in when it is given none.
+
+    What [`simulate`][fsapio.simulate], [`fsapio.Simulation`][fsapio.Simulation],
+    [`evaluate`][fsapio.evaluate], [`fsapio.compare`][fsapio.compare] and the environments
+    use: the general frame ([`general_frame`][fsapio.general_frame]) when ``safety.frame =
+    "general"`` (the default) and it fits, else [`calibrate`][fsapio.calibrate] on the
+    scenario. [`SafetyModel.name`][fsapio.SafetyModel.name] says which.
+
+    Parameters
+    ----------
+    scenario
+        The scenario.
+    progress
+        Reports a calibration's steps as [`simulate`][fsapio.simulate] does.
+
+    Returns
+    -------
+    SafetyModel
+        The frame.
+
+    Raises
+    ------
+    TypeError
+        ``scenario`` is not a [`Scenario`][fsapio.Scenario].
+    """
     check_progress(progress)
     if not isinstance(scenario, Scenario):
         raise TypeError(f"scenario must be a fsapio.Scenario; got {type(scenario).__name__}")
@@ -320,14 +466,52 @@ def evaluate(
     velocities: ArrayLike,
     safety_model: SafetyModel | None = None,
 ) -> SimResult:
-    """Scores a trajectory fsapio did not fly (an outside method, a recorded flight):
-    ``times`` (T,) strictly increasing, ``positions`` and ``velocities`` (T, N, 3) for
-    the N drones of ``scenario``, which supplies the obstacles, targets, body radii
-    (:attr:`Scenario.radii`: the collisions count pairs closer than r_i + r_j),
-    thresholds and parameters. Returns a :class:`SimResult` (controller "external") with the
-    indicators, scores and zones of every step and the metrics of docs/method.md §6, in
-    ``safety_model`` (default: :func:`default_frame`, the general frame unless the
-    scenario asks otherwise — never a frame fitted on the trajectory itself)."""
+    """Scores a trajectory fsapio did not fly (an outside method, a recorded flight).
+
+    The indicators, scores and zones of every step and the metrics of docs/method.md §6
+    are computed as for a run of fsapio's own.
+
+    Parameters
+    ----------
+    scenario
+        Supplies the obstacles, targets, body radii
+        ([`Scenario.radii`][fsapio.Scenario.radii]: the collisions count pairs closer
+        than r_i + r_j), thresholds and parameters for its N drones.
+    times
+        (T,) strictly increasing, s.
+    positions
+        (T, N, 3), m.
+    velocities
+        (T, N, 3), m/s.
+    safety_model
+        The frame of the scores (default: [`default_frame`][fsapio.default_frame], the general frame
+        unless the scenario asks otherwise — never a frame fitted on the trajectory itself).
+
+    Returns
+    -------
+    SimResult
+        Controller ``"external"``, seed 0, every step recorded.
+
+    Raises
+    ------
+    TypeError
+        ``scenario`` is not a [`Scenario`][fsapio.Scenario].
+    ValueError
+        Arrays of the wrong shape or with non-finite values, ``times`` not strictly
+        increasing, or a ``safety_model`` that does not fit; each names the argument.
+
+    Examples
+    --------
+    A run fsapio flew, scored again from its trajectory alone, in its own frame:
+
+    >>> import numpy as np, fsapio
+    >>> scenario = fsapio.Scenario.antipodal(n=4)
+    >>> run = fsapio.simulate(scenario)
+    >>> scored = fsapio.evaluate(scenario, run.times, run.positions, run.velocities,
+    ...                          safety_model=run.safety_model)
+    >>> scored.controller, bool(np.array_equal(scored.scores, run.scores))
+    ('external', True)
+    """
     if not isinstance(scenario, Scenario):
         raise TypeError(f"scenario must be a fsapio.Scenario; got {type(scenario).__name__}")
     model = default_frame(scenario) if safety_model is None else safety_model
@@ -342,7 +526,8 @@ def evaluate(
 
 
 def _record_names(record: str | Iterable[str]) -> list[str]:
-    """The array names of ``record`` ("all", or names from :data:`RECORDED_ARRAYS`)."""
+    """The array names of ``record`` ("all", or names from
+    [`RECORDED_ARRAYS`][fsapio.RECORDED_ARRAYS])."""
     if isinstance(record, str):
         if record == "all":
             return list(RECORDED_ARRAYS)
@@ -364,10 +549,27 @@ def _record_names(record: str | Iterable[str]) -> list[str]:
 def recording_bytes(
     scenario: Scenario | str, record_every: int = 1, record: str | Iterable[str] = "all"
 ) -> int:
-    """The exact size in bytes of the arrays :func:`simulate` would record:
+    """The exact size in bytes of the arrays [`simulate`][fsapio.simulate] would record.
+
     ``(⌊steps/record_every⌋ + 1) · (8 + N·(24 p + 24 v + 8 s + 1 z + 8 M i))`` for the
-    arrays kept (M the width of the scenario's indicator rows: 8 or 10, 9 or 12 with the
-    closest-approach columns)."""
+    arrays kept (p, v, s, z, i are 1 when positions, velocities, scores, zones,
+    indicators are recorded; M the width of the scenario's indicator rows: 8 or 10, 9 or
+    12 with the closest-approach columns).
+
+    Parameters
+    ----------
+    scenario
+        A [`Scenario`][fsapio.Scenario] or a built-in name.
+    record_every
+        As for [`simulate`][fsapio.simulate].
+    record
+        As for [`simulate`][fsapio.simulate].
+
+    Returns
+    -------
+    int
+        Bytes.
+    """
     if isinstance(scenario, str):
         scenario = Scenario.named(scenario)
     every = _check_record_every(record_every)
@@ -393,35 +595,71 @@ def simulate(
     max_recording_bytes: int = DEFAULT_MAX_RECORDING_BYTES,
     progress: ProgressArg = None,
 ) -> SimResult:
-    """Simulates ``scenario`` (a :class:`Scenario`, or a built-in name with its default
-    options) under ``controller`` (one of :data:`CONTROLLER_NAMES`).
+    """Simulates ``scenario`` under ``controller`` and records the run.
 
-    ``seed`` seeds the controller's random stream (the scenario's own perturbations are
-    fixed when the scenario is built). ``safety_model`` is the frozen frame for the
-    scores; by default :func:`default_frame`: the general frame shipped with fsapio
-    (no calibration flight), or — with ``safety.frame = "scenario"``, or parameters the
-    general frame was not fitted for — a calibration on plain-APF flights of the
-    scenario first (:func:`calibrate`, at most 4 million drone-steps). The result's
-    :attr:`SimResult.frame` names the frame used. A given frame must have the columns
-    of the scenario's indicator rows (8 or 10 with the paper's columns, 9 or 12 with
-    the closest-approach columns; ``safety.columns``), else a ``ValueError`` names
-    ``safety_model``. The GIL is released while Rust simulates;
-    Ctrl-C (during the calibration too) raises ``KeyboardInterrupt`` within about 50 ms.
+    The GIL is released while Rust simulates; Ctrl-C (during the calibration too) raises
+    ``KeyboardInterrupt`` within about 50 ms. ``"orca"`` runs in pyrvo and reports no
+    progress.
 
-    Recording: every ``record_every``-th step is recorded (steps 0, k, 2k, …; the
-    metrics always cover every step). ``record`` is ``"all"`` or the names of the
-    per-drone arrays to keep, from :data:`RECORDED_ARRAYS` (``times`` always; the others
-    are ``None`` in the result), e.g. ``record=("positions",)`` for a big swarm. The
-    recording's exact size (:func:`recording_bytes`) is checked against
-    ``max_recording_bytes`` (default :data:`DEFAULT_MAX_RECORDING_BYTES`, 2 GiB)
-    before anything runs: a ``ValueError`` states the estimate and the budget.
+    Parameters
+    ----------
+    scenario
+        A [`Scenario`][fsapio.Scenario], or a built-in name (one of
+        [`SCENARIO_NAMES`][fsapio.SCENARIO_NAMES]) with its default options.
+    controller
+        One of [`CONTROLLER_NAMES`][fsapio.CONTROLLER_NAMES].
+    seed
+        Seeds the controller's random stream (the scenario's own perturbations are fixed
+        when the scenario is built).
+    record_every
+        Every ``record_every``-th step is recorded (steps 0, k, 2k, …); the metrics always
+        cover every step.
+    safety_model
+        The frozen frame for the scores; by default [`default_frame`][fsapio.default_frame]: the
+        general frame shipped with fsapio (no calibration flight), or — with ``safety.frame =
+        "scenario"``, or parameters the general frame was not fitted for — a calibration on
+        plain-APF flights of the scenario first ([`calibrate`][fsapio.calibrate], at most 4 million
+        drone-steps). The result's [`SimResult.frame`][fsapio.SimResult.frame] names the frame used.
+        A given frame must have the columns of the scenario's indicator rows (8 or 10 with the
+        paper's columns, 9 or 12 with the closest-approach columns; ``safety.columns``).
+    record
+        ``"all"`` or the names of the per-drone arrays to keep, from
+        [`RECORDED_ARRAYS`][fsapio.RECORDED_ARRAYS] (``times`` always; the others are
+        ``None`` in the result), e.g. ``record=("positions",)`` for a big swarm.
+    max_recording_bytes
+        The budget, in bytes, the recording's exact size
+        ([`recording_bytes`][fsapio.recording_bytes]) is checked against before anything
+        runs (default [`DEFAULT_MAX_RECORDING_BYTES`][fsapio.DEFAULT_MAX_RECORDING_BYTES],
+        2 GiB).
+    progress
+        Progress in steps of the calibration flights and of the run: by default (None) a
+        bar on standard error once the call has lasted 2 s, and only when standard error
+        is a terminal; ``False`` never, ``True`` always, or a callable
+        ``report(done, total)`` called from this thread about every 50 ms and once at the
+        end (an exception it raises stops the run and is raised here).
 
-    Progress, in steps of the calibration flights and of the run: by default a bar on
-    standard error once the call has lasted 2 s, and only when standard error is a
-    terminal; ``progress=False`` never, ``True`` always, or a callable
-    ``report(done, total)`` called from this thread about every 50 ms and once at the
-    end (an exception it raises stops the run and is raised here). ``"orca"`` runs in
-    pyrvo and reports nothing.
+    Returns
+    -------
+    SimResult
+        The recorded arrays, the metrics of docs/method.md §6 and what reproduces the run.
+
+    Raises
+    ------
+    ValueError
+        An unknown scenario name or controller, a ``safety_model`` of the wrong width
+        (naming ``safety_model``), or a recording larger than ``max_recording_bytes``
+        (stating the estimate and the budget).
+    KeyboardInterrupt
+        Ctrl-C during the calibration or the run.
+
+    Examples
+    --------
+    >>> import fsapio
+    >>> result = fsapio.simulate(fsapio.Scenario.antipodal(n=4), controller="fsa-pio")
+    >>> result.positions.shape[1:]
+    (4, 3)
+    >>> result.metrics["collisions"]
+    0.0
     """
     check_progress(progress)
     if isinstance(scenario, str):

@@ -2,10 +2,10 @@
 
 The built-in geometries are documented in ``fsapio-core``'s ``scenario/builtin.rs`` and in the
 README. All lengths are metres, speeds m/s, times s. Parameters are named by dotted
-names (:data:`PARAMETER_NAMES`: ``"sim.dt"``, ``"apf.k_r"``, ``"safety.theta2"``, …;
-kinds, defaults, units and ranges in :data:`PARAMETERS`); the named choices
-(:data:`CHOICE_NAMES`, e.g. ``"apf.field"``) take a str, one of :data:`CHOICE_VALUES`,
-wherever a parameter is accepted.
+names ([`PARAMETER_NAMES`][fsapio.PARAMETER_NAMES]: ``"sim.dt"``, ``"apf.k_r"``,
+``"safety.theta2"``, …; kinds, defaults, units and ranges in [`PARAMETERS`][fsapio.PARAMETERS]); the
+named choices ([`CHOICE_NAMES`][fsapio.CHOICE_NAMES], e.g. ``"apf.field"``) take a str, one of
+[`CHOICE_VALUES`][fsapio.CHOICE_VALUES], wherever a parameter is accepted.
 """
 
 from __future__ import annotations
@@ -31,10 +31,10 @@ from fsapio._parameters import default_real
 from fsapio.obstacles import Cylinder, cylinder_tuples
 
 SCENARIO_NAMES: tuple[str, ...] = ("paper", "antipodal", "crossing", "forest", "corridor")
-"""The built-in scenarios, by :meth:`Scenario.named` name."""
+"""The built-in scenarios, by [`Scenario.named`][fsapio.Scenario.named] name."""
 
-#: The :meth:`Scenario.named` options that turn a built-in scenario's random
-#: perturbation off: its nominal geometry, on which :func:`fsapio.compare` and the
+#: The [`Scenario.named`][fsapio.Scenario.named] options that turn a built-in scenario's random
+#: perturbation off: its nominal geometry, on which [`fsapio.compare`][fsapio.compare] and the
 #: sweeps fit a frozen safety frame. The forest has none (its cylinders are the
 #: geometry).
 NOMINAL_OPTIONS: dict[str, dict[str, float]] = {
@@ -125,10 +125,21 @@ def _cooperative(value: ArrayLike, n: int) -> list[bool]:
 class Formation:
     """A group flying in formation behind a virtual leader.
 
-    The leader flies from ``start`` to ``goal`` (m) at ``cruise_speed`` (m/s) and stops;
-    member k's target is ``leader + Rot_z(heading) slots[k]``, with the (K, 3) ``slots``
-    given in the leader's frame (x forward, y left, z up). ``radii`` (K,), m: the
-    members' body radii (None: each has ``metrics.body_radius``).
+    The leader flies from ``start`` to ``goal`` at ``cruise_speed`` and stops; member k's
+    target is ``leader + Rot_z(heading) slots[k]``.
+
+    Parameters
+    ----------
+    slots
+        (K, 3), m, in the leader's frame (x forward, y left, z up).
+    start
+        (3,), m: the leader's start.
+    goal
+        (3,), m: the leader's goal.
+    cruise_speed
+        The leader's speed, m/s (``guidance.cruise_speed``).
+    radii
+        (K,), m: the members' body radii (None: each has ``metrics.body_radius``).
     """
 
     __slots__ = ("cruise_speed", "goal", "radii", "slots", "start")
@@ -160,7 +171,13 @@ class Formation:
                 )
 
     def initial_positions(self) -> NDArray[np.float64]:
-        """(K, 3) slot positions at t = 0."""
+        """(K, 3) slot positions at t = 0.
+
+        Returns
+        -------
+        numpy.ndarray
+            (K, 3), m.
+        """
         route = self.goal - self.start
         heading = np.arctan2(route[1], route[0]) if np.hypot(route[0], route[1]) > 0 else 0.0
         c, s = np.cos(heading), np.sin(heading)
@@ -168,7 +185,13 @@ class Formation:
         return self.start + self.slots @ rotation.T
 
     def initial_velocities(self) -> NDArray[np.float64]:
-        """(K, 3): every member flying along the route at cruise speed."""
+        """(K, 3): every member flying along the route at cruise speed.
+
+        Returns
+        -------
+        numpy.ndarray
+            (K, 3), m/s.
+        """
         route = self.goal - self.start
         length = np.linalg.norm(route)
         direction = route / length if length > 0 else np.zeros(3)
@@ -178,25 +201,61 @@ class Formation:
 class Scenario:
     """A scenario: drones, their targets, obstacles and parameters.
 
-    Build one with a named constructor (:meth:`paper`, :meth:`antipodal`,
-    :meth:`crossing`, :meth:`forest`, :meth:`corridor`) or from arrays::
+    Build one with a named constructor ([`paper`][fsapio.Scenario.paper],
+    [`antipodal`][fsapio.Scenario.antipodal], [`crossing`][fsapio.Scenario.crossing],
+    [`forest`][fsapio.Scenario.forest], [`corridor`][fsapio.Scenario.corridor]) or from
+    arrays::
 
         Scenario(positions, velocities, goals=goals, obstacles=[Cylinder(...)])
         Scenario(formations=[Formation(slots, start, goal)], parameters={"apf.k_r": 20})
 
-    With ``goals`` each drone has its own target, which moves from the drone's start to
-    its goal at ``cruise_speed``. With ``formations`` the drones are the formations'
-    members in order; ``positions`` and ``velocities`` then default to the slots at
-    t = 0 flying at cruise speed. ``radii`` (N,), m: the drones' body radii (default
-    ``metrics.body_radius`` each; or per formation, :class:`Formation` ``radii``): a pair
-    collides closer than r_i + r_j, a drone and a cylinder at a clearance below r_i, and
-    the safety filter keeps r_i + r_j + ``filter.margin``. ``cooperative`` (N,) bools:
-    whether each drone cooperates (default: all do); a non-cooperative drone flies its
-    route (attraction and damping toward its target), avoids no one and is never
-    filtered, and the others take the whole responsibility for it (docs/method.md §7).
-    ``parameters`` maps dotted names to values (:data:`PARAMETER_NAMES`, numbers;
-    :data:`CHOICE_NAMES`, str such as ``{"apf.field": "paper"}``); everything not given
-    keeps its default.
+    Parameters
+    ----------
+    positions
+        (N, 3) start positions, m. With ``formations``: default the slots at t = 0.
+    velocities
+        (N, 3) start velocities, m/s. With ``formations``: default the slots' flying at
+        cruise speed.
+    goals
+        (N, 3), m: each drone has its own target, which moves from the drone's start to its
+        goal at ``cruise_speed``.
+    formations
+        The drones are the formations' members in order (instead of ``goals``).
+    obstacles
+        The cylinders.
+    cruise_speed
+        m/s, the targets' speed (``guidance.cruise_speed``).
+    parameters
+        Dotted names to values ([`PARAMETER_NAMES`][fsapio.PARAMETER_NAMES], numbers;
+        [`CHOICE_NAMES`][fsapio.CHOICE_NAMES], str such as ``{"apf.field": "paper"}``);
+        everything not given keeps its default.
+    name
+        The scenario's name (in titles, results and files).
+    radii
+        (N,), m: the drones' body radii (default ``metrics.body_radius`` each; or per
+        formation, [`Formation`][fsapio.Formation] ``radii``): a pair collides closer than
+        r_i + r_j, a drone and a cylinder at a clearance below r_i, and the safety filter
+        keeps r_i + r_j + ``filter.margin``.
+    cooperative
+        (N,) bools: whether each drone cooperates (default: all do); a non-cooperative drone
+        flies its route (attraction and damping toward its target), avoids no one and is
+        never filtered, and the others take the whole responsibility for it
+        (docs/method.md §7).
+
+    Raises
+    ------
+    ValueError
+        Arrays of inconsistent shapes, non-finite values, an unknown parameter or a value
+        out of its range; each names the argument.
+
+    Examples
+    --------
+    >>> import numpy as np, fsapio
+    >>> start = np.array([[0.0, 0.0, 50.0], [100.0, 0.0, 50.0]])
+    >>> scenario = fsapio.Scenario(start, np.zeros((2, 3)), goals=start[::-1].copy(),
+    ...                            parameters={"sim.duration": 20.0})
+    >>> scenario.n_drones, scenario.parameters()["sim.duration"]
+    (2, 20.0)
     """
 
     __slots__ = ("_native",)
@@ -302,9 +361,21 @@ class Scenario:
 
     @classmethod
     def paper(cls, seed: int = 0, perturbation: float = 1.0) -> Scenario:
-        """The paper's scenario: a V formation of 5 through two gates and a splitting
-        cylinder, with 3 drones of cross traffic (8 drones). ``perturbation`` scales the
-        Monte-Carlo shifts drawn from ``seed`` (0: the nominal geometry)."""
+        """The paper's scenario: a V formation of 5 through two gates and a splitting cylinder,
+        with 3 drones of cross traffic (8 drones).
+
+        Parameters
+        ----------
+        seed
+            Seeds the Monte-Carlo shifts.
+        perturbation
+            Scales the Monte-Carlo shifts drawn from ``seed`` (0: the nominal geometry).
+
+        Returns
+        -------
+        Scenario
+            8 drones, named ``"paper"``.
+        """
         return cls._wrap(
             _fsapio.Scenario.paper(_as_count(seed, "seed"), as_float(perturbation, "perturbation"))
         )
@@ -313,8 +384,24 @@ class Scenario:
     def antipodal(
         cls, n: int = 10, radius: float = 200.0, seed: int = 0, noise: float = 0.0
     ) -> Scenario:
-        """``n`` drones on a circle of ``radius`` m swap to the opposite points; starts
-        jittered by up to ±0.5 m × ``noise`` (0: exactly symmetric)."""
+        """``n`` drones on a circle swap to the opposite points.
+
+        Parameters
+        ----------
+        n
+            The number of drones.
+        radius
+            The circle's radius, m.
+        seed
+            Seeds the jitter.
+        noise
+            Starts jittered by up to ±0.5 m × ``noise`` (0: exactly symmetric).
+
+        Returns
+        -------
+        Scenario
+            Named ``"antipodal"``.
+        """
         return cls._wrap(
             _fsapio.Scenario.antipodal(
                 _as_count(n, "n"),
@@ -326,7 +413,22 @@ class Scenario:
 
     @classmethod
     def crossing(cls, n: int = 5, seed: int = 0, perturbation: float = 1.0) -> Scenario:
-        """Two V formations of ``n`` drones meeting head-on."""
+        """Two V formations of ``n`` drones meeting head-on.
+
+        Parameters
+        ----------
+        n
+            Drones per formation.
+        seed
+            Seeds the Monte-Carlo shifts.
+        perturbation
+            Scales them (0: the nominal geometry).
+
+        Returns
+        -------
+        Scenario
+            Named ``"crossing"``.
+        """
         return cls._wrap(
             _fsapio.Scenario.crossing(
                 _as_count(n, "n"), _as_count(seed, "seed"), as_float(perturbation, "perturbation")
@@ -335,7 +437,22 @@ class Scenario:
 
     @classmethod
     def forest(cls, n: int = 10, n_obstacles: int = 40, seed: int = 0) -> Scenario:
-        """``n`` drones abreast through ``n_obstacles`` random cylinders."""
+        """``n`` drones abreast through ``n_obstacles`` random cylinders.
+
+        Parameters
+        ----------
+        n
+            The number of drones.
+        n_obstacles
+            The number of cylinders.
+        seed
+            Seeds the forest (the geometry is the seed).
+
+        Returns
+        -------
+        Scenario
+            Named ``"forest"``.
+        """
         return cls._wrap(
             _fsapio.Scenario.forest(
                 _as_count(n, "n"), _as_count(n_obstacles, "n_obstacles"), _as_count(seed, "seed")
@@ -346,7 +463,24 @@ class Scenario:
     def corridor(
         cls, n: int = 5, gap: float = 200.0, seed: int = 0, perturbation: float = 1.0
     ) -> Scenario:
-        """A V formation of ``n`` through a corridor ``gap`` m wide."""
+        """A V formation of ``n`` through a corridor ``gap`` m wide.
+
+        Parameters
+        ----------
+        n
+            The number of drones.
+        gap
+            The corridor's width, m.
+        seed
+            Seeds the Monte-Carlo shifts.
+        perturbation
+            Scales them (0: the nominal geometry).
+
+        Returns
+        -------
+        Scenario
+            Named ``"corridor"``.
+        """
         return cls._wrap(
             _fsapio.Scenario.corridor(
                 _as_count(n, "n"),
@@ -358,8 +492,31 @@ class Scenario:
 
     @classmethod
     def named(cls, name: str, **options: Any) -> Scenario:
-        """A built-in scenario by name (:data:`SCENARIO_NAMES`), with its constructor's
-        keyword options, e.g. ``Scenario.named("antipodal", n=20)``."""
+        """A built-in scenario by name, with its constructor's keyword options.
+
+        Parameters
+        ----------
+        name
+            One of [`SCENARIO_NAMES`][fsapio.SCENARIO_NAMES].
+        **options
+            The keyword options of its constructor, e.g. ``Scenario.named("antipodal", n=20)``.
+
+        Returns
+        -------
+        Scenario
+            The scenario.
+
+        Raises
+        ------
+        ValueError
+            An unknown name or option.
+
+        Examples
+        --------
+        >>> import fsapio
+        >>> fsapio.Scenario.named("antipodal", n=20).n_drones
+        20
+        """
         if not isinstance(name, str) or name not in SCENARIO_NAMES:
             raise InvalidArgumentError(
                 f"unknown scenario {name!r}; the built-in scenarios are {', '.join(SCENARIO_NAMES)}"
@@ -368,21 +525,68 @@ class Scenario:
 
     @classmethod
     def load(cls, path: str | os.PathLike[str]) -> Scenario:
-        """Reads a scenario file (TOML; :func:`fsapio.scenario_file.load_scenario`)."""
+        """Reads a scenario file (TOML;
+        [`fsapio.scenario_file.load_scenario`][fsapio.scenario_file.load_scenario]).
+
+        Parameters
+        ----------
+        path
+            The file.
+
+        Returns
+        -------
+        Scenario
+            The scenario it describes.
+
+        Raises
+        ------
+        ConfigError
+            A file that cannot be read or decoded, or a problem in it, naming the key.
+        """
         return load_scenario(path)
 
     def to_toml(self) -> str:
-        """The scenario as a scenario file (:func:`fsapio.scenario_file.dumps_scenario`)."""
+        """The scenario as a scenario file
+        ([`fsapio.scenario_file.dumps_scenario`][fsapio.scenario_file.dumps_scenario]).
+
+        Returns
+        -------
+        str
+            The TOML text.
+        """
         return dumps_scenario(self)
 
     def with_parameters(self, parameters: Mapping[str, Any]) -> Scenario:
-        """A copy with the given parameters (dotted names) changed; validated."""
+        """A copy with the given parameters changed; validated.
+
+        Parameters
+        ----------
+        parameters
+            Dotted names ([`PARAMETER_NAMES`][fsapio.PARAMETER_NAMES],
+            [`CHOICE_NAMES`][fsapio.CHOICE_NAMES]) to values.
+
+        Returns
+        -------
+        Scenario
+            The copy.
+
+        Raises
+        ------
+        ValueError
+            An unknown name or a value out of its range.
+        """
         return Scenario._wrap(self._native.with_parameters(_parameter_pairs(parameters)))
 
     def parameters(self) -> dict[str, Any]:
-        """Every parameter by dotted name (:data:`PARAMETER_NAMES`: a float; a flag such
-        as ``filter.cbf`` a bool; a count whose 0 means none, ``safety.max_neighbors``,
-        an int or None), then every named choice (a str)."""
+        """Every parameter by dotted name ([`PARAMETER_NAMES`][fsapio.PARAMETER_NAMES]: a float; a
+        flag such as ``filter.cbf`` a bool; a count whose 0 means none, ``safety.max_neighbors``, an
+        int or None), then every named choice (a str).
+
+        Returns
+        -------
+        dict
+            Values by dotted name.
+        """
         out: dict[str, Any] = dict(self._native.parameters())
         for name, value in out.items():
             parameter = PARAMETERS[name]
@@ -395,9 +599,15 @@ class Scenario:
 
     def to_dict(self) -> dict[str, Any]:
         """Everything that defines the scenario, as plain Python data (JSON-ready);
-        :meth:`from_dict` rebuilds it exactly. ``"radii"`` (one per drone, None for the
-        default) is present only when some drone has a radius of its own, ``"cooperative"``
-        (one bool per drone) only when some drone does not cooperate."""
+        [`from_dict`][fsapio.Scenario.from_dict] rebuilds it exactly. ``"radii"`` (one per drone,
+        None for the default) is present only when some drone has a radius of its own,
+        ``"cooperative"`` (one bool per drone) only when some drone does not cooperate.
+
+        Returns
+        -------
+        dict
+            JSON-ready data.
+        """
         return (
             {
                 "name": self.name,
@@ -422,7 +632,18 @@ class Scenario:
 
     @classmethod
     def from_dict(cls, data: Mapping[str, Any]) -> Scenario:
-        """The scenario written by :meth:`to_dict`."""
+        """The scenario written by [`to_dict`][fsapio.Scenario.to_dict].
+
+        Parameters
+        ----------
+        data
+            The dictionary.
+
+        Returns
+        -------
+        Scenario
+            The scenario.
+        """
         groups = [
             (
                 list(g["start"]),
@@ -455,9 +676,9 @@ class Scenario:
     @property
     def indicator_names(self) -> tuple[str, ...]:
         """The columns of the scenario's indicator rows, in order (docs/method.md §1):
-        :data:`INDICATOR_NAMES`, the two obstacle columns when it has obstacles, then
-        the closest-approach columns of ``safety.columns`` — what a frame scoring it
-        must have been fitted on (:attr:`SafetyModel.feature_names`)."""
+        [`INDICATOR_NAMES`][fsapio.INDICATOR_NAMES], the two obstacle columns when it has obstacles,
+        then the closest-approach columns of ``safety.columns`` — what a frame scoring it must have
+        been fitted on ([`SafetyModel.feature_names`][fsapio.SafetyModel.feature_names])."""
         return tuple(self._native.indicator_names)
 
     @property
@@ -509,15 +730,48 @@ class Scenario:
 
 # ------------------------------------------------------------------ scenario files
 def loads_scenario(text: str, source: str = "<string>") -> Scenario:
-    """The scenario described by the TOML ``text``; ``source`` names it in errors."""
+    """The scenario described by the TOML ``text``.
+
+    Parameters
+    ----------
+    text
+        A scenario file's text.
+    source
+        Names it in errors.
+
+    Returns
+    -------
+    Scenario
+        The scenario.
+
+    Raises
+    ------
+    ConfigError
+        A problem in the text, naming ``source`` and the key.
+    """
     if not isinstance(text, str):
         raise TypeError(f"text must be a str; got {type(text).__name__}")
     return Scenario._wrap(_fsapio.scenario_from_toml(text, str(source)))
 
 
 def load_scenario(path: str | os.PathLike[str]) -> Scenario:
-    """Reads a scenario file. A file that cannot be read or decoded (UTF-8) is a
-    :class:`ConfigError` too."""
+    """Reads a scenario file.
+
+    Parameters
+    ----------
+    path
+        The TOML file.
+
+    Returns
+    -------
+    Scenario
+        The scenario it describes.
+
+    Raises
+    ------
+    ConfigError
+        A problem in the file, or a file that cannot be read or decoded (UTF-8).
+    """
     try:
         text = Path(path).read_text(encoding="utf-8")
     except UnicodeDecodeError as error:
@@ -528,8 +782,27 @@ def load_scenario(path: str | os.PathLike[str]) -> Scenario:
 
 
 def dumps_scenario(scenario: Scenario) -> str:
-    """``scenario`` as a scenario file (TOML): every parameter with its unit as a
-    comment, every drone, group and cylinder."""
+    """``scenario`` as a scenario file (TOML): every parameter with its unit as a comment,
+    every drone, group and cylinder.
+
+    Parameters
+    ----------
+    scenario
+        The scenario.
+
+    Returns
+    -------
+    str
+        The TOML text ([`load_scenario`][fsapio.scenario_file.load_scenario] reads it back).
+
+    Examples
+    --------
+    >>> import fsapio
+    >>> from fsapio.scenario_file import dumps_scenario, loads_scenario
+    >>> scenario = fsapio.Scenario.named("paper")
+    >>> loads_scenario(dumps_scenario(scenario)) == scenario
+    True
+    """
     if not isinstance(scenario, Scenario):
         raise TypeError(f"scenario must be a fsapio.Scenario; got {type(scenario).__name__}")
     return _fsapio.scenario_to_toml(scenario._native)

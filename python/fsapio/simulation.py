@@ -1,4 +1,4 @@
-"""Stepping a simulation from Python: :class:`Simulation`, for users who couple fsapio
+"""Stepping a simulation from Python: [`Simulation`][fsapio.Simulation], for users who couple fsapio
 to other code (reinforcement learning, their own controllers)."""
 
 from __future__ import annotations
@@ -18,17 +18,29 @@ from fsapio.scenario import Scenario, loads_scenario
 
 
 def unreachable_goals(scenario: Scenario) -> list[tuple[int, int, float, float]]:
-    """The pairs of drones whose final targets (goals or formation slots) lie closer
-    together than the separation the safety filter keeps, D_s = r_i + r_j +
-    ``filter.margin``: with the filter on, they cannot both reach their targets (one parks
-    short, by up to D_s − distance). ``(i, j, distance, D_s)`` in m, i < j, in pair order
-    (the run reports their count as the metric ``filter_unreachable_goals``)."""
+    """The pairs of drones whose final targets (goals or formation slots) lie closer together
+    than the separation the safety filter keeps, D_s = r_i + r_j + ``filter.margin``.
+
+    With the filter on, they cannot both reach their targets (one parks short, by up to
+    D_s − distance); the run reports their count as the metric ``filter_unreachable_goals``.
+
+    Parameters
+    ----------
+    scenario
+        The scenario whose targets are checked.
+
+    Returns
+    -------
+    list of tuple
+        ``(i, j, distance, D_s)`` in m, i < j, in pair order.
+    """
     return list(scenario._native.unreachable_goals())
 
 
 def warn_unreachable_goals(scenario: Scenario, controller: str) -> None:
-    """A ``UserWarning`` naming the drones and distances of :func:`unreachable_goals`
-    when ``controller`` flies through the safety filter (``cbf``, or ``filter.cbf``)."""
+    """A ``UserWarning`` naming the drones and distances of
+    [`unreachable_goals`][fsapio.unreachable_goals] when ``controller`` flies through the safety
+    filter (``cbf``, or ``filter.cbf``)."""
     if controller != "cbf" and not scenario.parameters()["filter.cbf"]:
         return
     pairs = unreachable_goals(scenario)
@@ -46,41 +58,69 @@ def warn_unreachable_goals(scenario: Scenario, controller: str) -> None:
 
 
 class Simulation:
-    """A simulation advanced step by step; the same engine as :func:`fsapio.simulate`.
+    """A simulation advanced step by step; the same engine as [`fsapio.simulate`][fsapio.simulate].
 
-    ``Simulation(scenario, controller="fsa-apf", seed=0, safety_model=None)`` starts at
-    the scenario's initial state (time 0) with the same frozen frame, controller and
-    random stream that :func:`fsapio.simulate` would use, so ``step()`` called k times
-    reaches exactly (bit for bit) the state ``simulate`` records at step k.
-    ``controller`` is one of :data:`fsapio.CONTROLLER_NAMES` except ``"orca"``.
+    It starts at the scenario's initial state (time 0) with the same frozen frame,
+    controller and random stream that [`fsapio.simulate`][fsapio.simulate] would use, so
+    ``step()`` called k times reaches exactly (bit for bit) the state ``simulate`` records
+    at step k.
 
-    The state properties (:attr:`positions`, :attr:`velocities`, :attr:`accelerations`,
-    :attr:`scores`, :attr:`zones`, :attr:`indicators`) return fresh numpy arrays:
-    copies, which later steps do not change and whose changes do not reach the
-    simulation. Use :meth:`set_accelerations` to act on it.
+    The state properties ([`positions`][fsapio.Simulation.positions],
+    [`velocities`][fsapio.Simulation.velocities],
+    [`accelerations`][fsapio.Simulation.accelerations], [`scores`][fsapio.Simulation.scores],
+    [`zones`][fsapio.Simulation.zones], [`indicators`][fsapio.Simulation.indicators]) return
+    fresh numpy arrays: copies, which later steps do not change and whose changes do not
+    reach the simulation. Use [`set_accelerations`][fsapio.Simulation.set_accelerations] to
+    act on it.
 
-    Without ``safety_model`` the simulation scores in :func:`fsapio.default_frame`: the
-    general frame shipped with fsapio (nothing to calibrate), or, with ``safety.frame =
-    "scenario"`` or parameters the general frame was not fitted for, a frame calibrated
-    first on plain-APF flights of the whole scenario (up to 8 of them, at most 4
-    million drone-steps in all but at least one whole flight; one flight beyond
-    ``SIZE_LIMITS["calibration_drone_steps"]`` is refused; docs/zones.md) — seconds
-    for the paper scenario, many minutes for thousands of drones (pass a saved frame to
-    skip it). Ctrl-C interrupts
-    the calibration and :meth:`step` within about 50 ms (``KeyboardInterrupt``); an
-    interrupted ``step(n)`` leaves the simulation at the last step it finished
-    (:attr:`step_index`). ``progress`` reports the calibration's steps as
-    :func:`fsapio.simulate` does (by default a bar on a terminal once it has lasted
-    2 s).
-
-    A ``safety_model`` must have the columns of the scenario's indicator rows (8 or 10,
-    9 or 12 with the closest-approach columns of ``safety.columns``): another is a
-    ``ValueError`` naming ``safety_model``.
+    Ctrl-C interrupts the calibration and [`step`][fsapio.Simulation.step] within about 50 ms
+    (``KeyboardInterrupt``); an interrupted ``step(n)`` leaves the simulation at the last
+    step it finished ([`step_index`][fsapio.Simulation.step_index]).
 
     Threads: calls on one simulation are serialised by a lock, so a second thread that
-    reads :attr:`positions` while another steps waits for that step to finish (the
-    GIL is released meanwhile); to step in parallel, give each thread its own
-    simulation (:meth:`copy`).
+    reads [`positions`][fsapio.Simulation.positions] while another steps waits for that
+    step to finish (the GIL is released meanwhile); to step in parallel, give each thread
+    its own simulation ([`copy`][fsapio.Simulation.copy]).
+
+    Parameters
+    ----------
+    scenario
+        A [`Scenario`][fsapio.Scenario] or a built-in name.
+    controller
+        One of [`fsapio.CONTROLLER_NAMES`][fsapio.CONTROLLER_NAMES] except ``"orca"``.
+    seed
+        Seeds the controller's random stream.
+    safety_model
+        The frozen frame; it must have the columns of the scenario's indicator rows (8 or
+        10, 9 or 12 with the closest-approach columns of ``safety.columns``). Without it
+        the simulation scores in [`fsapio.default_frame`][fsapio.default_frame]: the general frame
+        shipped with fsapio (nothing to calibrate), or, with ``safety.frame = "scenario"`` or
+        parameters the general frame was not fitted for, a frame calibrated first on plain-APF
+        flights of the whole scenario (up to 8 of them, at most 4 million drone-steps in all
+        but at least one whole flight; one flight beyond
+        ``SIZE_LIMITS["calibration_drone_steps"]`` is refused; docs/zones.md) — seconds for
+        the paper scenario, many minutes for thousands of drones (pass a saved frame to skip
+        it).
+    progress
+        Reports the calibration's steps as [`fsapio.simulate`][fsapio.simulate] does (by
+        default a bar on a terminal once it has lasted 2 s).
+
+    Raises
+    ------
+    ValueError
+        An unknown controller (or ``"orca"``), or a ``safety_model`` of the wrong width
+        (naming ``safety_model``).
+
+    Examples
+    --------
+    >>> import fsapio
+    >>> scenario = fsapio.Scenario.antipodal(n=4)
+    >>> sim = fsapio.Simulation(scenario, controller="fsa-pio")
+    >>> sim.step(10)
+    >>> sim.step_index, sim.positions.shape
+    (10, (4, 3))
+    >>> bool((sim.positions == fsapio.simulate(scenario, "fsa-pio").positions[10]).all())
+    True
     """
 
     __slots__ = ("_lock", "_native", "controller", "scenario", "seed")
@@ -130,10 +170,20 @@ class Simulation:
         warn_unreachable_goals(scenario, controller)
 
     def step(self, n: int = 1) -> None:
-        """Advances ``n`` ≥ 0 time steps of ``sim.dt`` (the GIL is released meanwhile).
+        """Advances ``n`` time steps of ``sim.dt`` (the GIL is released meanwhile).
+
         Steps beyond the scenario's duration are allowed: the simulation goes on.
-        Ctrl-C stops it between two steps with ``KeyboardInterrupt``, the simulation
-        left at the last step finished."""
+
+        Parameters
+        ----------
+        n
+            The number of steps, ≥ 0.
+
+        Raises
+        ------
+        KeyboardInterrupt
+            Ctrl-C, between two steps; the simulation is left at the last step finished.
+        """
         if isinstance(n, bool) or not isinstance(n, (int, np.integer)):
             raise TypeError(f"n must be an int; got {type(n).__name__}")
         if n < 0:
@@ -144,16 +194,28 @@ class Simulation:
             self._native.step(int(n))
 
     def set_accelerations(self, accelerations: ArrayLike, filter: bool = False) -> None:
-        """Replaces the controller's output for the **next step only** with
-        ``accelerations`` ((N, 3), m/s², finite). That step then applies the same limits
-        as every step — ``a ← a·min(1, a_max/|a|)``, ``v ← clip(v + aΔt, v_max)`` — and
-        does not call the controller (its random stream does not advance); the step
-        after it uses the controller again. A second call before the step replaces the
-        first. Call it before every :meth:`step` to drive the drones yourself.
+        """Replaces the controller's output for the **next step only**.
 
-        ``filter=True`` passes the commands through the safety filter of docs/method.md §4b
-        (``filter.*`` parameters, whatever ``filter.cbf`` says): a shield for your own
-        controller or a learned policy. The default leaves them as given."""
+        That step then applies the same limits as every step — ``a ← a·min(1, a_max/|a|)``,
+        ``v ← clip(v + aΔt, v_max)`` — and does not call the controller (its random stream
+        does not advance); the step after it uses the controller again. A second call before
+        the step replaces the first. Call it before every [`step`][fsapio.Simulation.step] to
+        drive the drones yourself.
+
+        Parameters
+        ----------
+        accelerations
+            (N, 3), m/s², finite.
+        filter
+            ``True`` passes the commands through the safety filter of docs/method.md §4b
+            (``filter.*`` parameters, whatever ``filter.cbf`` says): a shield for your own
+            controller or a learned policy. The default leaves them as given.
+
+        Raises
+        ------
+        ValueError
+            ``accelerations`` of the wrong shape or not finite, naming it.
+        """
         a = as_float_array(accelerations, "accelerations")
         if a.ndim != 2 or a.shape[1] != 3 or a.shape[0] != self.n_drones:
             shape = "(" + ", ".join(str(d) for d in a.shape) + ("," if a.ndim == 1 else "") + ")"
@@ -175,7 +237,13 @@ class Simulation:
 
     def metrics(self) -> dict[str, float]:
         """The metrics of the steps taken so far (the initial state included), as
-        :func:`fsapio.simulate` reports them for a whole run."""
+        [`fsapio.simulate`][fsapio.simulate] reports them for a whole run.
+
+        Returns
+        -------
+        dict of float
+            The metrics by name (docs/method.md §6).
+        """
         with self._lock:
             return dict(self._native.metrics())
 
@@ -198,7 +266,7 @@ class Simulation:
 
     @property
     def total_steps(self) -> int:
-        """Steps of the scenario's duration (what :func:`fsapio.simulate` runs)."""
+        """Steps of the scenario's duration (what [`fsapio.simulate`][fsapio.simulate] runs)."""
         with self._lock:
             return int(self._native.total_steps)
 
@@ -247,11 +315,16 @@ class Simulation:
 
     def controller_command(self) -> NDArray[np.float64]:
         """(N, 3) the controller's command for the current state, m/s² (before the a_max
-        clip and unfiltered), computed as the next :meth:`step` would; the controller's
-        random stream advances as that step would advance it. To fly a correction on
-        top of it: ``sim.set_accelerations(sim.controller_command() + correction)`` —
-        with a zero correction the step is the controller's own (for a controller that
-        is not filtered)."""
+        clip and unfiltered), computed as the next [`step`][fsapio.Simulation.step] would; the
+        controller's random stream advances as that step would advance it. To fly a correction on
+        top of it: ``sim.set_accelerations(sim.controller_command() + correction)`` — with a zero
+        correction the step is the controller's own (for a controller that is not filtered).
+
+        Returns
+        -------
+        numpy.ndarray
+            (N, 3), m/s².
+        """
         with self._lock:
             return self._native.controller_command()
 
@@ -259,24 +332,46 @@ class Simulation:
         """The state every future step depends on, as JSON text: positions, velocities,
         the last accelerations, the step index, the controller's random stream, the
         commands set for the next step, the body radii and the safety filter's flags
-        and counters. :meth:`set_state` on a simulation of the same scenario,
-        controller and frame then steps bit for bit as this one. The run metrics
+        and counters. [`set_state`][fsapio.Simulation.set_state] on a simulation of the same
+        scenario, controller and frame then steps bit for bit as this one. The run metrics
         accumulated so far are not part of it (a restored simulation's
-        :meth:`metrics` count from the restored state on)."""
+        [`metrics`][fsapio.Simulation.metrics] count from the restored state on).
+
+        Returns
+        -------
+        str
+            JSON text.
+        """
         with self._lock:
             return self._native.get_state()
 
     def set_state(self, state: str) -> None:
-        """Puts the simulation in ``state`` (from :meth:`get_state` of a simulation of
-        the same scenario, controller and frame); a malformed or inconsistent state
-        raises an error naming the field and changes nothing."""
+        """Puts the simulation in ``state``.
+
+        Parameters
+        ----------
+        state
+            JSON text from [`get_state`][fsapio.Simulation.get_state] of a simulation of the
+            same scenario, controller and frame.
+
+        Raises
+        ------
+        ValueError
+            A malformed or inconsistent state, naming the field; the simulation is unchanged.
+        """
         if not isinstance(state, str):
             raise TypeError(f"state must be the str of get_state(); got {type(state).__name__}")
         with self._lock:
             self._native.set_state(state)
 
     def copy(self) -> Simulation:
-        """An independent copy of the whole simulation (metrics included)."""
+        """An independent copy of the whole simulation (metrics included).
+
+        Returns
+        -------
+        Simulation
+            The copy.
+        """
         clone = Simulation.__new__(Simulation)
         clone._lock = threading.RLock()
         with self._lock:

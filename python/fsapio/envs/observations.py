@@ -13,14 +13,15 @@ field                    columns content
 ``obstacle_direction``   3       unit vector towards that surface (0 when capped)
 ``score``                1       own safety score in the scenario's frozen frame, [0, 1]
 ``zone``                 3       own zone one-hot: safe, alert, high-risk
-``indicators``           M       own indicator row (:attr:`Scenario.indicator_names`)
-======================== ======= ==========================================================
+``indicators``           M       own indicator row
+([`Scenario.indicator_names`][fsapio.Scenario.indicator_names]) ======================== =======
+==========================================================
 
 The layout is the native module's (``fsapio_core::simulation::observation``);
-:func:`observation_fields` gives each field's columns. The Box bounds are finite where
-the quantity is bounded by construction (relative positions within R, mask, direction,
-score, zone) and infinite elsewhere: velocities may start above v_max in a scenario
-file, targets and indicators are unbounded.
+[`observation_fields`][fsapio.envs.observation_fields] gives each field's columns. The Box bounds
+are finite where the quantity is bounded by construction (relative positions within R, mask,
+direction, score, zone) and infinite elsewhere: velocities may start above v_max in a scenario file,
+targets and indicators are unbounded.
 """
 
 from __future__ import annotations
@@ -31,8 +32,8 @@ from gymnasium import spaces
 from fsapio import _fsapio
 from fsapio._arrays import as_int
 
-#: The observation fields, in row order.
 OBSERVATION_FIELDS: tuple[str, ...] = tuple(_fsapio.OBSERVATION_FIELDS)
+"""The observation fields, in row order."""
 
 
 #: The most neighbours an observation row holds (the ``k`` option's bound).
@@ -40,9 +41,27 @@ MAX_NEIGHBORS = 64
 
 
 def observation_fields(k: int, n_indicators: int) -> dict[str, slice]:
-    """Each field's columns in a row, for k neighbours (0 … :data:`MAX_NEIGHBORS`) and
-    M = ``n_indicators`` (≥ 1: a safety model's ``n_features``); a ``TypeError`` or an
-    ``OutOfRangeError`` naming the argument otherwise."""
+    """Each field's columns in an observation row.
+
+    Parameters
+    ----------
+    k
+        Neighbours observed, 0 … ``MAX_NEIGHBORS``.
+    n_indicators
+        M, ≥ 1: a safety model's ``n_features``.
+
+    Returns
+    -------
+    dict of slice
+        The columns of each field, by name, in row order.
+
+    Raises
+    ------
+    TypeError
+        ``k`` or ``n_indicators`` not an int.
+    OutOfRangeError
+        ``k`` or ``n_indicators`` out of range, naming it.
+    """
     k = as_int(k, "k")
     if not 0 <= k <= MAX_NEIGHBORS:
         raise _fsapio.OutOfRangeError(f"k must be in [0, {MAX_NEIGHBORS}] neighbours; got {k}")

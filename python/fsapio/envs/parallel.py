@@ -47,31 +47,59 @@ INFO_KEYS = ("progress", "collided", "conflict", "arrived", "shield_active", "sh
 
 
 class FsapioParallelEnv(ParallelEnv[str, NDArray[np.float32], NDArray[np.float32]]):
-    """Drones of an fsapio scenario as PettingZoo agents (see
-    :func:`fsapio.envs.parallel_env` for the options and ``docs/envs.md``).
+    """Drones of an fsapio scenario as PettingZoo agents (``docs/envs.md``).
 
-    Agents ``"drone_0"`` … ``"drone_{N-1}"``. A drone terminates when it arrives
-    (within ``metrics.arrival_tolerance`` of its final target) or collides; every
-    drone still flying is truncated at the scenario's duration (or ``max_steps``). A
-    drone whose episode ended stays in the world, flown by the scenario's controller,
-    so the others still have to avoid it.
+    Agents ``"drone_0"`` … ``"drone_{N-1}"``. A drone terminates when it arrives (within
+    ``metrics.arrival_tolerance`` of its final target) or collides; every drone still flying
+    is truncated at the scenario's duration (or ``max_steps``). A drone whose episode ended
+    stays in the world, flown by the scenario's controller, so the others still have to
+    avoid it.
 
     ``infos[agent]`` after a step: ``progress`` (m), ``collided``, ``conflict``,
-    ``arrived``, ``shield_active`` (the shield changed the action) and
-    ``shield_correction`` (‖a_flown − a_requested‖, m/s², 0 without the shield).
+    ``arrived``, ``shield_active`` (the shield changed the action) and ``shield_correction``
+    (‖a_flown − a_requested‖, m/s², 0 without the shield).
 
     **After every drone has finished** (``agents`` empty), ``step({})`` is a no-op that
-    returns five empty dicts and leaves the world as it is, as PettingZoo's own
-    environments do (an AEC environment converted with ``aec_to_parallel``). That is
-    what lets SuperSuit's ``black_death_v3`` end the episode, whose own test of "every
-    agent done" is then true; ``reset()`` starts the next one.
+    returns five empty dicts and leaves the world as it is, as PettingZoo's own environments
+    do (an AEC environment converted with ``aec_to_parallel``). That is what lets
+    SuperSuit's ``black_death_v3`` end the episode, whose own test of "every agent done" is
+    then true; ``reset()`` starts the next one.
 
-    ``render_mode="rgb_array"``: :meth:`render` returns the top view as an (H, W, 3)
-    uint8 frame (:mod:`fsapio.envs.rendering`). An environment is used by one thread
-    at a time (:class:`fsapio.envs.EnvInUseError` otherwise); ``reset`` and ``step`` are
-    all or nothing under Ctrl-C (:mod:`fsapio.envs._calls`). A pickled or copied
-    environment keeps its options and generator, not its episode: reset it before
-    stepping (as SuperSuit's ``concat_vec_envs_v1`` does with its copies)."""
+    ``render_mode="rgb_array"``: [`render`][fsapio.envs.FsapioParallelEnv.render] returns the
+    top view as an (H, W, 3) uint8 frame ([`fsapio.envs.rendering`][fsapio.envs.rendering]).
+    An environment is used by one thread at a time
+    ([`fsapio.envs.EnvInUseError`][fsapio.envs.EnvInUseError] otherwise); ``reset`` and
+    ``step`` are all or nothing under Ctrl-C (``fsapio.envs._calls``). A pickled or copied
+    environment keeps its options and generator, not its episode: reset it before stepping
+    (as SuperSuit's ``concat_vec_envs_v1`` does with its copies).
+
+    Parameters
+    ----------
+    scenario
+        A built-in name (episode seed s → ``Scenario.named(name, seed=s,
+        **scenario_options)``), a scenario file or a [`fsapio.Scenario`][fsapio.Scenario].
+    controller
+        The scenario controller that gives the residual mode its base command and flies
+        drones whose episode has ended.
+    action
+        ``"absolute"`` (the policy's acceleration is flown) or ``"residual"`` (added to the
+        controller's command for the current state).
+    shield
+        ``"cbf"`` (every command goes through the safety filter of docs/method.md §4b before
+        it flies) or None.
+    k
+        Neighbours observed.
+    reward
+        [`RewardWeights`][fsapio.envs.RewardWeights] or a mapping of some of its fields.
+    max_steps
+        Episode length (default: the scenario's duration).
+    scenario_options
+        Options of a built-in scenario's constructor (``n``, ``perturbation``, …).
+    safety_model
+        The frozen frame (default: calibrated on the nominal instance).
+    render_mode
+        None or ``"rgb_array"`` ([`fsapio.envs.rendering`][fsapio.envs.rendering]).
+    """
 
     # A class attribute, as every Farama environment declares it.
     metadata: dict[str, Any] = {  # noqa: RUF012
@@ -124,21 +152,55 @@ class FsapioParallelEnv(ParallelEnv[str, NDArray[np.float32], NDArray[np.float32
         return state
 
     def observation_space(self, agent: str) -> spaces.Space[Any]:
-        """The Box of a drone's observation row (``docs/envs.md``); the same object on
-        every call, as PettingZoo asks."""
+        """The Box of a drone's observation row (``docs/envs.md``); the same object on every call,
+        as PettingZoo asks.
+
+        Parameters
+        ----------
+        agent
+            An agent name, ``"drone_<i>"``.
+
+        Returns
+        -------
+        gymnasium.spaces.Box
+            (D,) float32.
+        """
         return self._observation_spaces[agent]
 
     def action_space(self, agent: str) -> spaces.Space[Any]:
-        """The Box of a drone's acceleration, m/s², components within ±a_max."""
+        """The Box of a drone's acceleration, m/s², components within ±a_max.
+
+        Parameters
+        ----------
+        agent
+            An agent name, ``"drone_<i>"``.
+
+        Returns
+        -------
+        gymnasium.spaces.Box
+            (3,) float32.
+        """
         return self._action_spaces[agent]
 
     def reset(
         self, seed: int | None = None, options: dict[str, Any] | None = None
     ) -> tuple[dict[str, NDArray[np.float32]], dict[str, dict[str, Any]]]:
-        """Starts an episode. ``seed`` (an int in [0, 2⁶⁴ − 1]) reseeds the
-        environment's generator and is the episode's seed (Monte-Carlo instance and
-        controller stream); without one the next episode seed is drawn from the
-        generator. ``options`` are not used."""
+        """Starts an episode.
+
+        Parameters
+        ----------
+        seed
+            An int in [0, 2⁶⁴ − 1]: reseeds the environment's generator and is the episode's
+            seed (Monte-Carlo instance and controller stream); without one the next episode seed
+            is drawn from the generator.
+        options
+            Not used.
+
+        Returns
+        -------
+        tuple
+            ``(observations, infos)``, dicts by agent.
+        """
         with self._guard.exclusive("reset"):
             saved = self._saved(generator=True)
             with all_or_nothing() as undos:
@@ -172,8 +234,9 @@ class FsapioParallelEnv(ParallelEnv[str, NDArray[np.float32], NDArray[np.float32
             }
 
     def _saved(self, generator: bool = False) -> dict[str, Any]:
-        """What :meth:`reset` and :meth:`step` change, for an undo (lists and arrays
-        copied; the generator's state too when ``generator``: only a reset draws from it)."""
+        """What [`reset`][fsapio.envs.FsapioParallelEnv.reset] and
+        [`step`][fsapio.envs.FsapioParallelEnv.step] change, for an undo (lists and arrays copied;
+        the generator's state too when ``generator``: only a reset draws from it)."""
         saved = {name: self.__dict__[name] for name in _EPISODE}
         saved["agents"] = list(self.agents)
         saved["_active"] = self._active.copy()
@@ -182,7 +245,7 @@ class FsapioParallelEnv(ParallelEnv[str, NDArray[np.float32], NDArray[np.float32
         return saved
 
     def _restore(self, saved: dict[str, Any]) -> None:
-        """Puts back what :meth:`_saved` saved (the generator's state too, if saved)."""
+        """Puts back what ``_saved`` saved (the generator's state too, if saved)."""
         self.__dict__.update({k: v for k, v in saved.items() if k != _GENERATOR_STATE})
         if _GENERATOR_STATE in saved:
             self._np_random.bit_generator.state = saved[_GENERATOR_STATE]
@@ -196,10 +259,22 @@ class FsapioParallelEnv(ParallelEnv[str, NDArray[np.float32], NDArray[np.float32
         dict[str, bool],
         dict[str, dict[str, Any]],
     ]:
-        """Flies one step Δt with an acceleration (3,) per live agent (m/s²; absolute,
-        or added to the controller's command with ``action="residual"``). Once every
-        agent has finished, ``step({})`` returns five empty dicts and changes nothing
-        (see the class docs)."""
+        """Flies one step Δt.
+
+        Once every agent has finished, ``step({})`` returns five empty dicts and changes nothing
+        (see the class docs).
+
+        Parameters
+        ----------
+        actions
+            An acceleration (3,) per live agent, m/s²: absolute, or added to the controller's
+            command with ``action="residual"``.
+
+        Returns
+        -------
+        tuple
+            ``(observations, rewards, terminations, truncations, infos)``, dicts by agent.
+        """
         with self._guard.exclusive("step"):
             worlds = self._worlds
             if worlds is None:
@@ -257,7 +332,14 @@ class FsapioParallelEnv(ParallelEnv[str, NDArray[np.float32], NDArray[np.float32
         return rows
 
     def world_state(self) -> str:
-        """The current simulation state as JSON (:meth:`fsapio.Simulation.get_state`)."""
+        """The current simulation state as JSON
+        ([`fsapio.Simulation.get_state`][fsapio.Simulation.get_state]).
+
+        Returns
+        -------
+        str
+            JSON text.
+        """
         with self._guard.exclusive("world_state"):
             if self._worlds is None:
                 raise _fsapio.InvalidArgumentError("world_state: call reset() first")
@@ -265,7 +347,13 @@ class FsapioParallelEnv(ParallelEnv[str, NDArray[np.float32], NDArray[np.float32
 
     def render(self) -> NDArray[np.uint8] | None:
         """With ``render_mode="rgb_array"``, the world seen from above as an (H, W, 3)
-        uint8 frame (:mod:`fsapio.envs.rendering`); None without a render mode."""
+        uint8 frame ([`fsapio.envs.rendering`][fsapio.envs.rendering]); None without a render mode.
+
+        Returns
+        -------
+        numpy.ndarray or None
+            (H, W, 3) uint8, or None.
+        """
         with self._guard.exclusive("render"):
             if self.render_mode is None:
                 return None

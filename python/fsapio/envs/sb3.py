@@ -25,7 +25,7 @@ acceleration (3,), m/s², its reward the drone's reward. SB3's conventions:
   ``infos[slot]["black"]`` True, no ``"episode"``) and every slot of the world starts
   the new episode in the same step (the vector env runs in ``SAME_STEP`` mode).
 - ``seed(s)`` (or ``PPO(seed=s)``) seeds the next reset: world w gets episode seed
-  s + w, as :meth:`fsapio.envs.FsapioVectorEnv.reset` gives it.
+  s + w, as [`fsapio.envs.FsapioVectorEnv.reset`][fsapio.envs.FsapioVectorEnv.reset] gives it.
 """
 
 from __future__ import annotations
@@ -49,8 +49,22 @@ from fsapio.scenario import Scenario
 def sb3_vec_env(
     scenario: str | os.PathLike[str] | Scenario, num_worlds: int, **options: Any
 ) -> FsapioSB3VecEnv:
-    """An SB3 ``VecEnv`` of the drones of ``num_worlds`` worlds of ``scenario`` (the
-    options: those of :func:`fsapio.envs.vector_env` but ``autoreset_mode``)."""
+    """An SB3 ``VecEnv`` of the drones of ``num_worlds`` worlds of ``scenario``.
+
+    Parameters
+    ----------
+    scenario
+        A built-in name, a scenario file or a [`fsapio.Scenario`][fsapio.Scenario].
+    num_worlds
+        The number of worlds; the ``VecEnv`` has ``num_worlds · N`` environments.
+    **options
+        Those of [`fsapio.envs.vector_env`][fsapio.envs.vector_env] but ``autoreset_mode``.
+
+    Returns
+    -------
+    FsapioSB3VecEnv
+        The ``VecEnv``.
+    """
     if "autoreset_mode" in options:
         raise _fsapio.InvalidArgumentError(
             "autoreset_mode: an SB3 VecEnv resets in the same step; leave it out"
@@ -62,8 +76,14 @@ def sb3_vec_env(
 
 
 class FsapioSB3VecEnv(VecEnv):
-    """The drones of a :class:`fsapio.envs.FsapioVectorEnv` in ``SAME_STEP`` mode as
-    the environments of an SB3 ``VecEnv`` (see the module docs)."""
+    """The drones of a [`fsapio.envs.FsapioVectorEnv`][fsapio.envs.FsapioVectorEnv] in
+    ``SAME_STEP`` mode as the environments of an SB3 ``VecEnv`` (see the module docs).
+
+    Parameters
+    ----------
+    vector
+        The vector env, in ``SAME_STEP`` mode.
+    """
 
     def __init__(self, vector: FsapioVectorEnv) -> None:
         if not isinstance(vector, FsapioVectorEnv):
@@ -92,8 +112,14 @@ class FsapioSB3VecEnv(VecEnv):
         self.agent_steps = 0
 
     def reset(self) -> NDArray[np.float32]:
-        """Resets every world (with the seeds of :meth:`seed`, if any); the drones'
-        observations (num_envs, D)."""
+        """Resets every world (with the seeds of ``seed``, if any); the drones'
+        observations (num_envs, D).
+
+        Returns
+        -------
+        numpy.ndarray
+            (num_envs, D) float32.
+        """
         seed = self._seeds[0]
         observations, _ = self.vector.reset(seed=seed)
         self._reset_seeds()
@@ -106,7 +132,13 @@ class FsapioSB3VecEnv(VecEnv):
         return observations.reshape(self.num_envs, -1)
 
     def step_async(self, actions: NDArray[Any]) -> None:
-        """Stores the actions (num_envs, 3), m/s², for :meth:`step_wait`."""
+        """Stores the actions for [`step_wait`][fsapio.envs.sb3.FsapioSB3VecEnv.step_wait].
+
+        Parameters
+        ----------
+        actions
+            (num_envs, 3), m/s².
+        """
         rows = np.asarray(actions, dtype=np.float64)
         if rows.shape != (self.num_envs, 3):
             raise _fsapio.ShapeError(
@@ -119,7 +151,14 @@ class FsapioSB3VecEnv(VecEnv):
         self,
     ) -> tuple[NDArray[np.float32], NDArray[np.float32], NDArray[np.bool_], list[dict[str, Any]]]:
         """Steps every world; (observations, rewards, dones, infos) per slot (see the
-        module docs)."""
+        module docs).
+
+        Returns
+        -------
+        tuple
+            ``(observations, rewards, dones, infos)``: (num_envs, D), (num_envs,),
+            (num_envs,) and a list of num_envs dicts.
+        """
         if self._actions is None:
             raise _fsapio.InvalidArgumentError("actions: call step_async() before step_wait()")
         actions, self._actions = self._actions, None
@@ -174,7 +213,13 @@ class FsapioSB3VecEnv(VecEnv):
 
     def get_images(self) -> Sequence[NDArray[np.uint8] | None]:
         """One top-view frame per world (not per drone slot), with
-        ``render_mode="rgb_array"``; SB3's ``render()`` tiles them."""
+        ``render_mode="rgb_array"``; SB3's ``render()`` tiles them.
+
+        Returns
+        -------
+        sequence of numpy.ndarray or None
+            One (H, W, 3) uint8 frame per world, or None without a render mode.
+        """
         frames = self.vector.render()
         return [None] * self.worlds if frames is None else list(frames)
 
@@ -182,12 +227,35 @@ class FsapioSB3VecEnv(VecEnv):
         return list(self._get_indices(indices))
 
     def get_attr(self, attr_name: str, indices: VecEnvIndices = None) -> list[Any]:
-        """The vector env's attribute, once per slot asked for."""
+        """The vector env's attribute, once per slot asked for.
+
+        Parameters
+        ----------
+        attr_name
+            The attribute.
+        indices
+            The slots (None: all).
+
+        Returns
+        -------
+        list
+            One value per slot.
+        """
         value = getattr(self.vector, attr_name)
         return [value for _ in self._slots(indices)]
 
     def set_attr(self, attr_name: str, value: Any, indices: VecEnvIndices = None) -> None:
-        """Sets the vector env's attribute (shared by every slot)."""
+        """Sets the vector env's attribute (shared by every slot).
+
+        Parameters
+        ----------
+        attr_name
+            The attribute.
+        value
+            Its value.
+        indices
+            Ignored: the attribute is shared.
+        """
         setattr(self.vector, attr_name, value)
 
     def env_method(
@@ -197,10 +265,40 @@ class FsapioSB3VecEnv(VecEnv):
         indices: VecEnvIndices = None,
         **method_kwargs: Any,
     ) -> list[Any]:
-        """Calls the vector env's method once; its result for every slot asked for."""
+        """Calls the vector env's method once; its result for every slot asked for.
+
+        Parameters
+        ----------
+        method_name
+            The method.
+        *method_args
+            Its positional arguments.
+        indices
+            The slots (None: all).
+        **method_kwargs
+            Its keyword arguments.
+
+        Returns
+        -------
+        list
+            The result, once per slot.
+        """
         result = getattr(self.vector, method_name)(*method_args, **method_kwargs)
         return [result for _ in self._slots(indices)]
 
     def env_is_wrapped(self, wrapper_class: type, indices: VecEnvIndices = None) -> list[bool]:
-        """False for every slot: the drones are not Gymnasium envs, nothing wraps them."""
+        """False for every slot: the drones are not Gymnasium envs, nothing wraps them.
+
+        Parameters
+        ----------
+        wrapper_class
+            Ignored.
+        indices
+            The slots (None: all).
+
+        Returns
+        -------
+        list of bool
+            False per slot.
+        """
         return [False for _ in self._slots(indices)]

@@ -9,27 +9,28 @@ from matplotlib.patches import Circle
 
 from fsapio.runs import SimResult
 
-#: Above this many drones, a fixed-seed random subset of trajectories / score curves is drawn.
 MAX_DRAWN_DRONES = 200
-#: Curves are drawn through at most this many evenly spaced recorded steps.
+"""Above this many drones, a fixed-seed random subset of trajectories / score curves is drawn."""
 MAX_DRAWN_STEPS = 2000
-#: The file formats of the save functions.
+"""Curves are drawn through at most this many evenly spaced recorded steps."""
 FORMATS = ("png", "svg")
-#: Resolution of saved PNG figures, dots per inch.
+"""The file formats of the save functions."""
 FIGURE_DPI = 100
+"""Resolution of saved PNG figures, dots per inch."""
 #: Size of the run figures but the top view and the 3-D view, inches.
 FIGSIZE = (9.0, 4.5)
 #: Size of the 3-D view, inches.
 VIEW_3D_FIGSIZE = (9.0, 6.0)
 #: Markers and threshold lines of collisions and conflicts.
 COLLISION_COLOR, CONFLICT_COLOR = "#d62728", "#ff7f0e"
-#: Safe, alert, high-risk (zone codes 0, 1, 2).
 ZONE_COLORS = ("#2ca02c", "#ff9f1c", "#d62728")
+"""The colours of the safe, alert and high-risk zones (zone codes 0, 1, 2)."""
 ZONE_LABELS = ("safe", "alert", "high-risk")
+"""The names of the zones, by zone code."""
 
 
 def check_result(result: object) -> SimResult:
-    """``result`` if it is a :class:`fsapio.SimResult`, else a ``TypeError``."""
+    """``result`` if it is a [`fsapio.SimResult`][fsapio.SimResult], else a ``TypeError``."""
     if not isinstance(result, SimResult):
         raise TypeError(f"result must be a fsapio.SimResult; got {type(result).__name__}")
     return result
@@ -42,7 +43,7 @@ def title(result: SimResult, what: str) -> str:
 
 def drawn_drones(n: int, limit: int | None = None) -> np.ndarray:
     """Indices of the drones drawn: all up to ``limit`` (default
-    :data:`MAX_DRAWN_DRONES`), else that many chosen at random with a fixed seed (an
+    ``MAX_DRAWN_DRONES``), else that many chosen at random with a fixed seed (an
     index stride would alias with a lattice formation), in increasing order."""
     limit = MAX_DRAWN_DRONES if limit is None else limit
     if n <= limit:
@@ -52,7 +53,7 @@ def drawn_drones(n: int, limit: int | None = None) -> np.ndarray:
 
 def drawn_steps(t_count: int, limit: int | None = None) -> np.ndarray:
     """Indices of the recorded steps drawn: at most ``limit`` (default
-    :data:`MAX_DRAWN_STEPS`), evenly spaced, first and last included."""
+    ``MAX_DRAWN_STEPS``), evenly spaced, first and last included."""
     limit = MAX_DRAWN_STEPS if limit is None else limit
     if t_count <= limit:
         return np.arange(t_count)

@@ -1,6 +1,6 @@
 """The block flight-log reader: CSV through ``pyarrow.csv.open_csv`` and Parquet row
 batches, each block reduced to NumPy arrays at once (memory: the result plus one
-block). What Arrow cannot settle goes to the exact reader (:mod:`fsapio.flight_log.text`)."""
+block). What Arrow cannot settle goes to the exact reader (``fsapio.flight_log.text``)."""
 
 from __future__ import annotations
 
@@ -24,8 +24,8 @@ from fsapio.flight_log.log import (
 )
 from fsapio.flight_log.text import read_lines
 
-#: Bytes of CSV text parsed per block (rows per Parquet batch: this divided by 64).
 BLOCK_BYTES = 1 << 23
+"""Bytes of CSV text parsed per block (rows per Parquet batch: this divided by 64)."""
 
 
 class _Fallback(Exception):
@@ -41,13 +41,34 @@ def _is_parquet(path: str | os.PathLike[str]) -> bool:
 
 
 def read_flight_log(path: str | os.PathLike[str], time_tolerance: float | None = None) -> FlightLog:
-    """Reads a CSV or Parquet log in blocks (see the module docs for the layout, the
-    faults handled and the memory held).
+    """Reads a CSV or Parquet log in blocks (see the module docs for the layout, the faults
+    handled and the memory held).
 
-    ``time_tolerance``: s; rows whose timestamps lie this close are one frame
-    (:func:`match_timestamps`); None (default): a quarter of the log's sampling interval;
-    0: exact equality. Rows that share their frame with no other drone are counted in
-    ``unmatched_rows`` and reported by an :class:`UnmatchedRowsWarning`."""
+    Parameters
+    ----------
+    path
+        The ``.csv`` or ``.parquet`` file.
+    time_tolerance
+        s: rows whose timestamps lie this close are one frame
+        ([`match_timestamps`][fsapio.flight_log.match_timestamps]); None (default): a quarter
+        of the log's sampling interval; 0: exact equality.
+
+    Returns
+    -------
+    FlightLog
+        The log.
+
+    Raises
+    ------
+    ConfigError
+        A problem in the file (a missing column, a bad cell, inconsistent rows), naming the
+        file, the row and the column.
+
+    Warns
+    -----
+    UnmatchedRowsWarning
+        Rows that share their frame with no other drone (counted in ``unmatched_rows``).
+    """
     try:
         log = _read(path, checked_tolerance(time_tolerance))
     finally:

@@ -1,6 +1,6 @@
 """A flight log's layout (its columns) and its assembly from the rows the readers
-gather: the :class:`FlightLog`, its duplicate and coordinate checks, and the warning for
-rows that match no other drone."""
+gather: the [`FlightLog`][fsapio.flight_log.FlightLog], its duplicate and coordinate checks, and the
+warning for rows that match no other drone."""
 
 from __future__ import annotations
 
@@ -18,9 +18,13 @@ from fsapio.flight_log.clocks import derive_velocities, match_timestamps
 from fsapio.flight_log.memory import GRID_BYTES_PER_CELL, require_memory
 
 REQUIRED_COLUMNS: tuple[str, ...] = ("t", "id", "x", "y", "z")
+"""The columns every log has: time (s), drone id, position (m)."""
 VELOCITY_COLUMNS: tuple[str, ...] = ("vx", "vy", "vz")
+"""The optional velocity columns, m/s (derived from the positions when absent)."""
 IGNORED_COLUMNS: tuple[str, ...] = ("score", "zone")
+"""Columns a log may carry and the reader ignores (``fsapio run`` writes them)."""
 KNOWN_COLUMNS: tuple[str, ...] = REQUIRED_COLUMNS + VELOCITY_COLUMNS + IGNORED_COLUMNS
+"""Every column name a log may have; any other is refused."""
 
 
 class UnmatchedRowsWarning(UserWarning):
@@ -34,15 +38,32 @@ class UnmatchedRowsWarning(UserWarning):
 class FlightLog:
     """A log of N drones at T frames (instants matched within ``time_tolerance``).
 
-    ``times`` (T,) strictly increasing, s; ``ids`` the N drone ids; ``positions`` and
-    ``velocities`` (T, N, 3), NaN where a drone is absent; ``present`` (T, N) bool;
-    ``derived_velocities`` whether velocities came from finite differences;
-    ``skipped_rows`` rows dropped for an empty or non-finite number; ``duplicate_rows``
-    identical repeated rows dropped; ``source`` the file name; ``time_tolerance`` the
-    tolerance the rows were matched into frames with (s); ``aligned_rows`` the rows
-    whose own ``t`` differed from their frame's (and was replaced by it);
-    ``unmatched_rows`` the rows that share their frame with no other drone (always 0
-    for a single drone).
+    Parameters
+    ----------
+    times
+        (T,) strictly increasing, s.
+    ids
+        The N drone ids.
+    positions
+        (T, N, 3), m; NaN where a drone is absent.
+    velocities
+        (T, N, 3), m/s; NaN where a drone is absent.
+    present
+        (T, N) bool.
+    derived_velocities
+        Whether velocities came from finite differences.
+    skipped_rows
+        Rows dropped for an empty or non-finite number.
+    duplicate_rows
+        Identical repeated rows dropped.
+    source
+        The file name.
+    time_tolerance
+        The tolerance the rows were matched into frames with, s.
+    aligned_rows
+        The rows whose own ``t`` differed from their frame's (and was replaced by it).
+    unmatched_rows
+        The rows that share their frame with no other drone (always 0 for a single drone).
     """
 
     times: NDArray[np.float64]
@@ -108,7 +129,7 @@ def check_header(source: str, header: list[str], where: str = "column") -> list[
 
 def open_text(path: str | os.PathLike[str], source: str) -> Any:
     """``path`` opened as UTF-8 text (a byte-order mark skipped, line ends kept for
-    :mod:`csv`); a :class:`~fsapio.ConfigError` naming ``source`` when it cannot be."""
+    ``csv``); a [`ConfigError`][fsapio.ConfigError] naming ``source`` when it cannot be."""
     try:
         return open(path, newline="", encoding="utf-8-sig")
     except OSError as error:
@@ -126,8 +147,8 @@ def assemble(
     """The log from the usable rows gathered in ``rows`` (in file order: times, drone
     codes, data (rows, 3 or 6) and, ``with_lines``, each row's line number; else row
     numbers are the 1-based positions), matched into frames within ``time_tolerance``
-    (:func:`match_timestamps`). ``rows`` is emptied as its arrays are placed in the
-    grids, so the peak memory is the grids plus about one copy of the rows."""
+    ([`match_timestamps`][fsapio.flight_log.match_timestamps]). ``rows`` is emptied as its arrays
+    are placed in the grids, so the peak memory is the grids plus about one copy of the rows."""
     t, drone, data, lines = rows.take(with_lines)
     names = list(rows.codes)
     if len(t) == 0:
@@ -257,14 +278,33 @@ def _grid(
 
 
 def warn_unmatched(log: FlightLog, stacklevel: int = 2) -> None:
-    """Issues the :class:`UnmatchedRowsWarning` of ``log`` (nothing when every row
-    shares its frame with another drone)."""
+    """Issues the [`UnmatchedRowsWarning`][fsapio.flight_log.UnmatchedRowsWarning] of ``log``
+    (nothing when every row shares its frame with another drone).
+
+    Parameters
+    ----------
+    log
+        The log.
+    stacklevel
+        As for ``warnings.warn``.
+    """
     if log.unmatched_rows:
         warnings.warn(unmatched_message(log), UnmatchedRowsWarning, stacklevel=stacklevel + 1)
 
 
 def unmatched_message(log: FlightLog) -> str:
-    """The sentence that reports ``log.unmatched_rows``: count, drones, tolerance."""
+    """The sentence that reports ``log.unmatched_rows``: count, drones, tolerance.
+
+    Parameters
+    ----------
+    log
+        The log.
+
+    Returns
+    -------
+    str
+        The sentence.
+    """
     alone = log.present & (log.present.sum(axis=1) == 1)[:, None]
     per_drone = alone.sum(axis=0)
     worst = np.argsort(-per_drone, kind="stable")[: min(3, int((per_drone > 0).sum()))]

@@ -1,18 +1,18 @@
-"""Parameter sweeps and Monte-Carlo studies: :func:`sweep`.
+"""Parameter sweeps and Monte-Carlo studies: [`sweep`][fsapio.sweep].
 
-A sweep (:mod:`fsapio.sweeps.spec`) expands into runs — one per (grid point,
+A sweep (``fsapio.sweeps.spec``) expands into runs — one per (grid point,
 controller, seed) — and each run becomes one row: its values, seed, controller, the
 kept metrics, its wall time and the worker that ran it. Runs execute
 
 - on this machine by default: a thread pool with one thread per core (``workers``);
-  :func:`fsapio.simulate` releases the GIL, so threads run in parallel with no
+  [`fsapio.simulate`][fsapio.simulate] releases the GIL, so threads run in parallel with no
   cluster to start;
 - on a Dask cluster when given a scheduler address (``"tcp://host:8786"``) or a
-  :class:`distributed.Client`: one task per run, retried elsewhere when its worker
+  ``distributed.Client``: one task per run, retried elsewhere when its worker
   dies, consumed with ``as_completed``. Any cluster dask.distributed reaches works
   (``dask scheduler`` / ``dask worker``, dask-jobqueue on Slurm or PBS, Kubernetes).
 
-Rows stream to ``out`` as they finish (:mod:`fsapio.sweeps.store`); running the same
+Rows stream to ``out`` as they finish (``fsapio.sweeps.store``); running the same
 sweep again with the same ``out`` skips the runs already written. A run whose
 simulation raises is a *failure*: reported, listed in ``failures.json``, not written,
 and so tried again by the next session.
@@ -58,8 +58,9 @@ _frames_lock = threading.Lock()
 def _point_frame(
     ref: tuple[str, Any], identity: str, values: Mapping[str, Any], seed: int
 ) -> SafetyModel:
-    """The frozen frame of a grid point: :func:`fsapio.default_frame` of its nominal
-    geometry (as :func:`fsapio.compare` picks it), cached per process (256 points)."""
+    """The frozen frame of a grid point: [`fsapio.default_frame`][fsapio.default_frame] of its
+    nominal geometry (as [`fsapio.compare`][fsapio.compare] picks it), cached per process (256
+    points)."""
     key = json.dumps([identity, values, seed], sort_keys=True)
     with _frames_lock:
         if key in _frames:
@@ -260,10 +261,27 @@ class _Collector:
 # ----------------------------------------------------------------------- result
 @dataclass
 class SweepResult:
-    """What a sweep did: ``rows`` (every row in ``out``, in run order), ``total`` runs,
-    ``skipped`` (already written by an earlier session), ``ran`` (written now),
-    ``failures`` (rows ``{run_id, point, controller, seed, error}``), and the
-    ``summary`` files written (empty when ``summary=False``)."""
+    """What a sweep did.
+
+    Parameters
+    ----------
+    out
+        The result folder.
+    rows
+        Every row in ``out``, in run order.
+    total
+        The sweep's runs.
+    skipped
+        Runs already written by an earlier session.
+    ran
+        Runs written now.
+    failures
+        Rows ``{run_id, point, controller, seed, error}``.
+    wall_time
+        s.
+    summary
+        The summary files written (empty when ``summary=False``).
+    """
 
     out: Path
     rows: list[dict[str, Any]]
@@ -317,16 +335,58 @@ def sweep(
 ) -> SweepResult:
     """Runs a sweep and streams its rows to ``out`` (see the module docs).
 
-    ``spec``: a sweep file's path, its content as a mapping, or a :class:`SweepSpec`.
-    ``client``: ``None`` (this machine, ``workers`` threads, default one per core), a
-    scheduler address, a :class:`distributed.Client` (not closed here) or a cluster
-    object (``LocalCluster``, dask-jobqueue's ``SLURMCluster``, …).
-    ``format``: ``"parquet"`` or ``"csv"`` for new parts. Rerunning with the same
-    ``out`` resumes; an ``out`` holding another sweep is a :class:`SweepError`, as is
-    an unreachable scheduler (after ``connect_timeout`` s, before anything is
-    written). ``summary``: write ``out/summary`` at the end, with ``interval`` CIs and,
-    given a ``baseline`` controller, paired tests against it
-    (:func:`fsapio.sweeps.summary.write_summary`)."""
+    Rerunning with the same ``out`` resumes.
+
+    Parameters
+    ----------
+    spec
+        A sweep file's path, its content as a mapping, or a [`SweepSpec`][fsapio.SweepSpec].
+    client
+        ``None`` (this machine, ``workers`` threads), a scheduler address, a
+        ``distributed.Client`` (not closed here) or a cluster object (``LocalCluster``,
+        dask-jobqueue's ``SLURMCluster``, …).
+    out
+        The result folder (None: ``<sweep file stem>-results`` in the current directory,
+        ``sweep-results`` for a spec not read from a file).
+    workers
+        Threads on this machine (default one per core); only without ``client``.
+    format
+        ``"parquet"`` or ``"csv"`` for new parts.
+    quiet
+        ``False`` shows progress.
+    summary
+        Write ``out/summary`` at the end
+        ([`fsapio.sweeps.summary.write_summary`][fsapio.sweeps.summary.write_summary]).
+    batch_size
+        Finished rows are written as one part per ``batch_size`` rows (≥ 1) or
+    flush_seconds
+        per ``flush_seconds`` s (≥ 0), whichever comes first.
+    retries
+        On a Dask cluster: how often a task that erred on a worker, or that the cluster
+        failed (a lost worker, a lost result), is submitted again.
+    connect_timeout
+        How long to wait for the scheduler, s.
+    interval
+        The summary's interval method (``"bca"``, ``"percentile"`` or ``"t"``).
+    baseline
+        A controller the summary pairs the others against, or None.
+
+    Returns
+    -------
+    SweepResult
+        The rows, counts, failures and summary files.
+
+    Raises
+    ------
+    ValueError
+        ``workers`` not a positive int or given with ``client``, ``batch_size < 1`` or
+        ``flush_seconds < 0``.
+    SweepError
+        An ``out`` holding another sweep, or an unreachable scheduler (after
+        ``connect_timeout`` s, before anything is written).
+    ConfigError
+        A problem in the sweep file.
+    """
     from fsapio._progress import progress  # tqdm: imported when a sweep runs
 
     started = time.perf_counter()

@@ -22,12 +22,12 @@ one simulation and keeps its metrics. The file (``docs/sweeps.md``)::
     # [[points]]
     # apf.k_r = 10.0
 
-Names are dotted: a scenario parameter (:data:`fsapio.PARAMETER_NAMES` and the named
-choices :data:`fsapio.CHOICE_NAMES`, applied with
-:meth:`Scenario.with_parameters`) or a construction option of a built-in scenario
-(:data:`~fsapio.sweeps.options.SCENARIO_OPTIONS`). Every problem is a
-:class:`fsapio.ConfigError` naming the file and the key, e.g.
-``sweep.toml: grid.apf.k_x: unknown parameter (known: ...)``.
+Names are dotted: a scenario parameter ([`fsapio.PARAMETER_NAMES`][fsapio.PARAMETER_NAMES] and the
+named choices [`fsapio.CHOICE_NAMES`][fsapio.CHOICE_NAMES], applied with
+[`Scenario.with_parameters`][fsapio.Scenario.with_parameters]) or a construction option of a
+built-in scenario (``SCENARIO_OPTIONS``). Every problem is a
+[`fsapio.ConfigError`][fsapio.ConfigError] naming the file and the key, e.g. ``sweep.toml:
+grid.apf.k_x: unknown parameter (known: ...)``.
 """
 
 from __future__ import annotations
@@ -63,13 +63,38 @@ class Run:
 
 @dataclass(frozen=True)
 class SweepSpec:
-    """A validated sweep (build it with :meth:`from_dict` or :func:`load_sweep`).
+    """A validated sweep (build it with [`from_dict`][fsapio.SweepSpec.from_dict] or
+    [`load_sweep`][fsapio.load_sweep]).
 
-    ``points`` holds only the swept names (``swept``); ``fixed`` the values shared by
-    every run; ``metrics`` the kept metric names; ``plot`` those the summary plots;
-    ``frame`` is ``"point"`` (one frozen safety frame per grid point, the default
-    frame of its nominal geometry, as :func:`fsapio.compare` picks it) or ``"run"``
-    (each run's own default frame, as :func:`fsapio.simulate` picks it)."""
+    Parameters
+    ----------
+    scenario
+        A built-in scenario name or a scenario file.
+    controllers
+        The controllers flown.
+    seeds
+        The seeds flown at every point.
+    fixed
+        The values shared by every run.
+    swept
+        The swept names.
+    points
+        The grid points; each holds only the swept names.
+    metrics
+        The kept metric names.
+    plot
+        The metrics the summary plots.
+    frame
+        ``"point"`` (one frozen safety frame per grid point, the default frame of its
+        nominal geometry, as [`fsapio.compare`][fsapio.compare] picks it) or ``"run"`` (each run's
+        own default frame, as [`fsapio.simulate`][fsapio.simulate] picks it).
+    description
+        Free text.
+    file
+        The sweep file's name (in errors).
+    scenario_data
+        For a scenario file: the loaded scenario's ``to_dict()`` (shipped to workers).
+    """
 
     scenario: str
     controllers: tuple[str, ...]
@@ -94,11 +119,33 @@ class SweepSpec:
         base_dir: Path | None = None,
         quiet: bool = True,
     ) -> SweepSpec:
-        """Validates the content of a sweep file (as parsed TOML, or the same shape in
-        Python); relative scenario paths are resolved against ``base_dir``. A sweep is
-        at most :data:`fsapio._limits.MAX_SWEEP_RUNS` runs (checked before the grid is
-        expanded); ``quiet=False`` shows a progress bar while the points of a large
-        grid are checked (each point's scenario is built once)."""
+        """Validates the content of a sweep file (as parsed TOML, or the same shape in Python).
+
+        A sweep is at most ``fsapio._limits.MAX_SWEEP_RUNS`` runs (checked before the grid is
+        expanded).
+
+        Parameters
+        ----------
+        data
+            The file's content.
+        file
+            Names it in errors.
+        base_dir
+            Relative scenario paths are resolved against it.
+        quiet
+            ``False`` shows a progress bar while the points of a large grid are checked (each
+            point's scenario is built once).
+
+        Returns
+        -------
+        SweepSpec
+            The validated sweep.
+
+        Raises
+        ------
+        ConfigError
+            A problem in ``data``, naming ``file`` and the key.
+        """
         return cls(**validate_sweep(data, str(file), base_dir or Path.cwd(), quiet))
 
     # ------------------------------------------------------------------- expansion
@@ -108,8 +155,18 @@ class SweepSpec:
         return self.scenario_data is None
 
     def runs(self, bar: Any = None) -> list[Run]:
-        """Every run, in order: points, then controllers, then seeds (``bar``: a
-        progress bar advanced once per point, or None)."""
+        """Every run, in order: points, then controllers, then seeds.
+
+        Parameters
+        ----------
+        bar
+            A progress bar advanced once per point, or None.
+
+        Returns
+        -------
+        list of Run
+            The runs.
+        """
         out: list[Run] = []
         for p, point in enumerate(self.points):
             if bar is not None:
@@ -131,13 +188,25 @@ class SweepSpec:
 
     def scenario_ref(self) -> tuple[str, Any]:
         """What a worker needs to rebuild the scenario: ``("builtin", name)`` or
-        ``("data", scenario.to_dict())`` (workers need not see the scenario file)."""
+        ``("data", scenario.to_dict())`` (workers need not see the scenario file).
+
+        Returns
+        -------
+        tuple
+            ``(kind, value)``.
+        """
         if self.scenario_data is None:
             return ("builtin", self.scenario)
         return ("data", self.scenario_data)
 
     def scenario_identity(self) -> str:
-        """The scenario's name, or a hash of a scenario file's content."""
+        """The scenario's name, or a hash of a scenario file's content.
+
+        Returns
+        -------
+        str
+            The name or the hash.
+        """
         return self._scenario_identity
 
     @cached_property
@@ -147,7 +216,22 @@ class SweepSpec:
         return "file:" + _digest(self.scenario_data)
 
     def run_id(self, values: Mapping[str, Any], controller: str, seed: int) -> str:
-        """The stable id of one run (16 hex digits)."""
+        """The stable id of one run (16 hex digits).
+
+        Parameters
+        ----------
+        values
+            The point's swept values.
+        controller
+            The controller.
+        seed
+            The seed.
+
+        Returns
+        -------
+        str
+            The id.
+        """
         return _digest(
             {
                 "format": SPEC_FORMAT,
@@ -160,7 +244,13 @@ class SweepSpec:
         )
 
     def to_dict(self) -> dict[str, Any]:
-        """The normalised spec (JSON-ready); its hash identifies the sweep."""
+        """The normalised spec (JSON-ready); its hash identifies the sweep.
+
+        Returns
+        -------
+        dict
+            JSON-ready data.
+        """
         return {
             "format": SPEC_FORMAT,
             "scenario": self.scenario,
@@ -176,15 +266,27 @@ class SweepSpec:
         }
 
     def digest(self) -> str:
-        """A hash of :meth:`to_dict`: equal for two files that describe the same sweep
-        (comments, layout and key order do not matter)."""
+        """A hash of [`to_dict`][fsapio.SweepSpec.to_dict]: equal for two files that describe the
+        same sweep (comments, layout and key order do not matter).
+
+        Returns
+        -------
+        str
+            Hex digits.
+        """
         return _digest(self.to_dict())
 
     def columns(self) -> list[tuple[str, str]]:
         """The result columns and their types (``"str"``, ``"int"``, ``"uint"``,
         ``"float"``, ``"bool"``), in order. ``seed`` is ``"uint"`` (unsigned 64-bit,
         as the seeds of the native core) when a seed is beyond 2**63 - 1, which a
-        signed 64-bit Parquet column cannot hold."""
+        signed 64-bit Parquet column cannot hold.
+
+        Returns
+        -------
+        list of tuple
+            ``(name, type)`` pairs.
+        """
         values = {**self.fixed, **(self.points[0] if self.points else {})}
         seed_kind = "uint" if max(self.seeds, default=0) > 2**63 - 1 else "int"
         cols = [("run_id", "str"), ("point", "int"), ("controller", "str"), ("seed", seed_kind)]
@@ -215,6 +317,24 @@ def _digest(data: Any) -> str:
 
 def load_sweep(path: str | os.PathLike[str], quiet: bool = True) -> SweepSpec:
     """Reads and validates a sweep file (TOML; a UTF-8 byte-order mark at its start, as
-    spreadsheet programs and Windows editors write, is accepted as in scenario files)."""
+    spreadsheet programs and Windows editors write, is accepted as in scenario files).
+
+    Parameters
+    ----------
+    path
+        The file.
+    quiet
+        As for [`SweepSpec.from_dict`][fsapio.SweepSpec.from_dict].
+
+    Returns
+    -------
+    SweepSpec
+        The validated sweep.
+
+    Raises
+    ------
+    ConfigError
+        A problem in the file, naming the key.
+    """
     data, label, base_dir = read_sweep_file(path)
     return SweepSpec.from_dict(data, label, base_dir, quiet)
