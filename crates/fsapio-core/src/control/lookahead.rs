@@ -199,12 +199,9 @@ impl<'a> LookAhead<'a> {
     /// progress: f(u) − f(a^APF) ≥ (q_u − q̄) + (C_u − C_APF) since w_p (g_u − g_APF) ≥ −w_p.
     ///
     /// Why: with progress alone (w_p = 0.5), the optimiser traded risk for progress and
-    /// met conflicts the field avoids. Measured with fsa-pio (`benchmarks/liveness.py
-    /// --seeds 4 --controllers fsa-pio --fields passing`), conflicts per run without →
-    /// with the guard: paper 0.75 → 0, antipodal 2.0 → 0.25, the 140 m gap 7.0 → 0.25,
-    /// the default forest 7.75 → 0 (fsa-apf: 0 on all four); every drone arrives in
-    /// both. The symmetric circle of 10 kept 3.5 with the guard alone (fsa-apf 0); the
-    /// chord's bend in [`Self::collision_term`] removes those.
+    /// met conflicts the field avoids; the guard keeps it from choosing a riskier
+    /// command than the field's for a gain in progress alone (measurements:
+    /// `benchmarks/DESIGN_CHOICES.md`).
     pub fn with_risk_ceiling(mut self, ceiling: f64) -> Self {
         self.risk_ceiling = Some(ceiling);
         self
@@ -434,11 +431,8 @@ impl<'a> LookAhead<'a> {
     /// Why T_c and not H: the controllers look T_c = `optimiser.trigger_horizon` (3 s,
     /// the horizon of the danger label, docs/method.md §2a) ahead, because a command that is
     /// conflict-free for H = 1 s can leave the drone on a velocity that meets a
-    /// neighbour a second later. Measured with fsa-pio (seeds 1–5, conflicts per run):
-    /// an antipodal circle of 32 (radius 300 m, 5 m start noise) 22.4 over H, 13.6 over
-    /// T_c (fsa-apf 0.33); the default forest (seeds 1–2) 1.0 and 0.5 (fsa-apf 0). On the
-    /// symmetric circle of 10 it stays at 9 either way (fsa-apf 0): the horizon is not the
-    /// whole of why the optimiser's commands meet more conflicts than the field's.
+    /// neighbour a second later (measured, and where the longer horizon is not enough:
+    /// `benchmarks/DESIGN_CHOICES.md`).
     ///
     /// Approximations: i's path is the chord p → p' (the constant-acceleration arc
     /// bends by at most a_max H²/8 = 1.25 m at the defaults); only the neighbours of the
@@ -504,11 +498,8 @@ impl<'a> LookAhead<'a> {
     /// D + b and D_o + b.
     ///
     /// Why the bend: without it the optimisers picked directions whose chord cleared
-    /// D by centimetres while the flown arc did not. Measured
-    /// (conflicts per run, paper scenario seeds 0–3, symmetric circle of 10 seeds 0–3,
-    /// default forest seeds 1–2; without → with the bend): pio 3.25 → 0, 1.75 → 0,
-    /// 30 → 0; fsa-pio 0 → 0, 3.5 → 0, 0 → 0 (minimum separations 14.94–14.97 m
-    /// and obstacle clearances 9.78–9.85 m before: shallow grazes).
+    /// D by centimetres while the flown arc did not: shallow grazes of the conflict
+    /// distances (measured: `benchmarks/DESIGN_CHOICES.md`).
     pub fn collision_term(&self, p1: &Vector, v1: &Vector) -> f64 {
         let thresholds = self.ctx.separation;
         // The chord p → p1 stands for the constant-acceleration arc, which bends away

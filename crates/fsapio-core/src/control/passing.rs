@@ -14,10 +14,9 @@
 //!   `D = (m + braking distance)/ρ_h` makes the repulsion at the distance m it is
 //!   asked to keep, plus its braking distance, outweigh after the a_max clip the other
 //!   terms (attraction plus damping toward a target that may lie inside an obstacle,
-//!   the swirl, neighbours pushing from the other side in a crowd). Measured in
-//!   `benchmarks/liveness.py`: at 1 a_max drones grazed the conflict distances
-//!   (clearances 9.3 m, separations 12.7 m), at 2 a_max the crowd of the antipodal
-//!   circle still squeezed pairs to 14.8 m; at 3 a_max none was entered;
+//!   the swirl, neighbours pushing from the other side in a crowd); at smaller
+//!   multiples of a_max drones grazed the conflict distances (measured:
+//!   `benchmarks/DESIGN_CHOICES.md`);
 //! * **obstacles** — with c = max(0, −v·n̂) the speed toward the surface (n̂ the
 //!   outward normal) and a_b = a_max/2 the braking deceleration (half the authority,
 //!   the other half left for steering and attraction):
@@ -52,8 +51,8 @@
 //!
 //! Why: with one r_body for every drone, two drones of radii 2–8 m whose goals lie
 //! r_i + r_j + 1 m apart were held no further apart than ½ |x_g,i − x_g,j|, less than
-//! r_i + r_j, and collided near their goals; measured on the dense cases of `benchmarks/FSA_VALUE.md`, these
-//! were 20 of plain APF's 21 collisions and 32 of fsa-apf's 33.
+//! r_i + r_j, and collided near their goals: most collisions of the dense cases of
+//! `benchmarks/FSA_VALUE.md` (finding F1) were of that kind.
 //!
 //! `apf.d0` and `apf.d0_drone` (the paper field's fixed ranges) are not used. With
 //! the defaults (a_max = 10 m/s², s = 15 m, m_o = 10 m, ρ_h = 0.59): a drone flying at

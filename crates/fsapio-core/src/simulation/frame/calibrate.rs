@@ -55,10 +55,8 @@ pub const ROW_BUDGET: usize = 400_000;
 /// anchors see several versions of the scenario's encounters instead of one. The
 /// obstacles stay where they are: the frame is fitted for this world, and shifting each
 /// cylinder on its own builds worlds the scenario never has (a corridor with a jagged
-/// wall). Measured (`fsapio.assess_frame`, 10 held-out runs, two draws of the jitter,
-/// recall / share): corridor with the cylinders shifted too 96.5% / 9.7% and 69.9% /
-/// 7.9%, with the starts alone 98.7% / 8.7% and 97.3% / 9.1%; paper 90.8–95.1% and
-/// 93.8–98.3%; antipodal unchanged (no obstacles). The number of flights is
+/// wall), whose frames tested worse on the real corridor (measured:
+/// `benchmarks/DESIGN_CHOICES.md`). The number of flights is
 /// min([`MAX_FLIGHTS`], [`FLIGHT_BUDGET`] / (N · steps)), at least 1: a big swarm meets
 /// enough conflicts in one flight. A jittered copy that would start a drone inside an
 /// obstacle is left out.
