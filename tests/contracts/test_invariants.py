@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import hypothesis.extra.numpy as hnp
 import numpy as np
-from hypothesis import assume, given
+from hypothesis import assume, example, given
 from hypothesis import strategies as st
 
 import fsapio
@@ -54,10 +54,12 @@ def random_orthogonal(seed):
     return q * np.sign(np.diag(r))
 
 
-def assert_same_physics(actual, expected, velocities):
-    """Like assert_indicators_close, with approach-rate slack set by the velocity scale."""
+def assert_same_physics(actual, expected, velocities, extra_atol=None):
+    """Like assert_indicators_close, with approach-rate slack set by the velocity scale
+    (and ``extra_atol`` for further columns)."""
     speed_scale = 2.0 * np.max(np.abs(velocities), initial=0.0)
-    assert_indicators_close(actual, expected, extra_atol={"approach_rate": 1e-11 * speed_scale})
+    atol = {"approach_rate": 1e-11 * speed_scale, **(extra_atol or {})}
+    assert_indicators_close(actual, expected, extra_atol=atol)
 
 
 @given(lattice_formations(), st.data())
@@ -82,6 +84,11 @@ def test_translation_changes_nothing(formation, shift):
 
 
 @given(lattice_formations(), st.integers(0, 2**32 - 1), parameters())
+@example(  # a pair exactly at d0, found by Hypothesis
+    formation=(np.array([[0.0, 0.0, 0.0], [0.0, 0.0, 40.0]]), np.zeros((2, 3))),
+    seed=0,
+    params={"perception_radius": 100.0, "tau": 1.0, "k_r": 1.0, "d0": 40.0},
+)
 def test_rotation_and_reflection_change_nothing(formation, seed, params):
     positions, velocities = formation
     rotation = random_orthogonal(seed)
@@ -90,7 +97,13 @@ def test_rotation_and_reflection_change_nothing(formation, seed, params):
     assume_clear_of_radius(rotated, params["perception_radius"])
     base = fsapio.indicators(positions, velocities, **params)
     turned = fsapio.indicators(rotated, velocities @ rotation.T, **params)
-    assert_same_physics(turned, base, velocities)
+    # A pair at d0 (lattice spacings can be exactly d0) has no force in one frame and
+    # k_r (1/d − 1/d0)/d² of a round-off below d0 in the other: slack on the scale of
+    # the field's force at its range, k_r/d0², far below any force the rotation could
+    # lose.
+    force_scale = params["k_r"] / params["d0"] ** 2
+    slack = {name: 1e-12 * force_scale for name in ("repulsive_force", "max_repulsive_force")}
+    assert_same_physics(turned, base, velocities, slack)
 
 
 @given(lattice_formations(), st.floats(0.5, 2.0), parameters())
