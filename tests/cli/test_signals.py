@@ -253,3 +253,38 @@ def test_a_signalled_sweep_keeps_whole_rows_and_resumes(tmp_path: Path, signum: 
     assert done.returncode == 0, done.stderr
     rows = (out / "results.csv").read_text().splitlines()
     assert len(rows) == 1 + 12  # a header and every run once
+
+
+def test_an_interrupt_swallowed_by_a_weakref_callback_is_raised_again() -> None:
+    """A signal whose handler runs inside a weakref callback (or a finaliser) raises
+    there, where Python only reports the exception ("Exception ignored in ...", a
+    traceback on stderr) and goes on: the command would run to its end. The handler
+    delivers it again, so the main thread raises ``Interrupted`` right after."""
+    import gc
+    import time
+    import weakref
+
+    from fsapio.cli import _signals
+
+    class Node:
+        pass
+
+    reported: list[object] = []
+    previous = sys.unraisablehook
+    sys.unraisablehook = reported.append
+    try:
+        with _signals.handled():
+            node = Node()
+            ref = weakref.ref(node, lambda _: signal.raise_signal(signal.SIGTERM))
+            with pytest.raises(_signals.Interrupted) as info:
+                del node
+                gc.collect()
+                deadline = time.monotonic() + 5.0
+                while time.monotonic() < deadline:
+                    time.sleep(0.01)
+            assert info.value.signum == signal.SIGTERM
+            assert ref() is None
+            assert _signals.received() == signal.SIGTERM
+    finally:
+        sys.unraisablehook = previous
+    assert reported == []  # nothing printed as "Exception ignored"

@@ -14,9 +14,12 @@ API capsule"); after a signal that is still an interrupt, not an internal error.
 
 from __future__ import annotations
 
+import _thread
 import contextlib
 import signal
+import sys
 import threading
+import time
 from collections.abc import Iterator
 from types import FrameType
 
@@ -24,6 +27,10 @@ from types import FrameType
 HANDLED: dict[int, str] = {signal.SIGINT: "SIGINT", signal.SIGTERM: "SIGTERM"}
 
 _received: list[int] = []
+
+# Signals whose ``Interrupted`` Python swallowed (raised inside a finaliser or a weakref
+# callback, where exceptions are only reported): raised once more from ordinary code.
+_redeliver: list[int] = []
 
 
 class Interrupted(KeyboardInterrupt):
@@ -37,8 +44,31 @@ class Interrupted(KeyboardInterrupt):
 def _handler(signum: int, frame: FrameType | None) -> None:
     first = not _received
     _received.append(signum)
-    if first:
+    if first or _redeliver:
+        _redeliver.clear()
         raise Interrupted(signum)
+
+
+def _swallowed(unraisable: sys.UnraisableHookArgs) -> bool:
+    """Whether ``unraisable`` is our ``Interrupted`` raised where Python cannot
+    propagate it (a signal that arrived while a finaliser or a weakref callback ran).
+    If so it is delivered again from another thread (``_thread.interrupt_main``), so
+    that the main thread raises it once it is outside that callback (a delivery that
+    lands in another such callback is delivered again): the command still stops, and no
+    "Exception ignored" traceback is printed."""
+    if not isinstance(unraisable.exc_value, Interrupted):
+        return False
+    signum = unraisable.exc_value.signum
+    _redeliver.append(signum)
+    # A bare thread: threading.Thread.start would wait for it here, inside the hook,
+    # where the delivery would be swallowed again (it would then be delivered once more).
+    _thread.start_new_thread(_deliver_later, (signum,))
+    return True
+
+
+def _deliver_later(signum: int) -> None:
+    time.sleep(0.005)  # let the main thread leave the hook first
+    _thread.interrupt_main(signal.Signals(signum))
 
 
 def received() -> int | None:
@@ -91,8 +121,17 @@ def handled(final: bool = False) -> Iterator[None]:
         for signum in HANDLED
         if signal.getsignal(signum) is not signal.SIG_IGN
     }
+    previous_hook = sys.unraisablehook
+
+    def hook(unraisable: sys.UnraisableHookArgs) -> None:
+        if not _swallowed(unraisable):
+            previous_hook(unraisable)
+
+    sys.unraisablehook = hook
     try:
         yield
     finally:
+        sys.unraisablehook = previous_hook
+        _redeliver.clear()
         for signum, handler in previous.items():
             signal.signal(signum, signal.SIG_IGN if final else handler)
