@@ -9,6 +9,8 @@ so that round-off in a rotated or translated copy cannot move a neighbour across
 
 from __future__ import annotations
 
+import inspect
+
 import hypothesis.extra.numpy as hnp
 import numpy as np
 from hypothesis import assume, example, given
@@ -62,6 +64,15 @@ def assert_same_physics(actual, expected, velocities, extra_atol=None):
     assert_indicators_close(actual, expected, extra_atol=atol)
 
 
+def range_slack(params):
+    """A pair exactly at d0 (lattice spacings can be) has no force in one frame and
+    k_r (1/d − 1/d0)/d² of a round-off below d0 in the other: slack on the scale of the
+    field's force at its range, 1e-12 k_r/d0², far below any force a transformation
+    could lose."""
+    force_scale = params["k_r"] / params["d0"] ** 2
+    return {name: 1e-12 * force_scale for name in ("repulsive_force", "max_repulsive_force")}
+
+
 @given(lattice_formations(), st.data())
 def test_permuting_drones_permutes_every_indicator(formation, data):
     positions, velocities = formation
@@ -80,7 +91,10 @@ def test_translation_changes_nothing(formation, shift):
     assume_clear_of_radius(positions, 300.0)
     assume_clear_of_radius(positions + shift, 300.0)
     base = fsapio.indicators(positions, velocities)
-    assert_same_physics(fsapio.indicators(positions + shift, velocities), base, velocities)
+    defaults = inspect.signature(fsapio.indicators).parameters
+    slack = range_slack({name: defaults[name].default for name in ("k_r", "d0")})
+    shifted = fsapio.indicators(positions + shift, velocities)
+    assert_same_physics(shifted, base, velocities, slack)
 
 
 @given(lattice_formations(), st.integers(0, 2**32 - 1), parameters())
@@ -97,16 +111,15 @@ def test_rotation_and_reflection_change_nothing(formation, seed, params):
     assume_clear_of_radius(rotated, params["perception_radius"])
     base = fsapio.indicators(positions, velocities, **params)
     turned = fsapio.indicators(rotated, velocities @ rotation.T, **params)
-    # A pair at d0 (lattice spacings can be exactly d0) has no force in one frame and
-    # k_r (1/d − 1/d0)/d² of a round-off below d0 in the other: slack on the scale of
-    # the field's force at its range, k_r/d0², far below any force the rotation could
-    # lose.
-    force_scale = params["k_r"] / params["d0"] ** 2
-    slack = {name: 1e-12 * force_scale for name in ("repulsive_force", "max_repulsive_force")}
-    assert_same_physics(turned, base, velocities, slack)
+    assert_same_physics(turned, base, velocities, range_slack(params))
 
 
 @given(lattice_formations(), st.floats(0.5, 2.0), parameters())
+@example(  # a pair exactly at d0, found by Hypothesis
+    formation=(np.array([[0.0, 0.0, 200.0], [0.0, 0.0, 240.0]]), np.zeros((2, 3))),
+    c=1.027311622159785,
+    params={"perception_radius": 100.0, "tau": 1.0, "k_r": 1.0, "d0": 40.0},
+)
 def test_scaling_lengths_scales_indicators_by_their_dimension(formation, c, params):
     positions, velocities = formation
     assume_clear_of_radius(positions, params["perception_radius"])
@@ -124,7 +137,7 @@ def test_scaling_lengths_scales_indicators_by_their_dimension(formation, c, para
     expected = {name: base[name] * c ** power.get(name, 0.0) for name in INDICATOR_NAMES}
     expected["max_potential_energy"] = base["max_potential_energy"] * c ** -params["tau"]
     expected["mean_clustering"] = base["mean_clustering"]
-    assert_same_physics(scaled, expected, velocities)
+    assert_same_physics(scaled, expected, velocities, range_slack(scaled_params))
     np.testing.assert_array_equal(scaled.degree, base["degree"])
 
 
