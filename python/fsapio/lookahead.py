@@ -103,7 +103,9 @@ def lookahead_cost(
         (3,), m/s²: the command (for [`optimise_direction`][fsapio.optimise_direction], the
         APF command to refine).
     safety_model
-        The frozen frame: 8 features without obstacles, 10 with them.
+        The frozen frame, with the columns of the scenario's indicator rows
+        (``Scenario.indicator_names``: 8 or 10 with the paper's columns, 9 or 12 with the
+        closest-approach columns of ``safety.columns``).
     perception_radius
         R, m: the neighbourhood (``safety.perception_radius``).
     tau
@@ -183,7 +185,9 @@ def optimise_direction(
         (3,), m/s²: the command (for [`optimise_direction`][fsapio.optimise_direction], the
         APF command to refine).
     safety_model
-        The frozen frame: 8 features without obstacles, 10 with them.
+        The frozen frame, with the columns of the scenario's indicator rows
+        (``Scenario.indicator_names``: 8 or 10 with the paper's columns, 9 or 12 with the
+        closest-approach columns of ``safety.columns``).
     perception_radius
         R, m: the neighbourhood (``safety.perception_radius``).
     tau
