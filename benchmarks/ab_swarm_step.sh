@@ -1,5 +1,5 @@
 #!/bin/bash
-# Interleaved A/B timing of builds of crates/fsapio-core/examples/swarm_step.rs.
+# Interleaved A/B timing of builds of crates/fsapio-core/examples/swarm_step/main.rs.
 #
 #   benchmarks/ab_swarm_step.sh KIND N STEPS THREADS REPEATS BINARY...
 #   e.g. benchmarks/ab_swarm_step.sh crossing 100000 8 2 5 /tmp/before target/release/examples/swarm_step

@@ -436,6 +436,22 @@ def best_of(repeats: int, call: Callable[[], object]) -> float:
     return min(times)
 
 
+def interleaved(
+    repeats: int, calls: dict[str, Callable[[], object]]
+) -> dict[str, tuple[float, float]]:
+    """Best (wall, CPU) seconds of each call over ``repeats`` rounds, the calls taking
+    turns within a round (A B C A B C …) so that a change in the machine's load falls on
+    all of them; CPU time is the process's (``time.process_time``)."""
+    best = {name: (float("inf"), float("inf")) for name in calls}
+    for _ in range(repeats):
+        for name, call in calls.items():
+            wall, cpu = time.perf_counter(), time.process_time()
+            call()
+            wall, cpu = time.perf_counter() - wall, time.process_time() - cpu
+            best[name] = (min(best[name][0], wall), min(best[name][1], cpu))
+    return best
+
+
 def check_costs(seed: int = 1, samples: int = 200) -> tuple[bool, float]:
     """Largest |NumPy − fsapio| look-ahead cost over random accelerations (some beyond
     a_max) at every benchmark size, plus a snapshot with cylinders (10-column frame)."""
@@ -472,7 +488,8 @@ def check_costs(seed: int = 1, samples: int = 200) -> tuple[bool, float]:
 def pio_table(repeats: int) -> None:
     print(
         f"\none PIO call (improved, {POPULATION} pigeons, at most {MAP_COMPASS_ITERS}+"
-        f"{LANDMARK_ITERS} iterations), best of {repeats}"
+        f"{LANDMARK_ITERS} iterations), best of {repeats} interleaved rounds; ratios of CPU "
+        "time"
     )
     print(
         "fsapio: the controllers' PIO (repaired operators, tolerance 1e-3, stall window 10);\n"
@@ -481,7 +498,8 @@ def pio_table(repeats: int) -> None:
     )
     header = (
         f"{'N_neighbours':>12s} {'nfev fsapio/repaired/literal':>28s} {'fsapio ms':>10s} "
-        f"{'repaired ms':>12s} {'ratio':>8s} {'literal ms':>11s} {'ratio':>8s}"
+        f"{'fsapio cpu':>10s} {'repaired ms':>12s} {'cpu ratio':>8s} {'literal ms':>11s} "
+        f"{'cpu ratio':>8s}"
         f" {'f*/f_apf fsapio':>16s} {'repaired':>16s} {'literal':>16s}"
     )
     print(header)
@@ -501,19 +519,24 @@ def pio_table(repeats: int) -> None:
             assert abs(apf_f - native.apf_cost) <= COST_TOLERANCE
             assert best_f <= apf_f and np.isclose(np.linalg.norm(fused), COMMAND)
             found[name] = (best_f, apf_f, nfev)
-        fsapio_s = best_of(
-            repeats,
-            lambda p=positions, v=velocities, m=model, a=command: fsapio.optimise_direction(
-                p, v, 0, a, m, seed=7
-            ),
+
+        def native_call(p=positions, v=velocities, m=model, a=command):
+            return fsapio.optimise_direction(p, v, 0, a, m, seed=7)
+
+        times = interleaved(
+            repeats, {"fsapio": native_call, "repaired": repaired, "literal": literal}
         )
-        repaired_s = best_of(repeats, repaired)
-        literal_s = best_of(repeats, literal)
+        (fsapio_s, fsapio_cpu), (repaired_s, repaired_cpu), (literal_s, literal_cpu) = (
+            times["fsapio"],
+            times["repaired"],
+            times["literal"],
+        )
         nfevs = f"{native.nfev}/{found['repaired'][2]}/{found['literal'][2]}"
         costs = "".join(f" {f[0]:7.4f}/{f[1]:<8.4f}" for f in (found["repaired"], found["literal"]))
         print(
-            f"{k:12d} {nfevs:>28s} {1e3 * fsapio_s:10.3f} {1e3 * repaired_s:12.2f} "
-            f"{repaired_s / fsapio_s:7.1f}x {1e3 * literal_s:11.2f} {literal_s / fsapio_s:7.1f}x "
+            f"{k:12d} {nfevs:>28s} {1e3 * fsapio_s:10.3f} {1e3 * fsapio_cpu:10.3f} "
+            f"{1e3 * repaired_s:12.2f} {repaired_cpu / fsapio_cpu:7.1f}x "
+            f"{1e3 * literal_s:11.2f} {literal_cpu / fsapio_cpu:7.1f}x "
             f"{native.best_cost:7.4f}/{native.apf_cost:<8.4f}{costs}"
         )
 

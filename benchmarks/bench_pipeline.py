@@ -130,7 +130,10 @@ def main() -> None:
     table = [row(header), row(["---"] * 3 + [":--"] + ["--:"] * 5)]
 
     # ------------------------------------------------------------- the paper scenario
-    paper = fsapio.Scenario.paper().with_parameters({"apf.field": "paper"})  # NumPy: paper field
+    # the NumPy pipeline implements the paper's field and the paper's 8 (10) columns
+    paper = fsapio.Scenario.paper().with_parameters(
+        {"apf.field": "paper", "safety.columns": "paper"}
+    )
     parameters = paper.parameters()
     steps = round(parameters["sim.duration"] / parameters["sim.dt"])
     n = paper.n_drones
@@ -183,7 +186,9 @@ def main() -> None:
     for size in args.n:
         scenario = fsapio.Scenario.antipodal(n=size, radius=30.0 * size / (2 * math.pi), noise=4.0)
         dt = scenario.parameters()["sim.dt"]
-        scenario = scenario.with_parameters({"sim.duration": args.steps * dt, "apf.field": "paper"})
+        scenario = scenario.with_parameters(
+            {"sim.duration": args.steps * dt, "apf.field": "paper", "safety.columns": "paper"}
+        )
         model = fsapio.SafetyModel.fit(
             fsapio.indicators(scenario.positions, scenario.velocities).matrix()
         )

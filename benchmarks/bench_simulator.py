@@ -10,7 +10,9 @@
   whose crowd puts ~1 000 drones in every perception radius: minutes), flown under
   fsa-apf until the high-risk share first exceeds 10%; from the last state with a
   share ≤ 10% (``Simulation.get_state``), fsa-apf and fsa-pio each fly 20 steps, timed
-  (the same state, frame and seed), with the high-risk share printed.
+  (the same state, frame and seed; interleaved, fsa-apf then fsa-pio in each round),
+  with the high-risk share printed and the ratio taken of CPU time (all threads of the
+  process, ``time.process_time``) beside the wall-time ratio.
 
 Run: .venv/bin/python benchmarks/bench_simulator.py   (best of --repeats runs)
 """
@@ -68,13 +70,12 @@ def main() -> None:
         fire_window(args.repeats)
         return
     sizes = (100, 1000) if args.quick else (100, 1000, 10000)
-    print("\nantipodal, 20 steps, frame given")
+    print("\nantipodal, 20 steps, frame given (the general frame)")
     print(f"{'N':>7s} {'controller':10s} {'ms/step':>10s} {'agent-steps/s':>15s}")
     for n in sizes:
         scenario = fsapio.Scenario.antipodal(n=n, radius=30.0 * n / (2 * math.pi), noise=4.0)
         scenario = scenario.with_parameters({"sim.duration": 1.0})
-        start_rows = fsapio.indicators(scenario.positions, scenario.velocities).matrix()
-        model = fsapio.SafetyModel.fit(start_rows)
+        model = fsapio.general_frame(scenario)
         for controller in fsapio.CONTROLLER_NAMES:
             seconds = best_of(
                 args.repeats,
@@ -105,22 +106,29 @@ def fire_window(repeats: int, n: int = 1000) -> None:
         f"\nzones firing: antipodal N = {n}, frame calibrated on N = 100 ({frame.calibration}); "
         f"state at t = {when:.0f} s, high-risk share {share:.3f}; 20 steps, best of {repeats}"
     )
-    per_step = {}
-    for controller in ("fsa-apf", "fsa-pio"):
-        times, last_share = [], 0.0
-        for _ in range(repeats):
+    controllers = ("fsa-apf", "fsa-pio")
+    wall = {c: math.inf for c in controllers}
+    cpu = {c: math.inf for c in controllers}
+    share_after = {}
+    for _ in range(repeats):
+        for controller in controllers:  # interleaved: A B A B
             run = fsapio.Simulation(scenario, controller, safety_model=frame)
             run.set_state(state)
-            start = time.perf_counter()
+            start, cpu_start = time.perf_counter(), time.process_time()
             run.step(20)
-            times.append(time.perf_counter() - start)
-            last_share = float(np.mean(run.zones == 2))
-        per_step[controller] = min(times) / 20
+            wall[controller] = min(wall[controller], (time.perf_counter() - start) / 20)
+            cpu[controller] = min(cpu[controller], (time.process_time() - cpu_start) / 20)
+            share_after[controller] = float(np.mean(run.zones == 2))
+    for controller in controllers:
         print(
-            f"{controller:8s} {1e3 * per_step[controller]:9.2f} ms/step   high-risk share after "
-            f"20 steps {last_share:.3f}"
+            f"{controller:8s} {1e3 * wall[controller]:9.2f} ms/step wall, "
+            f"{1e3 * cpu[controller]:9.2f} ms/step CPU   high-risk share after 20 steps "
+            f"{share_after[controller]:.3f}"
         )
-    print(f"fsa-pio / fsa-apf: {per_step['fsa-pio'] / per_step['fsa-apf']:.1f}x (target ≤ 5x)")
+    print(
+        f"fsa-pio / fsa-apf: {cpu['fsa-pio'] / cpu['fsa-apf']:.1f}x CPU "
+        f"({wall['fsa-pio'] / wall['fsa-apf']:.1f}x wall; target ≤ 3x)"
+    )
 
 
 if __name__ == "__main__":

@@ -1,7 +1,7 @@
 """Big swarms: fsapio `apf` / `fsa-apf` steps against ORCA (pyrvo `do_step`), scaling
 from N = 1 000 to 100 000, 1 vs 2 threads, and the engine's memory per drone.
 
-Geometries (the same in `crates/fsapio-core/examples/swarm_step.rs`), both planar and
+Geometries (the same in `crates/fsapio-core/examples/swarm_step/main.rs`), both planar and
 both capped to the 10 nearest neighbours (ORCA's maxNeighbors = 10):
 
 * circle: the antipodal circle, 30 m between neighbours on the circle, R = 300 m;
@@ -10,12 +10,21 @@ both capped to the 10 nearest neighbours (ORCA's maxNeighbors = 10):
 
 ORCA gets the same agents, neighbour distance R, maxNeighbors 10, radius 8.25 m
 (`fsapio.orca`), time horizon 5 s; only `do_step` is timed (its per-agent Python calls
-are timed apart). fsapio is timed through `fsapio.Simulation.step(k)` (the frame is
-fitted on the initial snapshot), in a subprocess per thread count
-(``RAYON_NUM_THREADS``). Each figure is the best of ``--repeats`` runs of a few steps
-from the initial state; fsapio's first step is not timed (it sizes the buffers that
-every later step reuses), and ORCA's repeats reuse one simulator reset to the initial
-state, so its best repeat is warm too: both are timed in their steady state.
+are timed apart). fsapio is timed through `fsapio.Simulation.step(k)` (in the general
+frame of the row layout: the swarms' own R and cap would have them calibrated on
+themselves first, and a frame's cost does not depend on its values), in a subprocess
+per thread count (``RAYON_NUM_THREADS``). The contestants of a row are interleaved:
+``--repeats`` rounds of ORCA, fsapio on 1 thread, fsapio on 2 threads, each round a few
+steps from the initial state, and each figure is the best round. Every time is both
+wall and CPU time (the process's CPU time over all its threads, ``time.process_time``):
+on a shared machine the wall time of a round also counts the other processes, its CPU
+time does not, so the ratios are taken of CPU time and the wall ratios printed beside
+them. fsapio's first step is not timed (it sizes the buffers that every later step
+reuses), and ORCA's rounds reuse one simulator reset to the initial state, so its best
+round is warm too: both are timed in their steady state. The engine's memory is the
+growth of the process's peak resident set from just before the Simulation is built
+(Linux resets the peak through ``/proc/self/clear_refs``; elsewhere the peak since the
+process started is the baseline).
 
 Run: .venv/bin/python benchmarks/bench_swarm.py [--sizes 1000 10000 100000] [--out FILE]
 """
@@ -30,6 +39,7 @@ import resource
 import subprocess
 import sys
 import time
+from typing import NamedTuple
 
 import numpy as np
 
@@ -37,6 +47,8 @@ import fsapio
 
 ORCA_RADIUS = 8.25
 MAX_NEIGHBORS = 10
+#: The general frame of the swarms' row layout (9 columns: no obstacles).
+FRAME = fsapio.general_frame(fsapio.Scenario.antipodal(n=8, radius=40.0))
 
 
 def swarm(kind: str, n: int) -> fsapio.Scenario:
@@ -62,6 +74,20 @@ def swarm(kind: str, n: int) -> fsapio.Scenario:
     )
 
 
+class Timing(NamedTuple):
+    """Seconds per step: wall clock and CPU time of the process (all its threads)."""
+
+    wall: float
+    cpu: float
+
+    def best(self, other: Timing) -> Timing:
+        """The better round (by CPU time, the figure the ratios use)."""
+        return self if self.cpu <= other.cpu else other
+
+
+WORST = Timing(float("inf"), float("inf"))
+
+
 def steps_for(n: int) -> int:
     return max(3, min(20, 200_000 // n))
 
@@ -75,45 +101,52 @@ def best_of(repeats: int, call) -> float:
     return best
 
 
-def fsapio_worker(kind: str, n: int, controllers: list[str], repeats: int) -> dict:
-    """Seconds per step of each controller (run in a subprocess with its thread count)."""
+def fsapio_worker(kind: str, n: int, controllers: list[str]) -> dict:
+    """Wall and CPU seconds per step of each controller, one round (run in a subprocess
+    with its thread count)."""
     scenario = swarm(kind, n)
-    p = scenario.parameters()
-    ind = fsapio.indicators(
-        scenario.positions,
-        scenario.velocities,
-        perception_radius=p["safety.perception_radius"],
-        max_neighbors=MAX_NEIGHBORS,
-    )
-    frame = fsapio.SafetyModel.fit(ind.matrix())
     steps = steps_for(n)
     out = {}
     for controller in controllers:
-        times = []
-        for _ in range(repeats):
-            sim = fsapio.Simulation(scenario, controller, safety_model=frame)
-            sim.step()  # untimed: the first step sizes the per-thread buffers
-            start = time.perf_counter()
-            sim.step(steps)
-            times.append((time.perf_counter() - start) / steps)
-        out[controller] = min(times)
+        sim = fsapio.Simulation(scenario, controller, safety_model=FRAME)
+        sim.step()  # untimed: the first step sizes the per-thread buffers
+        wall, cpu = time.perf_counter(), time.process_time()
+        sim.step(steps)
+        out[controller] = Timing(
+            (time.perf_counter() - wall) / steps, (time.process_time() - cpu) / steps
+        )._asdict()
     return out
 
 
+def peak_rss() -> int:
+    """The process's peak resident set (Linux: ``VmHWM``, which ``reset_peak_rss``
+    resets), bytes."""
+    try:
+        with open("/proc/self/status") as status:
+            line = next(line for line in status if line.startswith("VmHWM:"))
+        return int(line.split()[1]) * 1024
+    except (OSError, StopIteration, ValueError):
+        return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
+
+
+def reset_peak_rss() -> int:
+    """Resets the peak resident set to the current one (Linux) and returns it, bytes;
+    elsewhere returns the peak so far."""
+    try:
+        with open("/proc/self/clear_refs", "w") as refs:
+            refs.write("5")
+    except OSError:
+        pass
+    return peak_rss()
+
+
 def memory_worker(n: int) -> dict:
-    """Peak RSS growth from building and stepping an N-drone Simulation, bytes (the
-    frame is fitted on 1 000 drones first, so the baseline peak stays small)."""
+    """Peak RSS growth from building and stepping an N-drone Simulation, bytes."""
     scenario = swarm("circle", n)
-    sample = slice(0, min(n, 1000))
-    ind = fsapio.indicators(
-        scenario.positions[sample], scenario.velocities[sample], max_neighbors=MAX_NEIGHBORS
-    )
-    frame = fsapio.SafetyModel.fit(ind.matrix())
-    before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
-    sim = fsapio.Simulation(scenario, "fsa-apf", safety_model=frame)
+    before = reset_peak_rss()
+    sim = fsapio.Simulation(scenario, "fsa-apf", safety_model=FRAME)
     sim.step(3)
-    after = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
-    return {"bytes": after - before}
+    return {"bytes": peak_rss() - before}
 
 
 def run_worker(args: list[str], threads: int) -> dict:
@@ -123,41 +156,48 @@ def run_worker(args: list[str], threads: int) -> dict:
     return json.loads(done.stdout.strip().splitlines()[-1])
 
 
-def orca_step(kind: str, n: int, repeats: int) -> tuple[float, float]:
-    """ORCA: seconds per ``do_step`` and per step of its per-agent Python calls."""
-    import pyrvo
+class Orca:
+    """ORCA (pyrvo) on one benchmark swarm, reset to the initial state for each round."""
 
-    scenario = swarm(kind, n)
-    p = scenario.parameters()
-    sim = pyrvo.RVOSimulator(
-        p["sim.dt"], p["safety.perception_radius"], MAX_NEIGHBORS, 5.0, 5.0, ORCA_RADIUS,
-        p["sim.v_max"],
-    )  # fmt: skip
-    for x, y, _ in scenario.positions:
-        sim.add_agent((float(x), float(y)))
-    goals = scenario.goals
-    steps = steps_for(n)
-    best_step, best_calls = float("inf"), float("inf")
-    for _ in range(repeats):
-        for i, (x, y, _) in enumerate(scenario.positions):
+    def __init__(self, kind: str, n: int) -> None:
+        import pyrvo
+
+        self.scenario = swarm(kind, n)
+        p = self.scenario.parameters()
+        self.sim = pyrvo.RVOSimulator(
+            p["sim.dt"], p["safety.perception_radius"], MAX_NEIGHBORS, 5.0, 5.0,
+            ORCA_RADIUS, p["sim.v_max"],
+        )  # fmt: skip
+        for x, y, _ in self.scenario.positions:
+            self.sim.add_agent((float(x), float(y)))
+        self.n, self.steps = n, steps_for(n)
+
+    def round(self) -> tuple[Timing, Timing]:
+        """One round: per step, ``do_step`` and ORCA's per-agent Python calls."""
+        sim, n, goals = self.sim, self.n, self.scenario.goals
+        for i, (x, y, _) in enumerate(self.scenario.positions):
             sim.set_agent_position(i, (float(x), float(y)))
             sim.set_agent_velocity(i, (0.0, 0.0))
-        step_time = calls_time = 0.0
-        for _ in range(steps):
-            start = time.perf_counter()
+        step = [0.0, 0.0]
+        calls = [0.0, 0.0]
+        for _ in range(self.steps):
+            start = (time.perf_counter(), time.process_time())
             positions = np.array([sim.get_agent_position(i).to_tuple() for i in range(n)])
             preferred = goals[:, :2] - positions
             speed = np.linalg.norm(preferred, axis=1, keepdims=True)
             preferred *= np.minimum(1.0, 10.0 / np.maximum(speed, 1e-300))
             for i in range(n):
                 sim.set_agent_pref_velocity(i, (float(preferred[i, 0]), float(preferred[i, 1])))
-            middle = time.perf_counter()
+            middle = (time.perf_counter(), time.process_time())
             sim.do_step()
-            step_time += time.perf_counter() - middle
-            calls_time += middle - start
-        best_step = min(best_step, step_time / steps)
-        best_calls = min(best_calls, calls_time / steps)
-    return best_step, best_calls
+            end = (time.perf_counter(), time.process_time())
+            for k in range(2):
+                step[k] += end[k] - middle[k]
+                calls[k] += middle[k] - start[k]
+        return (
+            Timing(step[0] / self.steps, step[1] / self.steps),
+            Timing(calls[0] / self.steps, calls[1] / self.steps),
+        )
 
 
 def step_overhead(repeats: int) -> tuple[float, float, float]:
@@ -203,7 +243,7 @@ def main() -> None:
             print(json.dumps(memory_worker(int(args.worker[1]))))
         else:
             kind, n, *controllers = args.worker
-            print(json.dumps(fsapio_worker(kind, int(n), controllers, args.repeats)))
+            print(json.dumps(fsapio_worker(kind, int(n), controllers)))
         return
 
     lines = [
@@ -216,33 +256,48 @@ def main() -> None:
         "",
         "Shared machine: timings vary by up to 2x between runs; compare within a row.",
         "",
-        "| scenario | N | steps | ORCA do_step ms | ORCA Python calls ms | apf 1 thr ms "
-        "| fsa-apf 1 thr ms | fsa-apf 2 thr ms | fsa-apf 2 thr agent-steps/s "
-        "| fsa-apf/ORCA 1 thr | fsa-apf/ORCA 2 thr | 2 thr / 1 thr | apf/ORCA 1 thr |",
+        "Ratios are of CPU time (wall-time ratio in brackets); ×: how many times "
+        "faster than ORCA's do_step on one thread.",
+        "",
+        "| scenario | N | steps | ORCA do_step ms (cpu) | ORCA Python calls ms "
+        "| apf 1 thr ms (cpu) | fsa-apf 1 thr ms (cpu) | fsa-apf 2 thr ms (cpu) "
+        "| fsa-apf 2 thr agent-steps/s | fsa-apf vs ORCA 1 thr | fsa-apf vs ORCA 2 thr "
+        "| 2 thr / 1 thr wall | apf vs ORCA 1 thr |",
         "|---|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     print("\n".join(lines), flush=True)
+
+    def ms(t: Timing) -> str:
+        return f"{t.wall * 1e3:.2f} ({t.cpu * 1e3:.2f})"
+
+    def ratio(a: Timing, b: Timing) -> str:
+        return f"{a.cpu / b.cpu:.2f}x ({a.wall / b.wall:.2f}x)"
+
     per_agent = {}
     for kind in ("circle", "crossing"):
         for n in args.sizes:
-            orca, calls = orca_step(kind, n, args.repeats)
-            job = [kind, str(n), "apf", "fsa-apf"]
-            one = run_worker([*job, "--repeats", str(args.repeats)], 1)
-            two = run_worker([kind, str(n), "fsa-apf", "--repeats", str(args.repeats)], 2)
-            per_agent[kind, n] = (one["fsa-apf"] / n, two["fsa-apf"] / n)
+            orca_runner = Orca(kind, n)
+            orca = calls = apf = one = two = WORST
+            for _ in range(args.repeats):  # interleaved: ORCA, 1 thread, 2 threads
+                step, python = orca_runner.round()
+                orca, calls = orca.best(step), calls.best(python)
+                first = run_worker([kind, str(n), "apf", "fsa-apf"], 1)
+                apf = apf.best(Timing(**first["apf"]))
+                one = one.best(Timing(**first["fsa-apf"]))
+                two = two.best(Timing(**run_worker([kind, str(n), "fsa-apf"], 2)["fsa-apf"]))
+            per_agent[kind, n] = (one.cpu / n, two.wall / n)
             row = (
-                f"| {kind} | {n} | {steps_for(n)} | {orca * 1e3:.2f} | {calls * 1e3:.2f} "
-                f"| {one['apf'] * 1e3:.2f} | {one['fsa-apf'] * 1e3:.2f} "
-                f"| {two['fsa-apf'] * 1e3:.2f} "
-                f"| {n / two['fsa-apf']:.3g} | {orca / one['fsa-apf']:.2f}x "
-                f"| {orca / two['fsa-apf']:.2f}x | {one['fsa-apf'] / two['fsa-apf']:.2f}x "
-                f"| {orca / one['apf']:.2f}x |"
+                f"| {kind} | {n} | {steps_for(n)} | {ms(orca)} | {calls.wall * 1e3:.2f} "
+                f"| {ms(apf)} | {ms(one)} | {ms(two)} "
+                f"| {n / two.wall:.3g} | {ratio(orca, one)} "
+                f"| {orca.wall / two.wall:.2f}x wall | {one.wall / two.wall:.2f}x "
+                f"| {ratio(orca, apf)} |"
             )
             lines.append(row)
             print(row, flush=True)
     lines += ["", "Scaling of fsa-apf, µs per agent-step (flat = linear):", ""]
     lines += [
-        "| scenario | N | 1 thread | 2 threads | 1 thread vs smallest N |",
+        "| scenario | N | 1 thread CPU | 2 threads wall | 1 thread vs smallest N |",
         "|---|---|---|---|---|",
     ]
     for kind in ("circle", "crossing"):

@@ -82,6 +82,25 @@ def benchmarks(cargo: str, swarm_table: Path) -> list[tuple[str, str, list[str]]
             ],
         ),
         (
+            "roofline",
+            "The fsa-apf agent-step against its roofline (operations and bytes from the "
+            "method's formulas, this core's rates measured in the same run; 10 000 drones, "
+            "1 thread, CPU time)",
+            [
+                cargo,
+                "run",
+                "--release",
+                "--locked",
+                "-q",
+                "-p",
+                "fsapio-core",
+                "--example",
+                "swarm_step",
+                "--",
+                "roofline",
+            ],
+        ),
+        (
             "compare",
             "A 40-run compare of the paper scenario: 1 vs 2 threads",
             [*py, str(HERE / "bench_compare.py")],

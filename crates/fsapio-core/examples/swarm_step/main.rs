@@ -3,6 +3,7 @@
 //! ```text
 //! cargo run --release --example swarm_step -- circle|crossing N STEPS [CONTROLLER [uncapped]]
 //! cargo run --release --example swarm_step -- digest
+//! cargo run --release --example swarm_step -- roofline [circle|crossing [N [STEPS]]]
 //! ```
 //! `digest` prints a hash of the final positions, velocities, scores and metrics of
 //! eleven workloads (the paper's fsa-pio and pio runs; fsa-apf on a 2 000-drone crossing
@@ -18,17 +19,25 @@
 //! drone bound for its mirror image through the centre, R = 60 m). Both cap the
 //! neighbours to the 10 nearest (ORCA's maxNeighbors) unless `uncapped` is given; the
 //! frame is fitted on the initial state
-//! ([`fsapio_core::simulation::frame::calibrate::snapshot_frame`]). The timing prints
-//! the wall time per step and the CPU time of all threads per step (Linux).
+//! ([`fsapio_core::simulation::frame::calibrate::snapshot_frame`]) for the digests, and
+//! is the general frame of the row layout for the timings (what a user's run scores in;
+//! the two frames put different drones in different zones, which changes the work). The
+//! first step, which sizes the buffers, is not timed. The timing prints the wall time
+//! per step and the CPU time of all threads per step (Linux). `roofline` times fsa-apf
+//! on one thread and prints its line of `roofline.rs` (both geometries, 10 000 drones,
+//! 20 steps by default; `make bench` runs it).
 
 use fsapio_core::control::registry::controller_by_name;
 use fsapio_core::scenario::Scenario;
 use fsapio_core::simulation::engine::Simulation;
 use fsapio_core::simulation::frame::calibrate::calibrate;
 use fsapio_core::simulation::frame::calibrate::snapshot_frame;
+use fsapio_core::simulation::frame::general::general_frame;
 use fsapio_core::simulation::options::RunOptions;
 use std::hash::{DefaultHasher, Hash, Hasher};
 use std::time::Instant;
+
+mod roofline;
 
 /// The benchmark geometries (the same as `benchmarks/bench_swarm.py`'s).
 fn swarm(kind: &str, n: usize) -> Scenario {
@@ -118,11 +127,54 @@ fn print_digests() {
     }
 }
 
+/// A simulation of `scenario` under `controller` in the general frame of its row layout
+/// (the swarms' own R and cap would otherwise have them calibrated on themselves).
+fn timed_simulation<'c>(
+    scenario: &Scenario,
+    controller: &'c dyn fsapio_core::control::controller::Controller,
+) -> Simulation<'c> {
+    let layout = Scenario::antipodal(8, 40.0, 1, 0.0);
+    let frame = general_frame(&layout).unwrap().expect("the general frame covers the 9-column layout");
+    Simulation::new(scenario, controller, frame, 0).unwrap()
+}
+
+/// (wall, CPU) seconds per step of `steps` steps of `sim`, after one untimed step.
+fn time_steps(sim: &mut Simulation, steps: usize) -> (f64, f64) {
+    sim.step();
+    let (start, cpu_start) = (Instant::now(), cpu_seconds());
+    for _ in 0..steps {
+        sim.step();
+    }
+    (start.elapsed().as_secs_f64() / steps as f64, (cpu_seconds() - cpu_start) / steps as f64)
+}
+
+/// The roofline lines of `roofline.rs`: of `args[0]` (both geometries when absent) with
+/// `args[1]` drones (10 000) over `args[2]` steps (20).
+fn print_roofline(args: &[String]) {
+    let kinds = args.first().map_or(vec!["circle", "crossing"], |kind| vec![kind.as_str()]);
+    let n: usize = args.get(1).map_or(10_000, |s| s.parse().unwrap());
+    let steps: usize = args.get(2).map_or(20, |s| s.parse().unwrap());
+    let machine = roofline::Machine::measure();
+    for kind in kinds {
+        let scenario = swarm(kind, n);
+        let controller = controller_by_name("fsa-apf", scenario.apf, &scenario.optimiser).unwrap();
+        let mut sim = timed_simulation(&scenario, controller.as_ref());
+        let one_thread = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
+        let (_, cpu) = one_thread.install(|| time_steps(&mut sim, steps));
+        let p = &scenario.safety.indicators;
+        let h = roofline::Neighbourhood::of(sim.positions(), p.perception_radius, p.max_neighbors, p.d0);
+        let frame = sim.safety_model();
+        let work = roofline::Work::fsa_apf(&h, frame.n_features, frame.n_components());
+        println!("{}", roofline::report(kind, n, &h, &work, &machine, cpu / n as f64));
+    }
+}
+
 fn main() {
     let args: Vec<String> = std::env::args().collect();
-    if args.get(1).map(String::as_str) == Some("digest") {
-        print_digests();
-        return;
+    match args.get(1).map(String::as_str) {
+        Some("digest") => return print_digests(),
+        Some("roofline") => return print_roofline(&args[2..]),
+        _ => {}
     }
     let kind = args.get(1).map_or("circle", String::as_str);
     let n: usize = args.get(2).map_or(10_000, |s| s.parse().unwrap());
@@ -133,13 +185,8 @@ fn main() {
         scenario.safety.indicators.max_neighbors = None;
     }
     let controller = controller_by_name(controller, scenario.apf, &scenario.optimiser).unwrap();
-    let mut sim = simulation(&scenario, controller.as_ref());
-    let (start, cpu_start) = (Instant::now(), cpu_seconds());
-    for _ in 0..steps {
-        sim.step();
-    }
-    let per_step = start.elapsed().as_secs_f64() / steps as f64;
-    let cpu_per_step = (cpu_seconds() - cpu_start) / steps as f64;
+    let mut sim = timed_simulation(&scenario, controller.as_ref());
+    let (per_step, cpu_per_step) = time_steps(&mut sim, steps);
     println!(
         "{kind} N={n}: {:.3} ms per step, {:.3} µs per agent-step, {:.3e} agent-steps/s, cpu {:.3} ms per step",
         per_step * 1e3,
