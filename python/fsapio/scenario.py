@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import os
 from collections.abc import Mapping, Sequence
-from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -20,14 +19,15 @@ from numpy.typing import ArrayLike, NDArray
 
 from fsapio import _fsapio
 from fsapio._arrays import as_float, as_float_array
-from fsapio._fsapio import COORDINATE_LIMIT, ConfigError, InvalidArgumentError
-from fsapio._limits import MAX_SEED
+from fsapio._fsapio import InvalidArgumentError
 from fsapio._parameters import CHOICE_NAMES as CHOICE_NAMES
 from fsapio._parameters import CHOICE_VALUES as CHOICE_VALUES
 from fsapio._parameters import PARAMETER_NAMES as PARAMETER_NAMES
 from fsapio._parameters import PARAMETERS as PARAMETERS
 from fsapio._parameters import Parameter as Parameter
 from fsapio._parameters import default_real
+from fsapio._scenario_arguments import as_count, body_radii, cooperation_flags, parameter_pairs
+from fsapio.formation import Formation as Formation
 from fsapio.obstacles import Cylinder, cylinder_tuples
 
 SCENARIO_NAMES: tuple[str, ...] = ("paper", "antipodal", "crossing", "forest", "corridor")
@@ -43,159 +43,6 @@ NOMINAL_OPTIONS: dict[str, dict[str, float]] = {
     "corridor": {"perturbation": 0.0},
     "antipodal": {"noise": 0.0},
 }
-
-
-def _as_count(value: object, name: str) -> int:
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
-        raise TypeError(f"{name} must be an int; got {type(value).__name__}")
-    if value < 0:
-        raise InvalidArgumentError(f"{name} must be >= 0; got {value}")
-    if value > MAX_SEED:  # a u64 (seed) or usize (count) in the native core
-        raise InvalidArgumentError(f"{name} must be <= 2**64 - 1 = {MAX_SEED}; got {value}")
-    return int(value)
-
-
-def _vector3(value: ArrayLike, name: str) -> list[float]:
-    array = as_float_array(value, name)
-    if array.shape != (3,):
-        raise InvalidArgumentError(f"{name} has shape {array.shape}; expected (3,)")
-    return array.tolist()
-
-
-def _radii(value: ArrayLike, n: int, name: str) -> NDArray[np.float64]:
-    """``value`` as ``n`` body radii (m): finite, > 0 and at most 1e9; the error names
-    ``name`` and the first bad entry (``radii[3]``)."""
-    radii = as_float_array(value, name)
-    if radii.shape != (n,):
-        raise InvalidArgumentError(
-            f"{name} has shape {radii.shape}; expected ({n},), one per drone"
-        )
-    bad = ~(np.isfinite(radii) & (radii > 0) & (radii <= COORDINATE_LIMIT))
-    if bad.any():
-        k = int(np.argmax(bad))
-        raise InvalidArgumentError(
-            f"{name}[{k}] must be a body radius: finite, > 0 and at most 1e9 m; got {radii[k]}"
-        )
-    return radii
-
-
-def _parameter_pairs(parameters: Mapping[str, Any] | None) -> list[tuple[str, float | str]]:
-    """(name, value) pairs for the native layer: a str value goes to the named choice
-    of that name (the core names the parameter and lists the values if it is not one),
-    anything else must be a number (a flag may be a bool; a count that allows none,
-    None for 0)."""
-    pairs: list[tuple[str, float | str]] = []
-    for key, value in (parameters or {}).items():
-        if not isinstance(key, str):
-            raise TypeError(f"parameter names must be str; got {key!r}")
-        if isinstance(value, (str, np.str_)):
-            pairs.append((key, str(value)))
-            continue
-        parameter = PARAMETERS.get(key)
-        kind = parameter.kind if parameter is not None else None
-        if kind == "choice":
-            values = ", ".join(CHOICE_VALUES[key])
-            raise TypeError(f"{key} is a named choice: give a str, one of {values}; got {value!r}")
-        if parameter is not None and parameter.none is not None and value is None:
-            value = 0
-        if kind == "flag" and isinstance(value, (bool, np.bool_)):
-            value = float(value)
-        pairs.append((key, as_float(value, key)))
-    return pairs
-
-
-def _cooperative(value: ArrayLike, n: int) -> list[bool]:
-    """``value`` as ``n`` cooperation flags (bools, or 0/1); the error names
-    ``cooperative`` and the first bad entry."""
-    flags = np.asarray(value)
-    if flags.shape != (n,):
-        raise ValueError(f"cooperative has shape {flags.shape}; expected ({n},), one per drone")
-    if flags.dtype != np.bool_:
-        if not np.issubdtype(flags.dtype, np.number) or not np.isin(flags, (0, 1)).all():
-            bad = next(
-                k for k, f in enumerate(flags.tolist()) if isinstance(f, str) or f not in (0, 1)
-            )
-            raise ValueError(
-                f"cooperative[{bad}] must be a bool (True: the drone cooperates); "
-                f"got {flags[bad]!r}"
-            )
-    return [bool(f) for f in flags.tolist()]
-
-
-class Formation:
-    """A group flying in formation behind a virtual leader.
-
-    The leader flies from ``start`` to ``goal`` at ``cruise_speed`` and stops; member k's
-    target is ``leader + Rot_z(heading) slots[k]``.
-
-    Parameters
-    ----------
-    slots
-        (K, 3), m, in the leader's frame (x forward, y left, z up).
-    start
-        (3,), m: the leader's start.
-    goal
-        (3,), m: the leader's goal.
-    cruise_speed
-        The leader's speed, m/s (``guidance.cruise_speed``).
-    radii
-        (K,), m: the members' body radii (None: each has ``metrics.body_radius``).
-    """
-
-    __slots__ = ("cruise_speed", "goal", "radii", "slots", "start")
-
-    def __init__(
-        self,
-        slots: ArrayLike,
-        start: ArrayLike,
-        goal: ArrayLike,
-        cruise_speed: float = default_real("guidance.cruise_speed"),
-        radii: ArrayLike | None = None,
-    ) -> None:
-        self.slots = as_float_array(slots, "slots")
-        if self.slots.ndim != 2 or self.slots.shape[1] != 3 or len(self.slots) == 0:
-            raise InvalidArgumentError(
-                f"slots has shape {self.slots.shape}; expected (K, 3) with K >= 1"
-            )
-        self.start = np.array(_vector3(start, "start"))
-        self.goal = np.array(_vector3(goal, "goal"))
-        self.cruise_speed = as_float(cruise_speed, "cruise_speed")
-        self.radii = None if radii is None else _radii(radii, len(self.slots), "radii")
-        if self.radii is not None:
-            overlap = _fsapio.first_overlap(self.slots, self.radii)
-            if overlap is not None:
-                i, j, distance, contact = overlap
-                raise InvalidArgumentError(
-                    f"slots: member {j} sits {distance:g} m from member {i}, closer than "
-                    f"their body radii radii[{i}] + radii[{j}] ({contact:g} m)"
-                )
-
-    def initial_positions(self) -> NDArray[np.float64]:
-        """(K, 3) slot positions at t = 0.
-
-        Returns
-        -------
-        numpy.ndarray
-            (K, 3), m.
-        """
-        route = self.goal - self.start
-        heading = np.arctan2(route[1], route[0]) if np.hypot(route[0], route[1]) > 0 else 0.0
-        c, s = np.cos(heading), np.sin(heading)
-        rotation = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
-        return self.start + self.slots @ rotation.T
-
-    def initial_velocities(self) -> NDArray[np.float64]:
-        """(K, 3): every member flying along the route at cruise speed.
-
-        Returns
-        -------
-        numpy.ndarray
-            (K, 3), m/s.
-        """
-        route = self.goal - self.start
-        length = np.linalg.norm(route)
-        direction = route / length if length > 0 else np.zeros(3)
-        return np.tile(direction * self.cruise_speed, (len(self.slots), 1))
 
 
 class Scenario:
@@ -340,15 +187,15 @@ class Scenario:
         p = as_float_array(positions, "positions")
         n = p.shape[0] if p.ndim >= 1 else 0
         if radii is not None:
-            own_radii = _radii(radii, n, "radii").tolist()
-        flags = [] if cooperative is None else _cooperative(cooperative, n)
+            own_radii = body_radii(radii, n, "radii").tolist()
+        flags = [] if cooperative is None else cooperation_flags(cooperative, n)
         self._native = _fsapio.Scenario.build(
             name,
             p,
             as_float_array(velocities, "velocities"),
             groups,
             cylinder_tuples(obstacles),
-            _parameter_pairs(parameters),
+            parameter_pairs(parameters),
             own_radii,
             flags,
         )
@@ -377,7 +224,7 @@ class Scenario:
             8 drones, named ``"paper"``.
         """
         return cls._wrap(
-            _fsapio.Scenario.paper(_as_count(seed, "seed"), as_float(perturbation, "perturbation"))
+            _fsapio.Scenario.paper(as_count(seed, "seed"), as_float(perturbation, "perturbation"))
         )
 
     @classmethod
@@ -404,9 +251,9 @@ class Scenario:
         """
         return cls._wrap(
             _fsapio.Scenario.antipodal(
-                _as_count(n, "n"),
+                as_count(n, "n"),
                 as_float(radius, "radius"),
-                _as_count(seed, "seed"),
+                as_count(seed, "seed"),
                 as_float(noise, "noise"),
             )
         )
@@ -431,7 +278,7 @@ class Scenario:
         """
         return cls._wrap(
             _fsapio.Scenario.crossing(
-                _as_count(n, "n"), _as_count(seed, "seed"), as_float(perturbation, "perturbation")
+                as_count(n, "n"), as_count(seed, "seed"), as_float(perturbation, "perturbation")
             )
         )
 
@@ -455,7 +302,7 @@ class Scenario:
         """
         return cls._wrap(
             _fsapio.Scenario.forest(
-                _as_count(n, "n"), _as_count(n_obstacles, "n_obstacles"), _as_count(seed, "seed")
+                as_count(n, "n"), as_count(n_obstacles, "n_obstacles"), as_count(seed, "seed")
             )
         )
 
@@ -483,9 +330,9 @@ class Scenario:
         """
         return cls._wrap(
             _fsapio.Scenario.corridor(
-                _as_count(n, "n"),
+                as_count(n, "n"),
                 as_float(gap, "gap"),
-                _as_count(seed, "seed"),
+                as_count(seed, "seed"),
                 as_float(perturbation, "perturbation"),
             )
         )
@@ -543,6 +390,8 @@ class Scenario:
         ConfigError
             A file that cannot be read or decoded, or a problem in it, naming the key.
         """
+        from fsapio.scenario_file import load_scenario  # the file module builds on this one
+
         return load_scenario(path)
 
     def to_toml(self) -> str:
@@ -554,6 +403,8 @@ class Scenario:
         str
             The TOML text.
         """
+        from fsapio.scenario_file import dumps_scenario  # the file module builds on this one
+
         return dumps_scenario(self)
 
     def with_parameters(self, parameters: Mapping[str, Any]) -> Scenario:
@@ -575,7 +426,7 @@ class Scenario:
         ValueError
             An unknown name or a value out of its range.
         """
-        return Scenario._wrap(self._native.with_parameters(_parameter_pairs(parameters)))
+        return Scenario._wrap(self._native.with_parameters(parameter_pairs(parameters)))
 
     def parameters(self) -> dict[str, Any]:
         """Every parameter by dotted name ([`PARAMETER_NAMES`][fsapio.PARAMETER_NAMES]: a float; a
@@ -662,7 +513,7 @@ class Scenario:
                 as_float_array(np.reshape(data["velocities"], (-1, 3)), "velocities"),
                 groups,
                 [tuple(c) for c in data["obstacles"]],
-                _parameter_pairs(parameters),
+                parameter_pairs(parameters),
                 [None if r is None else float(r) for r in data.get("radii", [])],
                 [bool(c) for c in data.get("cooperative", [])],
             )
@@ -726,83 +577,3 @@ class Scenario:
             f"Scenario({self.name!r}, n_drones={self.n_drones}, "
             f"obstacles={len(self._native.obstacles)})"
         )
-
-
-# ------------------------------------------------------------------ scenario files
-def loads_scenario(text: str, source: str = "<string>") -> Scenario:
-    """The scenario described by the TOML ``text``.
-
-    Parameters
-    ----------
-    text
-        A scenario file's text.
-    source
-        Names it in errors.
-
-    Returns
-    -------
-    Scenario
-        The scenario.
-
-    Raises
-    ------
-    ConfigError
-        A problem in the text, naming ``source`` and the key.
-    """
-    if not isinstance(text, str):
-        raise TypeError(f"text must be a str; got {type(text).__name__}")
-    return Scenario._wrap(_fsapio.scenario_from_toml(text, str(source)))
-
-
-def load_scenario(path: str | os.PathLike[str]) -> Scenario:
-    """Reads a scenario file.
-
-    Parameters
-    ----------
-    path
-        The TOML file.
-
-    Returns
-    -------
-    Scenario
-        The scenario it describes.
-
-    Raises
-    ------
-    ConfigError
-        A problem in the file, or a file that cannot be read or decoded (UTF-8).
-    """
-    try:
-        text = Path(path).read_text(encoding="utf-8")
-    except UnicodeDecodeError as error:
-        raise ConfigError(str(path), None, f"not UTF-8 text ({error.reason})") from None
-    except OSError as error:
-        raise ConfigError(str(path), None, error.strerror or str(error)) from None
-    return loads_scenario(text, str(path))
-
-
-def dumps_scenario(scenario: Scenario) -> str:
-    """``scenario`` as a scenario file (TOML): every parameter with its unit as a comment,
-    every drone, group and cylinder.
-
-    Parameters
-    ----------
-    scenario
-        The scenario.
-
-    Returns
-    -------
-    str
-        The TOML text ([`load_scenario`][fsapio.scenario_file.load_scenario] reads it back).
-
-    Examples
-    --------
-    >>> import fsapio
-    >>> from fsapio.scenario_file import dumps_scenario, loads_scenario
-    >>> scenario = fsapio.Scenario.named("paper")
-    >>> loads_scenario(dumps_scenario(scenario)) == scenario
-    True
-    """
-    if not isinstance(scenario, Scenario):
-        raise TypeError(f"scenario must be a fsapio.Scenario; got {type(scenario).__name__}")
-    return _fsapio.scenario_to_toml(scenario._native)

@@ -7,10 +7,95 @@ Every problem in a file raises [`fsapio.ConfigError`][fsapio.ConfigError] naming
 [`dumps_scenario`][fsapio.scenario_file.dumps_scenario] writes every field, floats
 shortest-round-trip, so ``loads_scenario(dumps_scenario(s)) == s`` exactly.
 
-The functions are defined beside [`Scenario`][fsapio.Scenario] (``Scenario.load`` and
-``Scenario.to_toml`` call them); this module is their documented home.
+``Scenario.load`` and ``Scenario.to_toml`` call them.
 """
 
-from fsapio.scenario import dumps_scenario, load_scenario, loads_scenario
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+from fsapio import _fsapio
+from fsapio._fsapio import ConfigError
+from fsapio.scenario import Scenario
 
 __all__ = ["dumps_scenario", "load_scenario", "loads_scenario"]
+
+
+def loads_scenario(text: str, source: str = "<string>") -> Scenario:
+    """The scenario described by the TOML ``text``.
+
+    Parameters
+    ----------
+    text
+        A scenario file's text.
+    source
+        Names it in errors.
+
+    Returns
+    -------
+    Scenario
+        The scenario.
+
+    Raises
+    ------
+    ConfigError
+        A problem in the text, naming ``source`` and the key.
+    """
+    if not isinstance(text, str):
+        raise TypeError(f"text must be a str; got {type(text).__name__}")
+    return Scenario._wrap(_fsapio.scenario_from_toml(text, str(source)))
+
+
+def load_scenario(path: str | os.PathLike[str]) -> Scenario:
+    """Reads a scenario file.
+
+    Parameters
+    ----------
+    path
+        The TOML file.
+
+    Returns
+    -------
+    Scenario
+        The scenario it describes.
+
+    Raises
+    ------
+    ConfigError
+        A problem in the file, or a file that cannot be read or decoded (UTF-8).
+    """
+    try:
+        text = Path(path).read_text(encoding="utf-8")
+    except UnicodeDecodeError as error:
+        raise ConfigError(str(path), None, f"not UTF-8 text ({error.reason})") from None
+    except OSError as error:
+        raise ConfigError(str(path), None, error.strerror or str(error)) from None
+    return loads_scenario(text, str(path))
+
+
+def dumps_scenario(scenario: Scenario) -> str:
+    """``scenario`` as a scenario file (TOML): every parameter with its unit as a comment,
+    every drone, group and cylinder.
+
+    Parameters
+    ----------
+    scenario
+        The scenario.
+
+    Returns
+    -------
+    str
+        The TOML text ([`load_scenario`][fsapio.scenario_file.load_scenario] reads it back).
+
+    Examples
+    --------
+    >>> import fsapio
+    >>> from fsapio.scenario_file import dumps_scenario, loads_scenario
+    >>> scenario = fsapio.Scenario.named("paper")
+    >>> loads_scenario(dumps_scenario(scenario)) == scenario
+    True
+    """
+    if not isinstance(scenario, Scenario):
+        raise TypeError(f"scenario must be a fsapio.Scenario; got {type(scenario).__name__}")
+    return _fsapio.scenario_to_toml(scenario._native)

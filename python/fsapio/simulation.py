@@ -14,7 +14,8 @@ from fsapio._arrays import as_float_array
 from fsapio._limits import MAX_SEED
 from fsapio._progress import ProgressArg, check_progress, step_progress
 from fsapio.safety import SafetyModel
-from fsapio.scenario import Scenario, loads_scenario
+from fsapio.scenario import Scenario
+from fsapio.scenario_file import loads_scenario
 
 
 def unreachable_goals(scenario: Scenario) -> list[tuple[int, int, float, float]]:

@@ -10,7 +10,7 @@ from scipy.spatial.distance import pdist
 
 import fsapio
 from fsapio.metrics import find_collisions
-from fsapio.scenario import loads_scenario
+from fsapio.scenario_file import loads_scenario
 
 
 def _passing_pair(radius: float) -> fsapio.Scenario:

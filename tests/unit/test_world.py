@@ -12,7 +12,7 @@ import pytest
 
 import fsapio
 from fsapio import _fsapio
-from fsapio.scenario import loads_scenario
+from fsapio.scenario_file import loads_scenario
 
 WORLD = {
     "sense.position_noise": 0.5,

@@ -15,7 +15,8 @@ from fsapio._fsapio import InvalidArgumentError
 from fsapio._limits import MAX_SEED
 from fsapio._uninterrupted import uninterrupted
 from fsapio.runs import CONTROLLER_NAMES
-from fsapio.scenario import SCENARIO_NAMES, Scenario, load_scenario
+from fsapio.scenario import SCENARIO_NAMES, Scenario
+from fsapio.scenario_file import load_scenario
 
 #: The figure formats of ``--format``.
 FIGURE_FORMATS: tuple[str, ...] = ("png", "svg")

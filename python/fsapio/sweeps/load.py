@@ -23,8 +23,8 @@ from fsapio.scenario import (
     PARAMETERS,
     SCENARIO_NAMES,
     Scenario,
-    load_scenario,
 )
+from fsapio.scenario_file import load_scenario
 from fsapio.sweeps.options import COUNT_LIMITS, SCENARIO_OPTIONS, build_scenario, metric_names
 
 if sys.version_info >= (3, 11):
