@@ -9,7 +9,7 @@ import numpy as np
 from fsapio.indicators import INDICATOR_NAMES, OBSTACLE_INDICATOR_NAMES
 
 if TYPE_CHECKING:
-    from fsapio.runs import SimResult
+    from fsapio.sim_result import SimResult
 
 
 def indicator_columns(width: int, names: tuple[str, ...] = ()) -> tuple[str, ...]:

@@ -21,7 +21,7 @@ from numpy.typing import ArrayLike, NDArray
 from fsapio import _fsapio
 from fsapio._arrays import as_float, as_float_array
 from fsapio._limits import check_runs
-from fsapio.runs import calibrate, default_frame
+from fsapio.calibration import calibrate, default_frame
 from fsapio.safety import SafetyModel
 from fsapio.scenario import NOMINAL_OPTIONS, SCENARIO_NAMES, Scenario
 

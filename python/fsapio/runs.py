@@ -1,462 +1,57 @@
-"""Running a scenario: [`simulate`][fsapio.simulate], its [`SimResult`][fsapio.SimResult], and
-[`load`][fsapio.load]."""
+"""Running a scenario: [`simulate`][fsapio.simulate] and [`evaluate`][fsapio.evaluate]; the
+result they return is [`fsapio.sim_result`][fsapio.SimResult]'s and the frame they score in
+[`fsapio.calibration`][fsapio.default_frame]'s (both re-exported here)."""
 
 from __future__ import annotations
 
-import json
-import os
-from collections.abc import Iterable, Mapping
-from pathlib import Path
-from typing import Any, BinaryIO
+from collections.abc import Iterable
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
 
 from fsapio import _fsapio
 from fsapio._arrays import as_float_array
-from fsapio._atomic import atomic_open
 from fsapio._limits import MAX_SEED
 from fsapio._progress import ProgressArg, check_progress, step_progress
-from fsapio._trajectory_table import trajectory_table
+from fsapio.calibration import (
+    calibrate,
+    calibrated_frame,
+    default_frame,
+    general_frame,
+    general_frame_mismatch,
+)
 from fsapio.orca import simulate_orca
 from fsapio.safety import SafetyModel
 from fsapio.scenario import Scenario
+from fsapio.sim_result import (
+    DEFAULT_MAX_RECORDING_BYTES,
+    RECORDED_ARRAYS,
+    SimResult,
+    load,
+    recorded,
+)
 from fsapio.simulation import warn_unreachable_goals
+
+__all__ = [
+    "CONTROLLER_NAMES",
+    "DEFAULT_MAX_RECORDING_BYTES",
+    "RECORDED_ARRAYS",
+    "SimResult",
+    "calibrate",
+    "calibrated_frame",
+    "default_frame",
+    "evaluate",
+    "general_frame",
+    "general_frame_mismatch",
+    "load",
+    "recorded",
+    "recording_bytes",
+    "simulate",
+]
 
 CONTROLLER_NAMES: tuple[str, ...] = (*_fsapio.CONTROLLER_NAMES, "orca")
 """The controllers [`simulate`][fsapio.simulate] knows (``"orca"`` needs the optional pyrvo
 package: ``pip install fsapio[orca]``)."""
-
-_ARRAYS = ("times", "positions", "velocities", "scores", "zones", "indicators")
-_FORMAT = "fsapio.SimResult/1"
-
-RECORDED_ARRAYS: tuple[str, ...] = tuple(_fsapio.RECORDED_ARRAYS)
-"""The per-drone arrays a run can record (``simulate(..., record=...)``); ``times``
-(s) is always recorded."""
-DEFAULT_MAX_RECORDING_BYTES: int = int(_fsapio.DEFAULT_MAX_RECORDING_BYTES)
-"""The default recording budget of [`simulate`][fsapio.simulate], in bytes (2 GiB)."""
-
-
-class SimResult:
-    """A run: recorded arrays (every ``record_every``-th step, the initial state included)
-    and the run's metrics.
-
-    Built by [`simulate`][fsapio.simulate], [`evaluate`][fsapio.evaluate] and
-    [`load`][fsapio.load]; its attributes are ``times`` (T,) s; ``positions``,
-    ``velocities`` (T, N, 3) m and m/s; ``scores`` (T, N) in [0, 1]; ``zones`` (T, N)
-    int8; ``indicators`` (T, N, M), the columns of ``safety_model.feature_names`` (the
-    eight indicators, the two obstacle columns when the scenario has obstacles, then the
-    closest-approach columns of ``safety.columns``); ``metrics``; ``safety_model`` (its
-    name: [`frame`][fsapio.SimResult.frame]); ``scenario``, ``controller``, ``seed`` and
-    ``record_every``, what reproduces the run; and ``record``, the names of the per-drone arrays
-    recorded — an array left out of the recording (``simulate(..., record=("positions",))``) is
-    ``None``.
-
-    Parameters
-    ----------
-    arrays
-        ``"times"`` and the recorded per-drone arrays, by name.
-    metrics
-        The run's metrics (docs/method.md §6), floats by name.
-    safety_model
-        The frozen frame the scores were computed in.
-    scenario
-        The scenario flown.
-    controller
-        The controller's name (``"external"`` for [`evaluate`][fsapio.evaluate]).
-    seed
-        The controller's seed.
-    record_every
-        The recording interval, in steps.
-    """
-
-    def __init__(
-        self,
-        arrays: dict[str, NDArray[Any]],
-        metrics: dict[str, float],
-        safety_model: SafetyModel,
-        scenario: Scenario,
-        controller: str,
-        seed: int,
-        record_every: int,
-    ) -> None:
-        self.times: NDArray[np.float64] = arrays["times"]
-        self.positions: NDArray[np.float64] | None = arrays.get("positions")
-        self.velocities: NDArray[np.float64] | None = arrays.get("velocities")
-        self.scores: NDArray[np.float64] | None = arrays.get("scores")
-        self.zones: NDArray[np.int8] | None = arrays.get("zones")
-        self.indicators: NDArray[np.float64] | None = arrays.get("indicators")
-        self.record: tuple[str, ...] = tuple(name for name in RECORDED_ARRAYS if name in arrays)
-        self.metrics = dict(metrics)
-        self.safety_model = safety_model
-        self.scenario = scenario
-        self.controller = controller
-        self.seed = seed
-        self.record_every = record_every
-
-    @property
-    def frame(self) -> str:
-        """The name of the frame the scores are in ([`SafetyModel.name`][fsapio.SafetyModel.name]:
-        ``"general-1"``, ``"scenario:paper"``, …)."""
-        return self.safety_model.name
-
-    def save(self, path: str | os.PathLike[str]) -> Path:
-        """Writes the run to an ``.npz`` file.
-
-        The file holds the arrays, and as JSON the metrics, the scenario
-        ([`Scenario.to_dict`][fsapio.Scenario.to_dict]), controller, seed, ``record_every``,
-        the safety frame and the fsapio version. It is written under a temporary name and
-        renamed, so an interrupted save never leaves a truncated file.
-
-        Parameters
-        ----------
-        path
-            The file to write (replaced if it exists).
-
-        Returns
-        -------
-        Path
-            ``path``.
-        """
-        path = Path(path)
-        metadata = {
-            "format": _FORMAT,
-            "fsapio_version": _fsapio.__version__,
-            "scenario": self.scenario.to_dict(),
-            "controller": self.controller,
-            "seed": self.seed,
-            "record_every": self.record_every,
-            "record": list(self.record),
-            "metrics": self.metrics,
-            "frame": self.frame,
-            "safety_model": self.safety_model.to_json(),
-        }
-        arrays = {name: getattr(self, name) for name in ("times", *self.record)}
-        with atomic_open(path, "wb") as handle:
-            np.savez_compressed(handle, metadata=np.array(json.dumps(metadata)), **arrays)
-        return path
-
-    def to_arrow(self) -> Any:
-        """The recorded arrays as a ``pyarrow.Table`` in long form.
-
-        One row per recorded step and drone (step-major), columns ``t`` (s), ``id`` (the drone's
-        index), then what the run recorded: ``x``, ``y``, ``z`` (m), ``vx``, ``vy``, ``vz``
-        (m/s), ``score``, ``zone`` (0 safe, 1 alert, 2 high-risk) and one column per indicator
-        ([`fsapio.INDICATOR_NAMES`][fsapio.INDICATOR_NAMES], then the obstacle columns). Its
-        ``t, id, x, y, z`` (and velocity) columns form a flight log that
-        [`fsapio.flight_log`][fsapio.flight_log] and ``fsapio score`` read (``score`` and
-        ``zone`` they ignore; select the columns before writing, as other names are refused).
-
-        Returns
-        -------
-        pyarrow.Table
-            T·N rows.
-        """
-        return trajectory_table(self)
-
-    def to_pandas(self) -> Any:
-        """[`to_arrow`][fsapio.SimResult.to_arrow] as a ``pandas.DataFrame``.
-
-        Returns
-        -------
-        pandas.DataFrame
-            T·N rows.
-
-        Raises
-        ------
-        ImportError
-            Without pandas (it is optional), saying so.
-        """
-        import importlib.util
-
-        if importlib.util.find_spec("pandas") is None:
-            raise ImportError(
-                "SimResult.to_pandas needs pandas (pip install pandas); "
-                "SimResult.to_arrow gives the same table without it"
-            ) from None
-        return self.to_arrow().to_pandas()
-
-    def __repr__(self) -> str:
-        t, n = len(self.times), self.scenario.n_drones
-        return (
-            f"SimResult(scenario={self.scenario.name!r}, controller={self.controller!r}, "
-            f"seed={self.seed}, steps={t}, drones={n})"
-        )
-
-
-def recorded(result: SimResult, name: str) -> NDArray[Any]:
-    """The per-drone array ``name`` (one of [`RECORDED_ARRAYS`][fsapio.RECORDED_ARRAYS]) of
-    ``result``; a ``ValueError`` naming it if the run left it out of its recording."""
-    array = getattr(result, name)
-    if array is None:
-        raise _fsapio.InvalidArgumentError(
-            f"the run did not record {name} (recorded: {', '.join(result.record) or 'nothing'}); "
-            f"simulate it with record including {name!r}"
-        )
-    return array
-
-
-def load(path: str | os.PathLike[str]) -> SimResult:
-    """Reads a run written by [`SimResult.save`][fsapio.SimResult.save].
-
-    Parameters
-    ----------
-    path
-        The ``.npz`` file.
-
-    Returns
-    -------
-    SimResult
-        The run as it was saved.
-
-    Raises
-    ------
-    ValueError
-        The file is not such a run — truncated, corrupt, empty, another format — naming
-        the file.
-    OSError
-        The file cannot be opened (missing, unreadable, a directory): ``open``'s own error.
-
-    Examples
-    --------
-    >>> import os, tempfile, numpy as np, fsapio
-    >>> run = fsapio.simulate(fsapio.Scenario.antipodal(n=4))
-    >>> with tempfile.TemporaryDirectory() as folder:
-    ...     again = fsapio.load(run.save(os.path.join(folder, "run.npz")))
-    >>> bool(np.array_equal(again.positions, run.positions))
-    True
-    """
-    # The file is opened here, not by np.load: np.load leaks its handle when the zip
-    # directory is unreadable (a truncated file), a ResourceWarning per bad file.
-    with open(path, "rb") as handle:  # the file system's own words if it cannot
-        try:
-            return _load(path, handle)
-        except MemoryError:
-            raise
-        except ValueError as error:
-            if str(error).startswith(f"{path}: "):
-                raise
-            problem = str(error)
-        except Exception as error:
-            # Damaged bytes surface from zipfile (BadZipFile, bad CRC, a seek to an
-            # offset the damaged directory names: OSError), zlib, the .npy header
-            # parser (tokenize.TokenError, SyntaxError), json, the metadata keys...
-            problem = f"{type(error).__name__}: {error}"
-    raise _fsapio.InvalidArgumentError(
-        f"{path}: not a readable fsapio result (an .npz written by SimResult.save); the "
-        f"file is truncated, corrupt or of another kind ({' '.join(problem.split())})"
-    ) from None
-
-
-#: The shape of each recorded array: T snapshots, N drones (the scenario's), M columns.
-_SHAPES = {
-    "times": ("T",),
-    "positions": ("T", "N", 3),
-    "velocities": ("T", "N", 3),
-    "scores": ("T", "N"),
-    "zones": ("T", "N"),
-    "indicators": ("T", "N", "M"),
-}
-
-
-def _require_consistent_shapes(
-    path: str | os.PathLike[str], arrays: Mapping[str, np.ndarray], n: int
-) -> None:
-    """Every array of a saved result agrees on T (the snapshots) and on N = ``n`` (the
-    scenario's drones): an ``InvalidArgumentError`` naming the file and the array
-    otherwise (a file cut or edited by hand)."""
-    sizes: dict[str, int] = {"N": n}
-    for name, array in arrays.items():
-        expected = _SHAPES.get(name)
-        if expected is None:
-            continue
-        problem = array.ndim != len(expected)
-        for axis, size in enumerate(expected):
-            if problem:
-                break
-            if isinstance(size, int):
-                problem = array.shape[axis] != size
-            else:
-                problem = sizes.setdefault(size, array.shape[axis]) != array.shape[axis]
-        if problem:
-            want = ", ".join(
-                str(sizes.get(x, x)) if isinstance(x, str) else str(x) for x in expected
-            )
-            raise _fsapio.InvalidArgumentError(
-                f"{path}: {name} has shape {array.shape}; expected ({want}) to match the "
-                f"other arrays and the scenario's {n} drones (the file was cut or edited)"
-            )
-
-
-def _load(path: str | os.PathLike[str], handle: BinaryIO) -> SimResult:
-    # np.load reads anything that is neither a zip nor an .npy as a pickle and then
-    # advises allow_pickle, which is unsafe; every .npz begins with a zip header.
-    if handle.read(2) != b"PK":
-        raise _fsapio.InvalidArgumentError("not a zip archive, which every .npz is")
-    handle.seek(0)
-    return _load_archive(path, handle)
-
-
-def _load_archive(path: str | os.PathLike[str], handle: BinaryIO) -> SimResult:
-    with np.load(handle, allow_pickle=False) as data:
-        if "metadata" not in data.files:
-            raise _fsapio.InvalidArgumentError(f"{path}: not a fsapio result (no metadata)")
-        metadata = json.loads(str(data["metadata"]))
-        if metadata.get("format") != _FORMAT:
-            raise _fsapio.InvalidArgumentError(f"{path}: unknown format {metadata.get('format')!r}")
-        recorded = ("times", *metadata.get("record", RECORDED_ARRAYS))
-        missing = [name for name in recorded if name not in data.files]
-        if missing:
-            raise _fsapio.InvalidArgumentError(f"{path}: missing arrays {missing}")
-        arrays = {name: data[name] for name in recorded}
-    scenario = Scenario.from_dict(metadata["scenario"])
-    _require_consistent_shapes(path, arrays, len(scenario.positions))
-    return SimResult(
-        arrays,
-        metadata["metrics"],
-        SafetyModel.from_json(metadata["safety_model"]),
-        scenario,
-        metadata["controller"],
-        int(metadata["seed"]),
-        int(metadata["record_every"]),
-    )
-
-
-def calibrate(
-    scenario: Scenario, *, calibration: str | None = None, progress: ProgressArg = None
-) -> SafetyModel:
-    """The frozen frame calibrated on ``scenario`` itself (docs/method.md §2a).
-
-    Fitted on plain-APF calibration flights of it (the paper's field, no filter; the
-    scenario and up to 7 copies with jittered starts, at most 4 million drone-steps). The
-    frame is named ``"scenario:NAME"`` ([`SafetyModel.name`][fsapio.SafetyModel.name]). This
-    is what a run scores in with ``safety.frame = "scenario"``, or when the general frame
-    does not fit ([`default_frame`][fsapio.default_frame]).
-
-    Parameters
-    ----------
-    scenario
-        The scenario flown.
-    calibration
-        One of [`fsapio.CALIBRATION_NAMES`][fsapio.CALIBRATION_NAMES]; None: the scenario's
-        ``safety.calibration``.
-    progress
-        Reports the flights' steps as [`simulate`][fsapio.simulate] does (by default a bar on
-        a terminal once it has lasted 2 s).
-
-    Returns
-    -------
-    SafetyModel
-        The calibrated frame.
-
-    Raises
-    ------
-    TypeError
-        ``scenario`` is not a [`Scenario`][fsapio.Scenario].
-    KeyboardInterrupt
-        Ctrl-C, within about 50 ms.
-    """
-    check_progress(progress)
-    if not isinstance(scenario, Scenario):
-        raise TypeError(f"scenario must be a fsapio.Scenario; got {type(scenario).__name__}")
-    if calibration is not None:
-        scenario = scenario.with_parameters({"safety.calibration": calibration})
-    with step_progress(progress, f"{scenario.name} · calibration") as report:
-        return SafetyModel(_fsapio.calibrate(scenario._native, report))
-
-
-def calibrated_frame(scenario: Scenario) -> SafetyModel:
-    """[`calibrate`][fsapio.calibrate] with the scenario's own ``safety.calibration`` (the name the
-    scripts of ``benchmarks/`` and ``examples/`` use)."""
-    return calibrate(scenario)
-
-
-def general_frame(scenario: Scenario) -> SafetyModel | None:
-    """The general frame shipped with fsapio for ``scenario``'s indicator rows.
-
-    docs/method.md §2a "The general frame": fitted once by
-    ``benchmarks/fit_general_frame.py`` on a library of generated scenarios, one frame per
-    row layout. It does not fit when ``safety.columns`` and the obstacles give a layout it
-    has no frame for, or when a parameter its meaning rests on (the indicators' constants,
-    θ1, θ2, the conflict distances, ``safety.calibration``) differs from the value it was
-    fitted with ([`general_frame_mismatch`][fsapio.general_frame_mismatch] names it).
-
-    Parameters
-    ----------
-    scenario
-        The scenario whose rows are scored.
-
-    Returns
-    -------
-    SafetyModel or None
-        The frame, or None when it does not fit.
-
-    Raises
-    ------
-    TypeError
-        ``scenario`` is not a [`Scenario`][fsapio.Scenario].
-    """
-    if not isinstance(scenario, Scenario):
-        raise TypeError(f"scenario must be a fsapio.Scenario; got {type(scenario).__name__}")
-    native = _fsapio.general_frame(scenario._native)
-    return None if native is None else SafetyModel(native)
-
-
-def general_frame_mismatch(scenario: Scenario) -> tuple[str, str, str] | None:
-    """The first parameter that keeps the general frame from ``scenario``.
-
-    Parameters
-    ----------
-    scenario
-        The scenario.
-
-    Returns
-    -------
-    tuple of str, or None
-        ``(name, value the frame was fitted with, scenario's value)``, or None when the
-        general frame fits.
-
-    Raises
-    ------
-    TypeError
-        ``scenario`` is not a [`Scenario`][fsapio.Scenario].
-    """
-    if not isinstance(scenario, Scenario):
-        raise TypeError(f"scenario must be a fsapio.Scenario; got {type(scenario).__name__}")
-    return _fsapio.general_frame_mismatch(scenario._native)
-
-
-def default_frame(scenario: Scenario, *, progress: ProgressArg = None) -> SafetyModel:
-    """The frame a run of ``scenario`` scores in when it is given none.
-
-    What [`simulate`][fsapio.simulate], [`fsapio.Simulation`][fsapio.Simulation],
-    [`evaluate`][fsapio.evaluate], [`fsapio.compare`][fsapio.compare] and the environments
-    use: the general frame ([`general_frame`][fsapio.general_frame]) when ``safety.frame =
-    "general"`` (the default) and it fits, else [`calibrate`][fsapio.calibrate] on the
-    scenario. [`SafetyModel.name`][fsapio.SafetyModel.name] says which.
-
-    Parameters
-    ----------
-    scenario
-        The scenario.
-    progress
-        Reports a calibration's steps as [`simulate`][fsapio.simulate] does.
-
-    Returns
-    -------
-    SafetyModel
-        The frame.
-
-    Raises
-    ------
-    TypeError
-        ``scenario`` is not a [`Scenario`][fsapio.Scenario].
-    """
-    check_progress(progress)
-    if not isinstance(scenario, Scenario):
-        raise TypeError(f"scenario must be a fsapio.Scenario; got {type(scenario).__name__}")
-    with step_progress(progress, f"{scenario.name} · calibration") as report:
-        return SafetyModel(_fsapio.default_frame(scenario._native, report))
 
 
 def evaluate(

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import os
 from collections.abc import Mapping, Sequence
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -19,7 +20,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from fsapio import _fsapio
 from fsapio._arrays import as_float, as_float_array
-from fsapio._fsapio import InvalidArgumentError
+from fsapio._fsapio import ConfigError, InvalidArgumentError
 from fsapio._parameters import CHOICE_NAMES as CHOICE_NAMES
 from fsapio._parameters import CHOICE_VALUES as CHOICE_VALUES
 from fsapio._parameters import PARAMETER_NAMES as PARAMETER_NAMES
@@ -390,9 +391,13 @@ class Scenario:
         ConfigError
             A file that cannot be read or decoded, or a problem in it, naming the key.
         """
-        from fsapio.scenario_file import load_scenario  # the file module builds on this one
-
-        return load_scenario(path)
+        try:
+            text = Path(path).read_text(encoding="utf-8")
+        except UnicodeDecodeError as error:
+            raise ConfigError(str(path), None, f"not UTF-8 text ({error.reason})") from None
+        except OSError as error:
+            raise ConfigError(str(path), None, error.strerror or str(error)) from None
+        return cls._wrap(_fsapio.scenario_from_toml(text, str(path)))
 
     def to_toml(self) -> str:
         """The scenario as a scenario file
@@ -403,9 +408,7 @@ class Scenario:
         str
             The TOML text.
         """
-        from fsapio.scenario_file import dumps_scenario  # the file module builds on this one
-
-        return dumps_scenario(self)
+        return _fsapio.scenario_to_toml(self._native)
 
     def with_parameters(self, parameters: Mapping[str, Any]) -> Scenario:
         """A copy with the given parameters changed; validated.

@@ -7,16 +7,17 @@ Every problem in a file raises [`fsapio.ConfigError`][fsapio.ConfigError] naming
 [`dumps_scenario`][fsapio.scenario_file.dumps_scenario] writes every field, floats
 shortest-round-trip, so ``loads_scenario(dumps_scenario(s)) == s`` exactly.
 
-``Scenario.load`` and ``Scenario.to_toml`` call them.
+[`load_scenario`][fsapio.scenario_file.load_scenario] and
+[`dumps_scenario`][fsapio.scenario_file.dumps_scenario] are
+[`Scenario.load`][fsapio.Scenario.load] and [`Scenario.to_toml`][fsapio.Scenario.to_toml]
+under the names of a file module.
 """
 
 from __future__ import annotations
 
 import os
-from pathlib import Path
 
 from fsapio import _fsapio
-from fsapio._fsapio import ConfigError
 from fsapio.scenario import Scenario
 
 __all__ = ["dumps_scenario", "load_scenario", "loads_scenario"]
@@ -65,13 +66,7 @@ def load_scenario(path: str | os.PathLike[str]) -> Scenario:
     ConfigError
         A problem in the file, or a file that cannot be read or decoded (UTF-8).
     """
-    try:
-        text = Path(path).read_text(encoding="utf-8")
-    except UnicodeDecodeError as error:
-        raise ConfigError(str(path), None, f"not UTF-8 text ({error.reason})") from None
-    except OSError as error:
-        raise ConfigError(str(path), None, error.strerror or str(error)) from None
-    return loads_scenario(text, str(path))
+    return Scenario.load(path)
 
 
 def dumps_scenario(scenario: Scenario) -> str:
@@ -98,4 +93,4 @@ def dumps_scenario(scenario: Scenario) -> str:
     """
     if not isinstance(scenario, Scenario):
         raise TypeError(f"scenario must be a fsapio.Scenario; got {type(scenario).__name__}")
-    return _fsapio.scenario_to_toml(scenario._native)
+    return scenario.to_toml()

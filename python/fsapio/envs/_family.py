@@ -15,9 +15,9 @@ from numpy.typing import NDArray
 from fsapio import _fsapio
 from fsapio._arrays import as_int
 from fsapio._limits import MAX_SEED
+from fsapio.calibration import default_frame
 from fsapio.envs.observations import MAX_NEIGHBORS
 from fsapio.envs.rewards import RewardWeights
-from fsapio.runs import default_frame
 from fsapio.safety import SafetyModel
 from fsapio.scenario import NOMINAL_OPTIONS, SCENARIO_NAMES, Scenario
 

@@ -7,7 +7,7 @@ import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.patches import Circle
 
-from fsapio.runs import SimResult
+from fsapio.sim_result import SimResult
 
 MAX_DRAWN_DRONES = 200
 """Above this many drones, a fixed-seed random subset of trajectories / score curves is drawn."""

@@ -26,7 +26,7 @@ from fsapio.figures._common import (
     drawn_steps,
     title,
 )
-from fsapio.runs import SimResult, recorded
+from fsapio.sim_result import SimResult, recorded
 
 #: Suffixes [`animate`][fsapio.figures.animate] writes: GIF (pillow) and MP4 (needs ffmpeg on PATH).
 ANIMATION_SUFFIXES = (".gif", ".mp4")

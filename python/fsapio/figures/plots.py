@@ -48,7 +48,7 @@ from fsapio.figures.comparison_figure import plot_comparison
 from fsapio.figures.spatial_figures import plot_3d, plot_top_view, top_view_size
 from fsapio.figures.time_figures import plot_scores, plot_separation, plot_zone_timeline
 from fsapio.metrics import ProximityEvents, find_collisions, find_conflicts
-from fsapio.runs import SimResult
+from fsapio.sim_result import SimResult
 
 __all__ = [
     "FIGURE_DPI",

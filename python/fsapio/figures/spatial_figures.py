@@ -24,7 +24,7 @@ from fsapio.figures._common import (
     title,
 )
 from fsapio.metrics import find_conflicts_and_collisions
-from fsapio.runs import SimResult, recorded
+from fsapio.sim_result import SimResult, recorded
 
 # Up to this many conflict (or collision) markers are drawn full size.
 _FEW_EVENTS = 100

@@ -31,7 +31,7 @@ from fsapio.metrics import (
     min_separation_per_step,
     per_present_drones,
 )
-from fsapio.runs import SimResult, recorded
+from fsapio.sim_result import SimResult, recorded
 
 
 # ---------------------------------------------------------------- safety over time
