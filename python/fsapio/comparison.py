@@ -17,10 +17,8 @@ across metrics) are those of [`fsapio.statistics`][fsapio.statistics].
 
 from __future__ import annotations
 
-import csv
 import dataclasses
 import json
-import math
 import os
 from collections.abc import Mapping, Sequence
 from pathlib import Path
@@ -29,37 +27,30 @@ from typing import Any
 import numpy as np
 
 from fsapio import _fsapio
+from fsapio._comparison_tables import (
+    INTERVAL_NAMES,
+    comparison_arrow,
+    comparison_dict,
+    write_comparison_csv,
+)
+from fsapio._comparison_tables import MULTIPLICITY as MULTIPLICITY  # re-exported
+from fsapio._comparison_tables import PAIRED_TEST as PAIRED_TEST  # re-exported
 from fsapio._comparison_text import METRIC_UNITS as METRIC_UNITS  # re-exported
 from fsapio._comparison_text import TABLE3_METRICS as TABLE3_METRICS  # re-exported
-from fsapio._comparison_text import markdown_text, metric_unit, terminal_text
+from fsapio._comparison_text import markdown_text, terminal_text
 from fsapio._limits import MAX_SEED, check_runs
 from fsapio.runs import CONTROLLER_NAMES, default_frame, simulate
 from fsapio.safety import SafetyModel
 from fsapio.scenario import NOMINAL_OPTIONS, SCENARIO_NAMES, Scenario
 from fsapio.statistics import (
-    BOOTSTRAP_SEED,
     INTERVAL_METHODS,
-    N_RESAMPLES,
     Interval,
     PairedTest,
     holm,
     mean_interval,
-    min_bootstrap_runs,
-    nan_to_none,
     paired,
 )
 from fsapio.statistics import t_critical as t_critical  # re-exported: it lived here
-
-PAIRED_TEST = "two-sided Wilcoxon signed-rank (zero differences dropped)"
-"""The paired test of [`Comparison`][fsapio.Comparison]
-([`fsapio.statistics.wilcoxon_p`][fsapio.statistics.wilcoxon_p])."""
-
-MULTIPLICITY = "Holm across the metrics of each controller"
-"""The family of [`fsapio.statistics.holm`][fsapio.statistics.holm] in a
-[`Comparison`][fsapio.Comparison]: for each controller, its tests against the baseline over the
-metrics both report."""
-
-_INTERVAL_NAMES = {"bca": "BCa bootstrap", "percentile": "percentile bootstrap", "t": "Student t"}
 
 
 class Comparison:
@@ -220,7 +211,7 @@ class Comparison:
     @property
     def interval_label(self) -> str:
         """E.g. ``95% CI, BCa bootstrap``: what the intervals are."""
-        return f"{round(100 * self.confidence)}% CI, {_INTERVAL_NAMES[self.interval]}"
+        return f"{round(100 * self.confidence)}% CI, {INTERVAL_NAMES[self.interval]}"
 
     @property
     def frame_label(self) -> str:
@@ -284,60 +275,7 @@ class Comparison:
         dict
             JSON-ready data.
         """
-        metrics = sorted({m for stats in self.intervals.values() for m in stats})
-        return {
-            "scenario": self.scenario,
-            "runs": self.runs,
-            "seed": self.seed,
-            "frame": self.frame,
-            "interval": self.interval,
-            "interval_name": _INTERVAL_NAMES[self.interval],
-            "confidence": self.confidence,
-            "bootstrap": {
-                "resamples": N_RESAMPLES,
-                "seed": BOOTSTRAP_SEED,
-                "min_runs": min_bootstrap_runs(self.confidence),
-            },
-            "units": {m: metric_unit(m) for m in metrics},
-            "controllers": {
-                c: {
-                    m: {
-                        "mean": nan_to_none(i.mean),
-                        "low": nan_to_none(i.low),
-                        "high": nan_to_none(i.high),
-                        "n": i.n,
-                        "note": i.note or None,
-                    }
-                    for m, i in stats.items()
-                }
-                for c, stats in self.intervals.items()
-            },
-            "baseline": self.baseline,
-            "paired_test": PAIRED_TEST if self.baseline is not None else None,
-            "multiplicity": MULTIPLICITY if self.baseline is not None else None,
-            "paired": {
-                c: {
-                    m: {
-                        "difference": nan_to_none(t.difference),
-                        "low": nan_to_none(t.low),
-                        "high": nan_to_none(t.high),
-                        "note": t.note or None,
-                        "p_value": nan_to_none(t.p_value),
-                        "p_floor": nan_to_none(t.p_floor),
-                        "at_floor": t.at_floor,
-                        "p_holm": nan_to_none(t.p_holm),
-                        "n": t.n,
-                        "n_nonzero": t.n_nonzero,
-                    }
-                    for m, t in tests.items()
-                }
-                for c, tests in self.paired.items()
-            },
-            "per_run": {
-                c: [{m: nan_to_none(float(v)) for m, v in run.items()} for run in runs]
-                for c, runs in self.per_run.items()
-            },
-        }
+        return comparison_dict(self)
 
     def to_json(self) -> str:
         """[`to_dict`][fsapio.Comparison.to_dict] as JSON (strict: NaN written as ``null``).
@@ -366,31 +304,7 @@ class Comparison:
         Path
             ``path``.
         """
-        path = Path(path)
-        temporary = path.with_name(path.name + ".part")
-        with open(temporary, "w", newline="") as handle:
-            writer = csv.writer(handle)
-            writer.writerow(
-                ["controller", "metric", "unit", "mean", "low", "high", "interval", "runs",
-                 "baseline", "difference", "difference_low", "difference_high", "p_value",
-                 "p_floor", "p_holm"]
-            )  # fmt: skip
-            for controller, stats in self.intervals.items():
-                for metric, found in stats.items():
-                    test = self.paired.get(controller, {}).get(metric)
-                    pair = (
-                        [test.difference, test.low, test.high, test.p_value, test.p_floor,
-                         test.p_holm]
-                        if test is not None
-                        else [math.nan] * 6
-                    )  # fmt: skip
-                    writer.writerow(
-                        [controller, metric, metric_unit(metric), repr(found.mean),
-                         repr(found.low), repr(found.high), self.interval, self.runs,
-                         self.baseline or "", *map(repr, pair)]
-                    )  # fmt: skip
-        os.replace(temporary, path)
-        return path
+        return write_comparison_csv(self, path)
 
     def to_arrow(self) -> Any:
         """The runs as a ``pyarrow.Table``: one row per controller and run, columns
@@ -403,18 +317,7 @@ class Comparison:
         pyarrow.Table
             One row per controller and run.
         """
-        import pyarrow as pa
-
-        metrics = sorted({m for runs in self.per_run.values() for run in runs for m in run})
-        rows = [(c, k, run) for c, runs in self.per_run.items() for k, run in enumerate(runs)]
-        columns: dict[str, Any] = {
-            "controller": pa.array([c for c, _, _ in rows], type=pa.string()),
-            "run": pa.array([k for _, k, _ in rows], type=pa.int64()),
-            "seed": pa.array([self.seed + k for _, k, _ in rows], type=pa.uint64()),
-        }
-        for m in metrics:
-            columns[m] = pa.array([run.get(m) for _, _, run in rows], type=pa.float64())
-        return pa.table(columns)
+        return comparison_arrow(self)
 
     def to_pandas(self) -> Any:
         """[`to_arrow`][fsapio.Comparison.to_arrow] as a ``pandas.DataFrame`` (pandas is optional:

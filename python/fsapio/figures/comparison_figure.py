@@ -12,8 +12,9 @@ import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
+from fsapio._comparison_text import metric_unit
 from fsapio._fsapio import InvalidArgumentError
-from fsapio.comparison import TABLE3_METRICS, Comparison, metric_unit
+from fsapio.comparison import TABLE3_METRICS, Comparison
 from fsapio.figures._common import drone_colors
 
 #: The kinds of [`plot_comparison`][fsapio.figures.plot_comparison].
