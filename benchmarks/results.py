@@ -34,6 +34,12 @@ CRITERION_ARGS = ["--", "--warm-up-time", "1", "--measurement-time", "3"]
 def benchmarks(cargo: str, swarm_table: Path) -> list[tuple[str, str, list[str]]]:
     """(name, title, command) of every benchmark, in the order they run."""
     py = [sys.executable]
+
+    def example(name: str, *args: str) -> list[str]:
+        """The command that runs the core's example ``name`` (release build) with ``args``."""
+        run = [cargo, "run", "--release", "--locked", "-q", "-p", "fsapio-core"]
+        return [*run, "--example", name, *(["--", *args] if args else [])]
+
     return [
         (
             "criterion",
@@ -69,36 +75,14 @@ def benchmarks(cargo: str, swarm_table: Path) -> list[tuple[str, str, list[str]]
             "world-step",
             "A 10 000-drone step with every effect of docs/method.md §7 on vs the ideal step "
             "(cbf, interleaved, CPU-time ratio)",
-            [
-                cargo,
-                "run",
-                "--release",
-                "--locked",
-                "-q",
-                "-p",
-                "fsapio-core",
-                "--example",
-                "world_step",
-            ],
+            example("world_step"),
         ),
         (
             "roofline",
             "The fsa-apf agent-step against its roofline (operations and bytes from the "
             "method's formulas, this core's rates measured in the same run; 10 000 drones, "
             "1 thread, CPU time)",
-            [
-                cargo,
-                "run",
-                "--release",
-                "--locked",
-                "-q",
-                "-p",
-                "fsapio-core",
-                "--example",
-                "swarm_step",
-                "--",
-                "roofline",
-            ],
+            example("swarm_step", "roofline"),
         ),
         (
             "compare",

@@ -26,6 +26,10 @@ use fsapio_core::simulation::frame::calibrate::snapshot_frame;
 use fsapio_core::world::perception::{CommsParams, SenseParams};
 use std::time::Instant;
 
+#[path = "common/cpu.rs"]
+mod cpu;
+use cpu::cpu_seconds;
+
 /// The dense crossing with every effect of docs/method.md §7 on.
 fn in_the_world(mut scenario: Scenario) -> Scenario {
     scenario.sim.planar = true;
@@ -36,17 +40,6 @@ fn in_the_world(mut scenario: Scenario) -> Scenario {
     scenario.wind.gust = 1.0;
     scenario.cooperative = (0..scenario.positions.len()).map(|i| i % 5 != 0).collect();
     scenario
-}
-
-/// The CPU time of every thread of this process so far, s (0 where unavailable).
-fn cpu_seconds() -> f64 {
-    let Ok(tasks) = std::fs::read_dir("/proc/self/task") else { return 0.0 };
-    let nanoseconds: u64 = tasks
-        .flatten()
-        .filter_map(|task| std::fs::read_to_string(task.path().join("schedstat")).ok())
-        .filter_map(|line| line.split_whitespace().next()?.parse::<u64>().ok())
-        .sum();
-    nanoseconds as f64 * 1e-9
 }
 
 #[inline(never)]

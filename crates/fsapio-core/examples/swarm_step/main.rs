@@ -37,6 +37,10 @@ use fsapio_core::simulation::options::RunOptions;
 use std::hash::{DefaultHasher, Hash, Hasher};
 use std::time::Instant;
 
+#[path = "../common/cpu.rs"]
+mod cpu;
+use cpu::cpu_seconds;
+
 mod roofline;
 
 /// The benchmark geometries (the same as `benchmarks/bench_swarm.py`'s).
@@ -194,16 +198,4 @@ fn main() {
         n as f64 / per_step,
         cpu_per_step * 1e3
     );
-}
-
-/// The CPU time of every thread of this process so far, s (Linux: the first field of
-/// `/proc/self/task/*/schedstat`, in ns; 0 elsewhere).
-fn cpu_seconds() -> f64 {
-    let Ok(tasks) = std::fs::read_dir("/proc/self/task") else { return 0.0 };
-    let nanoseconds: u64 = tasks
-        .flatten()
-        .filter_map(|task| std::fs::read_to_string(task.path().join("schedstat")).ok())
-        .filter_map(|line| line.split_whitespace().next()?.parse::<u64>().ok())
-        .sum();
-    nanoseconds as f64 * 1e-9
 }
