@@ -3,7 +3,8 @@ same agents per world, and the overhead of the Python env layer over the bare en
 
 Cases: 64 worlds × 10 drones and 8 worlds × 1 000 drones (antipodal circles), random
 actions in the action Box. Measured, each as agent-steps/s (worlds × agents × steps /
-wall time):
+CPU time of this process, wall time beside it), the contestants interleaved in rounds
+(``benchmarks/timing.py``):
 
 - ``vector env``: ``fsapio.envs.vector_env(...).step`` (one native call for all worlds);
 - ``native worlds``: the same native call without the Python env layer (no rewards,
@@ -21,9 +22,10 @@ depend on the machine; ratios are printed.
 from __future__ import annotations
 
 import argparse
-import time
+from collections.abc import Callable
 
 import numpy as np
+from timing import interleaved_per_call, ratio
 
 import fsapio
 from fsapio import envs
@@ -32,24 +34,13 @@ from fsapio.runs import calibrated_frame
 CASES = [(64, 10), (8, 1000)]
 
 
-def rate(step, agent_steps_per_call: int, seconds: float) -> float:
-    """Agent-steps/s of ``step()`` over about ``seconds`` (after one warm-up call)."""
-    step()
-    calls, start = 0, time.perf_counter()
-    while True:
-        step()
-        calls += 1
-        elapsed = time.perf_counter() - start
-        if elapsed >= seconds:
-            return calls * agent_steps_per_call / elapsed
-
-
 def scenario_options(n: int) -> dict[str, float]:
     # The circle grows with n so that neighbour counts stay comparable.
     return {"n": n, "radius": max(60.0, 6.0 * n), "noise": 1.0}
 
 
-def fsapio_rates(worlds: int, n: int, seconds: float) -> dict[str, float]:
+def fsapio_steps(worlds: int, n: int) -> dict[str, Callable[[], object]]:
+    """One step of every world, per contestant (module docs)."""
     options = scenario_options(n)
     # One frame for every size (calibrating on a 1 000-drone run would take longer than
     # the benchmark; the frame changes the scores, not the work per step).
@@ -61,7 +52,7 @@ def fsapio_rates(worlds: int, n: int, seconds: float) -> dict[str, float]:
     rng = np.random.default_rng(0)
     a_max = env.family.parameters["sim.a_max"]
     actions = rng.uniform(-a_max, a_max, size=(worlds, n, 3))
-    out = {"vector env": rate(lambda: env.step(actions), worlds * n, seconds)}
+    out: dict[str, Callable[[], object]] = {"vector env": lambda: env.step(actions)}
     native = env._worlds
     assert native is not None
     flying = np.ones((worlds, n), dtype=bool)
@@ -71,7 +62,7 @@ def fsapio_rates(worlds: int, n: int, seconds: float) -> dict[str, float]:
         native.observations()
         native.signals()
 
-    out["native worlds"] = rate(native_step, worlds * n, seconds)
+    out["native worlds"] = native_step
     sims = [fsapio.Simulation(env.family.instance(w), "fsa-apf", w, frame) for w in range(worlds)]
 
     def loop() -> None:
@@ -79,11 +70,12 @@ def fsapio_rates(worlds: int, n: int, seconds: float) -> dict[str, float]:
             sim.set_accelerations(actions[w])
             sim.step()
 
-    out["Simulation loop"] = rate(loop, worlds * n, seconds)
+    out["Simulation loop"] = loop
     return out
 
 
-def mpe2_rate(worlds: int, n: int, seconds: float) -> float | None:
+def mpe2_step(worlds: int, n: int) -> Callable[[], object] | None:
+    """One step of every MPE2 world (None without mpe2)."""
     try:
         import mpe2.simple_spread_v4 as simple_spread_v4
     except ImportError:
@@ -100,30 +92,45 @@ def mpe2_rate(worlds: int, n: int, seconds: float) -> float | None:
                 game.reset()
             game.step({a: game.action_space(a).sample() for a in game.agents})
 
-    return rate(step, worlds * n, seconds)
+    return step
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seconds", type=float, default=3.0, help="time per measurement")
+    parser.add_argument("--rounds", type=int, default=3, help="interleaved rounds")
     args = parser.parse_args()
-    print("| worlds × agents | what | agent-steps/s | vs MPE2 |")
+    print(
+        f"Contestants interleaved, {args.rounds} rounds of {args.seconds / args.rounds:.1f} s "
+        "each, best round; agent-steps/s of CPU time (of wall time in brackets); ratios of "
+        "CPU time."
+    )
+    print()
+    print("| worlds × agents | what | agent-steps/s CPU (wall) | vs MPE2 |")
     print("|---|---|---|---|")
     for worlds, n in CASES:
-        rates = fsapio_rates(worlds, n, args.seconds)
+        steps = fsapio_steps(worlds, n)
         # MPE2 steps a world's N agents in Python with O(N²) pair loops: at 1 000 agents
         # one step takes minutes, so it is measured for the small case only.
-        mpe = mpe2_rate(worlds, n, args.seconds) if n <= 100 else None
+        mpe = mpe2_step(worlds, n) if n <= 100 else None
         if mpe is not None:
-            rates["MPE2 simple_spread"] = mpe
-        for what, value in rates.items():
-            ratio = f"{value / mpe:.1f}×" if mpe else "—"
-            print(f"| {worlds} × {n} | {what} | {value:,.0f} | {ratio} |")
-        overhead = rates["native worlds"] / rates["vector env"]
-        loop = rates["vector env"] / rates["Simulation loop"]
+            steps["MPE2 simple_spread"] = mpe
+        timings = {
+            what: timing.per(worlds * n)
+            for what, timing in interleaved_per_call(args.rounds, args.seconds, steps).items()
+        }
+        reference = timings.get("MPE2 simple_spread")
+        for what, timing in timings.items():
+            versus = ratio(reference, timing) if reference else "—"
+            print(
+                f"| {worlds} × {n} | {what} | {1 / timing.cpu:,.0f} ({1 / timing.wall:,.0f}) "
+                f"| {versus} |"
+            )
+        layer = ratio(timings["vector env"], timings["native worlds"])
+        loop = ratio(timings["Simulation loop"], timings["vector env"])
         print(
-            f"| {worlds} × {n} | env layer: vector env time / native call time | "
-            f"{overhead:.2f} | vector env / Simulation loop: {loop:.1f}× |"
+            f"| {worlds} × {n} | env layer: vector env time / native call time | {layer} "
+            f"| Simulation loop / vector env: {loop} |"
         )
 
 

@@ -50,6 +50,7 @@ import time
 from collections.abc import Callable, Sequence
 
 import numpy as np
+from timing import interleaved
 
 import fsapio
 
@@ -434,22 +435,6 @@ def best_of(repeats: int, call: Callable[[], object]) -> float:
         call()
         times.append(time.perf_counter() - start)
     return min(times)
-
-
-def interleaved(
-    repeats: int, calls: dict[str, Callable[[], object]]
-) -> dict[str, tuple[float, float]]:
-    """Best (wall, CPU) seconds of each call over ``repeats`` rounds, the calls taking
-    turns within a round (A B C A B C …) so that a change in the machine's load falls on
-    all of them; CPU time is the process's (``time.process_time``)."""
-    best = {name: (float("inf"), float("inf")) for name in calls}
-    for _ in range(repeats):
-        for name, call in calls.items():
-            wall, cpu = time.perf_counter(), time.process_time()
-            call()
-            wall, cpu = time.perf_counter() - wall, time.process_time() - cpu
-            best[name] = (min(best[name][0], wall), min(best[name][1], cpu))
-    return best
 
 
 def check_costs(seed: int = 1, samples: int = 200) -> tuple[bool, float]:

@@ -41,10 +41,10 @@ import math
 import os
 import platform
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
+from timing import WORST, measured
 
 import fsapio
 
@@ -55,17 +55,15 @@ AGREEMENT_ATOL = 1e-6  # m; a NumPy run further than this from fsapio's is an er
 
 
 def best_of(repeats: int, budget: float, call):
-    """(best seconds, last result) of up to ``repeats`` calls, stopping once ``budget``
-    seconds are spent (at least one call)."""
-    times, result, spent = [], None, 0.0
+    """(best Timing by CPU time, last result) of up to ``repeats`` calls, stopping once
+    ``budget`` seconds of wall time are spent (at least one call)."""
+    best, result, spent = WORST, None, 0.0
     for _ in range(repeats):
-        start = time.perf_counter()
-        result = call()
-        times.append(time.perf_counter() - start)
-        spent += times[-1]
+        timing, result = measured(call)
+        best, spent = best.best(timing), spent + timing.wall
         if spent > budget:
             break
-    return min(times), result
+    return best, result
 
 
 def has_pyrvo() -> bool:
@@ -121,10 +119,10 @@ def main() -> None:
         "N",
         "steps",
         "implementation",
-        "s",
+        "s (cpu)",
         "incl. calibration s",
         "agent-steps/s",
-        "NumPy fsa-apf ÷ row",
+        "NumPy fsa-apf ÷ row (CPU)",
         "max abs Δp vs fsapio, m",
     ]
     table = [row(header), row(["---"] * 3 + [":--"] + ["--:"] * 5)]
@@ -158,10 +156,10 @@ def main() -> None:
                     str(n),
                     str(steps),
                     f"**{name}**" if controller == "fsa-apf" else name,
-                    f"{given:.4f}",
-                    f"{full:.4f}",
-                    f"{n * steps / given:.3g}",
-                    f"{numpy_time / given:.3g}",
+                    f"{given.wall:.4f} ({given.cpu:.4f})",
+                    f"{full.wall:.4f}",
+                    f"{n * steps / given.wall:.3g}",
+                    f"{numpy_time.cpu / given.cpu:.3g}",
                     "",
                 ]
             )
@@ -173,9 +171,9 @@ def main() -> None:
                 str(n),
                 str(steps),
                 "**NumPy fsa-apf**",
-                f"{numpy_time:.4f}",
+                f"{numpy_time.wall:.4f} ({numpy_time.cpu:.4f})",
                 "",
-                f"{n * steps / numpy_time:.3g}",
+                f"{n * steps / numpy_time.wall:.3g}",
                 "1",
                 f"{error:.2g}",
             ]
@@ -206,7 +204,7 @@ def main() -> None:
         error = check(run, result, f"antipodal N = {size}")
         work = size * args.steps
         for name, seconds, ratio, difference in (
-            ("**fsapio fsa-apf**", given, f"{numpy_time / given:.3g}", ""),
+            ("**fsapio fsa-apf**", given, f"{numpy_time.cpu / given.cpu:.3g}", ""),
             ("**NumPy fsa-apf**", numpy_time, "1", f"{error:.2g}"),
         ):
             table.append(
@@ -216,9 +214,9 @@ def main() -> None:
                         str(size),
                         str(args.steps),
                         name,
-                        f"{seconds:.4f}",
+                        f"{seconds.wall:.4f} ({seconds.cpu:.4f})",
                         "",
-                        f"{work / seconds:.3g}",
+                        f"{work / seconds.wall:.3g}",
                         ratio,
                         difference,
                     ]

@@ -25,11 +25,11 @@ import math
 import os
 import platform
 import sys
-import time
 import tracemalloc
 from pathlib import Path
 
 import numpy as np
+from timing import WORST, Timing, measured, ratio
 
 import fsapio
 
@@ -155,14 +155,13 @@ def dense_bytes_per_pair() -> float:
     return peak / n**2
 
 
-def best_time(function, repeats: int) -> tuple[float, object]:
-    """Best wall time of ``repeats`` runs (fewer if they exceed TIME_BUDGET), and a result."""
-    best, result, spent = math.inf, None, 0.0
+def best_time(function, repeats: int) -> tuple[Timing, object]:
+    """Best (by CPU time) of ``repeats`` runs (fewer if they exceed TIME_BUDGET of wall
+    time), and a result."""
+    best, result, spent = WORST, None, 0.0
     for _ in range(repeats):
-        start = time.perf_counter()
-        result = function()
-        elapsed = time.perf_counter() - start
-        best, spent = min(best, elapsed), spent + elapsed
+        timing, result = measured(function)
+        best, spent = best.best(timing), spent + timing.wall
         if spent > TIME_BUDGET:
             break
     return best, result
@@ -251,17 +250,23 @@ def main() -> int:
 
     print()
     header = (
-        f"{'N':>6} {'fsapio ms':>11} {'numpy ms':>11} {'ratio':>9}  "
+        f"{'N':>6} {'fsapio ms (cpu)':>19} {'numpy ms (cpu)':>21} {'ratio':>26}  "
         f"{'numpy impl':<10} {'agree':<5} {'mean k':>6}"
     )
     print(header)
     print("-" * len(header))
     for n, fs_time, np_time, implementation, ok, mean_degree in rows:
         print(
-            f"{n:>6} {fs_time * 1e3:>11.3f} {np_time * 1e3:>11.3f} {np_time / fs_time:>9.1f}  "
+            f"{n:>6} {fs_time.wall * 1e3:>9.3f} ({fs_time.cpu * 1e3:>7.3f}) "
+            f"{np_time.wall * 1e3:>11.3f} ({np_time.cpu * 1e3:>7.3f}) "
+            f"{ratio(np_time, fs_time):>26}  "
             f"{implementation:<10} {'yes' if ok else 'no':<5} {mean_degree:>6.1f}"
         )
-    print("ratio = numpy ms / fsapio ms (best of the repeats; > 1 means fsapio is faster)")
+    print(
+        "ratio = numpy / fsapio, of CPU time (of wall time in brackets; best of the repeats; "
+        "> 1 means fsapio is faster; fsapio uses every core, so its CPU time exceeds its wall "
+        "time)"
+    )
     return 0 if all(row[4] for row in rows) and self_check[0] else 1
 
 

@@ -39,9 +39,9 @@ import resource
 import subprocess
 import sys
 import time
-from typing import NamedTuple
 
 import numpy as np
+from timing import WORST, Timing
 
 import fsapio
 
@@ -72,20 +72,6 @@ def swarm(kind: str, n: int) -> fsapio.Scenario:
     return scenario.with_parameters(
         {"safety.max_neighbors": MAX_NEIGHBORS, "safety.perception_radius": radius}
     )
-
-
-class Timing(NamedTuple):
-    """Seconds per step: wall clock and CPU time of the process (all its threads)."""
-
-    wall: float
-    cpu: float
-
-    def best(self, other: Timing) -> Timing:
-        """The better round (by CPU time, the figure the ratios use)."""
-        return self if self.cpu <= other.cpu else other
-
-
-WORST = Timing(float("inf"), float("inf"))
 
 
 def steps_for(n: int) -> int:
