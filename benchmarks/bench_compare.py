@@ -5,7 +5,9 @@ times ``compare("paper", controllers=(C,), runs=40)`` for each controller C with
 ``RAYON_NUM_THREADS=1`` and ``=2`` — each in its own subprocess, because rayon sizes its
 pool once per process — and prints the ratio. The frame is fitted once beforehand and
 handed to every call (``safety_model=``), so the time is the runs' own; the calibration
-is timed apart. Best of ``--repeats``.
+is timed apart. Best of ``--repeats`` (by wall time: the speed-up of a second thread is a
+wall-time figure); the CPU time of the process is printed beside it, so that the second
+thread's cost shows (CPU / wall: how busy the threads were).
 
 Run: .venv/bin/python benchmarks/bench_compare.py [--runs 40] [--controllers fsa-apf pio]
 """
@@ -24,25 +26,25 @@ _WORKER = textwrap.dedent(
     """
     import json, sys, time
     import fsapio
-    from fsapio.comparison import calibrated_frame
 
     controllers, runs, repeats = sys.argv[1].split(","), int(sys.argv[2]), int(sys.argv[3])
     start = time.perf_counter()
-    frame = calibrated_frame(fsapio.Scenario.paper())
+    frame = fsapio.calibrate(fsapio.Scenario.paper())
     out = {"calibration": time.perf_counter() - start}
     for controller in controllers:
-        times = []
+        best = (float("inf"), float("inf"))
         for _ in range(repeats):
-            start = time.perf_counter()
+            wall, cpu = time.perf_counter(), time.process_time()
             fsapio.compare("paper", (controller,), runs=runs, seed=0, safety_model=frame)
-            times.append(time.perf_counter() - start)
-        out[controller] = min(times)
+            wall, cpu = time.perf_counter() - wall, time.process_time() - cpu
+            best = min(best, (wall, cpu))
+        out[controller] = best
     print(json.dumps(out))
     """
 )
 
 
-def timings(threads: int, controllers: list[str], runs: int, repeats: int) -> dict[str, float]:
+def timings(threads: int, controllers: list[str], runs: int, repeats: int) -> dict:
     env = {**os.environ, "RAYON_NUM_THREADS": str(threads)}
     done = subprocess.run(
         [sys.executable, "-c", _WORKER, ",".join(controllers), str(runs), str(repeats)],
@@ -65,11 +67,17 @@ def main() -> None:
     one = timings(1, args.controllers, args.runs, args.repeats)
     two = timings(2, args.controllers, args.runs, args.repeats)
     print(f"\ncompare('paper', runs={args.runs}), frame given; best of {args.repeats}\n")
-    print("| controller | 1 thread s | 2 threads s | 2 threads / 1 thread |")
-    print("|---|---|---|---|")
+    print(
+        "| controller | 1 thread s (cpu) | 2 threads s (cpu) | 2 threads / 1 thread, wall "
+        "| CPU / wall at 2 threads |"
+    )
+    print("|---|---|---|---|---|")
     for controller in args.controllers:
-        a, b = one[controller], two[controller]
-        print(f"| {controller} | {a:.2f} | {b:.2f} | {a / b:.2f}x |")
+        (a, a_cpu), (b, b_cpu) = one[controller], two[controller]
+        print(
+            f"| {controller} | {a:.2f} ({a_cpu:.2f}) | {b:.2f} ({b_cpu:.2f}) | {a / b:.2f}x "
+            f"| {b_cpu / b:.2f} |"
+        )
     print(
         f"\ncalibration of the frame (one APF run, serial): {one['calibration']:.3f} s "
         f"(1 thread), {two['calibration']:.3f} s (2 threads)"
