@@ -101,6 +101,9 @@ def main() -> None:
     parser.add_argument("--steps", type=int, default=20, help="steps of the antipodal runs")
     parser.add_argument("--chunk-rows", type=int, default=512)
     parser.add_argument("--out", type=Path, help="write the Markdown table to this file")
+    parser.add_argument(
+        "--controllers", nargs="+", help="fsapio's controllers on the paper run (default: all)"
+    )
     args = parser.parse_args()
 
     load_before = load()
@@ -141,6 +144,8 @@ def main() -> None:
     reference = fsapio.simulate(paper, "fsa-apf", safety_model=frame)
     error = check(run, reference, "paper")
     controllers = [c for c in fsapio.CONTROLLER_NAMES if c != "orca" or has_pyrvo()]
+    if args.controllers:
+        controllers = [c for c in controllers if c in args.controllers]
     for controller in controllers:
         given, _ = best_of(
             args.repeats,
