@@ -8,7 +8,7 @@
 //! need no change to the simulator.
 
 use crate::control::apf::{ApfParams, DroneState, FieldLimits, Gains};
-use crate::control::field::apf_acceleration;
+use crate::control::field::apf_acceleration_at;
 use crate::filter::FilterParams;
 use crate::math::Vector;
 use crate::parallel::for_each_drone;
@@ -151,7 +151,8 @@ impl Controller for Apf {
     fn accelerations(&self, ctx: &StepContext<'_>, _rng: &mut ChaCha8Rng, out: &mut [Vector]) {
         let gains = self.params.fixed_gains();
         for_each_drone(out, ctx.neighbors.locality_order(), |i| {
-            apf_acceleration(&ctx.drone(i), ctx.neighbors.of(i), ctx.obstacles, &self.params, gains)
+            let (neighbours, distances) = (ctx.neighbors.of(i), ctx.neighbors.distances_of(i));
+            apf_acceleration_at(&ctx.drone(i), neighbours, distances, ctx.obstacles, &self.params, gains)
         });
     }
 }
@@ -185,7 +186,8 @@ impl Controller for FsaApf {
     fn accelerations(&self, ctx: &StepContext<'_>, _rng: &mut ChaCha8Rng, out: &mut [Vector]) {
         for_each_drone(out, ctx.neighbors.locality_order(), |i| {
             let gains = self.gains(ctx.scores[i], ctx.zones[i]);
-            apf_acceleration(&ctx.drone(i), ctx.neighbors.of(i), ctx.obstacles, &self.params, gains)
+            let (neighbours, distances) = (ctx.neighbors.of(i), ctx.neighbors.distances_of(i));
+            apf_acceleration_at(&ctx.drone(i), neighbours, distances, ctx.obstacles, &self.params, gains)
         });
     }
 }

@@ -4,7 +4,7 @@
 //! paper field's terms and primitives.
 
 use crate::control::apf::{paper_acceleration, ApfField, ApfParams, DroneState, Gains};
-use crate::control::passing::passing_acceleration;
+use crate::control::passing::{passing_acceleration, passing_acceleration_at};
 use crate::math::Vector;
 use crate::world::neighbors::Neighbor;
 use crate::world::obstacles::ObstacleField;
@@ -20,6 +20,26 @@ pub fn apf_acceleration(
 ) -> Vector {
     match params.field {
         ApfField::Passing => passing_acceleration(state, neighbours, obstacles, params, gains),
+        ApfField::Paper => paper_acceleration(state, neighbours, obstacles, params, gains),
+    }
+}
+
+/// [`apf_acceleration`] given the neighbours' distances too (m, `distances[a]` =
+/// `√d²` of `neighbours[a]`, as the neighbour lists carry them): the same bits.
+pub fn apf_acceleration_at(
+    state: &DroneState<'_>,
+    neighbours: &[Neighbor],
+    distances: &[f64],
+    obstacles: &ObstacleField,
+    params: &ApfParams,
+    gains: Gains,
+) -> Vector {
+    debug_assert_eq!(neighbours.len(), distances.len());
+    match params.field {
+        ApfField::Passing => {
+            let pairs = neighbours.iter().zip(distances).map(|(nb, &d)| (nb.index, d));
+            passing_acceleration_at(state, pairs, obstacles, params, gains)
+        }
         ApfField::Paper => paper_acceleration(state, neighbours, obstacles, params, gains),
     }
 }

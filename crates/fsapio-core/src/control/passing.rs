@@ -162,6 +162,27 @@ pub fn passing_acceleration(
     params: &ApfParams,
     gains: Gains,
 ) -> Vector {
+    let pairs = neighbours.iter().map(|nb| (nb.index, nb.distance_squared.sqrt()));
+    passing_acceleration_at(state, pairs, obstacles, params, gains)
+}
+
+/// [`passing_acceleration`] over `(j, d_ij)` pairs, the neighbours' indices and
+/// distances (m, `√d²`: what the neighbour lists carry,
+/// [`crate::world::neighbors::NeighborLists::distances_of`]). The same bits.
+///
+/// A neighbour is skipped before its direction is computed when it lies beyond every
+/// range its pair can have: `d − shift ≥ (max(s', 4 r_body) + |v_i − v_j|²/(4 a_b))/ρ_h`
+/// bounds the range from above (the margin is at most s' or 4 r_body, the closing speed
+/// at most the relative speed, a parked pair's range at most the unparked one), with a
+/// relative margin of 10⁻⁹ for the rounding of the computed range; there the repulsion
+/// is exactly 0 and adds nothing. In a formation most neighbours within R are there.
+pub fn passing_acceleration_at(
+    state: &DroneState<'_>,
+    neighbours: impl IntoIterator<Item = (usize, f64)>,
+    obstacles: &ObstacleField,
+    params: &ApfParams,
+    gains: Gains,
+) -> Vector {
     let i = state.index;
     let p = state.positions[i];
     let v = state.velocity;
@@ -183,18 +204,24 @@ pub fn passing_acceleration(
         }
     });
     let stopped = state.target_velocity == Vector::zeros();
-    for nb in neighbours {
-        let j = nb.index;
-        let d = nb.distance_squared.sqrt();
+    let floor = 4.0 * limits.body_radius;
+    for (j, d) in neighbours {
         if d <= 0.0 {
             continue;
         }
-        let away = (p - state.positions[j]) / d;
-        let closing = (-(v - state.velocities[j]).dot(&away)).max(0.0);
         let shift = pair_shift(state.radius(i), state.radius(j), limits.body_radius);
-        let parked = stopped && state.target_velocities[j] == Vector::zeros();
-        let target_gap = (state.target - state.targets[j]).norm() - shift;
         let separation = shifted_separation(limits.separation, shift, limits.body_radius);
+        let relative = v - state.velocities[j];
+        let reach = drone_range(0.0, separation.max(floor), hold, braking)
+            + relative.norm_squared() / (4.0 * braking) / hold;
+        if d - shift >= reach * (1.0 + 1e-9) {
+            continue;
+        }
+        let away = (p - state.positions[j]) / d;
+        let closing = (-relative.dot(&away)).max(0.0);
+        let parked = stopped && state.target_velocities[j] == Vector::zeros();
+        // The targets' gap matters only to a parked pair.
+        let target_gap = if parked { (state.target - state.targets[j]).norm() - shift } else { 0.0 };
         let margin = pair_margin(target_gap, parked, separation, limits.body_radius);
         let range = if parked {
             parked_range(closing, margin, target_gap, hold, braking)

@@ -120,20 +120,27 @@ impl ScanPart {
         self.conflicts.clear();
         self.geometry.clear();
         let order = step.neighbors.locality_order();
+        // A pair can be over another only within the reach (≥ r_i + r_j): beyond
+        // √(1 + 10⁻⁹) reach its horizontal distance is not rooted. The least horizontal
+        // distance is the root of the least square (the root is monotone).
+        let near_squared = reach * reach * (1.0 + 1e-9);
+        let mut min_horizontal_squared = f64::INFINITY;
         for s in slots {
             let i = order[s];
             let p = step.positions[i];
-            for nb in step.neighbors.stored(s).0 {
-                let d = nb.distance_squared.sqrt();
+            let (neighbours, distances) = (step.neighbors.stored(s).0, step.neighbors.stored_distances(s));
+            for (nb, &d) in neighbours.iter().zip(distances) {
                 self.min_separation = self.min_separation.min(d);
                 let delta = step.positions[nb.index] - p;
-                let horizontal = (delta.x * delta.x + delta.y * delta.y).sqrt();
-                let geometry = &mut self.geometry;
-                geometry.min_horizontal = geometry.min_horizontal.min(horizontal);
-                if horizontal < rule.radii[i] + rule.radii[nb.index] {
-                    let pair = (i.min(nb.index), i.max(nb.index));
-                    geometry.overlapping.push(Contact { pair, distance: horizontal });
-                    geometry.min_vertical = geometry.min_vertical.min(delta.z.abs());
+                let horizontal_squared = delta.x * delta.x + delta.y * delta.y;
+                min_horizontal_squared = min_horizontal_squared.min(horizontal_squared);
+                if horizontal_squared <= near_squared {
+                    let horizontal = horizontal_squared.sqrt();
+                    if horizontal < rule.radii[i] + rule.radii[nb.index] {
+                        let pair = (i.min(nb.index), i.max(nb.index));
+                        self.geometry.overlapping.push(Contact { pair, distance: horizontal });
+                        self.geometry.min_vertical = self.geometry.min_vertical.min(delta.z.abs());
+                    }
                 }
                 if d >= reach {
                     continue;
@@ -160,6 +167,7 @@ impl ScanPart {
                 }
             });
         }
+        self.geometry.min_horizontal = min_horizontal_squared.sqrt();
     }
 }
 

@@ -55,6 +55,19 @@ pub fn barrat_clustering_in_slot(
     strength: f64,
     weight: impl Fn(f64) -> f64,
 ) -> f64 {
+    let own = lists.stored(s).0;
+    barrat_clustering_in_slot_weighted(lists, s, strength, |a| weight(own[a].distance_squared))
+}
+
+/// [`barrat_clustering_in_slot`] with the weight of each member of the drone's list
+/// given by its position a in the list (`weight_of(a)` = w_ij of the a-th member): for
+/// a caller that has the weights at hand (the indicators compute them alongside).
+pub fn barrat_clustering_in_slot_weighted(
+    lists: &NeighborLists,
+    s: usize,
+    strength: f64,
+    weight_of: impl Fn(usize) -> f64,
+) -> f64 {
     let (own, own_slots) = lists.stored(s);
     marked(
         own,
@@ -64,7 +77,7 @@ pub fn barrat_clustering_in_slot(
             theirs.iter().zip(their_slots).map(|(nb, &s)| (nb.index, s as usize))
         },
         strength,
-        weight,
+        weight_of,
     )
 }
 
@@ -82,19 +95,19 @@ pub fn barrat_clustering_of<'l>(
         |a| own[a].index,
         |a| list_of(own[a].index).iter().map(|nb| (nb.index, nb.index)),
         strength,
-        weight,
+        |a| weight(own[a].distance_squared),
     )
 }
 
 /// The marked-array algorithm of the module docs. `key(a)` is the mark key (index or
 /// slot) of member a of `own`; `members_of(a)` yields `(index, key)` of every drone in
-/// the list of member a, in index order.
+/// the list of member a, in index order; `weight_of(a)` is w of member a.
 fn marked<I: Iterator<Item = (usize, usize)>>(
     own: &[Neighbor],
     key: impl Fn(usize) -> usize,
     members_of: impl Fn(usize) -> I,
     strength: f64,
-    weight: impl Fn(f64) -> f64,
+    weight_of: impl Fn(usize) -> f64,
 ) -> f64 {
     let k = own.len();
     if k < 2 || strength <= 0.0 {
@@ -108,9 +121,9 @@ fn marked<I: Iterator<Item = (usize, usize)>>(
         }
         weights.clear();
         weights.push(0.0);
-        for (a, nb) in own.iter().enumerate() {
+        for a in 0..k {
             marks[key(a)] = u32::try_from(a + 1).expect("a neighbour list shorter than 2^32");
-            weights.push(weight(nb.distance_squared));
+            weights.push(weight_of(a));
         }
         let (marks_read, weights): (&[u32], &[f64]) = (marks, weights);
         let mut numerator = 0.0;

@@ -42,7 +42,7 @@ use crate::math::{Vector, COORDINATE_LIMIT, MIN_DISTANCE};
 use crate::matrix::RowMajor;
 use crate::parallel::Parallelism;
 use crate::safety::closest_approach::ColumnSet;
-use crate::safety::clustering::{barrat_clustering, barrat_clustering_in_slot};
+use crate::safety::clustering::{barrat_clustering, barrat_clustering_in_slot_weighted};
 use crate::world::neighbors::NeighborLists;
 use rayon::prelude::*;
 
@@ -341,15 +341,29 @@ fn stored_row(
     if neighbours.is_empty() {
         return [0.0; 8];
     }
+    let distances = lists.stored_distances(s);
     let (p, v) = states[s];
     let mut row = DroneRow::new(params);
-    for (nb, &t) in neighbours.iter().zip(slots) {
+    // The weights w_ij = 1/d̂ of the row, reused by the clustering (up to a list of
+    // WEIGHTS_KEPT; a longer one has its weights recomputed, to the same bits).
+    let mut weights = [0.0; WEIGHTS_KEPT];
+    for (a, (&t, &d)) in slots.iter().zip(distances).enumerate() {
         let (q, w) = states[t as usize];
-        row.add(p - q, v - w, nb.distance_squared);
+        let inverse = row.add_at(p - q, v - w, d);
+        if let Some(kept) = weights.get_mut(a) {
+            *kept = inverse;
+        }
     }
-    let clustering = barrat_clustering_in_slot(lists, s, row.weighted_degree, weight);
+    let clustering = if neighbours.len() <= WEIGHTS_KEPT {
+        barrat_clustering_in_slot_weighted(lists, s, row.weighted_degree, |a| weights[a])
+    } else {
+        barrat_clustering_in_slot_weighted(lists, s, row.weighted_degree, |a| 1.0 / distances[a].max(MIN_DISTANCE))
+    };
     row.finish(clustering, n_total)
 }
+
+/// The longest list whose weights [`stored_row`] keeps on the stack for the clustering.
+const WEIGHTS_KEPT: usize = 32;
 
 /// The edge weight w = 1/d̂ from a squared distance.
 pub fn weight(distance_squared: f64) -> f64 {
@@ -424,7 +438,13 @@ impl DroneRow {
     /// `distance_squared = |p_i − p_j|²`. Returns the edge weight w_ij = 1/max(d, 0.1 m)
     /// ([`weight`]), for a caller that sums the clustering numerator alongside.
     pub fn add(&mut self, offset: Vector, relative_velocity: Vector, distance_squared: f64) -> f64 {
-        let d = distance_squared.sqrt();
+        self.add_at(offset, relative_velocity, distance_squared.sqrt())
+    }
+
+    /// [`Self::add`] given the distance `d = √|p_i − p_j|²` (m) instead of its square
+    /// (the neighbour lists carry it: [`NeighborLists::stored_distances`]).
+    #[inline]
+    pub fn add_at(&mut self, offset: Vector, relative_velocity: Vector, d: f64) -> f64 {
         let inverse = 1.0 / d.max(MIN_DISTANCE);
         // Unit vector from j to i; zero for coincident drones.
         let away = if d > 0.0 { offset / d } else { Vector::zeros() };

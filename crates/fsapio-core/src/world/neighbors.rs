@@ -64,8 +64,11 @@ pub struct Neighbor {
 /// (profile: the uncached reads made a 100 000-drone crossing step cost ~1.5× a 1 000-
 /// drone one per drone). Every entry also carries its neighbour's slot, so the
 /// clustering, which reads the list of every neighbour, walks from list to list without
-/// leaving that order. Two lists compare equal when every drone has the same
-/// neighbours, whatever the layout.
+/// leaving that order, and its distance `d_ij = √d²_ij` (m, the correctly rounded
+/// root: [`Self::stored_distances`]), taken once per build for every consumer of the
+/// pair (the indicators, the clustering weights, the potential field, the contact
+/// metrics) instead of once by each. Two lists compare equal when every drone has the
+/// same neighbours, whatever the layout.
 ///
 /// Slots and the indices in the candidate buffers are `u32`: a swarm of more than
 /// 2³² drones (terabytes of state) is out of scope.
@@ -74,6 +77,8 @@ pub struct NeighborLists {
     /// `offsets[s]..offsets[s + 1]`: the entries of the drone in slot s.
     offsets: Vec<usize>,
     entries: Vec<Neighbor>,
+    /// `distances[e]`: `entries[e].distance_squared.sqrt()`, m.
+    distances: Vec<f64>,
     /// `slots[e]`: the slot of `entries[e].index`.
     slots: Vec<u32>,
     /// `order[s]`: the drone in slot s.
@@ -253,6 +258,7 @@ impl NeighborLists {
         self.offsets.clear();
         self.offsets.push(0);
         self.entries.clear();
+        self.distances.clear();
         self.slots.clear();
         self.order.clear();
         self.slot_of.clear();
@@ -265,6 +271,7 @@ impl NeighborLists {
         self.radius = radius;
         self.complete = !parts.iter().any(|part| part.truncated);
         self.entries.clear();
+        self.distances.clear();
         self.slots.clear();
         self.offsets.clear();
         self.offsets.push(0);
@@ -279,6 +286,18 @@ impl NeighborLists {
             self.offsets.extend(part.ends.iter().map(|&end| base + end));
         }
         debug_assert_eq!(self.offsets.len(), n + 1);
+        // The roots, in chunks (in parallel for a big swarm): each entry's on its own.
+        self.distances.resize(self.entries.len(), 0.0);
+        let chunk = 4096;
+        let root = |(d, e): (&mut [f64], &[Neighbor])| {
+            for (d, nb) in d.iter_mut().zip(e) {
+                *d = nb.distance_squared.sqrt();
+            }
+        };
+        Parallelism::of_swarm(n).for_each(
+            self.distances.par_chunks_mut(chunk).zip(self.entries.par_chunks(chunk)),
+            root,
+        );
         self.slot_of.resize(n, 0);
         for (s, &i) in self.order.iter().enumerate() {
             self.slot_of[i] = slot(s);
@@ -350,6 +369,18 @@ impl NeighborLists {
         (&self.entries[range.clone()], &self.slots[range])
     }
 
+    /// The distances (m) of the list stored in slot `s`, entry by entry: `√d²`.
+    #[inline]
+    pub fn stored_distances(&self, s: usize) -> &[f64] {
+        &self.distances[self.offsets[s]..self.offsets[s + 1]]
+    }
+
+    /// The distances (m) of drone `i`'s neighbours, in the order of [`Self::of`]: `√d²`.
+    #[inline]
+    pub fn distances_of(&self, i: usize) -> &[f64] {
+        self.stored_distances(self.slot_of[i] as usize)
+    }
+
     /// Every drone once, in the order the lists are stored: cell by cell for the grid
     /// (spatially close drones close together), index order for brute force. Per-drone
     /// work whose results do not depend on the visiting order should follow it.
@@ -396,11 +427,13 @@ impl NeighborLists {
         out.offsets.clear();
         out.offsets.push(0);
         out.entries.clear();
+        out.distances.clear();
         out.slots.clear();
         for (s, &i) in self.order.iter().enumerate() {
             for e in self.offsets[s]..self.offsets[s + 1] {
                 if let Some(distance_squared) = keep(i, e) {
                     out.entries.push(Neighbor { index: base + e, distance_squared });
+                    out.distances.push(distance_squared.sqrt());
                     out.slots.push(self.slots[e]);
                 }
             }
