@@ -55,11 +55,17 @@ fn column_value(d: f64, radius: f64) -> f64 {
 /// The least distance, m, between a drone at `p` with velocity `v` and one at `q` with
 /// velocity `w` over `[0, horizon]` at constant velocities.
 pub fn pair_closest_approach(p: &Vector, v: &Vector, q: &Vector, w: &Vector, horizon: f64) -> f64 {
+    pair_closest_approach_squared(p, v, q, w, horizon).sqrt()
+}
+
+/// The square of [`pair_closest_approach`], m² (its root is that distance, to the bit).
+#[inline]
+fn pair_closest_approach_squared(p: &Vector, v: &Vector, q: &Vector, w: &Vector, horizon: f64) -> f64 {
     let dp = q - p;
     let dv = w - v;
     let speed2 = dv.norm_squared();
     let t = if speed2 > 0.0 { (-dp.dot(&dv) / speed2).clamp(0.0, horizon) } else { 0.0 };
-    (dp + dv * t).norm()
+    (dp + dv * t).norm_squared()
 }
 
 /// `closest_approach` of a drone at `p` with velocity `v` (module docs), its neighbours'
@@ -71,11 +77,13 @@ pub fn closest_approach(
     horizon: f64,
     radius: f64,
 ) -> f64 {
-    let d = neighbours
+    // The least root is the root of the least square (the correctly rounded root is
+    // monotone): one root per drone instead of one per neighbour, the same bits.
+    let least = neighbours
         .into_iter()
-        .map(|(q, w)| pair_closest_approach(p, v, &q, &w, horizon))
-        .fold(radius, f64::min);
-    column_value(d, radius)
+        .map(|(q, w)| pair_closest_approach_squared(p, v, &q, &w, horizon))
+        .fold(f64::INFINITY, f64::min);
+    column_value(radius.min(least.sqrt()), radius)
 }
 
 /// `obstacle_closest_approach` of a drone at `p` with velocity `v` (module docs); 0 for

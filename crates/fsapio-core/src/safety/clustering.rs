@@ -17,7 +17,9 @@
 //! The members of N_i are marked in a per-thread array indexed by drone slot or index
 //! (the mark is h's position in i's list, so it also finds w_ih, computed once per
 //! member); then every h of every neighbour j's list is looked up in O(1): O(Σ_j k_j)
-//! per drone, with no data-dependent branch. The terms are added in the order of increasing h within
+//! per drone, with no data-dependent branch: before j's list is walked the k_i + 1
+//! possible terms are tabled by mark (+0.0 for a non-member and for j itself), so a
+//! lookup is a load and an add. The terms are added in the order of increasing h within
 //! each j — the order of a merge of the two sorted lists — so the sum is the same to the
 //! last bit as the textbook merge, [`barrat_clustering_merge`], kept as the reference
 //! (profile of a 100 000-drone crossing: the merge's unpredictable branches made the
@@ -28,12 +30,13 @@ use std::cell::RefCell;
 
 /// Per-thread scratch: `marks[h]` = 1 + h's position in the current drone's list (0
 /// for a drone not in it; all zero between calls), `weights[1 + a]` = w of member a
-/// (`weights[0] = 0`). It grows to the largest drone index seen and is then reused, so
+/// (`weights[0] = 0`), `terms` the terms of one neighbour j by mark. It grows to the largest drone index seen and is then reused, so
 /// a simulation allocates nothing here after its first step.
 #[derive(Default)]
 struct Scratch {
     marks: Vec<u32>,
     weights: Vec<f64>,
+    terms: Vec<f64>,
 }
 
 thread_local! {
@@ -73,8 +76,8 @@ pub fn barrat_clustering_in_slot_weighted(
         own,
         |a| own_slots[a] as usize,
         |a| {
-            let (theirs, their_slots) = lists.stored(own_slots[a] as usize);
-            theirs.iter().zip(their_slots).map(|(nb, &s)| (nb.index, s as usize))
+            let their_slots = lists.stored(own_slots[a] as usize).1;
+            their_slots.iter().map(|&s| s as usize)
         },
         strength,
         weight_of,
@@ -93,16 +96,16 @@ pub fn barrat_clustering_of<'l>(
     marked(
         own,
         |a| own[a].index,
-        |a| list_of(own[a].index).iter().map(|nb| (nb.index, nb.index)),
+        |a| list_of(own[a].index).iter().map(|nb| nb.index),
         strength,
         |a| weight(own[a].distance_squared),
     )
 }
 
 /// The marked-array algorithm of the module docs. `key(a)` is the mark key (index or
-/// slot) of member a of `own`; `members_of(a)` yields `(index, key)` of every drone in
-/// the list of member a, in index order; `weight_of(a)` is w of member a.
-fn marked<I: Iterator<Item = (usize, usize)>>(
+/// slot) of member a of `own`; `members_of(a)` yields the key of every drone in the
+/// list of member a, in index order; `weight_of(a)` is w of member a.
+fn marked<I: Iterator<Item = usize>>(
     own: &[Neighbor],
     key: impl Fn(usize) -> usize,
     members_of: impl Fn(usize) -> I,
@@ -114,7 +117,7 @@ fn marked<I: Iterator<Item = (usize, usize)>>(
         return 0.0;
     }
     SCRATCH.with(|scratch| {
-        let Scratch { marks, weights } = &mut *scratch.borrow_mut();
+        let Scratch { marks, weights, terms } = &mut *scratch.borrow_mut();
         let largest = (0..k).map(&key).max().unwrap_or(0);
         if marks.len() <= largest {
             marks.resize(largest + 1, 0);
@@ -125,18 +128,24 @@ fn marked<I: Iterator<Item = (usize, usize)>>(
             marks[key(a)] = u32::try_from(a + 1).expect("a neighbour list shorter than 2^32");
             weights.push(weight_of(a));
         }
-        let (marks_read, weights): (&[u32], &[f64]) = (marks, weights);
+        let marks_read: &[u32] = marks;
         let mut numerator = 0.0;
-        for (a, nb_j) in own.iter().enumerate() {
+        terms.clear();
+        terms.resize(k + 1, 0.0);
+        for a in 0..k {
+            // The term of every mark for this j: terms[b] = (w_ij + w_ih)/2 for the
+            // member h at position b − 1 of i's list, +0.0 for a non-member (mark 0) and
+            // for j itself (mark a + 1: h ≠ j), so each lookup adds its own term (+0.0
+            // leaves the non-negative sum unchanged to the bit) with no branch.
             let w_ij = weights[a + 1];
-            for (h, h_key) in members_of(a) {
+            for (term, &w_ih) in terms[1..].iter_mut().zip(&weights[1..]) {
+                *term = 0.5 * (w_ij + w_ih);
+            }
+            terms[a + 1] = 0.0;
+            let terms: &[f64] = terms;
+            for h_key in members_of(a) {
                 let mark = marks_read.get(h_key).copied().unwrap_or(0) as usize;
-                // A non-member adds 0.5 (w_ij + 0) × 0 = +0.0, which leaves the
-                // (non-negative) sum unchanged to the bit: a multiply instead of a branch
-                // that would mispredict (about half the members of j's list are not in
-                // i's; a plain `if` or select was compiled to such a branch).
-                let member = f64::from(u8::from((mark != 0) & (h != nb_j.index)));
-                numerator += 0.5 * (w_ij + weights[mark]) * member;
+                numerator += terms[mark];
             }
         }
         for a in 0..k {

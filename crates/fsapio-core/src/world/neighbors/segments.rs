@@ -30,9 +30,16 @@ pub(super) fn finish_slice(list: &mut [Candidate], max_neighbors: Option<usize>)
             // like its value (every d² here passed the is_finite test; a sum of squares
             // is never −0), so this is the order `(d2.total_cmp, index.cmp)` with one
             // comparison instead of two branches.
-            let by_distance =
-                |c: &Candidate| (u128::from(c.distance_squared.to_bits()) << 32) | u128::from(c.index);
-            list.select_nth_unstable_by_key(k - 1, by_distance);
+            // First by d² alone (one 64-bit comparison): that choice is the one by
+            // (d², index) unless a candidate left out ties the k-th kept one, when the
+            // selection is redone on the pair.
+            list.select_nth_unstable_by_key(k - 1, |c| c.distance_squared.to_bits());
+            let kth = list[k - 1].distance_squared.to_bits();
+            if list[k..].iter().any(|c| c.distance_squared.to_bits() == kth) {
+                let by_distance =
+                    |c: &Candidate| (u128::from(c.distance_squared.to_bits()) << 32) | u128::from(c.index);
+                list.select_nth_unstable_by_key(k - 1, by_distance);
+            }
             kept = k;
         }
     }
