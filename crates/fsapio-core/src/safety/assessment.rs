@@ -11,7 +11,7 @@ use crate::math::Vector;
 use crate::parallel::Parallelism;
 use crate::safety::indicators::{indicators_into, IndicatorBuffers, IndicatorParams, Indicators};
 use crate::safety::model::SafetyModel;
-use crate::safety::rows::indicator_rows_into;
+use crate::safety::rows::indicator_rows_from_buffers;
 use crate::safety::zones::{Zone, ZoneThresholds};
 use crate::world::neighbors::NeighborLists;
 use crate::world::obstacles::ObstacleField;
@@ -145,7 +145,7 @@ impl Assessment {
             par,
         );
         let state = (positions, velocities);
-        indicator_rows_into(&self.indicators, state, &self.neighbors, field, params, &mut self.rows, par);
+        indicator_rows_from_buffers(&self.buffers, state, &self.neighbors, field, params, &mut self.rows, par);
         let m = model.n_features;
         let n = positions.len();
         self.scores.resize(n, 0.0);

@@ -60,7 +60,7 @@ pub fn pair_closest_approach(p: &Vector, v: &Vector, q: &Vector, w: &Vector, hor
 
 /// The square of [`pair_closest_approach`], m² (its root is that distance, to the bit).
 #[inline]
-fn pair_closest_approach_squared(p: &Vector, v: &Vector, q: &Vector, w: &Vector, horizon: f64) -> f64 {
+pub(crate) fn pair_closest_approach_squared(p: &Vector, v: &Vector, q: &Vector, w: &Vector, horizon: f64) -> f64 {
     let dp = q - p;
     let dv = w - v;
     let speed2 = dv.norm_squared();
@@ -83,7 +83,13 @@ pub fn closest_approach(
         .into_iter()
         .map(|(q, w)| pair_closest_approach_squared(p, v, &q, &w, horizon))
         .fold(f64::INFINITY, f64::min);
-    column_value(radius.min(least.sqrt()), radius)
+    closest_approach_of_least(least, radius)
+}
+
+/// `closest_approach` from the least [`pair_closest_approach`] squared over the
+/// neighbours (m², +∞ without any): what [`closest_approach`] returns, to the bit.
+pub(crate) fn closest_approach_of_least(least_squared: f64, radius: f64) -> f64 {
+    column_value(radius.min(least_squared.sqrt()), radius)
 }
 
 /// `obstacle_closest_approach` of a drone at `p` with velocity `v` (module docs); 0 for

@@ -41,7 +41,7 @@ use crate::limits::{too_many_neighbors, MAX_NEIGHBOR_ENTRIES};
 use crate::math::{Vector, COORDINATE_LIMIT, MIN_DISTANCE};
 use crate::matrix::RowMajor;
 use crate::parallel::Parallelism;
-use crate::safety::closest_approach::ColumnSet;
+use crate::safety::closest_approach::{closest_approach_of_least, pair_closest_approach_squared, ColumnSet};
 use crate::safety::clustering::{barrat_clustering, barrat_clustering_in_slot_weighted};
 use crate::world::neighbors::NeighborLists;
 use rayon::prelude::*;
@@ -205,7 +205,7 @@ impl Indicators {
     /// Fills the columns from rows computed in slot order (`rows[s]` is drone
     /// `order[s]`'s), reusing their memory. With `par` parallel the columns are filled
     /// one per task; the formation-level values are then reduced in index order.
-    fn fill_from_ordered_rows(&mut self, order: &[usize], rows: &[[f64; 8]], par: Parallelism) {
+    fn fill_from_ordered_rows(&mut self, order: &[usize], rows: &[([f64; 8], f64)], par: Parallelism) {
         let n = rows.len();
         let mut columns = [
             &mut self.approach_rate,
@@ -219,7 +219,7 @@ impl Indicators {
         ];
         let fill = |(k, column): (usize, &mut &mut Vec<f64>)| {
             column.resize(n, 0.0);
-            for (&i, row) in order.iter().zip(rows) {
+            for (&i, (row, _)) in order.iter().zip(rows) {
                 column[i] = row[k];
             }
         };
@@ -232,11 +232,21 @@ impl Indicators {
 /// Working memory of [`indicators_into`], kept between snapshots by the simulator:
 /// every drone's position and velocity in the neighbour lists' slot order (so that the
 /// reads of every neighbour's state stay in cache: 6% of a 100 000-drone crossing
-/// step, measured), and the rows in that order.
+/// step, measured), and the rows in that order, each with its drone's
+/// `closest_approach` column when the parameters ask for it (else 0: computed here,
+/// where the neighbours' states are at hand, for [`crate::safety::rows`]).
 #[derive(Debug, Clone, Default)]
 pub struct IndicatorBuffers {
     states: Vec<(Vector, Vector)>,
-    rows: Vec<[f64; 8]>,
+    rows: Vec<([f64; 8], f64)>,
+}
+
+impl IndicatorBuffers {
+    /// The eight indicators and the `closest_approach` column of the drone in slot `s`
+    /// of the lists the last [`indicators_into`] read.
+    pub(crate) fn ordered_row(&self, s: usize) -> &([f64; 8], f64) {
+        &self.rows[s]
+    }
 }
 
 /// Fails at the first coordinate of `vectors` that is non-finite or beyond
@@ -329,17 +339,22 @@ pub fn indicators_into(
 }
 
 /// [`drone_row`] of the drone in slot `s`, its neighbours' states read from `states`
-/// (slot order): the same arithmetic on the same values.
+/// (slot order): the same arithmetic on the same values; and, when `params` asks for
+/// the closest-approach columns, its `closest_approach` (as
+/// [`crate::safety::closest_approach::closest_approach`], to the bit), else 0.
 fn stored_row(
     states: &[(Vector, Vector)],
     lists: &NeighborLists,
     params: &IndicatorParams,
     s: usize,
     n_total: usize,
-) -> [f64; 8] {
+) -> ([f64; 8], f64) {
     let (neighbours, slots) = lists.stored(s);
+    let approach = params.columns == ColumnSet::ClosestApproach;
+    let radius = params.perception_radius;
     if neighbours.is_empty() {
-        return [0.0; 8];
+        let column = if approach { closest_approach_of_least(f64::INFINITY, radius) } else { 0.0 };
+        return ([0.0; 8], column);
     }
     let distances = lists.stored_distances(s);
     let (p, v) = states[s];
@@ -347,11 +362,15 @@ fn stored_row(
     // The weights w_ij = 1/d̂ of the row, reused by the clustering (up to a list of
     // WEIGHTS_KEPT; a longer one has its weights recomputed, to the same bits).
     let mut weights = [0.0; WEIGHTS_KEPT];
+    let mut least = f64::INFINITY;
     for (a, (&t, &d)) in slots.iter().zip(distances).enumerate() {
         let (q, w) = states[t as usize];
         let inverse = row.add_at(p - q, v - w, d);
         if let Some(kept) = weights.get_mut(a) {
             *kept = inverse;
+        }
+        if approach {
+            least = least.min(pair_closest_approach_squared(&p, &v, &q, &w, params.approach_horizon));
         }
     }
     let clustering = if neighbours.len() <= WEIGHTS_KEPT {
@@ -359,7 +378,8 @@ fn stored_row(
     } else {
         barrat_clustering_in_slot_weighted(lists, s, row.weighted_degree, |a| 1.0 / distances[a].max(MIN_DISTANCE))
     };
-    row.finish(clustering, n_total)
+    let column = if approach { closest_approach_of_least(least, radius) } else { 0.0 };
+    (row.finish(clustering, n_total), column)
 }
 
 /// The longest list whose weights [`stored_row`] keeps on the stack for the clustering.

@@ -10,7 +10,7 @@ use crate::parallel::Parallelism;
 use crate::safety::closest_approach::{
     closest_approach, obstacle_closest_approach, ColumnSet, CLOSEST_APPROACH_NAMES,
 };
-use crate::safety::indicators::{IndicatorParams, Indicators, INDICATOR_NAMES};
+use crate::safety::indicators::{IndicatorBuffers, IndicatorParams, Indicators, INDICATOR_NAMES};
 use crate::safety::obstacle_indicators::{obstacle_row, OBSTACLE_INDICATOR_NAMES};
 use crate::world::neighbors::NeighborLists;
 use crate::world::obstacles::ObstacleField;
@@ -81,6 +81,40 @@ pub fn indicator_rows_into(
         if m > base {
             let neighbours = lists.of(i).iter().map(|nb| (positions[nb.index], velocities[nb.index]));
             fill_row_tail(&mut row[base..], (&positions[i], &velocities[i]), neighbours, field, params);
+        }
+    };
+    par.for_each(rows.par_chunks_exact_mut(m).enumerate(), fill);
+}
+
+/// [`indicator_rows_into`] from the buffers of the [`crate::safety::indicators::indicators_into`]
+/// that computed `indicators` from `lists`: the eight columns and, without obstacles,
+/// the `closest_approach` column are copied from its rows (computed there, to the same
+/// bits), the others filled as there.
+pub(crate) fn indicator_rows_from_buffers(
+    buffers: &IndicatorBuffers,
+    (positions, velocities): (&[Vector], &[Vector]),
+    lists: &NeighborLists,
+    field: &ObstacleField,
+    params: &IndicatorParams,
+    rows: &mut Vec<f64>,
+    par: Parallelism,
+) {
+    let base = INDICATOR_NAMES.len();
+    let m = row_width(params, !field.is_empty());
+    let n = positions.len();
+    rows.resize(n * m, 0.0);
+    let copied = field.is_empty();
+    let fill = |(i, row): (usize, &mut [f64])| {
+        let (indicators, approach) = buffers.ordered_row(lists.slot(i));
+        row[..base].copy_from_slice(indicators);
+        if m > base {
+            if copied {
+                // Only closest_approach follows the eight without obstacles.
+                row[base] = *approach;
+            } else {
+                let neighbours = lists.of(i).iter().map(|nb| (positions[nb.index], velocities[nb.index]));
+                fill_row_tail(&mut row[base..], (&positions[i], &velocities[i]), neighbours, field, params);
+            }
         }
     };
     par.for_each(rows.par_chunks_exact_mut(m).enumerate(), fill);
