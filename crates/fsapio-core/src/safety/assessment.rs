@@ -145,7 +145,15 @@ impl Assessment {
             par,
         );
         let state = (positions, velocities);
-        indicator_rows_from_buffers(&self.buffers, state, &self.neighbors, field, params, &mut self.rows, par);
+        indicator_rows_from_buffers(
+            &self.buffers,
+            state,
+            &self.neighbors,
+            field,
+            params,
+            &mut self.rows,
+            par,
+        );
         let m = model.n_features;
         let n = positions.len();
         self.scores.resize(n, 0.0);

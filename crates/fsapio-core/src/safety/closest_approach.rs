@@ -60,7 +60,13 @@ pub fn pair_closest_approach(p: &Vector, v: &Vector, q: &Vector, w: &Vector, hor
 
 /// The square of [`pair_closest_approach`], m² (its root is that distance, to the bit).
 #[inline]
-pub(crate) fn pair_closest_approach_squared(p: &Vector, v: &Vector, q: &Vector, w: &Vector, horizon: f64) -> f64 {
+pub(crate) fn pair_closest_approach_squared(
+    p: &Vector,
+    v: &Vector,
+    q: &Vector,
+    w: &Vector,
+    horizon: f64,
+) -> f64 {
     let dp = q - p;
     let dv = w - v;
     let speed2 = dv.norm_squared();

@@ -376,7 +376,9 @@ fn stored_row(
     let clustering = if neighbours.len() <= WEIGHTS_KEPT {
         barrat_clustering_in_slot_weighted(lists, s, row.weighted_degree, |a| weights[a])
     } else {
-        barrat_clustering_in_slot_weighted(lists, s, row.weighted_degree, |a| 1.0 / distances[a].max(MIN_DISTANCE))
+        barrat_clustering_in_slot_weighted(lists, s, row.weighted_degree, |a| {
+            1.0 / distances[a].max(MIN_DISTANCE)
+        })
     };
     let column = if approach { closest_approach_of_least(least, radius) } else { 0.0 };
     (row.finish(clustering, n_total), column)

@@ -294,10 +294,8 @@ impl NeighborLists {
                 *d = nb.distance_squared.sqrt();
             }
         };
-        Parallelism::of_swarm(n).for_each(
-            self.distances.par_chunks_mut(chunk).zip(self.entries.par_chunks(chunk)),
-            root,
-        );
+        Parallelism::of_swarm(n)
+            .for_each(self.distances.par_chunks_mut(chunk).zip(self.entries.par_chunks(chunk)), root);
         self.slot_of.resize(n, 0);
         for (s, &i) in self.order.iter().enumerate() {
             self.slot_of[i] = slot(s);
