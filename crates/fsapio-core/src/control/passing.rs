@@ -271,6 +271,95 @@ mod tests {
         }
     }
 
+    /// `a` plus neighbour j's push as the field adds it without the skip of
+    /// [`passing_acceleration_at`] (the terms of its loop, in order), and whether it
+    /// pushed.
+    fn unskipped(
+        state: &DroneState<'_>,
+        j: usize,
+        d: f64,
+        params: &ApfParams,
+        gains: Gains,
+        mut a: Vector,
+    ) -> (Vector, bool) {
+        let (i, limits) = (state.index, &state.limits);
+        let (p, v) = (state.positions[i], state.velocity);
+        let braking = 0.5 * limits.a_max;
+        let hold = hold_ratio(HOLD_AUTHORITY * limits.a_max, gains.k_r);
+        let away = (p - state.positions[j]) / d;
+        let closing = (-(v - state.velocities[j]).dot(&away)).max(0.0);
+        let shift = pair_shift(state.radius(i), state.radius(j), limits.body_radius);
+        let parked =
+            state.target_velocity == Vector::zeros() && state.target_velocities[j] == Vector::zeros();
+        let target_gap = (state.target - state.targets[j]).norm() - shift;
+        let separation = shifted_separation(limits.separation, shift, limits.body_radius);
+        let margin = pair_margin(target_gap, parked, separation, limits.body_radius);
+        let range = if parked {
+            parked_range(closing, margin, target_gap, hold, braking)
+        } else {
+            drone_range(closing, margin, hold, braking)
+        };
+        let magnitude = repulsion_magnitude(d - shift, range, gains.k_r);
+        if magnitude > 0.0 {
+            a += away * magnitude;
+            a += Vector::z().cross(&away) * (params.swirl * magnitude);
+        }
+        (a, magnitude > 0.0)
+    }
+
+    /// Pairs around every range (closing, opening, parked, of other sizes): a skipped
+    /// neighbour is one whose push is exactly zero, so the field is the unskipped one.
+    #[test]
+    fn the_skip_drops_only_neighbours_that_push_nothing() {
+        use crate::control::apf::FieldLimits;
+        use rand::{RngExt, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        let params = ApfParams::default();
+        let (mut pushed, mut silent) = (0, 0);
+        for case in 0..4000 {
+            let gains = params.adaptive_gains(rng.random_range(0.0..1.0));
+            let d = rng.random_range(0.5..80.0);
+            let direction = Vector::new(rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0), 0.0);
+            let q = direction.normalize() * d;
+            let speed = |rng: &mut rand_chacha::ChaCha8Rng| {
+                Vector::new(rng.random_range(-15.0..15.0), rng.random_range(-15.0..15.0), 0.0)
+            };
+            let (v, w) = (speed(&mut rng), speed(&mut rng));
+            let parked = case % 3 == 0;
+            let still = |x: Vector| if parked { Vector::zeros() } else { x };
+            let positions = [Vector::zeros(), q];
+            let velocities = [v, w];
+            let targets =
+                [Vector::new(5.0, 0.0, 0.0), q + Vector::new(rng.random_range(-9.0..9.0), 0.0, 0.0)];
+            let target_velocities = [still(Vector::new(1.0, 0.0, 0.0)), still(Vector::new(0.0, 1.0, 0.0))];
+            let radii = [rng.random_range(0.5..3.0), rng.random_range(0.5..3.0)];
+            let state = DroneState {
+                index: 0,
+                positions: &positions,
+                velocities: &velocities,
+                targets: &targets,
+                target_velocities: &target_velocities,
+                limits: FieldLimits::default(),
+                radii: &radii,
+                velocity: v,
+                target: targets[0],
+                target_velocity: target_velocities[0],
+            };
+            let d = (positions[0] - q).norm();
+            let field = ObstacleField::default();
+            let alone = passing_acceleration_at(&state, [], &field, &params, gains);
+            let with = passing_acceleration_at(&state, [(1, d)], &field, &params, gains);
+            let (expected, push) = unskipped(&state, 1, d, &params, gains, alone);
+            assert_eq!(with, expected, "case {case}");
+            if push {
+                pushed += 1;
+            } else {
+                silent += 1;
+            }
+        }
+        assert!(pushed > 400 && silent > 400, "{pushed} pushed, {silent} silent");
+    }
+
     #[test]
     fn ranges_follow_the_braking_distance() {
         // v²/(2 a_b): 10 m/s at 5 m/s² brakes in 10 m.

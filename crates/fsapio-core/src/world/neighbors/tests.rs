@@ -174,3 +174,29 @@ fn restricted_complete_lists_are_the_lists_of_their_own_build() {
     }
     assert!(!NeighborLists::default().complete_within(1.0));
 }
+
+/// Every kind of build carries each entry's distance, the root of its squared one, in
+/// the order of the entries (grid, brute force, restricted, mapped, rebuilt in place).
+#[test]
+fn every_list_carries_the_roots_of_its_squared_distances() {
+    let check = |lists: &NeighborLists, what: &str| {
+        for i in 0..lists.len() {
+            let roots: Vec<u64> = lists.of(i).iter().map(|nb| nb.distance_squared.sqrt().to_bits()).collect();
+            let carried: Vec<u64> = lists.distances_of(i).iter().map(|d| d.to_bits()).collect();
+            assert_eq!(roots, carried, "{what}: drone {i}");
+        }
+    };
+    let p = random_swarm(3000, 3000.0, 4);
+    let mut lists = NeighborLists::build(&p, 400.0, None);
+    check(&lists, "grid");
+    check(&NeighborLists::brute_force(&p[..200], 400.0, Some(3)), "brute force");
+    let mut restricted = NeighborLists::default();
+    lists.restrict_into(300.0, Some(4), &mut restricted);
+    check(&restricted, "restricted");
+    let mut mapped = NeighborLists::default();
+    lists.mapped_into(&mut mapped, p.len(), |_, e| (e % 3 != 0).then_some(e as f64 * 0.5));
+    check(&mapped, "mapped");
+    let q = random_swarm(3000, 2000.0, 5);
+    lists.rebuild(&q, 300.0, Some(6));
+    check(&lists, "rebuilt");
+}
