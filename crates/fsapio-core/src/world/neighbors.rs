@@ -23,8 +23,8 @@
 //!
 //! # The bound on their size
 //! Without a cap a swarm packed closer than R holds N(N − 1) entries: 20 000 drones
-//! in a 100 m box, 4·10⁸ entries, 14 GB at the build's peak (36 bytes an entry: the
-//! candidate, the stored neighbour and its slot), an allocation that aborts the
+//! in a 100 m box, 4·10⁸ entries, 18 GB at the build's peak (44 bytes an entry: the
+//! candidate, the stored neighbour, its slot and its distance), an allocation that aborts the
 //! process. [`NeighborLists::rebuild_within`] refuses such a build *before allocating*:
 //! from the occupied grid cells it bounds the entries from above (each drone's
 //! candidates in the 27 cells around it, at most the cap), in O(cells); only when that
