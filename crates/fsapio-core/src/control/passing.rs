@@ -162,6 +162,27 @@ pub fn passing_acceleration(
     params: &ApfParams,
     gains: Gains,
 ) -> Vector {
+    let pairs = neighbours.iter().map(|nb| (nb.index, nb.distance_squared.sqrt()));
+    passing_acceleration_at(state, pairs, obstacles, params, gains)
+}
+
+/// [`passing_acceleration`] over `(j, d_ij)` pairs, the neighbours' indices and
+/// distances (m, `√d²`: what the neighbour lists carry,
+/// [`crate::world::neighbors::NeighborLists::distances_of`]). The same bits.
+///
+/// A neighbour is skipped before its direction is computed when it lies beyond every
+/// range its pair can have: `d − shift ≥ (max(s', 4 r_body) + |v_i − v_j|²/(4 a_b))/ρ_h`
+/// bounds the range from above (the margin is at most s' or 4 r_body, the closing speed
+/// at most the relative speed, a parked pair's range at most the unparked one), with a
+/// relative margin of 10⁻⁹ for the rounding of the computed range; there the repulsion
+/// is exactly 0 and adds nothing. In a formation most neighbours within R are there.
+pub fn passing_acceleration_at(
+    state: &DroneState<'_>,
+    neighbours: impl IntoIterator<Item = (usize, f64)>,
+    obstacles: &ObstacleField,
+    params: &ApfParams,
+    gains: Gains,
+) -> Vector {
     let i = state.index;
     let p = state.positions[i];
     let v = state.velocity;
@@ -183,18 +204,24 @@ pub fn passing_acceleration(
         }
     });
     let stopped = state.target_velocity == Vector::zeros();
-    for nb in neighbours {
-        let j = nb.index;
-        let d = nb.distance_squared.sqrt();
+    let floor = 4.0 * limits.body_radius;
+    for (j, d) in neighbours {
         if d <= 0.0 {
             continue;
         }
-        let away = (p - state.positions[j]) / d;
-        let closing = (-(v - state.velocities[j]).dot(&away)).max(0.0);
         let shift = pair_shift(state.radius(i), state.radius(j), limits.body_radius);
-        let parked = stopped && state.target_velocities[j] == Vector::zeros();
-        let target_gap = (state.target - state.targets[j]).norm() - shift;
         let separation = shifted_separation(limits.separation, shift, limits.body_radius);
+        let relative = v - state.velocities[j];
+        let reach = drone_range(0.0, separation.max(floor), hold, braking)
+            + relative.norm_squared() / (4.0 * braking) / hold;
+        if d - shift >= reach * (1.0 + 1e-9) {
+            continue;
+        }
+        let away = (p - state.positions[j]) / d;
+        let closing = (-relative.dot(&away)).max(0.0);
+        let parked = stopped && state.target_velocities[j] == Vector::zeros();
+        // The targets' gap matters only to a parked pair.
+        let target_gap = if parked { (state.target - state.targets[j]).norm() - shift } else { 0.0 };
         let margin = pair_margin(target_gap, parked, separation, limits.body_radius);
         let range = if parked {
             parked_range(closing, margin, target_gap, hold, braking)
@@ -242,6 +269,95 @@ mod tests {
             assert!(rho > 0.0 && rho <= 1.0, "{force}: {rho}");
             assert!((q * rho * rho * rho + rho - 1.0).abs() < 1e-14, "{force}: {rho}");
         }
+    }
+
+    /// `a` plus neighbour j's push as the field adds it without the skip of
+    /// [`passing_acceleration_at`] (the terms of its loop, in order), and whether it
+    /// pushed.
+    fn unskipped(
+        state: &DroneState<'_>,
+        j: usize,
+        d: f64,
+        params: &ApfParams,
+        gains: Gains,
+        mut a: Vector,
+    ) -> (Vector, bool) {
+        let (i, limits) = (state.index, &state.limits);
+        let (p, v) = (state.positions[i], state.velocity);
+        let braking = 0.5 * limits.a_max;
+        let hold = hold_ratio(HOLD_AUTHORITY * limits.a_max, gains.k_r);
+        let away = (p - state.positions[j]) / d;
+        let closing = (-(v - state.velocities[j]).dot(&away)).max(0.0);
+        let shift = pair_shift(state.radius(i), state.radius(j), limits.body_radius);
+        let parked =
+            state.target_velocity == Vector::zeros() && state.target_velocities[j] == Vector::zeros();
+        let target_gap = (state.target - state.targets[j]).norm() - shift;
+        let separation = shifted_separation(limits.separation, shift, limits.body_radius);
+        let margin = pair_margin(target_gap, parked, separation, limits.body_radius);
+        let range = if parked {
+            parked_range(closing, margin, target_gap, hold, braking)
+        } else {
+            drone_range(closing, margin, hold, braking)
+        };
+        let magnitude = repulsion_magnitude(d - shift, range, gains.k_r);
+        if magnitude > 0.0 {
+            a += away * magnitude;
+            a += Vector::z().cross(&away) * (params.swirl * magnitude);
+        }
+        (a, magnitude > 0.0)
+    }
+
+    /// Pairs around every range (closing, opening, parked, of other sizes): a skipped
+    /// neighbour is one whose push is exactly zero, so the field is the unskipped one.
+    #[test]
+    fn the_skip_drops_only_neighbours_that_push_nothing() {
+        use crate::control::apf::FieldLimits;
+        use rand::{RngExt, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        let params = ApfParams::default();
+        let (mut pushed, mut silent) = (0, 0);
+        for case in 0..4000 {
+            let gains = params.adaptive_gains(rng.random_range(0.0..1.0));
+            let d = rng.random_range(0.5..80.0);
+            let direction = Vector::new(rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0), 0.0);
+            let q = direction.normalize() * d;
+            let speed = |rng: &mut rand_chacha::ChaCha8Rng| {
+                Vector::new(rng.random_range(-15.0..15.0), rng.random_range(-15.0..15.0), 0.0)
+            };
+            let (v, w) = (speed(&mut rng), speed(&mut rng));
+            let parked = case % 3 == 0;
+            let still = |x: Vector| if parked { Vector::zeros() } else { x };
+            let positions = [Vector::zeros(), q];
+            let velocities = [v, w];
+            let targets =
+                [Vector::new(5.0, 0.0, 0.0), q + Vector::new(rng.random_range(-9.0..9.0), 0.0, 0.0)];
+            let target_velocities = [still(Vector::new(1.0, 0.0, 0.0)), still(Vector::new(0.0, 1.0, 0.0))];
+            let radii = [rng.random_range(0.5..3.0), rng.random_range(0.5..3.0)];
+            let state = DroneState {
+                index: 0,
+                positions: &positions,
+                velocities: &velocities,
+                targets: &targets,
+                target_velocities: &target_velocities,
+                limits: FieldLimits::default(),
+                radii: &radii,
+                velocity: v,
+                target: targets[0],
+                target_velocity: target_velocities[0],
+            };
+            let d = (positions[0] - q).norm();
+            let field = ObstacleField::default();
+            let alone = passing_acceleration_at(&state, [], &field, &params, gains);
+            let with = passing_acceleration_at(&state, [(1, d)], &field, &params, gains);
+            let (expected, push) = unskipped(&state, 1, d, &params, gains, alone);
+            assert_eq!(with, expected, "case {case}");
+            if push {
+                pushed += 1;
+            } else {
+                silent += 1;
+            }
+        }
+        assert!(pushed > 400 && silent > 400, "{pushed} pushed, {silent} silent");
     }
 
     #[test]
