@@ -20,15 +20,24 @@
 //! among i's predicted neighbours only. A [`crate::control::snapshot::Snapshot`]
 //! evaluates this cost outside a simulation.
 
+mod conflict;
+mod row;
+
 use crate::control::controller::StepContext;
 use crate::control::safe_set::{violation, INSIDE_TOLERANCE};
 use crate::filter::HalfSpace;
 use crate::math::{clip_norm, Vector};
-use crate::safety::indicators::{drone_row, DroneRow};
+use crate::safety::closest_approach::{obstacle_closest_approach, ColumnSet};
+use crate::safety::indicators::drone_row;
 use crate::safety::model::SafetyModel;
-use crate::safety::rows::fill_row_tail;
+use crate::safety::obstacle_indicators::obstacle_row;
 use crate::safety::score_scale::apply_knots;
 use crate::world::neighbors::{Neighbor, NeighborLists};
+use conflict::{ConflictCandidates, EndState};
+use row::{closest_approach_column, PredictedNeighbours, RowSums};
+
+/// The eight drone–drone columns of an indicator row.
+const INDICATOR_COLUMNS: usize = crate::safety::indicators::INDICATOR_NAMES.len();
 
 /// The cost f_i(a) of one drone at one step, ready to be evaluated many times.
 #[derive(Debug, Clone)]
@@ -39,6 +48,12 @@ pub struct LookAhead<'a> {
     /// Predicted positions: [p_i' (filled per evaluation), neighbours' ...].
     positions: Vec<Vector>,
     velocities: Vec<Vector>,
+    /// The neighbours' predicted states as coordinate arrays, and the per-neighbour
+    /// quantities of the last candidate ([`row`]).
+    hood: PredictedNeighbours,
+    /// |q_j − p_i| now, m, of every local neighbour k ≥ 1 (at k − 1): the collision
+    /// term's skip test ([`Self::collision_term`]).
+    current_distance: Vec<f64>,
     row: Vec<f64>,
     scratch: Vec<f64>,
     /// Without a neighbour cap: the predicted neighbours' lists among themselves
@@ -57,6 +72,8 @@ pub struct LookAhead<'a> {
     /// The local indices k ≥ 1 of the neighbours that can come within the widened
     /// conflict distance over T_c ([`Self::collision_candidates`]).
     candidates: Vec<usize>,
+    /// The candidates' vectors for the collision term's lanes ([`conflict`]).
+    conflicts: ConflictCandidates,
     /// q of the APF command, above which progress may not buy risk
     /// ([`Self::with_risk_ceiling`]); none: no guard.
     risk_ceiling: Option<f64>,
@@ -148,12 +165,18 @@ impl<'a> LookAhead<'a> {
             None => Vec::new(),
         };
         let own = Vec::with_capacity(positions.len());
+        let hood = PredictedNeighbours::new(&positions, &velocities);
+        let p0 = ctx.positions[index];
+        let current_distance =
+            ctx.neighbors.of(index).iter().map(|nb| (ctx.positions[nb.index] - p0).norm()).collect();
         let mut look = Self {
             ctx,
             index,
             horizon,
             positions,
             velocities,
+            hood,
+            current_distance,
             row: vec![0.0; m],
             scratch: vec![0.0; m],
             fixed_lists,
@@ -164,10 +187,11 @@ impl<'a> LookAhead<'a> {
             progress_weight: 0.0,
             conflict_horizon: horizon,
             candidates: Vec::new(),
+            conflicts: ConflictCandidates::default(),
             risk_ceiling: None,
             safe_set: Vec::new(),
         };
-        look.candidates = look.collision_candidates();
+        look.set_collision_candidates();
         look
     }
 
@@ -178,17 +202,26 @@ impl<'a> LookAhead<'a> {
     /// cannot come closer than D + b and adds nothing. Skipping it changes no result;
     /// in a crowd it skips most of the list.
     fn collision_candidates(&self) -> Vec<usize> {
-        let p0 = self.ctx.positions[self.index];
         let own_reach = self.ctx.velocities[self.index].norm().max(self.ctx.limits.v_max);
         let d_conf = self.ctx.separation.conflict_distance + self.chord_bend();
-        let list = self.ctx.neighbors.of(self.index);
-        (1..=list.len())
+        (1..=self.current_distance.len())
             .filter(|&k| {
                 let reach = (own_reach + self.velocities[k].norm()) * self.conflict_horizon;
                 // 1 µm of slack: a neighbour at the bound to rounding stays checked.
-                (self.ctx.positions[list[k - 1].index] - p0).norm() < d_conf + reach + 1e-6
+                self.current_distance[k - 1] < d_conf + reach + 1e-6
             })
             .collect()
+    }
+
+    /// [`Self::collision_candidates`] and their vectors for the collision term's lanes.
+    fn set_collision_candidates(&mut self) {
+        self.candidates = self.collision_candidates();
+        let (p0, list) = (self.ctx.positions[self.index], self.ctx.neighbors.of(self.index));
+        self.conflicts = ConflictCandidates::new(self.candidates.iter().map(|&k| {
+            let q0 = self.ctx.positions[list[k - 1].index];
+            let q1 = self.positions[k];
+            (q0 - p0, q1 - q0, q1, self.velocities[k])
+        }));
     }
 
     /// The same look-ahead whose ranked cost charges a direction predicted riskier than
@@ -270,7 +303,7 @@ impl<'a> LookAhead<'a> {
     /// ahead (at least H; [`Self::collision_term`]). Without it T_c = H.
     pub fn with_conflict_horizon(mut self, conflict_horizon: f64) -> Self {
         self.conflict_horizon = conflict_horizon.max(self.horizon);
-        self.candidates = self.collision_candidates();
+        self.set_collision_candidates();
         self
     }
 
@@ -301,13 +334,14 @@ impl<'a> LookAhead<'a> {
         let base = match &self.fixed_lists {
             Some(fixed) => {
                 // Only drone i moves with the decision: rescan its own list (the test
-                // and order of NeighborLists::brute_force), then the row as drone_row.
+                // and order of NeighborLists::brute_force), then the row as drone_row
+                // (the arithmetic of DroneRow, per neighbour on SIMD lanes: [`row`]).
                 let r2 = params.perception_radius * params.perception_radius;
+                self.hood.measure(&p, &v, params);
                 self.own.clear();
-                for (j, q) in self.positions.iter().enumerate().skip(1) {
-                    let d2 = (q - p).norm_squared();
+                for (index, d2) in self.hood.distances_squared() {
                     if d2.is_finite() && d2 <= r2 {
-                        self.own.push(Neighbor { index: j, distance_squared: d2 });
+                        self.own.push(Neighbor { index, distance_squared: d2 });
                     }
                 }
                 // Barrat's numerator over ordered pairs (j, h) of i's predicted list with
@@ -330,23 +364,19 @@ impl<'a> LookAhead<'a> {
                     }
                 }
                 let degrees = if left > 0 { &self.own_degrees } else { &self.degrees };
-                let mut row = DroneRow::new(params);
+                let mut sums = RowSums::new();
                 let mut numerator = 0.0;
                 for nb in &self.own {
-                    let w = row.add(
-                        p - self.positions[nb.index],
-                        v - self.velocities[nb.index],
-                        nb.distance_squared,
-                    );
+                    let w = self.hood.add(&mut sums, params.tau, params.d0, nb.index);
                     numerator += w * f64::from(degrees[nb.index]);
                 }
                 let k = self.own.len();
-                let clustering = if k < 2 || row.weighted_degree <= 0.0 {
+                let clustering = if k < 2 || sums.weighted_degree() <= 0.0 {
                     0.0
                 } else {
-                    numerator / (row.weighted_degree * (k as f64 - 1.0))
+                    numerator / (sums.weighted_degree() * (k as f64 - 1.0))
                 };
-                row.finish(clustering, n_total)
+                sums.finish(clustering, n_total)
             }
             None => {
                 let lists = NeighborLists::brute_force(
@@ -357,14 +387,32 @@ impl<'a> LookAhead<'a> {
                 // i's capped list, for the closest-approach column below
                 self.own.clear();
                 self.own.extend_from_slice(lists.of(0));
+                if self.row.len() > INDICATOR_COLUMNS {
+                    self.hood.measure(&p, &v, params);
+                }
                 drone_row(&self.positions, &self.velocities, &lists, params, 0, n_total)
             }
         };
         self.row[..base.len()].copy_from_slice(&base);
         if self.row.len() > base.len() {
-            let (positions, velocities) = (&self.positions, &self.velocities);
-            let neighbours = self.own.iter().map(|nb| (positions[nb.index], velocities[nb.index]));
-            fill_row_tail(&mut self.row[base.len()..], (&p, &v), neighbours, self.ctx.obstacles, params);
+            // The columns of crate::safety::rows::fill_row_tail at (p', v'), the
+            // closest approach over i's predicted list by the skipping fold of [`row`].
+            let (field, tail) = (self.ctx.obstacles, &mut self.row[base.len()..]);
+            let mut k = 0;
+            if !field.is_empty() {
+                let (energy, force) = obstacle_row(&p, field, params);
+                tail[0] = energy;
+                tail[1] = force;
+                k = 2;
+            }
+            if params.columns == ColumnSet::ClosestApproach {
+                let (horizon, radius) = (params.approach_horizon, params.perception_radius);
+                let least = self.hood.least_closest_approach(&self.own, radius);
+                tail[k] = closest_approach_column(least, radius);
+                if !field.is_empty() {
+                    tail[k + 1] = obstacle_closest_approach(&p, &v, field, horizon, radius);
+                }
+            }
         }
         &self.row
     }
@@ -457,29 +505,6 @@ impl<'a> LookAhead<'a> {
         q + self.progress_weight * g + self.collision_term(&p1, &v1) + guard + self.safe_set_term(a)
     }
 
-    /// The closest approach, m, of drone i to the neighbour at local index `k` ≥ 1 (the
-    /// k-th of i's list) over T_c: i on the chord p → `p1` over [0, H], then coasting at
-    /// `v1`; the neighbour at constant velocity throughout.
-    fn closest_approach(&self, k: usize, p1: &Vector, v1: &Vector) -> f64 {
-        // Closest distance over one segment of linear relative motion: separation dp
-        // at its start, relative displacement dv over it.
-        let closest = |dp: Vector, dv: Vector| {
-            let dv2 = dv.norm_squared();
-            let t = if dv2 > 0.0 { (-dp.dot(&dv) / dv2).clamp(0.0, 1.0) } else { 0.0 };
-            (dp + dv * t).norm()
-        };
-        let p0 = self.ctx.positions[self.index];
-        let coast = self.conflict_horizon - self.horizon;
-        let q0 = self.ctx.positions[self.ctx.neighbors.of(self.index)[k - 1].index];
-        let q1 = self.positions[k];
-        let d = closest(q0 - p0, (q1 - q0) - (p1 - p0));
-        if coast > 0.0 {
-            d.min(closest(q1 - p1, (self.velocities[k] - v1) * coast))
-        } else {
-            d
-        }
-    }
-
     /// a_max H²/8, m: the largest distance between the chord p → p' and the arc the
     /// drone flies under a constant acceleration of at most a_max over H (the arc's
     /// sagitta; 1.25 m at the defaults). The collision term widens both conflict
@@ -511,15 +536,10 @@ impl<'a> LookAhead<'a> {
         let p0 = self.ctx.positions[self.index];
         let coast = self.conflict_horizon - self.horizon;
         let p2 = p1 + v1 * coast;
-        let mut depth = 0.0;
-        let mut any = false;
-        for &k in &self.candidates {
-            let d = self.closest_approach(k, p1, v1);
-            if d < d_conf {
-                any = true;
-                depth += (d_conf - d) / d_conf;
-            }
-        }
+        // Σ over the candidates of the depth of d_j below D', d_j on SIMD lanes
+        // ([`conflict`]: the minima over the chord and the coast).
+        let end = EndState { step: p1 - p0, position: *p1, velocity: *v1, coast };
+        let (mut any, mut depth) = self.conflicts.depth(&end, d_conf);
         if !self.ctx.obstacles.is_empty() {
             let mut nearest: Vec<(usize, f64)> = Vec::new();
             let segments = [(p0, *p1), (*p1, p2)];

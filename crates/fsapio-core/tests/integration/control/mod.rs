@@ -2,6 +2,7 @@
 
 mod liveness;
 mod lookahead;
+mod lookahead_lanes;
 mod lookahead_ranked;
 mod lookahead_scale;
 mod optimised;

@@ -1,0 +1,270 @@
+//! The predicted indicator row of the look-ahead ([`super::LookAhead::predicted_row`]),
+//! evaluated for many candidate accelerations of one drone.
+//!
+//! Only drone i moves with the candidate: its neighbours' predicted positions
+//! `q_j' = q_j + w_j H` and velocities w_j are fixed for the whole optimiser run. They
+//! are stored here once, as separate coordinate arrays, and for each candidate state
+//! (p', v') one pass over all of them computes the per-neighbour quantities of
+//! [`crate::safety::indicators::DroneRow::add`] — d², d = √d², 1/max(d, 0.1 m) and the unit
+//! vector (p' − q_j')/d, the closing speed along it, the potential and repulsion
+//! terms — without a branch, so that the compiler runs it on SIMD lanes (four wide with
+//! AVX2, detected at run time); a second, serial pass adds them up in the neighbours'
+//! order. Every value is the
+//! same operation on the same operands as in `DroneRow::add`, and every sum is
+//! accumulated in the same order, so the row is the same bit for bit.
+//!
+//! The closest-approach column `ln(R / min_j min_{t∈[0,T]} |Δp + Δv t|)`
+//! ([`crate::safety::closest_approach`]) is computed the same way: each neighbour's
+//! closest approach (the operations of `pair_closest_approach`) on the lanes, the
+//! minimum over i's predicted list serially (a minimum does not depend on the order of
+//! its terms).
+
+use crate::math::{Vector, MIN_DISTANCE};
+use crate::safety::indicators::IndicatorParams;
+use crate::world::neighbors::Neighbor;
+
+/// Neighbours per [`Block`]: four f64 lanes, one AVX2 register.
+pub(super) const LANES: usize = 4;
+
+/// The neighbours of one look-ahead (local indices k ≥ 1 stored at k − 1, in blocks of
+/// [`LANES`]; the last block padded with neighbours that are never read) and the
+/// per-neighbour quantities of the last candidate state measured.
+#[derive(Debug, Clone, Default)]
+pub(super) struct PredictedNeighbours {
+    blocks: Vec<Block>,
+    len: usize,
+}
+
+/// Four neighbours' predicted states and their per-neighbour quantities for one
+/// candidate state (p', v'), one lane each.
+#[derive(Debug, Clone, Copy, Default)]
+struct Block {
+    x: [f64; LANES],
+    y: [f64; LANES],
+    z: [f64; LANES],
+    wx: [f64; LANES],
+    wy: [f64; LANES],
+    wz: [f64; LANES],
+    /// |q_j' − p'|², m².
+    distance_squared: [f64; LANES],
+    /// d, m.
+    distance: [f64; LANES],
+    /// 1/max(d, 0.1 m), m⁻¹.
+    inverse: [f64; LANES],
+    /// (v' − w_j)·(−u), u = (p' − q_j')/d (0 for d = 0): the closing speed, m/s.
+    approach: [f64; LANES],
+    /// max(0, 1/d̂ − 1/R), m⁻¹.
+    excess: [f64; LANES],
+    /// k_r (1/d̂ − 1/d0)/d̂² (used only for d < d0).
+    magnitude: [f64; LANES],
+    /// u · magnitude, per axis.
+    push_x: [f64; LANES],
+    push_y: [f64; LANES],
+    push_z: [f64; LANES],
+    /// min over t ∈ [0, T] of |Δp + Δv t|, Δp = q_j' − p', Δv = w_j − v', m.
+    closest_approach: [f64; LANES],
+}
+
+/// The drone's candidate state and the row's constants, for [`Block::measure`].
+#[derive(Debug, Clone, Copy)]
+struct Candidate {
+    p: [f64; 3],
+    v: [f64; 3],
+    inverse_radius: f64,
+    inverse_d0: f64,
+    k_r: f64,
+    /// T of the closest-approach column, s.
+    approach_horizon: f64,
+}
+
+/// The eight indicators' sums and maxima over a neighbour list (the arithmetic of
+/// `DroneRow`).
+pub(super) struct RowSums {
+    approach_rate: f64,
+    potential_energy: f64,
+    repulsion: Vector,
+    max_repulsion: f64,
+    degree: usize,
+    weighted_degree: f64,
+}
+
+impl PredictedNeighbours {
+    /// The neighbours at `positions[1..]` with `velocities[1..]` (index 0, drone i,
+    /// is skipped).
+    pub(super) fn new(positions: &[Vector], velocities: &[Vector]) -> Self {
+        let len = positions.len().saturating_sub(1);
+        let mut blocks = vec![Block::default(); len.div_ceil(LANES)];
+        for (k, (q, w)) in positions.iter().zip(velocities).skip(1).enumerate() {
+            let (b, l) = (&mut blocks[k / LANES], k % LANES);
+            (b.x[l], b.y[l], b.z[l]) = (q.x, q.y, q.z);
+            (b.wx[l], b.wy[l], b.wz[l]) = (w.x, w.y, w.z);
+        }
+        Self { blocks, len }
+    }
+
+    /// |q_j' − p'|² of every neighbour (local index k ≥ 1) for the state last measured,
+    /// m², in order.
+    pub(super) fn distances_squared(&self) -> impl Iterator<Item = (usize, f64)> + '_ {
+        let lanes = self.blocks.iter().flat_map(|b| b.distance_squared);
+        (1..=self.len).zip(lanes)
+    }
+
+    /// Every per-neighbour quantity for drone i at `p` with velocity `v` (module docs),
+    /// block by block ([`Block::measure`]). On x86-64 with AVX2 the same operations run
+    /// four lanes wide (the same values: no fused multiply-add).
+    pub(super) fn measure(&mut self, p: &Vector, v: &Vector, params: &IndicatorParams) {
+        let candidate = Candidate {
+            p: [p.x, p.y, p.z],
+            v: [v.x, v.y, v.z],
+            inverse_radius: 1.0 / params.perception_radius,
+            inverse_d0: 1.0 / params.d0,
+            k_r: params.k_r,
+            approach_horizon: params.approach_horizon,
+        };
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU has AVX2 (checked just above).
+            unsafe { measure_avx2(&mut self.blocks, &candidate) };
+        } else {
+            measure_blocks(&mut self.blocks, &candidate);
+        }
+        #[cfg(not(target_arch = "x86_64"))]
+        measure_blocks(&mut self.blocks, &candidate);
+    }
+
+    /// `DroneRow::add` of local neighbour `index` ≥ 1 from the quantities of
+    /// [`Self::measure`]; returns the edge weight 1/d̂.
+    pub(super) fn add(&self, sums: &mut RowSums, tau: f64, d0: f64, index: usize) -> f64 {
+        let (b, l) = (&self.blocks[(index - 1) / LANES], (index - 1) % LANES);
+        let inverse = b.inverse[l];
+        sums.approach_rate = sums.approach_rate.max(b.approach[l]);
+        let excess = b.excess[l];
+        sums.potential_energy += if tau == 2.0 { excess * excess } else { excess.powf(tau) };
+        if b.distance[l] < d0 {
+            sums.repulsion += Vector::new(b.push_x[l], b.push_y[l], b.push_z[l]);
+            sums.max_repulsion = sums.max_repulsion.max(b.magnitude[l]);
+        }
+        sums.weighted_degree += inverse;
+        sums.degree += 1;
+        inverse
+    }
+
+    /// The least closest approach, m, over [0, T] of drone i (the state last measured)
+    /// to the neighbours of `own`, at most `radius`: the fold of
+    /// [`crate::safety::closest_approach::closest_approach`].
+    pub(super) fn least_closest_approach(&self, own: &[Neighbor], radius: f64) -> f64 {
+        own.iter()
+            .map(|nb| self.blocks[(nb.index - 1) / LANES].closest_approach[(nb.index - 1) % LANES])
+            .fold(radius, f64::min)
+    }
+}
+
+impl RowSums {
+    /// No neighbour yet.
+    pub(super) fn new() -> Self {
+        Self {
+            approach_rate: f64::NEG_INFINITY,
+            potential_energy: 0.0,
+            repulsion: Vector::zeros(),
+            max_repulsion: 0.0,
+            degree: 0,
+            weighted_degree: 0.0,
+        }
+    }
+
+    /// s_i = Σ 1/d̂ so far, m⁻¹.
+    pub(super) fn weighted_degree(&self) -> f64 {
+        self.weighted_degree
+    }
+
+    /// `DroneRow::finish`: the eight indicators, given the clustering and the swarm size N.
+    pub(super) fn finish(&self, clustering: f64, n_total: usize) -> [f64; 8] {
+        if self.degree == 0 {
+            return [0.0; 8];
+        }
+        [
+            self.approach_rate,
+            self.potential_energy,
+            self.repulsion.norm(),
+            self.max_repulsion,
+            self.degree as f64,
+            self.weighted_degree,
+            self.weighted_degree / n_total as f64,
+            clustering,
+        ]
+    }
+}
+
+/// [`measure_blocks`] compiled for AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn measure_avx2(blocks: &mut [Block], candidate: &Candidate) {
+    measure_blocks(blocks, candidate);
+}
+
+/// [`Block::measure`] of every block.
+#[inline(always)]
+fn measure_blocks(blocks: &mut [Block], candidate: &Candidate) {
+    for block in blocks {
+        block.measure(candidate);
+    }
+}
+
+impl Block {
+    /// The per-neighbour quantities of the four lanes: each value the operations of
+    /// `DroneRow::add` in its order, without a branch, so that the lanes run as one
+    /// SIMD operation each.
+    #[inline(always)]
+    fn measure(&mut self, c: &Candidate) {
+        let (p, v) = (c.p, c.v);
+        for l in 0..LANES {
+            let (dx, dy, dz) = (self.x[l] - p[0], self.y[l] - p[1], self.z[l] - p[2]);
+            let d2 = dx * dx + dy * dy + dz * dz;
+            self.distance_squared[l] = d2;
+            let d = d2.sqrt();
+            self.distance[l] = d;
+            // d.max(MIN_DISTANCE) as a select (the same value for every d ≥ 0 and NaN).
+            let inv = 1.0 / if d > MIN_DISTANCE { d } else { MIN_DISTANCE };
+            self.inverse[l] = inv;
+            // u = (p − q)/d, p − q = −(q − p) exactly; zero for coincident drones.
+            let positive = d > 0.0;
+            let (ux, uy, uz) = ((-dx) / d, (-dy) / d, (-dz) / d);
+            let (ux, uy, uz) = if positive { (ux, uy, uz) } else { (0.0, 0.0, 0.0) };
+            // (v − w)·(−u), as relative.dot(&-away).
+            let (rx, ry, rz) = (v[0] - self.wx[l], v[1] - self.wy[l], v[2] - self.wz[l]);
+            self.approach[l] = rx * -ux + ry * -uy + rz * -uz;
+            // (1/d̂ − 1/R).max(0.0) as a select (never NaN: 1/d̂ ≤ 10).
+            let e = inv - c.inverse_radius;
+            self.excess[l] = if e > 0.0 { e } else { 0.0 };
+            let m = c.k_r * (inv - c.inverse_d0) * inv * inv;
+            self.magnitude[l] = m;
+            self.push_x[l] = ux * m;
+            self.push_y[l] = uy * m;
+            self.push_z[l] = uz * m;
+            // pair_closest_approach(p, v, q, w, T): Δp = q − p, Δv = w − v.
+            let (sx, sy, sz) = (self.wx[l] - v[0], self.wy[l] - v[1], self.wz[l] - v[2]);
+            self.closest_approach[l] = segment_closest([dx, dy, dz], [sx, sy, sz], c.approach_horizon);
+        }
+    }
+}
+
+/// min over t ∈ [0, `end`] of |dp + dv t| with the operations of
+/// [`crate::safety::closest_approach::pair_closest_approach`] (t* = clamp(−dp·dv/|dv|², 0,
+/// end), 0 for dv = 0), its clamp and guard as selects.
+#[inline(always)]
+pub(super) fn segment_closest(dp: [f64; 3], dv: [f64; 3], end: f64) -> f64 {
+    let speed2 = dv[0] * dv[0] + dv[1] * dv[1] + dv[2] * dv[2];
+    let along = -(dp[0] * dv[0] + dp[1] * dv[1] + dp[2] * dv[2]) / speed2;
+    // f64::clamp(0, end) as selects: the same value, NaN included.
+    let along = if along < 0.0 { 0.0 } else { along };
+    let along = if along > end { end } else { along };
+    let t = if speed2 > 0.0 { along } else { 0.0 };
+    let (ex, ey, ez) = (dp[0] + dv[0] * t, dp[1] + dv[1] * t, dp[2] + dv[2] * t);
+    (ex * ex + ey * ey + ez * ez).sqrt()
+}
+
+/// `ln(R / max(d, 0.1 m))`, at least 0: the closest-approach column of a least
+/// closest approach `d` ≤ R (as [`crate::safety::closest_approach`]).
+pub(super) fn closest_approach_column(d: f64, radius: f64) -> f64 {
+    (radius / d.max(MIN_DISTANCE)).ln().max(0.0)
+}
