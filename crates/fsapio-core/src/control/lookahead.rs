@@ -34,7 +34,7 @@ use crate::safety::obstacle_indicators::obstacle_row;
 use crate::safety::score_scale::apply_knots;
 use crate::world::neighbors::{Neighbor, NeighborLists};
 use conflict::{ConflictCandidates, EndState};
-use row::{closest_approach_column, PredictedNeighbours, RowSums};
+use row::{closest_approach_column, PredictedNeighbours};
 
 /// The eight drone–drone columns of an indicator row.
 const INDICATOR_COLUMNS: usize = crate::safety::indicators::INDICATOR_NAMES.len();
@@ -331,46 +331,42 @@ impl<'a> LookAhead<'a> {
         self.velocities[0] = v;
         let params = self.ctx.indicator_params;
         let n_total = self.ctx.swarm_size();
+        // The closest-approach column's minimum, when the row's pass found it.
+        let mut least = None;
         let base = match &self.fixed_lists {
             Some(fixed) => {
                 // Only drone i moves with the decision: rescan its own list (the test
                 // and order of NeighborLists::brute_force), then the row as drone_row
-                // (the arithmetic of DroneRow, per neighbour on SIMD lanes: [`row`]).
+                // (the arithmetic of DroneRow, per neighbour on SIMD lanes, summed in
+                // the list's order: [`row`]).
                 let r2 = params.perception_radius * params.perception_radius;
                 self.hood.measure(&p, &v, params);
-                self.own.clear();
-                for (index, d2) in self.hood.distances_squared() {
-                    if d2.is_finite() && d2 <= r2 {
-                        self.own.push(Neighbor { index, distance_squared: d2 });
-                    }
-                }
+                let within =
+                    self.hood.accumulate(r2, params.tau, params.d0, params.perception_radius, &self.degrees);
+                least = Some(within.least_closest_approach);
                 // Barrat's numerator over ordered pairs (j, h) of i's predicted list with
                 // h ∈ N_j: Σ ½ (w_ij + w_ih) = Σ_j w_ij |N_j ∩ N_i'|, since without a cap
                 // the lists are symmetric. |N_j ∩ N_i'| is |N_j| less the members of N_j
                 // that left i's list (usually none): O(k) instead of O(Σ_j |N_j|). The
                 // sum is grouped differently from barrat_clustering_of (≤ 1e-15 relative).
-                let left = self.positions.len() - 1 - self.own.len();
+                let k = within.count;
+                let left = self.positions.len() - 1 - k;
                 if left > 0 {
                     self.own_degrees.copy_from_slice(&self.degrees);
-                    let mut next = self.own.iter().map(|nb| nb.index).peekable();
                     for m in 1..self.positions.len() {
-                        if next.peek() == Some(&m) {
-                            next.next();
-                            continue;
-                        }
-                        for h in fixed.of(m) {
-                            self.own_degrees[h.index] -= 1;
+                        if !self.hood.is_within(m, r2) {
+                            for h in fixed.of(m) {
+                                self.own_degrees[h.index] -= 1;
+                            }
                         }
                     }
                 }
-                let degrees = if left > 0 { &self.own_degrees } else { &self.degrees };
-                let mut sums = RowSums::new();
-                let mut numerator = 0.0;
-                for nb in &self.own {
-                    let w = self.hood.add(&mut sums, params.tau, params.d0, nb.index);
-                    numerator += w * f64::from(degrees[nb.index]);
-                }
-                let k = self.own.len();
+                let numerator = if left > 0 {
+                    self.hood.clustering_numerator(r2, &self.own_degrees)
+                } else {
+                    within.numerator
+                };
+                let sums = &within.sums;
                 let clustering = if k < 2 || sums.weighted_degree() <= 0.0 {
                     0.0
                 } else {
@@ -396,7 +392,7 @@ impl<'a> LookAhead<'a> {
         self.row[..base.len()].copy_from_slice(&base);
         if self.row.len() > base.len() {
             // The columns of crate::safety::rows::fill_row_tail at (p', v'), the
-            // closest approach over i's predicted list by the skipping fold of [`row`].
+            // closest approach over i's predicted list from the lanes of [`row`].
             let (field, tail) = (self.ctx.obstacles, &mut self.row[base.len()..]);
             let mut k = 0;
             if !field.is_empty() {
@@ -407,7 +403,7 @@ impl<'a> LookAhead<'a> {
             }
             if params.columns == ColumnSet::ClosestApproach {
                 let (horizon, radius) = (params.approach_horizon, params.perception_radius);
-                let least = self.hood.least_closest_approach(&self.own, radius);
+                let least = least.unwrap_or_else(|| self.hood.least_closest_approach(&self.own, radius));
                 tail[k] = closest_approach_column(least, radius);
                 if !field.is_empty() {
                     tail[k + 1] = obstacle_closest_approach(&p, &v, field, horizon, radius);

@@ -77,6 +77,18 @@ struct Candidate {
     approach_horizon: f64,
 }
 
+/// What [`PredictedNeighbours::accumulate`] adds up over i's predicted list.
+pub(super) struct Within {
+    /// The row's sums and maxima.
+    pub(super) sums: RowSums,
+    /// The least closest approach, m (the closest-approach column's minimum).
+    pub(super) least_closest_approach: f64,
+    /// |N_i'|.
+    pub(super) count: usize,
+    /// Σ w_ij |N_j| with the degrees given.
+    pub(super) numerator: f64,
+}
+
 /// The eight indicators' sums and maxima over a neighbour list (the arithmetic of
 /// `DroneRow`).
 pub(super) struct RowSums {
@@ -102,13 +114,6 @@ impl PredictedNeighbours {
         Self { blocks, len }
     }
 
-    /// |q_j' − p'|² of every neighbour (local index k ≥ 1) for the state last measured,
-    /// m², in order.
-    pub(super) fn distances_squared(&self) -> impl Iterator<Item = (usize, f64)> + '_ {
-        let lanes = self.blocks.iter().flat_map(|b| b.distance_squared);
-        (1..=self.len).zip(lanes)
-    }
-
     /// Every per-neighbour quantity for drone i at `p` with velocity `v` (module docs),
     /// block by block ([`Block::measure`]). On x86-64 with AVX2 the same operations run
     /// four lanes wide (the same values: no fused multiply-add).
@@ -132,21 +137,57 @@ impl PredictedNeighbours {
         measure_blocks(&mut self.blocks, &candidate);
     }
 
-    /// `DroneRow::add` of local neighbour `index` ≥ 1 from the quantities of
-    /// [`Self::measure`]; returns the edge weight 1/d̂.
-    pub(super) fn add(&self, sums: &mut RowSums, tau: f64, d0: f64, index: usize) -> f64 {
-        let (b, l) = (&self.blocks[(index - 1) / LANES], (index - 1) % LANES);
-        let inverse = b.inverse[l];
-        sums.approach_rate = sums.approach_rate.max(b.approach[l]);
-        let excess = b.excess[l];
-        sums.potential_energy += if tau == 2.0 { excess * excess } else { excess.powf(tau) };
-        if b.distance[l] < d0 {
-            sums.repulsion += Vector::new(b.push_x[l], b.push_y[l], b.push_z[l]);
-            sums.max_repulsion = sums.max_repulsion.max(b.magnitude[l]);
+    /// The sums of `DroneRow::add` over the neighbours within R (d² ≤ `r2`; the test of
+    /// `NeighborLists::brute_force`), in their order, from the quantities of
+    /// [`Self::measure`], with the least closest approach among them (at most `radius`)
+    /// and their number.
+    ///
+    /// Alongside, the clustering's numerator Σ w_ij |N_j| over the same neighbours, in
+    /// order, |N_j| = `degrees[j]` (local indices): right when no neighbour left i's
+    /// list (count = all), else to be recomputed by [`Self::clustering_numerator`].
+    pub(super) fn accumulate(&self, r2: f64, tau: f64, d0: f64, radius: f64, degrees: &[u32]) -> Within {
+        let mut sums = RowSums::new();
+        let (mut least, mut count, mut numerator) = (radius, 0, 0.0);
+        for (n, b) in self.blocks.iter().enumerate() {
+            for l in 0..LANES.min(self.len - n * LANES) {
+                // d² ≤ r2 also rejects NaN, and r2 is finite (R ≤ 1e9 m)
+                if !(b.distance_squared[l] <= r2) {
+                    continue;
+                }
+                sums.approach_rate = sums.approach_rate.max(b.approach[l]);
+                let excess = b.excess[l];
+                sums.potential_energy += if tau == 2.0 { excess * excess } else { excess.powf(tau) };
+                if b.distance[l] < d0 {
+                    sums.repulsion += Vector::new(b.push_x[l], b.push_y[l], b.push_z[l]);
+                    sums.max_repulsion = sums.max_repulsion.max(b.magnitude[l]);
+                }
+                sums.weighted_degree += b.inverse[l];
+                sums.degree += 1;
+                least = least.min(b.closest_approach[l]);
+                count += 1;
+                numerator += b.inverse[l] * f64::from(degrees[n * LANES + l + 1]);
+            }
         }
-        sums.weighted_degree += inverse;
-        sums.degree += 1;
-        inverse
+        Within { sums, least_closest_approach: least, count, numerator }
+    }
+
+    /// Σ w_ij |N_j| over the neighbours j within R (d² ≤ `r2`), in order, |N_j| =
+    /// `degrees[j]` (local indices): the clustering's numerator (lookahead.rs).
+    pub(super) fn clustering_numerator(&self, r2: f64, degrees: &[u32]) -> f64 {
+        let mut numerator = 0.0;
+        for (n, b) in self.blocks.iter().enumerate() {
+            for l in 0..LANES.min(self.len - n * LANES) {
+                if b.distance_squared[l] <= r2 {
+                    numerator += b.inverse[l] * f64::from(degrees[n * LANES + l + 1]);
+                }
+            }
+        }
+        numerator
+    }
+
+    /// Whether local neighbour `index` ≥ 1 is within R (d² ≤ `r2`) of the state last measured.
+    pub(super) fn is_within(&self, index: usize, r2: f64) -> bool {
+        self.blocks[(index - 1) / LANES].distance_squared[(index - 1) % LANES] <= r2
     }
 
     /// The least closest approach, m, over [0, T] of drone i (the state last measured)
