@@ -165,7 +165,10 @@ impl<'a> LookAhead<'a> {
             None => Vec::new(),
         };
         let own = Vec::with_capacity(positions.len());
-        let hood = PredictedNeighbours::new(&positions, &velocities);
+        let mut hood = PredictedNeighbours::new(&positions, &velocities);
+        if fixed_lists.is_some() {
+            hood.set_degrees(&degrees);
+        }
         let p0 = ctx.positions[index];
         let current_distance =
             ctx.neighbors.of(index).iter().map(|nb| (ctx.positions[nb.index] - p0).norm()).collect();
@@ -341,8 +344,7 @@ impl<'a> LookAhead<'a> {
                 // the list's order: [`row`]).
                 let r2 = params.perception_radius * params.perception_radius;
                 self.hood.measure(&p, &v, params);
-                let within =
-                    self.hood.accumulate(r2, params.tau, params.d0, params.perception_radius, &self.degrees);
+                let within = self.hood.accumulate(r2, params.tau, params.perception_radius);
                 least = Some(within.least_closest_approach);
                 // Barrat's numerator over ordered pairs (j, h) of i's predicted list with
                 // h ∈ N_j: Σ ½ (w_ij + w_ih) = Σ_j w_ij |N_j ∩ N_i'|, since without a cap

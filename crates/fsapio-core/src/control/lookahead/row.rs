@@ -36,7 +36,11 @@ pub(super) struct PredictedNeighbours {
 }
 
 /// Four neighbours' predicted states and their per-neighbour quantities for one
-/// candidate state (p', v'), one lane each.
+/// candidate state (p', v'), one lane each. Every term after `distance` is masked: for
+/// a neighbour beyond R (d² > R²) it is the identity of its sum or extremum (0, −∞ for
+/// the approach rate, R for the closest approach), and so are the repulsion terms for
+/// d ≥ d0. Adding +0 to the row's sums changes no bit (they start at +0 and never
+/// become −0), so the sums over all lanes in order are the sums over i's list.
 #[derive(Debug, Clone, Copy, Default)]
 struct Block {
     x: [f64; LANES],
@@ -45,16 +49,20 @@ struct Block {
     wx: [f64; LANES],
     wy: [f64; LANES],
     wz: [f64; LANES],
+    /// |N_j| among the other neighbours (without a cap; [`PredictedNeighbours::set_degrees`]).
+    degree: [f64; LANES],
     /// |q_j' − p'|², m².
     distance_squared: [f64; LANES],
-    /// d, m.
-    distance: [f64; LANES],
     /// 1/max(d, 0.1 m), m⁻¹.
     inverse: [f64; LANES],
     /// (v' − w_j)·(−u), u = (p' − q_j')/d (0 for d = 0): the closing speed, m/s.
     approach: [f64; LANES],
     /// max(0, 1/d̂ − 1/R), m⁻¹.
     excess: [f64; LANES],
+    /// excess² (τ = 2; 0 otherwise: the serial pass raises `excess` to τ).
+    potential: [f64; LANES],
+    /// w_ij |N_j| = |N_j|/d̂: the clustering numerator's term.
+    weighted_degree: [f64; LANES],
     /// k_r (1/d̂ − 1/d0)/d̂² (used only for d < d0).
     magnitude: [f64; LANES],
     /// u · magnitude, per axis.
@@ -75,6 +83,12 @@ struct Candidate {
     k_r: f64,
     /// T of the closest-approach column, s.
     approach_horizon: f64,
+    /// R², m², and R, m.
+    r2: f64,
+    radius: f64,
+    d0: f64,
+    /// τ = 2: the potential term is excess² on the lanes.
+    square: bool,
 }
 
 /// What [`PredictedNeighbours::accumulate`] adds up over i's predicted list.
@@ -105,13 +119,22 @@ impl PredictedNeighbours {
     /// is skipped).
     pub(super) fn new(positions: &[Vector], velocities: &[Vector]) -> Self {
         let len = positions.len().saturating_sub(1);
-        let mut blocks = vec![Block::default(); len.div_ceil(LANES)];
+        // The padding lanes lie at infinity: beyond R, every masked term the identity.
+        let far = [f64::INFINITY; LANES];
+        let mut blocks = vec![Block { x: far, y: far, z: far, ..Block::default() }; len.div_ceil(LANES)];
         for (k, (q, w)) in positions.iter().zip(velocities).skip(1).enumerate() {
             let (b, l) = (&mut blocks[k / LANES], k % LANES);
             (b.x[l], b.y[l], b.z[l]) = (q.x, q.y, q.z);
             (b.wx[l], b.wy[l], b.wz[l]) = (w.x, w.y, w.z);
         }
         Self { blocks, len }
+    }
+
+    /// |N_j| of every local neighbour j ≥ 1 among the others (`degrees[j]`; without a cap).
+    pub(super) fn set_degrees(&mut self, degrees: &[u32]) {
+        for (k, &d) in degrees.iter().skip(1).enumerate() {
+            self.blocks[k / LANES].degree[k % LANES] = f64::from(d);
+        }
     }
 
     /// Every per-neighbour quantity for drone i at `p` with velocity `v` (module docs),
@@ -125,6 +148,10 @@ impl PredictedNeighbours {
             inverse_d0: 1.0 / params.d0,
             k_r: params.k_r,
             approach_horizon: params.approach_horizon,
+            r2: params.perception_radius * params.perception_radius,
+            radius: params.perception_radius,
+            d0: params.d0,
+            square: params.tau == 2.0,
         };
         #[cfg(target_arch = "x86_64")]
         if std::arch::is_x86_feature_detected!("avx2") {
@@ -145,29 +172,24 @@ impl PredictedNeighbours {
     /// Alongside, the clustering's numerator Σ w_ij |N_j| over the same neighbours, in
     /// order, |N_j| = `degrees[j]` (local indices): right when no neighbour left i's
     /// list (count = all), else to be recomputed by [`Self::clustering_numerator`].
-    pub(super) fn accumulate(&self, r2: f64, tau: f64, d0: f64, radius: f64, degrees: &[u32]) -> Within {
+    pub(super) fn accumulate(&self, r2: f64, tau: f64, radius: f64) -> Within {
         let mut sums = RowSums::new();
         let (mut least, mut count, mut numerator) = (radius, 0, 0.0);
+        let square = tau == 2.0;
         for (n, b) in self.blocks.iter().enumerate() {
+            // Branch-free: the lanes' terms are masked (Block).
             for l in 0..LANES.min(self.len - n * LANES) {
-                // d² ≤ r2 also rejects NaN, and r2 is finite (R ≤ 1e9 m)
-                if !(b.distance_squared[l] <= r2) {
-                    continue;
-                }
                 sums.approach_rate = sums.approach_rate.max(b.approach[l]);
-                let excess = b.excess[l];
-                sums.potential_energy += if tau == 2.0 { excess * excess } else { excess.powf(tau) };
-                if b.distance[l] < d0 {
-                    sums.repulsion += Vector::new(b.push_x[l], b.push_y[l], b.push_z[l]);
-                    sums.max_repulsion = sums.max_repulsion.max(b.magnitude[l]);
-                }
+                sums.potential_energy += if square { b.potential[l] } else { b.excess[l].powf(tau) };
+                sums.repulsion += Vector::new(b.push_x[l], b.push_y[l], b.push_z[l]);
+                sums.max_repulsion = sums.max_repulsion.max(b.magnitude[l]);
                 sums.weighted_degree += b.inverse[l];
-                sums.degree += 1;
                 least = least.min(b.closest_approach[l]);
-                count += 1;
-                numerator += b.inverse[l] * f64::from(degrees[n * LANES + l + 1]);
+                numerator += b.weighted_degree[l];
+                count += usize::from(b.distance_squared[l] <= r2);
             }
         }
+        sums.degree = count;
         Within { sums, least_closest_approach: least, count, numerator }
     }
 
@@ -177,6 +199,7 @@ impl PredictedNeighbours {
         let mut numerator = 0.0;
         for (n, b) in self.blocks.iter().enumerate() {
             for l in 0..LANES.min(self.len - n * LANES) {
+                // inverse is 0 beyond R (masked)
                 if b.distance_squared[l] <= r2 {
                     numerator += b.inverse[l] * f64::from(degrees[n * LANES + l + 1]);
                 }
@@ -263,7 +286,6 @@ impl Block {
             let d2 = dx * dx + dy * dy + dz * dz;
             self.distance_squared[l] = d2;
             let d = d2.sqrt();
-            self.distance[l] = d;
             // d.max(MIN_DISTANCE) as a select (the same value for every d ≥ 0 and NaN).
             let inv = 1.0 / if d > MIN_DISTANCE { d } else { MIN_DISTANCE };
             self.inverse[l] = inv;
@@ -273,18 +295,28 @@ impl Block {
             let (ux, uy, uz) = if positive { (ux, uy, uz) } else { (0.0, 0.0, 0.0) };
             // (v − w)·(−u), as relative.dot(&-away).
             let (rx, ry, rz) = (v[0] - self.wx[l], v[1] - self.wy[l], v[2] - self.wz[l]);
-            self.approach[l] = rx * -ux + ry * -uy + rz * -uz;
+            let approach = rx * -ux + ry * -uy + rz * -uz;
             // (1/d̂ − 1/R).max(0.0) as a select (never NaN: 1/d̂ ≤ 10).
             let e = inv - c.inverse_radius;
-            self.excess[l] = if e > 0.0 { e } else { 0.0 };
+            let excess = if e > 0.0 { e } else { 0.0 };
             let m = c.k_r * (inv - c.inverse_d0) * inv * inv;
-            self.magnitude[l] = m;
-            self.push_x[l] = ux * m;
-            self.push_y[l] = uy * m;
-            self.push_z[l] = uz * m;
             // pair_closest_approach(p, v, q, w, T): Δp = q − p, Δv = w − v.
             let (sx, sy, sz) = (self.wx[l] - v[0], self.wy[l] - v[1], self.wz[l] - v[2]);
-            self.closest_approach[l] = segment_closest([dx, dy, dz], [sx, sy, sz], c.approach_horizon);
+            let closest = segment_closest([dx, dy, dz], [sx, sy, sz], c.approach_horizon);
+            // The masks (see the type's docs): within R (d² ≤ R² also rejects NaN), and
+            // within d0 for the repulsion.
+            let within = d2 <= c.r2;
+            let near = within && d < c.d0;
+            self.inverse[l] = if within { inv } else { 0.0 };
+            self.approach[l] = if within { approach } else { f64::NEG_INFINITY };
+            self.excess[l] = if within { excess } else { 0.0 };
+            self.potential[l] = if within && c.square { excess * excess } else { 0.0 };
+            self.weighted_degree[l] = if within { inv * self.degree[l] } else { 0.0 };
+            self.magnitude[l] = if near { m } else { 0.0 };
+            self.push_x[l] = if near { ux * m } else { 0.0 };
+            self.push_y[l] = if near { uy * m } else { 0.0 };
+            self.push_z[l] = if near { uz * m } else { 0.0 };
+            self.closest_approach[l] = if within { closest } else { c.radius };
         }
     }
 }
