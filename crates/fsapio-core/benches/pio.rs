@@ -5,7 +5,8 @@
 //! stream): drone 0 at the origin with k ∈ {4, 20, 100} others uniform in a ball of
 //! 250 m around it, so drone 0 has exactly k neighbours within R = 300 m while the
 //! others are not all neighbours of each other; velocities uniform in ±5 m/s per axis
-//! (below v_max); the frame is `SafetyModel::fit` on the cluster's own indicator rows;
+//! (below v_max); the frame is `SafetyModel::fit` on the cluster's own indicator rows
+//! (the default layout: the eight indicators and `closest_approach`);
 //! the APF command is 8 m/s² toward drone 0's nearest neighbour.
 //!
 //! Groups:
@@ -23,6 +24,8 @@ use fsapio_core::control::controller::Limits;
 use fsapio_core::control::lookahead::{CostKind, LookAhead};
 use fsapio_core::control::refined::{Optimiser, OptimiserParams};
 use fsapio_core::control::snapshot::Snapshot;
+use fsapio_core::safety::rows::{indicator_rows, row_width};
+use fsapio_core::world::neighbors::NeighborLists;
 use fsapio_core::{
     compute_indicators, IndicatorParams, ObstacleField, PioVariant, RowMajorView, SafetyModel, Vector,
 };
@@ -62,8 +65,13 @@ fn cluster(k: usize, seed: u64) -> (Snapshot, Vector) {
         })
         .collect();
     let params = IndicatorParams::default();
-    let rows = compute_indicators(&positions, &velocities, &params).unwrap().matrix();
-    let model = SafetyModel::fit(RowMajorView::new(&rows.data, rows.rows, rows.cols).unwrap(), 0.9).unwrap();
+    // The rows of the default layout (the eight and closest_approach), as the simulator's.
+    let indicators = compute_indicators(&positions, &velocities, &params).unwrap();
+    let lists = NeighborLists::brute_force(&positions, params.perception_radius, None);
+    let field = ObstacleField::default();
+    let rows = indicator_rows(&indicators, (&positions, &velocities), &lists, &field, &params);
+    let width = row_width(&params, false);
+    let model = SafetyModel::fit(RowMajorView::new(&rows, positions.len(), width).unwrap(), 0.9).unwrap();
     let nearest = positions[1..].iter().min_by(|a, b| a.norm().total_cmp(&b.norm())).copied().unwrap();
     let command = nearest.normalize() * COMMAND;
     let snapshot =
