@@ -51,8 +51,8 @@ pub struct LookAhead<'a> {
     /// The neighbours' predicted states as coordinate arrays, and the per-neighbour
     /// quantities of the last candidate ([`row`]).
     hood: PredictedNeighbours,
-    /// |q_j − p_i| now, m, of every local neighbour k ≥ 1 (at k − 1): the collision
-    /// term's skip test ([`Self::collision_term`]).
+    /// |q_j − p_i| now, m, of every local neighbour k ≥ 1 (at k − 1), for
+    /// [`Self::collision_candidates`].
     current_distance: Vec<f64>,
     row: Vec<f64>,
     scratch: Vec<f64>,

@@ -118,3 +118,38 @@ fn depth_blocks(blocks: &[Block], len: usize, end: &EndState, threshold: f64) ->
     }
     (any, depth)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{RngExt, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    /// The AVX2 build of the lanes and the portable one give the same depth, bit for bit.
+    #[test]
+    fn the_avx2_lanes_equal_the_portable_lanes() {
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
+        let mut draw = |scale: f64| {
+            Vector::new(rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0))
+                * scale
+        };
+        let mut conflicts = 0;
+        for n in [1, 4, 9, 33] {
+            let candidates: Vec<_> =
+                (0..n).map(|_| (draw(40.0), draw(10.0), draw(40.0), draw(10.0))).collect();
+            let set = ConflictCandidates::new(candidates);
+            for coast in [0.0, 2.0] {
+                let end = EndState { step: draw(10.0), position: draw(5.0), velocity: draw(10.0), coast };
+                let portable = depth_blocks(&set.blocks, set.len, &end, 16.25);
+                #[cfg(target_arch = "x86_64")]
+                if std::arch::is_x86_feature_detected!("avx2") {
+                    // SAFETY: checked just above.
+                    let wide = unsafe { depth_avx2(&set.blocks, set.len, &end, 16.25) };
+                    assert_eq!((wide.0, wide.1.to_bits()), (portable.0, portable.1.to_bits()), "n = {n}");
+                }
+                conflicts += usize::from(portable.0);
+            }
+        }
+        assert!(conflicts > 2, "only {conflicts} draws had a conflict");
+    }
+}

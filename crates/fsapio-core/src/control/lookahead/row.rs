@@ -7,11 +7,12 @@
 //! (p', v') one pass over all of them computes the per-neighbour quantities of
 //! [`crate::safety::indicators::DroneRow::add`] — d², d = √d², 1/max(d, 0.1 m) and the unit
 //! vector (p' − q_j')/d, the closing speed along it, the potential and repulsion
-//! terms — without a branch, so that the compiler runs it on SIMD lanes (four wide with
-//! AVX2, detected at run time); a second, serial pass adds them up in the neighbours'
-//! order. Every value is the
-//! same operation on the same operands as in `DroneRow::add`, and every sum is
-//! accumulated in the same order, so the row is the same bit for bit.
+//! terms, and the clustering term |N_j|/d̂ — without a branch, so that the compiler runs
+//! it on SIMD lanes (four wide with AVX2, detected at run time); a second, serial pass
+//! adds them up in the neighbours' order. Every value is the same operation on the same
+//! operands as in `DroneRow::add`, the terms of neighbours beyond R are masked to the
+//! identity of their sum (see [`Block`]), and every sum is accumulated in the same order,
+//! so the row is the same bit for bit (tests/integration/control/lookahead_lanes.rs).
 //!
 //! The closest-approach column `ln(R / min_j min_{t∈[0,T]} |Δp + Δv t|)`
 //! ([`crate::safety::closest_approach`]) is computed the same way: each neighbour's
@@ -27,7 +28,7 @@ use crate::world::neighbors::Neighbor;
 pub(super) const LANES: usize = 4;
 
 /// The neighbours of one look-ahead (local indices k ≥ 1 stored at k − 1, in blocks of
-/// [`LANES`]; the last block padded with neighbours that are never read) and the
+/// [`LANES`]; the last block padded with lanes at infinity, whose terms are masked) and the
 /// per-neighbour quantities of the last candidate state measured.
 #[derive(Debug, Clone, Default)]
 pub(super) struct PredictedNeighbours {
@@ -340,4 +341,51 @@ pub(super) fn segment_closest(dp: [f64; 3], dv: [f64; 3], end: f64) -> f64 {
 /// closest approach `d` ≤ R (as [`crate::safety::closest_approach`]).
 pub(super) fn closest_approach_column(d: f64, radius: f64) -> f64 {
     (radius / d.max(MIN_DISTANCE)).ln().max(0.0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{RngExt, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    /// The AVX2 build of the lanes and the portable one give the same values (compared
+    /// through their shortest round-trip text, which tells every bit pattern apart but
+    /// NaN payloads).
+    #[test]
+    fn the_avx2_lanes_equal_the_portable_lanes() {
+        let mut rng = ChaCha8Rng::seed_from_u64(3);
+        let mut draw = |scale: f64| {
+            Vector::new(rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0))
+                * scale
+        };
+        for n in [1, 4, 7, 30] {
+            let mut positions: Vec<Vector> = (0..=n).map(|_| draw(350.0)).collect();
+            positions[n] = positions[0]; // a coincident neighbour
+            let velocities: Vec<Vector> = (0..=n).map(|_| draw(10.0)).collect();
+            let mut hood = PredictedNeighbours::new(&positions, &velocities);
+            hood.set_degrees(&(0..=n as u32).collect::<Vec<_>>());
+            let params = IndicatorParams::default();
+            let candidate = Candidate {
+                p: [positions[0].x, positions[0].y, positions[0].z],
+                v: [velocities[0].x, velocities[0].y, velocities[0].z],
+                inverse_radius: 1.0 / params.perception_radius,
+                inverse_d0: 1.0 / params.d0,
+                k_r: params.k_r,
+                approach_horizon: params.approach_horizon,
+                r2: params.perception_radius * params.perception_radius,
+                radius: params.perception_radius,
+                d0: params.d0,
+                square: true,
+            };
+            let mut portable = hood.blocks.clone();
+            measure_blocks(&mut portable, &candidate);
+            #[cfg(target_arch = "x86_64")]
+            if std::arch::is_x86_feature_detected!("avx2") {
+                // SAFETY: checked just above.
+                unsafe { measure_avx2(&mut hood.blocks, &candidate) };
+                assert_eq!(format!("{:?}", hood.blocks), format!("{portable:?}"), "n = {n}");
+            }
+        }
+    }
 }
