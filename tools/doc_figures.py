@@ -260,10 +260,14 @@ def benchmarks(out: Path) -> Path:
     snapshot (fsapio vs the NumPy reference) and one simulator step of the antipodal
     swarm per controller, both against the swarm size."""
     text = (ROOT / "benchmarks" / "RESULTS.md").read_text(encoding="utf-8")
-    safety = _table(text, "N   fsapio ms    numpy ms")
-    n = np.array([float(r[0]) for r in safety])
-    fsapio_ms = np.array([float(r[1]) for r in safety])
-    numpy_ms = np.array([float(r[2]) for r in safety])
+    # rows "N  wall (cpu)  wall (cpu)  ratio ...": the first five numbers of each
+    safety = [
+        [float(x) for x in re.findall(r"\d+(?:\.\d+)?", " ".join(r))[:5]]
+        for r in _table(text, "fsapio ms (cpu)")
+    ]
+    n = np.array([r[0] for r in safety])
+    fsapio_ms = np.array([r[1] for r in safety])
+    numpy_ms = np.array([r[3] for r in safety])
     simulator = _table(text, "N controller    ms/step")
     figure, (left, right) = plt.subplots(1, 2, figsize=(12, 4.4))
     left.loglog(n, fsapio_ms, "o-", label="fsapio (Rust)")
