@@ -486,6 +486,51 @@ impl DroneRow {
 
     /// The eight indicators, given the clustering and the swarm size N.
     pub fn finish(&self, clustering: f64, n_total: usize) -> [f64; 8] {
+        RowSums {
+            approach_rate: self.approach_rate,
+            potential_energy: self.potential_energy,
+            repulsion: self.repulsion,
+            max_repulsion: self.max_repulsion,
+            degree: self.degree,
+            weighted_degree: self.weighted_degree,
+        }
+        .finish(clustering, n_total)
+    }
+}
+
+/// The sums and maxima of one drone's row over its neighbours, as [`DroneRow::add`]
+/// accumulates them (also filled by the look-ahead's lanes).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct RowSums {
+    pub(crate) approach_rate: f64,
+    pub(crate) potential_energy: f64,
+    pub(crate) repulsion: Vector,
+    pub(crate) max_repulsion: f64,
+    pub(crate) degree: usize,
+    pub(crate) weighted_degree: f64,
+}
+
+impl RowSums {
+    /// No neighbour yet.
+    pub(crate) fn new() -> Self {
+        Self {
+            approach_rate: f64::NEG_INFINITY,
+            potential_energy: 0.0,
+            repulsion: Vector::zeros(),
+            max_repulsion: 0.0,
+            degree: 0,
+            weighted_degree: 0.0,
+        }
+    }
+
+    /// s_i = Σ 1/d̂ so far, m⁻¹.
+    pub(crate) fn weighted_degree(&self) -> f64 {
+        self.weighted_degree
+    }
+
+    /// The eight indicators (docs/method.md §1), given the clustering and the swarm size
+    /// N; all 0 without a neighbour.
+    pub(crate) fn finish(&self, clustering: f64, n_total: usize) -> [f64; 8] {
         if self.degree == 0 {
             return [0.0; 8];
         }

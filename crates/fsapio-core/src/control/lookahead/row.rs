@@ -21,7 +21,7 @@
 //! its terms).
 
 use crate::math::{Vector, MIN_DISTANCE};
-use crate::safety::indicators::IndicatorParams;
+use crate::safety::indicators::{IndicatorParams, RowSums};
 use crate::world::neighbors::Neighbor;
 
 /// Neighbours per [`Block`]: four f64 lanes, one AVX2 register.
@@ -102,17 +102,6 @@ pub(super) struct Within {
     pub(super) count: usize,
     /// Σ w_ij |N_j| with the degrees given.
     pub(super) numerator: f64,
-}
-
-/// The eight indicators' sums and maxima over a neighbour list (the arithmetic of
-/// `DroneRow`).
-pub(super) struct RowSums {
-    approach_rate: f64,
-    potential_energy: f64,
-    repulsion: Vector,
-    max_repulsion: f64,
-    degree: usize,
-    weighted_degree: f64,
 }
 
 impl PredictedNeighbours {
@@ -221,42 +210,6 @@ impl PredictedNeighbours {
         own.iter()
             .map(|nb| self.blocks[(nb.index - 1) / LANES].closest_approach[(nb.index - 1) % LANES])
             .fold(radius, f64::min)
-    }
-}
-
-impl RowSums {
-    /// No neighbour yet.
-    pub(super) fn new() -> Self {
-        Self {
-            approach_rate: f64::NEG_INFINITY,
-            potential_energy: 0.0,
-            repulsion: Vector::zeros(),
-            max_repulsion: 0.0,
-            degree: 0,
-            weighted_degree: 0.0,
-        }
-    }
-
-    /// s_i = Σ 1/d̂ so far, m⁻¹.
-    pub(super) fn weighted_degree(&self) -> f64 {
-        self.weighted_degree
-    }
-
-    /// `DroneRow::finish`: the eight indicators, given the clustering and the swarm size N.
-    pub(super) fn finish(&self, clustering: f64, n_total: usize) -> [f64; 8] {
-        if self.degree == 0 {
-            return [0.0; 8];
-        }
-        [
-            self.approach_rate,
-            self.potential_energy,
-            self.repulsion.norm(),
-            self.max_repulsion,
-            self.degree as f64,
-            self.weighted_degree,
-            self.weighted_degree / n_total as f64,
-            clustering,
-        ]
     }
 }
 
